@@ -1,0 +1,100 @@
+# Makefile - transreg: one non-recursive Makefile.
+#   make            build build/transreg and build/libtransreg.a
+#   make check      install missing packages, build, run all tests
+#   make asan       the same under AddressSanitizer + UBSan
+#   make demo       build, create a registry, submit the example, show it
+#   make bench      parse and submit throughput, as ratios to strtod
+#   make fuzz       run every fuzz target (clang), FUZZ_SECONDS each
+
+PREFIX ?= /usr/local
+BUILD ?= build
+WERROR ?= -Werror
+CFLAGS ?= -O2 -g
+CC ?= cc
+FUZZ_SECONDS ?= 30
+
+WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
+       -Wmissing-prototypes -Wformat=2 -Wvla -Wwrite-strings \
+       -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
+
+PKGS = sqlite3 jansson libsodium
+DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
+    echo -lsqlite3 -ljansson -lsodium) -lm
+
+# SAN stays out of CFLAGS, so that `make CFLAGS=...` cannot drop it.
+ifdef SANITIZE
+SAN = -fsanitize=$(SANITIZE) -fno-sanitize-recover=all -fno-omit-frame-pointer
+endif
+
+ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
+    -I$(BUILD)/gen $(WARN) $(DEPS_CFLAGS) $(SAN) $(CPPFLAGS) $(CFLAGS) -MMD -MP
+
+LIB_SRC = $(sort $(wildcard common/*.c db/*.c ingest/*.c export/*.c qa/*.c))
+LIB_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(LIB_SRC)) $(BUILD)/gen/schema_sql.o
+CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
+UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
+TOOL_BIN = $(BUILD)/mkexample
+BENCH_BIN = $(BUILD)/bench-parse
+SCHEMA = $(sort $(wildcard schema/*.sql))
+
+all: $(BUILD)/transreg
+
+$(BUILD)/libtransreg.a: $(LIB_OBJ)
+	$(AR) rcs $@ $^
+
+$(BUILD)/transreg: $(CLI_OBJ) $(BUILD)/libtransreg.a
+	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+
+$(BUILD)/unit-tests: $(UNIT_OBJ) $(BUILD)/libtransreg.a
+	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+
+$(BUILD)/mkexample: $(BUILD)/examples/tools/mkexample.o
+	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ -lm
+
+$(BUILD)/bench-parse: $(BUILD)/bench/bench_parse.o $(BUILD)/libtransreg.a
+	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+
+$(BUILD)/gen/schema_sql.c: $(SCHEMA) tools/sql2c.sh
+	@mkdir -p $(@D)
+	sh tools/sql2c.sh $@ $(SCHEMA)
+
+$(BUILD)/gen/schema_sql.o: $(BUILD)/gen/schema_sql.c
+	$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
+
+$(BUILD)/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+deps:
+	@sh tools/deps.sh
+
+check: deps
+	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BUILD)/unit-tests \
+	    $(TOOL_BIN)
+	sh tests/run.sh $(BUILD)
+
+asan: deps
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan \
+	    SANITIZE=address,undefined CFLAGS='-O1 -g' check
+
+demo: deps
+	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	sh examples/demo.sh $(BUILD)/transreg
+
+bench: deps
+	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BENCH_BIN) $(TOOL_BIN)
+	sh bench/run.sh $(BUILD)
+
+examples: $(TOOL_BIN)
+	sh examples/regen.sh $(BUILD)
+
+install: $(BUILD)/transreg
+	install -D -m 755 $(BUILD)/transreg $(DESTDIR)$(PREFIX)/bin/transreg
+
+clean:
+	rm -rf $(BUILD)
+
+.PHONY: all deps check asan demo bench examples install clean
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(UNIT_OBJ:.o=.d)

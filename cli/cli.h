@@ -1,0 +1,58 @@
+/* cli.h - what the transreg commands share: the context main() sets up,
+ * the command table's shape and a few printing helpers. */
+#ifndef TR_CLI_CLI_H
+#define TR_CLI_CLI_H
+
+#include <stdio.h>
+
+#include "common/err.h"
+#include "db/db.h"
+
+enum { CLI_EXIT_OK = 0, CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
+
+enum cmd_flags {
+	CMD_NEED_DB = 1 << 0,		/* open an existing, current registry */
+	CMD_CREATE_DB = 1 << 1		/* open, creating it if missing */
+};
+
+struct cli_ctx {
+	const char	*db_path;
+	struct tr_db	*db;
+	int		 verbose;
+	const char	*actor;		/* who, for the audit log */
+	char		 actor_buf[128];
+};
+
+struct cli_cmd {
+	const char	*name;
+	int		(*fn)(int argc, char **argv, struct cli_ctx *ctx);
+	int		 flags;
+	const char	*summary;
+	const char	*usage;		/* options and arguments */
+};
+
+/* Print "transreg: where: msg" to stderr; returns CLI_EXIT_FAIL. */
+int	cli_fail(const struct tr_err *err);
+/* Print "transreg: msg" (printf-style) to stderr; returns code. */
+int	cli_error(int code, const char *fmt, ...)
+	    __attribute__((format(printf, 2, 3)));
+/* Print the usage of cmd to fp. */
+void	cli_usage(const struct cli_cmd *cmd, FILE *fp);
+/* Usage error: message, then the usage to stderr; returns CLI_EXIT_USAGE. */
+int	cli_usage_error(const char *cmdname, const char *fmt, ...)
+	    __attribute__((format(printf, 2, 3)));
+/* Handle -h/--help as the only option: 1 if help was printed. */
+int	cli_wants_help(int argc, char **argv);
+/* Split "slug[@N]" into slug and version (0 when absent). */
+int	cli_parse_ref(const char *ref, char *slug, size_t len, int *version);
+
+int	cmd_init(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_submit(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_list(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_show(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_log(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_verify(int argc, char **argv, struct cli_ctx *ctx);
+
+extern const struct cli_cmd cli_cmds[];
+
+#endif

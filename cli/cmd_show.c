@@ -1,0 +1,270 @@
+/* cmd_show.c - transreg show PRODUCT[@VERSION] [--json]: metadata,
+ * provenance and a summary of every measurement (incidences, sample
+ * counts, angle ranges). */
+#include <getopt.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "cli/cli.h"
+
+struct range {
+	double	lo, hi;
+};
+
+static struct range
+range_of(const double *v, size_t n)
+{
+	struct range r = { 0, 0 };
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		if (i == 0 || v[i] < r.lo)
+			r.lo = v[i];
+		if (i == 0 || v[i] > r.hi)
+			r.hi = v[i];
+	}
+	return r;
+}
+
+static json_t *
+jrange(struct range r)
+{
+	return json_pack("[f, f]", r.lo, r.hi);
+}
+
+/* A number, or null when the model says unknown (< 0). */
+static json_t *
+jnum(double v)
+{
+	return v < 0 ? json_null() : json_real(v);
+}
+
+static json_t *
+jstr(const char *s)
+{
+	return s ? json_string(s) : json_null();
+}
+
+static json_t *
+provenance_json(const struct tr_provenance *p)
+{
+	return json_pack("{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
+	    "s:o, s:o, s:o}", "lab", jstr(p->lab), "instrument",
+	    jstr(p->instrument), "method", jstr(p->method), "operator",
+	    jstr(p->operator_name), "measured_on", jstr(p->measured_on),
+	    "sample_id", jstr(p->sample_id), "sample_size",
+	    jstr(p->sample_size), "illuminated_diameter_mm",
+	    jnum(p->illuminated_diameter_mm), "detector_solid_angle_sr",
+	    jnum(p->detector_solid_angle_sr), "relative_uncertainty",
+	    jnum(p->relative_uncertainty), "detection_limit",
+	    jnum(p->detection_limit), "orientation", jstr(p->orientation),
+	    "notes", jstr(p->notes));
+}
+
+static json_t *
+set_json(const struct tr_gonio_set *set)
+{
+	json_t *incs = json_array();
+	size_t i, total = 0;
+
+	for (i = 0; i < set->n_inc; i++) {
+		const struct tr_incidence *inc = &set->inc[i];
+
+		total += inc->n;
+		json_array_append_new(incs, json_pack("{s:f, s:f, s:I, s:o, "
+		    "s:o, s:o, s:o}", "theta_in_deg", inc->theta_in_deg,
+		    "phi_in_deg", inc->phi_in_deg, "samples",
+		    (json_int_t)inc->n, "theta_out_deg",
+		    jrange(range_of(inc->theta_deg, inc->n)), "phi_out_deg",
+		    jrange(range_of(inc->phi_deg, inc->n)), "bsdf_sr",
+		    jrange(range_of(inc->value, inc->n)), "source",
+		    jstr(inc->source)));
+	}
+	return json_pack("{s:s, s:s, s:s, s:s, s:I, s:I, s:o, s:o}", "kind",
+	    tr_kind_name(set->kind), "side", tr_side_name(set->side), "layout",
+	    tr_layout_name(set->layout), "format", set->format,
+	    "incidence_count", (json_int_t)set->n_inc, "sample_count",
+	    (json_int_t)total, "incidences", incs, "provenance",
+	    provenance_json(&set->prov));
+}
+
+static json_t *
+curve_json(const struct tr_sphere_curve *c)
+{
+	json_t *pts = json_array();
+	size_t i;
+
+	for (i = 0; i < c->n; i++)
+		json_array_append_new(pts, json_pack("{s:f, s:f, s:f}",
+		    "theta_deg", c->theta_deg[i], "value", c->value[i],
+		    "uncertainty", c->uncertainty[i]));
+	return json_pack("{s:s, s:s, s:s, s:I, s:o, s:o, s:o, s:o}", "quantity",
+	    tr_quantity_name(c->quantity), "side", tr_side_name(c->side),
+	    "format", c->format, "point_count", (json_int_t)c->n, "theta_deg",
+	    jrange(range_of(c->theta_deg, c->n)), "points", pts, "source",
+	    jstr(c->source), "provenance", provenance_json(&c->prov));
+}
+
+static json_t *
+version_json(const struct tr_version *v)
+{
+	const struct tr_submission *s = &v->sub;
+	json_t *root, *arr;
+	size_t i;
+
+	root = json_pack("{s:s, s:i, s:s, s:s, s:o, s:o, s:s, s:{s:s, s:s, "
+	    "s:o}, s:s, s:s, s:o, s:o}", "product", s->product_slug,
+	    "version", v->version, "status", v->status, "created_at",
+	    v->created_at, "submitter", jstr(s->submitter), "note",
+	    jstr(s->note), "content_sha256", s->content_sha256,
+	    "manufacturer", "slug", s->manufacturer_slug, "name",
+	    s->manufacturer_name, "contact", jstr(s->manufacturer_contact),
+	    "name", s->product_name, "type", s->product_type, "thickness_mm",
+	    jnum(s->thickness_mm), "description", jstr(s->description));
+	if (s->diffuse_reflectance >= 0 || s->specular_reflectance >= 0)
+		json_object_set_new(root, "surface", json_pack("{s:o, s:o}",
+		    "diffuse_reflectance", jnum(s->diffuse_reflectance),
+		    "specular_reflectance", jnum(s->specular_reflectance)));
+	else
+		json_object_set_new(root, "surface", json_null());
+	arr = json_array();
+	for (i = 0; i < s->n_sets; i++)
+		json_array_append_new(arr, set_json(&s->sets[i]));
+	json_object_set_new(root, "measurements", arr);
+	arr = json_array();
+	for (i = 0; i < s->n_curves; i++)
+		json_array_append_new(arr, curve_json(&s->curves[i]));
+	json_object_set_new(root, "sphere_curves", arr);
+	arr = json_array();
+	for (i = 0; i < s->n_raw; i++)
+		json_array_append_new(arr, json_pack("{s:s, s:I, s:s}", "path",
+		    s->raw[i].path, "size", (json_int_t)s->raw[i].size,
+		    "sha256", s->raw[i].sha256));
+	json_object_set_new(root, "raw_files", arr);
+	arr = json_array();
+	for (i = 0; i < v->n_versions; i++)
+		json_array_append_new(arr, json_pack("{s:i, s:s, s:s, s:o, "
+		    "s:o, s:s}", "version", v->versions[i].version, "status",
+		    v->versions[i].status, "created_at",
+		    v->versions[i].created_at, "submitter",
+		    jstr(v->versions[i].submitter), "note",
+		    jstr(v->versions[i].note), "content_sha256",
+		    v->versions[i].content_sha256));
+	json_object_set_new(root, "versions", arr);
+	return root;
+}
+
+static void
+print_prov(const struct tr_provenance *p)
+{
+	if (p->lab)
+		printf("      lab:         %s\n", p->lab);
+	if (p->instrument)
+		printf("      instrument:  %s\n", p->instrument);
+	if (p->method)
+		printf("      method:      %s\n", p->method);
+	if (p->measured_on)
+		printf("      measured on: %s\n", p->measured_on);
+	if (p->sample_id)
+		printf("      sample:      %s%s%s\n", p->sample_id,
+		    p->sample_size ? ", " : "", p->sample_size ? p->sample_size :
+		    "");
+	if (p->illuminated_diameter_mm >= 0)
+		printf("      illuminated: %g mm diameter\n",
+		    p->illuminated_diameter_mm);
+	if (p->relative_uncertainty >= 0)
+		printf("      uncertainty: %g %%\n", 100 * p->relative_uncertainty);
+	if (p->orientation)
+		printf("      orientation: %s\n", p->orientation);
+}
+
+static void
+print_text(const struct tr_version *v)
+{
+	const struct tr_submission *s = &v->sub;
+	size_t i, j;
+
+	printf("%s@%d  %s\n", s->product_slug, v->version, s->product_name);
+	printf("  status:       %s\n", v->status);
+	printf("  manufacturer: %s (%s)\n", s->manufacturer_name,
+	    s->manufacturer_slug);
+	printf("  type:         %s", s->product_type);
+	if (s->thickness_mm >= 0)
+		printf(", %g mm", s->thickness_mm);
+	printf("\n  submitted:    %s by %s\n", v->created_at,
+	    s->submitter ? s->submitter : "?");
+	if (s->note)
+		printf("  note:         %s\n", s->note);
+	if (s->diffuse_reflectance >= 0 || s->specular_reflectance >= 0)
+		printf("  surface:      diffuse %g, specular %g\n",
+		    s->diffuse_reflectance, s->specular_reflectance);
+	printf("  content:      sha256 %s\n", s->content_sha256);
+	for (i = 0; i < s->n_sets; i++) {
+		const struct tr_gonio_set *set = &s->sets[i];
+
+		printf("  %s %s (%s, %s), %zu incidences\n",
+		    tr_kind_name(set->kind), tr_side_name(set->side),
+		    set->format, tr_layout_name(set->layout), set->n_inc);
+		print_prov(&set->prov);
+		for (j = 0; j < set->n_inc; j++) {
+			const struct tr_incidence *inc = &set->inc[j];
+			struct range t = range_of(inc->theta_deg, inc->n);
+
+			printf("    in (%5.1f, %5.1f): %6zu samples, theta_out "
+			    "%g..%g\n", inc->theta_in_deg, inc->phi_in_deg,
+			    inc->n, t.lo, t.hi);
+		}
+	}
+	for (i = 0; i < s->n_curves; i++) {
+		const struct tr_sphere_curve *c = &s->curves[i];
+		struct range t = range_of(c->theta_deg, c->n);
+
+		printf("  sphere %s %s (%s), %zu angles %g..%g\n",
+		    tr_quantity_name(c->quantity), tr_side_name(c->side),
+		    c->format, c->n, t.lo, t.hi);
+		print_prov(&c->prov);
+	}
+	printf("  raw files:    %zu\n", s->n_raw);
+	printf("  versions:    ");
+	for (i = 0; i < v->n_versions; i++)
+		printf(" %d (%s)", v->versions[i].version,
+		    v->versions[i].status);
+	putchar('\n');
+}
+
+int
+cmd_show(int argc, char **argv, struct cli_ctx *ctx)
+{
+	static const struct option opts[] = {
+		{ "json", no_argument, NULL, 'j' }, { NULL, 0, NULL, 0 }
+	};
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_version *v = NULL;
+	char slug[128];
+	int c, json = 0, version;
+
+	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+		if (c != 'j')
+			return cli_usage_error("show", "bad option");
+		json = 1;
+	}
+	if (optind + 1 != argc)
+		return cli_usage_error("show", "give one PRODUCT[@VERSION]");
+	if (cli_parse_ref(argv[optind], slug, sizeof(slug), &version) < 0)
+		return cli_usage_error("show", "'%s' is not PRODUCT[@VERSION]",
+		    argv[optind]);
+	if (tr_db_load_version(ctx->db, slug, version, 0, &v, &err) < 0)
+		return cli_fail(&err);
+	if (json) {
+		json_t *root = version_json(v);
+
+		json_dumpf(root, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+		putchar('\n');
+		json_decref(root);
+	} else
+		print_text(v);
+	tr_version_free(v);
+	return CLI_EXIT_OK;
+}

@@ -1,0 +1,237 @@
+/* main.c - the transreg program: global options, the command table, and
+ * the checks every command shares (opening the registry, flushing
+ * stdout). */
+#include <getopt.h>
+#include <pwd.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+
+const struct cli_cmd cli_cmds[] = {
+	{ "init",   cmd_init,   CMD_CREATE_DB, "create or upgrade a registry",
+	    "" },
+	{ "submit", cmd_submit, CMD_NEED_DB,   "add submissions to the registry",
+	    "MANIFEST.json..." },
+	{ "list",   cmd_list,   CMD_NEED_DB,   "list products",
+	    "[--json]" },
+	{ "show",   cmd_show,   CMD_NEED_DB,   "show a product version",
+	    "PRODUCT[@VERSION] [--json]" },
+	{ "log",    cmd_log,    CMD_NEED_DB,   "print the audit log",
+	    "[--json]" },
+	{ "verify", cmd_verify, CMD_NEED_DB,   "re-hash every stored raw file",
+	    "[-q]" },
+	{ NULL, NULL, 0, NULL, NULL }
+};
+
+int
+cli_fail(const struct tr_err *err)
+{
+	char buf[1024];
+
+	tr_err_format(err, buf, sizeof(buf));
+	fprintf(stderr, "transreg: %s\n", buf);
+	return CLI_EXIT_FAIL;
+}
+
+int
+cli_error(int code, const char *fmt, ...)
+{
+	va_list ap;
+
+	fputs("transreg: ", stderr);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	return code;
+}
+
+void
+cli_usage(const struct cli_cmd *cmd, FILE *fp)
+{
+	fprintf(fp, "usage: transreg [--db PATH] %s %s\n  %s\n", cmd->name,
+	    cmd->usage, cmd->summary);
+}
+
+static const struct cli_cmd *
+find_cmd(const char *name)
+{
+	const struct cli_cmd *c;
+
+	for (c = cli_cmds; c->name != NULL; c++)
+		if (strcmp(c->name, name) == 0)
+			return c;
+	return NULL;
+}
+
+int
+cli_usage_error(const char *cmdname, const char *fmt, ...)
+{
+	const struct cli_cmd *cmd = find_cmd(cmdname);
+	va_list ap;
+
+	fputs("transreg: ", stderr);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	if (cmd != NULL)
+		cli_usage(cmd, stderr);
+	return CLI_EXIT_USAGE;
+}
+
+int
+cli_wants_help(int argc, char **argv)
+{
+	int i;
+
+	for (i = 1; i < argc; i++) {
+		if (strcmp(argv[i], "--") == 0)
+			break;
+		if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0)
+			return 1;
+	}
+	return 0;
+}
+
+int
+cli_parse_ref(const char *ref, char *slug, size_t len, int *version)
+{
+	const char *at = strchr(ref, '@');
+	size_t n = at ? (size_t)(at - ref) : strlen(ref);
+	char *end;
+	long v;
+
+	*version = 0;
+	if (n == 0 || n >= len)
+		return -1;
+	memcpy(slug, ref, n);
+	slug[n] = '\0';
+	if (at == NULL)
+		return 0;
+	v = strtol(at + 1, &end, 10);
+	if (at[1] < '1' || at[1] > '9' || *end != '\0' || v < 1 ||
+	    v > 1000000)
+		return -1;
+	*version = (int)v;
+	return 0;
+}
+
+static void
+main_usage(FILE *fp)
+{
+	const struct cli_cmd *c;
+
+	fputs("usage: transreg [--db PATH] [-v] COMMAND [ARGS]\n"
+	    "       transreg COMMAND --help\n\n"
+	    "A registry of measured optical data for translucent building "
+	    "materials.\n\ncommands:\n", fp);
+	for (c = cli_cmds; c->name != NULL; c++)
+		fprintf(fp, "  %-8s %s\n", c->name, c->summary);
+	fputs("\nThe registry is --db PATH, else $TRANSREG_DB, else "
+	    "./transreg.db.\n", fp);
+}
+
+/* Who is acting: $TRANSREG_ACTOR, else "cli:" and the login name. */
+static const char *
+default_actor(struct cli_ctx *ctx)
+{
+	const char *a = getenv("TRANSREG_ACTOR");
+	struct passwd *pw;
+
+	if (a != NULL && *a != '\0')
+		return a;
+	if ((pw = getpwuid(getuid())) != NULL)
+		snprintf(ctx->actor_buf, sizeof(ctx->actor_buf), "cli:%s",
+		    pw->pw_name);
+	else
+		snprintf(ctx->actor_buf, sizeof(ctx->actor_buf), "cli:uid%ld",
+		    (long)getuid());
+	return ctx->actor_buf;
+}
+
+static int
+open_db(const struct cli_cmd *cmd, struct cli_ctx *ctx)
+{
+	struct tr_err err = TR_ERR_INIT;
+
+	if (tr_db_open(&ctx->db, ctx->db_path, (cmd->flags & CMD_CREATE_DB) ?
+	    TR_DB_CREATE : 0, &err) < 0)
+		return cli_fail(&err);
+	if ((cmd->flags & CMD_NEED_DB) && tr_db_check_schema(ctx->db, &err) < 0) {
+		snprintf(err.where, sizeof(err.where), "%s", ctx->db_path);
+		return cli_fail(&err);
+	}
+	return CLI_EXIT_OK;
+}
+
+int
+main(int argc, char **argv)
+{
+	struct cli_ctx ctx;
+	const struct cli_cmd *cmd;
+	int i, rc;
+
+	memset(&ctx, 0, sizeof(ctx));
+	ctx.db_path = getenv("TRANSREG_DB");
+	if (ctx.db_path == NULL || *ctx.db_path == '\0')
+		ctx.db_path = "transreg.db";
+	for (i = 1; i < argc && argv[i][0] == '-'; i++) {
+		if (strcmp(argv[i], "--db") == 0 && i + 1 < argc)
+			ctx.db_path = argv[++i];
+		else if (strncmp(argv[i], "--db=", 5) == 0)
+			ctx.db_path = argv[i] + 5;
+		else if (strcmp(argv[i], "-v") == 0 ||
+		    strcmp(argv[i], "--verbose") == 0)
+			ctx.verbose++;
+		else if (strcmp(argv[i], "-h") == 0 ||
+		    strcmp(argv[i], "--help") == 0) {
+			main_usage(stdout);
+			return CLI_EXIT_OK;
+		} else {
+			fprintf(stderr, "transreg: unknown option '%s'\n",
+			    argv[i]);
+			main_usage(stderr);
+			return CLI_EXIT_USAGE;
+		}
+	}
+	if (i == argc) {
+		main_usage(stderr);
+		return CLI_EXIT_USAGE;
+	}
+	if (strcmp(argv[i], "help") == 0) {
+		if (i + 1 < argc && (cmd = find_cmd(argv[i + 1])) != NULL) {
+			cli_usage(cmd, stdout);
+			return CLI_EXIT_OK;
+		}
+		main_usage(stdout);
+		return CLI_EXIT_OK;
+	}
+	if ((cmd = find_cmd(argv[i])) == NULL) {
+		fprintf(stderr, "transreg: '%s' is not a command; see "
+		    "'transreg --help'\n", argv[i]);
+		return CLI_EXIT_USAGE;
+	}
+	if (cli_wants_help(argc - i, argv + i)) {
+		cli_usage(cmd, stdout);
+		return CLI_EXIT_OK;
+	}
+	ctx.actor = default_actor(&ctx);
+	if ((cmd->flags & (CMD_NEED_DB | CMD_CREATE_DB)) &&
+	    (rc = open_db(cmd, &ctx)) != CLI_EXIT_OK) {
+		tr_db_close(ctx.db);
+		return rc;
+	}
+	optind = 1;
+	rc = cmd->fn(argc - i, argv + i, &ctx);
+	tr_db_close(ctx.db);
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		perror("transreg: stdout");
+		return CLI_EXIT_FAIL;
+	}
+	return rc;
+}

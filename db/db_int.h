@@ -1,0 +1,84 @@
+/* db_int.h - inside db/: the engine method table and the statement
+ * helpers that store.c is written against.  SQL here uses '?' for
+ * parameters; an engine rewrites them if its dialect differs. */
+#ifndef TR_DB_DB_INT_H
+#define TR_DB_DB_INT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "common/err.h"
+#include "db/db.h"
+
+struct tr_stmt;
+
+enum tr_coltype { TR_COL_NULL, TR_COL_INT, TR_COL_REAL, TR_COL_TEXT,
+	TR_COL_BLOB };
+
+struct tr_db_engine {
+	const char	*name;
+	int	(*open)(struct tr_db *db, const char *uri, int flags,
+		    struct tr_err *err);
+	void	(*close)(struct tr_db *db);
+	/* Run a script of statements without parameters. */
+	int	(*exec)(struct tr_db *db, const char *sql, struct tr_err *err);
+	/* Start a write transaction that holds the write lock from the start
+	 * (SQLite: BEGIN IMMEDIATE). */
+	int	(*begin)(struct tr_db *db, struct tr_err *err);
+	int	(*commit)(struct tr_db *db, struct tr_err *err);
+	void	(*rollback)(struct tr_db *db);
+	int	(*prepare)(struct tr_db *db, const char *sql,
+		    struct tr_stmt **out, struct tr_err *err);
+	/* Parameters are numbered from 1. */
+	int	(*bind_null)(struct tr_stmt *st, int i);
+	int	(*bind_int)(struct tr_stmt *st, int i, int64_t v);
+	int	(*bind_real)(struct tr_stmt *st, int i, double v);
+	int	(*bind_text)(struct tr_stmt *st, int i, const char *s);
+	int	(*bind_blob)(struct tr_stmt *st, int i, const void *p,
+		    size_t n);
+	/* 1 = a row, 0 = done, < 0 = error (err filled in). */
+	int	(*step)(struct tr_stmt *st, struct tr_err *err);
+	int	(*reset)(struct tr_stmt *st);
+	/* Columns are numbered from 0; text and blobs are borrowed until the
+	 * next step, reset or finalize. */
+	enum tr_coltype (*column_type)(struct tr_stmt *st, int i);
+	int64_t	(*column_int)(struct tr_stmt *st, int i);
+	double	(*column_real)(struct tr_stmt *st, int i);
+	const char *(*column_text)(struct tr_stmt *st, int i);
+	const void *(*column_blob)(struct tr_stmt *st, int i, size_t *n);
+	void	(*finalize)(struct tr_stmt *st);
+	/* Migrations: engine-specific bookkeeping after one is applied. */
+	int	(*after_migration)(struct tr_db *db, int version,
+		    struct tr_err *err);
+};
+
+struct tr_db {
+	const struct tr_db_engine *eng;
+	void	*conn;			/* engine connection */
+	char	 uri[1024];
+};
+
+extern const struct tr_db_engine tr_db__sqlite;
+
+/* Thin wrappers over db->eng, so callers read like SQL. */
+int	tr_db__exec(struct tr_db *db, const char *sql, struct tr_err *err);
+int	tr_db__prepare(struct tr_db *db, const char *sql,
+	    struct tr_stmt **out, struct tr_err *err);
+int	tr_db__step(struct tr_db *db, struct tr_stmt *st, struct tr_err *err);
+void	tr_db__finalize(struct tr_db *db, struct tr_stmt *st);
+
+/* Bind a list: fmt characters i (int64_t), r (double), t (const char *,
+ * NULL binds NULL), b (const void *, size_t), n (NULL), R (double, NULL
+ * when < 0), I (int64_t, NULL when <= 0). */
+int	tr_db__bind(struct tr_db *db, struct tr_stmt *st, struct tr_err *err,
+	    const char *fmt, ...);
+
+/* Prepare, bind and run a statement that returns no rows, or at most one
+ * row whose first column is an integer (*id, may be NULL). */
+int	tr_db__run(struct tr_db *db, struct tr_err *err, int64_t *id,
+	    const char *sql, const char *fmt, ...);
+
+/* Current UTC time as "YYYY-MM-DDTHH:MM:SSZ". */
+void	tr_db__now(char buf[32]);
+
+#endif

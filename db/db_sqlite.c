@@ -1,0 +1,252 @@
+/* db_sqlite.c - the SQLite engine: WAL, foreign keys, busy timeout. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <sqlite3.h>
+
+#include "db/db_int.h"
+
+#define BUSY_TIMEOUT_MS	30000
+
+struct tr_stmt {
+	sqlite3_stmt	*st;
+	sqlite3		*conn;
+};
+
+static int
+engine_err(sqlite3 *conn, struct tr_err *err, const char *what)
+{
+	int ec = sqlite3_extended_errcode(conn);
+	int code = (ec & 0xff) == SQLITE_BUSY || (ec & 0xff) == SQLITE_LOCKED
+	    ? TR_EBUSY : TR_EDB;
+
+	if ((ec & 0xff) == SQLITE_FULL)
+		code = TR_EIO;
+	return tr_err_set(err, code, "%s: %s", what, sqlite3_errmsg(conn));
+}
+
+static const char *
+strip_scheme(const char *uri)
+{
+	if (strncmp(uri, "sqlite:", 7) == 0)
+		return uri + 7;
+	return uri;
+}
+
+static int
+sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
+{
+	const char *path = strip_scheme(uri);
+	sqlite3 *conn = NULL;
+	struct stat st;
+	int oflags;
+
+	if (*path == '\0')
+		return tr_err_set(err, TR_EUSAGE, "empty database path");
+	if (!(flags & TR_DB_CREATE) && stat(path, &st) != 0)
+		return tr_err_sys(err, errno == ENOENT ? TR_ENOTFOUND : TR_EIO,
+		    path, "no registry here (run 'transreg init')");
+	oflags = (flags & TR_DB_READONLY) ? SQLITE_OPEN_READONLY :
+	    SQLITE_OPEN_READWRITE | ((flags & TR_DB_CREATE) ?
+	    SQLITE_OPEN_CREATE : 0);
+	oflags |= SQLITE_OPEN_NOMUTEX;
+	if (sqlite3_open_v2(path, &conn, oflags, NULL) != SQLITE_OK) {
+		tr_err_set(err, TR_EDB, "cannot open registry: %s",
+		    conn ? sqlite3_errmsg(conn) : "out of memory");
+		snprintf(err->where, sizeof(err->where), "%s", path);
+		sqlite3_close(conn);
+		return TR_EDB;
+	}
+	sqlite3_extended_result_codes(conn, 1);
+	sqlite3_busy_timeout(conn, BUSY_TIMEOUT_MS);
+	db->conn = conn;
+	if (sqlite3_exec(conn, "PRAGMA foreign_keys = ON", NULL, NULL, NULL)
+	    != SQLITE_OK)
+		return engine_err(conn, err, path);
+	if (!(flags & TR_DB_READONLY) && sqlite3_exec(conn,
+	    "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL",
+	    NULL, NULL, NULL) != SQLITE_OK)
+		return engine_err(conn, err, path);
+	/* A file that is not a database shows up here, not at open. */
+	if (sqlite3_exec(conn, "SELECT count(*) FROM sqlite_schema", NULL,
+	    NULL, NULL) != SQLITE_OK) {
+		engine_err(conn, err, "cannot read registry");
+		snprintf(err->where, sizeof(err->where), "%s", path);
+		return err->code;
+	}
+	return 0;
+}
+
+static void
+sq_close(struct tr_db *db)
+{
+	sqlite3_close(db->conn);
+	db->conn = NULL;
+}
+
+static int
+sq_exec(struct tr_db *db, const char *sql, struct tr_err *err)
+{
+	if (sqlite3_exec(db->conn, sql, NULL, NULL, NULL) != SQLITE_OK)
+		return engine_err(db->conn, err, "database");
+	return 0;
+}
+
+static int
+sq_begin(struct tr_db *db, struct tr_err *err)
+{
+	return sq_exec(db, "BEGIN IMMEDIATE", err);
+}
+
+static int
+sq_commit(struct tr_db *db, struct tr_err *err)
+{
+	return sq_exec(db, "COMMIT", err);
+}
+
+static void
+sq_rollback(struct tr_db *db)
+{
+	if (!sqlite3_get_autocommit(db->conn))
+		sqlite3_exec(db->conn, "ROLLBACK", NULL, NULL, NULL);
+}
+
+static int
+sq_prepare(struct tr_db *db, const char *sql, struct tr_stmt **out,
+    struct tr_err *err)
+{
+	struct tr_stmt *s;
+
+	if ((s = calloc(1, sizeof(*s))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	s->conn = db->conn;
+	if (sqlite3_prepare_v2(db->conn, sql, -1, &s->st, NULL) != SQLITE_OK) {
+		free(s);
+		return engine_err(db->conn, err, "database");
+	}
+	*out = s;
+	return 0;
+}
+
+static int
+sq_bind_null(struct tr_stmt *s, int i)
+{
+	return sqlite3_bind_null(s->st, i) == SQLITE_OK ? 0 : TR_EDB;
+}
+
+static int
+sq_bind_int(struct tr_stmt *s, int i, int64_t v)
+{
+	return sqlite3_bind_int64(s->st, i, v) == SQLITE_OK ? 0 : TR_EDB;
+}
+
+static int
+sq_bind_real(struct tr_stmt *s, int i, double v)
+{
+	return sqlite3_bind_double(s->st, i, v) == SQLITE_OK ? 0 : TR_EDB;
+}
+
+static int
+sq_bind_text(struct tr_stmt *s, int i, const char *v)
+{
+	return sqlite3_bind_text(s->st, i, v, -1, SQLITE_TRANSIENT) ==
+	    SQLITE_OK ? 0 : TR_EDB;
+}
+
+static int
+sq_bind_blob(struct tr_stmt *s, int i, const void *p, size_t n)
+{
+	static const char empty = 0;
+
+	return sqlite3_bind_blob64(s->st, i, p ? p : &empty, n,
+	    SQLITE_TRANSIENT) == SQLITE_OK ? 0 : TR_EDB;
+}
+
+static int
+sq_step(struct tr_stmt *s, struct tr_err *err)
+{
+	int rc = sqlite3_step(s->st);
+
+	if (rc == SQLITE_ROW)
+		return 1;
+	if (rc == SQLITE_DONE)
+		return 0;
+	return engine_err(s->conn, err, "database");
+}
+
+static int
+sq_reset(struct tr_stmt *s)
+{
+	sqlite3_reset(s->st);
+	sqlite3_clear_bindings(s->st);
+	return 0;
+}
+
+static enum tr_coltype
+sq_column_type(struct tr_stmt *s, int i)
+{
+	switch (sqlite3_column_type(s->st, i)) {
+	case SQLITE_INTEGER:	return TR_COL_INT;
+	case SQLITE_FLOAT:	return TR_COL_REAL;
+	case SQLITE_TEXT:	return TR_COL_TEXT;
+	case SQLITE_BLOB:	return TR_COL_BLOB;
+	default:		return TR_COL_NULL;
+	}
+}
+
+static int64_t
+sq_column_int(struct tr_stmt *s, int i)
+{
+	return sqlite3_column_int64(s->st, i);
+}
+
+static double
+sq_column_real(struct tr_stmt *s, int i)
+{
+	return sqlite3_column_double(s->st, i);
+}
+
+static const char *
+sq_column_text(struct tr_stmt *s, int i)
+{
+	return (const char *)sqlite3_column_text(s->st, i);
+}
+
+static const void *
+sq_column_blob(struct tr_stmt *s, int i, size_t *n)
+{
+	const void *p = sqlite3_column_blob(s->st, i);
+
+	*n = (size_t)sqlite3_column_bytes(s->st, i);
+	return p;
+}
+
+static void
+sq_finalize(struct tr_stmt *s)
+{
+	if (s == NULL)
+		return;
+	sqlite3_finalize(s->st);
+	free(s);
+}
+
+static int
+sq_after_migration(struct tr_db *db, int version, struct tr_err *err)
+{
+	char sql[64];
+
+	snprintf(sql, sizeof(sql), "PRAGMA user_version = %d", version);
+	return sq_exec(db, sql, err);
+}
+
+const struct tr_db_engine tr_db__sqlite = {
+	"sqlite",
+	sq_open, sq_close, sq_exec, sq_begin, sq_commit, sq_rollback,
+	sq_prepare, sq_bind_null, sq_bind_int, sq_bind_real, sq_bind_text,
+	sq_bind_blob, sq_step, sq_reset, sq_column_type, sq_column_int,
+	sq_column_real, sq_column_text, sq_column_blob, sq_finalize,
+	sq_after_migration
+};

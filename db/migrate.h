@@ -1,0 +1,15 @@
+/* migrate.h - the schema migrations compiled in from schema/ (generated
+ * by tools/sql2c.sh into build/gen/schema_sql.c). */
+#ifndef TR_DB_MIGRATE_H
+#define TR_DB_MIGRATE_H
+
+struct tr_migration {
+	int		 version;	/* leading number of the file name */
+	const char	*name;		/* file name without ".sql" */
+	const char	*sql;
+};
+
+/* Terminated by an entry with name == NULL; in ascending version order. */
+extern const struct tr_migration tr_migrations[];
+
+#endif

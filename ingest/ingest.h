@@ -1,0 +1,66 @@
+/* ingest.h - readers: files in, data-model structs out.  Never touches
+ * the database.  Every reader works on a buffer in memory (so that it can
+ * be fuzzed), caps its input, rejects NUL bytes, NaN, inf and values out
+ * of range, and names file:line:col in every error. */
+#ifndef TR_INGEST_INGEST_H
+#define TR_INGEST_INGEST_H
+
+#include <stddef.h>
+
+#include "common/err.h"
+#include "common/model.h"
+
+/* What a PAB-Opto file said about itself, kept for provenance. */
+struct tr_pab_info {
+	int	is_dsf;			/* #format: ... DSF (else BSDF) */
+	int	xyz;			/* #colorimetry: CIE-XYZ */
+	double	upphi_deg;		/* #upphi, 0 when absent */
+	int	file_theta_in_back;	/* file had theta_in > 90 */
+	int	file_theta_out_back;	/* file had theta_out > 90 */
+	char	sample_name[256];
+};
+
+/* Parse one PAB-Opto file (one incident direction) of len bytes at data
+ * (name is used in messages).  kind and side come from the manifest and
+ * are checked against the file: a btdf file must scatter into the
+ * hemisphere opposite its incidence, a brdf file into the same one.
+ * Values are converted to BSDF (DSF / cos theta_out) and all angles to
+ * the registry convention (docs/conventions.md).  On success *out owns
+ * its arrays (free with tr_incidence_release) and out->source is NULL.
+ * Returns 0 or a negative TR_E* code with err filled in. */
+int	tr_ingest_pabopto(const char *name, const unsigned char *data,
+	    size_t len, enum tr_kind kind, enum tr_side side,
+	    struct tr_incidence *out, struct tr_pab_info *info,
+	    struct tr_err *err);
+
+/* Parse a sector grid file (docs/formats.md, "sector grid"): one or more
+ * incidences, each a set of non-overlapping sectors with their bounds and
+ * sector-averaged BSDF.  Incidences are appended to set->inc (set->layout
+ * becomes TR_LAYOUT_SECTORS).  On error set is unchanged. */
+int	tr_ingest_sector_grid(const char *name, const unsigned char *data,
+	    size_t len, enum tr_kind kind, struct tr_gonio_set *set,
+	    struct tr_err *err);
+
+/* Parse a sphere-curve CSV: '#' comments, a header line "theta_deg,value"
+ * or "theta_deg,value,uncertainty", one row per angle, theta strictly
+ * increasing within 0..90, values within 0..1.  When the file has no
+ * uncertainty column, default_rel_unc (>= 0) times the value is used; if
+ * default_rel_unc < 0 a missing column is an error.  *out owns its arrays
+ * (tr_sphere_curve_release). */
+int	tr_ingest_sphere_csv(const char *name, const unsigned char *data,
+	    size_t len, double default_rel_unc, struct tr_sphere_curve *out,
+	    struct tr_err *err);
+
+/* Read and check a submission manifest at path and every file it names,
+ * relative to the manifest's directory.  *out is freed with
+ * tr_submission_free.  Nothing is written anywhere. */
+int	tr_ingest_manifest(const char *path, struct tr_submission **out,
+	    struct tr_err *err);
+
+/* As tr_ingest_manifest, for a manifest already in memory; base_dir is
+ * where its relative paths start and name is used in messages. */
+int	tr_ingest_manifest_mem(const char *name, const char *base_dir,
+	    const unsigned char *data, size_t len,
+	    struct tr_submission **out, struct tr_err *err);
+
+#endif

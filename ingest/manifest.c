@@ -1,0 +1,889 @@
+/* manifest.c - the submission manifest (docs/manifest.md): JSON read with
+ * jansson, checked key by key, and every file it names read and parsed.
+ * Produces a struct tr_submission; touches nothing but the files it
+ * reads. */
+#include <stdarg.h>
+#include <glob.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "common/buf.h"
+#include "common/num.h"
+#include "common/hash.h"
+#include "ingest/ingest.h"
+
+#define FORMAT_V1	"transreg-submission/1"
+#define MAX_TOTAL_BYTES	(512UL << 20)
+
+/* What the checks below need at hand. */
+struct mctx {
+	const char		*name;		/* manifest, for messages */
+	const char		*base;		/* directory of the manifest */
+	struct tr_submission	*sub;
+	size_t			 cap_raw;
+	size_t			 total_bytes;
+	struct tr_err		*err;
+};
+
+static const char *product_types[] = {
+	"translucent-panel", "fritted-glazing", "fabric", "film",
+	"diffusing-glazing", "other", NULL
+};
+
+static const char *
+json_type_name(const json_t *v)
+{
+	switch (json_typeof(v)) {
+	case JSON_OBJECT:	return "an object";
+	case JSON_ARRAY:	return "an array";
+	case JSON_STRING:	return "a string";
+	case JSON_INTEGER:
+	case JSON_REAL:		return "a number";
+	case JSON_TRUE:
+	case JSON_FALSE:	return "a boolean";
+	default:		return "null";
+	}
+}
+
+static int
+ferr(struct mctx *m, int code, const char *field, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+static int
+ferr(struct mctx *m, int code, const char *field, const char *fmt, ...)
+{
+	va_list ap;
+	char msg[sizeof(m->err->msg)];
+
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof(msg), fmt, ap);
+	va_end(ap);
+	return tr_err_field(m->err, code, m->name, field, "%s", msg);
+}
+
+/* Reject keys of obj not in the NULL-terminated list allowed. */
+static int
+only_keys(struct mctx *m, json_t *obj, const char *field,
+    const char *const *allowed)
+{
+	const char *key;
+	json_t *v;
+	char path[256];
+	int i;
+
+	json_object_foreach(obj, key, v) {
+		for (i = 0; allowed[i] != NULL; i++)
+			if (strcmp(key, allowed[i]) == 0)
+				break;
+		if (allowed[i] == NULL) {
+			snprintf(path, sizeof(path), "%s%s%s", field,
+			    *field ? "." : "", key);
+			return ferr(m, TR_EPARSE, path, "unknown key '%s'", key);
+		}
+	}
+	return 0;
+}
+
+/* Get an optional string member; required ones must be present and
+ * non-empty.  *out is malloc'ed (or NULL when absent). */
+static int
+get_string(struct mctx *m, json_t *obj, const char *parent, const char *key,
+    int required, char **out)
+{
+	json_t *v = json_object_get(obj, key);
+	char path[256];
+	const char *s;
+	size_t i, len;
+
+	*out = NULL;
+	snprintf(path, sizeof(path), "%s%s%s", parent, *parent ? "." : "", key);
+	if (v == NULL || json_is_null(v)) {
+		if (required)
+			return ferr(m, TR_EPARSE, path,
+			    "missing required key '%s'", key);
+		return 0;
+	}
+	if (!json_is_string(v))
+		return ferr(m, TR_EPARSE, path, "'%s' must be a string, not %s",
+		    key, json_type_name(v));
+	s = json_string_value(v);
+	len = json_string_length(v);
+	if (len > TR_MAX_TEXT)
+		return ferr(m, TR_ETOOBIG, path, "'%s' is longer than %d bytes",
+		    key, TR_MAX_TEXT);
+	if (strlen(s) != len)
+		return ferr(m, TR_EPARSE, path, "'%s' contains a NUL byte", key);
+	for (i = 0; i < len; i++)
+		if ((unsigned char)s[i] < 0x20 && s[i] != '\n' && s[i] != '\t')
+			return ferr(m, TR_EPARSE, path,
+			    "'%s' contains a control character", key);
+	if (required && len == 0)
+		return ferr(m, TR_EPARSE, path, "'%s' must not be empty", key);
+	if ((*out = tr_strdup(s)) == NULL)
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	return 0;
+}
+
+/* Optional number in [min, max]; *out untouched when absent. */
+static int
+get_number(struct mctx *m, json_t *obj, const char *parent, const char *key,
+    double min, double max, double *out)
+{
+	json_t *v = json_object_get(obj, key);
+	char path[256];
+	double x;
+
+	snprintf(path, sizeof(path), "%s%s%s", parent, *parent ? "." : "", key);
+	if (v == NULL || json_is_null(v))
+		return 0;
+	if (!json_is_number(v))
+		return ferr(m, TR_EPARSE, path, "'%s' must be a number, not %s",
+		    key, json_type_name(v));
+	x = json_number_value(v);
+	if (!tr_isfinite(x) || x < min || x > max)
+		return ferr(m, TR_ERANGE, path, "'%s' is %g, outside %g..%g",
+		    key, x, min, max);
+	*out = x;
+	return 0;
+}
+
+static int
+get_object(struct mctx *m, json_t *obj, const char *key, int required,
+    json_t **out)
+{
+	json_t *v = json_object_get(obj, key);
+
+	*out = NULL;
+	if (v == NULL || json_is_null(v)) {
+		if (required)
+			return ferr(m, TR_EPARSE, key,
+			    "missing required key '%s'", key);
+		return 0;
+	}
+	if (!json_is_object(v))
+		return ferr(m, TR_EPARSE, key, "'%s' must be an object, not %s",
+		    key, json_type_name(v));
+	*out = v;
+	return 0;
+}
+
+/* Slugs: lowercase letters, digits and '-', 1..64, not starting with '-'. */
+static int
+check_slug(struct mctx *m, const char *field, const char *s)
+{
+	size_t i, n = strlen(s);
+
+	if (n > 64)
+		return ferr(m, TR_EPARSE, field, "slug '%.20s...' is longer "
+		    "than 64 characters", s);
+	for (i = 0; i < n; i++) {
+		char c = s[i];
+
+		if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+		    (c == '-' && i > 0)))
+			return ferr(m, TR_EPARSE, field, "slug '%s' may hold "
+			    "only a-z, 0-9 and '-' (not first)", s);
+	}
+	return 0;
+}
+
+static int
+check_date(struct mctx *m, const char *field, const char *s)
+{
+	int i, y, mo, d;
+	static const int mdays[] = { 31, 29, 31, 30, 31, 30, 31, 31, 30, 31,
+	    30, 31 };
+
+	for (i = 0; i < 10; i++)
+		if (s[i] == '\0' || (i == 4 || i == 7 ? s[i] != '-' :
+		    (s[i] < '0' || s[i] > '9')))
+			break;
+	if (i != 10 || s[10] != '\0')
+		return ferr(m, TR_EPARSE, field, "date '%s' is not YYYY-MM-DD",
+		    s);
+	y = (s[0] - '0') * 1000 + (s[1] - '0') * 100 + (s[2] - '0') * 10 +
+	    (s[3] - '0');
+	mo = (s[5] - '0') * 10 + (s[6] - '0');
+	d = (s[8] - '0') * 10 + (s[9] - '0');
+	if (y < 1900 || mo < 1 || mo > 12 || d < 1 || d > mdays[mo - 1] ||
+	    (mo == 2 && d == 29 && !(y % 4 == 0 && (y % 100 != 0 ||
+	    y % 400 == 0))))
+		return ferr(m, TR_ERANGE, field, "date '%s' does not exist", s);
+	return 0;
+}
+
+static int
+read_provenance(struct mctx *m, json_t *obj, const char *parent,
+    struct tr_provenance *p)
+{
+	static const char *const keys[] = { "lab", "instrument", "method",
+	    "operator", "measured_on", "sample_id", "sample_size",
+	    "illuminated_diameter_mm", "detector_solid_angle_sr",
+	    "relative_uncertainty", "detection_limit", "orientation",
+	    "notes", NULL };
+	char path[256];
+	int rc;
+
+	if ((rc = only_keys(m, obj, parent, keys)) < 0 ||
+	    (rc = get_string(m, obj, parent, "lab", 0, &p->lab)) < 0 ||
+	    (rc = get_string(m, obj, parent, "instrument", 0,
+	    &p->instrument)) < 0 ||
+	    (rc = get_string(m, obj, parent, "method", 0, &p->method)) < 0 ||
+	    (rc = get_string(m, obj, parent, "operator", 0,
+	    &p->operator_name)) < 0 ||
+	    (rc = get_string(m, obj, parent, "measured_on", 0,
+	    &p->measured_on)) < 0 ||
+	    (rc = get_string(m, obj, parent, "sample_id", 0,
+	    &p->sample_id)) < 0 ||
+	    (rc = get_string(m, obj, parent, "sample_size", 0,
+	    &p->sample_size)) < 0 ||
+	    (rc = get_string(m, obj, parent, "orientation", 0,
+	    &p->orientation)) < 0 ||
+	    (rc = get_string(m, obj, parent, "notes", 0, &p->notes)) < 0 ||
+	    (rc = get_number(m, obj, parent, "illuminated_diameter_mm", 0.1,
+	    10000, &p->illuminated_diameter_mm)) < 0 ||
+	    (rc = get_number(m, obj, parent, "detector_solid_angle_sr", 1e-12,
+	    6.2832, &p->detector_solid_angle_sr)) < 0 ||
+	    (rc = get_number(m, obj, parent, "relative_uncertainty", 0, 1,
+	    &p->relative_uncertainty)) < 0 ||
+	    (rc = get_number(m, obj, parent, "detection_limit", 0, 1e6,
+	    &p->detection_limit)) < 0)
+		return rc;
+	snprintf(path, sizeof(path), "%s.measured_on", parent);
+	if (p->measured_on != NULL &&
+	    (rc = check_date(m, path, p->measured_on)) < 0)
+		return rc;
+	return 0;
+}
+
+/* A relative path that stays below the manifest's directory. */
+static int
+check_relpath(struct mctx *m, const char *field, const char *rel)
+{
+	const char *p = rel;
+
+	if (*rel == '\0')
+		return ferr(m, TR_EPARSE, field, "empty file name");
+	if (*rel == '/')
+		return ferr(m, TR_EPARSE, field, "path '%s' must be relative "
+		    "to the manifest", rel);
+	while (*p != '\0') {
+		size_t n = strcspn(p, "/");
+
+		if (n == 2 && p[0] == '.' && p[1] == '.')
+			return ferr(m, TR_EPARSE, field, "path '%s' leaves the "
+			    "manifest's directory", rel);
+		p += n;
+		if (*p == '/')
+			p++;
+	}
+	return 0;
+}
+
+static int
+join(struct mctx *m, char *buf, size_t len, const char *rel)
+{
+	int n = snprintf(buf, len, "%s/%s", m->base, rel);
+
+	if (n < 0 || (size_t)n >= len)
+		return tr_err_at(m->err, TR_EPARSE, rel, 0, 0, "path too long");
+	return 0;
+}
+
+/* Read the file at rel (relative to the manifest) into a new raw entry;
+ * *index gets its place in sub->raw. */
+static int
+add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
+{
+	struct tr_submission *s = m->sub;
+	struct tr_buf b = TR_BUF_INIT;
+	char full[4096];
+	size_t i;
+	int rc;
+
+	for (i = 0; i < s->n_raw; i++)
+		if (strcmp(s->raw[i].path, rel) == 0)
+			return ferr(m, TR_EPARSE, field, "file '%s' is named "
+			    "twice", rel);
+	if (s->n_raw >= TR_MAX_FILES)
+		return ferr(m, TR_ETOOBIG, field, "more than %d files",
+		    TR_MAX_FILES);
+	if ((rc = join(m, full, sizeof(full), rel)) < 0)
+		return rc;
+	if ((rc = tr_file_read(full, TR_MAX_FILE_BYTES, &b, m->err)) < 0)
+		return rc;
+	if (m->total_bytes + b.len > MAX_TOTAL_BYTES) {
+		tr_buf_release(&b);
+		return ferr(m, TR_ETOOBIG, field, "submission is larger than "
+		    "%lu bytes", MAX_TOTAL_BYTES);
+	}
+	if (s->n_raw == m->cap_raw) {
+		size_t ncap = m->cap_raw ? 2 * m->cap_raw : 16;
+		void *p = realloc(s->raw, ncap * sizeof(*s->raw));
+
+		if (p == NULL) {
+			tr_buf_release(&b);
+			return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+		}
+		s->raw = p;
+		m->cap_raw = ncap;
+	}
+	m->total_bytes += b.len;
+	s->raw[s->n_raw].path = tr_strdup(rel);
+	s->raw[s->n_raw].data = b.data;
+	s->raw[s->n_raw].size = b.len;
+	tr_sha256_hex(b.data, b.len, s->raw[s->n_raw].sha256);
+	if (s->raw[s->n_raw].path == NULL) {
+		tr_buf_release(&b);
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	}
+	*index = s->n_raw++;
+	return 0;
+}
+
+/* Expand the "file" or "files" member of a measurement into relative
+ * paths (globs sorted), calling fn for each.  A pattern matching nothing
+ * is an error. */
+typedef int (*file_fn)(struct mctx *m, const char *field, const char *rel,
+    void *arg);
+
+static int
+each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
+    file_fn fn, void *arg)
+{
+	json_t *one = json_object_get(meas, "file");
+	json_t *many = json_object_get(meas, "files");
+	char field[256], full[4096];
+	size_t i, k, blen = strlen(m->base) + 1;
+	int rc;
+
+	if (one != NULL && many != NULL)
+		return ferr(m, TR_EPARSE, parent, "give 'file' or 'files', "
+		    "not both");
+	if (one == NULL && many == NULL)
+		return ferr(m, TR_EPARSE, parent, "missing required key "
+		    "'file'%s", allow_many ? " or 'files'" : "");
+	if (one != NULL) {
+		snprintf(field, sizeof(field), "%s.file", parent);
+		if (!json_is_string(one))
+			return ferr(m, TR_EPARSE, field, "'file' must be a "
+			    "string, not %s", json_type_name(one));
+		if ((rc = check_relpath(m, field, json_string_value(one))) < 0)
+			return rc;
+		return fn(m, field, json_string_value(one), arg);
+	}
+	snprintf(field, sizeof(field), "%s.files", parent);
+	if (!allow_many)
+		return ferr(m, TR_EPARSE, field, "this kind takes one 'file'");
+	if (!json_is_array(many) || json_array_size(many) == 0)
+		return ferr(m, TR_EPARSE, field, "'files' must be a non-empty "
+		    "array of file names or patterns");
+	for (i = 0; i < json_array_size(many); i++) {
+		json_t *pat = json_array_get(many, i);
+		glob_t g;
+
+		snprintf(field, sizeof(field), "%s.files[%zu]", parent, i);
+		if (!json_is_string(pat))
+			return ferr(m, TR_EPARSE, field, "file pattern must be "
+			    "a string, not %s", json_type_name(pat));
+		if ((rc = check_relpath(m, field, json_string_value(pat))) < 0 ||
+		    (rc = join(m, full, sizeof(full),
+		    json_string_value(pat))) < 0)
+			return rc;
+		memset(&g, 0, sizeof(g));
+		if (glob(full, GLOB_ERR, NULL, &g) != 0 || g.gl_pathc == 0) {
+			globfree(&g);
+			return ferr(m, TR_ENOTFOUND, field, "no file matches "
+			    "'%s'", json_string_value(pat));
+		}
+		for (k = 0, rc = 0; k < g.gl_pathc && rc == 0; k++)
+			rc = fn(m, field, g.gl_pathv[k] + blen, arg);
+		globfree(&g);
+		if (rc < 0)
+			return rc;
+	}
+	return 0;
+}
+
+/* Display name of a raw file: the path as the user would type it. */
+static void
+display(struct mctx *m, const char *rel, char *buf, size_t len)
+{
+	if (strcmp(m->base, ".") == 0)
+		snprintf(buf, len, "%s", rel);
+	else
+		snprintf(buf, len, "%s/%s", m->base, rel);
+}
+
+static int
+append_note(char **dst, const char *what)
+{
+	size_t a = *dst ? strlen(*dst) : 0, b = strlen(what);
+	char *p;
+
+	if (*dst != NULL && strstr(*dst, what) != NULL)
+		return 0;
+	if (a + b + 3 > TR_MAX_TEXT)
+		return 0;
+	if ((p = realloc(*dst, a + b + 3)) == NULL)
+		return TR_ENOMEM;
+	if (a > 0)
+		memcpy(p + a, "; ", 2), a += 2;
+	memcpy(p + a, what, b + 1);
+	*dst = p;
+	return 0;
+}
+
+static int
+grow_incidences(struct mctx *m, struct tr_gonio_set *set, size_t *cap)
+{
+	void *p;
+
+	if (set->n_inc < *cap)
+		return 0;
+	if (set->n_inc >= TR_MAX_INCIDENCES)
+		return tr_err_set(m->err, TR_ETOOBIG, "more than %d incidences "
+		    "in one measurement set", TR_MAX_INCIDENCES);
+	*cap = *cap ? 2 * *cap : 16;
+	if ((p = realloc(set->inc, *cap * sizeof(*set->inc))) == NULL)
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	set->inc = p;
+	return 0;
+}
+
+struct gonio_arg {
+	struct tr_gonio_set	*set;
+	size_t			 cap;
+};
+
+static int
+check_distinct_incidence(struct mctx *m, const struct tr_gonio_set *set,
+    size_t from, const char *shown)
+{
+	size_t i, j;
+
+	for (i = from; i < set->n_inc; i++)
+		for (j = 0; j < i; j++) {
+			const struct tr_incidence *a = &set->inc[i];
+			const struct tr_incidence *b = &set->inc[j];
+			double dphi = a->phi_in_deg - b->phi_in_deg;
+
+			if (a->theta_in_deg < 1e-9 && b->theta_in_deg < 1e-9)
+				dphi = 0;
+			if (a->theta_in_deg - b->theta_in_deg > -1e-9 &&
+			    a->theta_in_deg - b->theta_in_deg < 1e-9 &&
+			    dphi > -1e-9 && dphi < 1e-9)
+				return tr_err_at(m->err, TR_EPARSE, shown, 0, 0,
+				    "incidence (%g, %g) is also in '%s'",
+				    a->theta_in_deg, a->phi_in_deg,
+				    b->source ? b->source : "this file");
+		}
+	return 0;
+}
+
+static int
+add_pab_file(struct mctx *m, const char *field, const char *rel, void *arg)
+{
+	struct gonio_arg *ga = arg;
+	struct tr_gonio_set *set = ga->set;
+	struct tr_pab_info info;
+	struct tr_incidence *inc;
+	char shown[4096], note[512];
+	size_t ix;
+	int rc;
+
+	if ((rc = add_raw(m, field, rel, &ix)) < 0 ||
+	    (rc = grow_incidences(m, set, &ga->cap)) < 0)
+		return rc;
+	display(m, rel, shown, sizeof(shown));
+	inc = &set->inc[set->n_inc];
+	memset(inc, 0, sizeof(*inc));
+	memset(&info, 0, sizeof(info));
+	if ((rc = tr_ingest_pabopto(shown, m->sub->raw[ix].data,
+	    m->sub->raw[ix].size, set->kind, set->side, inc, &info,
+	    m->err)) < 0)
+		return rc;
+	set->n_inc++;
+	if ((inc->source = tr_strdup(rel)) == NULL)
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	if ((rc = check_distinct_incidence(m, set, set->n_inc - 1, shown)) < 0)
+		return rc;
+	snprintf(note, sizeof(note), "pab-opto files: %s values, #upphi %g, "
+	    "light on the file's %s side", info.is_dsf ? "DSF" : "BSDF",
+	    info.upphi_deg, info.file_theta_in_back ? "back" : "front");
+	if (append_note(&set->prov.orientation, note) < 0)
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	return 0;
+}
+
+static int
+add_sector_file(struct mctx *m, const char *field, const char *rel,
+    void *arg)
+{
+	struct gonio_arg *ga = arg;
+	struct tr_gonio_set *set = ga->set;
+	char shown[4096];
+	size_t ix, first = set->n_inc, i;
+	int rc;
+
+	if ((rc = add_raw(m, field, rel, &ix)) < 0)
+		return rc;
+	display(m, rel, shown, sizeof(shown));
+	if ((rc = tr_ingest_sector_grid(shown, m->sub->raw[ix].data,
+	    m->sub->raw[ix].size, set->kind, set, m->err)) < 0)
+		return rc;
+	ga->cap = set->n_inc;
+	for (i = first; i < set->n_inc; i++)
+		if ((set->inc[i].source = tr_strdup(rel)) == NULL)
+			return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	return check_distinct_incidence(m, set, first, shown);
+}
+
+static int
+add_sphere_file(struct mctx *m, const char *field, const char *rel,
+    void *arg)
+{
+	struct tr_sphere_curve *c = arg;
+	char shown[4096];
+	size_t ix;
+	int rc;
+
+	if ((rc = add_raw(m, field, rel, &ix)) < 0)
+		return rc;
+	display(m, rel, shown, sizeof(shown));
+	if ((rc = tr_ingest_sphere_csv(shown, m->sub->raw[ix].data,
+	    m->sub->raw[ix].size, c->prov.relative_uncertainty, c,
+	    m->err)) < 0)
+		return rc;
+	if ((c->source = tr_strdup(rel)) == NULL)
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	return 0;
+}
+
+static int
+read_measurement(struct mctx *m, json_t *meas, size_t idx)
+{
+	static const char *const keys[] = { "kind", "side", "format", "file",
+	    "files", "provenance", NULL };
+	struct tr_submission *s = m->sub;
+	char parent[64], field[96], *kind = NULL, *side = NULL,
+	    *format = NULL;
+	json_t *prov;
+	enum tr_side sd = TR_SIDE_FRONT;
+	int rc, sphere;
+
+	snprintf(parent, sizeof(parent), "measurements[%zu]", idx);
+	if (!json_is_object(meas))
+		return ferr(m, TR_EPARSE, parent, "each measurement must be an "
+		    "object, not %s", json_type_name(meas));
+	if ((rc = only_keys(m, meas, parent, keys)) < 0 ||
+	    (rc = get_string(m, meas, parent, "kind", 1, &kind)) < 0 ||
+	    (rc = get_string(m, meas, parent, "side", 0, &side)) < 0 ||
+	    (rc = get_string(m, meas, parent, "format", 1, &format)) < 0)
+		goto done;
+	snprintf(field, sizeof(field), "%s.side", parent);
+	if (side != NULL && tr_side_parse(side, &sd) < 0) {
+		rc = ferr(m, TR_EPARSE, field, "unknown side '%s' (front, "
+		    "back)", side);
+		goto done;
+	}
+	snprintf(field, sizeof(field), "%s.provenance", parent);
+	prov = json_object_get(meas, "provenance");
+	if (prov == NULL || !json_is_object(prov)) {
+		rc = ferr(m, TR_EPARSE, field, prov ? "'provenance' must be an "
+		    "object" : "missing required key 'provenance'");
+		goto done;
+	}
+	sphere = strcmp(kind, "sphere-transmittance") == 0 ||
+	    strcmp(kind, "sphere-reflectance") == 0;
+	snprintf(field, sizeof(field), "%s.format", parent);
+	if (sphere) {
+		struct tr_sphere_curve *c;
+
+		if (strcmp(format, "csv") != 0) {
+			rc = ferr(m, TR_EPARSE, field, "unknown format '%s' for "
+			    "a sphere curve (csv)", format);
+			goto done;
+		}
+		c = &s->curves[s->n_curves++];
+		memset(c, 0, sizeof(*c));
+		tr_provenance_init(&c->prov);
+		c->side = sd;
+		c->format = format;
+		format = NULL;
+		snprintf(field, sizeof(field), "%s.provenance", parent);
+		if ((rc = read_provenance(m, prov, field, &c->prov)) < 0 ||
+		    (rc = each_file(m, meas, parent, 0, add_sphere_file,
+		    c)) < 0)
+			goto done;
+		c->quantity = kind[7] == 't' ? TR_Q_TRANSMITTANCE :
+		    TR_Q_REFLECTANCE;
+	} else {
+		struct tr_gonio_set *set;
+		struct gonio_arg ga;
+		file_fn fn;
+		enum tr_kind k;
+
+		if (tr_kind_parse(kind, &k) < 0) {
+			snprintf(field, sizeof(field), "%s.kind", parent);
+			rc = ferr(m, TR_EPARSE, field, "unknown kind '%s' (btdf, "
+			    "brdf, sphere-transmittance, sphere-reflectance)",
+			    kind);
+			goto done;
+		}
+		if (strcmp(format, "pab-opto") == 0)
+			fn = add_pab_file;
+		else if (strcmp(format, "sector-grid") == 0)
+			fn = add_sector_file;
+		else {
+			rc = ferr(m, TR_EPARSE, field, "unknown format '%s' for "
+			    "%s data (pab-opto, sector-grid)", format, kind);
+			goto done;
+		}
+		set = &s->sets[s->n_sets++];
+		memset(set, 0, sizeof(*set));
+		tr_provenance_init(&set->prov);
+		set->kind = k;
+		set->side = sd;
+		set->layout = fn == add_pab_file ? TR_LAYOUT_POINTS :
+		    TR_LAYOUT_SECTORS;
+		set->format = format;
+		format = NULL;
+		snprintf(field, sizeof(field), "%s.provenance", parent);
+		if ((rc = read_provenance(m, prov, field, &set->prov)) < 0)
+			goto done;
+		ga.set = set;
+		ga.cap = 0;
+		if ((rc = each_file(m, meas, parent, 1, fn, &ga)) < 0)
+			goto done;
+	}
+	rc = 0;
+done:
+	free(kind);
+	free(side);
+	free(format);
+	return rc;
+}
+
+static int
+read_parties(struct mctx *m, json_t *root)
+{
+	static const char *const mkeys[] = { "slug", "name", "contact", NULL };
+	static const char *const pkeys[] = { "slug", "name", "type",
+	    "thickness_mm", "description", NULL };
+	struct tr_submission *s = m->sub;
+	json_t *mf, *pr;
+	int rc, i;
+
+	if ((rc = get_object(m, root, "manufacturer", 1, &mf)) < 0 ||
+	    (rc = only_keys(m, mf, "manufacturer", mkeys)) < 0 ||
+	    (rc = get_string(m, mf, "manufacturer", "slug", 1,
+	    &s->manufacturer_slug)) < 0 ||
+	    (rc = check_slug(m, "manufacturer.slug",
+	    s->manufacturer_slug)) < 0 ||
+	    (rc = get_string(m, mf, "manufacturer", "name", 1,
+	    &s->manufacturer_name)) < 0 ||
+	    (rc = get_string(m, mf, "manufacturer", "contact", 0,
+	    &s->manufacturer_contact)) < 0)
+		return rc;
+	if ((rc = get_object(m, root, "product", 1, &pr)) < 0 ||
+	    (rc = only_keys(m, pr, "product", pkeys)) < 0 ||
+	    (rc = get_string(m, pr, "product", "slug", 1,
+	    &s->product_slug)) < 0 ||
+	    (rc = check_slug(m, "product.slug", s->product_slug)) < 0 ||
+	    (rc = get_string(m, pr, "product", "name", 1,
+	    &s->product_name)) < 0 ||
+	    (rc = get_string(m, pr, "product", "type", 1,
+	    &s->product_type)) < 0 ||
+	    (rc = get_string(m, pr, "product", "description", 0,
+	    &s->description)) < 0 ||
+	    (rc = get_number(m, pr, "product", "thickness_mm", 0.001, 10000,
+	    &s->thickness_mm)) < 0)
+		return rc;
+	for (i = 0; product_types[i] != NULL; i++)
+		if (strcmp(s->product_type, product_types[i]) == 0)
+			return 0;
+	return ferr(m, TR_EPARSE, "product.type", "unknown product type '%s' "
+	    "(translucent-panel, fritted-glazing, fabric, film, "
+	    "diffusing-glazing, other)", s->product_type);
+}
+
+static int
+read_surface(struct mctx *m, json_t *root)
+{
+	static const char *const keys[] = { "diffuse_reflectance",
+	    "specular_reflectance", NULL };
+	struct tr_submission *s = m->sub;
+	json_t *sf;
+	int rc;
+
+	if ((rc = get_object(m, root, "surface", 0, &sf)) < 0 || sf == NULL)
+		return rc;
+	if ((rc = only_keys(m, sf, "surface", keys)) < 0 ||
+	    (rc = get_number(m, sf, "surface", "diffuse_reflectance", 0, 1,
+	    &s->diffuse_reflectance)) < 0 ||
+	    (rc = get_number(m, sf, "surface", "specular_reflectance", 0, 1,
+	    &s->specular_reflectance)) < 0)
+		return rc;
+	if (s->diffuse_reflectance >= 0 && s->specular_reflectance >= 0 &&
+	    s->diffuse_reflectance + s->specular_reflectance > 1)
+		return ferr(m, TR_ERANGE, "surface", "diffuse + specular "
+		    "reflectance is %g, above 1", s->diffuse_reflectance +
+		    s->specular_reflectance);
+	return 0;
+}
+
+static int
+read_root(struct mctx *m, json_t *root)
+{
+	static const char *const keys[] = { "format", "manufacturer",
+	    "product", "note", "submitter", "surface", "measurements", NULL };
+	struct tr_submission *s = m->sub;
+	json_t *meas;
+	char *format = NULL;
+	size_t i, n;
+	int rc;
+
+	if (!json_is_object(root))
+		return ferr(m, TR_EPARSE, NULL, "manifest must be a JSON "
+		    "object, not %s", json_type_name(root));
+	if ((rc = get_string(m, root, "", "format", 1, &format)) < 0)
+		return rc;
+	if (strcmp(format, FORMAT_V1) != 0) {
+		rc = ferr(m, TR_EPARSE, "format", "unknown format '%s' "
+		    "(expected '%s')", format, FORMAT_V1);
+		free(format);
+		return rc;
+	}
+	free(format);
+	if ((rc = only_keys(m, root, "", keys)) < 0 ||
+	    (rc = read_parties(m, root)) < 0 ||
+	    (rc = get_string(m, root, "", "note", 0, &s->note)) < 0 ||
+	    (rc = get_string(m, root, "", "submitter", 0, &s->submitter)) < 0 ||
+	    (rc = read_surface(m, root)) < 0)
+		return rc;
+	meas = json_object_get(root, "measurements");
+	if (meas == NULL)
+		return ferr(m, TR_EPARSE, "measurements", "missing required "
+		    "key 'measurements'");
+	if (!json_is_array(meas) || (n = json_array_size(meas)) == 0)
+		return ferr(m, TR_EPARSE, "measurements", "'measurements' must "
+		    "be a non-empty array");
+	if (n > TR_MAX_SETS)
+		return ferr(m, TR_ETOOBIG, "measurements", "more than %d "
+		    "measurements", TR_MAX_SETS);
+	if ((s->sets = calloc(n, sizeof(*s->sets))) == NULL ||
+	    (s->curves = calloc(n, sizeof(*s->curves))) == NULL)
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < n; i++)
+		if ((rc = read_measurement(m, json_array_get(meas, i), i)) < 0)
+			return rc;
+	return 0;
+}
+
+static char *
+dir_of(const char *path)
+{
+	const char *slash = strrchr(path, '/');
+	char *d;
+
+	if (slash == NULL)
+		return strdup(".");
+	if (slash == path)
+		return strdup("/");
+	if ((d = malloc((size_t)(slash - path) + 1)) == NULL)
+		return NULL;
+	memcpy(d, path, (size_t)(slash - path));
+	d[slash - path] = '\0';
+	return d;
+}
+
+int
+tr_ingest_manifest_mem(const char *name, const char *base_dir,
+    const unsigned char *data, size_t len, struct tr_submission **out,
+    struct tr_err *err)
+{
+	struct tr_submission *s;
+	struct mctx m;
+	json_error_t je;
+	json_t *root = NULL;
+	const char *slash;
+	int rc;
+
+	*out = NULL;
+	if (len > TR_MAX_MANIFEST_BYTES)
+		return tr_err_at(err, TR_ETOOBIG, name, 0, 0, "manifest is "
+		    "larger than %lu bytes", TR_MAX_MANIFEST_BYTES);
+	if (len == 0)
+		return tr_err_at(err, TR_EPARSE, name, 0, 0, "empty manifest");
+	if (memchr(data, '\0', len) != NULL)
+		return tr_err_at(err, TR_EPARSE, name, 0, 0, "manifest "
+		    "contains a NUL byte");
+	if ((s = calloc(1, sizeof(*s))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	tr_submission_init(s);
+	memset(&m, 0, sizeof(m));
+	m.name = name;
+	m.base = base_dir;
+	m.sub = s;
+	m.err = err;
+	/* The manifest is the first raw file, kept byte for byte. */
+	if ((s->raw = calloc(16, sizeof(*s->raw))) == NULL ||
+	    (s->raw[0].data = malloc(len + 1)) == NULL) {
+		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	m.cap_raw = 16;
+	slash = strrchr(name, '/');
+	s->raw[0].path = tr_strdup(slash ? slash + 1 : name);
+	memcpy(s->raw[0].data, data, len);
+	s->raw[0].data[len] = '\0';
+	s->raw[0].size = len;
+	tr_sha256_hex(data, len, s->raw[0].sha256);
+	s->n_raw = 1;
+	root = json_loadb((const char *)data, len, JSON_REJECT_DUPLICATES, &je);
+	if (root == NULL) {
+		rc = tr_err_at(err, TR_EPARSE, name, je.line, je.column,
+		    "invalid JSON: %s", je.text);
+		goto done;
+	}
+	if ((rc = read_root(&m, root)) < 0)
+		goto done;
+	if ((s->manifest_json = json_dumps(root, JSON_COMPACT |
+	    JSON_SORT_KEYS)) == NULL) {
+		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	tr_submission_hash(s);
+	*out = s;
+	s = NULL;
+	rc = 0;
+done:
+	json_decref(root);
+	tr_submission_free(s);
+	return rc;
+}
+
+int
+tr_ingest_manifest(const char *path, struct tr_submission **out,
+    struct tr_err *err)
+{
+	struct tr_buf b = TR_BUF_INIT;
+	char *base;
+	int rc;
+
+	*out = NULL;
+	if ((rc = tr_file_read(path, TR_MAX_MANIFEST_BYTES, &b, err)) < 0)
+		return rc;
+	if ((base = dir_of(path)) == NULL) {
+		tr_buf_release(&b);
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	}
+	rc = tr_ingest_manifest_mem(path, base, b.data, b.len, out, err);
+	free(base);
+	tr_buf_release(&b);
+	return rc;
+}

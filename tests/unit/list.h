@@ -1,0 +1,6 @@
+/* list.h - every unit test, as T(name), one list file per module so that
+ * modules can be worked on apart. */
+#include "tests/unit/list_common.h"
+#include "tests/unit/list_ingest.h"
+#include "tests/unit/list_manifest.h"
+#include "tests/unit/list_db.h"

@@ -1,0 +1,5 @@
+T(num_accepts_plain)
+T(num_rejects_junk)
+T(buf_caps_growth)
+T(buf_f64_roundtrip)
+T(hash_known_vectors)

@@ -1,0 +1,97 @@
+/* test_common.c - strict numbers, buffers, hashes. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "common/buf.h"
+#include "common/hash.h"
+#include "common/num.h"
+#include "tests/unit/test.h"
+
+
+void
+num_accepts_plain(void)
+{
+	const char *why = NULL;
+	double v = 0;
+
+	CHECK_INT(tr_parse_double("0.5", 0, 1, &v, &why), 0);
+	CHECK_NEAR(v, 0.5, 0);
+	CHECK_INT(tr_parse_double("-1.25e2", -200, 0, &v, &why), 0);
+	CHECK_NEAR(v, -125, 0);
+	CHECK_INT(tr_parse_double("+7", 0, 10, &v, &why), 0);
+	CHECK_NEAR(v, 7, 0);
+}
+
+void
+num_rejects_junk(void)
+{
+	const char *why = NULL;
+	double v;
+	long l;
+
+	CHECK_INT(tr_parse_double("0.5x", 0, 1, &v, &why), -1);
+	CHECK_STR(why, "not a number");
+	CHECK_INT(tr_parse_double("nan", 0, 1, &v, &why), -1);
+	CHECK_STR(why, "not finite");
+	CHECK_INT(tr_parse_double("-inf", -1e9, 1, &v, &why), -1);
+	CHECK_STR(why, "not finite");
+	CHECK_INT(tr_parse_double("1e999", 0, HUGE_VAL, &v, &why), -1);
+	CHECK_STR(why, "not finite");
+	CHECK_INT(tr_parse_double("0x10", 0, 100, &v, &why), -1);
+	CHECK_STR(why, "not a number");
+	CHECK_INT(tr_parse_double(" 1", 0, 100, &v, &why), -1);
+	CHECK_INT(tr_parse_double("", 0, 100, &v, &why), -1);
+	CHECK_STR(why, "empty");
+	CHECK_INT(tr_parse_double("1.5", 0, 1, &v, &why), -1);
+	CHECK_STR(why, "out of range");
+	CHECK_INT(tr_parse_double("e5", 0, 1, &v, &why), -1);
+	CHECK_INT(tr_parse_long("12a", 0, 100, &l, &why), -1);
+	CHECK_INT(tr_parse_long("99999999999999999999", 0, 100, &l, &why),
+	    -1);
+	CHECK_STR(why, "out of range");
+}
+
+void
+buf_caps_growth(void)
+{
+	struct tr_buf b;
+	struct tr_err err = TR_ERR_INIT;
+
+	tr_buf_init(&b, 10);
+	CHECK_INT(tr_buf_add(&b, "0123456789", 10, &err), 0);
+	CHECK_INT(tr_buf_add(&b, "x", 1, &err), TR_ETOOBIG);
+	CHECK_INT(b.len, 10);
+	tr_buf_release(&b);
+}
+
+void
+buf_f64_roundtrip(void)
+{
+	struct tr_buf b;
+	struct tr_err err = TR_ERR_INIT;
+	double in[3] = { 0.1, -2.5e-300, 1e300 }, out[3];
+
+	tr_buf_init(&b, 0);
+	CHECK_INT(tr_buf_add_f64le(&b, in, 3, &err), 0);
+	CHECK_INT(b.len, 24);
+	CHECK_INT(b.data[7], 0x3f);	/* 0.1 = 0x3fb999999999999a, LE */
+	CHECK_INT(b.data[0], 0x9a);
+	tr_f64le_decode(b.data, 3, out);
+	CHECK(memcmp(in, out, sizeof(in)) == 0);
+	tr_buf_release(&b);
+}
+
+void
+hash_known_vectors(void)
+{
+	char hex[TR_SHA256_HEX];
+	struct tr_err err = TR_ERR_INIT;
+
+	CHECK_INT(tr_hash_global_init(&err), 0);
+	tr_sha256_hex("", 0, hex);
+	CHECK_STR(hex, "e3b0c44298fc1c149afbf4c8996fb924"
+	    "27ae41e4649b934ca495991b7852b855");
+	tr_sha256_hex("abc", 3, hex);
+	CHECK_STR(hex, "ba7816bf8f01cfea414140de5dae2223"
+	    "b00361a396177a9cb410ff61f20015ad");
+}

@@ -1,0 +1,32 @@
+#!/bin/sh
+# deps.sh - install the Debian packages transreg needs, only those missing.
+# Usage: sh tools/deps.sh [extra-group...]   groups: build (default), fuzz
+# Runs apt-get only when something is missing, so it is cheap to call
+# from every make target.
+set -eu
+
+pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev"
+for g in "$@"; do
+	case $g in
+	build) ;;
+	fuzz) pkgs="$pkgs clang libclang-rt-dev" ;;
+	*) echo "deps.sh: unknown group '$g'" >&2; exit 2 ;;
+	esac
+done
+
+missing=
+for p in $pkgs; do
+	if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed'; then
+		missing="$missing $p"
+	fi
+done
+[ -z "$missing" ] && exit 0
+
+if [ "$(id -u)" != 0 ]; then
+	echo "deps.sh: missing Debian packages:$missing (run as root, or install them)" >&2
+	exit 1
+fi
+echo "deps.sh: installing$missing" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends $missing >/dev/null
