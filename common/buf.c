@@ -1,5 +1,6 @@
 /* buf.c - capped buffers and file I/O. */
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -134,28 +135,35 @@ int
 tr_file_read(const char *path, size_t max, struct tr_buf *b,
     struct tr_err *err)
 {
-	FILE *fp;
+	FILE *fp = NULL;
 	struct stat st;
 	size_t n;
-	int rc = 0;
+	int fd, rc = 0;
 
 	if (max == 0)
 		max = b->max;
-	if ((fp = fopen(path, "rb")) == NULL)
+	/* O_NONBLOCK: a FIFO must not hang the reader before fstat. */
+	if ((fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC)) < 0)
 		return tr_err_sys(err, TR_EIO, path, "cannot open file");
-	if (fstat(fileno(fp), &st) < 0) {
+	if (fstat(fd, &st) < 0) {
 		rc = tr_err_sys(err, TR_EIO, path, "cannot stat file");
-		goto done;
+		close(fd);
+		return rc;
 	}
 	if (!S_ISREG(st.st_mode)) {
-		rc = tr_err_at(err, TR_EIO, path, 0, 0, "not a regular file");
-		goto done;
+		close(fd);
+		return tr_err_at(err, TR_EIO, path, 0, 0, "not a regular file");
 	}
 	if (max != 0 && (unsigned long long)st.st_size > max) {
-		rc = tr_err_at(err, TR_ETOOBIG, path, 0, 0,
-		    "file is %lld bytes, above the cap of %zu",
+		close(fd);
+		return tr_err_at(err, TR_ETOOBIG, path, 0, 0,
+		    "file is %lld bytes, above the cap of %zu bytes",
 		    (long long)st.st_size, max);
-		goto done;
+	}
+	if ((fp = fdopen(fd, "rb")) == NULL) {
+		rc = tr_err_sys(err, TR_EIO, path, "cannot open file");
+		close(fd);
+		return rc;
 	}
 	b->len = 0;
 	b->max = max;

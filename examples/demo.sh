@@ -1,0 +1,26 @@
+#!/bin/sh
+# demo.sh - the main job, end to end, on the embedded SQLite registry:
+# create a registry, submit the example product, show it, verify it.
+# Usage: sh examples/demo.sh path/to/transreg   (make demo does this)
+set -eu
+bin=${1:-build/transreg}
+top=$(cd "$(dirname "$0")/.." && pwd)
+dir=$(dirname "$bin")/demo
+db=$dir/transreg.db
+mkdir -p "$dir"
+rm -f "$db" "$db-wal" "$db-shm"
+
+say() { printf '\n$ %s\n' "$*"; }
+
+say transreg --db "$db" init
+"$bin" --db "$db" init
+say transreg --db "$db" submit examples/lumen-sandwich-70/manifest.json
+"$bin" --db "$db" submit "$top/examples/lumen-sandwich-70/manifest.json"
+say transreg --db "$db" list
+"$bin" --db "$db" list
+say transreg --db "$db" show lumen-sandwich-70
+"$bin" --db "$db" show lumen-sandwich-70
+say transreg --db "$db" verify -q
+"$bin" --db "$db" verify -q
+printf '\nThe registry is %s; try: %s --db %s show --json lumen-sandwich-70\n' \
+    "$db" "$bin" "$db"
