@@ -86,6 +86,10 @@ bench: deps
 	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BENCH_BIN) $(TOOL_BIN)
 	sh bench/run.sh $(BUILD)
 
+fuzz:
+	@sh tools/deps.sh fuzz
+	sh tests/fuzz/run.sh $(BUILD) $(FUZZ_SECONDS)
+
 examples: $(TOOL_BIN)
 	sh examples/regen.sh $(BUILD)
 
@@ -95,6 +99,6 @@ install: $(BUILD)/transreg
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps check asan demo bench examples install clean
+.PHONY: all deps check asan demo bench fuzz examples install clean
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(UNIT_OBJ:.o=.d)

@@ -151,6 +151,24 @@ tr_db__bind(struct tr_db *db, struct tr_stmt *st, struct tr_err *err,
 	return rc;
 }
 
+/* Number of '?' parameters in sql, outside quoted strings. */
+static size_t
+count_params(const char *sql)
+{
+	size_t n = 0;
+	char quote = 0;
+
+	for (; *sql != '\0'; sql++) {
+		if (quote != 0)
+			quote = *sql == quote ? 0 : quote;
+		else if (*sql == '\'' || *sql == '"')
+			quote = *sql;
+		else if (*sql == '?')
+			n++;
+	}
+	return n;
+}
+
 int
 tr_db__run(struct tr_db *db, struct tr_err *err, int64_t *id,
     const char *sql, const char *fmt, ...)
@@ -159,6 +177,11 @@ tr_db__run(struct tr_db *db, struct tr_err *err, int64_t *id,
 	va_list ap;
 	int rc;
 
+	/* A format that disagrees with the SQL would read the wrong
+	 * arguments: a programming error, caught before any binding. */
+	if (count_params(sql) != strlen(fmt))
+		return tr_err_set(err, TR_EUSAGE, "internal: %zu parameters, "
+		    "format '%s'", count_params(sql), fmt);
 	if ((rc = tr_db__prepare(db, sql, &st, err)) < 0)
 		return rc;
 	va_start(ap, fmt);

@@ -155,7 +155,7 @@ put_set(struct tr_db *db, int64_t version_id, size_t seq,
 		goto done;
 	if ((rc = tr_db__run(db, err, &set_id, "INSERT INTO measurement_set "
 	    "(version_id, seq, kind, side, layout, format, provenance_id) "
-	    "VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id", "iittttti",
+	    "VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id", "iitttti",
 	    version_id, (int64_t)seq, tr_kind_name(set->kind),
 	    tr_side_name(set->side), tr_layout_name(set->layout),
 	    set->format, prov_id)) < 0)

@@ -1,0 +1,313 @@
+/* test_db.c - the SQLite store on plain structs: migrations, a submission
+ * stored and loaded back exactly, versions, ownership, atomicity. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "common/hash.h"
+#include "db/db.h"
+#include "tests/unit/test.h"
+
+static char dbpath[256];
+
+static struct tr_db *
+fresh_db(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = NULL;
+	int applied = -1;
+
+	snprintf(dbpath, sizeof(dbpath), "/tmp/tr-test-db-%ld.db",
+	    (long)getpid());
+	unlink(dbpath);
+	CHECK_INT(tr_db_open(&db, dbpath, TR_DB_CREATE, &err), 0);
+	if (db == NULL)
+		return NULL;
+	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
+	CHECK_INT(applied, 1);
+	return db;
+}
+
+static void
+drop_db(struct tr_db *db)
+{
+	char p[300];
+
+	tr_db_close(db);
+	unlink(dbpath);
+	snprintf(p, sizeof(p), "%s-wal", dbpath);
+	unlink(p);
+	snprintf(p, sizeof(p), "%s-shm", dbpath);
+	unlink(p);
+}
+
+static void
+add_raw(struct tr_submission *s, const char *path, const char *text)
+{
+	struct tr_rawfile *f = &s->raw[s->n_raw++];
+
+	f->path = strdup(path);
+	f->size = strlen(text);
+	f->data = (unsigned char *)strdup(text);
+	tr_sha256_hex(f->data, f->size, f->sha256);
+}
+
+/* A small submission built by hand: one BTDF set with two incidences
+ * (points and, in a second set, sectors) and one sphere curve. */
+static struct tr_submission *
+make_sub(const char *mfr, const char *product)
+{
+	struct tr_submission *s = calloc(1, sizeof(*s));
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_incidence *inc;
+	size_t i;
+
+	tr_submission_init(s);
+	s->manufacturer_slug = strdup(mfr);
+	s->manufacturer_name = strdup("Maker");
+	s->product_slug = strdup(product);
+	s->product_name = strdup("Panel");
+	s->product_type = strdup("translucent-panel");
+	s->thickness_mm = 70;
+	s->diffuse_reflectance = 0.21;
+	s->manifest_json = strdup("{}");
+	s->raw = calloc(3, sizeof(*s->raw));
+	add_raw(s, "manifest.json", "{}");
+	add_raw(s, "a.txt", "#format: BSDF\n");
+	add_raw(s, "s.csv", "theta_deg,value\n0,0.2\n");
+	s->sets = calloc(2, sizeof(*s->sets));
+	s->n_sets = 2;
+	tr_provenance_init(&s->sets[0].prov);
+	tr_provenance_init(&s->sets[1].prov);
+	s->sets[0].kind = TR_KIND_BTDF;
+	s->sets[0].format = strdup("pab-opto");
+	s->sets[0].prov.lab = strdup("Lab");
+	s->sets[0].prov.relative_uncertainty = 0.15;
+	s->sets[0].inc = calloc(2, sizeof(*inc));
+	s->sets[0].n_inc = 2;
+	for (i = 0; i < 2; i++) {
+		inc = &s->sets[0].inc[i];
+		CHECK_INT(tr_incidence_alloc(inc, 3 + i, 0, &err), 0);
+		inc->theta_in_deg = 30.0 * (double)i;
+		inc->phi_in_deg = 90.0 * (double)i;
+		inc->theta_deg[0] = 0.1;
+		inc->phi_deg[1] = 359.5;
+		inc->value[2] = 1.0 / 3.0;
+		inc->source = strdup("a.txt");
+	}
+	s->sets[1].kind = TR_KIND_BRDF;
+	s->sets[1].side = TR_SIDE_BACK;
+	s->sets[1].layout = TR_LAYOUT_SECTORS;
+	s->sets[1].format = strdup("sector-grid");
+	s->sets[1].inc = calloc(1, sizeof(*inc));
+	s->sets[1].n_inc = 1;
+	inc = &s->sets[1].inc[0];
+	CHECK_INT(tr_incidence_alloc(inc, 2, 1, &err), 0);
+	inc->theta_lo_deg[1] = 15;
+	inc->theta_hi_deg[1] = 30;
+	inc->phi_lo_deg[1] = 340;
+	inc->phi_hi_deg[1] = 380;
+	inc->value[1] = 0.07;
+	s->curves = calloc(1, sizeof(*s->curves));
+	s->n_curves = 1;
+	tr_provenance_init(&s->curves[0].prov);
+	s->curves[0].format = strdup("csv");
+	s->curves[0].source = strdup("s.csv");
+	CHECK_INT(tr_sphere_curve_alloc(&s->curves[0], 2, &err), 0);
+	s->curves[0].theta_deg[1] = 75;
+	s->curves[0].value[0] = 0.24;
+	s->curves[0].value[1] = 0.085;
+	s->curves[0].uncertainty[0] = 0.012;
+	tr_submission_hash(s);
+	return s;
+}
+
+void
+db_migrate_is_idempotent(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	int applied = -1, have = 0, want = 0;
+
+	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
+	CHECK_INT(applied, 0);
+	CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
+	CHECK_INT(have, want);
+	CHECK_INT(tr_db_check_schema(db, &err), 0);
+	drop_db(db);
+}
+
+void
+db_roundtrip_exact(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_submission *s = make_sub("maker", "panel");
+	struct tr_version *v = NULL;
+	const struct tr_incidence *a, *b;
+	int version = 0;
+	size_t i;
+
+	CHECK_INT(tr_db_submit(db, s, "test", &version, &err), 0);
+	CHECK_INT(version, 1);
+	CHECK_INT(tr_db_load_version(db, "panel", 0, TR_DB_LOAD_RAW, &v, &err),
+	    0);
+	if (v == NULL)
+		goto done;
+	CHECK_INT(v->version, 1);
+	CHECK_STR(v->status, "submitted");
+	CHECK_STR(v->sub.content_sha256, s->content_sha256);
+	CHECK_INT(v->sub.n_sets, 2);
+	CHECK_INT(v->sub.sets[0].n_inc, 2);
+	for (i = 0; i < 2; i++) {
+		a = &s->sets[0].inc[i];
+		b = &v->sub.sets[0].inc[i];
+		CHECK_INT(b->n, a->n);
+		CHECK(memcmp(a->theta_deg, b->theta_deg, a->n * 8) == 0);
+		CHECK(memcmp(a->phi_deg, b->phi_deg, a->n * 8) == 0);
+		CHECK(memcmp(a->value, b->value, a->n * 8) == 0);
+		CHECK_STR(b->source, "a.txt");
+	}
+	CHECK_NEAR(v->sub.sets[0].inc[1].theta_in_deg, 30, 0);
+	CHECK_STR(v->sub.sets[0].prov.lab, "Lab");
+	CHECK_NEAR(v->sub.sets[0].prov.relative_uncertainty, 0.15, 0);
+	CHECK_NEAR(v->sub.sets[0].prov.illuminated_diameter_mm, -1, 0);
+	b = &v->sub.sets[1].inc[0];
+	CHECK_INT(v->sub.sets[1].layout, TR_LAYOUT_SECTORS);
+	CHECK_INT(v->sub.sets[1].side, TR_SIDE_BACK);
+	CHECK_INT(v->sub.sets[1].kind, TR_KIND_BRDF);
+	CHECK(b->theta_lo_deg != NULL);
+	if (b->theta_lo_deg != NULL) {
+		CHECK_NEAR(b->theta_hi_deg[1], 30, 0);
+		CHECK_NEAR(b->phi_hi_deg[1], 380, 0);
+		CHECK_NEAR(b->value[1], 0.07, 0);
+	}
+	CHECK_INT(v->sub.n_curves, 1);
+	CHECK_NEAR(v->sub.curves[0].value[1], 0.085, 0);
+	CHECK_NEAR(v->sub.curves[0].uncertainty[0], 0.012, 0);
+	CHECK_STR(v->sub.curves[0].source, "s.csv");
+	CHECK_INT(v->sub.n_raw, 3);
+	CHECK_STR(v->sub.raw[1].path, "a.txt");
+	CHECK_INT(v->sub.raw[1].size, 14);
+	CHECK(memcmp(v->sub.raw[1].data, "#format: BSDF\n", 14) == 0);
+	CHECK_NEAR(v->sub.thickness_mm, 70, 0);
+	CHECK_NEAR(v->sub.diffuse_reflectance, 0.21, 0);
+	CHECK_NEAR(v->sub.specular_reflectance, -1, 0);
+done:
+	tr_version_free(v);
+	tr_submission_free(s);
+	drop_db(db);
+}
+
+void
+db_versions_count_up(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_submission *s = make_sub("maker", "panel");
+	struct tr_product_list l;
+	struct tr_version *v = NULL;
+	int version = 0, i;
+
+	for (i = 1; i <= 3; i++) {
+		CHECK_INT(tr_db_submit(db, s, "test", &version, &err), 0);
+		CHECK_INT(version, i);
+	}
+	CHECK_INT(tr_db_load_version(db, "panel", 2, 0, &v, &err), 0);
+	if (v != NULL) {
+		CHECK_INT(v->version, 2);
+		CHECK_INT(v->n_versions, 3);
+		CHECK(v->sub.raw[0].data == NULL);	/* not asked for */
+	}
+	tr_version_free(v);
+	CHECK_INT(tr_db_list_products(db, &l, &err), 0);
+	CHECK_INT(l.n, 1);
+	if (l.n == 1) {
+		CHECK_INT(l.rows[0].latest_version, 3);
+		CHECK_INT(l.rows[0].n_versions, 3);
+	}
+	tr_product_list_release(&l);
+	CHECK_INT(tr_db_load_version(db, "panel", 4, 0, &v, &err),
+	    TR_ENOTFOUND);
+	CHECK_INT(tr_db_load_version(db, "other", 0, 0, &v, &err),
+	    TR_ENOTFOUND);
+	tr_submission_free(s);
+	drop_db(db);
+}
+
+static int
+count_audit(const struct tr_audit_row *row, void *arg)
+{
+	(void)row;
+	++*(int *)arg;
+	return 0;
+}
+
+void
+db_refuses_foreign_product(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_submission *a = make_sub("maker", "panel");
+	struct tr_submission *b = make_sub("rival", "panel");
+	int version = 0, before = 0, after = 0;
+
+	CHECK_INT(tr_db_submit(db, a, "test", &version, &err), 0);
+	CHECK_INT(tr_db_audit_each(db, count_audit, &before, &err), 0);
+	CHECK_INT(tr_db_submit(db, b, "test", &version, &err), TR_EPERM);
+	CHECK_CONTAINS(err.msg, "product 'panel' belongs to manufacturer "
+	    "'maker'");
+	CHECK_INT(tr_db_audit_each(db, count_audit, &after, &err), 0);
+	CHECK_INT(after, before);	/* rival's manufacturer row rolled back */
+	tr_submission_free(a);
+	tr_submission_free(b);
+	drop_db(db);
+}
+
+void
+db_failed_submit_stores_nothing(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_submission *s = make_sub("maker", "panel");
+	struct tr_product_list l;
+	int version = 0;
+
+	/* The second raw file gets the first one's path: UNIQUE fails late,
+	 * after manufacturer, product and version rows went in. */
+	free(s->raw[2].path);
+	s->raw[2].path = strdup("a.txt");
+	CHECK(tr_db_submit(db, s, "test", &version, &err) < 0);
+	CHECK_CONTAINS(err.msg, "UNIQUE");
+	CHECK_INT(tr_db_list_products(db, &l, &err), 0);
+	CHECK_INT(l.n, 0);
+	tr_product_list_release(&l);
+	tr_submission_free(s);
+	drop_db(db);
+}
+
+static void
+on_item(const struct tr_verify_item *it, void *arg)
+{
+	if (!it->ok)
+		++*(int *)arg;
+}
+
+void
+db_verify_counts(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_submission *s = make_sub("maker", "panel");
+	long checked = 0, bad = -1;
+	int version, badcb = 0;
+
+	CHECK_INT(tr_db_submit(db, s, "test", &version, &err), 0);
+	CHECK_INT(tr_db_verify(db, on_item, &badcb, &checked, &bad, &err), 0);
+	CHECK_INT(checked, 3);
+	CHECK_INT(bad, 0);
+	CHECK_INT(badcb, 0);
+	tr_submission_free(s);
+	drop_db(db);
+}
