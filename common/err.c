@@ -5,6 +5,9 @@
 
 #include "common/err.h"
 
+static void vset(struct tr_err *err, int code, const char *fmt, va_list ap)
+    __attribute__((format(printf, 3, 0)));
+
 static void
 vset(struct tr_err *err, int code, const char *fmt, va_list ap)
 {

@@ -1,0 +1,3 @@
+T(manifest_reads_example)
+T(manifest_hash_is_stable)
+T(manifest_names_fields)

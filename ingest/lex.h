@@ -1,0 +1,99 @@
+/* lex.h - what the text readers in ingest/ share (library-internal).
+ *
+ * A lexer walks a buffer in memory line by line, with the checks every
+ * reader needs: the file-size cap, NUL bytes, the line-length cap, CR LF
+ * line ends.  Each line is copied into the lexer's own buffer, so that it
+ * can be split in place into NUL-terminated fields that remember their
+ * 1-based byte column.  Numbers go through tr_parse_double with error
+ * messages that name the field, the line and the column. */
+#ifndef TR_INGEST_LEX_H
+#define TR_INGEST_LEX_H
+
+#include <stddef.h>
+
+#include "common/err.h"
+
+#define TR_INGEST__LINE_MAX	4096	/* bytes per line, without CR LF */
+
+struct tr_ingest__lex {
+	const char		*name;	/* file name, for messages */
+	const unsigned char	*data;
+	size_t			 len;
+	size_t			 off;	/* where the next line starts */
+	long			 line;	/* current line, 1-based; 0 before */
+	size_t			 n;	/* bytes in buf, without CR LF */
+	char			 buf[TR_INGEST__LINE_MAX + 1];
+};
+
+/* One field of the current line: NUL-terminated inside lx->buf. */
+struct tr_ingest__field {
+	char	*s;
+	long	 col;			/* 1-based byte column */
+};
+
+/* Start reading len bytes at data.  Fails, naming the file, on an empty
+ * input or one above TR_MAX_FILE_BYTES, and on a NUL byte, naming its
+ * line and column.  Returns 0 or a negative TR_E* code. */
+int	tr_ingest__lex_init(struct tr_ingest__lex *lx, const char *name,
+	    const unsigned char *data, size_t len, struct tr_err *err);
+
+/* Skip a UTF-8 byte order mark at the start of the input (spreadsheets
+ * write one in front of CSV files).  Call before the first line. */
+void	tr_ingest__lex_skip_bom(struct tr_ingest__lex *lx);
+
+/* Read the next line into lx->buf, NUL-terminated, without its LF or
+ * CR LF.  Returns 1 for a line, 0 at the end of the input, or TR_ETOOBIG
+ * for a line longer than TR_INGEST__LINE_MAX. */
+int	tr_ingest__lex_next(struct tr_ingest__lex *lx, struct tr_err *err);
+
+/* Is the current line empty or only spaces and tabs? */
+int	tr_ingest__lex_blank(const struct tr_ingest__lex *lx);
+
+/* Is the current line a comment (first character other than a space or
+ * tab is '#')? */
+int	tr_ingest__lex_comment(const struct tr_ingest__lex *lx);
+
+/* The next word of the current line at or after byte *pos; words are
+ * separated by spaces and tabs.  The word is NUL-terminated in place and
+ * *pos moves past it.  Returns 1, or 0 when the line has no more words. */
+int	tr_ingest__lex_word(struct tr_ingest__lex *lx, size_t *pos,
+	    struct tr_ingest__field *f);
+
+/* Split the current line at commas into fields, each trimmed of spaces
+ * and tabs and NUL-terminated in place.  Fills at most max fields and
+ * returns how many fields the line has (possibly more than max). */
+size_t	tr_ingest__lex_csv(struct tr_ingest__lex *lx,
+	    struct tr_ingest__field *f, size_t max);
+
+/* Check that the current line has want fields (it has n, split by
+ * tr_ingest__lex_csv into f with room for more than want); if not, report
+ * "row has n fields, expected want".  Returns 0 or TR_EPARSE. */
+int	tr_ingest__lex_fields(const struct tr_ingest__lex *lx,
+	    const struct tr_ingest__field *f, size_t n, size_t want,
+	    struct tr_err *err);
+
+/* Check that the n fields f of the current line are exactly the n_names
+ * names (a CSV header); report the first field that differs.  Returns 0
+ * or TR_EPARSE. */
+int	tr_ingest__lex_header(const struct tr_ingest__lex *lx,
+	    const struct tr_ingest__field *f, size_t n,
+	    const char *const *names, size_t n_names, struct tr_err *err);
+
+/* Parse field f, called what in messages, as a double within [min, max].
+ * Errors name the field's line and column: "empty field 'what'",
+ * "what 'x' is not a number", "what 'nan' is not finite", "what '7' is
+ * out of range (min to max)".  Returns 0, TR_EPARSE or TR_ERANGE. */
+int	tr_ingest__lex_number(const struct tr_ingest__lex *lx,
+	    const struct tr_ingest__field *f, const char *what, double min,
+	    double max, double *out, struct tr_err *err);
+
+/* Make room for need elements of size bytes in array p of *cap
+ * elements, doubling up to max (need <= max).  Returns the array, moved
+ * perhaps, or NULL when out of memory (p is then still valid). */
+void	*tr_ingest__grow(void *p, size_t *cap, size_t need, size_t size,
+	    size_t max);
+
+/* Wrap an azimuth into [0, 360). */
+double	tr_ingest__wrap360(double phi_deg);
+
+#endif
