@@ -4,9 +4,11 @@
  * reads. */
 #include <stdarg.h>
 #include <glob.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <jansson.h>
 
@@ -26,6 +28,7 @@ struct mctx {
 	size_t			 cap_raw;
 	size_t			 total_bytes;
 	struct tr_err		*err;
+	char			 today[16];	/* YYYY-MM-DD, UTC */
 };
 
 static const char *product_types[] = {
@@ -212,6 +215,9 @@ check_date(struct mctx *m, const char *field, const char *s)
 	    (mo == 2 && d == 29 && !(y % 4 == 0 && (y % 100 != 0 ||
 	    y % 400 == 0))))
 		return ferr(m, TR_ERANGE, field, "date '%s' does not exist", s);
+	if (strcmp(s, m->today) > 0)
+		return ferr(m, TR_ERANGE, field, "date '%s' is in the future",
+		    s);
 	return 0;
 }
 
@@ -259,11 +265,14 @@ read_provenance(struct mctx *m, json_t *obj, const char *parent,
 	return 0;
 }
 
-/* A relative path that stays below the manifest's directory. */
+/* Check that rel stays below the manifest's directory and write its
+ * canonical form ("." and empty segments dropped) to out. */
 static int
-check_relpath(struct mctx *m, const char *field, const char *rel)
+normalize_relpath(struct mctx *m, const char *field, const char *rel,
+    char *out, size_t outlen)
 {
 	const char *p = rel;
+	size_t o = 0;
 
 	if (*rel == '\0')
 		return ferr(m, TR_EPARSE, field, "empty file name");
@@ -276,21 +285,60 @@ check_relpath(struct mctx *m, const char *field, const char *rel)
 		if (n == 2 && p[0] == '.' && p[1] == '.')
 			return ferr(m, TR_EPARSE, field, "path '%s' leaves the "
 			    "manifest's directory", rel);
+		if (n > 0 && !(n == 1 && p[0] == '.')) {
+			if (o + n + 2 > outlen)
+				return ferr(m, TR_EPARSE, field, "path '%.40s...' "
+				    "is too long", rel);
+			if (o > 0)
+				out[o++] = '/';
+			memcpy(out + o, p, n);
+			o += n;
+		}
 		p += n;
 		if (*p == '/')
 			p++;
 	}
+	if (o == 0)
+		return ferr(m, TR_EPARSE, field, "'%s' names no file", rel);
+	out[o] = '\0';
 	return 0;
 }
 
+/* The path of rel as the user would type it: relative to the current
+ * directory, i.e. under the manifest's directory. */
 static int
 join(struct mctx *m, char *buf, size_t len, const char *rel)
 {
-	int n = snprintf(buf, len, "%s/%s", m->base, rel);
+	int n = strcmp(m->base, ".") == 0 ? snprintf(buf, len, "%s", rel) :
+	    snprintf(buf, len, "%s/%s", m->base, rel);
 
 	if (n < 0 || (size_t)n >= len)
 		return tr_err_at(m->err, TR_EPARSE, rel, 0, 0, "path too long");
 	return 0;
+}
+
+static size_t
+join_prefix_len(const struct mctx *m)
+{
+	return strcmp(m->base, ".") == 0 ? 0 : strlen(m->base) + 1;
+}
+
+/* A file reached through a symbolic link must still lie below the
+ * manifest's directory. */
+static int
+check_inside(struct mctx *m, const char *field, const char *full)
+{
+	char real[PATH_MAX], base[PATH_MAX];
+	size_t n;
+
+	if (realpath(full, real) == NULL || realpath(m->base, base) == NULL)
+		return 0;		/* tr_file_read reports it */
+	n = strlen(base);
+	if (strcmp(base, "/") == 0 || (strncmp(real, base, n) == 0 &&
+	    real[n] == '/'))
+		return 0;
+	return ferr(m, TR_EPERM, field, "'%s' leads outside the manifest's "
+	    "directory (to '%s')", full, real);
 }
 
 /* Read the file at rel (relative to the manifest) into a new raw entry;
@@ -311,10 +359,16 @@ add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
 	if (s->n_raw >= TR_MAX_FILES)
 		return ferr(m, TR_ETOOBIG, field, "more than %d files",
 		    TR_MAX_FILES);
-	if ((rc = join(m, full, sizeof(full), rel)) < 0)
+	if ((rc = join(m, full, sizeof(full), rel)) < 0 ||
+	    (rc = check_inside(m, field, full)) < 0)
 		return rc;
-	if ((rc = tr_file_read(full, TR_MAX_FILE_BYTES, &b, m->err)) < 0)
+	if ((rc = tr_file_read(full, TR_MAX_FILE_BYTES, &b, m->err)) < 0) {
+		size_t k = strlen(m->err->msg);
+
+		snprintf(m->err->msg + k, sizeof(m->err->msg) - k,
+		    " (named by %s)", field);
 		return rc;
+	}
 	if (m->total_bytes + b.len > MAX_TOTAL_BYTES) {
 		tr_buf_release(&b);
 		return ferr(m, TR_ETOOBIG, field, "submission is larger than "
@@ -356,8 +410,8 @@ each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
 {
 	json_t *one = json_object_get(meas, "file");
 	json_t *many = json_object_get(meas, "files");
-	char field[256], full[4096];
-	size_t i, k, blen = strlen(m->base) + 1;
+	char field[256], full[4096], rel[4096];
+	size_t i, k, blen = join_prefix_len(m);
 	int rc;
 
 	if (one != NULL && many != NULL)
@@ -371,9 +425,10 @@ each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
 		if (!json_is_string(one))
 			return ferr(m, TR_EPARSE, field, "'file' must be a "
 			    "string, not %s", json_type_name(one));
-		if ((rc = check_relpath(m, field, json_string_value(one))) < 0)
+		if ((rc = normalize_relpath(m, field, json_string_value(one),
+		    rel, sizeof(rel))) < 0)
 			return rc;
-		return fn(m, field, json_string_value(one), arg);
+		return fn(m, field, rel, arg);
 	}
 	snprintf(field, sizeof(field), "%s.files", parent);
 	if (!allow_many)
@@ -389,9 +444,9 @@ each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
 		if (!json_is_string(pat))
 			return ferr(m, TR_EPARSE, field, "file pattern must be "
 			    "a string, not %s", json_type_name(pat));
-		if ((rc = check_relpath(m, field, json_string_value(pat))) < 0 ||
-		    (rc = join(m, full, sizeof(full),
-		    json_string_value(pat))) < 0)
+		if ((rc = normalize_relpath(m, field, json_string_value(pat),
+		    rel, sizeof(rel))) < 0 ||
+		    (rc = join(m, full, sizeof(full), rel)) < 0)
 			return rc;
 		memset(&g, 0, sizeof(g));
 		if (glob(full, GLOB_ERR, NULL, &g) != 0 || g.gl_pathc == 0) {
@@ -400,7 +455,9 @@ each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
 			    "'%s'", json_string_value(pat));
 		}
 		for (k = 0, rc = 0; k < g.gl_pathc && rc == 0; k++)
-			rc = fn(m, field, g.gl_pathv[k] + blen, arg);
+			if ((rc = normalize_relpath(m, field,
+			    g.gl_pathv[k] + blen, rel, sizeof(rel))) == 0)
+				rc = fn(m, field, rel, arg);
 		globfree(&g);
 		if (rc < 0)
 			return rc;
@@ -412,10 +469,8 @@ each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
 static void
 display(struct mctx *m, const char *rel, char *buf, size_t len)
 {
-	if (strcmp(m->base, ".") == 0)
+	if (join(m, buf, len, rel) < 0)
 		snprintf(buf, len, "%s", rel);
-	else
-		snprintf(buf, len, "%s/%s", m->base, rel);
 }
 
 static int
@@ -784,6 +839,16 @@ read_root(struct mctx *m, json_t *root)
 	return 0;
 }
 
+static void
+today(char buf[16])
+{
+	time_t t = time(NULL);
+	struct tm tm;
+
+	gmtime_r(&t, &tm);
+	strftime(buf, 16, "%Y-%m-%d", &tm);
+}
+
 static char *
 dir_of(const char *path)
 {
@@ -810,6 +875,8 @@ tr_ingest_manifest_mem(const char *name, const char *base_dir,
 	struct mctx m;
 	json_error_t je;
 	json_t *root = NULL;
+	const unsigned char *nul, *json = data;
+	size_t jlen = len;
 	const char *slash;
 	int rc;
 
@@ -819,9 +886,18 @@ tr_ingest_manifest_mem(const char *name, const char *base_dir,
 		    "larger than %lu bytes", TR_MAX_MANIFEST_BYTES);
 	if (len == 0)
 		return tr_err_at(err, TR_EPARSE, name, 0, 0, "empty manifest");
-	if (memchr(data, '\0', len) != NULL)
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "manifest "
-		    "contains a NUL byte");
+	if ((nul = memchr(data, '\0', len)) != NULL) {
+		const unsigned char *p, *bol = data;
+		long line = 1;
+
+		for (p = data; p < nul; p++)
+			if (*p == '\n') {
+				line++;
+				bol = p + 1;
+			}
+		return tr_err_at(err, TR_EPARSE, name, line,
+		    (long)(nul - bol) + 1, "manifest contains a NUL byte");
+	}
 	if ((s = calloc(1, sizeof(*s))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	tr_submission_init(s);
@@ -830,6 +906,7 @@ tr_ingest_manifest_mem(const char *name, const char *base_dir,
 	m.base = base_dir;
 	m.sub = s;
 	m.err = err;
+	today(m.today);
 	/* The manifest is the first raw file, kept byte for byte. */
 	if ((s->raw = calloc(16, sizeof(*s->raw))) == NULL ||
 	    (s->raw[0].data = malloc(len + 1)) == NULL) {
@@ -844,7 +921,13 @@ tr_ingest_manifest_mem(const char *name, const char *base_dir,
 	s->raw[0].size = len;
 	tr_sha256_hex(data, len, s->raw[0].sha256);
 	s->n_raw = 1;
-	root = json_loadb((const char *)data, len, JSON_REJECT_DUPLICATES, &je);
+	/* A UTF-8 byte-order mark is not JSON, but editors write one. */
+	if (jlen >= 3 && json[0] == 0xef && json[1] == 0xbb && json[2] == 0xbf) {
+		json += 3;
+		jlen -= 3;
+	}
+	root = json_loadb((const char *)json, jlen, JSON_REJECT_DUPLICATES,
+	    &je);
 	if (root == NULL) {
 		rc = tr_err_at(err, TR_EPARSE, name, je.line, je.column,
 		    "invalid JSON: %s", je.text);
