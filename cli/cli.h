@@ -46,12 +46,29 @@ int	cli_wants_help(int argc, char **argv);
 /* Split "slug[@N]" into slug and version (0 when absent). */
 int	cli_parse_ref(const char *ref, char *slug, size_t len, int *version);
 
+/* Open ctx->db_path for a command that opens it itself (schema must be
+ * current).  Prints the error; returns CLI_EXIT_OK or CLI_EXIT_FAIL. */
+int	cli_open_db(struct cli_ctx *ctx);
+
+struct tr_submission;
+struct tr_qa_run;
+struct tr_qa_profile;
+/* Run every QA check on sub into *run (caller releases it with
+ * tr_qa_run_release).  If slug is not NULL, store the run for
+ * slug@version under profile label.  Returns 0 or a TR_E* code. */
+int	cli_qa_run(struct cli_ctx *ctx, const struct tr_submission *sub,
+	    const struct tr_qa_profile *prof, const char *label,
+	    const char *slug, int version, struct tr_qa_run *run,
+	    struct tr_err *err);
+
 int	cmd_init(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_submit(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_list(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_show(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_log(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_verify(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_check(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_audit(int argc, char **argv, struct cli_ctx *ctx);
 
 extern const struct cli_cmd cli_cmds[];
 

@@ -24,6 +24,11 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--json]" },
 	{ "verify", cmd_verify, CMD_NEED_DB,   "re-hash every stored raw file",
 	    "[-q]" },
+	{ "check",  cmd_check,  0,             "run the QA checks on a version "
+	    "or on files", "(PRODUCT[@VERSION] | --files MANIFEST.json) "
+	    "[--json] [--profile NAME|FILE]" },
+	{ "audit",  cmd_audit,  CMD_NEED_DB,   "run the QA checks over the "
+	    "whole registry", "[--json] [--profile NAME|FILE] [--stale]" },
 	{ NULL, NULL, 0, NULL, NULL }
 };
 
@@ -152,6 +157,20 @@ default_actor(struct cli_ctx *ctx)
 		snprintf(ctx->actor_buf, sizeof(ctx->actor_buf), "cli:uid%ld",
 		    (long)getuid());
 	return ctx->actor_buf;
+}
+
+int
+cli_open_db(struct cli_ctx *ctx)
+{
+	struct tr_err err = TR_ERR_INIT;
+
+	if (tr_db_open(&ctx->db, ctx->db_path, 0, &err) < 0)
+		return cli_fail(&err);
+	if (tr_db_check_schema(ctx->db, &err) < 0) {
+		snprintf(err.where, sizeof(err.where), "%s", ctx->db_path);
+		return cli_fail(&err);
+	}
+	return CLI_EXIT_OK;
 }
 
 static int

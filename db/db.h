@@ -126,4 +126,51 @@ int	tr_db_verify(struct tr_db *db,
 /* Name of the engine ("sqlite"). */
 const char	*tr_db_engine_name(const struct tr_db *db);
 
+/* ---- QA runs (schema 0002) ---- */
+
+/* One check's result as stored: metrics and tables as a JSON text. */
+struct tr_db_qa_result {
+	const char	*check;
+	int		 rule_version;
+	const char	*verdict;	/* pass, warn, fail, not-applicable */
+	const char	*reason;
+	const char	*metrics_json;
+};
+
+struct tr_db_qa_run {
+	const char	*ruleset;	/* "transreg-qa/1" */
+	const char	*profile;	/* its label */
+	const char	*params_json;
+	const char	*derived_json;
+	const char	*verdict;	/* the run's worst verdict */
+	size_t		 n_results;
+	const struct tr_db_qa_result *results;
+};
+
+/* Append a QA run to slug@version (one transaction, audited as
+ * "qa.run").  *run_id (may be NULL) gets its id. */
+int	tr_db_qa_store(struct tr_db *db, const char *slug, int version,
+	    const struct tr_db_qa_run *run, const char *actor,
+	    int64_t *run_id, struct tr_err *err);
+
+/* Every stored version, by product then version, with its latest QA run
+ * (ruleset and verdict NULL when it has none). */
+struct tr_version_ref {
+	char	*slug;
+	int	 version;
+	char	*status;
+	char	*qa_ruleset;
+	char	*qa_verdict;
+	char	*qa_at;
+};
+int	tr_db_list_versions(struct tr_db *db, struct tr_version_ref **out,
+	    size_t *n, struct tr_err *err);
+void	tr_version_refs_free(struct tr_version_ref *refs, size_t n);
+
+/* The latest QA run of slug@version: *out is a JSON text (malloc'ed,
+ * NULL when there is none) of {"ruleset", "profile", "verdict", "at",
+ * "actor", "parameters", "derived", "results": [...]}. */
+int	tr_db_qa_latest_json(struct tr_db *db, const char *slug, int version,
+	    char **out, struct tr_err *err);
+
 #endif

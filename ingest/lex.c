@@ -47,7 +47,7 @@ tr_ingest__lex_init(struct tr_ingest__lex *lx, const char *name,
 	lx->buf[0] = '\0';
 	if (len > TR_MAX_FILE_BYTES)
 		return tr_err_at(err, TR_ETOOBIG, lx->name, 0, 0,
-		    "file is %zu bytes, above the cap of %lu", len,
+		    "file is %zu bytes, above the cap of %lu bytes", len,
 		    TR_MAX_FILE_BYTES);
 	if (len == 0)
 		return tr_err_at(err, TR_EPARSE, lx->name, 0, 0, "empty file");
@@ -57,22 +57,16 @@ tr_ingest__lex_init(struct tr_ingest__lex *lx, const char *name,
 		return tr_err_at(err, TR_EPARSE, lx->name, line, col,
 		    "NUL byte in a text file");
 	}
+	if (len >= 3 && memcmp(data, "\xef\xbb\xbf", 3) == 0)
+		lx->off = 3;			/* UTF-8 byte order mark */
 	return 0;
-}
-
-void
-tr_ingest__lex_skip_bom(struct tr_ingest__lex *lx)
-{
-	if (lx->off == 0 && lx->len >= 3 &&
-	    memcmp(lx->data, "\xef\xbb\xbf", 3) == 0)
-		lx->off = 3;
 }
 
 int
 tr_ingest__lex_next(struct tr_ingest__lex *lx, struct tr_err *err)
 {
 	const unsigned char *p, *nl;
-	size_t n;
+	size_t n, i;
 
 	if (lx->off >= lx->len)
 		return 0;
@@ -87,7 +81,9 @@ tr_ingest__lex_next(struct tr_ingest__lex *lx, struct tr_err *err)
 		return tr_err_at(err, TR_ETOOBIG, lx->name, lx->line,
 		    TR_INGEST__LINE_MAX + 1, "line is longer than %d bytes",
 		    TR_INGEST__LINE_MAX);
-	memcpy(lx->buf, p, n);
+	for (i = 0; i < n; i++)
+		lx->buf[i] = (p[i] < 0x20 && p[i] != '\t') || p[i] == 0x7f ?
+		    '?' : (char)p[i];
 	lx->buf[n] = '\0';
 	lx->n = n;
 	return 1;

@@ -31,19 +31,20 @@ struct tr_ingest__field {
 	long	 col;			/* 1-based byte column */
 };
 
-/* Start reading len bytes at data.  Fails, naming the file, on an empty
- * input or one above TR_MAX_FILE_BYTES, and on a NUL byte, naming its
- * line and column.  Returns 0 or a negative TR_E* code. */
+/* Start reading len bytes at data, after a UTF-8 byte order mark if the
+ * input starts with one (spreadsheets and some editors write it).  Fails,
+ * naming the file, on an empty input or one above TR_MAX_FILE_BYTES, and
+ * on a NUL byte, naming its line and column.  Returns 0 or a negative
+ * TR_E* code. */
 int	tr_ingest__lex_init(struct tr_ingest__lex *lx, const char *name,
 	    const unsigned char *data, size_t len, struct tr_err *err);
 
-/* Skip a UTF-8 byte order mark at the start of the input (spreadsheets
- * write one in front of CSV files).  Call before the first line. */
-void	tr_ingest__lex_skip_bom(struct tr_ingest__lex *lx);
-
 /* Read the next line into lx->buf, NUL-terminated, without its LF or
- * CR LF.  Returns 1 for a line, 0 at the end of the input, or TR_ETOOBIG
- * for a line longer than TR_INGEST__LINE_MAX. */
+ * CR LF; other control characters than tab become '?' in the copy, so
+ * that messages quoting the line cannot carry them (no number or name
+ * contains one, so what is accepted does not change).  Returns 1 for a
+ * line, 0 at the end of the input, or TR_ETOOBIG for a line longer than
+ * TR_INGEST__LINE_MAX. */
 int	tr_ingest__lex_next(struct tr_ingest__lex *lx, struct tr_err *err);
 
 /* Is the current line empty or only spaces and tabs? */

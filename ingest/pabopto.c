@@ -33,7 +33,7 @@ struct pab {
 	struct tr_pab_info info;
 	int		 have_format;
 	int		 per;			/* numbers per record: 3 or 5 */
-	double		 theta_in, phi_in;	/* as in the file, then converted */
+	double		 theta_in, phi_in;	/* file's, then registry's */
 	long		 theta_in_line, theta_in_col, phi_in_line;
 	long		 datapoints, datapoints_line;	/* -1, 0 if absent */
 	long		 data_line;		/* first data line, 0 before */
@@ -339,26 +339,31 @@ check_side(struct pab *p, int back, const struct tr_ingest__field *f,
 	    "on line %ld)", back ? ">" : "<", back ? "<" : ">", p->r[0].line);
 }
 
-static int
-parse_value(struct pab *p, const struct tr_ingest__field *f, double *v,
-    struct tr_err *err)
-{
-	const char *what = p->per == 5 ? "Y" : "value";
-	int rc;
+/* What each number of a record is, for CIE-Y and for CIE-XYZ records;
+ * the value (or Y) is checked once the record is complete. */
+static const struct num_spec {
+	const char	*what;
+	double		 min, max;
+} spec_y[] = {
+	{ "theta_out",	-180,		180 },
+	{ "phi_out",	-360,		720 },
+	{ "value",	-HUGE_VAL,	HUGE_VAL },
+}, spec_xyz[] = {
+	{ "theta_out",	-180,		180 },
+	{ "phi_out",	-360,		720 },
+	{ "X",		-HUGE_VAL,	HUGE_VAL },
+	{ "Y",		-HUGE_VAL,	HUGE_VAL },
+	{ "Z",		-HUGE_VAL,	HUGE_VAL },
+};
 
-	if (p->per == 5 && ((rc = tr_ingest__lex_number(&p->lx, &f[2], "X",
-	    -HUGE_VAL, HUGE_VAL, v, err)) < 0 ||
-	    (rc = tr_ingest__lex_number(&p->lx, &f[4], "Z", -HUGE_VAL,
-	    HUGE_VAL, v, err)) < 0))
-		return rc;
-	f += p->per == 5 ? 3 : 2;
-	if ((rc = tr_ingest__lex_number(&p->lx, f, what, -HUGE_VAL, HUGE_VAL,
-	    v, err)) < 0)
-		return rc;
-	if (*v < 0)
+static int
+check_value(struct pab *p, const struct tr_ingest__field *f, double v,
+    const char *what, struct tr_err *err)
+{
+	if (v < 0)
 		return tr_err_at(err, TR_ERANGE, p->lx.name, p->lx.line, f->col,
 		    "%s '%.32s' is negative", what, f->s);
-	if (*v > VALUE_MAX)
+	if (v > VALUE_MAX)
 		return tr_err_at(err, TR_ERANGE, p->lx.name, p->lx.line, f->col,
 		    "%s '%.32s' is above 1e7", what, f->s);
 	return 0;
@@ -380,18 +385,16 @@ add_rec(struct pab *p, const struct rec *r, struct tr_err *err)
 	return 0;
 }
 
-/* One record of p->per fields. */
+/* One record: p->per fields f, already parsed into v. */
 static int
-record(struct pab *p, const struct tr_ingest__field *f, struct tr_err *err)
+record(struct pab *p, const struct tr_ingest__field *f, const double *v,
+    struct tr_err *err)
 {
-	struct rec r = { 0, 0, 0, p->lx.line, f[0].col };
-	int rc, back;
+	int k = p->per == 5 ? 3 : 2, rc, back;
+	struct rec r = { v[0], v[1], v[k], p->lx.line, f[0].col };
 
-	if ((rc = tr_ingest__lex_number(&p->lx, &f[0], "theta_out", -180, 180,
-	    &r.theta, err)) < 0 ||
-	    (rc = tr_ingest__lex_number(&p->lx, &f[1], "phi_out", -360, 720,
-	    &r.phi, err)) < 0 ||
-	    (rc = parse_value(p, f, &r.value, err)) < 0)
+	if ((rc = check_value(p, &f[k], v[k], p->per == 5 ? "Y" : "value",
+	    err)) < 0)
 		return rc;
 	if (r.theta < 0) {				/* step 1 */
 		r.theta = -r.theta;
@@ -416,22 +419,29 @@ record(struct pab *p, const struct tr_ingest__field *f, struct tr_err *err)
 	return add_rec(p, &r, err);
 }
 
-/* A data line holds whole records, p->per numbers each. */
+/* A data line holds whole records, p->per numbers each; each number is
+ * checked as it is read. */
 static int
 data_line(struct pab *p, struct tr_err *err)
 {
+	const struct num_spec *spec = p->per == 5 ? spec_xyz : spec_y;
 	struct tr_ingest__field f[5];
+	double v[5];
 	size_t pos = 0;
 	int k = 0, rc;
 
 	if (p->data_line == 0 && (rc = data_start(p, err)) < 0)
 		return rc;
-	while (tr_ingest__lex_word(&p->lx, &pos, &f[k]))
+	while (tr_ingest__lex_word(&p->lx, &pos, &f[k])) {
+		if ((rc = tr_ingest__lex_number(&p->lx, &f[k], spec[k].what,
+		    spec[k].min, spec[k].max, &v[k], err)) < 0)
+			return rc;
 		if (++k == p->per) {
-			if ((rc = record(p, f, err)) < 0)
+			if ((rc = record(p, f, v, err)) < 0)
 				return rc;
 			k = 0;
 		}
+	}
 	if (k != 0)
 		return tr_err_at(err, TR_EPARSE, p->lx.name, p->lx.line,
 		    f[0].col, "truncated record: %d of %d numbers", k, p->per);

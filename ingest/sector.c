@@ -37,7 +37,7 @@ struct blk {
 
 struct sg {
 	struct tr_ingest__lex lx;
-	size_t		 room;			/* incidences the set can take */
+	size_t		 room;			/* incidences set can take */
 	struct blk	*b;
 	size_t		 nb, capb;
 	struct row	*r;			/* rows of the open block */
@@ -291,7 +291,6 @@ parse(struct sg *s, struct tr_err *err)
 	int rc, have_header = 0;
 	size_t n;
 
-	tr_ingest__lex_skip_bom(&s->lx);
 	while ((rc = tr_ingest__lex_next(&s->lx, err)) > 0) {
 		if (tr_ingest__lex_blank(&s->lx) ||
 		    tr_ingest__lex_comment(&s->lx))
@@ -311,7 +310,8 @@ parse(struct sg *s, struct tr_err *err)
 		return rc;
 	if (s->blk_line == 0)
 		return tr_err_at(err, TR_EPARSE, s->lx.name, 0, 0,
-		    have_header ? "no data rows" : "no header and no data rows");
+		    have_header ? "no data rows" :
+		    "no header and no data rows");
 	return close_block(s, err);
 }
 

@@ -18,7 +18,7 @@ struct sph {
 	struct tr_ingest__lex lx;
 	double		 rel_unc;		/* < 0: none */
 	size_t		 cols;			/* 0 before the header */
-	struct pt	*pt;			/* TR_MAX_SPHERE_POINTS of them */
+	struct pt	*pt;			/* room for the cap */
 	size_t		 n;
 	long		 prev_line;
 };
@@ -81,7 +81,6 @@ parse(struct sph *s, struct tr_err *err)
 	size_t n;
 	int rc;
 
-	tr_ingest__lex_skip_bom(&s->lx);
 	while ((rc = tr_ingest__lex_next(&s->lx, err)) > 0) {
 		if (tr_ingest__lex_blank(&s->lx) ||
 		    tr_ingest__lex_comment(&s->lx))

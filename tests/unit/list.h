@@ -4,3 +4,4 @@
 #include "tests/unit/list_ingest.h"
 #include "tests/unit/list_manifest.h"
 #include "tests/unit/list_db.h"
+#include "tests/unit/list_qa.h"

@@ -25,7 +25,7 @@ fresh_db(void)
 	if (db == NULL)
 		return NULL;
 	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
-	CHECK_INT(applied, 1);
+	CHECK_INT(applied, 2);
 	return db;
 }
 

@@ -1,0 +1,281 @@
+/* qa.h - physics QA of a submission: integration over measurement grids,
+ * derived quantities (T_dh, T_dd, Rd, Rs) and the named, versioned checks.
+ *
+ * Plain structs in (common/model.h), plain structs out: qa/ never touches
+ * the database, files or JSON.  The caller stores and prints the run.
+ * Angles follow docs/conventions.md; BSDF values are in sr^-1.  What every
+ * check computes, its parameters and its verdict logic: docs/qa.md. */
+#ifndef TR_QA_QA_H
+#define TR_QA_QA_H
+
+#include <stddef.h>
+
+#include "common/err.h"
+#include "common/model.h"
+
+#define TR_QA_RULESET_VERSION	1	/* bumped when any rule changes */
+#define TR_QA_NAME_MAX		48	/* rule, metric and column names */
+#define TR_QA_REASON_MAX	256
+#define TR_QA_MAX_METRICS	32	/* per result */
+#define TR_QA_MAX_COLS		12	/* per table */
+#define TR_QA_MAX_ROWS		65536	/* per table; more are counted only */
+#define TR_QA_MAX_PAIRS		200000	/* reciprocity incidence pairs */
+
+enum tr_qa_verdict {
+	TR_QA_PASS	= 0,
+	TR_QA_WARN	= 1,
+	TR_QA_FAIL	= 2,
+	TR_QA_NA	= 3		/* not applicable: data missing */
+};
+
+/* The rules, in the order of tr_qa_run.results[]. */
+enum tr_qa_rule {
+	TR_QA_ROTATIONAL_INVARIANCE = 0,
+	TR_QA_IDEAL_DIFFUSER,
+	TR_QA_GONIO_SPHERE,
+	TR_QA_ENERGY,
+	TR_QA_RECIPROCITY,
+	TR_QA_NOISE_FLOOR,
+	TR_QA_COVERAGE,
+	TR_QA_PROVENANCE,
+	TR_QA_REFLECTANCE_SPLIT,
+	TR_QA_N_RULES
+};
+
+/* Where a derived quantity came from. */
+enum tr_qa_source {
+	TR_QA_SRC_NONE = 0,		/* not available; value is NaN */
+	TR_QA_SRC_SPHERE,		/* integrating-sphere curve */
+	TR_QA_SRC_GONIO,		/* integrated goniophotometer data */
+	TR_QA_SRC_DECLARED		/* the submission's surface values */
+};
+
+/* Parameters of a run.  tr_qa_profile_init() sets the defaults listed
+ * here (and in docs/qa.md); a caller overrides single fields.  A negative
+ * rel_unc or detection_limit means "take it from each measurement's
+ * provenance, else the default_* value". */
+struct tr_qa_profile {
+	double	rel_unc;		/* -1: provenance relative_uncertainty */
+	double	default_rel_unc;	/* 0.15: gonio set without one */
+	double	sphere_default_rel_unc;	/* 0.05: sphere curve without one */
+	double	detection_limit;	/* -1: provenance detection_limit */
+	double	default_detection_limit; /* 0.015 sr^-1 */
+	double	outlier_share;		/* 0.10: share beyond tolerance that
+					 * still only warns */
+	double	theta_match_deg;	/* 0.5: same theta_in; normal incidence */
+	double	phi_match_deg;		/* 1.0: same phi_in */
+	int	isotropic;		/* -1 from rotational-invariance, 0, 1 */
+	double	recip_dphi_deg;		/* 15: azimuth step, isotropic pairs */
+	double	max_hole_deg;		/* 20: warn above, fail above 2x; also
+					 * twice the nearest-sample radius */
+	double	uncovered_warn;		/* 0.02: uncovered share of pi */
+	double	uncovered_fail;		/* 0.10 */
+	double	inc_theta_min_deg;	/* 60: incidences must reach this */
+	double	inc_theta_good_deg;	/* 75: else warn */
+	double	inc_step_max_deg;	/* 15: largest theta_in step, else warn */
+	double	sphere_theta_min_deg;	/* 60 */
+	double	sphere_theta_good_deg;	/* 75 */
+	double	sphere_step_good_deg;	/* 5 */
+	double	sphere_step_max_deg;	/* 10 */
+	double	low_signal_factor;	/* 2.5: low signal below this x limit */
+	double	below_limit_warn;	/* 0.25: share below limit that warns */
+	int	ripple_order;		/* 6: the screen-position artefact */
+	double	ripple_min_amp;		/* 0.02 of the ring mean */
+	double	ripple_ratio;		/* 3: vs the neighbouring harmonics */
+	double	gs_fail_share;		/* 0.5: "most" angles without overlap */
+	double	cone_half_angle_deg;	/* 15: specular cone */
+	double	cone_bg_width_deg;	/* 5: background annulus outside it */
+	double	split_abs_floor;	/* 0.005: absolute slack, Rd/Rs vs
+					 * declared */
+};
+
+struct tr_qa_metric {
+	char	name[TR_QA_NAME_MAX];
+	double	value;			/* NaN when not computable */
+};
+
+/* A per-angle table: ncols named columns, nrows rows of doubles, row-major
+ * in v (NaN = no value).  Rows past TR_QA_MAX_ROWS are counted in
+ * dropped, not stored. */
+struct tr_qa_table {
+	size_t	ncols;
+	char	cols[TR_QA_MAX_COLS][TR_QA_NAME_MAX];
+	size_t	nrows, cap, dropped;
+	double	*v;
+};
+
+struct tr_qa_result {
+	char		 name[TR_QA_NAME_MAX];	/* "rotational-invariance" */
+	int		 version;		/* rule version */
+	enum tr_qa_verdict verdict;
+	char		 reason[TR_QA_REASON_MAX];	/* one line */
+	size_t		 n_metrics;
+	struct tr_qa_metric metrics[TR_QA_MAX_METRICS];
+	struct tr_qa_table table;
+};
+
+/* A curve of (theta, value) pairs, theta increasing; arrays malloc'ed. */
+struct tr_qa_curve {
+	size_t	 n;
+	double	*theta_deg;
+	double	*value;
+};
+
+struct tr_qa_quantity {
+	double		 value;		/* NaN when source is NONE */
+	enum tr_qa_source source;
+};
+
+/* Derived quantities of one side (front when it has any data). */
+struct tr_qa_derived {
+	enum tr_side	 side;
+	struct tr_qa_curve tdh_gonio;	/* T_dh(theta_in), gonio, averaged
+					 * over phi_in planes */
+	struct tr_qa_curve tdh_sphere;	/* T_dh(theta_in), sphere curve */
+	struct tr_qa_quantity t0;	/* T_dh at normal incidence */
+	struct tr_qa_quantity tdd;	/* diffuse-diffuse transmittance */
+	struct tr_qa_quantity rdh;	/* mean directional-hemispherical
+					 * reflectance of the BRDF incidences */
+	struct tr_qa_quantity rd;	/* diffuse reflectance */
+	struct tr_qa_quantity rs;	/* specular reflectance in the cone */
+	double		 cone_half_angle_deg;	/* the cone of rs */
+};
+
+/* One QA run.  results[k] is rule k (enum tr_qa_rule).  Released with
+ * tr_qa_run_release(). */
+struct tr_qa_run {
+	int		 ruleset_version;
+	struct tr_qa_profile profile;	/* as used */
+	size_t		 n_results;
+	struct tr_qa_result results[TR_QA_N_RULES];
+	struct tr_qa_derived derived;
+};
+
+/* --- runs ------------------------------------------------------------ */
+
+/* Fill p with the defaults above. */
+void	tr_qa_profile_init(struct tr_qa_profile *p);
+
+/* Run every check on sub with profile prof (NULL: defaults) into *out,
+ * which the caller owns and releases with tr_qa_run_release() whatever
+ * the return value.  A check whose data are missing is TR_QA_NA, not an
+ * error.  Returns 0, or TR_ENOMEM / TR_ERANGE (a non-finite value, an
+ * inverted sector) with err filled in. */
+int	tr_qa_run_checks(const struct tr_submission *sub,
+	    const struct tr_qa_profile *prof, struct tr_qa_run *out,
+	    struct tr_err *err);
+
+/* Free the tables and curves of run and reset it.  NULL is a no-op. */
+void	tr_qa_run_release(struct tr_qa_run *run);
+
+/* The result named name (borrowed from run), or NULL. */
+const struct tr_qa_result *tr_qa_run_result(const struct tr_qa_run *run,
+	    const char *name);
+
+/* Worst verdict of the run: FAIL > WARN > PASS; NA results are ignored
+ * (NA when every result is NA). */
+enum tr_qa_verdict tr_qa_run_verdict(const struct tr_qa_run *run);
+
+/* The value of metric name in r, or NaN when r has no such metric. */
+double	tr_qa_result_metric(const struct tr_qa_result *r, const char *name);
+
+/* Column col of table row row, or NaN when out of range. */
+double	tr_qa_table_get(const struct tr_qa_table *t, size_t row,
+	    const char *col);
+
+/* Static names: "pass", "warn", "fail", "not-applicable"; the rule's
+ * name and version; "none", "sphere", "gonio", "declared". */
+const char	*tr_qa_verdict_name(enum tr_qa_verdict v);
+const char	*tr_qa_rule_name(enum tr_qa_rule r);
+int		 tr_qa_rule_version(enum tr_qa_rule r);
+const char	*tr_qa_source_name(enum tr_qa_source s);
+
+/* --- integration (qa/integrate.c) ------------------------------------ */
+
+/* Exact projected solid angle (dphi/2)(cos^2 theta1 - cos^2 theta2) and
+ * solid angle dphi (cos theta1 - cos theta2), sr, of the sector
+ * [theta1, theta2] x dphi (degrees). */
+double	tr_qa_sector_lambda_sr(double theta1_deg, double theta2_deg,
+	    double dphi_deg);
+double	tr_qa_sector_omega_sr(double theta1_deg, double theta2_deg,
+	    double dphi_deg);
+
+enum tr_qa_quad_method {
+	TR_QA_QUAD_SECTORS = 0,		/* exact Lambda of each sector */
+	TR_QA_QUAD_LATTICE = 1,		/* rings x regular azimuths: cells
+					 * from midpoints, exact Lambda */
+	TR_QA_QUAD_NEAREST = 2		/* irregular points: 1 x 1 degree
+					 * cells take the nearest sample */
+};
+
+/* Rings: the samples (or sector centres) of one theta, by phi. */
+struct tr_qa_ring {
+	double	theta_deg;
+	double	lo_deg, hi_deg;		/* the band its cells cover */
+	size_t	start, n;		/* into tr_qa_quad.order */
+	double	phi0_deg, dphi_deg;	/* regular rings: first phi, step */
+	int	regular;		/* equally spaced, or a single
+					 * pole / full-circle sample */
+};
+
+/* Quadrature weights of one incidence: tau = sum weight_sr[i] value[i].
+ * weight_sr[i] is the projected solid angle sample i stands for. */
+struct tr_qa_quad {
+	enum tr_qa_quad_method method;
+	size_t	 n;
+	double	*weight_sr;
+	double	 covered_sr;		/* sum of weights, <= pi */
+	double	 uncovered_frac;	/* 1 - covered / pi, >= 0 */
+	int	 lattice;		/* directions form a regular lattice */
+	double	 nn_radius_deg;		/* NEAREST: a cell farther than this
+					 * from every sample is uncovered */
+	size_t	 n_ring;
+	struct tr_qa_ring *ring;
+	size_t	*order;			/* sample indices by ring, phi */
+	size_t	*ring_of;		/* ring of each sample */
+};
+
+/* Build the quadrature of inc (layout from its set).  Points on a regular
+ * lattice use TR_QA_QUAD_LATTICE, other points TR_QA_QUAD_NEAREST with
+ * radius max_hole_deg / 2.  Free with tr_qa_quad_release().  Returns 0,
+ * TR_ENOMEM, or TR_ERANGE for a non-finite value or a bad sector. */
+int	tr_qa_quad_build(struct tr_qa_quad *q, const struct tr_incidence *inc,
+	    enum tr_layout layout, double max_hole_deg, struct tr_err *err);
+void	tr_qa_quad_release(struct tr_qa_quad *q);	/* NULL is a no-op */
+
+/* sum weight_sr[i] value[i] over q->n values. */
+double	tr_qa_quad_integrate(const struct tr_qa_quad *q, const double *value);
+
+/* Directional-hemispherical integral of inc (tau or rho) and the covered
+ * share of the hemisphere (covered_sr / pi); either pointer may be NULL.
+ * Nothing is extrapolated into the uncovered part. */
+int	tr_qa_hemispherical(const struct tr_incidence *inc,
+	    enum tr_layout layout, double *integral, double *covered_frac,
+	    struct tr_err *err);
+
+/* Integral of f cos(theta) dw over the directions whose angle from
+ * (theta_c, phi_c) is in (r_in, r_out] degrees (r_in < 0: the whole cone
+ * r_out), inside the covered hemisphere, with the projected solid angle
+ * of that region in *lambda_sr.  Each cell's value is taken as constant
+ * over the cell; cells crossing the boundary are split on a 32 x 32
+ * grid of equal-Lambda sub-cells. */
+int	tr_qa_cone_integral(const struct tr_qa_quad *q,
+	    const struct tr_incidence *inc, double theta_c_deg,
+	    double phi_c_deg, double r_in_deg, double r_out_deg,
+	    double *integral, double *lambda_sr, struct tr_err *err);
+
+/* Piecewise-linear interpolation of the curve (theta_deg[k], value[k]),
+ * theta strictly increasing, at theta.  Outside [theta_0, theta_n-1] the
+ * result is NaN, unless tdd_model is nonzero: then the curve is flat below
+ * its first angle and falls linearly to 0 at 90 degrees after its last
+ * (a measured 90-degree point wins).  NaN for n == 0. */
+double	tr_qa_interp(const double *theta_deg, const double *value, size_t n,
+	    double theta, int tdd_model);
+
+/* T_dd = integral_0^90 T(theta) sin(2 theta) dtheta of the curve under the
+ * T_dd model of tr_qa_interp, integrated exactly segment by segment
+ * (docs/qa.md; goniophotometry.md section 4).  NaN when n == 0 or theta
+ * is not strictly increasing within 0..90. */
+double	tr_qa_tdd(const double *theta_deg, const double *value, size_t n);
+
+#endif
