@@ -25,9 +25,11 @@ struct tr_pab_info {
  * are checked against the file: a btdf file must scatter into the
  * hemisphere opposite its incidence, a brdf file into the same one.
  * Values are converted to BSDF (DSF / cos theta_out) and all angles to
- * the registry convention (docs/conventions.md).  On success *out owns
- * its arrays (free with tr_incidence_release) and out->source is NULL.
- * Returns 0 or a negative TR_E* code with err filled in. */
+ * the registry convention (docs/conventions.md).  *out is zeroed on
+ * entry (it must not hold arrays); on success it owns its arrays (free
+ * with tr_incidence_release) and out->source is NULL.  info may be NULL;
+ * it is filled only on success.  Returns 0 or a negative TR_E* code with
+ * err filled in. */
 int	tr_ingest_pabopto(const char *name, const unsigned char *data,
 	    size_t len, enum tr_kind kind, enum tr_side side,
 	    struct tr_incidence *out, struct tr_pab_info *info,
@@ -36,7 +38,9 @@ int	tr_ingest_pabopto(const char *name, const unsigned char *data,
 /* Parse a sector grid file (docs/formats.md, "sector grid"): one or more
  * incidences, each a set of non-overlapping sectors with their bounds and
  * sector-averaged BSDF.  Incidences are appended to set->inc (set->layout
- * becomes TR_LAYOUT_SECTORS).  On error set is unchanged. */
+ * becomes TR_LAYOUT_SECTORS); a set that already holds scattered points
+ * is refused (TR_EUSAGE).  kind must be a valid kind; the file does not
+ * say which it is.  On error set is unchanged. */
 int	tr_ingest_sector_grid(const char *name, const unsigned char *data,
 	    size_t len, enum tr_kind kind, struct tr_gonio_set *set,
 	    struct tr_err *err);
@@ -45,8 +49,10 @@ int	tr_ingest_sector_grid(const char *name, const unsigned char *data,
  * or "theta_deg,value,uncertainty", one row per angle, theta strictly
  * increasing within 0..90, values within 0..1.  When the file has no
  * uncertainty column, default_rel_unc (>= 0) times the value is used; if
- * default_rel_unc < 0 a missing column is an error.  *out owns its arrays
- * (tr_sphere_curve_release). */
+ * default_rel_unc < 0 a missing column is an error.  out must be
+ * initialised (zeroed or released); on success it owns its arrays
+ * (tr_sphere_curve_release); its prov, format and source are left alone,
+ * and on error it is unchanged. */
 int	tr_ingest_sphere_csv(const char *name, const unsigned char *data,
 	    size_t len, double default_rel_unc, struct tr_sphere_curve *out,
 	    struct tr_err *err);
