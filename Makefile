@@ -35,7 +35,7 @@ LIB_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(LIB_SRC)) $(BUILD)/gen/schema_sql.o
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
-BENCH_BIN = $(BUILD)/bench-parse
+BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit
 SCHEMA = $(sort $(wildcard schema/*.sql))
 
 all: $(BUILD)/transreg
@@ -53,6 +53,9 @@ $(BUILD)/mkexample: $(BUILD)/examples/tools/mkexample.o
 	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ -lm
 
 $(BUILD)/bench-parse: $(BUILD)/bench/bench_parse.o $(BUILD)/libtransreg.a
+	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+
+$(BUILD)/bench-audit: $(BUILD)/bench/bench_audit.o $(BUILD)/libtransreg.a
 	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
 
 $(BUILD)/gen/schema_sql.c: $(SCHEMA) tools/sql2c.sh

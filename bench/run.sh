@@ -100,3 +100,59 @@ awk -v bytes="$bytes" -v t="$best" -v strtod="$strtod" -v reps="$REPS" \
 	printf "submit_mbps=%.3f\n", mbps
 	printf "submit_ratio=%.4f\n", mbps / strtod
 }'
+
+# Audit throughput: registries of 100 and 1000 copies of the example
+# product (distinct slugs), read vs checked in one process (bench-audit),
+# then the whole 'transreg audit' command on each; the 1000/100 time
+# ratio should be about 10 (linear), and peak memory the same.
+[ -x "$build/bench-audit" ] || fail "'$build/bench-audit' is not built"
+top=$(cd "$(dirname "$0")/.." && pwd)
+ex=$tmp/example
+cp -R "$top/examples/lumen-sandwich-70" "$ex"
+mk_manifests() {	# FROM TO: write manifest-N.json for N in FROM..TO
+	awk -v from="$1" -v to="$2" -v dir="$ex" '
+	{ lines[NR] = $0 }
+	END {
+		for (i = from; i <= to; i++) {
+			f = sprintf("%s/manifest-%04d.json", dir, i)
+			for (k = 1; k <= NR; k++) {
+				l = lines[k]
+				sub(/"lumen-sandwich-70"/,
+				    sprintf("\"bench-panel-%04d\"", i), l)
+				print l > f
+			}
+			close(f)
+		}
+	}' "$ex/manifest.json"
+}
+mk_manifests 1 1000
+adb=$tmp/audit.db
+"$tr" --db "$adb" init >/dev/null
+for n in 100 1000; do
+	first=$(( n == 100 ? 1 : 101 ))
+	# shellcheck disable=SC2046
+	"$tr" --db "$adb" submit $(i=$first; while [ "$i" -le "$n" ]; do
+	    printf '%s/manifest-%04d.json ' "$ex" "$i"; i=$((i + 1)); done) \
+	    >/dev/null 2>"$tmp/sub.err" || { tail -3 "$tmp/sub.err" >&2;
+	    fail "submitting $n products failed"; }
+	cp "$adb" "$tmp/audit-$n.db"
+	"$build/bench-audit" "$tmp/audit-$n.db" >"$tmp/audit-$n.out" ||
+	    fail "bench-audit failed"
+	grep '^audit ' "$tmp/audit-$n.out"
+	t0=$(now)
+	"$tr" --db "$tmp/audit-$n.db" audit >/dev/null 2>&1 ||
+	    fail "'transreg audit' failed on $n products"
+	t1=$(now)
+	awk -v a="$t0" -v b="$t1" -v n="$n" 'BEGIN {
+		printf "transreg audit %d products (checks + storing runs): " \
+		    "%.2f s, %.1f products/s\n", n, b - a, n / (b - a) }'
+	eval "cli_$n=\$(awk -v a=$t0 -v b=$t1 'BEGIN { print b - a }')"
+	eval "lib_$n=\$(sed -n 's/^audit_s=//p' \"\$tmp/audit-$n.out\")"
+	eval "rss_$n=\$(sed -n 's/^peak_rss_kib=//p' \"\$tmp/audit-$n.out\")"
+done
+# shellcheck disable=SC2154
+awk -v l1="$lib_100" -v l2="$lib_1000" -v c1="$cli_100" -v c2="$cli_1000" \
+    -v r1="$rss_100" -v r2="$rss_1000" 'BEGIN {
+	printf "audit 1000/100 time ratio: %.2f (checks alone), %.2f " \
+	    "(transreg audit); peak RSS 1000/100: %.2f\n", l2 / l1, c2 / c1,
+	    r2 / r1 }'

@@ -20,6 +20,8 @@ say transreg --db "$db" list
 "$bin" --db "$db" list
 say transreg --db "$db" show lumen-sandwich-70
 "$bin" --db "$db" show lumen-sandwich-70
+say transreg --db "$db" check lumen-sandwich-70
+"$bin" --db "$db" check lumen-sandwich-70
 say transreg --db "$db" verify -q
 "$bin" --db "$db" verify -q
 printf '\nThe registry is %s; try: %s --db %s show --json lumen-sandwich-70\n' \

@@ -7,7 +7,8 @@
 
 #include "qa/qa_int.h"
 
-#define SUB		32		/* sub-cells per side, cone integrals */
+#define SUB		32		/* most sub-cells per side, cone */
+#define SUB_DEG		0.25		/* target sub-cell size, degrees */
 #define EPS_DEG		1e-9
 
 double
@@ -239,12 +240,13 @@ tr_qa__get_cell(const struct tr_qa__eval *e, size_t k, struct tr_qa__cell *c)
 }
 
 /* A direction at the middle of cell c and an angle (radians) that no
- * point of the cell is farther from it. */
+ * point of the cell is farther from it: along the meridian at most half
+ * the theta span, then along the parallel at most sin(theta_hi) times
+ * half the phi span; the great circle is no longer than that path. */
 static void
 cell_centre(const struct tr_qa__cell *c, double v[3], double *radius)
 {
-	double span = c->ph_hi - c->ph_lo, b[3], t[3], p[3];
-	int i, j;
+	double span = c->ph_hi - c->ph_lo;
 
 	if (c->th_lo <= EPS_DEG && span >= 360 - EPS_DEG) {
 		tr_qa__dir(0, 0, v);
@@ -252,23 +254,20 @@ cell_centre(const struct tr_qa__cell *c, double v[3], double *radius)
 		return;
 	}
 	tr_qa__dir((c->th_lo + c->th_hi) / 2, (c->ph_lo + c->ph_hi) / 2, v);
-	if (span > 90) {
-		*radius = TR_QA__PI;
-		return;
-	}
-	t[0] = c->th_lo;
-	t[1] = (c->th_lo + c->th_hi) / 2;
-	t[2] = c->th_hi;
-	p[0] = c->ph_lo;
-	p[1] = (c->ph_lo + c->ph_hi) / 2;
-	p[2] = c->ph_hi;
-	*radius = 0;
-	for (i = 0; i < 3; i++)
-		for (j = 0; j < 3; j++) {
-			tr_qa__dir(t[i], p[j], b);
-			*radius = fmax(*radius, tr_qa__angle(v, b));
-		}
-	*radius += 0.5 * TR_QA__D2R;	/* edges bulge between the points */
+	*radius = ((c->th_hi - c->th_lo) / 2 + sin(c->th_hi * TR_QA__D2R) *
+	    span / 2) * TR_QA__D2R + 1e-9;
+}
+
+/* Sub-cells per side for a cell crossing a cone boundary: about
+ * SUB_DEG degrees each, between 4 and SUB. */
+static int
+sub_count(const struct tr_qa__cell *c)
+{
+	double w = fmax(c->th_hi - c->th_lo, (c->ph_hi - c->ph_lo) *
+	    sin(c->th_hi * TR_QA__D2R));
+	int m = (int)ceil(w / SUB_DEG);
+
+	return m < 4 ? 4 : m > SUB ? SUB : m;
 }
 
 int
@@ -279,7 +278,7 @@ tr_qa_cone_integral(const struct tr_qa_quad *q,
 {
 	struct tr_qa__eval e;
 	struct tr_qa__cell c;
-	double axis[3], v[3], rin = r_in_deg * TR_QA__D2R;
+	double axis[3], v[3], rin = r_in_deg * TR_QA__D2R, cout, cin;
 	double rout = r_out_deg * TR_QA__D2R, sum = 0, lam = 0;
 	size_t k, nc;
 	int rc, a, b;
@@ -287,12 +286,18 @@ tr_qa_cone_integral(const struct tr_qa_quad *q,
 	if ((rc = tr_qa__eval_init(&e, q, inc, err)) < 0)
 		return rc;
 	tr_qa__dir(theta_c_deg, phi_c_deg, axis);
+	cout = cos(fmin(rout, TR_QA__PI));
+	cin = rin < 0 ? 2.0 : cos(rin);
 	nc = tr_qa__n_cells(q);
 	for (k = 0; k < nc; k++) {
 		double d, rad, lcell, frac;
 		int inside = 0;
 
 		cell_get(&e, k, &c, 0);
+		/* Angles from the axis are at least the theta difference. */
+		if (c.th_lo - theta_c_deg > r_out_deg + 1e-6 ||
+		    theta_c_deg - c.th_hi > r_out_deg + 1e-6)
+			continue;
 		cell_centre(&c, v, &rad);
 		d = tr_qa__angle(axis, v);
 		if (d - rad > rout || d + rad <= rin)
@@ -309,22 +314,28 @@ tr_qa_cone_integral(const struct tr_qa_quad *q,
 		} else {
 			double u0 = pow(sin(c.th_lo * TR_QA__D2R), 2);
 			double u1 = pow(sin(c.th_hi * TR_QA__D2R), 2);
+			double span = c.ph_hi - c.ph_lo, cp[SUB];
+			int m = sub_count(&c);
 
-			/* Equal-Lambda sub-cells: uniform in sin^2 theta. */
-			for (a = 0; a < SUB; a++) {
-				double u = u0 + (a + 0.5) * (u1 - u0) / SUB;
-				double th = asin(sqrt(u)) / TR_QA__D2R;
+			/* Equal-Lambda sub-cells: uniform in sin^2 theta and
+			 * phi; inside when cos(r_out) <= dot < cos(r_in). */
+			for (b = 0; b < m; b++) {
+				double ph = (c.ph_lo + (b + 0.5) * span / m) *
+				    TR_QA__D2R;
 
-				for (b = 0; b < SUB; b++) {
-					double ph = c.ph_lo + (b + 0.5) *
-					    (c.ph_hi - c.ph_lo) / SUB, ang;
+				cp[b] = axis[0] * cos(ph) + axis[1] * sin(ph);
+			}
+			for (a = 0; a < m; a++) {
+				double u = u0 + (a + 0.5) * (u1 - u0) / m;
+				double st = sqrt(u), ct = sqrt(1 - u) * axis[2];
 
-					tr_qa__dir(th, ph, v);
-					ang = tr_qa__angle(axis, v);
-					inside += ang <= rout && ang > rin;
+				for (b = 0; b < m; b++) {
+					double dot = st * cp[b] + ct;
+
+					inside += dot >= cout && dot < cin;
 				}
 			}
-			frac = (double)inside / (SUB * SUB);
+			frac = (double)inside / (double)(m * m);
 		}
 		sum += inc->value[c.sample] * lcell * frac;
 		lam += lcell * frac;
