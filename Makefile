@@ -11,6 +11,8 @@ BUILD ?= build
 WERROR ?= -Werror
 CFLAGS ?= -O2 -g
 CC ?= cc
+CXX ?= c++
+CXXFLAGS ?= -O2 -g
 FUZZ_SECONDS ?= 30
 
 WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
@@ -31,7 +33,16 @@ ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
     -I$(BUILD)/gen $(WARN) $(DEPS_CFLAGS) $(SAN) $(CPPFLAGS) $(CFLAGS) -MMD -MP
 
 LIB_SRC = $(sort $(wildcard common/*.c db/*.c ingest/*.c export/*.c qa/*.c))
-LIB_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(LIB_SRC)) $(BUILD)/gen/schema_sql.o
+# C++ only where a C++ library is the real component (CGAL), each file
+# behind a C interface.
+LIB_CXX = $(sort $(wildcard export/*.cc))
+LIB_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(LIB_SRC)) \
+    $(patsubst %.cc,$(BUILD)/%.o,$(LIB_CXX)) $(BUILD)/gen/schema_sql.o
+ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(SAN) $(CPPFLAGS) \
+    $(CXXFLAGS) -MMD -MP
+# The program links with the C++ driver when the library holds C++.
+LINK = $(if $(LIB_CXX),$(CXX),$(CC))
+CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
@@ -44,19 +55,19 @@ $(BUILD)/libtransreg.a: $(LIB_OBJ)
 	$(AR) rcs $@ $^
 
 $(BUILD)/transreg: $(CLI_OBJ) $(BUILD)/libtransreg.a
-	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/unit-tests: $(UNIT_OBJ) $(BUILD)/libtransreg.a
-	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/mkexample: $(BUILD)/examples/tools/mkexample.o
 	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ -lm
 
 $(BUILD)/bench-parse: $(BUILD)/bench/bench_parse.o $(BUILD)/libtransreg.a
-	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/bench-audit: $(BUILD)/bench/bench_audit.o $(BUILD)/libtransreg.a
-	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS)
+	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/gen/schema_sql.c: $(SCHEMA) tools/sql2c.sh
 	@mkdir -p $(@D)
@@ -68,6 +79,10 @@ $(BUILD)/gen/schema_sql.o: $(BUILD)/gen/schema_sql.c
 $(BUILD)/%.o: %.c
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/%.o: %.cc
+	@mkdir -p $(@D)
+	$(CXX) $(ALL_CXXFLAGS) -c -o $@ $<
 
 deps:
 	@sh tools/deps.sh

@@ -29,6 +29,11 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--json] [--profile NAME|FILE]" },
 	{ "audit",  cmd_audit,  CMD_NEED_DB,   "run the QA checks over the "
 	    "whole registry", "[--json] [--profile NAME|FILE] [--stale]" },
+	{ "export", cmd_export, CMD_NEED_DB,   "write a version's exports, or "
+	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
+	    "[--classic] | --verify FILE | --list" },
+	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "
+	    "versions", "PRODUCT@A PRODUCT@B [--json]" },
 	{ NULL, NULL, 0, NULL, NULL }
 };
 

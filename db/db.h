@@ -173,4 +173,39 @@ void	tr_version_refs_free(struct tr_version_ref *refs, size_t n);
 int	tr_db_qa_latest_json(struct tr_db *db, const char *slug, int version,
 	    char **out, struct tr_err *err);
 
+/* ---- exports (schema 0003) ---- */
+
+struct tr_db_export_rec {
+	const char	*format;
+	int		 format_version;
+	const char	*file_name;
+	const char	*sha256;
+	size_t		 size;
+	const char	*tool_version;
+};
+
+/* Record the files of one export of slug@version (one transaction,
+ * audited as "export").  A file already recorded is not recorded again. */
+int	tr_db_export_record(struct tr_db *db, const char *slug, int version,
+	    const struct tr_db_export_rec *recs, size_t n, const char *actor,
+	    struct tr_err *err);
+
+/* What an exported file is, found by its SHA-256. */
+struct tr_export_match {
+	char	*slug;
+	int	 version;
+	char	*status;
+	int	 latest_version;	/* of the product */
+	char	*format;
+	int	 format_version;
+	char	*file_name;
+	char	*tool_version;
+};
+
+/* Look up sha256 among recorded exports: TR_ENOTFOUND when none.  The
+ * match is the newest record; release it with tr_export_match_release. */
+int	tr_db_export_lookup(struct tr_db *db, const char *sha256,
+	    struct tr_export_match *out, struct tr_err *err);
+void	tr_export_match_release(struct tr_export_match *m);
+
 #endif

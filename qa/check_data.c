@@ -102,7 +102,8 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 					nb++;
 					wb += q->weight_sr[k];
 				}
-			mean = q->covered_sr > 0 ? s->tau[j] / q->covered_sr : 0;
+			mean = q->covered_sr > 0 ? s->tau[j] / q->covered_sr :
+			    0;
 			low = mean < p->low_signal_factor * lim;
 			nr = harmonics(q, inc, o, amp);
 			rip = nr > 0 && amp[1] >= p->ripple_min_amp &&
@@ -246,7 +247,8 @@ cov_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 {
 	const struct tr_qa_profile *p = c->p;
 	const struct tr_gonio_set *gs = s->gs;
-	const char *lab = kind_label[set_kind(gs)], *sd = tr_side_name(gs->side);
+	const char *lab = kind_label[set_kind(gs)];
+	const char *sd = tr_side_name(gs->side);
 	double *th, lo, hi, step, gap_set = 0, unc_set = 0, row[9], tm;
 	enum tr_qa_verdict vi = TR_QA_PASS, vh = TR_QA_PASS, v;
 	struct tr_qa__eval e;

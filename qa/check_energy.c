@@ -474,8 +474,8 @@ tr_qa__check_split(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	    sub->specular_reflectance : NAN);
 	tr_qa__metric(r, "tolerance_rel", u);
 	if (sub->diffuse_reflectance >= 0)
-		v = tr_qa__worse(v, compare(c->rd_mean, sub->diffuse_reflectance,
-		    u, p->split_abs_floor, &dd));
+		v = tr_qa__worse(v, compare(c->rd_mean,
+		    sub->diffuse_reflectance, u, p->split_abs_floor, &dd));
 	if (sub->specular_reflectance >= 0)
 		v = tr_qa__worse(v, compare(c->rs_mean,
 		    sub->specular_reflectance, u, p->split_abs_floor, &ds));

@@ -205,11 +205,13 @@ tr_qa__check_diffuser(struct tr_qa__ctx *c, struct tr_qa_result *r,
 				continue;
 			}
 			tr_qa__stat_init(&st);
-			for (k = 0; k < inc->n; k++)
+			for (k = 0; k < inc->n; k++) {
+				double d = fabs(inc->value[k] - fl) / fl;
+
 				if (q->weight_sr[k] > 0)
-					tr_qa__stat_add(&st, fabs(inc->value[k] -
-					    fl) / fl, q->weight_sr[k],
+					tr_qa__stat_add(&st, d, q->weight_sr[k],
 					    s->rel_unc);
+			}
 			if (st.n == 0)
 				continue;
 			rv = tr_qa__dev_verdict(st.max, tr_qa__stat_share(&st),
@@ -252,10 +254,10 @@ tr_qa__check_diffuser(struct tr_qa__ctx *c, struct tr_qa_result *r,
 		    "within %.1f%% of tau/pi (tolerance %.0f%%) at %zu "
 		    "incidences", 100 * all.max, 100 * worst_tol, rows);
 	else if (v == TR_QA_WARN)
-		tr_qa__reason(r, "nearly an ideal diffuser: isolated directions "
-		    "deviate up to %.1f%% from tau/pi at theta_in %g "
-		    "(tolerance %.0f%%)", 100 * worst_max, worst_th,
-		    100 * worst_tol);
+		tr_qa__reason(r, "nearly an ideal diffuser: isolated "
+		    "directions deviate up to %.1f%% from tau/pi at "
+		    "theta_in %g (tolerance %.0f%%)", 100 * worst_max,
+		    worst_th, 100 * worst_tol);
 	else
 		tr_qa__reason(r, "not an ideal diffuser: BTDF deviates up to "
 		    "%.1f%% from tau/pi at theta_in %g (tolerance %.0f%%); %zu "

@@ -107,7 +107,8 @@ static int
 eval_lattice(const struct tr_qa__eval *e, double th, double ph, double *out)
 {
 	const struct tr_qa_quad *q = e->q;
-	const struct tr_qa_ring *g0 = &q->ring[0], *gl = &q->ring[q->n_ring - 1];
+	const struct tr_qa_ring *g0 = &q->ring[0];
+	const struct tr_qa_ring *gl = &q->ring[q->n_ring - 1];
 	size_t lo, hi;
 	double t;
 

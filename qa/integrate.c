@@ -58,10 +58,19 @@ check_values(const struct tr_incidence *inc, enum tr_layout layout,
 {
 	size_t i;
 
+	if (inc->n > 0 && (inc->theta_deg == NULL || inc->phi_deg == NULL ||
+	    inc->value == NULL || (layout == TR_LAYOUT_SECTORS &&
+	    (inc->theta_lo_deg == NULL || inc->theta_hi_deg == NULL ||
+	    inc->phi_lo_deg == NULL || inc->phi_hi_deg == NULL))))
+		return tr_err_set(err, TR_ERANGE, "incidence theta_in %g "
+		    "phi_in %g: %s without %s", inc->theta_in_deg,
+		    inc->phi_in_deg, layout == TR_LAYOUT_SECTORS ? "sectors" :
+		    "samples", layout == TR_LAYOUT_SECTORS ? "bounds" :
+		    "arrays");
 	for (i = 0; i < inc->n; i++) {
-		if (!isfinite(inc->theta_deg[i]) || !isfinite(inc->phi_deg[i]) ||
-		    !isfinite(inc->value[i]) || inc->theta_deg[i] < 0 ||
-		    inc->theta_deg[i] > 90)
+		if (!isfinite(inc->theta_deg[i]) ||
+		    !isfinite(inc->phi_deg[i]) || !isfinite(inc->value[i]) ||
+		    inc->theta_deg[i] < 0 || inc->theta_deg[i] > 90)
 			return tr_err_set(err, TR_ERANGE, "incidence theta_in "
 			    "%g phi_in %g: sample %zu has a non-finite value "
 			    "or theta outside 0..90", inc->theta_in_deg,
@@ -120,6 +129,7 @@ ring_bands(struct tr_qa_quad *q, const struct tr_incidence *inc,
 
 	for (r = 0; r < q->n_ring; r++) {
 		struct tr_qa_ring *g = &q->ring[r];
+		double prev, next;
 
 		if (layout == TR_LAYOUT_SECTORS) {
 			g->lo_deg = 90;
@@ -127,8 +137,10 @@ ring_bands(struct tr_qa_quad *q, const struct tr_incidence *inc,
 			for (k = g->start; k < g->start + g->n; k++) {
 				size_t i = q->order[k];
 
-				g->lo_deg = fmin(g->lo_deg, inc->theta_lo_deg[i]);
-				g->hi_deg = fmax(g->hi_deg, inc->theta_hi_deg[i]);
+				g->lo_deg = fmin(g->lo_deg,
+				    inc->theta_lo_deg[i]);
+				g->hi_deg = fmax(g->hi_deg,
+				    inc->theta_hi_deg[i]);
 			}
 			continue;
 		}
@@ -136,16 +148,16 @@ ring_bands(struct tr_qa_quad *q, const struct tr_incidence *inc,
 			g->lo_deg = g->hi_deg = g->theta_deg;
 			continue;
 		}
+		prev = r > 0 ? q->ring[r - 1].theta_deg : 0;
+		next = r + 1 < q->n_ring ? q->ring[r + 1].theta_deg : 0;
 		if (r == 0)
-			g->lo_deg = g->theta_deg - (q->ring[1].theta_deg -
-			    g->theta_deg) / 2;
+			g->lo_deg = g->theta_deg - (next - g->theta_deg) / 2;
 		else
-			g->lo_deg = (q->ring[r - 1].theta_deg + g->theta_deg) / 2;
+			g->lo_deg = (prev + g->theta_deg) / 2;
 		if (r + 1 == q->n_ring)
-			g->hi_deg = g->theta_deg + (g->theta_deg -
-			    q->ring[r - 1].theta_deg) / 2;
+			g->hi_deg = g->theta_deg + (g->theta_deg - prev) / 2;
 		else
-			g->hi_deg = (g->theta_deg + q->ring[r + 1].theta_deg) / 2;
+			g->hi_deg = (g->theta_deg + next) / 2;
 		if (g->lo_deg < 0 || g->theta_deg < THETA_EPS)
 			g->lo_deg = 0;
 		if (g->hi_deg > 90)

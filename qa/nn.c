@@ -131,9 +131,9 @@ tr_qa__nn_find(const struct tr_qa__nn *nn, const double v[3],
 				for (x = cx - r; x <= cx + r; x++) {
 					if (x < 0 || x >= nn->g)
 						continue;
-					if (abs(x - cx) < r && abs(y - cy) < r &&
-					    abs(z - cz) < r)
-						continue;	/* inner shell */
+					if (abs(x - cx) < r &&
+					    abs(y - cy) < r && abs(z - cz) < r)
+						continue;	/* inside */
 					scan_bucket(nn, ((size_t)z *
 					    (size_t)nn->g + (size_t)y) *
 					    (size_t)nn->g + (size_t)x, v,

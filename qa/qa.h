@@ -55,16 +55,16 @@ enum tr_qa_source {
  * rel_unc or detection_limit means "take it from each measurement's
  * provenance, else the default_* value". */
 struct tr_qa_profile {
-	double	rel_unc;		/* -1: provenance relative_uncertainty */
+	double	rel_unc;		/* -1: provenance's relative unc. */
 	double	default_rel_unc;	/* 0.15: gonio set without one */
 	double	sphere_default_rel_unc;	/* 0.05: sphere curve without one */
 	double	detection_limit;	/* -1: provenance detection_limit */
 	double	default_detection_limit; /* 0.015 sr^-1 */
 	double	outlier_share;		/* 0.10: share beyond tolerance that
 					 * still only warns */
-	double	theta_match_deg;	/* 0.5: same theta_in; normal incidence */
+	double	theta_match_deg;	/* 0.5: same theta_in; normal inc. */
 	double	phi_match_deg;		/* 1.0: same phi_in */
-	int	isotropic;		/* -1 from rotational-invariance, 0, 1 */
+	int	isotropic;		/* -1 rotational-invariance; 0; 1 */
 	double	recip_dphi_deg;		/* 15: azimuth step, isotropic pairs */
 	double	max_hole_deg;		/* 20: warn above, fail above 2x; also
 					 * twice the nearest-sample radius */
@@ -72,7 +72,7 @@ struct tr_qa_profile {
 	double	uncovered_fail;		/* 0.10 */
 	double	inc_theta_min_deg;	/* 60: incidences must reach this */
 	double	inc_theta_good_deg;	/* 75: else warn */
-	double	inc_step_max_deg;	/* 15: largest theta_in step, else warn */
+	double	inc_step_max_deg;	/* 15: largest theta_in step */
 	double	sphere_theta_min_deg;	/* 60 */
 	double	sphere_theta_good_deg;	/* 75 */
 	double	sphere_step_good_deg;	/* 5 */
@@ -159,8 +159,10 @@ void	tr_qa_profile_init(struct tr_qa_profile *p);
 /* Run every check on sub with profile prof (NULL: defaults) into *out,
  * which the caller owns and releases with tr_qa_run_release() whatever
  * the return value.  A check whose data are missing is TR_QA_NA, not an
- * error.  Returns 0, or TR_ENOMEM / TR_ERANGE (a non-finite value, an
- * inverted sector) with err filled in. */
+ * error.  Returns 0, or with err filled in (where = "set N (kind side)")
+ * TR_ENOMEM, TR_ETOOBIG (above the model's caps), or TR_ERANGE (a
+ * non-finite value, bad sector bounds); then the results are
+ * incomplete. */
 int	tr_qa_run_checks(const struct tr_submission *sub,
 	    const struct tr_qa_profile *prof, struct tr_qa_run *out,
 	    struct tr_err *err);
@@ -219,7 +221,9 @@ struct tr_qa_ring {
 };
 
 /* Quadrature weights of one incidence: tau = sum weight_sr[i] value[i].
- * weight_sr[i] is the projected solid angle sample i stands for. */
+ * weight_sr[i] is the projected solid angle sample i stands for.  The
+ * rings are for the checks and for evaluation between samples (for
+ * sectors: of the sector centres, bands from the sector bounds). */
 struct tr_qa_quad {
 	enum tr_qa_quad_method method;
 	size_t	 n;
@@ -235,10 +239,12 @@ struct tr_qa_quad {
 	size_t	*ring_of;		/* ring of each sample */
 };
 
-/* Build the quadrature of inc (layout from its set).  Points on a regular
- * lattice use TR_QA_QUAD_LATTICE, other points TR_QA_QUAD_NEAREST with
- * radius max_hole_deg / 2.  Free with tr_qa_quad_release().  Returns 0,
- * TR_ENOMEM, or TR_ERANGE for a non-finite value or a bad sector. */
+/* Build the quadrature of inc (layout from its set) into *q, which owns
+ * its arrays until tr_qa_quad_release().  Points on a regular lattice
+ * use TR_QA_QUAD_LATTICE, other points TR_QA_QUAD_NEAREST with radius
+ * max_hole_deg / 2 (docs/qa.md).  Returns 0, TR_ENOMEM, or TR_ERANGE for
+ * a non-finite value, theta outside 0..90 or bad sector bounds (then q
+ * holds nothing). */
 int	tr_qa_quad_build(struct tr_qa_quad *q, const struct tr_incidence *inc,
 	    enum tr_layout layout, double max_hole_deg, struct tr_err *err);
 void	tr_qa_quad_release(struct tr_qa_quad *q);	/* NULL is a no-op */
@@ -248,17 +254,19 @@ double	tr_qa_quad_integrate(const struct tr_qa_quad *q, const double *value);
 
 /* Directional-hemispherical integral of inc (tau or rho) and the covered
  * share of the hemisphere (covered_sr / pi); either pointer may be NULL.
- * Nothing is extrapolated into the uncovered part. */
+ * Nothing is extrapolated into the uncovered part.  Uses the default
+ * max_hole_deg; returns as tr_qa_quad_build(). */
 int	tr_qa_hemispherical(const struct tr_incidence *inc,
 	    enum tr_layout layout, double *integral, double *covered_frac,
 	    struct tr_err *err);
 
 /* Integral of f cos(theta) dw over the directions whose angle from
  * (theta_c, phi_c) is in (r_in, r_out] degrees (r_in < 0: the whole cone
- * r_out), inside the covered hemisphere, with the projected solid angle
- * of that region in *lambda_sr.  Each cell's value is taken as constant
- * over the cell; cells crossing the boundary are split on a 32 x 32
- * grid of equal-Lambda sub-cells. */
+ * r_out), inside the covered hemisphere, into *integral, with the
+ * projected solid angle of that region in *lambda_sr (may be NULL).
+ * Each cell's value is constant over the cell; a cell crossing the
+ * boundary is split into equal-Lambda sub-cells of about 0.25 degrees
+ * (4 x 4 to 32 x 32).  Returns 0 or TR_ENOMEM. */
 int	tr_qa_cone_integral(const struct tr_qa_quad *q,
 	    const struct tr_incidence *inc, double theta_c_deg,
 	    double phi_c_deg, double r_in_deg, double r_out_deg,

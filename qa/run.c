@@ -2,6 +2,7 @@
  * integrals, resolved uncertainty and detection limit), run the rules in
  * order, then fill in the derived quantities. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -93,16 +94,23 @@ set_prepare(struct tr_qa__ctx *c, size_t index, struct tr_qa__set *s,
 	else
 		s->det_limit = p->default_detection_limit;
 	if (gs->n_inc > TR_MAX_INCIDENCES)
-		return tr_err_set(err, TR_ETOOBIG, "set %zu has %zu incidences, "
-		    "above the cap of %d", index, gs->n_inc, TR_MAX_INCIDENCES);
+		return tr_err_set(err, TR_ETOOBIG, "set %zu has %zu "
+		    "incidences, above the cap of %d", index, gs->n_inc,
+		    TR_MAX_INCIDENCES);
 	s->quad = calloc(gs->n_inc ? gs->n_inc : 1, sizeof(*s->quad));
 	s->tau = calloc(gs->n_inc ? gs->n_inc : 1, sizeof(double));
 	if (s->quad == NULL || s->tau == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	for (i = 0; i < gs->n_inc; i++) {
 		if ((rc = tr_qa_quad_build(&s->quad[i], &gs->inc[i], gs->layout,
-		    p->max_hole_deg, err)) < 0)
+		    p->max_hole_deg, err)) < 0) {
+			if (err != NULL && err->where[0] == '\0')
+				snprintf(err->where, sizeof(err->where),
+				    "set %zu (%s %s)", index,
+				    tr_kind_name(gs->kind),
+				    tr_side_name(gs->side));
 			return rc;
+		}
 		s->tau[i] = tr_qa_quad_integrate(&s->quad[i], gs->inc[i].value);
 	}
 	return 0;
@@ -298,8 +306,8 @@ tr_qa_run_checks(const struct tr_submission *sub,
 	c.p = &out->profile;
 	c.isotropic = out->profile.isotropic > 0;
 	if (sub->n_sets > TR_MAX_SETS)
-		return tr_err_set(err, TR_ETOOBIG, "%zu measurement sets, above "
-		    "the cap of %d", sub->n_sets, TR_MAX_SETS);
+		return tr_err_set(err, TR_ETOOBIG, "%zu measurement sets, "
+		    "above the cap of %d", sub->n_sets, TR_MAX_SETS);
 	c.sets = calloc(sub->n_sets ? sub->n_sets : 1, sizeof(*c.sets));
 	if (c.sets == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");

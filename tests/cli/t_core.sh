@@ -5,7 +5,8 @@ db=$T/reg.db
 
 tr --db "$db" init
 check "init creates a registry" [ "$rc" -eq 0 -a -f "$db" ]
-grep -q 'schema 2 (2 migrations applied)' "$T/out"
+nmig=$(ls "$TR_TOP"/schema/*.sql | wc -l)
+grep -q "schema $nmig ($nmig migrations applied)" "$T/out"
 check "init reports the migration" [ $? -eq 0 ]
 tr --db "$db" init
 check "init again is a no-op" grep -q 'up to date' "$T/out"

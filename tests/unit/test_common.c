@@ -4,6 +4,7 @@
 
 #include "common/buf.h"
 #include "common/hash.h"
+#include "common/klems.h"
 #include "common/num.h"
 #include "tests/unit/test.h"
 
@@ -94,4 +95,44 @@ hash_known_vectors(void)
 	tr_sha256_hex("abc", 3, hex);
 	CHECK_STR(hex, "ba7816bf8f01cfea414140de5dae2223"
 	    "b00361a396177a9cb410ff61f20015ad");
+}
+
+void
+klems_bases_sum_to_pi(void)
+{
+	const struct tr_klems_basis *b[3];
+	struct tr_klems_patch pt;
+	int i, p;
+
+	b[0] = tr_klems_full();
+	b[1] = tr_klems_half();
+	b[2] = tr_klems_quarter();
+	for (i = 0; i < 3; i++) {
+		double sum = 0;
+		int n = 0;
+
+		for (p = 0; tr_klems_patch(b[i], p, &pt) == 0; p++) {
+			sum += pt.lambda_sr;
+			n++;
+		}
+		CHECK_INT(n, b[i]->npatches);
+		CHECK_NEAR(sum, M_PI, 1e-12);
+	}
+	/* Values from the basis tables: Full band 0, 4 and 8. */
+	CHECK_NEAR(tr_klems_lambda(b[0], 0), 0.023864, 5e-7);
+	CHECK_NEAR(tr_klems_lambda(b[0], 45), 0.022385, 5e-7);
+	CHECK_NEAR(tr_klems_lambda(b[0], 144), 0.017537, 5e-7);
+	CHECK_NEAR(tr_klems_lambda(b[1], 76), 0.039538, 5e-7);
+	CHECK_NEAR(tr_klems_lambda(b[2], 40), 0.080938, 5e-7);
+	/* Direction to index, as Radiance's fo_getndx. */
+	CHECK_INT(tr_klems_index(b[0], 0, 123), 0);
+	CHECK_INT(tr_klems_index(b[0], 10, 0), 1);
+	CHECK_INT(tr_klems_index(b[0], 10, 350), 1);	/* straddles 0 */
+	CHECK_INT(tr_klems_index(b[0], 10, 23), 2);
+	CHECK_INT(tr_klems_index(b[0], 89.9, 0), 133);
+	CHECK_INT(tr_klems_index(b[0], 80, 345), 133);
+	CHECK_INT(tr_klems_index(b[0], 91, 0), -1);
+	CHECK(tr_klems_find("lbnl/klems full") == b[0]);
+	CHECK(tr_klems_find("LBNL/Klems Half") == b[1]);
+	CHECK(tr_klems_find("nope") == NULL);
 }

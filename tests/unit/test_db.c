@@ -16,7 +16,7 @@ fresh_db(void)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_db *db = NULL;
-	int applied = -1;
+	int applied = -1, have = 0, want = 0;
 
 	snprintf(dbpath, sizeof(dbpath), "/tmp/tr-test-db-%ld.db",
 	    (long)getpid());
@@ -25,7 +25,10 @@ fresh_db(void)
 	if (db == NULL)
 		return NULL;
 	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
-	CHECK_INT(applied, 2);
+	CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
+	CHECK(want >= 3);
+	CHECK_INT(applied, want);
+	CHECK_INT(have, want);
 	return db;
 }
 

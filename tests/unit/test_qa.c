@@ -11,11 +11,6 @@
 #include "qa/qa.h"
 #include "tests/unit/test.h"
 
-/* Prototypes, also when tests/unit/list.h does not list these yet. */
-#define T(name) void name(void);
-#include "tests/unit/list_qa.h"
-#undef T
-
 #define PI	3.14159265358979323846
 #define D2R	(PI / 180.0)
 
@@ -1089,7 +1084,7 @@ qa_example_product(void)
 	}
 	r = tr_qa_run_result(&run, "gonio-sphere-agreement");
 	CHECK_NEAR(METRIC(r, "first_no_overlap_deg"), 60, 0);
-	CHECK_INT(METRIC(r, "n_no_overlap"), 4);	/* 60, 75 on two planes */
+	CHECK_INT(METRIC(r, "n_no_overlap"), 4);	/* 60, 75; 2 planes */
 	r = tr_qa_run_result(&run, "noise-floor");
 	CHECK_INT(METRIC(r, "n_ripple"), 4);
 	CHECK_INT(METRIC(r, "n_ripple_low_signal"), 4);

@@ -1,0 +1,203 @@
+/* cmd_export.c - transreg export: write a version's exports into a
+ * directory (atomically, recording each file's hash), or recognise an
+ * exported file with --verify. */
+#include <errno.h>
+#include <getopt.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli/cli.h"
+#include "common/hash.h"
+#include "common/version.h"
+#include "export/export.h"
+
+#define MAX_FORMATS	16
+
+/* mkdir -p for one level below an existing parent, or an existing dir. */
+static int
+ensure_dir(const char *dir, struct tr_err *err)
+{
+	struct stat st;
+
+	if (stat(dir, &st) == 0) {
+		if (!S_ISDIR(st.st_mode))
+			return tr_err_at(err, TR_EIO, dir, 0, 0,
+			    "exists and is not a directory");
+		return 0;
+	}
+	if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+		return tr_err_sys(err, TR_EIO, dir, "cannot create directory");
+	return 0;
+}
+
+static int
+write_out(struct cli_ctx *ctx, const char *dir,
+    const struct tr_export_format *fmt, const struct tr_export_out *out,
+    const char *slug, int version, struct tr_err *err)
+{
+	struct tr_db_export_rec recs[TR_EXPORT_MAX_FILES];
+	char hex[TR_EXPORT_MAX_FILES][TR_SHA256_HEX], path[4096];
+	size_t i;
+	int rc, n;
+
+	for (i = 0; i < out->n; i++) {
+		const struct tr_export_file *f = &out->file[i];
+
+		n = snprintf(path, sizeof(path), "%s/%s", dir, f->name);
+		if (n < 0 || (size_t)n >= sizeof(path))
+			return tr_err_at(err, TR_EIO, dir, 0, 0, "path too long");
+		if ((rc = tr_file_write_atomic(path, f->data.data, f->data.len,
+		    err)) < 0)
+			return rc;
+		tr_sha256_hex(f->data.data ? (const void *)f->data.data : "",
+		    f->data.len, hex[i]);
+		recs[i].format = fmt->name;
+		recs[i].format_version = fmt->version;
+		recs[i].file_name = f->name;
+		recs[i].sha256 = hex[i];
+		recs[i].size = f->data.len;
+		recs[i].tool_version = TR_VERSION;
+		printf("%s\t%s\t%s\n", fmt->name, path, hex[i]);
+	}
+	return tr_db_export_record(ctx->db, slug, version, recs, out->n,
+	    ctx->actor, err);
+}
+
+static int
+do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
+    size_t nfmt, const char *dir, int flags)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_version *v = NULL;
+	struct tr_qa_run run;
+	struct tr_export_ctx ec;
+	const struct tr_export_format *fmt[MAX_FORMATS];
+	char slug[128];
+	size_t i;
+	int version, rc = CLI_EXIT_OK;
+
+	if (cli_parse_ref(ref, slug, sizeof(slug), &version) < 0)
+		return cli_usage_error("export", "'%s' is not PRODUCT[@VERSION]",
+		    ref);
+	for (i = 0; i < nfmt; i++)
+		if ((fmt[i] = tr_export_format_find(formats[i])) == NULL)
+			return cli_usage_error("export", "unknown format '%s'; "
+			    "see 'transreg export --list'", formats[i]);
+	memset(&run, 0, sizeof(run));
+	if (tr_db_load_version(ctx->db, slug, version, TR_DB_LOAD_RAW, &v,
+	    &err) < 0 || ensure_dir(dir, &err) < 0 ||
+	    cli_qa_run(ctx, &v->sub, NULL, "default", NULL, 0, &run, &err) < 0) {
+		rc = cli_fail(&err);
+		goto done;
+	}
+	memset(&ec, 0, sizeof(ec));
+	ec.sub = &v->sub;
+	ec.slug = slug;
+	ec.version = v->version;
+	ec.status = v->status;
+	ec.created_at = v->created_at;
+	ec.qa = &run;
+	ec.flags = flags;
+	for (i = 0; i < nfmt && rc == CLI_EXIT_OK; i++) {
+		struct tr_export_out out;
+
+		if (tr_export_run(fmt[i], &ec, &out, &err) < 0 ||
+		    write_out(ctx, dir, fmt[i], &out, slug, v->version,
+		    &err) < 0)
+			rc = cli_fail(&err);
+		tr_export_out_release(&out);
+	}
+done:
+	tr_qa_run_release(&run);
+	tr_version_free(v);
+	return rc;
+}
+
+static int
+do_verify(struct cli_ctx *ctx, const char *path)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_buf b = TR_BUF_INIT;
+	struct tr_export_match m;
+	char hex[TR_SHA256_HEX];
+	int rc;
+
+	if (tr_file_read(path, TR_EXPORT_MAX_BYTES, &b, &err) < 0)
+		return cli_fail(&err);
+	tr_sha256_hex(b.data, b.len, hex);
+	tr_buf_release(&b);
+	rc = tr_db_export_lookup(ctx->db, hex, &m, &err);
+	if (rc == TR_ENOTFOUND) {
+		fprintf(stderr, "transreg: %s: not a recorded export: modified, "
+		    "or not from this registry (sha256 %.16s...)\n", path, hex);
+		return CLI_EXIT_FAIL;
+	}
+	if (rc < 0)
+		return cli_fail(&err);
+	if (m.version < m.latest_version)
+		printf("%s: unmodified export '%s' of %s@%d (%s), superseded by "
+		    "%s@%d\n", path, m.format, m.slug, m.version, m.status,
+		    m.slug, m.latest_version);
+	else if (strcmp(m.status, "withdrawn") == 0 ||
+	    strcmp(m.status, "rejected") == 0)
+		printf("%s: unmodified export '%s' of %s@%d, which is %s\n",
+		    path, m.format, m.slug, m.version, m.status);
+	else
+		printf("%s: unmodified export '%s' of %s@%d (%s), current\n",
+		    path, m.format, m.slug, m.version, m.status);
+	rc = m.version < m.latest_version ? CLI_EXIT_FAIL : CLI_EXIT_OK;
+	tr_export_match_release(&m);
+	return rc;
+}
+
+static void
+list_formats(void)
+{
+	const struct tr_export_format *f;
+
+	for (f = tr_export_formats; f->name != NULL; f++)
+		printf("%-14s %d  %s\n", f->name, f->version, f->summary);
+}
+
+int
+cmd_export(int argc, char **argv, struct cli_ctx *ctx)
+{
+	static const struct option opts[] = {
+		{ "format", required_argument, NULL, 'f' },
+		{ "out", required_argument, NULL, 'o' },
+		{ "classic", no_argument, NULL, 'c' },
+		{ "verify", required_argument, NULL, 'v' },
+		{ "list", no_argument, NULL, 'l' },
+		{ NULL, 0, NULL, 0 }
+	};
+	const char *formats[MAX_FORMATS], *dir = NULL, *verify = NULL;
+	size_t nfmt = 0;
+	int c, flags = 0;
+
+	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+		switch (c) {
+		case 'f':
+			if (nfmt == MAX_FORMATS)
+				return cli_usage_error("export", "too many "
+				    "--format options");
+			formats[nfmt++] = optarg;
+			break;
+		case 'o': dir = optarg; break;
+		case 'c': flags |= TR_EXPORT_CLASSIC; break;
+		case 'v': verify = optarg; break;
+		case 'l': list_formats(); return CLI_EXIT_OK;
+		default: return cli_usage_error("export", "bad option");
+		}
+	}
+	if (verify != NULL) {
+		if (optind != argc || nfmt > 0 || dir != NULL)
+			return cli_usage_error("export", "--verify FILE takes "
+			    "nothing else");
+		return do_verify(ctx, verify);
+	}
+	if (optind + 1 != argc || nfmt == 0 || dir == NULL)
+		return cli_usage_error("export", "give PRODUCT[@VERSION], at "
+		    "least one --format and --out DIR");
+	return do_export(ctx, argv[optind], formats, nfmt, dir, flags);
+}
