@@ -19,10 +19,10 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wmissing-prototypes -Wformat=2 -Wvla -Wwrite-strings \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
-PKGS = sqlite3 jansson libsodium
+PKGS = sqlite3 jansson libsodium libarchive
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
-    echo -lsqlite3 -ljansson -lsodium) -lm
+    echo -lsqlite3 -ljansson -lsodium -larchive) -lm
 
 # SAN stays out of CFLAGS, so that `make CFLAGS=...` cannot drop it.
 ifdef SANITIZE

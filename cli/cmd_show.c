@@ -8,6 +8,7 @@
 #include <jansson.h>
 
 #include "cli/cli.h"
+#include "export/record.h"
 
 struct range {
 	double	lo, hi;
@@ -29,85 +30,6 @@ range_of(const double *v, size_t n)
 }
 
 static json_t *
-jrange(struct range r)
-{
-	return json_pack("[f, f]", r.lo, r.hi);
-}
-
-/* A number, or null when the model says unknown (< 0). */
-static json_t *
-jnum(double v)
-{
-	return v < 0 ? json_null() : json_real(v);
-}
-
-static json_t *
-jstr(const char *s)
-{
-	return s ? json_string(s) : json_null();
-}
-
-static json_t *
-provenance_json(const struct tr_provenance *p)
-{
-	return json_pack("{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
-	    "s:o, s:o, s:o}", "lab", jstr(p->lab), "instrument",
-	    jstr(p->instrument), "method", jstr(p->method), "operator",
-	    jstr(p->operator_name), "measured_on", jstr(p->measured_on),
-	    "sample_id", jstr(p->sample_id), "sample_size",
-	    jstr(p->sample_size), "illuminated_diameter_mm",
-	    jnum(p->illuminated_diameter_mm), "detector_solid_angle_sr",
-	    jnum(p->detector_solid_angle_sr), "relative_uncertainty",
-	    jnum(p->relative_uncertainty), "detection_limit",
-	    jnum(p->detection_limit), "orientation", jstr(p->orientation),
-	    "notes", jstr(p->notes));
-}
-
-static json_t *
-set_json(const struct tr_gonio_set *set)
-{
-	json_t *incs = json_array();
-	size_t i, total = 0;
-
-	for (i = 0; i < set->n_inc; i++) {
-		const struct tr_incidence *inc = &set->inc[i];
-
-		total += inc->n;
-		json_array_append_new(incs, json_pack("{s:f, s:f, s:I, s:o, "
-		    "s:o, s:o, s:o}", "theta_in_deg", inc->theta_in_deg,
-		    "phi_in_deg", inc->phi_in_deg, "samples",
-		    (json_int_t)inc->n, "theta_out_deg",
-		    jrange(range_of(inc->theta_deg, inc->n)), "phi_out_deg",
-		    jrange(range_of(inc->phi_deg, inc->n)), "bsdf_sr",
-		    jrange(range_of(inc->value, inc->n)), "source",
-		    jstr(inc->source)));
-	}
-	return json_pack("{s:s, s:s, s:s, s:s, s:I, s:I, s:o, s:o}", "kind",
-	    tr_kind_name(set->kind), "side", tr_side_name(set->side), "layout",
-	    tr_layout_name(set->layout), "format", set->format,
-	    "incidence_count", (json_int_t)set->n_inc, "sample_count",
-	    (json_int_t)total, "incidences", incs, "provenance",
-	    provenance_json(&set->prov));
-}
-
-static json_t *
-curve_json(const struct tr_sphere_curve *c)
-{
-	json_t *pts = json_array();
-	size_t i;
-
-	for (i = 0; i < c->n; i++)
-		json_array_append_new(pts, json_pack("{s:f, s:f, s:f}",
-		    "theta_deg", c->theta_deg[i], "value", c->value[i],
-		    "uncertainty", c->uncertainty[i]));
-	return json_pack("{s:s, s:s, s:s, s:I, s:o, s:o, s:o, s:o}", "quantity",
-	    tr_quantity_name(c->quantity), "side", tr_side_name(c->side),
-	    "format", c->format, "point_count", (json_int_t)c->n, "theta_deg",
-	    jrange(range_of(c->theta_deg, c->n)), "points", pts, "source",
-	    jstr(c->source), "provenance", provenance_json(&c->prov));
-}
-
-static json_t *
 version_json(const struct tr_version *v)
 {
 	const struct tr_submission *s = &v->sub;
@@ -117,40 +39,35 @@ version_json(const struct tr_version *v)
 	root = json_pack("{s:s, s:i, s:s, s:s, s:o, s:o, s:s, s:{s:s, s:s, "
 	    "s:o}, s:s, s:s, s:o, s:o}", "product", s->product_slug,
 	    "version", v->version, "status", v->status, "created_at",
-	    v->created_at, "submitter", jstr(s->submitter), "note",
-	    jstr(s->note), "content_sha256", s->content_sha256,
+	    v->created_at, "submitter", tr_record_str(s->submitter), "note",
+	    tr_record_str(s->note), "content_sha256", s->content_sha256,
 	    "manufacturer", "slug", s->manufacturer_slug, "name",
-	    s->manufacturer_name, "contact", jstr(s->manufacturer_contact),
+	    s->manufacturer_name, "contact", tr_record_str(s->manufacturer_contact),
 	    "name", s->product_name, "type", s->product_type, "thickness_mm",
-	    jnum(s->thickness_mm), "description", jstr(s->description));
+	    tr_record_num(s->thickness_mm), "description", tr_record_str(s->description));
 	if (s->diffuse_reflectance >= 0 || s->specular_reflectance >= 0)
 		json_object_set_new(root, "surface", json_pack("{s:o, s:o}",
-		    "diffuse_reflectance", jnum(s->diffuse_reflectance),
-		    "specular_reflectance", jnum(s->specular_reflectance)));
+		    "diffuse_reflectance", tr_record_num(s->diffuse_reflectance),
+		    "specular_reflectance", tr_record_num(s->specular_reflectance)));
 	else
 		json_object_set_new(root, "surface", json_null());
 	arr = json_array();
 	for (i = 0; i < s->n_sets; i++)
-		json_array_append_new(arr, set_json(&s->sets[i]));
+		json_array_append_new(arr, tr_record_set(&s->sets[i]));
 	json_object_set_new(root, "measurements", arr);
 	arr = json_array();
 	for (i = 0; i < s->n_curves; i++)
-		json_array_append_new(arr, curve_json(&s->curves[i]));
+		json_array_append_new(arr, tr_record_curve(&s->curves[i]));
 	json_object_set_new(root, "sphere_curves", arr);
-	arr = json_array();
-	for (i = 0; i < s->n_raw; i++)
-		json_array_append_new(arr, json_pack("{s:s, s:I, s:s}", "path",
-		    s->raw[i].path, "size", (json_int_t)s->raw[i].size,
-		    "sha256", s->raw[i].sha256));
-	json_object_set_new(root, "raw_files", arr);
+	json_object_set_new(root, "raw_files", tr_record_raw_files(s));
 	arr = json_array();
 	for (i = 0; i < v->n_versions; i++)
 		json_array_append_new(arr, json_pack("{s:i, s:s, s:s, s:o, "
 		    "s:o, s:s}", "version", v->versions[i].version, "status",
 		    v->versions[i].status, "created_at",
 		    v->versions[i].created_at, "submitter",
-		    jstr(v->versions[i].submitter), "note",
-		    jstr(v->versions[i].note), "content_sha256",
+		    tr_record_str(v->versions[i].submitter), "note",
+		    tr_record_str(v->versions[i].note), "content_sha256",
 		    v->versions[i].content_sha256));
 	json_object_set_new(root, "versions", arr);
 	return root;

@@ -5,7 +5,7 @@
 # from every make target.
 set -eu
 
-pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev"
+pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev"
 for g in "$@"; do
 	case $g in
 	build) ;;

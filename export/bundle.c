@@ -1,0 +1,191 @@
+/* bundle.c - the bundle export: one .tar.gz (libarchive) holding every
+ * other export of the version, the QA report, the raw files as submitted
+ * and a SHA256SUMS file over all of them.  Deterministic: entries in a
+ * fixed order, mtime = the version's creation time, owner 0, no gzip
+ * timestamp. */
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include <archive.h>
+#include <archive_entry.h>
+
+#include "common/hash.h"
+#include "export/formats.h"
+
+struct sink {
+	struct tr_buf	*b;
+	struct tr_err	*err;
+	int		 rc;
+};
+
+static la_ssize_t
+sink_write(struct archive *a, void *arg, const void *p, size_t n)
+{
+	struct sink *s = arg;
+
+	(void)a;
+	if (s->rc == 0)
+		s->rc = tr_buf_add(s->b, p, n, s->err);
+	return s->rc == 0 ? (la_ssize_t)n : -1;
+}
+
+/* "YYYY-MM-DDTHH:MM:SSZ" to seconds since the epoch; 0 if malformed. */
+static time_t
+parse_utc(const char *s)
+{
+	struct tm tm;
+	int i;
+
+	if (s == NULL || strlen(s) != 20)
+		return 0;
+	for (i = 0; i < 19; i++)
+		if ((i == 4 || i == 7) ? s[i] != '-' : i == 10 ? s[i] != 'T' :
+		    (i == 13 || i == 16) ? s[i] != ':' : (s[i] < '0' ||
+		    s[i] > '9'))
+			return 0;
+	memset(&tm, 0, sizeof(tm));
+	tm.tm_year = (s[0] - '0') * 1000 + (s[1] - '0') * 100 +
+	    (s[2] - '0') * 10 + (s[3] - '0') - 1900;
+	tm.tm_mon = (s[5] - '0') * 10 + (s[6] - '0') - 1;
+	tm.tm_mday = (s[8] - '0') * 10 + (s[9] - '0');
+	tm.tm_hour = (s[11] - '0') * 10 + (s[12] - '0');
+	tm.tm_min = (s[14] - '0') * 10 + (s[15] - '0');
+	tm.tm_sec = (s[17] - '0') * 10 + (s[18] - '0');
+	return timegm(&tm);
+}
+
+struct bundle {
+	struct archive	*a;
+	const char	*top;		/* directory inside the archive */
+	time_t		 mtime;
+	struct tr_buf	 sums;		/* SHA256SUMS */
+	struct tr_err	*err;
+};
+
+static int
+add_entry(struct bundle *bd, const char *path, const void *data, size_t n)
+{
+	struct archive_entry *e;
+	char full[512], hex[TR_SHA256_HEX];
+	int len, rc = 0;
+
+	len = snprintf(full, sizeof(full), "%s/%s", bd->top, path);
+	if (len < 0 || (size_t)len >= 256)
+		return tr_err_set(bd->err, TR_ETOOBIG, "bundle path '%s' is too "
+		    "long for a tar header", path);
+	if ((e = archive_entry_new()) == NULL)
+		return tr_err_set(bd->err, TR_ENOMEM, "out of memory");
+	archive_entry_set_pathname(e, full);
+	archive_entry_set_filetype(e, AE_IFREG);
+	archive_entry_set_perm(e, 0644);
+	archive_entry_set_size(e, (la_int64_t)n);
+	archive_entry_set_mtime(e, bd->mtime, 0);
+	archive_entry_set_uid(e, 0);
+	archive_entry_set_gid(e, 0);
+	if (archive_write_header(bd->a, e) != ARCHIVE_OK ||
+	    (n > 0 && archive_write_data(bd->a, data, n) != (la_ssize_t)n))
+		rc = tr_err_set(bd->err, TR_EIO, "bundle: %s",
+		    archive_error_string(bd->a));
+	archive_entry_free(e);
+	if (rc == 0 && strcmp(path, "SHA256SUMS") != 0) {
+		tr_sha256_hex(n ? data : "", n, hex);
+		rc = tr_buf_printf(&bd->sums, bd->err, "%s  %s\n", hex, path);
+	}
+	return rc;
+}
+
+static int
+add_exports(struct bundle *bd, const struct tr_export_ctx *ctx)
+{
+	const struct tr_export_format *f;
+	int rc = 0;
+
+	for (f = tr_export_formats; f->name != NULL && rc == 0; f++) {
+		struct tr_export_out out;
+		struct tr_err why = TR_ERR_INIT;
+		size_t i;
+
+		if (strcmp(f->name, "bundle") == 0)
+			continue;
+		rc = tr_export_run(f, ctx, &out, &why);
+		if (rc < 0 && rc != TR_ENOMEM) {
+			rc = 0;		/* not made from these data; the JSON
+					 * record says why */
+			tr_export_out_release(&out);
+			continue;
+		}
+		if (rc < 0)
+			rc = tr_err_set(bd->err, rc, "%s", why.msg);
+		for (i = 0; rc == 0 && i < out.n; i++)
+			rc = add_entry(bd, out.file[i].name,
+			    out.file[i].data.data, out.file[i].data.len);
+		tr_export_out_release(&out);
+	}
+	return rc;
+}
+
+static int
+add_raw(struct bundle *bd, const struct tr_submission *s)
+{
+	char path[4200];
+	size_t i;
+	int rc = 0;
+
+	for (i = 0; i < s->n_raw && rc == 0; i++) {
+		if (s->raw[i].data == NULL && s->raw[i].size > 0)
+			return tr_err_set(bd->err, TR_EUSAGE, "bundle needs the "
+			    "raw files loaded");
+		snprintf(path, sizeof(path), "raw/%s", s->raw[i].path);
+		rc = add_entry(bd, path, s->raw[i].data, s->raw[i].size);
+	}
+	return rc;
+}
+
+int
+tr_export__bundle(const struct tr_export_ctx *ctx, struct tr_export_out *out,
+    struct tr_err *err)
+{
+	struct bundle bd;
+	struct sink sk;
+	struct tr_buf *b;
+	char top[180], name[200];
+	int rc;
+
+	tr_export_basename(ctx, top, sizeof(top));
+	snprintf(name, sizeof(name), "%s.tar.gz", top);
+	if ((rc = tr_export_out_add(out, name, "application/gzip", &b,
+	    err)) < 0)
+		return rc;
+	memset(&bd, 0, sizeof(bd));
+	bd.top = top;
+	bd.mtime = parse_utc(ctx->created_at);
+	bd.err = err;
+	tr_buf_init(&bd.sums, 1 << 20);
+	sk.b = b;
+	sk.err = err;
+	sk.rc = 0;
+	if ((bd.a = archive_write_new()) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	if (archive_write_set_format_ustar(bd.a) != ARCHIVE_OK ||
+	    archive_write_add_filter_gzip(bd.a) != ARCHIVE_OK ||
+	    archive_write_set_options(bd.a, "gzip:!timestamp") != ARCHIVE_OK ||
+	    archive_write_set_bytes_in_last_block(bd.a, 1) != ARCHIVE_OK ||
+	    archive_write_open(bd.a, &sk, NULL, sink_write, NULL) !=
+	    ARCHIVE_OK) {
+		rc = tr_err_set(err, TR_ERROR, "bundle: %s",
+		    archive_error_string(bd.a));
+		goto done;
+	}
+	if ((rc = add_exports(&bd, ctx)) < 0 || (rc = add_raw(&bd,
+	    ctx->sub)) < 0 || (rc = add_entry(&bd, "SHA256SUMS",
+	    bd.sums.data, bd.sums.len)) < 0)
+		goto done;
+	if (archive_write_close(bd.a) != ARCHIVE_OK)
+		rc = sk.rc < 0 ? sk.rc : tr_err_set(err, TR_EIO, "bundle: %s",
+		    archive_error_string(bd.a));
+done:
+	archive_write_free(bd.a);
+	tr_buf_release(&bd.sums);
+	return rc;
+}

@@ -1,0 +1,147 @@
+/* json.c - the JSON record export: an IGSDB-like description of one
+ * version with its derived quantities, QA summary, provenance and the
+ * SHA-256 of every other export of the same version. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "common/hash.h"
+#include "common/version.h"
+#include "export/formats.h"
+#include "export/record.h"
+#include "qa/json.h"
+
+#define RECORD_FORMAT	"transreg-record/1"
+
+static json_t *
+qa_summary(const struct tr_qa_run *run)
+{
+	json_t *checks = json_array();
+	char ruleset[64];
+	size_t i;
+
+	for (i = 0; i < run->n_results; i++)
+		json_array_append_new(checks, json_pack("{s:s, s:i, s:s, s:s}",
+		    "check", run->results[i].name, "rule_version",
+		    run->results[i].version, "verdict",
+		    tr_qa_verdict_name(run->results[i].verdict), "reason",
+		    run->results[i].reason));
+	snprintf(ruleset, sizeof(ruleset), "%s/%d", TR_QA_RULESET_NAME,
+	    run->ruleset_version);
+	return json_pack("{s:s, s:s, s:s, s:o}", "ruleset", ruleset, "profile",
+	    "default", "verdict", tr_qa_verdict_name(tr_qa_run_verdict(run)),
+	    "checks", checks);
+}
+
+/* Run every other writer and list its files' hashes; a format that
+ * cannot be made from these data is listed with the reason. */
+static int
+other_exports(const struct tr_export_ctx *ctx, json_t *files,
+    json_t *unavailable, struct tr_err *err)
+{
+	const struct tr_export_format *f;
+
+	for (f = tr_export_formats; f->name != NULL; f++) {
+		struct tr_export_out out;
+		struct tr_err why = TR_ERR_INIT;
+		size_t i;
+		int rc;
+
+		if (strcmp(f->name, "json") == 0 || strcmp(f->name, "bundle")
+		    == 0)
+			continue;
+		rc = tr_export_run(f, ctx, &out, &why);
+		if (rc == TR_ENOMEM) {
+			tr_export_out_release(&out);
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		}
+		if (rc < 0) {
+			json_array_append_new(unavailable, json_pack("{s:s, s:s}",
+			    "format", f->name, "reason", why.msg));
+			tr_export_out_release(&out);
+			continue;
+		}
+		for (i = 0; i < out.n; i++) {
+			char hex[TR_SHA256_HEX];
+
+			tr_sha256_hex(out.file[i].data.data ?
+			    (const void *)out.file[i].data.data : "",
+			    out.file[i].data.len, hex);
+			json_array_append_new(files, json_pack("{s:s, s:i, s:s, "
+			    "s:s, s:I}", "format", f->name, "format_version",
+			    f->version, "file", out.file[i].name, "sha256", hex,
+			    "size", (json_int_t)out.file[i].data.len));
+		}
+		tr_export_out_release(&out);
+	}
+	return 0;
+}
+
+int
+tr_export__json(const struct tr_export_ctx *ctx, struct tr_export_out *out,
+    struct tr_err *err)
+{
+	const struct tr_export_format *self = tr_export_format_find("json");
+	const struct tr_submission *s = ctx->sub;
+	json_t *root, *sets = json_array(), *curves = json_array();
+	json_t *files = json_array(), *unavailable = json_array();
+	struct tr_buf *b;
+	char base[180], name[200], *text = NULL;
+	size_t i;
+	int rc;
+
+	for (i = 0; i < s->n_sets; i++)
+		json_array_append_new(sets, tr_record_set(&s->sets[i]));
+	for (i = 0; i < s->n_curves; i++)
+		json_array_append_new(curves, tr_record_curve(&s->curves[i]));
+	if ((rc = other_exports(ctx, files, unavailable, err)) < 0) {
+		json_decref(sets);
+		json_decref(curves);
+		json_decref(files);
+		json_decref(unavailable);
+		return rc;
+	}
+	root = json_pack("{s:s, s:{s:s, s:i, s:s}, s:{s:s, s:o, s:s, s:o, "
+	    "s:o}, s:{s:s, s:s, s:o}, s:i, s:s, s:s, s:s, s:o, s:o, s:o, s:o, "
+	    "s:o, s:o, s:o, s:o, s:o}",
+	    "format", RECORD_FORMAT,
+	    "export", "format", self ? self->name : "json", "format_version",
+	    self ? self->version : 1, "transreg", TR_VERSION,
+	    "product", "slug", ctx->slug, "name",
+	    tr_record_str(s->product_name), "type", s->product_type ?
+	    s->product_type : "", "thickness_mm",
+	    tr_record_num(s->thickness_mm), "description",
+	    tr_record_str(s->description),
+	    "manufacturer", "slug", s->manufacturer_slug ?
+	    s->manufacturer_slug : "", "name", s->manufacturer_name ?
+	    s->manufacturer_name : "", "contact",
+	    tr_record_str(s->manufacturer_contact),
+	    "version", ctx->version, "status", ctx->status,
+	    "created_at", ctx->created_at ? ctx->created_at : "",
+	    "content_sha256", s->content_sha256,
+	    "note", tr_record_str(s->note),
+	    "surface", json_pack("{s:o, s:o}", "diffuse_reflectance",
+	    tr_record_num(s->diffuse_reflectance), "specular_reflectance",
+	    tr_record_num(s->specular_reflectance)),
+	    "derived", tr_qa_derived_json(&ctx->qa->derived),
+	    "qa", qa_summary(ctx->qa),
+	    "measurements", sets, "sphere_curves", curves,
+	    "raw_files", tr_record_raw_files(s),
+	    "exports", files, "exports_unavailable", unavailable);
+	if (root == NULL)
+		return tr_err_set(err, TR_ENOMEM, "cannot build the JSON record");
+	text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(10) |
+	    JSON_PRESERVE_ORDER);
+	json_decref(root);
+	if (text == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	tr_export_basename(ctx, base, sizeof(base));
+	snprintf(name, sizeof(name), "%s.json", base);
+	if ((rc = tr_export_out_add(out, name, "application/json", &b,
+	    err)) == 0 && (rc = tr_buf_puts(b, text, err)) == 0)
+		rc = tr_buf_puts(b, "\n", err);
+	free(text);
+	return rc;
+}

@@ -1,0 +1,119 @@
+/* record.c - JSON views of the data model. */
+#include <math.h>
+
+#include "export/record.h"
+
+struct range {
+	double	lo, hi;
+};
+
+static struct range
+range_of(const double *v, size_t n)
+{
+	struct range r = { 0, 0 };
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		if (i == 0 || v[i] < r.lo)
+			r.lo = v[i];
+		if (i == 0 || v[i] > r.hi)
+			r.hi = v[i];
+	}
+	return r;
+}
+
+static json_t *
+jrange(const double *v, size_t n)
+{
+	struct range r = range_of(v, n);
+
+	return json_pack("[f, f]", r.lo, r.hi);
+}
+
+json_t *
+tr_record_num(double v)
+{
+	return isfinite(v) && v >= 0 ? json_real(v) : json_null();
+}
+
+json_t *
+tr_record_str(const char *s)
+{
+	return s ? json_string(s) : json_null();
+}
+
+json_t *
+tr_record_provenance(const struct tr_provenance *p)
+{
+	return json_pack("{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o, "
+	    "s:o, s:o, s:o}", "lab", tr_record_str(p->lab), "instrument",
+	    tr_record_str(p->instrument), "method", tr_record_str(p->method),
+	    "operator", tr_record_str(p->operator_name), "measured_on",
+	    tr_record_str(p->measured_on), "sample_id",
+	    tr_record_str(p->sample_id), "sample_size",
+	    tr_record_str(p->sample_size), "illuminated_diameter_mm",
+	    tr_record_num(p->illuminated_diameter_mm),
+	    "detector_solid_angle_sr",
+	    tr_record_num(p->detector_solid_angle_sr), "relative_uncertainty",
+	    tr_record_num(p->relative_uncertainty), "detection_limit",
+	    tr_record_num(p->detection_limit), "orientation",
+	    tr_record_str(p->orientation), "notes", tr_record_str(p->notes));
+}
+
+json_t *
+tr_record_set(const struct tr_gonio_set *set)
+{
+	json_t *incs = json_array();
+	size_t i, total = 0;
+
+	for (i = 0; i < set->n_inc; i++) {
+		const struct tr_incidence *inc = &set->inc[i];
+
+		total += inc->n;
+		json_array_append_new(incs, json_pack("{s:f, s:f, s:I, s:o, "
+		    "s:o, s:o, s:o}", "theta_in_deg", inc->theta_in_deg,
+		    "phi_in_deg", inc->phi_in_deg, "samples",
+		    (json_int_t)inc->n, "theta_out_deg",
+		    jrange(inc->theta_deg, inc->n), "phi_out_deg",
+		    jrange(inc->phi_deg, inc->n), "bsdf_sr",
+		    jrange(inc->value, inc->n), "source",
+		    tr_record_str(inc->source)));
+	}
+	return json_pack("{s:s, s:s, s:s, s:s, s:I, s:I, s:o, s:o}", "kind",
+	    tr_kind_name(set->kind), "side", tr_side_name(set->side), "layout",
+	    tr_layout_name(set->layout), "format", set->format ? set->format :
+	    "", "incidence_count", (json_int_t)set->n_inc, "sample_count",
+	    (json_int_t)total, "incidences", incs, "provenance",
+	    tr_record_provenance(&set->prov));
+}
+
+json_t *
+tr_record_curve(const struct tr_sphere_curve *c)
+{
+	json_t *pts = json_array();
+	size_t i;
+
+	for (i = 0; i < c->n; i++)
+		json_array_append_new(pts, json_pack("{s:f, s:f, s:f}",
+		    "theta_deg", c->theta_deg[i], "value", c->value[i],
+		    "uncertainty", c->uncertainty[i]));
+	return json_pack("{s:s, s:s, s:s, s:I, s:o, s:o, s:o, s:o}", "quantity",
+	    tr_quantity_name(c->quantity), "side", tr_side_name(c->side),
+	    "format", c->format ? c->format : "", "point_count",
+	    (json_int_t)c->n, "theta_deg", jrange(c->theta_deg, c->n),
+	    "points", pts, "source", tr_record_str(c->source), "provenance",
+	    tr_record_provenance(&c->prov));
+}
+
+json_t *
+tr_record_raw_files(const struct tr_submission *s)
+{
+	json_t *arr = json_array();
+	size_t i;
+
+	for (i = 0; i < s->n_raw; i++)
+		json_array_append_new(arr, json_pack("{s:s, s:I, s:s}", "path",
+		    s->raw[i].path, "size", (json_int_t)s->raw[i].size,
+		    "sha256", s->raw[i].sha256));
+	return arr;
+}

@@ -1,0 +1,25 @@
+/* record.h - JSON views of the data model (jansson), shared by 'show',
+ * the JSON record export and, later, the HTTP API.  NaN and "unknown"
+ * (< 0) numbers become null. */
+#ifndef TR_EXPORT_RECORD_H
+#define TR_EXPORT_RECORD_H
+
+#include <jansson.h>
+
+#include "common/model.h"
+
+/* New references; NULL only when out of memory. */
+json_t	*tr_record_provenance(const struct tr_provenance *p);
+/* A measurement set's summary: kind, side, layout, format, counts,
+ * per-incidence sample counts and angle ranges, provenance. */
+json_t	*tr_record_set(const struct tr_gonio_set *set);
+/* A sphere curve with every point and its provenance. */
+json_t	*tr_record_curve(const struct tr_sphere_curve *c);
+/* Raw files: path, size, sha256. */
+json_t	*tr_record_raw_files(const struct tr_submission *s);
+/* A number, or null when not finite or < 0 (unknown). */
+json_t	*tr_record_num(double v);
+/* A string, or null. */
+json_t	*tr_record_str(const char *s);
+
+#endif

@@ -1,0 +1,70 @@
+# t_export.sh - the export framework, the JSON record and the bundle:
+# reproducible bytes, recorded hashes, export --verify.
+. tests/cli/lib.sh
+db=$T/reg.db
+tr --db "$db" init
+tr --db "$db" submit "$EX/manifest.json"
+
+tr --db "$db" export --list
+check "export --list names json and bundle" grep -q '^json ' "$T/out"
+tr --db "$db" export lumen-sandwich-70 --format nosuch --out "$T/x"
+check "unknown format is a usage error" [ "$rc" -eq 2 ]
+check "and nothing is created" [ ! -e "$T/x" ]
+touch "$T/afile"
+tr --db "$db" export lumen-sandwich-70 --format json --out "$T/afile"
+check "--out on a regular file fails" [ "$rc" -eq 1 ]
+check "naming it" grep -q "afile: exists and is not a directory" "$T/err"
+
+tr --db "$db" export lumen-sandwich-70 --format json --out "$T/a"
+check "export json" [ "$rc" -eq 0 -a -f "$T/a/lumen-sandwich-70-v1.json" ]
+J=$T/a/lumen-sandwich-70-v1.json
+check "record format" [ "$(jq -r .format "$J")" = transreg-record/1 ]
+check "record names the version" [ "$(jq -r '.product.slug + "@" + (.version|tostring)' "$J")" = lumen-sandwich-70@1 ]
+check "record carries T_dd" [ "$(jq -r '.derived.t_dd.source' "$J")" = sphere ]
+check "record carries the QA rule versions" [ "$(jq '[.qa.checks[].rule_version] | length' "$J")" = 9 ]
+check "record carries provenance" [ "$(jq -r '.measurements[0].provenance.lab' "$J")" = "Synthetic Goniophotometry Lab" ]
+check "record carries the content hash" [ "$(jq -r .content_sha256 "$J")" = "$(sqlite3 "$db" 'SELECT content_sha256 FROM product_version')" ]
+
+# Every other export it lists has exactly the hash of the file written.
+ok_all=1
+for f in $(jq -r '.exports[].format' "$J" | sort -u); do
+	tr --db "$db" export lumen-sandwich-70 --format "$f" --out "$T/o-$f"
+	for name in $(jq -r --arg f "$f" '.exports[] | select(.format==$f) | .file' "$J"); do
+		want=$(jq -r --arg n "$name" '.exports[] | select(.file==$n) | .sha256' "$J")
+		got=$(sha256sum "$T/o-$f/$name" | cut -d' ' -f1)
+		[ "$want" = "$got" ] || ok_all=0
+	done
+done
+check "record hashes equal the exported files" [ "$ok_all" = 1 ]
+
+tr --db "$db" export lumen-sandwich-70 --format json --format bundle --out "$T/b"
+check "two formats in one call" [ "$rc" -eq 0 ]
+check "json is byte-identical when exported again" cmp -s "$J" "$T/b/lumen-sandwich-70-v1.json"
+B=$T/b/lumen-sandwich-70-v1.tar.gz
+tr --db "$db" export lumen-sandwich-70 --format bundle --out "$T/c"
+check "bundle is byte-identical when exported again" cmp -s "$B" "$T/c/lumen-sandwich-70-v1.tar.gz"
+mkdir "$T/unpack"
+tar xzf "$B" -C "$T/unpack"
+check "bundle holds the raw files" cmp -s "$T/unpack/lumen-sandwich-70-v1/raw/sphere.csv" "$EX/sphere.csv"
+check "bundle holds the json record" [ -f "$T/unpack/lumen-sandwich-70-v1/lumen-sandwich-70-v1.json" ]
+check "SHA256SUMS verifies" sh -c "cd '$T/unpack/lumen-sandwich-70-v1' && sha256sum -c --quiet SHA256SUMS"
+nsum=$(wc -l <"$T/unpack/lumen-sandwich-70-v1/SHA256SUMS")
+nfile=$(find "$T/unpack" -type f ! -name SHA256SUMS | wc -l)
+check "SHA256SUMS lists every file ($nsum)" [ "$nsum" = "$nfile" ]
+
+tr --db "$db" export --verify "$J"
+check "verify: unmodified and current" grep -q 'current' "$T/out"
+cp "$J" "$T/changed.json"
+printf ' ' >>"$T/changed.json"
+tr --db "$db" export --verify "$T/changed.json"
+check "verify: a changed byte is not recognised" [ "$rc" -eq 1 ]
+check "and said so" grep -q 'not a recorded export' "$T/err"
+tr --db "$db" submit "$EX/manifest.json"
+tr --db "$db" export --verify "$B"
+check "verify: superseded after version 2" grep -q 'superseded by lumen-sandwich-70@2' "$T/out"
+check "superseded exits 1" [ "$rc" -eq 1 ]
+tr --db "$db" log
+check "exports are in the audit log" grep -q '	export	lumen-sandwich-70@1' "$T/out"
+sqlite3 "$db" "DELETE FROM export_file" 2>"$T/sqlerr"
+check "export records are append-only" grep -q 'append-only' "$T/sqlerr"
+finish
