@@ -69,6 +69,7 @@ int	cmd_log(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_verify(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_check(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_audit(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_report(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_export(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_diff(int argc, char **argv, struct cli_ctx *ctx);
 

@@ -29,6 +29,9 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--json] [--profile NAME|FILE]" },
 	{ "audit",  cmd_audit,  CMD_NEED_DB,   "run the QA checks over the "
 	    "whole registry", "[--json] [--profile NAME|FILE] [--stale]" },
+	{ "report", cmd_report, CMD_NEED_DB,   "write plots and the QA table "
+	    "of a version (the run is not stored)", "PRODUCT[@VERSION] --out "
+	    "DIR [--profile NAME|FILE]" },
 	{ "export", cmd_export, CMD_NEED_DB,   "write a version's exports, or "
 	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
 	    "[--classic] | --verify FILE | --list" },

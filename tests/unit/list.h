@@ -5,3 +5,4 @@
 #include "tests/unit/list_manifest.h"
 #include "tests/unit/list_db.h"
 #include "tests/unit/list_qa.h"
+#include "tests/unit/list_report.h"

@@ -1,0 +1,856 @@
+/* report.c - the QA report of one product version as files (report.h):
+ * gathers the plot data from the submission and the run, hands it to
+ * svg.c, and writes the QA table as Markdown and HTML.  Text goes through
+ * tr_xmlw_text (export/xmlw.c), numbers through tr_xmlw_fixed. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "export/report.h"
+#include "export/svg.h"
+#include "export/xmlw.h"
+
+#define NAME_MAX_LEN	160		/* a file name in dir */
+#define LABEL_MAX	512		/* a title or caption */
+
+/* One polar plot: its file and what it shows. */
+struct plot {
+	char		 name[NAME_MAX_LEN];
+	size_t		 set, inc;
+};
+
+struct report {
+	const char			*dir;
+	const struct tr_submission	*sub;
+	const struct tr_qa_run		*run;
+	const char			*slug;
+	const char			*pname;		/* product name */
+	char				 tname[160];	/* the same, cut for
+							 * a plot title */
+	const char			*profile;
+	char				 ref[160];	/* slug@version */
+	const struct tr_report_info	*info;
+	void				(*wrote)(const char *, void *);
+	void				*arg;
+	struct tr_err			*err;
+	size_t				 n_plots;
+	struct plot			*plots;
+};
+
+/* --- small helpers --------------------------------------------------- */
+
+/* snprintf for titles and captions: a long product name is cut, at a
+ * character boundary, rather than failing the report. */
+static void	say(char *out, size_t len, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void
+say(char *out, size_t len, const char *fmt, ...)
+{
+	va_list ap;
+	size_t n;
+	int rc;
+
+	va_start(ap, fmt);
+	rc = vsnprintf(out, len, fmt, ap);
+	va_end(ap);
+	if (rc < 0) {
+		out[0] = '\0';
+		return;
+	}
+	if ((size_t)rc < len)
+		return;
+	n = strlen(out);		/* truncated: drop a partial character */
+	while (n > 0 && ((unsigned char)out[n - 1] & 0xc0) == 0x80)
+		n--;
+	if (n > 0 && ((unsigned char)out[n - 1] & 0x80))
+		n--;
+	out[n] = '\0';
+}
+
+/* v with prec decimals, or "-" when NaN. */
+static const char *
+num(char out[TR_XMLW_NUM_MAX], double v, int prec)
+{
+	if (!isfinite(v))
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+	else
+		tr_xmlw_fixed(out, v, prec);
+	return out;
+}
+
+/* An angle: an integer when whole, else up to two decimals. */
+static const char *
+angle(char out[TR_XMLW_NUM_MAX], double deg)
+{
+	tr_xmlw_fixed_trim(out, deg, 2);
+	return out;
+}
+
+/* s cut to at most max characters (UTF-8), with an ellipsis when cut. */
+static void
+cut_name(char *out, size_t len, const char *s, size_t max)
+{
+	size_t i = 0, nch = 0;
+
+	while (s[i] != '\0' && nch < max) {
+		i++;
+		while (((unsigned char)s[i] & 0xc0) == 0x80)
+			i++;
+		nch++;
+	}
+	if (s[i] == '\0')
+		say(out, len, "%s", s);
+	else
+		say(out, len, "%.*s\xe2\x80\xa6", (int)i, s);
+}
+
+static int
+make_dirs(const char *dir, struct tr_err *err)
+{
+	char p[TR_REPORT_PATH_MAX];
+	size_t n = strlen(dir), i;
+	struct stat st;
+
+	if (n == 0)
+		return tr_err_set(err, TR_EUSAGE, "empty output directory");
+	if (n >= sizeof(p))
+		return tr_err_at(err, TR_EIO, dir, 0, 0, "path too long");
+	memcpy(p, dir, n + 1);
+	for (i = 1; i <= n; i++) {
+		char c = p[i];
+
+		if ((c != '/' && c != '\0') || p[i - 1] == '/')
+			continue;
+		p[i] = '\0';
+		if (mkdir(p, 0777) != 0 && errno != EEXIST)
+			return tr_err_sys(err, TR_EIO, p,
+			    "cannot create directory");
+		if (stat(p, &st) != 0)
+			return tr_err_sys(err, TR_EIO, p, "cannot stat");
+		if (!S_ISDIR(st.st_mode))
+			return tr_err_at(err, TR_EIO, p, 0, 0,
+			    "not a directory");
+		p[i] = c;
+	}
+	return 0;
+}
+
+/* Write w to dir/name and tell the caller. */
+static int
+emit(struct report *r, struct tr_xmlw *w, const char *name)
+{
+	char path[TR_REPORT_PATH_MAX];
+	size_t n = strlen(r->dir);
+	int len, rc;
+
+	len = snprintf(path, sizeof(path), "%s%s%s", r->dir,
+	    n > 0 && r->dir[n - 1] == '/' ? "" : "/", name);
+	if (len < 0 || (size_t)len >= sizeof(path))
+		return tr_err_at(r->err, TR_EIO, r->dir, 0, 0,
+		    "path too long");
+	if ((rc = tr_xmlw_write(w, path)) < 0)
+		return rc;
+	if (r->wrote != NULL)
+		r->wrote(path, r->arg);
+	return 0;
+}
+
+static const struct tr_sphere_curve *
+sphere_curve(const struct tr_submission *sub, enum tr_side side)
+{
+	size_t i;
+
+	for (i = 0; i < sub->n_curves; i++)
+		if (sub->curves[i].quantity == TR_Q_TRANSMITTANCE &&
+		    sub->curves[i].side == side && sub->curves[i].n > 0)
+			return &sub->curves[i];
+	return NULL;
+}
+
+/* The absolute uncertainty of point k of cv, as the QA rules take it:
+ * the column when every entry is positive, else the provenance's
+ * relative uncertainty, else the profile's default. */
+static double
+sphere_unc(const struct tr_sphere_curve *cv, const struct tr_qa_profile *p,
+    size_t k)
+{
+	size_t i;
+	int column = cv->uncertainty != NULL;
+
+	for (i = 0; column && i < cv->n; i++)
+		if (!(cv->uncertainty[i] > 0))
+			column = 0;
+	if (column)
+		return cv->uncertainty[k];
+	return fabs(cv->value[k]) * (cv->prov.relative_uncertainty > 0 ?
+	    cv->prov.relative_uncertainty : p->sphere_default_rel_unc);
+}
+
+static double
+gonio_rel_unc(const struct tr_gonio_set *gs, const struct tr_qa_profile *p)
+{
+	if (p->rel_unc >= 0)
+		return p->rel_unc;
+	if (gs->prov.relative_uncertainty > 0)
+		return gs->prov.relative_uncertainty;
+	return p->default_rel_unc;
+}
+
+/* --- transmittance.svg ----------------------------------------------- */
+
+/* The gonio points of the derived side: from the gonio-sphere table
+ * when it has rows of that side, else integrated here (no overlap
+ * known).  *out is malloc'ed. */
+static int
+gonio_points(struct report *r, struct tr_svg_tpoint **out, size_t *n,
+    double *rel_unc)
+{
+	const struct tr_qa_run *run = r->run;
+	const struct tr_qa_result *gs = &run->results[TR_QA_GONIO_SPHERE];
+	const struct tr_qa_table *t = &gs->table;
+	struct tr_svg_tpoint *pts;
+	size_t i, k, cap = t->nrows;
+	int rc;
+
+	*out = NULL;
+	*n = 0;
+	*rel_unc = NAN;
+	for (i = 0; i < r->sub->n_sets; i++)
+		if (r->sub->sets[i].kind == TR_KIND_BTDF)
+			cap += r->sub->sets[i].n_inc;
+	if ((pts = calloc(cap ? cap : 1, sizeof(*pts))) == NULL)
+		return tr_err_set(r->err, TR_ENOMEM, "out of memory");
+	*out = pts;
+	for (i = 0; run->n_results > TR_QA_GONIO_SPHERE && i < t->nrows; i++) {
+		double set = tr_qa_table_get(t, i, "set");
+		struct tr_svg_tpoint *p = &pts[*n];
+
+		if (!(set >= 0 && set < (double)r->sub->n_sets) ||
+		    r->sub->sets[(size_t)set].side != run->derived.side)
+			continue;
+		p->theta_deg = tr_qa_table_get(t, i, "theta_in");
+		p->phi_deg = tr_qa_table_get(t, i, "phi_in");
+		p->value = tr_qa_table_get(t, i, "t_gonio");
+		p->lo = tr_qa_table_get(t, i, "gonio_lo");
+		p->hi = tr_qa_table_get(t, i, "gonio_hi");
+		p->overlap = tr_qa_table_get(t, i, "overlap") > 0.5;
+		p->normal = p->theta_deg <= run->profile.theta_match_deg;
+		(*n)++;
+	}
+	if (*n > 0) {
+		*rel_unc = tr_qa_result_metric(gs, "gonio_rel_unc");
+		return 0;
+	}
+	for (i = 0; i < r->sub->n_sets; i++) {
+		const struct tr_gonio_set *s = &r->sub->sets[i];
+		double u = gonio_rel_unc(s, &run->profile);
+
+		if (s->kind != TR_KIND_BTDF || s->side != run->derived.side)
+			continue;
+		if (!isfinite(*rel_unc))
+			*rel_unc = u;
+		for (k = 0; k < s->n_inc; k++) {
+			struct tr_svg_tpoint *p = &pts[*n];
+			struct tr_qa_quad q;
+
+			if ((rc = tr_qa_quad_build(&q, &s->inc[k], s->layout,
+			    run->profile.max_hole_deg, r->err)) < 0)
+				return rc;
+			p->value = tr_qa_quad_integrate(&q, s->inc[k].value);
+			tr_qa_quad_release(&q);
+			p->theta_deg = s->inc[k].theta_in_deg;
+			p->phi_deg = s->inc[k].phi_in_deg;
+			p->lo = p->value * (1 - u);
+			p->hi = p->value * (1 + u);
+			p->overlap = -1;
+			p->normal = p->theta_deg <= run->profile.theta_match_deg;
+			(*n)++;
+		}
+	}
+	return 0;
+}
+
+static int
+write_transmittance(struct report *r)
+{
+	const struct tr_qa_run *run = r->run;
+	const struct tr_qa_result *gs = &run->results[TR_QA_GONIO_SPHERE];
+	const struct tr_sphere_curve *cv;
+	struct tr_svg_tplot tp;
+	struct tr_svg_tpoint *pts = NULL;
+	struct tr_xmlw w;
+	double *unc = NULL;
+	char title[LABEL_MAX], sub[LABEL_MAX], a[TR_XMLW_NUM_MAX];
+	char b[TR_XMLW_NUM_MAX];
+	size_t i, n = 0;
+	int rc;
+
+	tr_xmlw_init(&w, r->err);
+	memset(&tp, 0, sizeof(tp));
+	if ((rc = gonio_points(r, &pts, &n, &tp.gonio_rel_unc)) < 0)
+		goto done;
+	if ((cv = sphere_curve(r->sub, run->derived.side)) != NULL) {
+		if ((unc = malloc(cv->n * sizeof(double))) == NULL) {
+			rc = tr_err_set(r->err, TR_ENOMEM, "out of memory");
+			goto done;
+		}
+		for (i = 0; i < cv->n; i++)
+			unc[i] = sphere_unc(cv, &run->profile, i);
+		tp.n_sphere = cv->n;
+		tp.sphere_theta_deg = cv->theta_deg;
+		tp.sphere_value = cv->value;
+		tp.sphere_unc = unc;
+	}
+	say(title, sizeof(title), "%s: hemispherical transmittance, gonio "
+	    "against sphere", r->tname);
+	if (gs->verdict == TR_QA_NA || run->n_results <= TR_QA_GONIO_SPHERE)
+		say(sub, sizeof(sub), "%s \xc2\xb7 %s side \xc2\xb7 %s: %s",
+		    r->ref, tr_side_name(run->derived.side), gs->name,
+		    tr_qa_verdict_name(gs->verdict));
+	else
+		say(sub, sizeof(sub), "%s \xc2\xb7 %s side \xc2\xb7 %s: %s, "
+		    "%s of %s incidences without overlap", r->ref,
+		    tr_side_name(run->derived.side), gs->name,
+		    tr_qa_verdict_name(gs->verdict),
+		    num(a, tr_qa_result_metric(gs, "n_no_overlap"), 0),
+		    num(b, tr_qa_result_metric(gs, "n_angles"), 0));
+	tp.title = title;
+	tp.subtitle = sub;
+	tp.n_gonio = n;
+	tp.gonio = pts;
+	tp.plane_tol_deg = run->profile.phi_match_deg;
+	if ((rc = tr_svg_transmittance(&w, &tp)) == 0)
+		rc = emit(r, &w, "transmittance.svg");
+done:
+	tr_xmlw_release(&w);
+	free(unc);
+	free(pts);
+	return rc;
+}
+
+/* --- btdf-*.svg ------------------------------------------------------ */
+
+/* The cells of incidence inc: lattice cells from the quadrature's rings,
+ * sectors from their bounds, dots for scattered points. */
+static int
+cells_of(const struct tr_gonio_set *gs, const struct tr_incidence *inc,
+    const struct tr_qa_quad *q, struct tr_svg_cell *c)
+{
+	size_t i;
+
+	for (i = 0; i < inc->n; i++) {
+		c[i].value = inc->value[i];
+		c[i].theta_deg = inc->theta_deg[i];
+		c[i].phi_deg = inc->phi_deg[i];
+		c[i].th_lo = c[i].th_hi = inc->theta_deg[i];
+		c[i].ph_lo = c[i].ph_hi = inc->phi_deg[i];
+		if (gs->layout == TR_LAYOUT_SECTORS) {
+			c[i].th_lo = inc->theta_lo_deg[i];
+			c[i].th_hi = inc->theta_hi_deg[i];
+			c[i].ph_lo = inc->phi_lo_deg[i];
+			c[i].ph_hi = inc->phi_hi_deg[i];
+		} else if (q->method == TR_QA_QUAD_LATTICE) {
+			const struct tr_qa_ring *g = &q->ring[q->ring_of[i]];
+
+			c[i].th_lo = g->lo_deg;
+			c[i].th_hi = g->hi_deg;
+			if (g->n == 1) {
+				c[i].ph_lo = 0;
+				c[i].ph_hi = 360;
+			} else {
+				c[i].ph_lo = inc->phi_deg[i] - g->dphi_deg / 2;
+				c[i].ph_hi = inc->phi_deg[i] + g->dphi_deg / 2;
+			}
+		}
+	}
+	return 0;
+}
+
+static int
+write_polar(struct report *r, const struct plot *pl)
+{
+	const struct tr_gonio_set *gs = &r->sub->sets[pl->set];
+	const struct tr_incidence *inc = &gs->inc[pl->inc];
+	const struct tr_qa_profile *prof = &r->run->profile;
+	struct tr_svg_polar pp;
+	struct tr_svg_cell *cells = NULL;
+	struct tr_qa_quad q;
+	struct tr_xmlw w;
+	char title[LABEL_MAX], sub[LABEL_MAX], note[LABEL_MAX];
+	char th[TR_XMLW_NUM_MAX], ph[TR_XMLW_NUM_MAX], tau[TR_XMLW_NUM_MAX];
+	int rc;
+
+	memset(&q, 0, sizeof(q));
+	tr_xmlw_init(&w, r->err);
+	if ((rc = tr_qa_quad_build(&q, inc, gs->layout, prof->max_hole_deg,
+	    r->err)) < 0)
+		goto done;
+	if ((cells = calloc(inc->n ? inc->n : 1, sizeof(*cells))) == NULL) {
+		rc = tr_err_set(r->err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	cells_of(gs, inc, &q, cells);
+	say(title, sizeof(title), "BTDF at incidence (\xce\xb8, \xcf\x86) = "
+	    "(%s\xc2\xb0, %s\xc2\xb0)", angle(th, inc->theta_in_deg),
+	    angle(ph, inc->phi_in_deg));
+	say(sub, sizeof(sub), "%s \xc2\xb7 %s", r->tname, r->ref);
+	say(note, sizeof(note), "%s face lit, set %zu \xc2\xb7 %zu samples "
+	    "\xc2\xb7 hemispherical transmittance %s (integrated)",
+	    tr_side_name(gs->side), pl->set, inc->n,
+	    num(tau, tr_qa_quad_integrate(&q, inc->value), 4));
+	memset(&pp, 0, sizeof(pp));
+	pp.title = title;
+	pp.subtitle = sub;
+	pp.note = note;
+	pp.quantity = "BTDF";
+	pp.theta_in_deg = inc->theta_in_deg;
+	pp.phi_in_deg = inc->phi_in_deg;
+	pp.transmitted = 1;
+	pp.det_limit = prof->detection_limit >= 0 ? prof->detection_limit :
+	    gs->prov.detection_limit >= 0 ? gs->prov.detection_limit :
+	    prof->default_detection_limit;
+	pp.n = inc->n;
+	pp.cells = cells;
+	if ((rc = tr_svg_polar(&w, &pp)) == 0)
+		rc = emit(r, &w, pl->name);
+done:
+	tr_xmlw_release(&w);
+	tr_qa_quad_release(&q);
+	free(cells);
+	return rc;
+}
+
+/* Name every BTDF incidence's plot: btdf[-back]-THETA-PHI[-sN][-K].svg,
+ * unique within the report. */
+static int
+name_plots(struct report *r)
+{
+	const struct tr_submission *sub = r->sub;
+	size_t i, k, j, n = 0, same_side;
+	char th[TR_XMLW_NUM_MAX], ph[TR_XMLW_NUM_MAX], extra[32];
+
+	for (i = 0; i < sub->n_sets; i++)
+		if (sub->sets[i].kind == TR_KIND_BTDF)
+			n += sub->sets[i].n_inc;
+	if ((r->plots = calloc(n ? n : 1, sizeof(*r->plots))) == NULL)
+		return tr_err_set(r->err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < sub->n_sets; i++) {
+		const struct tr_gonio_set *gs = &sub->sets[i];
+		size_t first = r->n_plots;
+
+		if (gs->kind != TR_KIND_BTDF)
+			continue;
+		for (same_side = 0, k = 0; k < i; k++)
+			if (sub->sets[k].kind == TR_KIND_BTDF &&
+			    sub->sets[k].side == gs->side)
+				same_side++;
+		for (k = 0; k < gs->n_inc; k++) {
+			struct plot *pl = &r->plots[r->n_plots];
+
+			extra[0] = '\0';
+			if (same_side > 0)
+				snprintf(extra, sizeof(extra), "-s%zu", i);
+			say(pl->name, sizeof(pl->name), "btdf-%s%s-%s%s.svg",
+			    gs->side == TR_SIDE_BACK ? "back-" : "",
+			    angle(th, gs->inc[k].theta_in_deg),
+			    angle(ph, gs->inc[k].phi_in_deg), extra);
+			for (j = first; j < r->n_plots; j++)
+				if (strcmp(r->plots[j].name, pl->name) == 0)
+					break;
+			if (j < r->n_plots)	/* same name after rounding */
+				say(pl->name, sizeof(pl->name),
+				    "btdf-%s%s-%s%s-%zu.svg", gs->side ==
+				    TR_SIDE_BACK ? "back-" : "", th, ph, extra,
+				    k);
+			pl->set = i;
+			pl->inc = k;
+			r->n_plots++;
+		}
+	}
+	return 0;
+}
+
+/* --- qa.md and index.html -------------------------------------------- */
+
+static const char *
+quantity_source(const struct tr_qa_quantity *q)
+{
+	return q->source == TR_QA_SRC_NONE ? "-" : tr_qa_source_name(q->source);
+}
+
+/* The derived quantities, as rows: label, value, source. */
+struct qrow {
+	const char			*label;
+	const struct tr_qa_quantity	*q;
+};
+
+static size_t
+derived_rows(const struct tr_qa_derived *d, struct qrow *rows)
+{
+	rows[0].label = "T(0), normal-hemispherical transmittance";
+	rows[0].q = &d->t0;
+	rows[1].label = "T_dd, diffuse-diffuse transmittance";
+	rows[1].q = &d->tdd;
+	rows[2].label = "R_dh, directional-hemispherical reflectance (mean)";
+	rows[2].q = &d->rdh;
+	rows[3].label = "R_diffuse, diffuse reflectance";
+	rows[3].q = &d->rd;
+	rows[4].label = "R_specular, specular reflectance in the cone";
+	rows[4].q = &d->rs;
+	return 5;
+}
+
+/* One row of the gonio-sphere table as text cells. */
+struct gsrow {
+	char	set[TR_XMLW_NUM_MAX], th[TR_XMLW_NUM_MAX], ph[TR_XMLW_NUM_MAX];
+	char	tg[TR_XMLW_NUM_MAX], glo[TR_XMLW_NUM_MAX], ghi[TR_XMLW_NUM_MAX];
+	char	ts[TR_XMLW_NUM_MAX], slo[TR_XMLW_NUM_MAX], shi[TR_XMLW_NUM_MAX];
+	char	ratio[TR_XMLW_NUM_MAX], unc[TR_XMLW_NUM_MAX];
+	int	overlap;
+};
+
+static void
+gs_row(const struct tr_qa_table *t, size_t i, struct gsrow *g)
+{
+	num(g->set, tr_qa_table_get(t, i, "set"), 0);
+	angle(g->th, tr_qa_table_get(t, i, "theta_in"));
+	angle(g->ph, tr_qa_table_get(t, i, "phi_in"));
+	num(g->tg, tr_qa_table_get(t, i, "t_gonio"), 4);
+	num(g->glo, tr_qa_table_get(t, i, "gonio_lo"), 4);
+	num(g->ghi, tr_qa_table_get(t, i, "gonio_hi"), 4);
+	num(g->ts, tr_qa_table_get(t, i, "t_sphere"), 4);
+	num(g->slo, tr_qa_table_get(t, i, "sphere_lo"), 4);
+	num(g->shi, tr_qa_table_get(t, i, "sphere_hi"), 4);
+	num(g->ratio, tr_qa_table_get(t, i, "ratio"), 3);
+	num(g->unc, 100 * tr_qa_table_get(t, i, "uncovered_frac"), 1);
+	g->overlap = tr_qa_table_get(t, i, "overlap") > 0.5;
+}
+
+static void
+plot_caption(const struct report *r, const struct plot *pl, char *out,
+    size_t len)
+{
+	const struct tr_incidence *inc = &r->sub->sets[pl->set].inc[pl->inc];
+	char th[TR_XMLW_NUM_MAX], ph[TR_XMLW_NUM_MAX];
+
+	say(out, len, "\xce\xb8_in %s\xc2\xb0, \xcf\x86_in %s\xc2\xb0",
+	    angle(th, inc->theta_in_deg), angle(ph, inc->phi_in_deg));
+}
+
+static int
+write_md(struct report *r)
+{
+	const struct tr_qa_run *run = r->run;
+	const struct tr_qa_derived *d = &run->derived;
+	const struct tr_qa_result *gs = &run->results[TR_QA_GONIO_SPHERE];
+	const int M = TR_XMLW_MD;
+	struct tr_xmlw w;
+	struct qrow qr[8];
+	struct gsrow g;
+	char v[TR_XMLW_NUM_MAX], cap[LABEL_MAX];
+	size_t i, nq;
+	int rc;
+
+	tr_xmlw_init(&w, r->err);
+	tr_xmlw_printf(&w, "# QA report: ");
+	tr_xmlw_text(&w, r->pname, M);
+	tr_xmlw_printf(&w, "\n\n- product: ");
+	tr_xmlw_text(&w, r->slug, M);
+	if (r->info->version > 0)
+		tr_xmlw_printf(&w, ", version %d", r->info->version);
+	if (r->info->created_at != NULL) {
+		tr_xmlw_printf(&w, " (created ");
+		tr_xmlw_text(&w, r->info->created_at, M);
+		tr_xmlw_printf(&w, ")");
+	}
+	if (r->sub->manufacturer_name != NULL) {
+		tr_xmlw_printf(&w, "\n- manufacturer: ");
+		tr_xmlw_text(&w, r->sub->manufacturer_name, M);
+	}
+	tr_xmlw_printf(&w, "\n- QA ruleset: transreg-qa/%d, profile ",
+	    run->ruleset_version);
+	tr_xmlw_text(&w, r->profile, M);
+	tr_xmlw_printf(&w, "\n- verdict: **%s**\n\n## Checks\n\n"
+	    "| check | rule version | verdict | reason |\n"
+	    "| --- | ---: | --- | --- |\n",
+	    tr_qa_verdict_name(tr_qa_run_verdict(run)));
+	for (i = 0; i < run->n_results; i++) {
+		const struct tr_qa_result *res = &run->results[i];
+
+		tr_xmlw_printf(&w, "| ");
+		tr_xmlw_text(&w, res->name, M);
+		tr_xmlw_printf(&w, " | %d | %s | ", res->version,
+		    tr_qa_verdict_name(res->verdict));
+		tr_xmlw_text(&w, res->reason, M);
+		tr_xmlw_printf(&w, " |\n");
+	}
+	tr_xmlw_printf(&w, "\n## Derived quantities (%s side)\n\n"
+	    "| quantity | value | source |\n| --- | ---: | --- |\n",
+	    tr_side_name(d->side));
+	nq = derived_rows(d, qr);
+	for (i = 0; i < nq; i++) {
+		tr_xmlw_printf(&w, "| %s | %s | %s", qr[i].label,
+		    num(v, qr[i].q->value, 4), quantity_source(qr[i].q));
+		if (qr[i].q == &d->rs && d->rs.source == TR_QA_SRC_GONIO)
+			tr_xmlw_printf(&w, ", %s\xc2\xb0 cone",
+			    angle(v, d->cone_half_angle_deg));
+		tr_xmlw_printf(&w, " |\n");
+	}
+	tr_xmlw_printf(&w, "\n## Gonio against sphere, per incidence\n\n"
+	    "From the %s check (%s): T_g integrates each BTDF incidence, T_s "
+	    "is the sphere curve at the same angle; the ranges are the value "
+	    "\xc2\xb1 its uncertainty, and the check asks that they overlap."
+	    "\n\n", gs->name, tr_qa_verdict_name(gs->verdict));
+	if (gs->table.nrows == 0)
+		tr_xmlw_printf(&w, "No common angles: the check needs a BTDF "
+		    "set and a sphere transmittance curve of the same side.\n");
+	else
+		tr_xmlw_printf(&w, "| set | \xce\xb8_in (\xc2\xb0) | "
+		    "\xcf\x86_in (\xc2\xb0) | T_g | T_g range | T_s | "
+		    "T_s range | overlap | T_g/T_s | uncovered (%%) |\n"
+		    "| ---: | ---: | ---: | ---: | --- | ---: | --- | --- | "
+		    "---: | ---: |\n");
+	for (i = 0; i < gs->table.nrows; i++) {
+		gs_row(&gs->table, i, &g);
+		tr_xmlw_printf(&w, "| %s | %s | %s | %s | %s\xe2\x80\x93%s | %s "
+		    "| %s\xe2\x80\x93%s | %s | %s | %s |\n", g.set, g.th, g.ph,
+		    g.tg, g.glo, g.ghi, g.ts, g.slo, g.shi, g.overlap ? "yes" :
+		    "**no**", g.ratio, g.unc);
+	}
+	if (gs->table.dropped > 0)
+		tr_xmlw_printf(&w, "\n(%zu more rows not kept by the check)\n",
+		    gs->table.dropped);
+	tr_xmlw_printf(&w, "\n## Plots\n\n![T_dh(\xce\xb8_in), gonio against "
+	    "sphere](transmittance.svg)\n\n[transmittance.svg]"
+	    "(transmittance.svg): T_dh against the angle of incidence, the "
+	    "sphere curve with its error bars and the gonio points per "
+	    "\xcf\x86_in plane; shaded: angles where the error bars do not "
+	    "overlap.\n\nBTDF polar plots (radius \xce\xb8_out, angle "
+	    "\xcf\x86_out; colour: BTDF in sr\xe2\x81\xbb\xc2\xb9):\n");
+	for (i = 0; i < r->n_plots; i++) {
+		const struct tr_gonio_set *s = &r->sub->sets[r->plots[i].set];
+
+		if (i == 0 || r->plots[i].set != r->plots[i - 1].set)
+			tr_xmlw_printf(&w, "\n- BTDF %s side (set %zu):",
+			    tr_side_name(s->side), r->plots[i].set);
+		plot_caption(r, &r->plots[i], cap, sizeof(cap));
+		tr_xmlw_printf(&w, "%s [", i == 0 || r->plots[i].set !=
+		    r->plots[i - 1].set ? "" : ",");
+		tr_xmlw_text(&w, cap, M);
+		tr_xmlw_printf(&w, "](%s)", r->plots[i].name);
+	}
+	tr_xmlw_printf(&w, "%s", r->n_plots ? "\n" : "\nNone: no BTDF set.\n");
+	rc = emit(r, &w, "qa.md");
+	tr_xmlw_release(&w);
+	return rc;
+}
+
+static const char html_head[] =
+    "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    "<meta name=\"viewport\" content=\"width=device-width, "
+    "initial-scale=1\">\n<title>";
+
+static const char html_style[] =
+    "</title>\n<style>\n"
+    "body { font-family: \"DejaVu Sans\", Verdana, sans-serif; "
+    "margin: 2em auto; max-width: 72em; padding: 0 1em; color: #222; }\n"
+    "table { border-collapse: collapse; margin: 1em 0; }\n"
+    "th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; "
+    "text-align: left; vertical-align: top; }\n"
+    "td.n { text-align: right; font-variant-numeric: tabular-nums; }\n"
+    ".pass { background: #e3f3e3; } .warn { background: #fbf0c8; }\n"
+    ".fail { background: #f8d4d4; } .not-applicable { color: #777; }\n"
+    ".no { background: #f8d4d4; font-weight: bold; }\n"
+    "figure { display: inline-block; margin: 0.5em; }\n"
+    "figcaption { text-align: center; font-size: 0.9em; }\n"
+    "</style>\n</head>\n<body>\n";
+
+static int
+write_html(struct report *r)
+{
+	const struct tr_qa_run *run = r->run;
+	const struct tr_qa_derived *d = &run->derived;
+	const struct tr_qa_result *gs = &run->results[TR_QA_GONIO_SPHERE];
+	struct tr_xmlw w;
+	struct qrow qr[8];
+	struct gsrow g;
+	char v[TR_XMLW_NUM_MAX], cap[LABEL_MAX];
+	size_t i, nq;
+	int rc;
+
+	tr_xmlw_init(&w, r->err);
+	tr_xmlw_printf(&w, "%s", html_head);
+	tr_xmlw_printf(&w, "QA report: ");
+	tr_xmlw_text(&w, r->pname, 0);
+	tr_xmlw_printf(&w, "%s<h1>QA report: ", html_style);
+	tr_xmlw_text(&w, r->pname, 0);
+	tr_xmlw_printf(&w, "</h1>\n<ul>\n<li>product: ");
+	tr_xmlw_text(&w, r->slug, 0);
+	if (r->info->version > 0)
+		tr_xmlw_printf(&w, ", version %d", r->info->version);
+	if (r->info->created_at != NULL) {
+		tr_xmlw_printf(&w, " (created ");
+		tr_xmlw_text(&w, r->info->created_at, 0);
+		tr_xmlw_printf(&w, ")");
+	}
+	tr_xmlw_printf(&w, "</li>\n");
+	if (r->sub->manufacturer_name != NULL) {
+		tr_xmlw_printf(&w, "<li>manufacturer: ");
+		tr_xmlw_text(&w, r->sub->manufacturer_name, 0);
+		tr_xmlw_printf(&w, "</li>\n");
+	}
+	tr_xmlw_printf(&w, "<li>QA ruleset: transreg-qa/%d, profile ",
+	    run->ruleset_version);
+	tr_xmlw_text(&w, r->profile, 0);
+	tr_xmlw_printf(&w, "</li>\n<li>verdict: <strong class=\"%s\">%s"
+	    "</strong></li>\n</ul>\n<h2>Checks</h2>\n<table>\n<tr><th>check"
+	    "</th><th>rule version</th><th>verdict</th><th>reason</th></tr>\n",
+	    tr_qa_verdict_name(tr_qa_run_verdict(run)),
+	    tr_qa_verdict_name(tr_qa_run_verdict(run)));
+	for (i = 0; i < run->n_results; i++) {
+		const struct tr_qa_result *res = &run->results[i];
+
+		tr_xmlw_printf(&w, "<tr><td>");
+		tr_xmlw_text(&w, res->name, 0);
+		tr_xmlw_printf(&w, "</td><td class=\"n\">%d</td><td "
+		    "class=\"%s\">%s</td><td>", res->version,
+		    tr_qa_verdict_name(res->verdict),
+		    tr_qa_verdict_name(res->verdict));
+		tr_xmlw_text(&w, res->reason, 0);
+		tr_xmlw_printf(&w, "</td></tr>\n");
+	}
+	tr_xmlw_printf(&w, "</table>\n<h2>Derived quantities (%s side)</h2>\n"
+	    "<table>\n<tr><th>quantity</th><th>value</th><th>source</th>"
+	    "</tr>\n", tr_side_name(d->side));
+	nq = derived_rows(d, qr);
+	for (i = 0; i < nq; i++) {
+		tr_xmlw_printf(&w, "<tr><td>");
+		tr_xmlw_text(&w, qr[i].label, 0);
+		tr_xmlw_printf(&w, "</td><td class=\"n\">%s</td><td>%s",
+		    num(v, qr[i].q->value, 4), quantity_source(qr[i].q));
+		if (qr[i].q == &d->rs && d->rs.source == TR_QA_SRC_GONIO)
+			tr_xmlw_printf(&w, ", %s\xc2\xb0 cone",
+			    angle(v, d->cone_half_angle_deg));
+		tr_xmlw_printf(&w, "</td></tr>\n");
+	}
+	tr_xmlw_printf(&w, "</table>\n<h2>Gonio against sphere, per incidence"
+	    "</h2>\n<p>From the ");
+	tr_xmlw_text(&w, gs->name, 0);
+	tr_xmlw_printf(&w, " check (%s): T<sub>g</sub> integrates each BTDF "
+	    "incidence, T<sub>s</sub> is the sphere curve at the same angle; "
+	    "the ranges are the value \xc2\xb1 its uncertainty, and the check "
+	    "asks that they overlap.</p>\n", tr_qa_verdict_name(gs->verdict));
+	if (gs->table.nrows == 0)
+		tr_xmlw_printf(&w, "<p>No common angles: the check needs a BTDF "
+		    "set and a sphere transmittance curve of the same side."
+		    "</p>\n");
+	else
+		tr_xmlw_printf(&w, "<table>\n<tr><th>set</th><th>\xce\xb8"
+		    "<sub>in</sub> (\xc2\xb0)</th><th>\xcf\x86<sub>in</sub> "
+		    "(\xc2\xb0)</th><th>T<sub>g</sub></th><th>T<sub>g</sub> "
+		    "range</th><th>T<sub>s</sub></th><th>T<sub>s</sub> range"
+		    "</th><th>overlap</th><th>T<sub>g</sub>/T<sub>s</sub></th>"
+		    "<th>uncovered (%%)</th></tr>\n");
+	for (i = 0; i < gs->table.nrows; i++) {
+		gs_row(&gs->table, i, &g);
+		tr_xmlw_printf(&w, "<tr><td class=\"n\">%s</td><td class=\"n\">"
+		    "%s</td><td class=\"n\">%s</td><td class=\"n\">%s</td>"
+		    "<td class=\"n\">%s\xe2\x80\x93%s</td>"
+		    "<td class=\"n\">%s</td>"
+		    "<td class=\"n\">%s\xe2\x80\x93%s</td><td%s>%s</td>"
+		    "<td class=\"n\">%s</td><td class=\"n\">%s</td></tr>\n",
+		    g.set, g.th, g.ph, g.tg, g.glo, g.ghi, g.ts, g.slo, g.shi,
+		    g.overlap ? "" : " class=\"no\"", g.overlap ? "yes" : "no",
+		    g.ratio, g.unc);
+	}
+	if (gs->table.nrows > 0)
+		tr_xmlw_printf(&w, "</table>\n");
+	if (gs->table.dropped > 0)
+		tr_xmlw_printf(&w, "<p>(%zu more rows not kept by the check)"
+		    "</p>\n", gs->table.dropped);
+	tr_xmlw_printf(&w, "<h2>Plots</h2>\n<figure><a href=\"transmittance."
+	    "svg\"><img src=\"transmittance.svg\" width=\"800\" height=\"500\" "
+	    "alt=\"T_dh against the angle of incidence, gonio against sphere"
+	    "\"></a><figcaption>T<sub>dh</sub> against the angle of incidence: "
+	    "the sphere curve with its error bars and the gonio points per "
+	    "\xcf\x86<sub>in</sub> plane; shaded: angles where the error bars "
+	    "do not overlap</figcaption></figure>\n");
+	for (i = 0; i < r->n_plots; i++) {
+		const struct tr_gonio_set *s = &r->sub->sets[r->plots[i].set];
+
+		if (i == 0 || r->plots[i].set != r->plots[i - 1].set)
+			tr_xmlw_printf(&w, "%s<h3>BTDF, %s side (set %zu)</h3>\n"
+			    "<p>Radius \xce\xb8<sub>out</sub>, angle "
+			    "\xcf\x86<sub>out</sub>; colour: BTDF in "
+			    "sr<sup>\xe2\x88\x92" "1</sup>.</p>\n<div>\n",
+			    i ? "</div>\n" : "", tr_side_name(s->side),
+			    r->plots[i].set);
+		plot_caption(r, &r->plots[i], cap, sizeof(cap));
+		tr_xmlw_printf(&w, "<figure><a href=\"%s\"><img src=\"%s\" "
+		    "width=\"360\" height=\"300\" alt=\"BTDF polar plot, ",
+		    r->plots[i].name, r->plots[i].name);
+		tr_xmlw_text(&w, cap, 0);
+		tr_xmlw_printf(&w, "\"></a><figcaption>");
+		tr_xmlw_text(&w, cap, 0);
+		tr_xmlw_printf(&w, "</figcaption></figure>\n");
+	}
+	tr_xmlw_printf(&w, "%s</body>\n</html>\n", r->n_plots ? "</div>\n" :
+	    "<p>No BTDF polar plots: no BTDF set.</p>\n");
+	rc = emit(r, &w, "index.html");
+	tr_xmlw_release(&w);
+	return rc;
+}
+
+/* --- the whole report ------------------------------------------------ */
+
+int
+tr_report_write(const char *dir, const struct tr_submission *sub,
+    const struct tr_qa_run *run, const struct tr_report_info *info,
+    void (*wrote)(const char *path, void *arg), void *arg,
+    struct tr_err *err)
+{
+	static const struct tr_report_info no_info = { NULL, 0, NULL, NULL };
+	struct report r;
+	size_t i;
+	int rc;
+
+	memset(&r, 0, sizeof(r));
+	if (info == NULL)
+		info = &no_info;
+	r.dir = dir;
+	r.sub = sub;
+	r.run = run;
+	r.info = info;
+	r.wrote = wrote;
+	r.arg = arg;
+	r.err = err;
+	r.slug = info->product ? info->product : sub->product_slug ?
+	    sub->product_slug : "product";
+	r.pname = sub->product_name ? sub->product_name : r.slug;
+	cut_name(r.tname, sizeof(r.tname), r.pname, 48);
+	r.profile = info->profile ? info->profile : "default";
+	if (info->version > 0)
+		snprintf(r.ref, sizeof(r.ref), "%s@%d", r.slug, info->version);
+	else
+		snprintf(r.ref, sizeof(r.ref), "%s", r.slug);
+	if (run->n_results != TR_QA_N_RULES)
+		return tr_err_set(err, TR_EUSAGE, "the QA run has %zu results, "
+		    "expected %d", run->n_results, TR_QA_N_RULES);
+	if ((rc = make_dirs(dir, err)) < 0 || (rc = name_plots(&r)) < 0)
+		goto done;
+	if ((rc = write_transmittance(&r)) < 0)
+		goto done;
+	for (i = 0; i < r.n_plots; i++)
+		if ((rc = write_polar(&r, &r.plots[i])) < 0)
+			goto done;
+	if ((rc = write_md(&r)) < 0 || (rc = write_html(&r)) < 0)
+		goto done;
+done:
+	free(r.plots);
+	return rc;
+}

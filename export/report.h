@@ -1,0 +1,47 @@
+/* report.h - the QA report of one product version as a directory of
+ * files: plots (SVG), and the QA table as Markdown and HTML.
+ *
+ * Plain structs in (the submission and a QA run of it), files out; the
+ * database is never touched, so the caller decides where the version and
+ * the run come from.  The output depends on nothing but the input: no
+ * clock, no locale, no environment (writing twice gives the same bytes). */
+#ifndef TR_EXPORT_REPORT_H
+#define TR_EXPORT_REPORT_H
+
+#include "common/err.h"
+#include "common/model.h"
+#include "qa/qa.h"
+
+#define TR_REPORT_PATH_MAX	4096
+
+/* What the report says about where the data came from. */
+struct tr_report_info {
+	const char	*product;	/* slug; NULL: sub->product_slug */
+	int		 version;	/* 0: not a stored version */
+	const char	*created_at;	/* the version's; NULL: not shown */
+	const char	*profile;	/* label of the QA profile; NULL:
+					 * "default" */
+};
+
+/* Write the report of sub and its QA run into dir, creating dir and its
+ * parents when missing (an existing directory is reused; files of the
+ * same names are replaced, other files are left alone):
+ *   transmittance.svg       T_dh(theta_in): sphere curve and gonio points
+ *                           per phi_in plane, with error bars; the angles
+ *                           without overlap marked
+ *   btdf-THETA-PHI.svg      per BTDF incidence (front side; a back-side
+ *                           set is "btdf-back-THETA-PHI.svg", a further
+ *                           set of the same side adds "-sN"): polar plot
+ *   qa.md, index.html       checks, derived quantities, the gonio-sphere
+ *                           table, links to (and in HTML, images of) the
+ *                           plots
+ * Each file is written atomically.  wrote (may be NULL) is called with
+ * each path written, in that order.  Returns 0; TR_EIO naming the path
+ * (dir exists but is not a directory, cannot be created or written),
+ * TR_ENOMEM, TR_ETOOBIG (a file above TR_XMLW_MAX_BYTES). */
+int	tr_report_write(const char *dir, const struct tr_submission *sub,
+	    const struct tr_qa_run *run, const struct tr_report_info *info,
+	    void (*wrote)(const char *path, void *arg), void *arg,
+	    struct tr_err *err);
+
+#endif

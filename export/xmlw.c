@@ -1,0 +1,228 @@
+/* xmlw.c - escaping for XML, HTML and Markdown output, a locale-free
+ * number formatter, and the in-memory document writer (xmlw.h). */
+#include <assert.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "export/xmlw.h"
+
+#define REPLACEMENT	"\xef\xbf\xbd"	/* U+FFFD in UTF-8 */
+
+/* Length of the valid UTF-8 sequence at p (1..4), or 0 when it is not
+ * one, or is a character XML does not allow (surrogates, U+FFFE/F). */
+static size_t
+utf8_len(const unsigned char *p)
+{
+	unsigned long c;
+	size_t n, i;
+
+	if (p[0] < 0x80)
+		return 1;
+	if (p[0] >= 0xc2 && p[0] <= 0xdf) {
+		n = 2;
+		c = p[0] & 0x1f;
+	} else if (p[0] >= 0xe0 && p[0] <= 0xef) {
+		n = 3;
+		c = p[0] & 0x0f;
+	} else if (p[0] >= 0xf0 && p[0] <= 0xf4) {
+		n = 4;
+		c = p[0] & 0x07;
+	} else
+		return 0;
+	for (i = 1; i < n; i++) {
+		if ((p[i] & 0xc0) != 0x80)
+			return 0;	/* also stops at the NUL */
+		c = (c << 6) | (p[i] & 0x3f);
+	}
+	if ((n == 3 && c < 0x800) || (n == 4 && (c < 0x10000 ||
+	    c > 0x10ffff)))
+		return 0;		/* overlong or beyond Unicode */
+	if ((c >= 0xd800 && c <= 0xdfff) || c == 0xfffe || c == 0xffff)
+		return 0;
+	return n;
+}
+
+int
+tr_xmlw_escape(struct tr_buf *b, const char *s, int flags,
+    struct tr_err *err)
+{
+	const unsigned char *p = (const unsigned char *)(s ? s : "");
+	const unsigned char *run = p;
+	int md = (flags & TR_XMLW_MD) != 0, rc;
+
+	while (*p != '\0') {
+		const char *rep = NULL;
+		char ref[16];
+		size_t n = 1;
+
+		switch (*p) {
+		case '&': rep = "&amp;"; break;
+		case '<': rep = "&lt;"; break;
+		case '>': rep = "&gt;"; break;
+		case '"': rep = "&quot;"; break;
+		case '\'': rep = "&#39;"; break;
+		case '|': case '*': case '`': case '[': case ']': case '\\':
+			if (md) {
+				snprintf(ref, sizeof(ref), "&#%d;", *p);
+				rep = ref;
+			}
+			break;
+		case '\t': case '\n': case '\r':
+			if (md || *p == '\r')
+				rep = " ";
+			break;
+		default:
+			if (*p < 0x20)
+				rep = REPLACEMENT;
+			else if ((n = utf8_len(p)) == 0) {
+				rep = REPLACEMENT;
+				n = 1;
+			}
+			break;
+		}
+		if (rep == NULL) {
+			p += n;
+			continue;
+		}
+		if ((rc = tr_buf_add(b, run, (size_t)(p - run), err)) < 0 ||
+		    (rc = tr_buf_puts(b, rep, err)) < 0)
+			return rc;
+		p += n;
+		run = p;
+	}
+	return tr_buf_add(b, run, (size_t)(p - run), err);
+}
+
+void
+tr_xmlw_fixed(char out[TR_XMLW_NUM_MAX], double v, int prec)
+{
+	static const long long p10[] = {
+		1LL, 10LL, 100LL, 1000LL, 10000LL, 100000LL, 1000000LL,
+		10000000LL, 100000000LL, 1000000000LL
+	};
+	long long q;
+	int neg;
+
+	assert(prec >= 0 && prec <= 9);
+	if (prec < 0 || prec > 9)
+		prec = 3;
+	if (!isfinite(v)) {
+		snprintf(out, TR_XMLW_NUM_MAX, "nan");
+		return;
+	}
+	/* Above 9e15 the scaled value no longer fits exactly: lose decimals
+	 * (and past 9e18 clamp) rather than overflow. */
+	while (prec > 0 && fabs(v) * (double)p10[prec] > 9e15)
+		prec--;
+	if (fabs(v) > 9e18)
+		v = v < 0 ? -9e18 : 9e18;
+	q = llround(v * (double)p10[prec]);
+	neg = q < 0;
+	if (neg)
+		q = -q;
+	if (prec == 0)
+		snprintf(out, TR_XMLW_NUM_MAX, "%s%lld", neg ? "-" : "", q);
+	else
+		snprintf(out, TR_XMLW_NUM_MAX, "%s%lld.%0*lld", neg ? "-" : "",
+		    q / p10[prec], prec, q % p10[prec]);
+}
+
+void
+tr_xmlw_fixed_trim(char out[TR_XMLW_NUM_MAX], double v, int prec)
+{
+	size_t n;
+
+	tr_xmlw_fixed(out, v, prec);
+	if (strchr(out, '.') == NULL)
+		return;
+	n = strlen(out);
+	while (n > 0 && out[n - 1] == '0')
+		out[--n] = '\0';
+	if (n > 0 && out[n - 1] == '.')
+		out[--n] = '\0';
+}
+
+void
+tr_xmlw_init(struct tr_xmlw *w, struct tr_err *err)
+{
+	tr_buf_init(&w->buf, TR_XMLW_MAX_BYTES);
+	w->rc = 0;
+	w->err = err;
+}
+
+void
+tr_xmlw_release(struct tr_xmlw *w)
+{
+	if (w == NULL)
+		return;
+	tr_buf_release(&w->buf);
+	w->rc = 0;
+}
+
+static void
+add(struct tr_xmlw *w, const char *p, size_t n)
+{
+	if (w->rc == 0)
+		w->rc = tr_buf_add(&w->buf, p, n, w->err);
+}
+
+void
+tr_xmlw_printf(struct tr_xmlw *w, const char *fmt, ...)
+{
+	char num[TR_XMLW_NUM_MAX];
+	const char *p = fmt, *s;
+	va_list ap;
+
+	va_start(ap, fmt);
+	while (*p != '\0' && w->rc == 0) {
+		if ((s = strchr(p, '%')) == NULL) {
+			add(w, p, strlen(p));
+			break;
+		}
+		add(w, p, (size_t)(s - p));
+		p = s + 1;
+		if (*p == '%') {
+			add(w, "%", 1);
+			p++;
+		} else if (*p == 's') {
+			s = va_arg(ap, const char *);
+			add(w, s ? s : "", s ? strlen(s) : 0);
+			p++;
+		} else if (*p == 'd') {
+			snprintf(num, sizeof(num), "%d", va_arg(ap, int));
+			add(w, num, strlen(num));
+			p++;
+		} else if (p[0] == 'z' && p[1] == 'u') {
+			snprintf(num, sizeof(num), "%zu", va_arg(ap, size_t));
+			add(w, num, strlen(num));
+			p += 2;
+		} else if (p[0] == '.' && p[1] >= '0' && p[1] <= '9' &&
+		    p[2] == 'f') {
+			tr_xmlw_fixed(num, va_arg(ap, double), p[1] - '0');
+			add(w, num, strlen(num));
+			p += 3;
+		} else {
+			assert(!"tr_xmlw_printf: unsupported directive");
+			w->rc = tr_err_set(w->err, TR_EUSAGE,
+			    "unsupported directive in '%.40s'", fmt);
+		}
+	}
+	va_end(ap);
+}
+
+void
+tr_xmlw_text(struct tr_xmlw *w, const char *s, int flags)
+{
+	if (w->rc == 0)
+		w->rc = tr_xmlw_escape(&w->buf, s, flags, w->err);
+}
+
+int
+tr_xmlw_write(struct tr_xmlw *w, const char *path)
+{
+	if (w->rc < 0)
+		return w->rc;
+	return tr_file_write_atomic(path, w->buf.data, w->buf.len, w->err);
+}

@@ -1,0 +1,94 @@
+# t_report.sh - transreg report: the files of the example's report, their
+# well-formedness, determinism, and the errors.
+. tests/cli/lib.sh
+db=$T/reg.db
+out=$T/report
+
+tr --db "$db" init
+tr --db "$db" submit "$EX/manifest.json"
+check "submit the example" [ "$rc" -eq 0 ]
+runs0=$(sqlite3 "$db" 'SELECT count(*) FROM qa_run')
+
+tr --db "$db" report lumen-sandwich-70 --out "$out"
+check "report succeeds" [ "$rc" -eq 0 ]
+check "report prints 18 files (1 + 15 + 2)" [ "$(wc -l <"$T/out")" -eq 18 ]
+cp "$T/out" "$T/list1"
+missing=0
+while read -r f; do [ -f "$f" ] || missing=$((missing + 1)); done <"$T/list1"
+check "every file printed exists" [ "$missing" -eq 0 ]
+check "the list starts with transmittance.svg" \
+    [ "$(head -n 1 "$T/list1")" = "$out/transmittance.svg" ]
+for f in transmittance.svg qa.md index.html; do
+	check "$f is written" [ -s "$out/$f" ]
+done
+nb=$(ls "$out"/btdf-*.svg | wc -l)
+check "15 btdf polar plots ($nb)" [ "$nb" -eq 15 ]
+check "one per incidence, named by angles" \
+    [ -f "$out/btdf-0-0.svg" -a -f "$out/btdf-75-90.svg" -a -f "$out/btdf-15-180.svg" ]
+check "no temporary files left" [ -z "$(ls "$out" | grep '\.tmp$')" ]
+
+if command -v xmllint >/dev/null 2>&1; then
+	bad=0
+	for f in "$out"/*.svg; do
+		xmllint --noout "$f" 2>>"$T/xmlerr" || bad=$((bad + 1))
+	done
+	check "xmllint accepts every SVG" [ "$bad" -eq 0 ]
+else
+	ok "xmllint accepts every SVG # skip: xmllint not installed (libxml2-utils)"
+fi
+check "SVGs are SVG" grep -q '<svg xmlns="http://www.w3.org/2000/svg"' \
+    "$out/btdf-30-90.svg"
+
+rows=$(grep -cE '^\| [a-z-]+ \| [0-9]+ \| (pass|warn|fail|not-applicable) \| ' "$out/qa.md")
+check "qa.md has the 9 checks ($rows)" [ "$rows" -eq 9 ]
+check "qa.md names each check" [ "$(grep -cE '^\| (rotational-invariance|ideal-diffuser|gonio-sphere-agreement|energy-conservation|reciprocity|noise-floor|coverage|provenance-complete|reflectance-split) \| 1 \| ' "$out/qa.md")" -eq 9 ]
+check "qa.md shows the gonio-sphere verdict" \
+    grep -q '^| gonio-sphere-agreement | 1 | warn | no overlap' "$out/qa.md"
+check "qa.md has the derived quantities" \
+    grep -q '^| T(0), normal-hemispherical transmittance | 0.2400 | sphere |' "$out/qa.md"
+gs=$(grep -cE '^\| 0 \| [0-9]+ \| [0-9]+ \| 0\.[0-9]{4} \| ' "$out/qa.md")
+check "qa.md has 15 gonio-sphere rows ($gs)" [ "$gs" -eq 15 ]
+check "qa.md marks 60 and 75 degrees without overlap" \
+    [ "$(grep -c '| \*\*no\*\* |' "$out/qa.md")" -eq 4 ]
+check "qa.md links the plots" grep -q '](btdf-75-180.svg)' "$out/qa.md"
+check "index.html embeds the plots" \
+    [ "$(grep -c '<img src="btdf-' "$out/index.html")" -eq 15 ]
+check "index.html embeds transmittance.svg" \
+    grep -q '<img src="transmittance.svg"' "$out/index.html"
+check "the version's created_at is shown" grep -q '(created 20' "$out/qa.md"
+
+runs1=$(sqlite3 "$db" 'SELECT count(*) FROM qa_run')
+check "the QA run is not stored" [ "$runs0" = "$runs1" ]
+
+# Determinism: again into a new directory (created with its parents),
+# and over the first report.
+tr --db "$db" report lumen-sandwich-70@1 --out "$T/again/deep/report"
+check "report into a new nested directory" [ "$rc" -eq 0 ]
+check "a second report has identical bytes" diff -r "$out" "$T/again/deep/report"
+cp -R "$out" "$T/first"
+tr --db "$db" report lumen-sandwich-70 --out "$out"
+check "report over an existing report" [ "$rc" -eq 0 ]
+check "writing over a report gives identical bytes" diff -r "$out" "$T/first"
+
+# Errors.
+: >"$T/plain"
+tr --db "$db" report lumen-sandwich-70 --out "$T/plain"
+check "--out on a regular file fails with 1" [ "$rc" -eq 1 ]
+check "and names the path" grep -q "$T/plain: not a directory" "$T/err"
+tr --db "$db" report lumen-sandwich-70 --out "$T/plain/sub"
+check "--out below a regular file fails with 1" [ "$rc" -eq 1 ]
+tr --db "$db" report nosuch --out "$T/x"
+check "unknown product fails with 1" [ "$rc" -eq 1 ]
+check "and writes nothing" [ ! -e "$T/x" ]
+tr --db "$db" report lumen-sandwich-70 --out "$T/y" --profile "$T/nosuch.json"
+check "a missing profile file fails with 1" [ "$rc" -eq 1 ]
+tr --db "$db" report lumen-sandwich-70
+check "report without --out is a usage error" [ "$rc" -eq 2 ]
+tr --db "$db" report --out "$T/z"
+check "report without a product is a usage error" [ "$rc" -eq 2 ]
+tr --db "$db" report 'bad@x' --out "$T/z"
+check "a bad PRODUCT@VERSION is a usage error" [ "$rc" -eq 2 ]
+tr report --help
+check "--help says the run is not stored" grep -q 'not stored' "$T/out"
+
+finish
