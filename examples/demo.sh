@@ -22,7 +22,10 @@ say transreg --db "$db" show lumen-sandwich-70
 "$bin" --db "$db" show lumen-sandwich-70
 say transreg --db "$db" check lumen-sandwich-70
 "$bin" --db "$db" check lumen-sandwich-70
+say transreg --db "$db" report lumen-sandwich-70 --out "$dir/report"
+"$bin" --db "$db" report lumen-sandwich-70 --out "$dir/report"
 say transreg --db "$db" verify -q
 "$bin" --db "$db" verify -q
-printf '\nThe registry is %s; try: %s --db %s show --json lumen-sandwich-70\n' \
-    "$db" "$bin" "$db"
+printf '\nThe registry is %s; the QA report is %s/report/index.html.\n' \
+    "$db" "$dir"
+printf 'Try: %s --db %s show --json lumen-sandwich-70\n' "$bin" "$db"
