@@ -156,3 +156,15 @@ awk -v l1="$lib_100" -v l2="$lib_1000" -v c1="$cli_100" -v c2="$cli_1000" \
 	printf "audit 1000/100 time ratio: %.2f (checks alone), %.2f " \
 	    "(transreg audit); peak RSS 1000/100: %.2f\n", l2 / l1, c2 / c1,
 	    r2 / r1 }'
+
+# Klems BSDF XML build (the bsdf-xml export) from 15 and from 145
+# incidences of 5000 scattered samples each, a flat T = 0.2, made in
+# memory by BUILD/bench-klems: seconds (best of 3), peak RSS, and the
+# largest Transmission Front column error (the reference tool chain
+# takes about 15 s and 40 s and overestimates T = 0.2 by 2.4 %).
+[ -x "$build/bench-klems" ] || fail "'$build/bench-klems' is not built"
+for n in 15 145; do
+	"$build/bench-klems" "$n" 5000 >"$tmp/klems-$n.out" ||
+	    fail "bench-klems $n failed"
+	grep '^klems ' "$tmp/klems-$n.out"
+done

@@ -72,6 +72,8 @@ int	cmd_audit(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_report(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_export(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_diff(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_devices(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_capture(int argc, char **argv, struct cli_ctx *ctx);
 
 extern const struct cli_cmd cli_cmds[];
 

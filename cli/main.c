@@ -37,6 +37,12 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--classic] | --verify FILE | --list" },
 	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "
 	    "versions", "PRODUCT@A PRODUCT@B [--json]" },
+	{ "devices", cmd_devices, 0,           "list USB HID devices (sensors)",
+	    "[--sensors]" },
+	{ "capture", cmd_capture, 0,           "record a sphere transmittance "
+	    "curve from a HID light sensor", "sphere (--device VID:PID "
+	    "[--serial S] | --replay FILE) --angles A:B:STEP --out FILE.csv "
+	    "[--reports N] [--timeout S]" },
 	{ NULL, NULL, 0, NULL, NULL }
 };
 

@@ -9,12 +9,39 @@
 #include "db/db_int.h"
 #include "db/migrate.h"
 
+static int
+is_pg_uri(const char *uri)
+{
+	return strncmp(uri, "postgresql://", 13) == 0 ||
+	    strncmp(uri, "postgres://", 11) == 0;
+}
+
+/* The engine for uri: PostgreSQL for postgresql:// and postgres://,
+ * SQLite for anything else (a path, or sqlite:PATH).  NULL when the
+ * engine is not built in. */
 static const struct tr_db_engine *
 engine_for(const char *uri)
 {
-	/* Other engines (postgresql://) are added here. */
-	(void)uri;
+	if (is_pg_uri(uri)) {
+#ifdef TR_WITH_PG
+		return &tr_db__pg;
+#else
+		return NULL;
+#endif
+	}
 	return &tr_db__sqlite;
+}
+
+/* The migrations in the dialect of db's engine. */
+static const struct tr_migration *
+migrations(const struct tr_db *db)
+{
+#ifdef TR_WITH_PG
+	if (db->eng == &tr_db__pg)
+		return tr_migrations_pg;
+#endif
+	(void)db;
+	return tr_migrations;
 }
 
 int
@@ -27,6 +54,9 @@ tr_db_open(struct tr_db **out, const char *uri, int flags,
 	*out = NULL;
 	if ((rc = tr_hash_global_init(err)) < 0)
 		return rc;
+	if (engine_for(uri) == NULL)
+		return tr_err_set(err, TR_EUSAGE, "this transreg was built "
+		    "without PostgreSQL (make WITH_PG=1)");
 	if ((db = calloc(1, sizeof(*db))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	db->eng = engine_for(uri);
@@ -210,16 +240,19 @@ tr_db__now(char buf[32])
 }
 
 static int
-latest_known(void)
+latest_known(const struct tr_db *db)
 {
+	const struct tr_migration *m = migrations(db);
 	int i, v = 0;
 
-	for (i = 0; tr_migrations[i].name != NULL; i++)
-		v = tr_migrations[i].version;
+	for (i = 0; m[i].name != NULL; i++)
+		v = m[i].version;
 	return v;
 }
 
-/* Highest applied migration; 0 when the bookkeeping table is missing. */
+/* Highest applied migration; 0 when the bookkeeping table is missing.
+ * SQLite reports a missing table at prepare; PostgreSQL, which prepares
+ * nothing ahead, as TR_ENOTFOUND at the first step. */
 static int
 applied_version(struct tr_db *db, int *have, struct tr_err *err)
 {
@@ -231,17 +264,23 @@ applied_version(struct tr_db *db, int *have, struct tr_err *err)
 	if (tr_db__prepare(db, "SELECT coalesce(max(version), 0) "
 	    "FROM schema_migration", &st, &probe) < 0)
 		return 0;		/* no table yet: a new registry */
-	if ((rc = tr_db__step(db, st, err)) == 1)
+	if ((rc = tr_db__step(db, st, &probe)) == 1)
 		*have = (int)db->eng->column_int(st, 0);
 	tr_db__finalize(db, st);
-	return rc < 0 ? rc : 0;
+	if (rc == TR_ENOTFOUND)
+		return 0;
+	if (rc < 0) {
+		*err = probe;
+		return rc;
+	}
+	return 0;
 }
 
 int
 tr_db_schema_version(struct tr_db *db, int *have, int *want,
     struct tr_err *err)
 {
-	*want = latest_known();
+	*want = latest_known(db);
 	return applied_version(db, have, err);
 }
 
@@ -270,17 +309,28 @@ tr_db_migrate(struct tr_db *db, int *applied, struct tr_err *err)
 
 	if (applied != NULL)
 		*applied = 0;
+	/* Under the write lock, so that two 'transreg init' at once wait
+	 * for each other; each migration re-reads what is applied. */
+	if ((rc = db->eng->begin(db, err)) < 0)
+		return rc;
 	if ((rc = tr_db__exec(db, "CREATE TABLE IF NOT EXISTS schema_migration"
 	    " (version INTEGER PRIMARY KEY, name TEXT NOT NULL,"
-	    " sha256 TEXT NOT NULL, applied_at TEXT NOT NULL)", err)) < 0)
+	    " sha256 TEXT NOT NULL, applied_at TEXT NOT NULL)", err)) < 0 ||
+	    (rc = db->eng->commit(db, err)) < 0) {
+		db->eng->rollback(db);
 		return rc;
-	if ((rc = applied_version(db, &have, err)) < 0)
-		return rc;
-	for (m = tr_migrations; m->name != NULL; m++) {
-		if (m->version <= have)
-			continue;
+	}
+	for (m = migrations(db); m->name != NULL; m++) {
 		if ((rc = db->eng->begin(db, err)) < 0)
 			return rc;
+		if ((rc = applied_version(db, &have, err)) < 0) {
+			db->eng->rollback(db);
+			return rc;
+		}
+		if (m->version <= have) {
+			db->eng->rollback(db);
+			continue;
+		}
 		tr_sha256_hex(m->sql, strlen(m->sql), hex);
 		tr_db__now(now);
 		if ((rc = tr_db__exec(db, m->sql, err)) < 0 ||

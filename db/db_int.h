@@ -59,6 +59,9 @@ struct tr_db {
 };
 
 extern const struct tr_db_engine tr_db__sqlite;
+#ifdef TR_WITH_PG
+extern const struct tr_db_engine tr_db__pg;	/* db_pg.c (libpq) */
+#endif
 
 /* Thin wrappers over db->eng, so callers read like SQL. */
 int	tr_db__exec(struct tr_db *db, const char *sql, struct tr_err *err);

@@ -11,5 +11,8 @@ struct tr_migration {
 
 /* Terminated by an entry with name == NULL; in ascending version order. */
 extern const struct tr_migration tr_migrations[];
+/* The same migrations in the PostgreSQL dialect, from schema/pg/ (same
+ * numbers and names; build/gen/schema_pg_sql.c). */
+extern const struct tr_migration tr_migrations_pg[];
 
 #endif

@@ -1,6 +1,7 @@
 /* json.c - the JSON record export: an IGSDB-like description of one
  * version with its derived quantities, QA summary, provenance and the
  * SHA-256 of every other export of the same version. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +11,7 @@
 #include "common/hash.h"
 #include "common/version.h"
 #include "export/formats.h"
+#include "export/rad.h"
 #include "export/record.h"
 #include "qa/json.h"
 
@@ -33,6 +35,60 @@ qa_summary(const struct tr_qa_run *run)
 	return json_pack("{s:s, s:s, s:s, s:o}", "ruleset", ruleset, "profile",
 	    "default", "verdict", tr_qa_verdict_name(tr_qa_run_verdict(run)),
 	    "checks", checks);
+}
+
+static json_t *
+jnum(double v)
+{
+	return isfinite(v) ? json_real(v) : json_null();
+}
+
+/* What Radiance will render from each Radiance export, per sphere angle
+ * and under a uniform sky, against the measured curve (export/rad.h). */
+static json_t *
+fidelity(const struct tr_export_ctx *ctx)
+{
+	static const char *const formats[] = { "trans-normal",
+	    "trans-diffuse", "transdata", NULL };
+	json_t *o = json_object();
+	int i;
+
+	for (i = 0; formats[i] != NULL; i++) {
+		struct tr_rad_fidelity f;
+		struct tr_err why = TR_ERR_INIT;
+		json_t *rows, *reals;
+		size_t k;
+
+		memset(&f, 0, sizeof(f));
+		if (tr_rad_fidelity(ctx, ctx->flags, formats[i], &f, &why) < 0) {
+			json_object_set_new(o, formats[i], json_pack("{s:s}",
+			    "unavailable", why.msg));
+			tr_rad_fidelity_release(&f);
+			continue;
+		}
+		rows = json_array();
+		for (k = 0; k < f.n; k++)
+			json_array_append_new(rows, json_pack("{s:o, s:o, s:o, "
+			    "s:o, s:o}", "theta_deg", jnum(f.row[k].theta_deg),
+			    "measured", jnum(f.row[k].measured), "target",
+			    jnum(f.row[k].target), "rendered",
+			    jnum(f.row[k].rendered), "deviation",
+			    jnum(f.row[k].deviation)));
+		reals = json_array();
+		for (k = 0; k < f.n_reals && k < 7; k++)
+			json_array_append_new(reals, jnum(f.reals[k]));
+		json_object_set_new(o, formats[i], json_pack("{s:s, s:s, s:b, "
+		    "s:o, s:s, s:o, s:{s:o, s:o, s:o, s:o}, s:o}", "material",
+		    f.material, "method", f.method, "fresnel", f.fresnel,
+		    "reals", reals, "curve_source", f.curve_source ?
+		    f.curve_source : "none", "angles", rows, "uniform_sky",
+		    "measured", jnum(f.sky_measured), "target",
+		    jnum(f.sky_target), "rendered", jnum(f.sky_rendered),
+		    "deviation", jnum(f.sky_deviation), "max_abs_deviation",
+		    jnum(f.max_abs_deviation)));
+		tr_rad_fidelity_release(&f);
+	}
+	return o;
 }
 
 /* Run every other writer and list its files' hashes; a format that
@@ -130,6 +186,8 @@ tr_export__json(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	    "measurements", sets, "sphere_curves", curves,
 	    "raw_files", tr_record_raw_files(s),
 	    "exports", files, "exports_unavailable", unavailable);
+	if (root != NULL)
+		json_object_set_new(root, "radiance_fidelity", fidelity(ctx));
 	if (root == NULL)
 		return tr_err_set(err, TR_ENOMEM, "cannot build the JSON record");
 	text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(10) |

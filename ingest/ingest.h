@@ -45,6 +45,28 @@ int	tr_ingest_sector_grid(const char *name, const unsigned char *data,
 	    size_t len, enum tr_kind kind, struct tr_gonio_set *set,
 	    struct tr_err *err);
 
+/* Parse an LBNL/WINDOW BSDF XML file (docs/formats.md, "BSDF XML") of len
+ * bytes at data (name is used in messages) with libxml2: no network, no
+ * DTD, no entities (a DOCTYPE is refused).  Reads the Klems matrices
+ * (LBNL/Klems Full, Half or Quarter; AngleBasis definitions must agree
+ * with the standard ones) of the WavelengthData whose Wavelength is
+ * wavelength, case-insensitively ("Visible" when NULL).  Each direction
+ * present becomes one set, in this order: Transmission Front = btdf
+ * front, Transmission Back = btdf back, Reflection Front = brdf front,
+ * Reflection Back = brdf back (WINDOW's front is the exterior, the
+ * registry's front); Absorbed blocks are skipped.  A set has layout
+ * TR_LAYOUT_SECTORS, one incidence per column (incident patch, at its
+ * centre) and one sector per row (outgoing patch, with its bounds), value
+ * M[o][i] in sr^-1, all in the registry convention (docs/conventions.md);
+ * its format is "bsdf-xml", prov.orientation says what the file said and
+ * the incidences' source is NULL.  On success *sets is a malloc'ed array
+ * of *n_sets (1 to 4) sets: release each with tr_gonio_set_release, then
+ * free the array.  On error *sets is NULL and *n_sets 0.  Returns 0 or a
+ * negative TR_E* code with err filled in. */
+int	tr_ingest_bsdf_xml(const char *name, const unsigned char *data,
+	    size_t len, const char *wavelength, struct tr_gonio_set **sets,
+	    size_t *n_sets, struct tr_err *err);
+
 /* Parse a sphere-curve CSV: '#' comments, a header line "theta_deg,value"
  * or "theta_deg,value,uncertainty", one row per angle, theta strictly
  * increasing within 0..90, values within 0..1.  When the file has no

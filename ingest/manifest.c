@@ -618,14 +618,105 @@ add_sphere_file(struct mctx *m, const char *field, const char *rel,
 	return 0;
 }
 
+/* Format "bsdf-xml" (kind "bsdf"): one file, every transmission and
+ * reflection matrix of one wavelength band, one set per direction present
+ * (up to 4); each set gets the measurement's provenance plus what the
+ * file said. */
+struct bsdf_arg {
+	const char	*wavelength;
+	json_t		*prov;
+	const char	*prov_field;
+};
+
+static int
+add_bsdf_file(struct mctx *m, const char *field, const char *rel, void *arg)
+{
+	struct bsdf_arg *ba = arg;
+	struct tr_submission *s = m->sub;
+	struct tr_gonio_set *sets = NULL, *set;
+	char shown[4096], *note;
+	size_t ix, n = 0, i, k;
+	int rc;
+
+	if ((rc = add_raw(m, field, rel, &ix)) < 0)
+		return rc;
+	display(m, rel, shown, sizeof(shown));
+	if ((rc = tr_ingest_bsdf_xml(shown, s->raw[ix].data, s->raw[ix].size,
+	    ba->wavelength, &sets, &n, m->err)) < 0)
+		return rc;
+	if (s->n_sets + n > TR_MAX_SETS) {
+		rc = ferr(m, TR_ETOOBIG, field, "more than %d measurement sets "
+		    "in the submission", TR_MAX_SETS);
+		goto done;
+	}
+	for (i = 0; i < n && rc == 0; i++) {
+		set = &s->sets[s->n_sets++];
+		*set = sets[i];
+		memset(&sets[i], 0, sizeof(sets[i]));
+		tr_provenance_init(&sets[i].prov);
+		note = set->prov.orientation;
+		tr_provenance_init(&set->prov);
+		if ((rc = read_provenance(m, ba->prov, ba->prov_field,
+		    &set->prov)) == 0 && append_note(&set->prov.orientation,
+		    note) < 0)
+			rc = tr_err_set(m->err, TR_ENOMEM, "out of memory");
+		free(note);
+		for (k = 0; k < set->n_inc && rc == 0; k++)
+			if ((set->inc[k].source = tr_strdup(rel)) == NULL)
+				rc = tr_err_set(m->err, TR_ENOMEM,
+				    "out of memory");
+	}
+done:
+	for (i = 0; i < n; i++)
+		tr_gonio_set_release(&sets[i]);
+	free(sets);
+	return rc;
+}
+
+static int
+read_bsdf_measurement(struct mctx *m, json_t *meas, const char *parent,
+    json_t *prov, const char *kind, const char *format, const char *side,
+    const char *wavelength)
+{
+	struct bsdf_arg ba;
+	char field[96], pfield[96];
+
+	if (strcmp(kind, "bsdf") != 0) {
+		snprintf(field, sizeof(field), "%s.kind", parent);
+		return ferr(m, TR_EPARSE, field, "format 'bsdf-xml' takes kind "
+		    "'bsdf' (every matrix of the file), not '%s'", kind);
+	}
+	if (strcmp(format, "bsdf-xml") != 0) {
+		snprintf(field, sizeof(field), "%s.format", parent);
+		return ferr(m, TR_EPARSE, field, "unknown format '%s' for bsdf "
+		    "data (bsdf-xml)", format);
+	}
+	if (side != NULL) {
+		snprintf(field, sizeof(field), "%s.side", parent);
+		return ferr(m, TR_EPARSE, field, "'side' does not apply to kind "
+		    "'bsdf': the file's directions give each matrix its side");
+	}
+	if (wavelength != NULL && strcmp(wavelength, "Visible") != 0 &&
+	    strcmp(wavelength, "Solar") != 0) {
+		snprintf(field, sizeof(field), "%s.wavelength", parent);
+		return ferr(m, TR_EPARSE, field, "unknown wavelength '%s' "
+		    "(Visible, Solar)", wavelength);
+	}
+	snprintf(pfield, sizeof(pfield), "%s.provenance", parent);
+	ba.wavelength = wavelength != NULL ? wavelength : "Visible";
+	ba.prov = prov;
+	ba.prov_field = pfield;
+	return each_file(m, meas, parent, 0, add_bsdf_file, &ba);
+}
+
 static int
 read_measurement(struct mctx *m, json_t *meas, size_t idx)
 {
 	static const char *const keys[] = { "kind", "side", "format", "file",
-	    "files", "provenance", NULL };
+	    "files", "provenance", "wavelength", NULL };
 	struct tr_submission *s = m->sub;
 	char parent[64], field[96], *kind = NULL, *side = NULL,
-	    *format = NULL;
+	    *format = NULL, *wavelength = NULL;
 	json_t *prov;
 	enum tr_side sd = TR_SIDE_FRONT;
 	int rc, sphere;
@@ -637,7 +728,9 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 	if ((rc = only_keys(m, meas, parent, keys)) < 0 ||
 	    (rc = get_string(m, meas, parent, "kind", 1, &kind)) < 0 ||
 	    (rc = get_string(m, meas, parent, "side", 0, &side)) < 0 ||
-	    (rc = get_string(m, meas, parent, "format", 1, &format)) < 0)
+	    (rc = get_string(m, meas, parent, "format", 1, &format)) < 0 ||
+	    (rc = get_string(m, meas, parent, "wavelength", 0,
+	    &wavelength)) < 0)
 		goto done;
 	snprintf(field, sizeof(field), "%s.side", parent);
 	if (side != NULL && tr_side_parse(side, &sd) < 0) {
@@ -654,6 +747,17 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 	}
 	sphere = strcmp(kind, "sphere-transmittance") == 0 ||
 	    strcmp(kind, "sphere-reflectance") == 0;
+	if (strcmp(kind, "bsdf") == 0 || strcmp(format, "bsdf-xml") == 0) {
+		rc = read_bsdf_measurement(m, meas, parent, prov, kind, format,
+		    side, wavelength);
+		goto done;
+	}
+	if (wavelength != NULL) {
+		snprintf(field, sizeof(field), "%s.wavelength", parent);
+		rc = ferr(m, TR_EPARSE, field, "'wavelength' applies only to "
+		    "format 'bsdf-xml'");
+		goto done;
+	}
 	snprintf(field, sizeof(field), "%s.format", parent);
 	if (sphere) {
 		struct tr_sphere_curve *c;
@@ -685,8 +789,8 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 		if (tr_kind_parse(kind, &k) < 0) {
 			snprintf(field, sizeof(field), "%s.kind", parent);
 			rc = ferr(m, TR_EPARSE, field, "unknown kind '%s' (btdf, "
-			    "brdf, sphere-transmittance, sphere-reflectance)",
-			    kind);
+			    "brdf, bsdf, sphere-transmittance, "
+			    "sphere-reflectance)", kind);
 			goto done;
 		}
 		if (strcmp(format, "pab-opto") == 0)
@@ -696,6 +800,11 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 		else {
 			rc = ferr(m, TR_EPARSE, field, "unknown format '%s' for "
 			    "%s data (pab-opto, sector-grid)", format, kind);
+			goto done;
+		}
+		if (s->n_sets >= TR_MAX_SETS) {
+			rc = ferr(m, TR_ETOOBIG, parent, "more than %d "
+			    "measurement sets in the submission", TR_MAX_SETS);
 			goto done;
 		}
 		set = &s->sets[s->n_sets++];
@@ -720,6 +829,7 @@ done:
 	free(kind);
 	free(side);
 	free(format);
+	free(wavelength);
 	return rc;
 }
 
@@ -830,7 +940,8 @@ read_root(struct mctx *m, json_t *root)
 	if (n > TR_MAX_SETS)
 		return ferr(m, TR_ETOOBIG, "measurements", "more than %d "
 		    "measurements", TR_MAX_SETS);
-	if ((s->sets = calloc(n, sizeof(*s->sets))) == NULL ||
+	/* Room for every set: a bsdf-xml measurement yields up to 4. */
+	if ((s->sets = calloc(TR_MAX_SETS, sizeof(*s->sets))) == NULL ||
 	    (s->curves = calloc(n, sizeof(*s->curves))) == NULL)
 		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
 	for (i = 0; i < n; i++)

@@ -26,9 +26,61 @@ tr() {
 	return 0
 }
 
-# A logical fingerprint of a registry: every row of every table.
+# The engine of registry $1: true when it is a PostgreSQL URI.
+is_pg() {
+	case $1 in postgresql://* | postgres://*) return 0 ;; esac
+	return 1
+}
+
+# newdb [NAME]: where a test keeps a new, empty registry: $T/NAME.db, or
+# under $TRANSREG_TEST_PG that database, emptied (one registry at a time).
+newdb() {
+	if [ -n "${TRANSREG_TEST_PG:-}" ]; then
+		psql -X -q -v ON_ERROR_STOP=1 -d "$TRANSREG_TEST_PG" -c \
+		    'DROP SCHEMA public CASCADE; CREATE SCHEMA public' \
+		    >/dev/null 2>&1 || echo "# cannot empty $TRANSREG_TEST_PG" >&2
+		echo "$TRANSREG_TEST_PG"
+	else
+		echo "$T/${1:-reg}.db"
+	fi
+}
+
+# dbexists DB: the registry has been created (its schema, for PostgreSQL).
+dbexists() {
+	if is_pg "$1"; then
+		[ -n "$(dbsql "$1" 'SELECT max(version) FROM schema_migration' \
+		    2>/dev/null)" ]
+	else
+		[ -f "$1" ]
+	fi
+}
+
+# dbsql DB SQL: run SQL in the registry behind transreg's back (sqlite3
+# or psql), rows on stdout, errors on stderr.
+dbsql() {
+	if is_pg "$1"; then
+		psql -X -q -tA -v ON_ERROR_STOP=1 -d "$1" -c "$2"
+	else
+		sqlite3 "$1" "$2"
+	fi
+}
+
+# A logical fingerprint of a registry: every row of every table (for
+# PostgreSQL ordered by the first column, the id).
 dbsum() {
-	sqlite3 "$1" .dump | sha256sum | cut -d' ' -f1
+	if is_pg "$1"; then
+		psql -X -q -tA -v ON_ERROR_STOP=1 -d "$1" <<-'EOF' |
+		SELECT format('SELECT %L', tablename),
+		    format('COPY (SELECT * FROM %I ORDER BY 1) TO STDOUT',
+		    tablename)
+		FROM pg_tables WHERE schemaname = current_schema()
+		ORDER BY tablename
+		\gexec
+		EOF
+		    sha256sum | cut -d' ' -f1
+	else
+		sqlite3 "$1" .dump | sha256sum | cut -d' ' -f1
+	fi
 }
 
 finish() {

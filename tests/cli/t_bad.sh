@@ -4,7 +4,7 @@
 # that creates what cannot be committed (a FIFO, a file above the cap).
 # Each must be refused with exit 1, leaving the registry as it was.
 . tests/cli/lib.sh
-db=$T/reg.db
+db=$(newdb)
 BAD=$TR_TOP/tests/bad
 
 # A submit that hangs (a FIFO opened for reading) must fail, not block.

@@ -1,10 +1,10 @@
 # t_core.sh - the registry core end to end: init, submit, show, list,
 # log, verify, tamper detection, versions.
 . tests/cli/lib.sh
-db=$T/reg.db
+db=$(newdb)
 
 tr --db "$db" init
-check "init creates a registry" [ "$rc" -eq 0 -a -f "$db" ]
+check "init creates a registry" [ "$rc" -eq 0 -a "$(dbexists "$db" && echo y)" = y ]
 nmig=$(ls "$TR_TOP"/schema/*.sql | wc -l)
 grep -q "schema $nmig ($nmig migrations applied)" "$T/out"
 check "init reports the migration" [ $? -eq 0 ]
@@ -66,18 +66,25 @@ tr --db "$db" log
 check "log has both submissions" [ "$(grep -c 'version.submit' "$T/out")" = 2 ]
 
 # Immutability: the database itself refuses changes to stored data.
-sqlite3 "$db" "UPDATE raw_file SET size = 1" 2>"$T/sqlerr"
+dbsql "$db" "UPDATE raw_file SET size = 1" 2>"$T/sqlerr"
 check "raw files cannot be updated" grep -q 'immutable' "$T/sqlerr"
-sqlite3 "$db" "DELETE FROM audit_log" 2>"$T/sqlerr"
+dbsql "$db" "DELETE FROM audit_log" 2>"$T/sqlerr"
 check "audit log is append-only" grep -q 'append-only' "$T/sqlerr"
-sqlite3 "$db" "UPDATE product_version SET note = 'x'" 2>"$T/sqlerr"
+dbsql "$db" "UPDATE product_version SET note = 'x'" 2>"$T/sqlerr"
 check "version data cannot be updated" grep -q 'immutable' "$T/sqlerr"
 
 # Tamper: change one byte of a stored raw file behind the triggers' back.
+if is_pg "$db"; then
+	dbsql "$db" "DROP TRIGGER raw_file_noupdate ON raw_file;
+	    UPDATE raw_file SET content = convert_to(replace(convert_from(
+	    content, 'UTF8'), '#intheta 30', '#intheta 31'), 'UTF8')
+	    WHERE path = 'btdf/t30-c0.txt' AND version_id = 1;"
+else
 sqlite3 "$db" "DROP TRIGGER raw_file_noupdate;
     UPDATE raw_file SET content = CAST(replace(CAST(content AS TEXT),
     '#intheta 30', '#intheta 31') AS BLOB)
     WHERE path = 'btdf/t30-c0.txt' AND version_id = 1;"
+fi
 tr --db "$db" verify
 check "verify fails after a byte changed" [ "$rc" -eq 1 ]
 check "and names the file" grep -q 'BAD lumen-sandwich-70@1 btdf/t30-c0.txt' "$T/out"

@@ -1,6 +1,6 @@
 # t_diff.sh - transreg diff between versions.
 . tests/cli/lib.sh
-db=$T/reg.db
+db=$(newdb)
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
 tr --db "$db" submit "$EX/manifest.json"

@@ -1,7 +1,7 @@
 # t_export.sh - the export framework, the JSON record and the bundle:
 # reproducible bytes, recorded hashes, export --verify.
 . tests/cli/lib.sh
-db=$T/reg.db
+db=$(newdb)
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
 
@@ -23,7 +23,7 @@ check "record names the version" [ "$(jq -r '.product.slug + "@" + (.version|tos
 check "record carries T_dd" [ "$(jq -r '.derived.t_dd.source' "$J")" = sphere ]
 check "record carries the QA rule versions" [ "$(jq '[.qa.checks[].rule_version] | length' "$J")" = 9 ]
 check "record carries provenance" [ "$(jq -r '.measurements[0].provenance.lab' "$J")" = "Synthetic Goniophotometry Lab" ]
-check "record carries the content hash" [ "$(jq -r .content_sha256 "$J")" = "$(sqlite3 "$db" 'SELECT content_sha256 FROM product_version')" ]
+check "record carries the content hash" [ "$(jq -r .content_sha256 "$J")" = "$(dbsql "$db" 'SELECT content_sha256 FROM product_version')" ]
 
 # Every other export it lists has exactly the hash of the file written.
 ok_all=1
@@ -65,6 +65,6 @@ check "verify: superseded after version 2" grep -q 'superseded by lumen-sandwich
 check "superseded exits 1" [ "$rc" -eq 1 ]
 tr --db "$db" log
 check "exports are in the audit log" grep -q '	export	lumen-sandwich-70@1' "$T/out"
-sqlite3 "$db" "DELETE FROM export_file" 2>"$T/sqlerr"
+dbsql "$db" "DELETE FROM export_file" 2>"$T/sqlerr"
 check "export records are append-only" grep -q 'append-only' "$T/sqlerr"
 finish

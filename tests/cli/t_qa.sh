@@ -1,7 +1,7 @@
 # t_qa.sh - the QA commands: check (stored and --files), profiles, audit,
 # audit --stale.
 . tests/cli/lib.sh
-db=$T/reg.db
+db=$(newdb)
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
 
@@ -58,12 +58,12 @@ check "one row per version" [ "$(grep -c '^lumen-sandwich-70@' "$T/out")" = 2 ]
 check "audit summary" grep -q 'audited 2 versions: 0 pass, 2 warn, 0 fail' "$T/err"
 tr --db "$db" audit --stale
 check "nothing stale after an audit" [ ! -s "$T/out" ]
-runs=$(sqlite3 "$db" 'SELECT count(*) FROM qa_run')
+runs=$(dbsql "$db" 'SELECT count(*) FROM qa_run')
 check "old runs are kept ($runs)" [ "$runs" = 5 ]
 tr --db "$db" audit --json --profile "$T/strict.json"
 check "audit --json under a failing profile exits 1" [ "$rc" -eq 1 ]
 check "audit --json rows" [ "$(jq 'length' "$T/out")" = 2 ]
-sqlite3 "$db" "DELETE FROM qa_run" 2>"$T/sqlerr"
+dbsql "$db" "DELETE FROM qa_run" 2>"$T/sqlerr"
 check "QA runs are append-only" grep -q 'append-only' "$T/sqlerr"
 
 finish

@@ -1,13 +1,13 @@
 # t_report.sh - transreg report: the files of the example's report, their
 # well-formedness, determinism, and the errors.
 . tests/cli/lib.sh
-db=$T/reg.db
+db=$(newdb)
 out=$T/report
 
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
 check "submit the example" [ "$rc" -eq 0 ]
-runs0=$(sqlite3 "$db" 'SELECT count(*) FROM qa_run')
+runs0=$(dbsql "$db" 'SELECT count(*) FROM qa_run')
 
 tr --db "$db" report lumen-sandwich-70 --out "$out"
 check "report succeeds" [ "$rc" -eq 0 ]
@@ -57,7 +57,7 @@ check "index.html embeds transmittance.svg" \
     grep -q '<img src="transmittance.svg"' "$out/index.html"
 check "the version's created_at is shown" grep -q '(created 20' "$out/qa.md"
 
-runs1=$(sqlite3 "$db" 'SELECT count(*) FROM qa_run')
+runs1=$(dbsql "$db" 'SELECT count(*) FROM qa_run')
 check "the QA run is not stored" [ "$runs0" = "$runs1" ]
 
 # Determinism: again into a new directory (created with its parents),

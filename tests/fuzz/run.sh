@@ -6,7 +6,8 @@
 # Prints executions per target; a crash fails the run and leaves the
 # crashing input in BUILD_DIR/fuzz/.
 set -eu
-build=$1
+mkdir -p "$1"
+build=$(cd "$1" && pwd)
 secs=$2
 top=$(cd "$(dirname "$0")/../.." && pwd)
 out=$build/fuzz
@@ -15,7 +16,8 @@ CC=${FUZZ_CC:-clang}
 flags="-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I$top
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
 src=$(ls "$top"/common/*.c "$top"/ingest/*.c)
-libs="$(pkg-config --libs jansson libsodium) -lm"
+flags="$flags $(pkg-config --cflags libxml-2.0)"
+libs="$(pkg-config --libs jansson libsodium libxml-2.0) -lm"
 status=0
 for f in "$top"/tests/fuzz/fuzz_*.c; do
 	name=$(basename "$f" .c)

@@ -6,3 +6,7 @@
 #include "tests/unit/list_db.h"
 #include "tests/unit/list_qa.h"
 #include "tests/unit/list_report.h"
+#include "tests/unit/list_bsdfxml.h"
+#include "tests/unit/list_rad.h"
+#include "tests/unit/list_bsdfxml_export.h"
+#include "tests/unit/list_hid.h"

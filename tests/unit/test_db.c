@@ -1,5 +1,7 @@
-/* test_db.c - the SQLite store on plain structs: migrations, a submission
- * stored and loaded back exactly, versions, ownership, atomicity. */
+/* test_db.c - the store on plain structs: migrations, a submission
+ * stored and loaded back exactly, versions, ownership, atomicity.  On
+ * SQLite (a temporary file); also on PostgreSQL when $TRANSREG_TEST_PG
+ * names a test database, which each test empties (make check-pg). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,9 +9,19 @@
 
 #include "common/hash.h"
 #include "db/db.h"
+#include "db/db_int.h"
 #include "tests/unit/test.h"
 
 static char dbpath[256];
+
+/* The PostgreSQL test database, or NULL to test SQLite. */
+static const char *
+pg_uri(void)
+{
+	const char *u = getenv("TRANSREG_TEST_PG");
+
+	return u != NULL && *u != '\0' ? u : NULL;
+}
 
 static struct tr_db *
 fresh_db(void)
@@ -18,12 +30,27 @@ fresh_db(void)
 	struct tr_db *db = NULL;
 	int applied = -1, have = 0, want = 0;
 
-	snprintf(dbpath, sizeof(dbpath), "/tmp/tr-test-db-%ld.db",
-	    (long)getpid());
-	unlink(dbpath);
-	CHECK_INT(tr_db_open(&db, dbpath, TR_DB_CREATE, &err), 0);
-	if (db == NULL)
-		return NULL;
+	if (pg_uri() != NULL) {
+		snprintf(dbpath, sizeof(dbpath), "%s", pg_uri());
+		CHECK_INT(tr_db_open(&db, dbpath, TR_DB_CREATE, &err), 0);
+		if (db == NULL) {
+			fprintf(stderr, "  %s\n", err.msg);
+			return NULL;
+		}
+		CHECK_STR(tr_db_engine_name(db), "postgresql");
+		CHECK_INT(tr_db__exec(db, "DROP SCHEMA public CASCADE; "
+		    "CREATE SCHEMA public", &err), 0);
+		CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
+		CHECK_INT(have, 0);	/* an empty database: no registry */
+	} else {
+		snprintf(dbpath, sizeof(dbpath), "/tmp/tr-test-db-%ld.db",
+		    (long)getpid());
+		unlink(dbpath);
+		CHECK_INT(tr_db_open(&db, dbpath, TR_DB_CREATE, &err), 0);
+		if (db == NULL)
+			return NULL;
+		CHECK_STR(tr_db_engine_name(db), "sqlite");
+	}
 	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
 	CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
 	CHECK(want >= 3);
@@ -38,6 +65,8 @@ drop_db(struct tr_db *db)
 	char p[300];
 
 	tr_db_close(db);
+	if (pg_uri() != NULL)
+		return;
 	unlink(dbpath);
 	snprintf(p, sizeof(p), "%s-wal", dbpath);
 	unlink(p);
@@ -126,6 +155,50 @@ make_sub(const char *mfr, const char *product)
 	return s;
 }
 
+/* What store.c relies on from an engine: '?' rewritten only outside
+ * quotes, values back with their types, BLOBs byte for byte. */
+static void
+check_engine_basics(struct tr_db *db)
+{
+	static const unsigned char bytes[5] = { 0, 'a', 0, 0xff, '\n' };
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_stmt *st = NULL;
+	const void *p;
+	size_t n = 99;
+	int64_t id = -1;
+
+	CHECK_INT(tr_db__run(db, &err, &id, "SELECT count(*) FROM audit_log "
+	    "WHERE actor = '?' OR action = ?", "tt", "x", "y"),
+	    TR_EUSAGE);		/* the quoted '?' is not a parameter */
+	CHECK_INT(tr_db__run(db, &err, &id, "SELECT count(*) + 7 FROM "
+	    "audit_log WHERE actor <> '?' AND action = ?", "t", "x"), 0);
+	CHECK_INT(id, 7);
+	if (tr_db__prepare(db, "SELECT ?, ?, ?, ?, ?, ?", &st, &err) < 0) {
+		CHECK_STR(err.msg, "");
+		return;
+	}
+	CHECK_INT(tr_db__bind(db, st, &err, "irtbbn", (int64_t)-5000000000,
+	    0.1, "\xc3\xa9t\xc3\xa9", (const void *)bytes, sizeof(bytes),
+	    (const void *)NULL, (size_t)0), 0);
+	CHECK_INT(tr_db__step(db, st, &err), 1);
+	CHECK_INT(db->eng->column_type(st, 0), TR_COL_INT);
+	CHECK_INT(db->eng->column_int(st, 0), -5000000000);
+	CHECK_INT(db->eng->column_type(st, 1), TR_COL_REAL);
+	CHECK(db->eng->column_real(st, 1) == 0.1);
+	CHECK_INT(db->eng->column_type(st, 2), TR_COL_TEXT);
+	CHECK_STR(db->eng->column_text(st, 2), "\xc3\xa9t\xc3\xa9");
+	CHECK_INT(db->eng->column_type(st, 3), TR_COL_BLOB);
+	p = db->eng->column_blob(st, 3, &n);
+	CHECK_INT(n, sizeof(bytes));
+	CHECK(p != NULL && memcmp(p, bytes, sizeof(bytes)) == 0);
+	CHECK_INT(db->eng->column_type(st, 4), TR_COL_BLOB);
+	p = db->eng->column_blob(st, 4, &n);
+	CHECK_INT(n, 0);
+	CHECK_INT(db->eng->column_type(st, 5), TR_COL_NULL);
+	CHECK_INT(tr_db__step(db, st, &err), 0);
+	tr_db__finalize(db, st);
+}
+
 void
 db_migrate_is_idempotent(void)
 {
@@ -138,6 +211,7 @@ db_migrate_is_idempotent(void)
 	CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
 	CHECK_INT(have, want);
 	CHECK_INT(tr_db_check_schema(db, &err), 0);
+	check_engine_basics(db);
 	drop_db(db);
 }
 
@@ -282,7 +356,8 @@ db_failed_submit_stores_nothing(void)
 	free(s->raw[2].path);
 	s->raw[2].path = strdup("a.txt");
 	CHECK(tr_db_submit(db, s, "test", &version, &err) < 0);
-	CHECK_CONTAINS(err.msg, "UNIQUE");
+	CHECK_CONTAINS(err.msg, pg_uri() ? "unique constraint" : "UNIQUE");
+	CHECK(strchr(err.msg, '\n') == NULL);
 	CHECK_INT(tr_db_list_products(db, &l, &err), 0);
 	CHECK_INT(l.n, 0);
 	tr_product_list_release(&l);
@@ -311,6 +386,17 @@ db_verify_counts(void)
 	CHECK_INT(checked, 3);
 	CHECK_INT(bad, 0);
 	CHECK_INT(badcb, 0);
+	/* The schema's triggers, whichever client tries (same messages in
+	 * both dialects); only a version's status may change. */
+	CHECK(tr_db__exec(db, "UPDATE raw_file SET size = 1", &err) < 0);
+	CHECK_CONTAINS(err.msg, "raw files are immutable");
+	CHECK(tr_db__exec(db, "DELETE FROM audit_log", &err) < 0);
+	CHECK_CONTAINS(err.msg, "the audit log is append-only");
+	CHECK(tr_db__exec(db, "UPDATE product_version SET note = 'x'", &err)
+	    < 0);
+	CHECK_CONTAINS(err.msg, "product versions are immutable");
+	CHECK_INT(tr_db__exec(db, "UPDATE product_version SET status = "
+	    "'published'", &err), 0);
 	tr_submission_free(s);
 	drop_db(db);
 }

@@ -1,0 +1,1109 @@
+/* rad.c - Radiance material exports: trans-normal and trans-diffuse (a
+ * 'trans' material whose total transmittance is T(0) or T_dd) and
+ * transdata (a 'transdata' material with its .cal and .dat files that
+ * reproduces the sphere's T(theta) for direct light).
+ *
+ * One function, build(), turns a version into the reals (and data) that
+ * are written; the writers print them and the fidelity table, and
+ * tr_rad_fidelity() hands the same numbers to the JSON record.  The model
+ * of what Radiance renders is the tr_rad_*_rendered() group below, from
+ * radiance-materials.md 1.3, 1.6 and 3 (normal.c, m_brdf.c; the numbers
+ * of 1.6 were measured with rtrace).  Derivations: docs/exports.md. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "export/formats.h"
+#include "export/rad.h"
+#include "qa/qa.h"
+
+#define PI		3.14159265358979323846
+#define D2R		(PI / 180.0)
+
+/* normal.c: #define FRESNE(ci) (exp(-5.85*(ci)) - 0.00287989916) */
+#define FRESNEL_A	5.85
+#define FRESNEL_C	0.00287989916
+/* normal.c's tests: pure specular when A5^2 <= 1e-6; the Fresnel term
+ * only when A4 >= 0.018 (radiance-materials.md 1.3). */
+#define PURE_MAX_SQ	1e-6
+#define FRESNEL_MIN_RS	0.018
+
+/* --- the renderer model ---------------------------------------------- */
+
+double
+tr_rad_fresnel(double cos_theta)
+{
+	return exp(-FRESNEL_A * cos_theta) - FRESNEL_C;
+}
+
+double
+tr_rad_fresnel_k(void)
+{
+	double a = FRESNEL_A;
+
+	/* integral_0^1 2 mu (1 + C - exp(-a mu)) d mu */
+	return 1 + FRESNEL_C - 2 * (1 - exp(-a) * (1 + a)) / (a * a);
+}
+
+int
+tr_rad_trans_fresnel(const double a[7])
+{
+	return a[4] * a[4] <= PURE_MAX_SQ && a[3] >= FRESNEL_MIN_RS;
+}
+
+double
+tr_rad_trans_rendered(const double a[7], double theta_deg)
+{
+	double base = a[0] * a[5] * (1 - a[3]);
+
+	if (!tr_rad_trans_fresnel(a))
+		return base;
+	return base * (1 - tr_rad_fresnel(cos(theta_deg * D2R))) *
+	    (a[6] + (1 - a[6]) * tr_rad_fresnel_k());
+}
+
+double
+tr_rad_trans_rendered_sky(const double a[7])
+{
+	double base = a[0] * a[5] * (1 - a[3]);
+
+	return tr_rad_trans_fresnel(a) ? base * tr_rad_fresnel_k() : base;
+}
+
+/* Linear interpolation on a strictly increasing axis; NaN outside. */
+static double
+interp(const double *x, const double *y, size_t n, double t)
+{
+	size_t k;
+
+	if (n == 0 || !(t >= x[0]) || !(t <= x[n - 1]))
+		return NAN;
+	for (k = 0; k + 1 < n && t > x[k + 1]; k++)
+		;
+	if (k + 1 == n)
+		return y[n - 1];
+	return y[k] + (y[k + 1] - y[k]) * (t - x[k]) / (x[k + 1] - x[k]);
+}
+
+double
+tr_rad_transdata_rendered(const double r[6], const double *theta_deg,
+    const double *value, size_t n, double theta_deg_in)
+{
+	double f = interp(theta_deg, value, n, theta_deg_in);
+
+	return r[0] * r[4] * (1 - r[3]) * ((1 - r[5]) + r[5] * PI * f);
+}
+
+double
+tr_rad_transdata_rendered_sky(const double r[6])
+{
+	return r[0] * r[4] * (1 - r[3]);
+}
+
+/* --- numbers ----------------------------------------------------------- */
+
+enum fmt_flags {
+	F_TRUNC	= 1 << 0,		/* toward zero, else rounded */
+	F_TRIM	= 1 << 1,		/* no trailing zeros (nor '.') */
+	F_PLUS	= 1 << 2,		/* "+" on positive values */
+	F_PCT	= 1 << 3		/* x 100, with a "%" */
+};
+
+struct num {
+	char	s[48];
+};
+
+/* The integer v * 10^dec, truncated or rounded; -1 when too large. */
+static long long
+scaled(double v, int dec, int trunc)
+{
+	double x = fabs(v);
+	int i;
+
+	for (i = 0; i < dec; i++)
+		x *= 10;
+	if (!(x < 1e15))
+		return -1;
+	/* A guard of 1e-6 of the last digit: 0.08 is 80000e-6 also when
+	 * its double is a hair below. */
+	return trunc ? (long long)floor(x + 1e-6) : llround(x);
+}
+
+/* v with dec decimals, '.' whatever the locale: integers are formatted,
+ * never doubles.  "n/a" when v is not finite (or absurdly large). */
+static struct num
+fmt(double v, int dec, int flags)
+{
+	struct num n;
+	long long q, p10 = 1;
+	int i, len, neg;
+
+	if (flags & F_PCT)
+		v *= 100;
+	if (!isfinite(v) || (q = scaled(v, dec, flags & F_TRUNC)) < 0) {
+		snprintf(n.s, sizeof(n.s), "n/a");
+		return n;
+	}
+	for (i = 0; i < dec; i++)
+		p10 *= 10;
+	neg = v < 0 && q != 0;
+	len = snprintf(n.s, sizeof(n.s), "%s%lld", neg ? "-" :
+	    (flags & F_PLUS) ? "+" : "", q / p10);
+	if (dec > 0)
+		len += snprintf(n.s + len, sizeof(n.s) - (size_t)len, ".%0*lld",
+		    dec, q % p10);
+	if ((flags & F_TRIM) && dec > 0) {
+		while (n.s[len - 1] == '0')
+			n.s[--len] = '\0';
+		if (n.s[len - 1] == '.')
+			n.s[--len] = '\0';
+	}
+	if (flags & F_PCT)
+		snprintf(n.s + len, sizeof(n.s) - (size_t)len, "%%");
+	return n;
+}
+
+/* v truncated to TR_RAD_DECIMALS, as a double: what strtod gives for the
+ * written text. */
+static double
+trunc_dec(double v)
+{
+	long long q = scaled(v, TR_RAD_DECIMALS, 1), p10 = 1;
+	int i;
+
+	for (i = 0; i < TR_RAD_DECIMALS; i++)
+		p10 *= 10;
+	if (q < 0)
+		return v;
+	return (v < 0 ? -1.0 : 1.0) * (double)q / (double)p10;
+}
+
+/* A written real: truncated, trailing zeros trimmed ("0.08", "0"). */
+static struct num
+real(double v)
+{
+	return fmt(v, TR_RAD_DECIMALS, F_TRUNC | F_TRIM);
+}
+
+/* A value for the comments: 7 decimals, trimmed. */
+static struct num
+val(double v)
+{
+	return fmt(v, 7, F_TRIM);
+}
+
+/* --- writing ------------------------------------------------------------ */
+
+/* A text being written: keeps the first error, so that a file is built
+ * with plain calls and checked once. */
+struct w {
+	struct tr_buf	*b;
+	struct tr_err	*err;
+	int		 rc;
+};
+
+static void	wp(struct w *w, const char *fmt, ...)
+	    __attribute__((format(printf, 2, 3)));
+
+static void
+wp(struct w *w, const char *f, ...)
+{
+	va_list ap;
+	int n;
+
+	if (w->rc < 0)
+		return;
+	va_start(ap, f);
+	n = vsnprintf(NULL, 0, f, ap);
+	va_end(ap);
+	if (n < 0) {
+		w->rc = tr_err_set(w->err, TR_ERROR, "bad format");
+		return;
+	}
+	if ((w->rc = tr_buf_grow(w->b, (size_t)n, w->err)) < 0)
+		return;
+	va_start(ap, f);
+	vsnprintf((char *)w->b->data + w->b->len, (size_t)n + 1, f, ap);
+	va_end(ap);
+	w->b->len += (size_t)n;
+}
+
+#define WRAP_COLS	78
+
+/* Append n bytes of s, '~' (a space that never breaks) as ' '. */
+static void
+put_word(struct w *w, const char *s, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		wp(w, "%c", s[i] == '~' ? ' ' : s[i]);
+}
+
+/* A paragraph: printf-formatted, then wrapped at spaces to WRAP_COLS
+ * columns, every line starting with prefix ("# ").  A newline in the
+ * text starts a new line; its leading spaces indent it, and its
+ * continuation lines by two more.  A word longer than a line gets a line
+ * of its own; '~' is a space that does not break. */
+static void	para(struct w *w, const char *prefix, const char *fmt, ...)
+	    __attribute__((format(printf, 3, 4)));
+
+static void
+para(struct w *w, const char *prefix, const char *f, ...)
+{
+	char text[2048];
+	const char *line = text, *end, *s;
+	size_t col, ind, wl, gap, plen = strlen(prefix);
+	va_list ap;
+	int n, first;
+
+	if (w->rc < 0)
+		return;
+	va_start(ap, f);
+	n = vsnprintf(text, sizeof(text), f, ap);
+	va_end(ap);
+	if (n < 0 || (size_t)n >= sizeof(text)) {
+		w->rc = tr_err_set(w->err, TR_ERROR, "comment too long");
+		return;
+	}
+	while (*line != '\0') {
+		end = line + strcspn(line, "\n");
+		for (ind = 0; line + ind < end && line[ind] == ' '; ind++)
+			;
+		s = line + ind;
+		first = 1;
+		do {
+			col = plen + ind + (first || ind == 0 ? 0 : 2);
+			wp(w, "%s%*s", prefix, (int)(col - plen), "");
+			first = 0;
+			wl = strcspn(s, " \n");
+			put_word(w, s, wl);
+			col += wl;
+			s += wl;
+			for (;;) {
+				for (gap = 0; s + gap < end && s[gap] == ' ';
+				    gap++)
+					;
+				if (s + gap >= end)
+					break;
+				wl = strcspn(s + gap, " \n");
+				if (col + gap + wl > WRAP_COLS)
+					break;
+				put_word(w, s, gap + wl);
+				col += gap + wl;
+				s += gap + wl;
+			}
+			while (s < end && *s == ' ')
+				s++;
+			wp(w, "\n");
+		} while (s < end);
+		line = *end != '\0' ? end + 1 : end;
+	}
+}
+
+/* --- building a material ------------------------------------------------ */
+
+enum variant {
+	V_NORMAL = 0,			/* trans, T = T(0) */
+	V_DIFFUSE,			/* trans, T = T_dd */
+	V_TRANSDATA
+};
+
+static const char *const variant_name[] = {
+	"trans-normal", "trans-diffuse", "transdata"
+};
+
+struct mat {
+	enum variant	 v;
+	int		 classic;
+	enum tr_side	 side;
+	/* inputs */
+	double		 rd, rs, t;	/* t: T(0), T_dd (trans); T_dd */
+	const char	*rd_src, *rs_src, *t_src;
+	double		 cone_deg;	/* of a gonio Rs */
+	double		 ts_share;	/* Ts / T, from the gonio data */
+	char		 ts_note[320];
+	double		 td, ts;	/* T (1 - share), T share */
+	/* the inversion */
+	const char	*method;
+	double		 k;		/* tr_rad_fresnel_k() */
+	double		 rd_in, td_in, ts_in;	/* after compensation */
+	double		 rough;
+	double		 c, a5, a6, a7;	/* exact (a5: transdata's trans) */
+	size_t		 n_reals;
+	double		 a[7];		/* as written */
+	/* the measured curve */
+	const struct tr_qa_curve *curve;
+	const char	*curve_src;
+	double		 tdd;		/* T_dd: the sky's measured value */
+	/* transdata's data file */
+	double		 teff;		/* C A5 (1 - A4), written reals */
+	size_t		 nd;
+	double		*dth, *dv;	/* axis and values as written */
+};
+
+static void
+mat_release(struct mat *m)
+{
+	free(m->dth);
+	free(m->dv);
+	m->dth = m->dv = NULL;
+	m->nd = 0;
+}
+
+static int
+variant_of(const char *format, enum variant *v)
+{
+	int i;
+
+	for (i = 0; i < 3; i++)
+		if (format != NULL && strcmp(format, variant_name[i]) == 0) {
+			*v = (enum variant)i;
+			return 0;
+		}
+	return -1;
+}
+
+/* Ts / T from the goniophotometer: 0 for an ideal diffuser; otherwise
+ * the through-cone share of the normal-incidence BTDF above the diffuse
+ * background, as the reflectance split does for Rs (docs/qa.md). */
+static int
+spec_share(const struct tr_export_ctx *ctx, struct mat *m,
+    struct tr_err *err)
+{
+	const struct tr_qa_run *qa = ctx->qa;
+	const struct tr_qa_profile *p = &qa->profile;
+	const struct tr_submission *sub = ctx->sub;
+	const struct tr_incidence *inc = NULL;
+	const struct tr_gonio_set *set = NULL;
+	struct tr_qa_quad q;
+	enum tr_qa_verdict vd = TR_QA_NA;
+	double tau, ic, lc, ia, la, fbg, spec;
+	size_t i, j;
+	int rc;
+
+	m->ts_share = 0;
+	if (qa->n_results > TR_QA_IDEAL_DIFFUSER)
+		vd = qa->results[TR_QA_IDEAL_DIFFUSER].verdict;
+	if (vd == TR_QA_NA) {
+		snprintf(m->ts_note, sizeof(m->ts_note), "no BTDF to test "
+		    "(ideal-diffuser not applicable): taken as an ideal "
+		    "diffuser");
+		return 0;
+	}
+	if (vd != TR_QA_FAIL) {
+		snprintf(m->ts_note, sizeof(m->ts_note), "ideal-diffuser "
+		    "check: %s, an ideal diffuser", tr_qa_verdict_name(vd));
+		return 0;
+	}
+	for (i = 0; i < sub->n_sets && inc == NULL; i++) {
+		const struct tr_gonio_set *s = &sub->sets[i];
+
+		if (s->kind != TR_KIND_BTDF || s->side != m->side)
+			continue;
+		for (j = 0; j < s->n_inc && inc == NULL; j++)
+			if (fabs(s->inc[j].theta_in_deg) <=
+			    fmax(p->theta_match_deg, 0.0)) {
+				inc = &s->inc[j];
+				set = s;
+			}
+	}
+	if (inc == NULL) {
+		snprintf(m->ts_note, sizeof(m->ts_note), "ideal-diffuser "
+		    "check fails, but there is no normal-incidence BTDF to "
+		    "split: Ts = 0");
+		return 0;
+	}
+	memset(&q, 0, sizeof(q));
+	if ((rc = tr_qa_quad_build(&q, inc, set->layout, p->max_hole_deg,
+	    err)) < 0)
+		return rc;
+	tau = tr_qa_quad_integrate(&q, inc->value);
+	if ((rc = tr_qa_cone_integral(&q, inc, 0, 0, -1,
+	    p->cone_half_angle_deg, &ic, &lc, err)) < 0 ||
+	    (rc = tr_qa_cone_integral(&q, inc, 0, 0, p->cone_half_angle_deg,
+	    p->cone_half_angle_deg + p->cone_bg_width_deg, &ia, &la,
+	    err)) < 0) {
+		tr_qa_quad_release(&q);
+		return rc;
+	}
+	if (la > 0)
+		fbg = ia / la;
+	else if (q.covered_sr - lc > 0)
+		fbg = (tau - ic) / (q.covered_sr - lc);
+	else
+		fbg = 0;
+	tr_qa_quad_release(&q);
+	spec = fmax(0.0, ic - fbg * lc);
+	m->ts_share = tau > 0 ? fmin(1.0, spec / tau) : 0;
+	snprintf(m->ts_note, sizeof(m->ts_note), "ideal-diffuser check "
+	    "fails: Ts/T = %s, the share of the normal-incidence BTDF in the "
+	    "%s deg through-cone above the diffuse background",
+	    fmt(m->ts_share, 4, 0).s, fmt(p->cone_half_angle_deg, 2,
+	    F_TRIM).s);
+	return 0;
+}
+
+static int
+need(double v, const char *fmtname, const char *what, struct tr_err *err)
+{
+	if (isfinite(v))
+		return 0;
+	return tr_err_set(err, TR_ENOTFOUND, "%s needs %s", fmtname, what);
+}
+
+/* The reals of a trans variant. */
+static void
+invert_trans(struct mat *m)
+{
+	double sum, t;
+
+	m->k = tr_rad_fresnel_k();
+	m->rd_in = m->rd;
+	m->td_in = m->td;
+	m->ts_in = m->ts;
+	m->rough = 0;
+	if (m->classic)
+		m->method = "classic";
+	else if (trunc_dec(m->rs) < FRESNEL_MIN_RS)
+		m->method = "no-fresnel";
+	else if (m->ts <= 0) {
+		m->method = "roughness";
+		m->rough = TR_RAD_ROUGHNESS;
+	} else {
+		/* Keep A5 = 0 (a rough lobe would stop the regular part
+		 * reaching the room by shadow rays) and divide what the exit
+		 * side's Fresnel loss averages to K: T(0) exact for
+		 * trans-normal, the uniform sky exact for trans-diffuse. */
+		m->method = "compensated";
+		m->rd_in = m->rd / m->k;
+		m->td_in = m->td / m->k;
+		if (m->v == V_DIFFUSE)
+			m->ts_in = m->ts / m->k;
+	}
+	sum = m->rd_in + m->td_in + m->ts_in;
+	t = m->td_in + m->ts_in;
+	m->c = sum / (1 - m->rs);
+	m->a6 = sum > 0 ? t / sum : 0;
+	m->a7 = t > 0 ? m->ts_in / t : 0;
+	m->n_reals = 7;
+	m->a[0] = m->a[1] = m->a[2] = trunc_dec(m->c);
+	m->a[3] = trunc_dec(m->rs);
+	m->a[4] = trunc_dec(m->rough);
+	m->a[5] = trunc_dec(m->a6);
+	m->a[6] = trunc_dec(m->a7);
+}
+
+/* The reals and data of transdata: all transmission is shaped by f
+ * (A6 = 1), f = T(theta) / (pi C A5 (1 - A4)) so that direct light gets
+ * C A5 (1 - A4) pi f = T(theta) and indirect light C A5 (1 - A4) = T_dd. */
+static int
+invert_transdata(struct mat *m, struct tr_err *err)
+{
+	const struct tr_qa_curve *cv = m->curve;
+	double sum = m->rd + m->t;
+	size_t i, k = 0;
+
+	m->k = tr_rad_fresnel_k();
+	m->method = "transdata";
+	m->rd_in = m->rd;
+	m->td_in = m->t;
+	m->ts_in = 0;
+	m->c = sum / (1 - m->rs);
+	m->a5 = sum > 0 ? m->t / sum : 0;
+	m->a6 = 1;
+	m->n_reals = 6;
+	m->a[0] = m->a[1] = m->a[2] = trunc_dec(m->c);
+	m->a[3] = trunc_dec(m->rs);
+	m->a[4] = trunc_dec(m->a5);
+	m->a[5] = 1;
+	m->a[6] = 0;
+	m->teff = m->a[0] * m->a[4] * (1 - m->a[3]);
+	m->dth = malloc((cv->n + 2) * sizeof(double));
+	m->dv = malloc((cv->n + 2) * sizeof(double));
+	if (m->dth == NULL || m->dv == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	/* Cover 0..90: flat below the first angle, linear to 0 at 90 after
+	 * the last (the T_dd model of tr_qa_interp). */
+	if (cv->theta_deg[0] > 0) {
+		m->dth[k] = 0;
+		m->dv[k++] = cv->value[0];
+	}
+	for (i = 0; i < cv->n; i++) {
+		m->dth[k] = cv->theta_deg[i];
+		m->dv[k++] = cv->value[i];
+	}
+	if (cv->theta_deg[cv->n - 1] < 90) {
+		m->dth[k] = 90;
+		m->dv[k++] = 0;
+	}
+	m->nd = k;
+	for (i = 0; i < k; i++)
+		m->dv[i] = m->teff > 0 ? trunc_dec(m->dv[i] / (PI * m->teff))
+		    : 0;
+	return 0;
+}
+
+static int
+build(const struct tr_export_ctx *ctx, int flags, enum variant v,
+    struct mat *m, struct tr_err *err)
+{
+	const struct tr_qa_derived *d;
+	const char *name = variant_name[v];
+	size_t i;
+	int rc;
+
+	memset(m, 0, sizeof(*m));
+	if (ctx->qa == NULL || ctx->sub == NULL)
+		return tr_err_set(err, TR_EUSAGE, "%s: no QA run or submission "
+		    "given", name);
+	if (ctx->slug == NULL || ctx->slug[0] == '\0' ||
+	    strspn(ctx->slug, "abcdefghijklmnopqrstuvwxyz0123456789-") !=
+	    strlen(ctx->slug))
+		return tr_err_set(err, TR_EUSAGE, "%s: '%s' is not a slug, nor "
+		    "a Radiance identifier", name, ctx->slug ? ctx->slug : "");
+	d = &ctx->qa->derived;
+	m->cone_deg = d->cone_half_angle_deg;
+	m->v = v;
+	m->classic = (flags & TR_EXPORT_CLASSIC) != 0;
+	m->side = d->side;
+	m->rd = d->rd.value;
+	m->rs = d->rs.value;
+	m->rd_src = tr_qa_source_name(d->rd.source);
+	m->rs_src = tr_qa_source_name(d->rs.source);
+	if (v == V_TRANSDATA) {
+		if (d->tdh_sphere.n == 0)
+			return tr_err_set(err, TR_ENOTFOUND, "transdata needs a "
+			    "sphere transmittance curve");
+		m->curve = &d->tdh_sphere;
+		m->curve_src = "sphere";
+		m->t = tr_qa_tdd(d->tdh_sphere.theta_deg, d->tdh_sphere.value,
+		    d->tdh_sphere.n);
+		m->t_src = "sphere";
+		if ((rc = need(m->t, name, "a sphere transmittance curve "
+		    "with strictly increasing angles in 0..90", err)) < 0)
+			return rc;
+		m->tdd = m->t;
+	} else {
+		if (v == V_NORMAL) {
+			m->t = d->t0.value;
+			m->t_src = tr_qa_source_name(d->t0.source);
+			rc = need(m->t, name, "the normal-incidence "
+			    "transmittance T(0): no sphere curve or BTDF "
+			    "incidence at 0 degrees", err);
+		} else {
+			m->t = d->tdd.value;
+			m->t_src = tr_qa_source_name(d->tdd.source);
+			rc = need(m->t, name, "the diffuse-diffuse "
+			    "transmittance T_dd: no transmittance curve over "
+			    "0..90 degrees", err);
+		}
+		if (rc < 0)
+			return rc;
+		m->tdd = d->tdd.value;
+		if (d->tdh_sphere.n > 0) {
+			m->curve = &d->tdh_sphere;
+			m->curve_src = "sphere";
+		} else {
+			m->curve = &d->tdh_gonio;
+			m->curve_src = "gonio";
+		}
+	}
+	if ((rc = need(m->rd, name, "the diffuse reflectance Rd: no BRDF and "
+	    "no declared 'diffuse_reflectance'", err)) < 0 ||
+	    (rc = need(m->rs, name, "the specular reflectance Rs: no BRDF "
+	    "and no declared 'specular_reflectance'", err)) < 0)
+		return rc;
+	if (m->rs < 0 || m->rs >= 1)
+		return tr_err_set(err, TR_ERANGE, "%s needs a specular "
+		    "reflectance Rs in [0, 1), got %s", name, val(m->rs).s);
+	if (m->rd < 0 || m->t < 0)
+		return tr_err_set(err, TR_ERANGE, "%s needs Rd and T >= 0, got "
+		    "Rd %s, T %s", name, val(m->rd).s, val(m->t).s);
+	for (i = 0; i < m->curve->n; i++)
+		if (!isfinite(m->curve->value[i]) ||
+		    !isfinite(m->curve->theta_deg[i]))
+			return tr_err_set(err, TR_ERANGE, "%s: non-finite value "
+			    "in the %s curve", name, m->curve_src);
+	if (v == V_TRANSDATA)
+		return invert_transdata(m, err);
+	if ((rc = spec_share(ctx, m, err)) < 0)
+		return rc;
+	m->ts = m->t * m->ts_share;
+	m->td = m->t - m->ts;
+	invert_trans(m);
+	return 0;
+}
+
+static double
+ratio_dev(double a, double b)
+{
+	return b > 0 && isfinite(a) ? a / b - 1 : NAN;
+}
+
+static int
+fidelity_of(const struct mat *m, struct tr_rad_fidelity *f,
+    struct tr_err *err)
+{
+	const struct tr_qa_curve *cv = m->curve;
+	size_t i;
+
+	memset(f, 0, sizeof(*f));
+	f->format = variant_name[m->v];
+	f->classic = m->classic;
+	f->method = m->method;
+	f->material = m->v == V_TRANSDATA ? "transdata" : "trans";
+	f->n_reals = m->n_reals;
+	memcpy(f->reals, m->a, sizeof(f->reals));
+	f->fresnel = m->v != V_TRANSDATA && tr_rad_trans_fresnel(m->a);
+	f->curve_source = m->curve_src;
+	f->max_abs_deviation = NAN;
+	if (cv->n > 0 && (f->row = calloc(cv->n, sizeof(*f->row))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	f->n = cv->n;
+	for (i = 0; i < cv->n; i++) {
+		struct tr_rad_fidelity_row *r = &f->row[i];
+
+		r->theta_deg = cv->theta_deg[i];
+		r->measured = cv->value[i];
+		if (m->v == V_TRANSDATA) {
+			r->target = cv->value[i];
+			r->rendered = tr_rad_transdata_rendered(m->a, m->dth,
+			    m->dv, m->nd, r->theta_deg);
+		} else {
+			r->target = m->t;
+			r->rendered = tr_rad_trans_rendered(m->a, r->theta_deg);
+		}
+		r->deviation = ratio_dev(r->rendered, r->measured);
+		r->vs_target = ratio_dev(r->rendered, r->target);
+		if (isfinite(r->deviation) && !(fabs(r->deviation) <=
+		    f->max_abs_deviation))
+			f->max_abs_deviation = fabs(r->deviation);
+	}
+	f->sky_measured = m->tdd;
+	if (m->v == V_TRANSDATA) {
+		f->sky_target = m->tdd;
+		f->sky_rendered = tr_rad_transdata_rendered_sky(m->a);
+	} else {
+		f->sky_target = m->t;
+		f->sky_rendered = tr_rad_trans_rendered_sky(m->a);
+	}
+	f->sky_deviation = ratio_dev(f->sky_rendered, f->sky_measured);
+	return 0;
+}
+
+int
+tr_rad_fidelity(const struct tr_export_ctx *ctx, int flags,
+    const char *format, struct tr_rad_fidelity *out, struct tr_err *err)
+{
+	struct mat m;
+	enum variant v;
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	if (variant_of(format, &v) < 0)
+		return tr_err_set(err, TR_EUSAGE, "'%s' is not a Radiance "
+		    "material export", format ? format : "");
+	if ((rc = build(ctx, flags, v, &m, err)) == 0)
+		rc = fidelity_of(&m, out, err);
+	mat_release(&m);
+	return rc;
+}
+
+void
+tr_rad_fidelity_release(struct tr_rad_fidelity *f)
+{
+	if (f == NULL)
+		return;
+	free(f->row);
+	f->row = NULL;
+	f->n = 0;
+}
+
+
+/* --- the files ------------------------------------------------------------ */
+
+static const char *
+side_word(enum tr_side s)
+{
+	return s == TR_SIDE_BACK ? "back" : "front";
+}
+
+/* The identification block; in a .cal file inside { } with the braces of
+ * the text itself made harmless. */
+static void
+header(const struct tr_export_ctx *ctx, const struct tr_export_format *fmt,
+    struct w *w, int cal)
+{
+	struct tr_buf h = TR_BUF_INIT;
+	size_t i;
+
+	if (w->rc < 0)
+		return;
+	if (!cal) {
+		w->rc = tr_export_header(ctx, fmt, "# ", w->b, w->err);
+		return;
+	}
+	if ((w->rc = tr_export_header(ctx, fmt, "  ", &h, w->err)) == 0) {
+		for (i = 0; i < h.len; i++)
+			if (h.data[i] == '{')
+				h.data[i] = '(';
+			else if (h.data[i] == '}')
+				h.data[i] = ')';
+		wp(w, "{\n%s}\n", h.data ? (const char *)h.data : "");
+	}
+	tr_buf_release(&h);
+}
+
+static void
+fidelity_table(struct w *w, const struct mat *m,
+    const struct tr_rad_fidelity *f)
+{
+	size_t i;
+
+	wp(w, "#\n");
+	para(w, "# ", "fidelity: the directional-hemispherical transmittance "
+	    "that Radiance renders from the reals as written (model: "
+	    "radiance-materials.md %s), against the measured %s curve:\n"
+	    "  deviation = rendered / measured - 1\n"
+	    "  vs-target = rendered / target - 1\n"
+	    "  sky = a uniform diffuse sky (measured: T_dd)",
+	    m->v == V_TRANSDATA ? "1.6 and 3.2, no Fresnel term" :
+	    "1.6, measured with rtrace", m->curve_src);
+	wp(w, "#   theta  measured    target  rendered  deviation  "
+	    "vs-target\n");
+	for (i = 0; i < f->n; i++) {
+		const struct tr_rad_fidelity_row *r = &f->row[i];
+
+		wp(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n",
+		    fmt(r->theta_deg, 2, F_TRIM).s, fmt(r->measured, 4, 0).s,
+		    fmt(r->target, 4, 0).s, fmt(r->rendered, 4, 0).s,
+		    fmt(r->deviation, 2, F_PCT | F_PLUS).s,
+		    fmt(r->vs_target, 2, F_PCT | F_PLUS).s);
+	}
+	wp(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n", "sky",
+	    fmt(f->sky_measured, 4, 0).s, fmt(f->sky_target, 4, 0).s,
+	    fmt(f->sky_rendered, 4, 0).s,
+	    fmt(f->sky_deviation, 2, F_PCT | F_PLUS).s,
+	    fmt(ratio_dev(f->sky_rendered, f->sky_target), 2,
+	    F_PCT | F_PLUS).s);
+}
+
+static void
+inputs(struct w *w, const struct mat *m, const char *tname)
+{
+	wp(w, "#\n# inputs (%s side; the QA run's derived quantities):\n",
+	    side_word(m->side));
+	wp(w, "#   Rd = %s  diffuse reflectance (%s)\n", val(m->rd).s,
+	    strcmp(m->rd_src, "gonio") == 0 ? "gonio, BRDF split" :
+	    m->rd_src);
+	if (strcmp(m->rs_src, "gonio") == 0)
+		wp(w, "#   Rs = %s  specular reflectance (gonio, %s deg "
+		    "cone)\n", val(m->rs).s, fmt(m->cone_deg, 2, F_TRIM).s);
+	else
+		wp(w, "#   Rs = %s  specular reflectance (%s)\n", val(m->rs).s,
+		    m->rs_src);
+	wp(w, "#   T  = %s  %s (%s)\n", val(m->t).s, tname, m->t_src);
+}
+
+static void
+method_text(struct w *w, const struct mat *m)
+{
+	if (strcmp(m->method, "classic") == 0)
+		para(w, "# ", "variant: classic (--classic), the textbook "
+		    "inversion with roughness 0.%s", tr_rad_trans_fresnel(m->a)
+		    ? "  A5~=~0 and A4~>=~0.018 put trans in its Fresnel "
+		    "branch, so it renders less than T: see the fidelity "
+		    "table." : "");
+	else if (strcmp(m->method, "no-fresnel") == 0)
+		para(w, "# ", "variant: default.  Rs < 0.018 keeps trans out "
+		    "of its Fresnel branch, so the textbook inversion "
+		    "(roughness 0) renders T as it is; --classic is the "
+		    "same.");
+	else if (strcmp(m->method, "roughness") == 0)
+		para(w, "# ", "variant: default.  Roughness A5~=~%s (not "
+		    "measured) takes trans out of its Fresnel branch (A5~=~0 "
+		    "and A4~>=~0.018), which would render %s%% less than T at "
+		    "normal incidence and more off-normal; with Ts~=~0 the "
+		    "roughness only blurs the mirror reflection.  --classic "
+		    "writes A5~=~0.", real(m->rough).s,
+		    fmt((1 - m->k) * 100, 1, 0).s);
+	else
+		para(w, "# ", "variant: default, compensated.  Roughness stays "
+		    "0 (a rough lobe would stop the regular transmission on "
+		    "shadow rays), and the parts that the exit side's Fresnel "
+		    "term reduces by K~=~%s are divided by K:\n  Rd' = Rd / K "
+		    "= %s\n  Td' = Td / K = %s\n  Ts' = %s = %s\nso that "
+		    "Radiance renders T %s.  --classic omits this.", val(m->k).s,
+		    val(m->rd_in).s, val(m->td_in).s, m->v == V_DIFFUSE ?
+		    "Ts / K" : "Ts", val(m->ts_in).s, m->v == V_DIFFUSE ?
+		    "under a uniform sky" : "at normal incidence");
+}
+
+static int
+write_trans(const struct tr_export_ctx *ctx, enum variant v,
+    struct tr_export_out *out, struct tr_err *err)
+{
+	const struct tr_export_format *fmtp = tr_export_format_find(
+	    variant_name[v]);
+	struct tr_rad_fidelity f;
+	struct mat m;
+	struct w w;
+	struct tr_buf *b;
+	char base[128], name[160];
+	int rc, comp;
+
+	memset(&f, 0, sizeof(f));
+	if (fmtp == NULL)
+		return tr_err_set(err, TR_EUSAGE, "format '%s' is not in the "
+		    "table", variant_name[v]);
+	if ((rc = build(ctx, ctx->flags, v, &m, err)) < 0 ||
+	    (rc = fidelity_of(&m, &f, err)) < 0)
+		goto done;
+	comp = strcmp(m.method, "compensated") == 0;
+	tr_export_basename(ctx, base, sizeof(base));
+	snprintf(name, sizeof(name), "%s-%s.rad", base, variant_name[v]);
+	if ((rc = tr_export_out_add(out, name, "text/plain", &b, err)) < 0)
+		goto done;
+	w.b = b;
+	w.err = err;
+	w.rc = 0;
+	header(ctx, fmtp, &w, 0);
+	wp(&w, "#\n");
+	para(&w, "# ", "Radiance 'trans' material, grey: an infinitely thin "
+	    "translucent surface whose total transmittance is %s.  The "
+	    "identifier is the product slug in every transreg Radiance "
+	    "export, so that variants can be swapped; the material applies "
+	    "to the surfaces that follow it.", v == V_NORMAL ? "T(0), the "
+	    "directional-hemispherical transmittance at normal incidence" :
+	    "T_dd, the diffuse-diffuse transmittance (the integral of "
+	    "T(theta) sin 2theta over 0..90 degrees: right for a uniform "
+	    "sky)");
+	inputs(&w, &m, v == V_NORMAL ? "total transmittance T(0)" :
+	    "total transmittance T_dd");
+	wp(&w, "#   Ts = T x %s = %s  specular transmittance\n",
+	    fmt(m.ts_share, 4, F_TRIM).s, val(m.ts).s);
+	para(&w, "#        ", "(%s)", m.ts_note);
+	wp(&w, "#   Td = T - Ts = %s  diffuse transmittance\n", val(m.td).s);
+	wp(&w, "#   roughness: not measured, 0 (see variant)\n");
+	method_text(&w, &m);
+	wp(&w, "#\n# formulas (radiance-materials.md 1.2%s):\n", comp ?
+	    "; Rd, Td, Ts: the compensated Rd', Td', Ts'" : "");
+	wp(&w, "#   A1 = A2 = A3 = C = (Rd + Td + Ts) / (1 - Rs)\n"
+	    "#      = (%s + %s + %s) / (1 - %s)\n#      = %s -> %s\n",
+	    val(m.rd_in).s, val(m.td_in).s, val(m.ts_in).s, val(m.rs).s,
+	    val(m.c).s, real(m.a[0]).s);
+	wp(&w, "#   A4 = Rs = %s -> %s\n", val(m.rs).s, real(m.a[3]).s);
+	wp(&w, "#   A5 = roughness = %s\n", real(m.a[4]).s);
+	wp(&w, "#   A6 = (Td + Ts) / (Rd + Td + Ts) = %s -> %s\n", val(m.a6).s,
+	    real(m.a[5]).s);
+	wp(&w, "#   A7 = Ts / (Td + Ts) = %s -> %s  (0 when Td + Ts = 0)\n",
+	    val(m.a7).s, real(m.a[6]).s);
+	para(&w, "# ", "the reals are truncated to %d decimals; back from "
+	    "them:\n  Rd = C (1 - A4)(1 - A6) = %s\n  Td = C (1 - A4) A6 "
+	    "(1 - A7) = %s\n  Ts = C (1 - A4) A6 A7 = %s%s", TR_RAD_DECIMALS,
+	    val(m.a[0] * (1 - m.a[3]) * (1 - m.a[5])).s,
+	    val(m.a[0] * (1 - m.a[3]) * m.a[5] * (1 - m.a[6])).s,
+	    val(m.a[0] * (1 - m.a[3]) * m.a[5] * m.a[6]).s,
+	    comp ? " (compensated values)" : "");
+	if (m.c > 1)
+		para(&w, "# ", "warning: C = %s > 1%s.", val(m.c).s, comp ?
+		    " from the compensation; the rendered totals stay below 1"
+		    : ": Rd + Td + Ts + Rs > 1, the material creates light");
+	fidelity_table(&w, &m, &f);
+	wp(&w, "#\n");
+	para(&w, "# ", "use (shadow rays pass only Ts, radiance-materials.md "
+	    "1.4: the diffuse part needs -ab 1 or more):");
+	wp(&w, "#   oconv %s scene.rad > scene.oct\n"
+	    "#   rtrace -h -I -ab 2 scene.oct < points.txt\n", name);
+	wp(&w, "void trans %s\n0\n0\n7 %s %s %s %s %s %s %s\n", ctx->slug,
+	    real(m.a[0]).s, real(m.a[1]).s, real(m.a[2]).s, real(m.a[3]).s,
+	    real(m.a[4]).s, real(m.a[5]).s, real(m.a[6]).s);
+	rc = w.rc;
+done:
+	tr_rad_fidelity_release(&f);
+	mat_release(&m);
+	return rc;
+}
+
+int
+tr_export__trans_normal(const struct tr_export_ctx *ctx,
+    struct tr_export_out *out, struct tr_err *err)
+{
+	return write_trans(ctx, V_NORMAL, out, err);
+}
+
+int
+tr_export__trans_diffuse(const struct tr_export_ctx *ctx,
+    struct tr_export_out *out, struct tr_err *err)
+{
+	return write_trans(ctx, V_DIFFUSE, out, err);
+}
+
+/* The names of transdata's three files. */
+struct td_names {
+	char	rad[160], cal[160], dat[160];
+};
+
+static void
+td_rad(struct w *w, const struct tr_export_ctx *ctx,
+    const struct tr_export_format *fmtp, const struct mat *m,
+    const struct tr_rad_fidelity *f, const struct td_names *nm)
+{
+	header(ctx, fmtp, w, 0);
+	wp(w, "#\n");
+	para(w, "# ", "Radiance 'transdata' material, grey, with its function "
+	    "file and data file\n  %s\n  %s\nDirect light incident at theta "
+	    "is transmitted with the sphere's T(theta), diffuse (ambient, "
+	    "sky) light with T_dd.  Radiance looks for both files along "
+	    "RAYPATH, whose default starts with the current directory: keep "
+	    "them next to this file and run oconv and rtrace there, or add "
+	    "their directory to RAYPATH.  The identifier is the product "
+	    "slug.", nm->cal, nm->dat);
+	inputs(w, m, "diffuse-diffuse transmittance T_dd");
+	wp(w, "#   T(theta): the sphere curve, %zu angles (the data file)\n",
+	    m->curve->n);
+	wp(w, "#\n");
+	para(w, "# ", "formulas (radiance-materials.md 3.1 and 3.2; "
+	    "transdata has 6 base reals, no roughness, no Fresnel term):");
+	wp(w, "#   A1 = A2 = A3 = C = (Rd + T_dd) / (1 - Rs)\n"
+	    "#      = (%s + %s) / (1 - %s)\n#      = %s -> %s\n", val(m->rd).s,
+	    val(m->t).s, val(m->rs).s, val(m->c).s, real(m->a[0]).s);
+	wp(w, "#   A4 = Rs = %s -> %s  (rspec)\n", val(m->rs).s,
+	    real(m->a[3]).s);
+	wp(w, "#   A5 = T_dd / (Rd + T_dd) = %s -> %s\n", val(m->a5).s,
+	    real(m->a[4]).s);
+	wp(w, "#   A6 = 1  (tspec = trans = A5 (1 - A4): all of it shaped by "
+	    "f)\n");
+	para(w, "# ", "  direct light at theta: T = C A5 (1 - A4) pi f(theta), "
+	    "f in 1/sr and the same for every outgoing direction "
+	    "(Lambertian out)\n  so f(theta) = T(theta) / (pi C A5 (1 - "
+	    "A4)), with C~A5~(1~-~A4)~=~%s from the written reals\n  "
+	    "indirect light: C A5 (1 - A4) = %s = T_dd", val(m->teff).s,
+	    val(m->teff).s);
+	if (m->classic)
+		para(w, "# ", "variant: classic (--classic): f~=~v on both "
+		    "sides, as Reinhart & Andersen (2006).  The non-diffuse "
+		    "reflection of direct light is then A4~pi~v, up to %s "
+		    "instead of Rs.", val(m->a[3] * PI * m->dv[0]).s);
+	else
+		para(w, "# ", "variant: default.  On the reflection side f~=~"
+		    "1/pi, so that direct light is reflected with Rd + Rs (the "
+		    "non-diffuse part spread diffusely); --classic uses f~=~v "
+		    "on both sides, as Reinhart & Andersen (2006).");
+	para(w, "# ", "limits (radiance-materials.md 3.3): only light sources "
+	    "see f; shadow rays are blocked, so light reaches the room "
+	    "behind through the ambient calculation: use -ab 1 or more.");
+	fidelity_table(w, m, f);
+	wp(w, "#\n# use (with the .cal and .dat in the current directory):\n"
+	    "#   oconv %s scene.rad > scene.oct\n"
+	    "#   rtrace -h -I -ab 2 scene.oct < points.txt\n", nm->rad);
+	wp(w, "void transdata %s\n4 tshape %s %s inc_deg\n0\n6 %s %s %s %s %s "
+	    "%s\n", ctx->slug, nm->dat, nm->cal, real(m->a[0]).s,
+	    real(m->a[1]).s, real(m->a[2]).s, real(m->a[3]).s,
+	    real(m->a[4]).s, real(m->a[5]).s);
+}
+
+static void
+td_cal(struct w *w, const struct tr_export_ctx *ctx,
+    const struct tr_export_format *fmtp, const struct mat *m,
+    const struct td_names *nm)
+{
+	header(ctx, fmtp, w, 1);
+	wp(w, "{\n");
+	para(w, "  ", "Function file of the Radiance 'transdata' material "
+	    "in\n  %s\nwith the data file\n  %s\nRadiance calls both "
+	    "functions with (dx, dy, dz) the unit vector toward the light "
+	    "and NxP, NyP, NzP the normal turned toward the viewer.",
+	    nm->rad, nm->dat);
+	wp(w, "}\n\n{ The incidence angle of the light in degrees, from "
+	    "either side: the\n  coordinate of the data file. }\n"
+	    "inc_deg(dx, dy, dz, om) = Acos(abs(dx*NxP + dy*NyP + dz*NzP)) "
+	    "/ DEGREE;\n\n");
+	if (m->classic)
+		wp(w, "{ The function value f (1/sr) is the data value v on "
+		    "both sides\n  (Reinhart & Andersen 2006: classic). }\n"
+		    "tshape(v, dx, dy, dz, om) = v;\n");
+	else
+		wp(w, "{ The function value f (1/sr): the data value v when "
+		    "the light is behind\n  the surface (transmission), 1/PI "
+		    "when it is on the viewer's side, so\n  that the "
+		    "non-diffuse reflection of direct light is A4, not A4 PI "
+		    "v. }\ntshape(v, dx, dy, dz, om) = if(dx*NxP + dy*NyP + "
+		    "dz*NzP, 1/PI, v);\n");
+}
+
+static void
+td_dat(struct w *w, const struct tr_export_ctx *ctx,
+    const struct tr_export_format *fmtp, const struct mat *m,
+    const struct td_names *nm)
+{
+	const struct tr_qa_curve *cv = m->curve;
+	size_t i;
+
+	header(ctx, fmtp, w, 0);
+	wp(w, "#\n");
+	para(w, "# ", "Data file of the Radiance 'transdata' material in\n  "
+	    "%s\nwith the function file\n  %s\nOne dimension: the incidence "
+	    "angle of the light in degrees from either side (inc_deg); "
+	    "irregular axis: the sphere curve's angles%s%s.  Value v = "
+	    "T(theta) / (pi C A5 (1 - A4)) with C A5 (1 - A4) = %s, truncated "
+	    "to %d decimals.", nm->rad, nm->cal, cv->theta_deg[0] > 0 ?
+	    ", 0 (flat below the first)" : "", cv->theta_deg[cv->n - 1] < 90 ?
+	    " and 90 (T = 0)" : "", val(m->teff).s, TR_RAD_DECIMALS);
+	wp(w, "1\n0 0 %zu\n", m->nd);
+	for (i = 0; i < m->nd; i++)
+		wp(w, "%s%s", real(m->dth[i]).s, (i + 1) % 10 == 0 ||
+		    i + 1 == m->nd ? "\n" : " ");
+	for (i = 0; i < m->nd; i++)
+		wp(w, "%s\t# theta %s: T %s\n", real(m->dv[i]).s,
+		    fmt(m->dth[i], 2, F_TRIM).s,
+		    fmt(m->dv[i] * PI * m->teff, 4, 0).s);
+}
+
+int
+tr_export__transdata(const struct tr_export_ctx *ctx,
+    struct tr_export_out *out, struct tr_err *err)
+{
+	const struct tr_export_format *fmtp = tr_export_format_find(
+	    "transdata");
+	struct tr_rad_fidelity f;
+	struct td_names nm;
+	struct mat m;
+	struct w w;
+	char base[128];
+	int rc;
+
+	memset(&f, 0, sizeof(f));
+	if (fmtp == NULL)
+		return tr_err_set(err, TR_EUSAGE, "format 'transdata' is not "
+		    "in the table");
+	if ((rc = build(ctx, ctx->flags, V_TRANSDATA, &m, err)) < 0 ||
+	    (rc = fidelity_of(&m, &f, err)) < 0)
+		goto done;
+	tr_export_basename(ctx, base, sizeof(base));
+	snprintf(nm.rad, sizeof(nm.rad), "%s-transdata.rad", base);
+	snprintf(nm.cal, sizeof(nm.cal), "%s-transdata.cal", base);
+	snprintf(nm.dat, sizeof(nm.dat), "%s-transdata.dat", base);
+	w.err = err;
+	w.rc = 0;
+	if ((rc = tr_export_out_add(out, nm.rad, "text/plain", &w.b,
+	    err)) < 0)
+		goto done;
+	td_rad(&w, ctx, fmtp, &m, &f, &nm);
+	if ((rc = w.rc) < 0 || (rc = tr_export_out_add(out, nm.cal,
+	    "text/plain", &w.b, err)) < 0)
+		goto done;
+	td_cal(&w, ctx, fmtp, &m, &nm);
+	if ((rc = w.rc) < 0 || (rc = tr_export_out_add(out, nm.dat,
+	    "text/plain", &w.b, err)) < 0)
+		goto done;
+	td_dat(&w, ctx, fmtp, &m, &nm);
+	rc = w.rc;
+done:
+	tr_rad_fidelity_release(&f);
+	mat_release(&m);
+	return rc;
+}

@@ -1,0 +1,35 @@
+/* fuzz_bsdfxml.c - libFuzzer target for the BSDF XML reader.  The first
+ * byte's low bit picks the wavelength asked for, so that both the Visible
+ * and the Solar paths are reached. */
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ingest/ingest.h"
+
+int	LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int
+LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	struct tr_gonio_set *sets = NULL;
+	struct tr_err err = TR_ERR_INIT;
+	size_t n = 0, i, k;
+	const char *wl = size > 0 && (data[0] & 1) ? "Solar" : "Visible";
+
+	if (tr_ingest_bsdf_xml("fuzz", data, size, wl, &sets, &n, &err) == 0) {
+		/* Touch every value, so that a wrong size shows. */
+		for (i = 0; i < n; i++)
+			for (k = 0; k < sets[i].n_inc; k++)
+				if (sets[i].inc[k].n == 0 ||
+				    sets[i].inc[k].value[sets[i].inc[k].n - 1] < 0)
+					abort();
+		for (i = 0; i < n; i++)
+			tr_gonio_set_release(&sets[i]);
+		free(sets);
+	} else if (sets != NULL || n != 0 || err.code == 0) {
+		abort();
+	}
+	return 0;
+}

@@ -1,0 +1,13 @@
+/* list_bsdfxml.h - tests of the BSDF XML reader (test_bsdfxml.c). */
+T(bsdfxml_fixture_visible)
+T(bsdfxml_fixture_solar)
+T(bsdfxml_fixture_small)
+T(bsdfxml_mapping)
+T(bsdfxml_bases_and_separators)
+T(bsdfxml_skips)
+T(bsdfxml_err_values)
+T(bsdfxml_err_count)
+T(bsdfxml_err_structure)
+T(bsdfxml_err_input)
+T(bsdfxml_err_doctype)
+T(bsdfxml_manifest)

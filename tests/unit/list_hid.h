@@ -1,0 +1,15 @@
+/* list_hid.h - tests of the HID descriptor parser, report decoder,
+ * capture arithmetic and replay files (test_hid.c). */
+T(hid_spec_als)
+T(hid_spec_als_fields)
+T(hid_modelled_als)
+T(hid_decode_checks)
+T(hid_exponent_and_physical)
+T(hid_usage_ranges)
+T(hid_malformed)
+T(hid_not_found)
+T(hid_capture_arithmetic)
+T(hid_csv_roundtrip)
+T(hid_parse_id)
+T(hid_replay_fixture)
+T(hid_replay_errors)
