@@ -168,3 +168,30 @@ for n in 15 145; do
 	    fail "bench-klems $n failed"
 	grep '^klems ' "$tmp/klems-$n.out"
 done
+
+# Every other export format of the example product, each through the
+# whole 'transreg export' command (load, QA, write, record): best of 3,
+# and as a ratio to 'transreg show' of the same version (loading it).
+edb=$tmp/export.db
+"$tr" --db "$edb" init >/dev/null
+"$tr" --db "$edb" submit "$top/examples/lumen-sandwich-70/manifest.json" \
+    >/dev/null
+best_of3() {	# command...: print the best wall time of three runs
+	b=
+	for _ in 1 2 3; do
+		t0=$(now)
+		"$@" >/dev/null 2>&1 || fail "'$*' failed"
+		t1=$(now)
+		b=$(awk -v a="$t0" -v c="$t1" -v b="$b" 'BEGIN { t = c - a;
+		    if (b == "" || t < b + 0) printf "%.6f\n", t; else print b }')
+	done
+	echo "$b"
+}
+base=$(best_of3 "$tr" --db "$edb" show lumen-sandwich-70)
+for f in $("$tr" --db "$edb" export --list | awk '{ print $1 }'); do
+	t=$(best_of3 "$tr" --db "$edb" export lumen-sandwich-70 --format "$f" \
+	    --out "$tmp/exp-$f")
+	awk -v f="$f" -v t="$t" -v b="$base" 'BEGIN {
+		printf "export %-14s %.3f s (%.1fx loading the version)\n",
+		    f, t, t / b }'
+done

@@ -41,8 +41,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--sensors]" },
 	{ "capture", cmd_capture, 0,           "record a sphere transmittance "
 	    "curve from a HID light sensor", "sphere (--device VID:PID "
-	    "[--serial S] | --replay FILE) --angles A:B:STEP --out FILE.csv "
-	    "[--reports N] [--timeout S]" },
+	    "[--serial S] | --replay FILE) --angles A:B:STEP|A,B,.. --out "
+	    "FILE.csv [--reports N] [--timeout S]" },
 	{ NULL, NULL, 0, NULL, NULL }
 };
 

@@ -44,7 +44,6 @@ struct globals {
 	uint32_t	 usage_page;
 	int64_t		 lmin, lmax, pmin, pmax;
 	uint32_t	 lmax_raw, pmax_raw;
-	unsigned	 lmax_bytes, pmax_bytes;
 	int		 unit_exp;
 	uint32_t	 unit;
 	unsigned	 report_size, report_id, report_count;
@@ -298,8 +297,7 @@ unit_exponent(struct parser *p, size_t off, uint32_t u, int64_t s, int *out)
 }
 
 static int
-global_item(struct parser *p, size_t off, unsigned tag, uint32_t u, int64_t s,
-    unsigned bytes)
+global_item(struct parser *p, size_t off, unsigned tag, uint32_t u, int64_t s)
 {
 	struct globals *g = &p->g;
 
@@ -316,7 +314,6 @@ global_item(struct parser *p, size_t off, unsigned tag, uint32_t u, int64_t s,
 	case G_LOGICAL_MAX:
 		g->lmax = s;
 		g->lmax_raw = u;
-		g->lmax_bytes = bytes;
 		return 0;
 	case G_PHYSICAL_MIN:
 		g->pmin = s;
@@ -324,7 +321,6 @@ global_item(struct parser *p, size_t off, unsigned tag, uint32_t u, int64_t s,
 	case G_PHYSICAL_MAX:
 		g->pmax = s;
 		g->pmax_raw = u;
-		g->pmax_bytes = bytes;
 		return 0;
 	case G_UNIT_EXPONENT:
 		return unit_exponent(p, off, u, s, &g->unit_exp);
@@ -452,7 +448,7 @@ parse(struct parser *p)
 			rc = main_item(p, off, tag, u);
 			break;
 		case T_GLOBAL:
-			rc = global_item(p, off, tag, u, s, n);
+			rc = global_item(p, off, tag, u, s);
 			break;
 		case T_LOCAL:
 			rc = local_item(p, off, tag, u, n);
