@@ -12,6 +12,7 @@
 
 #include "common/hash.h"
 #include "export/formats.h"
+#include "export/report.h"
 
 struct sink {
 	struct tr_buf	*b;
@@ -125,6 +126,31 @@ add_exports(struct bundle *bd, const struct tr_export_ctx *ctx)
 	return rc;
 }
 
+/* The QA report of the default profile, under report/. */
+static int
+add_report(struct bundle *bd, const struct tr_export_ctx *ctx)
+{
+	struct tr_report_info info;
+	struct tr_export_out out;
+	char path[300];
+	size_t i;
+	int rc;
+
+	memset(&info, 0, sizeof(info));
+	info.product = ctx->slug;
+	info.version = ctx->version;
+	info.created_at = ctx->created_at;
+	memset(&out, 0, sizeof(out));
+	rc = tr_report_build(&out, ctx->sub, ctx->qa, &info, bd->err);
+	for (i = 0; rc == 0 && i < out.n; i++) {
+		snprintf(path, sizeof(path), "report/%s", out.file[i].name);
+		rc = add_entry(bd, path, out.file[i].data.data,
+		    out.file[i].data.len);
+	}
+	tr_export_out_release(&out);
+	return rc;
+}
+
 static int
 add_raw(struct bundle *bd, const struct tr_submission *s)
 {
@@ -177,7 +203,8 @@ tr_export__bundle(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 		    archive_error_string(bd.a));
 		goto done;
 	}
-	if ((rc = add_exports(&bd, ctx)) < 0 || (rc = add_raw(&bd,
+	if ((rc = add_exports(&bd, ctx)) < 0 || (rc = add_report(&bd,
+	    ctx)) < 0 || (rc = add_raw(&bd,
 	    ctx->sub)) < 0 || (rc = add_entry(&bd, "SHA256SUMS",
 	    bd.sums.data, bd.sums.len)) < 0)
 		goto done;

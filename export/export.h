@@ -13,7 +13,8 @@
 #include "common/model.h"
 #include "qa/qa.h"
 
-#define TR_EXPORT_MAX_FILES	16	/* per format */
+#define TR_EXPORT_MAX_FILES	256	/* per format (a report has one
+					 * plot per incidence) */
 #define TR_EXPORT_MAX_BYTES	(256UL << 20)	/* per file */
 
 enum tr_export_flags {

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "export/export.h"
 #include "export/report.h"
 #include "export/svg.h"
 #include "export/xmlw.h"
@@ -36,6 +37,8 @@ struct report {
 	const struct tr_report_info	*info;
 	void				(*wrote)(const char *, void *);
 	void				*arg;
+	struct tr_export_out		*out;		/* in memory, when not
+							 * NULL (no dir) */
 	struct tr_err			*err;
 	size_t				 n_plots;
 	struct plot			*plots;
@@ -140,14 +143,38 @@ make_dirs(const char *dir, struct tr_err *err)
 	return 0;
 }
 
-/* Write w to dir/name and tell the caller. */
+/* Media type of a report file, by its name. */
+static const char *
+media_type(const char *name)
+{
+	size_t n = strlen(name);
+
+	if (n > 4 && strcmp(name + n - 4, ".svg") == 0)
+		return "image/svg+xml";
+	if (n > 5 && strcmp(name + n - 5, ".html") == 0)
+		return "text/html";
+	return "text/markdown";
+}
+
+/* Write w to dir/name (or add it to r->out) and tell the caller. */
 static int
 emit(struct report *r, struct tr_xmlw *w, const char *name)
 {
 	char path[TR_REPORT_PATH_MAX];
-	size_t n = strlen(r->dir);
+	size_t n;
 	int len, rc;
 
+	if (w->rc < 0)
+		return w->rc;
+	if (r->out != NULL) {
+		struct tr_buf *b;
+
+		if ((rc = tr_export_out_add(r->out, name, media_type(name), &b,
+		    r->err)) < 0)
+			return rc;
+		return tr_buf_add(b, w->buf.data, w->buf.len, r->err);
+	}
+	n = strlen(r->dir);
 	len = snprintf(path, sizeof(path), "%s%s%s", r->dir,
 	    n > 0 && r->dir[n - 1] == '/' ? "" : "/", name);
 	if (len < 0 || (size_t)len >= sizeof(path))
@@ -808,9 +835,10 @@ write_html(struct report *r)
 
 /* --- the whole report ------------------------------------------------ */
 
-int
-tr_report_write(const char *dir, const struct tr_submission *sub,
-    const struct tr_qa_run *run, const struct tr_report_info *info,
+static int
+build(const char *dir, struct tr_export_out *out,
+    const struct tr_submission *sub, const struct tr_qa_run *run,
+    const struct tr_report_info *info,
     void (*wrote)(const char *path, void *arg), void *arg,
     struct tr_err *err)
 {
@@ -823,6 +851,7 @@ tr_report_write(const char *dir, const struct tr_submission *sub,
 	if (info == NULL)
 		info = &no_info;
 	r.dir = dir;
+	r.out = out;
 	r.sub = sub;
 	r.run = run;
 	r.info = info;
@@ -841,7 +870,8 @@ tr_report_write(const char *dir, const struct tr_submission *sub,
 	if (run->n_results != TR_QA_N_RULES)
 		return tr_err_set(err, TR_EUSAGE, "the QA run has %zu results, "
 		    "expected %d", run->n_results, TR_QA_N_RULES);
-	if ((rc = make_dirs(dir, err)) < 0 || (rc = name_plots(&r)) < 0)
+	if ((out == NULL && (rc = make_dirs(dir, err)) < 0) ||
+	    (rc = name_plots(&r)) < 0)
 		goto done;
 	if ((rc = write_transmittance(&r)) < 0)
 		goto done;
@@ -853,4 +883,21 @@ tr_report_write(const char *dir, const struct tr_submission *sub,
 done:
 	free(r.plots);
 	return rc;
+}
+
+int
+tr_report_write(const char *dir, const struct tr_submission *sub,
+    const struct tr_qa_run *run, const struct tr_report_info *info,
+    void (*wrote)(const char *path, void *arg), void *arg,
+    struct tr_err *err)
+{
+	return build(dir, NULL, sub, run, info, wrote, arg, err);
+}
+
+int
+tr_report_build(struct tr_export_out *out, const struct tr_submission *sub,
+    const struct tr_qa_run *run, const struct tr_report_info *info,
+    struct tr_err *err)
+{
+	return build("", out, sub, run, info, NULL, NULL, err);
 }

@@ -44,4 +44,12 @@ int	tr_report_write(const char *dir, const struct tr_submission *sub,
 	    void (*wrote)(const char *path, void *arg), void *arg,
 	    struct tr_err *err);
 
+/* The same files in memory, each added to out (export/export.h) under
+ * its own name, so that the bundle export can carry the report (in a
+ * directory of its own, where the HTML's links hold). */
+struct tr_export_out;
+int	tr_report_build(struct tr_export_out *out,
+	    const struct tr_submission *sub, const struct tr_qa_run *run,
+	    const struct tr_report_info *info, struct tr_err *err);
+
 #endif

@@ -36,6 +36,9 @@ for f in $(jq -r '.exports[].format' "$J" | sort -u); do
 	done
 done
 check "record hashes equal the exported files" [ "$ok_all" = 1 ]
+nexp=$(jq '.exports | length' "$J")
+check "record lists the other exports ($nexp files)" [ "$nexp" -ge 6 ]
+check "record states the Radiance fidelity" [ "$(jq -r '.radiance_fidelity["trans-normal"].angles | length' "$J")" = 16 ]
 
 tr --db "$db" export lumen-sandwich-70 --format json --format bundle --out "$T/b"
 check "two formats in one call" [ "$rc" -eq 0 ]
@@ -46,6 +49,8 @@ check "bundle is byte-identical when exported again" cmp -s "$B" "$T/c/lumen-san
 mkdir "$T/unpack"
 tar xzf "$B" -C "$T/unpack"
 check "bundle holds the raw files" cmp -s "$T/unpack/lumen-sandwich-70-v1/raw/sphere.csv" "$EX/sphere.csv"
+check "bundle holds the QA report" [ -f "$T/unpack/lumen-sandwich-70-v1/report/qa.md" -a -f "$T/unpack/lumen-sandwich-70-v1/report/index.html" -a -f "$T/unpack/lumen-sandwich-70-v1/report/transmittance.svg" ]
+check "the bundled report is the report command's" sh -c "'$TRANSREG_BIN' --db '$db' report lumen-sandwich-70@1 --out '$T/rep' >/dev/null && cmp -s '$T/rep/qa.md' '$T/unpack/lumen-sandwich-70-v1/report/qa.md'"
 check "bundle holds the json record" [ -f "$T/unpack/lumen-sandwich-70-v1/lumen-sandwich-70-v1.json" ]
 check "SHA256SUMS verifies" sh -c "cd '$T/unpack/lumen-sandwich-70-v1' && sha256sum -c --quiet SHA256SUMS"
 nsum=$(wc -l <"$T/unpack/lumen-sandwich-70-v1/SHA256SUMS")
