@@ -24,8 +24,14 @@ say transreg --db "$db" check lumen-sandwich-70
 "$bin" --db "$db" check lumen-sandwich-70
 say transreg --db "$db" report lumen-sandwich-70 --out "$dir/report"
 "$bin" --db "$db" report lumen-sandwich-70 --out "$dir/report"
+say transreg --db "$db" export lumen-sandwich-70 "--format F... (every format)" --out "$dir/export"
+formats=$("$bin" --db "$db" export --list | awk '{ printf " --format %s", $1 }')
+# shellcheck disable=SC2086
+"$bin" --db "$db" export lumen-sandwich-70 $formats --out "$dir/export" |
+    awk -F'\t' '{ printf "%-14s %s\n", $1, $2 }'
 say transreg --db "$db" verify -q
 "$bin" --db "$db" verify -q
-printf '\nThe registry is %s; the QA report is %s/report/index.html.\n' \
+printf '\nThe registry is %s; the QA report is %s/report/index.html;\n' \
     "$db" "$dir"
+printf 'the exports are in %s/export/.\n' "$dir"
 printf 'Try: %s --db %s show --json lumen-sandwich-70\n' "$bin" "$db"
