@@ -17,15 +17,9 @@ struct range {
 static struct range
 range_of(const double *v, size_t n)
 {
-	struct range r = { 0, 0 };
-	size_t i;
+	struct range r;
 
-	for (i = 0; i < n; i++) {
-		if (i == 0 || v[i] < r.lo)
-			r.lo = v[i];
-		if (i == 0 || v[i] > r.hi)
-			r.hi = v[i];
-	}
+	tr_record_range(v, n, &r.lo, &r.hi);
 	return r;
 }
 

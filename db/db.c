@@ -229,6 +229,17 @@ done:
 	return rc;
 }
 
+char *
+tr_db__col_dup(struct tr_db *db, struct tr_stmt *st, int i)
+{
+	const char *s;
+
+	if (db->eng->column_type(st, i) == TR_COL_NULL)
+		return NULL;
+	s = db->eng->column_text(st, i);
+	return s ? strdup(s) : NULL;
+}
+
 void
 tr_db__now(char buf[32])
 {

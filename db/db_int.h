@@ -81,6 +81,9 @@ int	tr_db__bind(struct tr_db *db, struct tr_stmt *st, struct tr_err *err,
 int	tr_db__run(struct tr_db *db, struct tr_err *err, int64_t *id,
 	    const char *sql, const char *fmt, ...);
 
+/* Column i as a malloc'ed string, NULL for SQL NULL (or no memory). */
+char	*tr_db__col_dup(struct tr_db *db, struct tr_stmt *st, int i);
+
 /* Current UTC time as "YYYY-MM-DDTHH:MM:SSZ". */
 void	tr_db__now(char buf[32]);
 

@@ -7,17 +7,6 @@
 #include "common/hash.h"
 #include "db/db_int.h"
 
-static char *
-col_dup(struct tr_db *db, struct tr_stmt *st, int i)
-{
-	const char *s;
-
-	if (db->eng->column_type(st, i) == TR_COL_NULL)
-		return NULL;
-	s = db->eng->column_text(st, i);
-	return s ? strdup(s) : NULL;
-}
-
 static double
 col_real_or(struct tr_db *db, struct tr_stmt *st, int i, double dflt)
 {
@@ -94,12 +83,12 @@ tr_db_list_products(struct tr_db *db, struct tr_product_list *out,
 			cap = ncap;
 		}
 		r = &out->rows[out->n++];
-		r->slug = col_dup(db, st, 0);
-		r->manufacturer = col_dup(db, st, 1);
-		r->name = col_dup(db, st, 2);
-		r->type = col_dup(db, st, 3);
+		r->slug = tr_db__col_dup(db, st, 0);
+		r->manufacturer = tr_db__col_dup(db, st, 1);
+		r->name = tr_db__col_dup(db, st, 2);
+		r->type = tr_db__col_dup(db, st, 3);
 		r->latest_version = (int)db->eng->column_int(st, 4);
-		r->latest_status = col_dup(db, st, 5);
+		r->latest_status = tr_db__col_dup(db, st, 5);
 		r->n_versions = (int)db->eng->column_int(st, 6);
 	}
 	tr_db__finalize(db, st);
@@ -153,19 +142,19 @@ load_provenance(struct tr_db *db, int64_t id, struct tr_provenance *p,
 			    (long long)id);
 		goto done;
 	}
-	p->lab = col_dup(db, st, 0);
-	p->instrument = col_dup(db, st, 1);
-	p->method = col_dup(db, st, 2);
-	p->operator_name = col_dup(db, st, 3);
-	p->measured_on = col_dup(db, st, 4);
-	p->sample_id = col_dup(db, st, 5);
-	p->sample_size = col_dup(db, st, 6);
+	p->lab = tr_db__col_dup(db, st, 0);
+	p->instrument = tr_db__col_dup(db, st, 1);
+	p->method = tr_db__col_dup(db, st, 2);
+	p->operator_name = tr_db__col_dup(db, st, 3);
+	p->measured_on = tr_db__col_dup(db, st, 4);
+	p->sample_id = tr_db__col_dup(db, st, 5);
+	p->sample_size = tr_db__col_dup(db, st, 6);
 	p->illuminated_diameter_mm = col_real_or(db, st, 7, -1);
 	p->detector_solid_angle_sr = col_real_or(db, st, 8, -1);
 	p->relative_uncertainty = col_real_or(db, st, 9, -1);
 	p->detection_limit = col_real_or(db, st, 10, -1);
-	p->orientation = col_dup(db, st, 11);
-	p->notes = col_dup(db, st, 12);
+	p->orientation = tr_db__col_dup(db, st, 11);
+	p->notes = tr_db__col_dup(db, st, 12);
 	rc = 0;
 done:
 	tr_db__finalize(db, st);
@@ -215,7 +204,7 @@ load_incidences(struct tr_db *db, int64_t set_id, struct tr_gonio_set *set,
 			goto done;
 		inc->theta_in_deg = db->eng->column_real(st, 0);
 		inc->phi_in_deg = db->eng->column_real(st, 1);
-		inc->source = col_dup(db, st, 7);
+		inc->source = tr_db__col_dup(db, st, 7);
 		if ((rc = col_f64(db, st, 3, inc->n, inc->theta_deg, err)) < 0 ||
 		    (rc = col_f64(db, st, 4, inc->n, inc->phi_deg, err)) < 0 ||
 		    (rc = col_f64(db, st, 5, inc->n, inc->value, err)) < 0)
@@ -264,7 +253,7 @@ load_sets(struct tr_db *db, struct tr_version *v, struct tr_err *err)
 		tr_kind_parse(db->eng->column_text(st, 1), &set->kind);
 		tr_side_parse(db->eng->column_text(st, 2), &set->side);
 		tr_layout_parse(db->eng->column_text(st, 3), &set->layout);
-		set->format = col_dup(db, st, 4);
+		set->format = tr_db__col_dup(db, st, 4);
 		if ((rc = load_provenance(db, db->eng->column_int(st, 5),
 		    &set->prov, err)) < 0 ||
 		    (rc = load_incidences(db, db->eng->column_int(st, 0), set,
@@ -312,8 +301,8 @@ load_curves(struct tr_db *db, struct tr_version *v, struct tr_err *err)
 		tr_provenance_init(&c->prov);
 		tr_quantity_parse(db->eng->column_text(st, 0), &c->quantity);
 		tr_side_parse(db->eng->column_text(st, 1), &c->side);
-		c->format = col_dup(db, st, 2);
-		c->source = col_dup(db, st, 8);
+		c->format = tr_db__col_dup(db, st, 2);
+		c->source = tr_db__col_dup(db, st, 8);
 		if (n < 1 || n > TR_MAX_SPHERE_POINTS) {
 			rc = tr_err_set(err, TR_EDB, "bad point count %lld",
 			    (long long)n);
@@ -357,7 +346,7 @@ load_raw(struct tr_db *db, struct tr_version *v, int with_data,
 		struct tr_rawfile *f = &s->raw[s->n_raw++];
 		const char *h = db->eng->column_text(st, 2);
 
-		f->path = col_dup(db, st, 0);
+		f->path = tr_db__col_dup(db, st, 0);
 		f->size = (size_t)db->eng->column_int(st, 1);
 		snprintf(f->sha256, sizeof(f->sha256), "%s", h ? h : "");
 		if (with_data) {
@@ -403,11 +392,11 @@ load_versions(struct tr_db *db, int64_t product_id, struct tr_version *v,
 		struct tr_version_row *r = &v->versions[v->n_versions++];
 
 		r->version = (int)db->eng->column_int(st, 0);
-		r->status = col_dup(db, st, 1);
-		r->created_at = col_dup(db, st, 2);
-		r->submitter = col_dup(db, st, 3);
-		r->note = col_dup(db, st, 4);
-		r->content_sha256 = col_dup(db, st, 5);
+		r->status = tr_db__col_dup(db, st, 1);
+		r->created_at = tr_db__col_dup(db, st, 2);
+		r->submitter = tr_db__col_dup(db, st, 3);
+		r->note = tr_db__col_dup(db, st, 4);
+		r->content_sha256 = tr_db__col_dup(db, st, 5);
 	}
 done:
 	tr_db__finalize(db, st);
@@ -447,23 +436,23 @@ load_head(struct tr_db *db, const char *slug, int version,
 	}
 	v->id = db->eng->column_int(st, 0);
 	v->version = (int)db->eng->column_int(st, 1);
-	v->status = col_dup(db, st, 2);
-	v->created_at = col_dup(db, st, 3);
+	v->status = tr_db__col_dup(db, st, 2);
+	v->created_at = tr_db__col_dup(db, st, 3);
 	s->product_slug = strdup(slug);
-	s->product_name = col_dup(db, st, 4);
-	s->product_type = col_dup(db, st, 5);
+	s->product_name = tr_db__col_dup(db, st, 4);
+	s->product_type = tr_db__col_dup(db, st, 5);
 	s->thickness_mm = col_real_or(db, st, 6, -1);
-	s->description = col_dup(db, st, 7);
-	s->note = col_dup(db, st, 8);
+	s->description = tr_db__col_dup(db, st, 7);
+	s->note = tr_db__col_dup(db, st, 8);
 	s->diffuse_reflectance = col_real_or(db, st, 9, -1);
 	s->specular_reflectance = col_real_or(db, st, 10, -1);
-	s->submitter = col_dup(db, st, 11);
+	s->submitter = tr_db__col_dup(db, st, 11);
 	snprintf(s->content_sha256, sizeof(s->content_sha256), "%s",
 	    db->eng->column_text(st, 12));
-	s->manifest_json = col_dup(db, st, 13);
-	s->manufacturer_slug = col_dup(db, st, 14);
-	s->manufacturer_name = col_dup(db, st, 15);
-	s->manufacturer_contact = col_dup(db, st, 16);
+	s->manifest_json = tr_db__col_dup(db, st, 13);
+	s->manufacturer_slug = tr_db__col_dup(db, st, 14);
+	s->manufacturer_name = tr_db__col_dup(db, st, 15);
+	s->manufacturer_contact = tr_db__col_dup(db, st, 16);
 	*product_id = db->eng->column_int(st, 17);
 	rc = 0;
 done:

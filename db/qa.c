@@ -81,17 +81,6 @@ tr_db_qa_store(struct tr_db *db, const char *slug, int version,
 	return 0;
 }
 
-static char *
-dup_col(struct tr_db *db, struct tr_stmt *st, int i)
-{
-	const char *s;
-
-	if (db->eng->column_type(st, i) == TR_COL_NULL)
-		return NULL;
-	s = db->eng->column_text(st, i);
-	return s ? strdup(s) : NULL;
-}
-
 void
 tr_version_refs_free(struct tr_version_ref *refs, size_t n)
 {
@@ -137,12 +126,12 @@ tr_db_list_versions(struct tr_db *db, struct tr_version_ref **out,
 			refs = p;
 			cap = ncap;
 		}
-		refs[k].slug = dup_col(db, st, 0);
+		refs[k].slug = tr_db__col_dup(db, st, 0);
 		refs[k].version = (int)db->eng->column_int(st, 1);
-		refs[k].status = dup_col(db, st, 2);
-		refs[k].qa_ruleset = dup_col(db, st, 3);
-		refs[k].qa_verdict = dup_col(db, st, 4);
-		refs[k].qa_at = dup_col(db, st, 5);
+		refs[k].status = tr_db__col_dup(db, st, 2);
+		refs[k].qa_ruleset = tr_db__col_dup(db, st, 3);
+		refs[k].qa_verdict = tr_db__col_dup(db, st, 4);
+		refs[k].qa_at = tr_db__col_dup(db, st, 5);
 		k++;
 	}
 	tr_db__finalize(db, st);

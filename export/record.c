@@ -3,31 +3,27 @@
 
 #include "export/record.h"
 
-struct range {
-	double	lo, hi;
-};
-
-static struct range
-range_of(const double *v, size_t n)
+void
+tr_record_range(const double *v, size_t n, double *lo, double *hi)
 {
-	struct range r = { 0, 0 };
 	size_t i;
 
+	*lo = *hi = 0;
 	for (i = 0; i < n; i++) {
-		if (i == 0 || v[i] < r.lo)
-			r.lo = v[i];
-		if (i == 0 || v[i] > r.hi)
-			r.hi = v[i];
+		if (i == 0 || v[i] < *lo)
+			*lo = v[i];
+		if (i == 0 || v[i] > *hi)
+			*hi = v[i];
 	}
-	return r;
 }
 
 static json_t *
 jrange(const double *v, size_t n)
 {
-	struct range r = range_of(v, n);
+	double lo, hi;
 
-	return json_pack("[f, f]", r.lo, r.hi);
+	tr_record_range(v, n, &lo, &hi);
+	return json_pack("[f, f]", lo, hi);
 }
 
 json_t *

@@ -17,6 +17,8 @@ json_t	*tr_record_set(const struct tr_gonio_set *set);
 json_t	*tr_record_curve(const struct tr_sphere_curve *c);
 /* Raw files: path, size, sha256. */
 json_t	*tr_record_raw_files(const struct tr_submission *s);
+/* Smallest and largest of v[0..n-1] (both 0 when n == 0). */
+void	 tr_record_range(const double *v, size_t n, double *lo, double *hi);
 /* A number, or null when not finite or < 0 (unknown). */
 json_t	*tr_record_num(double v);
 /* A string, or null. */
