@@ -5,8 +5,13 @@
 #   make demo       build, create a registry, submit the example, show it
 #   make bench      parse and submit throughput, as ratios to strtod
 #   make fuzz       run every fuzz target (clang), FUZZ_SECONDS each
+#   make reliability  concurrency (both engines), SIGKILL crash consistency,
+#                   disk full / read-only, valgrind, a short fuzz run
 #   make check-pg   the test suite against PostgreSQL: $TRANSREG_TEST_PG,
 #                   else a private cluster on loopback (tests/pg/with-pg.sh)
+#   make install    PREFIX=/usr/local DESTDIR=: program, library, headers,
+#                   transreg.pc, man pages, schema, bash completion
+#   make uninstall  remove what make install installed
 
 PREFIX ?= /usr/local
 BUILD ?= build
@@ -61,6 +66,7 @@ TOOL_BIN = $(BUILD)/mkexample
 BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit $(BUILD)/bench-klems
 SCHEMA = $(sort $(wildcard schema/*.sql))
 SCHEMA_PG = $(sort $(wildcard schema/pg/*.sql))
+MAN_PAGES = $(sort $(wildcard man/*.1))
 
 all: $(BUILD)/transreg
 
@@ -98,6 +104,13 @@ $(BUILD)/gen/schema_pg_sql.c: $(SCHEMA_PG) tools/sql2c.sh
 
 $(BUILD)/gen/schema_pg_sql.o: $(BUILD)/gen/schema_pg_sql.c
 	$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
+
+# The man pages, compiled in for 'transreg help'.
+$(BUILD)/gen/man_pages.h: $(MAN_PAGES) tools/man2c.sh
+	@mkdir -p $(@D)
+	sh tools/man2c.sh $@ $(MAN_PAGES)
+
+$(BUILD)/cli/cmd_help.o: $(BUILD)/gen/man_pages.h
 
 # The objects that differ with WITH_PG are rebuilt when it changes.
 $(BUILD)/db/db.o $(BUILD)/db/db_pg.o: $(BUILD)/gen/with_pg.$(WITH_PG)
@@ -145,15 +158,90 @@ fuzz:
 	@sh tools/deps.sh fuzz
 	sh tests/fuzz/run.sh $(BUILD) $(FUZZ_SECONDS)
 
+# tests/reliability/run.sh; the valgrind build differs only by
+# -DCGAL_DISABLE_ROUNDING_MATH_CHECK (valgrind does not emulate the FPU
+# rounding modes CGAL checks for at start-up).
+RELIABILITY_FUZZ_SECONDS ?= 5
+reliability: deps
+	@sh tools/deps.sh pg fuzz reliability
+	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind \
+	    CPPFLAGS='$(CPPFLAGS) -DCGAL_DISABLE_ROUNDING_MATH_CHECK' \
+	    $(BUILD)/valgrind/transreg
+	sh tests/reliability/run.sh $(BUILD) $(BUILD)/valgrind \
+	    $(RELIABILITY_FUZZ_SECONDS)
+
 examples: $(TOOL_BIN)
 	sh examples/regen.sh $(BUILD)
 
-install: $(BUILD)/transreg
-	install -D -m 755 $(BUILD)/transreg $(DESTDIR)$(PREFIX)/bin/transreg
+# make install PREFIX=/usr DESTDIR=/tmp/stage: the program, the static
+# library with its public headers (under include/transreg/, keeping their
+# directories) and transreg.pc, the man pages, the schema migrations and
+# the bash completion.  make uninstall removes exactly those files.
+BINDIR ?= $(PREFIX)/bin
+LIBDIR ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+DATADIR ?= $(PREFIX)/share
+MANDIR ?= $(DATADIR)/man
+PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
+BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
+VERSION = $(shell sed -n 's/^\#define TR_VERSION[^"]*"\(.*\)"/\1/p' \
+    common/version.h)
+PUBLIC_HDR = $(sort $(wildcard common/*.h)) db/db.h ingest/ingest.h \
+    ingest/hid.h qa/qa.h qa/json.h export/export.h export/rad.h \
+    export/record.h export/report.h
+HDR_DIRS = common db ingest qa export
+# What a program linking the static library needs besides it: the shared
+# libraries of the dependencies, as the program links them (not their
+# own Libs.private, which 'pkg-config --static' would add for a
+# Requires.private), and the C++ runtime when the library holds C++.
+PC_CFLAGS = $(filter-out -DTR_WITH_PG=1,$(DEPS_CFLAGS))
+PC_LIBS = $(DEPS_LIBS) $(if $(LIB_CXX),$(CXX_LIBS) -lstdc++)
+# pkg-config paths relative to ${prefix}, so that --define-variable works.
+pcdir = $(patsubst $(PREFIX)%,$${prefix}%,$(1))
+
+install: $(BUILD)/transreg $(BUILD)/libtransreg.a
+	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(LIBDIR)" \
+	    "$(DESTDIR)$(PKGCONFIGDIR)" "$(DESTDIR)$(MANDIR)/man1" \
+	    "$(DESTDIR)$(DATADIR)/transreg/schema/pg" "$(DESTDIR)$(BASHCOMPDIR)"
+	install -m 755 $(BUILD)/transreg "$(DESTDIR)$(BINDIR)/transreg"
+	install -m 644 $(BUILD)/libtransreg.a "$(DESTDIR)$(LIBDIR)/libtransreg.a"
+	for h in $(PUBLIC_HDR); do \
+	    install -D -m 644 $$h "$(DESTDIR)$(INCLUDEDIR)/transreg/$$h" || \
+	    exit 1; done
+	sed -e 's|@PREFIX@|$(PREFIX)|' \
+	    -e 's|@LIBDIR@|$(call pcdir,$(LIBDIR))|' \
+	    -e 's|@INCLUDEDIR@|$(call pcdir,$(INCLUDEDIR))|' \
+	    -e 's|@VERSION@|$(VERSION)|' \
+	    -e 's|@CFLAGS@|$(strip $(PC_CFLAGS))|' \
+	    -e 's|@LIBS_PRIVATE@|$(strip $(PC_LIBS))|' transreg.pc.in \
+	    >"$(DESTDIR)$(PKGCONFIGDIR)/transreg.pc"
+	install -m 644 $(MAN_PAGES) "$(DESTDIR)$(MANDIR)/man1"
+	install -m 644 $(SCHEMA) "$(DESTDIR)$(DATADIR)/transreg/schema"
+	install -m 644 $(SCHEMA_PG) "$(DESTDIR)$(DATADIR)/transreg/schema/pg"
+	install -m 644 completion/transreg.bash "$(DESTDIR)$(BASHCOMPDIR)/transreg"
+
+uninstall:
+	rm -f "$(DESTDIR)$(BINDIR)/transreg" "$(DESTDIR)$(LIBDIR)/libtransreg.a" \
+	    "$(DESTDIR)$(PKGCONFIGDIR)/transreg.pc" \
+	    "$(DESTDIR)$(BASHCOMPDIR)/transreg"
+	for f in $(notdir $(MAN_PAGES)); do \
+	    rm -f "$(DESTDIR)$(MANDIR)/man1/$$f"; done
+	for f in $(PUBLIC_HDR); do \
+	    rm -f "$(DESTDIR)$(INCLUDEDIR)/transreg/$$f"; done
+	for f in $(SCHEMA) $(SCHEMA_PG); do \
+	    rm -f "$(DESTDIR)$(DATADIR)/transreg/$$f"; done
+	-for d in $(HDR_DIRS); do \
+	    rmdir "$(DESTDIR)$(INCLUDEDIR)/transreg/$$d" 2>/dev/null; done; \
+	    rmdir "$(DESTDIR)$(INCLUDEDIR)/transreg" \
+	    "$(DESTDIR)$(DATADIR)/transreg/schema/pg" \
+	    "$(DESTDIR)$(DATADIR)/transreg/schema" \
+	    "$(DESTDIR)$(DATADIR)/transreg" 2>/dev/null; true
 
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps check check-pg asan demo bench fuzz examples install clean
+.PHONY: all deps check check-pg asan demo bench fuzz reliability examples \
+    install uninstall clean
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(UNIT_OBJ:.o=.d)

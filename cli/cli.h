@@ -21,6 +21,9 @@ struct cli_ctx {
 	int		 verbose;
 	const char	*actor;		/* who, for the audit log */
 	char		 actor_buf[128];
+	const char	*token;		/* --token, else $TRANSREG_TOKEN */
+	struct tr_principal principal;	/* the token's, else the local
+					 * operator (an admin, as actor) */
 };
 
 struct cli_cmd {
@@ -74,6 +77,15 @@ int	cmd_export(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_diff(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_devices(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_capture(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_token(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_review(int argc, char **argv, struct cli_ctx *ctx);
+
+/* After a successful submit of slug@version: run the QA checks under
+ * the default profile and store the run (cmd_review.c).  Prints the
+ * verdict to stderr; returns 0 or a TR_E* code with err filled in. */
+int	cli_qa_after_submit(struct cli_ctx *ctx,
+	    const struct tr_submission *sub, int version, struct tr_err *err);
+int	cmd_help(int argc, char **argv, struct cli_ctx *ctx);
 
 extern const struct cli_cmd cli_cmds[];
 

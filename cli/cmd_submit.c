@@ -13,11 +13,15 @@ submit_one(struct cli_ctx *ctx, const char *path)
 	int version = 0, rc;
 
 	if ((rc = tr_ingest_manifest(path, &sub, &err)) < 0 ||
-	    (rc = tr_db_submit(ctx->db, sub, ctx->actor, &version, &err)) < 0) {
+	    (rc = tr_db_submit_as(ctx->db, sub, &ctx->principal, &version,
+	    &err)) < 0) {
 		tr_submission_free(sub);
 		return cli_fail(&err);
 	}
 	printf("%s@%d\n", sub->product_slug, version);
+	if (ctx->token != NULL && cli_qa_after_submit(ctx, sub, version,
+	    &err) < 0)
+		cli_fail(&err);		/* stored; the QA run can be redone */
 	tr_submission_free(sub);
 	return CLI_EXIT_OK;
 }

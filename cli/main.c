@@ -43,6 +43,15 @@ const struct cli_cmd cli_cmds[] = {
 	    "curve from a HID light sensor", "sphere (--device VID:PID "
 	    "[--serial S] | --replay FILE) --angles A:B:STEP|A,B,.. --out "
 	    "FILE.csv [--reports N] [--timeout S]" },
+	{ "help",   cmd_help,   0,             "show the manual page of a "
+	    "command", "[COMMAND]" },
+	{ "token",  cmd_token,  CMD_NEED_DB,   "create, list and revoke access "
+	    "tokens", "create --role ROLE [--manufacturer SLUG] --name LABEL "
+	    "| list [--json] | revoke LABEL" },
+	{ "review", cmd_review, CMD_NEED_DB,   "publish, reject or withdraw a "
+	    "version; the review history", "(approve | reject | withdraw) "
+	    "PRODUCT@VERSION --reason TEXT [--override TEXT] [--superseded-by "
+	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
 	{ NULL, NULL, 0, NULL, NULL }
 };
 
@@ -173,6 +182,22 @@ default_actor(struct cli_ctx *ctx)
 	return ctx->actor_buf;
 }
 
+/* With a token (--token, else $TRANSREG_TOKEN), act as its principal
+ * and audit as its label; without, as the local operator. */
+static int
+authenticate(struct cli_ctx *ctx)
+{
+	struct tr_err err = TR_ERR_INIT;
+
+	if (ctx->token == NULL || ctx->db == NULL)
+		return CLI_EXIT_OK;
+	if (tr_db_token_authenticate(ctx->db, ctx->token, &ctx->principal,
+	    &err) < 0)
+		return cli_fail(&err);
+	ctx->actor = ctx->principal.label;
+	return CLI_EXIT_OK;
+}
+
 int
 cli_open_db(struct cli_ctx *ctx)
 {
@@ -184,7 +209,7 @@ cli_open_db(struct cli_ctx *ctx)
 		snprintf(err.where, sizeof(err.where), "%s", ctx->db_path);
 		return cli_fail(&err);
 	}
-	return CLI_EXIT_OK;
+	return authenticate(ctx);
 }
 
 static int
@@ -199,7 +224,7 @@ open_db(const struct cli_cmd *cmd, struct cli_ctx *ctx)
 		snprintf(err.where, sizeof(err.where), "%s", ctx->db_path);
 		return cli_fail(&err);
 	}
-	return CLI_EXIT_OK;
+	return (cmd->flags & CMD_NEED_DB) ? authenticate(ctx) : CLI_EXIT_OK;
 }
 
 int
@@ -213,11 +238,16 @@ main(int argc, char **argv)
 	ctx.db_path = getenv("TRANSREG_DB");
 	if (ctx.db_path == NULL || *ctx.db_path == '\0')
 		ctx.db_path = "transreg.db";
+	ctx.token = getenv("TRANSREG_TOKEN");
 	for (i = 1; i < argc && argv[i][0] == '-'; i++) {
 		if (strcmp(argv[i], "--db") == 0 && i + 1 < argc)
 			ctx.db_path = argv[++i];
 		else if (strncmp(argv[i], "--db=", 5) == 0)
 			ctx.db_path = argv[i] + 5;
+		else if (strcmp(argv[i], "--token") == 0 && i + 1 < argc)
+			ctx.token = argv[++i];
+		else if (strncmp(argv[i], "--token=", 8) == 0)
+			ctx.token = argv[i] + 8;
 		else if (strcmp(argv[i], "-v") == 0 ||
 		    strcmp(argv[i], "--verbose") == 0)
 			ctx.verbose++;
@@ -236,14 +266,6 @@ main(int argc, char **argv)
 		main_usage(stderr);
 		return CLI_EXIT_USAGE;
 	}
-	if (strcmp(argv[i], "help") == 0) {
-		if (i + 1 < argc && (cmd = find_cmd(argv[i + 1])) != NULL) {
-			cli_usage(cmd, stdout);
-			return CLI_EXIT_OK;
-		}
-		main_usage(stdout);
-		return CLI_EXIT_OK;
-	}
 	if ((cmd = find_cmd(argv[i])) == NULL) {
 		fprintf(stderr, "transreg: '%s' is not a command; see "
 		    "'transreg --help'\n", argv[i]);
@@ -254,6 +276,9 @@ main(int argc, char **argv)
 		return CLI_EXIT_OK;
 	}
 	ctx.actor = default_actor(&ctx);
+	tr_principal_local(&ctx.principal, ctx.actor);
+	if (ctx.token != NULL && *ctx.token == '\0')
+		ctx.token = NULL;
 	if ((cmd->flags & (CMD_NEED_DB | CMD_CREATE_DB)) &&
 	    (rc = open_db(cmd, &ctx)) != CLI_EXIT_OK) {
 		tr_db_close(ctx.db);

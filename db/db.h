@@ -208,4 +208,158 @@ int	tr_db_export_lookup(struct tr_db *db, const char *sha256,
 	    struct tr_export_match *out, struct tr_err *err);
 void	tr_export_match_release(struct tr_export_match *m);
 
+/* ---- access: tokens, roles, review (schema 0004; db/access.c) ----
+ *
+ * A principal is who acts: anonymous (a reader with no token), or the
+ * holder of a token with a role.  The local operator (the CLI without a
+ * token) is an admin whose label is its audit actor ("cli:USER").  Role
+ * checks are the tr_access_* functions; the tr_db_* writes below call
+ * them and refuse with TR_EPERM.  docs/review.md. */
+
+enum tr_role {
+	TR_ROLE_ANONYMOUS = 0,
+	TR_ROLE_MANUFACTURER,		/* bound to one manufacturer */
+	TR_ROLE_REVIEWER,
+	TR_ROLE_ADMIN
+};
+
+#define TR_LABEL_MAX	64		/* token labels: [A-Za-z0-9._-]+ */
+#define TR_TOKEN_LEN	47		/* "trg_" + 43 base64url characters */
+#define TR_REASON_MAX	2000		/* review and override reasons */
+
+struct tr_principal {
+	enum tr_role	 role;
+	char		 label[128];	/* audit actor; "" when anonymous */
+	char		 manufacturer[128];	/* slug; manufacturer role */
+};
+
+/* "anonymous", "manufacturer", "reviewer", "admin". */
+const char	*tr_role_name(enum tr_role role);
+/* The role named name (not "anonymous"): 0, or TR_EUSAGE. */
+int	tr_role_parse(const char *name, enum tr_role *out,
+	    struct tr_err *err);
+
+/* Fill p: an anonymous reader; the local operator (an admin audited as
+ * label, truncated to fit). */
+void	tr_principal_anonymous(struct tr_principal *p);
+void	tr_principal_local(struct tr_principal *p, const char *label);
+
+/* Role checks: 0 when p may, else TR_EPERM with a message. */
+/* Submit a version of a product of manufacturer mfr_slug: admins, and
+ * manufacturers for their own (the product's existing owner is checked
+ * by tr_db_submit). */
+int	tr_access_may_submit(const struct tr_principal *p,
+	    const char *mfr_slug, struct tr_err *err);
+/* Change a version of manufacturer mfr_slug from status from to to:
+ * the transition must be in the table, and publishing and rejecting are
+ * for reviewers and admins; withdrawing also for the owning
+ * manufacturer. */
+int	tr_access_may_transition(const struct tr_principal *p,
+	    const char *from, const char *to, const char *mfr_slug,
+	    struct tr_err *err);
+/* Create, list and revoke tokens: admins. */
+int	tr_access_may_admin(const struct tr_principal *p, struct tr_err *err);
+/* 1 when p may read a version of manufacturer mfr_slug in status: every
+ * principal sees published and withdrawn versions; manufacturers also
+ * every version of their own; reviewers and admins everything. */
+int	tr_access_may_see(const struct tr_principal *p, const char *status,
+	    const char *mfr_slug);
+
+/* The transition table: 1 when a version may go from status from to to
+ * (submitted -> published | rejected, published -> withdrawn).  The
+ * database refuses any other (trigger product_version_transition). */
+int	tr_status_transition_allowed(const char *from, const char *to);
+
+/* Create a token for label (unique) with role and, for the manufacturer
+ * role only, mfr_slug.  by must be an admin.  token (TR_TOKEN_LEN + 1
+ * bytes) gets the secret, which is shown once: only its hash is kept.
+ * TR_EEXISTS when the label is taken.  Audited as "token.create". */
+int	tr_db_token_create(struct tr_db *db, const struct tr_principal *by,
+	    const char *label, enum tr_role role, const char *mfr_slug,
+	    char token[TR_TOKEN_LEN + 1], struct tr_err *err);
+
+/* Authenticate a token string into *out.  An unknown, malformed or
+ * revoked token is TR_EPERM. */
+int	tr_db_token_authenticate(struct tr_db *db, const char *token,
+	    struct tr_principal *out, struct tr_err *err);
+
+/* Revoke the token labelled label (by an admin); TR_ENOTFOUND when
+ * there is none, TR_EEXISTS when it is already revoked.  Audited as
+ * "token.revoke". */
+int	tr_db_token_revoke(struct tr_db *db, const struct tr_principal *by,
+	    const char *label, struct tr_err *err);
+
+/* Every token, by label (never its secret or hash).  revoked_at is NULL
+ * while it is valid; manufacturer NULL except for that role.  Strings
+ * are borrowed for the call; cb returns nonzero to stop. */
+struct tr_token_row {
+	const char	*label, *role, *manufacturer, *created_at,
+			*created_by, *revoked_at;
+};
+int	tr_db_token_each(struct tr_db *db, const struct tr_principal *by,
+	    int (*cb)(const struct tr_token_row *row, void *arg), void *arg,
+	    struct tr_err *err);
+
+/* Submit as principal by: tr_access_may_submit, then tr_db_submit with
+ * by->label as the actor. */
+int	tr_db_submit_as(struct tr_db *db, const struct tr_submission *sub,
+	    const struct tr_principal *by, int *version_out,
+	    struct tr_err *err);
+
+/* A review decision on slug@version. */
+struct tr_review_req {
+	const char	*to;		/* published, rejected, withdrawn */
+	const char	*reason;	/* required */
+	const char	*override_reason;	/* publishing past failed or
+					 * missing QA; else must be NULL */
+	int		 superseded_by;	/* withdrawn: the version that
+					 * replaces it; 0 = the newest later
+					 * published version, if any */
+};
+
+/* Move slug@version to req->to in one transaction: the role check, the
+ * transition table, the QA rule (publishing needs the latest stored QA
+ * run to be pass or warn, else an override reason, which is recorded),
+ * a review event and the audit entry ("version.publish", ...).
+ * TR_EPERM for a refused role or transition, TR_EUSAGE for a missing
+ * reason or a needless override. */
+int	tr_db_review(struct tr_db *db, const struct tr_principal *by,
+	    const char *slug, int version, const struct tr_review_req *req,
+	    struct tr_err *err);
+
+/* Review events of slug (version 0 = every version), oldest first.
+ * Strings are borrowed for the call; NULLs where not applicable. */
+struct tr_review_event {
+	const char	*product;
+	int		 version;
+	const char	*from, *to, *reason, *override_reason, *qa_verdict;
+	int		 superseded_by;	/* 0 when none */
+	const char	*actor, *at;
+};
+int	tr_db_review_each(struct tr_db *db, const char *slug, int version,
+	    int (*cb)(const struct tr_review_event *ev, void *arg),
+	    void *arg, struct tr_err *err);
+
+/* What a reader is told about slug@version (0 = latest): its status and
+ * owner and, when withdrawn, the reason and superseding version; when
+ * published with an override, the override reason.  Strings malloc'ed;
+ * release with tr_version_state_release. */
+struct tr_version_state {
+	int	 version;
+	char	*status;
+	char	*manufacturer;		/* slug */
+	char	*withdrawn_reason;	/* NULL unless withdrawn */
+	int	 superseded_by;		/* 0 when none */
+	char	*override_reason;	/* NULL unless published past QA */
+};
+int	tr_db_version_state(struct tr_db *db, const char *slug, int version,
+	    struct tr_version_state *out, struct tr_err *err);
+void	tr_version_state_release(struct tr_version_state *s);
+
+/* Whether principal p may see slug@version (0 = latest): *yes gets
+ * tr_access_may_see of its status and owner.  TR_ENOTFOUND as
+ * tr_db_load_version. */
+int	tr_db_may_see_version(struct tr_db *db, const struct tr_principal *p,
+	    const char *slug, int version, int *yes, struct tr_err *err);
+
 #endif

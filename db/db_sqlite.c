@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <sqlite3.h>
 
@@ -26,6 +27,28 @@ engine_err(sqlite3 *conn, struct tr_err *err, const char *what)
 	if ((ec & 0xff) == SQLITE_FULL)
 		code = TR_EIO;
 	return tr_err_set(err, code, "%s: %s", what, sqlite3_errmsg(conn));
+}
+
+/* A registry that fails to open for lack of write access: SQLite says
+ * only "unable to open database file", so say why (the WAL keeps its -wal
+ * and -shm files beside the database, so its directory must be writable
+ * too; access() checks a read-only file system even for root). */
+static int
+open_err(sqlite3 *conn, const char *path, struct tr_err *err)
+{
+	char dir[4096];
+	const char *slash = strrchr(path, '/');
+	int n;
+
+	if (access(path, W_OK) != 0)
+		return tr_err_sys(err, TR_EIO, path, "registry is not writable");
+	n = slash == NULL ? snprintf(dir, sizeof(dir), ".") :
+	    snprintf(dir, sizeof(dir), "%.*s", (int)(slash - path + 1), path);
+	if (n > 0 && (size_t)n < sizeof(dir) && access(dir, W_OK) != 0)
+		return tr_err_sys(err, TR_EIO, path, "registry directory '%s' "
+		    "is not writable (SQLite keeps -wal and -shm files there)",
+		    dir);
+	return engine_err(conn, err, path);
 }
 
 static const char *
@@ -65,11 +88,11 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	db->conn = conn;
 	if (sqlite3_exec(conn, "PRAGMA foreign_keys = ON", NULL, NULL, NULL)
 	    != SQLITE_OK)
-		return engine_err(conn, err, path);
+		return open_err(conn, path, err);
 	if (!(flags & TR_DB_READONLY) && sqlite3_exec(conn,
 	    "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL",
 	    NULL, NULL, NULL) != SQLITE_OK)
-		return engine_err(conn, err, path);
+		return open_err(conn, path, err);
 	/* A file that is not a database shows up here, not at open. */
 	if (sqlite3_exec(conn, "SELECT count(*) FROM sqlite_schema", NULL,
 	    NULL, NULL) != SQLITE_OK) {

@@ -19,6 +19,8 @@ int	tr_export__bundle(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
 int	tr_export__json(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
+int	tr_export__scene(const struct tr_export_ctx *ctx,
+	    struct tr_export_out *out, struct tr_err *err);
 
 #endif
 
@@ -36,4 +38,7 @@ TR_EXPORT_FORMAT("bundle", 1, "tar.gz of every export, the QA report, "
     "the raw files and SHA256SUMS", tr_export__bundle)
 TR_EXPORT_FORMAT("json", 1, "JSON record: product, derived quantities, "
     "QA summary, provenance, hashes of the other exports", tr_export__json)
+TR_EXPORT_FORMAT("scene", 1, "Radiance reference room: the seed study's "
+    "side-lit test room with the product in every exported form",
+    tr_export__scene)
 #endif

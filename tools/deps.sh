@@ -1,17 +1,19 @@
 #!/bin/sh
 # deps.sh - install the Debian packages transreg needs, only those missing.
 # Usage: sh tools/deps.sh [extra-group...]   groups: build (default), fuzz,
-#   pg (the PostgreSQL server and client, for make check-pg)
+#   pg (the PostgreSQL server and client, for make check-pg), reliability
+#   (valgrind, and clang for its fuzz run: make reliability)
 # Runs apt-get only when something is missing, so it is cheap to call
 # from every make target.
 set -eu
 
-pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev"
+pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev man-db groff-base bsdextrautils"
 for g in "$@"; do
 	case $g in
 	build) ;;
 	fuzz) pkgs="$pkgs clang libclang-rt-dev" ;;
 	pg) pkgs="$pkgs postgresql postgresql-client" ;;
+	reliability) pkgs="$pkgs valgrind clang libclang-rt-dev util-linux" ;;
 	*) echo "deps.sh: unknown group '$g'" >&2; exit 2 ;;
 	esac
 done

@@ -4,7 +4,8 @@
 # Each target tests/fuzz/fuzz_NAME.c runs on a copy of its seed corpus
 # tests/fuzz/corpus/NAME/ (new inputs stay in BUILD_DIR, not the tree).
 # Prints executions per target; a crash fails the run and leaves the
-# crashing input in BUILD_DIR/fuzz/.
+# crashing input in BUILD_DIR/fuzz/ (once fixed, add it to
+# tests/reliability/fuzz-regress/NAME/, which is replayed every run).
 set -eu
 mkdir -p "$1"
 build=$(cd "$1" && pwd)
@@ -28,6 +29,10 @@ for f in "$top"/tests/fuzz/fuzz_*.c; do
 	rm -rf "$work"
 	mkdir -p "$work"
 	cp "$top/tests/fuzz/corpus/$short"/* "$work"/ 2>/dev/null || true
+	# Every crash found becomes a regression input, run first like the
+	# seeds: tests/reliability/fuzz-regress/NAME/.
+	cp "$top/tests/reliability/fuzz-regress/$short"/* "$work"/ \
+	    2>/dev/null || true
 	log=$out/$name.log
 	if (cd "$out" && "./$name" -max_total_time="$secs" -max_len=65536 \
 	    -print_final_stats=1 "$work" >"$log" 2>&1); then

@@ -10,3 +10,5 @@
 #include "tests/unit/list_rad.h"
 #include "tests/unit/list_bsdfxml_export.h"
 #include "tests/unit/list_hid.h"
+#include "tests/unit/list_scene.h"
+#include "tests/unit/list_access.h"

@@ -1,0 +1,6 @@
+T(access_role_names)
+T(access_transition_table)
+T(access_may_see_matrix)
+T(access_role_checks)
+T(access_tokens_db)
+T(access_review_db)

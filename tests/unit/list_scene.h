@@ -1,0 +1,6 @@
+T(scene_files_complete)
+T(scene_room_closed)
+T(scene_sun_position)
+T(scene_sensors_inside)
+T(scene_repeatable)
+T(scene_without_btdf)
