@@ -131,7 +131,7 @@ adb=$tmp/audit.db
 for n in 100 1000; do
 	first=$(( n == 100 ? 1 : 101 ))
 	# shellcheck disable=SC2046
-	"$tr" --db "$adb" submit $(i=$first; while [ "$i" -le "$n" ]; do
+	"$tr" --db "$adb" submit --no-check $(i=$first; while [ "$i" -le "$n" ]; do
 	    printf '%s/manifest-%04d.json ' "$ex" "$i"; i=$((i + 1)); done) \
 	    >/dev/null 2>"$tmp/sub.err" || { tail -3 "$tmp/sub.err" >&2;
 	    fail "submitting $n products failed"; }

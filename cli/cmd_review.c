@@ -2,7 +2,7 @@
  * version with a reason, the review history of a product, and the queue
  * of versions awaiting review.  The role checks and the QA rule are the
  * library's (tr_db_review); docs/review.md.  Also the QA run that follows
- * a submission (cli_qa_after_submit). */
+ * a submission. */
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,25 +12,6 @@
 
 #include "cli/cli.h"
 #include "qa/qa.h"
-
-int
-cli_qa_after_submit(struct cli_ctx *ctx, const struct tr_submission *sub,
-    int version, struct tr_err *err)
-{
-	struct tr_qa_profile prof;
-	struct tr_qa_run run;
-	int rc;
-
-	tr_qa_profile_init(&prof);
-	memset(&run, 0, sizeof(run));
-	if ((rc = cli_qa_run(ctx, sub, &prof, "default", sub->product_slug,
-	    version, &run, err)) == 0)
-		fprintf(stderr, "transreg: %s@%d: QA (profile default): %s\n",
-		    sub->product_slug, version,
-		    tr_qa_verdict_name(tr_qa_run_verdict(&run)));
-	tr_qa_run_release(&run);
-	return rc;
-}
 
 static const char *
 target_status(const char *verb)

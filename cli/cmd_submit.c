@@ -1,12 +1,14 @@
-/* cmd_submit.c - transreg submit MANIFEST...: read, check and store each
- * submission in its own transaction. */
+/* cmd_submit.c - transreg submit [--no-check] MANIFEST...: read, check and
+ * store each submission in its own transaction, then run the QA checks on
+ * it and store the run (unless --no-check: bulk imports, benchmarks). */
+#include <getopt.h>
 #include <stdio.h>
 
 #include "cli/cli.h"
 #include "ingest/ingest.h"
 
 static int
-submit_one(struct cli_ctx *ctx, const char *path)
+submit_one(struct cli_ctx *ctx, const char *path, int qa)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_submission *sub = NULL;
@@ -19,8 +21,7 @@ submit_one(struct cli_ctx *ctx, const char *path)
 		return cli_fail(&err);
 	}
 	printf("%s@%d\n", sub->product_slug, version);
-	if (ctx->token != NULL && cli_qa_after_submit(ctx, sub, version,
-	    &err) < 0)
+	if (qa && cli_qa_after_submit(ctx, sub, version, &err) < 0)
 		cli_fail(&err);		/* stored; the QA run can be redone */
 	tr_submission_free(sub);
 	return CLI_EXIT_OK;
@@ -29,20 +30,29 @@ submit_one(struct cli_ctx *ctx, const char *path)
 int
 cmd_submit(int argc, char **argv, struct cli_ctx *ctx)
 {
-	int i, failed = 0;
+	static const struct option opts[] = {
+		{ "no-check", no_argument, NULL, 'n' }, { NULL, 0, NULL, 0 }
+	};
+	int c, i, n, failed = 0, qa = 1;
 
-	if (argc < 2)
+	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+		if (c != 'n')
+			return cli_usage_error("submit", "bad option");
+		qa = 0;
+	}
+	n = argc - optind;
+	if (n < 1)
 		return cli_usage_error("submit", "no manifest given");
-	for (i = 1; i < argc; i++) {
-		if (argc > 2)
-			fprintf(stderr, "transreg: [%d/%d] %s\n", i, argc - 1,
-			    argv[i]);
-		if (submit_one(ctx, argv[i]) != CLI_EXIT_OK)
+	for (i = optind; i < argc; i++) {
+		if (n > 1)
+			fprintf(stderr, "transreg: [%d/%d] %s\n", i - optind + 1,
+			    n, argv[i]);
+		if (submit_one(ctx, argv[i], qa) != CLI_EXIT_OK)
 			failed++;
 		fflush(stdout);
 	}
-	if (argc > 2)
-		fprintf(stderr, "transreg: %d stored, %d failed\n",
-		    argc - 1 - failed, failed);
+	if (n > 1)
+		fprintf(stderr, "transreg: %d stored, %d failed\n", n - failed,
+		    failed);
 	return failed ? CLI_EXIT_FAIL : CLI_EXIT_OK;
 }

@@ -15,7 +15,7 @@ const struct cli_cmd cli_cmds[] = {
 	{ "init",   cmd_init,   CMD_CREATE_DB, "create or upgrade a registry",
 	    "" },
 	{ "submit", cmd_submit, CMD_NEED_DB,   "add submissions to the registry",
-	    "MANIFEST.json..." },
+	    "[--no-check] MANIFEST.json..." },
 	{ "list",   cmd_list,   CMD_NEED_DB,   "list products",
 	    "[--json]" },
 	{ "show",   cmd_show,   CMD_NEED_DB,   "show a product version",

@@ -2,6 +2,7 @@
  * 'check' and 'audit'. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <jansson.h>
 
@@ -73,4 +74,24 @@ cli_qa_run(struct cli_ctx *ctx, const struct tr_submission *sub,
 	if (slug == NULL)
 		return 0;
 	return store(ctx, run, label, slug, version, err);
+}
+
+/* QA on submit: run the default profile and store the run. */
+int
+cli_qa_after_submit(struct cli_ctx *ctx, const struct tr_submission *sub,
+    int version, struct tr_err *err)
+{
+	struct tr_qa_profile prof;
+	struct tr_qa_run run;
+	int rc;
+
+	tr_qa_profile_init(&prof);
+	memset(&run, 0, sizeof(run));
+	if ((rc = cli_qa_run(ctx, sub, &prof, "default", sub->product_slug,
+	    version, &run, err)) == 0)
+		fprintf(stderr, "transreg: %s@%d: QA (profile default): %s\n",
+		    sub->product_slug, version,
+		    tr_qa_verdict_name(tr_qa_run_verdict(&run)));
+	tr_qa_run_release(&run);
+	return rc;
 }

@@ -4,6 +4,8 @@
 db=$(newdb)
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
+check "submit runs the QA checks" grep -q 'lumen-sandwich-70@1: QA (profile default): warn' "$T/err"
+check "and stores the run" [ "$(dbsql "$db" 'SELECT count(*) FROM qa_run')" = 1 ]
 
 # Pre-submission check: reads files only, needs no registry.
 tr --db "$T/none.db" check --files "$EX/manifest.json"
@@ -48,7 +50,8 @@ tr --db "$db" check lumen-sandwich-70 --files "$EX/manifest.json"
 check "product and --files together is a usage error" [ "$rc" -eq 2 ]
 
 # Audit: every version, a new run each, stale detection.
-tr --db "$db" submit "$EX/manifest.json"
+tr --db "$db" submit --no-check "$EX/manifest.json"
+check "submit --no-check stores no run" [ "$(dbsql "$db" 'SELECT count(*) FROM qa_run')" = 4 ]
 tr --db "$db" audit --stale
 check "a never-checked version is stale" grep -q '^lumen-sandwich-70@2	never checked' "$T/out"
 check "the checked one is not" [ "$(grep -c '@1' "$T/out")" = 0 ]
@@ -59,7 +62,7 @@ check "audit summary" grep -q 'audited 2 versions: 0 pass, 2 warn, 0 fail' "$T/e
 tr --db "$db" audit --stale
 check "nothing stale after an audit" [ ! -s "$T/out" ]
 runs=$(dbsql "$db" 'SELECT count(*) FROM qa_run')
-check "old runs are kept ($runs)" [ "$runs" = 5 ]
+check "old runs are kept ($runs)" [ "$runs" = 6 ]
 tr --db "$db" audit --json --profile "$T/strict.json"
 check "audit --json under a failing profile exits 1" [ "$rc" -eq 1 ]
 check "audit --json rows" [ "$(jq 'length' "$T/out")" = 2 ]

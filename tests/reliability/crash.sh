@@ -3,15 +3,16 @@
 # random moments.
 # Usage: sh tests/reliability/crash.sh BUILD_DIR
 #
-# Times one uninterrupted submit of the example product, then runs
+# Times an uninterrupted submit of the example product, then runs
 # $TR_CRASH_TRIALS (100) submits of it into one registry, each killed
-# with SIGKILL after a random delay between 0 and 1.3 times that duration
-# (so most land inside the transaction, some before it starts, a few
-# after it ends).  After each: PRAGMA integrity_check and
-# foreign_key_check pass, the registry holds the whole submission or none
-# of it (every version has the rows of a complete one, the count grew by
-# 0 or 1, and by 1 when the submit had exited 0), and 'transreg verify'
-# passes.  The seed is printed; TR_CRASH_SEED repeats a run.
+# with SIGKILL after a random delay between 0 and 1.1 times that duration
+# (some land before the transaction starts, some inside it, as the -wal
+# file's mtime shows, some after it ends).  After each: PRAGMA
+# integrity_check and foreign_key_check pass, the registry holds the whole
+# submission or none of it (every version has the rows of a complete one,
+# the count grew by 0 or 1, and by 1 when the submit had exited 0), and
+# 'transreg verify' passes.  The seed is printed; TR_CRASH_SEED repeats a
+# run.
 set -u
 build=${1:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -27,38 +28,41 @@ man=$EX/manifest.json
 
 "$bin" --db "$db" init >/dev/null 2>&1 || { notok "init"; summary crash; exit; }
 # The reference: one complete submission, and how long a submit takes
-# (the slowest of three, in milliseconds).
+# (the median of three, in milliseconds).
 "$bin" --db "$db" submit "$man" >/dev/null 2>&1 ||
     { notok "a plain submit"; summary crash; exit; }
 ref=$(vshape "$db" | head -n 1 | cut -d'|' -f3-)
-dur=1
 for i in 1 2 3; do
 	t0=$(now_ms)
 	"$bin" --db "$db" submit "$man" >/dev/null 2>&1
-	t=$(( $(now_ms) - t0 ))
-	[ "$t" -gt "$dur" ] && dur=$t
-done
+	echo $(( $(now_ms) - t0 ))
+done >"$T/times"
+dur=$(sort -n "$T/times" | sed -n 2p)
+[ "$dur" -ge 1 ] || dur=1
 echo "# submit takes ${dur} ms; shape of a version: $ref; seed $SEED"
 
-# The delays, in seconds, uniform in [0, 1.3 * dur].
+# The delays, in seconds, uniform in [0, 1.1 * dur].
 awk -v n="$TRIALS" -v d="$dur" -v s="$SEED" 'BEGIN { srand(s)
-    for (i = 0; i < n; i++) printf "%.4f\n", rand() * 1.3 * d / 1000 }' \
+    for (i = 0; i < n; i++) printf "%.4f\n", rand() * 1.1 * d / 1000 }' \
     >"$T/delays"
 
 passed=0
 killed_none=0
+killed_mid=0
 killed_whole=0
 finished=0
 trial=0
 while read -r delay; do
 	trial=$((trial + 1))
 	before=$(nversions "$db")
+	wal0=$(stat -c %y "$db-wal" 2>/dev/null)
 	"$bin" --db "$db" submit "$man" >/dev/null 2>"$T/err" &
 	pid=$!
 	sleep "$delay"
 	kill -9 "$pid" 2>/dev/null
 	{ wait "$pid"; } 2>/dev/null
 	rc=$?
+	wal1=$(stat -c %y "$db-wal" 2>/dev/null)
 	after=$(nversions "$db")
 	why=
 	if ! consistent "$db" "$ref" >"$T/why"; then
@@ -85,16 +89,19 @@ while read -r delay; do
 		finished=$((finished + 1))
 	elif [ "$after" -gt "$before" ]; then
 		killed_whole=$((killed_whole + 1))
+	elif [ "$wal1" != "$wal0" ]; then
+		killed_mid=$((killed_mid + 1))
 	else
 		killed_none=$((killed_none + 1))
 	fi
 done <"$T/delays"
 what="$passed of $TRIALS SIGKILLed submits left the registry consistent"
-what="$what ($killed_none killed with nothing stored, $killed_whole killed"
-what="$what after commit, $finished finished first)"
+what="$what ($killed_none killed before writing, $killed_mid killed"
+what="$what mid-transaction and rolled back, $killed_whole killed after"
+what="$what commit, $finished finished first)"
 check "$what" [ "$passed" -eq "$TRIALS" ]
-check "some kills landed before the commit ($killed_none)" \
-    [ "$killed_none" -gt 0 ]
+check "some kills landed inside the transaction ($killed_mid)" \
+    [ "$killed_mid" -gt 0 ]
 check "the registry holds $(nversions "$db") whole versions, verify passes" \
     sh -c '"$0" --db "$1" verify -q >/dev/null 2>&1' "$bin" "$db"
 summary crash

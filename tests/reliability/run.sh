@@ -8,7 +8,8 @@
 # a part that exits nonzero without a "not ok" line counts one failure.
 # Ends with the figures and "reliability: N passed, N failed"; exits
 # nonzero on any failure.  TR_RELIABILITY_SKIP lists parts to leave out
-# (concurrency-pg crash storage valgrind fuzz), for a quick local run.
+# (concurrency-sqlite concurrency-pg crash storage valgrind fuzz), for a
+# quick local run.
 set -u
 build=${1:-build}
 vgbuild=${2:-$build/valgrind}

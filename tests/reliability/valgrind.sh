@@ -4,8 +4,8 @@
 # Usage: sh tests/reliability/valgrind.sh VALGRIND_BUILD_DIR
 #
 # init, submit, show, list, log, verify, check, audit, report, export of
-# every format, export --verify, diff, error paths, and the whole bad
-# corpus (tests/bad/) in one submit.  Each run is
+# every format, export --verify, diff, error paths, a BSDF XML import, a
+# HID capture replay, and the whole bad corpus (tests/bad/) in one submit.  Each run is
 #   valgrind --leak-check=full --errors-for-leak-kinds=definite,indirect
 #       --error-exitcode=99 --suppressions=tests/reliability/valgrind.supp
 # and passes when valgrind reports no error and the exit status is the
@@ -28,6 +28,7 @@ trap 'rm -rf "$T"' EXIT
 . "$top/tests/reliability/lib.sh"
 supp=$top/tests/reliability/valgrind.supp
 runs=0
+vgin=/dev/null
 errors=0
 defbytes=0
 indbytes=0
@@ -40,7 +41,7 @@ vg() {
 	valgrind --leak-check=full --show-leak-kinds=definite,indirect \
 	    --errors-for-leak-kinds=definite,indirect --error-exitcode=99 \
 	    --suppressions="$supp" --num-callers=30 \
-	    --log-file="$T/vg.log" "$bin" "$@" >"$T/out" 2>"$T/err"
+	    --log-file="$T/vg.log" "$bin" "$@" <"$vgin" >"$T/out" 2>"$T/err"
 	rc=$?
 	e=$(sed -n 's/.*ERROR SUMMARY: \([0-9]*\) errors.*/\1/p' "$T/vg.log")
 	d=$(sed -n 's/.*definitely lost: \([0-9,]*\) bytes.*/\1/p' "$T/vg.log" |
@@ -99,6 +100,36 @@ vg 1 "show an unknown product" --db "$db" show no-such-product
 vg 1 "a registry that does not exist" --db "$T/none.db" list
 vg 2 "an unknown command" --db "$db" frob
 vg 2 "a bad option" --db "$db" export --frob
+
+# The other readers: a WINDOW BSDF XML import (the shared fixture beside
+# the repository, when there) and a HID capture from its replay file.
+fx=$top/../shared/fixtures/bsdf-xml/2011-SA1.XML
+if [ -r "$fx" ]; then
+	mkdir -p "$T/xml"
+	cp "$fx" "$T/xml/"
+	cat >"$T/xml/manifest.json" <<-'EOF2'
+	{ "format": "transreg-submission/1",
+	  "manufacturer": {"slug": "nysan", "name": "Nysan"},
+	  "product": {"slug": "satine-5500-5", "name": "Satine 5500 5%",
+	              "type": "fabric", "thickness_mm": 1},
+	  "measurements": [
+	    {"kind": "bsdf", "format": "bsdf-xml", "file": "2011-SA1.XML",
+	     "provenance": {"lab": "LBNL", "method": "WINDOW export",
+	                    "relative_uncertainty": 0.1}} ] }
+	EOF2
+	vg 0 "submit a BSDF XML import" --db "$db" submit "$T/xml/manifest.json"
+	vg 0 "show it" --db "$db" show satine-5500-5
+else
+	echo "# no $fx: BSDF XML import not run"
+fi
+i=0
+: >"$T/in"
+while [ "$i" -lt 17 ]; do echo >>"$T/in"; i=$((i + 1)); done
+vgin=$T/in
+vg 0 "capture sphere --replay" capture sphere --replay \
+    "$top/tests/fixtures/hid/als-session.txt" --angles 0:75:5 \
+    --out "$T/sphere.csv"
+vgin=/dev/null
 
 # The bad corpus: every case copied and set up, all in one submit (each
 # manifest is its own transaction; every one must be refused).
