@@ -37,16 +37,25 @@ vshape() {
 
 # consistent DB REF: PRAGMA integrity_check and foreign_key_check pass,
 # every version has the shape REF (one complete submission's vshape row
-# without its slug and number), and versions are 1..N per product.
+# without its slug and number), versions are 1..N per product, and every
+# QA run has all its results.
 # Prints why not on stdout.
 consistent() {
 	ic=$(sqlite3 "$1" 'PRAGMA integrity_check' 2>&1)
 	[ "$ic" = ok ] || { echo "integrity_check: $ic" | head -3; return 1; }
 	fk=$(sqlite3 "$1" 'PRAGMA foreign_key_check' 2>&1)
 	[ -z "$fk" ] || { echo "foreign_key_check: $fk" | head -3; return 1; }
+	# A stored QA run (submit runs QA after its transaction) is whole:
+	# all runs have as many results as the first.
+	qa=$(sqlite3 "$1" "SELECT count(*) FROM qa_run r WHERE
+	    (SELECT count(*) FROM qa_result q WHERE q.run_id = r.id) !=
+	    (SELECT count(*) FROM qa_result q WHERE q.run_id =
+		(SELECT min(id) FROM qa_run))" 2>&1)
+	[ "$qa" = 0 ] || { echo "partial QA runs: $qa"; return 1; }
 	vshape "$1" | awk -F'|' -v ref="$2" '
 	    { rest = $0; sub(/^[^|]*\|[^|]*\|/, "", rest)
-	      if (rest != ref) { print "partial version " $1 "@" $2 ": " rest; bad = 1 }
+	      if (rest != ref) {
+		print "partial version " $1 "@" $2 ": " rest; bad = 1 }
 	      if ($2 != ++seen[$1]) { print "gap at " $1 "@" $2; bad = 1 } }
 	    END { exit bad }'
 }

@@ -81,7 +81,8 @@ grep -E '^(not )?ok [0-9]+ - (sqlite|postgresql): [0-9]+ processes' "$all" |
 grep -E 'SIGKILLed submits' "$all" | sed 's/^[^-]*- /# crash: /'
 grep -E '^# valgrind: [0-9]+ runs' "$all"
 grep -E '^(not )?ok [0-9]+ - fuzz ' "$all" | awk '
-    { for (i = 1; i <= NF; i++) if ($i == "executions") { s += $(i - 1) } ; t++ }
+    { for (i = 1; i <= NF; i++) if ($i == "executions") s += $(i - 1)
+      t++ }
     END { if (t) printf "# fuzz: %d targets, %d executions in all\n", t, s }'
 echo "reliability: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

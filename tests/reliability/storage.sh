@@ -35,7 +35,8 @@ root=
 # tmpfs DIR SIZE: mount a tmpfs of SIZE on DIR; false if refused.
 tmpfs() {
 	mkdir -p "$1"
-	[ -n "$root" ] && [ -z "${TR_STORAGE_NOMOUNT:-}" ] && mount -t tmpfs -o "size=$2,mode=755" tmpfs "$1" \
+	[ -n "$root" ] && [ -z "${TR_STORAGE_NOMOUNT:-}" ] &&
+	    mount -t tmpfs -o "size=$2,mode=755" tmpfs "$1" \
 	    2>/dev/null || return 1
 	mounts="$1 $mounts"
 }
@@ -92,7 +93,8 @@ while [ $i -lt 20 ]; do
 done
 stored=$(nversions "$db")
 [ "$rc" -eq 1 ] && [ "$stored" -ge 1 ]
-check "disk full: submit $i fails with exit 1 ($stored stored first)" [ $? -eq 0 ]
+check "disk full: submit $i fails with exit 1 ($stored stored first)" \
+    [ $? -eq 0 ]
 msg=$(head -n 1 "$T/err")
 echo "#   $msg"
 # (With ulimit -f, SQLite says only "disk I/O error" for EFBIG.)

@@ -5,7 +5,8 @@
 #
 # init, submit, show, list, log, verify, check, audit, report, export of
 # every format, export --verify, diff, error paths, a BSDF XML import, a
-# HID capture replay, and the whole bad corpus (tests/bad/) in one submit.  Each run is
+# HID capture replay, and the whole bad corpus (tests/bad/) in one
+# submit.  Each run is
 #   valgrind --leak-check=full --errors-for-leak-kinds=definite,indirect
 #       --error-exitcode=99 --suppressions=tests/reliability/valgrind.supp
 # and passes when valgrind reports no error and the exit status is the
