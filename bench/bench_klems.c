@@ -8,7 +8,7 @@
  *   scattered outgoing directions (a golden-angle spiral, uniform in
  *   solid angle, turned by a different angle per incidence, so not a
  *   lattice) of a Lambertian transmitter T = 0.2: BTDF 0.2/pi.
- * The QA run handed to the writer is a stub that says rotationally
+ * The QA run handed to the writer is built by hand and says rotationally
  * invariant (the writer alone is timed; no sphere curve, so nothing is
  * rescaled).  Prints the best of 3 wall times, the peak resident set
  * size (getrusage), and the accuracy: the largest deviation of a
