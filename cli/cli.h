@@ -46,6 +46,10 @@ int	cli_usage_error(const char *cmdname, const char *fmt, ...)
 	    __attribute__((format(printf, 2, 3)));
 /* Handle -h/--help as the only option: 1 if help was printed. */
 int	cli_wants_help(int argc, char **argv);
+/* Print j to stdout as indented JSON (reals to 10 digits) and a newline;
+ * j is not released. */
+struct json_t;
+void	cli_print_json(const struct json_t *j);
 /* Split "slug[@N]" into slug and version (0 when absent). */
 int	cli_parse_ref(const char *ref, char *slug, size_t len, int *version);
 

@@ -58,8 +58,7 @@ list_stale(const struct tr_version_ref *refs, size_t n, int json)
 			    r->qa_ruleset ? r->qa_ruleset : "never checked");
 	}
 	if (arr != NULL) {
-		json_dumpf(arr, stdout, JSON_INDENT(2));
-		putchar('\n');
+		cli_print_json(arr);
 		json_decref(arr);
 	} else
 		fprintf(stderr, "transreg: %zu of %zu versions not checked "
@@ -183,8 +182,7 @@ cmd_audit(int argc, char **argv, struct cli_ctx *ctx)
 	if (bar)
 		progress(n, n);
 	if (arr != NULL) {
-		json_dumpf(arr, stdout, JSON_INDENT(2));
-		putchar('\n');
+		cli_print_json(arr);
 		json_decref(arr);
 	}
 	tr_version_refs_free(refs, n);

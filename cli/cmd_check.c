@@ -56,8 +56,7 @@ report(const struct tr_qa_run *run, const char *what, const char *label,
 
 		json_object_set_new(j, "target", json_string(what));
 		json_object_set_new(j, "profile", json_string(label));
-		json_dumpf(j, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
-		putchar('\n');
+		cli_print_json(j);
 		json_decref(j);
 	} else
 		print_table(what, run, label);

@@ -308,8 +308,7 @@ cmd_diff(int argc, char **argv, struct cli_ctx *ctx)
 		json_t *j = json_pack("{s:s, s:s, s:i, s:O}", "a", a.label, "b",
 		    b.label, "differences", d.n, "changes", d.changes);
 
-		json_dumpf(j, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
-		putchar('\n');
+		cli_print_json(j);
 		json_decref(j);
 	} else if (d.n == 0)
 		printf("  no differences\n");

@@ -45,8 +45,7 @@ cmd_log(int argc, char **argv, struct cli_ctx *ctx)
 	}
 	rc = tr_db_audit_each(ctx->db, print_row, arr, &err);
 	if (rc == 0 && arr != NULL) {
-		json_dumpf(arr, stdout, JSON_INDENT(2));
-		putchar('\n');
+		cli_print_json(arr);
 	}
 	json_decref(arr);
 	return rc < 0 ? cli_fail(&err) : CLI_EXIT_OK;

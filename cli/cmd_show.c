@@ -171,8 +171,7 @@ cmd_show(int argc, char **argv, struct cli_ctx *ctx)
 	if (json) {
 		json_t *root = version_json(v);
 
-		json_dumpf(root, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
-		putchar('\n');
+		cli_print_json(root);
 		json_decref(root);
 	} else
 		print_text(v);

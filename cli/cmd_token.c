@@ -101,8 +101,7 @@ token_list(int argc, char **argv, struct cli_ctx *ctx)
 	    &err) < 0)
 		rc = cli_fail(&err);
 	else if (list != NULL) {
-		json_dumpf(list, stdout, JSON_INDENT(2));
-		putchar('\n');
+		cli_print_json(list);
 	}
 	json_decref(list);
 	return rc;

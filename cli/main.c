@@ -9,6 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <jansson.h>
+
 #include "cli/cli.h"
 
 const struct cli_cmd cli_cmds[] = {
@@ -124,6 +126,14 @@ cli_wants_help(int argc, char **argv)
 			return 1;
 	}
 	return 0;
+}
+
+void
+cli_print_json(const struct json_t *j)
+{
+	json_dumpf((const json_t *)j, stdout, JSON_INDENT(2) |
+	    JSON_REAL_PRECISION(10));
+	putchar('\n');
 }
 
 int
