@@ -54,6 +54,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "version; the review history", "(approve | reject | withdraw) "
 	    "PRODUCT@VERSION --reason TEXT [--override TEXT] [--superseded-by "
 	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
+	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "
+	    "PostgreSQL and verify the copy", "[--verify-only] postgresql://..." },
 	{ NULL, NULL, 0, NULL, NULL }
 };
 

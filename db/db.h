@@ -362,4 +362,43 @@ void	tr_version_state_release(struct tr_version_state *s);
 int	tr_db_may_see_version(struct tr_db *db, const struct tr_principal *p,
 	    const char *slug, int version, int *yes, struct tr_err *err);
 
+/* ---- migrate-to: copy a registry into PostgreSQL (db/migrate_to.c) ---- */
+
+/* Copy every table of the SQLite registry src (but schema_migration)
+ * into the PostgreSQL registry dst, whose schema must be current and
+ * which must be empty (TR_EEXISTS otherwise), in one dst transaction:
+ * parents first, rows in id order, with the triggers off
+ * (session_replication_role = replica: TR_EPERM unless a superuser),
+ * then each identity sequence set to max(id).  progress (may be NULL)
+ * is called after each table with its row count.  On error nothing is
+ * stored. */
+int	tr_db_copy_to(struct tr_db *src, struct tr_db *dst,
+	    void (*progress)(const char *table, long rows, void *arg),
+	    void *arg, struct tr_err *err);
+
+/* SHA-256 (hex) of every row of table in db, in id order, each value as
+ * a type tag, its length and its bytes (integers in decimal, reals as
+ * %.17g), so that equal data hash equal on either engine.  The columns
+ * are those of the table in the SQLite registry schema_src (may be db).
+ * *rows gets the row count. */
+int	tr_db_table_hash(struct tr_db *db, struct tr_db *schema_src,
+	    const char *table, char hex[65], long *rows, struct tr_err *err);
+
+/* One table compared by tr_db_compare_to; strings borrowed for the
+ * call. */
+struct tr_table_cmp {
+	const char	*table;
+	long		 src_rows, dst_rows;
+	const char	*src_sha256, *dst_sha256;
+	int		 ok;		/* rows and hashes equal */
+};
+
+/* Hash every table of tr_db_copy_to in the SQLite registry src and in
+ * dst; cb (may be NULL) is called per table and *n_bad (may be NULL)
+ * gets how many differ.  Returns 0 even when some differ; negative on
+ * an engine error. */
+int	tr_db_compare_to(struct tr_db *src, struct tr_db *dst,
+	    void (*cb)(const struct tr_table_cmp *c, void *arg), void *arg,
+	    long *n_bad, struct tr_err *err);
+
 #endif

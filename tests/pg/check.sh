@@ -9,6 +9,7 @@ build=${1:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 sh "$top/tests/pg/concurrency.sh" "$build" sqlite postgresql
 crc=$?
+sh "$top/tests/pg/t_migrate_to.sh" "$build" || crc=1
 sh "$top/tests/run.sh" "$build"
 rc=$?
 [ "$crc" -eq 0 ] && [ "$rc" -eq 0 ]
