@@ -11,53 +11,17 @@
 #include "db/db_int.h"
 #include "ingest/ingest.h"
 #include "tests/unit/test.h"
-
-static char dbpath[256];
-
-static const char *
-pg_uri(void)
-{
-	const char *u = getenv("TRANSREG_TEST_PG");
-
-	return u != NULL && *u != '\0' ? u : NULL;
-}
+#include "tests/unit/testdb.h"
 
 static struct tr_db *
 fresh_db(void)
 {
 	struct tr_err err = TR_ERR_INIT;
-	struct tr_db *db = NULL;
+	struct tr_db *db = testdb_open("access");
 
-	if (pg_uri() != NULL)
-		snprintf(dbpath, sizeof(dbpath), "%s", pg_uri());
-	else {
-		snprintf(dbpath, sizeof(dbpath), "/tmp/tr-test-access-%ld.db",
-		    (long)getpid());
-		unlink(dbpath);
-	}
-	CHECK_INT(tr_db_open(&db, dbpath, TR_DB_CREATE, &err), 0);
-	if (db == NULL)
-		return NULL;
-	if (pg_uri() != NULL)
-		CHECK_INT(tr_db__exec(db, "DROP SCHEMA public CASCADE; "
-		    "CREATE SCHEMA public", &err), 0);
-	CHECK_INT(tr_db_migrate(db, NULL, &err), 0);
+	if (db != NULL)
+		CHECK_INT(tr_db_migrate(db, NULL, &err), 0);
 	return db;
-}
-
-static void
-drop_db(struct tr_db *db)
-{
-	char p[300];
-
-	tr_db_close(db);
-	if (pg_uri() != NULL)
-		return;
-	unlink(dbpath);
-	snprintf(p, sizeof(p), "%s-wal", dbpath);
-	unlink(p);
-	snprintf(p, sizeof(p), "%s-shm", dbpath);
-	unlink(p);
 }
 
 static void
@@ -263,7 +227,7 @@ access_tokens_db(void)
 	CHECK_INT(tr_db__run(db, &err, &n, "SELECT count(*) FROM audit_log "
 	    "WHERE actor = 'cli:test' AND action LIKE 'token.%'", ""), 0);
 	CHECK_INT(n, 3);
-	drop_db(db);
+	testdb_drop(db);
 }
 
 static void
@@ -301,7 +265,7 @@ access_review_db(void)
 	    "manifest.json", test_srcdir());
 	CHECK_INT(tr_ingest_manifest(path, &sub, &err), 0);
 	if (sub == NULL) {
-		drop_db(db);
+		testdb_drop(db);
 		return;
 	}
 	tr_principal_local(&adm, "cli:test");
@@ -385,5 +349,5 @@ access_review_db(void)
 	CHECK(tr_db__exec(db, "DELETE FROM review_event", &err) < 0);
 	CHECK_CONTAINS(err.msg, "append-only");
 	tr_submission_free(sub);
-	drop_db(db);
+	testdb_drop(db);
 }

@@ -11,67 +11,27 @@
 #include "db/db.h"
 #include "db/db_int.h"
 #include "tests/unit/test.h"
-
-static char dbpath[256];
-
-/* The PostgreSQL test database, or NULL to test SQLite. */
-static const char *
-pg_uri(void)
-{
-	const char *u = getenv("TRANSREG_TEST_PG");
-
-	return u != NULL && *u != '\0' ? u : NULL;
-}
+#include "tests/unit/testdb.h"
 
 static struct tr_db *
 fresh_db(void)
 {
 	struct tr_err err = TR_ERR_INIT;
-	struct tr_db *db = NULL;
+	struct tr_db *db = testdb_open("db");
 	int applied = -1, have = 0, want = 0;
 
-	if (pg_uri() != NULL) {
-		snprintf(dbpath, sizeof(dbpath), "%s", pg_uri());
-		CHECK_INT(tr_db_open(&db, dbpath, TR_DB_CREATE, &err), 0);
-		if (db == NULL) {
-			fprintf(stderr, "  %s\n", err.msg);
-			return NULL;
-		}
-		CHECK_STR(tr_db_engine_name(db), "postgresql");
-		CHECK_INT(tr_db__exec(db, "DROP SCHEMA public CASCADE; "
-		    "CREATE SCHEMA public", &err), 0);
-		CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
-		CHECK_INT(have, 0);	/* an empty database: no registry */
-	} else {
-		snprintf(dbpath, sizeof(dbpath), "/tmp/tr-test-db-%ld.db",
-		    (long)getpid());
-		unlink(dbpath);
-		CHECK_INT(tr_db_open(&db, dbpath, TR_DB_CREATE, &err), 0);
-		if (db == NULL)
-			return NULL;
-		CHECK_STR(tr_db_engine_name(db), "sqlite");
-	}
+	if (db == NULL)
+		return NULL;
+	CHECK_STR(tr_db_engine_name(db), testdb_pg_uri() ? "postgresql" :
+	    "sqlite");
+	CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
+	CHECK_INT(have, 0);	/* an empty database: no registry */
 	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
 	CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
 	CHECK(want >= 3);
 	CHECK_INT(applied, want);
 	CHECK_INT(have, want);
 	return db;
-}
-
-static void
-drop_db(struct tr_db *db)
-{
-	char p[300];
-
-	tr_db_close(db);
-	if (pg_uri() != NULL)
-		return;
-	unlink(dbpath);
-	snprintf(p, sizeof(p), "%s-wal", dbpath);
-	unlink(p);
-	snprintf(p, sizeof(p), "%s-shm", dbpath);
-	unlink(p);
 }
 
 static void
@@ -212,7 +172,7 @@ db_migrate_is_idempotent(void)
 	CHECK_INT(have, want);
 	CHECK_INT(tr_db_check_schema(db, &err), 0);
 	check_engine_basics(db);
-	drop_db(db);
+	testdb_drop(db);
 }
 
 void
@@ -274,7 +234,7 @@ db_roundtrip_exact(void)
 done:
 	tr_version_free(v);
 	tr_submission_free(s);
-	drop_db(db);
+	testdb_drop(db);
 }
 
 void
@@ -310,7 +270,7 @@ db_versions_count_up(void)
 	CHECK_INT(tr_db_load_version(db, "other", 0, 0, &v, &err),
 	    TR_ENOTFOUND);
 	tr_submission_free(s);
-	drop_db(db);
+	testdb_drop(db);
 }
 
 static int
@@ -339,7 +299,7 @@ db_refuses_foreign_product(void)
 	CHECK_INT(after, before);	/* rival's manufacturer row rolled back */
 	tr_submission_free(a);
 	tr_submission_free(b);
-	drop_db(db);
+	testdb_drop(db);
 }
 
 void
@@ -356,13 +316,13 @@ db_failed_submit_stores_nothing(void)
 	free(s->raw[2].path);
 	s->raw[2].path = strdup("a.txt");
 	CHECK(tr_db_submit(db, s, "test", &version, &err) < 0);
-	CHECK_CONTAINS(err.msg, pg_uri() ? "unique constraint" : "UNIQUE");
+	CHECK_CONTAINS(err.msg, testdb_pg_uri() ? "unique constraint" : "UNIQUE");
 	CHECK(strchr(err.msg, '\n') == NULL);
 	CHECK_INT(tr_db_list_products(db, &l, &err), 0);
 	CHECK_INT(l.n, 0);
 	tr_product_list_release(&l);
 	tr_submission_free(s);
-	drop_db(db);
+	testdb_drop(db);
 }
 
 static void
@@ -398,5 +358,5 @@ db_verify_counts(void)
 	CHECK_INT(tr_db__exec(db, "UPDATE product_version SET status = "
 	    "'published'", &err), 0);
 	tr_submission_free(s);
-	drop_db(db);
+	testdb_drop(db);
 }
