@@ -1,24 +1,79 @@
-# t_readme.sh - the commands README.md shows under "Using it" run as
-# written (with build/transreg standing for the binary under test), each
-# exiting 0, in a scratch copy of the tree's examples.
+# t_readme.sh - every command README.md shows is run by a test.  README
+# shows exactly the two commands of "The two commands" (any other block
+# must be marked text); here tools/deps.sh runs, 'make demo' is checked to
+# be examples/demo.sh on the built program and that script runs on a
+# scratch copy of the examples, and 'make check' is checked to be
+# tests/run.sh, which is running this test.  Every relative link of
+# README leads to a file.
 . tests/cli/lib.sh
+R=$TR_TOP/README.md
+
+# The commands of the block under "## The two commands", comments cut.
+awk '/^## The two commands/ { on = 1; next } on && /^## / { exit }
+    on && /^```sh$/ { code = 1; next } code && /^```$/ { exit }
+    code { sub(/[ \t]*#.*/, ""); print }' "$R" >"$T/cmds"
+printf '%s\n' 'sh tools/deps.sh && make demo' \
+    'sh tools/deps.sh && make check' >"$T/want"
+if cmp -s "$T/cmds" "$T/want"; then
+	ok "README shows the two commands"
+else
+	notok "README shows the two commands"
+	diff "$T/want" "$T/cmds" | sed 's/^/# /'
+fi
+# No other command block: every fenced block but that one says text.
+nblk=$(grep -c '^```' "$R")
+ntext=$(grep -c '^```text$' "$R")
+check "README has no other command blocks" [ "$nblk" -eq $((2 + ntext * 2)) ]
+
+# sh tools/deps.sh: with the packages in place it installs nothing and
+# exits 0 (it is what make check ran before the tests).
+(cd "$TR_TOP" && sh tools/deps.sh) >"$T/out" 2>"$T/err"
+check "README: sh tools/deps.sh exits 0" [ $? -eq 0 ]
+check "sh tools/deps.sh has nothing left to install" [ ! -s "$T/err" ]
+
+# make demo and make check: their recipes, from the Makefile.
+recipe() {
+	awk -v t="$1" '$0 ~ "^" t ":" { on = 1; print; next }
+	    on && /^\t/ { print; next } on { exit }' "$TR_TOP/Makefile"
+}
+recipe demo >"$T/demo.mk"
+check "make demo installs the packages first" grep -q '^demo: deps' "$T/demo.mk"
+check "make demo builds the program" grep -q 'MAKE.*\$(BUILD)/transreg$' "$T/demo.mk"
+check "make demo runs examples/demo.sh on it" \
+    grep -q '	sh examples/demo.sh \$(BUILD)/transreg$' "$T/demo.mk"
+recipe check >"$T/check.mk"
+check "make check installs the packages first" grep -q '^check: deps' "$T/check.mk"
+check "make check runs tests/run.sh" grep -q '	sh tests/run.sh \$(BUILD)$' "$T/check.mk"
+
+# The demo itself, as make demo runs it, on a scratch copy (it writes
+# next to the program, in build/demo/).
 mkdir -p "$T/w/build"
 cp -R "$TR_TOP/examples" "$T/w/examples"
 ln -s "$TRANSREG_BIN" "$T/w/build/transreg"
-awk '/^## Using it/ { on = 1 } on && /^```sh$/ { code = 1; next }
-    code && /^```$/ { exit } code { print }' "$TR_TOP/README.md" \
-    >"$T/cmds"
-check "README shows commands under 'Using it'" [ "$(grep -c '^build/transreg ' "$T/cmds")" -ge 6 ]
-while IFS= read -r line; do
-	case $line in
-	make) continue ;;	# the build itself: done before the tests run
-	esac
-	(cd "$T/w" && sh -c "$line") >"$T/out" 2>"$T/err"
-	check "README: $line" [ $? -eq 0 ]
-	case $line in
-	*" show "*--json*)
-		check "README's show prints the version as JSON" \
-		    [ "$(jq -r .version "$T/out")" = 1 ] ;;
-	esac
-done <"$T/cmds"
+(cd "$T/w" && sh examples/demo.sh build/transreg) >"$T/demo.out" 2>&1
+check "make demo: examples/demo.sh exits 0" [ $? -eq 0 ]
+check "the demo submits the example" grep -qx 'lumen-sandwich-70@1' "$T/demo.out"
+check "the demo shows it" grep -q '^  status:       submitted$' "$T/demo.out"
+check "the demo checks it" \
+    grep -q '^lumen-sandwich-70@1: transreg-qa/1, profile default: warn$' "$T/demo.out"
+check "the demo verifies the 18 raw files" grep -qx 'verified 18 raw files' "$T/demo.out"
+check "the demo writes the QA report" test -s "$T/w/build/demo/report/index.html"
+nfmt=$("$TRANSREG_BIN" --db "$T/w/build/demo/transreg.db" export --list | wc -l)
+nexp=$(awk '$2 ~ /^build\/demo\/export\// { print $1 }' "$T/demo.out" | sort -u | wc -l)
+check "the demo exports every format ($nfmt)" [ "$nexp" -eq "$nfmt" ]
+tar -tzf "$T/w/build/demo/export/lumen-sandwich-70-v1.tar.gz" >"$T/tar" 2>&1
+check "the demo's bundle is a tar.gz" [ $? -eq 0 ]
+# The command the demo suggests at its end.
+try=$(sed -n 's/^Try: //p' "$T/demo.out")
+(cd "$T/w" && sh -c "$try") >"$T/out" 2>"$T/err"
+check "the demo's suggestion runs: $try" [ $? -eq 0 ]
+check "... and prints the version as JSON" [ "$(jq -r .version "$T/out")" = 1 ]
+
+# Links.
+grep -o '](\([^)#]*\)' "$R" | sed 's/^](//' | grep -v '^[a-z]*:' |
+    sort -u >"$T/links"
+check "README has links" [ "$(wc -l <"$T/links")" -ge 10 ]
+while IFS= read -r l; do
+	check "README links to $l, which exists" test -e "$TR_TOP/$l"
+done <"$T/links"
 finish
