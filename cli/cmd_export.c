@@ -173,7 +173,7 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 	};
 	const char *formats[MAX_FORMATS], *dir = NULL, *verify = NULL;
 	size_t nfmt = 0;
-	int c, flags = 0;
+	int c, rc, flags = 0;
 
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
@@ -194,10 +194,15 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		if (optind != argc || nfmt > 0 || dir != NULL)
 			return cli_usage_error("export", "--verify FILE takes "
 			    "nothing else");
+		if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
+			return rc;
 		return do_verify(ctx, verify);
 	}
 	if (optind + 1 != argc || nfmt == 0 || dir == NULL)
 		return cli_usage_error("export", "give PRODUCT[@VERSION], at "
 		    "least one --format and --out DIR");
+	/* The registry is opened here, not by main(): --list needs none. */
+	if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
+		return rc;
 	return do_export(ctx, argv[optind], formats, nfmt, dir, flags);
 }

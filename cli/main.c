@@ -34,7 +34,7 @@ const struct cli_cmd cli_cmds[] = {
 	{ "report", cmd_report, CMD_NEED_DB,   "write plots and the QA table "
 	    "of a version (the run is not stored)", "PRODUCT[@VERSION] --out "
 	    "DIR [--profile NAME|FILE]" },
-	{ "export", cmd_export, CMD_NEED_DB,   "write a version's exports, or "
+	{ "export", cmd_export, 0,               "write a version's exports, or "
 	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
 	    "[--classic] | --verify FILE | --list" },
 	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "

@@ -72,4 +72,8 @@ tr --db "$db" log
 check "exports are in the audit log" grep -q '	export	lumen-sandwich-70@1' "$T/out"
 dbsql "$db" "DELETE FROM export_file" 2>"$T/sqlerr"
 check "export records are append-only" grep -q 'append-only' "$T/sqlerr"
+# The format list needs no registry.
+(cd "$T" && "$TRANSREG_BIN" --db "$T/none.db" export --list) >"$T/out" 2>"$T/err"
+check "export --list works without a registry" grep -q '^bsdf-xml ' "$T/out"
+check "export --list creates no registry" [ ! -e "$T/none.db" ]
 finish
