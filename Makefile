@@ -49,17 +49,20 @@ ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
     -I$(BUILD)/gen $(WARN) $(DEPS_CFLAGS) $(SAN) $(CPPFLAGS) $(CFLAGS) -MMD -MP
 
 LIB_SRC = $(sort $(wildcard common/*.c db/*.c ingest/*.c export/*.c qa/*.c))
-# C++ only where a C++ library is the real component (CGAL), each file
-# behind a C interface.
-LIB_CXX = $(sort $(wildcard export/*.cc))
+# C++ only where a C++ library is the real component (CGAL, OpenImageIO),
+# each file behind a C interface.
+LIB_CXX = $(sort $(wildcard common/*.cc ingest/*.cc export/*.cc))
+OIIO_CFLAGS := $(shell pkg-config --cflags OpenImageIO 2>/dev/null)
+OIIO_LIBS := $(shell pkg-config --libs OpenImageIO 2>/dev/null || \
+    echo -lOpenImageIO -lOpenImageIO_Util)
 LIB_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(LIB_SRC)) \
     $(patsubst %.cc,$(BUILD)/%.o,$(LIB_CXX)) $(BUILD)/gen/schema_sql.o \
     $(BUILD)/gen/schema_pg_sql.o
-ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(SAN) $(CPPFLAGS) \
-    $(CXXFLAGS) -MMD -MP
+ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(OIIO_CFLAGS) \
+    $(SAN) $(CPPFLAGS) $(CXXFLAGS) -MMD -MP
 # The program links with the C++ driver when the library holds C++.
 LINK = $(if $(LIB_CXX),$(CXX),$(CC))
-CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
+CXX_LIBS = $(if $(LIB_CXX),$(OIIO_LIBS) -lgmp -lmpfr)
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample

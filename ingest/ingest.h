@@ -91,4 +91,82 @@ int	tr_ingest_manifest_mem(const char *name, const char *base_dir,
 	    const unsigned char *data, size_t len,
 	    struct tr_submission **out, struct tr_err *err);
 
+/* Camera-based goniophotometry (docs/formats.md, "Luminance images"): a
+ * calibrated luminance image of one outgoing hemisphere through a fisheye
+ * lens, turned into sector-averaged BSDF values. */
+enum tr_fisheye {
+	TR_FISHEYE_EQUIDISTANT = 0,	/* r = theta / 90 degrees */
+	TR_FISHEYE_EQUISOLID = 1	/* r = sqrt 2 sin(theta / 2) */
+};
+
+struct tr_lumimg_geom {
+	enum tr_fisheye	 projection;
+	double		 centre_x_px;	/* from the left edge of the image */
+	double		 centre_y_px;	/* from the top edge */
+	double		 radius_px;	/* r = 1: theta_out 90 degrees */
+	double		 phi0_deg;	/* image angle of phi_out 0,
+					 * counter-clockwise from +x */
+	int		 mirror;	/* phi_out runs clockwise in the
+					 * image */
+};
+
+/* The sector grid to average into: rings of altitude_step_deg from the
+ * normal (the first a polar cap), each other ring cut into sectors of
+ * azimuth_step_deg from phi 0.  Both steps divide 90 and 360. */
+struct tr_lumimg_grid {
+	double	altitude_step_deg;
+	double	azimuth_step_deg;
+};
+
+#define TR_LUMIMG_MIN_RADIUS_PX	16
+#define TR_LUMIMG_MAX_VALUE	1e7	/* sr^-1, as sector grids */
+
+/* Check g against an image of w x h pixels and grid on its own (ranges,
+ * the disk inside the image, the steps dividing 90 and 360).  name is
+ * used in messages.  Returns 0 or TR_ERANGE. */
+int	tr_ingest_lumimg_check(const char *name, size_t w, size_t h,
+	    const struct tr_lumimg_geom *g, const struct tr_lumimg_grid *grid,
+	    struct tr_err *err);
+
+/* Average the w x h luminance pixels lum (cd m^-2, row 0 at the top; each
+ * multiplied by scale) into grid: BSDF = L / illuminance_lux per pixel,
+ * weighted by the pixel's solid angle (pixels crossing a sector edge or
+ * the rim are split 8 x 8), pixels where mask (may be NULL; same size)
+ * is 0 left out.  A used pixel that is NaN, infinite or negative, a BSDF
+ * above TR_LUMIMG_MAX_VALUE, or a sector without any used pixel is an
+ * error naming name and the pixel or sector.  On success out (zeroed on
+ * entry) holds one sector per grid cell in the layout of a sector-grid
+ * incidence (theta/phi_in are left 0; tr_incidence_release), and
+ * *t_hemi (may be NULL) the directional-hemispherical integral of the
+ * pixels, sum BSDF cos(theta) dOmega.  Returns 0, TR_ERANGE or
+ * TR_ENOMEM. */
+int	tr_ingest_lumimg_average(const char *name, const float *lum,
+	    const float *mask, size_t w, size_t h,
+	    const struct tr_lumimg_geom *g, const struct tr_lumimg_grid *grid,
+	    double illuminance_lux, double scale, struct tr_incidence *out,
+	    double *t_hemi, struct tr_err *err);
+
+/* One luminance image of a measurement, as the manifest gives it. */
+struct tr_lumimg {
+	const char		*name;		/* image, for messages */
+	const unsigned char	*data;
+	size_t			 len;
+	const char		*mask_name;	/* NULL: no mask */
+	const unsigned char	*mask;
+	size_t			 mask_len;
+	struct tr_lumimg_geom	 geom;
+	double			 illuminance_lux;
+	double			 luminance_scale;	/* to cd m^-2 */
+	double			 theta_in_deg, phi_in_deg;
+};
+
+/* Decode im's image (common/image.h; floating point pixels required) and
+ * its mask (any pixel type; 0 excludes), check them and average into
+ * grid with tr_ingest_lumimg_average; out gets the incidence of im.
+ * Returns as tr_ingest_lumimg_average, or TR_EPARSE/TR_ETOOBIG for an
+ * unreadable or oversized image. */
+int	tr_ingest_lumimg(const struct tr_lumimg *im,
+	    const struct tr_lumimg_grid *grid, struct tr_incidence *out,
+	    double *t_hemi, struct tr_err *err);
+
 #endif

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <glob.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include <jansson.h>
 
 #include "common/buf.h"
+#include "common/image.h"
 #include "common/num.h"
 #include "common/hash.h"
 #include "ingest/ingest.h"
@@ -709,11 +711,259 @@ read_bsdf_measurement(struct mctx *m, json_t *meas, const char *parent,
 	return each_file(m, meas, parent, 0, add_bsdf_file, &ba);
 }
 
+/* Format "luminance-image": fisheye luminance images, one per incidence,
+ * averaged into the sector grid of "sectors" (ingest/lumimg.c).  The
+ * images and masks are raw files; a mask may serve several images. */
+static int
+req_number(struct mctx *m, json_t *obj, const char *parent, const char *key,
+    double min, double max, double *out)
+{
+	char path[256];
+
+	if (json_object_get(obj, key) == NULL) {
+		snprintf(path, sizeof(path), "%s.%s", parent, key);
+		return ferr(m, TR_EPARSE, path, "missing required key '%s'",
+		    key);
+	}
+	return get_number(m, obj, parent, key, min, max, out);
+}
+
+/* obj.key as an object (required). */
+static int
+sub_object(struct mctx *m, json_t *obj, const char *parent, const char *key,
+    json_t **out)
+{
+	char path[256];
+
+	snprintf(path, sizeof(path), "%s.%s", parent, key);
+	*out = json_object_get(obj, key);
+	if (*out == NULL)
+		return ferr(m, TR_EPARSE, path, "missing required key '%s'",
+		    key);
+	if (!json_is_object(*out))
+		return ferr(m, TR_EPARSE, path, "'%s' must be an object, not %s",
+		    key, json_type_name(*out));
+	return 0;
+}
+
+static int
+read_projection(struct mctx *m, json_t *img, const char *parent,
+    struct tr_lumimg_geom *g)
+{
+	static const char *const keys[] = { "type", "centre_x_px",
+	    "centre_y_px", "radius_px", "phi0_deg", "mirror", NULL };
+	char path[256], fpath[300];
+	char *type = NULL;
+	json_t *pj, *mir;
+	int rc;
+
+	snprintf(path, sizeof(path), "%s.projection", parent);
+	memset(g, 0, sizeof(*g));
+	if ((rc = sub_object(m, img, parent, "projection", &pj)) < 0 ||
+	    (rc = only_keys(m, pj, path, keys)) < 0 ||
+	    (rc = get_string(m, pj, path, "type", 1, &type)) < 0)
+		return rc;
+	snprintf(fpath, sizeof(fpath), "%s.type", path);
+	if (strcmp(type, "equidistant") == 0)
+		g->projection = TR_FISHEYE_EQUIDISTANT;
+	else if (strcmp(type, "equisolid") == 0)
+		g->projection = TR_FISHEYE_EQUISOLID;
+	else
+		rc = ferr(m, TR_EPARSE, fpath, "unknown projection '%s' "
+		    "(equidistant, equisolid)", type);
+	free(type);
+	if (rc < 0 ||
+	    (rc = req_number(m, pj, path, "centre_x_px", 0, TR_IMAGE_MAX_SIDE,
+	    &g->centre_x_px)) < 0 ||
+	    (rc = req_number(m, pj, path, "centre_y_px", 0, TR_IMAGE_MAX_SIDE,
+	    &g->centre_y_px)) < 0 ||
+	    (rc = req_number(m, pj, path, "radius_px", TR_LUMIMG_MIN_RADIUS_PX,
+	    TR_IMAGE_MAX_SIDE, &g->radius_px)) < 0 ||
+	    (rc = req_number(m, pj, path, "phi0_deg", 0, 360,
+	    &g->phi0_deg)) < 0)
+		return rc;
+	mir = json_object_get(pj, "mirror");
+	snprintf(fpath, sizeof(fpath), "%s.mirror", path);
+	if (mir != NULL && !json_is_boolean(mir))
+		return ferr(m, TR_EPARSE, fpath, "'mirror' must be true or "
+		    "false, not %s", json_type_name(mir));
+	g->mirror = mir != NULL && json_is_true(mir);
+	return 0;
+}
+
+/* The raw entry of rel: the existing one (a shared mask) or a new one. */
+static int
+raw_once(struct mctx *m, const char *field, const char *rel, size_t *ix)
+{
+	size_t i;
+
+	for (i = 0; i < m->sub->n_raw; i++)
+		if (strcmp(m->sub->raw[i].path, rel) == 0) {
+			*ix = i;
+			return 0;
+		}
+	return add_raw(m, field, rel, ix);
+}
+
+static int
+read_image(struct mctx *m, json_t *img, const char *parent,
+    const struct tr_lumimg_grid *grid, struct gonio_arg *ga)
+{
+	static const char *const keys[] = { "file", "mask", "theta_in_deg",
+	    "phi_in_deg", "illuminance_lux", "luminance_scale", "projection",
+	    NULL };
+	struct tr_gonio_set *set = ga->set;
+	struct tr_lumimg im;
+	struct tr_incidence *inc;
+	char field[300], rel[4096], mrel[4096], shown[4096], mshown[4096];
+	char *file = NULL, *mask = NULL;
+	size_t ix, mix = 0;
+	int rc;
+
+	memset(&im, 0, sizeof(im));
+	im.luminance_scale = 1;
+	if (!json_is_object(img))
+		return ferr(m, TR_EPARSE, parent, "each image must be an object, "
+		    "not %s", json_type_name(img));
+	if ((rc = only_keys(m, img, parent, keys)) < 0 ||
+	    (rc = get_string(m, img, parent, "file", 1, &file)) < 0 ||
+	    (rc = get_string(m, img, parent, "mask", 0, &mask)) < 0 ||
+	    (rc = req_number(m, img, parent, "theta_in_deg", 0, 90,
+	    &im.theta_in_deg)) < 0 ||
+	    (rc = req_number(m, img, parent, "phi_in_deg", 0, 360,
+	    &im.phi_in_deg)) < 0 ||
+	    (rc = req_number(m, img, parent, "illuminance_lux", 0, 1e6,
+	    &im.illuminance_lux)) < 0 ||
+	    (rc = get_number(m, img, parent, "luminance_scale", 0, 1e6,
+	    &im.luminance_scale)) < 0 ||
+	    (rc = read_projection(m, img, parent, &im.geom)) < 0)
+		goto done;
+	snprintf(field, sizeof(field), "%s.theta_in_deg", parent);
+	if (im.theta_in_deg >= 90) {
+		rc = ferr(m, TR_ERANGE, field, "'theta_in_deg' must be below 90");
+		goto done;
+	}
+	snprintf(field, sizeof(field), "%s.phi_in_deg", parent);
+	if (im.phi_in_deg >= 360) {
+		rc = ferr(m, TR_ERANGE, field, "'phi_in_deg' must be below 360");
+		goto done;
+	}
+	snprintf(field, sizeof(field), "%s.illuminance_lux", parent);
+	if (!(im.illuminance_lux > 0)) {
+		rc = ferr(m, TR_ERANGE, field, "'illuminance_lux' must be above "
+		    "0");
+		goto done;
+	}
+	snprintf(field, sizeof(field), "%s.luminance_scale", parent);
+	if (!(im.luminance_scale > 0)) {
+		rc = ferr(m, TR_ERANGE, field, "'luminance_scale' must be above "
+		    "0");
+		goto done;
+	}
+	snprintf(field, sizeof(field), "%s.file", parent);
+	if ((rc = normalize_relpath(m, field, file, rel, sizeof(rel))) < 0 ||
+	    (rc = add_raw(m, field, rel, &ix)) < 0)
+		goto done;
+	if (mask != NULL) {
+		snprintf(field, sizeof(field), "%s.mask", parent);
+		if ((rc = normalize_relpath(m, field, mask, mrel,
+		    sizeof(mrel))) < 0 ||
+		    (rc = raw_once(m, field, mrel, &mix)) < 0)
+			goto done;
+		display(m, mrel, mshown, sizeof(mshown));
+		im.mask_name = mshown;
+		im.mask = m->sub->raw[mix].data;
+		im.mask_len = m->sub->raw[mix].size;
+	}
+	display(m, rel, shown, sizeof(shown));
+	im.name = shown;
+	im.data = m->sub->raw[ix].data;
+	im.len = m->sub->raw[ix].size;
+	if ((rc = grow_incidences(m, set, &ga->cap)) < 0)
+		goto done;
+	inc = &set->inc[set->n_inc];
+	if ((rc = tr_ingest_lumimg(&im, grid, inc, NULL, m->err)) < 0)
+		goto done;
+	set->n_inc++;
+	if ((inc->source = tr_strdup(rel)) == NULL) {
+		rc = tr_err_set(m->err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	rc = check_distinct_incidence(m, set, set->n_inc - 1, shown);
+done:
+	free(file);
+	free(mask);
+	return rc;
+}
+
+static int
+read_lumimg_measurement(struct mctx *m, json_t *meas, const char *parent,
+    struct tr_gonio_set *set)
+{
+	static const char *const gkeys[] = { "altitude_step_deg",
+	    "azimuth_step_deg", NULL };
+	struct tr_lumimg_grid grid;
+	struct gonio_arg ga;
+	json_t *sj, *imgs;
+	char path[256], field[300], note[256];
+	size_t i, n;
+	long k;
+	int rc;
+
+	snprintf(path, sizeof(path), "%s.sectors", parent);
+	if (json_object_get(meas, "file") != NULL ||
+	    json_object_get(meas, "files") != NULL)
+		return ferr(m, TR_EPARSE, parent, "format 'luminance-image' "
+		    "names its files in 'images', not 'file' or 'files'");
+	if ((rc = sub_object(m, meas, parent, "sectors", &sj)) < 0 ||
+	    (rc = only_keys(m, sj, path, gkeys)) < 0 ||
+	    (rc = req_number(m, sj, path, "altitude_step_deg", 1, 90,
+	    &grid.altitude_step_deg)) < 0 ||
+	    (rc = req_number(m, sj, path, "azimuth_step_deg", 1, 360,
+	    &grid.azimuth_step_deg)) < 0)
+		return rc;
+	k = lround(90 / grid.altitude_step_deg);
+	snprintf(field, sizeof(field), "%s.altitude_step_deg", path);
+	if (fabs(k * grid.altitude_step_deg - 90) > 1e-9)
+		return ferr(m, TR_ERANGE, field, "'altitude_step_deg' %g does "
+		    "not divide 90", grid.altitude_step_deg);
+	k = lround(360 / grid.azimuth_step_deg);
+	snprintf(field, sizeof(field), "%s.azimuth_step_deg", path);
+	if (fabs(k * grid.azimuth_step_deg - 360) > 1e-9)
+		return ferr(m, TR_ERANGE, field, "'azimuth_step_deg' %g does "
+		    "not divide 360", grid.azimuth_step_deg);
+	snprintf(path, sizeof(path), "%s.images", parent);
+	imgs = json_object_get(meas, "images");
+	if (imgs == NULL)
+		return ferr(m, TR_EPARSE, path, "missing required key "
+		    "'images'");
+	if (!json_is_array(imgs) || (n = json_array_size(imgs)) == 0)
+		return ferr(m, TR_EPARSE, path, "'images' must be a non-empty "
+		    "array");
+	if (n > TR_MAX_INCIDENCES)
+		return ferr(m, TR_ETOOBIG, path, "more than %d images",
+		    TR_MAX_INCIDENCES);
+	ga.set = set;
+	ga.cap = 0;
+	for (i = 0; i < n; i++) {
+		snprintf(path, sizeof(path), "%s.images[%zu]", parent, i);
+		if ((rc = read_image(m, json_array_get(imgs, i), path, &grid,
+		    &ga)) < 0)
+			return rc;
+	}
+	snprintf(note, sizeof(note), "luminance images: averaged on a %g x %g "
+	    "degree sector grid", grid.altitude_step_deg,
+	    grid.azimuth_step_deg);
+	if (append_note(&set->prov.orientation, note) < 0)
+		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
+	return 0;
+}
+
 static int
 read_measurement(struct mctx *m, json_t *meas, size_t idx)
 {
 	static const char *const keys[] = { "kind", "side", "format", "file",
-	    "files", "provenance", "wavelength", NULL };
+	    "files", "provenance", "wavelength", "sectors", "images", NULL };
 	struct tr_submission *s = m->sub;
 	char parent[64], field[96], *kind = NULL, *side = NULL,
 	    *format = NULL, *wavelength = NULL;
@@ -758,6 +1008,16 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 		    "format 'bsdf-xml'");
 		goto done;
 	}
+	if (strcmp(format, "luminance-image") != 0 &&
+	    (json_object_get(meas, "sectors") != NULL ||
+	    json_object_get(meas, "images") != NULL)) {
+		snprintf(field, sizeof(field), "%s.%s", parent,
+		    json_object_get(meas, "images") ? "images" : "sectors");
+		rc = ferr(m, TR_EPARSE, field, "'%s' applies only to format "
+		    "'luminance-image'", json_object_get(meas, "images") ?
+		    "images" : "sectors");
+		goto done;
+	}
 	snprintf(field, sizeof(field), "%s.format", parent);
 	if (sphere) {
 		struct tr_sphere_curve *c;
@@ -795,11 +1055,13 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 		}
 		if (strcmp(format, "pab-opto") == 0)
 			fn = add_pab_file;
-		else if (strcmp(format, "sector-grid") == 0)
+		else if (strcmp(format, "sector-grid") == 0 ||
+		    strcmp(format, "luminance-image") == 0)
 			fn = add_sector_file;
 		else {
 			rc = ferr(m, TR_EPARSE, field, "unknown format '%s' for "
-			    "%s data (pab-opto, sector-grid)", format, kind);
+			    "%s data (pab-opto, sector-grid, luminance-image)",
+			    format, kind);
 			goto done;
 		}
 		if (s->n_sets >= TR_MAX_SETS) {
@@ -819,10 +1081,16 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 		snprintf(field, sizeof(field), "%s.provenance", parent);
 		if ((rc = read_provenance(m, prov, field, &set->prov)) < 0)
 			goto done;
-		ga.set = set;
-		ga.cap = 0;
-		if ((rc = each_file(m, meas, parent, 1, fn, &ga)) < 0)
-			goto done;
+		if (strcmp(set->format, "luminance-image") == 0) {
+			if ((rc = read_lumimg_measurement(m, meas, parent,
+			    set)) < 0)
+				goto done;
+		} else {
+			ga.set = set;
+			ga.cap = 0;
+			if ((rc = each_file(m, meas, parent, 1, fn, &ga)) < 0)
+				goto done;
+		}
 	}
 	rc = 0;
 done:

@@ -12,3 +12,4 @@
 #include "tests/unit/list_hid.h"
 #include "tests/unit/list_scene.h"
 #include "tests/unit/list_access.h"
+#include "tests/unit/list_lumimg.h"

@@ -1,0 +1,5 @@
+T(lumimg_lambertian)
+T(lumimg_gaussian_lobe)
+T(lumimg_mask_excludes)
+T(lumimg_rejects_bad_input)
+T(image_encode_is_deterministic)
