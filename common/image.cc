@@ -126,9 +126,10 @@ encode(const char *ext, const float *pix, size_t width, size_t height,
 	if (std::strcmp(ext, "png") == 0)
 		t = TypeDesc::UINT8;
 	ImageSpec spec((int)width, (int)height, nch, t);
-	if (std::strcmp(ext, "exr") == 0)
+	if (std::strcmp(ext, "exr") == 0) {
 		spec.attribute("compression", "zip");
-	else if (std::strcmp(ext, "tif") == 0)
+		spec.attribute("DateTime", "");
+	} else if (std::strcmp(ext, "tif") == 0)
 		spec.attribute("compression", "none");
 	else if (std::strcmp(ext, "png") == 0)
 		spec.attribute("png:compressionLevel", 6);

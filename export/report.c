@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "export/btdfmap.h"
 #include "export/export.h"
 #include "export/report.h"
 #include "export/svg.h"
@@ -18,10 +19,13 @@
 #define NAME_MAX_LEN	160		/* a file name in dir */
 #define LABEL_MAX	512		/* a title or caption */
 
-/* One polar plot: its file and what it shows. */
+/* One polar plot: its file and what it shows; its PNG and EXR maps
+ * have the same name with their own extension. */
 struct plot {
 	char		 name[NAME_MAX_LEN];
+	char		 png[NAME_MAX_LEN], exr[NAME_MAX_LEN];
 	size_t		 set, inc;
+	struct tr_btdfmap_scale scale;	/* of the PNG */
 };
 
 struct report {
@@ -151,6 +155,10 @@ media_type(const char *name)
 
 	if (n > 4 && strcmp(name + n - 4, ".svg") == 0)
 		return "image/svg+xml";
+	if (n > 4 && strcmp(name + n - 4, ".png") == 0)
+		return "image/png";
+	if (n > 4 && strcmp(name + n - 4, ".exr") == 0)
+		return "image/x-exr";
 	if (n > 5 && strcmp(name + n - 5, ".html") == 0)
 		return "text/html";
 	return "text/markdown";
@@ -185,6 +193,21 @@ emit(struct report *r, struct tr_xmlw *w, const char *name)
 	if (r->wrote != NULL)
 		r->wrote(path, r->arg);
 	return 0;
+}
+
+/* emit() for len bytes at data. */
+static int
+emit_bytes(struct report *r, const unsigned char *data, size_t len,
+    const char *name)
+{
+	struct tr_xmlw w;
+	int rc;
+
+	tr_xmlw_init(&w, r->err);
+	if ((rc = tr_buf_add(&w.buf, data, len, r->err)) == 0)
+		rc = emit(r, &w, name);
+	tr_xmlw_release(&w);
+	return rc;
 }
 
 static const struct tr_sphere_curve *
@@ -398,8 +421,27 @@ cells_of(const struct tr_gonio_set *gs, const struct tr_incidence *inc,
 	return 0;
 }
 
+/* The PNG and EXR maps of pl's incidence. */
 static int
-write_polar(struct report *r, const struct plot *pl)
+write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
+    size_t n, const struct tr_qa_quad *q)
+{
+	unsigned char *png = NULL, *exr = NULL;
+	size_t npng = 0, nexr = 0;
+	int rc;
+
+	if ((rc = tr_btdfmap_render(cells, n, q->method == TR_QA_QUAD_NEAREST ?
+	    q->nn_radius_deg : 0, &png, &npng, &exr, &nexr, &pl->scale,
+	    r->err)) == 0 &&
+	    (rc = emit_bytes(r, png, npng, pl->png)) == 0)
+		rc = emit_bytes(r, exr, nexr, pl->exr);
+	free(png);
+	free(exr);
+	return rc;
+}
+
+static int
+write_polar(struct report *r, struct plot *pl)
 {
 	const struct tr_gonio_set *gs = &r->sub->sets[pl->set];
 	const struct tr_incidence *inc = &gs->inc[pl->inc];
@@ -443,8 +485,9 @@ write_polar(struct report *r, const struct plot *pl)
 	    prof->default_detection_limit;
 	pp.n = inc->n;
 	pp.cells = cells;
-	if ((rc = tr_svg_polar(&w, &pp)) == 0)
-		rc = emit(r, &w, pl->name);
+	if ((rc = tr_svg_polar(&w, &pp)) == 0 &&
+	    (rc = emit(r, &w, pl->name)) == 0)
+		rc = write_maps(r, pl, cells, inc->n, &q);
 done:
 	tr_xmlw_release(&w);
 	tr_qa_quad_release(&q);
@@ -494,6 +537,11 @@ name_plots(struct report *r)
 				    "btdf-%s%s-%s%s-%zu.svg", gs->side ==
 				    TR_SIDE_BACK ? "back-" : "", th, ph, extra,
 				    k);
+			n = strlen(pl->name) - 4;	/* without ".svg" */
+			say(pl->png, sizeof(pl->png), "%.*s.png", (int)n,
+			    pl->name);
+			say(pl->exr, sizeof(pl->exr), "%.*s.exr", (int)n,
+			    pl->name);
 			pl->set = i;
 			pl->inc = k;
 			r->n_plots++;
@@ -567,6 +615,25 @@ plot_caption(const struct report *r, const struct plot *pl, char *out,
 
 	say(out, len, "\xce\xb8_in %s\xc2\xb0, \xcf\x86_in %s\xc2\xb0",
 	    angle(th, inc->theta_in_deg), angle(ph, inc->phi_in_deg));
+}
+
+/* The colour scale of a map as text: "0 to 0.25" (linear) or the
+ * decades "10^-2 to 10^0" (html: with <sup>). */
+static void
+scale_text(const struct plot *pl, int html, char *out, size_t len)
+{
+	char a[TR_XMLW_NUM_MAX], b[TR_XMLW_NUM_MAX];
+
+	tr_xmlw_fixed_trim(a, pl->scale.lo, 4);
+	tr_xmlw_fixed_trim(b, pl->scale.hi, 4);
+	if (pl->scale.log)
+		say(out, len, html ? "10<sup>%.0f</sup> to 10<sup>%.0f</sup> "
+		    "sr<sup>\xe2\x88\x92" "1</sup>, logarithmic" : "10^%.0f to "
+		    "10^%.0f sr\xe2\x81\xbb\xc2\xb9, logarithmic", pl->scale.lo,
+		    pl->scale.hi);
+	else
+		say(out, len, html ? "%s to %s sr<sup>\xe2\x88\x92" "1</sup>, "
+		    "linear" : "%s to %s sr\xe2\x81\xbb\xc2\xb9, linear", a, b);
 }
 
 static int
@@ -672,6 +739,23 @@ write_md(struct report *r)
 		tr_xmlw_printf(&w, "](%s)", r->plots[i].name);
 	}
 	tr_xmlw_printf(&w, "%s", r->n_plots ? "\n" : "\nNone: no BTDF set.\n");
+	if (r->n_plots > 0)
+		tr_xmlw_printf(&w, "\nBTDF maps (PNG: false colour, the colour "
+		    "bar from its lowest value at the bottom to its highest at "
+		    "the top; EXR: the BTDF in sr\xe2\x81\xbb\xc2\xb9 as 32-bit "
+		    "float, NaN where not measured; both equidistant, "
+		    "\xcf\x86_out 0 to the right, counter-clockwise):\n\n");
+	for (i = 0; i < r->n_plots; i++) {
+		char sc[LABEL_MAX];
+
+		plot_caption(r, &r->plots[i], cap, sizeof(cap));
+		scale_text(&r->plots[i], 0, sc, sizeof(sc));
+		tr_xmlw_printf(&w, "- set %zu, ", r->plots[i].set);
+		tr_xmlw_text(&w, cap, M);
+		tr_xmlw_printf(&w, ": [%s](%s) (colour bar %s), [%s](%s)\n",
+		    r->plots[i].png, r->plots[i].png, sc, r->plots[i].exr,
+		    r->plots[i].exr);
+	}
 	rc = emit(r, &w, "qa.md");
 	tr_xmlw_release(&w);
 	return rc;
@@ -825,6 +909,28 @@ write_html(struct report *r)
 		tr_xmlw_printf(&w, "\"></a><figcaption>");
 		tr_xmlw_text(&w, cap, 0);
 		tr_xmlw_printf(&w, "</figcaption></figure>\n");
+	}
+	if (r->n_plots > 0)
+		tr_xmlw_printf(&w, "</div>\n<h2>BTDF maps</h2>\n<p>False "
+		    "colour, equidistant (radius \xce\xb8<sub>out</sub>, "
+		    "\xcf\x86<sub>out</sub> 0 to the right, counter-clockwise); "
+		    "the bar runs from the lowest value of its scale at the "
+		    "bottom to the highest at the top; grey: not measured. Each "
+		    "map's EXR holds the BTDF in sr<sup>\xe2\x88\x92" "1</sup> "
+		    "as 32-bit float (NaN where not measured).</p>\n<div>\n");
+	for (i = 0; i < r->n_plots; i++) {
+		char sc[LABEL_MAX];
+
+		plot_caption(r, &r->plots[i], cap, sizeof(cap));
+		scale_text(&r->plots[i], 1, sc, sizeof(sc));
+		tr_xmlw_printf(&w, "<figure><img src=\"%s\" width=\"%d\" "
+		    "height=\"%d\" alt=\"BTDF map, ", r->plots[i].png,
+		    TR_BTDFMAP_PNG_WIDTH, TR_BTDFMAP_SIDE);
+		tr_xmlw_text(&w, cap, 0);
+		tr_xmlw_printf(&w, "\"><figcaption>set %zu, ", r->plots[i].set);
+		tr_xmlw_text(&w, cap, 0);
+		tr_xmlw_printf(&w, "<br>bar: %s<br><a href=\"%s\">float map "
+		    "(EXR)</a></figcaption></figure>\n", sc, r->plots[i].exr);
 	}
 	tr_xmlw_printf(&w, "%s</body>\n</html>\n", r->n_plots ? "</div>\n" :
 	    "<p>No BTDF polar plots: no BTDF set.</p>\n");

@@ -11,7 +11,7 @@ runs0=$(dbsql "$db" 'SELECT count(*) FROM qa_run')
 
 tr --db "$db" report lumen-sandwich-70 --out "$out"
 check "report succeeds" [ "$rc" -eq 0 ]
-check "report prints 18 files (1 + 15 + 2)" [ "$(wc -l <"$T/out")" -eq 18 ]
+check "report prints 48 files (1 + 15 x 3 + 2)" [ "$(wc -l <"$T/out")" -eq 48 ]
 cp "$T/out" "$T/list1"
 missing=0
 while read -r f; do [ -f "$f" ] || missing=$((missing + 1)); done <"$T/list1"
@@ -23,6 +23,12 @@ for f in transmittance.svg qa.md index.html; do
 done
 nb=$(ls "$out"/btdf-*.svg | wc -l)
 check "15 btdf polar plots ($nb)" [ "$nb" -eq 15 ]
+check "15 PNG and 15 EXR maps" [ "$(ls "$out"/btdf-*.png | wc -l)" -eq 15 -a \
+    "$(ls "$out"/btdf-*.exr | wc -l)" -eq 15 ]
+check "PNG maps are PNG" [ "$(head -c 4 "$out/btdf-30-90.png" | od -An -c |
+    sed 's/ //g')" = '211PNG' ]
+check "EXR maps are OpenEXR" [ "$(head -c 4 "$out/btdf-30-90.exr" | od -An -tx1 |
+    sed 's/ //g')" = '762f3101' ]
 check "one per incidence, named by angles" \
     [ -f "$out/btdf-0-0.svg" -a -f "$out/btdf-75-90.svg" -a -f "$out/btdf-15-180.svg" ]
 check "no temporary files left" [ -z "$(ls "$out" | grep '\.tmp$')" ]
@@ -52,7 +58,10 @@ check "qa.md marks 60 and 75 degrees without overlap" \
     [ "$(grep -c '| \*\*no\*\* |' "$out/qa.md")" -eq 4 ]
 check "qa.md links the plots" grep -q '](btdf-75-180.svg)' "$out/qa.md"
 check "index.html embeds the plots" \
-    [ "$(grep -c '<img src="btdf-' "$out/index.html")" -eq 15 ]
+    [ "$(grep -c '<img src="btdf-[^"]*\.svg' "$out/index.html")" -eq 15 ]
+check "index.html embeds the PNG maps" \
+    [ "$(grep -c '<img src="btdf-[^"]*\.png' "$out/index.html")" -eq 15 ]
+check "qa.md links the EXR maps" grep -q '](btdf-75-180.exr)' "$out/qa.md"
 check "index.html embeds transmittance.svg" \
     grep -q '<img src="transmittance.svg"' "$out/index.html"
 check "the version's created_at is shown" grep -q '(created 20' "$out/qa.md"

@@ -641,6 +641,24 @@ image_encode_is_deterministic(void)
 		free(a);
 		free(b);
 	}
+	/* OpenImageIO stamps an EXR with the time unless told not to: the
+	 * capDate attribute must be there empty, or absent. */
+	{
+		static const char cap[] = "capDate\0string\0\0\0\0";
+		unsigned char *a = NULL;
+		size_t na = 0, i0, found = 0, named = 0;
+
+		CHECK_INT(tr_image_encode("exr", pix, 40, 30, 1, &a, &na, &err),
+		    0);
+		for (i0 = 0; a != NULL && i0 + sizeof(cap) <= na; i0++) {
+			if (memcmp(a + i0, "capDate", 8) == 0)
+				named = 1;
+			if (memcmp(a + i0, cap, sizeof(cap)) == 0)
+				found = 1;
+		}
+		CHECK(!named || found);
+		free(a);
+	}
 	CHECK_INT(tr_image_encode("bmp", pix, 4, 4, 1, &(unsigned char *){0},
 	    &(size_t){0}, &err), TR_EUSAGE);
 }

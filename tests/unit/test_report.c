@@ -15,6 +15,8 @@
 #include "export/svg.h"
 #include "export/xmlw.h"
 #include "qa/qa.h"
+#include "common/image.h"
+#include "export/btdfmap.h"
 #include "tests/unit/test.h"
 
 #define PI	3.14159265358979323846
@@ -358,8 +360,11 @@ well_formed(const char *s, const char **why)
 /* --- tests ----------------------------------------------------------- */
 
 static const char *const expected_files[] = {
-	"transmittance.svg", "btdf-0-0.svg", "btdf-30-90.svg",
-	"btdf-60-90.svg", "btdf-back-0-0.svg", "qa.md", "index.html"
+	"transmittance.svg", "btdf-0-0.svg", "btdf-0-0.png", "btdf-0-0.exr",
+	"btdf-30-90.svg", "btdf-30-90.png", "btdf-30-90.exr",
+	"btdf-60-90.svg", "btdf-60-90.png", "btdf-60-90.exr",
+	"btdf-back-0-0.svg", "btdf-back-0-0.png", "btdf-back-0-0.exr",
+	"qa.md", "index.html"
 };
 #define N_EXPECTED	(sizeof(expected_files) / sizeof(expected_files[0]))
 
@@ -397,6 +402,39 @@ report_writes_files(void)
 	tr_buf_release(&b);
 	CHECK(slurp(f.dir, "btdf-back-0-0.svg", &b) == 0);
 	CHECK_CONTAINS((char *)b.data, "log scale");
+	tr_buf_release(&b);
+	/* The maps decode; the PNG's bar tops out at the ramp's end, the
+	 * EXR holds the BTDF inside the disk and NaN in the corners. */
+	CHECK(slurp(f.dir, "btdf-30-90.png", &b) == 0);
+	{
+		struct tr_err err = TR_ERR_INIT;
+		struct tr_image im;
+
+		CHECK_INT(tr_image_decode("btdf-30-90.png", b.data, b.len, 0,
+		    0, &im, &err), 0);
+		CHECK_INT(im.width, TR_BTDFMAP_PNG_WIDTH);
+		CHECK_INT(im.height, TR_BTDFMAP_SIDE);
+		if (im.pix != NULL) {
+			struct tr_svg_rgb top = tr_svg_ramp(1);
+			double y = (0.2126 * top.r + 0.7152 * top.g + 0.0722 *
+			    top.b) / 255;
+
+			/* column 288, row 16: the top row of the bar */
+			CHECK_NEAR(im.pix[16 * im.width + 288], y, 0.005);
+			CHECK_NEAR(im.pix[0], 1, 1e-6);	/* white corner */
+		}
+		tr_image_release(&im);
+		tr_buf_release(&b);
+		CHECK(slurp(f.dir, "btdf-30-90.exr", &b) == 0);
+		CHECK_INT(tr_image_decode("btdf-30-90.exr", b.data, b.len, 0,
+		    TR_IMAGE_FLOAT, &im, &err), 0);
+		CHECK_INT(im.width, TR_BTDFMAP_SIDE);
+		if (im.pix != NULL) {
+			CHECK(isnan(im.pix[0]));
+			CHECK(im.pix[128 * im.width + 128] > 0);
+		}
+		tr_image_release(&im);
+	}
 	tr_buf_release(&b);
 	fixture_release(&f);
 }

@@ -1,0 +1,42 @@
+/* btdfmap.h - raster maps of one outgoing hemisphere for the report: a
+ * false-colour PNG with its colour bar, and a float EXR of the BSDF
+ * itself for further analysis (docs/exports.md, "report").
+ *
+ * Both are TR_BTDFMAP_SIDE pixels square in the equidistant polar
+ * projection of the SVG plots: the centre is the normal, the rim 90
+ * degrees, phi_out 0 to the right and counter-clockwise (seen from the
+ * front face, docs/conventions.md).  A pixel takes the value of the cell
+ * (sector, lattice cell) holding the direction of its centre, or of the
+ * nearest scattered sample within nn_radius_deg; pixels outside the disk
+ * or covered by no cell are NaN in the EXR and grey (outside: white) in
+ * the PNG.  Encoded through common/image.h, so equal input gives equal
+ * bytes. */
+#ifndef TR_EXPORT_BTDFMAP_H
+#define TR_EXPORT_BTDFMAP_H
+
+#include <stddef.h>
+
+#include "common/err.h"
+#include "export/svg.h"
+
+#define TR_BTDFMAP_SIDE		256	/* the map, pixels */
+#define TR_BTDFMAP_PNG_WIDTH	320	/* the map and its colour bar */
+
+/* The colour scale of a map, chosen as the SVG plot's: linear from 0 to
+ * hi (a round number), or logarithmic over the decades lo..hi when the
+ * largest value is over 30 times the median. */
+struct tr_btdfmap_scale {
+	int	log;
+	double	lo, hi;			/* log: decades; linear: values */
+};
+
+/* Render the n cells (export/svg.h; dots when th_hi <= th_lo).  On
+ * success *png and *exr (malloc'ed, free()) hold the two files, *scale
+ * the PNG's colour scale (its bar runs from lo at the bottom to hi at the
+ * top).  Returns 0, TR_ENOMEM or the encoder's error. */
+int	tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
+	    double nn_radius_deg, unsigned char **png, size_t *png_len,
+	    unsigned char **exr, size_t *exr_len,
+	    struct tr_btdfmap_scale *scale, struct tr_err *err);
+
+#endif
