@@ -245,6 +245,10 @@ tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 				put(rgb, x, y, 0.8, 0.8, 0.8);
 			else
 				put_ramp(rgb, x, y, scale_t(scale, *m));
+			/* Rings at 30 and 60 degrees, as on the SVG plot (the
+			 * PNG only; the EXR is data). */
+			if (fabs(th - 30) < 0.25 || fabs(th - 60) < 0.25)
+				put(rgb, x, y, 1, 1, 1);
 		}
 	/* The colour bar, lo at the bottom, in a dark frame. */
 	for (y = BAR_Y0 - 1; y <= BAR_Y1; y++)

@@ -9,7 +9,7 @@
  * (sector, lattice cell) holding the direction of its centre, or of the
  * nearest scattered sample within nn_radius_deg; pixels outside the disk
  * or covered by no cell are NaN in the EXR and grey (outside: white) in
- * the PNG.  Encoded through common/image.h, so equal input gives equal
+ * the PNG, which also has thin white rings at 30 and 60 degrees.  Encoded through common/image.h, so equal input gives equal
  * bytes. */
 #ifndef TR_EXPORT_BTDFMAP_H
 #define TR_EXPORT_BTDFMAP_H

@@ -1,5 +1,6 @@
 /* report.h - the QA report of one product version as a directory of
- * files: plots (SVG), and the QA table as Markdown and HTML.
+ * files: plots (SVG), maps (PNG, EXR), and the QA table as Markdown and
+ * HTML.
  *
  * Plain structs in (the submission and a QA run of it), files out; the
  * database is never touched, so the caller decides where the version and
@@ -32,6 +33,10 @@ struct tr_report_info {
  *   btdf-THETA-PHI.svg      per BTDF incidence (front side; a back-side
  *                           set is "btdf-back-THETA-PHI.svg", a further
  *                           set of the same side adds "-sN"): polar plot
+ *   btdf-THETA-PHI.png      the same incidence as a false-colour map with
+ *                           its colour bar (export/btdfmap.h)
+ *   btdf-THETA-PHI.exr      and as a float map of the BSDF, NaN where
+ *                           nothing was measured
  *   qa.md, index.html       checks, derived quantities, the gonio-sphere
  *                           table, links to (and in HTML, images of) the
  *                           plots
