@@ -29,7 +29,8 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
 PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
-    echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw) -lm
+    echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw) -lm \
+    -ldl
 
 # The PostgreSQL engine (libpq) is built in unless WITH_PG=0; such a
 # build refuses postgresql:// URIs.
@@ -50,19 +51,22 @@ ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
 
 LIB_SRC = $(sort $(wildcard common/*.c db/*.c ingest/*.c export/*.c qa/*.c))
 # C++ only where a C++ library is the real component (CGAL, OpenImageIO),
-# each file behind a C interface.
-LIB_CXX = $(sort $(wildcard common/*.cc ingest/*.cc export/*.cc))
+# each file behind a C interface.  OpenImageIO (common/image.cc) is not in
+# the library but in a plugin loaded on first use (common/image.c says
+# why): $(IMAGE_SO), installed under $(LIBDIR)/transreg/.
+LIB_CXX = $(sort $(wildcard ingest/*.cc export/*.cc))
+IMAGE_SO = $(BUILD)/transreg-image.so
 OIIO_CFLAGS := $(shell pkg-config --cflags OpenImageIO 2>/dev/null)
 OIIO_LIBS := $(shell pkg-config --libs OpenImageIO 2>/dev/null || \
     echo -lOpenImageIO -lOpenImageIO_Util)
 LIB_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(LIB_SRC)) \
     $(patsubst %.cc,$(BUILD)/%.o,$(LIB_CXX)) $(BUILD)/gen/schema_sql.o \
     $(BUILD)/gen/schema_pg_sql.o
-ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(OIIO_CFLAGS) \
-    $(SAN) $(CPPFLAGS) $(CXXFLAGS) -MMD -MP
+ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(SAN) $(CPPFLAGS) \
+    $(CXXFLAGS) -MMD -MP
 # The program links with the C++ driver when the library holds C++.
 LINK = $(if $(LIB_CXX),$(CXX),$(CC))
-CXX_LIBS = $(if $(LIB_CXX),$(OIIO_LIBS) -lgmp -lmpfr)
+CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
@@ -71,13 +75,23 @@ SCHEMA = $(sort $(wildcard schema/*.sql))
 SCHEMA_PG = $(sort $(wildcard schema/pg/*.sql))
 MAN_PAGES = $(sort $(wildcard man/*.1))
 
-all: $(BUILD)/transreg
+all: $(BUILD)/transreg $(IMAGE_SO)
 
 $(BUILD)/libtransreg.a: $(LIB_OBJ)
 	$(AR) rcs $@ $^
 
 $(BUILD)/transreg: $(CLI_OBJ) $(BUILD)/libtransreg.a
 	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+
+# The image plugin: common/image.cc and OpenImageIO, nothing of the
+# library.  TR_IMAGE_PLUGIN is where 'make install' puts it.
+$(IMAGE_SO): common/image.cc
+	@mkdir -p $(@D)
+	$(CXX) $(ALL_CXXFLAGS) $(OIIO_CFLAGS) -fPIC -shared $(LDFLAGS) -o $@ \
+	    common/image.cc $(OIIO_LIBS)
+
+$(BUILD)/common/image.o: ALL_CFLAGS += \
+    -DTR_IMAGE_PLUGIN='"$(LIBDIR)/transreg/transreg-image.so"'
 
 $(BUILD)/unit-tests: $(UNIT_OBJ) $(BUILD)/libtransreg.a
 	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
@@ -135,14 +149,14 @@ deps:
 
 check: deps
 	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BUILD)/unit-tests \
-	    $(TOOL_BIN)
+	    $(TOOL_BIN) $(IMAGE_SO)
 	sh tests/run.sh $(BUILD)
 
 # Unit and CLI tests, and the concurrency check, on PostgreSQL.
 check-pg: deps
 	@sh tools/deps.sh pg
 	@$(MAKE) --no-print-directory WITH_PG=1 $(BUILD)/transreg \
-	    $(BUILD)/unit-tests $(TOOL_BIN)
+	    $(BUILD)/unit-tests $(TOOL_BIN) $(IMAGE_SO)
 	sh tests/pg/with-pg.sh sh tests/pg/check.sh $(BUILD)
 
 asan: deps
@@ -154,7 +168,8 @@ demo: deps
 	sh examples/demo.sh $(BUILD)/transreg
 
 bench: deps
-	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BENCH_BIN) $(TOOL_BIN)
+	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BENCH_BIN) $(TOOL_BIN) \
+	    $(IMAGE_SO)
 	sh bench/run.sh $(BUILD)
 
 fuzz:
@@ -163,7 +178,9 @@ fuzz:
 
 # tests/reliability/run.sh; the valgrind build differs only by
 # -DCGAL_DISABLE_ROUNDING_MATH_CHECK (valgrind does not emulate the FPU
-# rounding modes CGAL checks for at start-up).
+# rounding modes CGAL checks for at start-up), and has no image plugin
+# (OpenImageIO loads libhwy, whose start-up runs rdtscp, which valgrind
+# cannot emulate): its reports are written without their PNG/EXR maps.
 RELIABILITY_FUZZ_SECONDS ?= 5
 reliability: deps
 	@sh tools/deps.sh pg fuzz reliability
@@ -203,12 +220,15 @@ PC_LIBS = $(DEPS_LIBS) $(if $(LIB_CXX),$(CXX_LIBS) -lstdc++)
 # pkg-config paths relative to ${prefix}, so that --define-variable works.
 pcdir = $(patsubst $(PREFIX)%,$${prefix}%,$(1))
 
-install: $(BUILD)/transreg $(BUILD)/libtransreg.a
+install: $(BUILD)/transreg $(BUILD)/libtransreg.a $(IMAGE_SO)
 	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(LIBDIR)" \
+	    "$(DESTDIR)$(LIBDIR)/transreg" \
 	    "$(DESTDIR)$(PKGCONFIGDIR)" "$(DESTDIR)$(MANDIR)/man1" \
 	    "$(DESTDIR)$(DATADIR)/transreg/schema/pg" "$(DESTDIR)$(BASHCOMPDIR)"
 	install -m 755 $(BUILD)/transreg "$(DESTDIR)$(BINDIR)/transreg"
 	install -m 644 $(BUILD)/libtransreg.a "$(DESTDIR)$(LIBDIR)/libtransreg.a"
+	install -m 755 $(IMAGE_SO) \
+	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-image.so"
 	for h in $(PUBLIC_HDR); do \
 	    install -D -m 644 $$h "$(DESTDIR)$(INCLUDEDIR)/transreg/$$h" || \
 	    exit 1; done
@@ -226,6 +246,7 @@ install: $(BUILD)/transreg $(BUILD)/libtransreg.a
 
 uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/transreg" "$(DESTDIR)$(LIBDIR)/libtransreg.a" \
+	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-image.so" \
 	    "$(DESTDIR)$(PKGCONFIGDIR)/transreg.pc" \
 	    "$(DESTDIR)$(BASHCOMPDIR)/transreg"
 	for f in $(notdir $(MAN_PAGES)); do \
@@ -237,6 +258,7 @@ uninstall:
 	-for d in $(HDR_DIRS); do \
 	    rmdir "$(DESTDIR)$(INCLUDEDIR)/transreg/$$d" 2>/dev/null; done; \
 	    rmdir "$(DESTDIR)$(INCLUDEDIR)/transreg" \
+	    "$(DESTDIR)$(LIBDIR)/transreg" \
 	    "$(DESTDIR)$(DATADIR)/transreg/schema/pg" \
 	    "$(DESTDIR)$(DATADIR)/transreg/schema" \
 	    "$(DESTDIR)$(DATADIR)/transreg" 2>/dev/null; true
@@ -247,4 +269,5 @@ clean:
 .PHONY: all deps check check-pg asan demo bench fuzz reliability examples \
     install uninstall clean
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(UNIT_OBJ:.o=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) \
+    $(BUILD)/transreg-image.d

@@ -1,4 +1,7 @@
-/* image.cc - the OpenImageIO side of image.h.
+/* image.cc - the OpenImageIO side of image.h, built as the plugin
+ * transreg-image.so that common/image.c loads on first use (image.h says
+ * why).  It exports the two entry points of image_plugin.h and calls
+ * nothing of libtransreg: failures come back as a code and a message.
  *
  * Decoding reads from memory through an IOMemReader, scanlines in chunks
  * converted to float by OpenImageIO, so that an RGBA image never needs
@@ -8,6 +11,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +22,7 @@
 #include <vector>
 
 #include "common/image.h"
+#include "common/image_plugin.h"
 
 using OIIO::ImageInput;
 using OIIO::ImageOutput;
@@ -27,6 +32,26 @@ using OIIO::TypeDesc;
 namespace {
 
 const size_t CHUNK_ROWS = 64;
+
+/* The plugin's error report: code and message. */
+struct fail {
+	char	*msg;
+	size_t	 len;
+};
+
+int say(struct fail *f, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+int
+say(struct fail *f, int code, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	std::vsnprintf(f->msg, f->len, fmt, ap);
+	va_end(ap);
+	return code;
+}
 
 /* OpenImageIO's messages end with a newline and may run over lines. */
 std::string
@@ -51,40 +76,41 @@ is_float(TypeDesc t)
 
 int
 decode(const char *name, const unsigned char *data, size_t len,
-    size_t max_side, int flags, struct tr_image *out, struct tr_err *err)
+    size_t max_side, int flags, size_t *out_w, size_t *out_h, float **out,
+    struct fail *f)
 {
 	OIIO::Filesystem::IOMemReader proxy(data, len);
 	std::unique_ptr<ImageInput> in = ImageInput::open(name, nullptr,
 	    &proxy);
 
 	if (!in)
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "cannot read the "
+		return say(f, TR_EPARSE, "cannot read the "
 		    "image: %s", tidy(OIIO::geterror()).c_str());
 	const ImageSpec &spec = in->spec();
 	if (spec.deep)
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "deep images are "
+		return say(f, TR_EPARSE, "deep images are "
 		    "not supported");
 	if (spec.width <= 0 || spec.height <= 0 || spec.depth != 1)
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "image has no "
+		return say(f, TR_EPARSE, "image has no "
 		    "pixels or is a volume (%d x %d x %d)", spec.width,
 		    spec.height, spec.depth);
 	if ((size_t)spec.width > max_side || (size_t)spec.height > max_side)
-		return tr_err_at(err, TR_ETOOBIG, name, 0, 0, "image is %d x %d "
+		return say(f, TR_ETOOBIG, "image is %d x %d "
 		    "pixels, above the cap of %zu x %zu", spec.width,
 		    spec.height, max_side, max_side);
 	int nch = spec.nchannels;
 	if (nch < 1 || nch > 4)
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "image has %d "
+		return say(f, TR_EPARSE, "image has %d "
 		    "channels: expected 1 (luminance), 2 (with alpha), 3 (RGB) "
 		    "or 4 (RGBA)", nch);
 	if ((flags & TR_IMAGE_FLOAT) && !is_float(spec.format))
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "image has %s "
+		return say(f, TR_EPARSE, "image has %s "
 		    "pixels: a luminance image must be floating point (half, "
 		    "float)", spec.format.c_str());
 	size_t w = (size_t)spec.width, h = (size_t)spec.height;
 	float *pix = static_cast<float *>(std::malloc(w * h * sizeof(float)));
 	if (pix == nullptr)
-		return tr_err_set(err, TR_ENOMEM, "out of memory");
+		return say(f, TR_ENOMEM, "out of memory");
 	std::vector<float> buf(w * CHUNK_ROWS * (size_t)nch);
 	for (size_t y = 0; y < h; y += CHUNK_ROWS) {
 		size_t n = h - y < CHUNK_ROWS ? h - y : CHUNK_ROWS;
@@ -93,7 +119,7 @@ decode(const char *name, const unsigned char *data, size_t len,
 		if (!in->read_scanlines(0, 0, y0, y0 + (int)n, 0, 0, nch,
 		    TypeDesc::FLOAT, buf.data())) {
 			std::free(pix);
-			return tr_err_at(err, TR_EPARSE, name, 0, 0, "cannot "
+			return say(f, TR_EPARSE, "cannot "
 			    "decode rows %zu..%zu: %s", y, y + n - 1,
 			    tidy(in->geterror()).c_str());
 		}
@@ -105,15 +131,15 @@ decode(const char *name, const unsigned char *data, size_t len,
 		}
 	}
 	in->close();
-	out->width = w;
-	out->height = h;
-	out->pix = pix;
+	*out_w = w;
+	*out_h = h;
+	*out = pix;
 	return 0;
 }
 
 int
 encode(const char *ext, const float *pix, size_t width, size_t height,
-    int nch, unsigned char **out, size_t *len, struct tr_err *err)
+    int nch, unsigned char **out, size_t *len, struct fail *f)
 {
 	std::string fname = std::string("image.") + ext;
 	OIIO::Filesystem::IOVecOutput proxy;
@@ -121,7 +147,7 @@ encode(const char *ext, const float *pix, size_t width, size_t height,
 	TypeDesc t = TypeDesc::FLOAT;
 
 	if (!o)
-		return tr_err_set(err, TR_ERROR, "no image writer for '%s': %s",
+		return say(f, TR_ERROR, "no image writer for '%s': %s",
 		    ext, tidy(OIIO::geterror()).c_str());
 	if (std::strcmp(ext, "png") == 0)
 		t = TypeDesc::UINT8;
@@ -144,13 +170,13 @@ encode(const char *ext, const float *pix, size_t width, size_t height,
 	}
 	if (!o->open(fname, spec) ||
 	    !o->write_image(TypeDesc::FLOAT, pix) || !o->close())
-		return tr_err_set(err, TR_ERROR, "cannot encode the %s image: "
+		return say(f, TR_ERROR, "cannot encode the %s image: "
 		    "%s", ext, tidy(o->geterror()).c_str());
 	const std::vector<unsigned char> &b = proxy.buffer();
 	unsigned char *p = static_cast<unsigned char *>(
 	    std::malloc(b.size() ? b.size() : 1));
 	if (p == nullptr)
-		return tr_err_set(err, TR_ENOMEM, "out of memory");
+		return say(f, TR_ENOMEM, "out of memory");
 	if (!b.empty())
 		std::memcpy(p, b.data(), b.size());
 	*out = p;
@@ -161,65 +187,49 @@ encode(const char *ext, const float *pix, size_t width, size_t height,
 } /* namespace */
 
 extern "C" int
-tr_image_decode(const char *name, const unsigned char *data, size_t len,
-    size_t max_side, int flags, struct tr_image *out, struct tr_err *err)
+tr_image_plugin_abi(void)
 {
-	out->width = out->height = 0;
-	out->pix = nullptr;
-	if (max_side == 0 || max_side > TR_IMAGE_MAX_SIDE)
-		max_side = TR_IMAGE_MAX_SIDE;
-	if (len == 0)
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "empty image file");
-	try {
-		return decode(name, data, len, max_side, flags, out, err);
-	} catch (const std::bad_alloc &) {
-		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	} catch (const std::exception &e) {
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "cannot read the "
-		    "image: %s", tidy(e.what()).c_str());
-	} catch (...) {
-		return tr_err_at(err, TR_EPARSE, name, 0, 0, "cannot read the "
-		    "image");
-	}
-}
-
-extern "C" void
-tr_image_release(struct tr_image *im)
-{
-	if (im == nullptr)
-		return;
-	std::free(im->pix);
-	im->pix = nullptr;
-	im->width = im->height = 0;
+	return TR_IMAGE_PLUGIN_ABI;
 }
 
 extern "C" int
-tr_image_encode(const char *ext, const float *pix, size_t width,
-    size_t height, int nch, unsigned char **out, size_t *len,
-    struct tr_err *err)
+tr_image_plugin_decode(const char *name, const unsigned char *data,
+    size_t len, size_t max_side, int flags, size_t *w, size_t *h,
+    float **pix, char *msg, size_t msglen)
 {
+	struct fail f = { msg, msglen };
+
+	*w = *h = 0;
+	*pix = nullptr;
+	try {
+		return decode(name, data, len, max_side, flags, w, h, pix, &f);
+	} catch (const std::bad_alloc &) {
+		return say(&f, TR_ENOMEM, "out of memory");
+	} catch (const std::exception &e) {
+		return say(&f, TR_EPARSE, "cannot read the image: %s",
+		    tidy(e.what()).c_str());
+	} catch (...) {
+		return say(&f, TR_EPARSE, "cannot read the image");
+	}
+}
+
+extern "C" int
+tr_image_plugin_encode(const char *ext, const float *pix, size_t width,
+    size_t height, int nch, unsigned char **out, size_t *len, char *msg,
+    size_t msglen)
+{
+	struct fail f = { msg, msglen };
+
 	*out = nullptr;
 	*len = 0;
-	/* Up to twice the decoding cap, so that tests can make an image
-	 * above it. */
-	if (width == 0 || height == 0 || width > 2 * TR_IMAGE_MAX_SIDE ||
-	    height > 2 * TR_IMAGE_MAX_SIDE ||
-	    !(nch == 1 || nch == 3 || nch == 4))
-		return tr_err_set(err, TR_EUSAGE, "cannot encode a %zu x %zu "
-		    "image of %d channels", width, height, nch);
-	if (std::strcmp(ext, "png") != 0 && std::strcmp(ext, "exr") != 0 &&
-	    std::strcmp(ext, "hdr") != 0 && std::strcmp(ext, "tif") != 0)
-		return tr_err_set(err, TR_EUSAGE, "unknown image format '%s' "
-		    "(png, exr, hdr, tif)", ext);
 	try {
-		return encode(ext, pix, width, height, nch, out, len, err);
+		return encode(ext, pix, width, height, nch, out, len, &f);
 	} catch (const std::bad_alloc &) {
-		return tr_err_set(err, TR_ENOMEM, "out of memory");
+		return say(&f, TR_ENOMEM, "out of memory");
 	} catch (const std::exception &e) {
-		return tr_err_set(err, TR_ERROR, "cannot encode the %s image: %s",
-		    ext, tidy(e.what()).c_str());
+		return say(&f, TR_ERROR, "cannot encode the %s image: %s", ext,
+		    tidy(e.what()).c_str());
 	} catch (...) {
-		return tr_err_set(err, TR_ERROR, "cannot encode the %s image",
-		    ext);
+		return say(&f, TR_ERROR, "cannot encode the %s image", ext);
 	}
 }

@@ -1,7 +1,10 @@
 /* image.h - decoding and encoding raster images with OpenImageIO: the
  * luminance images of camera-based goniophotometry (ingest/lumimg.c) and
- * the report's maps (export/report.c).  A C interface to common/image.cc;
- * no C++ exception crosses it, every failure is a message in err.
+ * the report's maps (export/btdfmap.c).  A C interface to common/image.cc,
+ * which is built as the plugin transreg-image.so and loaded on first use
+ * (common/image.c says why and where from); without it every call fails
+ * with TR_ENOTFOUND "no image support: ...".  No C++ exception crosses
+ * it, every failure is a message in err.
  *
  * Everything works on memory, never on paths: the bytes decoded are the
  * bytes the registry stores, and an encoded image is a buffer the caller
@@ -42,7 +45,8 @@ enum tr_image_flags {
  * max_side (at most TR_IMAGE_MAX_SIDE; 0 means that) is TR_ETOOBIG.
  * On success *out owns its pixels (tr_image_release); on error it is
  * zeroed.  Returns 0, TR_EPARSE (not an image, unreadable, wrong
- * channels or pixel type), TR_ETOOBIG or TR_ENOMEM. */
+ * channels or pixel type), TR_ETOOBIG, TR_ENOMEM or TR_ENOTFOUND (no
+ * plugin). */
 int	tr_image_decode(const char *name, const unsigned char *data,
 	    size_t len, size_t max_side, int flags, struct tr_image *out,
 	    struct tr_err *err);
@@ -56,8 +60,9 @@ void	tr_image_release(struct tr_image *im);	/* NULL is a no-op */
  * output holds nothing but the pixels and the format's fixed header, so
  * equal pixels give equal bytes.  On success *out (malloc'ed, free()) of
  * *len bytes; returns 0, TR_EUSAGE (bad arguments), TR_ERROR (the
- * encoder failed) or TR_ENOMEM.  A side may be up to twice
- * TR_IMAGE_MAX_SIDE (so that tests can make an image above the cap). */
+ * encoder failed), TR_ENOMEM or TR_ENOTFOUND (no plugin).  A side may be
+ * up to twice TR_IMAGE_MAX_SIDE (so that tests can make an image above
+ * the cap). */
 int	tr_image_encode(const char *ext, const float *pix, size_t width,
 	    size_t height, int nch, unsigned char **out, size_t *len,
 	    struct tr_err *err);

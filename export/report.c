@@ -46,7 +46,12 @@ struct report {
 	struct tr_err			*err;
 	size_t				 n_plots;
 	struct plot			*plots;
+	int				 no_maps;	/* no image plugin */
 };
+
+static const char no_maps_text[] = "not written: this transreg has no "
+    "image support (its OpenImageIO plugin, transreg-image.so, is not "
+    "installed)";
 
 /* --- small helpers --------------------------------------------------- */
 
@@ -430,10 +435,17 @@ write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
 	size_t npng = 0, nexr = 0;
 	int rc;
 
-	if ((rc = tr_btdfmap_render(cells, n, q->method == TR_QA_QUAD_NEAREST ?
+	if (r->no_maps)
+		return 0;
+	rc = tr_btdfmap_render(cells, n, q->method == TR_QA_QUAD_NEAREST ?
 	    q->nn_radius_deg : 0, &png, &npng, &exr, &nexr, &pl->scale,
-	    r->err)) == 0 &&
-	    (rc = emit_bytes(r, png, npng, pl->png)) == 0)
+	    r->err);
+	if (rc == TR_ENOTFOUND) {	/* the report goes on without maps */
+		r->no_maps = 1;
+		tr_err_clear(r->err);
+		return 0;
+	}
+	if (rc == 0 && (rc = emit_bytes(r, png, npng, pl->png)) == 0)
 		rc = emit_bytes(r, exr, nexr, pl->exr);
 	free(png);
 	free(exr);
@@ -739,13 +751,15 @@ write_md(struct report *r)
 		tr_xmlw_printf(&w, "](%s)", r->plots[i].name);
 	}
 	tr_xmlw_printf(&w, "%s", r->n_plots ? "\n" : "\nNone: no BTDF set.\n");
-	if (r->n_plots > 0)
+	if (r->n_plots > 0 && r->no_maps)
+		tr_xmlw_printf(&w, "\nBTDF maps: %s.\n", no_maps_text);
+	if (r->n_plots > 0 && !r->no_maps)
 		tr_xmlw_printf(&w, "\nBTDF maps (PNG: false colour, the colour "
 		    "bar from its lowest value at the bottom to its highest at "
 		    "the top; EXR: the BTDF in sr\xe2\x81\xbb\xc2\xb9 as 32-bit "
 		    "float, NaN where not measured; both equidistant, "
 		    "\xcf\x86_out 0 to the right, counter-clockwise):\n\n");
-	for (i = 0; i < r->n_plots; i++) {
+	for (i = 0; !r->no_maps && i < r->n_plots; i++) {
 		char sc[LABEL_MAX];
 
 		plot_caption(r, &r->plots[i], cap, sizeof(cap));
@@ -910,7 +924,10 @@ write_html(struct report *r)
 		tr_xmlw_text(&w, cap, 0);
 		tr_xmlw_printf(&w, "</figcaption></figure>\n");
 	}
-	if (r->n_plots > 0)
+	if (r->n_plots > 0 && r->no_maps)
+		tr_xmlw_printf(&w, "</div>\n<h2>BTDF maps</h2>\n<p>%s.</p>\n"
+		    "<div>\n", no_maps_text);
+	if (r->n_plots > 0 && !r->no_maps)
 		tr_xmlw_printf(&w, "</div>\n<h2>BTDF maps</h2>\n<p>False "
 		    "colour, equidistant (radius \xce\xb8<sub>out</sub>, "
 		    "\xcf\x86<sub>out</sub> 0 to the right, counter-clockwise); "
@@ -918,7 +935,7 @@ write_html(struct report *r)
 		    "bottom to the highest at the top; grey: not measured. Each "
 		    "map's EXR holds the BTDF in sr<sup>\xe2\x88\x92" "1</sup> "
 		    "as 32-bit float (NaN where not measured).</p>\n<div>\n");
-	for (i = 0; i < r->n_plots; i++) {
+	for (i = 0; !r->no_maps && i < r->n_plots; i++) {
 		char sc[LABEL_MAX];
 
 		plot_caption(r, &r->plots[i], cap, sizeof(cap));

@@ -36,7 +36,9 @@ struct tr_report_info {
  *   btdf-THETA-PHI.png      the same incidence as a false-colour map with
  *                           its colour bar (export/btdfmap.h)
  *   btdf-THETA-PHI.exr      and as a float map of the BSDF, NaN where
- *                           nothing was measured
+ *                           nothing was measured (the two maps are left
+ *                           out, and qa.md and index.html say so, when
+ *                           the image plugin is missing: common/image.h)
  *   qa.md, index.html       checks, derived quantities, the gonio-sphere
  *                           table, links to (and in HTML, images of) the
  *                           plots

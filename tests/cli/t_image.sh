@@ -116,4 +116,26 @@ tr --db "$db" submit "$d/manifest.json"
 check "a mask of the wrong size is refused" [ "$rc" -eq 1 ]
 check "naming the mask" grep -q 'mask.pgm: mask is 8 x 8 pixels' "$T/err"
 check "the registry is unchanged" [ "$(dbsum "$db")" = "$sum0" ]
+
+# Without the image plugin (a copy of the program alone): images cannot be
+# read, and a report is written without its maps, saying why.
+pgm "$d/mask.pgm"
+mkdir -p "$T/bare"
+cp "$TRANSREG_BIN" "$T/bare/transreg"
+"$T/bare/transreg" --db "$db" submit "$d/manifest.json" >"$T/out" 2>"$T/err"
+rc=$?
+if [ "$rc" -eq 0 ]; then
+	ok "no plugin: submit fails # skip: an installed plugin was found"
+else
+	check "no plugin: submit fails naming the plugin" grep -q \
+	    "no image support: cannot load transreg-image.so" "$T/err"
+	check "and stores nothing" [ "$(dbsum "$db")" = "$sum0" ]
+	"$T/bare/transreg" --db "$db" report cam-panel --out "$T/bare-report" \
+	    >"$T/out" 2>"$T/err"
+	check "no plugin: the report is still written" [ $? -eq 0 -a \
+	    -s "$T/bare-report/btdf-0-0.svg" ]
+	check "without maps" [ ! -e "$T/bare-report/btdf-0-0.png" ]
+	check "and says so" grep -q "BTDF maps: not written: this transreg has no image support" \
+	    "$T/bare-report/qa.md"
+fi
 finish

@@ -16,11 +16,12 @@ mkdir -p "$out"
 CC=${FUZZ_CC:-clang}
 flags="-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I$top
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
-# The C sources only: common/image.cc (OpenImageIO) is replaced by a
-# stub whose decoder always fails; fuzz_lumimg drives the geometry.
-src="$(ls "$top"/common/*.c "$top"/ingest/*.c) $top/tests/fuzz/stub_image.c"
+# The C sources only: no image plugin (common/image.cc) sits next to the
+# fuzz targets, so every image decode fails cleanly; fuzz_lumimg drives
+# the geometry behind it.
+src=$(ls "$top"/common/*.c "$top"/ingest/*.c)
 flags="$flags $(pkg-config --cflags libxml-2.0)"
-libs="$(pkg-config --libs jansson libsodium libxml-2.0) -lm"
+libs="$(pkg-config --libs jansson libsodium libxml-2.0) -lm -ldl"
 status=0
 for f in "$top"/tests/fuzz/fuzz_*.c; do
 	name=$(basename "$f" .c)

@@ -1,0 +1,168 @@
+/* image.c - image.h on top of the OpenImageIO plugin.
+ *
+ * OpenImageIO links some two hundred shared libraries (codecs, OpenCV,
+ * FFmpeg, OpenVDB, ...): linked into the program they would cost every
+ * transreg command a long start-up, and one of them (libhwy) runs an
+ * instruction at load time that valgrind cannot emulate.  So the
+ * OpenImageIO side is a plugin, transreg-image.so (common/image.cc),
+ * loaded here with dlopen when an image is first decoded or encoded, and
+ * left loaded (RTLD_NODELETE): a later dlopen only finds it again, so
+ * nothing is cached here.  It is looked for next to the program, then in
+ * ../lib/transreg/ beside the program's directory (an installed tree,
+ * wherever it was moved), then at the path 'make install' gives it
+ * (TR_IMAGE_PLUGIN). */
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "common/image.h"
+#include "common/image_plugin.h"
+
+#define PLUGIN		"transreg-image.so"
+#define PATH_LEN	4096
+
+struct plugin {
+	void				*dl;
+	int	(*decode)(const char *, const unsigned char *, size_t, size_t,
+		    int, size_t *, size_t *, float **, char *, size_t);
+	int	(*encode)(const char *, const float *, size_t, size_t, int,
+		    unsigned char **, size_t *, char *, size_t);
+};
+
+/* The directory of the running program into dir (no trailing '/'). */
+static int
+exe_dir(char *dir, size_t len)
+{
+	ssize_t n = readlink("/proc/self/exe", dir, len - 1);
+	char *slash;
+
+	if (n <= 0)
+		return -1;
+	dir[n] = '\0';
+	if ((slash = strrchr(dir, '/')) == NULL)
+		return -1;
+	*slash = '\0';
+	return 0;
+}
+
+static void *
+try_open(const char *path, char *why, size_t len)
+{
+	void *dl = dlopen(path, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+	const char *e;
+
+	if (dl == NULL && (e = dlerror()) != NULL && why[0] == '\0')
+		snprintf(why, len, "%s", e);
+	return dl;
+}
+
+static int
+plugin_open(struct plugin *p, struct tr_err *err)
+{
+	char dir[PATH_LEN], path[PATH_LEN + 64], why[512] = "";
+	int (*abi)(void);
+	int n;
+
+	memset(p, 0, sizeof(*p));
+	if (exe_dir(dir, sizeof(dir)) == 0) {
+		n = snprintf(path, sizeof(path), "%s/%s", dir, PLUGIN);
+		if (n > 0 && (size_t)n < sizeof(path))
+			p->dl = try_open(path, why, sizeof(why));
+		n = snprintf(path, sizeof(path), "%s/../lib/transreg/%s", dir,
+		    PLUGIN);
+		if (p->dl == NULL && n > 0 && (size_t)n < sizeof(path))
+			p->dl = try_open(path, why, sizeof(why));
+	}
+#ifdef TR_IMAGE_PLUGIN
+	if (p->dl == NULL)
+		p->dl = try_open(TR_IMAGE_PLUGIN, why, sizeof(why));
+#endif
+	if (p->dl == NULL)
+		return tr_err_set(err, TR_ENOTFOUND, "no image support: cannot "
+		    "load %s (%s)", PLUGIN, why[0] ? why : "not found");
+	*(void **)&abi = dlsym(p->dl, "tr_image_plugin_abi");
+	*(void **)&p->decode = dlsym(p->dl, "tr_image_plugin_decode");
+	*(void **)&p->encode = dlsym(p->dl, "tr_image_plugin_encode");
+	if (abi == NULL || p->decode == NULL || p->encode == NULL ||
+	    abi() != TR_IMAGE_PLUGIN_ABI) {
+		dlclose(p->dl);
+		return tr_err_set(err, TR_ENOTFOUND, "no image support: %s is "
+		    "not a plugin of this transreg (interface %d expected)",
+		    PLUGIN, TR_IMAGE_PLUGIN_ABI);
+	}
+	return 0;
+}
+
+int
+tr_image_decode(const char *name, const unsigned char *data, size_t len,
+    size_t max_side, int flags, struct tr_image *out, struct tr_err *err)
+{
+	struct plugin p;
+	char msg[sizeof(err->msg)] = "";
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	if (max_side == 0 || max_side > TR_IMAGE_MAX_SIDE)
+		max_side = TR_IMAGE_MAX_SIDE;
+	if (len == 0)
+		return tr_err_at(err, TR_EPARSE, name, 0, 0, "empty image file");
+	if ((rc = plugin_open(&p, err)) < 0)
+		return rc;
+	rc = p.decode(name, data, len, max_side, flags, &out->width,
+	    &out->height, &out->pix, msg, sizeof(msg));
+	dlclose(p.dl);
+	if (rc < 0) {
+		tr_image_release(out);
+		return rc == TR_ENOMEM ? tr_err_set(err, rc, "out of memory") :
+		    tr_err_at(err, rc, name, 0, 0, "%s", msg);
+	}
+	return 0;
+}
+
+void
+tr_image_release(struct tr_image *im)
+{
+	if (im == NULL)
+		return;
+	free(im->pix);
+	im->pix = NULL;
+	im->width = im->height = 0;
+}
+
+int
+tr_image_encode(const char *ext, const float *pix, size_t width,
+    size_t height, int nch, unsigned char **out, size_t *len,
+    struct tr_err *err)
+{
+	struct plugin p;
+	char msg[sizeof(err->msg)] = "";
+	int rc;
+
+	*out = NULL;
+	*len = 0;
+	/* Up to twice the decoding cap, so that tests can make an image
+	 * above it. */
+	if (width == 0 || height == 0 || width > 2 * TR_IMAGE_MAX_SIDE ||
+	    height > 2 * TR_IMAGE_MAX_SIDE ||
+	    !(nch == 1 || nch == 3 || nch == 4))
+		return tr_err_set(err, TR_EUSAGE, "cannot encode a %zu x %zu "
+		    "image of %d channels", width, height, nch);
+	if (strcmp(ext, "png") != 0 && strcmp(ext, "exr") != 0 &&
+	    strcmp(ext, "hdr") != 0 && strcmp(ext, "tif") != 0)
+		return tr_err_set(err, TR_EUSAGE, "unknown image format '%s' "
+		    "(png, exr, hdr, tif)", ext);
+	if ((rc = plugin_open(&p, err)) < 0)
+		return rc;
+	rc = p.encode(ext, pix, width, height, nch, out, len, msg,
+	    sizeof(msg));
+	dlclose(p.dl);
+	if (rc < 0) {
+		free(*out);
+		*out = NULL;
+		*len = 0;
+		return tr_err_set(err, rc, "%s", msg);
+	}
+	return 0;
+}
