@@ -33,6 +33,20 @@ namespace {
 
 const size_t CHUNK_ROWS = 64;
 
+/* Every call works in its caller's thread: OpenImageIO's guidance for a
+ * program (the server) that calls it from many threads, and no pool of
+ * worker threads is left running.  Set once, when the plugin is loaded;
+ * both are OpenImageIO's own process-wide settings, and constant. */
+__attribute__((constructor)) void
+single_threaded(void)
+{
+	try {
+		OIIO::attribute("threads", 1);
+		OIIO::attribute("exr_threads", -1);
+	} catch (...) {
+	}
+}
+
 /* The plugin's error report: code and message. */
 struct fail {
 	char	*msg;
@@ -86,6 +100,7 @@ decode(const char *name, const unsigned char *data, size_t len,
 	if (!in)
 		return say(f, TR_EPARSE, "cannot read the "
 		    "image: %s", tidy(OIIO::geterror()).c_str());
+	in->threads(1);
 	const ImageSpec &spec = in->spec();
 	if (spec.deep)
 		return say(f, TR_EPARSE, "deep images are "
@@ -149,6 +164,7 @@ encode(const char *ext, const float *pix, size_t width, size_t height,
 	if (!o)
 		return say(f, TR_ERROR, "no image writer for '%s': %s",
 		    ext, tidy(OIIO::geterror()).c_str());
+	o->threads(1);
 	if (std::strcmp(ext, "png") == 0)
 		t = TypeDesc::UINT8;
 	ImageSpec spec((int)width, (int)height, nch, t);

@@ -1,68 +1,18 @@
-# t_image.sh - camera-based goniophotometry end to end: luminance images
-# (Radiance HDR, written here byte by byte) with a mask (PGM) submitted,
-# shown, checked and reported; the images kept as raw files; bad input
-# leaves the registry unchanged.
+# t_image.sh - camera-based goniophotometry end to end: the example
+# examples/camera-panel (luminance images as Radiance HDR, written byte by
+# byte, with a PGM mask) submitted, shown, checked and reported; the images
+# kept as raw files; bad input leaves the registry unchanged.
 . tests/cli/lib.sh
 db=$(newdb)
 d=$T/cam
 mkdir -p "$d"
 
-# hdr FILE: a 64 x 64 flat RGBE picture, every pixel R = G = B = 250 x
-# 2^(137 - 136) = 500 cd/m2 (Y = 500): at 1000 pi lx a Lambertian BTDF of
-# 0.5 / pi, so T = 0.5.
-hdr() {
-	{
-		printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 64 +X 64\n'
-		row=
-		i=0
-		while [ $i -lt 64 ]; do row="$row\372\372\372\211"; i=$((i + 1)); done
-		i=0
-		while [ $i -lt 64 ]; do printf "$row"; i=$((i + 1)); done
-	} >"$1"
-}
-# pgm FILE: a 64 x 64 mask, everything used.
-pgm() {
-	{
-		printf 'P5\n64 64\n255\n'
-		row=
-		i=0
-		while [ $i -lt 64 ]; do row="$row\377"; i=$((i + 1)); done
-		i=0
-		while [ $i -lt 64 ]; do printf "$row"; i=$((i + 1)); done
-	} >"$1"
-}
-hdr "$d/img-00-000.hdr"
-hdr "$d/img-30-090.hdr"
-pgm "$d/mask.pgm"
-
-# manifest TYPE: both images with projection TYPE.
-manifest() {
-	cat >"$d/manifest.json" <<EOF
-{ "format": "transreg-submission/1",
-  "manufacturer": {"slug": "cam-lab", "name": "Camera Lab"},
-  "product": {"slug": "cam-panel", "name": "Camera panel", "type": "translucent-panel"},
-  "measurements": [
-    {"kind": "btdf", "side": "front", "format": "luminance-image",
-     "sectors": {"altitude_step_deg": 15, "azimuth_step_deg": 20},
-     "provenance": {"lab": "Camera Lab", "relative_uncertainty": 0.1},
-     "images": [
-       {"file": "img-00-000.hdr", "mask": "mask.pgm", "theta_in_deg": 0,
-        "phi_in_deg": 0, "illuminance_lux": 3141.592653589793,
-        "projection": {"type": "$1", "centre_x_px": 32, "centre_y_px": 32,
-                       "radius_px": 32, "phi0_deg": 0}},
-       {"file": "img-30-090.hdr", "mask": "mask.pgm", "theta_in_deg": 30,
-        "phi_in_deg": 90, "illuminance_lux": 3141.592653589793,
-        "projection": {"type": "$1", "centre_x_px": 32, "centre_y_px": 32,
-                       "radius_px": 32, "phi0_deg": 90, "mirror": true}}
-     ]}
-  ] }
-EOF
-}
-
+# The example's images (examples/camera-panel/mkimages.sh): 64 x 64
+# Radiance pictures of a Lambertian T = 0.5 and an all-in PGM mask.
+sh "$TR_TOP/examples/camera-panel/mkimages.sh" "$d"
 tr --db "$db" init
-manifest equidistant
 tr --db "$db" submit "$d/manifest.json"
-check "submit the image product" [ "$rc" -eq 0 ]
+check "submit the image product (the example)" [ "$rc" -eq 0 ]
 check "as version 1" grep -qx 'cam-panel@1' "$T/out"
 
 tr --db "$db" show cam-panel --json
@@ -102,16 +52,16 @@ check "with a PNG and an EXR map per incidence" \
 
 # Bad input: nothing is stored.
 sum0=$(dbsum "$db")
-manifest fisheye
+sed 's/"equidistant"/"fisheye"/' "$TR_TOP/examples/camera-panel/manifest.json" \
+    >"$d/manifest.json"
 tr --db "$db" submit "$d/manifest.json"
 check "an unknown projection is refused" [ "$rc" -eq 1 ]
 check "naming the field" grep -q \
     "measurements\[0\].images\[0\].projection.type: unknown projection 'fisheye' (equidistant, equisolid)" \
     "$T/err"
-manifest equidistant
+cp "$TR_TOP/examples/camera-panel/manifest.json" "$d/manifest.json"
 printf 'P5\n8 8\n255\n' >"$d/mask.pgm"
 head -c 64 /dev/zero >>"$d/mask.pgm"
-tr --db "$db" submit "$d/mask.pgm" 2>/dev/null
 tr --db "$db" submit "$d/manifest.json"
 check "a mask of the wrong size is refused" [ "$rc" -eq 1 ]
 check "naming the mask" grep -q 'mask.pgm: mask is 8 x 8 pixels' "$T/err"
@@ -119,7 +69,7 @@ check "the registry is unchanged" [ "$(dbsum "$db")" = "$sum0" ]
 
 # Without the image plugin (a copy of the program alone): images cannot be
 # read, and a report is written without its maps, saying why.
-pgm "$d/mask.pgm"
+sh "$TR_TOP/examples/camera-panel/mkimages.sh" "$d"
 mkdir -p "$T/bare"
 cp "$TRANSREG_BIN" "$T/bare/transreg"
 "$T/bare/transreg" --db "$db" submit "$d/manifest.json" >"$T/out" 2>"$T/err"
