@@ -70,7 +70,8 @@ CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
-BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit $(BUILD)/bench-klems
+BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit $(BUILD)/bench-klems \
+    $(BUILD)/bench-lumimg
 SCHEMA = $(sort $(wildcard schema/*.sql))
 SCHEMA_PG = $(sort $(wildcard schema/pg/*.sql))
 MAN_PAGES = $(sort $(wildcard man/*.1))
@@ -106,6 +107,9 @@ $(BUILD)/bench-audit: $(BUILD)/bench/bench_audit.o $(BUILD)/libtransreg.a
 	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/bench-klems: $(BUILD)/bench/bench_klems.o $(BUILD)/libtransreg.a
+	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+
+$(BUILD)/bench-lumimg: $(BUILD)/bench/bench_lumimg.o $(BUILD)/libtransreg.a
 	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/gen/schema_sql.c: $(SCHEMA) tools/sql2c.sh

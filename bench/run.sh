@@ -169,6 +169,13 @@ for n in 15 145; do
 	grep '^klems ' "$tmp/klems-$n.out"
 done
 
+# Luminance-image ingest (camera goniophotometry): a 2048 x 2048 fisheye
+# image averaged into a 5 x 15 degree grid, and decoded from EXR first,
+# as ratios to a bare pass over the same pixels (BUILD/bench-lumimg).
+[ -x "$build/bench-lumimg" ] || fail "'$build/bench-lumimg' is not built"
+"$build/bench-lumimg" 2048 3 >"$tmp/lumimg.out" || fail "bench-lumimg failed"
+grep '^lumimg ' "$tmp/lumimg.out"
+
 # Every other export format of the example product, each through the
 # whole 'transreg export' command (load, QA, write, record): best of 3,
 # and as a ratio to 'transreg show' of the same version (loading it).

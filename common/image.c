@@ -146,7 +146,7 @@ tr_image_encode(const char *ext, const float *pix, size_t width,
 	 * above it. */
 	if (width == 0 || height == 0 || width > 2 * TR_IMAGE_MAX_SIDE ||
 	    height > 2 * TR_IMAGE_MAX_SIDE ||
-	    !(nch == 1 || nch == 3 || nch == 4))
+	    nch < 1 || nch > 8)
 		return tr_err_set(err, TR_EUSAGE, "cannot encode a %zu x %zu "
 		    "image of %d channels", width, height, nch);
 	if (strcmp(ext, "png") != 0 && strcmp(ext, "exr") != 0 &&

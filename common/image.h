@@ -52,7 +52,8 @@ int	tr_image_decode(const char *name, const unsigned char *data,
 	    struct tr_err *err);
 void	tr_image_release(struct tr_image *im);	/* NULL is a no-op */
 
-/* Encode width * height pixels of nch (1, 3 or 4) interleaved channels
+/* Encode width * height pixels of nch (1 to 8; 1, 3 and 4 for every
+ * format, more where the format takes them) interleaved channels
  * as format ext: "png" (8 bits per channel, values 0..1 clamped and
  * rounded), "exr" (32-bit float, ZIP compression, no time stamp),
  * "hdr" (Radiance RGBE; one channel becomes grey RGB) or "tif" (32-bit

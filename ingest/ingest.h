@@ -131,7 +131,7 @@ int	tr_ingest_lumimg_check(const char *name, size_t w, size_t h,
 /* Average the w x h luminance pixels lum (cd m^-2, row 0 at the top; each
  * multiplied by scale) into grid: BSDF = L / illuminance_lux per pixel,
  * weighted by the pixel's solid angle (pixels crossing a sector edge or
- * the rim are split 8 x 8), pixels where mask (may be NULL; same size)
+ * the rim are split 4 x 4), pixels where mask (may be NULL; same size)
  * is 0 left out.  A used pixel that is NaN, infinite or negative, a BSDF
  * above TR_LUMIMG_MAX_VALUE, or a sector without any used pixel is an
  * error naming name and the pixel or sector.  On success out (zeroed on

@@ -9,7 +9,7 @@
  * lens (1 - cos theta = r^2) dOmega = 2 / R^2 dA, rho the distance from
  * the centre and R the radius in pixels.  A pixel whose four corners fall
  * into one sector is taken whole at its centre; one whose corners differ
- * (a sector edge or the rim crosses it) is split into 8 x 8 parts, each
+ * (a sector edge or the rim crosses it) is split into 4 x 4 parts, each
  * with its own sector and weight.  The decoding is common/image.c's; the
  * geometry here is plain C, so that it can be fuzzed without it. */
 #include <math.h>
@@ -25,7 +25,7 @@
 #define M_PI		3.14159265358979323846
 #endif
 
-#define SPLIT		8		/* parts per side of a mixed pixel */
+#define SPLIT		4		/* parts per side of a mixed pixel */
 #define DEG		(M_PI / 180)
 #define OUTSIDE		(-1L)
 
@@ -35,11 +35,47 @@ struct geo {
 	double	 inv_r;			/* 1 / radius */
 	double	 a_deg, b_deg;		/* altitude, azimuth steps */
 	long	 n_ring, n_az, n_sec;
+	double	 rho2[91];		/* squared pixel radius where ring k
+					 * starts, k = 1 .. n_ring - 1; then
+					 * of the rim */
 };
 
+/* The azimuth sector (0 .. n_az - 1) of the image vector (dx, dy). */
+static long
+az_sector(const struct geo *o, double dx, double dy)
+{
+	const struct tr_lumimg_geom *g = o->g;
+	double alpha = atan2(dy, dx) / DEG, phi;
+	long k;
+
+	phi = g->mirror ? g->phi0_deg - alpha : alpha - g->phi0_deg;
+	phi = fmod(phi, 360);
+	if (phi < 0)
+		phi += 360;
+	k = (long)floor(phi / o->b_deg);
+	return k < 0 ? 0 : k >= o->n_az ? o->n_az - 1 : k;
+}
+
+/* The sector of a pixel corner (x, y), OUTSIDE beyond the rim: as
+ * locate(), with the ring found from the squared radius alone (corners
+ * only decide whether a pixel is split). */
+static long
+corner_sector(const struct geo *o, double x, double y)
+{
+	double dx = x - o->g->centre_x_px, dy = o->g->centre_y_px - y;
+	double q = dx * dx + dy * dy;
+	long ring = 0;
+
+	if (q > o->rho2[o->n_ring])
+		return OUTSIDE;
+	while (ring + 1 < o->n_ring && q >= o->rho2[ring + 1])
+		ring++;
+	return ring == 0 ? 0 : 1 + (ring - 1) * o->n_az + az_sector(o, dx, dy);
+}
+
 /* Direction of the image point (x, y) (pixel units, y down): *sec its
- * sector (OUTSIDE beyond the rim), *cos_th, and *jac the solid angle per
- * square pixel. */
+ * sector (OUTSIDE beyond the rim; sec may be NULL), *cos_th, and *jac the
+ * solid angle per square pixel. */
 static void
 locate(const struct geo *o, double x, double y, long *sec, double *cos_th,
     double *jac)
@@ -47,11 +83,12 @@ locate(const struct geo *o, double x, double y, long *sec, double *cos_th,
 	const struct tr_lumimg_geom *g = o->g;
 	double dx = x - g->centre_x_px, dy = g->centre_y_px - y;
 	double rho = sqrt(dx * dx + dy * dy), r = rho * o->inv_r;
-	double th, alpha, phi;
-	long ring, k;
+	double th;
+	long ring;
 
 	if (r > 1) {
-		*sec = OUTSIDE;
+		if (sec != NULL)
+			*sec = OUTSIDE;
 		*cos_th = 0;
 		*jac = 0;
 		return;
@@ -66,24 +103,12 @@ locate(const struct geo *o, double x, double y, long *sec, double *cos_th,
 		    (M_PI / 2) * o->inv_r);
 	}
 	*cos_th = cos(th);
+	if (sec == NULL)
+		return;
 	ring = (long)floor(th / DEG / o->a_deg);
 	if (ring >= o->n_ring)
 		ring = o->n_ring - 1;
-	if (ring <= 0) {
-		*sec = 0;
-		return;
-	}
-	alpha = atan2(dy, dx) / DEG;
-	phi = g->mirror ? g->phi0_deg - alpha : alpha - g->phi0_deg;
-	phi = fmod(phi, 360);
-	if (phi < 0)
-		phi += 360;
-	k = (long)floor(phi / o->b_deg);
-	if (k >= o->n_az)
-		k = o->n_az - 1;
-	if (k < 0)
-		k = 0;
-	*sec = 1 + (ring - 1) * o->n_az + k;
+	*sec = ring <= 0 ? 0 : 1 + (ring - 1) * o->n_az + az_sector(o, dx, dy);
 }
 
 /* n with n step == total, or 0. */
@@ -199,6 +224,14 @@ tr_ingest_lumimg_average(const char *name, const float *lum,
 	o.n_ring = divides(o.a_deg, 90);
 	o.n_az = divides(o.b_deg, 360);
 	o.n_sec = 1 + (o.n_ring - 1) * o.n_az;
+	for (k = 1; k <= o.n_ring; k++) {
+		double th = k * o.a_deg * DEG, r;
+
+		r = g->projection == TR_FISHEYE_EQUISOLID ?
+		    sin(th / 2) / M_SQRT1_2 : th / (M_PI / 2);
+		o.rho2[k] = k == o.n_ring ? g->radius_px * g->radius_px :
+		    r * g->radius_px * r * g->radius_px;
+	}
 	if ((sw = calloc((size_t)o.n_sec, sizeof(*sw))) == NULL ||
 	    (sv = calloc((size_t)o.n_sec, sizeof(*sv))) == NULL ||
 	    (row0 = calloc(w + 1, sizeof(*row0))) == NULL ||
@@ -208,11 +241,11 @@ tr_ingest_lumimg_average(const char *name, const float *lum,
 	}
 	/* Sectors of the pixel corners, two rows at a time. */
 	for (x = 0; x <= w; x++)
-		locate(&o, (double)x, 0, &row1[x], &c, &jac);
+		row1[x] = corner_sector(&o, (double)x, 0);
 	for (y = 0; y < h; y++) {
 		tmp = row0, row0 = row1, row1 = tmp;
 		for (x = 0; x <= w; x++)
-			locate(&o, (double)x, (double)y + 1, &row1[x], &c, &jac);
+			row1[x] = corner_sector(&o, (double)x, (double)y + 1);
 		for (x = 0; x < w; x++) {
 			long s0 = row0[x];
 			double f = 0;
@@ -227,7 +260,7 @@ tr_ingest_lumimg_average(const char *name, const float *lum,
 				goto done;
 			if (s0 == row0[x + 1] && s0 == row1[x] &&
 			    s0 == row1[x + 1]) {
-				locate(&o, x + 0.5, y + 0.5, &k, &c, &jac);
+				locate(&o, x + 0.5, y + 0.5, NULL, &c, &jac);
 				sw[s0] += jac;
 				sv[s0] += f * jac;
 				t += f * c * jac;

@@ -556,6 +556,14 @@ lumimg_rejects_bad_input(void)
 		    "of 8192 x 8192");
 		free(big);
 	}
+	/* Five channels are neither luminance nor RGB(A). */
+	if ((big = calloc(c.w * c.h * 5, sizeof(float))) != NULL) {
+		image_json(e, sizeof(e), "five.exr", NULL, 0, 0, 1000, &c);
+		expect_error("five.exr", "exr", big, c.w, c.h, 5, NULL, NULL, e,
+		    "@/five.exr", "image has 5 channels: expected 1 "
+		    "(luminance), 2 (with alpha), 3 (RGB) or 4 (RGBA)");
+		free(big);
+	}
 	/* An 8-bit picture is not a luminance image. */
 	image_json(e, sizeof(e), "a.png", NULL, 0, 0, 1000, &c);
 	expect_error("a.png", "png", pix, c.w, c.h, 1, NULL, NULL, e,
