@@ -153,6 +153,23 @@ int	tr_db_qa_store(struct tr_db *db, const char *slug, int version,
 	    const struct tr_db_qa_run *run, const char *actor,
 	    int64_t *run_id, struct tr_err *err);
 
+/* Run every QA check on sub under prof (NULL: the defaults) into *run
+ * (the caller releases it with tr_qa_run_release whatever the return
+ * value) and, when slug is not NULL, store the run for slug@version
+ * under the profile label, audited as actor (db/qa_store.c). */
+struct tr_qa_profile;
+struct tr_qa_run;
+int	tr_db_qa_run_store(struct tr_db *db, const struct tr_submission *sub,
+	    const struct tr_qa_profile *prof, const char *label,
+	    const char *slug, int version, const char *actor,
+	    struct tr_qa_run *run, struct tr_err *err);
+/* The QA run that follows every submission, whoever submits (CLI or
+ * server): the default profile, labelled "default", stored for
+ * sub->product_slug@version.  *run as above. */
+int	tr_db_qa_after_submit(struct tr_db *db,
+	    const struct tr_submission *sub, int version, const char *actor,
+	    struct tr_qa_run *run, struct tr_err *err);
+
 /* Every stored version, by product then version, with its latest QA run
  * (ruleset and verdict NULL when it has none). */
 struct tr_version_ref {
@@ -361,6 +378,67 @@ void	tr_version_state_release(struct tr_version_state *s);
  * tr_db_load_version. */
 int	tr_db_may_see_version(struct tr_db *db, const struct tr_principal *p,
 	    const char *slug, int version, int *yes, struct tr_err *err);
+
+/* ---- search: the catalog's product listing (db/search.c) ---- */
+
+#define TR_SEARCH_LIMIT_DEFAULT	20
+#define TR_SEARCH_LIMIT_MAX	100	/* rows per page */
+#define TR_SEARCH_OFFSET_MAX	1000000L
+#define TR_SEARCH_TEXT_MAX	200	/* bytes of the query text */
+
+/* What to look for; every field is optional.  Strings NULL or "" match
+ * anything; a bound that is NaN is absent. */
+struct tr_search {
+	const char	*text;		/* in slug, name or manufacturer name,
+					 * case-insensitive (ASCII), as a
+					 * substring: % and _ are literal */
+	const char	*manufacturer;	/* slug, exact */
+	const char	*type;		/* product type, exact */
+	double		 t0_min, t0_max;	/* T(0), of the latest QA run */
+	double		 tdd_min, tdd_max;	/* T_dd, likewise */
+	const char	*qa;		/* verdict of the latest QA run:
+					 * pass, warn, fail, not-applicable,
+					 * or "none" (never checked) */
+	long		 limit;		/* 0: TR_SEARCH_LIMIT_DEFAULT */
+	long		 offset;
+};
+
+/* Fill q with "everything, first page". */
+void	tr_search_init(struct tr_search *q);
+
+/* One product as the catalog lists it: its latest version that the
+ * principal may see. */
+struct tr_search_row {
+	char	*slug;
+	char	*manufacturer;		/* slug */
+	char	*manufacturer_name;
+	char	*name;
+	char	*type;
+	int	 version;
+	char	*status;
+	char	*created_at;
+	char	*qa_verdict;		/* NULL: never checked */
+	double	 t0, tdd;		/* NaN when unknown */
+};
+
+struct tr_search_result {
+	long			 total;	/* matches, over every page */
+	size_t			 n;
+	struct tr_search_row	*rows;
+};
+
+/* Products matching q that p may see (tr_access_may_see: anonymous
+ * readers see published and withdrawn versions only; a product with no
+ * visible version is not listed), by slug, q->limit from q->offset.
+ * Every value is a bound parameter.  TR_EUSAGE for a limit outside
+ * 1..TR_SEARCH_LIMIT_MAX, a negative or too large offset, a text above
+ * TR_SEARCH_TEXT_MAX, a bound outside 0..1, min > max or an unknown QA
+ * verdict, naming the field.  Release *out with tr_search_result_release
+ * whatever the return value. */
+int	tr_db_search_products(struct tr_db *db, const struct tr_search *q,
+	    const struct tr_principal *p, struct tr_search_result *out,
+	    struct tr_err *err);
+void	tr_search_result_release(struct tr_search_result *r);
 
 /* ---- migrate-to: copy a registry into PostgreSQL (db/migrate_to.c) ---- */
 

@@ -23,12 +23,27 @@ version_id(struct tr_db *db, const char *slug, int version, int64_t *id,
 	return 0;
 }
 
+/* The value of derived.KEY.value in the run's derived JSON, or -1 (bound
+ * as NULL) when absent, null or not a finite number in 0..1. */
+static double
+derived_value(const json_t *derived, const char *key)
+{
+	json_t *v = json_object_get(json_object_get(derived, key), "value");
+	double x;
+
+	if (!json_is_number(v))
+		return -1;
+	x = json_number_value(v);
+	return x >= 0 && x <= 1 ? x : -1;
+}
+
 static int
 store_run(struct tr_db *db, const char *slug, int version,
     const struct tr_db_qa_run *run, const char *actor, int64_t *run_id,
     struct tr_err *err)
 {
 	char now[32], target[256], detail[128];
+	json_t *derived;
 	int64_t vid, rid;
 	size_t i;
 	int rc;
@@ -41,6 +56,14 @@ store_run(struct tr_db *db, const char *slug, int version,
 	    "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?) RETURNING id",
 	    "itttttt" "t", vid, run->ruleset, run->profile, run->params_json,
 	    run->derived_json, run->verdict, actor, now)) < 0)
+		return rc;
+	/* The numbers the catalog searches on (schema 0005). */
+	derived = json_loads(run->derived_json, 0, NULL);
+	rc = tr_db__run(db, err, NULL, "INSERT INTO qa_derived (run_id, t0, "
+	    "tdd) VALUES (?, ?, ?)", "iRR", rid,
+	    derived_value(derived, "t_normal"), derived_value(derived, "t_dd"));
+	json_decref(derived);
+	if (rc < 0)
 		return rc;
 	for (i = 0; i < run->n_results; i++) {
 		const struct tr_db_qa_result *r = &run->results[i];

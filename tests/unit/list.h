@@ -12,3 +12,5 @@
 #include "tests/unit/list_hid.h"
 #include "tests/unit/list_scene.h"
 #include "tests/unit/list_access.h"
+#include "tests/unit/list_search.h"
+#include "tests/unit/list_tarball.h"

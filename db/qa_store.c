@@ -1,0 +1,92 @@
+/* qa_store.c - running the QA checks on a submission and storing the
+ * run: the one path that 'submit', 'check', 'audit' and the server's
+ * uploads share, so that a run stored over HTTP is the same as one
+ * stored by the CLI. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "db/db.h"
+#include "qa/json.h"
+#include "qa/qa.h"
+
+/* Dump j as compact JSON and drop the reference; NULL when out of memory. */
+static char *
+dump_new(json_t *j)
+{
+	char *s = j ? json_dumps(j, JSON_COMPACT | JSON_SORT_KEYS |
+	    JSON_REAL_PRECISION(10)) : NULL;
+
+	json_decref(j);
+	return s;
+}
+
+static int
+store(struct tr_db *db, const struct tr_qa_run *run, const char *label,
+    const char *slug, int version, const char *actor, struct tr_err *err)
+{
+	struct tr_db_qa_result res[TR_QA_N_RULES];
+	struct tr_db_qa_run rec;
+	char ruleset[64], *texts[TR_QA_N_RULES + 2] = { NULL };
+	size_t i, nt = 0;
+	int rc = 0;
+
+	snprintf(ruleset, sizeof(ruleset), "%s/%d", TR_QA_RULESET_NAME,
+	    run->ruleset_version);
+	rec.ruleset = ruleset;
+	rec.profile = label;
+	rec.verdict = tr_qa_verdict_name(tr_qa_run_verdict(run));
+	rec.params_json = texts[nt++] = dump_new(tr_qa_profile_json(
+	    &run->profile));
+	rec.derived_json = texts[nt++] = dump_new(tr_qa_derived_json(
+	    &run->derived));
+	rec.n_results = run->n_results;
+	rec.results = res;
+	for (i = 0; i < run->n_results && i < TR_QA_N_RULES; i++) {
+		const struct tr_qa_result *r = &run->results[i];
+
+		res[i].check = r->name;
+		res[i].rule_version = r->version;
+		res[i].verdict = tr_qa_verdict_name(r->verdict);
+		res[i].reason = r->reason;
+		res[i].metrics_json = texts[nt++] = dump_new(
+		    tr_qa_result_metrics_json(r));
+	}
+	for (i = 0; i < nt; i++)
+		if (texts[i] == NULL)
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+	if (rc == 0)
+		rc = tr_db_qa_store(db, slug, version, &rec, actor, NULL, err);
+	for (i = 0; i < nt; i++)
+		free(texts[i]);
+	return rc;
+}
+
+int
+tr_db_qa_run_store(struct tr_db *db, const struct tr_submission *sub,
+    const struct tr_qa_profile *prof, const char *label, const char *slug,
+    int version, const char *actor, struct tr_qa_run *run,
+    struct tr_err *err)
+{
+	int rc;
+
+	if ((rc = tr_qa_run_checks(sub, prof, run, err)) < 0)
+		return rc;
+	if (slug == NULL)
+		return 0;
+	return store(db, run, label, slug, version, actor, err);
+}
+
+int
+tr_db_qa_after_submit(struct tr_db *db, const struct tr_submission *sub,
+    int version, const char *actor, struct tr_qa_run *run,
+    struct tr_err *err)
+{
+	struct tr_qa_profile prof;
+
+	tr_qa_profile_init(&prof);
+	return tr_db_qa_run_store(db, sub, &prof, "default", sub->product_slug,
+	    version, actor, run, err);
+}

@@ -1,0 +1,4 @@
+T(search_filters)
+T(search_text)
+T(search_visibility)
+T(search_pages)
