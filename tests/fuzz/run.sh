@@ -17,8 +17,8 @@ CC=${FUZZ_CC:-clang}
 flags="-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I$top
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
 src=$(ls "$top"/common/*.c "$top"/ingest/*.c)
-flags="$flags $(pkg-config --cflags libxml-2.0)"
-libs="$(pkg-config --libs jansson libsodium libxml-2.0) -lm"
+flags="$flags $(pkg-config --cflags libxml-2.0 libarchive)"
+libs="$(pkg-config --libs jansson libsodium libxml-2.0 libarchive) -lm"
 status=0
 for f in "$top"/tests/fuzz/fuzz_*.c; do
 	name=$(basename "$f" .c)

@@ -1,0 +1,10 @@
+/* list_tarball.h - tests of the upload unpacker (test_tarball.c). */
+T(tarball_extracts_files)
+T(tarball_long_names)
+T(tarball_refuses_paths)
+T(tarball_refuses_types)
+T(tarball_refuses_duplicates)
+T(tarball_limits)
+T(tarball_refuses_junk)
+T(tarball_target_dir)
+T(tarball_remove_keeps_link_targets)
