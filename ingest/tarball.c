@@ -168,6 +168,35 @@ names_free(struct names *ns)
 	free(ns->slot);
 }
 
+/* Whether s is well-formed UTF-8 (no overlong forms, no surrogates). */
+static int
+utf8_ok(const unsigned char *s)
+{
+	unsigned c, min, n, i;
+	unsigned long cp;
+
+	while ((c = *s++) != 0) {
+		if (c < 0x80)
+			continue;
+		if (c >= 0xc2 && c <= 0xdf)
+			n = 1, min = 0x80, cp = c & 0x1f;
+		else if (c >= 0xe0 && c <= 0xef)
+			n = 2, min = 0x800, cp = c & 0x0f;
+		else if (c >= 0xf0 && c <= 0xf4)
+			n = 3, min = 0x10000, cp = c & 0x07;
+		else
+			return 0;
+		for (i = 0; i < n; i++, s++) {
+			if ((*s & 0xc0) != 0x80)
+				return 0;
+			cp = (cp << 6) | (*s & 0x3f);
+		}
+		if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
+			return 0;
+	}
+	return 1;
+}
+
 /* Check raw and split it into x->comp; x->path becomes the normalised
  * name.  Returns 0, 1 for the archive's root itself ("./"), or an
  * error. */
@@ -196,6 +225,8 @@ normalise(struct xt *x, const char *raw)
 		if (raw[i] == '\\')
 			return entry_err(x, TR_EPARSE, 0, "backslash in path");
 	}
+	if (!utf8_ok((const unsigned char *)raw))
+		return entry_err(x, TR_EPARSE, 0, "path is not UTF-8");
 	memcpy(x->split, raw, len + 1);
 	for (start = 0; start <= len; start = i + 1) {
 		for (i = start; i < len && x->split[i] != '/'; i++)
@@ -413,8 +444,11 @@ refused_type(struct archive_entry *e)
 static int
 entry(struct xt *x, struct archive_entry *e)
 {
-	const char *raw = archive_entry_pathname(e), *what;
+	const char *raw, *what;
 	int rc;
+
+	/* The bytes of the name; pax names are UTF-8 already. */
+	raw = archive_entry_pathname(e);
 
 	show(x->shown, sizeof(x->shown), raw ? raw : "");
 	if (++x->entries > x->lim->max_entries)
@@ -512,6 +546,11 @@ tr_tarball_extract(const void *buf, size_t len, const char *dir,
 		r = archive_read_next_header(x.a, &e);
 		if (r == ARCHIVE_EOF)
 			break;
+		/* A warning is mostly a pax (UTF-8) name that libarchive
+		 * cannot convert to our C locale; it leaves the bytes, which
+		 * entry() checks like any other name (and for UTF-8). */
+		if (r == ARCHIVE_WARN && archive_entry_pathname(e) != NULL)
+			r = ARCHIVE_OK;
 		if (r != ARCHIVE_OK) {
 			const char *why = archive_error_string(x.a);
 

@@ -562,3 +562,66 @@ tarball_remove_keeps_link_targets(void)
 	CHECK_INT(tr_tarball_remove(f.base, &err), 0);	/* gone: fine */
 	fx_close(&keep);
 }
+
+/* A ustar header block by hand (POSIX pax, "ustar Interchange Format"). */
+static void
+ustar_header(unsigned char *h, const char *name, char type, size_t size)
+{
+	unsigned sum = 0;
+	size_t i;
+
+	memset(h, 0, 512);
+	memcpy(h, name, strlen(name));
+	memcpy(h + 100, "0000644", 7);
+	memcpy(h + 108, "0000000", 7);
+	memcpy(h + 116, "0000000", 7);
+	snprintf((char *)h + 124, 12, "%011zo", size);
+	memcpy(h + 136, "14000000000", 11);
+	h[156] = (unsigned char)type;
+	memcpy(h + 257, "ustar", 6);
+	memcpy(h + 263, "00", 2);
+	memset(h + 148, ' ', 8);
+	for (i = 0; i < 512; i++)
+		sum += h[i];
+	snprintf((char *)h + 148, 8, "%06o", sum);
+}
+
+void
+tarball_utf8_names(void)
+{
+	static const char cafe[] = "caf\303\251/\316\273.csv";	/* café/λ.csv */
+	struct tr_err err = TR_ERR_INIT;
+	struct fixture f;
+	unsigned char buf[6 * 512], *got;
+	char rec[64];
+	size_t glen = 0;
+	int n;
+	const struct ent bad[] = {
+		{ "ok", AE_IFREG, csv, 2, NULL, NULL, 0 },
+		{ "\377.csv", AE_IFREG, csv, 2, NULL, NULL, 0 },
+	};
+
+	/* A pax 'x' header naming the file in UTF-8, which libarchive
+	 * cannot convert to the C locale the library runs in. */
+	n = (int)strlen(" path=\n") + (int)strlen(cafe);
+	n += snprintf(NULL, 0, "%d", n + 2);
+	snprintf(rec, sizeof(rec), "%d path=%s\n", n, cafe);
+	CHECK_INT(strlen(rec), n);
+	memset(buf, 0, sizeof(buf));
+	ustar_header(buf, "PaxHeaders/x", 'x', strlen(rec));
+	memcpy(buf + 512, rec, strlen(rec));
+	ustar_header(buf + 1024, "cafe.csv", '0', strlen(csv));
+	memcpy(buf + 1536, csv, strlen(csv));
+	fx_open(&f);
+	CHECK_INT(tr_tarball_extract(buf, sizeof(buf), f.out, NULL, &err), 0);
+	if (err.code != 0)
+		fprintf(stderr, "  %s: %s\n", err.where, err.msg);
+	got = slurp(f.out, cafe, &glen);
+	CHECK(got != NULL && glen == strlen(csv) && memcmp(got, csv, glen) == 0);
+	free(got);
+	CHECK_INT(count_dir(f.out), 1);
+	fx_close(&f);
+
+	refused(bad, 2, ARCHIVE_FORMAT_TAR_USTAR, TR_EPARSE, "\\xff.csv",
+	    "path is not UTF-8", NULL);
+}
