@@ -26,10 +26,12 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wmissing-prototypes -Wformat=2 -Wvla -Wwrite-strings \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
-PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw
+PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw \
+    libmicrohttpd
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
-    echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw) -lm
+    echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw \
+    -lmicrohttpd) -lpthread -lm
 
 # The PostgreSQL engine (libpq) is built in unless WITH_PG=0; such a
 # build refuses postgresql:// URIs.
@@ -61,6 +63,8 @@ ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(SAN) $(CPPFLAGS) \
 LINK = $(if $(LIB_CXX),$(CXX),$(CC))
 CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
+# The server (server/): in the program, above the library's layers.
+SERVER_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard server/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
 BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit $(BUILD)/bench-klems
@@ -73,7 +77,7 @@ all: $(BUILD)/transreg
 $(BUILD)/libtransreg.a: $(LIB_OBJ)
 	$(AR) rcs $@ $^
 
-$(BUILD)/transreg: $(CLI_OBJ) $(BUILD)/libtransreg.a
+$(BUILD)/transreg: $(CLI_OBJ) $(SERVER_OBJ) $(BUILD)/libtransreg.a
 	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/unit-tests: $(UNIT_OBJ) $(BUILD)/libtransreg.a
@@ -244,4 +248,5 @@ clean:
 .PHONY: all deps check check-pg asan demo bench fuzz reliability examples \
     install uninstall clean
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(UNIT_OBJ:.o=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SERVER_OBJ:.o=.d) \
+    $(UNIT_OBJ:.o=.d)

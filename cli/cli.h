@@ -84,6 +84,7 @@ int	cmd_capture(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_token(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_review(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_migrate_to(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_serve(int argc, char **argv, struct cli_ctx *ctx);
 
 /* After a successful submit of slug@version: run the QA checks under
  * the default profile and store the run (cmd_review.c).  Prints the

@@ -54,6 +54,9 @@ const struct cli_cmd cli_cmds[] = {
 	    "version; the review history", "(approve | reject | withdraw) "
 	    "PRODUCT@VERSION --reason TEXT [--override TEXT] [--superseded-by "
 	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
+	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
+	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
+	    "[--max-upload BYTES] [--timeout SECONDS]" },
 	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "
 	    "PostgreSQL and verify the copy", "[--verify-only] postgresql://..." },
 	{ NULL, NULL, 0, NULL, NULL }

@@ -7,7 +7,7 @@
 # from every make target.
 set -eu
 
-pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev man-db groff-base bsdextrautils"
+pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev libmicrohttpd-dev curl man-db groff-base bsdextrautils"
 for g in "$@"; do
 	case $g in
 	build) ;;

@@ -1,0 +1,107 @@
+/* cmd_serve.c - transreg serve [--listen ADDR:PORT] [--threads N]
+ * [--max-upload BYTES] [--timeout SECONDS]: run the registry server
+ * (server/server.h) on the registry of --db until SIGINT or SIGTERM. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "common/num.h"
+#include "server/server.h"
+
+/* "ADDR:PORT", "[V6]:PORT" or ":PORT" (loopback) into o. */
+static int
+parse_listen(const char *s, struct tr_server_opts *o, char *addr,
+    size_t len)
+{
+	const char *colon, *why;
+	size_t n;
+	long port;
+
+	if (s[0] == '[') {
+		const char *end = strchr(s, ']');
+
+		if (end == NULL || end[1] != ':')
+			return -1;
+		n = (size_t)(end - s - 1);
+		colon = end + 1;
+		s++;
+	} else {
+		if ((colon = strrchr(s, ':')) == NULL)
+			return -1;
+		n = (size_t)(colon - s);
+	}
+	if (n >= len)
+		return -1;
+	memcpy(addr, s, n);
+	addr[n] = '\0';
+	if (n == 0)
+		snprintf(addr, len, "127.0.0.1");
+	if (tr_parse_long(colon + 1, 0, 65535, &port, &why) < 0)
+		return -1;
+	o->addr = addr;
+	o->port = (unsigned)port;
+	return 0;
+}
+
+int
+cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
+{
+	static const struct option opts[] = {
+		{ "listen", required_argument, NULL, 'l' },
+		{ "threads", required_argument, NULL, 't' },
+		{ "max-upload", required_argument, NULL, 'm' },
+		{ "timeout", required_argument, NULL, 'T' },
+		{ NULL, 0, NULL, 0 }
+	};
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_server_opts o;
+	char addr[128];
+	const char *why;
+	long v;
+	int c;
+
+	tr_server_opts_init(&o);
+	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+		switch (c) {
+		case 'l':
+			if (parse_listen(optarg, &o, addr, sizeof(addr)) < 0)
+				return cli_usage_error("serve", "--listen takes "
+				    "ADDR:PORT (port 0: any free port), not "
+				    "'%s'", optarg);
+			break;
+		case 't':
+			if (tr_parse_long(optarg, 1, TR_SERVER_THREADS_MAX, &v,
+			    &why) < 0)
+				return cli_usage_error("serve", "--threads: "
+				    "'%s' is %s (1..%d)", optarg, why,
+				    TR_SERVER_THREADS_MAX);
+			o.threads = (unsigned)v;
+			break;
+		case 'm':
+			if (tr_parse_long(optarg, 1024, (long)TR_SERVER_UPLOAD_MAX,
+			    &v, &why) < 0)
+				return cli_usage_error("serve", "--max-upload: "
+				    "'%s' is %s (1024..%lu bytes)", optarg, why,
+				    TR_SERVER_UPLOAD_MAX);
+			o.max_upload = (size_t)v;
+			break;
+		case 'T':
+			if (tr_parse_long(optarg, 1, 3600, &v, &why) < 0)
+				return cli_usage_error("serve", "--timeout: "
+				    "'%s' is %s (1..3600 seconds)", optarg, why);
+			o.timeout_s = (unsigned)v;
+			break;
+		default:
+			return cli_usage_error("serve", "bad option");
+		}
+	}
+	if (optind != argc)
+		return cli_usage_error("serve", "unexpected argument '%s'",
+		    argv[optind]);
+	o.db_uri = ctx->db_path;
+	if (tr_server_run(&o, &err) < 0)
+		return cli_fail(&err);
+	return CLI_EXIT_OK;
+}

@@ -1,0 +1,261 @@
+/* download.c - GET /api/v1/products/SLUG/versions/N/exports/FORMAT: the
+ * export library's bytes, the same as 'transreg export' writes.  A
+ * format of one file is that file; a format of several (transdata,
+ * scene) is a .tar.gz of them, written deterministically (fixed order,
+ * the version's creation time, owner 0, no gzip time stamp) so that its
+ * ETag, the SHA-256 of the body, is stable.  The files are recorded as
+ * exports the first time they are served, as the CLI records them, so
+ * that 'transreg export --verify' recognises a downloaded file. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <archive.h>
+#include <archive_entry.h>
+
+#include "common/hash.h"
+#include "common/version.h"
+#include "export/export.h"
+#include "qa/qa.h"
+#include "server/server_int.h"
+
+/* "YYYY-MM-DDTHH:MM:SSZ" as seconds since the epoch; 0 if malformed. */
+static time_t
+parse_utc(const char *s)
+{
+	struct tm tm;
+	int i;
+	static const int pos[] = { 4, 7, 10, 13, 16 };
+	static const char sep[] = "--T::";
+
+	if (s == NULL || strlen(s) < 19)
+		return 0;
+	for (i = 0; i < 5; i++)
+		if (s[pos[i]] != sep[i])
+			return 0;
+	memset(&tm, 0, sizeof(tm));
+	tm.tm_year = (int)strtol(s, NULL, 10) - 1900;
+	tm.tm_mon = (int)strtol(s + 5, NULL, 10) - 1;
+	tm.tm_mday = (int)strtol(s + 8, NULL, 10);
+	tm.tm_hour = (int)strtol(s + 11, NULL, 10);
+	tm.tm_min = (int)strtol(s + 14, NULL, 10);
+	tm.tm_sec = (int)strtol(s + 17, NULL, 10);
+	return timegm(&tm);
+}
+
+static la_ssize_t
+sink_write(struct archive *a, void *arg, const void *p, size_t n)
+{
+	struct tr_buf *b = arg;
+	struct tr_err err = TR_ERR_INIT;
+
+	(void)a;
+	if (tr_buf_add(b, p, n, &err) < 0)
+		return -1;
+	return (la_ssize_t)n;
+}
+
+/* The files of out as one .tar.gz in b. */
+static int
+tar_gz(const struct tr_export_out *out, time_t mtime, struct tr_buf *b,
+    struct tr_err *err)
+{
+	struct archive *a;
+	struct archive_entry *e = NULL;
+	size_t i;
+	int rc = 0;
+
+	tr_buf_init(b, TR_EXPORT_MAX_BYTES);
+	if ((a = archive_write_new()) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	if (archive_write_set_format_ustar(a) != ARCHIVE_OK ||
+	    archive_write_add_filter_gzip(a) != ARCHIVE_OK ||
+	    archive_write_set_options(a, "gzip:!timestamp") != ARCHIVE_OK ||
+	    archive_write_set_bytes_in_last_block(a, 1) != ARCHIVE_OK ||
+	    archive_write_open(a, b, NULL, sink_write, NULL) != ARCHIVE_OK) {
+		rc = tr_err_set(err, TR_ERROR, "libarchive: %s",
+		    archive_error_string(a));
+		goto done;
+	}
+	for (i = 0; i < out->n && rc == 0; i++) {
+		const struct tr_export_file *f = &out->file[i];
+		size_t len = strlen(f->name);
+
+		if ((e = archive_entry_new()) == NULL) {
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+			break;
+		}
+		archive_entry_set_pathname(e, f->name);
+		archive_entry_set_filetype(e, AE_IFREG);
+		archive_entry_set_perm(e, len > 3 &&
+		    strcmp(f->name + len - 3, ".sh") == 0 ? 0755 : 0644);
+		archive_entry_set_size(e, (la_int64_t)f->data.len);
+		archive_entry_set_mtime(e, mtime, 0);
+		archive_entry_set_uid(e, 0);
+		archive_entry_set_gid(e, 0);
+		if (archive_write_header(a, e) != ARCHIVE_OK ||
+		    (f->data.len > 0 && archive_write_data(a, f->data.data,
+		    f->data.len) != (la_ssize_t)f->data.len))
+			rc = tr_err_set(err, TR_ERROR, "libarchive: %s",
+			    archive_error_string(a));
+		archive_entry_free(e);
+	}
+	if (archive_write_close(a) != ARCHIVE_OK && rc == 0)
+		rc = tr_err_set(err, TR_ERROR, "libarchive: %s",
+		    archive_error_string(a));
+done:
+	archive_write_free(a);
+	if (rc < 0)
+		tr_buf_release(b);
+	return rc;
+}
+
+/* Record the files of out unless the first is already recorded for
+ * this version and format (a download served before). */
+static int
+record(struct tr_req *r, const struct tr_export_format *fmt,
+    const struct tr_export_out *out, const char *slug, int version,
+    struct tr_err *err)
+{
+	struct tr_db_export_rec recs[TR_EXPORT_MAX_FILES];
+	char (*hex)[TR_SHA256_HEX];
+	struct tr_export_match m;
+	size_t i;
+	int rc, seen = 0;
+
+	if (out->n == 0)
+		return 0;
+	if ((hex = calloc(out->n, sizeof(*hex))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < out->n; i++) {
+		const struct tr_export_file *f = &out->file[i];
+
+		tr_sha256_hex(f->data.data ? (const void *)f->data.data : "",
+		    f->data.len, hex[i]);
+		recs[i].format = fmt->name;
+		recs[i].format_version = fmt->version;
+		recs[i].file_name = f->name;
+		recs[i].sha256 = hex[i];
+		recs[i].size = f->data.len;
+		recs[i].tool_version = TR_VERSION;
+	}
+	memset(&m, 0, sizeof(m));
+	rc = tr_db_export_lookup(r->db, hex[0], &m, err);
+	if (rc == 0) {
+		seen = strcmp(m.slug, slug) == 0 && m.version == version &&
+		    strcmp(m.format, fmt->name) == 0;
+		tr_export_match_release(&m);
+	} else if (rc != TR_ENOTFOUND)
+		goto done;
+	rc = seen ? 0 : tr_db_export_record(r->db, slug, version, recs, out->n,
+	    r->who.label[0] ? r->who.label : "http:anonymous", err);
+done:
+	free(hex);
+	return rc < 0 ? rc : 0;
+}
+
+/* Whether If-None-Match names etag (or is "*"). */
+static int
+etag_matches(const char *inm, const char *etag)
+{
+	const char *p;
+	size_t n = strlen(etag);
+
+	if (inm == NULL)
+		return 0;
+	if (strcmp(inm, "*") == 0)
+		return 1;
+	for (p = strstr(inm, etag); p != NULL; p = strstr(p + 1, etag))
+		if (p[n] == '\0' || p[n] == ',' || p[n] == ' ')
+			return 1;
+	return 0;
+}
+
+void
+tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
+    int version, const char *format)
+{
+	struct tr_err err = TR_ERR_INIT;
+	const struct tr_export_format *fmt = tr_export_format_find(format);
+	struct tr_version *v = NULL;
+	struct tr_export_out *out = NULL;
+	struct tr_export_ctx ec;
+	struct tr_qa_run run;
+	struct tr_buf tgz = TR_BUF_INIT;
+	const unsigned char *body;
+	const char *ctype;
+	char hex[TR_SHA256_HEX], name[200];
+	size_t len;
+
+	memset(&run, 0, sizeof(run));
+	if (fmt == NULL) {
+		tr_srv__error(resp, 404, "not_found", "no export format "
+		    "'%.40s'", format);
+		return;
+	}
+	if (tr_srv__load_visible(r, resp, slug, version, TR_DB_LOAD_RAW,
+	    &v) < 0)
+		return;
+	if ((out = malloc(sizeof(*out))) == NULL) {
+		tr_srv__error(resp, 500, "internal", "out of memory");
+		goto done;
+	}
+	out->n = 0;
+	/* The default profile's run over the same data, as the CLI does. */
+	if (tr_db_qa_run_store(r->db, &v->sub, NULL, "default", NULL, 0, NULL,
+	    &run, &err) < 0) {
+		tr_srv__from_err(resp, &err);
+		goto done;
+	}
+	memset(&ec, 0, sizeof(ec));
+	ec.sub = &v->sub;
+	ec.slug = slug;
+	ec.version = v->version;
+	ec.status = v->status;
+	ec.created_at = v->created_at;
+	ec.qa = &run;
+	if (tr_export_run(fmt, &ec, out, &err) < 0) {
+		tr_srv__from_err(resp, &err);
+		goto done;
+	}
+	if (out->n == 1) {
+		body = out->file[0].data.data;
+		len = out->file[0].data.len;
+		ctype = out->file[0].media_type;
+		snprintf(name, sizeof(name), "%s", out->file[0].name);
+	} else {
+		if (tar_gz(out, parse_utc(v->created_at), &tgz, &err) < 0) {
+			tr_srv__from_err(resp, &err);
+			goto done;
+		}
+		body = tgz.data;
+		len = tgz.len;
+		ctype = "application/gzip";
+		snprintf(name, sizeof(name), "%s-v%d-%s.tar.gz", slug,
+		    v->version, fmt->name);
+	}
+	tr_sha256_hex(body ? (const void *)body : "", len, hex);
+	snprintf(resp->etag, sizeof(resp->etag), "\"%s\"", hex);
+	resp->cache = "no-cache";
+	if (etag_matches(tr_srv__header(r, "If-None-Match"), resp->etag)) {
+		resp->status = 304;
+		goto done;
+	}
+	if (record(r, fmt, out, slug, v->version, &err) < 0) {
+		tr_srv__from_err(resp, &err);
+		resp->etag[0] = '\0';
+		goto done;
+	}
+	if (tr_srv__copy(resp, 200, ctype, body ? (const void *)body : "",
+	    len) == 0)
+		snprintf(resp->disposition, sizeof(resp->disposition),
+		    "attachment; filename=\"%s\"", name);
+done:
+	tr_buf_release(&tgz);
+	if (out != NULL)
+		tr_export_out_release(out);
+	free(out);
+	tr_qa_run_release(&run);
+	tr_version_free(v);
+}

@@ -1,0 +1,753 @@
+/* html.c - the HTML catalog: the product list with its search form, a
+ * product version's page (versions, provenance, the QA table, the
+ * report's plots, downloads), the report's SVG files and the style
+ * sheet.  Plain server-rendered HTML and CSS, no JavaScript.  Every text
+ * and attribute from the registry or the request goes through
+ * tr_xmlw_text (export/xmlw.c), the project's one escaper. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "export/export.h"
+#include "export/report.h"
+#include "export/xmlw.h"
+#include "qa/qa.h"
+#include "server/server_int.h"
+
+static const char css[] =
+    "body{font-family:system-ui,sans-serif;margin:0;color:#1d232a;"
+    "background:#f6f7f9;line-height:1.45}\n"
+    "header{background:#23364d;color:#fff;padding:.8em 1.5em}\n"
+    "header a{color:#fff;text-decoration:none;font-weight:600}\n"
+    "main{max-width:72em;margin:0 auto;padding:1em 1.5em 3em}\n"
+    "h1{font-size:1.6em;margin:.6em 0 .2em}h2{font-size:1.2em;"
+    "margin-top:1.8em;border-bottom:1px solid #ccd;padding-bottom:.2em}\n"
+    "table{border-collapse:collapse;width:100%;background:#fff;"
+    "margin:.5em 0}\n"
+    "th,td{border:1px solid #d5d9e0;padding:.3em .6em;text-align:left;"
+    "vertical-align:top}\n"
+    "th{background:#eef1f5}td.num{text-align:right;"
+    "font-variant-numeric:tabular-nums}\n"
+    "form.search{display:flex;flex-wrap:wrap;gap:.6em 1em;background:#fff;"
+    "padding:.8em;border:1px solid #d5d9e0}\n"
+    "form.search label{display:flex;flex-direction:column;font-size:.85em}"
+    "\nform.search input,form.search select{font-size:1em;padding:.2em}\n"
+    "form.search button{align-self:flex-end;font-size:1em;padding:.3em 1em}"
+    "\n.verdict{font-weight:600;padding:0 .4em;border-radius:.3em}\n"
+    ".v-pass{background:#d8f0dc;color:#145a22}.v-warn{background:#fdf0c8;"
+    "color:#6b4b00}.v-fail{background:#f8d7d7;color:#8a1515}"
+    ".v-not-applicable,.v-none{background:#e6e8ec;color:#444}\n"
+    ".status{font-variant:small-caps;font-weight:600}\n"
+    ".st-withdrawn{color:#8a1515}.st-submitted{color:#6b4b00}"
+    ".st-rejected{color:#666}\n"
+    ".notice{background:#fff4e0;border-left:4px solid #e0a030;"
+    "padding:.5em 1em;margin:1em 0}\n"
+    ".plots{display:flex;flex-wrap:wrap;gap:1em}.plots figure{margin:0;"
+    "background:#fff;border:1px solid #d5d9e0;padding:.5em}\n"
+    ".plots img{max-width:100%;height:auto}.plots img.polar{width:360px}\n"
+    "figcaption{font-size:.85em;color:#555}\n"
+    ".pages{margin:1em 0}.pages a{margin-right:1em}\n"
+    "dl.meta{display:grid;grid-template-columns:max-content auto;"
+    "gap:.2em 1em}dl.meta dt{font-weight:600}dl.meta dd{margin:0}\n";
+
+/* ---- page frame --------------------------------------------------- */
+
+static void
+page_start(struct tr_xmlw *w, const char *title)
+{
+	tr_xmlw_printf(w, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n"
+	    "<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\""
+	    "width=device-width, initial-scale=1\">\n<title>");
+	tr_xmlw_text(w, title, 0);
+	tr_xmlw_printf(w, " - transreg</title>\n<link rel=\"stylesheet\" "
+	    "href=\"/static/style.css\">\n</head>\n<body>\n<header><a href="
+	    "\"/\">transreg</a> &middot; registry of translucent building "
+	    "materials</header>\n<main>\n");
+}
+
+static void
+page_end(struct tr_resp *resp, struct tr_xmlw *w, unsigned status)
+{
+	tr_xmlw_printf(w, "</main>\n</body>\n</html>\n");
+	if (w->rc < 0) {
+		tr_html_error(resp, 500, "Internal error", "The page could not "
+		    "be built.");
+		tr_xmlw_release(w);
+		return;
+	}
+	tr_srv__take(resp, status, "text/html; charset=utf-8", &w->buf);
+	tr_xmlw_release(w);
+}
+
+void
+tr_html_error(struct tr_resp *resp, unsigned status, const char *title,
+    const char *msg)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_xmlw w;
+
+	tr_xmlw_init(&w, &err);
+	page_start(&w, title);
+	tr_xmlw_printf(&w, "<h1>");
+	tr_xmlw_text(&w, title, 0);
+	tr_xmlw_printf(&w, "</h1>\n<p>");
+	tr_xmlw_text(&w, msg, 0);
+	tr_xmlw_printf(&w, "</p>\n<p><a href=\"/\">Back to the catalog</a>"
+	    "</p>\n");
+	tr_xmlw_printf(&w, "</main>\n</body>\n</html>\n");
+	if (w.rc < 0)
+		tr_srv__copy(resp, status, "text/plain; charset=utf-8", msg,
+		    strlen(msg));
+	else
+		tr_srv__take(resp, status, "text/html; charset=utf-8", &w.buf);
+	tr_xmlw_release(&w);
+}
+
+/* An API-style error answer (JSON) turned into a page. */
+static void
+json_error_to_html(struct tr_resp *resp)
+{
+	json_t *j = json_loadb((const char *)resp->data, resp->len, 0, NULL);
+	const char *msg = json_string_value(json_object_get(json_object_get(j,
+	    "error"), "message"));
+	unsigned st = resp->status;
+	char buf[600];
+
+	snprintf(buf, sizeof(buf), "%s", msg ? msg : "error");
+	json_decref(j);
+	tr_html_error(resp, st, st == 404 ? "Not found" : st == 401 ?
+	    "Unauthorized" : st == 400 ? "Bad request" : "Error", buf);
+}
+
+void
+tr_html_css(struct tr_req *r, struct tr_resp *resp)
+{
+	(void)r;
+	tr_srv__copy(resp, 200, "text/css; charset=utf-8", css,
+	    sizeof(css) - 1);
+	resp->cache = "max-age=3600";
+}
+
+/* ---- small pieces ------------------------------------------------- */
+
+static void
+fixed_or_dash(struct tr_xmlw *w, double v, int prec)
+{
+	char num[TR_XMLW_NUM_MAX];
+
+	if (isnan(v)) {
+		tr_xmlw_printf(w, "&ndash;");
+		return;
+	}
+	tr_xmlw_fixed(num, v, prec);
+	tr_xmlw_printf(w, "%s", num);
+}
+
+static void
+verdict_badge(struct tr_xmlw *w, const char *v)
+{
+	static const char *const known[] = { "pass", "warn", "fail",
+	    "not-applicable", NULL };
+	const char *cls = "none";
+	int i;
+
+	for (i = 0; v != NULL && known[i] != NULL; i++)
+		if (strcmp(v, known[i]) == 0)
+			cls = known[i];
+	tr_xmlw_printf(w, "<span class=\"verdict v-%s\">", cls);
+	tr_xmlw_text(w, v ? v : "not checked", 0);
+	tr_xmlw_printf(w, "</span>");
+}
+
+static void
+status_span(struct tr_xmlw *w, const char *st)
+{
+	static const char *const known[] = { "submitted", "published",
+	    "rejected", "withdrawn", NULL };
+	const char *cls = "other";
+	int i;
+
+	for (i = 0; known[i] != NULL; i++)
+		if (strcmp(st, known[i]) == 0)
+			cls = known[i];
+	tr_xmlw_printf(w, "<span class=\"status st-%s\">", cls);
+	tr_xmlw_text(w, st, 0);
+	tr_xmlw_printf(w, "</span>");
+}
+
+/* Append s percent-encoded for a query string value. */
+static void
+url_encode(struct tr_buf *b, const char *s)
+{
+	static const char hexd[] = "0123456789ABCDEF";
+	struct tr_err err = TR_ERR_INIT;
+	char e[3];
+
+	for (; *s != '\0'; s++) {
+		unsigned char c = (unsigned char)*s;
+
+		if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+		    (c >= '0' && c <= '9') || c == '-' || c == '.' ||
+		    c == '_' || c == '~')
+			tr_buf_add(b, s, 1, &err);
+		else {
+			e[0] = '%';
+			e[1] = hexd[c >> 4];
+			e[2] = hexd[c & 15];
+			tr_buf_add(b, e, 3, &err);
+		}
+	}
+}
+
+/* ---- the catalog -------------------------------------------------- */
+
+static const char *const form_fields[] = { "q", "manufacturer", "type",
+    "t0_min", "t0_max", "tdd_min", "tdd_max", "qa", NULL };
+
+/* The query string of the current search with offset off. */
+static void
+page_link(struct tr_req *r, struct tr_xmlw *w, long off, const char *label)
+{
+	struct tr_buf q = TR_BUF_INIT;
+	struct tr_err err = TR_ERR_INIT;
+	char num[32];
+	int i;
+
+	tr_buf_init(&q, 8192);
+	for (i = 0; form_fields[i] != NULL; i++) {
+		const char *v = tr_srv__arg(r, form_fields[i]);
+
+		if (v == NULL || v[0] == '\0')
+			continue;
+		tr_buf_printf(&q, &err, "%s=", form_fields[i]);
+		url_encode(&q, v);
+		tr_buf_puts(&q, "&", &err);
+	}
+	snprintf(num, sizeof(num), "offset=%ld", off);
+	tr_buf_puts(&q, num, &err);
+	if (tr_srv__arg(r, "limit") != NULL) {
+		tr_buf_puts(&q, "&limit=", &err);
+		url_encode(&q, tr_srv__arg(r, "limit"));
+	}
+	tr_xmlw_printf(w, "<a href=\"/?");
+	tr_xmlw_text(w, q.data ? (const char *)q.data : "", 0);
+	tr_xmlw_printf(w, "\">%s</a>", label);
+	tr_buf_release(&q);
+}
+
+static void
+text_input(struct tr_req *r, struct tr_xmlw *w, const char *name,
+    const char *label, const char *extra)
+{
+	const char *v = tr_srv__arg(r, name);
+
+	tr_xmlw_printf(w, "<label>%s<input name=\"%s\" %s value=\"", label,
+	    name, extra);
+	tr_xmlw_text(w, v ? v : "", 0);
+	tr_xmlw_printf(w, "\"></label>\n");
+}
+
+static void
+search_form(struct tr_req *r, struct tr_xmlw *w)
+{
+	static const char *const qa[] = { "", "pass", "warn", "fail",
+	    "not-applicable", "none", NULL };
+	const char *cur = tr_srv__arg(r, "qa");
+	int i;
+
+	tr_xmlw_printf(w, "<form class=\"search\" method=\"get\" action=\"/\">"
+	    "\n");
+	text_input(r, w, "q", "Search", "type=\"search\" size=\"24\" "
+	    "maxlength=\"200\"");
+	text_input(r, w, "manufacturer", "Manufacturer (slug)", "size=\"14\"");
+	text_input(r, w, "type", "Type", "size=\"14\"");
+	text_input(r, w, "t0_min", "T(0) from", "size=\"5\" inputmode="
+	    "\"decimal\"");
+	text_input(r, w, "t0_max", "T(0) to", "size=\"5\" inputmode="
+	    "\"decimal\"");
+	text_input(r, w, "tdd_min", "T_dd from", "size=\"5\" inputmode="
+	    "\"decimal\"");
+	text_input(r, w, "tdd_max", "T_dd to", "size=\"5\" inputmode="
+	    "\"decimal\"");
+	tr_xmlw_printf(w, "<label>QA<select name=\"qa\">\n");
+	for (i = 0; qa[i] != NULL; i++) {
+		tr_xmlw_printf(w, "<option value=\"%s\"%s>%s</option>\n", qa[i],
+		    cur != NULL && strcmp(cur, qa[i]) == 0 ? " selected" : "",
+		    qa[i][0] ? qa[i] : "any");
+	}
+	tr_xmlw_printf(w, "</select></label>\n<button type=\"submit\">Search"
+	    "</button>\n</form>\n");
+}
+
+void
+tr_html_catalog(struct tr_req *r, struct tr_resp *resp)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_search_result res;
+	struct tr_search q;
+	struct tr_xmlw w;
+	long limit, shown;
+	size_t i;
+
+	memset(&res, 0, sizeof(res));
+	if (tr_api_search_args(r, &q, resp) < 0) {
+		json_error_to_html(resp);
+		return;
+	}
+	if (tr_db_search_products(r->db, &q, &r->who, &res, &err) < 0) {
+		tr_search_result_release(&res);
+		tr_srv__from_err(resp, &err);
+		json_error_to_html(resp);
+		return;
+	}
+	limit = q.limit ? q.limit : TR_SEARCH_LIMIT_DEFAULT;
+	tr_xmlw_init(&w, &err);
+	page_start(&w, "Catalog");
+	tr_xmlw_printf(&w, "<h1>Catalog</h1>\n<p>Measured optical data of "
+	    "translucent building materials: goniophotometer BTDF, "
+	    "integrating-sphere transmittance, QA verdicts and exports for "
+	    "Radiance and WINDOW.</p>\n");
+	search_form(r, &w);
+	shown = (long)res.n;
+	tr_xmlw_printf(&w, "<p>%d product%s", (int)res.total,
+	    res.total == 1 ? "" : "s");
+	if (res.total > shown)
+		tr_xmlw_printf(&w, ", %d to %d shown", (int)q.offset + 1,
+		    (int)(q.offset + shown));
+	tr_xmlw_printf(&w, ".</p>\n");
+	if (res.n > 0) {
+		tr_xmlw_printf(&w, "<table class=\"catalog\">\n<thead><tr><th>"
+		    "Product</th><th>Manufacturer</th><th>Type</th><th>Version"
+		    "</th><th>QA</th><th>T(0)</th><th>T<sub>dd</sub></th></tr>"
+		    "</thead>\n<tbody>\n");
+		for (i = 0; i < res.n; i++) {
+			const struct tr_search_row *row = &res.rows[i];
+
+			tr_xmlw_printf(&w, "<tr><td><a href=\"/products/");
+			tr_xmlw_text(&w, row->slug, 0);
+			tr_xmlw_printf(&w, "\">");
+			tr_xmlw_text(&w, row->name, 0);
+			tr_xmlw_printf(&w, "</a></td><td>");
+			tr_xmlw_text(&w, row->manufacturer_name, 0);
+			tr_xmlw_printf(&w, "</td><td>");
+			tr_xmlw_text(&w, row->type, 0);
+			tr_xmlw_printf(&w, "</td><td>%d ", row->version);
+			status_span(&w, row->status);
+			tr_xmlw_printf(&w, "</td><td>");
+			verdict_badge(&w, row->qa_verdict);
+			tr_xmlw_printf(&w, "</td><td class=\"num\">");
+			fixed_or_dash(&w, row->t0, 3);
+			tr_xmlw_printf(&w, "</td><td class=\"num\">");
+			fixed_or_dash(&w, row->tdd, 3);
+			tr_xmlw_printf(&w, "</td></tr>\n");
+		}
+		tr_xmlw_printf(&w, "</tbody>\n</table>\n");
+	} else
+		tr_xmlw_printf(&w, "<p>No product matches.</p>\n");
+	tr_xmlw_printf(&w, "<p class=\"pages\">");
+	if (q.offset > 0)
+		page_link(r, &w, q.offset > limit ? q.offset - limit : 0,
+		    "&larr; previous");
+	if (q.offset + shown < res.total)
+		page_link(r, &w, q.offset + shown, "next &rarr;");
+	tr_xmlw_printf(&w, "</p>\n<p>The same list as JSON: <a href=\""
+	    "/api/v1/products\">/api/v1/products</a>.</p>\n");
+	tr_search_result_release(&res);
+	page_end(resp, &w, 200);
+}
+
+/* ---- a product version -------------------------------------------- */
+
+static void
+meta_row(struct tr_xmlw *w, const char *k, const char *v)
+{
+	if (v == NULL || v[0] == '\0')
+		return;
+	tr_xmlw_printf(w, "<dt>%s</dt><dd>", k);
+	tr_xmlw_text(w, v, 0);
+	tr_xmlw_printf(w, "</dd>\n");
+}
+
+static void
+prov_rows(struct tr_xmlw *w, const char *what,
+    const struct tr_provenance *p)
+{
+	tr_xmlw_printf(w, "<tr><td>");
+	tr_xmlw_text(w, what, 0);
+	tr_xmlw_printf(w, "</td><td>");
+	tr_xmlw_text(w, p->lab ? p->lab : "", 0);
+	tr_xmlw_printf(w, "</td><td>");
+	tr_xmlw_text(w, p->instrument ? p->instrument : "", 0);
+	tr_xmlw_printf(w, "</td><td>");
+	tr_xmlw_text(w, p->method ? p->method : "", 0);
+	tr_xmlw_printf(w, "</td><td>");
+	tr_xmlw_text(w, p->measured_on ? p->measured_on : "", 0);
+	tr_xmlw_printf(w, "</td><td>");
+	tr_xmlw_text(w, p->sample_id ? p->sample_id : "", 0);
+	tr_xmlw_printf(w, "</td><td class=\"num\">");
+	fixed_or_dash(w, p->relative_uncertainty >= 0 ?
+	    100 * p->relative_uncertainty : NAN, 1);
+	tr_xmlw_printf(w, "</td><td>");
+	tr_xmlw_text(w, p->orientation ? p->orientation : "", 0);
+	tr_xmlw_printf(w, "</td></tr>\n");
+}
+
+static void
+provenance(struct tr_xmlw *w, const struct tr_submission *s)
+{
+	char what[200];
+	size_t i;
+
+	tr_xmlw_printf(w, "<h2 id=\"provenance\">Provenance</h2>\n<table>\n"
+	    "<thead><tr><th>Measurement</th><th>Lab</th><th>Instrument</th>"
+	    "<th>Method</th><th>Measured</th><th>Sample</th><th>Unc. %%</th>"
+	    "<th>Orientation</th></tr></thead>\n<tbody>\n");
+	for (i = 0; i < s->n_sets; i++) {
+		const struct tr_gonio_set *g = &s->sets[i];
+
+		snprintf(what, sizeof(what), "%s %s, %zu incidences (%s)",
+		    tr_kind_name(g->kind), tr_side_name(g->side), g->n_inc,
+		    g->format ? g->format : "");
+		prov_rows(w, what, &g->prov);
+	}
+	for (i = 0; i < s->n_curves; i++) {
+		const struct tr_sphere_curve *c = &s->curves[i];
+
+		snprintf(what, sizeof(what), "sphere %s %s, %zu angles",
+		    tr_quantity_name(c->quantity), tr_side_name(c->side), c->n);
+		prov_rows(w, what, &c->prov);
+	}
+	tr_xmlw_printf(w, "</tbody>\n</table>\n");
+}
+
+static double
+derived_value(json_t *derived, const char *key)
+{
+	json_t *v = json_object_get(json_object_get(derived, key), "value");
+
+	return json_is_number(v) ? json_number_value(v) : NAN;
+}
+
+/* The stored QA run (the latest): derived quantities and the checks. */
+static void
+qa_section(struct tr_xmlw *w, const char *qa_text)
+{
+	static const struct { const char *key, *label; } dq[] = {
+		{ "t_normal", "T(0), normal-hemispherical transmittance" },
+		{ "t_dd", "T<sub>dd</sub>, diffuse-diffuse transmittance" },
+		{ "r_diffuse", "R<sub>d</sub>, diffuse reflectance" },
+		{ "r_specular", "R<sub>s</sub>, specular reflectance" },
+	};
+	json_t *qa = qa_text ? json_loads(qa_text, 0, NULL) : NULL;
+	json_t *derived, *res, *item;
+	size_t i;
+
+	tr_xmlw_printf(w, "<h2 id=\"qa\">Quality checks</h2>\n");
+	if (!json_is_object(qa)) {
+		tr_xmlw_printf(w, "<p>This version has not been checked.</p>\n");
+		json_decref(qa);
+		return;
+	}
+	tr_xmlw_printf(w, "<p>Run ");
+	tr_xmlw_text(w, json_string_value(json_object_get(qa, "ruleset")), 0);
+	tr_xmlw_printf(w, ", profile ");
+	tr_xmlw_text(w, json_string_value(json_object_get(qa, "profile")), 0);
+	tr_xmlw_printf(w, ", ");
+	tr_xmlw_text(w, json_string_value(json_object_get(qa, "at")), 0);
+	tr_xmlw_printf(w, ": ");
+	verdict_badge(w, json_string_value(json_object_get(qa, "verdict")));
+	tr_xmlw_printf(w, "</p>\n<table class=\"derived\">\n<thead><tr><th>"
+	    "Derived quantity</th><th>Value</th><th>Source</th></tr></thead>\n"
+	    "<tbody>\n");
+	derived = json_object_get(qa, "derived");
+	for (i = 0; i < sizeof(dq) / sizeof(dq[0]); i++) {
+		tr_xmlw_printf(w, "<tr><td>%s</td><td class=\"num\">",
+		    dq[i].label);
+		fixed_or_dash(w, derived_value(derived, dq[i].key), 3);
+		tr_xmlw_printf(w, "</td><td>");
+		tr_xmlw_text(w, json_string_value(json_object_get(
+		    json_object_get(derived, dq[i].key), "source")), 0);
+		tr_xmlw_printf(w, "</td></tr>\n");
+	}
+	tr_xmlw_printf(w, "</tbody>\n</table>\n<table class=\"qa\">\n<thead>"
+	    "<tr><th>Check</th><th>Rule</th><th>Verdict</th><th>Reason</th>"
+	    "</tr></thead>\n<tbody>\n");
+	res = json_object_get(qa, "results");
+	json_array_foreach(res, i, item) {
+		tr_xmlw_printf(w, "<tr><td>");
+		tr_xmlw_text(w, json_string_value(json_object_get(item,
+		    "check")), 0);
+		tr_xmlw_printf(w, "</td><td class=\"num\">%d</td><td>",
+		    (int)json_integer_value(json_object_get(item,
+		    "rule_version")));
+		verdict_badge(w, json_string_value(json_object_get(item,
+		    "verdict")));
+		tr_xmlw_printf(w, "</td><td>");
+		tr_xmlw_text(w, json_string_value(json_object_get(item,
+		    "reason")), 0);
+		tr_xmlw_printf(w, "</td></tr>\n");
+	}
+	tr_xmlw_printf(w, "</tbody>\n</table>\n");
+	json_decref(qa);
+}
+
+/* The versions table: each version the reader may see, its state. */
+static void
+versions_table(struct tr_req *r, struct tr_xmlw *w,
+    const struct tr_version *v, const char *slug)
+{
+	size_t i;
+
+	tr_xmlw_printf(w, "<h2 id=\"versions\">Versions</h2>\n<table>\n<thead>"
+	    "<tr><th>Version</th><th>Status</th><th>Submitted</th><th>Note"
+	    "</th><th>Review</th></tr></thead>\n<tbody>\n");
+	for (i = 0; i < v->n_versions; i++) {
+		const struct tr_version_row *row = &v->versions[i];
+		struct tr_err err = TR_ERR_INIT;
+		struct tr_version_state st;
+
+		if (!tr_access_may_see(&r->who, row->status,
+		    v->sub.manufacturer_slug))
+			continue;
+		memset(&st, 0, sizeof(st));
+		tr_db_version_state(r->db, slug, row->version, &st, &err);
+		tr_xmlw_printf(w, "<tr%s><td><a href=\"/products/",
+		    row->version == v->version ? " class=\"current\"" : "");
+		tr_xmlw_text(w, slug, 0);
+		tr_xmlw_printf(w, "/versions/%d\">%d</a></td><td>", row->version,
+		    row->version);
+		status_span(w, row->status);
+		tr_xmlw_printf(w, "</td><td>");
+		tr_xmlw_text(w, row->created_at, 0);
+		tr_xmlw_printf(w, "</td><td>");
+		tr_xmlw_text(w, row->note ? row->note : "", 0);
+		tr_xmlw_printf(w, "</td><td>");
+		if (st.withdrawn_reason != NULL) {
+			tr_xmlw_printf(w, "withdrawn: ");
+			tr_xmlw_text(w, st.withdrawn_reason, 0);
+		}
+		if (st.superseded_by > 0) {
+			tr_xmlw_printf(w, "; superseded by <a href=\"/products/");
+			tr_xmlw_text(w, slug, 0);
+			tr_xmlw_printf(w, "/versions/%d\">version %d</a>",
+			    st.superseded_by, st.superseded_by);
+		}
+		if (st.override_reason != NULL) {
+			tr_xmlw_printf(w, "published past QA: ");
+			tr_xmlw_text(w, st.override_reason, 0);
+		}
+		tr_xmlw_printf(w, "</td></tr>\n");
+		tr_version_state_release(&st);
+	}
+	tr_xmlw_printf(w, "</tbody>\n</table>\n");
+}
+
+/* The plots of the report, from the report library. */
+static void
+plots(struct tr_xmlw *w, const struct tr_export_out *rep, const char *slug,
+    int version)
+{
+	size_t i;
+
+	tr_xmlw_printf(w, "<h2 id=\"plots\">Plots</h2>\n<div class=\"plots\">"
+	    "\n");
+	for (i = 0; i < rep->n; i++) {
+		const char *name = rep->file[i].name;
+		size_t n = strlen(name);
+		int polar = strncmp(name, "btdf", 4) == 0;
+
+		if (n < 5 || strcmp(name + n - 4, ".svg") != 0)
+			continue;
+		tr_xmlw_printf(w, "<figure><img%s src=\"/products/",
+		    polar ? " class=\"polar\"" : "");
+		tr_xmlw_text(w, slug, 0);
+		tr_xmlw_printf(w, "/versions/%d/report/", version);
+		tr_xmlw_text(w, name, 0);
+		tr_xmlw_printf(w, "\" alt=\"");
+		tr_xmlw_text(w, polar ? "polar BTDF plot" : "transmittance "
+		    "against the angle of incidence", 0);
+		tr_xmlw_printf(w, "\"><figcaption>");
+		tr_xmlw_text(w, polar ? name : "T(θ): sphere curve and "
+		    "goniophotometer", 0);
+		tr_xmlw_printf(w, "</figcaption></figure>\n");
+	}
+	tr_xmlw_printf(w, "</div>\n");
+}
+
+static void
+downloads(struct tr_xmlw *w, const char *slug, int version)
+{
+	const struct tr_export_format *f;
+
+	tr_xmlw_printf(w, "<h2 id=\"downloads\">Downloads</h2>\n<table>\n"
+	    "<thead><tr><th>Format</th><th>What</th></tr></thead>\n<tbody>\n");
+	for (f = tr_export_formats; f->name != NULL; f++) {
+		tr_xmlw_printf(w, "<tr><td><a href=\"/api/v1/products/");
+		tr_xmlw_text(w, slug, 0);
+		tr_xmlw_printf(w, "/versions/%d/exports/", version);
+		tr_xmlw_text(w, f->name, 0);
+		tr_xmlw_printf(w, "\">");
+		tr_xmlw_text(w, f->name, 0);
+		tr_xmlw_printf(w, "</a></td><td>");
+		tr_xmlw_text(w, f->summary, 0);
+		tr_xmlw_printf(w, "</td></tr>\n");
+	}
+	tr_xmlw_printf(w, "</tbody>\n</table>\n");
+}
+
+/* The report of v in memory (the default profile's run, not stored). */
+static int
+build_report(struct tr_req *r, const struct tr_version *v,
+    const char *slug, struct tr_export_out *rep, struct tr_err *err)
+{
+	struct tr_report_info info;
+	struct tr_qa_run run;
+	int rc;
+
+	memset(&run, 0, sizeof(run));
+	rep->n = 0;
+	if ((rc = tr_db_qa_run_store(r->db, &v->sub, NULL, "default", NULL, 0,
+	    NULL, &run, err)) == 0) {
+		memset(&info, 0, sizeof(info));
+		info.product = slug;
+		info.version = v->version;
+		info.created_at = v->created_at;
+		info.profile = "default";
+		rc = tr_report_build(rep, &v->sub, &run, &info, err);
+	}
+	tr_qa_run_release(&run);
+	return rc;
+}
+
+void
+tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
+    int version)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_version_state st;
+	struct tr_export_out *rep = NULL;
+	struct tr_version *v = NULL;
+	const struct tr_submission *s;
+	struct tr_xmlw w;
+	char *qa_text = NULL, title[300], num[TR_XMLW_NUM_MAX];
+
+	memset(&st, 0, sizeof(st));
+	if (tr_srv__load_visible(r, resp, slug, version, 0, &v) < 0) {
+		json_error_to_html(resp);
+		return;
+	}
+	s = &v->sub;
+	if ((rep = calloc(1, sizeof(*rep))) == NULL ||
+	    tr_db_qa_latest_json(r->db, slug, v->version, &qa_text, &err) < 0 ||
+	    tr_db_version_state(r->db, slug, v->version, &st, &err) < 0 ||
+	    build_report(r, v, slug, rep, &err) < 0) {
+		if (err.code == 0)
+			tr_err_set(&err, TR_ENOMEM, "out of memory");
+		tr_srv__from_err(resp, &err);
+		json_error_to_html(resp);
+		goto done;
+	}
+	snprintf(title, sizeof(title), "%s, version %d", s->product_name,
+	    v->version);
+	tr_xmlw_init(&w, &err);
+	page_start(&w, title);
+	tr_xmlw_printf(&w, "<h1>");
+	tr_xmlw_text(&w, s->product_name, 0);
+	tr_xmlw_printf(&w, "</h1>\n<p>Version %d, ", v->version);
+	status_span(&w, v->status);
+	tr_xmlw_printf(&w, "</p>\n");
+	if (st.withdrawn_reason != NULL) {
+		tr_xmlw_printf(&w, "<p class=\"notice\">This version was "
+		    "withdrawn: ");
+		tr_xmlw_text(&w, st.withdrawn_reason, 0);
+		if (st.superseded_by > 0) {
+			tr_xmlw_printf(&w, ". Use <a href=\"/products/");
+			tr_xmlw_text(&w, slug, 0);
+			tr_xmlw_printf(&w, "/versions/%d\">version %d</a> instead",
+			    st.superseded_by, st.superseded_by);
+		}
+		tr_xmlw_printf(&w, ".</p>\n");
+	}
+	if (st.override_reason != NULL) {
+		tr_xmlw_printf(&w, "<p class=\"notice\">Published although its "
+		    "QA did not pass: ");
+		tr_xmlw_text(&w, st.override_reason, 0);
+		tr_xmlw_printf(&w, "</p>\n");
+	}
+	tr_xmlw_printf(&w, "<dl class=\"meta\">\n");
+	meta_row(&w, "Product", s->product_slug);
+	meta_row(&w, "Manufacturer", s->manufacturer_name);
+	meta_row(&w, "Type", s->product_type);
+	if (s->thickness_mm >= 0) {
+		tr_xmlw_fixed_trim(num, s->thickness_mm, 3);
+		tr_xmlw_printf(&w, "<dt>Thickness</dt><dd>%s mm</dd>\n", num);
+	}
+	meta_row(&w, "Description", s->description);
+	meta_row(&w, "Submitted", v->created_at);
+	meta_row(&w, "Submitter", s->submitter);
+	meta_row(&w, "Note", s->note);
+	meta_row(&w, "Content SHA-256", s->content_sha256);
+	tr_xmlw_printf(&w, "</dl>\n<p><a href=\"/api/v1/products/");
+	tr_xmlw_text(&w, slug, 0);
+	tr_xmlw_printf(&w, "/versions/%d\">This version as JSON</a></p>\n",
+	    v->version);
+	versions_table(r, &w, v, slug);
+	provenance(&w, s);
+	qa_section(&w, qa_text);
+	plots(&w, rep, slug, v->version);
+	downloads(&w, slug, v->version);
+	page_end(resp, &w, 200);
+done:
+	if (rep != NULL)
+		tr_export_out_release(rep);
+	free(rep);
+	free(qa_text);
+	tr_version_state_release(&st);
+	tr_version_free(v);
+}
+
+void
+tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
+    const char *slug, int version, const char *name)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_export_out *rep = NULL;
+	struct tr_version *v = NULL;
+	size_t i, n = strlen(name);
+
+	if (n < 5 || strcmp(name + n - 4, ".svg") != 0) {
+		tr_html_error(resp, 404, "Not found", "The report serves its "
+		    "SVG plots only.");
+		return;
+	}
+	if (tr_srv__load_visible(r, resp, slug, version, 0, &v) < 0) {
+		json_error_to_html(resp);
+		return;
+	}
+	if ((rep = calloc(1, sizeof(*rep))) == NULL ||
+	    build_report(r, v, slug, rep, &err) < 0) {
+		if (err.code == 0)
+			tr_err_set(&err, TR_ENOMEM, "out of memory");
+		tr_srv__from_err(resp, &err);
+		goto done;
+	}
+	for (i = 0; i < rep->n; i++)
+		if (strcmp(rep->file[i].name, name) == 0)
+			break;
+	if (i == rep->n)
+		tr_html_error(resp, 404, "Not found", "No such plot.");
+	else {
+		tr_srv__copy(resp, 200, "image/svg+xml",
+		    rep->file[i].data.data ? (const void *)rep->file[i].data.data
+		    : "", rep->file[i].data.len);
+		resp->cache = "max-age=300";
+	}
+done:
+	if (rep != NULL)
+		tr_export_out_release(rep);
+	free(rep);
+	tr_version_free(v);
+}

@@ -1,0 +1,45 @@
+/* server.h - the registry server (transreg serve): a JSON API under
+ * /api/v1/ and a server-rendered HTML catalog, over libmicrohttpd with a
+ * pool of worker threads, each with its own database connection.
+ * docs/server.md describes the routes, errors and limits. */
+#ifndef TR_SERVER_SERVER_H
+#define TR_SERVER_SERVER_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "common/err.h"
+
+#define TR_SERVER_THREADS_DEFAULT	4
+#define TR_SERVER_THREADS_MAX		64
+#define TR_SERVER_UPLOAD_DEFAULT	(64UL << 20)	/* bytes */
+#define TR_SERVER_UPLOAD_MAX		(1UL << 30)
+#define TR_SERVER_JSON_BODY_MAX		(64UL << 10)	/* review bodies */
+#define TR_SERVER_TIMEOUT_DEFAULT	30		/* seconds idle */
+#define TR_SERVER_CONNECTIONS_MAX	256
+
+struct tr_server_opts {
+	const char	*addr;		/* numeric IPv4, or IPv6 ("::1") */
+	unsigned	 port;		/* 0: any free port */
+	unsigned	 threads;	/* worker threads = db connections */
+	const char	*db_uri;	/* the registry, as tr_db_open takes */
+	size_t		 max_upload;	/* bytes of a request body */
+	unsigned	 timeout_s;	/* a connection idle this long is closed */
+	FILE		*announce;	/* "listening on http://ADDR:PORT/" */
+	FILE		*log;		/* access log lines; NULL: none */
+};
+
+/* Fill o with the defaults: 127.0.0.1:8080, 4 threads, 64 MiB, 30 s,
+ * stdout and stderr. */
+void	tr_server_opts_init(struct tr_server_opts *o);
+
+/* Check the registry, start the server, print where it listens to
+ * o->announce (flushed) and serve until SIGINT or SIGTERM, then stop:
+ * requests in progress are finished, connections closed, the database
+ * connections closed.  The calling thread's signal mask is changed
+ * (SIGINT, SIGTERM, SIGPIPE blocked).  Returns 0 after a clean stop,
+ * or an error (bad options TR_EUSAGE, a registry that cannot be opened,
+ * an address that cannot be bound TR_EIO). */
+int	tr_server_run(const struct tr_server_opts *o, struct tr_err *err);
+
+#endif

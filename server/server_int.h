@@ -1,0 +1,139 @@
+/* server_int.h - inside server/: the request and response every handler
+ * works on, the per-thread database slots, and the helpers that answer
+ * (JSON errors with their stable codes, HTML pages). */
+#ifndef TR_SERVER_SERVER_INT_H
+#define TR_SERVER_SERVER_INT_H
+
+#include <pthread.h>
+#include <stddef.h>
+
+#include "common/buf.h"
+#include "common/err.h"
+#include "db/db.h"
+#include "server/server.h"
+
+struct MHD_Connection;
+struct json_t;
+
+/* One database connection, owned by the worker thread that first used
+ * it: SQLite connections are never shared between threads. */
+struct tr_slot {
+	int		 used;
+	pthread_t	 owner;
+	struct tr_db	*db;
+};
+
+struct tr_server {
+	struct tr_server_opts	 o;
+	pthread_mutex_t		 lock;		/* guards slot assignment */
+	size_t			 n_slots;
+	struct tr_slot		*slots;
+};
+
+#define TR_REQ_MAX_SEGS	10
+
+struct tr_req {
+	struct tr_server	*srv;
+	struct MHD_Connection	*conn;
+	struct tr_db		*db;		/* this thread's */
+	const char		*method;
+	const char		*url;
+	int			 head;		/* HEAD: no body sent */
+	struct tr_buf		 body;
+	size_t			 body_cap;
+	int			 too_big;	/* body over the cap */
+	int			 started;
+	size_t			 n_seg;
+	char			*seg[TR_REQ_MAX_SEGS];
+	char			 path[1024];	/* url split into seg[] */
+	struct tr_principal	 who;
+};
+
+struct tr_resp {
+	unsigned	 status;
+	const char	*ctype;
+	unsigned char	*data;			/* malloc'ed */
+	size_t		 len;
+	char		 etag[80];
+	char		 location[512];
+	char		 disposition[320];
+	const char	*allow;			/* 405 */
+	int		 www_auth;		/* 401 */
+	const char	*cache;			/* Cache-Control */
+};
+
+/* ---- http.c ---- */
+
+/* A query argument of the request, or NULL. */
+const char	*tr_srv__arg(struct tr_req *r, const char *name);
+/* A request header, or NULL. */
+const char	*tr_srv__header(struct tr_req *r, const char *name);
+/* Authenticate the request's bearer token into r->who (anonymous when
+ * there is none).  On failure fills resp with 401 and returns -1. */
+int		 tr_srv__auth(struct tr_req *r, struct tr_resp *resp);
+
+/* ---- resp.c: answers ---- */
+
+/* JSON body of j (reference taken); status as given. */
+void	tr_srv__json(struct tr_resp *resp, unsigned status,
+	    struct json_t *j);
+/* {"error": {"code": code, "message": ...}}. */
+void	tr_srv__error(struct tr_resp *resp, unsigned status,
+	    const char *code, const char *fmt, ...)
+	    __attribute__((format(printf, 4, 5)));
+/* The one mapping of the library's TR_E* codes to HTTP statuses and
+ * error codes, with err's text (where: msg) as the message. */
+void	tr_srv__from_err(struct tr_resp *resp, const struct tr_err *err);
+/* Take b's bytes as the body (b is left empty). */
+void	tr_srv__take(struct tr_resp *resp, unsigned status,
+	    const char *ctype, struct tr_buf *b);
+/* Copy n bytes as the body. */
+int	tr_srv__copy(struct tr_resp *resp, unsigned status,
+	    const char *ctype, const void *p, size_t n);
+/* Parse a version number segment: 1..1000000, else -1. */
+int	tr_srv__parse_version(const char *s);
+
+/* ---- api.c: /api/v1/ ---- */
+
+void	tr_api_health(struct tr_req *r, struct tr_resp *resp);
+void	tr_api_products(struct tr_req *r, struct tr_resp *resp);
+void	tr_api_product(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug);
+void	tr_api_version(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version);
+void	tr_api_review(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version);
+void	tr_api_submit(struct tr_req *r, struct tr_resp *resp);
+/* Parse the catalog's query arguments into q (strings borrowed from
+ * the request).  On a bad value fills resp with 400 and returns -1. */
+struct tr_search;
+int	tr_api_search_args(struct tr_req *r, struct tr_search *q,
+	    struct tr_resp *resp);
+
+/* ---- download.c: exports ---- */
+
+void	tr_srv_export(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version, const char *format);
+
+/* Load slug@version (0: the latest visible) if r->who may see it, else
+ * 404 (also for versions that exist but are not visible: their
+ * existence is not told).  flags as tr_db_load_version.  Returns 0, or
+ * -1 with resp filled. */
+struct tr_version;
+int	tr_srv__load_visible(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version, int flags,
+	    struct tr_version **out);
+
+/* ---- html.c: the catalog ---- */
+
+void	tr_html_catalog(struct tr_req *r, struct tr_resp *resp);
+void	tr_html_product(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version);
+void	tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version, const char *name);
+void	tr_html_css(struct tr_req *r, struct tr_resp *resp);
+/* An HTML error page (for the catalog's routes). */
+void	tr_html_error(struct tr_resp *resp, unsigned status,
+	    const char *title, const char *msg);
+
+#endif
