@@ -3,7 +3,8 @@
 #   make check      install missing packages, build, run all tests
 #   make asan       the same under AddressSanitizer + UBSan
 #   make demo       build, create a registry, submit the example, show it
-#   make bench      parse and submit throughput, as ratios to strtod
+#   make bench      parse and submit throughput, as ratios to strtod;
+#                   HTTP req/s and latency, as ratios to a static server
 #   make fuzz       run every fuzz target (clang), FUZZ_SECONDS each
 #   make reliability  concurrency (both engines), SIGKILL crash consistency,
 #                   disk full / read-only, valgrind, a short fuzz run
@@ -155,6 +156,7 @@ demo: deps
 	sh examples/demo.sh $(BUILD)/transreg
 
 bench: deps
+	@sh tools/deps.sh bench
 	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BENCH_BIN) $(TOOL_BIN)
 	sh bench/run.sh $(BUILD)
 

@@ -2,18 +2,26 @@
 # deps.sh - install the Debian packages transreg needs, only those missing.
 # Usage: sh tools/deps.sh [extra-group...]   groups: build (default), fuzz,
 #   pg (the PostgreSQL server and client, for make check-pg), reliability
-#   (valgrind, and clang for its fuzz run: make reliability)
+#   (valgrind, and clang for its fuzz run: make reliability), browser
+#   (chromium, for tests/cli/t_browser.sh; also in the default set, as
+#   make check runs that test), bench (wrk, and lighttpd as the
+#   static-file baseline: make bench)
 # Runs apt-get only when something is missing, so it is cheap to call
 # from every make target.
 set -eu
 
 pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev libmicrohttpd-dev curl man-db groff-base bsdextrautils"
+# make check runs the browser test (tests/cli/t_browser.sh): headless
+# Chromium against the server.
+pkgs="$pkgs chromium"
 for g in "$@"; do
 	case $g in
 	build) ;;
 	fuzz) pkgs="$pkgs clang libclang-rt-dev" ;;
 	pg) pkgs="$pkgs postgresql postgresql-client" ;;
 	reliability) pkgs="$pkgs valgrind clang libclang-rt-dev util-linux" ;;
+	browser) pkgs="$pkgs chromium" ;;
+	bench) pkgs="$pkgs wrk lighttpd" ;;
 	*) echo "deps.sh: unknown group '$g'" >&2; exit 2 ;;
 	esac
 done
