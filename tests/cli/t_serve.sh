@@ -1,0 +1,422 @@
+# t_serve.sh - the registry server (transreg serve) on a loopback port,
+# driven with curl: health, list and search (every filter, pagination,
+# bad arguments), product and version detail, export downloads (bytes
+# equal to 'transreg export', Content-Type, Content-Disposition, ETag =
+# SHA-256, If-None-Match -> 304), the HTML catalog and product page
+# (escaping, security headers, plots, download links), an upload with a
+# manufacturer token -> a submitted version with its QA run -> approved
+# by a reviewer -> visible to anonymous readers, and the refusals, each
+# checking the HTTP status, the JSON error code and that the registry is
+# unchanged (dbsum): no token, a revoked token, another manufacturer's
+# product, a manufacturer approving, a reader fetching an unpublished
+# version, oversized uploads, '../' and symlink tarballs, junk, SQL in
+# search strings.  docs/server.md.
+. tests/cli/lib.sh
+db=$(newdb)
+P=lumen-sandwich-70
+spid=
+trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
+    rm -rf "$T"' EXIT
+
+# req [CURL-ARGS...] URL: body in $T/body, headers in $T/hdr, $code.
+req() {
+	rm -f "$T/body"
+	code=$(curl -s -o "$T/body" -D "$T/hdr" -w '%{http_code}' \
+	    --max-time 120 "$@")
+}
+# The value of header $1 of the last answer.
+hdr() {
+	sed -n "s/^$1: *//Ip" "$T/hdr" | command tr -d '\r' | head -n 1
+}
+ecode() { jq -r '.error.code' "$T/body" 2>/dev/null; }
+# refused NAME STATUS CODE: the last answer was STATUS with JSON error
+# CODE, and the registry is as it was ($before).
+refused() {
+	check "$1: HTTP $2" [ "$code" = "$2" ]
+	check "$1: error code $3" [ "$(ecode)" = "$3" ]
+	check "$1: registry unchanged" [ "$(dbsum "$db")" = "$before" ]
+}
+
+tr --db "$db" init
+tr --db "$db" token create --role reviewer --name rev-anna
+REV=$(cat "$T/out")
+tr --db "$db" token create --role manufacturer --manufacturer lumen-panels \
+    --name lumen-lab
+MFR=$(cat "$T/out")
+tr --db "$db" token create --role manufacturer --manufacturer other-co \
+    --name other-lab
+OTH=$(cat "$T/out")
+tr --db "$db" token create --role manufacturer --manufacturer lumen-panels \
+    --name lumen-old
+GONE=$(cat "$T/out")
+tr --db "$db" token revoke lumen-old
+check "tokens for the test" [ "$rc" -eq 0 -a -n "$REV" -a -n "$MFR" -a -n "$OTH" ]
+tr --db "$db" submit "$EX/manifest.json"
+tr --db "$db" review approve "$P@1" --reason "published for the server test"
+check "the example is published" [ "$rc" -eq 0 ]
+
+# A product whose name is HTML, published too.
+H=html-name-panel
+mkdir "$T/hx"
+cp -R "$EX"/. "$T/hx"
+sed -e "s/\"$P\"/\"$H\"/" \
+    -e 's|"Lumen Sandwich 70 (synthetic)"|"Panel <b>bold</b> \& <script>alert(1)</script>"|' \
+    "$EX/manifest.json" >"$T/hx/manifest.json"
+tr --db "$db" submit "$T/hx/manifest.json"
+tr --db "$db" review approve "$H@1" --reason "published for the server test"
+check "a product named in HTML is published" [ "$rc" -eq 0 ]
+
+# What the answers must say, from the CLI.
+tr --db "$db" check "$P" --json
+VERDICT=$(jq -r '.verdict' "$T/out")
+T0=$(jq -r '.derived.t_normal.value' "$T/out")
+TDD=$(jq -r '.derived.t_dd.value' "$T/out")
+jq -r '.results[].check' "$T/out" >"$T/checks"
+check "QA verdict and T(0) from the CLI" [ -n "$VERDICT" -a "$T0" != null ]
+tr --db "$db" export --list
+awk '{ print $1 }' "$T/out" >"$T/formats"
+NFMT=$(wc -l <"$T/formats")
+
+"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 3 \
+    --max-upload 1000000 --timeout 10 >"$T/serve.out" 2>"$T/serve.err" &
+spid=$!
+B=
+i=0
+while [ "$i" -lt 100 ]; do
+	B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
+	    "$T/serve.out")
+	[ -n "$B" ] && break
+	kill -0 "$spid" 2>/dev/null || break
+	sleep 0.1
+	i=$((i + 1))
+done
+check "serve announces its ephemeral port" [ -n "$B" ]
+if [ -z "$B" ]; then
+	sed 's/^/# /' "$T/serve.err"
+	finish
+fi
+A=$B/api/v1
+
+# ---- reads ----
+req "$A/health"
+check "health" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = ok ]
+check "JSON is application/json" [ "$(hdr Content-Type)" = application/json ]
+check "security headers: CSP" [ "$(hdr Content-Security-Policy)" = "default-src 'none'; img-src 'self'; style-src 'self'" ]
+check "security headers: nosniff" [ "$(hdr X-Content-Type-Options)" = nosniff ]
+
+req "$A/products"
+check "list: 200" [ "$code" = 200 ]
+check "list: both published products" [ "$(jq -r '[.products[].product] | join(" ")' "$T/body")" = "$H $P" ]
+check "list: total" [ "$(jq -r .total "$T/body")" = 2 ]
+check "list: QA verdict and T(0) as the CLI computes them" [ "$(jq -r ".products[] | select(.product == \"$P\") | \"\(.qa) \(.t0) \(.tdd)\"" "$T/body")" = "$VERDICT $T0 $TDD" ]
+
+count() { req "$A/products?$1"; jq -r .total "$T/body"; }
+check "search q (case-insensitive)" [ "$(count 'q=SANDWICH')" = 1 ]
+check "search q in the manufacturer's name" [ "$(count 'q=lumen%20panels')" = 2 ]
+check "search q, no match" [ "$(count 'q=zebra')" = 0 ]
+check "search manufacturer" [ "$(count 'manufacturer=lumen-panels')" = 2 ]
+check "search manufacturer, other" [ "$(count 'manufacturer=other-co')" = 0 ]
+check "search type" [ "$(count 'type=translucent-panel')" = 2 ]
+lo=$(awk "BEGIN { print $T0 - 0.01 }")
+hi=$(awk "BEGIN { print $T0 + 0.01 }")
+check "search T(0) range around T(0)" [ "$(count "t0_min=$lo&t0_max=$hi")" = 2 ]
+check "search T(0) range above it" [ "$(count "t0_min=$hi")" = 0 ]
+check "search T(0) range below it" [ "$(count "t0_max=$lo")" = 0 ]
+lo=$(awk "BEGIN { print $TDD - 0.01 }")
+check "search T_dd range" [ "$(count "tdd_min=$lo&tdd_max=1")" = 2 ]
+check "search QA verdict" [ "$(count "qa=$VERDICT")" = 2 ]
+check "search QA verdict, other" [ "$(count 'qa=none')" = 0 ]
+req "$A/products?limit=1"
+check "page 1 of 1 row" [ "$(jq -r '"\(.total) \(.products | length) \(.products[0].product)"' "$T/body")" = "2 1 $H" ]
+req "$A/products?limit=1&offset=1"
+check "page 2 of 1 row" [ "$(jq -r '"\(.total) \(.products | length) \(.products[0].product)"' "$T/body")" = "2 1 $P" ]
+for bad in limit=0 limit=101 offset=-1 t0_min=abc t0_max=nan tdd_min=1.5 \
+    t0_min=0.6\&t0_max=0.5 qa=great q=$(printf 'a%.0s' $(seq 201)); do
+	req "$A/products?$bad"
+	check "search ${bad%%=*}: bad value is 400 bad_request" [ "$code" = 400 -a "$(ecode)" = bad_request ]
+done
+
+before=$(dbsum "$db")
+for q in "%27%20OR%201%3D1%20--" "x%27%3B%20DROP%20TABLE%20product%3B%20--" \
+    "%25" "_" "%5C" "%22%29%20UNION%20SELECT%20token_hash%20FROM%20access_token%20--"; do
+	req "$A/products?q=$q"
+	check "SQL-looking search '$q' matches nothing" [ "$code" = 200 -a "$(jq -r .total "$T/body")" = 0 ]
+done
+check "SQL-looking searches leave the registry unchanged" [ "$(dbsum "$db")" = "$before" ]
+check "and every product is still listed" [ "$(count '')" = 2 ]
+
+req "$A/products/$P"
+check "product: 200" [ "$code" = 200 ]
+check "product: versions" [ "$(jq -r '[.versions[].version] | join(",")' "$T/body")" = 1 ]
+check "product: manufacturer" [ "$(jq -r .manufacturer.slug "$T/body")" = lumen-panels ]
+req "$A/products/$P/versions/1"
+check "version: 200" [ "$code" = 200 ]
+check "version: status" [ "$(jq -r .status "$T/body")" = published ]
+check "version: QA run as the CLI's" [ "$(jq -r .qa.verdict "$T/body")" = "$VERDICT" ]
+check "version: derived T(0) as the CLI's" [ "$(jq -r .derived.t_normal.value "$T/body")" = "$T0" ]
+check "version: provenance of the measurements" [ "$(jq -r '.measurements[0].provenance.lab' "$T/body")" != null ]
+check "version: one export link per format" [ "$(jq -r '.exports | length' "$T/body")" = "$NFMT" ]
+check "version: the review history" [ "$(jq -r '.review_events[0].to' "$T/body")" = published ]
+req "$A/products/nope"
+check "unknown product: 404 not_found" [ "$code" = 404 -a "$(ecode)" = not_found ]
+req "$A/products/$P/versions/9"
+check "unknown version: 404 not_found" [ "$code" = 404 -a "$(ecode)" = not_found ]
+req "$A/products/$P/versions/x1"
+check "a version that is not a number: 404" [ "$code" = 404 ]
+req "$A/nothing/here"
+check "unknown route: 404 not_found" [ "$code" = 404 -a "$(ecode)" = not_found ]
+req -X DELETE "$A/products"
+check "DELETE: 405 method_not_allowed" [ "$code" = 405 -a "$(ecode)" = method_not_allowed ]
+check "405 says what is allowed" [ "$(hdr Allow)" = "GET, HEAD" ]
+req -X POST -d x "$A/products/$P"
+check "POST to a read route: 405" [ "$code" = 405 ]
+
+# ---- downloads: the bytes of 'transreg export' ----
+mkdir "$T/exp"
+while read -r f; do
+	tr --db "$db" export "$P@1" --format "$f" --out "$T/exp/$f"
+	req "$A/products/$P/versions/1/exports/$f"
+	check "download $f: 200" [ "$code" = 200 ]
+	nf=$(ls "$T/exp/$f" | wc -l)
+	if [ "$nf" -eq 1 ]; then
+		file=$(ls "$T/exp/$f")
+		check "download $f: bytes equal to transreg export" cmp -s "$T/body" "$T/exp/$f/$file"
+		check "download $f: file name" [ "$(hdr Content-Disposition)" = "attachment; filename=\"$file\"" ]
+	else
+		mkdir "$T/x-$f"
+		tar xzf "$T/body" -C "$T/x-$f"
+		same=1
+		for g in "$T/exp/$f"/*; do
+			cmp -s "$g" "$T/x-$f/${g##*/}" || same=0
+		done
+		check "download $f: a .tar.gz of the $nf files of transreg export" [ "$same" = 1 -a "$(ls "$T/x-$f" | wc -l)" -eq "$nf" ]
+		check "download $f: file name" [ "$(hdr Content-Disposition)" = "attachment; filename=\"$P-v1-$f.tar.gz\"" ]
+	fi
+	sum=$(sha256sum "$T/body" | cut -d' ' -f1)
+	check "download $f: ETag is the SHA-256" [ "$(hdr ETag)" = "\"$sum\"" ]
+	case $f in
+	bsdf-xml) want=application/xml ;;
+	json) want=application/json ;;
+	bundle|transdata|scene) want=application/gzip ;;
+	*) want=text/plain ;;
+	esac
+	check "download $f: Content-Type $want" [ "$(hdr Content-Type)" = "$want" ]
+	req -H "If-None-Match: \"$sum\"" "$A/products/$P/versions/1/exports/$f"
+	check "download $f: If-None-Match gives 304, no body" [ "$code" = 304 -a ! -s "$T/body" ]
+done <"$T/formats"
+req -H 'If-None-Match: "0000"' "$A/products/$P/versions/1/exports/json"
+check "another ETag: 200" [ "$code" = 200 ]
+tr --db "$db" export --verify "$T/body"
+check "a downloaded file is a recorded export" [ "$rc" -eq 0 ]
+req "$A/products/$P/versions/1/exports/gif"
+check "unknown format: 404" [ "$code" = 404 -a "$(ecode)" = not_found ]
+
+# ---- HTML ----
+req "$B/"
+check "catalog: 200 text/html" [ "$code" = 200 -a "$(hdr Content-Type)" = "text/html; charset=utf-8" ]
+check "catalog: CSP" [ "$(hdr Content-Security-Policy)" = "default-src 'none'; img-src 'self'; style-src 'self'" ]
+check "catalog: links the product" grep -q "href=\"/products/$P\"" "$T/body"
+check "catalog: a search form (GET)" grep -q '<form class="search" method="get" action="/">' "$T/body"
+check "catalog: HTML in a name is escaped" grep -q 'Panel &lt;b&gt;bold&lt;/b&gt; &amp; &lt;script&gt;alert(1)&lt;/script&gt;' "$T/body"
+check "catalog: no markup from a name" [ "$(grep -c '<script>\|<b>bold' "$T/body")" = 0 ]
+check "catalog: no JavaScript at all" [ "$(grep -ci '<script' "$T/body")" = 0 ]
+req "$B/?q=%3Cscript%3E%22x"
+check "catalog: the query text is escaped in the form" grep -q 'value="&lt;script&gt;&quot;x"' "$T/body"
+check "catalog: and filters" grep -q '0 products' "$T/body"
+req "$B/?t0_min=bogus"
+check "catalog: a bad filter is 400" [ "$code" = 400 ]
+req "$B/products/$H"
+check "product page of the HTML name: escaped" grep -q '<h1>Panel &lt;b&gt;bold&lt;/b&gt; &amp; &lt;script&gt;alert(1)&lt;/script&gt;</h1>' "$T/body"
+req "$B/products/$P"
+check "product page: 200" [ "$code" = 200 ]
+check "product page: versions table" grep -q '<h2 id="versions">Versions</h2>' "$T/body"
+check "product page: provenance" grep -q '<h2 id="provenance">Provenance</h2>' "$T/body"
+ok_checks=1
+while read -r c; do grep -q "<tr><td>$c</td>" "$T/body" || ok_checks=0; done <"$T/checks"
+check "product page: a QA row per check" [ "$ok_checks" = 1 ]
+check "product page: the transmittance plot" grep -q "src=\"/products/$P/versions/1/report/transmittance.svg\"" "$T/body"
+check "product page: polar BTDF plots" grep -q "src=\"/products/$P/versions/1/report/btdf-0-0.svg\"" "$T/body"
+ok_links=1
+while read -r f; do grep -q "href=\"/api/v1/products/$P/versions/1/exports/$f\"" "$T/body" || ok_links=0; done <"$T/formats"
+check "product page: a download link per export format" [ "$ok_links" = 1 ]
+req "$B/products/$P/versions/1/report/transmittance.svg"
+check "plot: image/svg+xml" [ "$code" = 200 -a "$(hdr Content-Type)" = image/svg+xml ]
+check "plot: an SVG document" grep -q '<svg' "$T/body"
+req "$B/products/$P/versions/1/report/qa.md"
+check "report files other than plots: 404" [ "$code" = 404 ]
+req "$B/static/style.css"
+check "style sheet" [ "$code" = 200 -a "$(hdr Content-Type)" = "text/css; charset=utf-8" ]
+req "$B/products/nope"
+check "unknown product page: 404" [ "$code" = 404 ]
+
+# ---- uploads ----
+mkdir "$T/up"
+cp -R "$EX"/. "$T/up"
+(cd "$T/up" && tar czf "$T/up.tgz" .)
+post() {	# post TOKEN FILE [CURL-ARGS...]
+	tok=$1; file=$2; shift 2
+	if [ -n "$tok" ]; then
+		req -H "Authorization: Bearer $tok" -H 'Content-Type: application/gzip' \
+		    --data-binary "@$file" "$@" "$A/submissions"
+	else
+		req -H 'Content-Type: application/gzip' --data-binary "@$file" \
+		    "$@" "$A/submissions"
+	fi
+}
+before=$(dbsum "$db")
+post "" "$T/up.tgz"
+refused "upload without a token" 401 unauthorized
+check "401 carries WWW-Authenticate: Bearer" [ "$(hdr WWW-Authenticate | cut -c1-6)" = Bearer ]
+post "$GONE" "$T/up.tgz"
+refused "upload with a revoked token" 401 unauthorized
+post "trg_not-a-token" "$T/up.tgz"
+refused "upload with a malformed token" 401 unauthorized
+post "$REV" "$T/up.tgz"
+refused "upload with a reviewer token" 403 forbidden
+post "$OTH" "$T/up.tgz"
+refused "upload of another manufacturer's product" 403 forbidden
+head -c 1500000 /dev/urandom >"$T/big"
+post "$MFR" "$T/big"
+refused "oversized upload (Content-Length)" 413 payload_too_large
+post "$MFR" "$T/big" -H 'Transfer-Encoding: chunked'
+refused "oversized upload (chunked)" 413 payload_too_large
+mkdir -p "$T/dd/in"
+cp -R "$EX"/. "$T/dd/in"
+echo evil >"$T/dd/evil.txt"
+(cd "$T/dd/in" && tar czPf "$T/dotdot.tgz" 2>/dev/null manifest.json btdf brdf sphere.csv ../evil.txt)
+check "the ../ tarball holds ../evil.txt" sh -c "tar tzf '$T/dotdot.tgz' 2>/dev/null | grep -qx '../evil.txt'"
+post "$MFR" "$T/dotdot.tgz"
+refused "a tarball with ../ paths" 422 invalid_submission
+check "the refusal names the entry" grep -q 'evil.txt' "$T/body"
+mkdir "$T/sl"
+cp -R "$EX"/. "$T/sl"
+ln -s /etc/passwd "$T/sl/sphere-link.csv"
+(cd "$T/sl" && tar czf "$T/symlink.tgz" .)
+post "$MFR" "$T/symlink.tgz"
+refused "a tarball with a symlink" 422 invalid_submission
+head -c 5000 /dev/urandom >"$T/junk"
+post "$MFR" "$T/junk"
+refused "a body that is no tarball" 422 invalid_submission
+mkdir "$T/nm"
+cp -R "$EX"/btdf "$T/nm"
+(cd "$T/nm" && tar czf "$T/nomanifest.tgz" .)
+post "$MFR" "$T/nomanifest.tgz"
+refused "a tarball without manifest.json" 422 invalid_submission
+mkdir "$T/bm"
+cp -R "$EX"/. "$T/bm"
+sed 's/"slug": "lumen-sandwich-70"/"slug": "lumen-sandwich-70",,/' "$EX/manifest.json" >"$T/bm/manifest.json"
+(cd "$T/bm" && tar czf "$T/badmanifest.tgz" .)
+post "$MFR" "$T/badmanifest.tgz"
+refused "a manifest with an error" 422 invalid_submission
+check "the error names manifest.json:line:col" sh -c "jq -r .error.message '$T/body' | grep -q '^manifest.json:[0-9]*:[0-9]*: '"
+post "$MFR" /dev/null
+refused "an empty body" 400 bad_request
+req -H "Authorization: Bearer $MFR" -H 'Content-Type: text/plain' --data-binary "@$T/up.tgz" "$A/submissions"
+refused "a body that is not gzip" 415 unsupported_media_type
+
+qa_runs=$(dbsql "$db" 'SELECT count(*) FROM qa_run')
+post "$MFR" "$T/up.tgz"
+check "upload with the manufacturer's token: 201" [ "$code" = 201 ]
+check "answers the new version" [ "$(jq -r '"\(.product)@\(.version) \(.status)"' "$T/body")" = "$P@2 submitted" ]
+check "Location names it" [ "$(hdr Location)" = "/api/v1/products/$P/versions/2" ]
+check "QA ran as after transreg submit" [ "$(jq -r .qa.verdict "$T/body")" = "$VERDICT" ]
+check "the QA run is stored" [ "$(dbsql "$db" 'SELECT count(*) FROM qa_run')" = $((qa_runs + 1)) ]
+check "the version is submitted" [ "$(dbsql "$db" "SELECT v.status FROM product_version v JOIN product p ON p.id = v.product_id WHERE p.slug = '$P' AND v.version = 2")" = submitted ]
+check "audited under the token's label" [ "$(dbsql "$db" "SELECT count(*) FROM audit_log WHERE actor = 'lumen-lab' AND target = '$P@2'")" -ge 2 ]
+check "no upload directory is left behind" [ "$(ls "${TMPDIR:-/tmp}" | grep -c '^transreg-upload-')" = 0 ]
+
+before=$(dbsum "$db")
+req "$A/products/$P/versions/2"
+refused "a reader fetching the unpublished version" 404 not_found
+req "$A/products/$P/versions/2/exports/json"
+refused "a reader downloading the unpublished version" 404 not_found
+req "$A/products/$P"
+check "a reader sees only the published version" [ "$(jq -r '[.versions[].version] | join(",")' "$T/body")" = 1 ]
+req "$A/products?q=sandwich"
+check "the list shows readers version 1" [ "$(jq -r '.products[0].version' "$T/body")" = 1 ]
+req "$B/products/$P/versions/2"
+check "the unpublished page is 404" [ "$code" = 404 ]
+req -H "Authorization: Bearer $OTH" "$A/products/$P/versions/2"
+refused "another manufacturer fetching it" 404 not_found
+req -H "Authorization: Bearer $MFR" "$A/products/$P/versions/2"
+check "its manufacturer sees it" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = submitted ]
+req -H "Authorization: Bearer $REV" "$A/products?q=sandwich"
+check "a reviewer's list shows version 2" [ "$(jq -r '.products[0].version' "$T/body")" = 2 ]
+
+# ---- review ----
+review() {	# review TOKEN VERSION JSON
+	if [ -n "$1" ]; then
+		req -H "Authorization: Bearer $1" -H 'Content-Type: application/json' \
+		    -d "$3" "$A/products/$P/versions/$2/review"
+	else
+		req -H 'Content-Type: application/json' -d "$3" \
+		    "$A/products/$P/versions/$2/review"
+	fi
+}
+before=$(dbsum "$db")
+review "" 2 '{"action": "approve", "reason": "fine"}'
+refused "approving without a token" 401 unauthorized
+review "$MFR" 2 '{"action": "approve", "reason": "mine is fine"}'
+refused "a manufacturer approving" 403 forbidden
+review "$GONE" 2 '{"action": "approve", "reason": "fine"}'
+refused "approving with a revoked token" 401 unauthorized
+review "$REV" 2 '{"action": "approve", "reason": '
+refused "a review body that is not JSON" 400 bad_request
+review "$REV" 2 '{"action": "bless", "reason": "fine"}'
+refused "an unknown action" 400 bad_request
+review "$REV" 2 '{"action": "approve"}'
+refused "a review without a reason" 400 bad_request
+review "$REV" 2 '{"action": "approve", "reason": "fine", "extra": 1}'
+refused "an unknown key" 400 bad_request
+review "$REV" 9 '{"action": "approve", "reason": "fine"}'
+refused "reviewing a missing version" 404 not_found
+review "$REV" 1 '{"action": "approve", "reason": "again"}'
+refused "approving a published version" 409 conflict
+
+review "$REV" 2 '{"action": "approve", "reason": "checked by anna"}'
+check "the reviewer approves: 200" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = published ]
+check "it is published" [ "$(dbsql "$db" "SELECT v.status FROM product_version v JOIN product p ON p.id = v.product_id WHERE p.slug = '$P' AND v.version = 2")" = published ]
+req "$A/products/$P/versions/2"
+check "now visible to anonymous readers" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = published ]
+req "$A/products?q=sandwich"
+check "the list shows readers version 2" [ "$(jq -r '.products[0].version' "$T/body")" = 2 ]
+tr --db "$db" export "$P@2" --format json --out "$T/exp2"
+req "$A/products/$P/versions/2/exports/json"
+check "and its download equals transreg export" cmp -s "$T/body" "$T/exp2/$P-v2.json"
+
+before=$(dbsum "$db")
+review "$OTH" 1 '{"action": "withdraw", "reason": "not theirs"}'
+refused "another manufacturer withdrawing" 403 forbidden
+review "$MFR" 1 '{"action": "withdraw", "reason": "superseded by the remeasurement", "superseded_by": 2}'
+check "the owner withdraws version 1" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = withdrawn ]
+req "$A/products/$P/versions/1"
+check "the withdrawn version says why and what replaces it" [ "$(jq -r '"\(.status) \(.withdrawn_reason) \(.superseded_by)"' "$T/body")" = "withdrawn superseded by the remeasurement 2" ]
+req "$B/products/$P/versions/1"
+check "its page marks it withdrawn" grep -q 'This version was withdrawn: superseded by the remeasurement' "$T/body"
+check "and links version 2" grep -q "href=\"/products/$P/versions/2\">version 2</a>" "$T/body"
+
+# ---- concurrency: parallel readers on the worker threads ----
+: >"$T/par"
+for i in 1 2 3 4 5 6 7 8; do
+	curl -s -o /dev/null -w '%{http_code}\n' --max-time 120 \
+	    "$A/products/$P/versions/2/exports/bsdf-xml" >>"$T/par" &
+done
+wait_n=0
+while [ "$(wc -l <"$T/par")" -lt 8 ] && [ "$wait_n" -lt 600 ]; do
+	sleep 0.1
+	wait_n=$((wait_n + 1))
+done
+check "8 parallel downloads all succeed" [ "$(grep -c '^200$' "$T/par")" = 8 ]
+
+check "the access log has a line per request" grep -q '"GET /api/v1/health" 200 ' "$T/serve.err"
+
+# ---- stopping ----
+kill -TERM "$spid"
+wait "$spid"
+src=$?
+spid=
+check "SIGTERM stops the server cleanly" [ "$src" -eq 0 ]
+check "saying so" grep -q 'stopping (SIGTERM)' "$T/serve.err"
+tr --db "$db" verify -q
+check "the registry verifies after the run" [ "$rc" -eq 0 ]
+finish
