@@ -1,0 +1,134 @@
+# t_browser.sh - the HTML catalog in a real browser: headless Chromium
+# loads the catalog and the example product's page from 'transreg serve'
+# (on a loopback port, the example submitted and approved, beside a
+# product whose name is HTML), and the DOM it built must hold the key
+# elements: the product, the versions table, one QA row per check with
+# the verdict 'transreg check' gives, the transmittance plot, a download
+# link per export format, the HTML name as text.  Then a screenshot of
+# the product page: a PNG of the window's size, not a blank page.
+# TR_SCREENSHOT_OUT=FILE copies it out (docs/catalog-product.png is one).
+# Chromium comes from tools/deps.sh; a missing one is a failure.
+. tests/cli/lib.sh
+db=$(newdb)
+P=lumen-sandwich-70
+NAME='Lumen Sandwich 70 (synthetic)'
+H=html-name-panel
+spid=
+trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
+    rm -rf "$T"' EXIT
+
+chrome=$(command -v chromium || command -v chromium-browser || true)
+if [ -z "$chrome" ]; then
+	notok "chromium is installed (sh tools/deps.sh)"
+	finish
+fi
+# Chromium prints dbus and GPU noise on stderr: kept apart, not judged.
+browse() {
+	timeout 120 "$chrome" --headless --no-sandbox --disable-gpu \
+	    --disable-dev-shm-usage --disable-background-networking \
+	    --no-first-run --user-data-dir="$T/chrome" "$@" 2>>"$T/chrome.err"
+}
+
+tr --db "$db" init
+tr --db "$db" submit "$EX/manifest.json"
+check "submit the example" [ "$rc" -eq 0 ]
+tr --db "$db" review approve "$P@1" --reason "published for the browser test"
+check "approve it" [ "$rc" -eq 0 ]
+mkdir "$T/ex"
+cp -R "$EX"/. "$T/ex"
+sed -e "s/\"$P\"/\"$H\"/" \
+    -e 's|"Lumen Sandwich 70 (synthetic)"|"Panel <b>bold</b> \& <script>alert(1)</script>"|' \
+    "$EX/manifest.json" >"$T/ex/manifest.json"
+tr --db "$db" submit "$T/ex/manifest.json"
+check "submit a product named in HTML" [ "$rc" -eq 0 ]
+tr --db "$db" review approve "$H@1" --reason "published for the browser test"
+
+# What the pages must show, from the CLI: each check and its verdict.
+tr --db "$db" check "$P" --json
+jq -r '.results[] | "\(.check) \(.verdict)"' "$T/out" >"$T/checks"
+check "nine QA checks to look for" [ "$(wc -l <"$T/checks")" -eq 9 ]
+tr --db "$db" export --list
+awk '{ print $1 }' "$T/out" >"$T/formats"
+check "export formats to look for" [ "$(wc -l <"$T/formats")" -ge 5 ]
+
+"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
+    >"$T/serve.out" 2>"$T/serve.err" &
+spid=$!
+base=
+i=0
+while [ "$i" -lt 100 ]; do
+	base=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
+	    "$T/serve.out")
+	[ -n "$base" ] && break
+	kill -0 "$spid" 2>/dev/null || break
+	sleep 0.1
+	i=$((i + 1))
+done
+check "the server listens on a loopback port" [ -n "$base" ]
+[ -n "$base" ] || { cat "$T/serve.err"; finish; }
+
+# The catalog.
+browse --dump-dom "$base/" >"$T/catalog.html"
+check "chromium loads the catalog" [ "$?" -eq 0 -a -s "$T/catalog.html" ]
+check "the catalog lists the product" grep -qF "$NAME" "$T/catalog.html"
+check "and links to its page" grep -qF "href=\"/products/$P\"" "$T/catalog.html"
+check "the HTML name is shown as text" grep -qF \
+    'Panel &lt;b&gt;bold&lt;/b&gt; &amp; &lt;script&gt;alert(1)&lt;/script&gt;' \
+    "$T/catalog.html"
+check "and makes no element" [ "$(grep -c -e '<script' -e '<b>bold' \
+    "$T/catalog.html")" -eq 0 ]
+check "the catalog has a search form" grep -q '<form[^>]*method="get"' \
+    "$T/catalog.html"
+
+# The product page.
+page=$base/products/$P
+browse --dump-dom "$page" >"$T/product.html"
+check "chromium loads the product page" [ "$?" -eq 0 -a -s "$T/product.html" ]
+check "the page names the product" grep -q "<h1[^>]*>[^<]*$NAME" "$T/product.html"
+# One table row per line, to look at rows.
+sed 's|</tr>|&\n|g' "$T/product.html" >"$T/rows"
+check "the versions table shows version 1 published" \
+    grep -q '<td[^>]*>[^<]*\(<a [^>]*>\)\{0,1\}1\(</a>\)\{0,1\}</td>.*published' "$T/rows"
+while read -r c v; do
+	check "QA row '$c' says '$v'" grep -q ">$c<.*>$v<" "$T/rows"
+done <"$T/checks"
+check "the transmittance plot is an SVG image" \
+    grep -q -e '<img[^>]*src="[^"]*\.svg"' -e '<svg' "$T/product.html"
+svg=$(grep -o '<img[^>]*src="[^"]*\.svg"' "$T/product.html" | head -1 |
+    sed 's|.*src="\([^"]*\)"|\1|')
+if [ -n "$svg" ]; then
+	case $svg in /*) svg=$base$svg ;; http*) ;; *) svg=$page/$svg ;; esac
+	curl -s -o "$T/plot.svg" -w '%{http_code} %{content_type}' "$svg" \
+	    >"$T/plot.code"
+	check "the plot is served as SVG" grep -q '^200 image/svg+xml' "$T/plot.code"
+	check "and is one" grep -q '<svg' "$T/plot.svg"
+fi
+while read -r f; do
+	check "a download link for '$f'" \
+	    grep -q "href=\"[^\"]*/versions/1/exports/$f\"" "$T/product.html"
+done <"$T/formats"
+
+# The screenshot: PNG signature, the window's size in the IHDR chunk,
+# and well above a blank page of the same size rendered here too.
+browse --screenshot="$T/product.png" --window-size=1280,2000 "$page" \
+    >/dev/null
+check "chromium saves a screenshot" [ "$?" -eq 0 -a -s "$T/product.png" ]
+check "it is a PNG" [ "$(od -An -tx1 -N8 "$T/product.png" | command tr -d ' \n')" = \
+    89504e470d0a1a0a ]
+wh=$(od -An -tu1 -j16 -N8 "$T/product.png" | awk '{
+	printf "%d %d", (($1 * 256 + $2) * 256 + $3) * 256 + $4,
+	    (($5 * 256 + $6) * 256 + $7) * 256 + $8 }')
+check "of 1280 x 2000 pixels" [ "$wh" = "1280 2000" ]
+browse --screenshot="$T/blank.png" --window-size=1280,2000 about:blank \
+    >/dev/null
+size=$(wc -c <"$T/product.png")
+blank=$(wc -c <"$T/blank.png")
+check "not a blank page ($size bytes, blank $blank)" \
+    [ "$blank" -gt 0 -a "$size" -gt $((4 * blank)) -a "$size" -gt 30000 ]
+[ -n "${TR_SCREENSHOT_OUT:-}" ] && cp "$T/product.png" "$TR_SCREENSHOT_OUT"
+
+kill "$spid"
+wait "$spid"
+check "the server stops cleanly on SIGTERM" [ "$?" -eq 0 ]
+spid=
+finish
