@@ -1,6 +1,7 @@
 #!/bin/sh
 # demo.sh - the main job, end to end, on the embedded SQLite registry:
-# create a registry, submit the example product, show it, verify it.
+# create a registry, submit the example product, publish it, show it,
+# verify it.
 # Usage: sh examples/demo.sh path/to/transreg   (make demo does this)
 set -eu
 bin=${1:-build/transreg}
@@ -16,6 +17,8 @@ say transreg --db "$db" init
 "$bin" --db "$db" init
 say transreg --db "$db" submit examples/lumen-sandwich-70/manifest.json
 "$bin" --db "$db" submit "$top/examples/lumen-sandwich-70/manifest.json"
+say transreg --db "$db" review approve lumen-sandwich-70@1 --reason "demo"
+"$bin" --db "$db" review approve lumen-sandwich-70@1 --reason "demo"
 say transreg --db "$db" list
 "$bin" --db "$db" list
 say transreg --db "$db" show lumen-sandwich-70
@@ -35,3 +38,4 @@ printf '\nThe registry is %s; the QA report is %s/report/index.html;\n' \
     "$db" "$dir"
 printf 'the exports are in %s/export/.\n' "$dir"
 printf 'Try: %s --db %s show --json lumen-sandwich-70\n' "$bin" "$db"
+printf 'Serve it: %s --db %s serve --listen 127.0.0.1:8080\n' "$bin" "$db"

@@ -265,8 +265,12 @@ route(struct tr_req *r, struct tr_resp *resp)
 		tr_srv__from_err(resp, &err);
 		return;
 	}
-	if (tr_srv__auth(r, resp) < 0)
+	if (tr_srv__auth(r, resp) < 0) {
+		if (!api)
+			tr_html_error(resp, resp->status, "Unauthorized", "The "
+			    "token sent with the request is not valid.");
 		return;
+	}
 	if (api)
 		route_api(r, resp);
 	else
