@@ -152,7 +152,7 @@ done
 echo "http: $NPROD products, serve --threads $THREADS, lighttpd" \
     "$("$lighttpd" -v 2>&1 | sed -n '1s/ .*//p'); downloads:${sizes%,};" \
     "wrk ${SECS}s per row; latency in ms"
-printf 'http %-19s %5s %9s %9s %9s %9s %9s\n' route conns req/s p50 p75 \
+printf 'http %-22s %5s %9s %9s %9s %9s %9s\n' route conns req/s p50 p75 \
     p90 p99
 
 # wrk NAME URL CONNS: one row; its req/s in $tmp/rps-NAME-CONNS.
@@ -182,7 +182,7 @@ run() {
 			print "unreadable wrk output" > "/dev/stderr"
 			exit 1
 		}
-		printf "http %-19s %5d %9.1f %9.3f %9.3f %9.3f %9.3f\n",
+		printf "http %-22s %5d %9.1f %9.3f %9.3f %9.3f %9.3f\n",
 		    name, c, rps, p50, p75, p90, p99
 		print rps > out
 		if (nreq + 0 == 0)
