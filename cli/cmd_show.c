@@ -1,6 +1,7 @@
 /* cmd_show.c - transreg show PRODUCT[@VERSION] [--json]: metadata,
- * provenance and a summary of every measurement (incidences, sample
- * counts, angle ranges). */
+ * provenance, a summary of every measurement (incidences, sample
+ * counts, angle ranges) and the version's status history (review
+ * events). */
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
@@ -65,6 +66,34 @@ version_json(const struct tr_version *v)
 		    v->versions[i].content_sha256));
 	json_object_set_new(root, "versions", arr);
 	return root;
+}
+
+/* The version's status history (review events), for both outputs. */
+static int
+event_json(const struct tr_review_event *ev, void *arg)
+{
+	json_array_append_new(arg, json_pack("{s:s?, s:s, s:s, s:s?, s:s?, "
+	    "s:o, s:s, s:s}", "from", ev->from, "to", ev->to, "reason",
+	    ev->reason, "override_reason", ev->override_reason, "qa_verdict",
+	    ev->qa_verdict, "superseded_by", ev->superseded_by ?
+	    json_integer(ev->superseded_by) : json_null(), "actor", ev->actor,
+	    "at", ev->at));
+	return 0;
+}
+
+static int
+event_text(const struct tr_review_event *ev, void *arg)
+{
+	(void)arg;
+	printf("    %s  %s -> %s by %s: %s", ev->at, ev->from ? ev->from : "?",
+	    ev->to, ev->actor, ev->reason ? ev->reason : "");
+	if (ev->override_reason != NULL)
+		printf(" (QA %s overridden: %s)", ev->qa_verdict ?
+		    ev->qa_verdict : "not run", ev->override_reason);
+	if (ev->superseded_by != 0)
+		printf(" (superseded by version %d)", ev->superseded_by);
+	putchar('\n');
+	return 0;
 }
 
 static void
@@ -169,12 +198,26 @@ cmd_show(int argc, char **argv, struct cli_ctx *ctx)
 	if (tr_db_load_version(ctx->db, slug, version, 0, &v, &err) < 0)
 		return cli_fail(&err);
 	if (json) {
-		json_t *root = version_json(v);
+		json_t *root = version_json(v), *ev = json_array();
 
+		json_object_set_new(root, "review_events", ev);
+		if (tr_db_review_each(ctx->db, slug, v->version, event_json, ev,
+		    &err) < 0) {
+			json_decref(root);
+			tr_version_free(v);
+			return cli_fail(&err);
+		}
 		cli_print_json(root);
 		json_decref(root);
-	} else
+	} else {
 		print_text(v);
+		printf("  history:\n    %s  submitted\n", v->created_at);
+		if (tr_db_review_each(ctx->db, slug, v->version, event_text,
+		    NULL, &err) < 0) {
+			tr_version_free(v);
+			return cli_fail(&err);
+		}
+	}
 	tr_version_free(v);
 	return CLI_EXIT_OK;
 }

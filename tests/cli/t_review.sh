@@ -121,6 +121,11 @@ check "the owner withdraws its published version" [ "$rc" -eq 0 ]
 tr --db "$db" review log $P@1
 check "withdrawn with the reason" grep -q "published -> withdrawn	lumen-lab	superseded by the remeasurement" "$T/out"
 check "and the superseding version" grep -q "superseded by $P@3" "$T/out"
+tr --db "$db" show $P@1
+check "show lists the status history" grep -q 'published -> withdrawn by lumen-lab: superseded by the remeasurement' "$T/out"
+check "from the submission on" [ "$(sed -n '/^  history:/{n;p;}' "$T/out" | grep -c ' submitted$')" = 1 ]
+tr --db "$db" show --json $P@1
+check "show --json has the review events in order" [ "$(jq -r '[.review_events[].to] | join(",")' "$T/out")" = "published,withdrawn" ]
 tr --db "$db" --token "$OTH" review withdraw $P@3 --reason "not theirs"
 check "another manufacturer may not withdraw" [ "$rc" -eq 1 ]
 
