@@ -19,6 +19,7 @@
 #include "ingest/ingest.h"
 #include "ingest/tarball.h"
 #include "qa/qa.h"
+#include "server/reqparse.h"
 #include "server/server_int.h"
 
 void
@@ -365,81 +366,6 @@ need_token(struct tr_req *r, struct tr_resp *resp)
 	return -1;
 }
 
-static const char *
-action_status(const char *a)
-{
-	if (strcmp(a, "approve") == 0)
-		return "published";
-	if (strcmp(a, "reject") == 0)
-		return "rejected";
-	if (strcmp(a, "withdraw") == 0)
-		return "withdrawn";
-	return NULL;
-}
-
-/* Read {"action", "reason", "override", "superseded_by"} into req. */
-static int
-parse_review(struct tr_req *r, struct tr_resp *resp, json_t **root,
-    struct tr_review_req *req)
-{
-	json_error_t je;
-	json_t *v;
-	const char *key;
-
-	memset(req, 0, sizeof(*req));
-	*root = json_loadb((const char *)r->body.data, r->body.len,
-	    JSON_REJECT_DUPLICATES, &je);
-	if (*root == NULL) {
-		tr_srv__error(resp, 400, "bad_request", "body:%d:%d: %s",
-		    je.line, je.column, je.text);
-		return -1;
-	}
-	if (!json_is_object(*root)) {
-		tr_srv__error(resp, 400, "bad_request", "body: want a JSON "
-		    "object");
-		return -1;
-	}
-	json_object_foreach(*root, key, v) {
-		if (strcmp(key, "action") == 0 || strcmp(key, "reason") == 0 ||
-		    strcmp(key, "override") == 0) {
-			if (!json_is_string(v)) {
-				tr_srv__error(resp, 400, "bad_request", "body: "
-				    "'%s' must be a string", key);
-				return -1;
-			}
-		} else if (strcmp(key, "superseded_by") == 0) {
-			json_int_t n = json_integer_value(v);
-
-			if (!json_is_integer(v) || n < 1 || n > 1000000) {
-				tr_srv__error(resp, 400, "bad_request", "body: "
-				    "'superseded_by' must be a version number");
-				return -1;
-			}
-			req->superseded_by = (int)n;
-		} else {
-			tr_srv__error(resp, 400, "bad_request", "body: unknown "
-			    "key '%.40s'", key);
-			return -1;
-		}
-	}
-	v = json_object_get(*root, "action");
-	if (v == NULL || (req->to = action_status(json_string_value(v))) ==
-	    NULL) {
-		tr_srv__error(resp, 400, "bad_request", "body: 'action' must be "
-		    "approve, reject or withdraw");
-		return -1;
-	}
-	req->reason = json_string_value(json_object_get(*root, "reason"));
-	if (req->reason == NULL || req->reason[0] == '\0') {
-		tr_srv__error(resp, 400, "bad_request", "body: 'reason' is "
-		    "required");
-		return -1;
-	}
-	req->override_reason = json_string_value(json_object_get(*root,
-	    "override"));
-	return 0;
-}
-
 void
 tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version)
@@ -448,10 +374,16 @@ tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	struct tr_version_state st;
 	struct tr_review_req req;
 	json_t *root = NULL;
+	char msg[600];
 
 	memset(&st, 0, sizeof(st));
-	if (need_token(r, resp) < 0 || parse_review(r, resp, &root, &req) < 0)
+	if (need_token(r, resp) < 0)
 		goto done;
+	if (tr_srv__parse_review(r->body.data ? (const void *)r->body.data :
+	    "", r->body.len, &req, &root, msg, sizeof(msg)) < 0) {
+		tr_srv__error(resp, 400, "bad_request", "%s", msg);
+		goto done;
+	}
 	if (tr_db_version_state(r->db, slug, version, &st, &err) < 0) {
 		if (err.code == TR_ENOTFOUND)
 			tr_srv__error(resp, 404, "not_found", "no version %d of "
