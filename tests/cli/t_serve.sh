@@ -275,6 +275,12 @@ post "$REV" "$T/up.tgz"
 refused "upload with a reviewer token" 403 forbidden
 post "$OTH" "$T/up.tgz"
 refused "upload of another manufacturer's product" 403 forbidden
+mkdir "$T/om"
+cp -R "$EX"/. "$T/om"
+sed 's/"slug": "lumen-panels"/"slug": "other-co"/' "$EX/manifest.json" >"$T/om/manifest.json"
+(cd "$T/om" && tar czf "$T/othermfr.tgz" .)
+post "$OTH" "$T/othermfr.tgz"
+refused "a new version of another manufacturer's product, claimed as one's own" 403 forbidden
 head -c 1500000 /dev/urandom >"$T/big"
 post "$MFR" "$T/big"
 refused "oversized upload (Content-Length)" 413 payload_too_large
