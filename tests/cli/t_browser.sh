@@ -14,8 +14,20 @@ P=lumen-sandwich-70
 NAME='Lumen Sandwich 70 (synthetic)'
 H=html-name-panel
 spid=
-trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
-    rm -rf "$T"' EXIT
+# stop: SIGTERM, then SIGKILL after 10 s; the server's status in $src.
+stop() {
+	kill "$spid" 2>/dev/null
+	i=0
+	while kill -0 "$spid" 2>/dev/null && [ "$i" -lt 100 ]; do
+		sleep 0.1
+		i=$((i + 1))
+	done
+	kill -9 "$spid" 2>/dev/null
+	wait "$spid"
+	src=$?
+	spid=
+}
+trap '[ -n "$spid" ] && stop; rm -rf "$T"' EXIT
 
 chrome=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$chrome" ]; then
@@ -127,8 +139,6 @@ check "not a blank page ($size bytes, blank $blank)" \
     [ "$blank" -gt 0 -a "$size" -gt $((4 * blank)) -a "$size" -gt 30000 ]
 [ -n "${TR_SCREENSHOT_OUT:-}" ] && cp "$T/product.png" "$TR_SCREENSHOT_OUT"
 
-kill "$spid"
-wait "$spid"
-check "the server stops cleanly on SIGTERM" [ "$?" -eq 0 ]
-spid=
+stop
+check "the server stops cleanly on SIGTERM" [ "$src" -eq 0 ]
 finish
