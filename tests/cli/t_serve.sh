@@ -10,12 +10,14 @@
 # unchanged (dbsum): no token, a revoked token, another manufacturer's
 # product, a manufacturer approving, a reader fetching an unpublished
 # version, oversized uploads, '../' and symlink tarballs, junk, SQL in
-# search strings.  docs/server.md.
+# search strings.  Then parallel downloads, a slow client cut off by the
+# idle timeout, and a clean stop on SIGTERM.  docs/server.md.
 . tests/cli/lib.sh
 db=$(newdb)
 P=lumen-sandwich-70
 spid=
-trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
+spid2=
+trap 'for p in $spid $spid2; do kill "$p" 2>/dev/null; wait "$p"; done;
     rm -rf "$T"' EXIT
 
 # req [CURL-ARGS...] URL: body in $T/body, headers in $T/hdr, $code.
@@ -415,6 +417,37 @@ done
 check "8 parallel downloads all succeed" [ "$(grep -c '^200$' "$T/par")" = 8 ]
 
 check "the access log has a line per request" grep -q '"GET /api/v1/health" 200 ' "$T/serve.err"
+
+# ---- slow clients: a second server with a 1 s idle timeout ----
+# A client that sends half a request head and waits is cut off by the
+# server (perl, from Debian's essential perl-base, holds the socket; its
+# own 20 s alarm would say "still open").
+"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 1 \
+    --timeout 1 >"$T/slow.out" 2>"$T/slow.err" &
+spid2=$!
+i=0
+B2=
+while [ "$i" -lt 100 ] && [ -z "$B2" ]; do
+	B2=$(sed -n 's|^listening on http://127\.0\.0\.1:\([0-9]*\)/$|\1|p' \
+	    "$T/slow.out")
+	[ -n "$B2" ] || sleep 0.1
+	i=$((i + 1))
+done
+slow=$(perl -MIO::Socket::INET -e '
+	my $s = IO::Socket::INET->new(PeerAddr => "127.0.0.1",
+	    PeerPort => $ARGV[0]) or die "connect: $!";
+	print $s "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n";
+	$s->flush;
+	local $SIG{ALRM} = sub { print "still open\n"; exit 0 };
+	alarm 20;
+	my $n = sysread($s, my $buf, 100);
+	print defined $n && $n == 0 ? "closed\n" : "answered\n";' "$B2" 2>&1)
+check "a client idle mid-request is disconnected (--timeout)" [ "$slow" = closed ]
+req "http://127.0.0.1:$B2/api/v1/health"
+check "and the server goes on serving" [ "$code" = 200 ]
+kill -TERM "$spid2"
+wait "$spid2"
+spid2=
 
 # ---- stopping ----
 kill -TERM "$spid"
