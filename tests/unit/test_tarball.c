@@ -4,6 +4,7 @@
  * not a tar or tar.gz is refused. */
 #include <archive.h>
 #include <archive_entry.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -149,16 +150,16 @@ mode_of(const char *dir, const char *rel)
 static int
 count_dir(const char *dir)
 {
-	char cmd[256];
-	FILE *p;
-	int n = -1;
+	struct dirent *de;
+	DIR *d;
+	int n = 0;
 
-	snprintf(cmd, sizeof(cmd), "ls -A '%s' | wc -l", dir);
-	if ((p = popen(cmd, "r")) != NULL) {
-		if (fscanf(p, "%d", &n) != 1)
-			n = -1;
-		pclose(p);
-	}
+	if ((d = opendir(dir)) == NULL)
+		return -1;
+	while ((de = readdir(d)) != NULL)
+		if (strcmp(de->d_name, ".") != 0 && strcmp(de->d_name, "..") != 0)
+			n++;
+	closedir(d);
 	return n;
 }
 
