@@ -598,17 +598,29 @@ downloads(struct tr_xmlw *w, const char *slug, int version)
 	tr_xmlw_printf(w, "</tbody>\n</table>\n");
 }
 
-/* The report of v in memory (the default profile's run, not stored). */
-static int
-build_report(struct tr_req *r, const struct tr_version *v,
-    const char *slug, struct tr_export_out *rep, struct tr_err *err)
+/* The report of v in memory (the default profile's run, not stored),
+ * borrowed from this thread's slot, which keeps the last one built. */
+static const struct tr_export_out *
+report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
+    struct tr_err *err)
 {
+	struct tr_slot *s = r->slot;
 	struct tr_report_info info;
 	struct tr_qa_run run;
+	char key[sizeof(s->rep_key)];
 	int rc;
 
+	snprintf(key, sizeof(key), "%s@%d", slug, v->version);
+	if (s->rep != NULL && strcmp(s->rep_key, key) == 0)
+		return s->rep;
+	if (s->rep == NULL && (s->rep = calloc(1, sizeof(*s->rep))) == NULL) {
+		tr_err_set(err, TR_ENOMEM, "out of memory");
+		return NULL;
+	}
+	tr_export_out_release(s->rep);
+	s->rep->n = 0;
+	s->rep_key[0] = '\0';
 	memset(&run, 0, sizeof(run));
-	rep->n = 0;
 	if ((rc = tr_db_qa_run_store(r->db, &v->sub, NULL, "default", NULL, 0,
 	    NULL, &run, err)) == 0) {
 		memset(&info, 0, sizeof(info));
@@ -616,10 +628,27 @@ build_report(struct tr_req *r, const struct tr_version *v,
 		info.version = v->version;
 		info.created_at = v->created_at;
 		info.profile = "default";
-		rc = tr_report_build(rep, &v->sub, &run, &info, err);
+		rc = tr_report_build(s->rep, &v->sub, &run, &info, err);
 	}
 	tr_qa_run_release(&run);
-	return rc;
+	if (rc < 0) {
+		tr_export_out_release(s->rep);
+		s->rep->n = 0;
+		return NULL;
+	}
+	snprintf(s->rep_key, sizeof(s->rep_key), "%s", key);
+	return s->rep;
+}
+
+/* The cached report of slug@version, if it is the one in the slot. */
+static const struct tr_export_out *
+cached_report(struct tr_req *r, const char *slug, int version)
+{
+	char key[sizeof(r->slot->rep_key)];
+
+	snprintf(key, sizeof(key), "%s@%d", slug, version);
+	return r->slot->rep != NULL && strcmp(r->slot->rep_key, key) == 0 ?
+	    r->slot->rep : NULL;
 }
 
 void
@@ -628,7 +657,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version_state st;
-	struct tr_export_out *rep = NULL;
+	const struct tr_export_out *rep = NULL;
 	struct tr_version *v = NULL;
 	const struct tr_submission *s;
 	struct tr_xmlw w;
@@ -640,10 +669,9 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		return;
 	}
 	s = &v->sub;
-	if ((rep = calloc(1, sizeof(*rep))) == NULL ||
-	    tr_db_qa_latest_json(r->db, slug, v->version, &qa_text, &err) < 0 ||
+	if (tr_db_qa_latest_json(r->db, slug, v->version, &qa_text, &err) < 0 ||
 	    tr_db_version_state(r->db, slug, v->version, &st, &err) < 0 ||
-	    build_report(r, v, slug, rep, &err) < 0) {
+	    (rep = report_of(r, v, slug, &err)) == NULL) {
 		if (err.code == 0)
 			tr_err_set(&err, TR_ENOMEM, "out of memory");
 		tr_srv__from_err(resp, &err);
@@ -701,9 +729,6 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	downloads(&w, slug, v->version);
 	page_end(resp, &w, 200);
 done:
-	if (rep != NULL)
-		tr_export_out_release(rep);
-	free(rep);
 	free(qa_text);
 	tr_version_state_release(&st);
 	tr_version_free(v);
@@ -714,25 +739,37 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
     const char *slug, int version, const char *name)
 {
 	struct tr_err err = TR_ERR_INIT;
-	struct tr_export_out *rep = NULL;
+	const struct tr_export_out *rep;
 	struct tr_version *v = NULL;
 	size_t i, n = strlen(name);
+	int yes = 0;
 
 	if (n < 5 || strcmp(name + n - 4, ".svg") != 0) {
 		tr_html_error(resp, 404, "Not found", "The report serves its "
 		    "SVG plots only.");
 		return;
 	}
-	if (tr_srv__load_visible(r, resp, slug, version, 0, &v) < 0) {
-		json_error_to_html(resp);
-		return;
-	}
-	if ((rep = calloc(1, sizeof(*rep))) == NULL ||
-	    build_report(r, v, slug, rep, &err) < 0) {
-		if (err.code == 0)
-			tr_err_set(&err, TR_ENOMEM, "out of memory");
-		tr_srv__from_err(resp, &err);
-		goto done;
+	/* Who may see it is asked every time; only the plots are kept. */
+	if ((rep = cached_report(r, slug, version)) != NULL) {
+		if (tr_db_may_see_version(r->db, &r->who, slug, version, &yes,
+		    &err) < 0 && err.code != TR_ENOTFOUND) {
+			tr_srv__from_err(resp, &err);
+			return;
+		}
+		if (!yes) {
+			tr_html_error(resp, 404, "Not found", "No such version.");
+			return;
+		}
+	} else {
+		if (tr_srv__load_visible(r, resp, slug, version, 0, &v) < 0) {
+			json_error_to_html(resp);
+			return;
+		}
+		if ((rep = report_of(r, v, slug, &err)) == NULL) {
+			tr_srv__from_err(resp, &err);
+			tr_version_free(v);
+			return;
+		}
 	}
 	for (i = 0; i < rep->n; i++)
 		if (strcmp(rep->file[i].name, name) == 0)
@@ -745,9 +782,5 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 		    : "", rep->file[i].data.len);
 		resp->cache = "max-age=300";
 	}
-done:
-	if (rep != NULL)
-		tr_export_out_release(rep);
-	free(rep);
 	tr_version_free(v);
 }

@@ -21,6 +21,7 @@
 
 #include <microhttpd.h>
 
+#include "export/export.h"
 #include "server/server_int.h"
 
 #define CONN_MEMORY_LIMIT	(128UL << 10)	/* headers and buffers */
@@ -40,10 +41,10 @@ tr_server_opts_init(struct tr_server_opts *o)
 
 /* ---- database slots ---------------------------------------------- */
 
-/* This thread's database connection, opened on first use.  NULL (err
- * filled) when it cannot be opened or no slot is free. */
-static struct tr_db *
-thread_db(struct tr_server *srv, struct tr_err *err)
+/* This thread's slot, its database connection opened on first use.
+ * NULL (err filled) when it cannot be opened or no slot is free. */
+static struct tr_slot *
+thread_slot(struct tr_server *srv, struct tr_err *err)
 {
 	pthread_t self = pthread_self();
 	struct tr_slot *s = NULL;
@@ -81,7 +82,7 @@ thread_db(struct tr_server *srv, struct tr_err *err)
 		}
 		s->db = db;
 	}
-	return s->db;
+	return s;
 }
 
 /* ---- request helpers --------------------------------------------- */
@@ -261,10 +262,11 @@ route(struct tr_req *r, struct tr_resp *resp)
 		    "is larger than %zu bytes", r->body_cap);
 		return;
 	}
-	if ((r->db = thread_db(r->srv, &err)) == NULL) {
+	if ((r->slot = thread_slot(r->srv, &err)) == NULL) {
 		tr_srv__from_err(resp, &err);
 		return;
 	}
+	r->db = r->slot->db;
 	if (tr_srv__auth(r, resp) < 0) {
 		if (!api)
 			tr_html_error(resp, resp->status, "Unauthorized", "The "
@@ -500,8 +502,12 @@ close_slots(struct tr_server *srv)
 {
 	size_t i;
 
-	for (i = 0; i < srv->n_slots; i++)
+	for (i = 0; i < srv->n_slots; i++) {
 		tr_db_close(srv->slots[i].db);
+		if (srv->slots[i].rep != NULL)
+			tr_export_out_release(srv->slots[i].rep);
+		free(srv->slots[i].rep);
+	}
 	free(srv->slots);
 	srv->slots = NULL;
 }

@@ -15,12 +15,19 @@
 struct MHD_Connection;
 struct json_t;
 
+struct tr_export_out;
+
 /* One database connection, owned by the worker thread that first used
- * it: SQLite connections are never shared between threads. */
+ * it: SQLite connections are never shared between threads.  The slot
+ * also keeps the last QA report that thread built (the product page's
+ * plots are fetched one request each): a stored version never changes,
+ * so slug@version is a valid key for as long as the server runs. */
 struct tr_slot {
-	int		 used;
-	pthread_t	 owner;
-	struct tr_db	*db;
+	int			 used;
+	pthread_t		 owner;
+	struct tr_db		*db;
+	char			 rep_key[160];	/* "slug@version" */
+	struct tr_export_out	*rep;
 };
 
 struct tr_server {
@@ -35,7 +42,8 @@ struct tr_server {
 struct tr_req {
 	struct tr_server	*srv;
 	struct MHD_Connection	*conn;
-	struct tr_db		*db;		/* this thread's */
+	struct tr_slot		*slot;		/* this thread's */
+	struct tr_db		*db;		/* slot->db */
 	const char		*method;
 	const char		*url;
 	int			 head;		/* HEAD: no body sent */

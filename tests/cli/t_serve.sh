@@ -348,6 +348,12 @@ req -H "Authorization: Bearer $OTH" "$A/products/$P/versions/2"
 refused "another manufacturer fetching it" 404 not_found
 req -H "Authorization: Bearer $MFR" "$A/products/$P/versions/2"
 check "its manufacturer sees it" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = submitted ]
+# The plots of a version are kept per worker thread; on one connection
+# (one worker), the owner's fetch must not let a reader see them.
+U2=$B/products/$P/versions/2/report/transmittance.svg
+both=$(curl -s -o /dev/null -w '%{http_code} ' -H "Authorization: Bearer $MFR" \
+    "$U2" --next -s -o /dev/null -w '%{http_code}' "$U2")
+check "unpublished plots: the owner 200, then a reader 404 on the same connection" [ "$both" = "200 404" ]
 req -H "Authorization: Bearer $REV" "$A/products?q=sandwich"
 check "a reviewer's list shows version 2" [ "$(jq -r '.products[0].version' "$T/body")" = 2 ]
 
