@@ -5,7 +5,10 @@
  * the version's creation time, owner 0, no gzip time stamp) so that its
  * ETag, the SHA-256 of the body, is stable.  The files are recorded as
  * exports the first time they are served, as the CLI records them, so
- * that 'transreg export --verify' recognises a downloaded file. */
+ * that 'transreg export --verify' recognises a downloaded file.  Each
+ * worker keeps its last download (server_int.h, struct tr_slot): the
+ * bytes depend only on the version, which never changes, the format and
+ * the status, which is read on every request with the visibility. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -172,31 +175,27 @@ etag_matches(const char *inm, const char *etag)
 	return 0;
 }
 
-void
-tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
-    int version, const char *format)
+/* Build the body of format fmt of slug@version into this thread's
+ * slot (exp_*), recording its files.  0, or -1 with resp filled. */
+static int
+build(struct tr_req *r, struct tr_resp *resp, const char *slug,
+    int version, const struct tr_export_format *fmt, const char *key)
 {
 	struct tr_err err = TR_ERR_INIT;
-	const struct tr_export_format *fmt = tr_export_format_find(format);
+	struct tr_slot *s = r->slot;
 	struct tr_version *v = NULL;
 	struct tr_export_out *out = NULL;
 	struct tr_export_ctx ec;
 	struct tr_qa_run run;
-	struct tr_buf tgz = TR_BUF_INIT;
-	const unsigned char *body;
-	const char *ctype;
-	char hex[TR_SHA256_HEX], name[200];
-	size_t len;
+	char hex[TR_SHA256_HEX];
+	int rc = -1;
 
 	memset(&run, 0, sizeof(run));
-	if (fmt == NULL) {
-		tr_srv__error(resp, 404, "not_found", "no export format "
-		    "'%.40s'", format);
-		return;
-	}
+	s->exp_key[0] = '\0';
+	tr_buf_release(&s->exp_body);
 	if (tr_srv__load_visible(r, resp, slug, version, TR_DB_LOAD_RAW,
 	    &v) < 0)
-		return;
+		return -1;
 	if ((out = malloc(sizeof(*out))) == NULL) {
 		tr_srv__error(resp, 500, "internal", "out of memory");
 		goto done;
@@ -220,42 +219,83 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		goto done;
 	}
 	if (out->n == 1) {
-		body = out->file[0].data.data;
-		len = out->file[0].data.len;
-		ctype = out->file[0].media_type;
-		snprintf(name, sizeof(name), "%s", out->file[0].name);
+		struct tr_export_file *f = &out->file[0];
+
+		s->exp_body = f->data;		/* moved */
+		f->data.data = NULL;
+		f->data.len = f->data.cap = 0;
+		s->exp_ctype = f->media_type;
+		snprintf(s->exp_name, sizeof(s->exp_name), "%s", f->name);
 	} else {
-		if (tar_gz(out, parse_utc(v->created_at), &tgz, &err) < 0) {
+		if (tar_gz(out, parse_utc(v->created_at), &s->exp_body,
+		    &err) < 0) {
 			tr_srv__from_err(resp, &err);
 			goto done;
 		}
-		body = tgz.data;
-		len = tgz.len;
-		ctype = "application/gzip";
-		snprintf(name, sizeof(name), "%s-v%d-%s.tar.gz", slug,
-		    v->version, fmt->name);
-	}
-	tr_sha256_hex(body ? (const void *)body : "", len, hex);
-	snprintf(resp->etag, sizeof(resp->etag), "\"%s\"", hex);
-	resp->cache = "no-cache";
-	if (etag_matches(tr_srv__header(r, "If-None-Match"), resp->etag)) {
-		resp->status = 304;
-		goto done;
+		s->exp_ctype = "application/gzip";
+		snprintf(s->exp_name, sizeof(s->exp_name), "%s-v%d-%s.tar.gz",
+		    slug, v->version, fmt->name);
 	}
 	if (record(r, fmt, out, slug, v->version, &err) < 0) {
+		tr_buf_release(&s->exp_body);
 		tr_srv__from_err(resp, &err);
-		resp->etag[0] = '\0';
 		goto done;
 	}
-	if (tr_srv__copy(resp, 200, ctype, body ? (const void *)body : "",
-	    len) == 0)
-		snprintf(resp->disposition, sizeof(resp->disposition),
-		    "attachment; filename=\"%s\"", name);
+	tr_sha256_hex(s->exp_body.data ? (const void *)s->exp_body.data : "",
+	    s->exp_body.len, hex);
+	snprintf(s->exp_etag, sizeof(s->exp_etag), "\"%s\"", hex);
+	snprintf(s->exp_key, sizeof(s->exp_key), "%s", key);
+	rc = 0;
 done:
-	tr_buf_release(&tgz);
 	if (out != NULL)
 		tr_export_out_release(out);
 	free(out);
 	tr_qa_run_release(&run);
 	tr_version_free(v);
+	return rc;
+}
+
+void
+tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
+    int version, const char *format)
+{
+	struct tr_err err = TR_ERR_INIT;
+	const struct tr_export_format *fmt = tr_export_format_find(format);
+	struct tr_version_state st;
+	struct tr_slot *s = r->slot;
+	char key[sizeof(s->exp_key)];
+
+	if (fmt == NULL) {
+		tr_srv__error(resp, 404, "not_found", "no export format "
+		    "'%.40s'", format);
+		return;
+	}
+	/* Who may see it, and the status the bytes state, every time. */
+	memset(&st, 0, sizeof(st));
+	if (tr_db_version_state(r->db, slug, version, &st, &err) < 0 ||
+	    !tr_access_may_see(&r->who, st.status, st.manufacturer)) {
+		if (err.code != 0 && err.code != TR_ENOTFOUND)
+			tr_srv__from_err(resp, &err);
+		else
+			tr_srv__error(resp, 404, "not_found", "no version %d of "
+			    "product '%.100s'", version, slug);
+		tr_version_state_release(&st);
+		return;
+	}
+	snprintf(key, sizeof(key), "%s@%d/%s/%s", slug, version, fmt->name,
+	    st.status);
+	tr_version_state_release(&st);
+	if (strcmp(s->exp_key, key) != 0 &&
+	    build(r, resp, slug, version, fmt, key) < 0)
+		return;
+	snprintf(resp->etag, sizeof(resp->etag), "%s", s->exp_etag);
+	resp->cache = "no-cache";
+	if (etag_matches(tr_srv__header(r, "If-None-Match"), resp->etag)) {
+		resp->status = 304;
+		return;
+	}
+	if (tr_srv__copy(resp, 200, s->exp_ctype, s->exp_body.data ?
+	    (const void *)s->exp_body.data : "", s->exp_body.len) == 0)
+		snprintf(resp->disposition, sizeof(resp->disposition),
+		    "attachment; filename=\"%s\"", s->exp_name);
 }

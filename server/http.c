@@ -507,6 +507,7 @@ close_slots(struct tr_server *srv)
 		if (srv->slots[i].rep != NULL)
 			tr_export_out_release(srv->slots[i].rep);
 		free(srv->slots[i].rep);
+		tr_buf_release(&srv->slots[i].exp_body);
 	}
 	free(srv->slots);
 	srv->slots = NULL;

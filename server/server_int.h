@@ -20,14 +20,22 @@ struct tr_export_out;
 /* One database connection, owned by the worker thread that first used
  * it: SQLite connections are never shared between threads.  The slot
  * also keeps the last QA report that thread built (the product page's
- * plots are fetched one request each): a stored version never changes,
- * so slug@version is a valid key for as long as the server runs. */
+ * plots are fetched one request each) and its last export download: a
+ * stored version never changes, so slug@version (with the status, which
+ * exports state) is a valid key for as long as the server runs. */
 struct tr_slot {
 	int			 used;
 	pthread_t		 owner;
 	struct tr_db		*db;
 	char			 rep_key[160];	/* "slug@version" */
 	struct tr_export_out	*rep;
+	/* The last export download, keyed by what its bytes depend on:
+	 * "slug@version/format/status". */
+	char			 exp_key[320];
+	struct tr_buf		 exp_body;
+	const char		*exp_ctype;	/* static */
+	char			 exp_name[200];
+	char			 exp_etag[80];
 };
 
 struct tr_server {

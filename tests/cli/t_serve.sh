@@ -401,8 +401,19 @@ check "and its download equals transreg export" cmp -s "$T/body" "$T/exp2/$P-v2.
 before=$(dbsum "$db")
 review "$OTH" 1 '{"action": "withdraw", "reason": "not theirs"}'
 refused "another manufacturer withdrawing" 403 forbidden
-review "$MFR" 1 '{"action": "withdraw", "reason": "superseded by the remeasurement", "superseded_by": 2}'
-check "the owner withdraws version 1" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = withdrawn ]
+# On one connection (one worker, which keeps its last download):
+# download, withdraw, download again; the second states the new status.
+J1=$A/products/$P/versions/1/exports/json
+wd=$(curl -s -o "$T/j-before" -w '%{http_code} ' "$J1" \
+    --next -s -o "$T/body" -w '%{http_code} ' -H "Authorization: Bearer $MFR" \
+    -H 'Content-Type: application/json' \
+    -d '{"action": "withdraw", "reason": "superseded by the remeasurement", "superseded_by": 2}' \
+    "$A/products/$P/versions/1/review" \
+    --next -s -o "$T/j-after" -w '%{http_code}' "$J1")
+check "the owner withdraws version 1" [ "$wd" = "200 200 200" -a "$(jq -r .status "$T/body")" = withdrawn ]
+tr --db "$db" export "$P@1" --format json --out "$T/exp-wd"
+check "a download after the withdrawal states it, as transreg export does" cmp -s "$T/j-after" "$T/exp-wd/$P-v1.json"
+check "and differs from the one before" [ "$(jq -r .status "$T/j-before")" = published -a "$(jq -r .status "$T/j-after")" = withdrawn ]
 req "$A/products/$P/versions/1"
 check "the withdrawn version says why and what replaces it" [ "$(jq -r '"\(.status) \(.withdrawn_reason) \(.superseded_by)"' "$T/body")" = "withdrawn superseded by the remeasurement 2" ]
 req "$B/products/$P/versions/1"
