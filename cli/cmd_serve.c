@@ -1,6 +1,7 @@
 /* cmd_serve.c - transreg serve [--listen ADDR:PORT] [--threads N]
  * [--max-upload BYTES] [--timeout SECONDS]: run the registry server
  * (server/server.h) on the registry of --db until SIGINT or SIGTERM. */
+#include <arpa/inet.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,8 @@ parse_listen(const char *s, struct tr_server_opts *o, char *addr,
     size_t len)
 {
 	const char *colon, *why;
+	struct in_addr a4;
+	struct in6_addr a6;
 	size_t n;
 	long port;
 
@@ -39,6 +42,10 @@ parse_listen(const char *s, struct tr_server_opts *o, char *addr,
 	if (n == 0)
 		snprintf(addr, len, "127.0.0.1");
 	if (tr_parse_long(colon + 1, 0, 65535, &port, &why) < 0)
+		return -1;
+	/* Numeric only: no name lookups for where to listen. */
+	if (inet_pton(AF_INET, addr, &a4) != 1 &&
+	    inet_pton(AF_INET6, addr, &a6) != 1)
 		return -1;
 	o->addr = addr;
 	o->port = (unsigned)port;
@@ -68,8 +75,8 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 		case 'l':
 			if (parse_listen(optarg, &o, addr, sizeof(addr)) < 0)
 				return cli_usage_error("serve", "--listen takes "
-				    "ADDR:PORT (port 0: any free port), not "
-				    "'%s'", optarg);
+				    "a numeric ADDR:PORT or [ADDR]:PORT (port 0: "
+				    "any free port), not '%s'", optarg);
 			break;
 		case 't':
 			if (tr_parse_long(optarg, 1, TR_SERVER_THREADS_MAX, &v,

@@ -99,6 +99,20 @@ if [ -z "$B" ]; then
 fi
 A=$B/api/v1
 
+# ---- options ----
+port=${B##*:}
+tr --db "$db" serve --listen "127.0.0.1:$port"
+check "a port in use: exit 1" [ "$rc" -eq 1 ]
+check "saying so" grep -q "cannot listen on 127.0.0.1:$port" "$T/err"
+tr --db "$T/none.db" serve --listen 127.0.0.1:0
+check "a missing registry: exit 1, nothing listens" [ "$rc" -eq 1 -a ! -s "$T/out" ]
+for bad in "--threads 0" "--threads 65" "--listen 127.0.0.1" "--listen 127.0.0.1:70000" \
+    "--listen localhost:0" "--max-upload 10" "--timeout 0" "extra"; do
+	# shellcheck disable=SC2086
+	tr --db "$db" serve $bad
+	check "serve $bad: usage error" [ "$rc" -eq 2 ]
+done
+
 # ---- reads ----
 req "$A/health"
 check "health" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = ok ]
