@@ -480,6 +480,33 @@ kill -TERM "$spid2"
 wait "$spid2"
 spid2=
 
+# ---- README: "Serving the registry" runs as written ----
+# On the registry examples/demo.sh leaves behind, in a scratch copy (with
+# build/transreg standing for the binary under test, port 0 for 8080).
+mkdir -p "$T/w/build"
+cp -R "$TR_TOP/examples" "$T/w/examples"
+ln -s "$TRANSREG_BIN" "$T/w/build/transreg"
+awk '/^## Serving the registry/ { on = 1 } on && /^```sh$/ { code = 1; next }
+    code && /^```$/ { exit } code { print }' "$TR_TOP/README.md" >"$T/rcmds"
+check "README shows make demo, then serve" [ "$(sed -n 1p "$T/rcmds")" = "make demo" -a "$(grep -c '^build/transreg .* serve --listen 127.0.0.1:8080$' "$T/rcmds")" = 1 ]
+(cd "$T/w" && sh examples/demo.sh build/transreg) >"$T/demo.out" 2>&1
+check "the demo runs" [ $? -eq 0 ]
+line=$(grep ' serve ' "$T/rcmds" | sed 's/127\.0\.0\.1:8080/127.0.0.1:0/')
+(cd "$T/w" && exec sh -c "exec $line") >"$T/r.out" 2>"$T/r.err" &
+spid2=$!
+i=0
+B3=
+while [ "$i" -lt 100 ] && [ -z "$B3" ]; do
+	B3=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' "$T/r.out")
+	[ -n "$B3" ] || sleep 0.1
+	i=$((i + 1))
+done
+req "$B3/api/v1/products?q=sandwich"
+check "README's serve command serves the demo's published example" [ "$code" = 200 -a "$(jq -r '.products[0].status' "$T/body")" = published ]
+kill -TERM "$spid2"
+wait "$spid2"
+spid2=
+
 # ---- stopping ----
 kill -TERM "$spid"
 wait "$spid"
