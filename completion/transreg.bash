@@ -133,7 +133,8 @@ _transreg()
 		COMPREPLY=($(compgen -W "admin reviewer manufacturer" -- "$cur"))
 		return 0 ;;
 	--device | --serial | --angles | --reports | --timeout | --reason | \
-	    --override | --superseded-by | --name | --manufacturer)
+	    --override | --superseded-by | --name | --manufacturer | \
+	    --listen | --threads | --max-upload)
 		return 0 ;;
 	esac
 
