@@ -379,7 +379,12 @@ send_resp(struct tr_req *r, struct tr_resp *resp)
 static size_t
 body_cap(const struct tr_server *srv, const char *url)
 {
-	return strcmp(url, "/api/v1/submissions") == 0 ? srv->o.max_upload :
+	static const char sub[] = "/api/v1/submissions";
+	size_t n = sizeof(sub) - 1;
+
+	/* That route, also spelled with a trailing slash. */
+	return strncmp(url, sub, n) == 0 && (url[n] == '\0' || (url[n] == '/' &&
+	    url[n + 1] == '\0')) ? srv->o.max_upload :
 	    TR_SERVER_JSON_BODY_MAX;
 }
 
