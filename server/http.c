@@ -277,6 +277,13 @@ route(struct tr_req *r, struct tr_resp *resp)
 		route_api(r, resp);
 	else
 		route_html(r, resp);
+	/* After an internal error, a connection that no longer answers
+	 * (a PostgreSQL server restarted) is dropped, so that this
+	 * thread's next request opens a new one. */
+	if (resp->status >= 500 && tr_db_check_schema(r->slot->db, &err) < 0) {
+		tr_db_close(r->slot->db);
+		r->slot->db = NULL;
+	}
 }
 
 /* ---- sending ------------------------------------------------------ */

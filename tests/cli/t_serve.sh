@@ -516,4 +516,29 @@ check "SIGTERM stops the server cleanly" [ "$src" -eq 0 ]
 check "saying so" grep -q 'stopping (SIGTERM)' "$T/serve.err"
 tr --db "$db" verify -q
 check "the registry verifies after the run" [ "$rc" -eq 0 ]
+
+# PostgreSQL: a worker whose connection was cut (server restart) fails
+# one request, then opens a new connection.
+if is_pg "$db"; then
+	"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 1 \
+	    >"$T/pg.out" 2>"$T/pg.err" &
+	spid2=$!
+	i=0
+	B4=
+	while [ "$i" -lt 100 ] && [ -z "$B4" ]; do
+		B4=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' "$T/pg.out")
+		[ -n "$B4" ] || sleep 0.1
+		i=$((i + 1))
+	done
+	req "$B4/api/v1/products"
+	check "pg: the worker's connection serves" [ "$code" = 200 ]
+	dbsql "$db" "SELECT count(pg_terminate_backend(pid)) FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid()" >/dev/null
+	req "$B4/api/v1/products"
+	check "pg: a cut connection is a 500 internal" [ "$code" = 500 -a "$(ecode)" = internal ]
+	req "$B4/api/v1/products"
+	check "pg: the next request has a new connection" [ "$code" = 200 -a "$(jq -r .total "$T/body")" = 2 ]
+	kill -TERM "$spid2"
+	wait "$spid2"
+	spid2=
+fi
 finish
