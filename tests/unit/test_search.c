@@ -1,6 +1,7 @@
 /* test_search.c - the catalog's product search (db/search.c): filters,
  * visibility per role, the numeric ranges, LIKE escaping, pagination and
- * argument checks.  Runs on SQLite, or on PostgreSQL under
+ * argument checks, and schema 0005 filling in the numbers of QA runs
+ * stored before it.  Runs on SQLite, or on PostgreSQL under
  * $TRANSREG_TEST_PG.  The expected sets are written out by hand from
  * the fixtures below, not taken from a previous run. */
 #include <math.h>
@@ -9,6 +10,8 @@
 #include <string.h>
 
 #include "db/db.h"
+#include "db/db_int.h"
+#include "db/migrate.h"
 #include "ingest/ingest.h"
 #include "tests/unit/test.h"
 #include "tests/unit/testdb.h"
@@ -377,6 +380,96 @@ search_pages(void)
 		CHECK_INT(tr_db_search_products(db, &q, &anon, &r, &err),
 		    TR_EUSAGE);
 		CHECK_CONTAINS(err.where, "q");
+	}
+	tr_search_result_release(&r);
+	testdb_drop(db);
+}
+
+/* A registry at schema 4 with QA runs (stored as before 0005: no
+ * qa_derived row), then migrated: 0005 takes T(0) and T_dd from each
+ * run's derived_json, NULL where the run has none, and the search uses
+ * the latest run's. */
+void
+search_migration_backfill(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_principal adm;
+	struct tr_submission *sub = NULL;
+	struct tr_search_result r;
+	struct tr_search q;
+	struct tr_stmt *st = NULL;
+	const struct tr_migration *m;
+	struct tr_db *db = testdb_open("backfill");
+	char path[512];
+	int v = 0, applied = 0, row = 0;
+
+	if (db == NULL)
+		return;
+	m = strcmp(tr_db_engine_name(db), "sqlite") == 0 ? tr_migrations :
+	    tr_migrations_pg;
+	CHECK_INT(tr_db__exec(db, "CREATE TABLE schema_migration (version "
+	    "INTEGER PRIMARY KEY, name TEXT NOT NULL, sha256 TEXT NOT NULL, "
+	    "applied_at TEXT NOT NULL)", &err), 0);
+	for (; m->name != NULL && m->version <= 4; m++) {
+		CHECK_INT(tr_db__exec(db, m->sql, &err), 0);
+		CHECK_INT(tr_db__run(db, &err, NULL, "INSERT INTO schema_migration "
+		    "(version, name, sha256, applied_at) VALUES (?, ?, 'test', "
+		    "'2026-01-01T00:00:00Z')", "it", (int64_t)m->version,
+		    m->name), 0);
+	}
+	snprintf(path, sizeof(path), "%s/../examples/lumen-sandwich-70/"
+	    "manifest.json", test_srcdir());
+	CHECK_INT(tr_ingest_manifest(path, &sub, &err), 0);
+	tr_principal_local(&adm, "cli:test");
+	if (sub != NULL)
+		CHECK_INT(tr_db_submit_as(db, sub, &adm, &v, &err), 0);
+	tr_submission_free(sub);
+	CHECK_INT(v, 1);
+	CHECK_INT(tr_db__run(db, &err, NULL, "INSERT INTO qa_run (version_id, "
+	    "ruleset, profile, params_json, derived_json, verdict, actor, "
+	    "created_at) SELECT id, 'transreg-qa/1', 'default', '{}', ?, "
+	    "'warn', 'test', '2026-01-01T00:00:00Z' FROM product_version", "t",
+	    "{\"t_normal\": {\"value\": 0.375, \"source\": \"sphere\"}, "
+	    "\"t_dd\": {\"value\": 0.25}}"), 0);
+	CHECK_INT(tr_db__run(db, &err, NULL, "INSERT INTO qa_run (version_id, "
+	    "ruleset, profile, params_json, derived_json, verdict, actor, "
+	    "created_at) SELECT id, 'transreg-qa/1', 'default', '{}', ?, "
+	    "'pass', 'test', '2026-01-02T00:00:00Z' FROM product_version", "t",
+	    "{\"t_normal\": {\"value\": null}, \"t_dd\": {\"value\": "
+	    "0.125}}"), 0);
+
+	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
+	CHECK(applied >= 1);
+	CHECK_INT(tr_db_check_schema(db, &err), 0);
+	CHECK_INT(tr_db__prepare(db, "SELECT t0, tdd FROM qa_derived ORDER BY "
+	    "run_id", &st, &err), 0);
+	while (st != NULL && tr_db__step(db, st, &err) == 1) {
+		if (row == 0) {
+			CHECK_NEAR(db->eng->column_real(st, 0), 0.375, 0);
+			CHECK_NEAR(db->eng->column_real(st, 1), 0.25, 0);
+		} else {
+			CHECK_INT(db->eng->column_type(st, 0), TR_COL_NULL);
+			CHECK_NEAR(db->eng->column_real(st, 1), 0.125, 0);
+		}
+		row++;
+	}
+	tr_db__finalize(db, st);
+	CHECK_INT(row, 2);
+
+	/* The latest run counts: no T(0), T_dd 0.125. */
+	tr_search_init(&q);
+	q.t0_min = 0.3;
+	CHECK_INT(tr_db_search_products(db, &q, &adm, &r, &err), 0);
+	CHECK_INT(r.total, 0);
+	tr_search_result_release(&r);
+	tr_search_init(&q);
+	q.tdd_max = 0.2;
+	q.qa = "pass";
+	CHECK_INT(tr_db_search_products(db, &q, &adm, &r, &err), 0);
+	CHECK_INT(r.total, 1);
+	if (r.n == 1) {
+		CHECK(isnan(r.rows[0].t0));
+		CHECK_NEAR(r.rows[0].tdd, 0.125, 0);
 	}
 	tr_search_result_release(&r);
 	testdb_drop(db);
