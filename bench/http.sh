@@ -12,11 +12,13 @@
 #   response, socket error or timeout, or a row without a completed
 #   request, fails the bench.  Ends with export download req/s / static
 #   req/s per format and concurrency, both measured in this run.
-#   DOWNLOADS lists FORMAT@CONNS,...: trans-normal is a small file made
-#   from the stored derived quantities; json hashes every other export,
-#   so it builds them all (the Klems BSDF XML among them) per request,
-#   about half a second: at one connection only, or 5 s rows would not
-#   complete a request.
+#   DOWNLOADS lists FORMAT@CONNS,...: trans-normal is a small file;
+#   json hashes every other export, so building it builds them all
+#   (the Klems BSDF XML among them), about half a second.  Each worker
+#   keeps its last download (server/download.c); each download row
+#   follows an unmeasured second of the same load, so that the rows
+#   measure serving the kept bytes, not building them: the build itself
+#   is 'export json' in bench/run.sh.
 # Needs wrk and lighttpd (sh tools/deps.sh bench), and curl.
 set -eu
 
@@ -34,7 +36,7 @@ NPROD=8
 SECS=${HTTP_BENCH_SECONDS:-5}
 CONNS="1 16 64"
 THREADS=4			# transreg serve --threads
-DOWNLOADS=${HTTP_BENCH_DOWNLOADS:-trans-normal@1,16,64 json@1}
+DOWNLOADS=${HTTP_BENCH_DOWNLOADS:-trans-normal@1,16,64 json@1,16,64}
 FORMATS=$(for d in $DOWNLOADS; do printf '%s ' "${d%@*}"; done)
 P=bench-http-01			# the product behind detail and download
 
@@ -199,6 +201,11 @@ for c in $CONNS; do
 	run detail "$detail" "$c"
 	for d in $DOWNLOADS; do
 		case ,${d#*@}, in *,$c,*) ;; *) continue ;; esac
+		# Not measured: a second on 4 connections per worker, for
+		# every worker to build and keep this download once.
+		wrk -t2 -c$((4 * THREADS)) -d1s --timeout 30s "$dl/${d%@*}" \
+		    >/dev/null 2>&1 ||
+		    fail "wrk failed on $dl/${d%@*}"
 		run "download:${d%@*}" "$dl/${d%@*}" "$c"
 		run "static:${d%@*}" "$static/${d%@*}" "$c"
 	done
