@@ -220,6 +220,10 @@ while read -r f; do
 	req -H "If-None-Match: \"$sum\"" "$A/products/$P/versions/1/exports/$f"
 	check "download $f: If-None-Match gives 304, no body" [ "$code" = 304 -a ! -s "$T/body" ]
 done <"$T/formats"
+jsum=$(sha256sum "$T/exp/json/$P-v1.json" | cut -d' ' -f1)
+req -I "$A/products/$P/versions/1/exports/json"
+check "HEAD: the download's headers (ETag, length)" [ "$code" = 200 -a "$(hdr ETag)" = "\"$jsum\"" -a "$(hdr Content-Length)" = "$(wc -c <"$T/exp/json/$P-v1.json" | command tr -d ' ')" ]
+check "HEAD: nothing after the headers" cmp -s "$T/body" "$T/hdr"
 req -H 'If-None-Match: "0000"' "$A/products/$P/versions/1/exports/json"
 check "another ETag: 200" [ "$code" = 200 ]
 tr --db "$db" export --verify "$T/body"
