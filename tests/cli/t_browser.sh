@@ -3,8 +3,9 @@
 # (on a loopback port, the example submitted and approved, beside a
 # product whose name is HTML), and the DOM it built must hold the key
 # elements: the product, the versions table, one QA row per check with
-# the verdict 'transreg check' gives, the transmittance plot, a download
-# link per export format, the HTML name as text.  Then a screenshot of
+# the verdict 'transreg check' gives, the transmittance and polar BTDF
+# plots that 'transreg report' draws, a download link per export format,
+# the HTML name as text.  Then a screenshot of
 # the product page: a PNG of the window's size, not a blank page.
 # TR_SCREENSHOT_OUT=FILE copies it out (docs/catalog-product.png is one).
 # Chromium comes from tools/deps.sh; a missing one is a failure.
@@ -115,6 +116,22 @@ if [ -n "$svg" ]; then
 	check "the plot is served as SVG" grep -q '^200 image/svg+xml' "$T/plot.code"
 	check "and is one" grep -q '<svg' "$T/plot.svg"
 fi
+# The same plots as 'transreg report' draws: the transmittance plot
+# byte for byte, and a polar BTDF image for each of its polar plots.
+tr --db "$db" report "$P" --out "$T/rep"
+check "transreg report writes the plots" [ "$rc" -eq 0 -a -s "$T/rep/transmittance.svg" ]
+check "the page's plot is the report's transmittance plot" \
+    cmp -s "$T/plot.svg" "$T/rep/transmittance.svg"
+npolar=0
+for f in "$T"/rep/btdf-*.svg; do
+	[ -f "$f" ] || continue
+	npolar=$((npolar + 1))
+	grep -q "<img[^>]*src=\"[^\"]*/$(basename "$f")\"" "$T/product.html" ||
+	    echo "# no polar plot $(basename "$f") on the page"
+done
+check "the page shows all $npolar polar BTDF plots" [ "$npolar" -gt 0 -a \
+    "$(grep -o '<img[^>]*src="[^"]*/btdf-[0-9]*-[0-9]*\.svg"' \
+    "$T/product.html" | sort -u | wc -l)" -eq "$npolar" ]
 while read -r f; do
 	check "a download link for '$f'" \
 	    grep -q "href=\"[^\"]*/versions/1/exports/$f\"" "$T/product.html"
