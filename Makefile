@@ -3,7 +3,8 @@
 #   make check      install missing packages, build, run all tests
 #   make asan       the same under AddressSanitizer + UBSan
 #   make demo       build, create a registry, submit the example, show it
-#   make bench      parse and submit throughput, as ratios to strtod
+#   make bench      parse and submit throughput, as ratios to strtod;
+#                   HTTP req/s and latency, as ratios to a static server
 #   make fuzz       run every fuzz target (clang), FUZZ_SECONDS each
 #   make reliability  concurrency (both engines), SIGKILL crash consistency,
 #                   disk full / read-only, valgrind, a short fuzz run
@@ -26,11 +27,12 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wmissing-prototypes -Wformat=2 -Wvla -Wwrite-strings \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
-PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw
+PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw \
+    libmicrohttpd
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
-    echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw) -lm \
-    -ldl
+    echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw \
+    -lmicrohttpd) -lpthread -lm -ldl
 
 # The PostgreSQL engine (libpq) is built in unless WITH_PG=0; such a
 # build refuses postgresql:// URIs.
@@ -68,6 +70,8 @@ ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(SAN) $(CPPFLAGS) \
 LINK = $(if $(LIB_CXX),$(CXX),$(CC))
 CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
+# The server (server/): in the program, above the library's layers.
+SERVER_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard server/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
 BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit $(BUILD)/bench-klems \
@@ -81,7 +85,7 @@ all: $(BUILD)/transreg $(IMAGE_SO)
 $(BUILD)/libtransreg.a: $(LIB_OBJ)
 	$(AR) rcs $@ $^
 
-$(BUILD)/transreg: $(CLI_OBJ) $(BUILD)/libtransreg.a
+$(BUILD)/transreg: $(CLI_OBJ) $(SERVER_OBJ) $(BUILD)/libtransreg.a
 	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 # The image plugin: common/image.cc and OpenImageIO, nothing of the
@@ -172,6 +176,7 @@ demo: deps
 	sh examples/demo.sh $(BUILD)/transreg
 
 bench: deps
+	@sh tools/deps.sh bench
 	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BENCH_BIN) $(TOOL_BIN) \
 	    $(IMAGE_SO)
 	sh bench/run.sh $(BUILD)
@@ -273,5 +278,5 @@ clean:
 .PHONY: all deps check check-pg asan demo bench fuzz reliability examples \
     install uninstall clean
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(UNIT_OBJ:.o=.d) \
-    $(BUILD)/transreg-image.d
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SERVER_OBJ:.o=.d) \
+    $(UNIT_OBJ:.o=.d) $(BUILD)/transreg-image.d

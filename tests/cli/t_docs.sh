@@ -32,11 +32,6 @@ for md in "$TR_TOP/README.md" "$D"/*.md; do
 	    grep . | sort -u >"$T/links"
 	while IFS= read -r l; do
 		name="${md#"$TR_TOP"/} links to $l"
-		# docs/server.md comes with the server branch (transreg serve).
-		if [ "$dir/$l" = "$D/server.md" ] && [ ! -e "$D/server.md" ]; then
-			ok "$name # SKIP server.md is not merged yet"
-			continue
-		fi
 		check "$name" test -e "$dir/$l"
 	done <"$T/links"
 done

@@ -1,6 +1,7 @@
 # t_readme.sh - every command README.md shows is run by a test.  README
-# shows exactly the two commands of "The two commands" (any other block
-# must be marked text); here tools/deps.sh runs, 'make demo' is checked to
+# shows exactly the two commands of "The two commands" and, under
+# "Serving the registry", the serve command that t_serve.sh runs on the
+# demo's registry (any other block must be marked text); here tools/deps.sh runs, 'make demo' is checked to
 # be examples/demo.sh on the built program and that script runs on a
 # scratch copy of the examples, and 'make check' is checked to be
 # tests/run.sh, which is running this test.  Every relative link of
@@ -20,10 +21,14 @@ else
 	notok "README shows the two commands"
 	diff "$T/want" "$T/cmds" | sed 's/^/# /'
 fi
-# No other command block: every fenced block but that one says text.
+# No other command block: every fenced block but those two says text.
 nblk=$(grep -c '^```' "$R")
 ntext=$(grep -c '^```text$' "$R")
-check "README has no other command blocks" [ "$nblk" -eq $((2 + ntext * 2)) ]
+nserve=$(awk '/^## Serving the registry/ { on = 1; next } on && /^## / { exit }
+    on && /^```sh$/ { n++ } END { print n + 0 }' "$R")
+check "README: one command block under Serving the registry (t_serve.sh)" \
+    [ "$nserve" -eq 1 ]
+check "README has no other command blocks" [ "$nblk" -eq $((4 + ntext * 2)) ]
 
 # sh tools/deps.sh: with the packages in place it installs nothing and
 # exits 0 (it is what make check ran before the tests).

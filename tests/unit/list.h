@@ -13,3 +13,5 @@
 #include "tests/unit/list_scene.h"
 #include "tests/unit/list_access.h"
 #include "tests/unit/list_lumimg.h"
+#include "tests/unit/list_search.h"
+#include "tests/unit/list_tarball.h"

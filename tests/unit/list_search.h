@@ -1,0 +1,5 @@
+T(search_filters)
+T(search_text)
+T(search_visibility)
+T(search_pages)
+T(search_migration_backfill)
