@@ -58,7 +58,7 @@ ln -s "$TRANSREG_BIN" "$T/w/build/transreg"
 (cd "$T/w" && sh examples/demo.sh build/transreg) >"$T/demo.out" 2>&1
 check "make demo: examples/demo.sh exits 0" [ $? -eq 0 ]
 check "the demo submits the example" grep -qx 'lumen-sandwich-70@1' "$T/demo.out"
-check "the demo shows it" grep -q '^  status:       submitted$' "$T/demo.out"
+check "the demo publishes and shows it" grep -q '^  status:       published$' "$T/demo.out"
 check "the demo checks it" \
     grep -q '^lumen-sandwich-70@1: transreg-qa/1, profile default: warn$' "$T/demo.out"
 check "the demo verifies the 18 raw files" grep -qx 'verified 18 raw files' "$T/demo.out"
