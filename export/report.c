@@ -958,12 +958,42 @@ write_html(struct report *r)
 
 /* --- the whole report ------------------------------------------------ */
 
+/* The plots as the caller of tr_report_build_maps sees them: the same
+ * caption and scale text as qa.md. */
+static int
+tell_maps(const struct report *r, struct tr_report_map **maps,
+    size_t *n_maps)
+{
+	struct tr_report_map *m;
+	size_t i;
+
+	if (r->n_plots == 0)
+		return 0;
+	if ((m = calloc(r->n_plots, sizeof(*m))) == NULL)
+		return tr_err_set(r->err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < r->n_plots; i++) {
+		const struct plot *pl = &r->plots[i];
+
+		say(m[i].svg, sizeof(m[i].svg), "%s", pl->name);
+		if (!r->no_maps) {
+			say(m[i].png, sizeof(m[i].png), "%s", pl->png);
+			say(m[i].exr, sizeof(m[i].exr), "%s", pl->exr);
+			scale_text(pl, 0, m[i].scale, sizeof(m[i].scale));
+		}
+		plot_caption(r, pl, m[i].caption, sizeof(m[i].caption));
+		m[i].set = pl->set;
+	}
+	*maps = m;
+	*n_maps = r->n_plots;
+	return 0;
+}
+
 static int
 build(const char *dir, struct tr_export_out *out,
     const struct tr_submission *sub, const struct tr_qa_run *run,
     const struct tr_report_info *info,
     void (*wrote)(const char *path, void *arg), void *arg,
-    struct tr_err *err)
+    struct tr_report_map **maps, size_t *n_maps, struct tr_err *err)
 {
 	static const struct tr_report_info no_info = { NULL, 0, NULL, NULL };
 	struct report r;
@@ -1003,6 +1033,8 @@ build(const char *dir, struct tr_export_out *out,
 			goto done;
 	if ((rc = write_md(&r)) < 0 || (rc = write_html(&r)) < 0)
 		goto done;
+	if (maps != NULL)
+		rc = tell_maps(&r, maps, n_maps);
 done:
 	free(r.plots);
 	return rc;
@@ -1014,7 +1046,7 @@ tr_report_write(const char *dir, const struct tr_submission *sub,
     void (*wrote)(const char *path, void *arg), void *arg,
     struct tr_err *err)
 {
-	return build(dir, NULL, sub, run, info, wrote, arg, err);
+	return build(dir, NULL, sub, run, info, wrote, arg, NULL, NULL, err);
 }
 
 int
@@ -1022,5 +1054,16 @@ tr_report_build(struct tr_export_out *out, const struct tr_submission *sub,
     const struct tr_qa_run *run, const struct tr_report_info *info,
     struct tr_err *err)
 {
-	return build("", out, sub, run, info, NULL, NULL, err);
+	return build("", out, sub, run, info, NULL, NULL, NULL, NULL, err);
+}
+
+int
+tr_report_build_maps(struct tr_export_out *out, struct tr_report_map **maps,
+    size_t *n_maps, const struct tr_submission *sub,
+    const struct tr_qa_run *run, const struct tr_report_info *info,
+    struct tr_err *err)
+{
+	*maps = NULL;
+	*n_maps = 0;
+	return build("", out, sub, run, info, NULL, NULL, maps, n_maps, err);
 }

@@ -59,4 +59,22 @@ int	tr_report_build(struct tr_export_out *out,
 	    const struct tr_submission *sub, const struct tr_qa_run *run,
 	    const struct tr_report_info *info, struct tr_err *err);
 
+/* One polar BTDF plot of the report and its maps, as index.html and
+ * qa.md show them: file names in out (png and exr "" when the maps
+ * were left out), the caption and the PNG's colour scale as text. */
+struct tr_report_map {
+	char	 svg[160], png[160], exr[160];
+	char	 caption[128];		/* "θ_in 0°, φ_in 0°" (UTF-8) */
+	char	 scale[128];		/* "0 to 0.08 sr⁻¹, linear" */
+	size_t	 set;			/* index in sub->sets */
+};
+
+/* tr_report_build, also telling its plots: *maps (malloc'ed, free();
+ * NULL when there are none) gets one entry per polar BTDF plot, in the
+ * report's order, *n_maps their number.  Returns as tr_report_build. */
+int	tr_report_build_maps(struct tr_export_out *out,
+	    struct tr_report_map **maps, size_t *n_maps,
+	    const struct tr_submission *sub, const struct tr_qa_run *run,
+	    const struct tr_report_info *info, struct tr_err *err);
+
 #endif

@@ -158,23 +158,6 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
-/* Whether If-None-Match names etag (or is "*"). */
-static int
-etag_matches(const char *inm, const char *etag)
-{
-	const char *p;
-	size_t n = strlen(etag);
-
-	if (inm == NULL)
-		return 0;
-	if (strcmp(inm, "*") == 0)
-		return 1;
-	for (p = strstr(inm, etag); p != NULL; p = strstr(p + 1, etag))
-		if (p[n] == '\0' || p[n] == ',' || p[n] == ' ')
-			return 1;
-	return 0;
-}
-
 /* Build the body of format fmt of slug@version into this thread's
  * slot (exp_*), recording its files.  0, or -1 with resp filled. */
 static int
@@ -290,7 +273,7 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		return;
 	snprintf(resp->etag, sizeof(resp->etag), "%s", s->exp_etag);
 	resp->cache = "no-cache";
-	if (etag_matches(tr_srv__header(r, "If-None-Match"), resp->etag)) {
+	if (tr_srv__etag_matches(tr_srv__header(r, "If-None-Match"), resp->etag)) {
 		resp->status = 304;
 		return;
 	}

@@ -1,7 +1,7 @@
 /* html.c - the HTML catalog: the product list with its search form, a
  * product version's page (versions, provenance, the QA table, the
- * report's plots, downloads), the report's SVG files and the style
- * sheet.  Plain server-rendered HTML and CSS, no JavaScript.  Every text
+ * report's plots and maps, downloads), the report's SVG plots and
+ * PNG and EXR maps, and the style sheet.  Plain server-rendered HTML and CSS, no JavaScript.  Every text
  * and attribute from the registry or the request goes through
  * tr_xmlw_text (export/xmlw.c), the project's one escaper. */
 #include <math.h>
@@ -11,6 +11,8 @@
 
 #include <jansson.h>
 
+#include "common/hash.h"
+#include "export/btdfmap.h"
 #include "export/export.h"
 #include "export/report.h"
 #include "export/xmlw.h"
@@ -48,6 +50,8 @@ static const char css[] =
     ".plots{display:flex;flex-wrap:wrap;gap:1em}.plots figure{margin:0;"
     "background:#fff;border:1px solid #d5d9e0;padding:.5em}\n"
     ".plots img{max-width:100%;height:auto}.plots img.polar{width:360px}\n"
+    ".plots figure.btdf{width:320px}.btdf img{display:block}"
+    ".btdf img.polar{width:320px;margin-bottom:.3em}\n"
     "figcaption{font-size:.85em;color:#555}\n"
     ".pages{margin:1em 0}.pages a{margin-right:1em}\n"
     "dl.meta{display:grid;grid-template-columns:max-content auto;"
@@ -545,9 +549,24 @@ versions_table(struct tr_req *r, struct tr_xmlw *w,
 	tr_xmlw_printf(w, "</tbody>\n</table>\n");
 }
 
-/* The plots of the report, from the report library. */
+/* The src of a report file of slug@version. */
 static void
-plots(struct tr_xmlw *w, const struct tr_export_out *rep, const char *slug,
+report_src(struct tr_xmlw *w, const char *slug, int version,
+    const char *name)
+{
+	tr_xmlw_printf(w, "/products/");
+	tr_xmlw_text(w, slug, 0);
+	tr_xmlw_printf(w, "/versions/%d/report/", version);
+	tr_xmlw_text(w, name, 0);
+}
+
+/* The plots of the report, from the report library: the transmittance
+ * plot, then per BTDF incidence its polar plot beside its false-colour
+ * map, with the map's scale and its float map (EXR) as the report's
+ * index.html gives them. */
+static void
+plots(struct tr_xmlw *w, const struct tr_export_out *rep,
+    const struct tr_report_map *maps, size_t n_maps, const char *slug,
     int version)
 {
 	size_t i;
@@ -555,23 +574,55 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep, const char *slug,
 	tr_xmlw_printf(w, "<h2 id=\"plots\">Plots</h2>\n<div class=\"plots\">"
 	    "\n");
 	for (i = 0; i < rep->n; i++) {
-		const char *name = rep->file[i].name;
-		size_t n = strlen(name);
-		int polar = strncmp(name, "btdf", 4) == 0;
-
-		if (n < 5 || strcmp(name + n - 4, ".svg") != 0)
+		if (strcmp(rep->file[i].name, "transmittance.svg") != 0)
 			continue;
-		tr_xmlw_printf(w, "<figure><img%s src=\"/products/",
-		    polar ? " class=\"polar\"" : "");
-		tr_xmlw_text(w, slug, 0);
-		tr_xmlw_printf(w, "/versions/%d/report/", version);
-		tr_xmlw_text(w, name, 0);
+		tr_xmlw_printf(w, "<figure><img src=\"");
+		report_src(w, slug, version, rep->file[i].name);
+		tr_xmlw_printf(w, "\" alt=\"transmittance against the angle of "
+		    "incidence\"><figcaption>T(&theta;): sphere curve and "
+		    "goniophotometer</figcaption></figure>\n");
+	}
+	tr_xmlw_printf(w, "</div>\n");
+	if (n_maps == 0)
+		return;
+	tr_xmlw_printf(w, "<h3 id=\"maps\">BTDF per incidence</h3>\n<p>Above: "
+	    "polar plot; below: false-colour map (radius &theta;<sub>out"
+	    "</sub>, &phi;<sub>out</sub> 0 to the right, counter-clockwise; "
+	    "grey: not measured) with its colour bar, BTDF in sr<sup>&minus;1"
+	    "</sup>. The float map (EXR) holds the BTDF in sr<sup>&minus;1"
+	    "</sup> as 32-bit float, NaN where not measured.</p>\n"
+	    "<div class=\"plots\">\n");
+	for (i = 0; i < n_maps; i++) {
+		const struct tr_report_map *m = &maps[i];
+
+		tr_xmlw_printf(w, "<figure class=\"btdf\"><img class=\"polar\" "
+		    "src=\"");
+		report_src(w, slug, version, m->svg);
 		tr_xmlw_printf(w, "\" alt=\"");
-		tr_xmlw_text(w, polar ? "polar BTDF plot" : "transmittance "
-		    "against the angle of incidence", 0);
-		tr_xmlw_printf(w, "\"><figcaption>");
-		tr_xmlw_text(w, polar ? name : "T(θ): sphere curve and "
-		    "goniophotometer", 0);
+		tr_xmlw_text(w, "polar BTDF plot, ", 0);
+		tr_xmlw_text(w, m->caption, 0);
+		tr_xmlw_printf(w, "\">");
+		if (m->png[0] != '\0') {
+			tr_xmlw_printf(w, "<img class=\"map\" width=\"%d\" "
+			    "height=\"%d\" src=\"", TR_BTDFMAP_PNG_WIDTH,
+			    TR_BTDFMAP_SIDE);
+			report_src(w, slug, version, m->png);
+			tr_xmlw_printf(w, "\" alt=\"");
+			tr_xmlw_text(w, "BTDF map, ", 0);
+			tr_xmlw_text(w, m->caption, 0);
+			tr_xmlw_printf(w, "\">");
+		}
+		tr_xmlw_printf(w, "<figcaption>set %zu, ", m->set);
+		tr_xmlw_text(w, m->caption, 0);
+		if (m->png[0] != '\0') {
+			tr_xmlw_printf(w, "<br><span class=\"scale\">scale: ");
+			tr_xmlw_text(w, m->scale, 0);
+			tr_xmlw_printf(w, "</span><br><a href=\"");
+			report_src(w, slug, version, m->exr);
+			tr_xmlw_printf(w, "\">float map (EXR)</a>");
+		} else
+			tr_xmlw_printf(w, "<br>no map: this server has no image "
+			    "support");
 		tr_xmlw_printf(w, "</figcaption></figure>\n");
 	}
 	tr_xmlw_printf(w, "</div>\n");
@@ -620,6 +671,9 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 	tr_export_out_release(s->rep);
 	s->rep->n = 0;
 	s->rep_key[0] = '\0';
+	free(s->rep_maps);
+	s->rep_maps = NULL;
+	s->rep_n_maps = 0;
 	memset(&run, 0, sizeof(run));
 	if ((rc = tr_db_qa_run_store(r->db, &v->sub, NULL, "default", NULL, 0,
 	    NULL, &run, err)) == 0) {
@@ -628,12 +682,16 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 		info.version = v->version;
 		info.created_at = v->created_at;
 		info.profile = "default";
-		rc = tr_report_build(s->rep, &v->sub, &run, &info, err);
+		rc = tr_report_build_maps(s->rep, &s->rep_maps,
+		    &s->rep_n_maps, &v->sub, &run, &info, err);
 	}
 	tr_qa_run_release(&run);
 	if (rc < 0) {
 		tr_export_out_release(s->rep);
 		s->rep->n = 0;
+		free(s->rep_maps);
+		s->rep_maps = NULL;
+		s->rep_n_maps = 0;
 		return NULL;
 	}
 	snprintf(s->rep_key, sizeof(s->rep_key), "%s", key);
@@ -725,7 +783,8 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	versions_table(r, &w, v, slug);
 	provenance(&w, s);
 	qa_section(&w, qa_text);
-	plots(&w, rep, slug, v->version);
+	plots(&w, rep, r->slot->rep_maps, r->slot->rep_n_maps, slug,
+	    v->version);
 	downloads(&w, slug, v->version);
 	page_end(resp, &w, 200);
 done:
@@ -734,19 +793,46 @@ done:
 	tr_version_free(v);
 }
 
+/* The report files the catalog serves, by the end of their names;
+ * anything else of the report (qa.md, index.html) is not served. */
+static const struct {
+	const char	*suffix;
+	const char	*ctype;
+} report_types[] = {
+	{ ".svg",	"image/svg+xml" },
+	{ ".png",	"image/png" },
+	{ ".exr",	"image/x-exr" },
+};
+
+static const char *
+report_type(const char *name)
+{
+	size_t i, n = strlen(name), k;
+
+	for (i = 0; i < sizeof(report_types) / sizeof(report_types[0]); i++) {
+		k = strlen(report_types[i].suffix);
+		if (n > k && strcmp(name + n - k, report_types[i].suffix) == 0)
+			return report_types[i].ctype;
+	}
+	return NULL;
+}
+
 void
 tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
     const char *slug, int version, const char *name)
 {
 	struct tr_err err = TR_ERR_INIT;
 	const struct tr_export_out *rep;
+	const struct tr_export_file *f;
 	struct tr_version *v = NULL;
-	size_t i, n = strlen(name);
+	const char *ctype = report_type(name);
+	char hex[TR_SHA256_HEX];
+	size_t i;
 	int yes = 0;
 
-	if (n < 5 || strcmp(name + n - 4, ".svg") != 0) {
+	if (ctype == NULL) {
 		tr_html_error(resp, 404, "Not found", "The report serves its "
-		    "SVG plots only.");
+		    "plots and maps only.");
 		return;
 	}
 	/* Who may see it is asked every time; only the plots are kept. */
@@ -774,13 +860,23 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 	for (i = 0; i < rep->n; i++)
 		if (strcmp(rep->file[i].name, name) == 0)
 			break;
-	if (i == rep->n)
+	if (i == rep->n) {
 		tr_html_error(resp, 404, "Not found", "No such plot.");
-	else {
-		tr_srv__copy(resp, 200, "image/svg+xml",
-		    rep->file[i].data.data ? (const void *)rep->file[i].data.data
-		    : "", rep->file[i].data.len);
-		resp->cache = "max-age=300";
+		tr_version_free(v);
+		return;
 	}
+	/* The bytes never change for a version; hashing a map of some
+	 * ten kilobytes costs less than sending it. */
+	f = &rep->file[i];
+	tr_sha256_hex(f->data.data ? (const void *)f->data.data : "",
+	    f->data.len, hex);
+	snprintf(resp->etag, sizeof(resp->etag), "\"%s\"", hex);
+	resp->cache = "max-age=300";
+	if (tr_srv__etag_matches(tr_srv__header(r, "If-None-Match"),
+	    resp->etag))
+		resp->status = 304;
+	else
+		tr_srv__copy(resp, 200, ctype, f->data.data ?
+		    (const void *)f->data.data : "", f->data.len);
 	tr_version_free(v);
 }

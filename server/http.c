@@ -519,6 +519,7 @@ close_slots(struct tr_server *srv)
 		if (srv->slots[i].rep != NULL)
 			tr_export_out_release(srv->slots[i].rep);
 		free(srv->slots[i].rep);
+		free(srv->slots[i].rep_maps);
 		tr_buf_release(&srv->slots[i].exp_body);
 	}
 	free(srv->slots);

@@ -137,3 +137,20 @@ tr_srv__parse_version(const char *s)
 	}
 	return v <= 1000000 ? (int)v : -1;
 }
+
+/* Whether If-None-Match names etag (or is "*"). */
+int
+tr_srv__etag_matches(const char *inm, const char *etag)
+{
+	const char *p;
+	size_t n = strlen(etag);
+
+	if (inm == NULL)
+		return 0;
+	if (strcmp(inm, "*") == 0)
+		return 1;
+	for (p = strstr(inm, etag); p != NULL; p = strstr(p + 1, etag))
+		if (p[n] == '\0' || p[n] == ',' || p[n] == ' ')
+			return 1;
+	return 0;
+}

@@ -16,6 +16,7 @@ struct MHD_Connection;
 struct json_t;
 
 struct tr_export_out;
+struct tr_report_map;
 
 /* One database connection, owned by the worker thread that first used
  * it: SQLite connections are never shared between threads.  The slot
@@ -29,6 +30,8 @@ struct tr_slot {
 	struct tr_db		*db;
 	char			 rep_key[160];	/* "slug@version" */
 	struct tr_export_out	*rep;
+	struct tr_report_map	*rep_maps;	/* its polar plots, malloc'ed */
+	size_t			 rep_n_maps;
 	/* The last export download, keyed by what its bytes depend on:
 	 * "slug@version/format/status". */
 	char			 exp_key[320];
@@ -106,6 +109,9 @@ void	tr_srv__take(struct tr_resp *resp, unsigned status,
 /* Copy n bytes as the body. */
 int	tr_srv__copy(struct tr_resp *resp, unsigned status,
 	    const char *ctype, const void *p, size_t n);
+/* Whether an If-None-Match header value (may be NULL) names etag, or
+ * is "*". */
+int	tr_srv__etag_matches(const char *inm, const char *etag);
 /* Parse a version number segment: 1..1000000, else -1. */
 int	tr_srv__parse_version(const char *s);
 

@@ -14,13 +14,15 @@ pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libs
 # make check runs the browser test (tests/cli/t_browser.sh): headless
 # Chromium against the server.
 pkgs="$pkgs chromium"
+# and cuts the plots out of its screenshot with oiiotool.
+pkgs="$pkgs openimageio-tools"
 for g in "$@"; do
 	case $g in
 	build) ;;
 	fuzz) pkgs="$pkgs clang libclang-rt-dev" ;;
 	pg) pkgs="$pkgs postgresql postgresql-client" ;;
 	reliability) pkgs="$pkgs valgrind clang libclang-rt-dev util-linux" ;;
-	browser) pkgs="$pkgs chromium" ;;
+	browser) pkgs="$pkgs chromium openimageio-tools" ;;
 	bench) pkgs="$pkgs wrk lighttpd" ;;
 	*) echo "deps.sh: unknown group '$g'" >&2; exit 2 ;;
 	esac

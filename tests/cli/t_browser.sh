@@ -4,10 +4,12 @@
 # product whose name is HTML), and the DOM it built must hold the key
 # elements: the product, the versions table, one QA row per check with
 # the verdict 'transreg check' gives, the transmittance and polar BTDF
-# plots that 'transreg report' draws, a download link per export format,
-# the HTML name as text.  Then a screenshot of
-# the product page: a PNG of the window's size, not a blank page.
-# TR_SCREENSHOT_OUT=FILE copies it out (docs/catalog-product.png is one).
+# plots that 'transreg report' draws, its PNG map per BTDF incidence
+# (fetched by chromium), a download link per export format, the HTML
+# name as text.  Then screenshots of the product page, its top and its
+# plots: PNGs of the window's size, not blank pages.
+# TR_SCREENSHOT_OUT=FILE and TR_SCREENSHOT_PLOTS_OUT=FILE copy them out
+# (docs/catalog-product.png and docs/catalog-product-plots.png).
 # Chromium comes from tools/deps.sh; a missing one is a failure.
 . tests/cli/lib.sh
 db=$(newdb)
@@ -132,6 +134,22 @@ done
 check "the page shows all $npolar polar BTDF plots" [ "$npolar" -gt 0 -a \
     "$(grep -o '<img[^>]*src="[^"]*/btdf-[0-9]*-[0-9]*\.svg"' \
     "$T/product.html" | sort -u | wc -l)" -eq "$npolar" ]
+# The maps beside them: one PNG image per incidence, the report's, and
+# chromium fetched each (the server's access log says 200 for it).
+nmap=0
+for f in "$T"/rep/btdf-*.png; do
+	[ -f "$f" ] || continue
+	nmap=$((nmap + 1))
+	grep -q "<img[^>]*class=\"map\"[^>]*src=\"[^\"]*/report/$(basename "$f")\"[^>]*alt=\"BTDF map, [^\"]" \
+	    "$T/product.html" || echo "# no map $(basename "$f") on the page"
+done
+check "the page shows all $nmap BTDF maps, one per polar plot" [ "$nmap" -gt 0 -a \
+    "$nmap" -eq "$npolar" -a "$(grep -o '<img[^>]*class="map"[^>]*src="[^"]*/btdf-[0-9]*-[0-9]*\.png"' \
+    "$T/product.html" | sort -u | wc -l)" -eq "$nmap" ]
+check "each with a link to its float map (EXR)" [ "$(grep -o 'href="[^"]*/report/btdf-[0-9]*-[0-9]*\.exr"' \
+    "$T/product.html" | sort -u | wc -l)" -eq "$nmap" ]
+check "chromium fetched every map" [ "$(grep -o "\"GET /products/$P/versions/1/report/btdf-[0-9]*-[0-9]*\.png\" 200 " \
+    "$T/serve.err" | sort -u | wc -l)" -eq "$nmap" ]
 while read -r f; do
 	check "a download link for '$f'" \
 	    grep -q "href=\"[^\"]*/versions/1/exports/$f\"" "$T/product.html"
@@ -155,6 +173,30 @@ blank=$(wc -c <"$T/blank.png")
 check "not a blank page ($size bytes, blank $blank)" \
     [ "$blank" -gt 0 -a "$size" -gt $((4 * blank)) -a "$size" -gt 30000 ]
 [ -n "${TR_SCREENSHOT_OUT:-}" ] && cp "$T/product.png" "$TR_SCREENSHOT_OUT"
+# The plots and maps.  Headless chromium paints nothing when it scrolls
+# to an anchor (a #plots screenshot is blank), so the whole page is taken
+# in a tall window, in a fresh profile (no cached images), and its plots
+# section cut out with oiiotool: for the example it starts some 1950 px
+# down.  TR_SCREENSHOT_PLOTS_OUT=FILE copies the cut-out out
+# (docs/catalog-product-plots.png is one).
+if command -v oiiotool >/dev/null; then
+	timeout 120 "$chrome" --headless --no-sandbox --disable-gpu \
+	    --disable-dev-shm-usage --disable-background-networking \
+	    --no-first-run --user-data-dir="$T/chrome2" \
+	    --screenshot="$T/full.png" --window-size=1280,8000 "$page" \
+	    >/dev/null 2>>"$T/chrome.err"
+	check "chromium saves a screenshot of the whole page" [ "$?" -eq 0 -a -s "$T/full.png" ]
+	oiiotool "$T/full.png" --cut 1280x1400+0+1950 -o "$T/plots.png"
+	browse --screenshot="$T/blank2.png" --window-size=1280,1400 about:blank \
+	    >/dev/null
+	size=$(wc -c <"$T/plots.png")
+	blank=$(wc -c <"$T/blank2.png")
+	check "its plots and maps are not blank ($size bytes, blank $blank)" \
+	    [ "$blank" -gt 0 -a "$size" -gt $((10 * blank)) -a "$size" -gt 150000 ]
+	[ -n "${TR_SCREENSHOT_PLOTS_OUT:-}" ] && cp "$T/plots.png" "$TR_SCREENSHOT_PLOTS_OUT"
+else
+	notok "oiiotool is installed (sh tools/deps.sh)"
+fi
 
 stop
 check "the server stops cleanly on SIGTERM" [ "$src" -eq 0 ]

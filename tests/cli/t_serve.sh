@@ -3,7 +3,8 @@
 # bad arguments), product and version detail, export downloads (bytes
 # equal to 'transreg export', Content-Type, Content-Disposition, ETag =
 # SHA-256, If-None-Match -> 304), the HTML catalog and product page
-# (escaping, security headers, plots, download links), an upload with a
+# (escaping, security headers, plots, the report's PNG and EXR maps
+# byte for byte with their scales, download links), an upload with a
 # manufacturer token -> a submitted version with its QA run -> approved
 # by a reviewer -> visible to anonymous readers, and the refusals, each
 # checking the HTTP status, the JSON error code and that the registry is
@@ -263,7 +264,49 @@ req "$B/products/$P/versions/1/report/transmittance.svg"
 check "plot: image/svg+xml" [ "$code" = 200 -a "$(hdr Content-Type)" = image/svg+xml ]
 check "plot: an SVG document" grep -q '<svg' "$T/body"
 req "$B/products/$P/versions/1/report/qa.md"
-check "report files other than plots: 404" [ "$code" = 404 ]
+check "report files other than plots and maps: 404" [ "$code" = 404 ]
+req "$B/products/$P/versions/1/report/index.html"
+check "the report's index.html: 404" [ "$code" = 404 ]
+req "$B/products/$P/versions/1/report/btdf-99-0.png"
+check "a map the report does not have: 404" [ "$code" = 404 ]
+
+# The maps: the PNG and EXR of 'transreg report', byte for byte, each
+# on the page beside its polar plot with the scale qa.md states.
+tr --db "$db" report "$P@1" --out "$T/rep"
+check "transreg report writes the maps" [ "$rc" -eq 0 -a -s "$T/rep/btdf-0-0.png" -a -s "$T/rep/btdf-0-0.exr" ]
+req "$B/products/$P/versions/1/report/btdf-0-0.png"
+check "map: 200 image/png" [ "$code" = 200 -a "$(hdr Content-Type)" = image/png ]
+check "map: the PNG signature" [ "$(od -An -tx1 -N8 "$T/body" | command tr -d ' \n')" = 89504e470d0a1a0a ]
+check "map: the bytes of transreg report" cmp -s "$T/body" "$T/rep/btdf-0-0.png"
+sum=$(sha256sum "$T/body" | cut -d' ' -f1)
+check "map: ETag is the SHA-256" [ "$(hdr ETag)" = "\"$sum\"" ]
+req -H "If-None-Match: \"$sum\"" "$B/products/$P/versions/1/report/btdf-0-0.png"
+check "map: If-None-Match gives 304, no body" [ "$code" = 304 -a ! -s "$T/body" ]
+req "$B/products/$P/versions/1/report/btdf-0-0.exr"
+check "float map: 200 image/x-exr" [ "$code" = 200 -a "$(hdr Content-Type)" = image/x-exr ]
+check "float map: the OpenEXR magic number" [ "$(od -An -tx1 -N4 "$T/body" | command tr -d ' \n')" = 762f3101 ]
+check "float map: the bytes of transreg report" cmp -s "$T/body" "$T/rep/btdf-0-0.exr"
+same=1
+for f in "$T"/rep/btdf-*.png "$T"/rep/btdf-*.exr; do
+	curl -s -o "$T/m" "$B/products/$P/versions/1/report/${f##*/}"
+	cmp -s "$T/m" "$f" || { same=0; echo "# ${f##*/} differs"; }
+done
+check "every map served equals the report's" [ "$same" = 1 ]
+req "$B/products/$P"
+sed -n 's/^- set \([0-9]*\), \(.*\): \[\(btdf-[^]]*\.png\)\].*(colour bar \(.*\)), \[\(btdf-[^]]*\.exr\)\].*/\1|\2|\3|\4|\5/p' \
+    "$T/rep/qa.md" >"$T/maps"
+nmaps=0
+onpage=0
+while IFS='|' read -r set cap png scale exr; do
+	nmaps=$((nmaps + 1))
+	grep "<img class=\"map\"[^>]* src=\"/products/$P/versions/1/report/$png\" alt=\"BTDF map, $cap\">" "$T/body" |
+	    grep -F "set $set, $cap<br><span class=\"scale\">scale: $scale</span>" |
+	    grep -qF "href=\"/products/$P/versions/1/report/$exr\">float map (EXR)</a>" &&
+	    onpage=$((onpage + 1))
+done <"$T/maps"
+check "qa.md lists the maps ($nmaps)" [ "$nmaps" -gt 0 -a "$nmaps" = "$(ls "$T"/rep/btdf-*.png | wc -l)" ]
+check "the page shows each map with qa.md's scale and its EXR link" [ "$onpage" = "$nmaps" ]
+check "the page has one map image per polar plot" [ "$(grep -o '<img class="map"' "$T/body" | wc -l)" = "$(grep -o '<img class="polar"' "$T/body" | wc -l)" ]
 req "$B/static/style.css"
 check "style sheet" [ "$code" = 200 -a "$(hdr Content-Type)" = "text/css; charset=utf-8" ]
 req "$B/products/nope"
@@ -372,6 +415,13 @@ U2=$B/products/$P/versions/2/report/transmittance.svg
 both=$(curl -s -o /dev/null -w '%{http_code} ' -H "Authorization: Bearer $MFR" \
     "$U2" --next -s -o /dev/null -w '%{http_code}' "$U2")
 check "unpublished plots: the owner 200, then a reader 404 on the same connection" [ "$both" = "200 404" ]
+U2=$B/products/$P/versions/2/report/btdf-0-0.png
+both=$(curl -s -o /dev/null -w '%{http_code} ' -H "Authorization: Bearer $MFR" \
+    "$U2" --next -s -o "$T/body" -w '%{http_code}' "$U2")
+check "unpublished map: the owner 200, then a reader 404 on the same connection" [ "$both" = "200 404" ]
+check "and the reader gets no PNG" [ "$(od -An -tx1 -N4 "$T/body" | command tr -d ' \n')" != 89504e47 ]
+req "$B/products/$P/versions/2/report/btdf-0-0.exr"
+check "unpublished float map: a reader 404" [ "$code" = 404 ]
 req -H "Authorization: Bearer $REV" "$A/products?q=sandwich"
 check "a reviewer's list shows version 2" [ "$(jq -r '.products[0].version' "$T/body")" = 2 ]
 
