@@ -42,9 +42,17 @@ static const char css[] =
     ".v-pass{background:#d8f0dc;color:#145a22}.v-warn{background:#fdf0c8;"
     "color:#6b4b00}.v-fail{background:#f8d7d7;color:#8a1515}"
     ".v-not-applicable,.v-none{background:#e6e8ec;color:#444}\n"
-    ".status{font-variant:small-caps;font-weight:600}\n"
-    ".st-withdrawn{color:#8a1515}.st-submitted{color:#6b4b00}"
-    ".st-rejected{color:#666}\n"
+    ".status{font-weight:600;padding:.05em .45em;border-radius:.3em;"
+    "white-space:nowrap;background:#e6e8ec;color:#333}\n"
+    ".st-published{background:#d8f0dc;color:#145a22}"
+    ".st-withdrawn{background:#f8d7d7;color:#8a1515}"
+    ".st-submitted{background:#fdf0c8;color:#6b4b00}"
+    ".st-rejected{background:#e6e8ec;color:#555}\n"
+    ".time{white-space:nowrap;font-variant-numeric:tabular-nums}\n"
+    "td.review p{margin:0 0 .3em}ul.events{margin:0;padding-left:1.1em}"
+    "ul.events li{margin:.1em 0}\n"
+    ".override{color:#8a1515}p.override,p.withdrawn{background:#fff4e0;"
+    "border-left:3px solid #e0a030;padding:.2em .5em}\n"
     ".notice{background:#fff4e0;border-left:4px solid #e0a030;"
     "padding:.5em 1em;margin:1em 0}\n"
     ".plots{display:flex;flex-wrap:wrap;gap:1em}.plots figure{margin:0;"
@@ -498,16 +506,64 @@ qa_section(struct tr_xmlw *w, const char *qa_text)
 	json_decref(qa);
 }
 
-/* The versions table: each version the reader may see, its state. */
+/* One review event as an item of the Review cell. */
+struct event_ctx {
+	struct tr_xmlw	*w;
+	const char	*slug;
+};
+
+static int
+event_item(const struct tr_review_event *ev, void *arg)
+{
+	struct event_ctx *c = arg;
+	struct tr_xmlw *w = c->w;
+
+	tr_xmlw_printf(w, "<li>");
+	status_span(w, ev->to);
+	tr_xmlw_printf(w, " <span class=\"time\">");
+	tr_xmlw_text(w, ev->at, 0);
+	tr_xmlw_printf(w, "</span> by ");
+	tr_xmlw_text(w, ev->actor, 0);
+	if (ev->qa_verdict != NULL) {
+		tr_xmlw_printf(w, " (QA ");
+		verdict_badge(w, ev->qa_verdict);
+		tr_xmlw_printf(w, ")");
+	}
+	if (ev->reason != NULL && ev->reason[0] != '\0') {
+		tr_xmlw_printf(w, ": <span class=\"reason\">");
+		tr_xmlw_text(w, ev->reason, 0);
+		tr_xmlw_printf(w, "</span>");
+	}
+	if (ev->override_reason != NULL) {
+		tr_xmlw_printf(w, "<br><strong class=\"override\">QA override: ");
+		tr_xmlw_text(w, ev->override_reason, 0);
+		tr_xmlw_printf(w, "</strong>");
+	}
+	if (ev->superseded_by > 0) {
+		tr_xmlw_printf(w, "; superseded by <a href=\"/products/");
+		tr_xmlw_text(w, c->slug, 0);
+		tr_xmlw_printf(w, "/versions/%d\">version %d</a>",
+		    ev->superseded_by, ev->superseded_by);
+	}
+	tr_xmlw_printf(w, "</li>");
+	return 0;
+}
+
+/* The versions table: each version the reader may see, its state and
+ * its review history (the same events as the API's review_events). */
 static void
 versions_table(struct tr_req *r, struct tr_xmlw *w,
     const struct tr_version *v, const char *slug)
 {
+	struct event_ctx ec;
 	size_t i;
 
-	tr_xmlw_printf(w, "<h2 id=\"versions\">Versions</h2>\n<table>\n<thead>"
-	    "<tr><th>Version</th><th>Status</th><th>Submitted</th><th>Note"
-	    "</th><th>Review</th></tr></thead>\n<tbody>\n");
+	ec.w = w;
+	ec.slug = slug;
+	tr_xmlw_printf(w, "<h2 id=\"versions\">Versions</h2>\n<table "
+	    "class=\"versions\">\n<thead><tr><th>Version</th><th>Status</th>"
+	    "<th>Submitted</th><th>Note</th><th>Review</th></tr></thead>\n"
+	    "<tbody>\n");
 	for (i = 0; i < v->n_versions; i++) {
 		const struct tr_version_row *row = &v->versions[i];
 		struct tr_err err = TR_ERR_INIT;
@@ -524,26 +580,40 @@ versions_table(struct tr_req *r, struct tr_xmlw *w,
 		tr_xmlw_printf(w, "/versions/%d\">%d</a></td><td>", row->version,
 		    row->version);
 		status_span(w, row->status);
-		tr_xmlw_printf(w, "</td><td>");
+		tr_xmlw_printf(w, "</td><td class=\"time\">");
 		tr_xmlw_text(w, row->created_at, 0);
 		tr_xmlw_printf(w, "</td><td>");
 		tr_xmlw_text(w, row->note ? row->note : "", 0);
-		tr_xmlw_printf(w, "</td><td>");
+		tr_xmlw_printf(w, "</td><td class=\"review\">");
 		if (st.withdrawn_reason != NULL) {
-			tr_xmlw_printf(w, "withdrawn: ");
+			tr_xmlw_printf(w, "<p class=\"withdrawn\"><strong>"
+			    "Withdrawn:</strong> ");
 			tr_xmlw_text(w, st.withdrawn_reason, 0);
-		}
-		if (st.superseded_by > 0) {
-			tr_xmlw_printf(w, "; superseded by <a href=\"/products/");
-			tr_xmlw_text(w, slug, 0);
-			tr_xmlw_printf(w, "/versions/%d\">version %d</a>",
-			    st.superseded_by, st.superseded_by);
+			if (st.superseded_by > 0) {
+				tr_xmlw_printf(w, "; superseded by <a href=\""
+				    "/products/");
+				tr_xmlw_text(w, slug, 0);
+				tr_xmlw_printf(w, "/versions/%d\">version %d</a>",
+				    st.superseded_by, st.superseded_by);
+			}
+			tr_xmlw_printf(w, "</p>");
 		}
 		if (st.override_reason != NULL) {
-			tr_xmlw_printf(w, "published past QA: ");
+			tr_xmlw_printf(w, "<p class=\"override\"><strong>"
+			    "Published past failing QA:</strong> ");
 			tr_xmlw_text(w, st.override_reason, 0);
+			tr_xmlw_printf(w, "</p>");
 		}
-		tr_xmlw_printf(w, "</td></tr>\n");
+		tr_xmlw_printf(w, "<ul class=\"events\">");
+		err = (struct tr_err)TR_ERR_INIT;
+		if (tr_db_review_each(r->db, slug, row->version, event_item,
+		    &ec, &err) < 0) {
+			tr_xmlw_printf(w, "<li>the review history could not be "
+			    "read: ");
+			tr_xmlw_text(w, err.msg, 0);
+			tr_xmlw_printf(w, "</li>");
+		}
+		tr_xmlw_printf(w, "</ul></td></tr>\n");
 		tr_version_state_release(&st);
 	}
 	tr_xmlw_printf(w, "</tbody>\n</table>\n");

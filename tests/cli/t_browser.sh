@@ -41,7 +41,8 @@ fi
 browse() {
 	timeout 120 "$chrome" --headless --no-sandbox --disable-gpu \
 	    --disable-dev-shm-usage --disable-background-networking \
-	    --no-first-run --user-data-dir="$T/chrome" "$@" 2>>"$T/chrome.err"
+	    --no-first-run --hide-scrollbars --user-data-dir="$T/chrome" "$@" \
+	    2>>"$T/chrome.err"
 }
 
 tr --db "$db" init
@@ -182,7 +183,7 @@ check "not a blank page ($size bytes, blank $blank)" \
 if command -v oiiotool >/dev/null; then
 	timeout 120 "$chrome" --headless --no-sandbox --disable-gpu \
 	    --disable-dev-shm-usage --disable-background-networking \
-	    --no-first-run --user-data-dir="$T/chrome2" \
+	    --no-first-run --hide-scrollbars --user-data-dir="$T/chrome2" \
 	    --screenshot="$T/full.png" --window-size=1280,8000 "$page" \
 	    >/dev/null 2>>"$T/chrome.err"
 	check "chromium saves a screenshot of the whole page" [ "$?" -eq 0 -a -s "$T/full.png" ]

@@ -455,7 +455,7 @@ refused "reviewing a missing version" 404 not_found
 review "$REV" 1 '{"action": "approve", "reason": "again"}'
 refused "approving a published version" 409 conflict
 
-review "$REV" 2 '{"action": "approve", "reason": "checked by anna"}'
+review "$REV" 2 '{"action": "approve", "reason": "checked by anna <b>& co"}'
 check "the reviewer approves: 200" [ "$code" = 200 -a "$(jq -r .status "$T/body")" = published ]
 check "it is published" [ "$(dbsql "$db" "SELECT v.status FROM product_version v JOIN product p ON p.id = v.product_id WHERE p.slug = '$P' AND v.version = 2")" = published ]
 req "$A/products/$P/versions/2"
@@ -465,6 +465,19 @@ check "the list shows readers version 2" [ "$(jq -r '.products[0].version' "$T/b
 tr --db "$db" export "$P@2" --format json --out "$T/exp2"
 req "$A/products/$P/versions/2/exports/json"
 check "and its download equals transreg export" cmp -s "$T/body" "$T/exp2/$P-v2.json"
+# The review history on the page, as the API gives it, escaped.
+req "$A/products/$P/versions/2"
+at2=$(jq -r '.review_events[-1].at' "$T/body")
+by2=$(jq -r '.review_events[-1].actor' "$T/body")
+check "the API has the approval's time and actor" [ -n "$at2" -a "$at2" != null -a "$by2" = rev-anna ]
+req "$B/products/$P/versions/2"
+sed 's|</tr>|&\n|g' "$T/body" | grep 'versions/2">2</a>' >"$T/row2"
+check "the versions table: version 2's approval, its time, actor and reason (escaped)" \
+    grep -qF "<li><span class=\"status st-published\">published</span> <span class=\"time\">$at2</span> by rev-anna (QA <span class=\"verdict v-$VERDICT\">$VERDICT</span>): <span class=\"reason\">checked by anna &lt;b&gt;&amp; co</span></li>" "$T/row2"
+check "no markup from the reason" [ "$(grep -c 'anna <b>' "$T/body")" = 0 ]
+check "version 1's approval reason in its row" sh -c "sed 's|</tr>|&\n|g' '$T/body' | grep 'versions/1\">1</a>' | grep -q 'published for the server test'"
+req "$B/static/style.css"
+check "time cells do not wrap (style sheet)" grep -q '\.time{white-space:nowrap' "$T/body"
 
 before=$(dbsum "$db")
 review "$OTH" 1 '{"action": "withdraw", "reason": "not theirs"}'
@@ -487,6 +500,24 @@ check "the withdrawn version says why and what replaces it" [ "$(jq -r '"\(.stat
 req "$B/products/$P/versions/1"
 check "its page marks it withdrawn" grep -q 'This version was withdrawn: superseded by the remeasurement' "$T/body"
 check "and links version 2" grep -q "href=\"/products/$P/versions/2\">version 2</a>" "$T/body"
+sed 's|</tr>|&\n|g' "$T/body" | grep 'versions/1">1</a>' >"$T/row1"
+check "the versions table marks version 1 withdrawn, with reason and successor" \
+    grep -qF "<p class=\"withdrawn\"><strong>Withdrawn:</strong> superseded by the remeasurement; superseded by <a href=\"/products/$P/versions/2\">version 2</a></p>" "$T/row1"
+check "and lists the withdrawal by its manufacturer" grep -q '<li><span class="status st-withdrawn">withdrawn</span> <span class="time">[^<]*</span> by lumen-lab: <span class="reason">superseded by the remeasurement</span>' "$T/row1"
+
+# A version published past failing QA: the override, prominently.
+tr --db "$db" submit "$EX/manifest.json"
+printf '{ "profile": "strict", "parameters": { "rel_unc": 0.05 } }\n' >"$T/strict.json"
+tr --db "$db" check --profile "$T/strict.json" "$P@3"
+check "version 3 fails QA under a strict profile" [ "$rc" -eq 1 ]
+tr --db "$db" review approve "$P@3" --reason "looked at" --override 'lab tolerance <i>15%</i> & more'
+check "and is published with an override" [ "$rc" -eq 0 ]
+req "$B/products/$P/versions/3"
+check "its page says so at the top, escaped" grep -qF '<p class="notice">Published although its QA did not pass: lab tolerance &lt;i&gt;15%&lt;/i&gt; &amp; more</p>' "$T/body"
+sed 's|</tr>|&\n|g' "$T/body" | grep 'versions/3">3</a>' >"$T/row3"
+check "its versions row: the override reason" grep -qF '<p class="override"><strong>Published past failing QA:</strong> lab tolerance &lt;i&gt;15%&lt;/i&gt; &amp; more</p>' "$T/row3"
+check "and the event with its failing verdict" grep -qF '<span class="verdict v-fail">fail</span>): <span class="reason">looked at</span><br><strong class="override">QA override: lab tolerance &lt;i&gt;15%&lt;/i&gt; &amp; more</strong>' "$T/row3"
+check "no markup from the override" [ "$(grep -c '<i>15' "$T/body")" = 0 ]
 
 # ---- concurrency: parallel readers on the worker threads ----
 : >"$T/par"
