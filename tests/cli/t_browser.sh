@@ -177,7 +177,7 @@ check "not a blank page ($size bytes, blank $blank)" \
 # The plots and maps.  Headless chromium paints nothing when it scrolls
 # to an anchor (a #plots screenshot is blank), so the whole page is taken
 # in a tall window, in a fresh profile (no cached images), and its plots
-# section cut out with oiiotool: for the example it starts some 1950 px
+# section cut out with oiiotool: for the example it starts some 2010 px
 # down.  TR_SCREENSHOT_PLOTS_OUT=FILE copies the cut-out out
 # (docs/catalog-product-plots.png is one).
 if command -v oiiotool >/dev/null; then
@@ -187,7 +187,7 @@ if command -v oiiotool >/dev/null; then
 	    --screenshot="$T/full.png" --window-size=1280,8000 "$page" \
 	    >/dev/null 2>>"$T/chrome.err"
 	check "chromium saves a screenshot of the whole page" [ "$?" -eq 0 -a -s "$T/full.png" ]
-	oiiotool "$T/full.png" --cut 1280x1400+0+1950 -o "$T/plots.png"
+	oiiotool "$T/full.png" --cut 1280x1400+0+2010 -o "$T/plots.png"
 	browse --screenshot="$T/blank2.png" --window-size=1280,1400 about:blank \
 	    >/dev/null
 	size=$(wc -c <"$T/plots.png")
