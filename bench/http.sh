@@ -15,10 +15,15 @@
 #   DOWNLOADS lists FORMAT@CONNS,...: trans-normal is a small file;
 #   json hashes every other export, so building it builds them all
 #   (the Klems BSDF XML among them), about half a second.  Each worker
-#   keeps its last download (server/download.c); each download row
+#   keeps its recent downloads (server/download.c); each download row
 #   follows an unmeasured second of the same load, so that the rows
 #   measure serving the kept bytes, not building them: the build itself
-#   is 'export json' in bench/run.sh.
+#   is 'export json' in bench/run.sh.  ALTERNATE (a comma-separated
+#   list of formats, at every concurrency) adds a row whose requests
+#   cycle through those downloads of one version (a wrk Lua script),
+#   against lighttpd cycling through the same files: a worker that
+#   kept only its last download would build json on every other
+#   request.
 # Needs wrk and lighttpd (sh tools/deps.sh bench), and curl.
 set -eu
 
@@ -37,7 +42,11 @@ SECS=${HTTP_BENCH_SECONDS:-5}
 CONNS="1 16 64"
 THREADS=4			# transreg serve --threads
 DOWNLOADS=${HTTP_BENCH_DOWNLOADS:-trans-normal@1,16,64 json@1,16,64}
+ALTERNATE=${HTTP_BENCH_ALTERNATE:-trans-normal,json}
 FORMATS=$(for d in $DOWNLOADS; do printf '%s ' "${d%@*}"; done)
+for f in $(echo "$ALTERNATE" | sed 's/,/ /g'); do
+	case " $FORMATS " in *" $f "*) ;; *) FORMATS="$FORMATS$f " ;; esac
+done
 P=bench-http-01			# the product behind detail and download
 
 fail() {
@@ -151,17 +160,37 @@ for f in $FORMATS; do
 	    fail "lighttpd serves other bytes than the '$f' download"
 done
 
+# The wrk scripts of the alternating rows: each request the next path.
+alt_script() {	# alt_script FILE PREFIX
+	{
+		printf 'local paths = {'
+		for f in $(echo "$ALTERNATE" | sed 's/,/ /g'); do
+			printf ' "%s/%s",' "$2" "$f"
+		done
+		printf ' }\nlocal i = 0\n'
+		printf 'request = function()\n'
+		printf '\ti = i %% #paths + 1\n'
+		printf '\treturn wrk.format("GET", paths[i])\n'
+		printf 'end\n'
+	} >"$1"
+}
+if [ -n "$ALTERNATE" ]; then
+	alt_script "$tmp/alt-serve.lua" "/api/v1/products/$P/versions/1/exports"
+	alt_script "$tmp/alt-static.lua" ""
+fi
+
 echo "http: $NPROD products, serve --threads $THREADS, lighttpd" \
     "$("$lighttpd" -v 2>&1 | sed -n '1s/ .*//p'); downloads:${sizes%,};" \
     "wrk ${SECS}s per row; latency in ms"
 printf 'http %-22s %5s %9s %9s %9s %9s %9s\n' route conns req/s p50 p75 \
     p90 p99
 
-# wrk NAME URL CONNS: one row; its req/s in $tmp/rps-NAME-CONNS.
+# wrk NAME URL CONNS [SCRIPT]: one row; its req/s in $tmp/rps-NAME-CONNS.
 run() {
 	t=2
 	[ "$3" -lt 2 ] && t=1
-	wrk -t"$t" -c"$3" -d"${SECS}s" --timeout 30s --latency "$2" \
+	wrk -t"$t" -c"$3" -d"${SECS}s" --timeout 30s --latency \
+	    ${4:+-s "$4"} "$2" \
 	    >"$tmp/wrk.out" 2>&1 ||
 	    { cat "$tmp/wrk.out" >&2; fail "wrk failed on $2"; }
 	awk -v name="$1" -v c="$3" -v out="$tmp/rps-$1-$3" '
@@ -209,6 +238,13 @@ for c in $CONNS; do
 		run "download:${d%@*}" "$dl/${d%@*}" "$c"
 		run "static:${d%@*}" "$static/${d%@*}" "$c"
 	done
+	if [ -n "$ALTERNATE" ]; then
+		wrk -t2 -c$((4 * THREADS)) -d1s --timeout 30s \
+		    -s "$tmp/alt-serve.lua" "$base" >/dev/null 2>&1 ||
+		    fail "wrk failed on the alternating downloads"
+		run "download:alternate" "$base" "$c" "$tmp/alt-serve.lua"
+		run "static:alternate" "$static" "$c" "$tmp/alt-static.lua"
+	fi
 done
 for d in $DOWNLOADS; do
 	f=${d%@*}
@@ -219,6 +255,14 @@ for d in $DOWNLOADS; do
 			    "%.4f (%.1f vs %.1f req/s)\n", f, c, d / s, d, s
 			printf "http_ratio_%s_c%d=%.5f\n", f, c, d / s }'
 	done
+done
+for c in $([ -n "$ALTERNATE" ] && echo "$CONNS"); do
+	awk -v f="$ALTERNATE" -v c="$c" \
+	    -v d="$(cat "$tmp/rps-download:alternate-$c")" \
+	    -v s="$(cat "$tmp/rps-static:alternate-$c")" 'BEGIN {
+		printf "http download/static alternating %s at %d " \
+		    "connections: %.4f (%.1f vs %.1f req/s)\n", f, c, d / s, d, s
+		printf "http_ratio_alternate_c%d=%.5f\n", c, d / s }'
 done
 # The server stayed up throughout.
 kill -0 "$spid" 2>/dev/null || fail "the server died during the bench"

@@ -6,9 +6,11 @@
  * ETag, the SHA-256 of the body, is stable.  The files are recorded as
  * exports the first time they are served, as the CLI records them, so
  * that 'transreg export --verify' recognises a downloaded file.  Each
- * worker keeps its last download (server_int.h, struct tr_slot): the
- * bytes depend only on the version, which never changes, the format and
- * the status, which is read on every request with the visibility. */
+ * worker keeps its recent downloads (server_int.h, struct tr_slot: up
+ * to 16, 64 MiB, least recently used out first), so that requests
+ * alternating between formats do not rebuild each time: the bytes
+ * depend only on the version, which never changes, the format and the
+ * status, which is read on every request with the visibility. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -158,14 +160,14 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
-/* Build the body of format fmt of slug@version into this thread's
- * slot (exp_*), recording its files.  0, or -1 with resp filled. */
+/* Build the body of format fmt of slug@version into e (key set by the
+ * caller), recording its files.  0, or -1 with resp filled. */
 static int
 build(struct tr_req *r, struct tr_resp *resp, const char *slug,
-    int version, const struct tr_export_format *fmt, const char *key)
+    int version, const struct tr_export_format *fmt,
+    struct tr_bcache_entry *e)
 {
 	struct tr_err err = TR_ERR_INIT;
-	struct tr_slot *s = r->slot;
 	struct tr_version *v = NULL;
 	struct tr_export_out *out = NULL;
 	struct tr_export_ctx ec;
@@ -174,8 +176,6 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	int rc = -1;
 
 	memset(&run, 0, sizeof(run));
-	s->exp_key[0] = '\0';
-	tr_buf_release(&s->exp_body);
 	if (tr_srv__load_visible(r, resp, slug, version, TR_DB_LOAD_RAW,
 	    &v) < 0)
 		return -1;
@@ -204,32 +204,32 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	if (out->n == 1) {
 		struct tr_export_file *f = &out->file[0];
 
-		s->exp_body = f->data;		/* moved */
+		e->body = f->data;		/* moved */
 		f->data.data = NULL;
 		f->data.len = f->data.cap = 0;
-		s->exp_ctype = f->media_type;
-		snprintf(s->exp_name, sizeof(s->exp_name), "%s", f->name);
+		e->ctype = f->media_type;
+		snprintf(e->name, sizeof(e->name), "%s", f->name);
 	} else {
-		if (tar_gz(out, parse_utc(v->created_at), &s->exp_body,
+		if (tar_gz(out, parse_utc(v->created_at), &e->body,
 		    &err) < 0) {
 			tr_srv__from_err(resp, &err);
 			goto done;
 		}
-		s->exp_ctype = "application/gzip";
-		snprintf(s->exp_name, sizeof(s->exp_name), "%s-v%d-%s.tar.gz",
+		e->ctype = "application/gzip";
+		snprintf(e->name, sizeof(e->name), "%s-v%d-%s.tar.gz",
 		    slug, v->version, fmt->name);
 	}
 	if (record(r, fmt, out, slug, v->version, &err) < 0) {
-		tr_buf_release(&s->exp_body);
 		tr_srv__from_err(resp, &err);
 		goto done;
 	}
-	tr_sha256_hex(s->exp_body.data ? (const void *)s->exp_body.data : "",
-	    s->exp_body.len, hex);
-	snprintf(s->exp_etag, sizeof(s->exp_etag), "\"%s\"", hex);
-	snprintf(s->exp_key, sizeof(s->exp_key), "%s", key);
+	tr_sha256_hex(e->body.data ? (const void *)e->body.data : "",
+	    e->body.len, hex);
+	snprintf(e->tag, sizeof(e->tag), "\"%s\"", hex);
 	rc = 0;
 done:
+	if (rc < 0)
+		tr_buf_release(&e->body);
 	if (out != NULL)
 		tr_export_out_release(out);
 	free(out);
@@ -244,9 +244,9 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 {
 	struct tr_err err = TR_ERR_INIT;
 	const struct tr_export_format *fmt = tr_export_format_find(format);
+	const struct tr_bcache_entry *c;
 	struct tr_version_state st;
-	struct tr_slot *s = r->slot;
-	char key[sizeof(s->exp_key)];
+	struct tr_bcache_entry e;
 
 	if (fmt == NULL) {
 		tr_srv__error(resp, 404, "not_found", "no export format "
@@ -265,20 +265,24 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		tr_version_state_release(&st);
 		return;
 	}
-	snprintf(key, sizeof(key), "%s@%d/%s/%s", slug, version, fmt->name,
-	    st.status);
+	memset(&e, 0, sizeof(e));
+	snprintf(e.key, sizeof(e.key), "%s@%d/%s/%s", slug, version,
+	    fmt->name, st.status);
 	tr_version_state_release(&st);
-	if (strcmp(s->exp_key, key) != 0 &&
-	    build(r, resp, slug, version, fmt, key) < 0)
-		return;
-	snprintf(resp->etag, sizeof(resp->etag), "%s", s->exp_etag);
+	if ((c = tr_bcache_get(&r->slot->exp, e.key)) == NULL) {
+		if (build(r, resp, slug, version, fmt, &e) < 0)
+			return;
+		c = tr_bcache_put(&r->slot->exp, &e);
+	}
+	snprintf(resp->etag, sizeof(resp->etag), "%s", c->tag);
 	resp->cache = "no-cache";
-	if (tr_srv__etag_matches(tr_srv__header(r, "If-None-Match"), resp->etag)) {
+	if (tr_srv__etag_matches(tr_srv__header(r, "If-None-Match"),
+	    resp->etag)) {
 		resp->status = 304;
 		return;
 	}
-	if (tr_srv__copy(resp, 200, s->exp_ctype, s->exp_body.data ?
-	    (const void *)s->exp_body.data : "", s->exp_body.len) == 0)
+	if (tr_srv__copy(resp, 200, c->ctype, c->body.data ?
+	    (const void *)c->body.data : "", c->body.len) == 0)
 		snprintf(resp->disposition, sizeof(resp->disposition),
-		    "attachment; filename=\"%s\"", s->exp_name);
+		    "attachment; filename=\"%s\"", c->name);
 }

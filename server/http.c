@@ -520,7 +520,7 @@ close_slots(struct tr_server *srv)
 			tr_export_out_release(srv->slots[i].rep);
 		free(srv->slots[i].rep);
 		free(srv->slots[i].rep_maps);
-		tr_buf_release(&srv->slots[i].exp_body);
+		tr_bcache_release(&srv->slots[i].exp);
 	}
 	free(srv->slots);
 	srv->slots = NULL;
@@ -539,6 +539,7 @@ tr_server_run(const struct tr_server_opts *o, struct tr_err *err)
 	sigset_t set;
 	unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_ERROR_LOG |
 	    MHD_USE_AUTO;
+	size_t i;
 	int rc, sig, v6 = 0;
 
 	if ((rc = check_opts(o, err)) < 0)
@@ -572,6 +573,9 @@ tr_server_run(const struct tr_server_opts *o, struct tr_err *err)
 	srv.n_slots = o->threads;
 	if ((srv.slots = calloc(srv.n_slots, sizeof(*srv.slots))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < srv.n_slots; i++)
+		tr_bcache_init(&srv.slots[i].exp, TR_SRV_EXP_CACHE_ENTRIES,
+		    TR_SRV_EXP_CACHE_BYTES);
 	pthread_mutex_init(&srv.lock, NULL);
 
 	/* The workers inherit this mask: only this thread takes the

@@ -7,6 +7,7 @@
 #include <pthread.h>
 #include <stddef.h>
 
+#include "common/bcache.h"
 #include "common/buf.h"
 #include "common/err.h"
 #include "db/db.h"
@@ -21,9 +22,11 @@ struct tr_report_map;
 /* One database connection, owned by the worker thread that first used
  * it: SQLite connections are never shared between threads.  The slot
  * also keeps the last QA report that thread built (the product page's
- * plots are fetched one request each) and its last export download: a
- * stored version never changes, so slug@version (with the status, which
- * exports state) is a valid key for as long as the server runs. */
+ * plots are fetched one request each) and its recent export downloads:
+ * a stored version never changes, so slug@version (with the status,
+ * which exports state) is a valid key for as long as the server runs. */
+#define TR_SRV_EXP_CACHE_ENTRIES	16
+#define TR_SRV_EXP_CACHE_BYTES		(64UL << 20)
 struct tr_slot {
 	int			 used;
 	pthread_t		 owner;
@@ -32,13 +35,10 @@ struct tr_slot {
 	struct tr_export_out	*rep;
 	struct tr_report_map	*rep_maps;	/* its polar plots, malloc'ed */
 	size_t			 rep_n_maps;
-	/* The last export download, keyed by what its bytes depend on:
-	 * "slug@version/format/status". */
-	char			 exp_key[320];
-	struct tr_buf		 exp_body;
-	const char		*exp_ctype;	/* static */
-	char			 exp_name[200];
-	char			 exp_etag[80];
+	/* Export downloads, least recently used out first, keyed by what
+	 * their bytes depend on: "slug@version/format/status"; the tag is
+	 * the ETag. */
+	struct tr_bcache	 exp;
 };
 
 struct tr_server {

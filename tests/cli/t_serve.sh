@@ -229,6 +229,28 @@ req -H 'If-None-Match: "0000"' "$A/products/$P/versions/1/exports/json"
 check "another ETag: 200" [ "$code" = 200 ]
 tr --db "$db" export --verify "$T/body"
 check "a downloaded file is a recorded export" [ "$rc" -eq 0 ]
+# Alternating formats on one connection (one worker, which keeps its
+# recent downloads): every answer the bytes of transreg export, the
+# same format the same ETag each time.
+U=$A/products/$P/versions/1/exports
+tn=$(ls "$T/exp/trans-normal")
+alt=$(curl -s -o "$T/a1" -D "$T/h1" -w '%{http_code} ' "$U/json" \
+    --next -s -o "$T/a2" -D "$T/h2" -w '%{http_code} ' "$U/trans-normal" \
+    --next -s -o "$T/a3" -D "$T/h3" -w '%{http_code} ' "$U/json" \
+    --next -s -o "$T/a4" -D "$T/h4" -w '%{http_code} ' "$U/bsdf-xml" \
+    --next -s -o "$T/a5" -D "$T/h5" -w '%{http_code} ' "$U/json" \
+    --next -s -o "$T/a6" -D "$T/h6" -w '%{http_code}' "$U/trans-normal")
+check "alternating downloads on one connection: all 200" [ "$alt" = "200 200 200 200 200 200" ]
+et() { sed -n 's/^etag: *//Ip' "$1" | command tr -d '\r'; }
+same=1
+for k in 1 3 5; do cmp -s "$T/a$k" "$T/exp/json/$P-v1.json" || same=0; done
+for k in 2 6; do cmp -s "$T/a$k" "$T/exp/trans-normal/$tn" || same=0; done
+cmp -s "$T/a4" "$T/exp/bsdf-xml/$(ls "$T/exp/bsdf-xml")" || same=0
+check "alternating downloads: the bytes of transreg export each time" [ "$same" = 1 ]
+tsum=$(sha256sum "$T/exp/trans-normal/$tn" | cut -d' ' -f1)
+check "alternating downloads: the same ETags each time" [ "$(et "$T/h1")" = "\"$jsum\"" -a \
+    "$(et "$T/h3")" = "\"$jsum\"" -a "$(et "$T/h5")" = "\"$jsum\"" -a \
+    "$(et "$T/h2")" = "\"$tsum\"" -a "$(et "$T/h6")" = "\"$tsum\"" ]
 req "$A/products/$P/versions/1/exports/gif"
 check "unknown format: 404" [ "$code" = 404 -a "$(ecode)" = not_found ]
 

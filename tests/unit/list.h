@@ -15,3 +15,4 @@
 #include "tests/unit/list_lumimg.h"
 #include "tests/unit/list_search.h"
 #include "tests/unit/list_tarball.h"
+#include "tests/unit/list_bcache.h"
