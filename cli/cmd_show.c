@@ -46,15 +46,7 @@ version_json(const struct tr_version *v)
 		    "specular_reflectance", tr_record_num(s->specular_reflectance)));
 	else
 		json_object_set_new(root, "surface", json_null());
-	arr = json_array();
-	for (i = 0; i < s->n_sets; i++)
-		json_array_append_new(arr, tr_record_set(&s->sets[i]));
-	json_object_set_new(root, "measurements", arr);
-	arr = json_array();
-	for (i = 0; i < s->n_curves; i++)
-		json_array_append_new(arr, tr_record_curve(&s->curves[i]));
-	json_object_set_new(root, "sphere_curves", arr);
-	json_object_set_new(root, "raw_files", tr_record_raw_files(s));
+	tr_record_add_data(root, s);
 	arr = json_array();
 	for (i = 0; i < v->n_versions; i++)
 		json_array_append_new(arr, json_pack("{s:i, s:s, s:s, s:o, "

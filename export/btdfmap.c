@@ -144,33 +144,23 @@ lookup(const struct tr_svg_cell *cells, const struct bands *cb,
 	return any && best <= nn_radius_deg ? v : NAN;
 }
 
+/* The polar plots' colour scale (export/svg.h), so that a map and its
+ * plot read alike. */
 static void
-pick_scale(struct tr_btdfmap_scale *s, const struct tr_svg_stats *st)
+pick_scale(struct tr_btdfmap_scale *s, const struct tr_svg_stats *st,
+    struct tr_svg_scale *fit)
 {
-	struct tr_svg_axis ax;
-
+	tr_svg_scale_fit(st, fit);
 	memset(s, 0, sizeof(*s));
-	if (st->n_pos > 0 && st->max > 30 * st->median) {
-		s->log = 1;
-		s->lo = floor(log10(fmax(st->min_pos, st->max * 1e-4)));
-		s->hi = ceil(log10(st->max));
-		if (s->hi <= s->lo)
-			s->hi = s->lo + 1;
-		return;
-	}
-	tr_svg_nice_axis(0, st->max, 6, &ax);
-	s->hi = ax.hi;
+	s->log = fit->log;
+	s->lo = fit->lo;
+	s->hi = fit->hi;
 }
 
 static double
-scale_t(const struct tr_btdfmap_scale *s, double v)
+scale_t(const struct tr_svg_scale *s, double v)
 {
-	double t;
-
-	if (!(v > 0))
-		return 0;
-	t = s->log ? (log10(v) - s->lo) / (s->hi - s->lo) : v / s->hi;
-	return fmax(0, fmin(1, t));
+	return fmax(0, fmin(1, tr_svg_scale_t(s, v)));
 }
 
 static void
@@ -199,6 +189,7 @@ tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 {
 	struct bands cb, db;
 	struct tr_svg_stats st;
+	struct tr_svg_scale fit;
 	float *map = NULL, *rgb = NULL;
 	double *v = NULL;
 	size_t i;
@@ -222,7 +213,7 @@ tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
 	}
-	pick_scale(scale, &st);
+	pick_scale(scale, &st, &fit);
 	for (i = 0; i < (size_t)W * S * 3; i++)
 		rgb[i] = 1;
 	for (y = 0; y < S; y++)
@@ -244,7 +235,7 @@ tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 			if (isnan(*m))
 				put(rgb, x, y, 0.8, 0.8, 0.8);
 			else
-				put_ramp(rgb, x, y, scale_t(scale, *m));
+				put_ramp(rgb, x, y, scale_t(&fit, *m));
 			/* Rings at 30 and 60 degrees, as on the SVG plot (the
 			 * PNG only; the EXR is data). */
 			if (fabs(th - 30) < 0.25 || fabs(th - 60) < 0.25)

@@ -101,6 +101,22 @@ tr_record_curve(const struct tr_sphere_curve *c)
 	    tr_record_provenance(&c->prov));
 }
 
+void
+tr_record_add_data(json_t *root, const struct tr_submission *s)
+{
+	json_t *arr = json_array();
+	size_t i;
+
+	for (i = 0; i < s->n_sets; i++)
+		json_array_append_new(arr, tr_record_set(&s->sets[i]));
+	json_object_set_new(root, "measurements", arr);
+	arr = json_array();
+	for (i = 0; i < s->n_curves; i++)
+		json_array_append_new(arr, tr_record_curve(&s->curves[i]));
+	json_object_set_new(root, "sphere_curves", arr);
+	json_object_set_new(root, "raw_files", tr_record_raw_files(s));
+}
+
 json_t *
 tr_record_raw_files(const struct tr_submission *s)
 {

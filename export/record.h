@@ -1,5 +1,5 @@
 /* record.h - JSON views of the data model (jansson), shared by 'show',
- * the JSON record export and, later, the HTTP API.  NaN and "unknown"
+ * the JSON record export and the HTTP API.  NaN and "unknown"
  * (< 0) numbers become null. */
 #ifndef TR_EXPORT_RECORD_H
 #define TR_EXPORT_RECORD_H
@@ -17,6 +17,9 @@ json_t	*tr_record_set(const struct tr_gonio_set *set);
 json_t	*tr_record_curve(const struct tr_sphere_curve *c);
 /* Raw files: path, size, sha256. */
 json_t	*tr_record_raw_files(const struct tr_submission *s);
+/* Set "measurements", "sphere_curves" and "raw_files" of root from s
+ * (as 'show --json' and the API's version detail give them). */
+void	 tr_record_add_data(json_t *root, const struct tr_submission *s);
 /* Smallest and largest of v[0..n-1] (both 0 when n == 0). */
 void	 tr_record_range(const double *v, size_t n, double *lo, double *hi);
 /* A number, or null when not finite or < 0 (unknown). */

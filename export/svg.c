@@ -550,20 +550,31 @@ done:
 #define BY1	412.0
 #define BW	18.0
 
-struct scale {
-	int	log;
-	double	lo, hi;			/* linear: value; log: decades */
-	struct tr_svg_axis ax;		/* linear */
-};
-
-static double
-scale_t(const struct scale *s, double v)
+double
+tr_svg_scale_t(const struct tr_svg_scale *s, double v)
 {
 	if (!(v > 0))
 		return 0;
 	if (s->log)
 		return (log10(v) - s->lo) / (s->hi - s->lo);
 	return v / s->hi;
+}
+
+void
+tr_svg_scale_fit(const struct tr_svg_stats *st, struct tr_svg_scale *s)
+{
+	memset(s, 0, sizeof(*s));
+	if (st->n_pos > 0 && st->max > 30 * st->median) {
+		s->log = 1;
+		s->lo = floor(log10(fmax(st->min_pos, st->max * 1e-4)));
+		s->hi = ceil(log10(st->max));
+		if (s->hi <= s->lo)
+			s->hi = s->lo + 1;
+		return;
+	}
+	tr_svg_nice_axis(0, st->max, 6, &s->ax);
+	s->lo = 0;
+	s->hi = s->ax.hi;
 }
 
 int
@@ -590,7 +601,7 @@ tr_svg_value_stats(const double *v, size_t n, struct tr_svg_stats *st)
 }
 
 static int
-pick_scale(const struct tr_svg_polar *p, struct scale *s)
+pick_scale(const struct tr_svg_polar *p, struct tr_svg_scale *s)
 {
 	struct tr_svg_stats own;
 	const struct tr_svg_stats *st = p->scale;
@@ -609,17 +620,7 @@ pick_scale(const struct tr_svg_polar *p, struct scale *s)
 			return -1;
 		st = &own;
 	}
-	if (st->n_pos > 0 && st->max > 30 * st->median) {
-		s->log = 1;
-		s->lo = floor(log10(fmax(st->min_pos, st->max * 1e-4)));
-		s->hi = ceil(log10(st->max));
-		if (s->hi <= s->lo)
-			s->hi = s->lo + 1;
-		return 0;
-	}
-	tr_svg_nice_axis(0, st->max, 6, &s->ax);
-	s->lo = 0;
-	s->hi = s->ax.hi;
+	tr_svg_scale_fit(st, s);
 	return 0;
 }
 
@@ -715,7 +716,7 @@ polar_grid(struct tr_xmlw *w)
 
 static void
 colour_bar(struct tr_xmlw *w, const struct tr_svg_polar *p,
-    const struct scale *s)
+    const struct tr_svg_scale *s)
 {
 	size_t i;
 	int k, nt;
@@ -759,7 +760,7 @@ colour_bar(struct tr_xmlw *w, const struct tr_svg_polar *p,
 	}
 	tr_xmlw_printf(w, "</g>\n");
 	if (isfinite(p->det_limit) && p->det_limit > 0) {
-		double t = scale_t(s, p->det_limit), y;
+		double t = tr_svg_scale_t(s, p->det_limit), y;
 		int dec = 3 - (int)fmin(0, floor(log10(p->det_limit)) + 2);
 
 		if (t >= 0 && t <= 1) {
@@ -780,7 +781,7 @@ colour_bar(struct tr_xmlw *w, const struct tr_svg_polar *p,
 int
 tr_svg_polar(struct tr_xmlw *w, const struct tr_svg_polar *p)
 {
-	struct scale s;
+	struct tr_svg_scale s;
 	double x, y;
 	size_t i;
 
@@ -801,7 +802,7 @@ tr_svg_polar(struct tr_xmlw *w, const struct tr_svg_polar *p)
 	    "fill=\"#eeeeee\"/>\n<g stroke-width=\"0.5\">\n", CX, CY, RAD);
 	for (i = 0; i < p->n; i++) {
 		const struct tr_svg_cell *c = &p->cells[i];
-		struct tr_svg_rgb rgb = tr_svg_ramp(scale_t(&s, c->value));
+		struct tr_svg_rgb rgb = tr_svg_ramp(tr_svg_scale_t(&s, c->value));
 
 		if (!isfinite(c->value))
 			continue;

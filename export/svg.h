@@ -85,6 +85,19 @@ struct tr_svg_stats {
 /* Fill st from the n values of v.  Returns 0 or TR_ENOMEM. */
 int	tr_svg_value_stats(const double *v, size_t n, struct tr_svg_stats *st);
 
+/* The report's colour scale, fitted to st: logarithmic over whole
+ * decades (lo..hi of log10) when the largest value is over 30 times the
+ * median, else linear from 0 to a round upper bound hi (ax: its ticks).
+ * The polar plots (SVG) and the false-colour maps (PNG) share it. */
+struct tr_svg_scale {
+	int			log;
+	double			lo, hi;	/* linear: values; log: decades */
+	struct tr_svg_axis	ax;	/* linear */
+};
+void	tr_svg_scale_fit(const struct tr_svg_stats *st, struct tr_svg_scale *s);
+/* Where v lies on s: 0 at lo, 1 at hi, not clamped; 0 for v <= 0. */
+double	tr_svg_scale_t(const struct tr_svg_scale *s, double v);
+
 struct tr_svg_polar {
 	const char	*title;
 	const char	*subtitle;	/* may be NULL */

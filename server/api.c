@@ -288,7 +288,6 @@ tr_api_version(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	const struct tr_export_format *f;
 	json_t *root, *arr, *qa = NULL;
 	char *qa_text = NULL, url[400];
-	size_t i;
 
 	if (tr_srv__load_visible(r, resp, slug, version, 0, &v) < 0)
 		return;
@@ -317,15 +316,7 @@ tr_api_version(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		return;
 	}
 	add_state(r->db, root, slug, v->version);
-	arr = json_array();
-	for (i = 0; i < s->n_sets; i++)
-		json_array_append_new(arr, tr_record_set(&s->sets[i]));
-	json_object_set_new(root, "measurements", arr);
-	arr = json_array();
-	for (i = 0; i < s->n_curves; i++)
-		json_array_append_new(arr, tr_record_curve(&s->curves[i]));
-	json_object_set_new(root, "sphere_curves", arr);
-	json_object_set_new(root, "raw_files", tr_record_raw_files(s));
+	tr_record_add_data(root, s);
 	json_object_set_new(root, "derived", json_is_object(qa) ?
 	    json_incref(json_object_get(qa, "derived")) : json_null());
 	if (json_object_get(root, "derived") == NULL)
