@@ -21,6 +21,7 @@
 #include "common/buf.h"
 #include "common/model.h"
 #include "common/num.h"
+#include "common/textw.h"
 #include "ingest/hid.h"
 
 #define DEFAULT_REPORTS		20
@@ -219,13 +220,17 @@ take_reading(struct capture *c, int reference, double theta_deg,
 static void
 device_name(const struct hidsrc_info *in, char *buf, size_t len)
 {
+	char raw[512];
 	size_t n;
 
-	snprintf(buf, len, "%s%s%s", in->manufacturer,
+	/* The device's strings are foreign text: one line, sanitized. */
+	snprintf(raw, sizeof(raw), "%s%s%s", in->manufacturer,
 	    in->manufacturer[0] && in->product[0] ? " " : "", in->product);
-	n = strlen(buf);
-	snprintf(buf + n, len - n, "%s(USB %04x:%04x%s%s)", n ? " " : "",
-	    in->vid, in->pid, in->serial[0] ? ", serial " : "", in->serial);
+	n = strlen(raw);
+	snprintf(raw + n, sizeof(raw) - n, "%s(USB %04x:%04x%s%s)",
+	    n ? " " : "", in->vid, in->pid, in->serial[0] ? ", serial " : "",
+	    in->serial);
+	tr_text_line_str(buf, len, raw);
 }
 
 static int

@@ -294,3 +294,17 @@ tr_submission_hash(struct tr_submission *s)
 	}
 	tr_sha256_final_hex(&h, s->content_sha256);
 }
+
+int
+tr_slug_valid(const char *s)
+{
+	size_t i, n;
+
+	if (s == NULL || (n = strlen(s)) == 0 || n > 64)
+		return 0;
+	for (i = 0; i < n; i++)
+		if (!((s[i] >= 'a' && s[i] <= 'z') || (s[i] >= '0' &&
+		    s[i] <= '9') || (s[i] == '-' && i > 0)))
+			return 0;
+	return 1;
+}

@@ -141,6 +141,11 @@ void	tr_submission_free(struct tr_submission *s);
  * file's path, size and hash (docs/manifest.md, "content hash"). */
 void	tr_submission_hash(struct tr_submission *s);
 
+/* Whether s is a slug: 1..64 of a-z, 0-9 and '-', not starting with '-'
+ * (manufacturers, products).  Slugs are the only registry text written
+ * unquoted into exports (file names, Radiance identifiers). */
+int	tr_slug_valid(const char *s);
+
 /* strdup that returns NULL for NULL and caps at TR_MAX_TEXT. */
 char	*tr_strdup(const char *s);
 

@@ -1071,8 +1071,10 @@ put_element(struct tr_buf *b, const char *indent, const char *name,
 {
 	int rc;
 
+	/* Every element is one line but the free-text Comments. */
 	if ((rc = tr_buf_printf(b, err, "%s<%s%s>", indent, name, attrs)) < 0 ||
-	    (rc = tr_xmlw_escape(b, text, 0, err)) < 0)
+	    (rc = tr_xmlw_escape(b, text, strcmp(name, "Comments") == 0 ? 0 :
+	    TR_XMLW_LINE, err)) < 0)
 		return rc;
 	return tr_buf_printf(b, err, "</%s>\n", name);
 }

@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "common/textw.h"
 #include "common/version.h"
 #include "export/export.h"
 #include "export/formats.h"
@@ -31,6 +32,11 @@ tr_export_run(const struct tr_export_format *fmt,
     struct tr_err *err)
 {
 	memset(out, 0, sizeof(*out));
+	/* The slug is written unquoted (file names, identifiers): refuse
+	 * a store that holds anything else rather than write it. */
+	if (!tr_slug_valid(ctx->slug))
+		return tr_err_set(err, TR_EUSAGE, "export: the product slug is "
+		    "not a slug (a-z, 0-9, '-')");
 	return fmt->write(ctx, out, err);
 }
 
@@ -79,21 +85,26 @@ tr_export_header(const struct tr_export_ctx *ctx,
     struct tr_buf *b, struct tr_err *err)
 {
 	const struct tr_submission *s = ctx->sub;
+	struct tr_textw w;
 
-	return tr_buf_printf(b, err,
-	    "%sproduct: %s@%d (%s)\n"
-	    "%sname: %s\n"
-	    "%smanufacturer: %s (%s)\n"
-	    "%sexport: %s/%d\n"
-	    "%stransreg: %s\n"
-	    "%scontent-sha256: %s\n"
-	    "%sversion-created: %s\n",
-	    prefix, ctx->slug, ctx->version, ctx->status,
-	    prefix, s->product_name ? s->product_name : "",
-	    prefix, s->manufacturer_name ? s->manufacturer_name : "",
-	    s->manufacturer_slug ? s->manufacturer_slug : "",
-	    prefix, fmt->name, fmt->version,
-	    prefix, TR_VERSION,
-	    prefix, s->content_sha256,
-	    prefix, ctx->created_at ? ctx->created_at : "");
+	/* Names and dates are registry text: one line each, through the
+	 * sanitizer, so that nothing in them can end the comment. */
+	tr_textw_init(&w, b, err);
+	tr_textw_printf(&w, "%sproduct: %s@%d (", prefix, ctx->slug,
+	    ctx->version);
+	tr_textw_text(&w, ctx->status);
+	tr_textw_printf(&w, ")\n%sname: ", prefix);
+	tr_textw_text(&w, s->product_name);
+	tr_textw_printf(&w, "\n%smanufacturer: ", prefix);
+	tr_textw_text(&w, s->manufacturer_name);
+	tr_textw_printf(&w, " (");
+	tr_textw_text(&w, s->manufacturer_slug);
+	tr_textw_printf(&w, ")\n%sexport: %s/%d\n%stransreg: %s\n"
+	    "%scontent-sha256: ", prefix, fmt->name, fmt->version, prefix,
+	    TR_VERSION, prefix);
+	tr_textw_text(&w, s->content_sha256);
+	tr_textw_printf(&w, "\n%sversion-created: ", prefix);
+	tr_textw_text(&w, ctx->created_at);
+	tr_textw_printf(&w, "\n");
+	return w.rc;
 }

@@ -10,11 +10,11 @@
  * radiance-materials.md 1.3, 1.6 and 3 (normal.c, m_brdf.c; the numbers
  * of 1.6 were measured with rtrace).  Derivations: docs/exports.md. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/textw.h"
 #include "export/formats.h"
 #include "export/rad.h"
 #include "qa/qa.h"
@@ -192,115 +192,6 @@ static struct num
 val(double v)
 {
 	return fmt(v, 7, F_TRIM);
-}
-
-/* --- writing ------------------------------------------------------------ */
-
-/* A text being written: keeps the first error, so that a file is built
- * with plain calls and checked once. */
-struct w {
-	struct tr_buf	*b;
-	struct tr_err	*err;
-	int		 rc;
-};
-
-static void	wp(struct w *w, const char *fmt, ...)
-	    __attribute__((format(printf, 2, 3)));
-
-static void
-wp(struct w *w, const char *f, ...)
-{
-	va_list ap;
-	int n;
-
-	if (w->rc < 0)
-		return;
-	va_start(ap, f);
-	n = vsnprintf(NULL, 0, f, ap);
-	va_end(ap);
-	if (n < 0) {
-		w->rc = tr_err_set(w->err, TR_ERROR, "bad format");
-		return;
-	}
-	if ((w->rc = tr_buf_grow(w->b, (size_t)n, w->err)) < 0)
-		return;
-	va_start(ap, f);
-	vsnprintf((char *)w->b->data + w->b->len, (size_t)n + 1, f, ap);
-	va_end(ap);
-	w->b->len += (size_t)n;
-}
-
-#define WRAP_COLS	78
-
-/* Append n bytes of s, '~' (a space that never breaks) as ' '. */
-static void
-put_word(struct w *w, const char *s, size_t n)
-{
-	size_t i;
-
-	for (i = 0; i < n; i++)
-		wp(w, "%c", s[i] == '~' ? ' ' : s[i]);
-}
-
-/* A paragraph: printf-formatted, then wrapped at spaces to WRAP_COLS
- * columns, every line starting with prefix ("# ").  A newline in the
- * text starts a new line; its leading spaces indent it, and its
- * continuation lines by two more.  A word longer than a line gets a line
- * of its own; '~' is a space that does not break. */
-static void	para(struct w *w, const char *prefix, const char *fmt, ...)
-	    __attribute__((format(printf, 3, 4)));
-
-static void
-para(struct w *w, const char *prefix, const char *f, ...)
-{
-	char text[2048];
-	const char *line = text, *end, *s;
-	size_t col, ind, wl, gap, plen = strlen(prefix);
-	va_list ap;
-	int n, first;
-
-	if (w->rc < 0)
-		return;
-	va_start(ap, f);
-	n = vsnprintf(text, sizeof(text), f, ap);
-	va_end(ap);
-	if (n < 0 || (size_t)n >= sizeof(text)) {
-		w->rc = tr_err_set(w->err, TR_ERROR, "comment too long");
-		return;
-	}
-	while (*line != '\0') {
-		end = line + strcspn(line, "\n");
-		for (ind = 0; line + ind < end && line[ind] == ' '; ind++)
-			;
-		s = line + ind;
-		first = 1;
-		do {
-			col = plen + ind + (first || ind == 0 ? 0 : 2);
-			wp(w, "%s%*s", prefix, (int)(col - plen), "");
-			first = 0;
-			wl = strcspn(s, " \n");
-			put_word(w, s, wl);
-			col += wl;
-			s += wl;
-			for (;;) {
-				for (gap = 0; s + gap < end && s[gap] == ' ';
-				    gap++)
-					;
-				if (s + gap >= end)
-					break;
-				wl = strcspn(s + gap, " \n");
-				if (col + gap + wl > WRAP_COLS)
-					break;
-				put_word(w, s, gap + wl);
-				col += gap + wl;
-				s += gap + wl;
-			}
-			while (s < end && *s == ' ')
-				s++;
-			wp(w, "\n");
-		} while (s < end);
-		line = *end != '\0' ? end + 1 : end;
-	}
 }
 
 /* --- building a material ------------------------------------------------ */
@@ -576,6 +467,7 @@ build(const struct tr_export_ctx *ctx, int flags, enum variant v,
 	if (v == V_TRANSDATA) {
 		if (d->tdh_sphere.n == 0)
 			return tr_err_set(err, TR_ENOTFOUND, "transdata needs a "
+			    ""
 			    "sphere transmittance curve");
 		m->curve = &d->tdh_sphere;
 		m->curve_src = "sphere";
@@ -626,6 +518,7 @@ build(const struct tr_export_ctx *ctx, int flags, enum variant v,
 		if (!isfinite(m->curve->value[i]) ||
 		    !isfinite(m->curve->theta_deg[i]))
 			return tr_err_set(err, TR_ERANGE, "%s: non-finite value "
+			    ""
 			    "in the %s curve", name, m->curve_src);
 	if (v == V_TRANSDATA)
 		return invert_transdata(m, err);
@@ -735,7 +628,7 @@ side_word(enum tr_side s)
  * the text itself made harmless. */
 static void
 header(const struct tr_export_ctx *ctx, const struct tr_export_format *fmt,
-    struct w *w, int cal)
+    struct tr_textw *w, int cal)
 {
 	struct tr_buf h = TR_BUF_INIT;
 	size_t i;
@@ -752,19 +645,21 @@ header(const struct tr_export_ctx *ctx, const struct tr_export_format *fmt,
 				h.data[i] = '(';
 			else if (h.data[i] == '}')
 				h.data[i] = ')';
-		wp(w, "{\n%s}\n", h.data ? (const char *)h.data : "");
+		tr_textw_printf(w, "{\n%s}\n",
+		    h.data ? (const char *)h.data : "");
 	}
 	tr_buf_release(&h);
 }
 
 static void
-fidelity_table(struct w *w, const struct mat *m,
+fidelity_table(struct tr_textw *w, const struct mat *m,
     const struct tr_rad_fidelity *f)
 {
 	size_t i;
 
-	wp(w, "#\n");
-	para(w, "# ", "fidelity: the directional-hemispherical transmittance "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "fidelity: the directional-hemispherical "
+	    "transmittance "
 	    "that Radiance renders from the reals as written (model: "
 	    "radiance-materials.md %s), against the measured %s curve:\n"
 	    "  deviation = rendered / measured - 1\n"
@@ -772,18 +667,19 @@ fidelity_table(struct w *w, const struct mat *m,
 	    "  sky = a uniform diffuse sky (measured: T_dd)",
 	    m->v == V_TRANSDATA ? "1.6 and 3.2, no Fresnel term" :
 	    "1.6, measured with rtrace", m->curve_src);
-	wp(w, "#   theta  measured    target  rendered  deviation  "
+	tr_textw_printf(w, "#   theta  measured    target  rendered  deviation  "
+	    ""
 	    "vs-target\n");
 	for (i = 0; i < f->n; i++) {
 		const struct tr_rad_fidelity_row *r = &f->row[i];
 
-		wp(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n",
+		tr_textw_printf(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n",
 		    fmt(r->theta_deg, 2, F_TRIM).s, fmt(r->measured, 4, 0).s,
 		    fmt(r->target, 4, 0).s, fmt(r->rendered, 4, 0).s,
 		    fmt(r->deviation, 2, F_PCT | F_PLUS).s,
 		    fmt(r->vs_target, 2, F_PCT | F_PLUS).s);
 	}
-	wp(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n", "sky",
+	tr_textw_printf(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n", "sky",
 	    fmt(f->sky_measured, 4, 0).s, fmt(f->sky_target, 4, 0).s,
 	    fmt(f->sky_rendered, 4, 0).s,
 	    fmt(f->sky_deviation, 2, F_PCT | F_PLUS).s,
@@ -792,38 +688,46 @@ fidelity_table(struct w *w, const struct mat *m,
 }
 
 static void
-inputs(struct w *w, const struct mat *m, const char *tname)
+inputs(struct tr_textw *w, const struct mat *m, const char *tname)
 {
-	wp(w, "#\n# inputs (%s side; the QA run's derived quantities):\n",
+	tr_textw_printf(w, "#\n# inputs (%s side; the QA run's derived "
+	    "quantities):\n",
 	    side_word(m->side));
-	wp(w, "#   Rd = %s  diffuse reflectance (%s)\n", val(m->rd).s,
+	tr_textw_printf(w, "#   Rd = %s  diffuse reflectance (%s)\n",
+	    val(m->rd).s,
 	    strcmp(m->rd_src, "gonio") == 0 ? "gonio, BRDF split" :
 	    m->rd_src);
 	if (strcmp(m->rs_src, "gonio") == 0)
-		wp(w, "#   Rs = %s  specular reflectance (gonio, %s deg "
+		tr_textw_printf(w, "#   Rs = %s  specular reflectance (gonio, "
+		    "%s deg "
 		    "cone)\n", val(m->rs).s, fmt(m->cone_deg, 2, F_TRIM).s);
 	else
-		wp(w, "#   Rs = %s  specular reflectance (%s)\n", val(m->rs).s,
+		tr_textw_printf(w, "#   Rs = %s  specular reflectance (%s)\n",
+		    val(m->rs).s,
 		    m->rs_src);
-	wp(w, "#   T  = %s  %s (%s)\n", val(m->t).s, tname, m->t_src);
+	tr_textw_printf(w, "#   T  = %s  %s (%s)\n", val(m->t).s, tname,
+	    m->t_src);
 }
 
 static void
-method_text(struct w *w, const struct mat *m)
+method_text(struct tr_textw *w, const struct mat *m)
 {
 	if (strcmp(m->method, "classic") == 0)
-		para(w, "# ", "variant: classic (--classic), the textbook "
+		tr_textw_para(w, "# ", "variant: classic (--classic), the "
+		    "textbook "
 		    "inversion with roughness 0.%s", tr_rad_trans_fresnel(m->a)
 		    ? "  A5~=~0 and A4~>=~0.018 put trans in its Fresnel "
 		    "branch, so it renders less than T: see the fidelity "
 		    "table." : "");
 	else if (strcmp(m->method, "no-fresnel") == 0)
-		para(w, "# ", "variant: default.  Rs < 0.018 keeps trans out "
+		tr_textw_para(w, "# ", "variant: default.  Rs < 0.018 keeps "
+		    "trans out "
 		    "of its Fresnel branch, so the textbook inversion "
 		    "(roughness 0) renders T as it is; --classic is the "
 		    "same.");
 	else if (strcmp(m->method, "roughness") == 0)
-		para(w, "# ", "variant: default.  Roughness A5~=~%s (not "
+		tr_textw_para(w, "# ", "variant: default.  Roughness A5~=~%s "
+		    "(not "
 		    "measured) takes trans out of its Fresnel branch (A5~=~0 "
 		    "and A4~>=~0.018), which would render %s%% less than T at "
 		    "normal incidence and more off-normal; with Ts~=~0 the "
@@ -831,12 +735,14 @@ method_text(struct w *w, const struct mat *m)
 		    "writes A5~=~0.", real(m->rough).s,
 		    fmt((1 - m->k) * 100, 1, 0).s);
 	else
-		para(w, "# ", "variant: default, compensated.  Roughness stays "
+		tr_textw_para(w, "# ", "variant: default, compensated.  "
+		    "Roughness stays "
 		    "0 (a rough lobe would stop the regular transmission on "
 		    "shadow rays), and the parts that the exit side's Fresnel "
 		    "term reduces by K~=~%s are divided by K:\n  Rd' = Rd / K "
 		    "= %s\n  Td' = Td / K = %s\n  Ts' = %s = %s\nso that "
-		    "Radiance renders T %s.  --classic omits this.", val(m->k).s,
+		    "Radiance renders T %s.  --classic omits this.",
+		    val(m->k).s,
 		    val(m->rd_in).s, val(m->td_in).s, m->v == V_DIFFUSE ?
 		    "Ts / K" : "Ts", val(m->ts_in).s, m->v == V_DIFFUSE ?
 		    "under a uniform sky" : "at normal incidence");
@@ -850,7 +756,7 @@ write_trans(const struct tr_export_ctx *ctx, enum variant v,
 	    variant_name[v]);
 	struct tr_rad_fidelity f;
 	struct mat m;
-	struct w w;
+	struct tr_textw w;
 	struct tr_buf *b;
 	char base[128], name[160];
 	int rc, comp;
@@ -867,12 +773,11 @@ write_trans(const struct tr_export_ctx *ctx, enum variant v,
 	snprintf(name, sizeof(name), "%s-%s.rad", base, variant_name[v]);
 	if ((rc = tr_export_out_add(out, name, "text/plain", &b, err)) < 0)
 		goto done;
-	w.b = b;
-	w.err = err;
-	w.rc = 0;
+	tr_textw_init(&w, b, err);
 	header(ctx, fmtp, &w, 0);
-	wp(&w, "#\n");
-	para(&w, "# ", "Radiance 'trans' material, grey: an infinitely thin "
+	tr_textw_printf(&w, "#\n");
+	tr_textw_para(&w, "# ", "Radiance 'trans' material, grey: an infinitely "
+	    "thin "
 	    "translucent surface whose total transmittance is %s.  The "
 	    "identifier is the product slug in every transreg Radiance "
 	    "export, so that variants can be swapped; the material applies "
@@ -883,25 +788,31 @@ write_trans(const struct tr_export_ctx *ctx, enum variant v,
 	    "sky)");
 	inputs(&w, &m, v == V_NORMAL ? "total transmittance T(0)" :
 	    "total transmittance T_dd");
-	wp(&w, "#   Ts = T x %s = %s  specular transmittance\n",
+	tr_textw_printf(&w, "#   Ts = T x %s = %s  specular transmittance\n",
 	    fmt(m.ts_share, 4, F_TRIM).s, val(m.ts).s);
-	para(&w, "#        ", "(%s)", m.ts_note);
-	wp(&w, "#   Td = T - Ts = %s  diffuse transmittance\n", val(m.td).s);
-	wp(&w, "#   roughness: not measured, 0 (see variant)\n");
+	tr_textw_para(&w, "#        ", "(%s)", m.ts_note);
+	tr_textw_printf(&w, "#   Td = T - Ts = %s  diffuse transmittance\n",
+	    val(m.td).s);
+	tr_textw_printf(&w, "#   roughness: not measured, 0 (see variant)\n");
 	method_text(&w, &m);
-	wp(&w, "#\n# formulas (radiance-materials.md 1.2%s):\n", comp ?
+	tr_textw_printf(&w, "#\n# formulas (radiance-materials.md 1.2%s):\n",
+	    comp ?
 	    "; Rd, Td, Ts: the compensated Rd', Td', Ts'" : "");
-	wp(&w, "#   A1 = A2 = A3 = C = (Rd + Td + Ts) / (1 - Rs)\n"
+	tr_textw_printf(&w, "#   A1 = A2 = A3 = C = (Rd + Td + Ts) / (1 - Rs)\n"
 	    "#      = (%s + %s + %s) / (1 - %s)\n#      = %s -> %s\n",
 	    val(m.rd_in).s, val(m.td_in).s, val(m.ts_in).s, val(m.rs).s,
 	    val(m.c).s, real(m.a[0]).s);
-	wp(&w, "#   A4 = Rs = %s -> %s\n", val(m.rs).s, real(m.a[3]).s);
-	wp(&w, "#   A5 = roughness = %s\n", real(m.a[4]).s);
-	wp(&w, "#   A6 = (Td + Ts) / (Rd + Td + Ts) = %s -> %s\n", val(m.a6).s,
+	tr_textw_printf(&w, "#   A4 = Rs = %s -> %s\n", val(m.rs).s,
+	    real(m.a[3]).s);
+	tr_textw_printf(&w, "#   A5 = roughness = %s\n", real(m.a[4]).s);
+	tr_textw_printf(&w, "#   A6 = (Td + Ts) / (Rd + Td + Ts) = %s -> %s\n",
+	    val(m.a6).s,
 	    real(m.a[5]).s);
-	wp(&w, "#   A7 = Ts / (Td + Ts) = %s -> %s  (0 when Td + Ts = 0)\n",
+	tr_textw_printf(&w, "#   A7 = Ts / (Td + Ts) = %s -> %s  (0 when Td + "
+	    "Ts = 0)\n",
 	    val(m.a7).s, real(m.a[6]).s);
-	para(&w, "# ", "the reals are truncated to %d decimals; back from "
+	tr_textw_para(&w, "# ", "the reals are truncated to %d decimals; back "
+	    "from "
 	    "them:\n  Rd = C (1 - A4)(1 - A6) = %s\n  Td = C (1 - A4) A6 "
 	    "(1 - A7) = %s\n  Ts = C (1 - A4) A6 A7 = %s%s", TR_RAD_DECIMALS,
 	    val(m.a[0] * (1 - m.a[3]) * (1 - m.a[5])).s,
@@ -909,16 +820,19 @@ write_trans(const struct tr_export_ctx *ctx, enum variant v,
 	    val(m.a[0] * (1 - m.a[3]) * m.a[5] * m.a[6]).s,
 	    comp ? " (compensated values)" : "");
 	if (m.c > 1)
-		para(&w, "# ", "warning: C = %s > 1%s.", val(m.c).s, comp ?
+		tr_textw_para(&w, "# ", "warning: C = %s > 1%s.", val(m.c).s,
+		    comp ?
 		    " from the compensation; the rendered totals stay below 1"
 		    : ": Rd + Td + Ts + Rs > 1, the material creates light");
 	fidelity_table(&w, &m, &f);
-	wp(&w, "#\n");
-	para(&w, "# ", "use (shadow rays pass only Ts, radiance-materials.md "
+	tr_textw_printf(&w, "#\n");
+	tr_textw_para(&w, "# ", "use (shadow rays pass only Ts, "
+	    "radiance-materials.md "
 	    "1.4: the diffuse part needs -ab 1 or more):");
-	wp(&w, "#   oconv %s scene.rad > scene.oct\n"
+	tr_textw_printf(&w, "#   oconv %s scene.rad > scene.oct\n"
 	    "#   rtrace -h -I -ab 2 scene.oct < points.txt\n", name);
-	wp(&w, "void trans %s\n0\n0\n7 %s %s %s %s %s %s %s\n", ctx->slug,
+	tr_textw_printf(&w, "void trans %s\n0\n0\n7 %s %s %s %s %s %s %s\n",
+	    ctx->slug,
 	    real(m.a[0]).s, real(m.a[1]).s, real(m.a[2]).s, real(m.a[3]).s,
 	    real(m.a[4]).s, real(m.a[5]).s, real(m.a[6]).s);
 	rc = w.rc;
@@ -948,13 +862,14 @@ struct td_names {
 };
 
 static void
-td_rad(struct w *w, const struct tr_export_ctx *ctx,
+td_rad(struct tr_textw *w, const struct tr_export_ctx *ctx,
     const struct tr_export_format *fmtp, const struct mat *m,
     const struct tr_rad_fidelity *f, const struct td_names *nm)
 {
 	header(ctx, fmtp, w, 0);
-	wp(w, "#\n");
-	para(w, "# ", "Radiance 'transdata' material, grey, with its function "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "Radiance 'transdata' material, grey, with its "
+	    "function "
 	    "file and data file\n  %s\n  %s\nDirect light incident at theta "
 	    "is transmitted with the sphere's T(theta), diffuse (ambient, "
 	    "sky) light with T_dd.  Radiance looks for both files along "
@@ -963,71 +878,84 @@ td_rad(struct w *w, const struct tr_export_ctx *ctx,
 	    "their directory to RAYPATH.  The identifier is the product "
 	    "slug.", nm->cal, nm->dat);
 	inputs(w, m, "diffuse-diffuse transmittance T_dd");
-	wp(w, "#   T(theta): the sphere curve, %zu angles (the data file)\n",
+	tr_textw_printf(w, "#   T(theta): the sphere curve, %zu angles (the "
+	    "data file)\n",
 	    m->curve->n);
-	wp(w, "#\n");
-	para(w, "# ", "formulas (radiance-materials.md 3.1 and 3.2; "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "formulas (radiance-materials.md 3.1 and 3.2; "
 	    "transdata has 6 base reals, no roughness, no Fresnel term):");
-	wp(w, "#   A1 = A2 = A3 = C = (Rd + T_dd) / (1 - Rs)\n"
+	tr_textw_printf(w, "#   A1 = A2 = A3 = C = (Rd + T_dd) / (1 - Rs)\n"
 	    "#      = (%s + %s) / (1 - %s)\n#      = %s -> %s\n", val(m->rd).s,
 	    val(m->t).s, val(m->rs).s, val(m->c).s, real(m->a[0]).s);
-	wp(w, "#   A4 = Rs = %s -> %s  (rspec)\n", val(m->rs).s,
+	tr_textw_printf(w, "#   A4 = Rs = %s -> %s  (rspec)\n", val(m->rs).s,
 	    real(m->a[3]).s);
-	wp(w, "#   A5 = T_dd / (Rd + T_dd) = %s -> %s\n", val(m->a5).s,
+	tr_textw_printf(w, "#   A5 = T_dd / (Rd + T_dd) = %s -> %s\n",
+	    val(m->a5).s,
 	    real(m->a[4]).s);
-	wp(w, "#   A6 = 1  (tspec = trans = A5 (1 - A4): all of it shaped by "
+	tr_textw_printf(w, "#   A6 = 1  (tspec = trans = A5 (1 - A4): all of it "
+	    "shaped by "
 	    "f)\n");
-	para(w, "# ", "  direct light at theta: T = C A5 (1 - A4) pi f(theta), "
+	tr_textw_para(w, "# ", "  direct light at theta: T = C A5 (1 - A4) pi "
+	    "f(theta), "
 	    "f in 1/sr and the same for every outgoing direction "
 	    "(Lambertian out)\n  so f(theta) = T(theta) / (pi C A5 (1 - "
 	    "A4)), with C~A5~(1~-~A4)~=~%s from the written reals\n  "
 	    "indirect light: C A5 (1 - A4) = %s = T_dd", val(m->teff).s,
 	    val(m->teff).s);
 	if (m->classic)
-		para(w, "# ", "variant: classic (--classic): f~=~v on both "
+		tr_textw_para(w, "# ", "variant: classic (--classic): f~=~v on "
+		    "both "
 		    "sides, as Reinhart & Andersen (2006).  The non-diffuse "
 		    "reflection of direct light is then A4~pi~v, up to %s "
 		    "instead of Rs.", val(m->a[3] * PI * m->dv[0]).s);
 	else
-		para(w, "# ", "variant: default.  On the reflection side f~=~"
+		tr_textw_para(w, "# ", "variant: default.  On the reflection "
+		    "side f~=~"
 		    "1/pi, so that direct light is reflected with Rd + Rs (the "
 		    "non-diffuse part spread diffusely); --classic uses f~=~v "
 		    "on both sides, as Reinhart & Andersen (2006).");
-	para(w, "# ", "limits (radiance-materials.md 3.3): only light sources "
+	tr_textw_para(w, "# ", "limits (radiance-materials.md 3.3): only light "
+	    "sources "
 	    "see f; shadow rays are blocked, so light reaches the room "
 	    "behind through the ambient calculation: use -ab 1 or more.");
 	fidelity_table(w, m, f);
-	wp(w, "#\n# use (with the .cal and .dat in the current directory):\n"
+	tr_textw_printf(w, "#\n# use (with the .cal and .dat in the current "
+	    "directory):\n"
 	    "#   oconv %s scene.rad > scene.oct\n"
 	    "#   rtrace -h -I -ab 2 scene.oct < points.txt\n", nm->rad);
-	wp(w, "void transdata %s\n4 tshape %s %s inc_deg\n0\n6 %s %s %s %s %s "
+	tr_textw_printf(w, "void transdata %s\n4 tshape %s %s inc_deg\n0\n6 %s "
+	    "%s %s %s %s "
 	    "%s\n", ctx->slug, nm->dat, nm->cal, real(m->a[0]).s,
 	    real(m->a[1]).s, real(m->a[2]).s, real(m->a[3]).s,
 	    real(m->a[4]).s, real(m->a[5]).s);
 }
 
 static void
-td_cal(struct w *w, const struct tr_export_ctx *ctx,
+td_cal(struct tr_textw *w, const struct tr_export_ctx *ctx,
     const struct tr_export_format *fmtp, const struct mat *m,
     const struct td_names *nm)
 {
 	header(ctx, fmtp, w, 1);
-	wp(w, "{\n");
-	para(w, "  ", "Function file of the Radiance 'transdata' material "
+	tr_textw_printf(w, "{\n");
+	tr_textw_para(w, "  ", "Function file of the Radiance 'transdata' "
+	    "material "
 	    "in\n  %s\nwith the data file\n  %s\nRadiance calls both "
 	    "functions with (dx, dy, dz) the unit vector toward the light "
 	    "and NxP, NyP, NzP the normal turned toward the viewer.",
 	    nm->rad, nm->dat);
-	wp(w, "}\n\n{ The incidence angle of the light in degrees, from "
+	tr_textw_printf(w, "}\n\n{ The incidence angle of the light in degrees, "
+	    "from "
 	    "either side: the\n  coordinate of the data file. }\n"
 	    "inc_deg(dx, dy, dz, om) = Acos(abs(dx*NxP + dy*NyP + dz*NzP)) "
 	    "/ DEGREE;\n\n");
 	if (m->classic)
-		wp(w, "{ The function value f (1/sr) is the data value v on "
+		tr_textw_printf(w, "{ The function value f (1/sr) is the data "
+		    "value v on "
 		    "both sides\n  (Reinhart & Andersen 2006: classic). }\n"
 		    "tshape(v, dx, dy, dz, om) = v;\n");
 	else
-		wp(w, "{ The function value f (1/sr): the data value v when "
+		tr_textw_printf(w, "{ The function value f (1/sr): the data "
+		    "value v when "
 		    "the light is behind\n  the surface (transmission), 1/PI "
 		    "when it is on the viewer's side, so\n  that the "
 		    "non-diffuse reflection of direct light is A4, not A4 PI "
@@ -1036,7 +964,7 @@ td_cal(struct w *w, const struct tr_export_ctx *ctx,
 }
 
 static void
-td_dat(struct w *w, const struct tr_export_ctx *ctx,
+td_dat(struct tr_textw *w, const struct tr_export_ctx *ctx,
     const struct tr_export_format *fmtp, const struct mat *m,
     const struct td_names *nm)
 {
@@ -1044,8 +972,9 @@ td_dat(struct w *w, const struct tr_export_ctx *ctx,
 	size_t i;
 
 	header(ctx, fmtp, w, 0);
-	wp(w, "#\n");
-	para(w, "# ", "Data file of the Radiance 'transdata' material in\n  "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "Data file of the Radiance 'transdata' material "
+	    "in\n  "
 	    "%s\nwith the function file\n  %s\nOne dimension: the incidence "
 	    "angle of the light in degrees from either side (inc_deg); "
 	    "irregular axis: the sphere curve's angles%s%s.  Value v = "
@@ -1053,12 +982,13 @@ td_dat(struct w *w, const struct tr_export_ctx *ctx,
 	    "to %d decimals.", nm->rad, nm->cal, cv->theta_deg[0] > 0 ?
 	    ", 0 (flat below the first)" : "", cv->theta_deg[cv->n - 1] < 90 ?
 	    " and 90 (T = 0)" : "", val(m->teff).s, TR_RAD_DECIMALS);
-	wp(w, "1\n0 0 %zu\n", m->nd);
+	tr_textw_printf(w, "1\n0 0 %zu\n", m->nd);
 	for (i = 0; i < m->nd; i++)
-		wp(w, "%s%s", real(m->dth[i]).s, (i + 1) % 10 == 0 ||
+		tr_textw_printf(w, "%s%s", real(m->dth[i]).s,
+		    (i + 1) % 10 == 0 ||
 		    i + 1 == m->nd ? "\n" : " ");
 	for (i = 0; i < m->nd; i++)
-		wp(w, "%s\t# theta %s: T %s\n", real(m->dv[i]).s,
+		tr_textw_printf(w, "%s\t# theta %s: T %s\n", real(m->dv[i]).s,
 		    fmt(m->dth[i], 2, F_TRIM).s,
 		    fmt(m->dv[i] * PI * m->teff, 4, 0).s);
 }
@@ -1072,7 +1002,7 @@ tr_export__transdata(const struct tr_export_ctx *ctx,
 	struct tr_rad_fidelity f;
 	struct td_names nm;
 	struct mat m;
-	struct w w;
+	struct tr_textw w;
 	char base[128];
 	int rc;
 
@@ -1087,8 +1017,7 @@ tr_export__transdata(const struct tr_export_ctx *ctx,
 	snprintf(nm.rad, sizeof(nm.rad), "%s-transdata.rad", base);
 	snprintf(nm.cal, sizeof(nm.cal), "%s-transdata.cal", base);
 	snprintf(nm.dat, sizeof(nm.dat), "%s-transdata.dat", base);
-	w.err = err;
-	w.rc = 0;
+	tr_textw_init(&w, w.b, err);
 	if ((rc = tr_export_out_add(out, nm.rad, "text/plain", &w.b,
 	    err)) < 0)
 		goto done;

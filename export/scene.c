@@ -20,12 +20,12 @@
  * to "SLUG-vN-scene"), so that the bundle and the JSON record, which
  * hold every export side by side, never see one file name twice. */
 #include <assert.h>
-#include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/textw.h"
 #include "export/formats.h"
 
 #define PI		3.14159265358979323846
@@ -191,90 +191,6 @@ sun_position(int month, int day, double solar_hour, double lat_deg,
 	s->incidence_deg = acos(-s->room[1]) / D2R;
 }
 
-/* --- writing --------------------------------------------------------- */
-
-struct w {
-	struct tr_buf	*b;
-	struct tr_err	*err;
-	int		 rc;
-};
-
-static void wp(struct w *w, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
-
-static void
-wp(struct w *w, const char *fmt, ...)
-{
-	char tmp[4096];
-	va_list ap;
-	int n;
-
-	if (w->rc < 0)
-		return;
-	va_start(ap, fmt);
-	n = vsnprintf(tmp, sizeof(tmp), fmt, ap);
-	va_end(ap);
-	if (n < 0 || (size_t)n >= sizeof(tmp)) {
-		w->rc = tr_err_set(w->err, TR_ETOOBIG, "scene: a line is too "
-		    "long");
-		return;
-	}
-	w->rc = tr_buf_add(w->b, tmp, (size_t)n, w->err);
-}
-
-static void para(struct w *w, const char *prefix, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-/* A comment paragraph: fmt's text wrapped at 78 columns after prefix;
- * "\n" in the text forces a break. */
-static void
-para(struct w *w, const char *prefix, const char *fmt, ...)
-{
-	char tmp[4096];
-	const char *p, *word;
-	size_t col, plen = strlen(prefix), wl;
-	va_list ap;
-	int n, first = 1;
-
-	if (w->rc < 0)
-		return;
-	va_start(ap, fmt);
-	n = vsnprintf(tmp, sizeof(tmp), fmt, ap);
-	va_end(ap);
-	if (n < 0 || (size_t)n >= sizeof(tmp)) {
-		w->rc = tr_err_set(w->err, TR_ETOOBIG, "scene: a paragraph is "
-		    "too long");
-		return;
-	}
-	wp(w, "%s", prefix);
-	col = plen;
-	for (p = tmp; *p != '\0';) {
-		if (*p == '\n') {
-			wp(w, "\n%s", prefix);
-			col = plen;
-			first = 1;
-			p++;
-			continue;
-		}
-		if (*p == ' ') {
-			p++;
-			continue;
-		}
-		for (word = p; *p != '\0' && *p != ' ' && *p != '\n'; p++)
-			;
-		wl = (size_t)(p - word);
-		if (!first && col + 1 + wl > 78) {
-			wp(w, "\n%s", prefix);
-			col = plen;
-			first = 1;
-		}
-		wp(w, "%s%.*s", first ? "" : " ", (int)wl, word);
-		col += wl + (first ? 0 : 1);
-		first = 0;
-	}
-	wp(w, "\n");
-}
-
 /* What the scene's writer knows while writing. */
 struct scene {
 	const struct tr_export_ctx	*ctx;
@@ -289,28 +205,29 @@ struct scene {
 };
 
 static void
-header(struct w *w, const struct scene *sc)
+header(struct tr_textw *w, const struct scene *sc)
 {
 	if (w->rc == 0)
 		w->rc = tr_export_header(sc->ctx, sc->fmt, "# ", w->b, w->err);
-	wp(w, "#\n");
+	tr_textw_printf(w, "#\n");
 }
 
 /* A polygon of four corners, ids and normals documented by the caller. */
 static void
-quad(struct w *w, const char *mod, const char *id, const double v[4][3])
+quad(struct tr_textw *w, const char *mod, const char *id, const double v[4][3])
 {
 	int i;
 
-	wp(w, "%s polygon %s\n0\n0\n12", mod, id);
+	tr_textw_printf(w, "%s polygon %s\n0\n0\n12", mod, id);
 	for (i = 0; i < 4; i++)
-		wp(w, "%s%s %s %s", i == 0 ? " " : "\n   ", fx(v[i][0], 4).s,
+		tr_textw_printf(w, "%s%s %s %s", i == 0 ? " " : "\n   ",
+		    fx(v[i][0], 4).s,
 		    fx(v[i][1], 4).s, fx(v[i][2], 4).s);
-	wp(w, "\n\n");
+	tr_textw_printf(w, "\n\n");
 }
 
 static void
-write_room(struct w *w, const struct scene *sc)
+write_room(struct tr_textw *w, const struct scene *sc)
 {
 	const double W = ROOM_W_M, D = ROOM_D_M, H = ROOM_H_M;
 	const double floor_[4][3] = { { 0, 0, 0 }, { W, 0, 0 }, { W, D, 0 },
@@ -325,55 +242,62 @@ write_room(struct w *w, const struct scene *sc)
 	    { W, D, 0 } };
 
 	header(w, sc);
-	para(w, "# ", "The reference room: the full-scale side-lit test room "
+	tr_textw_para(w, "# ", "The reference room: the full-scale side-lit "
+	    "test room "
 	    "of Reinhart & Andersen (2006), section 2.3, %s m wide, %s m deep "
-	    "and %s m high, with the surface reflectances of its Table 1.  "
+	    "and %s m high, with the surface reflectances of its Table 1. "
 	    "The facade (the plane y = 0) is left open here: each "
 	    "%s-product-MODEL.rad closes it with the product, one pane filling "
-	    "the whole facade.  The study's small tinted view window and its "
+	    "the whole facade. The study's small tinted view window and its "
 	    "mullions are not modelled, so that the light in the room is the "
 	    "product's alone.", fx(W, 4).s, fx(D, 4).s, fx(H, 4).s, sc->base);
-	wp(w, "#\n");
-	para(w, "# ", "frame (metres): x along the facade, 0..%s; y from the "
-	    "facade into the room, 0..%s; z up, 0..%s.  The facade faces -y, "
-	    "%s degrees east of south (SSE); north is (%s, %s, 0).  gensky's "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "frame (metres): x along the facade, 0..%s; y "
+	    "from the "
+	    "facade into the room, 0..%s; z up, 0..%s. The facade faces -y, "
+	    "%s degrees east of south (SSE); north is (%s, %s, 0). gensky's "
 	    "frame (x east, y north) becomes this one with xform -rz -%s.",
 	    fx(W, 4).s, fx(D, 4).s, fx(H, 4).s,
 	    fx(FACADE_EAST_OF_SOUTH_DEG, 2).s,
 	    fx(sin(FACADE_EAST_OF_SOUTH_DEG * D2R), 4).s,
 	    fx(cos(FACADE_EAST_OF_SOUTH_DEG * D2R), 4).s,
 	    fx(FACADE_EAST_OF_SOUTH_DEG, 2).s);
-	wp(w, "#\n");
-	para(w, "# ", "normals: every polygon's normal (right-hand rule on "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "normals: every polygon's normal (right-hand "
+	    "rule on "
 	    "its vertex order) points into the room: floor +z, ceiling -z, "
 	    "back wall -y, left wall (x = 0) +x, right wall (x = %s) -x; the "
-	    "product pane, in the product files, +y.  The six polygons close "
+	    "product pane, in the product files, +y. The six polygons close "
 	    "the room: every edge is shared by exactly two of them.",
 	    fx(W, 4).s);
-	wp(w, "#\n");
-	para(w, "# ", "materials (Table 1 of the study; plastic, grey, no "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "materials (Table 1 of the study; plastic, grey, "
+	    "no "
 	    "specular part): ceiling 86%%, carpet (floor) 13%% (10%% and 16%% "
-	    "patches), side walls 73%%, also used for the back wall.  Outside "
+	    "patches), side walls 73%%, also used for the back wall. Outside "
 	    "gravel 22%% is the sky file's ground; the mullions (74%%, 10%% "
 	    "specular), the external wall (40%%), the black cloth on the hedge "
 	    "and the tinted glazing are not part of this room.");
-	wp(w, "\nvoid plastic ceiling\n0\n0\n5 0.86 0.86 0.86 0 0\n\n");
-	wp(w, "void plastic carpet\n0\n0\n5 0.13 0.13 0.13 0 0\n\n");
-	wp(w, "void plastic side_wall\n0\n0\n5 0.73 0.73 0.73 0 0\n\n");
-	wp(w, "# floor, z = 0, normal +z\n");
+	tr_textw_printf(w, "\nvoid plastic ceiling\n0\n0\n5 0.86 0.86 0.86 0 "
+	    "0\n\n");
+	tr_textw_printf(w, "void plastic carpet\n0\n0\n5 0.13 0.13 0.13 0 "
+	    "0\n\n");
+	tr_textw_printf(w, "void plastic side_wall\n0\n0\n5 0.73 0.73 0.73 0 "
+	    "0\n\n");
+	tr_textw_printf(w, "# floor, z = 0, normal +z\n");
 	quad(w, "carpet", "floor", floor_);
-	wp(w, "# ceiling, z = %s, normal -z\n", fx(H, 4).s);
+	tr_textw_printf(w, "# ceiling, z = %s, normal -z\n", fx(H, 4).s);
 	quad(w, "ceiling", "ceiling", ceil_);
-	wp(w, "# back wall, y = %s, normal -y\n", fx(D, 4).s);
+	tr_textw_printf(w, "# back wall, y = %s, normal -y\n", fx(D, 4).s);
 	quad(w, "side_wall", "back_wall", back);
-	wp(w, "# left wall, x = 0, normal +x\n");
+	tr_textw_printf(w, "# left wall, x = 0, normal +x\n");
 	quad(w, "side_wall", "left_wall", left);
-	wp(w, "# right wall, x = %s, normal -x\n", fx(W, 4).s);
+	tr_textw_printf(w, "# right wall, x = %s, normal -x\n", fx(W, 4).s);
 	quad(w, "side_wall", "right_wall", right);
 }
 
 static void
-write_sky(struct w *w, const struct scene *sc)
+write_sky(struct tr_textw *w, const struct scene *sc)
 {
 	const struct sun *s = &sc->sun;
 	double half = SUN_DIAM_DEG / 2 * D2R;
@@ -391,15 +315,17 @@ write_sky(struct w *w, const struct scene *sc)
 		mm = 0;
 	}
 	header(w, sc);
-	para(w, "# ", "Sun and sky for the reference room, in the room's "
+	tr_textw_para(w, "# ", "Sun and sky for the reference room, in the "
+	    "room's "
 	    "frame (x along the facade, y into the room, z up; the facade "
-	    "faces -y, %s degrees east of south).  %d March %s:00 local solar "
+	    "faces -y, %s degrees east of south). %d March %s:00 local solar "
 	    "time (%02d:%02d Eastern Standard Time), Ottawa, %s N %s W, the "
 	    "site of Reinhart & Andersen (2006).", fx(FACADE_EAST_OF_SOUTH_DEG,
 	    2).s, SKY_DAY, fx(SKY_SOLAR_HOUR, 0).s, hh, mm,
 	    fx(SITE_LAT_DEG, 2).s, fx(SITE_LON_DEG, 2).s);
-	wp(w, "#\n");
-	para(w, "# ", "solar position (transreg's own code: Spencer's 1971 "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "solar position (transreg's own code: Spencer's "
+	    "1971 "
 	    "series for declination and equation of time, spherical "
 	    "trigonometry): day %d, declination %s deg, equation of time %s "
 	    "min, hour angle %s deg; altitude %s deg, azimuth %s deg from "
@@ -410,29 +336,32 @@ write_sky(struct w *w, const struct scene *sc)
 	    fx(s->az_deg, 3).s, fx(s->world[0], 6).s, fx(s->world[1], 6).s,
 	    fx(s->world[2], 6).s, fx(s->room[0], 6).s, fx(s->room[1], 6).s,
 	    fx(s->room[2], 6).s, fx(s->incidence_deg, 2).s);
-	wp(w, "#\n");
-	para(w, "# ", "a static description, so that transreg needs no "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "a static description, so that transreg needs no "
+	    ""
 	    "Radiance: a sun (light + source, %s deg wide) of direct normal "
 	    "illuminance %s lx, a uniform sky (glow) of diffuse horizontal "
 	    "illuminance %s lx and a uniform ground (glow) of reflectance %s "
 	    "(Table 1: outside gravel) under the global horizontal "
-	    "illuminance %s lx.  These are stated design values for a clear "
-	    "sky, not measurements.  Radiance radiance = illuminance / (%s "
+	    "illuminance %s lx. These are stated design values for a clear "
+	    "sky, not measurements. Radiance radiance = illuminance / (%s "
 	    "lm/W x solid angle): sun solid angle %se-5 sr; sky and ground: "
 	    "illuminance / (pi x %s).", fx(SUN_DIAM_DEG, 3).s,
 	    fx(SUN_DN_LUX, 0).s, fx(SKY_DH_LUX, 0).s, fx(GROUND_REFL, 2).s,
 	    fx(e_gh, 0).s, fx(EFFICACY, 0).s, fx(omega * 1e5, 4).s,
 	    fx(EFFICACY, 0).s);
-	para(w, "# ", "Expected on "
+	tr_textw_para(w, "# ", "Expected on "
 	    "the facade sensor (outside, facing out): sun %s lx + sky %s lx + "
 	    "ground %s lx = %s lx.", fx(e_vsun, 0).s, fx(SKY_DH_LUX / 2, 0).s,
 	    fx(GROUND_REFL * e_gh / 2, 0).s, fx(e_vsun + SKY_DH_LUX / 2 +
 	    GROUND_REFL * e_gh / 2, 0).s);
-	wp(w, "#\n");
-	para(w, "# ", "To use a CIE clear sky instead (Radiance's gensky, "
+	tr_textw_printf(w, "#\n");
+	tr_textw_para(w, "# ", "To use a CIE clear sky instead (Radiance's "
+	    "gensky, "
 	    "turned into the room's frame), replace everything below this "
 	    "comment by these six lines:");
-	wp(w, "#   !gensky %d %d +%s -a %s -o %s -m %s +s -g %s | xform -rz -%s\n"
+	tr_textw_printf(w, "#   !gensky %d %d +%s -a %s -o %s -m %s +s -g %s | "
+	    "xform -rz -%s\n"
 	    "#   skyfunc glow sky_glow 0 0 4 1 1 1 0\n"
 	    "#   sky_glow source sky 0 0 4 0 0 1 180\n"
 	    "#   skyfunc glow ground_glow 0 0 4 1 1 1 0\n"
@@ -441,42 +370,50 @@ write_sky(struct w *w, const struct scene *sc)
 	    SKY_MONTH, SKY_DAY, fx(SKY_SOLAR_HOUR, 0).s, fx(SITE_LAT_DEG, 2).s,
 	    fx(SITE_LON_DEG, 2).s, fx(SITE_MER_DEG, 0).s,
 	    fx(GROUND_REFL, 2).s, fx(FACADE_EAST_OF_SOUTH_DEG, 2).s);
-	para(w, "# ", "(+12 is solar time; -c for an overcast sky; another "
+	tr_textw_para(w, "# ", "(+12 is solar time; -c for an overcast sky; "
+	    "another "
 	    "date, hour or site the same way.)");
-	wp(w, "\nvoid light solar\n0\n0\n3 %s %s %s\n\n", fx(l_sun, 1).s,
+	tr_textw_printf(w, "\nvoid light solar\n0\n0\n3 %s %s %s\n\n",
+	    fx(l_sun, 1).s,
 	    fx(l_sun, 1).s, fx(l_sun, 1).s);
-	wp(w, "solar source sun\n0\n0\n4 %s %s %s %s\n\n", fx(s->room[0], 6).s,
+	tr_textw_printf(w, "solar source sun\n0\n0\n4 %s %s %s %s\n\n",
+	    fx(s->room[0], 6).s,
 	    fx(s->room[1], 6).s, fx(s->room[2], 6).s, fx(SUN_DIAM_DEG, 3).s);
-	wp(w, "void glow sky_glow\n0\n0\n4 %s %s %s 0\n\n", fx(l_sky, 4).s,
+	tr_textw_printf(w, "void glow sky_glow\n0\n0\n4 %s %s %s 0\n\n",
+	    fx(l_sky, 4).s,
 	    fx(l_sky, 4).s, fx(l_sky, 4).s);
-	wp(w, "sky_glow source sky\n0\n0\n4 0 0 1 180\n\n");
-	wp(w, "void glow ground_glow\n0\n0\n4 %s %s %s 0\n\n", fx(l_gnd, 4).s,
+	tr_textw_printf(w, "sky_glow source sky\n0\n0\n4 0 0 1 180\n\n");
+	tr_textw_printf(w, "void glow ground_glow\n0\n0\n4 %s %s %s 0\n\n",
+	    fx(l_gnd, 4).s,
 	    fx(l_gnd, 4).s, fx(l_gnd, 4).s);
-	wp(w, "ground_glow source ground\n0\n0\n4 0 0 -1 180\n");
+	tr_textw_printf(w, "ground_glow source ground\n0\n0\n4 0 0 -1 180\n");
 }
 
 static void
-write_sensors(struct w *w, const struct scene *sc)
+write_sensors(struct tr_textw *w, const struct scene *sc)
 {
 	size_t i;
 
 	header(w, sc);
-	para(w, "# ", "Sensor points for rtrace -I (one ray a line: x y z "
+	tr_textw_para(w, "# ", "Sensor points for rtrace -I (one ray a line: x "
+	    "y z "
 	    "dx dy dz, metres, the room's frame; irradiance, times 179 for "
-	    "lux).  rtrace reads numbers only: remove the comment lines "
+	    "lux). rtrace reads numbers only: remove the comment lines "
 	    "first:");
-	wp(w, "#   sed '/^#/d' %s | rtrace -h -I ... room.oct\n", sc->pts);
-	para(w, "# ", "The study "
+	tr_textw_printf(w, "#   sed '/^#/d' %s | rtrace -h -I ... room.oct\n",
+	    sc->pts);
+	tr_textw_para(w, "# ", "The study "
 	    "had five sensors on the room's centre axis (x = %s), two on the "
 	    "desks and three on the ceiling (its Figure 5), but gives no "
 	    "coordinates in its text: the distances from the facade below, the "
 	    "desk height %s m and the ceiling sensors %s m below the ceiling "
-	    "are this scene's choice.  The sixth point is outside, %s m in "
+	    "are this scene's choice. The sixth point is outside, %s m in "
 	    "front of the middle of the facade, facing out: the light that "
 	    "reaches the product.", fx(ROOM_W_M / 2, 4).s,
 	    fx(DESK_Z_M, 2).s, fx(CEIL_OFFSET_M, 2).s,
 	    fx(FACADE_OFFSET_M, 2).s);
-	wp(w, "#\n# %-7s %-24s %-10s  %s\n", "sensor", "x y z", "dx dy dz",
+	tr_textw_printf(w, "#\n# %-7s %-24s %-10s  %s\n", "sensor", "x y z",
+	    "dx dy dz",
 	    "where");
 	for (i = 0; i < NSENSOR; i++) {
 		char pos[160], dir[160];
@@ -485,18 +422,20 @@ write_sensors(struct w *w, const struct scene *sc)
 		    fx(sensors[i].p[1], 4).s, fx(sensors[i].p[2], 4).s);
 		snprintf(dir, sizeof(dir), "%s %s %s", fx(sensors[i].d[0], 0).s,
 		    fx(sensors[i].d[1], 0).s, fx(sensors[i].d[2], 0).s);
-		wp(w, "# %-7s %-24s %-10s  %s\n", sensors[i].label, pos, dir,
+		tr_textw_printf(w, "# %-7s %-24s %-10s  %s\n",
+		    sensors[i].label, pos, dir,
 		    sensors[i].what);
 	}
 	for (i = 0; i < NSENSOR; i++)
-		wp(w, "%s %s %s %s %s %s\n", fx(sensors[i].p[0], 4).s,
+		tr_textw_printf(w, "%s %s %s %s %s %s\n", fx(sensors[i].p[0],
+		    4).s,
 		    fx(sensors[i].p[1], 4).s, fx(sensors[i].p[2], 4).s,
 		    fx(sensors[i].d[0], 0).s, fx(sensors[i].d[1], 0).s,
 		    fx(sensors[i].d[2], 0).s);
 }
 
 static void
-write_product(struct w *w, const struct scene *sc, size_t k)
+write_product(struct tr_textw *w, const struct scene *sc, size_t k)
 {
 	const double W = ROOM_W_M, H = ROOM_H_M;
 	const double pane[4][3] = { { 0, 0, 0 }, { 0, 0, H }, { W, 0, H },
@@ -505,35 +444,42 @@ write_product(struct w *w, const struct scene *sc, size_t k)
 
 	header(w, sc);
 	if (strcmp(models[k].name, "bsdf") == 0) {
-		para(w, "# ", "The product as model 'bsdf' (%s): the BSDF XML "
+		tr_textw_para(w, "# ", "The product as model 'bsdf' (%s): the "
+		    "BSDF XML "
 		    "%s (the bsdf-xml export, renamed into the scene) on the "
-		    "pane that fills the room's facade, y = 0.  The pane's "
+		    "pane that fills the room's facade, y = 0. The pane's "
 		    "normal points into the room (+y): Radiance's BSDF front is "
+		    ""
 		    "the normal's side, and the XML's front (WINDOW's "
 		    "exterior) is then the outside, as radiance-materials.md 5 "
-		    "requires.  Up vector 0 0 1 (the local Y axis is the "
+		    "requires. Up vector 0 0 1 (the local Y axis is the "
 		    "room's z); thickness 0 (a plain BSDF surface, no proxy "
-		    "geometry); no added diffuse components.  Radiance finds "
+		    "geometry); no added diffuse components. Radiance finds "
 		    "the XML along RAYPATH (the current directory first).",
 		    models[k].what, sc->material[k]);
-		wp(w, "\nvoid BSDF %s\n6 0 %s 0 0 1 .\n0\n0\n\n", slug,
+		tr_textw_printf(w, "\nvoid BSDF %s\n6 0 %s 0 0 1 .\n0\n0\n\n",
+		    slug,
 		    sc->material[k]);
 	} else {
-		para(w, "# ", "The product as model '%s' (%s): the material "
+		tr_textw_para(w, "# ", "The product as model '%s' (%s): the "
+		    "material "
 		    "of %s (the %s export, renamed into the scene), inserted by "
+		    ""
 		    "xform, on the pane that fills the room's facade, y = 0, "
-		    "normal +y into the room.  The material's identifier is the "
+		    "normal +y into the room. The material's identifier is the "
+		    ""
 		    "product slug in every model.", models[k].name,
 		    models[k].what, sc->material[k], models[k].format);
-		wp(w, "\n!xform %s\n\n", sc->material[k]);
+		tr_textw_printf(w, "\n!xform %s\n\n", sc->material[k]);
 	}
-	wp(w, "# the pane: the whole facade, y = 0, normal +y (into the "
+	tr_textw_printf(w, "# the pane: the whole facade, y = 0, normal +y "
+	    "(into the "
 	    "room)\n");
 	quad(w, slug, "facade_pane", pane);
 }
 
 static void
-write_run(struct w *w, const struct scene *sc)
+write_run(struct tr_textw *w, const struct scene *sc)
 {
 	char list[256];
 	size_t k, i, n = 0, len = 0;
@@ -546,34 +492,40 @@ write_run(struct w *w, const struct scene *sc)
 		    n ? " " : "", models[k].name);
 		n++;
 	}
-	wp(w, "#!/bin/sh\n");
+	tr_textw_printf(w, "#!/bin/sh\n");
 	header(w, sc);
-	para(w, "# ", "Renders the reference room with each model of the "
+	tr_textw_para(w, "# ", "Renders the reference room with each model of "
+	    "the "
 	    "product and prints the illuminances (lux) at the sensors side by "
-	    "side.  Needs Radiance (oconv, rtrace, rcalc, xform) on PATH; "
-	    "transreg does not.  Run it from anywhere:");
-	wp(w, "#   sh %s\n", sc->run);
-	para(w, "# ", "It works in its own directory and writes %s-MODEL.oct "
-	    "and %s-MODEL.lux there.  rtrace options: $RTRACE_OPTS, by default those of the "
+	    "side. Needs Radiance (oconv, rtrace, rcalc, xform) on PATH; "
+	    "transreg does not. Run it from anywhere:");
+	tr_textw_printf(w, "#   sh %s\n", sc->run);
+	tr_textw_para(w, "# ", "It works in its own directory and writes "
+	    "%s-MODEL.oct "
+	    "and %s-MODEL.lux there. rtrace options: $RTRACE_OPTS, by default "
+	    "those of the "
 	    "study's Table 2 (-ab 7 -ad 1500 -as 100 -aa 0.1 -ar 200 -dt 0 "
 	    "-ds 0).", sc->base, sc->base);
 	for (k = 0; k < NMODEL; k++)
 		if (!sc->have[k])
-			para(w, "# ", "model '%s' is not in this scene: %s",
+			tr_textw_para(w, "# ", "model '%s' is not in this "
+			    "scene: %s",
 			    models[k].name, sc->why[k]);
-	wp(w, "\nset -u\nme=%s\n", sc->run);
-	wp(w, "for tool in oconv rtrace rcalc xform; do\n"
+	tr_textw_printf(w, "\nset -u\nme=%s\n", sc->run);
+	tr_textw_printf(w, "for tool in oconv rtrace rcalc xform; do\n"
 	    "\tif ! command -v \"$tool\" >/dev/null 2>&1; then\n"
 	    "\t\techo \"$me: '$tool' is not installed: this scene needs "
 	    "Radiance (oconv, rtrace, rcalc, xform) on PATH\" >&2\n"
 	    "\t\texit 1\n\tfi\ndone\n");
-	wp(w, "case $0 in */*) cd \"${0%%/*}\" || exit 1 ;; esac\n"
+	tr_textw_printf(w, "case $0 in */*) cd \"${0%%/*}\" || exit 1 ;; esac\n"
 	    "if [ -n \"${RAYPATH:-}\" ]; then RAYPATH=.:$RAYPATH; export "
 	    "RAYPATH; fi\n");
-	wp(w, "opts=${RTRACE_OPTS:--ab 7 -ad 1500 -as 100 -aa 0.1 -ar 200 "
+	tr_textw_printf(w, "opts=${RTRACE_OPTS:--ab 7 -ad 1500 -as 100 -aa 0.1 "
+	    "-ar 200 "
 	    "-dt 0 -ds 0}\n");
-	wp(w, "base=%s\nmodels='%s'\nnsensor=%zu\n", sc->base, list, NSENSOR);
-	wp(w, "for m in $models; do\n"
+	tr_textw_printf(w, "base=%s\nmodels='%s'\nnsensor=%zu\n", sc->base,
+	    list, NSENSOR);
+	tr_textw_printf(w, "for m in $models; do\n"
 	    "\techo \"$me: $m\" >&2\n"
 	    "\tif ! oconv %s %s \"$base-product-$m.rad\" >\"$base-$m.oct\"; "
 	    "then\n"
@@ -586,18 +538,21 @@ write_run(struct w *w, const struct scene *sc)
 	    "\t\techo \"$me: rtrace failed for model '$m'\" >&2\n"
 	    "\t\texit 1\n\tfi\n"
 	    "done\n", sc->sky, sc->room, sc->pts);
-	wp(w, "files=\nfor m in $models; do files=\"$files $base-$m.lux\"; "
+	tr_textw_printf(w, "files=\nfor m in $models; do files=\"$files "
+	    "$base-$m.lux\"; "
 	    "done\n");
-	wp(w, "echo \"illuminance (lux): %s@%d, %d March %s:00 solar time, "
+	tr_textw_printf(w, "echo \"illuminance (lux): %s@%d, %d March %s:00 "
+	    "solar time, "
 	    "Ottawa\"\n", sc->ctx->slug, sc->ctx->version, SKY_DAY,
 	    fx(SKY_SOLAR_HOUR, 0).s);
-	wp(w, "# shellcheck disable=SC2086\npaste $files | awk -v "
+	tr_textw_printf(w, "# shellcheck disable=SC2086\npaste $files | awk -v "
 	    "models=\"$models\" '\nBEGIN {\n");
 	for (i = 0; i < NSENSOR; i++)
-		wp(w, "\tlabel[%zu] = \"%s\"; pos[%zu] = \"%s %s %s\"\n", i + 1,
+		tr_textw_printf(w, "\tlabel[%zu] = \"%s\"; pos[%zu] = \"%s %s "
+		    "%s\"\n", i + 1,
 		    sensors[i].label, i + 1, fx(sensors[i].p[0], 4).s,
 		    fx(sensors[i].p[1], 4).s, fx(sensors[i].p[2], 4).s);
-	wp(w, "\tn = split(models, m, \" \")\n"
+	tr_textw_printf(w, "\tn = split(models, m, \" \")\n"
 	    "\tprintf \"%%-7s %%-18s\", \"sensor\", \"x y z (m)\"\n"
 	    "\tfor (i = 1; i <= n; i++) printf \" %%14s\", m[i]\n"
 	    "\tprintf \"\\n\"\n}\n"
@@ -628,6 +583,7 @@ add_renamed(struct scene *sc, size_t k, struct tr_export_out *out,
 
 		if (strncmp(src->name, plain, pl) != 0)
 			return tr_err_set(err, TR_EUSAGE, "scene: '%s' does not "
+			    ""
 			    "start with '%s'", src->name, plain);
 		snprintf(name, sizeof(name), "%s%s", sc->base, src->name + pl);
 		if (f == 0)
@@ -666,15 +622,14 @@ add_renamed(struct scene *sc, size_t k, struct tr_export_out *out,
 /* Add one scene file, written by fn. */
 static int
 add_file(struct scene *sc, struct tr_export_out *out, const char *name,
-    void (*fn)(struct w *, const struct scene *), struct tr_err *err)
+    void (*fn)(struct tr_textw *, const struct scene *), struct tr_err *err)
 {
-	struct w w;
+	struct tr_textw w;
 	int rc;
 
 	if ((rc = tr_export_out_add(out, name, "text/plain", &w.b, err)) < 0)
 		return rc;
-	w.err = err;
-	w.rc = 0;
+	tr_textw_init(&w, w.b, err);
 	fn(&w, sc);
 	return w.rc;
 }
@@ -745,7 +700,7 @@ tr_export__scene(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	    (rc = add_file(&sc, out, sc.pts, write_sensors, err)) < 0)
 		goto done;
 	for (k = 0; k < NMODEL; k++) {
-		struct w w;
+		struct tr_textw w;
 
 		if (!sc.have[k])
 			continue;
@@ -756,8 +711,7 @@ tr_export__scene(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 		if ((rc = tr_export_out_add(out, name, "text/plain", &w.b,
 		    err)) < 0)
 			goto done;
-		w.err = err;
-		w.rc = 0;
+		tr_textw_init(&w, w.b, err);
 		write_product(&w, &sc, k);
 		if ((rc = w.rc) < 0)
 			goto done;

@@ -140,7 +140,7 @@ doc_open(struct tr_xmlw *w, int width, int height, const char *title)
 	    "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" "
 	    "width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" " FONT ">\n"
 	    "<title>", width, height, width, height);
-	tr_xmlw_text(w, title, 0);
+	tr_xmlw_text(w, title, TR_XMLW_LINE);
 	tr_xmlw_printf(w, "</title>\n<rect x=\"0\" y=\"0\" width=\"%d\" "
 	    "height=\"%d\" fill=\"#ffffff\"/>\n", width, height);
 }
@@ -150,12 +150,12 @@ titles(struct tr_xmlw *w, double x, const char *title, const char *sub)
 {
 	tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"26\" font-size=\"16\" "
 	    "font-weight=\"bold\" fill=\"#111111\">", x);
-	tr_xmlw_text(w, title, 0);
+	tr_xmlw_text(w, title, TR_XMLW_LINE);
 	tr_xmlw_printf(w, "</text>\n");
 	if (sub != NULL && *sub != '\0') {
 		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"46\" font-size=\"12\" "
 		    "fill=\"#444444\">", x);
-		tr_xmlw_text(w, sub, 0);
+		tr_xmlw_text(w, sub, TR_XMLW_LINE);
 		tr_xmlw_printf(w, "</text>\n");
 	}
 }
@@ -287,7 +287,7 @@ legend_text(struct tr_xmlw *w, double y, const char *markup,
 	tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"11.5\" "
 	    "fill=\"#222222\">%s", LX + 32, y + 4, markup);
 	if (rest != NULL)
-		tr_xmlw_text(w, rest, 0);
+		tr_xmlw_text(w, rest, TR_XMLW_LINE);
 	tr_xmlw_printf(w, "</text>\n");
 }
 
@@ -794,7 +794,7 @@ tr_svg_polar(struct tr_xmlw *w, const struct tr_svg_polar *p)
 	if (p->note != NULL && *p->note != '\0') {
 		tr_xmlw_printf(w, "<text x=\"20\" y=\"63\" font-size=\"11\" "
 		    "fill=\"#555555\">");
-		tr_xmlw_text(w, p->note, 0);
+		tr_xmlw_text(w, p->note, TR_XMLW_LINE);
 		tr_xmlw_printf(w, "</text>\n");
 	}
 	/* the hemisphere: no data is light grey */

@@ -6,40 +6,20 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "common/textw.h"
 #include "export/xmlw.h"
 
 #define REPLACEMENT	"\xef\xbf\xbd"	/* U+FFFD in UTF-8 */
 
 /* Length of the valid UTF-8 sequence at p (1..4), or 0 when it is not
- * one, or is a character XML does not allow (surrogates, U+FFFE/F). */
+ * one, or is a character XML does not allow (U+FFFE/F). */
 static size_t
 utf8_len(const unsigned char *p)
 {
 	unsigned long c;
-	size_t n, i;
+	size_t n = tr_utf8_decode(p, strnlen((const char *)p, 4), &c);
 
-	if (p[0] < 0x80)
-		return 1;
-	if (p[0] >= 0xc2 && p[0] <= 0xdf) {
-		n = 2;
-		c = p[0] & 0x1f;
-	} else if (p[0] >= 0xe0 && p[0] <= 0xef) {
-		n = 3;
-		c = p[0] & 0x0f;
-	} else if (p[0] >= 0xf0 && p[0] <= 0xf4) {
-		n = 4;
-		c = p[0] & 0x07;
-	} else
-		return 0;
-	for (i = 1; i < n; i++) {
-		if ((p[i] & 0xc0) != 0x80)
-			return 0;	/* also stops at the NUL */
-		c = (c << 6) | (p[i] & 0x3f);
-	}
-	if ((n == 3 && c < 0x800) || (n == 4 && (c < 0x10000 ||
-	    c > 0x10ffff)))
-		return 0;		/* overlong or beyond Unicode */
-	if ((c >= 0xd800 && c <= 0xdfff) || c == 0xfffe || c == 0xffff)
+	if (n == 0 || c == 0xfffe || c == 0xffff)
 		return 0;
 	return n;
 }
@@ -51,6 +31,7 @@ tr_xmlw_escape(struct tr_buf *b, const char *s, int flags,
 	const unsigned char *p = (const unsigned char *)(s ? s : "");
 	const unsigned char *run = p;
 	int md = (flags & TR_XMLW_MD) != 0, rc;
+	int line = (flags & (TR_XMLW_MD | TR_XMLW_LINE)) != 0;
 
 	while (*p != '\0') {
 		const char *rep = NULL;
@@ -70,7 +51,7 @@ tr_xmlw_escape(struct tr_buf *b, const char *s, int flags,
 			}
 			break;
 		case '\t': case '\n': case '\r':
-			if (md || *p == '\r')
+			if (line || *p == '\r')
 				rep = " ";
 			break;
 		default:
@@ -79,7 +60,14 @@ tr_xmlw_escape(struct tr_buf *b, const char *s, int flags,
 			else if ((n = utf8_len(p)) == 0) {
 				rep = REPLACEMENT;
 				n = 1;
-			}
+			} else if (line && *p == 0x7f)
+				rep = REPLACEMENT;
+			else if (line && n == 2 && p[0] == 0xc2 &&
+			    p[1] <= 0x9f)	/* C1; NEL is U+0085 */
+				rep = p[1] == 0x85 ? " " : REPLACEMENT;
+			else if (line && n == 3 && p[0] == 0xe2 &&
+			    p[1] == 0x80 && (p[2] == 0xa8 || p[2] == 0xa9))
+				rep = " ";	/* U+2028, U+2029 */
 			break;
 		}
 		if (rep == NULL) {

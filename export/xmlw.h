@@ -18,11 +18,16 @@
 
 /* Flags of tr_xmlw_escape. */
 enum tr_xmlw_flags {
-	TR_XMLW_MD = 1 << 0		/* also | * ` [ ] \ as character
+	TR_XMLW_MD = 1 << 0,		/* also | * ` [ ] \ as character
 					 * references, tabs and newlines as
 					 * spaces: safe in a Markdown table
 					 * cell or link text (an underscore
 					 * inside a word is no emphasis) */
+	TR_XMLW_LINE = 1 << 1		/* one line (SVG text, titles): tabs,
+					 * newlines, NEL and U+2028/9 as
+					 * spaces, DEL and C1 controls as
+					 * U+FFFD, as common/textw.h's
+					 * sanitizer does; implied by MD */
 };
 
 struct tr_xmlw {

@@ -12,6 +12,7 @@
 
 #include "common/model.h"
 #include "common/num.h"
+#include "common/textw.h"
 #include "ingest/hid.h"
 #include "ingest/lex.h"
 
@@ -685,22 +686,22 @@ tr_hid_sphere_csv(struct tr_buf *out, const char *comment, size_t n,
     struct tr_err *err)
 {
 	const char *p = comment, *nl;
+	char line[TR_MAX_TEXT + 1];
 	size_t i, len;
 	int rc;
 
+	/* Each line a comment; the device's own strings in it are foreign
+	 * text, so every line passes the sanitizer. */
 	while (p != NULL && *p != '\0') {
 		nl = strchr(p, '\n');
 		len = nl != NULL ? (size_t)(nl - p) : strlen(p);
-		if ((rc = tr_buf_puts(out, "# ", err)) < 0)
-			return rc;
-		for (i = 0; i < len; i++) {
-			char c = (unsigned char)p[i] < 0x20 && p[i] != '\t' ?
-			    '?' : p[i];
-
-			if ((rc = tr_buf_add(out, &c, 1, err)) < 0)
-				return rc;
-		}
-		if ((rc = tr_buf_puts(out, "\n", err)) < 0)
+		if (len >= sizeof(line))
+			len = sizeof(line) - 1;
+		memcpy(line, p, len);
+		line[len] = '\0';
+		if ((rc = tr_buf_puts(out, "# ", err)) < 0 ||
+		    (rc = tr_text_line(out, line, err)) < 0 ||
+		    (rc = tr_buf_puts(out, "\n", err)) < 0)
 			return rc;
 		p = nl != NULL ? nl + 1 : NULL;
 	}

@@ -17,6 +17,7 @@
 #include "common/image.h"
 #include "common/num.h"
 #include "common/hash.h"
+#include "common/textw.h"
 #include "ingest/ingest.h"
 
 #define FORMAT_V1	"transreg-submission/1"
@@ -99,9 +100,11 @@ get_string(struct mctx *m, json_t *obj, const char *parent, const char *key,
     int required, char **out)
 {
 	json_t *v = json_object_get(obj, key);
-	char path[256];
+	char path[256], what[64];
 	const char *s;
-	size_t i, len;
+	size_t len;
+	long at;
+	int multi;
 
 	*out = NULL;
 	snprintf(path, sizeof(path), "%s%s%s", parent, *parent ? "." : "", key);
@@ -121,10 +124,17 @@ get_string(struct mctx *m, json_t *obj, const char *parent, const char *key,
 		    key, TR_MAX_TEXT);
 	if (strlen(s) != len)
 		return ferr(m, TR_EPARSE, path, "'%s' contains a NUL byte", key);
-	for (i = 0; i < len; i++)
-		if ((unsigned char)s[i] < 0x20 && s[i] != '\n' && s[i] != '\t')
-			return ferr(m, TR_EPARSE, path,
-			    "'%s' contains a control character", key);
+	/* Names end up on one line of every export (common/textw.h): only
+	 * the fields documented as multi-line may hold a newline or tab. */
+	multi = strcmp(path, "product.description") == 0 ||
+	    strcmp(key, "notes") == 0;
+	if ((at = tr_text_check(s, len, multi ? TR_TEXT_MULTILINE : 0, what,
+	    sizeof(what))) >= 0)
+		return ferr(m, TR_EPARSE, path, "'%s' contains %s at byte %ld "
+		    "(%s)", key, what, at + 1, multi ? "this field may hold "
+		    "newlines and tabs, no other control character" :
+		    "this field is one line: no newline, tab or other control "
+		    "character");
 	if (required && len == 0)
 		return ferr(m, TR_EPARSE, path, "'%s' must not be empty", key);
 	if ((*out = tr_strdup(s)) == NULL)
@@ -179,19 +189,12 @@ get_object(struct mctx *m, json_t *obj, const char *key, int required,
 static int
 check_slug(struct mctx *m, const char *field, const char *s)
 {
-	size_t i, n = strlen(s);
-
-	if (n > 64)
+	if (strlen(s) > 64)
 		return ferr(m, TR_EPARSE, field, "slug '%.20s...' is longer "
 		    "than 64 characters", s);
-	for (i = 0; i < n; i++) {
-		char c = s[i];
-
-		if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-		    (c == '-' && i > 0)))
-			return ferr(m, TR_EPARSE, field, "slug '%s' may hold "
-			    "only a-z, 0-9 and '-' (not first)", s);
-	}
+	if (!tr_slug_valid(s))
+		return ferr(m, TR_EPARSE, field, "slug '%s' may hold only a-z, "
+		    "0-9 and '-' (not first)", s);
 	return 0;
 }
 
@@ -276,8 +279,14 @@ normalize_relpath(struct mctx *m, const char *field, const char *rel,
 	const char *p = rel;
 	size_t o = 0;
 
+	char what[64];
+	long at;
+
 	if (*rel == '\0')
 		return ferr(m, TR_EPARSE, field, "empty file name");
+	if ((at = tr_text_check(rel, strlen(rel), 0, what, sizeof(what))) >= 0)
+		return ferr(m, TR_EPARSE, field, "file name contains %s at byte "
+		    "%ld", what, at + 1);
 	if (*rel == '/')
 		return ferr(m, TR_EPARSE, field, "path '%s' must be relative "
 		    "to the manifest", rel);

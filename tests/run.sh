@@ -1,6 +1,6 @@
 #!/bin/sh
 # run.sh - run every test: the unit tests, then each tests/cli/t_*.sh.
-# Usage: sh tests/run.sh BUILD_DIR
+# Usage: sh tests/run.sh BUILD_DIR   (also tests/security/t_*.sh)
 # Prints TAP-like lines and ends with "tests: N passed, N failed"; exits
 # nonzero on any failure.  A test program that crashes counts as failed.
 set -u
@@ -35,7 +35,7 @@ rc=$?
 cat "$log"
 count $rc unit-tests
 
-for t in "$top"/tests/cli/t_*.sh; do
+for t in "$top"/tests/cli/t_*.sh "$top"/tests/security/t_*.sh; do
 	name=$(basename "$t" .sh)
 	echo "# $name"
 	(cd "$top" && sh "$t") >"$log" 2>&1

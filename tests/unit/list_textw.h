@@ -1,0 +1,7 @@
+T(textw_check_single_line)
+T(textw_check_multiline)
+T(textw_line_replaces)
+T(textw_line_str_cuts_whole_characters)
+T(textw_line_agrees_with_check)
+T(textw_para_wraps)
+T(textw_hid_csv_comment_is_one_line_each)
