@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "common/model.h"
+#include "common/textw.h"
 #include "ingest/tarball.h"
 
 #define CHUNK		(64 * 1024)	/* bytes per archive_read_data */
@@ -168,35 +169,6 @@ names_free(struct names *ns)
 	free(ns->slot);
 }
 
-/* Whether s is well-formed UTF-8 (no overlong forms, no surrogates). */
-static int
-utf8_ok(const unsigned char *s)
-{
-	unsigned c, min, n, i;
-	unsigned long cp;
-
-	while ((c = *s++) != 0) {
-		if (c < 0x80)
-			continue;
-		if (c >= 0xc2 && c <= 0xdf)
-			n = 1, min = 0x80, cp = c & 0x1f;
-		else if (c >= 0xe0 && c <= 0xef)
-			n = 2, min = 0x800, cp = c & 0x0f;
-		else if (c >= 0xf0 && c <= 0xf4)
-			n = 3, min = 0x10000, cp = c & 0x07;
-		else
-			return 0;
-		for (i = 0; i < n; i++, s++) {
-			if ((*s & 0xc0) != 0x80)
-				return 0;
-			cp = (cp << 6) | (*s & 0x3f);
-		}
-		if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff))
-			return 0;
-	}
-	return 1;
-}
-
 /* Check raw and split it into x->comp; x->path becomes the normalised
  * name.  Returns 0, 1 for the archive's root itself ("./"), or an
  * error. */
@@ -204,6 +176,7 @@ static int
 normalise(struct xt *x, const char *raw)
 {
 	size_t len, i, start, o = 0;
+	char what[64];
 	int dots;
 
 	x->ncomp = 0;
@@ -218,15 +191,13 @@ normalise(struct xt *x, const char *raw)
 	if (raw[0] == '/')
 		return entry_err(x, TR_EPARSE, 0,
 		    "path leaves the archive (absolute path)");
-	for (i = 0; i < len; i++) {
-		if ((unsigned char)raw[i] < 0x20 || raw[i] == 0x7f)
-			return entry_err(x, TR_EPARSE, 0,
-			    "control character in path");
-		if (raw[i] == '\\')
-			return entry_err(x, TR_EPARSE, 0, "backslash in path");
-	}
-	if (!utf8_ok((const unsigned char *)raw))
-		return entry_err(x, TR_EPARSE, 0, "path is not UTF-8");
+	if (tr_text_check(raw, len, 0, what, sizeof(what)) >= 0)
+		return strncmp(what, "invalid", 7) == 0 ?
+		    entry_err(x, TR_EPARSE, 0, "path is not UTF-8") :
+		    entry_err(x, TR_EPARSE, 0, "control character in path (%s)",
+		    what);
+	if (strchr(raw, '\\') != NULL)
+		return entry_err(x, TR_EPARSE, 0, "backslash in path");
 	memcpy(x->split, raw, len + 1);
 	for (start = 0; start <= len; start = i + 1) {
 		for (i = start; i < len && x->split[i] != '/'; i++)

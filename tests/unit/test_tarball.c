@@ -321,6 +321,10 @@ tarball_refuses_paths(void)
 		{ "a\\b", "a\\x5cb", "backslash" },
 		{ "a\nb", "a\\x0ab", "control character" },
 		{ "a\033[2Jb", "a\\x1b[2Jb", "control character" },
+		{ "a\xe2\x80\xa8" "b", "a\\xe2\\x80\\xa8" "b",
+		    "line separator U+2028" },
+		{ "a\xc2\x85" "b", "a\\xc2\\x85" "b",
+		    "control character in path (control character U+0085)" },
 	};
 	size_t i;
 
@@ -330,7 +334,9 @@ tarball_refuses_paths(void)
 			{ bad[i].path, AE_IFREG, csv, 4, NULL, NULL, 0 },
 		};
 
-		refused(ents, 2, ARCHIVE_FORMAT_TAR_PAX_RESTRICTED,
+		/* ustar: names that are not ASCII go in as bytes. */
+		refused(ents, 2, (unsigned char)bad[i].path[1] >= 0x80 ?
+		    ARCHIVE_FORMAT_TAR_USTAR : ARCHIVE_FORMAT_TAR_PAX_RESTRICTED,
 		    TR_EPARSE, bad[i].shown, bad[i].why, NULL);
 	}
 }
