@@ -26,10 +26,22 @@ cli_qa_after_submit(struct cli_ctx *ctx, const struct tr_submission *sub,
 
 	memset(&run, 0, sizeof(run));
 	if ((rc = tr_db_qa_after_submit(ctx->db, sub, version, ctx->actor,
-	    &run, err)) == 0)
+	    &run, err)) == 0) {
+		size_t i;
+
 		fprintf(stderr, "transreg: %s@%d: QA (profile default): %s\n",
 		    sub->product_slug, version,
 		    tr_qa_verdict_name(tr_qa_run_verdict(&run)));
+		/* What to fix first: each failed check, then each warning. */
+		for (i = 0; i < run.n_results; i++)
+			if (run.results[i].verdict == TR_QA_FAIL)
+				fprintf(stderr, "  %-24s fail  %s\n",
+				    run.results[i].name, run.results[i].reason);
+		for (i = 0; i < run.n_results; i++)
+			if (run.results[i].verdict == TR_QA_WARN)
+				fprintf(stderr, "  %-24s warn  %s\n",
+				    run.results[i].name, run.results[i].reason);
+	}
 	tr_qa_run_release(&run);
 	return rc;
 }

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "common/model.h"
 #include "common/num.h"
@@ -196,20 +197,50 @@ tr_ingest__lex_header(const struct tr_ingest__lex *lx,
     const struct tr_ingest__field *f, size_t n, const char *const *names,
     size_t n_names, struct tr_err *err)
 {
-	char want[256];
-	size_t i;
+	char want[256], what[1024];
+	size_t i, used = 0, nbad = 0;
+	long col = 0;
+	const char *why;
+	double x;
+	int w;
 
-	if (n != n_names) {
-		join(want, sizeof(want), names, n_names);
+	join(want, sizeof(want), names, n_names);
+	/* A first line of numbers is data: the header is missing. */
+	for (i = 0; i < n && tr_parse_double(f[i].s, -HUGE_VAL, HUGE_VAL, &x,
+	    &why) == 0; i++)
+		;
+	if (n > 0 && i == n)
 		return tr_err_at(err, TR_EPARSE, lx->name, lx->line, 1,
-		    "header has %zu fields, expected %zu: '%s'", n, n_names,
-		    want);
+		    "no header: the first line holds numbers; the file must "
+		    "start with the header '%s'", want);
+	/* Every difference at once, so that one run shows them all; names
+	 * are compared without regard to case. */
+	what[0] = '\0';
+	for (i = 0; i < (n > n_names ? n : n_names); i++) {
+		if (i < n && i < n_names && strcasecmp(f[i].s, names[i]) == 0)
+			continue;
+		if (col == 0)
+			col = i < n ? f[i].col : (n > 0 ? f[n - 1].col : 1);
+		if (i >= n)
+			w = snprintf(what + used, sizeof(what) - used, "%s"
+			    "field %zu '%s' is missing", nbad ? "; " : "",
+			    i + 1, names[i]);
+		else if (i >= n_names)
+			w = snprintf(what + used, sizeof(what) - used, "%s"
+			    "field %zu '%.40s' is one too many", nbad ? "; " :
+			    "", i + 1, f[i].s);
+		else
+			w = snprintf(what + used, sizeof(what) - used, "%s"
+			    "field %zu is '%.40s', expected '%s'", nbad ? "; " :
+			    "", i + 1, f[i].s, names[i]);
+		nbad++;
+		if (w > 0 && (size_t)w < sizeof(what) - used)
+			used += (size_t)w;
 	}
-	for (i = 0; i < n; i++)
-		if (strcmp(f[i].s, names[i]) != 0)
-			return tr_err_at(err, TR_EPARSE, lx->name, lx->line,
-			    f[i].col, "expected header field '%s', got "
-			    "'%.40s'", names[i], f[i].s);
+	if (nbad > 0)
+		return tr_err_at(err, TR_EPARSE, lx->name, lx->line, col,
+		    "bad header: %s (expected '%s'; case does not matter)",
+		    what, want);
 	return 0;
 }
 
@@ -228,6 +259,12 @@ tr_ingest__lex_number(const struct tr_ingest__lex *lx,
 	if (strcmp(why, "not finite") == 0)
 		return tr_err_at(err, TR_ERANGE, lx->name, lx->line, f->col,
 		    "%s '%.32s' is not finite", what, f->s);
+	if (strcmp(why, "out of range") == 0 && min == 0 && max == 1 &&
+	    tr_parse_double(f->s, 1.5, 100, out, &why) == 0)
+		return tr_err_at(err, TR_ERANGE, lx->name, lx->line, f->col,
+		    "%s '%.32s' is out of range (%g to %g): percent? (the "
+		    "values are fractions: %g %% is %g)", what, f->s, min, max,
+		    *out, *out / 100);
 	if (strcmp(why, "out of range") == 0)
 		return tr_err_at(err, TR_ERANGE, lx->name, lx->line, f->col,
 		    "%s '%.32s' is out of range (%g to %g)", what, f->s, min,

@@ -74,7 +74,9 @@ int	tr_ingest__lex_fields(const struct tr_ingest__lex *lx,
 	    struct tr_err *err);
 
 /* Check that the n fields f of the current line are exactly the n_names
- * names (a CSV header); report the first field that differs.  Returns 0
+ * names (a CSV header), without regard to case; one message names every
+ * field that differs, is missing or is one too many, and the expected
+ * header.  A line of numbers is reported as a missing header.  Returns 0
  * or TR_EPARSE. */
 int	tr_ingest__lex_header(const struct tr_ingest__lex *lx,
 	    const struct tr_ingest__field *f, size_t n,
@@ -83,7 +85,8 @@ int	tr_ingest__lex_header(const struct tr_ingest__lex *lx,
 /* Parse field f, called what in messages, as a double within [min, max].
  * Errors name the field's line and column: "empty field 'what'",
  * "what 'x' is not a number", "what 'nan' is not finite", "what '7' is
- * out of range (min to max)".  Returns 0, TR_EPARSE or TR_ERANGE. */
+ * out of range (min to max)", with "percent?" for a fraction (0 to 1)
+ * given as 1.5 to 100.  Returns 0, TR_EPARSE or TR_ERANGE. */
 int	tr_ingest__lex_number(const struct tr_ingest__lex *lx,
 	    const struct tr_ingest__field *f, const char *what, double min,
 	    double max, double *out, struct tr_err *err);

@@ -29,11 +29,9 @@ header(struct sph *s, const struct tr_ingest__field *f, size_t n,
 {
 	int rc;
 
-	if (n != 2 && n != 3)
-		return tr_err_at(err, TR_EPARSE, s->lx.name, s->lx.line, 1,
-		    "expected the header 'theta_deg,value' or "
-		    "'theta_deg,value,uncertainty'");
-	if ((rc = tr_ingest__lex_header(&s->lx, f, n, col_names, n, err)) < 0)
+	/* Two columns or three: the message lists what three would be. */
+	if ((rc = tr_ingest__lex_header(&s->lx, f, n, col_names, n == 2 ? 2 :
+	    3, err)) < 0)
 		return rc;
 	if (n == 2 && !(s->rel_unc >= 0 && tr_isfinite(s->rel_unc)))
 		return tr_err_at(err, TR_EPARSE, s->lx.name, s->lx.line, 1,

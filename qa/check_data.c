@@ -217,6 +217,11 @@ struct cov_state {
 	size_t	more;
 };
 
+/* Angles that all lie within 0 .. pi/2 (and reach past 0.5, so that it
+ * is not a tiny range near normal incidence) read as degrees are what
+ * a file written in radians looks like. */
+#define RADIANS_LIKELY(hi)	((hi) > 0.5 && (hi) <= M_PI / 2 + 1e-6)
+
 static void	cov_note(struct cov_state *cs, enum tr_qa_verdict v,
 		    const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
@@ -281,7 +286,13 @@ cov_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 	}
 	range_step(th, gs->n_inc, tm, &lo, &hi, &step);
 	free(th);
-	if (gs->n_inc == 0 || lo > tm || hi < p->inc_theta_min_deg - tm) {
+	if (gs->n_inc >= 3 && RADIANS_LIKELY(hi)) {
+		vi = TR_QA_FAIL;
+		cov_note(cs, vi, "%s %s: incidence angles end at %g deg: "
+		    "radians? (%g rad = %.0f deg)", lab, sd, hi, hi,
+		    hi * 180 / M_PI);
+	} else if (gs->n_inc == 0 || lo > tm ||
+	    hi < p->inc_theta_min_deg - tm) {
 		vi = TR_QA_FAIL;
 		cov_note(cs, vi, "%s %s: incidences do not span 0 to 60 deg "
 		    "(up to %g)", lab, sd, hi);
@@ -374,7 +385,11 @@ tr_qa__check_coverage(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			vs = TR_QA_WARN;
 		else
 			vs = TR_QA_FAIL;
-		if (lo > tm)
+		if (cv->n >= 3 && RADIANS_LIKELY(hi))
+			cov_note(&cs, vr = TR_QA_FAIL, "%s %s: angles end at %g "
+			    "deg: radians? (%g rad = %.0f deg)", lab, sd, hi,
+			    hi, hi * 180 / M_PI);
+		else if (lo > tm)
 			cov_note(&cs, vr, "%s %s: starts at %g deg, not 0",
 			    lab, sd, lo);
 		else

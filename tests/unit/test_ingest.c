@@ -761,11 +761,16 @@ sector_err_syntax(void)
 {
 	SECTOR_FAILS("theta_in,phi_in_deg,theta_lo_deg,theta_hi_deg,"
 	    "phi_lo_deg,phi_hi_deg,bsdf\n", TR_EPARSE, "t.csv:1:1",
-	    "expected header field 'theta_in_deg', got 'theta_in'");
+	    "bad header: field 1 is 'theta_in', expected 'theta_in_deg' "
+	    "(expected 'theta_in_deg,phi_in_deg,theta_lo_deg,theta_hi_deg,"
+	    "phi_lo_deg,phi_hi_deg,bsdf'; case does not matter)");
 	SECTOR_FAILS("0,0,0,15,0,360,0.0764\n", TR_EPARSE, "t.csv:1:1",
-	    "expected header field 'theta_in_deg', got '0'");
-	SECTOR_FAILS("theta_in_deg,phi_in_deg\n", TR_EPARSE, "t.csv:1:1",
-	    "header has 2 fields, expected 7");
+	    "no header: the first line holds numbers; the file must start "
+	    "with the header 'theta_in_deg,phi_in_deg,");
+	SECTOR_FAILS("theta_in_deg,phi_in_deg\n", TR_EPARSE, "t.csv:1:14",
+	    "bad header: field 3 'theta_lo_deg' is missing; field 4 "
+	    "'theta_hi_deg' is missing; field 5 'phi_lo_deg' is missing; "
+	    "field 6 'phi_hi_deg' is missing; field 7 'bsdf' is missing");
 	SECTOR_FAILS(SG_HDR "10,0,0,15,20,30\n", TR_EPARSE, "t.csv:2:16",
 	    "row has 6 fields, expected 7");
 	SECTOR_FAILS(SG_HDR "10,0,0,15,20,30,1,2\n", TR_EPARSE, "t.csv:2:19",
@@ -883,6 +888,22 @@ sphere_good_default_uncertainty(void)
 	tr_sphere_curve_release(&c);
 }
 
+/* Header names are compared without regard to case. */
+void
+sphere_header_any_case(void)
+{
+	struct tr_sphere_curve c;
+	struct tr_err err = TR_ERR_INIT;
+
+	curve_init(&c);
+	CHECK_INT(sphere("Theta_deg,VALUE,Uncertainty\n0,0.24,0.01\n"
+	    "30,0.2,0.01\n", -1, &c, &err), 0);
+	CHECK_INT(c.n, 2);
+	if (c.n == 2)
+		CHECK_NEAR(c.value[1], 0.2, 0);
+	tr_sphere_curve_release(&c);
+}
+
 void
 sphere_err_no_uncertainty(void)
 {
@@ -909,6 +930,9 @@ sphere_err_ranges(void)
 	    "theta_deg '91' is out of range (0 to 90)");
 	SPHERE_FAILS("theta_deg,value\n0,1.5\n", 0.1, TR_ERANGE, "s.csv:2:3",
 	    "value '1.5' is out of range (0 to 1)");
+	SPHERE_FAILS("theta_deg,value\n0,24\n", 0.1, TR_ERANGE, "s.csv:2:3",
+	    "value '24' is out of range (0 to 1): percent? (the values are "
+	    "fractions: 24 % is 0.24)");
 	SPHERE_FAILS("theta_deg,value\n0,-0.1\n", 0.1, TR_ERANGE, "s.csv:2:3",
 	    "value '-0.1' is out of range");
 	SPHERE_FAILS("theta_deg,value,uncertainty\n0,0.5,2\n", -1, TR_ERANGE,
@@ -929,12 +953,25 @@ sphere_err_syntax(void)
 	size_t n, i;
 
 	SPHERE_FAILS("theta,value\n", 0.1, TR_EPARSE, "s.csv:1:1",
-	    "expected header field 'theta_deg', got 'theta'");
+	    "bad header: field 1 is 'theta', expected 'theta_deg' (expected "
+	    "'theta_deg,value'; case does not matter)");
 	SPHERE_FAILS("theta_deg,value,uncertainty,note\n", 0.1, TR_EPARSE,
-	    "s.csv:1:1", "expected the header 'theta_deg,value' or "
-	    "'theta_deg,value,uncertainty'");
+	    "s.csv:1:29", "bad header: field 4 'note' is one too many "
+	    "(expected 'theta_deg,value,uncertainty'");
+	/* Three wrong fields, one message (a manufacturer's first try). */
+	SPHERE_FAILS("angle,T,unc\n0,0.24,0.01\n", 0.1, TR_EPARSE,
+	    "s.csv:1:1", "bad header: field 1 is 'angle', expected "
+	    "'theta_deg'; field 2 is 'T', expected 'value'; field 3 is 'unc', "
+	    "expected 'uncertainty' (expected 'theta_deg,value,uncertainty'");
+	SPHERE_FAILS("theta_deg\n0\n", 0.1, TR_EPARSE, "s.csv:1:1",
+	    "bad header: field 2 'value' is missing; field 3 'uncertainty' is "
+	    "missing");
+	/* No header at all: the first line is data. */
+	SPHERE_FAILS("0,0.24,0.01\n15,0.23,0.01\n", 0.1, TR_EPARSE,
+	    "s.csv:1:1", "no header: the first line holds numbers; the file "
+	    "must start with the header 'theta_deg,value,uncertainty'");
 	SPHERE_FAILS("theta_deg,value,sigma\n", 0.1, TR_EPARSE, "s.csv:1:17",
-	    "expected header field 'uncertainty', got 'sigma'");
+	    "bad header: field 3 is 'sigma', expected 'uncertainty'");
 	SPHERE_FAILS("theta_deg,value,uncertainty\n0,0.5\n", 0.1, TR_EPARSE,
 	    "s.csv:2:6", "row has 2 fields, expected 3");
 	SPHERE_FAILS("theta_deg,value\n0,0.5,0.1\n", 0.1, TR_EPARSE,
