@@ -85,6 +85,10 @@ int	cmd_token(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_review(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_migrate_to(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_serve(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_manifest(int argc, char **argv, struct cli_ctx *ctx);
+/* After a failed read of path as a manifest: when it is a data file, say
+ * what a manifest is and how to start one (cmd_manifest.c). */
+void	cli_not_a_manifest(const char *path);
 
 /* After a successful submit of slug@version: run the QA checks under
  * the default profile and store the run (cmd_review.c).  Prints the

@@ -74,8 +74,11 @@ check_files(struct cli_ctx *ctx, const char *manifest,
 	int rc;
 
 	memset(&run, 0, sizeof(run));
-	if (tr_ingest_manifest(manifest, &sub, &err) < 0)
-		return cli_fail(&err);
+	if (tr_ingest_manifest(manifest, &sub, &err) < 0) {
+		rc = cli_fail(&err);
+		cli_not_a_manifest(manifest);
+		return rc;
+	}
 	if (cli_qa_run(ctx, sub, prof, label, NULL, 0, &run, &err) < 0)
 		rc = cli_fail(&err);
 	else

@@ -14,8 +14,13 @@ submit_one(struct cli_ctx *ctx, const char *path, int qa)
 	struct tr_submission *sub = NULL;
 	int version = 0, rc;
 
-	if ((rc = tr_ingest_manifest(path, &sub, &err)) < 0 ||
-	    (rc = tr_db_submit_as(ctx->db, sub, &ctx->principal, &version,
+	if ((rc = tr_ingest_manifest(path, &sub, &err)) < 0) {
+		tr_submission_free(sub);
+		rc = cli_fail(&err);
+		cli_not_a_manifest(path);
+		return rc;
+	}
+	if ((rc = tr_db_submit_as(ctx->db, sub, &ctx->principal, &version,
 	    &err)) < 0) {
 		tr_submission_free(sub);
 		return cli_fail(&err);

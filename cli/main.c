@@ -57,6 +57,8 @@ const struct cli_cmd cli_cmds[] = {
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
 	    "[--max-upload BYTES] [--timeout SECONDS]" },
+	{ "manifest", cmd_manifest, 0,          "write a starting manifest for "
+	    "data files", "init [--out FILE] [--force] FILE..." },
 	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "
 	    "PostgreSQL and verify the copy", "[--verify-only] postgresql://..." },
 	{ NULL, NULL, 0, NULL, NULL }

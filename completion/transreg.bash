@@ -155,6 +155,12 @@ _transreg()
 	capture)
 		[[ $prev == capture ]] &&
 		    COMPREPLY=($(compgen -W sphere -- "$cur")) ;;
+	manifest)
+		if [[ $prev == manifest ]]; then
+			COMPREPLY=($(compgen -W init -- "$cur"))
+		else
+			COMPREPLY=($(compgen -f -- "$cur"))
+		fi ;;
 	token)
 		[[ $prev == token ]] &&
 		    COMPREPLY=($(compgen -W "create list revoke" -- "$cur")) ;;

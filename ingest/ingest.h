@@ -169,4 +169,23 @@ int	tr_ingest_lumimg(const struct tr_lumimg *im,
 	    const struct tr_lumimg_grid *grid, struct tr_incidence *out,
 	    double *t_hemi, struct tr_err *err);
 
+/* What a data file looks like (transreg manifest init; a data file given
+ * where a manifest was expected).  kind and format are the manifest's
+ * words ("btdf", "pab-opto"); ambiguous when the file cannot tell (a
+ * sphere curve: transmittance or reflectance; a sector grid: BTDF or
+ * BRDF), the guess being transmission; what describes it for people. */
+struct tr_ingest_guess {
+	const char	*kind;
+	const char	*format;
+	const char	*what;
+	int		 ambiguous;
+};
+
+/* Guess from the content of len bytes at data, called name: a BSDF XML
+ * file, a PAB-Opto file (the reader decides transmission or reflection),
+ * a sphere-curve CSV or a sector grid.  Returns 0, or -1 when it is none
+ * of them (g->format NULL). */
+int	tr_ingest_detect(const char *name, const unsigned char *data,
+	    size_t len, struct tr_ingest_guess *g);
+
 #endif
