@@ -46,7 +46,7 @@ _transreg_products()
 
 	db=$(_transreg_db)
 	[[ -n $db ]] || return 0
-	while IFS=$'\t' read -r line _; do
+	while read -r line _; do
 		slug=${line%@*}
 		n=${line##*@}
 		[[ -n $slug && $n =~ ^[0-9]+$ ]] || continue

@@ -399,6 +399,11 @@ struct tr_search {
 	const char	*qa;		/* verdict of the latest QA run:
 					 * pass, warn, fail, not-applicable,
 					 * or "none" (never checked) */
+	const char	*sort;		/* NULL or "": by slug; else one of
+					 * slug, name, manufacturer, type,
+					 * t0, tdd, qa, created, a leading
+					 * '-' for descending; unknown
+					 * values fail with TR_EUSAGE */
 	long		 limit;		/* 0: TR_SEARCH_LIMIT_DEFAULT */
 	long		 offset;
 };
@@ -419,6 +424,7 @@ struct tr_search_row {
 	char	*created_at;
 	char	*qa_verdict;		/* NULL: never checked */
 	double	 t0, tdd;		/* NaN when unknown */
+	int	 n_versions;		/* versions the principal may see */
 };
 
 struct tr_search_result {
@@ -432,8 +438,9 @@ struct tr_search_result {
  * visible version is not listed), by slug, q->limit from q->offset.
  * Every value is a bound parameter.  TR_EUSAGE for a limit outside
  * 1..TR_SEARCH_LIMIT_MAX, a negative or too large offset, a text above
- * TR_SEARCH_TEXT_MAX, a bound outside 0..1, min > max or an unknown QA
- * verdict, naming the field.  Release *out with tr_search_result_release
+ * TR_SEARCH_TEXT_MAX, a bound outside 0..1, min > max, an unknown QA
+ * verdict or sort key, naming the field.  Rows come in q->sort's order
+ * (unknown values last), then by slug.  Release *out with tr_search_result_release
  * whatever the return value. */
 int	tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	    const struct tr_principal *p, struct tr_search_result *out,

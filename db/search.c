@@ -143,6 +143,40 @@ check_range(const char *lo_name, double lo, const char *hi_name, double hi,
 	return 0;
 }
 
+/* The sort keys and their fixed ORDER BY fragments: unknown values (a
+ * product never checked) last in either direction, then the slug. */
+static const struct {
+	const char	*key;
+	const char	*asc, *desc;
+} sorts[] = {
+	{ "slug", "p.slug", "p.slug DESC" },
+	{ "name", "lower(v.name), p.slug", "lower(v.name) DESC, p.slug" },
+	{ "manufacturer", "m.slug, p.slug", "m.slug DESC, p.slug" },
+	{ "type", "v.type, p.slug", "v.type DESC, p.slug" },
+	{ "t0", "d.t0 IS NULL, d.t0, p.slug",
+	    "d.t0 IS NULL, d.t0 DESC, p.slug" },
+	{ "tdd", "d.tdd IS NULL, d.tdd, p.slug",
+	    "d.tdd IS NULL, d.tdd DESC, p.slug" },
+	{ "qa", "q.verdict IS NULL, q.verdict, p.slug",
+	    "q.verdict IS NULL, q.verdict DESC, p.slug" },
+	{ "created", "v.created_at, p.slug", "v.created_at DESC, p.slug" },
+};
+
+/* The ORDER BY fragment of sort, or NULL when it is not a key. */
+static const char *
+order_by(const char *sort)
+{
+	int desc = sort != NULL && sort[0] == '-';
+	size_t i;
+
+	if (empty(sort))
+		return sorts[0].asc;
+	for (i = 0; i < sizeof(sorts) / sizeof(sorts[0]); i++)
+		if (strcmp(sort + desc, sorts[i].key) == 0)
+			return desc ? sorts[i].desc : sorts[i].asc;
+	return NULL;
+}
+
 static int
 validate(const struct tr_search *q, long *limit, struct tr_err *err)
 {
@@ -172,6 +206,10 @@ validate(const struct tr_search *q, long *limit, struct tr_err *err)
 			return tr_err_field(err, TR_EUSAGE, NULL, "qa",
 			    "must be pass, warn, fail, not-applicable or none");
 	}
+	if (order_by(q->sort) == NULL)
+		return tr_err_field(err, TR_EUSAGE, NULL, "sort", "must be "
+		    "slug, name, manufacturer, type, t0, tdd, qa or created, "
+		    "'-' before it for descending");
 	return 0;
 }
 
@@ -197,23 +235,45 @@ like_pattern(const char *text)
 	return p;
 }
 
+/* The visibility rule of tr_access_may_see, in SQL, for the version
+ * alias x: published and withdrawn versions for everyone, every version
+ * for reviewers and administrators, a manufacturer's own. */
+static void
+visible(struct qb *w, const char *x, const struct tr_principal *p)
+{
+	int all = p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER;
+	const char *mfr = p->role == TR_ROLE_MANUFACTURER &&
+	    p->manufacturer[0] != '\0' ? p->manufacturer : NULL;
+
+	qb_add(w, " (");
+	qb_add(w, x);
+	qb_add(w, ".status IN ('published', 'withdrawn')");
+	qb_int(w, " OR 1 = ?", all);
+	qb_text(w, " OR m.slug = ?)", mfr);
+}
+
+/* ", count": the versions of the product the principal may see. */
+static void
+visible_count(struct qb *w, const struct tr_principal *p)
+{
+	qb_add(w, ", (SELECT count(*) FROM product_version y WHERE "
+	    "y.product_id = p.id AND");
+	visible(w, "y", p);
+	qb_add(w, ")");
+}
+
 /* The FROM and WHERE clauses, shared by the count and the page.  The
  * visibility rule is tr_access_may_see's, in SQL. */
 static void
 from_where(struct qb *w, const struct tr_search *q,
     const struct tr_principal *p, const char *pattern)
 {
-	int all = p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER;
-	const char *mfr = p->role == TR_ROLE_MANUFACTURER &&
-	    p->manufacturer[0] != '\0' ? p->manufacturer : NULL;
-
 	qb_add(w, " FROM product p JOIN manufacturer m ON m.id = "
 	    "p.manufacturer_id JOIN product_version v ON v.product_id = p.id "
 	    "AND v.version = (SELECT max(x.version) FROM product_version x "
-	    "WHERE x.product_id = p.id AND (x.status IN ('published', "
-	    "'withdrawn')");
-	qb_int(w, " OR 1 = ?", all);
-	qb_text(w, " OR m.slug = ?))", mfr);
+	    "WHERE x.product_id = p.id AND");
+	visible(w, "x", p);
+	qb_add(w, ")");
 	qb_add(w, " LEFT JOIN qa_run q ON q.id = (SELECT max(r.id) FROM "
 	    "qa_run r WHERE r.version_id = v.id) LEFT JOIN qa_derived d ON "
 	    "d.run_id = q.id WHERE 1 = 1");
@@ -279,6 +339,7 @@ fetch_rows(struct tr_db *db, const struct qb *q, long limit,
 		w->qa_verdict = tr_db__col_dup(db, st, 8);
 		w->t0 = col_real_or_nan(db, st, 9);
 		w->tdd = col_real_or_nan(db, st, 10);
+		w->n_versions = (int)db->eng->column_int(st, 11);
 		if (w->slug == NULL || w->manufacturer == NULL ||
 		    w->manufacturer_name == NULL || w->name == NULL ||
 		    w->type == NULL || w->status == NULL ||
@@ -317,8 +378,11 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	from_where(cnt, q, p, pattern);
 	qb_add(page, "SELECT p.slug, m.slug, m.name, v.name, v.type, "
 	    "v.version, v.status, v.created_at, q.verdict, d.t0, d.tdd");
+	visible_count(page, p);
 	from_where(page, q, p, pattern);
-	qb_int(page, " ORDER BY p.slug LIMIT ?", limit);
+	qb_add(page, " ORDER BY ");
+	qb_add(page, order_by(q->sort));
+	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
 
 	if ((rc = tr_db__prepare(db, cnt->sql, &st, err)) < 0 ||

@@ -73,6 +73,7 @@ tr_api_search_args(struct tr_req *r, struct tr_search *q,
 	q->manufacturer = tr_srv__arg(r, "manufacturer");
 	q->type = tr_srv__arg(r, "type");
 	q->qa = tr_srv__arg(r, "qa");
+	q->sort = tr_srv__arg(r, "sort");
 	if (num_arg(r, resp, "t0_min", &q->t0_min) < 0 ||
 	    num_arg(r, resp, "t0_max", &q->t0_max) < 0 ||
 	    num_arg(r, resp, "tdd_min", &q->tdd_min) < 0 ||
@@ -114,13 +115,13 @@ tr_api_products(struct tr_req *r, struct tr_resp *resp)
 
 		snprintf(url, sizeof(url), "/api/v1/products/%s", w->slug);
 		json_array_append_new(arr, json_pack("{s:s, s:s, s:s, s:{s:s, "
-		    "s:s}, s:i, s:s, s:s, s:o, s:o, s:o, s:s}", "product",
+		    "s:s}, s:i, s:s, s:s, s:o, s:o, s:o, s:i, s:s}", "product",
 		    w->slug, "name", w->name, "type", w->type, "manufacturer",
 		    "slug", w->manufacturer, "name", w->manufacturer_name,
 		    "version", w->version, "status", w->status, "created_at",
 		    w->created_at, "qa", tr_record_str(w->qa_verdict), "t0",
-		    num_or_null(w->t0), "tdd", num_or_null(w->tdd), "url",
-		    url));
+		    num_or_null(w->t0), "tdd", num_or_null(w->tdd), "versions",
+		    w->n_versions, "url", url));
 	}
 	tr_srv__json(resp, 200, json_pack("{s:I, s:I, s:I, s:o}", "total",
 	    (json_int_t)res.total, "limit", (json_int_t)(q.limit ? q.limit :

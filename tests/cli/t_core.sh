@@ -58,7 +58,8 @@ check "latest is version 2" [ "$(jq .version "$T/out")" = 2 ]
 check "same content hash" [ "$(jq -r .content_sha256 "$T/out")" = "$(jq -r .content_sha256 "$T/v1.json")" ]
 
 tr --db "$db" list
-check "list shows the product" grep -q '^lumen-sandwich-70@2	submitted' "$T/out"
+check "list shows the product" grep -qE '^lumen-sandwich-70@2 +submitted +translucent-panel +0\.2400 +0\.1621 +warn +Lumen Sandwich 70' "$T/out"
+check "under a header row" grep -qE '^product +status +type +T\(0\) +T_dd +QA +name$' "$T/out"
 tr --db "$db" list --json
 check "list --json" [ "$(jq '.[0].versions' "$T/out")" = 2 ]
 
