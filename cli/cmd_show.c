@@ -1,14 +1,17 @@
-/* cmd_show.c - transreg show PRODUCT[@VERSION] [--json]: metadata,
- * provenance, a summary of every measurement (incidences, sample
- * counts, angle ranges) and the version's status history (review
- * events). */
+/* cmd_show.c - transreg show PRODUCT[@VERSION] [--full] [--json]: a
+ * summary first (what it is, T(0), T_dd, the reflectances and the
+ * verdict of the latest stored QA run, what was measured), the status
+ * history (review events); with --full also the provenance and every
+ * incidence with its sample count and angle ranges. */
 #include <getopt.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <jansson.h>
 
 #include "cli/cli.h"
+#include "common/textw.h"
 #include "export/record.h"
 
 struct range {
@@ -112,25 +115,126 @@ print_prov(const struct tr_provenance *p)
 		printf("      orientation: %s\n", p->orientation);
 }
 
+/* A derived quantity of the stored run: "0.2400 (sphere)". */
 static void
-print_text(const struct tr_version *v)
+print_q(const char *label, json_t *q, const char *extra)
+{
+	json_t *v = json_object_get(q, "value");
+
+	if (!json_is_number(v))
+		printf("  %-13s -\n", label);
+	else
+		printf("  %-13s %.4f (%s%s)\n", label, json_number_value(v),
+		    json_string_value(json_object_get(q, "source")) ?
+		    json_string_value(json_object_get(q, "source")) : "?",
+		    extra);
+}
+
+/* The summary a practitioner reads first: the derived quantities and
+ * the verdict of the version's latest stored QA run. */
+static int
+print_summary(struct cli_ctx *ctx, const struct tr_version *v,
+    struct tr_err *err)
+{
+	json_t *run, *d, *res, *r;
+	char *text = NULL, extra[64];
+	size_t i, nbad = 0;
+	int rc;
+
+	if ((rc = tr_db_qa_latest_json(ctx->db, v->sub.product_slug,
+	    v->version, &text, err)) < 0)
+		return rc;
+	if (text == NULL || (run = json_loads(text, 0, NULL)) == NULL) {
+		free(text);
+		printf("  QA:           not checked yet ('transreg check "
+		    "%s@%d')\n", v->sub.product_slug, v->version);
+		return 0;
+	}
+	free(text);
+	d = json_object_get(run, "derived");
+	snprintf(extra, sizeof(extra), ", %s side",
+	    json_string_value(json_object_get(d, "side")) ?
+	    json_string_value(json_object_get(d, "side")) : "?");
+	print_q("T(0):", json_object_get(d, "t_normal"), extra);
+	print_q("T_dd:", json_object_get(d, "t_dd"), "");
+	print_q("R_dh:", json_object_get(d, "r_dh"), "");
+	print_q("R_diffuse:", json_object_get(d, "r_diffuse"), "");
+	print_q("R_specular:", json_object_get(d, "r_specular"), "");
+	printf("  QA:           %s", json_string_value(json_object_get(run,
+	    "verdict")));
+	res = json_object_get(run, "results");
+	json_array_foreach(res, i, r) {
+		const char *vd = json_string_value(json_object_get(r,
+		    "verdict"));
+
+		if (vd != NULL && (strcmp(vd, "fail") == 0 ||
+		    strcmp(vd, "warn") == 0))
+			printf("%s %s %s", nbad++ ? "," : ":",
+			    json_string_value(json_object_get(r, "check")), vd);
+	}
+	printf(" (%s, profile %s, %s)\n", json_string_value(json_object_get(
+	    run, "ruleset")), json_string_value(json_object_get(run,
+	    "profile")), json_string_value(json_object_get(run, "at")));
+	json_decref(run);
+	return 0;
+}
+
+/* One line for what was measured. */
+static void
+print_data(const struct tr_submission *s)
+{
+	size_t i;
+
+	printf("  data:        ");
+	for (i = 0; i < s->n_sets; i++)
+		printf(" %s %s %s (%zu incidences),", s->sets[i].kind ==
+		    TR_KIND_BTDF ? "btdf" : "brdf",
+		    tr_side_name(s->sets[i].side), s->sets[i].format,
+		    s->sets[i].n_inc);
+	for (i = 0; i < s->n_curves; i++)
+		printf(" sphere %s %s (%zu angles),",
+		    tr_quantity_name(s->curves[i].quantity),
+		    tr_side_name(s->curves[i].side), s->curves[i].n);
+	printf(" %zu raw files\n", s->n_raw);
+}
+
+static int
+print_text(struct cli_ctx *ctx, const struct tr_version *v, int full,
+    struct tr_err *err)
 {
 	const struct tr_submission *s = &v->sub;
+	char name[512], maker[512];
 	size_t i, j;
+	int rc;
 
-	printf("%s@%d  %s\n", s->product_slug, v->version, s->product_name);
+	/* a terminal is line-oriented too: registry text on one line */
+	printf("%s@%d  %s\n", s->product_slug, v->version,
+	    tr_text_line_str(name, sizeof(name), s->product_name));
 	printf("  status:       %s\n", v->status);
-	printf("  manufacturer: %s (%s)\n", s->manufacturer_name,
-	    s->manufacturer_slug);
+	printf("  manufacturer: %s (%s)\n", tr_text_line_str(maker,
+	    sizeof(maker), s->manufacturer_name), s->manufacturer_slug);
 	printf("  type:         %s", s->product_type);
 	if (s->thickness_mm >= 0)
 		printf(", %g mm", s->thickness_mm);
-	printf("\n  submitted:    %s by %s\n", v->created_at,
-	    s->submitter ? s->submitter : "?");
+	putchar('\n');
+	if ((rc = print_summary(ctx, v, err)) < 0)
+		return rc;
+	printf("  submitted:    %s by %s\n", v->created_at,
+	    s->submitter ? tr_text_line_str(name, sizeof(name),
+	    s->submitter) : "?");
 	if (s->note)
-		printf("  note:         %s\n", s->note);
+		printf("  note:         %s\n", tr_text_line_str(name,
+		    sizeof(name), s->note));
+	print_data(s);
+	printf("  versions:    ");
+	for (i = 0; i < v->n_versions; i++)
+		printf(" %d (%s)", v->versions[i].version,
+		    v->versions[i].status);
+	putchar('\n');
+	if (!full)
+		return 0;
 	if (s->diffuse_reflectance >= 0 || s->specular_reflectance >= 0)
-		printf("  surface:      diffuse %g, specular %g\n",
+		printf("  surface:      diffuse %g, specular %g (declared)\n",
 		    s->diffuse_reflectance, s->specular_reflectance);
 	printf("  content:      sha256 %s\n", s->content_sha256);
 	for (i = 0; i < s->n_sets; i++) {
@@ -159,28 +263,28 @@ print_text(const struct tr_version *v)
 		print_prov(&c->prov);
 	}
 	printf("  raw files:    %zu\n", s->n_raw);
-	printf("  versions:    ");
-	for (i = 0; i < v->n_versions; i++)
-		printf(" %d (%s)", v->versions[i].version,
-		    v->versions[i].status);
-	putchar('\n');
+	return 0;
 }
 
 int
 cmd_show(int argc, char **argv, struct cli_ctx *ctx)
 {
 	static const struct option opts[] = {
-		{ "json", no_argument, NULL, 'j' }, { NULL, 0, NULL, 0 }
+		{ "json", no_argument, NULL, 'j' },
+		{ "full", no_argument, NULL, 'f' },
+		{ NULL, 0, NULL, 0 }
 	};
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version *v = NULL;
 	char slug[128];
-	int c, json = 0, version;
+	int c, json = 0, full = 0, version;
 
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-		if (c != 'j')
-			return cli_usage_error("show", "bad option");
-		json = 1;
+		switch (c) {
+		case 'j': json = 1; break;
+		case 'f': full = 1; break;
+		default: return cli_usage_error("show", "bad option");
+		}
 	}
 	if (optind + 1 != argc)
 		return cli_usage_error("show", "give one PRODUCT[@VERSION]");
@@ -202,9 +306,10 @@ cmd_show(int argc, char **argv, struct cli_ctx *ctx)
 		cli_print_json(root);
 		json_decref(root);
 	} else {
-		print_text(v);
-		printf("  history:\n    %s  submitted\n", v->created_at);
-		if (tr_db_review_each(ctx->db, slug, v->version, event_text,
+		if (print_text(ctx, v, full, &err) < 0 ||
+		    printf("  history:\n    %s  submitted\n",
+		    v->created_at) < 0 ||
+		    tr_db_review_each(ctx->db, slug, v->version, event_text,
 		    NULL, &err) < 0) {
 			tr_version_free(v);
 			return cli_fail(&err);

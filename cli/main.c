@@ -22,7 +22,7 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--q TEXT] [--manufacturer SLUG] [--type TYPE] [--t0 MIN..MAX] "
 	    "[--tdd MIN..MAX] [--qa VERDICT] [--sort [-]KEY] [--json]" },
 	{ "show",   cmd_show,   CMD_NEED_DB,   "show a product version",
-	    "PRODUCT[@VERSION] [--json]" },
+	    "PRODUCT[@VERSION] [--full] [--json]" },
 	{ "log",    cmd_log,    CMD_NEED_DB,   "print the audit log",
 	    "[--json]" },
 	{ "verify", cmd_verify, CMD_NEED_DB,   "re-hash every stored raw file",

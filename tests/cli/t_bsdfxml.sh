@@ -45,7 +45,7 @@ check "all from format bsdf-xml" [ "$(jq -r '[.measurements[].format] | unique |
 check "each with 145 incidences" [ "$(jq -c '[.measurements[].incidences | length] | unique' "$T/show.json")" = '[145]' ]
 check "of 145 samples each" [ "$(jq -c '[.measurements[].incidences[].samples] | unique' "$T/show.json")" = '[145]' ]
 check "the raw file is kept" [ "$(jq -r '[.raw_files[] | .path] | join(",")' "$T/show.json")" = "manifest.json,2011-SA1.XML" ]
-tr --db "$db" show satine-5500-5
+tr --db "$db" show --full satine-5500-5
 check "show names the file's direction" grep -q "orientation: bsdf-xml: 'Transmission Front' Visible matrix, LBNL/Klems Full" "$T/out"
 check "show: 145 sectors of the incidence at (10, 0)" grep -q 'in ( 10.0,   0.0):    145 samples' "$T/out"
 tr --db "$db" verify

@@ -39,8 +39,13 @@ check "provenance is shown" [ "$(jq -r '.measurements[0].provenance.relative_unc
 nraw=$(jq '.raw_files | length' "$T/v1.json")
 check "raw files: manifest + 15 + 1 + 1" [ "$nraw" = 18 ]
 
-tr --db "$db" show lumen-sandwich-70@1
+tr --db "$db" show --full lumen-sandwich-70@1
 check "show (text)" grep -q 'btdf front (pab-opto, points), 15 incidences' "$T/out"
+tr --db "$db" show lumen-sandwich-70@1
+check "show opens with T(0), T_dd and the verdict" sh -c "sed -n 5,6p '$T/out' |
+    tr -s ' ' | tr '\n' '|' | grep -qx ' T(0): 0.2400 (sphere, front side)| T_dd: 0.1621 (sphere)|' &&
+    grep -q '^  QA: *warn: gonio-sphere-agreement warn' '$T/out'"
+check "and keeps the details for --full" sh -c "! grep -q 'in (  0.0' '$T/out'"
 
 tr --db "$db" verify
 check "verify passes" [ "$rc" -eq 0 ]

@@ -22,7 +22,7 @@ check "one luminance-image set" \
 check "in sectors" [ "$(jq -r '.measurements[0].layout' "$T/show.json")" = sectors ]
 check "two incidences of 91 sectors" \
     [ "$(jq '[.measurements[0].incidences[].samples] | @csv' "$T/show.json")" = '"91,91"' ]
-tr --db "$db" show cam-panel
+tr --db "$db" show --full cam-panel
 check "show (text)" grep -q 'btdf front (luminance-image, sectors), 2 incidences' "$T/out"
 
 # The images and the mask are raw files, byte for byte, the mask once.
