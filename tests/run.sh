@@ -1,5 +1,6 @@
 #!/bin/sh
-# run.sh - run every test: the unit tests, then each tests/cli/t_*.sh.
+# run.sh - run every test: the unit tests, then each tests/cli/t_*.sh,
+# then each tests/security/t_*.sh (issue 12's findings).
 # Usage: sh tests/run.sh BUILD_DIR
 # Prints TAP-like lines and ends with "tests: N passed, N failed"; exits
 # nonzero on any failure.  A test program that crashes counts as failed.
@@ -35,7 +36,7 @@ rc=$?
 cat "$log"
 count $rc unit-tests
 
-for t in "$top"/tests/cli/t_*.sh; do
+for t in "$top"/tests/cli/t_*.sh "$top"/tests/security/t_*.sh; do
 	name=$(basename "$t" .sh)
 	echo "# $name"
 	(cd "$top" && sh "$t") >"$log" 2>&1
