@@ -1,5 +1,6 @@
 /* cmd_serve.c - transreg serve [--listen ADDR:PORT] [--threads N]
- * [--max-upload BYTES] [--timeout SECONDS]: run the registry server
+ * [--max-upload BYTES] [--timeout SECONDS] [--per-address N]
+ * [--head-timeout SECONDS] [--body-timeout SECONDS]: run the registry server
  * (server/server.h) on the registry of --db until SIGINT or SIGTERM. */
 #include <arpa/inet.h>
 #include <getopt.h>
@@ -60,6 +61,9 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 		{ "threads", required_argument, NULL, 't' },
 		{ "max-upload", required_argument, NULL, 'm' },
 		{ "timeout", required_argument, NULL, 'T' },
+		{ "per-address", required_argument, NULL, 'P' },
+		{ "head-timeout", required_argument, NULL, 'H' },
+		{ "body-timeout", required_argument, NULL, 'B' },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct tr_err err = TR_ERR_INIT;
@@ -99,6 +103,27 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 				return cli_usage_error("serve", "--timeout: "
 				    "'%s' is %s (1..3600 seconds)", optarg, why);
 			o.timeout_s = (unsigned)v;
+			break;
+		case 'P':
+			if (tr_parse_long(optarg, 1, TR_SERVER_CONNECTIONS_MAX, &v,
+			    &why) < 0)
+				return cli_usage_error("serve", "--per-address: "
+				    "'%s' is %s (1..%d)", optarg, why,
+				    TR_SERVER_CONNECTIONS_MAX);
+			o.per_address = (unsigned)v;
+			break;
+		case 'H':
+		case 'B':
+			if (tr_parse_long(optarg, 1, TR_SERVER_DEADLINE_MAX, &v,
+			    &why) < 0)
+				return cli_usage_error("serve", "--%s-timeout: "
+				    "'%s' is %s (1..%d seconds)", c == 'H' ?
+				    "head" : "body", optarg, why,
+				    TR_SERVER_DEADLINE_MAX);
+			if (c == 'H')
+				o.head_timeout_s = (unsigned)v;
+			else
+				o.body_timeout_s = (unsigned)v;
 			break;
 		default:
 			return cli_usage_error("serve", "bad option");

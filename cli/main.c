@@ -56,7 +56,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
-	    "[--max-upload BYTES] [--timeout SECONDS]" },
+	    "[--max-upload BYTES] [--timeout SECONDS] [--per-address N] "
+	    "[--head-timeout SECONDS] [--body-timeout SECONDS]" },
 	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "
 	    "PostgreSQL and verify the copy", "[--verify-only] postgresql://..." },
 	{ NULL, NULL, 0, NULL, NULL }

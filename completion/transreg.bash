@@ -134,7 +134,8 @@ _transreg()
 		return 0 ;;
 	--device | --serial | --angles | --reports | --timeout | --reason | \
 	    --override | --superseded-by | --name | --manufacturer | \
-	    --listen | --threads | --max-upload)
+	    --listen | --threads | --max-upload | --per-address | \
+	    --head-timeout | --body-timeout)
 		return 0 ;;
 	esac
 

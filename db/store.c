@@ -45,7 +45,8 @@ put_manufacturer(struct tr_db *db, const struct tr_submission *sub,
 	    sub->manufacturer_slug, sub->manufacturer_name, err);
 }
 
-/* Look up or create the product; refuse one owned by another maker. */
+/* Look up or create the product; refuse one owned by another maker
+ * without naming it. */
 static int
 put_product(struct tr_db *db, const struct tr_submission *sub,
     int64_t mfr_id, const char *actor, int64_t *id, struct tr_err *err)
@@ -54,9 +55,8 @@ put_product(struct tr_db *db, const struct tr_submission *sub,
 	char now[32];
 	int rc;
 
-	if ((rc = tr_db__prepare(db, "SELECT p.id, p.manufacturer_id, m.slug "
-	    "FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id "
-	    "WHERE p.slug = ?", &st, err)) < 0)
+	if ((rc = tr_db__prepare(db, "SELECT p.id, p.manufacturer_id "
+	    "FROM product p WHERE p.slug = ?", &st, err)) < 0)
 		return rc;
 	if ((rc = tr_db__bind(db, st, err, "t", sub->product_slug)) < 0)
 		goto done;
@@ -65,11 +65,12 @@ put_product(struct tr_db *db, const struct tr_submission *sub,
 	if (rc == 1) {
 		*id = db->eng->column_int(st, 0);
 		if (db->eng->column_int(st, 1) != mfr_id)
+			/* Not whose it is: the owner's versions may all be
+			 * unpublished, and the submitter may not see them. */
 			rc = tr_err_field(err, TR_EPERM, NULL, "product.slug",
-			    "product '%s' belongs to manufacturer '%s', not "
-			    "'%s'", sub->product_slug,
-			    db->eng->column_text(st, 2),
-			    sub->manufacturer_slug);
+			    "product '%s' is taken by another manufacturer, "
+			    "not '%s': choose another product slug",
+			    sub->product_slug, sub->manufacturer_slug);
 		else
 			rc = 0;
 		goto done;

@@ -2,6 +2,7 @@
  * jansson, checked key by key, and every file it names read and parsed.
  * Produces a struct tr_submission; touches nothing but the files it
  * reads. */
+#include <fnmatch.h>
 #include <stdarg.h>
 #include <glob.h>
 #include <limits.h>
@@ -339,8 +340,60 @@ check_inside(struct mctx *m, const char *field, const char *full)
 	if (strcmp(base, "/") == 0 || (strncmp(real, base, n) == 0 &&
 	    real[n] == '/'))
 		return 0;
+	/* Not where it leads: that would name a file outside. */
 	return ferr(m, TR_EPERM, field, "'%s' leads outside the manifest's "
-	    "directory (to '%s')", full, real);
+	    "directory", full);
+}
+
+/* A pattern is expanded only below the manifest's directory: refused
+ * before anything is expanded when one of its components could match
+ * ".." (".[.]", ".?", "\.\." as well as ".."; glob(3) matches
+ * components as fnmatch(3) with FNM_PERIOD does), and when the
+ * directory its literal part names leads outside (a symbolic link).
+ * The messages name the pattern, never what it would match. */
+static int
+pattern_inside(struct mctx *m, const char *field, const char *pat)
+{
+	char comp[256], full[4096], lit[4096];
+	const char *p = pat;
+	size_t n, nlit = 0;
+	int wild = 0;
+
+	lit[0] = '\0';
+	while (*p != '\0') {
+		n = strcspn(p, "/");
+		if (n >= sizeof(comp) || nlit + n + 2 > sizeof(lit))
+			return ferr(m, TR_EPARSE, field, "pattern '%.40s...' is "
+			    "too long", pat);
+		memcpy(comp, p, n);
+		comp[n] = '\0';
+		if (n > 0 && fnmatch(comp, "..", FNM_PERIOD) == 0)
+			return ferr(m, TR_EPARSE, field, "pattern '%s' could "
+			    "match '..': patterns are expanded only inside the "
+			    "manifest's directory", pat);
+		if (n > 0 && strpbrk(comp, "*?[\\") != NULL)
+			wild = 1;
+		p += n;
+		if (*p == '/')
+			p++;
+		/* The directories before the first wildcard, and not the
+		 * last component (the files themselves). */
+		if (!wild && n > 0 && *p != '\0') {
+			if (nlit > 0)
+				lit[nlit++] = '/';
+			memcpy(lit + nlit, comp, n);
+			nlit += n;
+			lit[nlit] = '\0';
+		}
+	}
+	if (nlit == 0)
+		return 0;
+	if (join(m, full, sizeof(full), lit) < 0)
+		return -1;
+	if (check_inside(m, field, full) < 0)
+		return ferr(m, TR_EPERM, field, "pattern '%s' leads outside the "
+		    "manifest's directory", pat);
+	return 0;
 }
 
 /* Read the file at rel (relative to the manifest) into a new raw entry;
@@ -448,6 +501,7 @@ each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
 			    "a string, not %s", json_type_name(pat));
 		if ((rc = normalize_relpath(m, field, json_string_value(pat),
 		    rel, sizeof(rel))) < 0 ||
+		    (rc = pattern_inside(m, field, rel)) < 0 ||
 		    (rc = join(m, full, sizeof(full), rel)) < 0)
 			return rc;
 		memset(&g, 0, sizeof(g));
@@ -456,10 +510,25 @@ each_file(struct mctx *m, json_t *meas, const char *parent, int allow_many,
 			return ferr(m, TR_ENOTFOUND, field, "no file matches "
 			    "'%s'", json_string_value(pat));
 		}
-		for (k = 0, rc = 0; k < g.gl_pathc && rc == 0; k++)
-			if ((rc = normalize_relpath(m, field,
-			    g.gl_pathv[k] + blen, rel, sizeof(rel))) == 0)
+		/* Every match must lie inside, else the pattern is refused
+		 * without naming the match (a symbolic link to outside). */
+		for (k = 0, rc = 0; k < g.gl_pathc && rc == 0; k++) {
+			struct tr_err quiet = TR_ERR_INIT;
+			struct tr_err *keep = m->err;
+
+			m->err = &quiet;
+			rc = normalize_relpath(m, field, g.gl_pathv[k] + blen,
+			    rel, sizeof(rel));
+			if (rc == 0)
+				rc = check_inside(m, field, g.gl_pathv[k]);
+			m->err = keep;
+			if (rc < 0)
+				rc = ferr(m, TR_EPERM, field, "pattern '%s' leads "
+				    "outside the manifest's directory",
+				    json_string_value(pat));
+			else
 				rc = fn(m, field, rel, arg);
+		}
 		globfree(&g);
 		if (rc < 0)
 			return rc;

@@ -496,8 +496,9 @@ is_empty(struct xt *x, const char *dir)
 	return 0;
 }
 
-int
-tr_tarball_extract(const void *buf, size_t len, const char *dir,
+/* The archive in buf (len bytes), or when buf is NULL read from fd. */
+static int
+extract(const void *buf, size_t len, int fd, const char *dir,
     const struct tr_tarball_limits *lim, struct tr_err *err)
 {
 	struct tr_tarball_limits def;
@@ -535,7 +536,8 @@ tr_tarball_extract(const void *buf, size_t len, const char *dir,
 		    "no built-in gzip or tar support");
 		goto done;
 	}
-	if (archive_read_open_memory(x.a, buf, len) != ARCHIVE_OK) {
+	if ((buf != NULL ? archive_read_open_memory(x.a, buf, len) :
+	    archive_read_open_fd(x.a, fd, CHUNK)) != ARCHIVE_OK) {
 		rc = tr_err_field(err, TR_EPARSE, TR_TARBALL_NAME, NULL,
 		    "not a tar or tar.gz archive: %s",
 		    archive_error_string(x.a) ? archive_error_string(x.a) :
@@ -577,6 +579,25 @@ done:
 	if (x.root >= 0)
 		close(x.root);
 	return rc;
+}
+
+int
+tr_tarball_extract(const void *buf, size_t len, const char *dir,
+    const struct tr_tarball_limits *lim, struct tr_err *err)
+{
+	return extract(buf != NULL ? buf : "", len, -1, dir, lim, err);
+}
+
+int
+tr_tarball_extract_fd(int fd, const char *dir,
+    const struct tr_tarball_limits *lim, struct tr_err *err)
+{
+	struct stat sb;
+
+	if (fstat(fd, &sb) < 0)
+		return tr_err_sys(err, TR_EIO, TR_TARBALL_NAME, "cannot read "
+		    "the upload");
+	return extract(NULL, (size_t)sb.st_size, fd, dir, lim, err);
 }
 
 /* Remove name below dir (recursively when a directory), never following

@@ -39,6 +39,12 @@ void	tr_tarball_limits_default(struct tr_tarball_limits *l);
 int	tr_tarball_extract(const void *buf, size_t len, const char *dir,
 	    const struct tr_tarball_limits *lim, struct tr_err *err);
 
+/* The same for the archive read from fd (from where it stands, to its
+ * end; a regular file, whose size says whether it is empty): an upload
+ * streamed to a temporary file, never held in memory. */
+int	tr_tarball_extract_fd(int fd, const char *dir,
+	    const struct tr_tarball_limits *lim, struct tr_err *err);
+
 /* Remove dir and everything under it without following symbolic links
  * (for the caller's clean-up after tr_tarball_extract).  A dir that
  * does not exist is not an error.  Returns 0 or TR_EIO. */

@@ -190,13 +190,19 @@ tr_srv__load_visible(struct tr_req *r, struct tr_resp *resp,
 	}
 	return 0;
 notfound:
+	tr_srv__not_found(resp, slug, version);
+	return -1;
+}
+
+void
+tr_srv__not_found(struct tr_resp *resp, const char *slug, int version)
+{
 	if (version > 0)
 		tr_srv__error(resp, 404, "not_found", "no version %d of product "
 		    "'%.100s'", version, slug);
 	else
 		tr_srv__error(resp, 404, "not_found", "no product '%.100s'",
 		    slug);
-	return -1;
 }
 
 /* The review state of slug@version as JSON members of o. */
@@ -347,8 +353,8 @@ tr_api_version(struct tr_req *r, struct tr_resp *resp, const char *slug,
 
 /* ---- review ------------------------------------------------------- */
 
-static int
-need_token(struct tr_req *r, struct tr_resp *resp)
+int
+tr_api_need_token(struct tr_req *r, struct tr_resp *resp)
 {
 	if (r->who.role != TR_ROLE_ANONYMOUS)
 		return 0;
@@ -368,7 +374,7 @@ tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	char msg[600];
 
 	memset(&st, 0, sizeof(st));
-	if (need_token(r, resp) < 0)
+	if (tr_api_need_token(r, resp) < 0)
 		goto done;
 	if (tr_srv__parse_review(r->body.data ? (const void *)r->body.data :
 	    "", r->body.len, &req, &root, msg, sizeof(msg)) < 0) {
@@ -377,15 +383,13 @@ tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	}
 	if (tr_db_version_state(r->db, slug, version, &st, &err) < 0) {
 		if (err.code == TR_ENOTFOUND)
-			tr_srv__error(resp, 404, "not_found", "no version %d of "
-			    "product '%.100s'", version, slug);
+			tr_srv__not_found(resp, slug, version);
 		else
 			tr_srv__from_err(resp, &err);
 		goto done;
 	}
 	if (!tr_access_may_see(&r->who, st.status, st.manufacturer)) {
-		tr_srv__error(resp, 404, "not_found", "no version %d of product "
-		    "'%.100s'", version, slug);
+		tr_srv__not_found(resp, slug, version);
 		goto done;
 	}
 	if (!tr_status_transition_allowed(st.status, req.to)) {
@@ -438,6 +442,26 @@ strip_dir(struct tr_err *err, const char *dir)
 		    strlen(err->where + n + 1) + 1);
 }
 
+int
+tr_api_submit_head(struct tr_req *r, struct tr_resp *resp)
+{
+	if (tr_api_need_token(r, resp) < 0)
+		return -1;
+	if (r->who.role != TR_ROLE_MANUFACTURER &&
+	    r->who.role != TR_ROLE_ADMIN) {
+		tr_srv__error(resp, 403, "forbidden", "a %s may not submit; "
+		    "submissions need a manufacturer token",
+		    tr_role_name(r->who.role));
+		return -1;
+	}
+	if (!upload_type_ok(tr_srv__header(r, "Content-Type"))) {
+		tr_srv__error(resp, 415, "unsupported_media_type", "send the "
+		    "submission as a .tar.gz (Content-Type: application/gzip)");
+		return -1;
+	}
+	return 0;
+}
+
 void
 tr_api_submit(struct tr_req *r, struct tr_resp *resp)
 {
@@ -450,21 +474,14 @@ tr_api_submit(struct tr_req *r, struct tr_resp *resp)
 	int version = 0, made = 0, n;
 
 	memset(&run, 0, sizeof(run));
-	if (need_token(r, resp) < 0)
+	if (tr_api_submit_head(r, resp) < 0)
 		return;
-	if (r->who.role != TR_ROLE_MANUFACTURER &&
-	    r->who.role != TR_ROLE_ADMIN) {
-		tr_srv__error(resp, 403, "forbidden", "a %s may not submit; "
-		    "submissions need a manufacturer token",
-		    tr_role_name(r->who.role));
+	if (r->body_err) {
+		tr_srv__error(resp, 500, "internal", "cannot store the upload "
+		    "in a temporary file");
 		return;
 	}
-	if (!upload_type_ok(tr_srv__header(r, "Content-Type"))) {
-		tr_srv__error(resp, 415, "unsupported_media_type", "send the "
-		    "submission as a .tar.gz (Content-Type: application/gzip)");
-		return;
-	}
-	if (r->body.len == 0) {
+	if (r->body_fd < 0 || r->body_n == 0) {
 		tr_srv__error(resp, 400, "bad_request", "empty body: send the "
 		    "submission as a .tar.gz");
 		return;
@@ -477,8 +494,11 @@ tr_api_submit(struct tr_req *r, struct tr_resp *resp)
 		return;
 	}
 	made = 1;
-	if (tr_tarball_extract(r->body.data, r->body.len, dir, NULL,
-	    &err) < 0) {
+	if (lseek(r->body_fd, 0, SEEK_SET) != 0)
+		tr_err_sys(&err, TR_EIO, TR_TARBALL_NAME, "cannot read the "
+		    "upload");
+	if (err.code != 0 ||
+	    tr_tarball_extract_fd(r->body_fd, dir, NULL, &err) < 0) {
 		if (err.code == TR_EIO || err.code == TR_ENOMEM)
 			tr_srv__from_err(resp, &err);
 		else if (err.code == TR_ETOOBIG)

@@ -260,8 +260,7 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		if (err.code != 0 && err.code != TR_ENOTFOUND)
 			tr_srv__from_err(resp, &err);
 		else
-			tr_srv__error(resp, 404, "not_found", "no version %d of "
-			    "product '%.100s'", version, slug);
+			tr_srv__not_found(resp, slug, version);
 		tr_version_state_release(&st);
 		return;
 	}

@@ -913,7 +913,10 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 			return;
 		}
 		if (!yes) {
-			tr_html_error(resp, 404, "Not found", "No such version.");
+			/* As for a version that does not exist, byte for
+			 * byte: the cache must not tell. */
+			tr_srv__not_found(resp, slug, version);
+			json_error_to_html(resp);
 			return;
 		}
 	} else {

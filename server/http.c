@@ -1,7 +1,10 @@
 /* http.c - the libmicrohttpd glue: the daemon and its thread pool, the
- * per-thread database slots, request bodies with a hard cap, bearer
- * tokens, routing, security headers, the access log, and stopping on
- * SIGINT/SIGTERM.
+ * per-thread database slots, request heads checked (size, token, role)
+ * before any body is read, bodies with a hard cap (submissions streamed
+ * to a temporary file), bearer tokens, routing, security headers (also
+ * on libmicrohttpd's own error answers), the access log, the deadlines
+ * for request heads and bodies with a reserve of connections, and
+ * stopping on SIGINT/SIGTERM.
  *
  * Threads: MHD's pool runs every handler of a connection in one worker
  * thread.  The first request a worker serves claims a slot (under
@@ -9,7 +12,11 @@
  * stays that thread's until the server stops, so a connection is never
  * used by two threads.  There is no global state: everything hangs off
  * struct tr_server, which MHD passes to every callback. */
+#define _GNU_SOURCE		/* RTLD_NEXT */
 #include <arpa/inet.h>
+#include <dlfcn.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -18,6 +25,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <microhttpd.h>
 
@@ -35,6 +44,9 @@ tr_server_opts_init(struct tr_server_opts *o)
 	o->threads = TR_SERVER_THREADS_DEFAULT;
 	o->max_upload = TR_SERVER_UPLOAD_DEFAULT;
 	o->timeout_s = TR_SERVER_TIMEOUT_DEFAULT;
+	o->per_address = TR_SERVER_PER_ADDRESS_DEFAULT;
+	o->head_timeout_s = TR_SERVER_HEAD_TIMEOUT_DEFAULT;
+	o->body_timeout_s = TR_SERVER_BODY_TIMEOUT_DEFAULT;
 	o->announce = stdout;
 	o->log = stderr;
 }
@@ -109,14 +121,11 @@ tr_srv__auth(struct tr_req *r, struct tr_resp *resp)
 	tr_principal_anonymous(&r->who);
 	if (h == NULL)
 		return 0;
-	if (strncmp(h, "Bearer ", 7) != 0) {
+	if ((h = tr_srv__bearer(h)) == NULL) {
 		tr_srv__error(resp, 401, "unauthorized", "the Authorization "
 		    "header must be 'Bearer TOKEN'");
 		return -1;
 	}
-	h += 7;
-	while (*h == ' ')
-		h++;
 	if (tr_db_token_authenticate(r->db, h, &r->who, &err) < 0) {
 		tr_principal_anonymous(&r->who);
 		if (err.code == TR_EPERM)
@@ -124,32 +133,6 @@ tr_srv__auth(struct tr_req *r, struct tr_resp *resp)
 		else
 			tr_srv__from_err(resp, &err);
 		return -1;
-	}
-	return 0;
-}
-
-/* Split r->url into r->seg[] (empty segments dropped).  -1 when there
- * are too many or the path is too long. */
-static int
-split_path(struct tr_req *r)
-{
-	char *p, *q;
-	size_t n = strlen(r->url);
-
-	if (n >= sizeof(r->path))
-		return -1;
-	memcpy(r->path, r->url, n + 1);
-	r->n_seg = 0;
-	for (p = r->path; *p != '\0'; p = q) {
-		while (*p == '/')
-			*p++ = '\0';
-		if (*p == '\0')
-			break;
-		for (q = p; *q != '\0' && *q != '/'; q++)
-			;
-		if (r->n_seg == TR_REQ_MAX_SEGS)
-			return -1;
-		r->seg[r->n_seg++] = p;
 	}
 	return 0;
 }
@@ -246,31 +229,80 @@ route_html(struct tr_req *r, struct tr_resp *resp)
 		tr_html_error(resp, 404, "Not found", "No such page.");
 }
 
-static void
-route(struct tr_req *r, struct tr_resp *resp)
+/* What the request head alone decides, before any body is read: the
+ * path, the declared size, the token and, for the routes that take a
+ * body, who may send one.  Returns 0, or -1 with resp filled. */
+static int
+check_head(struct tr_req *r, struct tr_resp *resp)
 {
+	struct tr_server *srv = r->srv;
 	struct tr_err err = TR_ERR_INIT;
+	const char *cl = tr_srv__header(r, MHD_HTTP_HEADER_CONTENT_LENGTH);
+	unsigned long long declared = 0, want;
 	int api;
 
-	if (split_path(r) < 0) {
+	if (tr_srv__split_path(r->url, r->path, r->seg, &r->n_seg) < 0) {
 		tr_srv__error(resp, 404, "not_found", "no such route");
-		return;
+		return -1;
 	}
 	api = seg_is(r, 0, "api") && seg_is(r, 1, "v1");
-	if (r->too_big) {
+	r->kind = tr_srv__route_kind(r->method, r->seg, r->n_seg);
+	r->body_cap = r->kind == TR_ROUTE_SUBMIT ? srv->o.max_upload :
+	    TR_SERVER_JSON_BODY_MAX;
+	if (cl != NULL && (tr_srv__content_length(cl, &declared) < 0 ||
+	    declared > r->body_cap)) {
+		/* Refused before any of it is read; MHD closes the
+		 * connection after this answer. */
+		r->too_big = 1;
 		tr_srv__error(resp, 413, "payload_too_large", "the request body "
 		    "is larger than %zu bytes", r->body_cap);
-		return;
+		return -1;
 	}
-	if ((r->slot = thread_slot(r->srv, &err)) == NULL) {
+	if ((r->slot = thread_slot(srv, &err)) == NULL) {
 		tr_srv__from_err(resp, &err);
-		return;
+		return -1;
 	}
 	r->db = r->slot->db;
 	if (tr_srv__auth(r, resp) < 0) {
 		if (!api)
 			tr_html_error(resp, resp->status, "Unauthorized", "The "
 			    "token sent with the request is not valid.");
+		return -1;
+	}
+	if (r->kind == TR_ROUTE_REVIEW)
+		return tr_api_need_token(r, resp);
+	if (r->kind != TR_ROUTE_SUBMIT)
+		return 0;
+	if (tr_api_submit_head(r, resp) < 0)
+		return -1;
+	/* Its share of the uploads in flight: what it declares, or the
+	 * cap for a chunked body. */
+	want = cl != NULL ? declared : srv->o.max_upload;
+	pthread_mutex_lock(&srv->conn_lock);
+	if (srv->upload_reserved + want <= (unsigned long long)
+	    TR_SERVER_UPLOADS_IN_FLIGHT * srv->o.max_upload) {
+		srv->upload_reserved += want;
+		r->reserved = want;
+		want = 0;
+	}
+	pthread_mutex_unlock(&srv->conn_lock);
+	if (want > 0) {
+		tr_srv__error(resp, 503, "busy", "too many uploads in progress; "
+		    "try again later");
+		return -1;
+	}
+	return 0;
+}
+
+static void
+route(struct tr_req *r, struct tr_resp *resp)
+{
+	struct tr_err err = TR_ERR_INIT;
+	int api = seg_is(r, 0, "api") && seg_is(r, 1, "v1");
+
+	if (r->too_big) {
+		tr_srv__error(resp, 413, "payload_too_large", "the request body "
+		    "is larger than %zu bytes", r->body_cap);
 		return;
 	}
 	if (api)
@@ -288,23 +320,12 @@ route(struct tr_req *r, struct tr_resp *resp)
 
 /* ---- sending ------------------------------------------------------ */
 
-/* Write s to fp with control characters as '?', so that a request
- * cannot forge log lines. */
-static void
-log_clean(FILE *fp, const char *s, size_t max)
-{
-	size_t i;
-
-	for (i = 0; s[i] != '\0' && i < max; i++)
-		fputc((unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i],
-		    fp);
-}
-
 static void
 access_log(struct tr_req *r, const struct tr_resp *resp)
 {
 	const union MHD_ConnectionInfo *ci;
 	char addr[INET6_ADDRSTRLEN] = "-";
+	char method[40], url[610], label[210];
 	FILE *fp = r->srv->o.log;
 
 	if (fp == NULL)
@@ -321,15 +342,55 @@ access_log(struct tr_req *r, const struct tr_resp *resp)
 			inet_ntop(AF_INET6, &((const struct sockaddr_in6 *)
 			    (const void *)sa)->sin6_addr, addr, sizeof(addr));
 	}
+	/* Control characters as '?', '"' and '\\' escaped: a request
+	 * can neither forge a line nor end the quoted field. */
+	tr_srv__log_escape(method, sizeof(method), r->method, 16);
+	tr_srv__log_escape(url, sizeof(url), r->url, 300);
+	tr_srv__log_escape(label, sizeof(label), r->who.label[0] ?
+	    r->who.label : "-", 100);
 	flockfile(fp);
-	fprintf(fp, "%s \"", addr);
-	log_clean(fp, r->method, 16);
-	fputc(' ', fp);
-	log_clean(fp, r->url, 300);
-	fprintf(fp, "\" %u %zu %s\n", resp->status, resp->len,
-	    r->who.label[0] ? r->who.label : "-");
+	fprintf(fp, "%s \"%s %s\" %u %zu %s\n", addr, method, url,
+	    resp->status, resp->len, label);
 	funlockfile(fp);
 	fflush(fp);
+}
+
+#define CSP	"default-src 'none'; img-src 'self'; style-src 'self'"
+
+static void
+add_security_headers(struct MHD_Response *mr)
+{
+	MHD_add_response_header(mr, "Content-Security-Policy", CSP);
+	MHD_add_response_header(mr, "X-Content-Type-Options", "nosniff");
+	MHD_add_response_header(mr, "Referrer-Policy", "no-referrer");
+	MHD_add_response_header(mr, "X-Frame-Options", "DENY");
+}
+
+/* libmicrohttpd answers some bad requests itself, before any handler
+ * runs (400 a malformed head, 413 an unreadable Content-Length, 414 a
+ * request line, 431 headers above the connection's memory), and has no
+ * hook for those answers.  It queues them through its public
+ * MHD_queue_response, called through its PLT, so this definition in the
+ * program is the one it calls: it gives a response without the
+ * security headers those of the application's answers, then hands it
+ * to the library's own function (the next definition, dlsym
+ * RTLD_NEXT).  The application's answers already have them and pass
+ * unchanged. */
+enum MHD_Result
+MHD_queue_response(struct MHD_Connection *connection,
+    unsigned int status_code, struct MHD_Response *response)
+{
+	enum MHD_Result (*next)(struct MHD_Connection *, unsigned int,
+	    struct MHD_Response *);
+	void *sym = dlsym(RTLD_NEXT, "MHD_queue_response");
+
+	if (sym == NULL)
+		return MHD_NO;
+	memcpy(&next, &sym, sizeof(next));
+	if (response != NULL && MHD_get_response_header(response,
+	    "Content-Security-Policy") == NULL)
+		add_security_headers(response);
+	return next(connection, status_code, response);
 }
 
 static enum MHD_Result
@@ -355,11 +416,7 @@ send_resp(struct tr_req *r, struct tr_resp *resp)
 	if (resp->ctype != NULL && resp->status != 304)
 		MHD_add_response_header(mr, MHD_HTTP_HEADER_CONTENT_TYPE,
 		    resp->ctype);
-	MHD_add_response_header(mr, "Content-Security-Policy",
-	    "default-src 'none'; img-src 'self'; style-src 'self'");
-	MHD_add_response_header(mr, "X-Content-Type-Options", "nosniff");
-	MHD_add_response_header(mr, "Referrer-Policy", "no-referrer");
-	MHD_add_response_header(mr, "X-Frame-Options", "DENY");
+	add_security_headers(mr);
 	if (resp->etag[0])
 		MHD_add_response_header(mr, MHD_HTTP_HEADER_ETAG, resp->etag);
 	if (resp->location[0])
@@ -383,35 +440,170 @@ send_resp(struct tr_req *r, struct tr_resp *resp)
 
 /* ---- the MHD callbacks -------------------------------------------- */
 
-static size_t
-body_cap(const struct tr_server *srv, const char *url)
+static double
+now_s(void)
 {
-	static const char sub[] = "/api/v1/submissions";
-	size_t n = sizeof(sub) - 1;
+	struct timespec ts;
 
-	/* That route, also spelled with a trailing slash. */
-	return strncmp(url, sub, n) == 0 && (url[n] == '\0' || (url[n] == '/' &&
-	    url[n + 1] == '\0')) ? srv->o.max_upload :
-	    TR_SERVER_JSON_BODY_MAX;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec / 1e9;
 }
 
-/* Content-Length above the cap, or unparsable: 1. */
-static int
-declared_too_big(struct MHD_Connection *c, size_t cap)
+/* The request on c is now in phase ph (TR_PH_*), from now on. */
+static void
+set_phase(struct tr_server *srv, struct tr_conn *c, int ph)
 {
-	const char *h = MHD_lookup_connection_value(c, MHD_HEADER_KIND,
-	    MHD_HTTP_HEADER_CONTENT_LENGTH);
-	uint64_t v = 0;
-	size_t i;
+	if (c == NULL)
+		return;
+	pthread_mutex_lock(&srv->conn_lock);
+	c->phase = ph;
+	c->since = now_s();
+	pthread_mutex_unlock(&srv->conn_lock);
+}
 
-	if (h == NULL)
-		return 0;
-	for (i = 0; h[i] >= '0' && h[i] <= '9'; i++) {
-		if (v > (UINT64_MAX - 9) / 10)
-			return 1;
-		v = v * 10 + (uint64_t)(h[i] - '0');
+/* Shut c's socket down (both ways; the fd stays libmicrohttpd's, which
+ * then sees the end of the stream and closes the connection).  Called
+ * under srv->conn_lock, so c is still open: it leaves the list, in
+ * on_connection, under the same lock, before libmicrohttpd closes its
+ * socket. */
+static void
+cut(struct tr_conn *c)
+{
+	if (c->fd >= 0 && !c->cut)
+		shutdown(c->fd, SHUT_RDWR);
+	c->cut = 1;
+}
+
+static void
+on_connection(void *cls, struct MHD_Connection *conn, void **socket_context,
+    enum MHD_ConnectionNotificationCode toe)
+{
+	struct tr_server *srv = cls;
+	struct tr_conn *c = *socket_context, *o;
+	const union MHD_ConnectionInfo *ci;
+
+	if (toe == MHD_CONNECTION_NOTIFY_CLOSED) {
+		if (c == NULL)
+			return;
+		pthread_mutex_lock(&srv->conn_lock);
+		if (c->prev != NULL)
+			c->prev->next = c->next;
+		else
+			srv->conn_head = c->next;
+		if (c->next != NULL)
+			c->next->prev = c->prev;
+		else
+			srv->conn_tail = c->prev;
+		srv->n_conns--;
+		pthread_mutex_unlock(&srv->conn_lock);
+		free(c);
+		*socket_context = NULL;
+		return;
 	}
-	return v > cap;
+	/* Untracked if out of memory: no deadline but --timeout. */
+	if ((c = calloc(1, sizeof(*c))) == NULL)
+		return;
+	ci = MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+	c->fd = ci != NULL ? (int)ci->connect_fd : -1;
+	c->phase = TR_PH_HEAD;
+	c->since = now_s();
+	pthread_mutex_lock(&srv->conn_lock);
+	c->prev = srv->conn_tail;
+	if (srv->conn_tail != NULL)
+		srv->conn_tail->next = c;
+	else
+		srv->conn_head = c;
+	srv->conn_tail = c;
+	srv->n_conns++;
+	/* The reserve: past CONNECTIONS_MAX - RESERVE open connections, the
+	 * oldest one still sending its request head gives way. */
+	if (srv->n_conns > TR_SERVER_CONNECTIONS_MAX - TR_SERVER_RESERVE)
+		for (o = srv->conn_head; o != NULL && o != c; o = o->next)
+			if (o->phase == TR_PH_HEAD && !o->cut) {
+				cut(o);
+				break;
+			}
+	pthread_mutex_unlock(&srv->conn_lock);
+	*socket_context = c;
+}
+
+/* Cut every connection past its deadline: the whole request head
+ * within --head-timeout (from the connection's start, or the end of
+ * its previous request), the whole body within --body-timeout. */
+static void
+sweep(struct tr_server *srv)
+{
+	double t = now_s();
+	struct tr_conn *c;
+	unsigned heads = 0, bodies = 0;
+
+	pthread_mutex_lock(&srv->conn_lock);
+	for (c = srv->conn_head; c != NULL; c = c->next) {
+		if (c->cut)
+			continue;
+		if (c->phase == TR_PH_HEAD &&
+		    t - c->since >= srv->o.head_timeout_s) {
+			cut(c);
+			heads++;
+		} else if (c->phase == TR_PH_BODY &&
+		    t - c->since >= srv->o.body_timeout_s) {
+			cut(c);
+			bodies++;
+		}
+	}
+	pthread_mutex_unlock(&srv->conn_lock);
+	if (bodies > 0 && srv->o.log != NULL) {
+		fprintf(srv->o.log, "transreg: closed %u connection%s: request "
+		    "body not complete in %u s\n", bodies, bodies > 1 ? "s" : "",
+		    srv->o.body_timeout_s);
+		fflush(srv->o.log);
+	}
+	(void)heads;		/* idle keep-alive connections, mostly */
+}
+
+/* Append n bytes of a submission's body to its temporary file, made
+ * (and unlinked at once: nothing is left behind, whatever happens) on
+ * the first bytes. */
+static void
+body_to_file(struct tr_req *r, const char *data, size_t n)
+{
+	const char *tmp = getenv("TMPDIR");
+	char path[512];
+	ssize_t w;
+
+	if (r->body_err)
+		return;
+	if (r->body_n + n > r->body_cap) {
+		r->too_big = 1;		/* keep reading, discard */
+		if (r->body_fd >= 0)
+			close(r->body_fd);
+		r->body_fd = -1;
+		return;
+	}
+	if (r->body_fd < 0) {
+		int k = snprintf(path, sizeof(path), "%s/transreg-body-XXXXXX",
+		    tmp && tmp[0] ? tmp : "/tmp");
+
+		if (k < 0 || (size_t)k >= sizeof(path) ||
+		    (r->body_fd = mkstemp(path)) < 0) {
+			r->body_err = 1;
+			return;
+		}
+		unlink(path);
+	}
+	while (n > 0) {
+		if ((w = write(r->body_fd, data, n)) < 0) {
+			if (errno == EINTR)
+				continue;
+			r->body_err = 1;
+			close(r->body_fd);
+			r->body_fd = -1;
+			return;
+		}
+		data += w;
+		n -= (size_t)w;
+		r->body_n += (unsigned long long)w;
+	}
 }
 
 static enum MHD_Result
@@ -423,10 +615,12 @@ on_request(void *cls, struct MHD_Connection *conn, const char *url,
 	struct tr_req *r = *con_cls;
 	struct tr_resp resp;
 	struct tr_err err = TR_ERR_INIT;
-	enum MHD_Result ret;
+	const union MHD_ConnectionInfo *ci;
 
 	(void)version;
 	if (r == NULL) {
+		/* The head is complete: the body phase begins, and the head
+		 * alone may be answered now, before any body is read. */
 		if ((r = calloc(1, sizeof(*r))) == NULL)
 			return MHD_NO;
 		r->srv = srv;
@@ -434,21 +628,20 @@ on_request(void *cls, struct MHD_Connection *conn, const char *url,
 		r->method = method;
 		r->url = url;
 		r->head = strcmp(method, "HEAD") == 0;
-		r->body_cap = body_cap(srv, url);
-		tr_buf_init(&r->body, r->body_cap);
+		r->body_fd = -1;
+		ci = MHD_get_connection_info(conn,
+		    MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+		r->tc = ci != NULL ? ci->socket_context : NULL;
 		tr_principal_anonymous(&r->who);
 		*con_cls = r;
-		if (declared_too_big(conn, r->body_cap)) {
-			/* Refuse before reading any of it; MHD closes the
-			 * connection after this answer. */
-			memset(&resp, 0, sizeof(resp));
-			r->too_big = 1;
-			tr_srv__error(&resp, 413, "payload_too_large", "the "
-			    "request body is larger than %zu bytes",
-			    r->body_cap);
+		set_phase(srv, r->tc, TR_PH_BODY);
+		memset(&resp, 0, sizeof(resp));
+		if (check_head(r, &resp) < 0) {
 			r->started = 2;
+			set_phase(srv, r->tc, TR_PH_ANSWER);
 			return send_resp(r, &resp);
 		}
+		tr_buf_init(&r->body, r->body_cap);
 		return MHD_YES;
 	}
 	if (r->started == 2) {			/* answered already */
@@ -456,32 +649,46 @@ on_request(void *cls, struct MHD_Connection *conn, const char *url,
 		return MHD_YES;
 	}
 	if (*upload_data_size > 0) {
-		if (!r->too_big && tr_buf_add(&r->body, upload_data,
-		    *upload_data_size, &err) < 0) {
+		if (r->too_big)
+			;
+		else if (r->kind == TR_ROUTE_SUBMIT)
+			body_to_file(r, upload_data, *upload_data_size);
+		else if (tr_buf_add(&r->body, upload_data, *upload_data_size,
+		    &err) < 0) {
 			r->too_big = 1;		/* keep reading, discard */
 			tr_buf_release(&r->body);
 		}
 		*upload_data_size = 0;
 		return MHD_YES;
 	}
+	/* The whole body is in: what follows has no deadline. */
+	set_phase(srv, r->tc, TR_PH_ANSWER);
 	memset(&resp, 0, sizeof(resp));
 	route(r, &resp);
 	r->started = 2;
-	ret = send_resp(r, &resp);
-	return ret;
+	return send_resp(r, &resp);
 }
 
 static void
 on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     enum MHD_RequestTerminationCode toe)
 {
+	struct tr_server *srv = cls;
 	struct tr_req *r = *con_cls;
 
-	(void)cls;
 	(void)conn;
 	(void)toe;
 	if (r == NULL)
 		return;
+	if (r->reserved > 0) {
+		pthread_mutex_lock(&srv->conn_lock);
+		srv->upload_reserved -= r->reserved;
+		pthread_mutex_unlock(&srv->conn_lock);
+	}
+	/* A keep-alive connection waits for its next request head. */
+	set_phase(srv, r->tc, TR_PH_HEAD);
+	if (r->body_fd >= 0)
+		close(r->body_fd);
 	tr_buf_release(&r->body);
 	free(r);
 	*con_cls = NULL;
@@ -506,6 +713,14 @@ check_opts(const struct tr_server_opts *o, struct tr_err *err)
 	if (o->timeout_s < 1 || o->timeout_s > 3600)
 		return tr_err_set(err, TR_EUSAGE, "the timeout must be within "
 		    "1..3600 seconds");
+	if (o->per_address < 1 || o->per_address > TR_SERVER_CONNECTIONS_MAX)
+		return tr_err_set(err, TR_EUSAGE, "connections per address must "
+		    "be within 1..%d", TR_SERVER_CONNECTIONS_MAX);
+	if (o->head_timeout_s < 1 || o->head_timeout_s >
+	    TR_SERVER_DEADLINE_MAX || o->body_timeout_s < 1 ||
+	    o->body_timeout_s > TR_SERVER_DEADLINE_MAX)
+		return tr_err_set(err, TR_EUSAGE, "the head and body deadlines "
+		    "must be within 1..%d seconds", TR_SERVER_DEADLINE_MAX);
 	return 0;
 }
 
@@ -577,6 +792,7 @@ tr_server_run(const struct tr_server_opts *o, struct tr_err *err)
 		tr_bcache_init(&srv.slots[i].exp, TR_SRV_EXP_CACHE_ENTRIES,
 		    TR_SRV_EXP_CACHE_BYTES);
 	pthread_mutex_init(&srv.lock, NULL);
+	pthread_mutex_init(&srv.conn_lock, NULL);
 
 	/* The workers inherit this mask: only this thread takes the
 	 * signals, in sigwait below. */
@@ -593,7 +809,9 @@ tr_server_run(const struct tr_server_opts *o, struct tr_err *err)
 	    MHD_OPTION_CONNECTION_TIMEOUT, o->timeout_s,
 	    MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)CONN_MEMORY_LIMIT,
 	    MHD_OPTION_CONNECTION_LIMIT, (unsigned)TR_SERVER_CONNECTIONS_MAX,
+	    MHD_OPTION_PER_IP_CONNECTION_LIMIT, o->per_address,
 	    MHD_OPTION_NOTIFY_COMPLETED, on_completed, &srv,
+	    MHD_OPTION_NOTIFY_CONNECTION, on_connection, &srv,
 	    MHD_OPTION_END);
 	if (d == NULL) {
 		rc = tr_err_set(err, TR_EIO, "cannot listen on %s%s%s:%u",
@@ -607,11 +825,14 @@ tr_server_run(const struct tr_server_opts *o, struct tr_err *err)
 		    di ? (unsigned)di->port : o->port);
 		fflush(o->announce);
 	}
+	/* Signals, and four times a second the deadlines. */
 	for (;;) {
-		if (sigwait(&set, &sig) != 0)
-			continue;
+		struct timespec tick = { 0, 250000000L };
+
+		sig = sigtimedwait(&set, NULL, &tick);
 		if (sig == SIGINT || sig == SIGTERM)
 			break;
+		sweep(&srv);
 	}
 	if (o->log != NULL) {
 		fprintf(o->log, "transreg: stopping (%s)\n", sig == SIGINT ?
@@ -623,5 +844,6 @@ tr_server_run(const struct tr_server_opts *o, struct tr_err *err)
 done:
 	close_slots(&srv);
 	pthread_mutex_destroy(&srv.lock);
+	pthread_mutex_destroy(&srv.conn_lock);
 	return rc;
 }

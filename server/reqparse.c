@@ -1,7 +1,9 @@
-/* reqparse.c - reading request bodies: the review decision's JSON.  Kept
- * apart from the handlers, with no dependency on libmicrohttpd or the
- * database, so that the libFuzzer target tests/fuzz/fuzz_review.c can
- * build it alone. */
+/* reqparse.c - reading requests: the review decision's JSON, and the
+ * request head's path, route, Content-Length, bearer token and the
+ * access log's escaping.  Kept apart from the handlers, with no
+ * dependency on libmicrohttpd or the database, so that the libFuzzer
+ * targets tests/fuzz/fuzz_review.c and fuzz_request.c can build it
+ * alone. */
 #include <stdio.h>
 #include <string.h>
 
@@ -85,4 +87,98 @@ tr_srv__parse_review(const void *data, size_t n, struct tr_review_req *req,
 	req->override_reason = json_string_value(json_object_get(*root,
 	    "override"));
 	return 0;
+}
+
+/* ---- the request head ------------------------------------------- */
+
+int
+tr_srv__split_path(const char *url, char *path, char **seg, size_t *n_seg)
+{
+	char *p, *q;
+	size_t n = strlen(url);
+
+	*n_seg = 0;
+	if (n >= TR_REQ_MAX_PATH)
+		return -1;
+	memcpy(path, url, n + 1);
+	for (p = path; *p != '\0'; p = q) {
+		while (*p == '/')
+			*p++ = '\0';
+		if (*p == '\0')
+			break;
+		for (q = p; *q != '\0' && *q != '/'; q++)
+			;
+		if (*n_seg == TR_REQ_MAX_SEGS)
+			return -1;
+		seg[(*n_seg)++] = p;
+	}
+	return 0;
+}
+
+static int
+is(char *const *seg, size_t n, size_t i, const char *s)
+{
+	return i < n && strcmp(seg[i], s) == 0;
+}
+
+enum tr_route_kind
+tr_srv__route_kind(const char *method, char *const *seg, size_t n)
+{
+	if (strcmp(method, "POST") != 0 || !is(seg, n, 0, "api") ||
+	    !is(seg, n, 1, "v1"))
+		return TR_ROUTE_OTHER;
+	if (n == 3 && is(seg, n, 2, "submissions"))
+		return TR_ROUTE_SUBMIT;
+	if (n == 7 && is(seg, n, 2, "products") && is(seg, n, 4, "versions") &&
+	    is(seg, n, 6, "review"))
+		return TR_ROUTE_REVIEW;
+	return TR_ROUTE_OTHER;
+}
+
+int
+tr_srv__content_length(const char *h, unsigned long long *v)
+{
+	unsigned long long x = 0;
+	size_t i;
+
+	*v = 0;
+	for (i = 0; h[i] >= '0' && h[i] <= '9'; i++) {
+		if (x > ((1ULL << 63) - 10) / 10)
+			return -1;
+		x = x * 10 + (unsigned long long)(h[i] - '0');
+	}
+	if (i == 0 || h[i] != '\0')
+		return -1;
+	*v = x;
+	return 0;
+}
+
+const char *
+tr_srv__bearer(const char *h)
+{
+	if (strncmp(h, "Bearer ", 7) != 0)
+		return NULL;
+	h += 7;
+	while (*h == ' ')
+		h++;
+	return h;
+}
+
+size_t
+tr_srv__log_escape(char *out, size_t len, const char *s, size_t max)
+{
+	size_t i, o = 0;
+
+	for (i = 0; s[i] != '\0' && i < max; i++) {
+		unsigned char c = (unsigned char)s[i];
+		int esc = c == '"' || c == '\\';
+
+		if (o + (esc ? 2 : 1) + 1 > len)
+			break;
+		if (esc)
+			out[o++] = '\\';
+		out[o++] = c < 0x20 || c == 0x7f ? '?' : (char)c;
+	}
+	out[o] = '\0';
+	return o;
 }

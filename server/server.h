@@ -17,6 +17,23 @@
 #define TR_SERVER_JSON_BODY_MAX		(64UL << 10)	/* review bodies */
 #define TR_SERVER_TIMEOUT_DEFAULT	30		/* seconds idle */
 #define TR_SERVER_CONNECTIONS_MAX	256
+/* Connections from one client address at once (--per-address). */
+#define TR_SERVER_PER_ADDRESS_DEFAULT	32
+/* Deadlines for a whole request head, and for a whole request body
+ * (--head-timeout, --body-timeout), in seconds, however busy the
+ * client: a client trickling bytes is never idle for --timeout. */
+#define TR_SERVER_HEAD_TIMEOUT_DEFAULT	10
+#define TR_SERVER_BODY_TIMEOUT_DEFAULT	300
+#define TR_SERVER_DEADLINE_MAX		3600
+/* The reserve: once more than CONNECTIONS_MAX - RESERVE connections are
+ * open, each new one closes the oldest connection still sending its
+ * request head, so that requests that send their heads at once (health,
+ * reads) are always answered. */
+#define TR_SERVER_RESERVE		16
+/* Submission bodies being received are streamed to unlinked temporary
+ * files in $TMPDIR, at most this many times --max-upload bytes of them
+ * at once (more: 503 busy); other bodies (64 KiB at most) in memory. */
+#define TR_SERVER_UPLOADS_IN_FLIGHT	4
 
 struct tr_server_opts {
 	const char	*addr;		/* numeric IPv4, or IPv6 ("::1") */
@@ -25,11 +42,15 @@ struct tr_server_opts {
 	const char	*db_uri;	/* the registry, as tr_db_open takes */
 	size_t		 max_upload;	/* bytes of a request body */
 	unsigned	 timeout_s;	/* a connection idle this long is closed */
+	unsigned	 per_address;	/* connections from one address */
+	unsigned	 head_timeout_s; /* a whole request head */
+	unsigned	 body_timeout_s; /* a whole request body */
 	FILE		*announce;	/* "listening on http://ADDR:PORT/" */
 	FILE		*log;		/* access log lines; NULL: none */
 };
 
-/* Fill o with the defaults: 127.0.0.1:8080, 4 threads, 64 MiB, 30 s,
+/* Fill o with the defaults: 127.0.0.1:8080, 4 threads, 64 MiB, 30 s
+ * idle, 32 connections per address, 10 s per head, 300 s per body,
  * stdout and stderr. */
 void	tr_server_opts_init(struct tr_server_opts *o);
 

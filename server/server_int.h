@@ -11,6 +11,7 @@
 #include "common/buf.h"
 #include "common/err.h"
 #include "db/db.h"
+#include "server/reqparse.h"
 #include "server/server.h"
 
 struct MHD_Connection;
@@ -41,14 +42,30 @@ struct tr_slot {
 	struct tr_bcache	 exp;
 };
 
+/* One TCP connection (libmicrohttpd's socket context), in the
+ * server's list from accept to close: where its current request is, and
+ * since when, for the deadlines and the reserve (http.c). */
+enum { TR_PH_HEAD, TR_PH_BODY, TR_PH_ANSWER };
+struct tr_conn {
+	struct tr_conn		*prev, *next;	/* oldest first */
+	int			 fd;
+	int			 phase;		/* TR_PH_* */
+	double			 since;		/* monotonic seconds */
+	int			 cut;		/* shut down by the server */
+};
+
 struct tr_server {
 	struct tr_server_opts	 o;
 	pthread_mutex_t		 lock;		/* guards slot assignment */
 	size_t			 n_slots;
 	struct tr_slot		*slots;
+	/* Guards what follows: the open connections and the bytes that
+	 * submissions being received have reserved. */
+	pthread_mutex_t		 conn_lock;
+	struct tr_conn		*conn_head, *conn_tail;
+	size_t			 n_conns;
+	unsigned long long	 upload_reserved;
 };
-
-#define TR_REQ_MAX_SEGS	10
 
 struct tr_req {
 	struct tr_server	*srv;
@@ -58,13 +75,20 @@ struct tr_req {
 	const char		*method;
 	const char		*url;
 	int			 head;		/* HEAD: no body sent */
-	struct tr_buf		 body;
+	struct tr_conn		*tc;		/* its connection, or NULL */
+	enum tr_route_kind	 kind;
+	struct tr_buf		 body;		/* bodies but submissions' */
+	int			 body_fd;	/* a submission's: a temporary
+						 * file (unlinked), or -1 */
+	unsigned long long	 body_n;	/* bytes in body_fd */
+	int			 body_err;	/* writing body_fd failed */
+	unsigned long long	 reserved;	/* of srv->upload_reserved */
 	size_t			 body_cap;
 	int			 too_big;	/* body over the cap */
 	int			 started;
 	size_t			 n_seg;
 	char			*seg[TR_REQ_MAX_SEGS];
-	char			 path[1024];	/* url split into seg[] */
+	char			 path[TR_REQ_MAX_PATH]; /* url split into seg[] */
 	struct tr_principal	 who;
 };
 
@@ -126,6 +150,12 @@ void	tr_api_version(struct tr_req *r, struct tr_resp *resp,
 void	tr_api_review(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug, int version);
 void	tr_api_submit(struct tr_req *r, struct tr_resp *resp);
+/* What a submission needs from its head alone (a manufacturer or admin
+ * token, gzip or tar): checked before any of the body is read.  Returns
+ * 0, or -1 with resp filled (401, 403, 415). */
+int	tr_api_submit_head(struct tr_req *r, struct tr_resp *resp);
+/* 401 unless the request has a token. */
+int	tr_api_need_token(struct tr_req *r, struct tr_resp *resp);
 /* Parse the catalog's query arguments into q (strings borrowed from
  * the request).  On a bad value fills resp with 400 and returns -1. */
 struct tr_search;
@@ -142,6 +172,12 @@ void	tr_srv_export(struct tr_req *r, struct tr_resp *resp,
  * existence is not told).  flags as tr_db_load_version.  Returns 0, or
  * -1 with resp filled. */
 struct tr_version;
+/* The one 404 for a product or version that does not exist or that
+ * the caller may not see (version 0: the product); HTML routes turn it
+ * into a page.  Every such answer is byte-identical, whatever the
+ * reason. */
+void	tr_srv__not_found(struct tr_resp *resp, const char *slug,
+	    int version);
 int	tr_srv__load_visible(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug, int version, int flags,
 	    struct tr_version **out);

@@ -66,7 +66,8 @@ cp -R "$EX" "$T/other"
 jq '.manufacturer.slug = "other-co"' "$EX/manifest.json" >"$T/other/manifest.json"
 tr --db "$db" --token "$OTH" submit "$T/other/manifest.json"
 check "claiming another manufacturer's product is refused" [ "$rc" -eq 1 ]
-check "by ownership" grep -q "belongs to manufacturer 'lumen-panels'" "$T/err"
+check "by ownership" grep -q "is taken by another manufacturer, not 'other-co'" "$T/err"
+check "without naming the owner" sh -c "! grep -q lumen-panels '$T/err'"
 tr --db "$db" --token "$REV" submit "$EX/manifest.json"
 check "a reviewer may not submit" [ "$rc" -eq 1 ]
 check "registry unchanged by the refusals" [ "$(dbsum "$db")" = "$before" ]

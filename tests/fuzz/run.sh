@@ -1,6 +1,7 @@
 #!/bin/sh
 # run.sh - build and run every libFuzzer target for a bounded time.
-# Usage: sh tests/fuzz/run.sh BUILD_DIR SECONDS
+# Usage: sh tests/fuzz/run.sh BUILD_DIR SECONDS [NAME...]
+# (NAME: only those targets, e.g. "request" for fuzz_request.c)
 # Each target tests/fuzz/fuzz_NAME.c runs on a copy of its seed corpus
 # tests/fuzz/corpus/NAME/ (new inputs stay in BUILD_DIR, not the tree).
 # Prints executions per target; a crash fails the run and leaves the
@@ -10,6 +11,8 @@ set -eu
 mkdir -p "$1"
 build=$(cd "$1" && pwd)
 secs=$2
+shift 2
+only=" $* "
 top=$(cd "$(dirname "$0")/../.." && pwd)
 out=$build/fuzz
 mkdir -p "$out"
@@ -26,6 +29,7 @@ status=0
 for f in "$top"/tests/fuzz/fuzz_*.c; do
 	name=$(basename "$f" .c)
 	short=${name#fuzz_}
+	case $# in 0) ;; *) case $only in *" $short "*) ;; *) continue ;; esac ;; esac
 	# shellcheck disable=SC2086
 	$CC $flags -o "$out/$name" "$f" $src $libs
 	work=$out/corpus-$short

@@ -26,13 +26,13 @@ raw() {
 	print $all, "\n";' "$PORT" "$@" | command tr -d '\r'
 }
 
-raw 'GET /x"%20200%200%20admin\\y HTTP/1.0\r\n\r\n' >/dev/null
+raw 'GET /x"%20200%200%20admin\y HTTP/1.0\r\n\r\n' >/dev/null
 i=0
 while [ "$i" -lt 50 ] && ! grep -q '^127.0.0.1 "GET /x' "$T/s.err"; do
 	sleep 0.1; i=$((i + 1))
 done
 line=$(grep '^127.0.0.1 "GET /x' "$T/s.err")
-echo "# $line"
+printf "# %s\n" "$line"
 check "the access log escapes \" and \\ in the path" \
     [ "$line" = '127.0.0.1 "GET /x\" 200 0 admin\\y" 404 '"$(echo "$line" | awk '{print $(NF-1)}')"' -' ]
 

@@ -85,6 +85,7 @@ hold() {
 
 start_server p "$db" --threads 2 --per-address 8 ||
     { notok "server with --per-address 8 starts"; finish; }
+rm -f "$T/held"
 hold "$PORT" 12 2 >"$T/held" &
 hpid=$!
 i=0
@@ -99,11 +100,14 @@ stop_server
 # here: --per-address 256), then health and a read.
 start_server r "$db" --threads 2 --per-address 256 --timeout 60 \
     --head-timeout 60 || { notok "server with --per-address 256 starts"; finish; }
+rm -f "$T/held"
 hold "$PORT" 256 2 >"$T/held" &
 hpid=$!
 i=0
 while [ "$i" -lt 200 ] && [ ! -s "$T/held" ]; do sleep 0.1; i=$((i + 1)); done
-echo "# 256 half-sent requests: $(cat "$T/held")"
+held=$(sed -n 's/^\([0-9]*\) open.*/\1/p' "$T/held")
+check "256 half-sent requests: most stay open, the reserve closed the oldest ($(cat "$T/held"))" \
+    [ "${held:-0}" -ge 200 -a "${held:-0}" -le $((256 - 16)) ]
 req --max-time 5 "$B/api/v1/health"
 check "with 256 half-sent requests held, health answers" [ "$code" = 200 ]
 req --max-time 5 "$B/api/v1/products"

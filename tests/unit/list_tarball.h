@@ -1,5 +1,6 @@
 /* list_tarball.h - tests of the upload unpacker (test_tarball.c). */
 T(tarball_extracts_files)
+T(tarball_extracts_from_fd)
 T(tarball_long_names)
 T(tarball_refuses_paths)
 T(tarball_refuses_types)

@@ -293,8 +293,9 @@ db_refuses_foreign_product(void)
 	CHECK_INT(tr_db_submit(db, a, "test", &version, &err), 0);
 	CHECK_INT(tr_db_audit_each(db, count_audit, &before, &err), 0);
 	CHECK_INT(tr_db_submit(db, b, "test", &version, &err), TR_EPERM);
-	CHECK_CONTAINS(err.msg, "product 'panel' belongs to manufacturer "
-	    "'maker'");
+	CHECK_CONTAINS(err.msg, "product 'panel' is taken by another "
+	    "manufacturer, not 'rival'");
+	CHECK(strstr(err.msg, "maker'") == NULL);	/* the owner is not told */
 	CHECK_INT(tr_db_audit_each(db, count_audit, &after, &err), 0);
 	CHECK_INT(after, before);	/* rival's manufacturer row rolled back */
 	tr_submission_free(a);

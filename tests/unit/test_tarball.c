@@ -244,6 +244,55 @@ tarball_extracts_files(void)
 	}
 }
 
+/* The same archive from a file descriptor (as the server streams an
+ * upload to a temporary file): the same files, and an empty file is
+ * refused as an empty upload. */
+void
+tarball_extracts_from_fd(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct fixture f;
+	char bin[256], path[128];
+	unsigned char *buf;
+	size_t len;
+	int fd;
+	const struct ent ents[] = {
+		{ "manifest.json", AE_IFREG, manifest, strlen(manifest), NULL,
+		    NULL, 0644 },
+		{ "data/sphere.csv", AE_IFREG, csv, strlen(csv), NULL, NULL,
+		    0644 },
+		{ "data/sub/all-bytes.bin", AE_IFREG, bin, 256, NULL, NULL,
+		    0644 },
+	};
+
+	bytes256(bin);
+	fx_open(&f);
+	buf = build(ARCHIVE_FORMAT_TAR_PAX_RESTRICTED, ARCHIVE_FILTER_GZIP,
+	    ents, 3, &len);
+	CHECK(buf != NULL && len > 0);
+	snprintf(path, sizeof(path), "%s/body-XXXXXX", f.base);
+	fd = mkstemp(path);
+	CHECK(fd >= 0);
+	unlink(path);
+	CHECK(write(fd, buf, len) == (ssize_t)len);
+	CHECK(lseek(fd, 0, SEEK_SET) == 0);
+	CHECK_INT(tr_tarball_extract_fd(fd, f.out, NULL, &err), 0);
+	check_extracted(f.out, bin);
+	close(fd);
+	free(buf);
+	fx_close(&f);
+
+	fx_open(&f);
+	snprintf(path, sizeof(path), "%s/empty-XXXXXX", f.base);
+	fd = mkstemp(path);
+	CHECK(fd >= 0);
+	unlink(path);
+	CHECK_INT(tr_tarball_extract_fd(fd, f.out, NULL, &err), TR_EPARSE);
+	CHECK_CONTAINS(err.msg, "empty upload");
+	close(fd);
+	fx_close(&f);
+}
+
 void
 tarball_long_names(void)
 {
