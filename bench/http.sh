@@ -91,8 +91,10 @@ while [ "$i" -le "$NPROD" ]; do
 done
 
 # transreg serve on an ephemeral port; it prints the URL once listening.
+# Every wrk connection comes from 127.0.0.1: --per-address must allow
+# the largest of $CONNS (the default is 32).
 "$tr" --db "$db" serve --listen 127.0.0.1:0 --threads "$THREADS" \
-    >"$tmp/serve.out" 2>"$tmp/serve.log" &
+    --per-address 256 >"$tmp/serve.out" 2>"$tmp/serve.log" &
 spid=$!
 base=
 i=0

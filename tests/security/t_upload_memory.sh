@@ -3,7 +3,8 @@
 # must be refused (401) from their headers, before any body is read, so
 # the server's peak RSS (VmHWM) barely moves; a reviewer's upload is 403
 # likewise; a manufacturer's 60 MiB upload is streamed to a temporary
-# file, not held in memory (peak RSS grows by far less than the body).
+# file, not held in memory (peak RSS grows by far less than the body);
+# uploads in flight hold at most 4 x --max-upload (a fifth is 503).
 . tests/cli/lib.sh
 . tests/security/lib.sh
 db=$(newdb)
@@ -69,5 +70,45 @@ check "streamed to a file: peak RSS grows by less than 24 MiB ($grow MiB)" \
     [ "$grow" -lt 24 ]
 check "its temporary file is removed" \
     [ "$(ls "${TMPDIR:-/tmp}" | grep -c '^transreg-upload-')" = 0 ]
+stop_server
+
+# The budget of uploads in flight, 4 x --max-upload: four uploads that
+# declare the cap and send nothing yet hold it; a fifth is 503.
+start_server b "$db" --threads 2 --max-upload 1048576 ||
+    { notok "server starts"; finish; }
+perl -MIO::Socket::INET -e '
+	my ($port, $tok) = @ARGV;
+	my @s;
+	for (1 .. 4) {
+		my $s = IO::Socket::INET->new(PeerAddr => "127.0.0.1",
+		    PeerPort => $port) or die "connect: $!";
+		syswrite($s, "POST /api/v1/submissions HTTP/1.1\r\nHost: x\r\n" .
+		    "Authorization: Bearer $tok\r\nContent-Type: application/gzip\r\n" .
+		    "Content-Length: 1048576\r\n\r\n");
+		push @s, $s;
+	}
+	print "held\n";
+	close STDOUT;
+	sleep 6;' "$PORT" "$MFR" >"$T/held" &
+hpid=$!
+i=0
+while [ "$i" -lt 100 ] && [ ! -s "$T/held" ]; do sleep 0.1; i=$((i + 1)); done
+sleep 0.5
+head -c 1000 /dev/zero >"$T/small"
+req -H "Authorization: Bearer $MFR" -H 'Content-Type: application/gzip' \
+    --data-binary "@$T/small" "$B/api/v1/submissions"
+check "four uploads in flight hold the budget: a fifth is 503 busy" \
+    [ "$code" = 503 -a "$(jq -r .error.code "$T/body")" = busy ]
+kill "$hpid" 2>/dev/null
+wait "$hpid" 2>/dev/null
+i=0
+while [ "$i" -lt 50 ]; do
+	req -H "Authorization: Bearer $MFR" -H 'Content-Type: application/gzip' \
+	    --data-binary "@$T/small" "$B/api/v1/submissions"
+	[ "$code" = 422 ] && break
+	sleep 0.1
+	i=$((i + 1))
+done
+check "once they are gone, the budget is free again (422: no tarball)" [ "$code" = 422 ]
 stop_server
 finish
