@@ -57,7 +57,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
-	    "[--max-upload BYTES] [--timeout SECONDS]" },
+	    "[--max-upload BYTES] [--timeout SECONDS] [--per-address N] "
+	    "[--head-timeout SECONDS] [--body-timeout SECONDS]" },
 	{ "manifest", cmd_manifest, 0,          "write a starting manifest for "
 	    "data files", "init [--out FILE] [--force] FILE..." },
 	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "

@@ -1,6 +1,7 @@
 #!/bin/sh
-# run.sh - run every test: the unit tests, then each tests/cli/t_*.sh.
-# Usage: sh tests/run.sh BUILD_DIR   (also tests/security/t_*.sh)
+# run.sh - run every test: the unit tests, then each tests/cli/t_*.sh,
+# then each tests/security/t_*.sh (issue 12's findings).
+# Usage: sh tests/run.sh BUILD_DIR
 # Prints TAP-like lines and ends with "tests: N passed, N failed"; exits
 # nonzero on any failure.  A test program that crashes counts as failed.
 set -u
