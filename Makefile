@@ -1,6 +1,9 @@
 # Makefile - transreg: one non-recursive Makefile.
 #   make            build build/transreg and build/libtransreg.a
-#   make check      install missing packages, build, run all tests
+#   make check      build, run all tests (installs nothing: tools/deps.sh
+#                   first); make check -j2 runs two scripts at a time,
+#                   make check T=t_serve only the scripts named so
+#   V=1             print every command in full (quiet by default)
 #   make asan       the same under AddressSanitizer + UBSan
 #   make demo       build, create a registry, submit the example, show it
 #   make bench      parse and submit throughput, as ratios to strtod;
@@ -22,6 +25,16 @@ CC ?= cc
 CXX ?= c++
 CXXFLAGS ?= -O2 -g
 FUZZ_SECONDS ?= 30
+
+# Quiet by default: "  CC  file"; make V=1 prints every command.
+V ?= 0
+ifeq ($(V),0)
+Q = @
+say = @printf '  %-6s %s\n' $(1) $(2);
+else
+Q =
+say =
+endif
 
 WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wmissing-prototypes -Wformat=2 -Wvla -Wwrite-strings \
@@ -83,57 +96,57 @@ MAN_PAGES = $(sort $(wildcard man/*.1))
 all: $(BUILD)/transreg $(IMAGE_SO)
 
 $(BUILD)/libtransreg.a: $(LIB_OBJ)
-	$(AR) rcs $@ $^
+	$(call say,AR,$@)$(AR) rcs $@ $^
 
 $(BUILD)/transreg: $(CLI_OBJ) $(SERVER_OBJ) $(BUILD)/libtransreg.a
-	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 # The image plugin: common/image.cc and OpenImageIO, nothing of the
 # library.  TR_IMAGE_PLUGIN is where 'make install' puts it.
 $(IMAGE_SO): common/image.cc
 	@mkdir -p $(@D)
-	$(CXX) $(ALL_CXXFLAGS) $(OIIO_CFLAGS) -fPIC -shared $(LDFLAGS) -o $@ \
+	$(call say,CXX,$@)$(CXX) $(ALL_CXXFLAGS) $(OIIO_CFLAGS) -fPIC -shared $(LDFLAGS) -o $@ \
 	    common/image.cc $(OIIO_LIBS)
 
 $(BUILD)/common/image.o: ALL_CFLAGS += \
     -DTR_IMAGE_PLUGIN='"$(LIBDIR)/transreg/transreg-image.so"'
 
 $(BUILD)/unit-tests: $(UNIT_OBJ) $(BUILD)/libtransreg.a
-	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/mkexample: $(BUILD)/examples/tools/mkexample.o
-	$(CC) $(SAN) $(LDFLAGS) -o $@ $^ -lm
+	$(call say,LINK,$@)$(CC) $(SAN) $(LDFLAGS) -o $@ $^ -lm
 
 $(BUILD)/bench-parse: $(BUILD)/bench/bench_parse.o $(BUILD)/libtransreg.a
-	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/bench-audit: $(BUILD)/bench/bench_audit.o $(BUILD)/libtransreg.a
-	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/bench-klems: $(BUILD)/bench/bench_klems.o $(BUILD)/libtransreg.a
-	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/bench-lumimg: $(BUILD)/bench/bench_lumimg.o $(BUILD)/libtransreg.a
-	$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
 
 $(BUILD)/gen/schema_sql.c: $(SCHEMA) tools/sql2c.sh
 	@mkdir -p $(@D)
-	sh tools/sql2c.sh $@ $(SCHEMA)
+	$(call say,GEN,$@)sh tools/sql2c.sh $@ $(SCHEMA)
 
 $(BUILD)/gen/schema_sql.o: $(BUILD)/gen/schema_sql.c
-	$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
+	$(call say,CC,$@)$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
 
 $(BUILD)/gen/schema_pg_sql.c: $(SCHEMA_PG) tools/sql2c.sh
 	@mkdir -p $(@D)
-	sh tools/sql2c.sh -n tr_migrations_pg $@ $(SCHEMA_PG)
+	$(call say,GEN,$@)sh tools/sql2c.sh -n tr_migrations_pg $@ $(SCHEMA_PG)
 
 $(BUILD)/gen/schema_pg_sql.o: $(BUILD)/gen/schema_pg_sql.c
-	$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
+	$(call say,CC,$@)$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
 
 # The man pages, compiled in for 'transreg help'.
 $(BUILD)/gen/man_pages.h: $(MAN_PAGES) tools/man2c.sh
 	@mkdir -p $(@D)
-	sh tools/man2c.sh $@ $(MAN_PAGES)
+	$(call say,GEN,$@)sh tools/man2c.sh $@ $(MAN_PAGES)
 
 $(BUILD)/cli/cmd_help.o: $(BUILD)/gen/man_pages.h
 
@@ -146,19 +159,24 @@ $(BUILD)/gen/with_pg.$(WITH_PG):
 
 $(BUILD)/%.o: %.c
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+	$(call say,CC,$<)$(CC) $(ALL_CFLAGS) -c -o $@ $<
 
 $(BUILD)/%.o: %.cc
 	@mkdir -p $(@D)
-	$(CXX) $(ALL_CXXFLAGS) -c -o $@ $<
+	$(call say,CXX,$<)$(CXX) $(ALL_CXXFLAGS) -c -o $@ $<
 
 deps:
 	@sh tools/deps.sh
 
-check: deps
+# make check installs nothing (tools/deps.sh first, as README says); it
+# runs the scripts as many at a time as make's -j (make check -j2), and
+# with T=NAME only the scripts whose name holds NAME.
+JOBS ?= $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
+T ?=
+check:
 	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BUILD)/unit-tests \
 	    $(TOOL_BIN) $(IMAGE_SO)
-	sh tests/run.sh $(BUILD)
+	sh tests/run.sh -j $(JOBS) $(BUILD) $(T)
 
 # Unit and CLI tests, and the concurrency check, on PostgreSQL.
 check-pg: deps
@@ -167,7 +185,7 @@ check-pg: deps
 	    $(BUILD)/unit-tests $(TOOL_BIN) $(IMAGE_SO)
 	sh tests/pg/with-pg.sh sh tests/pg/check.sh $(BUILD)
 
-asan: deps
+asan:
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan \
 	    SANITIZE=address,undefined CFLAGS='-O1 -g' check
 

@@ -12,6 +12,10 @@ EX=$TR_TOP/examples/lumen-sandwich-70
 
 ok() { n=$((n + 1)); echo "ok $n - $1"; }
 notok() { n=$((n + 1)); nfail=$((nfail + 1)); echo "not ok $n - $1"; }
+# skip NAME REASON: a check that could not run (an optional tool is
+# missing): "ok N - NAME # SKIP REASON", which tests/run.sh counts as
+# skipped, never as passed.
+skip() { n=$((n + 1)); echo "ok $n - $1 # SKIP $2"; }
 
 # check NAME COND...: ok if the command succeeds.
 check() {

@@ -10,7 +10,8 @@
 # plots: PNGs of the window's size, not blank pages.
 # TR_SCREENSHOT_OUT=FILE and TR_SCREENSHOT_PLOTS_OUT=FILE copy them out
 # (docs/catalog-product.png and docs/catalog-product-plots.png).
-# Chromium comes from tools/deps.sh; a missing one is a failure.
+# Chromium and oiiotool come from tools/deps.sh; a missing one is a
+# visible skip (tests/run.sh counts it as skipped).
 . tests/cli/lib.sh
 db=$(newdb)
 P=lumen-sandwich-70
@@ -34,7 +35,7 @@ trap '[ -n "$spid" ] && stop; rm -rf "$T"' EXIT
 
 chrome=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$chrome" ]; then
-	notok "chromium is installed (sh tools/deps.sh)"
+	skip "the catalog in a browser" "chromium not installed (sh tools/deps.sh browser)"
 	finish
 fi
 # Chromium prints dbus and GPU noise on stderr: kept apart, not judged.
@@ -196,7 +197,7 @@ if command -v oiiotool >/dev/null; then
 	    [ "$blank" -gt 0 -a "$size" -gt $((10 * blank)) -a "$size" -gt 150000 ]
 	[ -n "${TR_SCREENSHOT_PLOTS_OUT:-}" ] && cp "$T/plots.png" "$TR_SCREENSHOT_PLOTS_OUT"
 else
-	notok "oiiotool is installed (sh tools/deps.sh)"
+	skip "its plots and maps are not blank" "oiiotool not installed (sh tools/deps.sh browser)"
 fi
 
 stop

@@ -101,7 +101,7 @@ if grep -q '^bsdf-xml ' "$T/list"; then
 	tr --db "$db" check satine-rt2
 	check "reciprocal matrices pass the reciprocity check" grep -qE '^  reciprocity +pass +reciprocal: relative error mean 0\.0%, max 0\.0%' "$T/out"
 else
-	ok "# skip round trips: no bsdf-xml export"
+	skip "round trips" "no bsdf-xml export"
 fi
 
 # Solar, as a second version.

@@ -18,9 +18,9 @@ check "one file, its path and hash printed" grep -qE "^bsdf-xml	$f	[0-9a-f]{64}\
 check "the file is there" [ -s "$f" ]
 
 if ! command -v xmllint >/dev/null 2>&1; then
-	ok "xmllint --schema: skipped, xmllint not installed (apt libxml2-utils)"
+	skip "valid against BSDF-v1.7.7.xsd (xmllint)" "xmllint not installed (apt libxml2-utils)"
 elif [ ! -f "$XSD" ]; then
-	ok "xmllint --schema: skipped, no $XSD"
+	skip "valid against BSDF-v1.7.7.xsd (xmllint)" "no $XSD"
 else
 	xmllint --noout --schema "$XSD" "$f" >"$T/lint" 2>&1
 	check "valid against BSDF-v1.7.7.xsd (xmllint)" grep -q ' validates$' "$T/lint"

@@ -75,7 +75,7 @@ cp "$TRANSREG_BIN" "$T/bare/transreg"
 "$T/bare/transreg" --db "$db" submit "$d/manifest.json" >"$T/out" 2>"$T/err"
 rc=$?
 if [ "$rc" -eq 0 ]; then
-	ok "no plugin: submit fails # skip: an installed plugin was found"
+	skip "no plugin: submit fails" "an installed plugin was found"
 else
 	check "no plugin: submit fails naming the plugin" grep -q \
 	    "no image support: cannot load transreg-image.so" "$T/err"

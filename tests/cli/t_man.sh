@@ -18,7 +18,7 @@ check "the command table lists commands" test -s "$T/cmds"
 check "help is a command" grep -q '^  help ' "$T/cmds"
 
 if ! command -v man >/dev/null 2>&1 || ! command -v col >/dev/null 2>&1; then
-	notok "man(1) and col(1) are installed (tools/deps.sh: man-db, bsdextrautils)"
+	skip "the man pages render" "man(1) or col(1) not installed (tools/deps.sh: man-db, bsdextrautils)"
 	finish
 fi
 

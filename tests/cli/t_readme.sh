@@ -31,7 +31,7 @@ check "README: one command block under Serving the registry (t_serve.sh)" \
 check "README has no other command blocks" [ "$nblk" -eq $((4 + ntext * 2)) ]
 
 # sh tools/deps.sh: with the packages in place it installs nothing and
-# exits 0 (it is what make check ran before the tests).
+# exits 0 (it is what README runs before make check).
 (cd "$TR_TOP" && sh tools/deps.sh) >"$T/out" 2>"$T/err"
 check "README: sh tools/deps.sh exits 0" [ $? -eq 0 ]
 check "sh tools/deps.sh has nothing left to install" [ ! -s "$T/err" ]
@@ -47,8 +47,10 @@ check "make demo builds the program" grep -q 'MAKE.*\$(BUILD)/transreg$' "$T/dem
 check "make demo runs examples/demo.sh on it" \
     grep -q '	sh examples/demo.sh \$(BUILD)/transreg$' "$T/demo.mk"
 recipe check >"$T/check.mk"
-check "make check installs the packages first" grep -q '^check: deps' "$T/check.mk"
-check "make check runs tests/run.sh" grep -q '	sh tests/run.sh \$(BUILD)$' "$T/check.mk"
+check "make check installs nothing (README runs tools/deps.sh first)" \
+    sh -c '! grep -q "deps" "$1"' - "$T/check.mk"
+check "make check runs tests/run.sh" \
+    grep -q '	sh tests/run.sh -j \$(JOBS) \$(BUILD) \$(T)$' "$T/check.mk"
 
 # The demo itself, as make demo runs it, on a scratch copy (it writes
 # next to the program, in build/demo/).

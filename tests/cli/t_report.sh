@@ -40,7 +40,7 @@ if command -v xmllint >/dev/null 2>&1; then
 	done
 	check "xmllint accepts every SVG" [ "$bad" -eq 0 ]
 else
-	ok "xmllint accepts every SVG # skip: xmllint not installed (libxml2-utils)"
+	skip "xmllint accepts every SVG" "xmllint not installed (libxml2-utils)"
 fi
 check "SVGs are SVG" grep -q '<svg xmlns="http://www.w3.org/2000/svg"' \
     "$out/btdf-30-90.svg"
