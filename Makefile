@@ -61,8 +61,10 @@ ifdef SANITIZE
 SAN = -fsanitize=$(SANITIZE) -fno-sanitize-recover=all -fno-omit-frame-pointer
 endif
 
+# common/banned.h, force-included: atof, atoi, sprintf, strcpy, strcat,
+# strtok and sscanf are compile errors in every C file.
 ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
-    -I$(BUILD)/gen $(WARN) $(DEPS_CFLAGS) $(SAN) $(CPPFLAGS) $(CFLAGS) -MMD -MP
+    -I$(BUILD)/gen -include common/banned.h $(WARN) $(DEPS_CFLAGS) $(SAN) $(CPPFLAGS) $(CFLAGS) -MMD -MP
 
 LIB_SRC = $(sort $(wildcard common/*.c db/*.c ingest/*.c export/*.c qa/*.c))
 # C++ only where a C++ library is the real component (CGAL, OpenImageIO),
@@ -234,7 +236,7 @@ PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
 BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
 VERSION = $(shell sed -n 's/^\#define TR_VERSION[^"]*"\(.*\)"/\1/p' \
     common/version.h)
-PUBLIC_HDR = $(sort $(wildcard common/*.h)) db/db.h ingest/ingest.h \
+PUBLIC_HDR = $(sort $(filter-out common/banned.h,$(wildcard common/*.h))) db/db.h ingest/ingest.h \
     ingest/hid.h qa/qa.h qa/json.h export/export.h export/rad.h \
     export/record.h export/report.h
 HDR_DIRS = common db ingest qa export

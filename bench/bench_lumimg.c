@@ -67,7 +67,7 @@ main(int argc, char **argv)
 		side = 64;
 	if (side > TR_IMAGE_MAX_SIDE)
 		side = TR_IMAGE_MAX_SIDE;
-	if (argc > 2 && (reps = atoi(argv[2])) < 1)
+	if (argc > 2 && (reps = (int)strtol(argv[2], NULL, 10)) < 1)
 		reps = 1;
 	n = side * side;
 	if ((lum = malloc(n * sizeof(float))) == NULL)
