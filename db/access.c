@@ -156,29 +156,6 @@ tr_access_may_see(const struct tr_principal *p, const char *status,
 
 /* ---- helpers ------------------------------------------------------- */
 
-static int
-audit(struct tr_db *db, const char *actor, const char *action,
-    const char *target, const char *detail, struct tr_err *err)
-{
-	char now[32];
-
-	tr_db__now(now);
-	return tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, actor, "
-	    "action, target, detail) VALUES (?, ?, ?, ?, ?)", "ttttt", now,
-	    actor, action, target, detail);
-}
-
-static char *
-col_dup(struct tr_db *db, struct tr_stmt *st, int i)
-{
-	const char *s;
-
-	if (db->eng->column_type(st, i) == TR_COL_NULL)
-		return NULL;
-	s = db->eng->column_text(st, i);
-	return s ? strdup(s) : NULL;
-}
-
 static const char *
 col_text(struct tr_db *db, struct tr_stmt *st, int i)
 {
@@ -302,7 +279,8 @@ create_tx(struct tr_db *db, void *arg, struct tr_err *err)
 		    tr_role_name(a->role), a->mfr);
 	else
 		snprintf(detail, sizeof(detail), "%s", tr_role_name(a->role));
-	return audit(db, a->by->label, "token.create", a->label, detail, err);
+	return tr_db__audit(db, NULL, a->by->label, "token.create", a->label,
+	    detail, err);
 }
 
 int
@@ -428,7 +406,8 @@ revoke_tx(struct tr_db *db, void *arg, struct tr_err *err)
 	if ((rc = tr_db__run(db, err, NULL, "UPDATE access_token SET "
 	    "revoked_at = ? WHERE id = ?", "ti", now, id)) < 0)
 		return rc;
-	return audit(db, a->by->label, "token.revoke", a->label, NULL, err);
+	return tr_db__audit(db, NULL, a->by->label, "token.revoke", a->label,
+	    NULL, err);
 }
 
 int
@@ -526,8 +505,8 @@ find_version(struct tr_db *db, const char *slug, int version, int64_t *id,
 	}
 	*id = db->eng->column_int(st, 0);
 	*vnum = (int)db->eng->column_int(st, 1);
-	*status = col_dup(db, st, 2);
-	*mfr = col_dup(db, st, 3);
+	*status = tr_db__col_dup(db, st, 2);
+	*mfr = tr_db__col_dup(db, st, 3);
 	rc = (*status == NULL || *mfr == NULL) ?
 	    tr_err_set(err, TR_ENOMEM, "out of memory") : 0;
 done:
@@ -707,7 +686,8 @@ review_tx(struct tr_db *db, void *arg, struct tr_err *err)
 		    a->slug, sup);
 	else
 		snprintf(detail, dlen, "%s", req->reason);
-	rc = audit(db, a->by->label, action_for(req->to), target, detail, err);
+	rc = tr_db__audit(db, NULL, a->by->label, action_for(req->to), target,
+	    detail, err);
 done:
 	free(detail);
 	free(status);
@@ -813,9 +793,9 @@ event_of(struct tr_db *db, int64_t vid, const char *to, char **reason,
 	if ((rc = tr_db__bind(db, st, err, "it", vid, to)) == 0 &&
 	    (rc = tr_db__step(db, st, err)) == 1) {
 		if (reason != NULL)
-			*reason = col_dup(db, st, 0);
+			*reason = tr_db__col_dup(db, st, 0);
 		if (override != NULL)
-			*override = col_dup(db, st, 1);
+			*override = tr_db__col_dup(db, st, 1);
 		if (sup != NULL)
 			*sup = (int)db->eng->column_int(st, 2);
 	}

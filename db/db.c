@@ -240,6 +240,22 @@ tr_db__col_dup(struct tr_db *db, struct tr_stmt *st, int i)
 	return s ? strdup(s) : NULL;
 }
 
+int
+tr_db__audit(struct tr_db *db, const char *now, const char *actor,
+    const char *action, const char *target, const char *detail,
+    struct tr_err *err)
+{
+	char buf[32];
+
+	if (now == NULL) {
+		tr_db__now(buf);
+		now = buf;
+	}
+	return tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, actor, "
+	    "action, target, detail) VALUES (?, ?, ?, ?, ?)", "ttttt", now,
+	    actor, action, target, detail);
+}
+
 void
 tr_db__now(char buf[32])
 {

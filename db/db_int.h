@@ -84,6 +84,12 @@ int	tr_db__run(struct tr_db *db, struct tr_err *err, int64_t *id,
 /* Column i as a malloc'ed string, NULL for SQL NULL (or no memory). */
 char	*tr_db__col_dup(struct tr_db *db, struct tr_stmt *st, int i);
 
+/* One audit_log row: at now ("YYYY-MM-DDTHH:MM:SSZ"; NULL: the current
+ * time), actor, action, target and detail. */
+int	tr_db__audit(struct tr_db *db, const char *now, const char *actor,
+	    const char *action, const char *target, const char *detail,
+	    struct tr_err *err);
+
 /* Current UTC time as "YYYY-MM-DDTHH:MM:SSZ". */
 void	tr_db__now(char buf[32]);
 

@@ -33,9 +33,8 @@ record(struct tr_db *db, const char *slug, int version,
 		    recs[i].tool_version, now)) < 0)
 			return rc;
 	snprintf(target, sizeof(target), "%s@%d", slug, version);
-	return tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, actor, "
-	    "action, target, detail) VALUES (?, ?, 'export', ?, ?)", "tttt",
-	    now, actor, target, n > 0 ? recs[0].format : "");
+	return tr_db__audit(db, now, actor, "export", target,
+	    n > 0 ? recs[0].format : "", err);
 }
 
 int

@@ -78,9 +78,8 @@ store_run(struct tr_db *db, const char *slug, int version,
 	snprintf(target, sizeof(target), "%s@%d", slug, version);
 	snprintf(detail, sizeof(detail), "%s %s: %s", run->ruleset,
 	    run->profile, run->verdict);
-	if ((rc = tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, actor, "
-	    "action, target, detail) VALUES (?, ?, 'qa.run', ?, ?)", "tttt",
-	    now, actor, target, detail)) < 0)
+	if ((rc = tr_db__audit(db, now, actor, "qa.run", target, detail,
+	    err)) < 0)
 		return rc;
 	if (run_id != NULL)
 		*run_id = rid;

@@ -10,18 +10,6 @@
 
 /* ---- writing ------------------------------------------------------- */
 
-static int
-audit(struct tr_db *db, const char *actor, const char *action,
-    const char *target, const char *detail, struct tr_err *err)
-{
-	char now[32];
-
-	tr_db__now(now);
-	return tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, actor, "
-	    "action, target, detail) VALUES (?, ?, ?, ?, ?)", "ttttt", now,
-	    actor, action, target, detail);
-}
-
 /* Look up or create the manufacturer; *id gets its row id. */
 static int
 put_manufacturer(struct tr_db *db, const struct tr_submission *sub,
@@ -41,7 +29,7 @@ put_manufacturer(struct tr_db *db, const struct tr_submission *sub,
 	    "tttt", sub->manufacturer_slug, sub->manufacturer_name,
 	    sub->manufacturer_contact, now)) < 0)
 		return rc;
-	return audit(db, actor, "manufacturer.create",
+	return tr_db__audit(db, NULL, actor, "manufacturer.create",
 	    sub->manufacturer_slug, sub->manufacturer_name, err);
 }
 
@@ -79,7 +67,7 @@ put_product(struct tr_db *db, const struct tr_submission *sub,
 	    "manufacturer_id, created_at) VALUES (?, ?, ?) RETURNING id",
 	    "tit", sub->product_slug, mfr_id, now)) < 0)
 		goto done;
-	rc = audit(db, actor, "product.create", sub->product_slug,
+	rc = tr_db__audit(db, NULL, actor, "product.create", sub->product_slug,
 	    sub->manufacturer_slug, err);
 done:
 	tr_db__finalize(db, st);
@@ -281,7 +269,7 @@ put_version(struct tr_db *db, const struct tr_submission *sub,
 			goto done;
 	snprintf(target, sizeof(target), "%s@%lld", sub->product_slug,
 	    (long long)next);
-	if ((rc = audit(db, actor, "version.submit", target,
+	if ((rc = tr_db__audit(db, NULL, actor, "version.submit", target,
 	    sub->content_sha256, err)) < 0)
 		goto done;
 	*version_out = (int)next;
