@@ -21,8 +21,8 @@
 #include <sys/resource.h>
 #include <time.h>
 
-#include "common/klems.h"
 #include "export/export.h"
+#include "num/klems.h"
 #include "qa/qa.h"
 
 #define NP	145

@@ -79,7 +79,7 @@
  * Scaling.  The sphere is the more accurate instrument: each column of a
  * transmission matrix measured on a side with a sphere transmittance
  * curve is scaled so that T_dh(i) = sum_o Lambda_o M[o][i] equals the
- * curve at theta_i (tr_qa_interp with the T_dd model beyond the
+ * curve at theta_i (tr_num_interp with the T_dd model beyond the
  * curve).  A reflection matrix with a sphere reflectance curve of its
  * side is scaled as M[o][i] h_i h_rho(o), which keeps it reciprocal,
  * with h found by iteration.  The factors are listed in the document's
@@ -92,14 +92,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "common/klems.h"
 #include "export/export.h"
 #include "export/formats.h"
 #include "export/sphtri.h"
 #include "export/xmlw.h"
+#include "num/angle.h"
+#include "num/curve.h"
+#include "num/klems.h"
+#include "num/quad.h"
 #include "qa/qa.h"
 
-#define DEG		(M_PI / 180.0)
 #define NP		145		/* patches of Klems Full */
 #define SUB		16		/* sub-points per patch side */
 #define NSUB		(SUB * SUB)
@@ -193,42 +195,6 @@ fmt_g6(char out[TR_XMLW_NUM_MAX], double v)
 	out[n] = '\0';
 }
 
-/* Angle a - b in (-180, 180]. */
-static double
-cyc(double a, double b)
-{
-	double d = fmod(a - b, 360.0);
-
-	if (d <= -180)
-		d += 360;
-	else if (d > 180)
-		d -= 360;
-	return d;
-}
-
-/* Angle a in [0, 360). */
-static double
-norm360(double a)
-{
-	double d = fmod(a, 360.0);
-
-	if (d < 0)
-		d += 360;
-	if (d >= 360)
-		d = 0;
-	return d;
-}
-
-static void
-unit_dir(double theta_deg, double phi_deg, double out[3])
-{
-	double st = sin(theta_deg * DEG);
-
-	out[0] = st * cos(phi_deg * DEG);
-	out[1] = st * sin(phi_deg * DEG);
-	out[2] = cos(theta_deg * DEG);
-}
-
 static int
 cmp_double(const void *a, const void *b)
 {
@@ -260,9 +226,9 @@ geom_init(struct geom *g, struct tr_err *err)
 		}
 		n = g->b->band[P->band].nphi;
 		g->rho[p] = first + (P->k + n / 2) % n;
-		c2lo = cos(P->theta_lo_deg * DEG);
+		c2lo = cos(P->theta_lo_deg * TR_NUM_D2R);
 		c2lo *= c2lo;
-		c2hi = cos(P->theta_hi_deg * DEG);
+		c2hi = cos(P->theta_hi_deg * TR_NUM_D2R);
 		c2hi *= c2hi;
 		for (j = 0; j < SUB; j++) {
 			double c2 = c2lo - (j + 0.5) / SUB * (c2lo - c2hi);
@@ -271,7 +237,7 @@ geom_init(struct geom *g, struct tr_err *err)
 			for (k = 0; k < SUB; k++) {
 				double phk = P->phi_lo_deg + (k + 0.5) / SUB *
 				    (P->phi_hi_deg - P->phi_lo_deg);
-				double phr = (180.0 - phk) * DEG;
+				double phr = (180.0 - phk) * TR_NUM_D2R;
 				double *d = &g->dir[3 * ((size_t)p * NSUB +
 				    (size_t)j * SUB + (size_t)k)];
 
@@ -429,7 +395,7 @@ plan_group(struct plan *pl, const struct sorted *s, const struct group *g,
 	for (k = 0; k < g->n; k++) {
 		size_t m = s->ord[g->first + k];
 
-		if (fabs(cyc(phi, set->inc[m].phi_in_deg)) < EXACT_DEG) {
+		if (fabs(tr_num_phi_diff(phi, set->inc[m].phi_in_deg)) < EXACT_DEG) {
 			plan_add(pl, m, wg, 0);
 			return;
 		}
@@ -439,14 +405,14 @@ plan_group(struct plan *pl, const struct sorted *s, const struct group *g,
 		bd = 1e9;
 		for (k = 0; k < g->n; k++) {
 			size_t m = s->ord[g->first + k];
-			double d = fabs(cyc(phi, set->inc[m].phi_in_deg));
+			double d = fabs(tr_num_phi_diff(phi, set->inc[m].phi_in_deg));
 
 			if (d < bd) {
 				bd = d;
 				best = m;
 			}
 		}
-		plan_add(pl, best, wg, cyc(phi, set->inc[best].phi_in_deg));
+		plan_add(pl, best, wg, tr_num_phi_diff(phi, set->inc[best].phi_in_deg));
 		return;
 	}
 	/* a: the nearest member going back from phi, b: going forward
@@ -455,8 +421,8 @@ plan_group(struct plan *pl, const struct sorted *s, const struct group *g,
 	da = db = 1e9;
 	for (k = 0; k < g->n; k++) {
 		size_t m = s->ord[g->first + k];
-		double back = norm360(phi - set->inc[m].phi_in_deg);
-		double fwd = norm360(set->inc[m].phi_in_deg - phi);
+		double back = tr_num_wrap360(phi - set->inc[m].phi_in_deg);
+		double fwd = tr_num_wrap360(set->inc[m].phi_in_deg - phi);
 
 		if (back < da) {
 			da = back;
@@ -517,8 +483,8 @@ static int
 clip_peak(const struct tr_incidence *inc, enum tr_layout layout,
     double *val, const struct opts *o, double *energy, struct tr_err *err)
 {
-	double d[3], cone = cos(PEAK_CONE_DEG * DEG), ring = cos(PEAK_BG_DEG *
-	    DEG), fmax = -1, bg, level, e = 0, *tmp;
+	double d[3], cone = cos(PEAK_CONE_DEG * TR_NUM_D2R), ring = cos(PEAK_BG_DEG *
+	    TR_NUM_D2R), fmax = -1, bg, level, e = 0, *tmp;
 	size_t i, nring = 0, ncone = 0;
 	int rc = 0;
 
@@ -527,11 +493,11 @@ clip_peak(const struct tr_incidence *inc, enum tr_layout layout,
 		return 0;
 	if ((tmp = malloc(sizeof(double) * inc->n)) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	unit_dir(inc->theta_in_deg, inc->phi_in_deg + 180, d);
+	tr_num_dir(inc->theta_in_deg, inc->phi_in_deg + 180, d);
 	for (i = 0; i < inc->n; i++) {
 		double s[3], c;
 
-		unit_dir(inc->theta_deg[i], inc->phi_deg[i], s);
+		tr_num_dir(inc->theta_deg[i], inc->phi_deg[i], s);
 		c = s[0] * d[0] + s[1] * d[1] + s[2] * d[2];
 		if (c >= cone) {
 			ncone++;
@@ -555,22 +521,22 @@ clip_peak(const struct tr_incidence *inc, enum tr_layout layout,
 		level = bg;
 	if (layout == TR_LAYOUT_SECTORS) {
 		for (i = 0; i < inc->n; i++)
-			tmp[i] = tr_qa_sector_lambda_sr(inc->theta_lo_deg[i],
+			tmp[i] = tr_num_sector_lambda_sr(inc->theta_lo_deg[i],
 			    inc->theta_hi_deg[i], inc->phi_hi_deg[i] -
 			    inc->phi_lo_deg[i]);
 	} else {
-		struct tr_qa_quad q;
+		struct tr_num_quad q;
 
-		if ((rc = tr_qa_quad_build(&q, inc, layout, o->max_hole_deg,
+		if ((rc = tr_num_quad_build(&q, inc, layout, o->max_hole_deg,
 		    err)) < 0)
 			goto done;
 		memcpy(tmp, q.weight_sr, sizeof(double) * inc->n);
-		tr_qa_quad_release(&q);
+		tr_num_quad_release(&q);
 	}
 	for (i = 0; i < inc->n; i++) {
 		double s[3];
 
-		unit_dir(inc->theta_deg[i], inc->phi_deg[i], s);
+		tr_num_dir(inc->theta_deg[i], inc->phi_deg[i], s);
 		if (s[0] * d[0] + s[1] * d[1] + s[2] * d[2] >= cone &&
 		    val[i] > level) {
 			e += tmp[i] * (val[i] - level);
@@ -600,7 +566,7 @@ klems_map(const struct geom *g, const struct tr_incidence *inc, int map[NP])
 		double w = inc->phi_hi_deg[s] - inc->phi_lo_deg[s];
 		double pk = 180.0 - (inc->phi_lo_deg[s] + inc->phi_hi_deg[s]) / 2;
 		const struct tr_klems_patch *P;
-		int p = tr_klems_index(g->b, tc, norm360(pk));
+		int p = tr_klems_index(g->b, tc, tr_num_wrap360(pk));
 
 		if (p < 0 || seen[p])
 			goto no;
@@ -608,7 +574,7 @@ klems_map(const struct geom *g, const struct tr_incidence *inc, int map[NP])
 		if (fabs(inc->theta_lo_deg[s] - P->theta_lo_deg) > EXACT_DEG ||
 		    fabs(inc->theta_hi_deg[s] - P->theta_hi_deg) > EXACT_DEG ||
 		    fabs(w - (P->phi_hi_deg - P->phi_lo_deg)) > EXACT_DEG ||
-		    (P->band > 0 && fabs(cyc(pk, P->phi_deg)) > EXACT_DEG))
+		    (P->band > 0 && fabs(tr_num_phi_diff(pk, P->phi_deg)) > EXACT_DEG))
 			goto no;
 		seen[p] = 1;
 		map[p] = (int)s;
@@ -660,7 +626,7 @@ meas_prepare(struct meas *mp, const struct geom *g,
 		goto fail;
 	}
 	for (i = 0; i < n; i++)
-		unit_dir(inc->theta_deg[i], inc->phi_deg[i], &xyz[3 * i]);
+		tr_num_dir(inc->theta_deg[i], inc->phi_deg[i], &xyz[3 * i]);
 	for (i = 0, k = n; i < n; i++)
 		if (inc->theta_deg[i] >= thmax - MIRROR_DEG &&
 		    inc->theta_deg[i] < 90 - 1e-9) {
@@ -694,7 +660,7 @@ static void
 eval_points(const struct meas *mp, const struct geom *g, double dphi,
     double *col)
 {
-	double c = cos(dphi * DEG), s = sin(dphi * DEG);
+	double c = cos(dphi * TR_NUM_D2R), s = sin(dphi * TR_NUM_D2R);
 	size_t hint = 0, idx[3];
 	int p, q;
 
@@ -750,7 +716,7 @@ eval_sectors(const struct meas *mp, const struct geom *g, double dphi,
 	for (p = 0; p < NP; p++) {
 		const struct tr_klems_patch *P = &g->patch[p];
 		double la = P->phi_hi_deg - P->phi_lo_deg;
-		double a = norm360(180.0 - P->phi_hi_deg - dphi);
+		double a = tr_num_wrap360(180.0 - P->phi_hi_deg - dphi);
 		double sw = 0, sf = 0, bestd = -2, pc[3];
 		size_t s, best = 0;
 
@@ -763,11 +729,11 @@ eval_sectors(const struct meas *mp, const struct geom *g, double dphi,
 
 			if (t2 <= t1)
 				continue;
-			ov = arc_overlap(a, la, norm360(inc->phi_lo_deg[s]),
+			ov = arc_overlap(a, la, tr_num_wrap360(inc->phi_lo_deg[s]),
 			    inc->phi_hi_deg[s] - inc->phi_lo_deg[s]);
 			if (ov <= 0)
 				continue;
-			lam = tr_qa_sector_lambda_sr(t1, t2, ov);
+			lam = tr_num_sector_lambda_sr(t1, t2, ov);
 			sw += lam;
 			sf += lam * mp->val[s];
 		}
@@ -776,11 +742,11 @@ eval_sectors(const struct meas *mp, const struct geom *g, double dphi,
 			continue;
 		}
 		/* A hole: the sector nearest the patch centre. */
-		unit_dir(P->theta_deg, 180.0 - P->phi_deg - dphi, pc);
+		tr_num_dir(P->theta_deg, 180.0 - P->phi_deg - dphi, pc);
 		for (s = 0; s < inc->n; s++) {
 			double v[3], dd;
 
-			unit_dir(inc->theta_deg[s], inc->phi_deg[s], v);
+			tr_num_dir(inc->theta_deg[s], inc->phi_deg[s], v);
 			dd = v[0] * pc[0] + v[1] * pc[1] + v[2] * pc[2];
 			if (dd > bestd) {
 				bestd = dd;
@@ -834,7 +800,7 @@ build_matrix(const struct geom *g, const struct tr_gonio_set *set,
 	memset(peak, 0, sizeof(peak));
 	for (i = 0; i < NP; i++)
 		plan_column(&pl[i], &s, g->patch[i].theta_deg,
-		    norm360(-g->patch[i].phi_deg), o);
+		    tr_num_wrap360(-g->patch[i].phi_deg), o);
 	if ((refs = malloc(sizeof(*refs) * NP * MAX_JOBS)) == NULL) {
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
@@ -945,7 +911,7 @@ scale_columns(const struct geom *g, double *m, const struct tr_sphere_curve *c,
 	int i, o, rc;
 
 	for (i = 0; i < NP; i++) {
-		double t = tr_qa_interp(c->theta_deg, c->value, c->n,
+		double t = tr_num_interp(c->theta_deg, c->value, c->n,
 		    g->patch[i].theta_deg, 1), s = column_sum(g, m, i);
 
 		f[i] = s > 0 && isfinite(t) ? t / s : 1;
@@ -971,7 +937,7 @@ scale_reciprocal(const struct geom *g, double *m,
 	int i, o, it, rc;
 
 	for (i = 0; i < NP; i++) {
-		t[i] = tr_qa_interp(c->theta_deg, c->value, c->n,
+		t[i] = tr_num_interp(c->theta_deg, c->value, c->n,
 		    g->patch[i].theta_deg, 1);
 		h[i] = 1;
 	}

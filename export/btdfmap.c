@@ -10,6 +10,7 @@
 
 #include "common/image.h"
 #include "export/btdfmap.h"
+#include "num/angle.h"
 
 #define BANDS		91		/* theta 0..90 in 1-degree bands */
 #define S		TR_BTDFMAP_SIDE
@@ -22,7 +23,6 @@
 #ifndef M_PI
 #define M_PI		3.14159265358979323846
 #endif
-#define RAD		(M_PI / 180)
 
 /* Cells by theta band, as offsets into one index array. */
 struct bands {
@@ -99,10 +99,11 @@ inside(const struct tr_svg_cell *c, double th, double ph)
 static double
 angle_between(double t1, double p1, double t2, double p2)
 {
-	double c = sin(t1 * RAD) * sin(t2 * RAD) * cos((p1 - p2) * RAD) +
-	    cos(t1 * RAD) * cos(t2 * RAD);
+	double c = sin(t1 * TR_NUM_D2R) * sin(t2 * TR_NUM_D2R) *
+	    cos((p1 - p2) * TR_NUM_D2R) +
+	    cos(t1 * TR_NUM_D2R) * cos(t2 * TR_NUM_D2R);
 
-	return acos(fmax(-1, fmin(1, c))) / RAD;
+	return acos(fmax(-1, fmin(1, c))) / TR_NUM_D2R;
 }
 
 /* The value at (th, ph), NaN when no cell covers it. */
@@ -227,7 +228,7 @@ tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 				continue;
 			}
 			th = 90 * r;
-			ph = atan2(dy, dx) / RAD;
+			ph = atan2(dy, dx) / TR_NUM_D2R;
 			if (ph < 0)
 				ph += 360;
 			*m = (float)lookup(cells, &cb, &db, nn_radius_deg, th,

@@ -17,10 +17,11 @@
 
 #include "export/formats.h"
 #include "export/rad.h"
+#include "num/angle.h"
+#include "num/curve.h"
+#include "num/quad.h"
 #include "qa/qa.h"
 
-#define PI		3.14159265358979323846
-#define D2R		(PI / 180.0)
 
 /* normal.c: #define FRESNE(ci) (exp(-5.85*(ci)) - 0.00287989916) */
 #define FRESNEL_A	5.85
@@ -60,7 +61,7 @@ tr_rad_trans_rendered(const double a[7], double theta_deg)
 
 	if (!tr_rad_trans_fresnel(a))
 		return base;
-	return base * (1 - tr_rad_fresnel(cos(theta_deg * D2R))) *
+	return base * (1 - tr_rad_fresnel(cos(theta_deg * TR_NUM_D2R))) *
 	    (a[6] + (1 - a[6]) * tr_rad_fresnel_k());
 }
 
@@ -93,7 +94,7 @@ tr_rad_transdata_rendered(const double r[6], const double *theta_deg,
 {
 	double f = interp(theta_deg, value, n, theta_deg_in);
 
-	return r[0] * r[4] * (1 - r[3]) * ((1 - r[5]) + r[5] * PI * f);
+	return r[0] * r[4] * (1 - r[3]) * ((1 - r[5]) + r[5] * TR_NUM_PI * f);
 }
 
 double
@@ -378,7 +379,7 @@ spec_share(const struct tr_export_ctx *ctx, struct mat *m,
 	const struct tr_submission *sub = ctx->sub;
 	const struct tr_incidence *inc = NULL;
 	const struct tr_gonio_set *set = NULL;
-	struct tr_qa_quad q;
+	struct tr_num_quad q;
 	enum tr_qa_verdict vd = TR_QA_NA;
 	double tau, ic, lc, ia, la, fbg, spec;
 	size_t i, j;
@@ -417,16 +418,16 @@ spec_share(const struct tr_export_ctx *ctx, struct mat *m,
 		return 0;
 	}
 	memset(&q, 0, sizeof(q));
-	if ((rc = tr_qa_quad_build(&q, inc, set->layout, p->max_hole_deg,
+	if ((rc = tr_num_quad_build(&q, inc, set->layout, p->max_hole_deg,
 	    err)) < 0)
 		return rc;
-	tau = tr_qa_quad_integrate(&q, inc->value);
-	if ((rc = tr_qa_cone_integral(&q, inc, 0, 0, -1,
+	tau = tr_num_quad_integrate(&q, inc->value);
+	if ((rc = tr_num_cone_integral(&q, inc, 0, 0, -1,
 	    p->cone_half_angle_deg, &ic, &lc, err)) < 0 ||
-	    (rc = tr_qa_cone_integral(&q, inc, 0, 0, p->cone_half_angle_deg,
+	    (rc = tr_num_cone_integral(&q, inc, 0, 0, p->cone_half_angle_deg,
 	    p->cone_half_angle_deg + p->cone_bg_width_deg, &ia, &la,
 	    err)) < 0) {
-		tr_qa_quad_release(&q);
+		tr_num_quad_release(&q);
 		return rc;
 	}
 	if (la > 0)
@@ -435,7 +436,7 @@ spec_share(const struct tr_export_ctx *ctx, struct mat *m,
 		fbg = (tau - ic) / (q.covered_sr - lc);
 	else
 		fbg = 0;
-	tr_qa_quad_release(&q);
+	tr_num_quad_release(&q);
 	spec = fmax(0.0, ic - fbg * lc);
 	m->ts_share = tau > 0 ? fmin(1.0, spec / tau) : 0;
 	snprintf(m->ts_note, sizeof(m->ts_note), "ideal-diffuser check "
@@ -526,7 +527,7 @@ invert_transdata(struct mat *m, struct tr_err *err)
 	if (m->dth == NULL || m->dv == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	/* Cover 0..90: flat below the first angle, linear to 0 at 90 after
-	 * the last (the T_dd model of tr_qa_interp). */
+	 * the last (the T_dd model of tr_num_interp). */
 	if (cv->theta_deg[0] > 0) {
 		m->dth[k] = 0;
 		m->dv[k++] = cv->value[0];
@@ -541,7 +542,7 @@ invert_transdata(struct mat *m, struct tr_err *err)
 	}
 	m->nd = k;
 	for (i = 0; i < k; i++)
-		m->dv[i] = m->teff > 0 ? trunc_dec(m->dv[i] / (PI * m->teff))
+		m->dv[i] = m->teff > 0 ? trunc_dec(m->dv[i] / (TR_NUM_PI * m->teff))
 		    : 0;
 	return 0;
 }
@@ -579,7 +580,7 @@ build(const struct tr_export_ctx *ctx, int flags, enum variant v,
 			    "sphere transmittance curve");
 		m->curve = &d->tdh_sphere;
 		m->curve_src = "sphere";
-		m->t = tr_qa_tdd(d->tdh_sphere.theta_deg, d->tdh_sphere.value,
+		m->t = tr_num_tdd(d->tdh_sphere.theta_deg, d->tdh_sphere.value,
 		    d->tdh_sphere.n);
 		m->t_src = "sphere";
 		if ((rc = need(m->t, name, "a sphere transmittance curve "
@@ -987,7 +988,7 @@ td_rad(struct w *w, const struct tr_export_ctx *ctx,
 		para(w, "# ", "variant: classic (--classic): f~=~v on both "
 		    "sides, as Reinhart & Andersen (2006).  The non-diffuse "
 		    "reflection of direct light is then A4~pi~v, up to %s "
-		    "instead of Rs.", val(m->a[3] * PI * m->dv[0]).s);
+		    "instead of Rs.", val(m->a[3] * TR_NUM_PI * m->dv[0]).s);
 	else
 		para(w, "# ", "variant: default.  On the reflection side f~=~"
 		    "1/pi, so that direct light is reflected with Rd + Rs (the "
@@ -1060,7 +1061,7 @@ td_dat(struct w *w, const struct tr_export_ctx *ctx,
 	for (i = 0; i < m->nd; i++)
 		wp(w, "%s\t# theta %s: T %s\n", real(m->dv[i]).s,
 		    fmt(m->dth[i], 2, F_TRIM).s,
-		    fmt(m->dv[i] * PI * m->teff, 4, 0).s);
+		    fmt(m->dv[i] * TR_NUM_PI * m->teff, 4, 0).s);
 }
 
 int

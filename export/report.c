@@ -15,6 +15,7 @@
 #include "export/report.h"
 #include "export/svg.h"
 #include "export/xmlw.h"
+#include "num/quad.h"
 
 #define NAME_MAX_LEN	160		/* a file name in dir */
 #define LABEL_MAX	512		/* a title or caption */
@@ -311,13 +312,13 @@ gonio_points(struct report *r, struct tr_svg_tpoint **out, size_t *n,
 			*rel_unc = u;
 		for (k = 0; k < s->n_inc; k++) {
 			struct tr_svg_tpoint *p = &pts[*n];
-			struct tr_qa_quad q;
+			struct tr_num_quad q;
 
-			if ((rc = tr_qa_quad_build(&q, &s->inc[k], s->layout,
+			if ((rc = tr_num_quad_build(&q, &s->inc[k], s->layout,
 			    run->profile.max_hole_deg, r->err)) < 0)
 				return rc;
-			p->value = tr_qa_quad_integrate(&q, s->inc[k].value);
-			tr_qa_quad_release(&q);
+			p->value = tr_num_quad_integrate(&q, s->inc[k].value);
+			tr_num_quad_release(&q);
 			p->theta_deg = s->inc[k].theta_in_deg;
 			p->phi_deg = s->inc[k].phi_in_deg;
 			p->lo = p->value * (1 - u);
@@ -394,7 +395,7 @@ done:
  * sectors from their bounds, dots for scattered points. */
 static int
 cells_of(const struct tr_gonio_set *gs, const struct tr_incidence *inc,
-    const struct tr_qa_quad *q, struct tr_svg_cell *c)
+    const struct tr_num_quad *q, struct tr_svg_cell *c)
 {
 	size_t i;
 
@@ -409,8 +410,8 @@ cells_of(const struct tr_gonio_set *gs, const struct tr_incidence *inc,
 			c[i].th_hi = inc->theta_hi_deg[i];
 			c[i].ph_lo = inc->phi_lo_deg[i];
 			c[i].ph_hi = inc->phi_hi_deg[i];
-		} else if (q->method == TR_QA_QUAD_LATTICE) {
-			const struct tr_qa_ring *g = &q->ring[q->ring_of[i]];
+		} else if (q->method == TR_NUM_QUAD_LATTICE) {
+			const struct tr_num_ring *g = &q->ring[q->ring_of[i]];
 
 			c[i].th_lo = g->lo_deg;
 			c[i].th_hi = g->hi_deg;
@@ -429,7 +430,7 @@ cells_of(const struct tr_gonio_set *gs, const struct tr_incidence *inc,
 /* The PNG and EXR maps of pl's incidence. */
 static int
 write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
-    size_t n, const struct tr_qa_quad *q)
+    size_t n, const struct tr_num_quad *q)
 {
 	unsigned char *png = NULL, *exr = NULL;
 	size_t npng = 0, nexr = 0;
@@ -437,7 +438,7 @@ write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
 
 	if (r->no_maps)
 		return 0;
-	rc = tr_btdfmap_render(cells, n, q->method == TR_QA_QUAD_NEAREST ?
+	rc = tr_btdfmap_render(cells, n, q->method == TR_NUM_QUAD_NEAREST ?
 	    q->nn_radius_deg : 0, &png, &npng, &exr, &nexr, &pl->scale,
 	    r->err);
 	if (rc == TR_ENOTFOUND) {	/* the report goes on without maps */
@@ -460,7 +461,7 @@ write_polar(struct report *r, struct plot *pl)
 	const struct tr_qa_profile *prof = &r->run->profile;
 	struct tr_svg_polar pp;
 	struct tr_svg_cell *cells = NULL;
-	struct tr_qa_quad q;
+	struct tr_num_quad q;
 	struct tr_xmlw w;
 	char title[LABEL_MAX], sub[LABEL_MAX], note[LABEL_MAX];
 	char th[TR_XMLW_NUM_MAX], ph[TR_XMLW_NUM_MAX], tau[TR_XMLW_NUM_MAX];
@@ -468,7 +469,7 @@ write_polar(struct report *r, struct plot *pl)
 
 	memset(&q, 0, sizeof(q));
 	tr_xmlw_init(&w, r->err);
-	if ((rc = tr_qa_quad_build(&q, inc, gs->layout, prof->max_hole_deg,
+	if ((rc = tr_num_quad_build(&q, inc, gs->layout, prof->max_hole_deg,
 	    r->err)) < 0)
 		goto done;
 	if ((cells = calloc(inc->n ? inc->n : 1, sizeof(*cells))) == NULL) {
@@ -483,7 +484,7 @@ write_polar(struct report *r, struct plot *pl)
 	say(note, sizeof(note), "%s face lit, set %zu \xc2\xb7 %zu samples "
 	    "\xc2\xb7 hemispherical transmittance %s (integrated)",
 	    tr_side_name(gs->side), pl->set, inc->n,
-	    num(tau, tr_qa_quad_integrate(&q, inc->value), 4));
+	    num(tau, tr_num_quad_integrate(&q, inc->value), 4));
 	memset(&pp, 0, sizeof(pp));
 	pp.title = title;
 	pp.subtitle = sub;
@@ -502,7 +503,7 @@ write_polar(struct report *r, struct plot *pl)
 		rc = write_maps(r, pl, cells, inc->n, &q);
 done:
 	tr_xmlw_release(&w);
-	tr_qa_quad_release(&q);
+	tr_num_quad_release(&q);
 	free(cells);
 	return rc;
 }

@@ -27,9 +27,8 @@
 #include <string.h>
 
 #include "export/formats.h"
+#include "num/angle.h"
 
-#define PI		3.14159265358979323846
-#define D2R		(PI / 180.0)
 
 /* The test room (section 2.3 of the study). */
 #define ROOM_W_M	2.85		/* along the facade, x */
@@ -157,38 +156,38 @@ sun_position(int month, int day, double solar_hour, double lat_deg,
 {
 	static const int mdays[12] = { 31, 28, 31, 30, 31, 30, 31, 31, 30,
 	    31, 30, 31 };
-	double g, lat = lat_deg * D2R, d, w, sa, az, th;
+	double g, lat = lat_deg * TR_NUM_D2R, d, w, sa, az, th;
 	int m;
 
 	memset(s, 0, sizeof(*s));
 	s->doy = day;
 	for (m = 1; m < month; m++)
 		s->doy += mdays[m - 1];
-	g = 2 * PI * (s->doy - 1) / 365.0;
+	g = 2 * TR_NUM_PI * (s->doy - 1) / 365.0;
 	d = 0.006918 - 0.399912 * cos(g) + 0.070257 * sin(g) -
 	    0.006758 * cos(2 * g) + 0.000907 * sin(2 * g) -
 	    0.002697 * cos(3 * g) + 0.00148 * sin(3 * g);
-	s->decl_deg = d / D2R;
+	s->decl_deg = d / TR_NUM_D2R;
 	s->eot_min = 229.18 * (0.000075 + 0.001868 * cos(g) -
 	    0.032077 * sin(g) - 0.014615 * cos(2 * g) -
 	    0.040849 * sin(2 * g));
 	s->std_hour = solar_hour - (s->eot_min + 4 * (mer_w_deg -
 	    lon_w_deg)) / 60.0;
 	s->hour_angle_deg = 15 * (solar_hour - 12);
-	w = s->hour_angle_deg * D2R;
+	w = s->hour_angle_deg * TR_NUM_D2R;
 	sa = sin(lat) * sin(d) + cos(lat) * cos(d) * cos(w);
-	s->alt_deg = asin(sa) / D2R;
+	s->alt_deg = asin(sa) / TR_NUM_D2R;
 	az = atan2(sin(w), cos(w) * sin(lat) - tan(d) * cos(lat));
-	s->az_deg = az / D2R;
+	s->az_deg = az / TR_NUM_D2R;
 	s->world[0] = -sin(az) * cos(asin(sa));
 	s->world[1] = -cos(az) * cos(asin(sa));
 	s->world[2] = sa;
 	/* Into the room's frame: a turn of -25.2 degrees about z. */
-	th = -FACADE_EAST_OF_SOUTH_DEG * D2R;
+	th = -FACADE_EAST_OF_SOUTH_DEG * TR_NUM_D2R;
 	s->room[0] = s->world[0] * cos(th) - s->world[1] * sin(th);
 	s->room[1] = s->world[0] * sin(th) + s->world[1] * cos(th);
 	s->room[2] = s->world[2];
-	s->incidence_deg = acos(-s->room[1]) / D2R;
+	s->incidence_deg = acos(-s->room[1]) / TR_NUM_D2R;
 }
 
 /* --- writing --------------------------------------------------------- */
@@ -340,8 +339,8 @@ write_room(struct w *w, const struct scene *sc)
 	    "frame (x east, y north) becomes this one with xform -rz -%s.",
 	    fx(W, 4).s, fx(D, 4).s, fx(H, 4).s,
 	    fx(FACADE_EAST_OF_SOUTH_DEG, 2).s,
-	    fx(sin(FACADE_EAST_OF_SOUTH_DEG * D2R), 4).s,
-	    fx(cos(FACADE_EAST_OF_SOUTH_DEG * D2R), 4).s,
+	    fx(sin(FACADE_EAST_OF_SOUTH_DEG * TR_NUM_D2R), 4).s,
+	    fx(cos(FACADE_EAST_OF_SOUTH_DEG * TR_NUM_D2R), 4).s,
 	    fx(FACADE_EAST_OF_SOUTH_DEG, 2).s);
 	wp(w, "#\n");
 	para(w, "# ", "normals: every polygon's normal (right-hand rule on "
@@ -376,12 +375,12 @@ static void
 write_sky(struct w *w, const struct scene *sc)
 {
 	const struct sun *s = &sc->sun;
-	double half = SUN_DIAM_DEG / 2 * D2R;
-	double omega = 2 * PI * (1 - cos(half));
+	double half = SUN_DIAM_DEG / 2 * TR_NUM_D2R;
+	double omega = 2 * TR_NUM_PI * (1 - cos(half));
 	double l_sun = SUN_DN_LUX / (EFFICACY * omega);
-	double l_sky = SKY_DH_LUX / (PI * EFFICACY);
+	double l_sky = SKY_DH_LUX / (TR_NUM_PI * EFFICACY);
 	double e_gh = SUN_DN_LUX * s->room[2] + SKY_DH_LUX;
-	double l_gnd = GROUND_REFL * e_gh / (PI * EFFICACY);
+	double l_gnd = GROUND_REFL * e_gh / (TR_NUM_PI * EFFICACY);
 	double e_vsun = s->room[1] < 0 ? -s->room[1] * SUN_DN_LUX : 0;
 	double h = s->std_hour;
 	int hh = (int)floor(h), mm = (int)lround((h - hh) * 60);

@@ -8,8 +8,8 @@
 #include <string.h>
 
 #include "export/svg.h"
+#include "num/angle.h"
 
-#define D2R		(3.14159265358979323846 / 180.0)
 #define FONT		"font-family=\"DejaVu Sans, Verdana, sans-serif\""
 
 /* Markup for a subscript, T<sub>g</sub>, followed by more text up to
@@ -629,8 +629,8 @@ polar_xy(double theta, double phi, double *x, double *y)
 {
 	double r = RAD * theta / 90.0;
 
-	*x = CX + r * cos(phi * D2R);
-	*y = CY - r * sin(phi * D2R);
+	*x = CX + r * cos(phi * TR_NUM_D2R);
+	*y = CY - r * sin(phi * TR_NUM_D2R);
 }
 
 static void
@@ -701,12 +701,12 @@ polar_grid(struct tr_xmlw *w)
 	}
 	tr_xmlw_printf(w, "</g>\n<g font-size=\"11\" fill=\"#222222\">\n");
 	for (k = 0; k < 360; k += 30) {
-		double c = cos(k * D2R);
+		double c = cos(k * TR_NUM_D2R);
 		const char *anchor = c > 0.3 ? "start" : c < -0.3 ? "end" :
 		    "middle";
 
 		x = CX + (RAD + 20) * c;
-		y = CY - (RAD + 20) * sin(k * D2R);
+		y = CY - (RAD + 20) * sin(k * TR_NUM_D2R);
 		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" "
 		    "text-anchor=\"%s\">%d\xc2\xb0</text>\n", x, y + 4, anchor,
 		    k);
@@ -821,7 +821,7 @@ tr_svg_polar(struct tr_xmlw *w, const struct tr_svg_polar *p)
 	/* the incidence: source azimuth on the rim, the straight-through
 	 * (or mirror) direction inside */
 	if (p->theta_in_deg > 0.5) {
-		double a = p->phi_in_deg * D2R, ca = cos(a), sa = sin(a);
+		double a = p->phi_in_deg * TR_NUM_D2R, ca = cos(a), sa = sin(a);
 
 		tr_xmlw_printf(w, "<path d=\"M%.2f %.2fL%.2f %.2fL%.2f %.2fZ\" "
 		    "fill=\"#d02020\"/>\n", CX + (RAD + 3) * ca,

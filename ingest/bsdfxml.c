@@ -58,10 +58,10 @@
 #include <libxml/tree.h>
 #include <libxml/xmlerror.h>
 
-#include "common/klems.h"
 #include "common/num.h"
 #include "ingest/ingest.h"
 #include "ingest/lex.h"
+#include "num/klems.h"
 
 #define VALUE_MAX	1e7		/* sr^-1; messages say 1e7 */
 #define ANGLE_EPS	1e-6		/* degrees: basis blocks */

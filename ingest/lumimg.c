@@ -20,13 +20,13 @@
 #include "common/num.h"
 #include "ingest/ingest.h"
 #include "ingest/lex.h"
+#include "num/angle.h"
 
 #ifndef M_PI
 #define M_PI		3.14159265358979323846
 #endif
 
 #define SPLIT		4		/* parts per side of a mixed pixel */
-#define DEG		(M_PI / 180)
 #define OUTSIDE		(-1L)
 
 /* The geometry of one image, derived once. */
@@ -45,7 +45,7 @@ static long
 az_sector(const struct geo *o, double dx, double dy)
 {
 	const struct tr_lumimg_geom *g = o->g;
-	double alpha = atan2(dy, dx) / DEG, phi;
+	double alpha = atan2(dy, dx) / TR_NUM_D2R, phi;
 	long k;
 
 	phi = g->mirror ? g->phi0_deg - alpha : alpha - g->phi0_deg;
@@ -105,7 +105,7 @@ locate(const struct geo *o, double x, double y, long *sec, double *cos_th,
 	*cos_th = cos(th);
 	if (sec == NULL)
 		return;
-	ring = (long)floor(th / DEG / o->a_deg);
+	ring = (long)floor(th / TR_NUM_D2R / o->a_deg);
 	if (ring >= o->n_ring)
 		ring = o->n_ring - 1;
 	*sec = ring <= 0 ? 0 : 1 + (ring - 1) * o->n_az + az_sector(o, dx, dy);
@@ -225,7 +225,7 @@ tr_ingest_lumimg_average(const char *name, const float *lum,
 	o.n_az = divides(o.b_deg, 360);
 	o.n_sec = 1 + (o.n_ring - 1) * o.n_az;
 	for (k = 1; k <= o.n_ring; k++) {
-		double th = k * o.a_deg * DEG, r;
+		double th = k * o.a_deg * TR_NUM_D2R, r;
 
 		r = g->projection == TR_FISHEYE_EQUISOLID ?
 		    sin(th / 2) / M_SQRT1_2 : th / (M_PI / 2);

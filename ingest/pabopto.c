@@ -13,12 +13,12 @@
 #include "common/num.h"
 #include "ingest/ingest.h"
 #include "ingest/lex.h"
+#include "num/angle.h"
 
 #define VALUE_MAX	1e7			/* sr^-1; messages say 1e7 */
 #define DUP_TOL		1e-9			/* degrees */
 #define PHI_CELLS	360000000000LL		/* 360 / DUP_TOL */
 #define NONE		((size_t)-1)
-#define RAD_PER_DEG	(3.14159265358979323846 / 180.0)
 
 /* One record, in the registry frame. */
 struct rec {
@@ -411,7 +411,7 @@ record(struct pab *p, const struct tr_ingest__field *f, const double *v,
 		r.theta = 180.0 - r.theta;
 	r.phi = to_registry_phi(p, r.phi);		/* steps 4, 5 */
 	if (p->info.is_dsf)				/* step 6 */
-		r.value /= cos(r.theta * RAD_PER_DEG);
+		r.value /= cos(r.theta * TR_NUM_D2R);
 	if (r.value > VALUE_MAX)
 		return tr_err_at(err, TR_ERANGE, p->lx.name, p->lx.line,
 		    f[0].col, "bsdf %g (dsf / cos theta_out) is above 1e7",

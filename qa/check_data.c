@@ -37,7 +37,7 @@ static const char *const nf_cols[] = {
 /* Coherent azimuthal harmonics o-1, o, o+1 of the regular rings of one
  * incidence, each ring normalised by its mean: amplitudes in amp[3]. */
 static size_t
-harmonics(const struct tr_qa_quad *q, const struct tr_incidence *inc,
+harmonics(const struct tr_num_quad *q, const struct tr_incidence *inc,
     int o, double amp[3])
 {
 	double re[3] = { 0, 0, 0 }, im[3] = { 0, 0, 0 };
@@ -45,7 +45,7 @@ harmonics(const struct tr_qa_quad *q, const struct tr_incidence *inc,
 	int h;
 
 	for (r = 0; r < q->n_ring; r++) {
-		const struct tr_qa_ring *g = &q->ring[r];
+		const struct tr_num_ring *g = &q->ring[r];
 		double m = 0;
 
 		if (!g->regular || g->n < (size_t)(2 * (o + 1) + 1))
@@ -58,7 +58,7 @@ harmonics(const struct tr_qa_quad *q, const struct tr_incidence *inc,
 		for (k = 0; k < g->n; k++) {
 			size_t i = q->order[g->start + k];
 			double f = inc->value[i] / m / (double)g->n;
-			double ph = inc->phi_deg[i] * TR_QA__D2R;
+			double ph = inc->phi_deg[i] * TR_NUM_D2R;
 
 			for (h = 0; h < 3; h++) {
 				re[h] += f * cos((o - 1 + h) * ph);
@@ -92,7 +92,7 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			lim_min = lim;
 		for (j = 0; j < s->gs->n_inc; j++) {
 			const struct tr_incidence *inc = &s->gs->inc[j];
-			const struct tr_qa_quad *q = &s->quad[j];
+			const struct tr_num_quad *q = &s->quad[j];
 			double wb = 0, amp[3], mean;
 			size_t nb = 0, nr;
 			int low, rip;
@@ -251,7 +251,7 @@ cov_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 	const char *sd = tr_side_name(gs->side);
 	double *th, lo, hi, step, gap_set = 0, unc_set = 0, row[9], tm;
 	enum tr_qa_verdict vi = TR_QA_PASS, vh = TR_QA_PASS, v;
-	struct tr_qa__eval e;
+	struct tr_num_eval e;
 	size_t j;
 	int rc;
 
@@ -262,13 +262,13 @@ cov_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 		double gap;
 
 		th[j] = gs->inc[j].theta_in_deg;
-		if ((rc = tr_qa__eval_init(&e, &s->quad[j], &gs->inc[j],
+		if ((rc = tr_num_eval_init(&e, &s->quad[j], &gs->inc[j],
 		    err)) < 0) {
 			free(th);
 			return rc;
 		}
-		rc = tr_qa__max_gap(&e, &gap, err);
-		tr_qa__eval_release(&e);
+		rc = tr_num_max_gap(&e, &gap, err);
+		tr_num_eval_release(&e);
 		if (rc < 0) {
 			free(th);
 			return rc;

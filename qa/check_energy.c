@@ -42,7 +42,7 @@ tr_qa__check_gonio_sphere(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			double tg = s->tau[k], ts, us;
 			int ov;
 
-			ts = tr_qa_interp(cv->theta_deg, cv->value, cv->n,
+			ts = tr_num_interp(cv->theta_deg, cv->value, cv->n,
 			    inc->theta_in_deg, 0);
 			if (!isfinite(ts)) {
 				nout++;
@@ -139,7 +139,7 @@ match_gonio(const struct tr_qa__ctx *c, enum tr_kind k, enum tr_side side,
 			    inc->phi_in_deg, c->isotropic))
 				continue;
 			d = fabs(th - inc->theta_in_deg) +
-			    tr_qa__phi_dist(ph, inc->phi_in_deg) / 360.0;
+			    tr_num_phi_dist(ph, inc->phi_in_deg) / 360.0;
 			if (d < best) {
 				best = d;
 				out->v = s->tau[j];
@@ -160,7 +160,7 @@ match_curve(const struct tr_qa__ctx *c, enum tr_quantity q,
 
 	if (cv == NULL)
 		return 0;
-	v = tr_qa_interp(cv->theta_deg, cv->value, cv->n, th, 0);
+	v = tr_num_interp(cv->theta_deg, cv->value, cv->n, th, 0);
 	if (!isfinite(v))
 		return 0;
 	out->v = v;
@@ -374,15 +374,15 @@ split_one(const struct tr_qa__ctx *c, const struct tr_qa__set *s, size_t j,
 {
 	const struct tr_qa_profile *p = c->p;
 	const struct tr_incidence *inc = &s->gs->inc[j];
-	const struct tr_qa_quad *q = &s->quad[j];
+	const struct tr_num_quad *q = &s->quad[j];
 	double th = inc->theta_in_deg, ph = inc->phi_in_deg + 180;
 	double ic, lc, ia, la, fbg, rs;
 	int rc;
 
-	if ((rc = tr_qa_cone_integral(q, inc, th, ph, -1,
+	if ((rc = tr_num_cone_integral(q, inc, th, ph, -1,
 	    p->cone_half_angle_deg, &ic, &lc, err)) < 0)
 		return rc;
-	if ((rc = tr_qa_cone_integral(q, inc, th, ph, p->cone_half_angle_deg,
+	if ((rc = tr_num_cone_integral(q, inc, th, ph, p->cone_half_angle_deg,
 	    p->cone_half_angle_deg + p->cone_bg_width_deg, &ia, &la, err)) < 0)
 		return rc;
 	if (la > 0)

@@ -16,12 +16,12 @@ static const char *const rot_cols[] = {
 static void
 ring_dev(const struct tr_qa__set *s, size_t b, struct tr_qa__stat *st)
 {
-	const struct tr_qa_quad *q = &s->quad[b];
+	const struct tr_num_quad *q = &s->quad[b];
 	const struct tr_incidence *inc = &s->gs->inc[b];
 	size_t r, k;
 
 	for (r = 0; r < q->n_ring; r++) {
-		const struct tr_qa_ring *g = &q->ring[r];
+		const struct tr_num_ring *g = &q->ring[r];
 		double m = 0;
 
 		if (g->n < 3)
@@ -47,15 +47,15 @@ pair_dev(const struct tr_qa__set *s, size_t a, size_t b,
     struct tr_qa__stat *st, struct tr_err *err)
 {
 	const struct tr_incidence *ia = &s->gs->inc[a], *ib = &s->gs->inc[b];
-	struct tr_qa__eval e;
+	struct tr_num_eval e;
 	double dphi = ib->phi_in_deg - ia->phi_in_deg, va, vb, m;
 	size_t k;
 	int rc;
 
-	if ((rc = tr_qa__eval_init(&e, &s->quad[a], ia, err)) < 0)
+	if ((rc = tr_num_eval_init(&e, &s->quad[a], ia, err)) < 0)
 		return rc;
 	for (k = 0; k < ib->n; k++) {
-		if (tr_qa__eval(&e, ib->theta_deg[k], ib->phi_deg[k] - dphi,
+		if (tr_num_eval(&e, ib->theta_deg[k], ib->phi_deg[k] - dphi,
 		    &va) < 0)
 			continue;
 		vb = ib->value[k];
@@ -65,7 +65,7 @@ pair_dev(const struct tr_qa__set *s, size_t a, size_t b,
 		tr_qa__stat_add(st, fabs(va - vb) / (va + vb),
 		    s->quad[b].weight_sr[k], s->rel_unc);
 	}
-	tr_qa__eval_release(&e);
+	tr_num_eval_release(&e);
 	return 0;
 }
 
@@ -194,7 +194,7 @@ tr_qa__check_diffuser(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			continue;
 		for (b = 0; b < s->gs->n_inc; b++) {
 			const struct tr_incidence *inc = &s->gs->inc[b];
-			const struct tr_qa_quad *q = &s->quad[b];
+			const struct tr_num_quad *q = &s->quad[b];
 			double fl;
 
 			if (!(q->covered_sr > 0))
@@ -280,7 +280,7 @@ recip_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 {
 	const struct tr_gonio_set *gs = s->gs;
 	const struct tr_qa_profile *p = c->p;
-	struct tr_qa__eval *ev;
+	struct tr_num_eval *ev;
 	struct tr_qa__stat st;
 	double tol = 2 * s->rel_unc / (1 + s->rel_unc), row[11];
 	size_t a, b, k, nd;
@@ -293,7 +293,7 @@ recip_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 	if ((ev = calloc(gs->n_inc ? gs->n_inc : 1, sizeof(*ev))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	for (a = 0; a < gs->n_inc; a++)
-		if ((rc = tr_qa__eval_init(&ev[a], &s->quad[a], &gs->inc[a],
+		if ((rc = tr_num_eval_init(&ev[a], &s->quad[a], &gs->inc[a],
 		    err)) < 0)
 			goto done;
 	for (a = 0; a < gs->n_inc; a++) {
@@ -315,9 +315,9 @@ recip_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 				/* f(a -> b) against f(b -> a); with isotropy
 				 * any relative azimuth d: F(a, b, d) against
 				 * F(b, a, -d). */
-				if (tr_qa__eval(&ev[a], ib->theta_in_deg,
+				if (tr_num_eval(&ev[a], ib->theta_in_deg,
 				    ia->phi_in_deg + d, &x) < 0 ||
-				    tr_qa__eval(&ev[b], ia->theta_in_deg,
+				    tr_num_eval(&ev[b], ia->theta_in_deg,
 				    ib->phi_in_deg - d, &y) < 0)
 					continue;
 				mx = fmax(x, y);
@@ -349,7 +349,7 @@ recip_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 	}
 done:
 	for (a = 0; a < gs->n_inc; a++)
-		tr_qa__eval_release(&ev[a]);
+		tr_num_eval_release(&ev[a]);
 	free(ev);
 	return rc;
 }

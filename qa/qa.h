@@ -194,96 +194,12 @@ const char	*tr_qa_source_name(enum tr_qa_source s);
 
 /* --- integration (qa/integrate.c) ------------------------------------ */
 
-/* Exact projected solid angle (dphi/2)(cos^2 theta1 - cos^2 theta2) and
- * solid angle dphi (cos theta1 - cos theta2), sr, of the sector
- * [theta1, theta2] x dphi (degrees). */
-double	tr_qa_sector_lambda_sr(double theta1_deg, double theta2_deg,
-	    double dphi_deg);
-double	tr_qa_sector_omega_sr(double theta1_deg, double theta2_deg,
-	    double dphi_deg);
-
-enum tr_qa_quad_method {
-	TR_QA_QUAD_SECTORS = 0,		/* exact Lambda of each sector */
-	TR_QA_QUAD_LATTICE = 1,		/* rings x regular azimuths: cells
-					 * from midpoints, exact Lambda */
-	TR_QA_QUAD_NEAREST = 2		/* irregular points: 1 x 1 degree
-					 * cells take the nearest sample */
-};
-
-/* Rings: the samples (or sector centres) of one theta, by phi. */
-struct tr_qa_ring {
-	double	theta_deg;
-	double	lo_deg, hi_deg;		/* the band its cells cover */
-	size_t	start, n;		/* into tr_qa_quad.order */
-	double	phi0_deg, dphi_deg;	/* regular rings: first phi, step */
-	int	regular;		/* equally spaced, or a single
-					 * pole / full-circle sample */
-};
-
-/* Quadrature weights of one incidence: tau = sum weight_sr[i] value[i].
- * weight_sr[i] is the projected solid angle sample i stands for.  The
- * rings are for the checks and for evaluation between samples (for
- * sectors: of the sector centres, bands from the sector bounds). */
-struct tr_qa_quad {
-	enum tr_qa_quad_method method;
-	size_t	 n;
-	double	*weight_sr;
-	double	 covered_sr;		/* sum of weights, <= pi */
-	double	 uncovered_frac;	/* 1 - covered / pi, >= 0 */
-	int	 lattice;		/* directions form a regular lattice */
-	double	 nn_radius_deg;		/* NEAREST: a cell farther than this
-					 * from every sample is uncovered */
-	size_t	 n_ring;
-	struct tr_qa_ring *ring;
-	size_t	*order;			/* sample indices by ring, phi */
-	size_t	*ring_of;		/* ring of each sample */
-};
-
-/* Build the quadrature of inc (layout from its set) into *q, which owns
- * its arrays until tr_qa_quad_release().  Points on a regular lattice
- * use TR_QA_QUAD_LATTICE, other points TR_QA_QUAD_NEAREST with radius
- * max_hole_deg / 2 (docs/qa.md).  Returns 0, TR_ENOMEM, or TR_ERANGE for
- * a non-finite value, theta outside 0..90 or bad sector bounds (then q
- * holds nothing). */
-int	tr_qa_quad_build(struct tr_qa_quad *q, const struct tr_incidence *inc,
-	    enum tr_layout layout, double max_hole_deg, struct tr_err *err);
-void	tr_qa_quad_release(struct tr_qa_quad *q);	/* NULL is a no-op */
-
-/* sum weight_sr[i] value[i] over q->n values. */
-double	tr_qa_quad_integrate(const struct tr_qa_quad *q, const double *value);
-
 /* Directional-hemispherical integral of inc (tau or rho) and the covered
  * share of the hemisphere (covered_sr / pi); either pointer may be NULL.
  * Nothing is extrapolated into the uncovered part.  Uses the default
- * max_hole_deg; returns as tr_qa_quad_build(). */
+ * max_hole_deg; returns as tr_num_quad_build(). */
 int	tr_qa_hemispherical(const struct tr_incidence *inc,
 	    enum tr_layout layout, double *integral, double *covered_frac,
 	    struct tr_err *err);
-
-/* Integral of f cos(theta) dw over the directions whose angle from
- * (theta_c, phi_c) is in (r_in, r_out] degrees (r_in < 0: the whole cone
- * r_out), inside the covered hemisphere, into *integral, with the
- * projected solid angle of that region in *lambda_sr (may be NULL).
- * Each cell's value is constant over the cell; a cell crossing the
- * boundary is split into equal-Lambda sub-cells of about 0.25 degrees
- * (4 x 4 to 32 x 32).  Returns 0 or TR_ENOMEM. */
-int	tr_qa_cone_integral(const struct tr_qa_quad *q,
-	    const struct tr_incidence *inc, double theta_c_deg,
-	    double phi_c_deg, double r_in_deg, double r_out_deg,
-	    double *integral, double *lambda_sr, struct tr_err *err);
-
-/* Piecewise-linear interpolation of the curve (theta_deg[k], value[k]),
- * theta strictly increasing, at theta.  Outside [theta_0, theta_n-1] the
- * result is NaN, unless tdd_model is nonzero: then the curve is flat below
- * its first angle and falls linearly to 0 at 90 degrees after its last
- * (a measured 90-degree point wins).  NaN for n == 0. */
-double	tr_qa_interp(const double *theta_deg, const double *value, size_t n,
-	    double theta, int tdd_model);
-
-/* T_dd = integral_0^90 T(theta) sin(2 theta) dtheta of the curve under the
- * T_dd model of tr_qa_interp, integrated exactly segment by segment
- * (docs/qa.md; goniophotometry.md section 4).  NaN when n == 0 or theta
- * is not strictly increasing within 0..90. */
-double	tr_qa_tdd(const double *theta_deg, const double *value, size_t n);
 
 #endif

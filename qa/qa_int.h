@@ -1,6 +1,6 @@
-/* qa_int.h - what the files of qa/ share: geometry helpers, the nearest-
- * neighbour index, BSDF evaluation between samples, the prepared run
- * context, result building and the check entry points.  Not installed. */
+/* qa_int.h - what the files of qa/ share: the prepared run context,
+ * result building and the check entry points (the geometry, quadrature
+ * and evaluation between samples are num/'s).  Not installed. */
 #ifndef TR_QA_QA_INT_H
 #define TR_QA_QA_INT_H
 
@@ -9,85 +9,17 @@
 
 #include "common/err.h"
 #include "common/model.h"
+#include "num/angle.h"
+#include "num/curve.h"
+#include "num/quad.h"
 #include "qa/qa.h"
-
-#define TR_QA__PI	3.14159265358979323846
-#define TR_QA__D2R	(TR_QA__PI / 180.0)
-#define TR_QA__NONE	SIZE_MAX	/* no sample */
-#define TR_QA__FINE	1.0		/* degrees: fine cells, test grid */
-#define TR_QA__NTH	90		/* fine cells in theta */
-#define TR_QA__NPH	360		/* fine cells in phi */
-
-/* --- geometry (field.c) ---------------------------------------------- */
-
-double	tr_qa__wrap360(double phi_deg);		/* into [0, 360) */
-double	tr_qa__phi_dist(double a_deg, double b_deg);	/* 0..180 */
-void	tr_qa__dir(double theta_deg, double phi_deg, double v[3]);
-double	tr_qa__angle(const double a[3], const double b[3]);	/* radians */
-
-/* --- nearest neighbour on the hemisphere (nn.c) ------------------------ */
-
-/* A bucket grid over unit vectors (z >= 0): exact nearest sample within a
- * radius.  Memory is O(n) plus at most 64 x 64 x 32 buckets. */
-struct tr_qa__nn {
-	size_t	 n;
-	double	*xyz;			/* 3n */
-	int	 g, gz;			/* buckets in x, y and in z */
-	double	 s;			/* bucket side */
-	size_t	*start;			/* g * g * gz + 1 */
-	size_t	*idx;			/* n */
-};
-
-int	tr_qa__nn_build(struct tr_qa__nn *nn, const struct tr_incidence *inc,
-	    struct tr_err *err);
-void	tr_qa__nn_release(struct tr_qa__nn *nn);
-/* The sample nearest to v within max_rad (radians), or TR_QA__NONE; its
- * angle in *ang (may be NULL). */
-size_t	tr_qa__nn_find(const struct tr_qa__nn *nn, const double v[3],
-	    double max_rad, double *ang);
-
-/* --- evaluation between samples (field.c) ------------------------------ */
-
-/* Evaluates the BSDF of one incidence at any outgoing direction: bilinear
- * in (theta, phi) on a lattice (of samples or sector centres), the
- * containing sector for other sector grids, the nearest sample within
- * q->nn_radius_deg for other points. */
-struct tr_qa__eval {
-	const struct tr_qa_quad	*q;
-	const struct tr_incidence *inc;
-	struct tr_qa__nn	 nn;	/* NEAREST only */
-};
-
-int	tr_qa__eval_init(struct tr_qa__eval *e, const struct tr_qa_quad *q,
-	    const struct tr_incidence *inc, struct tr_err *err);
-void	tr_qa__eval_release(struct tr_qa__eval *e);
-/* 0 and *out, or -1 when (theta, phi) is outside the covered part. */
-int	tr_qa__eval(const struct tr_qa__eval *e, double theta_deg,
-	    double phi_deg, double *out);
-
-/* A quadrature cell: the region one sample's value stands for. */
-struct tr_qa__cell {
-	double	th_lo, th_hi, ph_lo, ph_hi;	/* ph_hi - ph_lo <= 360 */
-	size_t	sample;				/* TR_QA__NONE: uncovered */
-};
-
-size_t	tr_qa__n_cells(const struct tr_qa_quad *q);
-void	tr_qa__get_cell(const struct tr_qa__eval *e, size_t k,
-	    struct tr_qa__cell *c);
-
-/* Largest hole: twice the largest angle from an uncovered direction of a
- * 1-degree test grid to the nearest covered one (sectors, lattice) or
- * from any test direction to the nearest sample's test cell (nearest),
- * degrees; 180 when nothing is covered. */
-int	tr_qa__max_gap(const struct tr_qa__eval *e, double *gap_deg,
-	    struct tr_err *err);
 
 /* --- the prepared run (run.c) ----------------------------------------- */
 
 struct tr_qa__set {
 	const struct tr_gonio_set *gs;
 	size_t		 index;		/* in sub->sets */
-	struct tr_qa_quad *quad;	/* one per incidence */
+	struct tr_num_quad *quad;	/* one per incidence */
 	double		*tau;		/* hemispherical integral per inc */
 	double		 rel_unc;	/* resolved */
 	double		 det_limit;	/* resolved, sr^-1 */

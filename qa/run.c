@@ -33,7 +33,7 @@ tr_qa__curve_abs_unc(const struct tr_qa__ctx *c,
 		if (!(cv->uncertainty[k] > 0))
 			column = 0;
 	if (column) {
-		u = tr_qa_interp(cv->theta_deg, cv->uncertainty, cv->n,
+		u = tr_num_interp(cv->theta_deg, cv->uncertainty, cv->n,
 		    theta_deg, 0);
 		if (isfinite(u))
 			return u;
@@ -53,7 +53,7 @@ tr_qa__same_inc(const struct tr_qa__ctx *c, double th_a, double ph_a,
 		return 0;
 	if (any_phi || (th_a <= tm && th_b <= tm))
 		return 1;
-	return tr_qa__phi_dist(ph_a, ph_b) <= c->p->phi_match_deg;
+	return tr_num_phi_dist(ph_a, ph_b) <= c->p->phi_match_deg;
 }
 
 static void
@@ -63,7 +63,7 @@ set_release(struct tr_qa__set *s)
 
 	if (s->quad != NULL)
 		for (i = 0; i < s->gs->n_inc; i++)
-			tr_qa_quad_release(&s->quad[i]);
+			tr_num_quad_release(&s->quad[i]);
 	free(s->quad);
 	free(s->tau);
 	memset(s, 0, sizeof(*s));
@@ -102,7 +102,7 @@ set_prepare(struct tr_qa__ctx *c, size_t index, struct tr_qa__set *s,
 	if (s->quad == NULL || s->tau == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	for (i = 0; i < gs->n_inc; i++) {
-		if ((rc = tr_qa_quad_build(&s->quad[i], &gs->inc[i], gs->layout,
+		if ((rc = tr_num_quad_build(&s->quad[i], &gs->inc[i], gs->layout,
 		    p->max_hole_deg, err)) < 0) {
 			if (err != NULL && err->where[0] == '\0')
 				snprintf(err->where, sizeof(err->where),
@@ -111,7 +111,7 @@ set_prepare(struct tr_qa__ctx *c, size_t index, struct tr_qa__set *s,
 				    tr_side_name(gs->side));
 			return rc;
 		}
-		s->tau[i] = tr_qa_quad_integrate(&s->quad[i], gs->inc[i].value);
+		s->tau[i] = tr_num_quad_integrate(&s->quad[i], gs->inc[i].value);
 	}
 	return 0;
 }
@@ -236,11 +236,11 @@ derive(struct tr_qa__ctx *c, struct tr_qa_derived *d, struct tr_err *err)
 		d->t0.source = TR_QA_SRC_GONIO;
 	}
 	if (d->tdh_sphere.n >= 2) {
-		d->tdd.value = tr_qa_tdd(d->tdh_sphere.theta_deg,
+		d->tdd.value = tr_num_tdd(d->tdh_sphere.theta_deg,
 		    d->tdh_sphere.value, d->tdh_sphere.n);
 		d->tdd.source = TR_QA_SRC_SPHERE;
 	} else if (d->tdh_gonio.n >= 2) {
-		d->tdd.value = tr_qa_tdd(d->tdh_gonio.theta_deg,
+		d->tdd.value = tr_num_tdd(d->tdh_gonio.theta_deg,
 		    d->tdh_gonio.value, d->tdh_gonio.n);
 		d->tdd.source = TR_QA_SRC_GONIO;
 	}

@@ -20,7 +20,7 @@ flags="-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I$top
 # The C sources only: no image plugin (common/image.cc) sits next to the
 # fuzz targets, so every image decode fails cleanly; fuzz_lumimg drives
 # the geometry behind it.
-src=$(ls "$top"/common/*.c "$top"/ingest/*.c)
+src=$(ls "$top"/common/*.c "$top"/num/*.c "$top"/ingest/*.c)
 flags="$flags $(pkg-config --cflags libxml-2.0 libarchive)"
 libs="$(pkg-config --libs jansson libsodium libxml-2.0 libarchive) -lm -ldl"
 status=0

@@ -4,7 +4,7 @@
  * Every document written here is read back with libxml2, validated
  * against shared/formats/BSDF-v1.7.7.xsd (beside the repository) and its
  * matrices parsed; the checks then work on those numbers.  Klems patch
- * geometry comes from common/klems.h; analytic hemispherical values are
+ * geometry comes from num/klems.h; analytic hemispherical values are
  * computed here by brute-force quadrature, independent of the writer. */
 #include <math.h>
 #include <stdio.h>
@@ -15,10 +15,12 @@
 #include <libxml/tree.h>
 #include <libxml/xmlschemas.h>
 
-#include "common/klems.h"
 #include "export/export.h"
 #include "export/sphtri.h"
 #include "ingest/ingest.h"
+#include "num/curve.h"
+#include "num/klems.h"
+#include "num/quad.h"
 #include "qa/qa.h"
 #include "tests/unit/test.h"
 
@@ -856,7 +858,7 @@ bxe_both_sides(void)
 		double t, ph;
 
 		column_dir(k, &t, &ph);
-		CHECK_NEAR(colsum(d.m[2], k), tr_qa_interp(rth, rv, 4, t, 1),
+		CHECK_NEAR(colsum(d.m[2], k), tr_num_interp(rth, rv, 4, t, 1),
 		    2e-5);
 		for (o = 0; o < NP; o++)
 			if (d.m[2][o * NP + k] != d.m[2][rho(k) * NP + rho(o)])

@@ -4,8 +4,8 @@
 
 #include "common/buf.h"
 #include "common/hash.h"
-#include "common/klems.h"
 #include "common/num.h"
+#include "num/klems.h"
 #include "tests/unit/test.h"
 
 

@@ -8,6 +8,8 @@
 
 #include "common/model.h"
 #include "ingest/ingest.h"
+#include "num/curve.h"
+#include "num/quad.h"
 #include "qa/qa.h"
 #include "tests/unit/test.h"
 
@@ -296,9 +298,9 @@ qa_sector_lambda_exact(void)
 
 	for (i = 0; i < 18; i++)
 		for (j = 0; j < 24; j++) {
-			sum += tr_qa_sector_lambda_sr(5.0 * i, 5.0 * i + 5, 15);
-			sumo += tr_qa_sector_omega_sr(5.0 * i, 5.0 * i + 5, 15);
-			biased += tr_qa_sector_omega_sr(5.0 * i, 5.0 * i + 5,
+			sum += tr_num_sector_lambda_sr(5.0 * i, 5.0 * i + 5, 15);
+			sumo += tr_num_sector_omega_sr(5.0 * i, 5.0 * i + 5, 15);
+			biased += tr_num_sector_omega_sr(5.0 * i, 5.0 * i + 5,
 			    15) * cos((5.0 * i + 2.5) * D2R);
 		}
 	CHECK_NEAR(sum, PI, 1e-12);
@@ -306,19 +308,19 @@ qa_sector_lambda_exact(void)
 	/* The Omega cos(theta_mid) weight overshoots by 0.095 %. */
 	CHECK_NEAR(biased / PI - 1, 0.00095, 0.00001);
 	/* Klems patches by the sin^2 form. */
-	CHECK_NEAR(tr_qa_sector_lambda_sr(0, 5, 360), 0.023864, 5e-7);
-	CHECK_NEAR(tr_qa_sector_lambda_sr(0, 5, 360), PI * pow(sin(5 * D2R),
+	CHECK_NEAR(tr_num_sector_lambda_sr(0, 5, 360), 0.023864, 5e-7);
+	CHECK_NEAR(tr_num_sector_lambda_sr(0, 5, 360), PI * pow(sin(5 * D2R),
 	    2), 1e-15);
-	CHECK_NEAR(tr_qa_sector_lambda_sr(5, 15, 45), PI / 8 *
+	CHECK_NEAR(tr_num_sector_lambda_sr(5, 15, 45), PI / 8 *
 	    (pow(sin(15 * D2R), 2) - pow(sin(5 * D2R), 2)), 1e-15);
-	CHECK_NEAR(tr_qa_sector_lambda_sr(75, 90, 30), PI / 12 *
+	CHECK_NEAR(tr_num_sector_lambda_sr(75, 90, 30), PI / 12 *
 	    (1 - pow(sin(75 * D2R), 2)), 1e-15);
-	CHECK_NEAR(tr_qa_sector_omega_sr(5, 15, 45), PI / 4 *
+	CHECK_NEAR(tr_num_sector_omega_sr(5, 15, 45), PI / 4 *
 	    (cos(5 * D2R) - cos(15 * D2R)), 1e-15);
 	sum = 0;
 	for (i = 0; i < 9; i++)
 		for (j = 0; j < per[i]; j++)
-			sum += tr_qa_sector_lambda_sr(edge[i], edge[i + 1],
+			sum += tr_num_sector_lambda_sr(edge[i], edge[i + 1],
 			    360.0 / per[i]);
 	CHECK_NEAR(sum, PI, 1e-12);
 }
@@ -350,7 +352,7 @@ void
 qa_lattice_lambertian(void)
 {
 	struct tr_incidence inc;
-	struct tr_qa_quad q;
+	struct tr_num_quad q;
 	struct model m = { .a = 0.24 };
 	struct tr_err err = TR_ERR_INIT;
 	double s875 = pow(sin(87.5 * D2R), 2), c875 = cos(87.5 * D2R), tau;
@@ -359,8 +361,8 @@ qa_lattice_lambertian(void)
 	/* The example files' lattice: 0..85 by 5, phi by 15, pole once. */
 	fill_lattice(&inc, 0, 0, 5, 85, 15, f_lambert, &m);
 	CHECK_INT(inc.n, 409);
-	CHECK_INT(tr_qa_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
-	CHECK_INT(q.method, TR_QA_QUAD_LATTICE);
+	CHECK_INT(tr_num_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
+	CHECK_INT(q.method, TR_NUM_QUAD_LATTICE);
 	CHECK_INT(q.n_ring, 18);
 	/* The pole cell is the cap 0..2.5 degrees. */
 	CHECK_NEAR(q.weight_sr[0], PI * pow(sin(2.5 * D2R), 2), 1e-15);
@@ -368,22 +370,22 @@ qa_lattice_lambertian(void)
 	 * pi) is reported, not extrapolated; so tau = 0.24 sin^2 87.5. */
 	CHECK_NEAR(q.covered_sr, PI * s875, 1e-12);
 	CHECK_NEAR(q.uncovered_frac, c875 * c875, 1e-12);
-	tau = tr_qa_quad_integrate(&q, inc.value);
+	tau = tr_num_quad_integrate(&q, inc.value);
 	CHECK_NEAR(tau, 0.24 * s875, 1e-12);
 	CHECK_NEAR(tau, 0.24, 0.24 * 0.0020);
 	NOTE("lattice lambertian: tau %.12f of 0.24 (%.4f%% short)\n", tau,
 	    100 * (1 - tau / 0.24));
-	tr_qa_quad_release(&q);
+	tr_num_quad_release(&q);
 	tr_incidence_release(&inc);
 
 	/* f = a cos(theta): exact over 0..87.5 is 2 pi a (1 - cos^3)/3; the
 	 * midpoint cells are second order, 5-degree rings: < 0.1 %. */
 	m.a = 0.1;
 	fill_lattice(&inc, 0, 0, 5, 85, 15, f_cos_theta, &m);
-	CHECK_INT(tr_qa_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
-	tau = tr_qa_quad_integrate(&q, inc.value);
+	CHECK_INT(tr_num_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
+	tau = tr_num_quad_integrate(&q, inc.value);
 	CHECK_NEAR(tau / (2 * PI * 0.1 * (1 - pow(c875, 3)) / 3), 1, 1e-3);
-	tr_qa_quad_release(&q);
+	tr_num_quad_release(&q);
 	tr_incidence_release(&inc);
 }
 
@@ -391,7 +393,7 @@ void
 qa_nearest_fallback(void)
 {
 	struct tr_incidence inc;
-	struct tr_qa_quad q;
+	struct tr_num_quad q;
 	struct model m = { .a = 0.3 };
 	struct tr_err err = TR_ERR_INIT;
 	size_t k, n = 2000;
@@ -405,20 +407,20 @@ qa_nearest_fallback(void)
 		inc.phi_deg[k] = fmod(k * 137.50776405003785, 360);
 		inc.value[k] = 0.3 / PI;
 	}
-	CHECK_INT(tr_qa_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
-	CHECK_INT(q.method, TR_QA_QUAD_NEAREST);
+	CHECK_INT(tr_num_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
+	CHECK_INT(q.method, TR_NUM_QUAD_NEAREST);
 	/* Every 1-degree cell is within 10 degrees of a sample. */
 	CHECK_NEAR(q.covered_sr, PI, 1e-12);
-	CHECK_NEAR(tr_qa_quad_integrate(&q, inc.value), 0.3, 1e-12);
-	tr_qa_quad_release(&q);
+	CHECK_NEAR(tr_num_quad_integrate(&q, inc.value), 0.3, 1e-12);
+	tr_num_quad_release(&q);
 	/* a cos(theta): exact 2 pi a / 3; Voronoi cells of 2000 samples. */
 	for (k = 0; k < n; k++)
 		inc.value[k] = f_cos_theta(&m, 0, 0, inc.theta_deg[k], 0);
-	CHECK_INT(tr_qa_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
-	tau = tr_qa_quad_integrate(&q, inc.value);
+	CHECK_INT(tr_num_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
+	tau = tr_num_quad_integrate(&q, inc.value);
 	NOTE("nearest a cos theta: %.6f vs %.6f\n", tau, 2 * PI * 0.3 / 3);
 	CHECK_NEAR(tau / (2 * PI * 0.3 / 3), 1, 0.01);
-	tr_qa_quad_release(&q);
+	tr_num_quad_release(&q);
 	/* Half the hemisphere missing: uncovered, not extrapolated.  Cells
 	 * within 10 degrees of the samples count, so the uncovered share
 	 * is (1/pi) int_10^90 (pi - 2 asin(sin 10 / sin t)) sin t cos t dt
@@ -426,7 +428,7 @@ qa_nearest_fallback(void)
 	 * edges (about half a spacing). */
 	for (k = 0; k < n; k++)
 		inc.phi_deg[k] = fmod(inc.phi_deg[k], 180);
-	CHECK_INT(tr_qa_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
+	CHECK_INT(tr_num_quad_build(&q, &inc, TR_LAYOUT_POINTS, 20, &err), 0);
 	{
 		double a = 10 * D2R, want = 0, t;
 		int i, nn = 20000;
@@ -442,7 +444,7 @@ qa_nearest_fallback(void)
 		CHECK_NEAR(want, 0.3900, 1e-4);
 		CHECK_NEAR(q.uncovered_frac, want, 0.01);
 	}
-	tr_qa_quad_release(&q);
+	tr_num_quad_release(&q);
 	tr_incidence_release(&inc);
 }
 
@@ -671,39 +673,39 @@ qa_tdd_scheme(void)
 		th[k] = 5.0 * k;
 		v[k] = 0.37;
 	}
-	CHECK_NEAR(tr_qa_tdd(th, v, 19), 0.37, 1e-9);	/* constant to 90 */
+	CHECK_NEAR(tr_num_tdd(th, v, 19), 0.37, 1e-9);	/* constant to 90 */
 	v[18] = 0.5;		/* a measured 90-degree point wins */
-	CHECK_NEAR(tr_qa_tdd(th, v, 19), 0.37 + 0.13 * (-falling(85 * D2R,
+	CHECK_NEAR(tr_num_tdd(th, v, 19), 0.37 + 0.13 * (-falling(85 * D2R,
 	    90 * D2R) + (1 - cos(10 * D2R)) / 2), 1e-12);
 	for (k = 0; k < 16; k++)
 		one[k] = 1;
 	/* tau = 1 on 0..75, then linear to 0 at 90. */
 	hand = (1 - cos(150 * D2R)) / 2 + falling(75 * D2R, 90 * D2R);
-	CHECK_NEAR(tr_qa_tdd(th, one, 16), hand, 1e-12);
-	CHECK_NEAR(tr_qa_tdd(th, one, 16), 0.977465, 5e-7);
-	CHECK_NEAR(tr_qa_tdd(th, glass, 16), 0.714338, 5e-7);
+	CHECK_NEAR(tr_num_tdd(th, one, 16), hand, 1e-12);
+	CHECK_NEAR(tr_num_tdd(th, one, 16), 0.977465, 5e-7);
+	CHECK_NEAR(tr_num_tdd(th, glass, 16), 0.714338, 5e-7);
 	for (k = 0; k < 16; k++)
 		sw += w[k] * glass[k];
-	CHECK_NEAR(tr_qa_tdd(th, glass, 16), sw, 5e-6);
+	CHECK_NEAR(tr_num_tdd(th, glass, 16), sw, 5e-6);
 	NOTE("tdd: ones %.9f hand %.9f glass %.9f table %.9f\n",
-	    tr_qa_tdd(th, one, 16), hand, tr_qa_tdd(th, glass, 16), sw);
+	    tr_num_tdd(th, one, 16), hand, tr_num_tdd(th, glass, 16), sw);
 	/* A curve starting at 10: flat below it. */
-	CHECK_NEAR(tr_qa_tdd(th + 2, one + 2, 14), hand, 1e-12);
-	CHECK(isnan(tr_qa_tdd(th, one, 0)));
+	CHECK_NEAR(tr_num_tdd(th + 2, one + 2, 14), hand, 1e-12);
+	CHECK(isnan(tr_num_tdd(th, one, 0)));
 	v[1] = 0;
 	th[1] = 0;		/* not increasing */
-	CHECK(isnan(tr_qa_tdd(th, v, 19)));
+	CHECK(isnan(tr_num_tdd(th, v, 19)));
 	th[1] = 5;
 	/* Interpolation. */
-	CHECK_NEAR(tr_qa_interp(th, glass, 16, 72.5, 0), (0.466 + 0.297) / 2,
+	CHECK_NEAR(tr_num_interp(th, glass, 16, 72.5, 0), (0.466 + 0.297) / 2,
 	    1e-15);
-	CHECK_NEAR(tr_qa_interp(th, glass, 16, 75, 0), 0.297, 0);
-	CHECK_NEAR(tr_qa_interp(th, glass, 16, 0, 0), 0.84, 0);
-	CHECK(isnan(tr_qa_interp(th, glass, 16, 80, 0)));
-	CHECK_NEAR(tr_qa_interp(th, glass, 16, 80, 1), 0.297 * 10 / 15, 1e-15);
-	CHECK_NEAR(tr_qa_interp(th, glass, 16, 90, 1), 0, 0);
-	CHECK(isnan(tr_qa_interp(th + 2, glass + 2, 14, 5, 0)));
-	CHECK_NEAR(tr_qa_interp(th + 2, glass + 2, 14, 5, 1), 0.84, 0);
+	CHECK_NEAR(tr_num_interp(th, glass, 16, 75, 0), 0.297, 0);
+	CHECK_NEAR(tr_num_interp(th, glass, 16, 0, 0), 0.84, 0);
+	CHECK(isnan(tr_num_interp(th, glass, 16, 80, 0)));
+	CHECK_NEAR(tr_num_interp(th, glass, 16, 80, 1), 0.297 * 10 / 15, 1e-15);
+	CHECK_NEAR(tr_num_interp(th, glass, 16, 90, 1), 0, 0);
+	CHECK(isnan(tr_num_interp(th + 2, glass + 2, 14, 5, 0)));
+	CHECK_NEAR(tr_num_interp(th + 2, glass + 2, 14, 5, 1), 0.84, 0);
 }
 
 void
@@ -983,23 +985,23 @@ qa_reflectance_split(void)
 	/* Cone measures of a constant: pi sin^2 15 at the pole (aligned
 	 * with the 5-degree bands), pi sin^2 15 cos 30 centred at 30. */
 	{
-		struct tr_qa_quad q;
+		struct tr_num_quad q;
 		struct model c1 = { .a = PI };
 
 		fill_sectors(&tmp, 0, 0, 5, 15, 0, f_lambert, &c1);
-		CHECK_INT(tr_qa_quad_build(&q, &tmp, TR_LAYOUT_SECTORS, 20,
+		CHECK_INT(tr_num_quad_build(&q, &tmp, TR_LAYOUT_SECTORS, 20,
 		    &err), 0);
-		CHECK_INT(tr_qa_cone_integral(&q, &tmp, 0, 0, -1, 15,
+		CHECK_INT(tr_num_cone_integral(&q, &tmp, 0, 0, -1, 15,
 		    &integral, &lam, &err), 0);
 		CHECK_NEAR(lam, PI * pow(sin(15 * D2R), 2), 1e-12);
 		CHECK_NEAR(integral, lam, 1e-12);
-		CHECK_INT(tr_qa_cone_integral(&q, &tmp, 30, 180, -1, 15,
+		CHECK_INT(tr_num_cone_integral(&q, &tmp, 30, 180, -1, 15,
 		    &integral, &lam, &err), 0);
 		NOTE("cone at 30: %.6f vs %.6f\n", lam, PI * pow(sin(15 * D2R),
 		    2) * cos(30 * D2R));
 		CHECK_NEAR(lam / (PI * pow(sin(15 * D2R), 2) * cos(30 * D2R)),
 		    1, 0.005);
-		tr_qa_quad_release(&q);
+		tr_num_quad_release(&q);
 		tr_incidence_release(&tmp);
 	}
 	tr_submission_free(s);
@@ -1022,7 +1024,7 @@ qa_derived_sources(void)
 	}
 	CHECK_NEAR(run.derived.t0.value, 0.24, 0);
 	CHECK_STR(tr_qa_source_name(run.derived.t0.source), "sphere");
-	CHECK_NEAR(run.derived.tdd.value, tr_qa_tdd(th, v, 16), 1e-15);
+	CHECK_NEAR(run.derived.tdd.value, tr_num_tdd(th, v, 16), 1e-15);
 	CHECK_STR(tr_qa_source_name(run.derived.tdd.source), "sphere");
 	CHECK_INT(run.derived.tdh_gonio.n, 16);
 	CHECK_NEAR(run.derived.tdh_gonio.value[13], 0.75 * v[13], 1e-12);
@@ -1040,7 +1042,7 @@ qa_derived_sources(void)
 	CHECK_NEAR(run.derived.t0.value, 0.95 * 0.24, 1e-12);
 	for (k = 0; k < 16; k++)
 		v[k] *= th[k] >= 60 ? 0.75 : 0.95;
-	CHECK_NEAR(run.derived.tdd.value, tr_qa_tdd(th, v, 16), 1e-12);
+	CHECK_NEAR(run.derived.tdd.value, tr_num_tdd(th, v, 16), 1e-12);
 	CHECK_STR(tr_qa_source_name(run.derived.tdd.source), "gonio");
 	CHECK(tr_qa_run_verdict(&run) != TR_QA_NA);
 	tr_qa_run_release(&run);

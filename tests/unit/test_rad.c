@@ -13,6 +13,7 @@
 #include "common/model.h"
 #include "export/export.h"
 #include "export/rad.h"
+#include "num/curve.h"
 #include "qa/qa.h"
 #include "tests/unit/test.h"
 
@@ -1193,7 +1194,7 @@ transdata_case(const double *th, const double *tv, size_t n, int flags)
 	struct cal *c = malloc(sizeof(*c));
 	struct dat d;
 	const struct tr_export_file *frad, *fcal, *fdat;
-	double tdd = tr_qa_tdd(th, tv, n), l[3];
+	double tdd = tr_num_tdd(th, tv, n), l[3];
 	char want[200];
 	size_t i;
 	int bad = 0;

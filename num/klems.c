@@ -2,9 +2,9 @@
 #include <math.h>
 #include <strings.h>
 
-#include "common/klems.h"
+#include "num/angle.h"
+#include "num/klems.h"
 
-#define DEG	(M_PI / 180.0)
 
 static const struct tr_klems_basis full = {
 	"LBNL/Klems Full", 9, 145, {
@@ -72,8 +72,8 @@ tr_klems_patch(const struct tr_klems_basis *b, int p,
 
 		if (p < first + bd->nphi) {
 			double dphi = 360.0 / bd->nphi;
-			double c1 = cos(bd->lo_deg * DEG), c2 = cos(bd->hi_deg *
-			    DEG);
+			double c1 = cos(bd->lo_deg * TR_NUM_D2R);
+			double c2 = cos(bd->hi_deg * TR_NUM_D2R);
 
 			out->band = i;
 			out->k = p - first;

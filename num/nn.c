@@ -6,7 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "qa/qa_int.h"
+#include "num/angle.h"
+#include "num/num_int.h"
+#include "num/quad.h"
 
 #define G_MAX	64			/* buckets per unit of x and y / 2 */
 
@@ -19,7 +21,7 @@ bucket_axis(double x, double lo, double s, int g)
 }
 
 static size_t
-bucket_of(const struct tr_qa__nn *nn, const double v[3])
+bucket_of(const struct tr_num_nn *nn, const double v[3])
 {
 	int ix = bucket_axis(v[0], -1.0, nn->s, nn->g);
 	int iy = bucket_axis(v[1], -1.0, nn->s, nn->g);
@@ -30,7 +32,7 @@ bucket_of(const struct tr_qa__nn *nn, const double v[3])
 }
 
 int
-tr_qa__nn_build(struct tr_qa__nn *nn, const struct tr_incidence *inc,
+tr_num_nn_build(struct tr_num_nn *nn, const struct tr_incidence *inc,
     struct tr_err *err)
 {
 	size_t i, nb, *fill = NULL;
@@ -41,7 +43,7 @@ tr_qa__nn_build(struct tr_qa__nn *nn, const struct tr_incidence *inc,
 	nn->n = inc->n;
 	/* About four samples per occupied bucket: the hemisphere has area
 	 * 2 pi, crossed by about 2 pi / s^2 buckets. */
-	s = inc->n > 0 ? sqrt(8.0 * TR_QA__PI / (double)inc->n) : 2.0;
+	s = inc->n > 0 ? sqrt(8.0 * TR_NUM_PI / (double)inc->n) : 2.0;
 	g = (int)ceil(2.0 / s);
 	if (g < 2)
 		g = 2;
@@ -59,11 +61,11 @@ tr_qa__nn_build(struct tr_qa__nn *nn, const struct tr_incidence *inc,
 	if (nn->xyz == NULL || nn->idx == NULL || nn->start == NULL ||
 	    fill == NULL) {
 		free(fill);
-		tr_qa__nn_release(nn);
+		tr_num_nn_release(nn);
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	}
 	for (i = 0; i < inc->n; i++) {
-		tr_qa__dir(inc->theta_deg[i], inc->phi_deg[i], nn->xyz + 3 * i);
+		tr_num_dir(inc->theta_deg[i], inc->phi_deg[i], nn->xyz + 3 * i);
 		nn->start[bucket_of(nn, nn->xyz + 3 * i) + 1]++;
 	}
 	for (i = 0; i < nb; i++)
@@ -78,7 +80,7 @@ tr_qa__nn_build(struct tr_qa__nn *nn, const struct tr_incidence *inc,
 }
 
 void
-tr_qa__nn_release(struct tr_qa__nn *nn)
+tr_num_nn_release(struct tr_num_nn *nn)
 {
 	if (nn == NULL)
 		return;
@@ -89,7 +91,7 @@ tr_qa__nn_release(struct tr_qa__nn *nn)
 }
 
 static void
-scan_bucket(const struct tr_qa__nn *nn, size_t b, const double v[3],
+scan_bucket(const struct tr_num_nn *nn, size_t b, const double v[3],
     double *best2, size_t *best)
 {
 	size_t k;
@@ -107,16 +109,16 @@ scan_bucket(const struct tr_qa__nn *nn, size_t b, const double v[3],
 }
 
 size_t
-tr_qa__nn_find(const struct tr_qa__nn *nn, const double v[3],
+tr_num_nn_find(const struct tr_num_nn *nn, const double v[3],
     double max_rad, double *ang)
 {
 	double max_chord, best2 = INFINITY;
-	size_t best = TR_QA__NONE;
+	size_t best = TR_NUM_NONE;
 	int cx, cy, cz, r, rmax, x, y, z;
 
 	if (nn->n == 0)
-		return TR_QA__NONE;
-	max_chord = max_rad >= TR_QA__PI ? 2.0 : 2.0 * sin(max_rad / 2.0);
+		return TR_NUM_NONE;
+	max_chord = max_rad >= TR_NUM_PI ? 2.0 : 2.0 * sin(max_rad / 2.0);
 	cx = bucket_axis(v[0], -1.0, nn->s, nn->g);
 	cy = bucket_axis(v[1], -1.0, nn->s, nn->g);
 	cz = bucket_axis(v[2], 0.0, nn->s, nn->gz);
@@ -142,13 +144,13 @@ tr_qa__nn_find(const struct tr_qa__nn *nn, const double v[3],
 			}
 		}
 		/* Buckets of shell r + 1 are at least r * s away. */
-		if (best != TR_QA__NONE && sqrt(best2) <= r * nn->s)
+		if (best != TR_NUM_NONE && sqrt(best2) <= r * nn->s)
 			break;
 		if (r * nn->s > max_chord)
 			break;
 	}
-	if (best == TR_QA__NONE || sqrt(best2) > max_chord)
-		return TR_QA__NONE;
+	if (best == TR_NUM_NONE || sqrt(best2) > max_chord)
+		return TR_NUM_NONE;
 	if (ang != NULL)
 		*ang = 2.0 * asin(fmin(1.0, sqrt(best2) / 2.0));
 	return best;

@@ -5,85 +5,47 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "qa/qa_int.h"
+#include "num/angle.h"
+#include "num/num_int.h"
+#include "num/quad.h"
 
 #define SUB		32		/* most sub-cells per side, cone */
 #define SUB_DEG		0.25		/* target sub-cell size, degrees */
 #define EPS_DEG		1e-9
 
-double
-tr_qa__wrap360(double phi_deg)
-{
-	double p = fmod(phi_deg, 360.0);
-
-	if (p < 0)
-		p += 360.0;
-	return p >= 360.0 ? 0.0 : p;
-}
-
-double
-tr_qa__phi_dist(double a_deg, double b_deg)
-{
-	double d = tr_qa__wrap360(a_deg - b_deg);
-
-	return d > 180.0 ? 360.0 - d : d;
-}
-
-void
-tr_qa__dir(double theta_deg, double phi_deg, double v[3])
-{
-	double t = theta_deg * TR_QA__D2R, p = phi_deg * TR_QA__D2R;
-
-	v[0] = sin(t) * cos(p);
-	v[1] = sin(t) * sin(p);
-	v[2] = cos(t);
-}
-
-double
-tr_qa__angle(const double a[3], const double b[3])
-{
-	double c[3];
-
-	c[0] = a[1] * b[2] - a[2] * b[1];
-	c[1] = a[2] * b[0] - a[0] * b[2];
-	c[2] = a[0] * b[1] - a[1] * b[0];
-	return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
-	    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-}
-
 int
-tr_qa__eval_init(struct tr_qa__eval *e, const struct tr_qa_quad *q,
+tr_num_eval_init(struct tr_num_eval *e, const struct tr_num_quad *q,
     const struct tr_incidence *inc, struct tr_err *err)
 {
 	memset(e, 0, sizeof(*e));
 	e->q = q;
 	e->inc = inc;
-	if (q->method == TR_QA_QUAD_NEAREST)
-		return tr_qa__nn_build(&e->nn, inc, err);
+	if (q->method == TR_NUM_QUAD_NEAREST)
+		return tr_num_nn_build(&e->nn, inc, err);
 	return 0;
 }
 
 void
-tr_qa__eval_release(struct tr_qa__eval *e)
+tr_num_eval_release(struct tr_num_eval *e)
 {
 	if (e == NULL)
 		return;
-	tr_qa__nn_release(&e->nn);
+	tr_num_nn_release(&e->nn);
 	memset(e, 0, sizeof(*e));
 }
 
 /* Ring r at azimuth phi: linear between its two neighbouring samples. */
 static double
-ring_value(const struct tr_qa__eval *e, size_t r, double phi)
+ring_value(const struct tr_num_eval *e, size_t r, double phi)
 {
-	const struct tr_qa_ring *g = &e->q->ring[r];
+	const struct tr_num_ring *g = &e->q->ring[r];
 	const size_t *o = e->q->order + g->start;
 	double x, t;
 	size_t j;
 
 	if (g->n == 1)
 		return e->inc->value[o[0]];
-	x = tr_qa__wrap360(phi - g->phi0_deg) / g->dphi_deg;
+	x = tr_num_wrap360(phi - g->phi0_deg) / g->dphi_deg;
 	j = (size_t)floor(x);
 	t = x - (double)j;
 	j %= g->n;
@@ -92,9 +54,9 @@ ring_value(const struct tr_qa__eval *e, size_t r, double phi)
 }
 
 static double
-ring_mean(const struct tr_qa__eval *e, size_t r)
+ring_mean(const struct tr_num_eval *e, size_t r)
 {
-	const struct tr_qa_ring *g = &e->q->ring[r];
+	const struct tr_num_ring *g = &e->q->ring[r];
 	double s = 0;
 	size_t k;
 
@@ -104,11 +66,11 @@ ring_mean(const struct tr_qa__eval *e, size_t r)
 }
 
 static int
-eval_lattice(const struct tr_qa__eval *e, double th, double ph, double *out)
+eval_lattice(const struct tr_num_eval *e, double th, double ph, double *out)
 {
-	const struct tr_qa_quad *q = e->q;
-	const struct tr_qa_ring *g0 = &q->ring[0];
-	const struct tr_qa_ring *gl = &q->ring[q->n_ring - 1];
+	const struct tr_num_quad *q = e->q;
+	const struct tr_num_ring *g0 = &q->ring[0];
+	const struct tr_num_ring *gl = &q->ring[q->n_ring - 1];
 	size_t lo, hi;
 	double t;
 
@@ -148,7 +110,7 @@ eval_lattice(const struct tr_qa__eval *e, double th, double ph, double *out)
 }
 
 int
-tr_qa__eval(const struct tr_qa__eval *e, double theta_deg, double phi_deg,
+tr_num_eval(const struct tr_num_eval *e, double theta_deg, double phi_deg,
     double *out)
 {
 	const struct tr_incidence *inc = e->inc;
@@ -156,13 +118,13 @@ tr_qa__eval(const struct tr_qa__eval *e, double theta_deg, double phi_deg,
 
 	if (inc->n == 0 || !(theta_deg >= 0 && theta_deg <= 90))
 		return -1;
-	if (e->q->method == TR_QA_QUAD_NEAREST) {
+	if (e->q->method == TR_NUM_QUAD_NEAREST) {
 		double v[3];
 
-		tr_qa__dir(theta_deg, phi_deg, v);
-		i = tr_qa__nn_find(&e->nn, v, e->q->nn_radius_deg * TR_QA__D2R,
+		tr_num_dir(theta_deg, phi_deg, v);
+		i = tr_num_nn_find(&e->nn, v, e->q->nn_radius_deg * TR_NUM_D2R,
 		    NULL);
-		if (i == TR_QA__NONE)
+		if (i == TR_NUM_NONE)
 			return -1;
 		*out = inc->value[i];
 		return 0;
@@ -173,7 +135,7 @@ tr_qa__eval(const struct tr_qa__eval *e, double theta_deg, double phi_deg,
 		if (theta_deg < inc->theta_lo_deg[i] - EPS_DEG ||
 		    theta_deg > inc->theta_hi_deg[i] + EPS_DEG)
 			continue;
-		if (theta_deg > EPS_DEG && tr_qa__wrap360(phi_deg -
+		if (theta_deg > EPS_DEG && tr_num_wrap360(phi_deg -
 		    inc->phi_lo_deg[i]) > inc->phi_hi_deg[i] -
 		    inc->phi_lo_deg[i] + EPS_DEG)
 			continue;
@@ -184,28 +146,28 @@ tr_qa__eval(const struct tr_qa__eval *e, double theta_deg, double phi_deg,
 }
 
 size_t
-tr_qa__n_cells(const struct tr_qa_quad *q)
+tr_num_n_cells(const struct tr_num_quad *q)
 {
-	return q->method == TR_QA_QUAD_NEAREST ?
-	    (size_t)TR_QA__NTH * TR_QA__NPH : q->n;
+	return q->method == TR_NUM_QUAD_NEAREST ?
+	    (size_t)TR_NUM__NTH * TR_NUM__NPH : q->n;
 }
 
 /* Bounds of cell k; for NEAREST the sample is looked up only if resolve. */
 static void
-cell_get(const struct tr_qa__eval *e, size_t k, struct tr_qa__cell *c,
+cell_get(const struct tr_num_eval *e, size_t k, struct tr_num_cell *c,
     int resolve)
 {
-	const struct tr_qa_quad *q = e->q;
+	const struct tr_num_quad *q = e->q;
 	const struct tr_incidence *inc = e->inc;
 
-	if (q->method == TR_QA_QUAD_SECTORS) {
+	if (q->method == TR_NUM_QUAD_SECTORS) {
 		c->th_lo = inc->theta_lo_deg[k];
 		c->th_hi = inc->theta_hi_deg[k];
 		c->ph_lo = inc->phi_lo_deg[k];
 		c->ph_hi = inc->phi_hi_deg[k];
 		c->sample = k;
-	} else if (q->method == TR_QA_QUAD_LATTICE) {
-		const struct tr_qa_ring *g = &q->ring[q->ring_of[k]];
+	} else if (q->method == TR_NUM_QUAD_LATTICE) {
+		const struct tr_num_ring *g = &q->ring[q->ring_of[k]];
 
 		c->th_lo = g->lo_deg;
 		c->th_hi = g->hi_deg;
@@ -220,22 +182,22 @@ cell_get(const struct tr_qa__eval *e, size_t k, struct tr_qa__cell *c,
 	} else {
 		double v[3];
 
-		c->th_lo = (double)(k / TR_QA__NPH) * TR_QA__FINE;
-		c->th_hi = c->th_lo + TR_QA__FINE;
-		c->ph_lo = (double)(k % TR_QA__NPH) * TR_QA__FINE;
-		c->ph_hi = c->ph_lo + TR_QA__FINE;
-		c->sample = TR_QA__NONE;
+		c->th_lo = (double)(k / TR_NUM__NPH) * TR_NUM__FINE;
+		c->th_hi = c->th_lo + TR_NUM__FINE;
+		c->ph_lo = (double)(k % TR_NUM__NPH) * TR_NUM__FINE;
+		c->ph_hi = c->ph_lo + TR_NUM__FINE;
+		c->sample = TR_NUM_NONE;
 		if (resolve) {
-			tr_qa__dir((c->th_lo + c->th_hi) / 2,
+			tr_num_dir((c->th_lo + c->th_hi) / 2,
 			    (c->ph_lo + c->ph_hi) / 2, v);
-			c->sample = tr_qa__nn_find(&e->nn, v,
-			    q->nn_radius_deg * TR_QA__D2R, NULL);
+			c->sample = tr_num_nn_find(&e->nn, v,
+			    q->nn_radius_deg * TR_NUM_D2R, NULL);
 		}
 	}
 }
 
 void
-tr_qa__get_cell(const struct tr_qa__eval *e, size_t k, struct tr_qa__cell *c)
+tr_num_get_cell(const struct tr_num_eval *e, size_t k, struct tr_num_cell *c)
 {
 	cell_get(e, k, c, 1);
 }
@@ -245,51 +207,51 @@ tr_qa__get_cell(const struct tr_qa__eval *e, size_t k, struct tr_qa__cell *c)
  * the theta span, then along the parallel at most sin(theta_hi) times
  * half the phi span; the great circle is no longer than that path. */
 static void
-cell_centre(const struct tr_qa__cell *c, double v[3], double *radius)
+cell_centre(const struct tr_num_cell *c, double v[3], double *radius)
 {
 	double span = c->ph_hi - c->ph_lo;
 
 	if (c->th_lo <= EPS_DEG && span >= 360 - EPS_DEG) {
-		tr_qa__dir(0, 0, v);
-		*radius = c->th_hi * TR_QA__D2R + 1e-9;
+		tr_num_dir(0, 0, v);
+		*radius = c->th_hi * TR_NUM_D2R + 1e-9;
 		return;
 	}
-	tr_qa__dir((c->th_lo + c->th_hi) / 2, (c->ph_lo + c->ph_hi) / 2, v);
-	*radius = ((c->th_hi - c->th_lo) / 2 + sin(c->th_hi * TR_QA__D2R) *
-	    span / 2) * TR_QA__D2R + 1e-9;
+	tr_num_dir((c->th_lo + c->th_hi) / 2, (c->ph_lo + c->ph_hi) / 2, v);
+	*radius = ((c->th_hi - c->th_lo) / 2 + sin(c->th_hi * TR_NUM_D2R) *
+	    span / 2) * TR_NUM_D2R + 1e-9;
 }
 
 /* Sub-cells per side for a cell crossing a cone boundary: about
  * SUB_DEG degrees each, between 4 and SUB. */
 static int
-sub_count(const struct tr_qa__cell *c)
+sub_count(const struct tr_num_cell *c)
 {
 	double w = fmax(c->th_hi - c->th_lo, (c->ph_hi - c->ph_lo) *
-	    sin(c->th_hi * TR_QA__D2R));
+	    sin(c->th_hi * TR_NUM_D2R));
 	int m = (int)ceil(w / SUB_DEG);
 
 	return m < 4 ? 4 : m > SUB ? SUB : m;
 }
 
 int
-tr_qa_cone_integral(const struct tr_qa_quad *q,
+tr_num_cone_integral(const struct tr_num_quad *q,
     const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
     double r_in_deg, double r_out_deg, double *integral, double *lambda_sr,
     struct tr_err *err)
 {
-	struct tr_qa__eval e;
-	struct tr_qa__cell c;
-	double axis[3], v[3], rin = r_in_deg * TR_QA__D2R, cout, cin;
-	double rout = r_out_deg * TR_QA__D2R, sum = 0, lam = 0;
+	struct tr_num_eval e;
+	struct tr_num_cell c;
+	double axis[3], v[3], rin = r_in_deg * TR_NUM_D2R, cout, cin;
+	double rout = r_out_deg * TR_NUM_D2R, sum = 0, lam = 0;
 	size_t k, nc;
 	int rc, a, b;
 
-	if ((rc = tr_qa__eval_init(&e, q, inc, err)) < 0)
+	if ((rc = tr_num_eval_init(&e, q, inc, err)) < 0)
 		return rc;
-	tr_qa__dir(theta_c_deg, phi_c_deg, axis);
-	cout = cos(fmin(rout, TR_QA__PI));
+	tr_num_dir(theta_c_deg, phi_c_deg, axis);
+	cout = cos(fmin(rout, TR_NUM_PI));
 	cin = rin < 0 ? 2.0 : cos(rin);
-	nc = tr_qa__n_cells(q);
+	nc = tr_num_n_cells(q);
 	for (k = 0; k < nc; k++) {
 		double d, rad, lcell, frac;
 		int inside = 0;
@@ -300,21 +262,21 @@ tr_qa_cone_integral(const struct tr_qa_quad *q,
 		    theta_c_deg - c.th_hi > r_out_deg + 1e-6)
 			continue;
 		cell_centre(&c, v, &rad);
-		d = tr_qa__angle(axis, v);
+		d = tr_num_angle(axis, v);
 		if (d - rad > rout || d + rad <= rin)
 			continue;
-		if (q->method == TR_QA_QUAD_NEAREST) {
+		if (q->method == TR_NUM_QUAD_NEAREST) {
 			cell_get(&e, k, &c, 1);
-			if (c.sample == TR_QA__NONE)
+			if (c.sample == TR_NUM_NONE)
 				continue;
 		}
-		lcell = tr_qa_sector_lambda_sr(c.th_lo, c.th_hi,
+		lcell = tr_num_sector_lambda_sr(c.th_lo, c.th_hi,
 		    c.ph_hi - c.ph_lo);
 		if (d + rad <= rout && d - rad > rin) {
 			frac = 1;
 		} else {
-			double u0 = pow(sin(c.th_lo * TR_QA__D2R), 2);
-			double u1 = pow(sin(c.th_hi * TR_QA__D2R), 2);
+			double u0 = pow(sin(c.th_lo * TR_NUM_D2R), 2);
+			double u1 = pow(sin(c.th_hi * TR_NUM_D2R), 2);
 			double span = c.ph_hi - c.ph_lo, cp[SUB];
 			int m = sub_count(&c);
 
@@ -322,7 +284,7 @@ tr_qa_cone_integral(const struct tr_qa_quad *q,
 			 * phi; inside when cos(r_out) <= dot < cos(r_in). */
 			for (b = 0; b < m; b++) {
 				double ph = (c.ph_lo + (b + 0.5) * span / m) *
-				    TR_QA__D2R;
+				    TR_NUM_D2R;
 
 				cp[b] = axis[0] * cos(ph) + axis[1] * sin(ph);
 			}
@@ -341,7 +303,7 @@ tr_qa_cone_integral(const struct tr_qa_quad *q,
 		sum += inc->value[c.sample] * lcell * frac;
 		lam += lcell * frac;
 	}
-	tr_qa__eval_release(&e);
+	tr_num_eval_release(&e);
 	*integral = sum;
 	if (lambda_sr != NULL)
 		*lambda_sr = lam;
@@ -350,7 +312,7 @@ tr_qa_cone_integral(const struct tr_qa_quad *q,
 
 /* Mark the test directions (centres of 1-degree cells) inside cell c. */
 static void
-mark_cell(unsigned char *cov, const struct tr_qa__cell *c)
+mark_cell(unsigned char *cov, const struct tr_num_cell *c)
 {
 	int i, j, i0, i1, j0, j1;
 
@@ -360,24 +322,24 @@ mark_cell(unsigned char *cov, const struct tr_qa__cell *c)
 	j1 = (int)floor(c->ph_hi - 0.5 + EPS_DEG);
 	if (i0 < 0)
 		i0 = 0;
-	if (i1 > TR_QA__NTH - 1)
-		i1 = TR_QA__NTH - 1;
-	if (j1 - j0 >= TR_QA__NPH)
-		j1 = j0 + TR_QA__NPH - 1;
+	if (i1 > TR_NUM__NTH - 1)
+		i1 = TR_NUM__NTH - 1;
+	if (j1 - j0 >= TR_NUM__NPH)
+		j1 = j0 + TR_NUM__NPH - 1;
 	for (i = i0; i <= i1; i++)
 		for (j = j0; j <= j1; j++)
-			cov[i * TR_QA__NPH + (int)tr_qa__wrap360(j)] = 1;
+			cov[i * TR_NUM__NPH + (int)tr_num_wrap360(j)] = 1;
 }
 
 int
-tr_qa__max_gap(const struct tr_qa__eval *e, double *gap_deg,
+tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
     struct tr_err *err)
 {
-	const struct tr_qa_quad *q = e->q;
+	const struct tr_num_quad *q = e->q;
 	unsigned char *cov;
 	short *prv, *nxt;
-	double st[TR_QA__NTH], ct[TR_QA__NTH], cp[TR_QA__NPH], worst = 1;
-	size_t k, ncov = 0, ntest = (size_t)TR_QA__NTH * TR_QA__NPH;
+	double st[TR_NUM__NTH], ct[TR_NUM__NTH], cp[TR_NUM__NPH], worst = 1;
+	size_t k, ncov = 0, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
 	int i, j, d;
 
 	cov = calloc(ntest, 1);
@@ -389,71 +351,71 @@ tr_qa__max_gap(const struct tr_qa__eval *e, double *gap_deg,
 		free(nxt);
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	}
-	if (q->method == TR_QA_QUAD_NEAREST) {
+	if (q->method == TR_NUM_QUAD_NEAREST) {
 		for (k = 0; k < e->inc->n; k++) {
 			i = (int)floor(e->inc->theta_deg[k]);
-			j = (int)floor(tr_qa__wrap360(e->inc->phi_deg[k]));
-			cov[(i > TR_QA__NTH - 1 ? TR_QA__NTH - 1 : i) *
-			    TR_QA__NPH + j] = 1;
+			j = (int)floor(tr_num_wrap360(e->inc->phi_deg[k]));
+			cov[(i > TR_NUM__NTH - 1 ? TR_NUM__NTH - 1 : i) *
+			    TR_NUM__NPH + j] = 1;
 		}
 	} else {
-		struct tr_qa__cell c;
+		struct tr_num_cell c;
 
 		for (k = 0; k < q->n; k++) {
-			tr_qa__get_cell(e, k, &c);
+			tr_num_get_cell(e, k, &c);
 			mark_cell(cov, &c);
 		}
 	}
-	for (i = 0; i < TR_QA__NTH; i++) {
-		st[i] = sin((i + 0.5) * TR_QA__D2R);
-		ct[i] = cos((i + 0.5) * TR_QA__D2R);
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		st[i] = sin((i + 0.5) * TR_NUM_D2R);
+		ct[i] = cos((i + 0.5) * TR_NUM_D2R);
 	}
-	for (j = 0; j < TR_QA__NPH; j++)
-		cp[j] = cos(j * TR_QA__D2R);
+	for (j = 0; j < TR_NUM__NPH; j++)
+		cp[j] = cos(j * TR_NUM_D2R);
 	/* Per row, the nearest covered column on either side (or -1). */
-	for (i = 0; i < TR_QA__NTH; i++) {
-		unsigned char *row = cov + i * TR_QA__NPH;
-		short *pr = prv + i * TR_QA__NPH, *nx = nxt + i * TR_QA__NPH;
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		unsigned char *row = cov + i * TR_NUM__NPH;
+		short *pr = prv + i * TR_NUM__NPH, *nx = nxt + i * TR_NUM__NPH;
 		int last = -1, pass;
 
 		for (pass = 0; pass < 2; pass++)
-			for (j = 0; j < TR_QA__NPH; j++) {
+			for (j = 0; j < TR_NUM__NPH; j++) {
 				if (row[j])
 					last = j;
 				pr[j] = (short)last;
 			}
 		last = -1;
 		for (pass = 0; pass < 2; pass++)
-			for (j = TR_QA__NPH - 1; j >= 0; j--) {
+			for (j = TR_NUM__NPH - 1; j >= 0; j--) {
 				if (row[j])
 					last = j;
 				nx[j] = (short)last;
 			}
-		for (j = 0; j < TR_QA__NPH; j++)
+		for (j = 0; j < TR_NUM__NPH; j++)
 			ncov += row[j];
 	}
 	if (ncov == 0)
 		worst = -1;		/* 180 degrees */
 	for (k = 0; ncov > 0 && ncov < ntest && k < ntest; k++) {
-		int iq = (int)(k / TR_QA__NPH), jq = (int)(k % TR_QA__NPH);
+		int iq = (int)(k / TR_NUM__NPH), jq = (int)(k % TR_NUM__NPH);
 		double best = -2;	/* cosine of the nearest angle */
 
 		if (cov[k])
 			continue;
-		for (d = 0; d < TR_QA__NTH; d++) {
+		for (d = 0; d < TR_NUM__NTH; d++) {
 			int side, ir;
 
-			if (best >= cos(d * TR_QA__D2R))
+			if (best >= cos(d * TR_NUM_D2R))
 				break;	/* rows this far cannot be nearer */
 			for (side = 0; side < (d ? 2 : 1); side++) {
 				short cand[2];
 				int c;
 
 				ir = side ? iq - d : iq + d;
-				if (ir < 0 || ir >= TR_QA__NTH)
+				if (ir < 0 || ir >= TR_NUM__NTH)
 					continue;
-				cand[0] = prv[ir * TR_QA__NPH + jq];
-				cand[1] = nxt[ir * TR_QA__NPH + jq];
+				cand[0] = prv[ir * TR_NUM__NPH + jq];
+				cand[1] = nxt[ir * TR_NUM__NPH + jq];
 				for (c = 0; c < 2; c++) {
 					double cs;
 					int dj;
@@ -471,7 +433,7 @@ tr_qa__max_gap(const struct tr_qa__eval *e, double *gap_deg,
 		if (best < worst)
 			worst = best;
 	}
-	*gap_deg = 2 * acos(fmax(-1.0, fmin(1.0, worst))) / TR_QA__D2R;
+	*gap_deg = 2 * acos(fmax(-1.0, fmin(1.0, worst))) / TR_NUM_D2R;
 	if (*gap_deg > 180)
 		*gap_deg = 180;
 	free(cov);

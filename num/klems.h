@@ -2,8 +2,8 @@
  * patch geometry, numbering and projected solid angles, as WINDOW and
  * Radiance define them (shared/formats/bsdf-xml.md section 3).  Used by
  * the BSDF XML reader and writer. */
-#ifndef TR_COMMON_KLEMS_H
-#define TR_COMMON_KLEMS_H
+#ifndef TR_NUM_KLEMS_H
+#define TR_NUM_KLEMS_H
 
 #include <stddef.h>
 

@@ -1,0 +1,17 @@
+/* angle.h - degrees and radians, azimuths, directions on the unit
+ * sphere (docs/conventions.md: theta from the surface normal, phi
+ * counter-clockwise from the x axis, degrees). */
+#ifndef TR_NUM_ANGLE_H
+#define TR_NUM_ANGLE_H
+
+#define TR_NUM_PI	3.14159265358979323846
+#define TR_NUM_D2R	(TR_NUM_PI / 180.0)	/* radians per degree */
+
+double	tr_num_wrap360(double phi_deg);		/* into [0, 360) */
+double	tr_num_phi_dist(double a_deg, double b_deg);	/* 0..180 */
+double	tr_num_phi_diff(double a_deg, double b_deg);	/* a - b in (-180, 180] */
+/* The unit vector of direction (theta, phi). */
+void	tr_num_dir(double theta_deg, double phi_deg, double v[3]);
+double	tr_num_angle(const double a[3], const double b[3]);	/* radians */
+
+#endif
