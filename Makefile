@@ -67,7 +67,7 @@ ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
     -I$(BUILD)/gen -include common/banned.h $(WARN) $(DEPS_CFLAGS) $(SAN) $(CPPFLAGS) $(CFLAGS) -MMD -MP
 
 LIB_SRC = $(sort $(wildcard common/*.c num/*.c db/*.c ingest/*.c export/*.c \
-    qa/*.c))
+    qa/*.c app/*.c))
 # C++ only where a C++ library is the real component (CGAL, OpenImageIO),
 # each file behind a C interface.  OpenImageIO (common/image.cc) is not in
 # the library but in a plugin loaded on first use (common/image.c says
@@ -240,8 +240,8 @@ VERSION = $(shell sed -n 's/^\#define TR_VERSION[^"]*"\(.*\)"/\1/p' \
 PUBLIC_HDR = $(sort $(filter-out common/banned.h,$(wildcard common/*.h))) \
     num/angle.h num/curve.h num/klems.h num/quad.h db/db.h ingest/ingest.h \
     ingest/hid.h qa/qa.h qa/json.h export/export.h export/rad.h \
-    export/record.h export/report.h
-HDR_DIRS = common num db ingest qa export
+    export/record.h export/report.h app/app.h
+HDR_DIRS = common num db ingest qa export app
 # What a program linking the static library needs besides it: the shared
 # libraries of the dependencies, as the program links them (not their
 # own Libs.private, which 'pkg-config --static' would add for a

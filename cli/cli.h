@@ -57,17 +57,6 @@ int	cli_parse_ref(const char *ref, char *slug, size_t len, int *version);
  * current).  Prints the error; returns CLI_EXIT_OK or CLI_EXIT_FAIL. */
 int	cli_open_db(struct cli_ctx *ctx);
 
-struct tr_submission;
-struct tr_qa_run;
-struct tr_qa_profile;
-/* Run every QA check on sub into *run (caller releases it with
- * tr_qa_run_release).  If slug is not NULL, store the run for
- * slug@version under profile label.  Returns 0 or a TR_E* code. */
-int	cli_qa_run(struct cli_ctx *ctx, const struct tr_submission *sub,
-	    const struct tr_qa_profile *prof, const char *label,
-	    const char *slug, int version, struct tr_qa_run *run,
-	    struct tr_err *err);
-
 int	cmd_init(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_submit(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_list(int argc, char **argv, struct cli_ctx *ctx);
@@ -86,11 +75,6 @@ int	cmd_review(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_migrate_to(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_serve(int argc, char **argv, struct cli_ctx *ctx);
 
-/* After a successful submit of slug@version: run the QA checks under
- * the default profile and store the run (cmd_review.c).  Prints the
- * verdict to stderr; returns 0 or a TR_E* code with err filled in. */
-int	cli_qa_after_submit(struct cli_ctx *ctx,
-	    const struct tr_submission *sub, int version, struct tr_err *err);
 int	cmd_help(int argc, char **argv, struct cli_ctx *ctx);
 
 extern const struct cli_cmd cli_cmds[];

@@ -9,6 +9,7 @@
 
 #include <jansson.h>
 
+#include "app/app.h"
 #include "cli/cli.h"
 #include "qa/json.h"
 
@@ -107,7 +108,8 @@ audit_one(struct cli_ctx *ctx, const struct tr_version_ref *r,
 	if ((rc = tr_db_load_version(ctx->db, r->slug, r->version, 0, &v,
 	    err)) < 0)
 		return rc;
-	if ((rc = cli_qa_run(ctx, &v->sub, prof, label, r->slug, r->version,
+	if ((rc = tr_app_qa_store(ctx->db, &v->sub, prof, label, r->slug,
+	    r->version, ctx->actor,
 	    &run, err)) < 0)
 		goto done;
 	counts[tr_qa_run_verdict(&run)]++;

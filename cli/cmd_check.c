@@ -8,6 +8,7 @@
 
 #include <jansson.h>
 
+#include "app/app.h"
 #include "cli/cli.h"
 #include "ingest/ingest.h"
 #include "qa/json.h"
@@ -65,7 +66,7 @@ report(const struct tr_qa_run *run, const char *what, const char *label,
 }
 
 static int
-check_files(struct cli_ctx *ctx, const char *manifest,
+check_files(const char *manifest,
     const struct tr_qa_profile *prof, const char *label, int json)
 {
 	struct tr_err err = TR_ERR_INIT;
@@ -76,7 +77,7 @@ check_files(struct cli_ctx *ctx, const char *manifest,
 	memset(&run, 0, sizeof(run));
 	if (tr_ingest_manifest(manifest, &sub, &err) < 0)
 		return cli_fail(&err);
-	if (cli_qa_run(ctx, sub, prof, label, NULL, 0, &run, &err) < 0)
+	if (tr_qa_run_checks(sub, prof, &run, &err) < 0)
 		rc = cli_fail(&err);
 	else
 		rc = report(&run, manifest, label, json);
@@ -104,7 +105,8 @@ check_version(struct cli_ctx *ctx, const char *ref,
 		return cli_fail(&err);
 	memset(&run, 0, sizeof(run));
 	snprintf(what, sizeof(what), "%s@%d", slug, v->version);
-	if (cli_qa_run(ctx, &v->sub, prof, label, slug, v->version, &run,
+	if (tr_app_qa_store(ctx->db, &v->sub, prof, label, slug, v->version,
+	    ctx->actor, &run,
 	    &err) < 0)
 		rc = cli_fail(&err);
 	else
@@ -143,6 +145,6 @@ cmd_check(int argc, char **argv, struct cli_ctx *ctx)
 	if (tr_qa_profile_load(profile, &prof, label, sizeof(label), &err) < 0)
 		return cli_fail(&err);
 	if (files != NULL)
-		return check_files(ctx, files, &prof, label, json);
+		return check_files(files, &prof, label, json);
 	return check_version(ctx, argv[optind], &prof, label, json);
 }

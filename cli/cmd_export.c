@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "app/app.h"
 #include "cli/cli.h"
 #include "common/hash.h"
 #include "common/version.h"
@@ -87,18 +88,10 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	memset(&run, 0, sizeof(run));
 	if (tr_db_load_version(ctx->db, slug, version, TR_DB_LOAD_RAW, &v,
 	    &err) < 0 || ensure_dir(dir, &err) < 0 ||
-	    cli_qa_run(ctx, &v->sub, NULL, "default", NULL, 0, &run, &err) < 0) {
+	    tr_app_export_ctx(v, slug, flags, &run, &ec, &err) < 0) {
 		rc = cli_fail(&err);
 		goto done;
 	}
-	memset(&ec, 0, sizeof(ec));
-	ec.sub = &v->sub;
-	ec.slug = slug;
-	ec.version = v->version;
-	ec.status = v->status;
-	ec.created_at = v->created_at;
-	ec.qa = &run;
-	ec.flags = flags;
 	for (i = 0; i < nfmt && rc == CLI_EXIT_OK; i++) {
 		struct tr_export_out out;
 

@@ -6,8 +6,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "app/app.h"
 #include "cli/cli.h"
-#include "export/report.h"
 #include "qa/json.h"
 
 static void
@@ -27,9 +27,7 @@ cmd_report(int argc, char **argv, struct cli_ctx *ctx)
 	};
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_qa_profile prof;
-	struct tr_report_info info;
 	struct tr_version *v = NULL;
-	struct tr_qa_run run;
 	const char *out = NULL, *profile = "default";
 	char label[80], slug[128];
 	int c, version, rc;
@@ -52,21 +50,10 @@ cmd_report(int argc, char **argv, struct cli_ctx *ctx)
 		return cli_fail(&err);
 	if (tr_db_load_version(ctx->db, slug, version, 0, &v, &err) < 0)
 		return cli_fail(&err);
-	memset(&run, 0, sizeof(run));
-	if (cli_qa_run(ctx, &v->sub, &prof, label, NULL, 0, &run, &err) < 0) {
-		rc = cli_fail(&err);
-		goto done;
-	}
-	info.product = slug;
-	info.version = v->version;
-	info.created_at = v->created_at;
-	info.profile = label;
 	rc = CLI_EXIT_OK;
-	if (tr_report_write(out, &v->sub, &run, &info, print_path, NULL,
+	if (tr_app_report_write(out, v, slug, &prof, label, print_path, NULL,
 	    &err) < 0)
 		rc = cli_fail(&err);
-done:
-	tr_qa_run_release(&run);
 	tr_version_free(v);
 	return rc;
 }

@@ -3,26 +3,35 @@
  * it and store the run (unless --no-check: bulk imports, benchmarks). */
 #include <getopt.h>
 #include <stdio.h>
+#include <string.h>
 
+#include "app/app.h"
 #include "cli/cli.h"
 #include "ingest/ingest.h"
 
 static int
 submit_one(struct cli_ctx *ctx, const char *path, int qa)
 {
-	struct tr_err err = TR_ERR_INIT;
+	struct tr_err err = TR_ERR_INIT, qa_err = TR_ERR_INIT;
 	struct tr_submission *sub = NULL;
+	struct tr_qa_run run;
 	int version = 0, rc;
 
+	memset(&run, 0, sizeof(run));
 	if ((rc = tr_ingest_manifest(path, &sub, &err)) < 0 ||
-	    (rc = tr_db_submit_as(ctx->db, sub, &ctx->principal, &version,
-	    &err)) < 0) {
+	    (rc = tr_app_submit(ctx->db, sub, &ctx->principal, ctx->actor, qa,
+	    &version, &run, &qa_err, &err)) < 0) {
 		tr_submission_free(sub);
 		return cli_fail(&err);
 	}
 	printf("%s@%d\n", sub->product_slug, version);
-	if (qa && cli_qa_after_submit(ctx, sub, version, &err) < 0)
-		cli_fail(&err);		/* stored; the QA run can be redone */
+	if (qa_err.code != 0)
+		cli_fail(&qa_err);	/* stored; the QA run can be redone */
+	else if (qa)
+		fprintf(stderr, "transreg: %s@%d: QA (profile default): %s\n",
+		    sub->product_slug, version,
+		    tr_qa_verdict_name(tr_qa_run_verdict(&run)));
+	tr_qa_run_release(&run);
 	tr_submission_free(sub);
 	return CLI_EXIT_OK;
 }

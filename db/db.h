@@ -153,23 +153,6 @@ int	tr_db_qa_store(struct tr_db *db, const char *slug, int version,
 	    const struct tr_db_qa_run *run, const char *actor,
 	    int64_t *run_id, struct tr_err *err);
 
-/* Run every QA check on sub under prof (NULL: the defaults) into *run
- * (the caller releases it with tr_qa_run_release whatever the return
- * value) and, when slug is not NULL, store the run for slug@version
- * under the profile label, audited as actor (db/qa_store.c). */
-struct tr_qa_profile;
-struct tr_qa_run;
-int	tr_db_qa_run_store(struct tr_db *db, const struct tr_submission *sub,
-	    const struct tr_qa_profile *prof, const char *label,
-	    const char *slug, int version, const char *actor,
-	    struct tr_qa_run *run, struct tr_err *err);
-/* The QA run that follows every submission, whoever submits (CLI or
- * server): the default profile, labelled "default", stored for
- * sub->product_slug@version.  *run as above. */
-int	tr_db_qa_after_submit(struct tr_db *db,
-	    const struct tr_submission *sub, int version, const char *actor,
-	    struct tr_qa_run *run, struct tr_err *err);
-
 /* Every stored version, by product then version, with its latest QA run
  * (ruleset and verdict NULL when it has none). */
 struct tr_version_ref {

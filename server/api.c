@@ -12,6 +12,7 @@
 
 #include <jansson.h>
 
+#include "app/app.h"
 #include "common/num.h"
 #include "common/version.h"
 #include "export/export.h"
@@ -509,7 +510,7 @@ tr_api_submit(struct tr_req *r, struct tr_resp *resp)
 	}
 	/* The same QA run as after 'transreg submit'.  The version is
 	 * stored either way; a failed run can be redone with 'check'. */
-	if (tr_db_qa_after_submit(r->db, sub, version, r->who.label, &run,
+	if (tr_app_qa_after_submit(r->db, sub, version, r->who.label, &run,
 	    &err) == 0)
 		qa = json_pack("{s:s, s:s}", "profile", "default", "verdict",
 		    tr_qa_verdict_name(tr_qa_run_verdict(&run)));

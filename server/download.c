@@ -19,6 +19,7 @@
 #include <archive.h>
 #include <archive_entry.h>
 
+#include "app/app.h"
 #include "common/hash.h"
 #include "common/version.h"
 #include "export/export.h"
@@ -185,18 +186,10 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	}
 	out->n = 0;
 	/* The default profile's run over the same data, as the CLI does. */
-	if (tr_db_qa_run_store(r->db, &v->sub, NULL, "default", NULL, 0, NULL,
-	    &run, &err) < 0) {
+	if (tr_app_export_ctx(v, slug, 0, &run, &ec, &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;
 	}
-	memset(&ec, 0, sizeof(ec));
-	ec.sub = &v->sub;
-	ec.slug = slug;
-	ec.version = v->version;
-	ec.status = v->status;
-	ec.created_at = v->created_at;
-	ec.qa = &run;
 	if (tr_export_run(fmt, &ec, out, &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;

@@ -11,6 +11,7 @@
 
 #include <jansson.h>
 
+#include "app/app.h"
 #include "common/hash.h"
 #include "export/btdfmap.h"
 #include "export/export.h"
@@ -726,8 +727,6 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
     struct tr_err *err)
 {
 	struct tr_slot *s = r->slot;
-	struct tr_report_info info;
-	struct tr_qa_run run;
 	char key[sizeof(s->rep_key)];
 	int rc;
 
@@ -744,18 +743,8 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 	free(s->rep_maps);
 	s->rep_maps = NULL;
 	s->rep_n_maps = 0;
-	memset(&run, 0, sizeof(run));
-	if ((rc = tr_db_qa_run_store(r->db, &v->sub, NULL, "default", NULL, 0,
-	    NULL, &run, err)) == 0) {
-		memset(&info, 0, sizeof(info));
-		info.product = slug;
-		info.version = v->version;
-		info.created_at = v->created_at;
-		info.profile = "default";
-		rc = tr_report_build_maps(s->rep, &s->rep_maps,
-		    &s->rep_n_maps, &v->sub, &run, &info, err);
-	}
-	tr_qa_run_release(&run);
+	rc = tr_app_report_build(s->rep, &s->rep_maps, &s->rep_n_maps, v, slug,
+	    NULL, "default", err);
 	if (rc < 0) {
 		tr_export_out_release(s->rep);
 		s->rep->n = 0;

@@ -1,16 +1,15 @@
-/* qa_store.c - running the QA checks on a submission and storing the
- * run: the one path that 'submit', 'check', 'audit' and the server's
- * uploads share, so that a run stored over HTTP is the same as one
- * stored by the CLI. */
+/* qa.c - running the QA checks on a submission and storing the run: the
+ * one path that 'submit', 'check', 'audit' and the server's uploads
+ * share, so that a run stored over HTTP is the same as one stored by the
+ * CLI; and submit-then-QA. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <jansson.h>
 
-#include "db/db.h"
+#include "app/app.h"
 #include "qa/json.h"
-#include "qa/qa.h"
 
 /* Dump j as compact JSON and drop the reference; NULL when out of memory. */
 static char *
@@ -65,7 +64,7 @@ store(struct tr_db *db, const struct tr_qa_run *run, const char *label,
 }
 
 int
-tr_db_qa_run_store(struct tr_db *db, const struct tr_submission *sub,
+tr_app_qa_store(struct tr_db *db, const struct tr_submission *sub,
     const struct tr_qa_profile *prof, const char *label, const char *slug,
     int version, const char *actor, struct tr_qa_run *run,
     struct tr_err *err)
@@ -74,19 +73,33 @@ tr_db_qa_run_store(struct tr_db *db, const struct tr_submission *sub,
 
 	if ((rc = tr_qa_run_checks(sub, prof, run, err)) < 0)
 		return rc;
-	if (slug == NULL)
-		return 0;
 	return store(db, run, label, slug, version, actor, err);
 }
 
 int
-tr_db_qa_after_submit(struct tr_db *db, const struct tr_submission *sub,
+tr_app_qa_after_submit(struct tr_db *db, const struct tr_submission *sub,
     int version, const char *actor, struct tr_qa_run *run,
     struct tr_err *err)
 {
 	struct tr_qa_profile prof;
 
 	tr_qa_profile_init(&prof);
-	return tr_db_qa_run_store(db, sub, &prof, "default", sub->product_slug,
+	return tr_app_qa_store(db, sub, &prof, "default", sub->product_slug,
 	    version, actor, run, err);
+}
+
+int
+tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
+    const struct tr_principal *who, const char *actor, int qa,
+    int *version, struct tr_qa_run *run, struct tr_err *qa_err,
+    struct tr_err *err)
+{
+	int rc;
+
+	if ((rc = tr_db_submit_as(db, sub, who, version, err)) < 0)
+		return rc;
+	if (qa)
+		(void)tr_app_qa_after_submit(db, sub, *version, actor, run,
+		    qa_err);
+	return 0;
 }

@@ -1,0 +1,74 @@
+/* app.h - the service layer: every operation of several steps that the
+ * CLI (cli/) and the server (server/) share, written once here so that
+ * both do the same: submit then QA, QA then store, a stored version's
+ * export context, a stored version's report.  Above db/, export/ and
+ * qa/ (it only calls them), below cli/ and server/; no I/O of its own
+ * but what those layers do.  docs/development.md has the layering. */
+#ifndef TR_APP_APP_H
+#define TR_APP_APP_H
+
+#include "common/err.h"
+#include "common/model.h"
+#include "db/db.h"
+#include "export/export.h"
+#include "export/report.h"
+#include "qa/qa.h"
+
+/* --- QA (app/qa.c) --------------------------------------------------- */
+
+/* Run every QA check on sub under prof (NULL: the defaults) into *run
+ * (the caller releases it with tr_qa_run_release whatever the return
+ * value) and store the run for slug@version under the profile label,
+ * audited as actor (tr_db_qa_store).  Returns 0 or a TR_E* code. */
+int	tr_app_qa_store(struct tr_db *db, const struct tr_submission *sub,
+	    const struct tr_qa_profile *prof, const char *label,
+	    const char *slug, int version, const char *actor,
+	    struct tr_qa_run *run, struct tr_err *err);
+
+/* The QA run that follows every submission, whoever submits (CLI or
+ * server): the default profile, labelled "default", stored for
+ * sub->product_slug@version.  *run as above. */
+int	tr_app_qa_after_submit(struct tr_db *db,
+	    const struct tr_submission *sub, int version, const char *actor,
+	    struct tr_qa_run *run, struct tr_err *err);
+
+/* Submit then QA: store sub as who (tr_db_submit_as; its version in
+ * *version) and, when qa is nonzero, run the default QA and store it
+ * (tr_app_qa_after_submit, audited as actor) into *run, which the caller
+ * releases with tr_qa_run_release whatever the return value.  Returns a
+ * TR_E* code with err filled in when nothing was stored; else 0, with
+ * qa_err->code nonzero when the version is stored but its QA run failed
+ * (it can be redone with 'transreg check'). */
+int	tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
+	    const struct tr_principal *who, const char *actor, int qa,
+	    int *version, struct tr_qa_run *run, struct tr_err *qa_err,
+	    struct tr_err *err);
+
+/* --- a stored version (app/version.c) -------------------------------- */
+
+/* The export context of version v of product slug, as every export
+ * writes it (CLI and server downloads alike): the default QA profile's
+ * run over v's data into *run (stored nowhere; the caller releases it
+ * with tr_qa_run_release whatever the return value), and *ec pointing
+ * at v, slug and *run, with flags (TR_EXPORT_* of export/export.h).
+ * Returns 0 or a TR_E* code. */
+int	tr_app_export_ctx(const struct tr_version *v, const char *slug,
+	    int flags, struct tr_qa_run *run, struct tr_export_ctx *ec,
+	    struct tr_err *err);
+
+/* The report of version v of product slug under prof (NULL: the
+ * defaults) labelled label: its QA run (stored nowhere: a report is a
+ * view) and the report itself, written into dir (tr_report_write, wrote
+ * called per file) or built in memory with its plots
+ * (tr_report_build_maps).  Returns 0 or a TR_E* code. */
+int	tr_app_report_write(const char *dir, const struct tr_version *v,
+	    const char *slug, const struct tr_qa_profile *prof,
+	    const char *label, void (*wrote)(const char *path, void *arg),
+	    void *arg, struct tr_err *err);
+int	tr_app_report_build(struct tr_export_out *out,
+	    struct tr_report_map **maps, size_t *n_maps,
+	    const struct tr_version *v, const char *slug,
+	    const struct tr_qa_profile *prof, const char *label,
+	    struct tr_err *err);
+
+#endif
