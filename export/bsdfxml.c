@@ -92,10 +92,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/xmlw.h"
 #include "export/export.h"
 #include "export/formats.h"
 #include "export/sphtri.h"
-#include "export/xmlw.h"
 #include "num/angle.h"
 #include "num/curve.h"
 #include "num/klems.h"

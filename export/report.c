@@ -10,11 +10,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "common/xmlw.h"
 #include "export/btdfmap.h"
 #include "export/export.h"
 #include "export/report.h"
 #include "export/svg.h"
-#include "export/xmlw.h"
 #include "num/quad.h"
 
 #define NAME_MAX_LEN	160		/* a file name in dir */

@@ -12,7 +12,7 @@
 
 #include <stddef.h>
 
-#include "export/xmlw.h"
+#include "common/xmlw.h"
 
 struct tr_svg_rgb {
 	unsigned char	r, g, b;

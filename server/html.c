@@ -13,10 +13,10 @@
 
 #include "app/app.h"
 #include "common/hash.h"
+#include "common/xmlw.h"
 #include "export/btdfmap.h"
 #include "export/export.h"
 #include "export/report.h"
-#include "export/xmlw.h"
 #include "qa/qa.h"
 #include "server/server_int.h"
 

@@ -11,9 +11,9 @@
 #include <unistd.h>
 
 #include "common/buf.h"
+#include "common/xmlw.h"
 #include "export/report.h"
 #include "export/svg.h"
-#include "export/xmlw.h"
 #include "qa/qa.h"
 #include "common/image.h"
 #include "export/btdfmap.h"

@@ -5,8 +5,8 @@
  * no-op, so a page is built with plain calls and the error is looked at
  * once, when the file is written.  Numbers go through a formatter of its
  * own (%d, %zu, %.Nf), which never consults the locale. */
-#ifndef TR_EXPORT_XMLW_H
-#define TR_EXPORT_XMLW_H
+#ifndef TR_COMMON_XMLW_H
+#define TR_COMMON_XMLW_H
 
 #include <stddef.h>
 
