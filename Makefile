@@ -240,7 +240,7 @@ VERSION = $(shell sed -n 's/^\#define TR_VERSION[^"]*"\(.*\)"/\1/p' \
 PUBLIC_HDR = $(sort $(filter-out common/banned.h,$(wildcard common/*.h))) \
     num/angle.h num/curve.h num/klems.h num/quad.h db/db.h ingest/ingest.h \
     ingest/hid.h qa/qa.h qa/json.h export/export.h export/rad.h \
-    export/record.h export/report.h app/app.h
+    export/qaview.h export/record.h export/report.h app/app.h
 HDR_DIRS = common num db ingest qa export app
 # What a program linking the static library needs besides it: the shared
 # libraries of the dependencies, as the program links them (not their

@@ -5,6 +5,8 @@
 # steps), writes every export format (each program's own --list; the
 # two lists must be equal), the QA report, and `show --json` / `check`
 # output; then the two trees are compared file by file.
+# The catalog's pages, the API's JSON and an export download from
+# 'transreg serve' are compared the same way.
 # Usage: sh bench/same-exports.sh OLD_TRANSREG NEW_TRANSREG [WORKDIR]
 # Exits 0 when every file is byte-identical, 1 (with a diff) otherwise.
 set -eu
@@ -44,9 +46,47 @@ export_all() {	# export_all BIN REGDIR OUTDIR
 	"$bin" --db "$db" report lumen-sandwich-70 --out "$d/report" |
 	    sed "s|$d|DIR|g" >"$d/report.out"
 	"$bin" --db "$db" show --json lumen-sandwich-70 >"$d/show.json"
+	serve "$bin" "$db" "$d/http" "$(awk '{ print $1 }' "$d/formats.txt")"
+	# check stores a run, stamped with the clock: after the server.
 	"$bin" --db "$db" check lumen-sandwich-70 >"$d/check.out" 2>&1 || true
 	"$bin" --db "$db" verify >"$d/verify.out" 2>&1 || true
 	rm -f "$db" "$db-wal" "$db-shm"
+}
+
+# serve BIN DB DIR FORMATS: the catalog (one worker, so that the report
+# the version page builds is the one its links fetch), the API and each
+# format's download, into DIR.
+serve() {
+	mkdir -p "$3"
+	"$1" --db "$2" serve --listen 127.0.0.1:0 --threads 1 \
+	    >"$3/serve.out" 2>/dev/null &
+	spid=$!
+	base= i=0
+	while [ -z "$base" ] && [ "$i" -lt 100 ]; do
+		sleep 0.1
+		base=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
+		    "$3/serve.out")
+		i=$((i + 1))
+	done
+	rm -f "$3/serve.out"
+	k=0
+	for u in / /products/lumen-sandwich-70 \
+	    /products/lumen-sandwich-70/versions/1 \
+	    /products/lumen-sandwich-70/versions/1/report/transmittance.svg \
+	    /products/lumen-sandwich-70/versions/1/report/btdf-0-0.svg \
+	    /products/lumen-sandwich-70/versions/1/report/btdf-0-0.png \
+	    /api/v1/products /api/v1/products/lumen-sandwich-70 \
+	    /api/v1/products/lumen-sandwich-70/versions/1; do
+		k=$((k + 1))
+		curl -s -o "$3/$k.body" "$base$u" || echo "$u failed" >>"$3/errors"
+	done
+	for f in $4; do
+		curl -s -o "$3/export-$f" \
+		    "$base/api/v1/products/lumen-sandwich-70/versions/1/exports/$f" ||
+		    echo "$f failed" >>"$3/errors"
+	done
+	kill "$spid"
+	wait "$spid" 2>/dev/null || true
 }
 
 mkdir -p "$work"

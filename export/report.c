@@ -13,6 +13,7 @@
 #include "common/xmlw.h"
 #include "export/btdfmap.h"
 #include "export/export.h"
+#include "export/qaview.h"
 #include "export/report.h"
 #include "export/svg.h"
 #include "num/quad.h"
@@ -565,32 +566,21 @@ name_plots(struct report *r)
 
 /* --- qa.md and index.html -------------------------------------------- */
 
+/* The source of a derived quantity as the report shows it: "-" for
+ * none. */
 static const char *
-quantity_source(const struct tr_qa_quantity *q)
+quantity_source(const struct tr_qa_view_value *q)
 {
-	return q->source == TR_QA_SRC_NONE ? "-" : tr_qa_source_name(q->source);
+	return q->source == NULL || strcmp(q->source, "none") == 0 ? "-" :
+	    q->source;
 }
 
-/* The derived quantities, as rows: label, value, source. */
-struct qrow {
-	const char			*label;
-	const struct tr_qa_quantity	*q;
-};
-
-static size_t
-derived_rows(const struct tr_qa_derived *d, struct qrow *rows)
+/* After the value of r_specular from the gonio data: its cone. */
+static int
+shows_cone(const struct tr_qa_view *qv, int k)
 {
-	rows[0].label = "T(0), normal-hemispherical transmittance";
-	rows[0].q = &d->t0;
-	rows[1].label = "T_dd, diffuse-diffuse transmittance";
-	rows[1].q = &d->tdd;
-	rows[2].label = "R_dh, directional-hemispherical reflectance (mean)";
-	rows[2].q = &d->rdh;
-	rows[3].label = "R_diffuse, diffuse reflectance";
-	rows[3].q = &d->rd;
-	rows[4].label = "R_specular, specular reflectance in the cone";
-	rows[4].q = &d->rs;
-	return 5;
+	return k == TR_QA_VIEW_RS && qv->q[k].source != NULL &&
+	    strcmp(qv->q[k].source, "gonio") == 0;
 }
 
 /* One row of the gonio-sphere table as text cells. */
@@ -653,16 +643,16 @@ static int
 write_md(struct report *r)
 {
 	const struct tr_qa_run *run = r->run;
-	const struct tr_qa_derived *d = &run->derived;
 	const struct tr_qa_result *gs = &run->results[TR_QA_GONIO_SPHERE];
 	const int M = TR_XMLW_MD;
+	struct tr_qa_view qv;
 	struct tr_xmlw w;
-	struct qrow qr[8];
 	struct gsrow g;
 	char v[TR_XMLW_NUM_MAX], cap[LABEL_MAX];
-	size_t i, nq;
-	int rc;
+	size_t i;
+	int k, rc;
 
+	tr_qa_view_from_run(&qv, run, r->profile);
 	tr_xmlw_init(&w, r->err);
 	tr_xmlw_printf(&w, "# QA report: ");
 	tr_xmlw_text(&w, r->pname, M);
@@ -679,33 +669,28 @@ write_md(struct report *r)
 		tr_xmlw_printf(&w, "\n- manufacturer: ");
 		tr_xmlw_text(&w, r->sub->manufacturer_name, M);
 	}
-	tr_xmlw_printf(&w, "\n- QA ruleset: transreg-qa/%d, profile ",
-	    run->ruleset_version);
-	tr_xmlw_text(&w, r->profile, M);
+	tr_xmlw_printf(&w, "\n- QA ruleset: %s, profile ", qv.ruleset);
+	tr_xmlw_text(&w, qv.profile, M);
 	tr_xmlw_printf(&w, "\n- verdict: **%s**\n\n## Checks\n\n"
 	    "| check | rule version | verdict | reason |\n"
-	    "| --- | ---: | --- | --- |\n",
-	    tr_qa_verdict_name(tr_qa_run_verdict(run)));
-	for (i = 0; i < run->n_results; i++) {
-		const struct tr_qa_result *res = &run->results[i];
+	    "| --- | ---: | --- | --- |\n", qv.verdict);
+	for (i = 0; i < qv.n_checks; i++) {
+		const struct tr_qa_view_check *c = &qv.check[i];
 
 		tr_xmlw_printf(&w, "| ");
-		tr_xmlw_text(&w, res->name, M);
-		tr_xmlw_printf(&w, " | %d | %s | ", res->version,
-		    tr_qa_verdict_name(res->verdict));
-		tr_xmlw_text(&w, res->reason, M);
+		tr_xmlw_text(&w, c->name, M);
+		tr_xmlw_printf(&w, " | %d | %s | ", c->version, c->verdict);
+		tr_xmlw_text(&w, c->reason, M);
 		tr_xmlw_printf(&w, " |\n");
 	}
 	tr_xmlw_printf(&w, "\n## Derived quantities (%s side)\n\n"
-	    "| quantity | value | source |\n| --- | ---: | --- |\n",
-	    tr_side_name(d->side));
-	nq = derived_rows(d, qr);
-	for (i = 0; i < nq; i++) {
-		tr_xmlw_printf(&w, "| %s | %s | %s", qr[i].label,
-		    num(v, qr[i].q->value, 4), quantity_source(qr[i].q));
-		if (qr[i].q == &d->rs && d->rs.source == TR_QA_SRC_GONIO)
+	    "| quantity | value | source |\n| --- | ---: | --- |\n", qv.side);
+	for (k = 0; k < TR_QA_VIEW_NQ; k++) {
+		tr_xmlw_printf(&w, "| %s | %s | %s", tr_qa_view_label(k),
+		    num(v, qv.q[k].value, 4), quantity_source(&qv.q[k]));
+		if (shows_cone(&qv, k))
 			tr_xmlw_printf(&w, ", %s\xc2\xb0 cone",
-			    angle(v, d->cone_half_angle_deg));
+			    angle(v, qv.cone_half_angle_deg));
 		tr_xmlw_printf(&w, " |\n");
 	}
 	tr_xmlw_printf(&w, "\n## Gonio against sphere, per incidence\n\n"
@@ -773,6 +758,7 @@ write_md(struct report *r)
 	}
 	rc = emit(r, &w, "qa.md");
 	tr_xmlw_release(&w);
+	tr_qa_view_release(&qv);
 	return rc;
 }
 
@@ -800,15 +786,15 @@ static int
 write_html(struct report *r)
 {
 	const struct tr_qa_run *run = r->run;
-	const struct tr_qa_derived *d = &run->derived;
 	const struct tr_qa_result *gs = &run->results[TR_QA_GONIO_SPHERE];
+	struct tr_qa_view qv;
 	struct tr_xmlw w;
-	struct qrow qr[8];
 	struct gsrow g;
 	char v[TR_XMLW_NUM_MAX], cap[LABEL_MAX];
-	size_t i, nq;
-	int rc;
+	size_t i;
+	int k, rc;
 
+	tr_qa_view_from_run(&qv, run, r->profile);
 	tr_xmlw_init(&w, r->err);
 	tr_xmlw_printf(&w, "%s", html_head);
 	tr_xmlw_printf(&w, "QA report: ");
@@ -830,38 +816,34 @@ write_html(struct report *r)
 		tr_xmlw_text(&w, r->sub->manufacturer_name, 0);
 		tr_xmlw_printf(&w, "</li>\n");
 	}
-	tr_xmlw_printf(&w, "<li>QA ruleset: transreg-qa/%d, profile ",
-	    run->ruleset_version);
-	tr_xmlw_text(&w, r->profile, 0);
+	tr_xmlw_printf(&w, "<li>QA ruleset: %s, profile ", qv.ruleset);
+	tr_xmlw_text(&w, qv.profile, 0);
 	tr_xmlw_printf(&w, "</li>\n<li>verdict: <strong class=\"%s\">%s"
 	    "</strong></li>\n</ul>\n<h2>Checks</h2>\n<table>\n<tr><th>check"
 	    "</th><th>rule version</th><th>verdict</th><th>reason</th></tr>\n",
-	    tr_qa_verdict_name(tr_qa_run_verdict(run)),
-	    tr_qa_verdict_name(tr_qa_run_verdict(run)));
-	for (i = 0; i < run->n_results; i++) {
-		const struct tr_qa_result *res = &run->results[i];
+	    qv.verdict, qv.verdict);
+	for (i = 0; i < qv.n_checks; i++) {
+		const struct tr_qa_view_check *c = &qv.check[i];
 
 		tr_xmlw_printf(&w, "<tr><td>");
-		tr_xmlw_text(&w, res->name, 0);
+		tr_xmlw_text(&w, c->name, 0);
 		tr_xmlw_printf(&w, "</td><td class=\"n\">%d</td><td "
-		    "class=\"%s\">%s</td><td>", res->version,
-		    tr_qa_verdict_name(res->verdict),
-		    tr_qa_verdict_name(res->verdict));
-		tr_xmlw_text(&w, res->reason, 0);
+		    "class=\"%s\">%s</td><td>", c->version, c->verdict,
+		    c->verdict);
+		tr_xmlw_text(&w, c->reason, 0);
 		tr_xmlw_printf(&w, "</td></tr>\n");
 	}
 	tr_xmlw_printf(&w, "</table>\n<h2>Derived quantities (%s side)</h2>\n"
 	    "<table>\n<tr><th>quantity</th><th>value</th><th>source</th>"
-	    "</tr>\n", tr_side_name(d->side));
-	nq = derived_rows(d, qr);
-	for (i = 0; i < nq; i++) {
+	    "</tr>\n", qv.side);
+	for (k = 0; k < TR_QA_VIEW_NQ; k++) {
 		tr_xmlw_printf(&w, "<tr><td>");
-		tr_xmlw_text(&w, qr[i].label, 0);
+		tr_xmlw_text(&w, tr_qa_view_label(k), 0);
 		tr_xmlw_printf(&w, "</td><td class=\"n\">%s</td><td>%s",
-		    num(v, qr[i].q->value, 4), quantity_source(qr[i].q));
-		if (qr[i].q == &d->rs && d->rs.source == TR_QA_SRC_GONIO)
+		    num(v, qv.q[k].value, 4), quantity_source(&qv.q[k]));
+		if (shows_cone(&qv, k))
 			tr_xmlw_printf(&w, ", %s\xc2\xb0 cone",
-			    angle(v, d->cone_half_angle_deg));
+			    angle(v, qv.cone_half_angle_deg));
 		tr_xmlw_printf(&w, "</td></tr>\n");
 	}
 	tr_xmlw_printf(&w, "</table>\n<h2>Gonio against sphere, per incidence"
@@ -954,6 +936,7 @@ write_html(struct report *r)
 	    "<p>No BTDF polar plots: no BTDF set.</p>\n");
 	rc = emit(r, &w, "index.html");
 	tr_xmlw_release(&w);
+	tr_qa_view_release(&qv);
 	return rc;
 }
 

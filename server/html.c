@@ -16,6 +16,7 @@
 #include "common/xmlw.h"
 #include "export/btdfmap.h"
 #include "export/export.h"
+#include "export/qaview.h"
 #include "export/report.h"
 #include "qa/qa.h"
 #include "server/server_int.h"
@@ -436,75 +437,57 @@ provenance(struct tr_xmlw *w, const struct tr_submission *s)
 	tr_xmlw_printf(w, "</tbody>\n</table>\n");
 }
 
-static double
-derived_value(json_t *derived, const char *key)
-{
-	json_t *v = json_object_get(json_object_get(derived, key), "value");
-
-	return json_is_number(v) ? json_number_value(v) : NAN;
-}
-
 /* The stored QA run (the latest): derived quantities and the checks. */
 static void
 qa_section(struct tr_xmlw *w, const char *qa_text)
 {
-	static const struct { const char *key, *label; } dq[] = {
-		{ "t_normal", "T(0), normal-hemispherical transmittance" },
-		{ "t_dd", "T<sub>dd</sub>, diffuse-diffuse transmittance" },
-		{ "r_diffuse", "R<sub>d</sub>, diffuse reflectance" },
-		{ "r_specular", "R<sub>s</sub>, specular reflectance" },
-	};
-	json_t *qa = qa_text ? json_loads(qa_text, 0, NULL) : NULL;
-	json_t *derived, *res, *item;
+	struct tr_qa_view qv;
 	size_t i;
+	int k;
 
 	tr_xmlw_printf(w, "<h2 id=\"qa\">Quality checks</h2>\n");
-	if (!json_is_object(qa)) {
+	if (tr_qa_view_from_json(&qv, qa_text) < 0) {
 		tr_xmlw_printf(w, "<p>This version has not been checked.</p>\n");
-		json_decref(qa);
 		return;
 	}
 	tr_xmlw_printf(w, "<p>Run ");
-	tr_xmlw_text(w, json_string_value(json_object_get(qa, "ruleset")), 0);
+	tr_xmlw_text(w, qv.ruleset, 0);
 	tr_xmlw_printf(w, ", profile ");
-	tr_xmlw_text(w, json_string_value(json_object_get(qa, "profile")), 0);
+	tr_xmlw_text(w, qv.profile, 0);
 	tr_xmlw_printf(w, ", ");
-	tr_xmlw_text(w, json_string_value(json_object_get(qa, "at")), 0);
+	tr_xmlw_text(w, qv.at, 0);
 	tr_xmlw_printf(w, ": ");
-	verdict_badge(w, json_string_value(json_object_get(qa, "verdict")));
+	verdict_badge(w, qv.verdict);
 	tr_xmlw_printf(w, "</p>\n<table class=\"derived\">\n<thead><tr><th>"
 	    "Derived quantity</th><th>Value</th><th>Source</th></tr></thead>\n"
 	    "<tbody>\n");
-	derived = json_object_get(qa, "derived");
-	for (i = 0; i < sizeof(dq) / sizeof(dq[0]); i++) {
+	for (k = 0; k < TR_QA_VIEW_NQ; k++) {
+		if (tr_qa_view_label_html(k) == NULL)
+			continue;
 		tr_xmlw_printf(w, "<tr><td>%s</td><td class=\"num\">",
-		    dq[i].label);
-		fixed_or_dash(w, derived_value(derived, dq[i].key), 3);
+		    tr_qa_view_label_html(k));
+		fixed_or_dash(w, qv.q[k].value, 3);
 		tr_xmlw_printf(w, "</td><td>");
-		tr_xmlw_text(w, json_string_value(json_object_get(
-		    json_object_get(derived, dq[i].key), "source")), 0);
+		tr_xmlw_text(w, qv.q[k].source, 0);
 		tr_xmlw_printf(w, "</td></tr>\n");
 	}
 	tr_xmlw_printf(w, "</tbody>\n</table>\n<table class=\"qa\">\n<thead>"
 	    "<tr><th>Check</th><th>Rule</th><th>Verdict</th><th>Reason</th>"
 	    "</tr></thead>\n<tbody>\n");
-	res = json_object_get(qa, "results");
-	json_array_foreach(res, i, item) {
+	for (i = 0; i < qv.n_checks; i++) {
+		const struct tr_qa_view_check *c = &qv.check[i];
+
 		tr_xmlw_printf(w, "<tr><td>");
-		tr_xmlw_text(w, json_string_value(json_object_get(item,
-		    "check")), 0);
+		tr_xmlw_text(w, c->name, 0);
 		tr_xmlw_printf(w, "</td><td class=\"num\">%d</td><td>",
-		    (int)json_integer_value(json_object_get(item,
-		    "rule_version")));
-		verdict_badge(w, json_string_value(json_object_get(item,
-		    "verdict")));
+		    c->version);
+		verdict_badge(w, c->verdict);
 		tr_xmlw_printf(w, "</td><td>");
-		tr_xmlw_text(w, json_string_value(json_object_get(item,
-		    "reason")), 0);
+		tr_xmlw_text(w, c->reason, 0);
 		tr_xmlw_printf(w, "</td></tr>\n");
 	}
 	tr_xmlw_printf(w, "</tbody>\n</table>\n");
-	json_decref(qa);
+	tr_qa_view_release(&qv);
 }
 
 /* One review event as an item of the Review cell. */
