@@ -61,10 +61,11 @@ ifdef SANITIZE
 SAN = -fsanitize=$(SANITIZE) -fno-sanitize-recover=all -fno-omit-frame-pointer
 endif
 
-# common/banned.h, force-included: atof, atoi, sprintf, strcpy, strcat,
+# tools/banned.h, force-included: atof, atoi, sprintf, strcpy, strcat,
 # strtok and sscanf are compile errors in every C file.
 ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
-    -I$(BUILD)/gen -include common/banned.h $(WARN) $(DEPS_CFLAGS) $(SAN) $(CPPFLAGS) $(CFLAGS) -MMD -MP
+    -I$(BUILD)/gen -include tools/banned.h $(WARN) $(DEPS_CFLAGS) $(SAN) \
+    $(CPPFLAGS) $(CFLAGS) -MMD -MP
 
 LIB_SRC = $(sort $(wildcard common/*.c num/*.c db/*.c ingest/*.c export/*.c \
     qa/*.c app/*.c))
@@ -141,7 +142,7 @@ $(BUILD)/gen/schema_sql.o: $(BUILD)/gen/schema_sql.c
 
 $(BUILD)/gen/schema_pg_sql.c: $(SCHEMA_PG) tools/sql2c.sh
 	@mkdir -p $(@D)
-	$(call say,GEN,$@)sh tools/sql2c.sh -n tr_migrations_pg $@ $(SCHEMA_PG)
+	$(call say,GEN,$@)sh tools/sql2c.sh -n tr_db__migrations_pg $@ $(SCHEMA_PG)
 
 $(BUILD)/gen/schema_pg_sql.o: $(BUILD)/gen/schema_pg_sql.c
 	$(call say,CC,$@)$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
@@ -237,11 +238,13 @@ PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
 BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
 VERSION = $(shell sed -n 's/^\#define TR_VERSION[^"]*"\(.*\)"/\1/p' \
     common/version.h)
-PUBLIC_HDR = $(sort $(filter-out common/banned.h,$(wildcard common/*.h))) \
-    num/angle.h num/curve.h num/klems.h num/quad.h db/db.h ingest/ingest.h \
-    ingest/hid.h qa/qa.h qa/json.h export/export.h export/rad.h \
-    export/qaview.h export/record.h export/report.h app/app.h
-HDR_DIRS = common num db ingest qa export app
+# The library's directories, in layer order (docs/development.md).  Its
+# public headers are every header there but the internal ones, which are
+# named *_int.h (their functions tr_MODULE__name); the public ones are
+# installed under include/transreg/, keeping their directories.
+HDR_DIRS = common num ingest qa export db app
+PUBLIC_HDR = $(sort $(filter-out %_int.h,$(foreach d,$(HDR_DIRS),\
+    $(wildcard $(d)/*.h))))
 # What a program linking the static library needs besides it: the shared
 # libraries of the dependencies, as the program links them (not their
 # own Libs.private, which 'pkg-config --static' would add for a

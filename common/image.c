@@ -18,7 +18,7 @@
 #include <unistd.h>
 
 #include "common/image.h"
-#include "common/image_plugin.h"
+#include "common/image_plugin_int.h"
 
 #define PLUGIN		"transreg-image.so"
 #define PATH_LEN	4096

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "common/image.h"
-#include "common/image_plugin.h"
+#include "common/image_plugin_int.h"
 
 using OIIO::ImageInput;
 using OIIO::ImageOutput;

@@ -7,7 +7,7 @@
 
 #include "common/hash.h"
 #include "db/db_int.h"
-#include "db/migrate.h"
+#include "db/migrate_int.h"
 
 static int
 is_pg_uri(const char *uri)
@@ -33,15 +33,15 @@ engine_for(const char *uri)
 }
 
 /* The migrations in the dialect of db's engine. */
-static const struct tr_migration *
+static const struct tr_db__migration *
 migrations(const struct tr_db *db)
 {
 #ifdef TR_WITH_PG
 	if (db->eng == &tr_db__pg)
-		return tr_migrations_pg;
+		return tr_db__migrations_pg;
 #endif
 	(void)db;
-	return tr_migrations;
+	return tr_db__migrations;
 }
 
 int
@@ -269,7 +269,7 @@ tr_db__now(char buf[32])
 static int
 latest_known(const struct tr_db *db)
 {
-	const struct tr_migration *m = migrations(db);
+	const struct tr_db__migration *m = migrations(db);
 	int i, v = 0;
 
 	for (i = 0; m[i].name != NULL; i++)
@@ -330,7 +330,7 @@ tr_db_check_schema(struct tr_db *db, struct tr_err *err)
 int
 tr_db_migrate(struct tr_db *db, int *applied, struct tr_err *err)
 {
-	const struct tr_migration *m;
+	const struct tr_db__migration *m;
 	char now[32], hex[TR_SHA256_HEX];
 	int have, n = 0, rc;
 

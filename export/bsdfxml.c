@@ -94,8 +94,8 @@
 
 #include "common/xmlw.h"
 #include "export/export.h"
-#include "export/formats.h"
-#include "export/sphtri.h"
+#include "export/formats_int.h"
+#include "export/sphtri_int.h"
 #include "num/angle.h"
 #include "num/curve.h"
 #include "num/klems.h"
@@ -153,7 +153,7 @@ struct meas {
 	enum tr_layout	 layout;
 	double		*val;		/* values, peak clipped; points: also
 					 * the mirrored ones and the pole */
-	struct tr_sphtri *tri;		/* points */
+	struct tr_export__sphtri *tri;		/* points */
 	int		 klems[NP];	/* sectors: the sector of each patch
 					 * when the grid is Klems Full, else
 					 * klems[0] = -1 */
@@ -473,7 +473,7 @@ static void
 meas_release(struct meas *m)
 {
 	free(m->val);
-	tr_sphtri_free(m->tri);
+	tr_export__sphtri_free(m->tri);
 	memset(m, 0, sizeof(*m));
 }
 
@@ -641,7 +641,7 @@ meas_prepare(struct meas *mp, const struct geom *g,
 	xyz[3 * k + 1] = 0;
 	xyz[3 * k + 2] = -1;
 	mp->val[k] = nmir > 0 ? pole / (double)nmir : 0;
-	if (tr_sphtri_build(&mp->tri, xyz, n + nmir + 1, why, sizeof(why)) <
+	if (tr_export__sphtri_build(&mp->tri, xyz, n + nmir + 1, why, sizeof(why)) <
 	    0) {
 		rc = tr_err_set(err, TR_ERANGE, "incidence (%g, %g): %s",
 		    inc->theta_in_deg, inc->phi_in_deg, why);
@@ -674,7 +674,7 @@ eval_points(const struct meas *mp, const struct geom *g, double dphi,
 			v[0] = d[0] * c + d[1] * s;
 			v[1] = d[1] * c - d[0] * s;
 			v[2] = d[2];
-			(void)tr_sphtri_locate_from(mp->tri, v, &hint, idx, b);
+			(void)tr_export__sphtri_locate_from(mp->tri, v, &hint, idx, b);
 			sum += b[0] * mp->val[idx[0]] + b[1] * mp->val[idx[1]] +
 			    b[2] * mp->val[idx[2]];
 		}

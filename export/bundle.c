@@ -11,7 +11,7 @@
 #include <archive_entry.h>
 
 #include "common/hash.h"
-#include "export/formats.h"
+#include "export/formats_int.h"
 #include "export/report.h"
 
 struct sink {

@@ -4,12 +4,12 @@
 
 #include "common/version.h"
 #include "export/export.h"
-#include "export/formats.h"
+#include "export/formats_int.h"
 
 const struct tr_export_format tr_export_formats[] = {
 #define TR_EXPORT_FORMAT(name, version, summary, fn) \
 	{ name, version, summary, fn },
-#include "export/formats.h"
+#include "export/formats_int.h"
 #undef TR_EXPORT_FORMAT
 	{ NULL, 0, NULL, NULL }
 };

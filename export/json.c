@@ -10,7 +10,7 @@
 
 #include "common/hash.h"
 #include "common/version.h"
-#include "export/formats.h"
+#include "export/formats_int.h"
 #include "export/rad.h"
 #include "export/record.h"
 #include "qa/json.h"

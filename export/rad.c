@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "export/formats.h"
+#include "export/formats_int.h"
 #include "export/rad.h"
 #include "num/angle.h"
 #include "num/curve.h"

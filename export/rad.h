@@ -1,7 +1,7 @@
 /* rad.h - Radiance material exports (trans-normal, trans-diffuse,
  * transdata) and the model of what Radiance renders from them.
  *
- * The writers themselves are declared in export/formats.h.  This header
+ * The writers themselves are declared in export/formats_int.h.  This header
  * gives the "fidelity" of those exports: the directional-hemispherical
  * transmittance Radiance will actually render for the written arguments,
  * at every angle of the measured curve and under a uniform sky, next to

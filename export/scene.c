@@ -26,7 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "export/formats.h"
+#include "export/formats_int.h"
 #include "num/angle.h"
 
 

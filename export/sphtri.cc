@@ -24,7 +24,7 @@
 #include <new>
 #include <vector>
 
-#include "export/sphtri.h"
+#include "export/sphtri_int.h"
 
 namespace {
 
@@ -136,7 +136,7 @@ unit(const double *in, double out[3])
 
 }	/* namespace */
 
-struct tr_sphtri {
+struct tr_export__sphtri {
 	std::vector<double>		xyz;	/* unit vertex vectors */
 	std::vector<std::size_t>	id;	/* input index of each */
 	std::vector<Tri>		tri;
@@ -150,7 +150,7 @@ namespace {
  * p, or NONE when the walk reached a ghost triangle or ran too long
  * (*ghost tells which). */
 std::uint32_t
-walk(const tr_sphtri *s, std::uint32_t t, const double p[3], double w[3],
+walk(const tr_export__sphtri *s, std::uint32_t t, const double p[3], double w[3],
     bool *ghost)
 {
 	std::size_t limit = 4 * s->tri.size() + 64, step;
@@ -179,7 +179,7 @@ walk(const tr_sphtri *s, std::uint32_t t, const double p[3], double w[3],
 }
 
 std::size_t
-nearest_vertex(const tr_sphtri *s, const double p[3])
+nearest_vertex(const tr_export__sphtri *s, const double p[3])
 {
 	std::size_t i, best = 0;
 	double bd = -2;
@@ -196,7 +196,7 @@ nearest_vertex(const tr_sphtri *s, const double p[3])
 }
 
 int
-locate(const tr_sphtri *s, const double dir[3], std::uint32_t t,
+locate(const tr_export__sphtri *s, const double dir[3], std::uint32_t t,
     std::uint32_t *found, std::size_t idx[3], double bary[3])
 {
 	double p[3], w[3], sum;
@@ -248,7 +248,7 @@ locate(const tr_sphtri *s, const double dir[3], std::uint32_t t,
 	return 0;
 }
 
-tr_sphtri *
+tr_export__sphtri *
 build(const double *xyz, std::size_t n, char *errbuf, std::size_t errlen)
 {
 	std::vector<K::Point_3> pts;
@@ -303,7 +303,7 @@ build(const double *xyz, std::size_t n, char *errbuf, std::size_t errlen)
 		return nullptr;
 	}
 
-	tr_sphtri *s = new tr_sphtri;
+	tr_export__sphtri *s = new tr_export__sphtri;
 	std::uint32_t nv = 0, nf = 0;
 
 	s->xyz.reserve(3 * dt.number_of_vertices());
@@ -368,11 +368,11 @@ build(const double *xyz, std::size_t n, char *errbuf, std::size_t errlen)
 }	/* namespace */
 
 extern "C" int
-tr_sphtri_build(struct tr_sphtri **out, const double *xyz, size_t n,
+tr_export__sphtri_build(struct tr_export__sphtri **out, const double *xyz, size_t n,
     char *errbuf, size_t errlen)
 {
 	*out = nullptr;
-	if (n > TR_SPHTRI_MAX_POINTS) {
+	if (n > TR_EXPORT__SPHTRI_MAX_POINTS) {
 		set_err(errbuf, errlen, "too many directions");
 		return -1;
 	}
@@ -391,7 +391,7 @@ tr_sphtri_build(struct tr_sphtri **out, const double *xyz, size_t n,
 }
 
 extern "C" int
-tr_sphtri_locate_from(const struct tr_sphtri *t, const double dir[3],
+tr_export__sphtri_locate_from(const struct tr_export__sphtri *t, const double dir[3],
     size_t *hint, size_t idx[3], double bary[3])
 {
 	std::uint32_t found, h = *hint < t->tri.size() ?
@@ -404,7 +404,7 @@ tr_sphtri_locate_from(const struct tr_sphtri *t, const double dir[3],
 }
 
 extern "C" int
-tr_sphtri_locate(const struct tr_sphtri *t, const double dir[3],
+tr_export__sphtri_locate(const struct tr_export__sphtri *t, const double dir[3],
     size_t idx[3], double bary[3])
 {
 	double p[3];
@@ -416,19 +416,19 @@ tr_sphtri_locate(const struct tr_sphtri *t, const double dir[3],
 }
 
 extern "C" size_t
-tr_sphtri_nvertices(const struct tr_sphtri *t)
+tr_export__sphtri_nvertices(const struct tr_export__sphtri *t)
 {
 	return t->id.size();
 }
 
 extern "C" size_t
-tr_sphtri_ntriangles(const struct tr_sphtri *t)
+tr_export__sphtri_ntriangles(const struct tr_export__sphtri *t)
 {
 	return t->nreal;
 }
 
 extern "C" void
-tr_sphtri_free(struct tr_sphtri *t)
+tr_export__sphtri_free(struct tr_export__sphtri *t)
 {
 	delete t;
 }

@@ -60,7 +60,8 @@
 
 #include "common/num.h"
 #include "ingest/ingest.h"
-#include "ingest/lex.h"
+#include "ingest/lex_int.h"
+#include "num/angle.h"
 #include "num/klems.h"
 
 #define VALUE_MAX	1e7		/* sr^-1; messages say 1e7 */
@@ -779,7 +780,7 @@ read_matrix(struct bx *b, xmlNodePtr sd, const struct tr_klems_basis *kb,
 static double
 incident_phi(const struct tr_klems_patch *p)
 {
-	return p->band == 0 ? 0 : tr_ingest__wrap360(360.0 - p->phi_deg);
+	return p->band == 0 ? 0 : tr_num_wrap360(360.0 - p->phi_deg);
 }
 
 static void
@@ -788,7 +789,7 @@ outgoing_sector(const struct tr_klems_patch *p, double *c, double *lo,
 {
 	double h = (p->phi_hi_deg - p->phi_lo_deg) / 2;
 
-	*c = tr_ingest__wrap360(180.0 - p->phi_deg);
+	*c = tr_num_wrap360(180.0 - p->phi_deg);
 	if (p->band == 0) {
 		*lo = 0;
 		*hi = 360;

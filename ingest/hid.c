@@ -13,7 +13,7 @@
 #include "common/model.h"
 #include "common/num.h"
 #include "ingest/hid.h"
-#include "ingest/lex.h"
+#include "ingest/lex_int.h"
 
 /* Item types and tags (HID 1.11, 6.2.2.2 and 6.2.2.4 to 6.2.2.8). */
 enum { T_MAIN = 0, T_GLOBAL = 1, T_LOCAL = 2, T_RESERVED = 3 };

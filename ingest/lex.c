@@ -7,7 +7,7 @@
 
 #include "common/model.h"
 #include "common/num.h"
-#include "ingest/lex.h"
+#include "ingest/lex_int.h"
 
 static int
 is_blank(char c)
@@ -255,14 +255,3 @@ tr_ingest__grow(void *p, size_t *cap, size_t need, size_t size, size_t max)
 	return np;
 }
 
-double
-tr_ingest__wrap360(double phi_deg)
-{
-	double w = fmod(phi_deg, 360.0);
-
-	if (w < 0)
-		w += 360.0;
-	if (w >= 360.0 || w == 0)	/* rounding up to 360; -0 */
-		w = 0;
-	return w;
-}

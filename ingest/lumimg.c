@@ -19,7 +19,7 @@
 #include "common/image.h"
 #include "common/num.h"
 #include "ingest/ingest.h"
-#include "ingest/lex.h"
+#include "ingest/lex_int.h"
 #include "num/angle.h"
 
 #ifndef M_PI
@@ -299,7 +299,7 @@ tr_ingest_lumimg_average(const char *name, const float *lum,
 		out->phi_lo_deg[k] = pl;
 		out->phi_hi_deg[k] = ph;
 		out->theta_deg[k] = (tl + th) / 2;
-		out->phi_deg[k] = tr_ingest__wrap360((pl + ph) / 2);
+		out->phi_deg[k] = tr_num_wrap360((pl + ph) / 2);
 		out->value[k] = sv[k] / sw[k];
 	}
 	if (t_hemi != NULL)

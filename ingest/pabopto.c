@@ -12,7 +12,7 @@
 
 #include "common/num.h"
 #include "ingest/ingest.h"
-#include "ingest/lex.h"
+#include "ingest/lex_int.h"
 #include "num/angle.h"
 
 #define VALUE_MAX	1e7			/* sr^-1; messages say 1e7 */
@@ -271,7 +271,7 @@ to_registry_phi(const struct pab *p, double phi)
 	phi += 90.0 - p->info.upphi_deg;
 	if (p->mirror)
 		phi = 180.0 - phi;
-	return tr_ingest__wrap360(phi);
+	return tr_num_wrap360(phi);
 }
 
 /* At the first data line: the header is complete; convert the incidence. */

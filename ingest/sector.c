@@ -7,7 +7,8 @@
 #include <string.h>
 
 #include "ingest/ingest.h"
-#include "ingest/lex.h"
+#include "ingest/lex_int.h"
+#include "num/angle.h"
 
 #define N_COLS		7
 #define BSDF_MAX	1e7			/* sr^-1 */
@@ -210,7 +211,7 @@ close_block(struct sg *s, struct tr_err *err)
 	for (i = 0; i < s->nr; i++) {
 		r = &s->r[i];
 		inc.theta_deg[i] = (r->th_lo + r->th_hi) / 2;
-		inc.phi_deg[i] = tr_ingest__wrap360((r->ph_lo + r->ph_hi) / 2);
+		inc.phi_deg[i] = tr_num_wrap360((r->ph_lo + r->ph_hi) / 2);
 		inc.value[i] = r->value;
 		inc.theta_lo_deg[i] = r->th_lo;
 		inc.theta_hi_deg[i] = r->th_hi;

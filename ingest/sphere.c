@@ -6,7 +6,7 @@
 
 #include "common/num.h"
 #include "ingest/ingest.h"
-#include "ingest/lex.h"
+#include "ingest/lex_int.h"
 
 static const char *const col_names[] = { "theta_deg", "value", "uncertainty" };
 

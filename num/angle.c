@@ -10,7 +10,9 @@ tr_num_wrap360(double phi_deg)
 
 	if (p < 0)
 		p += 360.0;
-	return p >= 360.0 ? 0.0 : p;
+	if (p >= 360.0 || p == 0)	/* rounding up to 360; -0 */
+		p = 0;
+	return p;
 }
 
 double

@@ -7,7 +7,7 @@
 #define TR_NUM_PI	3.14159265358979323846
 #define TR_NUM_D2R	(TR_NUM_PI / 180.0)	/* radians per degree */
 
-double	tr_num_wrap360(double phi_deg);		/* into [0, 360) */
+double	tr_num_wrap360(double phi_deg);		/* into [0, 360), -0 as 0 */
 double	tr_num_phi_dist(double a_deg, double b_deg);	/* 0..180 */
 double	tr_num_phi_diff(double a_deg, double b_deg);	/* a - b in (-180, 180] */
 /* The unit vector of direction (theta, phi). */

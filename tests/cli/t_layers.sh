@@ -1,18 +1,18 @@
 # t_layers.sh - rules of the source tree that a compiler does not check
-# by itself: common/banned.h makes atof, atoi, sprintf, strcpy, strcat,
+# by itself: tools/banned.h makes atof, atoi, sprintf, strcpy, strcat,
 # strtok and sscanf compile errors, and every C file gets it.
 . tests/cli/lib.sh
 CC=${CC:-cc}
 
-check "the Makefile force-includes common/banned.h in every C file" \
-    grep -q -- '-include common/banned.h' "$TR_TOP/Makefile"
+check "the Makefile force-includes tools/banned.h in every C file" \
+    grep -q -- '-include tools/banned.h' "$TR_TOP/Makefile"
 check "so do the fuzz targets" \
-    grep -q -- '-include $top/common/banned.h' "$TR_TOP/tests/fuzz/run.sh"
+    grep -q -- '-include $top/tools/banned.h' "$TR_TOP/tests/fuzz/run.sh"
 
 # A control that compiles, then each banned call, which must not.
 cc_banned() {
 	$CC -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall \
-	    -Werror -include "$TR_TOP/common/banned.h" -c -o "$T/x.o" "$1" \
+	    -Werror -include "$TR_TOP/tools/banned.h" -c -o "$T/x.o" "$1" \
 	    >"$T/cc.err" 2>&1
 }
 cat >"$T/ok.c" <<'SRC'

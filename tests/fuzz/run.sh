@@ -15,7 +15,7 @@ out=$build/fuzz
 mkdir -p "$out"
 CC=${FUZZ_CC:-clang}
 flags="-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I$top
-    -include $top/common/banned.h
+    -include $top/tools/banned.h
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
 # The C sources only: no image plugin (common/image.cc) sits next to the
 # fuzz targets, so every image decode fails cleanly; fuzz_lumimg drives

@@ -16,7 +16,7 @@
 #include <libxml/xmlschemas.h>
 
 #include "export/export.h"
-#include "export/sphtri.h"
+#include "export/sphtri_int.h"
 #include "ingest/ingest.h"
 #include "num/curve.h"
 #include "num/klems.h"
@@ -465,24 +465,24 @@ bxe_sphtri_basic(void)
 	};
 	static const double circle[] = { 1, 0, 0,  0, 1, 0,  -1, 0, 0,  0, -1, 0 };
 	static const double bad[] = { 1, 0, 0,  0, 0, 0,  0, 1, 0,  0, 0, 1 };
-	struct tr_sphtri *t;
+	struct tr_export__sphtri *t;
 	char why[128];
 	size_t idx[3], hint = 999999;
 	double b[3];
 	unsigned long r = 12345;
 	int i, k;
 
-	CHECK_INT(tr_sphtri_build(&t, oct, 7, why, sizeof(why)), 0);
-	CHECK_INT(tr_sphtri_nvertices(t), 6);
-	CHECK_INT(tr_sphtri_ntriangles(t), 8);
+	CHECK_INT(tr_export__sphtri_build(&t, oct, 7, why, sizeof(why)), 0);
+	CHECK_INT(tr_export__sphtri_nvertices(t), 6);
+	CHECK_INT(tr_export__sphtri_ntriangles(t), 8);
 	/* The centre of an octant: equal weights on its three corners. */
-	CHECK_INT(tr_sphtri_locate(t, (const double[]){ 1, 1, 1 }, idx, b), 0);
+	CHECK_INT(tr_export__sphtri_locate(t, (const double[]){ 1, 1, 1 }, idx, b), 0);
 	CHECK_INT(idx[0] + idx[1] + idx[2], 0 + 1 + 4);
 	for (k = 0; k < 3; k++)
 		CHECK_NEAR(b[k], 1.0 / 3, 1e-12);
 	/* At a vertex: all the weight on it; the merged duplicate reports
 	 * the earlier index. */
-	CHECK_INT(tr_sphtri_locate(t, (const double[]){ 0, 0, 5 }, idx, b), 0);
+	CHECK_INT(tr_export__sphtri_locate(t, (const double[]){ 0, 0, 5 }, idx, b), 0);
 	for (k = 0; k < 3; k++)
 		if (b[k] > 0.5) {
 			CHECK_INT(idx[k], 4);
@@ -498,7 +498,7 @@ bxe_sphtri_basic(void)
 			r = r * 1103515245UL + 12345UL;
 			p[k] = (double)((r >> 8) % 20001) / 10000.0 - 1;
 		}
-		CHECK_INT(tr_sphtri_locate_from(t, p, &hint, idx, b), 0);
+		CHECK_INT(tr_export__sphtri_locate_from(t, p, &hint, idx, b), 0);
 		CHECK_NEAR(b[0] + b[1] + b[2], 1, 1e-12);
 		for (k = 0; k < 3; k++) {
 			CHECK(b[k] >= 0);
@@ -511,28 +511,28 @@ bxe_sphtri_basic(void)
 		for (k = 0; k < 3; k++)
 			CHECK_NEAR(q[k] * n, p[k], 1e-12);
 	}
-	CHECK_INT(tr_sphtri_locate(t, (const double[]){ 0, 0, 0 }, idx, b), -1);
-	tr_sphtri_free(t);
+	CHECK_INT(tr_export__sphtri_locate(t, (const double[]){ 0, 0, 0 }, idx, b), -1);
+	tr_export__sphtri_free(t);
 
 	/* Points on one hemisphere: below them there is no triangle; the
 	 * nearest vertex is returned. */
-	CHECK_INT(tr_sphtri_build(&t, ring, 5, why, sizeof(why)), 0);
-	CHECK_INT(tr_sphtri_locate(t, (const double[]){ 0, 0.1, 1 }, idx, b),
+	CHECK_INT(tr_export__sphtri_build(&t, ring, 5, why, sizeof(why)), 0);
+	CHECK_INT(tr_export__sphtri_locate(t, (const double[]){ 0, 0.1, 1 }, idx, b),
 	    0);
-	CHECK_INT(tr_sphtri_locate(t, (const double[]){ 0.1, 0, -1 }, idx, b),
+	CHECK_INT(tr_export__sphtri_locate(t, (const double[]){ 0.1, 0, -1 }, idx, b),
 	    1);
 	CHECK_INT(idx[0], 0);
 	CHECK_NEAR(b[0], 1, 0);
-	tr_sphtri_free(t);
+	tr_export__sphtri_free(t);
 
-	CHECK_INT(tr_sphtri_build(&t, oct, 2, why, sizeof(why)), -1);
+	CHECK_INT(tr_export__sphtri_build(&t, oct, 2, why, sizeof(why)), -1);
 	CHECK_CONTAINS(why, "fewer than 3");
-	CHECK_INT(tr_sphtri_build(&t, circle, 4, why, sizeof(why)), -1);
+	CHECK_INT(tr_export__sphtri_build(&t, circle, 4, why, sizeof(why)), -1);
 	CHECK_CONTAINS(why, "great circle");
-	CHECK_INT(tr_sphtri_build(&t, bad, 4, why, sizeof(why)), -1);
+	CHECK_INT(tr_export__sphtri_build(&t, bad, 4, why, sizeof(why)), -1);
 	CHECK_CONTAINS(why, "zero");
 	CHECK(t == NULL);
-	tr_sphtri_free(NULL);
+	tr_export__sphtri_free(NULL);
 }
 
 /* --- Lambertian ------------------------------------------------------ */

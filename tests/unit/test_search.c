@@ -11,7 +11,7 @@
 
 #include "db/db.h"
 #include "db/db_int.h"
-#include "db/migrate.h"
+#include "db/migrate_int.h"
 #include "ingest/ingest.h"
 #include "tests/unit/test.h"
 #include "tests/unit/testdb.h"
@@ -398,15 +398,15 @@ search_migration_backfill(void)
 	struct tr_search_result r;
 	struct tr_search q;
 	struct tr_stmt *st = NULL;
-	const struct tr_migration *m;
+	const struct tr_db__migration *m;
 	struct tr_db *db = testdb_open("backfill");
 	char path[512];
 	int v = 0, applied = 0, row = 0;
 
 	if (db == NULL)
 		return;
-	m = strcmp(tr_db_engine_name(db), "sqlite") == 0 ? tr_migrations :
-	    tr_migrations_pg;
+	m = strcmp(tr_db_engine_name(db), "sqlite") == 0 ? tr_db__migrations :
+	    tr_db__migrations_pg;
 	CHECK_INT(tr_db__exec(db, "CREATE TABLE schema_migration (version "
 	    "INTEGER PRIMARY KEY, name TEXT NOT NULL, sha256 TEXT NOT NULL, "
 	    "applied_at TEXT NOT NULL)", &err), 0);

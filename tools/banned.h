@@ -1,6 +1,6 @@
 /* banned.h - the C library functions transreg does not call, made a
  * compile error.  Force-included in every C file (the Makefile's
- * -include common/banned.h, tests/fuzz/run.sh likewise), not installed.
+ * -include tools/banned.h, tests/fuzz/run.sh likewise), not installed.
  *
  * atof, atoi: no error reporting (common/num.h parses numbers strictly);
  * sprintf, strcpy, strcat: no bound (snprintf, memcpy with a length,

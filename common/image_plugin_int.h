@@ -2,8 +2,8 @@
  * plugin (common/image.cc) that common/image.c loads with dlopen and
  * dlsym.  Plain C types only: the plugin calls nothing of libtransreg,
  * and reports a failure as a TR_E* code with its message in msg. */
-#ifndef TR_COMMON_IMAGE_PLUGIN_H
-#define TR_COMMON_IMAGE_PLUGIN_H
+#ifndef TR_COMMON_IMAGE_PLUGIN_INT_H
+#define TR_COMMON_IMAGE_PLUGIN_INT_H
 
 #include <stddef.h>
 

@@ -6,8 +6,8 @@
  * can be split in place into NUL-terminated fields that remember their
  * 1-based byte column.  Numbers go through tr_parse_double with error
  * messages that name the field, the line and the column. */
-#ifndef TR_INGEST_LEX_H
-#define TR_INGEST_LEX_H
+#ifndef TR_INGEST_LEX_INT_H
+#define TR_INGEST_LEX_INT_H
 
 #include <stddef.h>
 
@@ -93,8 +93,5 @@ int	tr_ingest__lex_number(const struct tr_ingest__lex *lx,
  * perhaps, or NULL when out of memory (p is then still valid). */
 void	*tr_ingest__grow(void *p, size_t *cap, size_t need, size_t size,
 	    size_t max);
-
-/* Wrap an azimuth into [0, 360). */
-double	tr_ingest__wrap360(double phi_deg);
 
 #endif
