@@ -1,7 +1,9 @@
-/* image_plugin.h - the entry points of transreg-image.so, the OpenImageIO
- * plugin (common/image.cc) that common/image.c loads with dlopen and
- * dlsym.  Plain C types only: the plugin calls nothing of libtransreg,
- * and reports a failure as a TR_E* code with its message in msg. */
+/* image_plugin_int.h - the entry points of transreg-image.so, the
+ * OpenImageIO plugin (common/image.cc) that common/image.c loads with
+ * dlopen and dlsym.  Plain C types only: the plugin calls nothing of
+ * libtransreg, and reports a failure as a TR_E* code with its message in
+ * msg.  Internal (not installed); the entry points keep their
+ * tr_image_plugin_* names, which dlsym looks up. */
 #ifndef TR_COMMON_IMAGE_PLUGIN_INT_H
 #define TR_COMMON_IMAGE_PLUGIN_INT_H
 

@@ -1,4 +1,4 @@
-/* migrate.h - the schema migrations compiled in from schema/ (generated
+/* migrate_int.h - the schema migrations compiled in from schema/ (generated
  * by tools/sql2c.sh into build/gen/schema_sql.c). */
 #ifndef TR_DB_MIGRATE_INT_H
 #define TR_DB_MIGRATE_INT_H

@@ -1,4 +1,4 @@
-/* formats.h - every export format: TR_EXPORT_FORMAT(name, version,
+/* formats_int.h - every export format: TR_EXPORT_FORMAT(name, version,
  * summary, writer) rows, expanded by export.c into tr_export_formats[];
  * the writers are declared above them.  Add a format by adding its
  * writer file, its declaration and one row. */

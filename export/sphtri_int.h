@@ -1,4 +1,4 @@
-/* sphtri.h - Delaunay triangulation of directions on the unit sphere
+/* sphtri_int.h - Delaunay triangulation of directions on the unit sphere
  * (CGAL's Delaunay_triangulation_on_sphere_2), and point location with
  * barycentric weights in it: the scattered-data interpolator of the BSDF
  * XML writer (export/bsdfxml.c).  A C interface to export/sphtri.cc; no

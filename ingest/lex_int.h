@@ -1,4 +1,4 @@
-/* lex.h - what the text readers in ingest/ share (library-internal).
+/* lex_int.h - what the text readers in ingest/ share (library-internal).
  *
  * A lexer walks a buffer in memory line by line, with the checks every
  * reader needs: the file-size cap, NUL bytes, the line-length cap, CR LF
