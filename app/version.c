@@ -34,10 +34,13 @@ report_info(const struct tr_version *v, const char *slug, const char *label,
 	info->profile = label;
 }
 
-int
-tr_app_report_write(const char *dir, const struct tr_version *v,
-    const char *slug, const struct tr_qa_profile *prof, const char *label,
+/* QA under prof, then the report: written into dir when dir is not NULL,
+ * else built into out. */
+static int
+report(const struct tr_version *v, const char *slug,
+    const struct tr_qa_profile *prof, const char *label, const char *dir,
     void (*wrote)(const char *path, void *arg), void *arg,
+    struct tr_export_out *out, struct tr_report_map **maps, size_t *n_maps,
     struct tr_err *err)
 {
 	struct tr_report_info info;
@@ -47,11 +50,22 @@ tr_app_report_write(const char *dir, const struct tr_version *v,
 	memset(&run, 0, sizeof(run));
 	if ((rc = tr_qa_run_checks(&v->sub, prof, &run, err)) == 0) {
 		report_info(v, slug, label, &info);
-		rc = tr_report_write(dir, &v->sub, &run, &info, wrote, arg,
-		    err);
+		rc = dir != NULL ? tr_report_write(dir, &v->sub, &run, &info,
+		    wrote, arg, err) : tr_report_build_maps(out, maps, n_maps,
+		    &v->sub, &run, &info, err);
 	}
 	tr_qa_run_release(&run);
 	return rc;
+}
+
+int
+tr_app_report_write(const char *dir, const struct tr_version *v,
+    const char *slug, const struct tr_qa_profile *prof, const char *label,
+    void (*wrote)(const char *path, void *arg), void *arg,
+    struct tr_err *err)
+{
+	return report(v, slug, prof, label, dir, wrote, arg, NULL, NULL, NULL,
+	    err);
 }
 
 int
@@ -59,16 +73,6 @@ tr_app_report_build(struct tr_export_out *out, struct tr_report_map **maps,
     size_t *n_maps, const struct tr_version *v, const char *slug,
     const struct tr_qa_profile *prof, const char *label, struct tr_err *err)
 {
-	struct tr_report_info info;
-	struct tr_qa_run run;
-	int rc;
-
-	memset(&run, 0, sizeof(run));
-	if ((rc = tr_qa_run_checks(&v->sub, prof, &run, err)) == 0) {
-		report_info(v, slug, label, &info);
-		rc = tr_report_build_maps(out, maps, n_maps, &v->sub, &run,
-		    &info, err);
-	}
-	tr_qa_run_release(&run);
-	return rc;
+	return report(v, slug, prof, label, NULL, NULL, NULL, out, maps,
+	    n_maps, err);
 }

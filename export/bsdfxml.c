@@ -286,23 +286,6 @@ struct sorted {
 	struct group	*group;
 };
 
-struct inc_key {
-	double	theta_deg, phi_deg;
-	size_t	index;
-};
-
-static int
-cmp_inc(const void *a, const void *b)
-{
-	const struct inc_key *x = a, *y = b;
-
-	if (x->theta_deg != y->theta_deg)
-		return x->theta_deg < y->theta_deg ? -1 : 1;
-	if (x->phi_deg != y->phi_deg)
-		return x->phi_deg < y->phi_deg ? -1 : 1;
-	return x->index < y->index ? -1 : x->index > y->index;
-}
-
 static void
 sorted_release(struct sorted *s)
 {
@@ -316,7 +299,7 @@ static int
 sorted_init(struct sorted *s, const struct tr_gonio_set *set,
     const struct opts *o, struct tr_err *err)
 {
-	struct inc_key *key;
+	struct tr_num_dirkey *key;
 	size_t i;
 
 	memset(s, 0, sizeof(*s));
@@ -338,7 +321,7 @@ sorted_init(struct sorted *s, const struct tr_gonio_set *set,
 		key[i].phi_deg = set->inc[i].phi_in_deg;
 		key[i].index = i;
 	}
-	qsort(key, set->n_inc, sizeof(*key), cmp_inc);
+	qsort(key, set->n_inc, sizeof(*key), tr_num_dirkey_cmp);
 	for (i = 0; i < set->n_inc; i++)
 		s->ord[i] = key[i].index;
 	free(key);

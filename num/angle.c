@@ -56,3 +56,15 @@ tr_num_angle(const double a[3], const double b[3])
 	return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
 	    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
 }
+
+int
+tr_num_dirkey_cmp(const void *pa, const void *pb)
+{
+	const struct tr_num_dirkey *a = pa, *b = pb;
+
+	if (a->theta_deg != b->theta_deg)
+		return a->theta_deg < b->theta_deg ? -1 : 1;
+	if (a->phi_deg != b->phi_deg)
+		return a->phi_deg < b->phi_deg ? -1 : 1;
+	return a->index < b->index ? -1 : a->index > b->index;
+}

@@ -4,6 +4,8 @@
 #ifndef TR_NUM_ANGLE_H
 #define TR_NUM_ANGLE_H
 
+#include <stddef.h>
+
 #define TR_NUM_PI	3.14159265358979323846
 #define TR_NUM_D2R	(TR_NUM_PI / 180.0)	/* radians per degree */
 
@@ -13,5 +15,14 @@ double	tr_num_phi_diff(double a_deg, double b_deg);	/* a - b in (-180, 180] */
 /* The unit vector of direction (theta, phi). */
 void	tr_num_dir(double theta_deg, double phi_deg, double v[3]);
 double	tr_num_angle(const double a[3], const double b[3]);	/* radians */
+
+/* A direction and the index it came from.  tr_num_dirkey_cmp orders
+ * them by theta, then phi, then index (for qsort): into rings of equal
+ * theta, each by azimuth. */
+struct tr_num_dirkey {
+	double	theta_deg, phi_deg;
+	size_t	index;
+};
+int	tr_num_dirkey_cmp(const void *a, const void *b);
 
 #endif

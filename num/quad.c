@@ -36,23 +36,6 @@ tr_num_sector_omega_sr(double theta1_deg, double theta2_deg, double dphi_deg)
 	    cos(theta2_deg * TR_NUM_D2R));
 }
 
-struct key {
-	double	th, ph;
-	size_t	i;
-};
-
-static int
-key_cmp(const void *pa, const void *pb)
-{
-	const struct key *a = pa, *b = pb;
-
-	if (a->th != b->th)
-		return a->th < b->th ? -1 : 1;
-	if (a->ph != b->ph)
-		return a->ph < b->ph ? -1 : 1;
-	return a->i < b->i ? -1 : a->i > b->i;
-}
-
 static int
 check_values(const struct tr_incidence *inc, enum tr_layout layout,
     struct tr_err *err)
@@ -91,16 +74,16 @@ check_values(const struct tr_incidence *inc, enum tr_layout layout,
 
 /* Is ring r (its samples in keys[start..start+n)) regular? */
 static void
-ring_regular(struct tr_num_ring *r, const struct key *keys,
+ring_regular(struct tr_num_ring *r, const struct tr_num_dirkey *keys,
     const struct tr_incidence *inc, enum tr_layout layout)
 {
 	size_t j;
 
-	r->phi0_deg = keys[r->start].ph;
+	r->phi0_deg = keys[r->start].phi_deg;
 	r->dphi_deg = 360.0 / (double)r->n;
 	r->regular = 1;
 	if (r->n == 1) {
-		size_t i = keys[r->start].i;
+		size_t i = keys[r->start].index;
 
 		if (layout == TR_LAYOUT_SECTORS)
 			r->regular = inc->phi_hi_deg[i] - inc->phi_lo_deg[i] >=
@@ -116,7 +99,7 @@ ring_regular(struct tr_num_ring *r, const struct key *keys,
 	for (j = 1; j < r->n; j++) {
 		double want = r->phi0_deg + (double)j * r->dphi_deg;
 
-		if (fabs(keys[r->start + j].ph - want) > PHI_TOL)
+		if (fabs(keys[r->start + j].phi_deg - want) > PHI_TOL)
 			r->regular = 0;
 	}
 }
@@ -195,7 +178,7 @@ int
 tr_num_quad_build(struct tr_num_quad *q, const struct tr_incidence *inc,
     enum tr_layout layout, double max_hole_deg, struct tr_err *err)
 {
-	struct key *keys = NULL;
+	struct tr_num_dirkey *keys = NULL;
 	size_t i, n = inc->n, nr;
 	int rc;
 
@@ -215,23 +198,23 @@ tr_num_quad_build(struct tr_num_quad *q, const struct tr_incidence *inc,
 		goto done;
 	}
 	for (i = 0; i < n; i++) {
-		keys[i].th = inc->theta_deg[i];
-		keys[i].ph = tr_num_wrap360(inc->phi_deg[i]);
-		keys[i].i = i;
+		keys[i].theta_deg = inc->theta_deg[i];
+		keys[i].phi_deg = tr_num_wrap360(inc->phi_deg[i]);
+		keys[i].index = i;
 	}
-	qsort(keys, n, sizeof(*keys), key_cmp);
+	qsort(keys, n, sizeof(*keys), tr_num_dirkey_cmp);
 	nr = 0;
 	for (i = 0; i < n; i++) {
-		if (i == 0 || keys[i].th - q->ring[nr - 1].theta_deg >
+		if (i == 0 || keys[i].theta_deg - q->ring[nr - 1].theta_deg >
 		    THETA_EPS) {
-			q->ring[nr].theta_deg = keys[i].th;
+			q->ring[nr].theta_deg = keys[i].theta_deg;
 			q->ring[nr].start = i;
 			q->ring[nr].n = 0;
 			nr++;
 		}
 		q->ring[nr - 1].n++;
-		q->order[i] = keys[i].i;
-		q->ring_of[keys[i].i] = nr - 1;
+		q->order[i] = keys[i].index;
+		q->ring_of[keys[i].index] = nr - 1;
 	}
 	q->n_ring = nr;
 	q->lattice = nr >= (layout == TR_LAYOUT_SECTORS ? 1u : 2u);
