@@ -18,6 +18,8 @@ while [ $# -gt 0 ]; do
 	esac
 done
 case $jobs in '' | *[!0-9]* | 0) jobs=1 ;; esac
+# On PostgreSQL the scripts share one database, one at a time.
+[ -n "${TRANSREG_TEST_PG:-}" ] && jobs=1
 build=${1:-build}
 [ $# -gt 0 ] && shift
 top=$(cd "$(dirname "$0")/.." && pwd)
