@@ -4,6 +4,7 @@
 # Usage: sh tests/run.sh [-j JOBS] BUILD_DIR [FILTER...]
 #   FILTER: run only the scripts whose name contains it (t_serve, unit).
 # Each script's TAP lines are shown as it finishes, under "# NAME (Ns)".
+# The longest scripts of the last run (BUILD_DIR/test-times) start first.
 # "ok N - ... # SKIP reason" counts as skipped, never as passed.  Ends
 # with "tests: N passed, N failed, N skipped"; exits nonzero on any
 # failure.  A test program that exits nonzero without a "not ok" line
@@ -51,6 +52,15 @@ if [ ! -s "$dir/list" ]; then
 	echo "tests: 0 passed, 0 failed, 0 skipped"
 	exit 1
 fi
+# Longest first, by the last run's times (new scripts first of all).
+times=$build/test-times
+if [ -s "$times" ]; then
+	awk 'NR == FNR { t[$2] = $1; next }
+	    { print ($1 in t ? t[$1] : 1e9), $1 }' "$times" "$dir/list" |
+	    sort -k1,1nr -k2,2 | cut -d' ' -f2 >"$dir/order"
+	mv "$dir/order" "$dir/list"
+fi
+nlist=$(wc -l <"$dir/list")
 
 # one.sh DIR TOP BUILD NAME: run one script into DIR/NAME.log, its exit
 # status and seconds into DIR/NAME.rc, then say its name on stdout (one
@@ -71,9 +81,11 @@ EOF
 t0=$(date +%s)
 xargs -P "$jobs" -n 1 sh "$dir/one.sh" "$dir" "$top" "$build" <"$dir/list" |
 {
-	passed=0 failed=0 skipped=0
+	passed=0 failed=0 skipped=0 got=0
 	while read -r name; do
 		read -r rc secs <"$dir/$name.rc"
+		got=$((got + 1))
+		echo "$secs $name" >>"$dir/times"
 		echo "# $name (${secs}s)"
 		log=$dir/$name.log
 		cat "$log"
@@ -88,7 +100,17 @@ xargs -P "$jobs" -n 1 sh "$dir/one.sh" "$dir" "$top" "$build" <"$dir/list" |
 			failed=$((failed + 1))
 		fi
 	done
-	echo "# $(wc -l <"$dir/list") scripts, $jobs at a time, $(($(date +%s) - t0))s"
+	if [ "$got" -ne "$nlist" ]; then
+		echo "not ok - $((nlist - got)) of $nlist scripts gave no result"
+		failed=$((failed + 1))
+	fi
+	# Keep the times of the scripts that ran, with the others' old ones.
+	if [ -s "$dir/times" ]; then
+		{ cat "$dir/times"; [ -s "$times" ] && cat "$times"; } |
+		    awk '!seen[$2]++' >"$dir/times.new" &&
+		    cp "$dir/times.new" "$times" 2>/dev/null
+	fi
+	echo "# $nlist scripts, $jobs at a time, $(($(date +%s) - t0))s"
 	echo "tests: $passed passed, $failed failed, $skipped skipped"
 	[ "$failed" -eq 0 ]
 }
