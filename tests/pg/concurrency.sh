@@ -87,9 +87,11 @@ run_engine() {
 	cat "$T"/out.* >"$T/all"
 	stored=$(grep -c '^conc-p[0-9]*@[0-9]*$' "$T/all")
 	distinct=$(sort -u "$T/all" | grep -c '^conc-p[0-9]*@[0-9]*$')
-	# Progress and QA verdicts are not errors.
+	# Progress, QA verdicts and the checks that failed or warned (the
+	# lines under a verdict) are not errors.
 	cat "$T"/err.* | grep -v '^transreg: \[[0-9]*/[0-9]*\] ' |
 	    grep -v '^transreg: [a-z0-9-]*@[0-9]*: QA (profile [^)]*): ' |
+	    grep -v '^  [a-z-]*  *\(fail\|warn\)  ' |
 	    grep -v '^transreg: [0-9]* stored, 0 failed$' >"$T/errors"
 	what="$NPROC processes x $NSUB submissions: $stored stored of"
 	what="$what $attempted attempted in ${secs}s"
