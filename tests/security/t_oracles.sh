@@ -9,12 +9,10 @@
 # refused without learning the owner.
 . tests/cli/lib.sh
 . tests/security/lib.sh
-dbb=$(newdb b)
-setup_registry "$dbb"
-cp "$dbb" "$T/a.db"
-dba=$T/a.db
-tr --db "$dba" submit "$EX/manifest.json"
-check "registry a: version 2 submitted, unpublished" [ "$rc" -eq 0 ]
+# One registry, in two states (so that it runs on PostgreSQL too, one
+# database at a time): b first, then a, once version 2 is submitted.
+db=$(newdb)
+setup_registry "$db"
 
 # fetch URL [CURL-ARGS...]: "STATUS" then the body, to stdout.  A first
 # request with $MFR's token (the owner) on the same connection, so that
@@ -34,8 +32,12 @@ U="/api/v1/products/$P/versions/2
 /products/$P/versions/2/report/btdf-0-0.png
 /products/$P/versions/2/report/btdf-0-0.exr
 /products/$P/versions/2/report/nope.svg"
-for s in a b; do
-	eval "db=\$db$s"
+for s in b a; do
+	if [ "$s" = a ]; then
+		tr --db "$db" submit "$EX/manifest.json"
+		check "registry a: version 2 submitted, unpublished" \
+		    [ "$rc" -eq 0 ]
+	fi
 	start_server "$s" "$db" --threads 1 || { notok "server $s starts"; finish; }
 	i=0
 	for u in $U; do
@@ -65,19 +67,19 @@ check "a review by another manufacturer: byte-identical to 'does not exist'" \
 mkdir "$T/sec"
 cp -R "$EX"/. "$T/sec"
 jq '.product.slug = "secret-panel"' "$EX/manifest.json" >"$T/sec/manifest.json"
-tr --db "$dba" submit "$T/sec/manifest.json"
+tr --db "$db" submit "$T/sec/manifest.json"
 check "lumen-panels holds secret-panel, unpublished" [ "$rc" -eq 0 ]
 jq '.product.slug = "secret-panel" | .manufacturer.slug = "other-co" |
     .manufacturer.name = "Other Co"' "$EX/manifest.json" >"$T/sec/manifest.json"
 (cd "$T/sec" && tar czf "$T/sec.tgz" .)
-start_server c "$dba" --threads 1 || { notok "server c starts"; finish; }
-before=$(dbsum "$dba")
+start_server c "$db" --threads 1 || { notok "server c starts"; finish; }
+before=$(dbsum "$db")
 req -H "Authorization: Bearer $OTH" -H 'Content-Type: application/gzip' \
     --data-binary "@$T/sec.tgz" "$B/api/v1/submissions"
 echo "# $(jq -r .error.message "$T/body")"
 check "other-co submitting the taken slug: 403" [ "$code" = 403 ]
 check "the refusal does not name the owner" sh -c "! grep -q 'lumen' '$T/body'"
-check "the registry is unchanged" [ "$(dbsum "$dba")" = "$before" ]
+check "the registry is unchanged" [ "$(dbsum "$db")" = "$before" ]
 # A published product of lumen-panels: the same answer, but for its slug.
 jq '.manufacturer.slug = "other-co" | .manufacturer.name = "Other Co"' \
     "$EX/manifest.json" >"$T/sec/manifest.json"
