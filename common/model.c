@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "common/hash.h"
 #include "common/model.h"
@@ -262,6 +263,9 @@ tr_submission_release(struct tr_submission *s)
 	for (i = 0; i < s->n_raw; i++)
 		tr_rawfile_release(&s->raw[i]);
 	free(s->raw);
+	for (i = 0; i < s->n_docs; i++)
+		tr_bsdf_doc_release(&s->docs[i]);
+	free(s->docs);
 	tr_submission_init(s);
 }
 
@@ -293,4 +297,59 @@ tr_submission_hash(struct tr_submission *s)
 		tr_sha256_update(&h, line, (size_t)n);
 	}
 	tr_sha256_final_hex(&h, s->content_sha256);
+}
+
+void
+tr_bsdf_block_release(struct tr_bsdf_block *b)
+{
+	if (b == NULL)
+		return;
+	free(b->wavelength);
+	free(b->wavelength_unit);
+	free(b->source_spectrum);
+	free(b->detector_spectrum);
+	free(b->direction);
+	free(b->column_basis);
+	free(b->row_basis);
+	free(b->data_type);
+	free(b->value);
+	free(b->tree_shape);
+	memset(b, 0, sizeof(*b));
+}
+
+void
+tr_bsdf_doc_release(struct tr_bsdf_doc *d)
+{
+	size_t i;
+
+	if (d == NULL)
+		return;
+	free(d->source);
+	free(d->structure);
+	free(d->comments);
+	for (i = 0; i < d->n_fields; i++) {
+		free(d->fields[i].name);
+		free(d->fields[i].unit);
+		free(d->fields[i].value);
+	}
+	free(d->fields);
+	for (i = 0; i < d->n_blocks; i++)
+		tr_bsdf_block_release(&d->blocks[i]);
+	free(d->blocks);
+	memset(d, 0, sizeof(*d));
+}
+
+const struct tr_bsdf_block *
+tr_bsdf_doc_find(const struct tr_bsdf_doc *d, const char *wl,
+    const char *dir)
+{
+	size_t i;
+
+	for (i = 0; d != NULL && i < d->n_blocks; i++)
+		if (d->blocks[i].wavelength != NULL &&
+		    d->blocks[i].direction != NULL &&
+		    strcasecmp(d->blocks[i].wavelength, wl) == 0 &&
+		    strcasecmp(d->blocks[i].direction, dir) == 0)
+			return &d->blocks[i];
+	return NULL;
 }

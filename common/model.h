@@ -87,6 +87,46 @@ struct tr_sphere_curve {
 	char		*source;
 };
 
+/* A BSDF XML file as it came in (docs/formats.md, "BSDF XML"): every
+ * band and direction block, the header's fields, its comments.  The sets
+ * of the band the manifest selects are also made gonio sets (for QA and
+ * the derived models); this is what the bsdf-xml export writes back. */
+struct tr_bsdf_field {
+	char	*name;		/* "WindowElementType", "Material/Thickness" */
+	char	*unit;		/* its unit attribute as written, or NULL */
+	char	*value;		/* its text, white space trimmed */
+};
+
+struct tr_bsdf_block {
+	char	*wavelength;		/* as written: "Visible", "Solar", "550" */
+	char	*wavelength_unit;	/* "Integral", "Nanometer" or NULL */
+	char	*source_spectrum;	/* or NULL */
+	char	*detector_spectrum;	/* or NULL */
+	char	*direction;		/* "Transmission Front", ... */
+	char	*column_basis;		/* Klems basis name; NULL: tree */
+	char	*row_basis;
+	char	*data_type;		/* ScatteringDataType, or NULL */
+	int	 tree;			/* 0: Klems matrix; 3, 4: tensor tree */
+	size_t	 n_rows, n_cols;	/* matrix: outgoing x incident */
+	size_t	 n;			/* values */
+	double	*value;			/* matrix: value[o * n_cols + i];
+					 * tree: the leaves in file order */
+	char	*tree_shape;		/* tree: '{', '}' and '#' per value */
+};
+
+#define TR_MAX_BSDF_BLOCKS	256	/* per document */
+#define TR_MAX_BSDF_FIELDS	128
+
+struct tr_bsdf_doc {
+	char	*source;		/* raw file path (relative) */
+	char	*structure;		/* IncidentDataStructure as written */
+	char	*comments;		/* the file's XML comments, or NULL */
+	size_t	 n_fields;
+	struct tr_bsdf_field *fields;
+	size_t	 n_blocks;
+	struct tr_bsdf_block *blocks;
+};
+
 struct tr_rawfile {
 	char		*path;		/* as given, relative to the manifest */
 	unsigned char	*data;
@@ -109,6 +149,8 @@ struct tr_submission {
 	struct tr_sphere_curve *curves;
 	size_t	 n_raw;
 	struct tr_rawfile *raw;		/* raw[0] is the manifest itself */
+	size_t	 n_docs;
+	struct tr_bsdf_doc *docs;	/* bsdf-xml files, as they came in */
 	char	 content_sha256[65];
 };
 
@@ -133,6 +175,12 @@ int	tr_sphere_curve_alloc(struct tr_sphere_curve *c, size_t n,
 	    struct tr_err *err);
 void	tr_sphere_curve_release(struct tr_sphere_curve *c);
 void	tr_rawfile_release(struct tr_rawfile *f);
+void	tr_bsdf_block_release(struct tr_bsdf_block *b);
+void	tr_bsdf_doc_release(struct tr_bsdf_doc *d);
+/* The block of d for band wl and direction dir (case-insensitive), or
+ * NULL. */
+const struct tr_bsdf_block *tr_bsdf_doc_find(const struct tr_bsdf_doc *d,
+	    const char *wl, const char *dir);
 void	tr_submission_init(struct tr_submission *s);
 void	tr_submission_release(struct tr_submission *s);
 void	tr_submission_free(struct tr_submission *s);

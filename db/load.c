@@ -321,6 +321,149 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
+/* The header fields and blocks of the stored document doc_id. */
+static int
+load_doc_parts(struct tr_db *db, int64_t doc_id, struct tr_bsdf_doc *d,
+    struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	int64_t n;
+	int rc;
+
+	if ((rc = tr_db__run(db, err, &n, "SELECT count(*) FROM bsdf_field "
+	    "WHERE doc_id = ?", "i", doc_id)) < 0)
+		return rc;
+	if (n > TR_MAX_BSDF_FIELDS)
+		return tr_err_set(err, TR_EDB, "bad field count %lld",
+		    (long long)n);
+	if (n > 0 && (d->fields = calloc((size_t)n, sizeof(*d->fields))) ==
+	    NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	if ((rc = tr_db__prepare(db, "SELECT name, unit, value FROM bsdf_field "
+	    "WHERE doc_id = ? ORDER BY seq", &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "i", doc_id)) < 0)
+		goto done;
+	while ((rc = tr_db__step(db, st, err)) == 1 && d->n_fields <
+	    (size_t)n) {
+		struct tr_bsdf_field *f = &d->fields[d->n_fields++];
+
+		f->name = tr_db__col_dup(db, st, 0);
+		f->unit = tr_db__col_dup(db, st, 1);
+		f->value = tr_db__col_dup(db, st, 2);
+	}
+	if (rc < 0)
+		goto done;
+	tr_db__finalize(db, st);
+	st = NULL;
+	if ((rc = tr_db__run(db, err, &n, "SELECT count(*) FROM bsdf_block "
+	    "WHERE doc_id = ?", "i", doc_id)) < 0)
+		return rc;
+	if (n > TR_MAX_BSDF_BLOCKS)
+		return tr_err_set(err, TR_EDB, "bad block count %lld",
+		    (long long)n);
+	if (n > 0 && (d->blocks = calloc((size_t)n, sizeof(*d->blocks))) ==
+	    NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	if ((rc = tr_db__prepare(db, "SELECT wavelength, wavelength_unit, "
+	    "source_spectrum, detector_spectrum, direction, column_basis, "
+	    "row_basis, data_type, tree, n_rows, n_cols, n_values, value, "
+	    "tree_shape FROM bsdf_block WHERE doc_id = ? ORDER BY seq", &st,
+	    err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "i", doc_id)) < 0)
+		goto done;
+	while ((rc = tr_db__step(db, st, err)) == 1 && d->n_blocks <
+	    (size_t)n) {
+		struct tr_bsdf_block *b = &d->blocks[d->n_blocks++];
+		int64_t nv = db->eng->column_int(st, 11);
+
+		b->wavelength = tr_db__col_dup(db, st, 0);
+		b->wavelength_unit = tr_db__col_dup(db, st, 1);
+		b->source_spectrum = tr_db__col_dup(db, st, 2);
+		b->detector_spectrum = tr_db__col_dup(db, st, 3);
+		b->direction = tr_db__col_dup(db, st, 4);
+		b->column_basis = tr_db__col_dup(db, st, 5);
+		b->row_basis = tr_db__col_dup(db, st, 6);
+		b->data_type = tr_db__col_dup(db, st, 7);
+		b->tree = (int)db->eng->column_int(st, 8);
+		b->n_rows = (size_t)db->eng->column_int(st, 9);
+		b->n_cols = (size_t)db->eng->column_int(st, 10);
+		if (nv < 0 || nv > (1L << 22)) {
+			rc = tr_err_set(err, TR_EDB, "bad value count %lld",
+			    (long long)nv);
+			goto done;
+		}
+		b->n = (size_t)nv;
+		if ((b->value = malloc((b->n ? b->n : 1) * sizeof(double))) ==
+		    NULL) {
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+			goto done;
+		}
+		if ((rc = col_f64(db, st, 12, b->n, b->value, err)) < 0)
+			goto done;
+		if (db->eng->column_type(st, 13) != TR_COL_NULL) {
+			const char *t = db->eng->column_text(st, 13);
+			size_t k = t ? strlen(t) : 0;
+
+			if ((b->tree_shape = malloc(k + 1)) == NULL) {
+				rc = tr_err_set(err, TR_ENOMEM,
+				    "out of memory");
+				goto done;
+			}
+			memcpy(b->tree_shape, t ? t : "", k + 1);
+		}
+		if (b->wavelength == NULL || b->direction == NULL) {
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+			goto done;
+		}
+	}
+done:
+	tr_db__finalize(db, st);
+	return rc < 0 ? rc : 0;
+}
+
+static int
+load_docs(struct tr_db *db, struct tr_version *v, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	struct tr_submission *s = &v->sub;
+	int64_t n;
+	int rc;
+
+	if ((rc = tr_db__run(db, err, &n, "SELECT count(*) FROM bsdf_doc "
+	    "WHERE version_id = ?", "i", v->id)) < 0)
+		return rc;
+	if (n == 0)
+		return 0;
+	if (n > TR_MAX_SETS)
+		return tr_err_set(err, TR_EDB, "bad document count %lld",
+		    (long long)n);
+	if ((s->docs = calloc((size_t)n, sizeof(*s->docs))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	if ((rc = tr_db__prepare(db, "SELECT d.id, d.structure, d.comments, "
+	    "r.path FROM bsdf_doc d LEFT JOIN raw_file r ON "
+	    "r.id = d.raw_file_id WHERE d.version_id = ? ORDER BY d.seq", &st,
+	    err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "i", v->id)) < 0)
+		goto done;
+	while ((rc = tr_db__step(db, st, err)) == 1 && s->n_docs <
+	    (size_t)n) {
+		struct tr_bsdf_doc *d = &s->docs[s->n_docs++];
+
+		d->structure = tr_db__col_dup(db, st, 1);
+		d->comments = tr_db__col_dup(db, st, 2);
+		d->source = tr_db__col_dup(db, st, 3);
+		if ((rc = load_doc_parts(db, db->eng->column_int(st, 0), d,
+		    err)) < 0)
+			goto done;
+	}
+done:
+	tr_db__finalize(db, st);
+	return rc < 0 ? rc : 0;
+}
+
 static int
 load_raw(struct tr_db *db, struct tr_version *v, int with_data,
     struct tr_err *err)
@@ -476,6 +619,7 @@ tr_db_load_version(struct tr_db *db, const char *slug, int version,
 	    (rc = load_raw(db, v, flags & TR_DB_LOAD_RAW, err)) < 0 ||
 	    (rc = load_sets(db, v, err)) < 0 ||
 	    (rc = load_curves(db, v, err)) < 0 ||
+	    (rc = load_docs(db, v, err)) < 0 ||
 	    (rc = load_versions(db, product_id, v, err)) < 0) {
 		tr_version_free(v);
 		return rc;

@@ -231,6 +231,56 @@ done:
 	return rc;
 }
 
+/* A BSDF XML file as it came in: the document, its header fields, its
+ * blocks (schema 0006). */
+static int
+put_doc(struct tr_db *db, int64_t version_id, size_t seq,
+    const struct tr_bsdf_doc *d, const struct tr_submission *sub,
+    const int64_t *raw_ids, struct tr_err *err)
+{
+	struct tr_buf v;
+	int64_t doc_id;
+	size_t i;
+	int rc;
+
+	tr_buf_init(&v, 0);
+	if ((rc = tr_db__run(db, err, &doc_id, "INSERT INTO bsdf_doc "
+	    "(version_id, seq, raw_file_id, structure, comments) VALUES "
+	    "(?, ?, ?, ?, ?) RETURNING id", "iiItt", version_id, (int64_t)seq,
+	    raw_id_for(sub, raw_ids, d->source), d->structure ? d->structure :
+	    "Columns", d->comments)) < 0)
+		goto done;
+	for (i = 0; i < d->n_fields; i++)
+		if ((rc = tr_db__run(db, err, NULL, "INSERT INTO bsdf_field "
+		    "(doc_id, seq, name, unit, value) VALUES (?, ?, ?, ?, ?)",
+		    "iittt", doc_id, (int64_t)i, d->fields[i].name,
+		    d->fields[i].unit, d->fields[i].value ?
+		    d->fields[i].value : "")) < 0)
+			goto done;
+	for (i = 0; i < d->n_blocks; i++) {
+		const struct tr_bsdf_block *b = &d->blocks[i];
+
+		v.len = 0;
+		if ((rc = tr_buf_add_f64le(&v, b->value, b->n, err)) < 0 ||
+		    (rc = tr_db__run(db, err, NULL, "INSERT INTO bsdf_block "
+		    "(doc_id, seq, wavelength, wavelength_unit, source_spectrum, "
+		    "detector_spectrum, direction, column_basis, row_basis, "
+		    "data_type, tree, n_rows, n_cols, n_values, value, "
+		    "tree_shape) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+		    "?, ?, ?)", "iittttttttiiiibt", doc_id, (int64_t)i,
+		    b->wavelength, b->wavelength_unit, b->source_spectrum,
+		    b->detector_spectrum, b->direction, b->column_basis,
+		    b->row_basis, b->data_type, (int64_t)b->tree,
+		    (int64_t)b->n_rows, (int64_t)b->n_cols, (int64_t)b->n,
+		    v.data ? (const void *)v.data : (const void *)"", v.len,
+		    b->tree_shape)) < 0)
+			goto done;
+	}
+done:
+	tr_buf_release(&v);
+	return rc;
+}
+
 static int
 put_version(struct tr_db *db, const struct tr_submission *sub,
     const char *actor, int *version_out, struct tr_err *err)
@@ -277,6 +327,10 @@ put_version(struct tr_db *db, const struct tr_submission *sub,
 			goto done;
 	for (i = 0; i < sub->n_curves; i++)
 		if ((rc = put_curve(db, version_id, i, &sub->curves[i], sub,
+		    raw_ids, err)) < 0)
+			goto done;
+	for (i = 0; i < sub->n_docs; i++)
+		if ((rc = put_doc(db, version_id, i, &sub->docs[i], sub,
 		    raw_ids, err)) < 0)
 			goto done;
 	snprintf(target, sizeof(target), "%s@%lld", sub->product_slug,

@@ -1038,8 +1038,9 @@ device_type(const char *product_type)
 /* Append text as the body of an XML comment: escaped (xmlw.c), with a
  * space put between two '-' so that no "--" appears, and not ending in
  * '-'. */
-static int
-put_comment(struct tr_buf *b, const char *text, struct tr_err *err)
+int
+tr_export__xml_comment(struct tr_buf *b, const char *text,
+    struct tr_err *err)
 {
 	struct tr_buf esc;
 	size_t i;
@@ -1163,7 +1164,8 @@ put_document(const struct tr_export_ctx *ctx, const struct geom *g,
 	    err)) < 0 || (rc = tr_buf_puts(&head, "transreg BSDF XML export\n",
 	    err)) < 0 || (rc = tr_export_header(ctx, fmt, "  ", &head,
 	    err)) < 0 || (rc = tr_buf_puts(&head, notes, err)) < 0 ||
-	    (rc = put_comment(b, (const char *)head.data, err)) < 0)
+	    (rc = tr_export__xml_comment(b, (const char *)head.data,
+	    err)) < 0)
 		goto done;
 	if ((rc = tr_buf_puts(b, "<WindowElement xmlns=\"http://windows.lbl.gov\" "
 	    "xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
@@ -1338,6 +1340,9 @@ tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 	int k, i, rc;
 	size_t j;
 
+	/* A product that came as BSDF XML goes out as it came in. */
+	if (ctx->sub->n_docs > 0)
+		return tr_export__bsdf_doc(ctx, out, err);
 	memset(&g, 0, sizeof(g));
 	memset(blk, 0, sizeof(blk));
 	tr_buf_init(&note, TR_EXPORT_MAX_BYTES);

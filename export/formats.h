@@ -9,6 +9,13 @@
 /* -- declarations -- */
 int	tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
+/* The bsdf-xml export of a product that came as BSDF XML: the document
+ * as it came in (export/bsdfdoc.c). */
+int	tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
+	    struct tr_export_out *out, struct tr_err *err);
+/* Append text to b as an XML comment: escaped, no "--" (bsdfxml.c). */
+int	tr_export__xml_comment(struct tr_buf *b, const char *text,
+	    struct tr_err *err);
 int	tr_export__trans_normal(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
 int	tr_export__trans_diffuse(const struct tr_export_ctx *ctx,
@@ -26,7 +33,8 @@ int	tr_export__scene(const struct tr_export_ctx *ctx,
 
 #ifdef TR_EXPORT_FORMAT
 /* -- rows -- */
-TR_EXPORT_FORMAT("bsdf-xml", 1, "WINDOW BSDF XML, Klems Full basis, Visible",
+TR_EXPORT_FORMAT("bsdf-xml", 1, "WINDOW BSDF XML: an imported file as it "
+    "came in (every band and block), else Klems Full, Visible",
     tr_export__bsdf_xml)
 TR_EXPORT_FORMAT("trans-normal", 1, "Radiance trans, total "
     "transmittance T(0)", tr_export__trans_normal)

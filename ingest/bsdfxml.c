@@ -58,8 +58,10 @@
 #include <libxml/tree.h>
 #include <libxml/xmlerror.h>
 
+#include "common/buf.h"
 #include "common/klems.h"
 #include "common/num.h"
+#include "ingest/bsdftree.h"
 #include "ingest/ingest.h"
 #include "ingest/lex.h"
 
@@ -97,6 +99,7 @@ struct pos {
 struct found {
 	xmlNodePtr	 block, data;
 	const struct tr_klems_basis *basis;
+	size_t		 doc_ix;		/* its block in doc */
 	char		 wavelength[TEXT_MAX];	/* as the file spells it */
 };
 
@@ -104,7 +107,19 @@ struct bx {
 	const char	*name;
 	const char	*wavelength;
 	struct tr_err	*err;
-	xmlDocPtr	 doc;
+	xmlDocPtr	 doc_x;
+	struct tr_bsdf_doc doc;		/* the file as it came in */
+	long		 blk_line[TR_MAX_BSDF_BLOCKS];
+	struct pending {
+		xmlNodePtr	 sd;
+		const struct tr_klems_basis *col, *row;
+		int		 absorbed;
+	}		 pend[TR_MAX_BSDF_BLOCKS];	/* values to read */
+	int		 tree;			/* 0 matrix, 3, 4 tensor tree */
+	int		 rows;			/* IncidentDataStructure Rows */
+	int		 geometry;		/* has a Geometry element */
+	char		 geometry_format[32];
+	struct tr_buf	 comments;
 	long		 doctype_line;	/* > 0: the file has a DOCTYPE */
 	int		 xerr_rank;	/* 0: no error kept */
 	long		 xerr_line, xerr_col;
@@ -240,7 +255,7 @@ parse_xml(struct bx *b, const unsigned char *data, size_t len)
 	}
 #endif
 	wf = ctxt->wellFormed;
-	b->doc = ctxt->myDoc;
+	b->doc_x = ctxt->myDoc;
 	ctxt->myDoc = NULL;
 	if (b->xerr_rank == 0 && !wf) {
 		XERR_CONST xmlError *e = xmlCtxtGetLastError(ctxt);
@@ -253,7 +268,7 @@ parse_xml(struct bx *b, const unsigned char *data, size_t len)
 		return tr_err_at(b->err, TR_EPARSE, b->name, b->doctype_line, 0,
 		    "DOCTYPE declarations are not accepted (a BSDF XML file "
 		    "has none; entities are never expanded)");
-	if (!wf || b->doc == NULL)
+	if (!wf || b->doc_x == NULL)
 		return tr_err_at(b->err, TR_EPARSE, b->name,
 		    b->xerr_rank ? b->xerr_line : 0,
 		    b->xerr_rank ? b->xerr_col : 0, "invalid XML: %s",
@@ -443,6 +458,14 @@ block_value(struct bx *b, xmlNodePtr blk, const struct tr_klems_basis *kb,
 	    "%g, the standard basis has %g", kb->name, band, name, v, want);
 }
 
+static int	keep(struct bx *b, char **dst, const char *text);
+static int	read_values(struct bx *b, xmlNodePtr sd,
+		    const struct tr_klems_basis *col,
+		    const struct tr_klems_basis *row, int absorbed,
+		    struct tr_bsdf_block *db);
+static int	read_tree(struct bx *b, xmlNodePtr sd,
+		    struct tr_bsdf_block *db);
+
 /* An AngleBasis definition must name a standard basis and agree with it
  * block by block (bsdf-xml.md section 3.2). */
 static int
@@ -482,7 +505,7 @@ check_basis(struct bx *b, xmlNodePtr ab)
 			return rc;
 		k++;
 	}
-	if (k != kb->nbands)
+	if (k != 0 && k != kb->nbands)
 		return fail(b, ab, TR_EPARSE, "angle basis '%s' has %d "
 		    "'AngleBasisBlock's, expected %d", kb->name, k,
 		    kb->nbands);
@@ -500,9 +523,19 @@ check_definition(struct bx *b, xmlNodePtr layer)
 	    (rc = child_text(b, dd, "IncidentDataStructure", 1, t, sizeof(t),
 	    &ids)) < 0)
 		return rc;
-	if (strcasecmp(t, "Columns") != 0)
+	if (strcasecmp(t, "Rows") == 0)
+		b->rows = 1;
+	else if (strcasecmp(t, "TensorTree3") == 0)
+		b->tree = 3;
+	else if (strcasecmp(t, "TensorTree4") == 0)
+		b->tree = 4;
+	else if (strcasecmp(t, "Columns") != 0)
 		return fail(b, ids, TR_EPARSE, "IncidentDataStructure '%.64s' "
-		    "is not supported (only 'Columns')", t);
+		    "is not supported (Columns, Rows, TensorTree3, "
+		    "TensorTree4)", t);
+	if ((rc = keep(b, &b->doc.structure, b->rows ? "Rows" : b->tree == 3 ?
+	    "TensorTree3" : b->tree == 4 ? "TensorTree4" : "Columns")) < 0)
+		return rc;
 	for (c = dd->children; c != NULL; c = c->next)
 		if (is_el(c, "AngleBasis") && (rc = check_basis(b, c)) < 0)
 			return rc;
@@ -529,96 +562,278 @@ saw(struct bx *b, const char *wl)
 	memcpy(b->seen + n, wl, k + 1);
 }
 
+/* A copy of text for the document, or an out-of-memory error. */
 static int
-read_block(struct bx *b, xmlNodePtr blk, const char *wl)
+keep(struct bx *b, char **dst, const char *text)
 {
-	const struct tr_klems_basis *col, *row;
-	char t[TEXT_MAX], cn[TEXT_MAX], rn[TEXT_MAX];
+	if (text == NULL || text[0] == '\0') {
+		*dst = NULL;
+		return 0;
+	}
+	if ((*dst = tr_strdup(text)) == NULL)
+		return tr_err_set(b->err, TR_ENOMEM, "out of memory");
+	return 0;
+}
+
+/* Read one WavelengthDataBlock of band wl (WavelengthData wd) into the
+ * document; when the band is the one wanted, note it for the sets too. */
+static int
+read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
+    const char *wl_unit, int wanted)
+{
+	const struct tr_klems_basis *col = NULL, *row = NULL;
+	char t[TEXT_MAX], cn[TEXT_MAX], rn[TEXT_MAX], ss[TEXT_MAX],
+	    ds[TEXT_MAX];
+	struct tr_bsdf_block *db;
 	xmlNodePtr dn, cb, rb, sd, st;
-	int d, rc;
+	size_t k;
+	int d, rc, absorbed;
 
 	if ((rc = child_text(b, blk, "WavelengthDataDirection", 1, t,
 	    sizeof(t), &dn)) < 0)
 		return rc;
-	if (strcasecmp(t, "Absorbed Front") == 0 ||
-	    strcasecmp(t, "Absorbed Back") == 0)
-		return 0;			/* layer absorptances */
+	absorbed = strcasecmp(t, "Absorbed Front") == 0 ||
+	    strcasecmp(t, "Absorbed Back") == 0;
 	for (d = 0; d < N_DIR; d++)
 		if (strcasecmp(t, dirs[d].name) == 0)
 			break;
-	if (d == N_DIR)
+	if (d == N_DIR && !absorbed)
 		return fail(b, dn, TR_EPARSE, "unknown WavelengthDataDirection "
 		    "'%.64s' (Transmission Front, Transmission Back, "
-		    "Reflection Front, Reflection Back)", t);
-	if (b->found[d].block != NULL)
-		return fail(b, dn, TR_EPARSE, "second '%s' matrix for '%s' "
-		    "(the first is on line %ld)", dirs[d].name, wl,
-		    line_of(b->found[d].block));
-	if ((rc = child_text(b, blk, "ColumnAngleBasis", 1, cn, sizeof(cn),
-	    &cb)) < 0 || (rc = find_basis(b, cb, cn, &col)) < 0 ||
-	    (rc = child_text(b, blk, "RowAngleBasis", 1, rn, sizeof(rn),
-	    &rb)) < 0 || (rc = find_basis(b, rb, rn, &row)) < 0)
-		return rc;
-	if (col != row)
-		return fail(b, rb, TR_EPARSE, "RowAngleBasis '%s' differs from "
-		    "ColumnAngleBasis '%s' (transreg reads square matrices)",
-		    row->name, col->name);
+		    "Reflection Front, Reflection Back, Absorbed Front, "
+		    "Absorbed Back)", t);
+	for (k = 0; k < b->doc.n_blocks; k++)
+		if (strcasecmp(b->doc.blocks[k].wavelength, wl) == 0 &&
+		    strcasecmp(b->doc.blocks[k].direction, t) == 0)
+			return fail(b, dn, TR_EPARSE, "second '%s' matrix for "
+			    "'%s' (the first is on line %ld)",
+			    d < N_DIR ? dirs[d].name : t, wl, b->blk_line[k]);
+	if (b->doc.n_blocks == TR_MAX_BSDF_BLOCKS)
+		return fail(b, blk, TR_ETOOBIG, "more than %d "
+		    "'WavelengthDataBlock's", TR_MAX_BSDF_BLOCKS);
+	if (b->tree == 0) {
+		if ((rc = child_text(b, blk, "ColumnAngleBasis", 1, cn,
+		    sizeof(cn), &cb)) < 0 ||
+		    (rc = find_basis(b, cb, cn, &col)) < 0 ||
+		    (rc = child_text(b, blk, "RowAngleBasis", 1, rn,
+		    sizeof(rn), &rb)) < 0 ||
+		    (rc = find_basis(b, rb, rn, &row)) < 0)
+			return rc;
+		if (col != row && !absorbed)
+			return fail(b, rb, TR_EPARSE, "RowAngleBasis '%s' "
+			    "differs from ColumnAngleBasis '%s' (transreg reads "
+			    "square matrices)", row->name, col->name);
+	} else {
+		if ((rc = child_text(b, blk, "AngleBasis", 1, cn, sizeof(cn),
+		    &cb)) < 0)
+			return rc;
+		if (strcasecmp(cn, "LBNL/Shirley-Chiu") != 0)
+			return fail(b, cb, TR_EPARSE, "a tensor tree's "
+			    "AngleBasis is '%.64s', expected "
+			    "'LBNL/Shirley-Chiu'", cn);
+	}
 	if ((rc = child_text(b, blk, "ScatteringDataType", 0, t, sizeof(t),
 	    &st)) < 0)
 		return rc;
-	if (st != NULL && strcasecmp(t, "BTDF") != 0)
+	if (st != NULL && strcasecmp(t, "BTDF") != 0 && !absorbed)
 		return fail(b, st, TR_EPARSE, "ScatteringDataType '%.64s' is not "
 		    "supported (only 'BTDF': BSDF values in sr^-1)", t);
-	if ((rc = only_child(b, blk, "ScatteringData", 1, &sd)) < 0)
+	if ((rc = only_child(b, blk, "ScatteringData", 1, &sd)) < 0 ||
+	    (rc = child_text(b, wd, "SourceSpectrum", 0, ss, sizeof(ss),
+	    NULL)) < 0 ||
+	    (rc = child_text(b, wd, "DetectorSpectrum", 0, ds, sizeof(ds),
+	    NULL)) < 0)
 		return rc;
-	b->found[d].block = blk;
-	b->found[d].data = sd;
-	b->found[d].basis = col;
-	snprintf(b->found[d].wavelength, sizeof(b->found[d].wavelength), "%s",
-	    wl);
+	db = &b->doc.blocks[b->doc.n_blocks];
+	b->blk_line[b->doc.n_blocks] = line_of(blk);
+	b->doc.n_blocks++;
+	db->tree = b->tree;
+	if ((rc = keep(b, &db->wavelength, wl)) < 0 ||
+	    (rc = keep(b, &db->wavelength_unit, wl_unit)) < 0 ||
+	    (rc = keep(b, &db->source_spectrum, ss)) < 0 ||
+	    (rc = keep(b, &db->detector_spectrum, ds)) < 0 ||
+	    (rc = keep(b, &db->direction, d < N_DIR ? dirs[d].name :
+	    (strcasecmp(t, "Absorbed Front") == 0 ? "Absorbed Front" :
+	    "Absorbed Back"))) < 0 ||
+	    (rc = keep(b, &db->column_basis, col ? col->name : NULL)) < 0 ||
+	    (rc = keep(b, &db->row_basis, row ? row->name : NULL)) < 0 ||
+	    (rc = keep(b, &db->data_type, st ? t : NULL)) < 0)
+		return rc;
+	if (db->wavelength == NULL &&
+	    (db->wavelength = tr_strdup("")) == NULL)
+		return tr_err_set(b->err, TR_ENOMEM, "out of memory");
+	/* The values are read once the structure of every block is known
+	 * to be right (read_all_values). */
+	b->pend[b->doc.n_blocks - 1].sd = sd;
+	b->pend[b->doc.n_blocks - 1].col = col;
+	b->pend[b->doc.n_blocks - 1].row = row;
+	b->pend[b->doc.n_blocks - 1].absorbed = absorbed;
+	if (wanted && d < N_DIR) {
+		b->found[d].block = blk;
+		b->found[d].data = sd;
+		b->found[d].basis = col;
+		b->found[d].doc_ix = b->doc.n_blocks - 1;
+		snprintf(b->found[d].wavelength,
+		    sizeof(b->found[d].wavelength), "%s", wl);
+	}
 	return 0;
 }
 
-/* Every WavelengthData of the wanted band: its blocks. */
+/* The values of every block, in file order. */
+static int
+read_all_values(struct bx *b)
+{
+	size_t k;
+	int rc;
+
+	for (k = 0; k < b->doc.n_blocks; k++) {
+		const struct pending *p = &b->pend[k];
+
+		if (b->tree != 0)
+			rc = read_tree(b, p->sd, &b->doc.blocks[k]);
+		else
+			rc = read_values(b, p->sd, p->col, p->row, p->absorbed,
+			    &b->doc.blocks[k]);
+		if (rc < 0)
+			return rc;
+	}
+	return 0;
+}
+
+/* Every WavelengthData: its blocks into the document, those of the
+ * wanted band also into found[]. */
 static int
 read_wavelengths(struct bx *b, xmlNodePtr layer)
 {
 	char wl[TEXT_MAX];
-	xmlNodePtr c, k;
+	xmlChar *unit;
+	xmlNodePtr c, k, w;
 	int rc, n_blk, d;
 
 	for (c = layer->children; c != NULL; c = c->next) {
 		if (!is_el(c, "WavelengthData"))
 			continue;
 		if ((rc = child_text(b, c, "Wavelength", 1, wl, sizeof(wl),
-		    NULL)) < 0)
+		    &w)) < 0)
 			return rc;
 		saw(b, wl);
-		if (strcasecmp(wl, b->wavelength) != 0)
-			continue;
-		for (k = c->children, n_blk = 0; k != NULL; k = k->next)
+		unit = xmlGetProp(w, (const xmlChar *)"unit");
+		for (k = c->children, n_blk = 0, rc = 0; k != NULL && rc == 0;
+		    k = k->next)
 			if (is_el(k, "WavelengthDataBlock")) {
 				n_blk++;
-				if ((rc = read_block(b, k, wl)) < 0)
-					return rc;
+				rc = read_block(b, c, k, wl, (const char *)unit,
+				    strcasecmp(wl, b->wavelength) == 0);
 			}
+		xmlFree(unit);
+		if (rc < 0)
+			return rc;
 		if (n_blk == 0)
 			return fail(b, c, TR_EPARSE, "'WavelengthData' has no "
 			    "'WavelengthDataBlock'");
 	}
 	for (d = 0; d < N_DIR; d++)
 		if (b->found[d].block != NULL)
-			return 0;
+			return read_all_values(b);
 	return tr_err_at(b->err, TR_EPARSE, b->name, 0, 0, "no '%s' "
 	    "transmission or reflection matrix in the file (%s%s)",
 	    b->wavelength, b->seen[0] ? "it has: " : "it has no "
 	    "WavelengthData", b->seen);
 }
 
+/* Keep a header element: its path, unit and text. */
+static int
+keep_field(struct bx *b, xmlNodePtr e, const char *path)
+{
+	struct tr_bsdf_field *f;
+	char t[TR_MAX_TEXT];
+	xmlChar *unit;
+	int rc;
+
+	if (b->doc.n_fields == TR_MAX_BSDF_FIELDS)
+		return fail(b, e, TR_ETOOBIG, "more than %d header elements",
+		    TR_MAX_BSDF_FIELDS);
+	if ((rc = text_of(b, e, t, sizeof(t), 1)) < 0)
+		return rc;
+	f = &b->doc.fields[b->doc.n_fields++];
+	unit = xmlGetProp(e, (const xmlChar *)"unit");
+	rc = keep(b, &f->name, path);
+	if (rc == 0)
+		rc = keep(b, &f->unit, (const char *)unit);
+	xmlFree(unit);
+	if (rc == 0 && (f->value = tr_strdup(t)) == NULL)
+		rc = tr_err_set(b->err, TR_ENOMEM, "out of memory");
+	return rc;
+}
+
+/* Material's elements (and those of elements inside it, such as
+ * OpticalProperties), as "Material/Name", "Material/OpticalProperties/
+ * Transmittance". */
+static int
+keep_fields(struct bx *b, xmlNodePtr e, const char *path, int depth)
+{
+	char sub[256];
+	xmlNodePtr c;
+	int rc, leaf;
+
+	for (c = e->children; c != NULL; c = c->next) {
+		xmlNodePtr k;
+
+		if (c->type != XML_ELEMENT_NODE)
+			continue;
+		snprintf(sub, sizeof(sub), "%s/%s", path, ename(c));
+		for (k = c->children, leaf = 1; k != NULL; k = k->next)
+			if (k->type == XML_ELEMENT_NODE)
+				leaf = 0;
+		if (leaf)
+			rc = keep_field(b, c, sub);
+		else if (depth < 2)
+			rc = keep_fields(b, c, sub, depth + 1);
+		else
+			rc = 0;
+		if (rc < 0)
+			return rc;
+	}
+	return 0;
+}
+
+/* The document's comments (outside ScatteringData), joined by lines. */
+static int
+keep_comments(struct bx *b, xmlNodePtr first, int depth)
+{
+	struct tr_buf *cb = &b->comments;
+	xmlNodePtr c;
+	int rc;
+
+	for (c = first; c != NULL; c = c->next) {
+		if (c->type == XML_COMMENT_NODE && c->content != NULL) {
+			const char *t = (const char *)c->content;
+			size_t i;
+
+			if (cb->len > 0 && (rc = tr_buf_puts(cb, "\n",
+			    b->err)) < 0)
+				return rc;
+			for (i = 0; t[i] != '\0' && cb->len < TR_MAX_TEXT;
+			    i++) {
+				char ch = (unsigned char)t[i] < 0x20 ? ' ' :
+				    t[i];
+
+				if ((rc = tr_buf_add(cb, &ch, 1, b->err)) < 0)
+					return rc;
+			}
+		} else if (c->type == XML_ELEMENT_NODE && depth < 4 &&
+		    !is_el(c, "ScatteringData") &&
+		    (rc = keep_comments(b, c->children, depth + 1)) < 0) {
+			return rc;
+		}
+	}
+	return 0;
+}
+
 static int
 walk(struct bx *b)
 {
-	xmlNodePtr root = xmlDocGetRootElement(b->doc), opt, layer, c, mat;
+	xmlNodePtr root = xmlDocGetRootElement(b->doc_x), opt, layer, c, mat;
 	char t[TEXT_MAX];
 	int rc;
 
@@ -630,6 +845,16 @@ walk(struct bx *b)
 	if (c != NULL && strcmp(t, "BSDF") != 0)
 		return fail(b, c, TR_EPARSE, "FileType is '%.64s', expected "
 		    "'BSDF'", t);
+	if ((b->doc.fields = calloc(TR_MAX_BSDF_FIELDS,
+	    sizeof(*b->doc.fields))) == NULL ||
+	    (b->doc.blocks = calloc(TR_MAX_BSDF_BLOCKS,
+	    sizeof(*b->doc.blocks))) == NULL)
+		return tr_err_set(b->err, TR_ENOMEM, "out of memory");
+	for (c = root->children; c != NULL; c = c->next)
+		if ((is_el(c, "WindowElementType") || is_el(c, "FileType") ||
+		    is_el(c, "Checksum")) &&
+		    (rc = keep_field(b, c, ename(c))) < 0)
+			return rc;
 	if ((rc = only_child(b, root, "Optical", 1, &opt)) < 0 ||
 	    (rc = only_child(b, opt, "Layer", 1, &layer)) < 0)
 		return rc;
@@ -638,17 +863,42 @@ walk(struct bx *b)
 	if (mat != NULL && (rc = only_child(b, mat, "Name", 0, &c)) == 0 &&
 	    c != NULL)
 		rc = text_of(b, c, b->material, sizeof(b->material), 1);
+	if (rc == 0 && mat != NULL)
+		rc = keep_fields(b, mat, "Material", 0);
+	if (rc == 0 && (rc = only_child(b, layer, "Geometry", 0, &c)) == 0 &&
+	    c != NULL) {
+		xmlChar *fm = xmlGetProp(c, (const xmlChar *)"format");
+
+		b->geometry = 1;
+		if (fm != NULL)
+			snprintf(b->geometry_format,
+			    sizeof(b->geometry_format), "%.30s",
+			    (const char *)fm);
+		xmlFree(fm);
+	}
 	if (rc < 0 || (rc = check_definition(b, layer)) < 0)
+		return rc;
+	if ((rc = keep_comments(b, b->doc_x->children, 0)) < 0)
 		return rc;
 	return read_wavelengths(b, layer);
 }
 
 /* --- ScatteringData ----------------------------------------------------- */
 
+#define TREE_MAX_VALUES	(1UL << 22)	/* leaves of one tensor tree */
+#define TREE_MAX_DEPTH	TR_TREE_MAX_DEPTH
+
 struct scan {
 	long	line, col;		/* of the next byte; col 0: unknown */
 	size_t	k;			/* values read */
+	size_t	max;			/* values allowed */
+	size_t	cap;			/* of *m */
+	double	**m;
 	int	comma_ok;		/* a value came since the last comma */
+	int	tree;			/* braces are tokens */
+	int	depth;
+	struct tr_buf *shape;		/* tree: '{', '}', '#' */
+	char	what[96];		/* "145 x 145 for LBNL/Klems Full" */
 };
 
 static void
@@ -677,15 +927,33 @@ bad_value(struct bx *b, const struct scan *s, const char *tok, size_t n,
 	    "value '%s'%s %s", shown, n >= sizeof(shown) ? "..." : "", what);
 }
 
-/* The numbers of one text node: separated by white space, each perhaps
- * followed by one comma. */
 static int
-scan_text(struct bx *b, struct scan *s, const char *p, double *m,
-    size_t nn, const struct tr_klems_basis *kb)
+put_value(struct bx *b, struct scan *s, double v)
+{
+	if (s->k == s->cap) {
+		size_t nc = s->cap ? s->cap * 2 : 1024;
+		double *nm;
+
+		if (nc > s->max)
+			nc = s->max;
+		if ((nm = realloc(*s->m, nc * sizeof(*nm))) == NULL)
+			return tr_err_set(b->err, TR_ENOMEM, "out of memory");
+		*s->m = nm;
+		s->cap = nc;
+	}
+	(*s->m)[s->k++] = v;
+	return 0;
+}
+
+/* The numbers of one text node: separated by white space, each perhaps
+ * followed by one comma; in a tensor tree also braces. */
+static int
+scan_text(struct bx *b, struct scan *s, const char *p)
 {
 	const char *why;
 	size_t n;
 	double v;
+	int rc;
 
 	while (*p != '\0') {
 		if (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') {
@@ -701,12 +969,29 @@ scan_text(struct bx *b, struct scan *s, const char *p, double *m,
 			advance(s, p++, 1);
 			continue;
 		}
-		n = strcspn(p, " \t\r\n,");
-		if (s->k == nn)
+		if (s->tree && (*p == '{' || *p == '}')) {
+			if (*p == '{' && ++s->depth > TREE_MAX_DEPTH)
+				return tr_err_at(b->err, TR_ETOOBIG, b->name,
+				    s->line, s->col, "tensor tree nested "
+				    "deeper than %d", TREE_MAX_DEPTH);
+			if (*p == '}' && --s->depth < 0)
+				return tr_err_at(b->err, TR_EPARSE, b->name,
+				    s->line, s->col, "'}' without its '{' in "
+				    "the tensor tree");
+			if ((rc = tr_buf_add(s->shape, p, 1, b->err)) < 0)
+				return rc;
+			s->comma_ok = *p == '}';	/* "}," is allowed */
+			advance(s, p++, 1);
+			continue;
+		}
+		n = strcspn(p, s->tree ? " \t\r\n,{}" : " \t\r\n,");
+		if (s->k == s->max)
 			return tr_err_at(b->err, TR_EPARSE, b->name, s->line,
 			    s->col, "'ScatteringData' has more than %zu values "
-			    "(%d x %d for %s)", nn, kb->npatches, kb->npatches,
-			    kb->name);
+			    "(%s)", s->max, s->what);
+		if (s->tree && s->depth == 0)
+			return tr_err_at(b->err, TR_EPARSE, b->name, s->line,
+			    s->col, "a tensor tree's value outside its braces");
 		if (tr_parse_double_n(p, n, -HUGE_VAL, HUGE_VAL, &v,
 		    &why) < 0) {
 			if (strcmp(why, "not finite") == 0)
@@ -720,7 +1005,9 @@ scan_text(struct bx *b, struct scan *s, const char *p, double *m,
 			return bad_value(b, s, p, n, TR_ERANGE, "is negative");
 		if (v > VALUE_MAX)
 			return bad_value(b, s, p, n, TR_ERANGE, "is above 1e7");
-		m[s->k++] = v;
+		if ((rc = put_value(b, s, v)) < 0 || (s->tree &&
+		    (rc = tr_buf_add(s->shape, "#", 1, b->err)) < 0))
+			return rc;
 		s->comma_ok = 1;
 		advance(s, p, n);
 		p += n;
@@ -728,35 +1015,28 @@ scan_text(struct bx *b, struct scan *s, const char *p, double *m,
 	return 0;
 }
 
-/* Read the nn = N x N values of sd into m, row-major: m[o * N + i] is
- * outgoing patch o, incident patch i (bsdf-xml.md section 4). */
+/* Scan the text of sd into *m (s set up by the caller). */
 static int
-read_matrix(struct bx *b, xmlNodePtr sd, const struct tr_klems_basis *kb,
-    double *m)
+scan_data(struct bx *b, xmlNodePtr sd, struct scan *s)
 {
-	size_t nn = (size_t)kb->npatches * (size_t)kb->npatches;
 	const struct pos *ps = sd->_private;
-	struct scan s;
 	xmlNodePtr c;
 	int rc;
 
-	s.line = ps != NULL ? ps->line : line_of(sd);
-	s.col = ps != NULL ? ps->col : 0;
-	s.k = 0;
-	s.comma_ok = 0;
+	s->line = ps != NULL ? ps->line : line_of(sd);
+	s->col = ps != NULL ? ps->col : 0;
 	for (c = sd->children; c != NULL; c = c->next) {
 		const char *t = (const char *)c->content;
 
 		if (c->type == XML_TEXT_NODE) {
-			if (t != NULL && (rc = scan_text(b, &s, t, m, nn,
-			    kb)) < 0)
+			if (t != NULL && (rc = scan_text(b, s, t)) < 0)
 				return rc;
 		} else if (c->type == XML_COMMENT_NODE) {
-			if (s.col > 0)
-				s.col += 4;		/* <!-- */
-			advance(&s, t ? t : "", t ? strlen(t) : 0);
-			if (s.col > 0)
-				s.col += 3;		/* --> */
+			if (s->col > 0)
+				s->col += 4;		/* <!-- */
+			advance(s, t ? t : "", t ? strlen(t) : 0);
+			if (s->col > 0)
+				s->col += 3;		/* --> */
 		} else {
 			return fail(b, c, TR_EPARSE, "'ScatteringData' may hold "
 			    "only numbers, not %s%s%s", c->type ==
@@ -765,12 +1045,126 @@ read_matrix(struct bx *b, xmlNodePtr sd, const struct tr_klems_basis *kb,
 			    c->type == XML_ELEMENT_NODE ? "'" : "");
 		}
 	}
-	if (s.k < nn)
+	return 0;
+}
+
+/* A Klems block: n_rows x n_cols values, kept as value[o * n_cols + i]
+ * (a Rows file is transposed).  An absorptance block (absorbed) may hold
+ * one row or a full matrix. */
+static int
+read_values(struct bx *b, xmlNodePtr sd, const struct tr_klems_basis *col,
+    const struct tr_klems_basis *row, int absorbed, struct tr_bsdf_block *db)
+{
+	size_t nc = (size_t)col->npatches, nr = (size_t)row->npatches, nn,
+	    i, o;
+	struct scan s;
+	double *t;
+	int rc;
+
+	memset(&s, 0, sizeof(s));
+	nn = nr * nc;
+	s.max = nn;
+	s.m = &db->value;
+	snprintf(s.what, sizeof(s.what), "%zu x %zu for %s", nr, nc,
+	    col->name);
+	if ((rc = scan_data(b, sd, &s)) < 0)
+		return rc;
+	if (absorbed && s.k > 0 && s.k < nn) {
+		/* An absorptance: one value per incidence, or as the file
+		 * had it. */
+		nr = s.k % nc == 0 ? s.k / nc : 1;
+		nc = s.k % nc == 0 ? nc : s.k;
+	} else if (s.k < nn)
 		return tr_err_at(b->err, TR_EPARSE, b->name, s.line, s.col,
 		    "'ScatteringData' ends after %zu values, expected %zu "
-		    "(%d x %d for %s)", s.k, nn, kb->npatches, kb->npatches,
-		    kb->name);
+		    "(%d x %d for %s)", s.k, nn, row->npatches, col->npatches,
+		    col->name);
+	db->n = s.k;
+	db->n_rows = nr;
+	db->n_cols = nc;
+	if (b->rows && nr > 1) {
+		/* Rows: the file's row k is incident patch k. */
+		if ((t = malloc(nn * sizeof(*t))) == NULL)
+			return tr_err_set(b->err, TR_ENOMEM, "out of memory");
+		for (i = 0; i < nc; i++)
+			for (o = 0; o < nr; o++)
+				t[o * nc + i] = db->value[i * nr + o];
+		free(db->value);
+		db->value = t;
+	}
 	return 0;
+}
+
+/* A tensor tree: its leaves in file order and its shape (docs/formats.md;
+ * bsdf-xml.md section 7).  Each node is '{' followed either by a leaf
+ * grid of (2^L)^D values (D = 3 or 4) or by 2^D nodes, then '}'. */
+static int
+check_node(const char *shape, size_t *at, size_t len, int nk, int depth)
+{
+	size_t nv = 0, nn = 0;
+
+	if (*at >= len || shape[*at] != '{')
+		return -1;
+	(*at)++;
+	while (*at < len && shape[*at] != '}') {
+		if (shape[*at] == '#') {
+			nv++;
+			(*at)++;
+		} else if (depth < TREE_MAX_DEPTH &&
+		    check_node(shape, at, len, nk, depth + 1) == 0) {
+			nn++;
+		} else {
+			return -1;
+		}
+		if (nv > 0 && nn > 0)
+			return -1;
+	}
+	if (*at >= len)
+		return -1;
+	(*at)++;
+	if (nn > 0)
+		return nn == (size_t)nk ? 0 : -1;
+	while (nv % (size_t)nk == 0)
+		nv /= (size_t)nk;
+	return nv == 1 ? 0 : -1;
+}
+
+static int
+read_tree(struct bx *b, xmlNodePtr sd, struct tr_bsdf_block *db)
+{
+	struct tr_buf shape;
+	struct scan s;
+	size_t at = 0;
+	int nk = b->tree == 3 ? 8 : 16, rc;
+
+	memset(&s, 0, sizeof(s));
+	tr_buf_init(&shape, 3 * TREE_MAX_VALUES);
+	s.max = TREE_MAX_VALUES;
+	s.m = &db->value;
+	s.tree = 1;
+	s.shape = &shape;
+	snprintf(s.what, sizeof(s.what), "the cap for one tensor tree");
+	if ((rc = scan_data(b, sd, &s)) < 0)
+		goto done;
+	if (s.depth != 0 || shape.len == 0 ||
+	    check_node((const char *)shape.data, &at, shape.len, nk, 0) < 0 ||
+	    at != shape.len) {
+		rc = fail(b, sd, TR_EPARSE, "'ScatteringData' is not a "
+		    "TensorTree%d: each node is '{' with 1, %d, %d ... values, "
+		    "or %d nodes, then '}'", b->tree, nk, nk * nk, nk);
+		goto done;
+	}
+	db->n = s.k;
+	if ((db->tree_shape = malloc(shape.len + 1)) == NULL) {
+		rc = tr_err_set(b->err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	memcpy(db->tree_shape, shape.data, shape.len);
+	db->tree_shape[shape.len] = '\0';
+	rc = 0;
+done:
+	tr_buf_release(&shape);
+	return rc;
 }
 
 /* --- sets --------------------------------------------------------------- */
@@ -851,24 +1245,18 @@ static int
 build_sets(struct bx *b, struct tr_gonio_set **sets, size_t *n_sets)
 {
 	struct tr_gonio_set *out;
-	size_t n = 0, i, np;
-	double *m;
+	size_t n = 0, i;
 	int d, rc = 0;
 
 	if ((out = calloc(N_DIR, sizeof(*out))) == NULL)
 		return tr_err_set(b->err, TR_ENOMEM, "out of memory");
 	for (d = 0; d < N_DIR && rc == 0; d++) {
+		const struct tr_bsdf_block *db;
+
 		if (b->found[d].block == NULL)
 			continue;
-		np = (size_t)b->found[d].basis->npatches;
-		if ((m = malloc(np * np * sizeof(*m))) == NULL) {
-			rc = tr_err_set(b->err, TR_ENOMEM, "out of memory");
-			break;
-		}
-		if ((rc = read_matrix(b, b->found[d].data, b->found[d].basis,
-		    m)) == 0)
-			rc = build_set(b, d, m, &out[n++]);
-		free(m);
+		db = &b->doc.blocks[b->found[d].doc_ix];
+		rc = build_set(b, d, db->value, &out[n++]);
 	}
 	if (rc < 0) {
 		for (i = 0; i < n; i++)
@@ -881,27 +1269,107 @@ build_sets(struct bx *b, struct tr_gonio_set **sets, size_t *n_sets)
 	return 0;
 }
 
+/* Tensor trees: the gonio sets of the wanted band, each tree's means
+ * over the patches of Klems Full (ingest/bsdftree.c); the tree itself
+ * stays in the document. */
+static int
+build_tree_sets(struct bx *b, struct tr_gonio_set **sets, size_t *n_sets)
+{
+	const struct tr_klems_basis *kb = tr_klems_full();
+	size_t np = (size_t)kb->npatches;
+	struct tr_gonio_set *out;
+	size_t n = 0, i;
+	double *m;
+	int d, rc = 0;
+
+	if ((out = calloc(N_DIR, sizeof(*out))) == NULL ||
+	    (m = malloc(np * np * sizeof(*m))) == NULL) {
+		free(out);
+		return tr_err_set(b->err, TR_ENOMEM, "out of memory");
+	}
+	for (d = 0; d < N_DIR && rc == 0; d++) {
+		const struct tr_bsdf_block *db;
+
+		if (b->found[d].block == NULL)
+			continue;
+		db = &b->doc.blocks[b->found[d].doc_ix];
+		b->found[d].basis = kb;
+		if ((rc = tr_tree_klems(db, kb, m, b->err)) == 0)
+			rc = build_set(b, d, m, &out[n++]);
+	}
+	free(m);
+	if (rc < 0) {
+		for (i = 0; i < n; i++)
+			tr_gonio_set_release(&out[i]);
+		free(out);
+		return rc;
+	}
+	*sets = out;
+	*n_sets = n;
+	return 0;
+}
+
+/* What the document keeps beside its blocks: the comments and a note of
+ * a Geometry element. */
+static int
+finish_doc(struct bx *b)
+{
+	int rc;
+
+	if (b->geometry && b->geometry_format[0] != '\0' &&
+	    (rc = tr_buf_printf(&b->comments, b->err, "%sthe file has a "
+	    "'Geometry' element (format %s), kept in the raw file only",
+	    b->comments.len ? "\n" : "", b->geometry_format)) < 0)
+		return rc;
+	if (b->comments.len > 0) {
+		if ((b->doc.comments = malloc(b->comments.len + 1)) == NULL)
+			return tr_err_set(b->err, TR_ENOMEM, "out of memory");
+		memcpy(b->doc.comments, b->comments.data, b->comments.len);
+		b->doc.comments[b->comments.len] = '\0';
+	}
+	return 0;
+}
+
 int
-tr_ingest_bsdf_xml(const char *name, const unsigned char *data, size_t len,
-    const char *wavelength, struct tr_gonio_set **sets, size_t *n_sets,
-    struct tr_err *err)
+tr_ingest_bsdf_xml_doc(const char *name, const unsigned char *data,
+    size_t len, const char *wavelength, struct tr_gonio_set **sets,
+    size_t *n_sets, struct tr_bsdf_doc *doc, struct tr_err *err)
 {
 	struct bx *b;
 	int rc;
 
 	*sets = NULL;
 	*n_sets = 0;
+	if (doc != NULL)
+		memset(doc, 0, sizeof(*doc));
 	if ((b = calloc(1, sizeof(*b))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	b->name = name != NULL ? name : "";
 	b->wavelength = wavelength != NULL ? wavelength : "Visible";
 	b->err = err;
+	tr_buf_init(&b->comments, 2 * TR_MAX_TEXT);
 	/* The size cap, empty input and NUL bytes, as for every reader. */
 	if ((rc = tr_ingest__lex_init(&b->lx, b->name, data, len, err)) == 0 &&
 	    (rc = parse_xml(b, data, len)) == 0 &&
-	    (rc = walk(b)) == 0)
-		rc = build_sets(b, sets, n_sets);
-	xmlFreeDoc(b->doc);
+	    (rc = walk(b)) == 0 && (rc = finish_doc(b)) == 0)
+		rc = b->tree != 0 ? build_tree_sets(b, sets, n_sets) :
+		    build_sets(b, sets, n_sets);
+	xmlFreeDoc(b->doc_x);
+	tr_buf_release(&b->comments);
+	if (rc == 0 && doc != NULL) {
+		*doc = b->doc;
+		memset(&b->doc, 0, sizeof(b->doc));
+	}
+	tr_bsdf_doc_release(&b->doc);
 	free(b);
 	return rc;
+}
+
+int
+tr_ingest_bsdf_xml(const char *name, const unsigned char *data, size_t len,
+    const char *wavelength, struct tr_gonio_set **sets, size_t *n_sets,
+    struct tr_err *err)
+{
+	return tr_ingest_bsdf_xml_doc(name, data, len, wavelength, sets,
+	    n_sets, NULL, err);
 }

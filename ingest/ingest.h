@@ -66,6 +66,17 @@ int	tr_ingest_sector_grid(const char *name, const unsigned char *data,
 int	tr_ingest_bsdf_xml(const char *name, const unsigned char *data,
 	    size_t len, const char *wavelength, struct tr_gonio_set **sets,
 	    size_t *n_sets, struct tr_err *err);
+/* As tr_ingest_bsdf_xml, and the whole file as it came in into *doc
+ * (when not NULL): every band and direction block (Absorbed ones too),
+ * the root's and Material's elements, the comments (model.h, struct
+ * tr_bsdf_doc; release with tr_bsdf_doc_release).  Any band name is
+ * read; IncidentDataStructure Columns, Rows (kept as rows = outgoing),
+ * TensorTree3 and TensorTree4 (the sets are then the tree's means over
+ * the patches of Klems Full, ingest/bsdftree.c).  doc->source is left
+ * NULL for the caller. */
+int	tr_ingest_bsdf_xml_doc(const char *name, const unsigned char *data,
+	    size_t len, const char *wavelength, struct tr_gonio_set **sets,
+	    size_t *n_sets, struct tr_bsdf_doc *doc, struct tr_err *err);
 
 /* Parse a sphere-curve CSV: '#' comments, a header line "theta_deg,value"
  * or "theta_deg,value,uncertainty", one row per angle, theta strictly

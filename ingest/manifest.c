@@ -636,6 +636,7 @@ add_bsdf_file(struct mctx *m, const char *field, const char *rel, void *arg)
 	struct bsdf_arg *ba = arg;
 	struct tr_submission *s = m->sub;
 	struct tr_gonio_set *sets = NULL, *set;
+	struct tr_bsdf_doc doc, *nd;
 	char shown[4096], *note;
 	size_t ix, n = 0, i, k;
 	int rc;
@@ -643,9 +644,20 @@ add_bsdf_file(struct mctx *m, const char *field, const char *rel, void *arg)
 	if ((rc = add_raw(m, field, rel, &ix)) < 0)
 		return rc;
 	display(m, rel, shown, sizeof(shown));
-	if ((rc = tr_ingest_bsdf_xml(shown, s->raw[ix].data, s->raw[ix].size,
-	    ba->wavelength, &sets, &n, m->err)) < 0)
+	if ((rc = tr_ingest_bsdf_xml_doc(shown, s->raw[ix].data,
+	    s->raw[ix].size, ba->wavelength, &sets, &n, &doc, m->err)) < 0)
 		return rc;
+	/* The file as it came in, for the lossless export. */
+	if ((nd = realloc(s->docs, (s->n_docs + 1) * sizeof(*nd))) == NULL ||
+	    (doc.source = tr_strdup(rel)) == NULL) {
+		if (nd != NULL)
+			s->docs = nd;
+		tr_bsdf_doc_release(&doc);
+		rc = tr_err_set(m->err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	s->docs = nd;
+	s->docs[s->n_docs++] = doc;
 	if (s->n_sets + n > TR_MAX_SETS) {
 		rc = ferr(m, TR_ETOOBIG, field, "more than %d measurement sets "
 		    "in the submission", TR_MAX_SETS);
@@ -675,6 +687,21 @@ done:
 	return rc;
 }
 
+/* A band name as BSDF XML files write them: "Visible", "Solar", "CIE-u",
+ * "550". */
+static int
+band_name(const char *s)
+{
+	size_t i;
+
+	for (i = 0; s[i] != '\0'; i++)
+		if (!((s[i] >= 'A' && s[i] <= 'Z') || (s[i] >= 'a' &&
+		    s[i] <= 'z') || (s[i] >= '0' && s[i] <= '9') ||
+		    s[i] == '-' || s[i] == '.' || s[i] == '_') || i >= 32)
+			return 0;
+	return i > 0;
+}
+
 static int
 read_bsdf_measurement(struct mctx *m, json_t *meas, const char *parent,
     json_t *prov, const char *kind, const char *format, const char *side,
@@ -698,11 +725,11 @@ read_bsdf_measurement(struct mctx *m, json_t *meas, const char *parent,
 		return ferr(m, TR_EPARSE, field, "'side' does not apply to kind "
 		    "'bsdf': the file's directions give each matrix its side");
 	}
-	if (wavelength != NULL && strcmp(wavelength, "Visible") != 0 &&
-	    strcmp(wavelength, "Solar") != 0) {
+	if (wavelength != NULL && !band_name(wavelength)) {
 		snprintf(field, sizeof(field), "%s.wavelength", parent);
-		return ferr(m, TR_EPARSE, field, "unknown wavelength '%s' "
-		    "(Visible, Solar)", wavelength);
+		return ferr(m, TR_EPARSE, field, "wavelength '%.64s' is not a "
+		    "band name (Visible, Solar, NIR, CIE-u, 550: letters, "
+		    "digits, '-', '.', at most 32)", wavelength);
 	}
 	snprintf(pfield, sizeof(pfield), "%s.provenance", parent);
 	ba.wavelength = wavelength != NULL ? wavelength : "Visible";

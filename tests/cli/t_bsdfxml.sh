@@ -70,10 +70,11 @@ tr --db "$db" export satine-5500-5 --format trans-normal --out "$T/exp"
 check "export trans-normal" [ "$rc" -eq 0 ]
 check "with T(0) of the matrix" grep -rq 'T  = 0.09587' "$T/exp"
 
-# Round trips through the bsdf-xml export (export/bsdfxml.c), which copies
-# a Klems Full grid unchanged: import -> export -> import gives the same
-# matrix, and the exported (exactly reciprocal) reflection matrices pass
-# the QA reciprocity check over the wrapped sectors (phi_hi > 360).
+# Round trips through the bsdf-xml export (export/bsdfdoc.c), which writes
+# an imported file back as it came in: import -> export -> import gives
+# the same matrices, and the export is not made reciprocal (it used to be
+# averaged into mutual reciprocals, changing the manufacturer's data):
+# QA finds the same reciprocity as on the original.
 "$TRANSREG_BIN" --db "$db" export --list >"$T/list" 2>&1
 if grep -q '^bsdf-xml ' "$T/list"; then
 	mkdir -p "$T/tf" "$T/rt" "$T/rt2"
@@ -99,7 +100,12 @@ if grep -q '^bsdf-xml ' "$T/list"; then
 	manifest "$T/rt2" '"kind": "bsdf", "format": "bsdf-xml", "file": "rt.xml"' satine-rt2
 	tr --db "$db" submit "$T/rt2/manifest.json"
 	tr --db "$db" check satine-rt2
-	check "reciprocal matrices pass the reciprocity check" grep -qE '^  reciprocity +pass +reciprocal: relative error mean 0\.0%, max 0\.0%' "$T/out"
+	grep -E '^  reciprocity ' "$T/out" >"$T/recip2"
+	tr --db "$db" check satine-5500-5@1
+	grep -E '^  reciprocity ' "$T/out" >"$T/recip1"
+	check "the export keeps the file's (non-reciprocal) matrices: the same reciprocity finding" cmp -s "$T/recip1" "$T/recip2"
+	check "which is a finding, not a correction" grep -qE '^  reciprocity +fail' "$T/recip2"
+	check "the export carries transreg's provenance comment" grep -q '^  product: satine-5500-5@1' "$T/rt2/rt.xml"
 else
 	ok "# skip round trips: no bsdf-xml export"
 fi
@@ -161,6 +167,6 @@ bad kind "measurements[0].kind: format 'bsdf-xml' takes kind 'bsdf'"
 mkdir -p "$T/wl"
 cp "$fx/2011-SA1.XML" "$T/wl/"
 manifest "$T/wl" '"kind": "bsdf", "format": "bsdf-xml", "file": "2011-SA1.XML", "wavelength": "NIR"'
-bad wl "measurements[0].wavelength: unknown wavelength 'NIR' (Visible, Solar)"
+bad wl "2011-SA1.XML: no 'NIR' transmission or reflection matrix in the file (it has: Visible, Solar)"
 
 finish

@@ -10,7 +10,7 @@ f=$T/x/lumen-sandwich-70-v1.xml
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
 tr --db "$db" export --list
-check "bsdf-xml is listed" grep -q '^bsdf-xml  *1  WINDOW BSDF XML, Klems Full basis, Visible' "$T/out"
+check "bsdf-xml is listed" grep -q '^bsdf-xml  *1  WINDOW BSDF XML: an imported file as it came in (every band and block), else Klems Full, Visible' "$T/out"
 
 tr --db "$db" export --format bsdf-xml --out "$T/x" lumen-sandwich-70
 check "export --format bsdf-xml" [ "$rc" -eq 0 ]

@@ -597,8 +597,11 @@ bsdfxml_bases_and_separators(void)
 		free_sets(sets[k], n[k]);
 }
 
-/* What is not a matrix block: absorptance blocks, other wavelengths,
- * a missing AngleBasis definition (the name is enough). */
+/* What is not a set: absorptance blocks and other wavelengths (kept in
+ * the document, not made sets), a missing AngleBasis definition (the
+ * name is enough).  Every band is read, so junk in another band is an
+ * error now (it used to be skipped unread: a file is taken whole or not
+ * at all). */
 void
 bsdfxml_skips(void)
 {
@@ -608,10 +611,22 @@ bsdfxml_skips(void)
 	size_t n = 0;
 
 	put_head(&b, NULL);
-	put_block(&b, "Visible", "Absorbed Front", quarter.name, "0.1 0.2",
-	    0, S_WINDOW);
 	put_block(&b, "Solar", "Transmission Front", quarter.name, "junk",
 	    0, S_WINDOW);
+	put_tail(&b);
+	CHECK_INT(rd("k.xml", (const char *)b.data, b.len, "Solar", &sets,
+	    &n, &err), TR_EPARSE);
+	CHECK_CONTAINS(err.msg, "value 'junk' is not a number");
+	free_sets(sets, n);
+	sets = NULL;
+	n = 0;
+	tr_err_clear(&err);
+	b.len = 0;
+	put_head(&b, NULL);
+	put_block(&b, "Visible", "Absorbed Front", quarter.name, "0.1 0.2",
+	    0, S_WINDOW);
+	put_block(&b, "Solar", "Transmission Front", quarter.name, NULL,
+	    41, S_WINDOW);
 	put_block(&b, " visible ", "Reflection Back", quarter.name, NULL,
 	    41, S_TABS);
 	put_tail(&b);
@@ -848,9 +863,12 @@ bsdfxml_err_structure(void)
 	DOC_FAILS("<ScatteringDataType>BTDF", "<ScatteringDataType>"
 	    "Fractional Diffuse", TR_EPARSE, NULL, "ScatteringDataType "
 	    "'Fractional Diffuse' is not supported");
+	/* A tensor tree's blocks name the Shirley-Chiu basis instead. */
 	DOC_FAILS("Columns<", "TensorTree3<", TR_EPARSE, NULL,
-	    "IncidentDataStructure 'TensorTree3' is not supported (only "
-	    "'Columns')");
+	    "'WavelengthDataBlock' has no 'AngleBasis'");
+	DOC_FAILS("Columns<", "Diagonal<", TR_EPARSE, NULL,
+	    "IncidentDataStructure 'Diagonal' is not supported (Columns, "
+	    "Rows, TensorTree3, TensorTree4)");
 	DOC_FAILS("<FileType>BSDF<", "<FileType>Non-BSDF<", TR_EPARSE, NULL,
 	    "FileType is 'Non-BSDF', expected 'BSDF'");
 	DOC_FAILS("<Wavelength unit=\"Integral\">Visible</Wavelength>", "",
@@ -993,9 +1011,15 @@ bsdfxml_manifest(void)
 		{ "\"kind\": \"bsdf\", \"side\": \"front\", \"format\": "
 		    "\"bsdf-xml\"", "measurements[0].side: 'side' does not "
 		    "apply to kind 'bsdf'" },
+		/* Any band name is taken (a file may hold NIR, CIE-u or
+		 * spectral bands); one the file lacks is named with the
+		 * bands it has. */
 		{ "\"kind\": \"bsdf\", \"wavelength\": \"NIR\", \"format\": "
-		    "\"bsdf-xml\"", "measurements[0].wavelength: unknown "
-		    "wavelength 'NIR' (Visible, Solar)" },
+		    "\"bsdf-xml\"", "2011-SA1.XML: no 'NIR' transmission or "
+		    "reflection matrix in the file (it has: Visible, Solar)" },
+		{ "\"kind\": \"bsdf\", \"wavelength\": \"Vis<ible\", "
+		    "\"format\": \"bsdf-xml\"", "measurements[0].wavelength: "
+		    "wavelength 'Vis<ible' is not a band name" },
 		{ "\"kind\": \"btdf\", \"wavelength\": \"Solar\", \"format\": "
 		    "\"sector-grid\"", "measurements[0].wavelength: "
 		    "'wavelength' applies only to format 'bsdf-xml'" },

@@ -1,0 +1,25 @@
+/* bsdftree.h - Radiance tensor trees (ingest/bsdftree.c): lookups and
+ * their Klems patch means.  Internal to the library. */
+#ifndef TR_INGEST_BSDFTREE_H
+#define TR_INGEST_BSDFTREE_H
+
+#include "common/err.h"
+#include "common/klems.h"
+#include "common/model.h"
+
+#define TR_TREE_MAX_DEPTH	24	/* nesting of braces */
+
+/* An index of block db (tree 3 or 4, its shape and values); NULL with
+ * err set when the shape is not a tree.  db must outlive it. */
+void	*tr_tree_open(const struct tr_bsdf_block *db, struct tr_err *err);
+void	 tr_tree_close(void *t);
+/* The BSDF (sr^-1) for incident vector (ix, iy, .) (toward the source)
+ * and outgoing (ox, oy, .), Radiance's frame (bsdf-xml.md section 7). */
+double	 tr_tree_eval(const void *t, double ix, double iy, double ox,
+	    double oy);
+/* m[o * N + i] = the mean of the tree over row patch o of basis kb for
+ * the incidence at the centre of column patch i (N = kb->npatches). */
+int	 tr_tree_klems(const struct tr_bsdf_block *db,
+	    const struct tr_klems_basis *kb, double *m, struct tr_err *err);
+
+#endif
