@@ -507,8 +507,46 @@ done:
 	return rc;
 }
 
-/* Name every BTDF incidence's plot: btdf[-back]-THETA-PHI[-sN][-K].svg,
- * unique within the report. */
+/* Which incidences of gs get a polar plot: all of them up to
+ * POLAR_ALL; of a larger set (a Klems matrix has 145) a handful, the one
+ * nearest each of theta_in 0, 15, ..., 75 degrees, nearest azimuth 0
+ * among those.  keep[k] is set for the chosen; returns how many. */
+#define POLAR_ALL	24
+static size_t
+choose_plots(const struct tr_gonio_set *gs, unsigned char *keep)
+{
+	static const double want[] = { 0, 15, 30, 45, 60, 75 };
+	size_t k, best, n = 0;
+	int t;
+
+	memset(keep, 0, gs->n_inc ? gs->n_inc : 1);
+	if (gs->n_inc <= POLAR_ALL) {
+		memset(keep, 1, gs->n_inc);
+		return gs->n_inc;
+	}
+	for (t = 0; t < (int)(sizeof(want) / sizeof(want[0])); t++) {
+		double bd = 1e300;
+
+		for (best = 0, k = 0; k < gs->n_inc; k++) {
+			double ph = fmod(gs->inc[k].phi_in_deg, 360.0), d;
+
+			ph = ph > 180 ? 360 - ph : ph < 0 ? -ph : ph;
+			d = fabs(gs->inc[k].theta_in_deg - want[t]) * 1000 + ph;
+			if (d < bd) {
+				bd = d;
+				best = k;
+			}
+		}
+		if (!keep[best]) {
+			keep[best] = 1;
+			n++;
+		}
+	}
+	return n;
+}
+
+/* Name the BTDF incidences' plots (choose_plots):
+ * btdf[-back]-THETA-PHI[-sN][-K].svg, unique within the report. */
 static int
 name_plots(struct report *r)
 {
@@ -516,10 +554,13 @@ name_plots(struct report *r)
 	size_t i, k, j, n = 0, same_side;
 	char th[TR_XMLW_NUM_MAX], ph[TR_XMLW_NUM_MAX], extra[32];
 
+	unsigned char *keep;
+
 	for (i = 0; i < sub->n_sets; i++)
 		if (sub->sets[i].kind == TR_KIND_BTDF)
 			n += sub->sets[i].n_inc;
-	if ((r->plots = calloc(n ? n : 1, sizeof(*r->plots))) == NULL)
+	if ((r->plots = calloc(n ? n : 1, sizeof(*r->plots))) == NULL ||
+	    (keep = malloc(n ? n : 1)) == NULL)
 		return tr_err_set(r->err, TR_ENOMEM, "out of memory");
 	for (i = 0; i < sub->n_sets; i++) {
 		const struct tr_gonio_set *gs = &sub->sets[i];
@@ -527,6 +568,7 @@ name_plots(struct report *r)
 
 		if (gs->kind != TR_KIND_BTDF)
 			continue;
+		choose_plots(gs, keep);
 		for (same_side = 0, k = 0; k < i; k++)
 			if (sub->sets[k].kind == TR_KIND_BTDF &&
 			    sub->sets[k].side == gs->side)
@@ -534,6 +576,8 @@ name_plots(struct report *r)
 		for (k = 0; k < gs->n_inc; k++) {
 			struct plot *pl = &r->plots[r->n_plots];
 
+			if (!keep[k])
+				continue;
 			extra[0] = '\0';
 			if (same_side > 0)
 				snprintf(extra, sizeof(extra), "-s%zu", i);
@@ -559,6 +603,7 @@ name_plots(struct report *r)
 			r->n_plots++;
 		}
 	}
+	free(keep);
 	return 0;
 }
 

@@ -1,0 +1,112 @@
+# t_realxml.sh - every real BSDF XML file of ../shared/fixtures/bsdf-xml/
+# (beside the repository; the two malformed "Small" ones stay refused) as
+# a new user would submit it, with a minimal manifest: submit, bsdf-xml
+# export (schema-valid for the Klems files), bundle, report, and the
+# catalog page and API of the 145-incidence product (no "more than 256
+# files" anywhere).  The numbers are checked in the unit tests
+# (test_bsdfdoc.c: every block of every band against the original).
+. tests/cli/lib.sh
+fx=$TR_TOP/../shared/fixtures/bsdf-xml
+XSD=$TR_TOP/../shared/formats/BSDF-v1.7.7.xsd
+db=$(newdb)
+spid=
+trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
+    rm -rf "$T"' EXIT
+
+if [ ! -r "$fx/2011-SA1.XML" ]; then
+	notok "fixture $fx/2011-SA1.XML is missing (the shared folder must sit beside the repository)"
+	finish
+fi
+
+# minimal DIR FILE SLUG: the least a manifest can say.
+minimal() {
+	mkdir -p "$1"
+	cp "$fx/$2" "$1/"
+	cat >"$1/manifest.json" <<EOF
+{ "format": "transreg-submission/1",
+  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
+  "product": {"slug": "$3", "name": "$3", "type": "other"},
+  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "$2",
+                     "provenance": {"lab": "LBNL"}} ] }
+EOF
+}
+
+tr --db "$db" init
+for spec in 2011-SA1.XML:sa1:klems ec60.xml:ec60:klems \
+    blinds30.xml:blinds30:klems testBSDF-TensorTree3.xml:tt3:tree; do
+	f=${spec%%:*}
+	rest=${spec#*:}
+	slug=${rest%%:*}
+	kind=${rest#*:}
+	minimal "$T/$slug" "$f" "$slug"
+	tr --db "$db" submit "$T/$slug/manifest.json"
+	check "$f: submits with a minimal manifest" [ "$rc" -eq 0 ]
+	[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+	tr --db "$db" export "$slug" --format bsdf-xml --out "$T/x-$slug"
+	check "$f: bsdf-xml export" [ "$rc" -eq 0 ]
+	[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+	x=$T/x-$slug/$slug-v1.xml
+	n_in=$(grep -c '<WavelengthDataDirection>' "$T/$slug/$f")
+	n_out=$(grep -c '<WavelengthDataDirection>' "$x")
+	check "$f: every direction block ($n_in) in the export ($n_out)" [ "$n_in" = "$n_out" ]
+	if [ "$kind" = klems ] && command -v xmllint >/dev/null 2>&1 &&
+	    [ -f "$XSD" ]; then
+		xmllint --noout --schema "$XSD" "$x" >"$T/lint" 2>&1
+		check "$f: the export validates against BSDF-v1.7.7.xsd" grep -q ' validates$' "$T/lint"
+	fi
+	tr --db "$db" export "$slug" --format bundle --out "$T/b-$slug"
+	check "$f: bundle" [ "$rc" -eq 0 ]
+	[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+	tr --db "$db" report "$slug" --out "$T/r-$slug"
+	check "$f: report" [ "$rc" -eq 0 ]
+	check "$f: report has its QA table" [ -s "$T/r-$slug/qa.md" ]
+done
+
+# The 145-incidence product: a handful of polar plots, not 290.
+np=$(ls "$T/r-sa1" | grep -c '^btdf-.*\.svg$')
+check "2011-SA1: a handful of polar plots per side ($np)" [ "$np" -ge 2 ] && [ "$np" -le 16 ]
+check "2011-SA1: the bundle holds the export as it came in" sh -c "tar -xzOf '$T'/b-sa1/*.tar.gz --wildcards '*sa1-v1.xml' | grep -q '<Wavelength unit=\"Integral\">Solar</Wavelength>'"
+check "2011-SA1: the export keeps the thermal data" grep -q '<ThermalConductivity>0.15</ThermalConductivity>' "$T/x-sa1/sa1-v1.xml"
+check "2011-SA1: and the device type" grep -q '<DeviceType>Other</DeviceType>' "$T/x-sa1/sa1-v1.xml"
+check "blinds30: back-side blocks only, as such" sh -c "! grep -q 'Transmission Front' '$T/x-blinds30/blinds30-v1.xml'"
+
+# The small ones declare Klems Full but hold 2 x 2 matrices: refused.
+for f in 2011-SA1-Small-CommaSeparated.XML 2011-SA1-Small-TabSeparated.XML; do
+	minimal "$T/small" "$f" small
+	tr --db "$db" submit "$T/small/manifest.json"
+	check "$f: refused" [ "$rc" -eq 1 ]
+	check "$f: naming the count" grep -q "ends after 4 values, expected 21025" "$T/err"
+done
+
+# The catalog page and the API of the 145-incidence product, published
+# (QA fails on it: the approval is the reviewer's call, with a reason).
+tr --db "$db" review approve sa1@1 --reason "published for the real-file test" --override "QA findings reviewed: a WINDOW file"
+check "2011-SA1 published" [ "$rc" -eq 0 ]
+[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+if ! command -v curl >/dev/null 2>&1; then
+	ok "# skip catalog: no curl"
+	finish
+fi
+"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
+    >"$T/serve.out" 2>"$T/serve.err" &
+spid=$!
+B=
+i=0
+while [ "$i" -lt 100 ]; do
+	B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
+	    "$T/serve.out")
+	[ -n "$B" ] && break
+	kill -0 "$spid" 2>/dev/null || break
+	sleep 0.1
+	i=$((i + 1))
+done
+check "serve starts" [ -n "$B" ]
+[ -n "$B" ] || finish
+code=$(curl -s -o "$T/page" -w '%{http_code}' --max-time 120 "$B/products/sa1")
+check "catalog page of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+check "catalog page: a polar plot of the report" grep -q 'src="/products/sa1/versions/1/report/btdf-0-0.svg"' "$T/page"
+code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1")
+check "API version of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+code=$(curl -s -o "$T/dl" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1/exports/bundle")
+check "catalog bundle download of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+finish
