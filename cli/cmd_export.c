@@ -76,6 +76,7 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	char slug[128];
 	size_t i;
 	int version, rc = CLI_EXIT_OK;
+	size_t n_failed = 0;
 
 	if (cli_parse_ref(ref, slug, sizeof(slug), &version) < 0)
 		return cli_usage_error("export", "'%s' is not PRODUCT[@VERSION]",
@@ -99,15 +100,30 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	ec.created_at = v->created_at;
 	ec.qa = &run;
 	ec.flags = flags;
-	for (i = 0; i < nfmt && rc == CLI_EXIT_OK; i++) {
+	/* Every format that can be made is written; each that cannot is
+	 * named with its reason, and the exit status is 1 at the end. */
+	for (i = 0; i < nfmt; i++) {
 		struct tr_export_out out;
 
 		if (tr_export_run(fmt[i], &ec, &out, &err) < 0 ||
 		    write_out(ctx, dir, fmt[i], &out, slug, v->version,
-		    &err) < 0)
-			rc = cli_fail(&err);
+		    &err) < 0) {
+			if (nfmt > 1) {
+				char buf[1024];
+
+				tr_err_format(&err, buf, sizeof(buf));
+				cli_error(CLI_EXIT_FAIL, "%s not written: %s",
+				    fmt[i]->name, buf);
+				n_failed++;
+			}
+			rc = nfmt > 1 ? CLI_EXIT_FAIL : cli_fail(&err);
+			tr_err_clear(&err);
+		}
 		tr_export_out_release(&out);
 	}
+	if (n_failed > 0)
+		cli_error(CLI_EXIT_FAIL, "%zu of %zu formats not written",
+		    n_failed, nfmt);
 done:
 	tr_qa_run_release(&run);
 	tr_version_free(v);

@@ -574,16 +574,25 @@ build(const struct tr_export_ctx *ctx, int flags, enum variant v,
 	m->rd_src = tr_qa_source_name(d->rd.source);
 	m->rs_src = tr_qa_source_name(d->rs.source);
 	if (v == V_TRANSDATA) {
-		if (d->tdh_sphere.n == 0)
+		/* T(theta): the sphere's where there is one, else the gonio
+		 * (or BSDF XML) data's T_dh(theta_in), averaged over the
+		 * phi_in planes by QA; the header says which. */
+		if (d->tdh_sphere.n > 0) {
+			m->curve = &d->tdh_sphere;
+			m->curve_src = "sphere";
+		} else if (d->tdh_gonio.n >= 2) {
+			m->curve = &d->tdh_gonio;
+			m->curve_src = "gonio";
+		} else {
 			return tr_err_set(err, TR_ENOTFOUND, "transdata needs a "
-			    "sphere transmittance curve");
-		m->curve = &d->tdh_sphere;
-		m->curve_src = "sphere";
-		m->t = tr_qa_tdd(d->tdh_sphere.theta_deg, d->tdh_sphere.value,
-		    d->tdh_sphere.n);
-		m->t_src = "sphere";
-		if ((rc = need(m->t, name, "a sphere transmittance curve "
-		    "with strictly increasing angles in 0..90", err)) < 0)
+			    "transmittance curve T(theta): no sphere curve, and "
+			    "no BTDF data at two or more incidence angles");
+		}
+		m->t = tr_qa_tdd(m->curve->theta_deg, m->curve->value,
+		    m->curve->n);
+		m->t_src = m->curve_src;
+		if ((rc = need(m->t, name, "a transmittance curve with "
+		    "strictly increasing angles in 0..90", err)) < 0)
 			return rc;
 		m->tdd = m->t;
 	} else {
@@ -952,19 +961,27 @@ td_rad(struct w *w, const struct tr_export_ctx *ctx,
     const struct tr_export_format *fmtp, const struct mat *m,
     const struct tr_rad_fidelity *f, const struct td_names *nm)
 {
+	int gonio = strcmp(m->curve_src, "gonio") == 0;
+
 	header(ctx, fmtp, w, 0);
 	wp(w, "#\n");
 	para(w, "# ", "Radiance 'transdata' material, grey, with its function "
 	    "file and data file\n  %s\n  %s\nDirect light incident at theta "
-	    "is transmitted with the sphere's T(theta), diffuse (ambient, "
+	    "is transmitted with the %s T(theta), diffuse (ambient, "
 	    "sky) light with T_dd.  Radiance looks for both files along "
 	    "RAYPATH, whose default starts with the current directory: keep "
 	    "them next to this file and run oconv and rtrace there, or add "
 	    "their directory to RAYPATH.  The identifier is the product "
-	    "slug.", nm->cal, nm->dat);
+	    "slug.", nm->cal, nm->dat, gonio ? "measured BSDF's (gonio)" :
+	    "sphere's");
 	inputs(w, m, "diffuse-diffuse transmittance T_dd");
-	wp(w, "#   T(theta): the sphere curve, %zu angles (the data file)\n",
-	    m->curve->n);
+	if (gonio)
+		wp(w, "#   T(theta): the gonio curve (no sphere curve), %zu "
+		    "angles (the data file):\n#     T_dh(theta_in) integrated "
+		    "from the BTDF data, the mean over phi_in\n", m->curve->n);
+	else
+		wp(w, "#   T(theta): the sphere curve, %zu angles (the data "
+		    "file)\n", m->curve->n);
 	wp(w, "#\n");
 	para(w, "# ", "formulas (radiance-materials.md 3.1 and 3.2; "
 	    "transdata has 6 base reals, no roughness, no Fresnel term):");
@@ -1048,9 +1065,10 @@ td_dat(struct w *w, const struct tr_export_ctx *ctx,
 	para(w, "# ", "Data file of the Radiance 'transdata' material in\n  "
 	    "%s\nwith the function file\n  %s\nOne dimension: the incidence "
 	    "angle of the light in degrees from either side (inc_deg); "
-	    "irregular axis: the sphere curve's angles%s%s.  Value v = "
+	    "irregular axis: the %s curve's angles%s%s.  Value v = "
 	    "T(theta) / (pi C A5 (1 - A4)) with C A5 (1 - A4) = %s, truncated "
-	    "to %d decimals.", nm->rad, nm->cal, cv->theta_deg[0] > 0 ?
+	    "to %d decimals.", nm->rad, nm->cal, m->curve_src,
+	    cv->theta_deg[0] > 0 ?
 	    ", 0 (flat below the first)" : "", cv->theta_deg[cv->n - 1] < 90 ?
 	    " and 90 (T = 0)" : "", val(m->teff).s, TR_RAD_DECIMALS);
 	wp(w, "1\n0 0 %zu\n", m->nd);

@@ -70,6 +70,18 @@ check "2011-SA1: the export keeps the thermal data" grep -q '<ThermalConductivit
 check "2011-SA1: and the device type" grep -q '<DeviceType>Other</DeviceType>' "$T/x-sa1/sa1-v1.xml"
 check "blinds30: back-side blocks only, as such" sh -c "! grep -q 'Transmission Front' '$T/x-blinds30/blinds30-v1.xml'"
 
+# Derived models from what was measured: transdata from the gonio T(theta)
+# when there is no sphere curve, saying so.
+tr --db "$db" export sa1 --format transdata --out "$T/td"
+check "2011-SA1: transdata without a sphere curve" [ "$rc" -eq 0 ]
+check "transdata: its T(theta) source in the header" grep -q '^#   T(theta): the gonio curve (no sphere curve), 9 angles' "$T/td/sa1-v1-transdata.rad"
+# A multi-format export writes what it can, names what it cannot, exit 1.
+tr --db "$db" export tt3 --format bsdf-xml --format transdata --format json --out "$T/mf"
+check "multi-format: exit 1 when one format cannot be made" [ "$rc" -eq 1 ]
+check "multi-format: the others are written" [ -s "$T/mf/tt3-v1.xml" ] && [ -s "$T/mf/tt3-v1.json" ]
+check "multi-format: the one not written is named, with why" grep -q '^transreg: transdata not written: transdata needs a transmittance curve' "$T/err"
+check "multi-format: and counted" grep -q '^transreg: 1 of 3 formats not written$' "$T/err"
+
 # The small ones declare Klems Full but hold 2 x 2 matrices: refused.
 for f in 2011-SA1-Small-CommaSeparated.XML 2011-SA1-Small-TabSeparated.XML; do
 	minimal "$T/small" "$f" small
