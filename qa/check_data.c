@@ -78,16 +78,24 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 {
 	const struct tr_qa_profile *p = c->p;
 	size_t i, j, k, ninc = 0, nlow = 0, nrip = 0, nrip_low = 0;
-	size_t nbelow = 0, nsamp = 0;
+	size_t nbelow = 0, nsamp = 0, n_xml = 0;
 	double wbelow = 0, wall = 0, max_amp = NAN, lim_min = NAN, row[12];
-	char list[96] = "";
-	int o = p->ripple_order < 1 ? 1 : p->ripple_order, rc;
+	char list[96] = "", dflt[96] = "";
+	int o = p->ripple_order < 1 ? 1 : p->ripple_order, rc, any_dflt = 0;
 
 	tr_qa__table_cols(r, nf_cols);
 	for (i = 0; i < c->n_sets; i++) {
 		const struct tr_qa__set *s = &c->sets[i];
 		double lim = s->det_limit;
 
+		/* A BSDF XML matrix is processed data (WINDOW, genBSDF): with
+		 * no detection limit given, its small values are data, not a
+		 * noise floor to judge. */
+		if (s->from_xml && s->det_default) {
+			n_xml++;
+			continue;
+		}
+		any_dflt |= s->det_default;
 		if (!(lim >= lim_min))
 			lim_min = lim;
 		for (j = 0; j < s->gs->n_inc; j++) {
@@ -139,6 +147,11 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	}
 	tr_qa__metric(r, "n_incidences", (double)ninc);
 	tr_qa__metric(r, "detection_limit", lim_min);
+	tr_qa__metric(r, "detection_limit_is_default", any_dflt);
+	tr_qa__metric(r, "n_xml_sets_skipped", (double)n_xml);
+	if (any_dflt)
+		snprintf(dflt, sizeof(dflt), " (the profile's default: no "
+		    "detection limit given)");
 	tr_qa__metric(r, "share_below_limit", wall > 0 ? wbelow / wall : NAN);
 	tr_qa__metric(r, "share_below_limit_count", nsamp ?
 	    (double)nbelow / (double)nsamp : NAN);
@@ -149,7 +162,12 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	tr_qa__metric(r, "max_ripple_amp", max_amp);
 	if (ninc == 0) {
 		r->verdict = TR_QA_NA;
-		tr_qa__reason(r, "no goniophotometer data");
+		if (n_xml > 0)
+			tr_qa__reason(r, "BSDF XML matrices only, with no "
+			    "detection limit given: processed data, whose "
+			    "small values are not a noise floor to judge");
+		else
+			tr_qa__reason(r, "no goniophotometer data");
 		return 0;
 	}
 	if (nrip > 0) {
@@ -161,13 +179,14 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	} else if (wall > 0 && wbelow / wall > p->below_limit_warn) {
 		r->verdict = TR_QA_WARN;
 		tr_qa__reason(r, "%.0f%% of the outgoing hemisphere below the "
-		    "detection limit %g sr^-1", 100 * wbelow / wall, lim_min);
+		    "detection limit %g sr^-1%s", 100 * wbelow / wall, lim_min,
+		    dflt);
 	} else {
 		r->verdict = TR_QA_PASS;
 		tr_qa__reason(r, "%.1f%% of the outgoing hemisphere below the "
-		    "detection limit %g sr^-1; no %d-fold ripple (%zu "
+		    "detection limit %g sr^-1%s; no %d-fold ripple (%zu "
 		    "low-signal incidences)", wall > 0 ? 100 * wbelow / wall :
-		    0.0, lim_min, o, nlow);
+		    0.0, lim_min, dflt, o, nlow);
 	}
 	return 0;
 }
@@ -486,26 +505,35 @@ missing(char *buf, size_t len, size_t *count, int *first,
 static int
 pv_one(struct pv_state *ps, struct tr_qa_result *r,
     const struct tr_provenance *pr, int kind, size_t index,
-    enum tr_side side, int unc_column, struct tr_err *err)
+    enum tr_side side, int unc_column, int xml, struct tr_err *err)
 {
 	const char *lab = kind_label[kind], *sd = tr_side_name(side);
 	size_t nreq = ps->n_req, nrec = ps->n_rec;
-	int gonio = kind == K_BTDF || kind == K_BRDF, f1 = 1, f2 = 1;
+	int gonio = (kind == K_BTDF || kind == K_BRDF) && !xml, f1 = 1,
+	    f2 = 1;
 	double row[6];
 	enum tr_qa_verdict v;
 
 	if (blank(pr->lab))
 		missing(ps->req, sizeof(ps->req), &ps->n_req, &f1, lab, sd,
 		    index, "lab");
+	/* A BSDF XML file (WINDOW, genBSDF) is processed data: who made it
+	 * is required; the instrument, date and uncertainty of the
+	 * measurement behind it are recommended; the goniophotometer's
+	 * illuminated diameter, detector solid angle and detection limit
+	 * do not apply. */
 	if (blank(pr->instrument))
-		missing(ps->req, sizeof(ps->req), &ps->n_req, &f1, lab, sd,
-		    index, "instrument");
+		missing(xml ? ps->rec : ps->req, sizeof(ps->req), xml ?
+		    &ps->n_rec : &ps->n_req, xml ? &f2 : &f1, lab, sd, index,
+		    "instrument");
 	if (!is_date(pr->measured_on))
-		missing(ps->req, sizeof(ps->req), &ps->n_req, &f1, lab, sd,
-		    index, "measured_on");
+		missing(xml ? ps->rec : ps->req, sizeof(ps->req), xml ?
+		    &ps->n_rec : &ps->n_req, xml ? &f2 : &f1, lab, sd, index,
+		    "measured_on");
 	if (!(pr->relative_uncertainty > 0) && !unc_column)
-		missing(ps->req, sizeof(ps->req), &ps->n_req, &f1, lab, sd,
-		    index, "relative_uncertainty");
+		missing(xml ? ps->rec : ps->req, sizeof(ps->req), xml ?
+		    &ps->n_rec : &ps->n_req, xml ? &f2 : &f1, lab, sd, index,
+		    "relative_uncertainty");
 	if (gonio && !(pr->illuminated_diameter_mm > 0))
 		missing(ps->req, sizeof(ps->req), &ps->n_req, &f1, lab, sd,
 		    index, "illuminated_diameter_mm");
@@ -557,7 +585,8 @@ tr_qa__check_provenance(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	for (i = 0; i < sub->n_sets; i++)
 		if ((rc = pv_one(&ps, r, &sub->sets[i].prov,
 		    set_kind(&sub->sets[i]), i, sub->sets[i].side, 0,
-		    err)) < 0)
+		    sub->sets[i].format != NULL && strcmp(sub->sets[i].format,
+		    "bsdf-xml") == 0, err)) < 0)
 			return rc;
 	for (i = 0; i < sub->n_curves; i++) {
 		const struct tr_sphere_curve *cv = &sub->curves[i];
@@ -567,7 +596,7 @@ tr_qa__check_provenance(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			if (!(cv->uncertainty[k] > 0))
 				col = 0;
 		if ((rc = pv_one(&ps, r, &cv->prov, curve_kind(cv), i,
-		    cv->side, col, err)) < 0)
+		    cv->side, col, 0, err)) < 0)
 			return rc;
 	}
 	r->verdict = ps.v;

@@ -169,6 +169,39 @@ tr_qa__check_rotational(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	return 0;
 }
 
+/* A through peak: more than PEAK_SHARE of the transmitted flux within
+ * PEAK_CONE_DEG of the straight-through direction (an ideal diffuser
+ * puts sin^2 7.5 = 1.7% there).  Such an incidence is clear glazing or
+ * an open weave, not a diffuser: the rule does not apply to it. */
+#define PEAK_CONE_DEG	7.5
+#define PEAK_SHARE	0.25
+
+static double
+through_share(const struct tr_incidence *inc, const struct tr_qa_quad *q,
+    double tau)
+{
+	double d2r = M_PI / 180, t[3], v[3], in = 0, c0 = cos(PEAK_CONE_DEG *
+	    d2r);
+	size_t k;
+
+	if (!(tau > 0))
+		return 0;
+	t[0] = sin(inc->theta_in_deg * d2r) * cos((inc->phi_in_deg + 180) *
+	    d2r);
+	t[1] = sin(inc->theta_in_deg * d2r) * sin((inc->phi_in_deg + 180) *
+	    d2r);
+	t[2] = cos(inc->theta_in_deg * d2r);
+	for (k = 0; k < inc->n; k++) {
+		v[0] = sin(inc->theta_deg[k] * d2r) * cos(inc->phi_deg[k] * d2r);
+		v[1] = sin(inc->theta_deg[k] * d2r) * sin(inc->phi_deg[k] * d2r);
+		v[2] = cos(inc->theta_deg[k] * d2r);
+		if (t[0] * v[0] + t[1] * v[1] + t[2] * v[2] >= c0 &&
+		    q->weight_sr[k] > 0)
+			in += inc->value[k] * q->weight_sr[k];
+	}
+	return in / tau;
+}
+
 static const char *const dif_cols[] = {
 	"set", "theta_in", "phi_in", "tau", "f_lambert", "max_rel_dev",
 	"rms_rel_dev", "share_beyond_tol", "tolerance", "verdict", NULL
@@ -181,8 +214,9 @@ tr_qa__check_diffuser(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	const struct tr_qa_profile *p = c->p;
 	struct tr_qa__stat all, st;
 	enum tr_qa_verdict v = TR_QA_NA, rv;
-	size_t i, b, k, rows = 0, low = 0, nfail = 0;
-	double row[10], worst_th = NAN, worst_max = -1, worst_tol = NAN;
+	size_t i, b, k, rows = 0, low = 0, nfail = 0, npeak = 0;
+	double row[10], worst_th = NAN, worst_max = -1, worst_tol = NAN,
+	    peak_max = 0;
 	int rc;
 
 	tr_qa__table_cols(r, dif_cols);
@@ -203,6 +237,16 @@ tr_qa__check_diffuser(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			if (!(fl > 0) || fl < s->det_limit) {
 				low++;
 				continue;
+			}
+			{
+				double sh = through_share(inc, q, s->tau[b]);
+
+				if (sh > PEAK_SHARE) {
+					npeak++;
+					peak_max = sh > peak_max ? sh :
+					    peak_max;
+					continue;
+				}
 			}
 			tr_qa__stat_init(&st);
 			for (k = 0; k < inc->n; k++) {
@@ -240,14 +284,28 @@ tr_qa__check_diffuser(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			tr_qa__stat_merge(&all, &st);
 		}
 	}
+	/* Mostly through peaks: a clear or open product, to which the rule
+	 * does not apply (the rest are its scattered light at angles where
+	 * nothing goes straight through). */
+	if (npeak > 0 && npeak >= rows)
+		v = TR_QA_NA;
 	r->verdict = v;
 	tr_qa__metric(r, "n_incidences", (double)rows);
 	tr_qa__metric(r, "n_low_signal_skipped", (double)low);
+	tr_qa__metric(r, "n_through_peak", (double)npeak);
 	tr_qa__metric(r, "max_rel_dev", all.n ? all.max : NAN);
 	tr_qa__metric(r, "rms_rel_dev", tr_qa__stat_rms(&all));
 	tr_qa__metric(r, "share_beyond_tol", tr_qa__stat_share(&all));
 	tr_qa__metric(r, "tolerance", worst_tol);
-	if (v == TR_QA_NA)
+	if (v == TR_QA_NA && npeak > 0)
+		tr_qa__reason(r, "through peak, not a diffuser: at %zu of %zu "
+		    "incidences more than %.0f%% (up to %.0f%%) of the "
+		    "transmitted flux lies within %.1f deg of the "
+		    "straight-through direction (an ideal diffuser puts %.1f%% "
+		    "there)", npeak, npeak + rows, 100 * PEAK_SHARE,
+		    100 * peak_max, PEAK_CONE_DEG, 100 * pow(sin(PEAK_CONE_DEG *
+		    M_PI / 180), 2));
+	else if (v == TR_QA_NA)
 		tr_qa__reason(r, "no BTDF incidence above the detection limit");
 	else if (v == TR_QA_PASS)
 		tr_qa__reason(r, "an ideal diffuser in transmission: BTDF "

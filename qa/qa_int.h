@@ -91,6 +91,10 @@ struct tr_qa__set {
 	double		*tau;		/* hemispherical integral per inc */
 	double		 rel_unc;	/* resolved */
 	double		 det_limit;	/* resolved, sr^-1 */
+	int		 det_default;	/* det_limit is the profile's
+					 * default: none was given */
+	int		 from_xml;	/* a BSDF XML matrix (processed data,
+					 * not raw gonio samples) */
 };
 
 struct tr_qa__ctx {

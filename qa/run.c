@@ -91,8 +91,11 @@ set_prepare(struct tr_qa__ctx *c, size_t index, struct tr_qa__set *s,
 		s->det_limit = p->detection_limit;
 	else if (gs->prov.detection_limit >= 0)
 		s->det_limit = gs->prov.detection_limit;
-	else
+	else {
 		s->det_limit = p->default_detection_limit;
+		s->det_default = 1;
+	}
+	s->from_xml = gs->format != NULL && strcmp(gs->format, "bsdf-xml") == 0;
 	if (gs->n_inc > TR_MAX_INCIDENCES)
 		return tr_err_set(err, TR_ETOOBIG, "set %zu has %zu "
 		    "incidences, above the cap of %d", index, gs->n_inc,

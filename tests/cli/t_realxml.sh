@@ -70,6 +70,22 @@ check "2011-SA1: the export keeps the thermal data" grep -q '<ThermalConductivit
 check "2011-SA1: and the device type" grep -q '<DeviceType>Other</DeviceType>' "$T/x-sa1/sa1-v1.xml"
 check "blinds30: back-side blocks only, as such" sh -c "! grep -q 'Transmission Front' '$T/x-blinds30/blinds30-v1.xml'"
 
+# QA verdicts one can defend to the lab (docs/qa.md, "The real BSDF XML
+# fixtures").
+verdict() { jq -r --arg c "$2" '.results[] | select(.check == $c) | .verdict' "$T/qa-$1.json"; }
+for slug in sa1 ec60 blinds30 tt3; do
+	tr --db "$db" check "$slug" --json
+	cp "$T/out" "$T/qa-$slug.json"
+done
+check "2011-SA1: overall warn" [ "$(jq -r .verdict "$T/qa-sa1.json")" = warn ]
+check "2011-SA1: ideal-diffuser n/a, a through peak" sh -c "jq -r '.results[] | select(.check == \"ideal-diffuser\") | .reason' '$T/qa-sa1.json' | grep -q '^through peak, not a diffuser'"
+check "2011-SA1: noise-floor n/a (processed data, no limit given)" [ "$(verdict sa1 noise-floor)" = not-applicable ]
+check "2011-SA1: provenance warns, no illuminated diameter asked" [ "$(verdict sa1 provenance-complete)" = warn ] && ! grep -q illuminated_diameter "$T/qa-sa1.json"
+check "ec60: ideal-diffuser n/a, a through peak" [ "$(verdict ec60 ideal-diffuser)" = not-applicable ]
+check "ec60: overall warn" [ "$(jq -r .verdict "$T/qa-ec60.json")" = warn ]
+check "blinds30: not rotationally invariant (a blind)" [ "$(verdict blinds30 rotational-invariance)" = fail ]
+check "TensorTree3 test file: energy conservation fails (20-30 sr^-1)" [ "$(verdict tt3 energy-conservation)" = fail ]
+
 # Derived models from what was measured: transdata from the gonio T(theta)
 # when there is no sphere curve, saying so.
 tr --db "$db" export sa1 --format transdata --out "$T/td"
@@ -91,8 +107,8 @@ for f in 2011-SA1-Small-CommaSeparated.XML 2011-SA1-Small-TabSeparated.XML; do
 done
 
 # The catalog page and the API of the 145-incidence product, published
-# (QA fails on it: the approval is the reviewer's call, with a reason).
-tr --db "$db" review approve sa1@1 --reason "published for the real-file test" --override "QA findings reviewed: a WINDOW file"
+# (its QA warns, so no override is needed).
+tr --db "$db" review approve sa1@1 --reason "published for the real-file test"
 check "2011-SA1 published" [ "$rc" -eq 0 ]
 [ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
 if ! command -v curl >/dev/null 2>&1; then
