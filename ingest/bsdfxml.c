@@ -61,7 +61,7 @@
 #include "common/buf.h"
 #include "common/klems.h"
 #include "common/num.h"
-#include "ingest/bsdftree.h"
+#include "common/bsdftree.h"
 #include "ingest/ingest.h"
 #include "ingest/lex.h"
 
@@ -1270,7 +1270,7 @@ build_sets(struct bx *b, struct tr_gonio_set **sets, size_t *n_sets)
 }
 
 /* Tensor trees: the gonio sets of the wanted band, each tree's means
- * over the patches of Klems Full (ingest/bsdftree.c); the tree itself
+ * over the patches of Klems Full (common/bsdftree.c); the tree itself
  * stays in the document. */
 static int
 build_tree_sets(struct bx *b, struct tr_gonio_set **sets, size_t *n_sets)

@@ -1,11 +1,13 @@
-/* fuzz_bsdfxml.c - libFuzzer target for the BSDF XML reader.  The first
- * byte's low bit picks the wavelength asked for, so that both the Visible
- * and the Solar paths are reached. */
+/* fuzz_bsdfxml.c - libFuzzer target for the BSDF XML reader, the whole
+ * document kept (every band, Rows, tensor trees) and each tree looked up.
+ * The first byte's low bit picks the wavelength asked for, so that both
+ * the Visible and the Solar paths are reached. */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/bsdftree.h"
 #include "ingest/ingest.h"
 
 int	LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -14,11 +16,28 @@ int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	struct tr_gonio_set *sets = NULL;
+	struct tr_bsdf_doc doc;
 	struct tr_err err = TR_ERR_INIT;
 	size_t n = 0, i, k;
 	const char *wl = size > 0 && (data[0] & 1) ? "Solar" : "Visible";
 
-	if (tr_ingest_bsdf_xml("fuzz", data, size, wl, &sets, &n, &err) == 0) {
+	if (tr_ingest_bsdf_xml_doc("fuzz", data, size, wl, &sets, &n, &doc,
+	    &err) == 0) {
+		for (i = 0; i < doc.n_blocks; i++) {
+			const struct tr_bsdf_block *b = &doc.blocks[i];
+			void *t;
+
+			if (b->n > 0 && b->value[b->n - 1] < 0)
+				abort();
+			if (b->tree == 0)
+				continue;
+			if ((t = tr_tree_open(b, &err)) == NULL)
+				abort();	/* the reader checked it */
+			if (tr_tree_eval(t, -0.3, 0.2, 0.5, -0.1) < 0)
+				abort();
+			tr_tree_close(t);
+		}
+		tr_bsdf_doc_release(&doc);
 		/* Touch every value, so that a wrong size shows. */
 		for (i = 0; i < n; i++)
 			for (k = 0; k < sets[i].n_inc; k++)

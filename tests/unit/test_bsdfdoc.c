@@ -24,6 +24,7 @@
 #include <libxml/tree.h>
 #include <libxml/xmlschemas.h>
 
+#include "common/bsdftree.h"
 #include "common/buf.h"
 #include "db/db.h"
 #include "export/export.h"
@@ -357,4 +358,121 @@ void
 bsdfdoc_tensortree3(void)
 {
 	roundtrip("testBSDF-TensorTree3.xml", "testbsdf-tt3", NULL, 0);
+}
+
+/* A TensorTree4 document with one Transmission Front block. */
+static void
+tt4_doc(struct tr_buf *b, const char *tree)
+{
+	tr_buf_printf(b, NULL, "<?xml version=\"1.0\"?>\n<WindowElement "
+	    "xmlns=\"http://windows.lbl.gov\"><WindowElementType>System"
+	    "</WindowElementType><Optical><Layer><Material><Name>t</Name>"
+	    "</Material><DataDefinition><IncidentDataStructure>TensorTree4"
+	    "</IncidentDataStructure></DataDefinition><WavelengthData>"
+	    "<Wavelength unit=\"Integral\">Visible</Wavelength>"
+	    "<WavelengthDataBlock><WavelengthDataDirection>Transmission Front"
+	    "</WavelengthDataDirection><AngleBasis>LBNL/Shirley-Chiu"
+	    "</AngleBasis><ScatteringDataType>BTDF</ScatteringDataType>"
+	    "<ScatteringData>%s</ScatteringData></WavelengthDataBlock>"
+	    "</WavelengthData></Layer></Optical></WindowElement>\n", tree);
+}
+
+/* Tensor trees: a constant tree gives T_dh = pi v at every incidence
+ * (the Klems means of a constant are the constant, sum Lambda = pi);
+ * the child order and the Shirley-Chiu map against two lookups worked
+ * out by hand (bsdf-xml.md section 7); the caps. */
+void
+bsdfdoc_tree(void)
+{
+	struct tr_buf b = TR_BUF_INIT, t = TR_BUF_INIT;
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_gonio_set *sets = NULL;
+	struct tr_bsdf_doc doc;
+	size_t n = 0, i, k;
+	void *tree;
+	int d;
+
+	tt4_doc(&b, "{ 0.1 }");
+	CHECK_INT(tr_ingest_bsdf_xml_doc("t.xml", b.data, b.len, NULL, &sets,
+	    &n, &doc, &err), 0);
+	CHECK_STR(err.msg, "");
+	CHECK_INT(n, 1);
+	if (n == 1) {
+		for (i = 0; i < sets[0].n_inc; i++) {
+			double s = 0;
+
+			for (k = 0; k < sets[0].inc[i].n; k++)
+				s += sets[0].inc[i].value[k] * lambda_full(k);
+			if (fabs(s - 0.1 * M_PI) > 1e-9)
+				test_fail(__FILE__, __LINE__, "incidence %zu: "
+				    "T_dh %.9g, expected %.9g", i, s,
+				    0.1 * M_PI);
+		}
+		tr_gonio_set_release(&sets[0]);
+	}
+	free(sets);
+	CHECK_INT(doc.n_blocks, 1);
+	CHECK_STR(doc.structure, "TensorTree4");
+	tr_bsdf_doc_release(&doc);
+
+	/* 16 children valued 0..15: child n has bit d set when x_d is in
+	 * the upper half. */
+	b.len = 0;
+	tr_buf_puts(&t, "{", NULL);
+	for (k = 0; k < 16; k++)
+		tr_buf_printf(&t, NULL, " { %zu }", k);
+	tr_buf_puts(&t, " }", NULL);
+	tt4_doc(&b, (const char *)t.data);
+	sets = NULL;
+	CHECK_INT(tr_ingest_bsdf_xml_doc("t.xml", b.data, b.len, NULL, &sets,
+	    &n, &doc, &err), 0);
+	CHECK_STR(err.msg, "");
+	for (i = 0; i < n; i++)
+		tr_gonio_set_release(&sets[i]);
+	free(sets);
+	if (doc.n_blocks == 1 && (tree = tr_tree_open(&doc.blocks[0],
+	    &err)) != NULL) {
+		/* in (-0.5, 0): SC(0.5, 0) = (0.75, 0.5), bits 0 and 1;
+		 * out (0, 0): (0.5, 0.5), bits 2 and 3: child 15. */
+		CHECK(tr_tree_eval(tree, -0.5, 0, 0, 0) == 15);
+		/* out (-0.5, -0.1): psi in [3pi/4, 5pi/4), a = -r, so
+		 * (0.245, 0.436): bits 2, 3 clear: child 3. */
+		CHECK(tr_tree_eval(tree, -0.5, 0, -0.5, -0.1) == 3);
+		/* in (0.5, 0): SC(-0.5, 0) = (0.25, 0.5): bit 1 only, with
+		 * out (0, 0): child 2 + 4 + 8 = 14. */
+		CHECK(tr_tree_eval(tree, 0.5, 0, 0, 0) == 14);
+		tr_tree_close(tree);
+	}
+	tr_bsdf_doc_release(&doc);
+
+	/* Refused: a wrong child count, too deep, a value outside. */
+	for (d = 0; d < 3; d++) {
+		static const char *const bad[][2] = {
+			{ "{ { 1 } { 2 } }", "is not a TensorTree4" },
+			{ NULL, "tensor tree nested deeper than 24" },
+			{ "{ 1 } 2", "a tensor tree's value outside its braces" },
+		};
+
+		b.len = 0;
+		t.len = 0;
+		if (bad[d][0] != NULL) {
+			tt4_doc(&b, bad[d][0]);
+		} else {
+			for (k = 0; k < 30; k++)
+				tr_buf_puts(&t, "{", NULL);
+			tr_buf_puts(&t, "1", NULL);
+			for (k = 0; k < 30; k++)
+				tr_buf_puts(&t, "}", NULL);
+			tt4_doc(&b, (const char *)t.data);
+		}
+		sets = NULL;
+		n = 0;
+		tr_err_clear(&err);
+		CHECK(tr_ingest_bsdf_xml_doc("t.xml", b.data, b.len, NULL,
+		    &sets, &n, &doc, &err) < 0);
+		CHECK_CONTAINS(err.msg, bad[d][1]);
+		CHECK(sets == NULL && n == 0);
+	}
+	tr_buf_release(&b);
+	tr_buf_release(&t);
 }

@@ -1,5 +1,5 @@
-/* bsdftree.h - Radiance tensor trees (ingest/bsdftree.c): lookups and
- * their Klems patch means.  Internal to the library. */
+/* bsdftree.h - Radiance tensor trees (common/bsdftree.c): lookups and
+ * their Klems patch means. */
 #ifndef TR_INGEST_BSDFTREE_H
 #define TR_INGEST_BSDFTREE_H
 

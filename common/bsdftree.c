@@ -28,7 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ingest/bsdftree.h"
+#include "common/bsdftree.h"
 
 #define SUB	8
 
