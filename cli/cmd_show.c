@@ -3,6 +3,7 @@
  * counts, angle ranges) and the version's status history (review
  * events). */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -10,6 +11,7 @@
 
 #include "cli/cli.h"
 #include "export/record.h"
+#include "qa/summary.h"
 
 struct range {
 	double	lo, hi;
@@ -157,6 +159,32 @@ print_text(const struct tr_version *v)
 		    tr_quantity_name(c->quantity), tr_side_name(c->side),
 		    c->format, c->n, t.lo, t.hi);
 		print_prov(&c->prov);
+	}
+	if (s->n_docs > 0) {
+		const struct tr_bsdf_doc *d = &s->docs[0];
+		struct tr_err err = TR_ERR_INIT;
+		struct tr_summary sm;
+		int c;
+
+		printf("  bsdf-xml:     %s, %s, %zu blocks:", d->source ?
+		    d->source : "?", d->structure ? d->structure : "?",
+		    d->n_blocks);
+		for (i = 0; i < d->n_blocks; i++)
+			printf("%s %s %s", i ? "," : "",
+			    d->blocks[i].wavelength, d->blocks[i].direction);
+		putchar('\n');
+		for (i = 0; i < d->n_fields; i++)
+			printf("    %-28s %s%s%s\n", d->fields[i].name,
+			    d->fields[i].value, d->fields[i].unit ? " " : "",
+			    d->fields[i].unit ? d->fields[i].unit : "");
+		if (tr_summary_of(d, &sm, &err) == 0) {
+			printf("  summary:     ");
+			for (c = 0; c < TR_SUM_N; c++)
+				if (!isnan(sm.v[c]))
+					printf(" %s %.4f", tr_summary_label(c),
+					    sm.v[c]);
+			putchar('\n');
+		}
 	}
 	printf("  raw files:    %zu\n", s->n_raw);
 	printf("  versions:    ");

@@ -19,7 +19,7 @@ const struct cli_cmd cli_cmds[] = {
 	{ "submit", cmd_submit, CMD_NEED_DB,   "add submissions to the registry",
 	    "[--no-check] MANIFEST.json..." },
 	{ "list",   cmd_list,   CMD_NEED_DB,   "list products",
-	    "[--json]" },
+	    "[--json] [--sort [-]COL] [--range COL=MIN:MAX]..." },
 	{ "show",   cmd_show,   CMD_NEED_DB,   "show a product version",
 	    "PRODUCT[@VERSION] [--json]" },
 	{ "log",    cmd_log,    CMD_NEED_DB,   "print the audit log",

@@ -385,6 +385,7 @@ int	tr_db_may_see_version(struct tr_db *db, const struct tr_principal *p,
 #define TR_SEARCH_LIMIT_MAX	100	/* rows per page */
 #define TR_SEARCH_OFFSET_MAX	1000000L
 #define TR_SEARCH_TEXT_MAX	200	/* bytes of the query text */
+#define TR_SEARCH_SUM_COLS	14	/* = TR_SUM_N (qa/summary.h) */
 
 /* What to look for; every field is optional.  Strings NULL or "" match
  * anything; a bound that is NaN is absent. */
@@ -399,6 +400,15 @@ struct tr_search {
 	const char	*qa;		/* verdict of the latest QA run:
 					 * pass, warn, fail, not-applicable,
 					 * or "none" (never checked) */
+	/* The BSDF XML summary (qa/summary.h, TR_SUM_N columns): a range
+	 * per column, NaN absent; products without that figure do not
+	 * match a range on it. */
+	double		 sum_min[TR_SEARCH_SUM_COLS];
+	double		 sum_max[TR_SEARCH_SUM_COLS];
+	/* Order: NULL or "slug"; or a summary column name ("t_vis_front"),
+	 * "-" before it for descending; products without it come last,
+	 * then by slug. */
+	const char	*sort;
 	long		 limit;		/* 0: TR_SEARCH_LIMIT_DEFAULT */
 	long		 offset;
 };
@@ -419,6 +429,8 @@ struct tr_search_row {
 	char	*created_at;
 	char	*qa_verdict;		/* NULL: never checked */
 	double	 t0, tdd;		/* NaN when unknown */
+	double	 sum[TR_SEARCH_SUM_COLS];	/* the BSDF XML summary,
+						 * NaN when unknown */
 };
 
 struct tr_search_result {
@@ -432,8 +444,8 @@ struct tr_search_result {
  * visible version is not listed), by slug, q->limit from q->offset.
  * Every value is a bound parameter.  TR_EUSAGE for a limit outside
  * 1..TR_SEARCH_LIMIT_MAX, a negative or too large offset, a text above
- * TR_SEARCH_TEXT_MAX, a bound outside 0..1, min > max or an unknown QA
- * verdict, naming the field.  Release *out with tr_search_result_release
+ * TR_SEARCH_TEXT_MAX, a bound outside 0..1, min > max, an unknown QA
+ * verdict or an unknown sort column, naming the field.  Release *out with tr_search_result_release
  * whatever the return value. */
 int	tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	    const struct tr_principal *p, struct tr_search_result *out,

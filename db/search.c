@@ -3,13 +3,24 @@
  * only; every value the caller gave is a bound parameter, so that no
  * search text can change the SQL. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "db/db_int.h"
+#include "qa/summary.h"
 
-#define SQL_MAX		4096
-#define MAX_BINDS	24
+#define SQL_MAX		8192
+#define MAX_BINDS	64
+
+/* The summary's stored columns, as SQL fragments (fixed text): index c
+ * is summary column c. */
+static const char *const sum_sql[TR_SEARCH_SUM_COLS] = {
+	"s.t_vis_front", "s.t_vis_back", "s.r_vis_front", "s.r_vis_back",
+	"s.tdd_front", "s.tdd_back", "s.rdd_front", "s.rdd_back",
+	"s.tdir_front", "s.tdir_back", "s.t_sol_front", "s.t_sol_back",
+	"s.r_sol_front", "s.r_sol_back"
+};
 
 struct bindv {
 	char		 type;		/* i, r, t */
@@ -92,8 +103,12 @@ qb_bind(struct tr_db *db, struct tr_stmt *st, const struct qb *q,
 void
 tr_search_init(struct tr_search *q)
 {
+	int c;
+
 	memset(q, 0, sizeof(*q));
 	q->t0_min = q->t0_max = q->tdd_min = q->tdd_max = NAN;
+	for (c = 0; c < TR_SEARCH_SUM_COLS; c++)
+		q->sum_min[c] = q->sum_max[c] = NAN;
 }
 
 void
@@ -164,6 +179,21 @@ validate(const struct tr_search *q, long *limit, struct tr_err *err)
 	    err)) < 0 || (rc = check_range("tdd_min", q->tdd_min, "tdd_max",
 	    q->tdd_max, err)) < 0)
 		return rc;
+	for (i = 0; i < TR_SEARCH_SUM_COLS; i++) {
+		char lo[40], hi[40];
+
+		snprintf(lo, sizeof(lo), "%s_min", tr_summary_name(i));
+		snprintf(hi, sizeof(hi), "%s_max", tr_summary_name(i));
+		if ((rc = check_range(lo, q->sum_min[i], hi, q->sum_max[i],
+		    err)) < 0)
+			return rc;
+	}
+	if (!empty(q->sort) && strcmp(q->sort, "slug") != 0 &&
+	    tr_summary_find(q->sort + (q->sort[0] == '-')) < 0)
+		return tr_err_field(err, TR_EUSAGE, NULL, "sort",
+		    "must be slug or a summary column (t_vis_front, "
+		    "tdd_front, t_sol_front, ...), '-' before it for "
+		    "descending");
 	if (!empty(q->qa)) {
 		for (i = 0; verdicts[i] != NULL; i++)
 			if (strcmp(q->qa, verdicts[i]) == 0)
@@ -216,7 +246,8 @@ from_where(struct qb *w, const struct tr_search *q,
 	qb_text(w, " OR m.slug = ?))", mfr);
 	qb_add(w, " LEFT JOIN qa_run q ON q.id = (SELECT max(r.id) FROM "
 	    "qa_run r WHERE r.version_id = v.id) LEFT JOIN qa_derived d ON "
-	    "d.run_id = q.id WHERE 1 = 1");
+	    "d.run_id = q.id LEFT JOIN bsdf_summary s ON s.version_id = v.id "
+	    "WHERE 1 = 1");
 	if (pattern != NULL) {
 		qb_text(w, " AND (lower(p.slug) LIKE ? ESCAPE '\\'", pattern);
 		qb_text(w, " OR lower(v.name) LIKE ? ESCAPE '\\'", pattern);
@@ -234,6 +265,23 @@ from_where(struct qb *w, const struct tr_search *q,
 		qb_real(w, " AND d.tdd >= ?", q->tdd_min);
 	if (!isnan(q->tdd_max))
 		qb_real(w, " AND d.tdd <= ?", q->tdd_max);
+	{
+		char frag[64];
+		int c;
+
+		for (c = 0; c < TR_SEARCH_SUM_COLS; c++) {
+			if (!isnan(q->sum_min[c])) {
+				snprintf(frag, sizeof(frag), " AND %s >= ?",
+				    sum_sql[c]);
+				qb_real(w, frag, q->sum_min[c]);
+			}
+			if (!isnan(q->sum_max[c])) {
+				snprintf(frag, sizeof(frag), " AND %s <= ?",
+				    sum_sql[c]);
+				qb_real(w, frag, q->sum_max[c]);
+			}
+		}
+	}
 	if (!empty(q->qa)) {
 		if (strcmp(q->qa, "none") == 0)
 			qb_add(w, " AND q.id IS NULL");
@@ -279,6 +327,12 @@ fetch_rows(struct tr_db *db, const struct qb *q, long limit,
 		w->qa_verdict = tr_db__col_dup(db, st, 8);
 		w->t0 = col_real_or_nan(db, st, 9);
 		w->tdd = col_real_or_nan(db, st, 10);
+		{
+			int c;
+
+			for (c = 0; c < TR_SEARCH_SUM_COLS; c++)
+				w->sum[c] = col_real_or_nan(db, st, 11 + c);
+		}
 		if (w->slug == NULL || w->manufacturer == NULL ||
 		    w->manufacturer_name == NULL || w->name == NULL ||
 		    w->type == NULL || w->status == NULL ||
@@ -301,7 +355,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	struct tr_stmt *st = NULL;
 	char *pattern = NULL;
 	long limit;
-	int rc;
+	int rc, i;
 
 	memset(out, 0, sizeof(*out));
 	if ((rc = validate(q, &limit, err)) < 0)
@@ -317,8 +371,25 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	from_where(cnt, q, p, pattern);
 	qb_add(page, "SELECT p.slug, m.slug, m.name, v.name, v.type, "
 	    "v.version, v.status, v.created_at, q.verdict, d.t0, d.tdd");
+	for (i = 0; i < TR_SEARCH_SUM_COLS; i++) {
+		qb_add(page, ", ");
+		qb_add(page, sum_sql[i]);
+	}
 	from_where(page, q, p, pattern);
-	qb_int(page, " ORDER BY p.slug LIMIT ?", limit);
+	if (!empty(q->sort) && strcmp(q->sort, "slug") != 0) {
+		int c = tr_summary_find(q->sort + (q->sort[0] == '-'));
+
+		/* Fixed fragments only: c indexes sum_sql. */
+		qb_add(page, " ORDER BY ");
+		qb_add(page, sum_sql[c]);
+		qb_add(page, " IS NULL, ");
+		qb_add(page, sum_sql[c]);
+		qb_add(page, q->sort[0] == '-' ? " DESC, p.slug" :
+		    " ASC, p.slug");
+	} else {
+		qb_add(page, " ORDER BY p.slug");
+	}
+	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
 
 	if ((rc = tr_db__prepare(db, cnt->sql, &st, err)) < 0 ||

@@ -1,5 +1,6 @@
 /* store.c - the registry's operations, written once in portable SQL over
  * the engine interface (db_int.h). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,6 +8,7 @@
 #include "common/buf.h"
 #include "common/hash.h"
 #include "db/db_int.h"
+#include "qa/summary.h"
 
 /* ---- writing ------------------------------------------------------- */
 
@@ -275,6 +277,35 @@ put_doc(struct tr_db *db, int64_t version_id, size_t seq,
 		    v.data ? (const void *)v.data : (const void *)"", v.len,
 		    b->tree_shape)) < 0)
 			goto done;
+	}
+	if (seq == 0) {
+		/* The first document's summary, for search and sort. */
+		struct tr_summary sm;
+		struct tr_stmt *st = NULL;
+		int c;
+
+		if ((rc = tr_summary_of(d, &sm, err)) < 0 ||
+		    (rc = tr_db__prepare(db, "INSERT INTO bsdf_summary "
+		    "(version_id, t_vis_front, t_vis_back, r_vis_front, "
+		    "r_vis_back, tdd_front, tdd_back, rdd_front, rdd_back, "
+		    "tdir_front, tdir_back, t_sol_front, t_sol_back, "
+		    "r_sol_front, r_sol_back, doc_id) VALUES (?, ?, ?, ?, ?, "
+		    "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", &st, err)) < 0)
+			goto done;
+		rc = db->eng->bind_int(st, 1, version_id);
+		for (c = 0; c < TR_SUM_N && rc == 0; c++)
+			rc = isfinite(sm.v[c]) ? db->eng->bind_real(st, c + 2,
+			    sm.v[c]) : db->eng->bind_null(st, c + 2);
+		if (rc == 0)
+			rc = db->eng->bind_int(st, TR_SUM_N + 2, doc_id);
+		if (rc < 0)
+			rc = tr_err_set(err, TR_EDB, "cannot bind the summary");
+		else
+			rc = tr_db__step(db, st, err);
+		tr_db__finalize(db, st);
+		if (rc < 0)
+			goto done;
+		rc = 0;
 	}
 done:
 	tr_buf_release(&v);

@@ -188,6 +188,7 @@ tr_export__json(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	    "exports", files, "exports_unavailable", unavailable);
 	if (root != NULL)
 		json_object_set_new(root, "radiance_fidelity", fidelity(ctx));
+	json_object_set_new(root, "summary", tr_record_summary(ctx->sub));
 	if (root == NULL)
 		return tr_err_set(err, TR_ENOMEM, "cannot build the JSON record");
 	text = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(10) |

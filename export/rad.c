@@ -385,8 +385,19 @@ spec_share(const struct tr_export_ctx *ctx, struct mat *m,
 	int rc;
 
 	m->ts_share = 0;
-	if (qa->n_results > TR_QA_IDEAL_DIFFUSER)
-		vd = qa->results[TR_QA_IDEAL_DIFFUSER].verdict;
+	if (qa->n_results > TR_QA_IDEAL_DIFFUSER) {
+		const struct tr_qa_result *res =
+		    &qa->results[TR_QA_IDEAL_DIFFUSER];
+
+		vd = res->verdict;
+		/* Not applicable because of a through peak: certainly not
+		 * a diffuser, so its through part is split off as for a
+		 * failed check. */
+		for (i = 0; vd == TR_QA_NA && i < res->n_metrics; i++)
+			if (strcmp(res->metrics[i].name, "n_through_peak") ==
+			    0 && res->metrics[i].value > 0)
+				vd = TR_QA_FAIL;
+	}
 	if (vd == TR_QA_NA) {
 		snprintf(m->ts_note, sizeof(m->ts_note), "no BTDF to test "
 		    "(ideal-diffuser not applicable): taken as an ideal "

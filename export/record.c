@@ -2,6 +2,7 @@
 #include <math.h>
 
 #include "export/record.h"
+#include "qa/summary.h"
 
 void
 tr_record_range(const double *v, size_t n, double *lo, double *hi)
@@ -101,6 +102,62 @@ tr_record_curve(const struct tr_sphere_curve *c)
 	    tr_record_provenance(&c->prov));
 }
 
+json_t *
+tr_record_summary(const struct tr_submission *s)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_summary sm;
+	json_t *o;
+	int c;
+
+	if (s->n_docs == 0 || tr_summary_of(&s->docs[0], &sm, &err) < 0)
+		return json_null();
+	o = json_object();
+	for (c = 0; c < TR_SUM_N; c++)
+		json_object_set_new(o, tr_summary_name(c),
+		    tr_record_num(sm.v[c]));
+	return o;
+}
+
+json_t *
+tr_record_bsdf(const struct tr_submission *s)
+{
+	const struct tr_bsdf_doc *d;
+	json_t *o, *blocks, *mat;
+	size_t i;
+
+	if (s->n_docs == 0)
+		return json_null();
+	d = &s->docs[0];
+	blocks = json_array();
+	for (i = 0; i < d->n_blocks; i++) {
+		const struct tr_bsdf_block *b = &d->blocks[i];
+
+		json_array_append_new(blocks, json_pack("{s:s, s:o, s:s, s:o, "
+		    "s:I, s:I, s:I}", "wavelength", b->wavelength, "unit",
+		    tr_record_str(b->wavelength_unit), "direction",
+		    b->direction, "basis", b->tree ? json_string(b->tree == 3 ?
+		    "TensorTree3" : "TensorTree4") :
+		    tr_record_str(b->column_basis), "rows",
+		    (json_int_t)b->n_rows, "columns", (json_int_t)b->n_cols,
+		    "values", (json_int_t)b->n));
+	}
+	mat = json_object();
+	for (i = 0; i < d->n_fields; i++) {
+		const struct tr_bsdf_field *f = &d->fields[i];
+
+		json_object_set_new(mat, f->name, f->unit ? json_pack("{s:s, "
+		    "s:s}", "value", f->value ? f->value : "", "unit",
+		    f->unit) : json_string(f->value ? f->value : ""));
+	}
+	o = json_pack("{s:o, s:o, s:o, s:o, s:o, s:o}", "source",
+	    tr_record_str(d->source), "structure",
+	    tr_record_str(d->structure), "blocks", blocks, "header", mat,
+	    "comments", tr_record_str(d->comments), "summary",
+	    tr_record_summary(s));
+	return o != NULL ? o : json_null();
+}
+
 void
 tr_record_add_data(json_t *root, const struct tr_submission *s)
 {
@@ -115,6 +172,7 @@ tr_record_add_data(json_t *root, const struct tr_submission *s)
 		json_array_append_new(arr, tr_record_curve(&s->curves[i]));
 	json_object_set_new(root, "sphere_curves", arr);
 	json_object_set_new(root, "raw_files", tr_record_raw_files(s));
+	json_object_set_new(root, "bsdf_xml", tr_record_bsdf(s));
 }
 
 json_t *

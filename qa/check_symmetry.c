@@ -284,10 +284,11 @@ tr_qa__check_diffuser(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			tr_qa__stat_merge(&all, &st);
 		}
 	}
-	/* Mostly through peaks: a clear or open product, to which the rule
-	 * does not apply (the rest are its scattered light at angles where
-	 * nothing goes straight through). */
-	if (npeak > 0 && npeak >= rows)
+	/* A through peak anywhere: a clear or open product, to which the
+	 * rule does not apply (the other incidences are its scattered light
+	 * where nothing goes straight through).  export/rad.c then splits
+	 * the through part off (metric n_through_peak). */
+	if (npeak > 0)
 		v = TR_QA_NA;
 	r->verdict = v;
 	tr_qa__metric(r, "n_incidences", (double)rows);

@@ -46,6 +46,30 @@ CREATE TABLE bsdf_block (
 	PRIMARY KEY (doc_id, seq)
 );
 
+-- The summary practitioners compare (the IGSDB columns; qa/summary.h),
+-- one row per version with a BSDF XML document, for search and sort.
+-- NULL where the file has no block for a column.
+CREATE TABLE bsdf_summary (
+	version_id	INTEGER PRIMARY KEY REFERENCES product_version(id),
+	t_vis_front	REAL,
+	t_vis_back	REAL,
+	r_vis_front	REAL,
+	r_vis_back	REAL,
+	tdd_front	REAL,
+	tdd_back	REAL,
+	rdd_front	REAL,
+	rdd_back	REAL,
+	tdir_front	REAL,
+	tdir_back	REAL,
+	t_sol_front	REAL,
+	t_sol_back	REAL,
+	r_sol_front	REAL,
+	r_sol_back	REAL,
+	doc_id		INTEGER NOT NULL REFERENCES bsdf_doc(id)
+);
+CREATE INDEX bsdf_summary_t_vis_front ON bsdf_summary(t_vis_front);
+CREATE INDEX bsdf_summary_tdd_front ON bsdf_summary(tdd_front);
+
 CREATE INDEX bsdf_doc_version ON bsdf_doc(version_id);
 
 CREATE TRIGGER bsdf_doc_noupdate BEFORE UPDATE ON bsdf_doc
@@ -59,4 +83,8 @@ BEGIN SELECT RAISE(ABORT, 'BSDF documents are immutable'); END;
 CREATE TRIGGER bsdf_block_noupdate BEFORE UPDATE ON bsdf_block
 BEGIN SELECT RAISE(ABORT, 'BSDF documents are immutable'); END;
 CREATE TRIGGER bsdf_block_nodelete BEFORE DELETE ON bsdf_block
+BEGIN SELECT RAISE(ABORT, 'BSDF documents are immutable'); END;
+CREATE TRIGGER bsdf_summary_noupdate BEFORE UPDATE ON bsdf_summary
+BEGIN SELECT RAISE(ABORT, 'BSDF documents are immutable'); END;
+CREATE TRIGGER bsdf_summary_nodelete BEFORE DELETE ON bsdf_summary
 BEGIN SELECT RAISE(ABORT, 'BSDF documents are immutable'); END;

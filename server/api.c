@@ -19,6 +19,7 @@
 #include "ingest/ingest.h"
 #include "ingest/tarball.h"
 #include "qa/qa.h"
+#include "qa/summary.h"
 #include "server/reqparse.h"
 #include "server/server_int.h"
 
@@ -73,6 +74,20 @@ tr_api_search_args(struct tr_req *r, struct tr_search *q,
 	q->manufacturer = tr_srv__arg(r, "manufacturer");
 	q->type = tr_srv__arg(r, "type");
 	q->qa = tr_srv__arg(r, "qa");
+	{
+		char lo[40], hi[40];
+		int c;
+
+		/* The BSDF XML summary: COL_min, COL_max; sort=[-]COL. */
+		for (c = 0; c < TR_SEARCH_SUM_COLS; c++) {
+			snprintf(lo, sizeof(lo), "%s_min", tr_summary_name(c));
+			snprintf(hi, sizeof(hi), "%s_max", tr_summary_name(c));
+			if (num_arg(r, resp, lo, &q->sum_min[c]) < 0 ||
+			    num_arg(r, resp, hi, &q->sum_max[c]) < 0)
+				return -1;
+		}
+		q->sort = tr_srv__arg(r, "sort");
+	}
 	if (num_arg(r, resp, "t0_min", &q->t0_min) < 0 ||
 	    num_arg(r, resp, "t0_max", &q->t0_max) < 0 ||
 	    num_arg(r, resp, "tdd_min", &q->tdd_min) < 0 ||
@@ -111,16 +126,27 @@ tr_api_products(struct tr_req *r, struct tr_resp *resp)
 	arr = json_array();
 	for (i = 0; i < res.n; i++) {
 		const struct tr_search_row *w = &res.rows[i];
+		json_t *sum = json_object(), *row;
+		int c;
 
+		for (c = 0; c < TR_SEARCH_SUM_COLS; c++)
+			if (!isnan(w->sum[c]))
+				json_object_set_new(sum, tr_summary_name(c),
+				    json_real(w->sum[c]));
 		snprintf(url, sizeof(url), "/api/v1/products/%s", w->slug);
-		json_array_append_new(arr, json_pack("{s:s, s:s, s:s, s:{s:s, "
+		row = json_pack("{s:s, s:s, s:s, s:{s:s, "
 		    "s:s}, s:i, s:s, s:s, s:o, s:o, s:o, s:s}", "product",
 		    w->slug, "name", w->name, "type", w->type, "manufacturer",
 		    "slug", w->manufacturer, "name", w->manufacturer_name,
 		    "version", w->version, "status", w->status, "created_at",
 		    w->created_at, "qa", tr_record_str(w->qa_verdict), "t0",
 		    num_or_null(w->t0), "tdd", num_or_null(w->tdd), "url",
-		    url));
+		    url);
+		if (row != NULL)
+			json_object_set_new(row, "summary", sum);
+		else
+			json_decref(sum);
+		json_array_append_new(arr, row);
 	}
 	tr_srv__json(resp, 200, json_pack("{s:I, s:I, s:I, s:o}", "total",
 	    (json_int_t)res.total, "limit", (json_int_t)(q.limit ? q.limit :

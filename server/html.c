@@ -17,6 +17,7 @@
 #include "export/report.h"
 #include "export/xmlw.h"
 #include "qa/qa.h"
+#include "qa/summary.h"
 #include "server/server_int.h"
 
 static const char css[] =
@@ -381,6 +382,55 @@ meta_row(struct tr_xmlw *w, const char *k, const char *v)
 	tr_xmlw_printf(w, "<dt>%s</dt><dd>", k);
 	tr_xmlw_text(w, v, 0);
 	tr_xmlw_printf(w, "</dd>\n");
+}
+
+/* A product that came as BSDF XML: the summary practitioners compare
+ * (qa/summary.h), and the file's header (material, thermal data) as it
+ * came in. */
+static void
+bsdf_section(struct tr_xmlw *w, const struct tr_submission *s)
+{
+	const struct tr_bsdf_doc *d;
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_summary sm;
+	char num[TR_XMLW_NUM_MAX];
+	size_t i;
+	int c;
+
+	if (s->n_docs == 0)
+		return;
+	d = &s->docs[0];
+	tr_xmlw_printf(w, "<h2>BSDF XML</h2>\n<p>");
+	tr_xmlw_text(w, d->source ? d->source : "", 0);
+	tr_xmlw_printf(w, ": %zu direction blocks, ", d->n_blocks);
+	tr_xmlw_text(w, d->structure ? d->structure : "", 0);
+	tr_xmlw_printf(w, "; the bsdf-xml download holds every one as it "
+	    "came in.</p>\n");
+	if (tr_summary_of(d, &sm, &err) == 0) {
+		tr_xmlw_printf(w, "<table class=\"summary\"><tr><th>figure"
+		    "</th><th>value</th></tr>\n");
+		for (c = 0; c < TR_SUM_N; c++) {
+			if (isnan(sm.v[c]))
+				continue;
+			tr_xmlw_fixed(num, sm.v[c], 4);
+			tr_xmlw_printf(w, "<tr><td>%s</td><td>%s</td></tr>\n",
+			    tr_summary_label(c), num);
+		}
+		tr_xmlw_printf(w, "</table>\n");
+	}
+	tr_xmlw_printf(w, "<dl class=\"meta\">\n");
+	for (i = 0; i < d->n_fields; i++) {
+		tr_xmlw_printf(w, "<dt>");
+		tr_xmlw_text(w, d->fields[i].name, 0);
+		tr_xmlw_printf(w, "</dt><dd>");
+		tr_xmlw_text(w, d->fields[i].value, 0);
+		if (d->fields[i].unit != NULL) {
+			tr_xmlw_printf(w, " ");
+			tr_xmlw_text(w, d->fields[i].unit, 0);
+		}
+		tr_xmlw_printf(w, "</dd>\n");
+	}
+	tr_xmlw_printf(w, "</dl>\n");
 }
 
 static void
@@ -851,6 +901,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	tr_xmlw_printf(&w, "/versions/%d\">This version as JSON</a></p>\n",
 	    v->version);
 	versions_table(r, &w, v, slug);
+	bsdf_section(&w, s);
 	provenance(&w, s);
 	qa_section(&w, qa_text);
 	plots(&w, rep, r->slot->rep_maps, r->slot->rep_n_maps, slug,

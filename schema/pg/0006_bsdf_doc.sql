@@ -41,6 +41,30 @@ CREATE TABLE bsdf_block (
 	PRIMARY KEY (doc_id, seq)
 );
 
+-- The summary practitioners compare (the IGSDB columns; qa/summary.h),
+-- one row per version with a BSDF XML document, for search and sort.
+-- NULL where the file has no block for a column.
+CREATE TABLE bsdf_summary (
+	version_id	BIGINT PRIMARY KEY REFERENCES product_version(id),
+	t_vis_front	DOUBLE PRECISION,
+	t_vis_back	DOUBLE PRECISION,
+	r_vis_front	DOUBLE PRECISION,
+	r_vis_back	DOUBLE PRECISION,
+	tdd_front	DOUBLE PRECISION,
+	tdd_back	DOUBLE PRECISION,
+	rdd_front	DOUBLE PRECISION,
+	rdd_back	DOUBLE PRECISION,
+	tdir_front	DOUBLE PRECISION,
+	tdir_back	DOUBLE PRECISION,
+	t_sol_front	DOUBLE PRECISION,
+	t_sol_back	DOUBLE PRECISION,
+	r_sol_front	DOUBLE PRECISION,
+	r_sol_back	DOUBLE PRECISION,
+	doc_id		BIGINT NOT NULL REFERENCES bsdf_doc(id)
+);
+CREATE INDEX bsdf_summary_t_vis_front ON bsdf_summary(t_vis_front);
+CREATE INDEX bsdf_summary_tdd_front ON bsdf_summary(tdd_front);
+
 CREATE INDEX bsdf_doc_version ON bsdf_doc(version_id);
 
 CREATE TRIGGER bsdf_doc_noupdate BEFORE UPDATE ON bsdf_doc
@@ -60,4 +84,10 @@ FOR EACH ROW EXECUTE FUNCTION tr_refuse('BSDF documents are immutable');
 CREATE TRIGGER bsdf_block_nodelete BEFORE DELETE ON bsdf_block
 FOR EACH ROW EXECUTE FUNCTION tr_refuse('BSDF documents are immutable');
 CREATE TRIGGER bsdf_block_notruncate BEFORE TRUNCATE ON bsdf_block
+FOR EACH STATEMENT EXECUTE FUNCTION tr_refuse('BSDF documents are immutable');
+CREATE TRIGGER bsdf_summary_noupdate BEFORE UPDATE ON bsdf_summary
+FOR EACH ROW EXECUTE FUNCTION tr_refuse('BSDF documents are immutable');
+CREATE TRIGGER bsdf_summary_nodelete BEFORE DELETE ON bsdf_summary
+FOR EACH ROW EXECUTE FUNCTION tr_refuse('BSDF documents are immutable');
+CREATE TRIGGER bsdf_summary_notruncate BEFORE TRUNCATE ON bsdf_summary
 FOR EACH STATEMENT EXECUTE FUNCTION tr_refuse('BSDF documents are immutable');

@@ -98,6 +98,22 @@ check "multi-format: the others are written" [ -s "$T/mf/tt3-v1.xml" ] && [ -s "
 check "multi-format: the one not written is named, with why" grep -q '^transreg: transdata not written: transdata needs a transmittance curve' "$T/err"
 check "multi-format: and counted" grep -q '^transreg: 1 of 3 formats not written$' "$T/err"
 
+# The summary practitioners compare, in show, the JSON record and the
+# search (its numbers are checked against the file in test_bsdfdoc.c).
+tr --db "$db" show sa1
+check "show: the summary" grep -qE '^  summary: +T_vis front 0\.0959 T_vis back 0\.0943 R_vis front 0\.4825' "$T/out"
+check "show: the thermal data" grep -qE '^    Material/ThermalConductivity +0\.15$' "$T/out"
+tr --db "$db" show sa1 --json
+check "show --json: the summary's T_sol front" [ "$(jq -r '.bsdf_xml.summary.t_sol_front * 10000 | round' "$T/out")" = 1179 ]
+tr --db "$db" export sa1 --format json --out "$T/j"
+check "JSON record: the summary" [ "$(jq -r '.summary.tdd_front * 10000 | round' "$T/j/sa1-v1.json")" = 853 ]
+tr --db "$db" list --sort -t_vis_front
+check "list --sort -t_vis_front: ec60 first, then 2011-SA1, the rest after" [ "$(cut -f1 "$T/out" | command tr '\n' ' ')" = "ec60@1 sa1@1 blinds30@1 tt3@1 " ]
+tr --db "$db" list --range t_vis_back=0.3:1
+check "list --range t_vis_back=0.3:1: the blind only" [ "$(cut -f1 "$T/out")" = "blinds30@1" ]
+tr --db "$db" list --sort nonsense
+check "list --sort: an unknown column refused" [ "$rc" -ne 0 ]
+
 # The small ones declare Klems Full but hold 2 x 2 matrices: refused.
 for f in 2011-SA1-Small-CommaSeparated.XML 2011-SA1-Small-TabSeparated.XML; do
 	minimal "$T/small" "$f" small
@@ -135,6 +151,13 @@ check "catalog page of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
 check "catalog page: a polar plot of the report" grep -q 'src="/products/sa1/versions/1/report/btdf-0-0.svg"' "$T/page"
 code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1")
 check "API version of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+check "catalog page: the summary" grep -q '<tr><td>T_vis front</td><td>0.0959</td></tr>' "$T/page"
+check "catalog page: the file's thermal data" grep -q '<dt>Material/ThermalConductivity</dt><dd>0.15</dd>' "$T/page"
+code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products?sort=-t_sol_front&t_vis_front_min=0.05")
+check "API search by a summary column: 200 ($code)" [ "$code" = 200 ]
+check "API search: 2011-SA1 with its summary" [ "$(jq -r '.products[0].product + " " + (.products[0].summary.t_sol_front * 10000 | round | tostring)' "$T/api")" = "sa1 1179" ]
+code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products?sort=bogus")
+check "API search: an unknown sort column is a 400 ($code)" [ "$code" = 400 ]
 code=$(curl -s -o "$T/dl" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1/exports/bundle")
 check "catalog bundle download of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
 finish

@@ -30,6 +30,7 @@
 #include "export/export.h"
 #include "ingest/ingest.h"
 #include "qa/qa.h"
+#include "qa/summary.h"
 #include "tests/unit/test.h"
 #include "tests/unit/testdb.h"
 
@@ -321,6 +322,56 @@ roundtrip(const char *file, const char *slug, const char *t0_dir,
 				test_fail(__FILE__, __LINE__, "%s: T(0) %.6g, "
 				    "the file's column sum %.6g", file,
 				    run.derived.t0.value, sum);
+		}
+	}
+	/* The summary (qa/summary.c) against the file's own sums, computed
+	 * here: T or R at normal incidence, the hemispherical value and the
+	 * direct part, for every Klems Full block of Visible and Solar. */
+	if (klems) {
+		struct tr_summary sm;
+		static const struct {
+			int	col;
+			const char *wl, *dir;
+			int	what;
+		} want[] = {
+			{ TR_SUM_T_VIS_FRONT, "Visible", "Transmission Front", 0 },
+			{ TR_SUM_T_VIS_BACK, "Visible", "Transmission Back", 0 },
+			{ TR_SUM_R_VIS_FRONT, "Visible", "Reflection Front", 0 },
+			{ TR_SUM_R_VIS_BACK, "Visible", "Reflection Back", 0 },
+			{ TR_SUM_TDD_FRONT, "Visible", "Transmission Front", 1 },
+			{ TR_SUM_RDD_BACK, "Visible", "Reflection Back", 1 },
+			{ TR_SUM_TDIR_FRONT, "Visible", "Transmission Front", 2 },
+			{ TR_SUM_T_SOL_FRONT, "Solar", "Transmission Front", 0 },
+			{ TR_SUM_R_SOL_BACK, "Solar", "Reflection Back", 0 },
+		};
+		size_t w, o;
+
+		CHECK_INT(tr_summary_of(&v->sub.docs[0], &sm, &err), 0);
+		for (w = 0; w < sizeof(want) / sizeof(want[0]); w++) {
+			const struct xblock *a = xfind(&orig, want[w].wl,
+			    want[w].dir);
+			double x = 0;
+
+			if (a == NULL || a->n != 145 * 145) {
+				CHECK(isnan(sm.v[want[w].col]));
+				continue;
+			}
+			if (want[w].what == 0)
+				for (o = 0; o < 145; o++)
+					x += a->v[o * 145] * lambda_full(o);
+			else if (want[w].what == 1)
+				for (j = 0; j < 145; j++)
+					for (o = 0; o < 145; o++)
+						x += a->v[o * 145 + j] *
+						    lambda_full(o) *
+						    lambda_full(j) / M_PI;
+			else
+				x = a->v[0] * lambda_full(0);
+			if (!(fabs(sm.v[want[w].col] - x) <= 1e-6 * x + 1e-12))
+				test_fail(__FILE__, __LINE__, "%s: %s %.7g, "
+				    "the file's %.7g", file,
+				    tr_summary_name(want[w].col),
+				    sm.v[want[w].col], x);
 		}
 	}
 	xdoc_release(&orig);

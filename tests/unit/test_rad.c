@@ -1103,8 +1103,12 @@ rad_compensated_default(void)
 	 * loss is divided out. */
 	s = sub_btdf(&b, 1, 0.25, 0.2, 0.06);
 	CHECK_INT(tr_qa_run_checks(s, NULL, &run, &err), 0);
+	/* A through peak: the ideal-diffuser rule does not apply (it used
+	 * to fail; docs/qa.md), and the split below still happens. */
 	CHECK_STR(tr_qa_verdict_name(run.results[TR_QA_IDEAL_DIFFUSER].verdict),
-	    "fail");
+	    "not-applicable");
+	CHECK_CONTAINS(run.results[TR_QA_IDEAL_DIFFUSER].reason,
+	    "through peak, not a diffuser");
 	share = lobe_flux(&b) / (lobe_flux(&b) + b.lambert);
 	ctx_of(&ctx, s, &run, 0);
 	CHECK_INT(export_prim(&ctx, "trans-normal", &m), 0);
@@ -1390,9 +1394,12 @@ rad_missing_data(void)
 	CHECK_CONTAINS(err.msg, "trans-normal needs the normal-incidence "
 	    "transmittance T(0)");
 	tr_export_out_release(&out);
-	/* no sphere curve */
+	/* no sphere curve and no gonio T(theta) either (transdata now
+	 * takes the gonio curve when there is no sphere curve) */
 	CHECK_INT(run_fmt(&f, "transdata", 0, &out, &err), TR_ENOTFOUND);
-	CHECK_STR(err.msg, "transdata needs a sphere transmittance curve");
+	CHECK_STR(err.msg, "transdata needs a transmittance curve T(theta): "
+	    "no sphere curve, and no BTDF data at two or more incidence "
+	    "angles");
 	tr_export_out_release(&out);
 	CHECK_INT(tr_rad_fidelity(&f.ctx, 0, "transdata", &fd, &err),
 	    TR_ENOTFOUND);
