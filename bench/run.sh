@@ -7,7 +7,9 @@
 #   `BUILD/transreg --db DB submit manifest.json`, best of 3, each into a
 #   freshly initialised registry, and reports MB/s over all input bytes
 #   (manifest + data files; MB = 10^6 bytes) and the ratio to strtod.
-#   Last, bench/http.sh: HTTP req/s and latency of transreg serve (wrk),
+#   Then bench/catalog.sh: the catalog page of a 145-incidence product,
+#   cold and cached.  Last, bench/http.sh: HTTP req/s and latency of
+#   transreg serve (wrk),
 #   as ratios to lighttpd serving the same download.
 # POSIX sh + awk; timing uses `date +%s.%N` (GNU date; whole seconds
 # elsewhere).
@@ -204,6 +206,10 @@ for f in $("$tr" --db "$edb" export --list | awk '{ print $1 }'); do
 		printf "export %-14s %.3f s (%.1fx loading the version)\n",
 		    f, t, t / b }'
 done
+
+# The catalog page of a 145-incidence product, cold and cached
+# (bench/catalog.sh).
+sh "$top/bench/catalog.sh" "$build" || fail "bench/catalog.sh failed"
 
 # HTTP: 'transreg serve' under wrk, against lighttpd serving the same
 # download bytes (bench/http.sh).

@@ -187,6 +187,10 @@ void	tr_version_refs_free(struct tr_version_ref *refs, size_t n);
 /* The latest QA run of slug@version: *out is a JSON text (malloc'ed,
  * NULL when there is none) of {"ruleset", "profile", "verdict", "at",
  * "actor", "parameters", "derived", "results": [...]}. */
+/* The same without each result's metrics and table (check, rule_version,
+ * verdict, reason only): what a page of verdicts needs. */
+int	tr_db_qa_latest_verdicts_json(struct tr_db *db, const char *slug,
+	    int version, char **out, struct tr_err *err);
 int	tr_db_qa_latest_json(struct tr_db *db, const char *slug, int version,
 	    char **out, struct tr_err *err);
 

@@ -175,8 +175,29 @@ parse_or_null(const char *text)
 	return j ? j : json_null();
 }
 
+static int
+latest_json(struct tr_db *db, const char *slug, int version, int metrics,
+    char **out, struct tr_err *err);
+
 int
 tr_db_qa_latest_json(struct tr_db *db, const char *slug, int version,
+    char **out, struct tr_err *err)
+{
+	return latest_json(db, slug, version, 1, out, err);
+}
+
+int
+tr_db_qa_latest_verdicts_json(struct tr_db *db, const char *slug,
+    int version, char **out, struct tr_err *err)
+{
+	return latest_json(db, slug, version, 0, out, err);
+}
+
+/* With metrics 0 the results carry no metrics and tables: a Klems
+ * product's reciprocity table alone is megabytes of JSON, which a page
+ * that shows the verdicts need not parse. */
+static int
+latest_json(struct tr_db *db, const char *slug, int version, int metrics,
     char **out, struct tr_err *err)
 {
 	struct tr_stmt *st = NULL;
@@ -209,9 +230,11 @@ tr_db_qa_latest_json(struct tr_db *db, const char *slug, int version,
 	}
 	results = json_array();
 	json_object_set_new(root, "results", results);
-	if ((rc = tr_db__prepare(db, "SELECT check_name, rule_version, "
-	    "verdict, reason, metrics_json FROM qa_result WHERE run_id = ? "
-	    "ORDER BY seq", &st, err)) < 0 ||
+	if ((rc = tr_db__prepare(db, metrics ? "SELECT check_name, "
+	    "rule_version, verdict, reason, metrics_json FROM qa_result WHERE "
+	    "run_id = ? ORDER BY seq" : "SELECT check_name, rule_version, "
+	    "verdict, reason, NULL FROM qa_result WHERE run_id = ? ORDER BY "
+	    "seq", &st, err)) < 0 ||
 	    (rc = tr_db__bind(db, st, err, "i", run)) < 0)
 		goto done;
 	while ((rc = tr_db__step(db, st, err)) == 1) {

@@ -847,7 +847,8 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		return;
 	}
 	s = &v->sub;
-	if (tr_db_qa_latest_json(r->db, slug, v->version, &qa_text, &err) < 0 ||
+	if (tr_db_qa_latest_verdicts_json(r->db, slug, v->version,
+	    &qa_text, &err) < 0 ||
 	    tr_db_version_state(r->db, slug, v->version, &st, &err) < 0 ||
 	    (rep = report_of(r, v, slug, &err)) == NULL) {
 		if (err.code == 0)
