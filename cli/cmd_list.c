@@ -1,6 +1,7 @@
 /* cmd_list.c - transreg list [filters] [--sort KEY] [--json]: the
  * products with their latest version, as an aligned table, with the
- * filters and sort keys of the API's search (db/search.c does both). */
+ * filters and sort keys of the API's search (db/search.c does both),
+ * the BSDF XML summary columns (qa/summary.h) among them. */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -11,6 +12,7 @@
 #include "cli/cli.h"
 #include "common/num.h"
 #include "common/textw.h"
+#include "qa/summary.h"
 
 static json_t *
 num_or_null(double v)
@@ -24,17 +26,27 @@ str_or_null(const char *s)
 	return s != NULL ? json_string(s) : json_null();
 }
 
-/* The API's product object (docs/server.md), and the version count. */
+/* The API's product object (docs/server.md), the version count and the
+ * BSDF XML summary columns it has. */
 static json_t *
 row_json(const struct tr_search_row *w)
 {
-	return json_pack("{s:s, s:s, s:s, s:{s:s, s:s}, s:i, s:s, s:s, s:o, "
+	json_t *o, *sum = json_object();
+	int c;
+
+	for (c = 0; c < TR_SEARCH_SUM_COLS; c++)
+		if (!isnan(w->sum[c]))
+			json_object_set_new(sum, tr_summary_name(c),
+			    json_real(w->sum[c]));
+	o = json_pack("{s:s, s:s, s:s, s:{s:s, s:s}, s:i, s:s, s:s, s:o, "
 	    "s:o, s:o, s:i}", "product", w->slug, "name", w->name, "type",
 	    w->type, "manufacturer", "slug", w->manufacturer, "name",
 	    w->manufacturer_name, "version", w->version, "status", w->status,
 	    "created_at", w->created_at, "qa", str_or_null(w->qa_verdict),
 	    "t0", num_or_null(w->t0), "tdd", num_or_null(w->tdd), "versions",
 	    w->n_versions);
+	json_object_set_new(o, "summary", sum);
+	return o;
 }
 
 static void
@@ -66,6 +78,33 @@ range_arg(const char *opt, const char *s, double *lo, double *hi)
 	return 0;
 }
 
+/* COL=MIN:MAX (either bound may be empty) into q. */
+static int
+parse_range(const char *arg, struct tr_search *q)
+{
+	char name[64], *eq, *colon;
+	const char *why;
+	int c;
+
+	snprintf(name, sizeof(name), "%s", arg);
+	if ((eq = strchr(name, '=')) == NULL ||
+	    (colon = strchr(eq + 1, ':')) == NULL)
+		return cli_usage_error("list", "--range takes COL=MIN:MAX, "
+		    "not '%s'", arg);
+	*eq = '\0';
+	*colon = '\0';
+	if ((c = tr_summary_find(name)) < 0)
+		return cli_usage_error("list", "unknown summary column '%s' "
+		    "(t_vis_front, t_vis_back, tdd_front, t_sol_front, ...)",
+		    name);
+	if ((eq[1] != '\0' && tr_parse_double(eq + 1, 0, 1,
+	    &q->sum_min[c], &why) < 0) || (colon[1] != '\0' &&
+	    tr_parse_double(colon + 1, 0, 1, &q->sum_max[c], &why) < 0))
+		return cli_usage_error("list", "--range %s: bounds are numbers "
+		    "within 0..1", arg);
+	return 0;
+}
+
 int
 cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 {
@@ -78,6 +117,7 @@ cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 		{ "tdd", required_argument, NULL, 'd' },
 		{ "qa", required_argument, NULL, 'a' },
 		{ "sort", required_argument, NULL, 's' },
+		{ "range", required_argument, NULL, 'r' },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct tr_err err = TR_ERR_INIT;
@@ -86,7 +126,7 @@ cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 	json_t *arr = NULL;
 	size_t i, n, width = 7;
 	long total;
-	int c, json = 0, rc = CLI_EXIT_OK, first = 1;
+	int c, json = 0, rc = CLI_EXIT_OK, first = 1, scol;
 	long got = 0;
 
 	tr_search_init(&q);
@@ -98,6 +138,10 @@ cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 		case 't': q.type = optarg; break;
 		case 'a': q.qa = optarg; break;
 		case 's': q.sort = optarg; break;
+		case 'r':
+			if (parse_range(optarg, &q) != 0)
+				return CLI_EXIT_USAGE;
+			break;
 		case '0':
 			if (range_arg("--t0", optarg, &q.t0_min, &q.t0_max) != 0)
 				return CLI_EXIT_USAGE;
@@ -113,12 +157,15 @@ cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 	if (optind != argc)
 		return cli_usage_error("list", "unexpected argument '%s'",
 		    argv[optind]);
+	/* Sorted by a summary column: that column too. */
+	scol = q.sort != NULL && q.sort[0] != '\0' ? tr_summary_find(q.sort +
+	    (q.sort[0] == '-')) : -1;
 	if (json)
 		arr = json_array();
 	/* Every page, in the search's order. */
 	q.limit = TR_SEARCH_LIMIT_MAX;
 	do {
-		char t0[16], tdd[16], ref[96], name[256];
+		char t0[16], tdd[16], ref[96], name[256], sc[16], sv[64] = "";
 
 		q.offset = got;
 		if (tr_db_search_products(ctx->db, &q, &ctx->principal, &res,
@@ -131,9 +178,10 @@ cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 			if (strlen(res.rows[i].slug) + 8 > width)
 				width = strlen(res.rows[i].slug) + 8;
 		if (!json && first && res.n > 0)
-			printf("%-*s  %-10s  %-18s  %6s  %6s  %-14s  %s\n",
+			printf("%-*s  %-10s  %-18s  %6s  %6s  %-14s  %s%s%s\n",
 			    (int)width, "product", "status", "type", "T(0)",
-			    "T_dd", "QA", "name");
+			    "T_dd", "QA", scol >= 0 ? tr_summary_name(scol) :
+			    "", scol >= 0 ? "  " : "", "name");
 		for (i = 0; i < res.n; i++) {
 			const struct tr_search_row *w = &res.rows[i];
 
@@ -147,9 +195,14 @@ cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 			num_cell(tdd, sizeof(tdd), w->tdd);
 			/* a terminal is line-oriented too */
 			tr_text_line_str(name, sizeof(name), w->name);
-			printf("%-*s  %-10s  %-18s  %6s  %6s  %-14s  %s\n",
+			if (scol >= 0) {
+				num_cell(sc, sizeof(sc), w->sum[scol]);
+				snprintf(sv, sizeof(sv), "%*s  ",
+				    (int)strlen(tr_summary_name(scol)), sc);
+			}
+			printf("%-*s  %-10s  %-18s  %6s  %6s  %-14s  %s%s\n",
 			    (int)width, ref, w->status, w->type, t0, tdd,
-			    w->qa_verdict ? w->qa_verdict : "-", name);
+			    w->qa_verdict ? w->qa_verdict : "-", sv, name);
 		}
 		got += (long)res.n;
 		total = res.total;

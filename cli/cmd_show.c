@@ -4,6 +4,7 @@
  * history (review events); with --full also the provenance and every
  * incidence with its sample count and angle ranges. */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include "cli/cli.h"
 #include "common/textw.h"
 #include "export/record.h"
+#include "qa/summary.h"
 
 struct range {
 	double	lo, hi;
@@ -219,6 +221,21 @@ print_text(struct cli_ctx *ctx, const struct tr_version *v, int full,
 	putchar('\n');
 	if ((rc = print_summary(ctx, v, err)) < 0)
 		return rc;
+	if (s->n_docs > 0) {
+		struct tr_err serr = TR_ERR_INIT;
+		struct tr_summary sm;
+		int c;
+
+		/* the IGSDB columns of a BSDF XML file, from its blocks */
+		if (tr_summary_of(&s->docs[0], &sm, &serr) == 0) {
+			printf("  summary:     ");
+			for (c = 0; c < TR_SUM_N; c++)
+				if (!isnan(sm.v[c]))
+					printf(" %s %.4f", tr_summary_label(c),
+					    sm.v[c]);
+			putchar('\n');
+		}
+	}
 	printf("  submitted:    %s by %s\n", v->created_at,
 	    s->submitter ? tr_text_line_str(name, sizeof(name),
 	    s->submitter) : "?");
@@ -261,6 +278,31 @@ print_text(struct cli_ctx *ctx, const struct tr_version *v, int full,
 		    tr_quantity_name(c->quantity), tr_side_name(c->side),
 		    c->format, c->n, t.lo, t.hi);
 		print_prov(&c->prov);
+	}
+	if (s->n_docs > 0) {
+		const struct tr_bsdf_doc *d = &s->docs[0];
+		char val[512];
+
+		printf("  bsdf-xml:     %s, %s, %zu blocks:", d->source ?
+		    tr_text_line_str(val, sizeof(val), d->source) : "?",
+		    d->structure ? tr_text_line_str(name, sizeof(name),
+		    d->structure) : "?", d->n_blocks);
+		for (i = 0; i < d->n_blocks; i++)
+			printf("%s %s %s", i ? "," : "",
+			    tr_text_line_str(name, sizeof(name),
+			    d->blocks[i].wavelength), tr_text_line_str(val,
+			    sizeof(val), d->blocks[i].direction));
+		putchar('\n');
+		for (i = 0; i < d->n_fields; i++) {
+			printf("    %-28s ", tr_text_line_str(name,
+			    sizeof(name), d->fields[i].name));
+			printf("%s", tr_text_line_str(val, sizeof(val),
+			    d->fields[i].value));
+			if (d->fields[i].unit)
+				printf(" %s", tr_text_line_str(val, sizeof(val),
+				    d->fields[i].unit));
+			putchar('\n');
+		}
 	}
 	printf("  raw files:    %zu\n", s->n_raw);
 	return 0;

@@ -20,7 +20,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--no-check] MANIFEST.json..." },
 	{ "list",   cmd_list,   CMD_NEED_DB,   "list products",
 	    "[--q TEXT] [--manufacturer SLUG] [--type TYPE] [--t0 MIN..MAX] "
-	    "[--tdd MIN..MAX] [--qa VERDICT] [--sort [-]KEY] [--json]" },
+	    "[--tdd MIN..MAX] [--range COL=MIN:MAX]... [--qa VERDICT] "
+	    "[--sort [-]KEY] [--json]" },
 	{ "show",   cmd_show,   CMD_NEED_DB,   "show a product version",
 	    "PRODUCT[@VERSION] [--full] [--json]" },
 	{ "log",    cmd_log,    CMD_NEED_DB,   "print the audit log",

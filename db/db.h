@@ -170,6 +170,10 @@ void	tr_version_refs_free(struct tr_version_ref *refs, size_t n);
 /* The latest QA run of slug@version: *out is a JSON text (malloc'ed,
  * NULL when there is none) of {"ruleset", "profile", "verdict", "at",
  * "actor", "parameters", "derived", "results": [...]}. */
+/* The same without each result's metrics and table (check, rule_version,
+ * verdict, reason only): what a page of verdicts needs. */
+int	tr_db_qa_latest_verdicts_json(struct tr_db *db, const char *slug,
+	    int version, char **out, struct tr_err *err);
 int	tr_db_qa_latest_json(struct tr_db *db, const char *slug, int version,
 	    char **out, struct tr_err *err);
 
@@ -368,6 +372,7 @@ int	tr_db_may_see_version(struct tr_db *db, const struct tr_principal *p,
 #define TR_SEARCH_LIMIT_MAX	100	/* rows per page */
 #define TR_SEARCH_OFFSET_MAX	1000000L
 #define TR_SEARCH_TEXT_MAX	200	/* bytes of the query text */
+#define TR_SEARCH_SUM_COLS	14	/* = TR_SUM_N (qa/summary.h) */
 
 /* What to look for; every field is optional.  Strings NULL or "" match
  * anything; a bound that is NaN is absent. */
@@ -382,11 +387,18 @@ struct tr_search {
 	const char	*qa;		/* verdict of the latest QA run:
 					 * pass, warn, fail, not-applicable,
 					 * or "none" (never checked) */
+	/* The BSDF XML summary (qa/summary.h, TR_SUM_N columns): a range
+	 * per column, NaN absent; products without that figure do not
+	 * match a range on it. */
+	double		 sum_min[TR_SEARCH_SUM_COLS];
+	double		 sum_max[TR_SEARCH_SUM_COLS];
 	const char	*sort;		/* NULL or "": by slug; else one of
 					 * slug, name, manufacturer, type,
-					 * t0, tdd, qa, created, a leading
-					 * '-' for descending; unknown
-					 * values fail with TR_EUSAGE */
+					 * t0, tdd, qa, created or a summary
+					 * column name ("t_vis_front"), a
+					 * leading '-' for descending;
+					 * unknown values fail with
+					 * TR_EUSAGE */
 	long		 limit;		/* 0: TR_SEARCH_LIMIT_DEFAULT */
 	long		 offset;
 };
@@ -407,6 +419,8 @@ struct tr_search_row {
 	char	*created_at;
 	char	*qa_verdict;		/* NULL: never checked */
 	double	 t0, tdd;		/* NaN when unknown */
+	double	 sum[TR_SEARCH_SUM_COLS];	/* the BSDF XML summary,
+						 * NaN when unknown */
 	int	 n_versions;		/* versions the principal may see */
 };
 

@@ -17,3 +17,4 @@
 #include "tests/unit/list_tarball.h"
 #include "tests/unit/list_bcache.h"
 #include "tests/unit/list_textw.h"
+#include "tests/unit/list_bsdfdoc.h"

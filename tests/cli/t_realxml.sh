@@ -1,0 +1,163 @@
+# t_realxml.sh - every real BSDF XML file of ../shared/fixtures/bsdf-xml/
+# (beside the repository; the two malformed "Small" ones stay refused) as
+# a new user would submit it, with a minimal manifest: submit, bsdf-xml
+# export (schema-valid for the Klems files), bundle, report, and the
+# catalog page and API of the 145-incidence product (no "more than 256
+# files" anywhere).  The numbers are checked in the unit tests
+# (test_bsdfdoc.c: every block of every band against the original).
+. tests/cli/lib.sh
+fx=$TR_TOP/../shared/fixtures/bsdf-xml
+XSD=$TR_TOP/../shared/formats/BSDF-v1.7.7.xsd
+db=$(newdb)
+spid=
+trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
+    rm -rf "$T"' EXIT
+
+if [ ! -r "$fx/2011-SA1.XML" ]; then
+	notok "fixture $fx/2011-SA1.XML is missing (the shared folder must sit beside the repository)"
+	finish
+fi
+
+# minimal DIR FILE SLUG: the least a manifest can say.
+minimal() {
+	mkdir -p "$1"
+	cp "$fx/$2" "$1/"
+	cat >"$1/manifest.json" <<EOF
+{ "format": "transreg-submission/1",
+  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
+  "product": {"slug": "$3", "name": "$3", "type": "other"},
+  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "$2",
+                     "provenance": {"lab": "LBNL"}} ] }
+EOF
+}
+
+tr --db "$db" init
+for spec in 2011-SA1.XML:sa1:klems ec60.xml:ec60:klems \
+    blinds30.xml:blinds30:klems testBSDF-TensorTree3.xml:tt3:tree; do
+	f=${spec%%:*}
+	rest=${spec#*:}
+	slug=${rest%%:*}
+	kind=${rest#*:}
+	minimal "$T/$slug" "$f" "$slug"
+	tr --db "$db" submit "$T/$slug/manifest.json"
+	check "$f: submits with a minimal manifest" [ "$rc" -eq 0 ]
+	[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+	tr --db "$db" export "$slug" --format bsdf-xml --out "$T/x-$slug"
+	check "$f: bsdf-xml export" [ "$rc" -eq 0 ]
+	[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+	x=$T/x-$slug/$slug-v1.xml
+	n_in=$(grep -c '<WavelengthDataDirection>' "$T/$slug/$f")
+	n_out=$(grep -c '<WavelengthDataDirection>' "$x")
+	check "$f: every direction block ($n_in) in the export ($n_out)" [ "$n_in" = "$n_out" ]
+	if [ "$kind" = klems ] && command -v xmllint >/dev/null 2>&1 &&
+	    [ -f "$XSD" ]; then
+		xmllint --noout --schema "$XSD" "$x" >"$T/lint" 2>&1
+		check "$f: the export validates against BSDF-v1.7.7.xsd" grep -q ' validates$' "$T/lint"
+	fi
+	tr --db "$db" export "$slug" --format bundle --out "$T/b-$slug"
+	check "$f: bundle" [ "$rc" -eq 0 ]
+	[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+	tr --db "$db" report "$slug" --out "$T/r-$slug"
+	check "$f: report" [ "$rc" -eq 0 ]
+	check "$f: report has its QA table" [ -s "$T/r-$slug/qa.md" ]
+done
+
+# The 145-incidence product: a handful of polar plots, not 290.
+np=$(ls "$T/r-sa1" | grep -c '^btdf-.*\.svg$')
+check "2011-SA1: a handful of polar plots per side ($np)" [ "$np" -ge 2 ] && [ "$np" -le 16 ]
+check "2011-SA1: the bundle holds the export as it came in" sh -c "tar -xzOf '$T'/b-sa1/*.tar.gz --wildcards '*sa1-v1.xml' | grep -q '<Wavelength unit=\"Integral\">Solar</Wavelength>'"
+check "2011-SA1: the export keeps the thermal data" grep -q '<ThermalConductivity>0.15</ThermalConductivity>' "$T/x-sa1/sa1-v1.xml"
+check "2011-SA1: and the device type" grep -q '<DeviceType>Other</DeviceType>' "$T/x-sa1/sa1-v1.xml"
+check "blinds30: back-side blocks only, as such" sh -c "! grep -q 'Transmission Front' '$T/x-blinds30/blinds30-v1.xml'"
+
+# QA verdicts one can defend to the lab (docs/qa.md, "The real BSDF XML
+# fixtures").
+verdict() { jq -r --arg c "$2" '.results[] | select(.check == $c) | .verdict' "$T/qa-$1.json"; }
+for slug in sa1 ec60 blinds30 tt3; do
+	tr --db "$db" check "$slug" --json
+	cp "$T/out" "$T/qa-$slug.json"
+done
+check "2011-SA1: overall warn" [ "$(jq -r .verdict "$T/qa-sa1.json")" = warn ]
+check "2011-SA1: ideal-diffuser n/a, a through peak" sh -c "jq -r '.results[] | select(.check == \"ideal-diffuser\") | .reason' '$T/qa-sa1.json' | grep -q '^through peak, not a diffuser'"
+check "2011-SA1: noise-floor n/a (processed data, no limit given)" [ "$(verdict sa1 noise-floor)" = not-applicable ]
+check "2011-SA1: provenance warns, no illuminated diameter asked" [ "$(verdict sa1 provenance-complete)" = warn ] && ! grep -q illuminated_diameter "$T/qa-sa1.json"
+check "ec60: ideal-diffuser n/a, a through peak" [ "$(verdict ec60 ideal-diffuser)" = not-applicable ]
+check "ec60: overall warn" [ "$(jq -r .verdict "$T/qa-ec60.json")" = warn ]
+check "blinds30: not rotationally invariant (a blind)" [ "$(verdict blinds30 rotational-invariance)" = fail ]
+check "TensorTree3 test file: energy conservation fails (20-30 sr^-1)" [ "$(verdict tt3 energy-conservation)" = fail ]
+
+# Derived models from what was measured: transdata from the gonio T(theta)
+# when there is no sphere curve, saying so.
+tr --db "$db" export sa1 --format transdata --out "$T/td"
+check "2011-SA1: transdata without a sphere curve" [ "$rc" -eq 0 ]
+check "transdata: its T(theta) source in the header" grep -q '^#   T(theta): the gonio curve (no sphere curve), 9 angles' "$T/td/sa1-v1-transdata.rad"
+# A multi-format export writes what it can, names what it cannot, exit 1.
+tr --db "$db" export tt3 --format bsdf-xml --format transdata --format json --out "$T/mf"
+check "multi-format: exit 1 when one format cannot be made" [ "$rc" -eq 1 ]
+check "multi-format: the others are written" [ -s "$T/mf/tt3-v1.xml" ] && [ -s "$T/mf/tt3-v1.json" ]
+check "multi-format: the one not written is named, with why" grep -q '^transreg: transdata not written: transdata needs a transmittance curve' "$T/err"
+check "multi-format: and counted" grep -q '^transreg: 1 of 3 formats not written$' "$T/err"
+
+# The summary practitioners compare, in show, the JSON record and the
+# search (its numbers are checked against the file in test_bsdfdoc.c).
+tr --db "$db" show --full sa1
+check "show: the summary" grep -qE '^  summary: +T_vis front 0\.0959 T_vis back 0\.0943 R_vis front 0\.4825' "$T/out"
+check "show: the thermal data" grep -qE '^    Material/ThermalConductivity +0\.15$' "$T/out"
+tr --db "$db" show sa1 --json
+check "show --json: the summary's T_sol front" [ "$(jq -r '.bsdf_xml.summary.t_sol_front * 10000 | round' "$T/out")" = 1179 ]
+tr --db "$db" export sa1 --format json --out "$T/j"
+check "JSON record: the summary" [ "$(jq -r '.summary.tdd_front * 10000 | round' "$T/j/sa1-v1.json")" = 853 ]
+tr --db "$db" list --sort -t_vis_front
+check "list --sort -t_vis_front: ec60 first, then 2011-SA1, the rest after" [ "$(awk 'NR > 1 { printf "%s ", $1 }' "$T/out")" = "ec60@1 sa1@1 blinds30@1 tt3@1 " ]
+tr --db "$db" list --range t_vis_back=0.3:1
+check "list --range t_vis_back=0.3:1: the blind only" [ "$(awk 'NR > 1 { print $1 }' "$T/out")" = "blinds30@1" ]
+tr --db "$db" list --sort nonsense
+check "list --sort: an unknown column refused" [ "$rc" -ne 0 ]
+
+# The small ones declare Klems Full but hold 2 x 2 matrices: refused.
+for f in 2011-SA1-Small-CommaSeparated.XML 2011-SA1-Small-TabSeparated.XML; do
+	minimal "$T/small" "$f" small
+	tr --db "$db" submit "$T/small/manifest.json"
+	check "$f: refused" [ "$rc" -eq 1 ]
+	check "$f: naming the count" grep -q "ends after 4 values, expected 21025" "$T/err"
+done
+
+# The catalog page and the API of the 145-incidence product, published
+# (its QA warns, so no override is needed).
+tr --db "$db" review approve sa1@1 --reason "published for the real-file test"
+check "2011-SA1 published" [ "$rc" -eq 0 ]
+[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+if ! command -v curl >/dev/null 2>&1; then
+	ok "# skip catalog: no curl"
+	finish
+fi
+"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
+    >"$T/serve.out" 2>"$T/serve.err" &
+spid=$!
+B=
+i=0
+while [ "$i" -lt 100 ]; do
+	B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
+	    "$T/serve.out")
+	[ -n "$B" ] && break
+	kill -0 "$spid" 2>/dev/null || break
+	sleep 0.1
+	i=$((i + 1))
+done
+check "serve starts" [ -n "$B" ]
+[ -n "$B" ] || finish
+code=$(curl -s -o "$T/page" -w '%{http_code}' --max-time 120 "$B/products/sa1")
+check "catalog page of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+check "catalog page: a polar plot of the report" grep -q 'src="/products/sa1/versions/1/report/btdf-0-0.svg"' "$T/page"
+code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1")
+check "API version of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+check "catalog page: the summary" grep -q '<tr><td>T_vis front</td><td>0.0959</td></tr>' "$T/page"
+check "catalog page: the file's thermal data" grep -q '<dt>Material/ThermalConductivity</dt><dd>0.15</dd>' "$T/page"
+code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products?sort=-t_sol_front&t_vis_front_min=0.05")
+check "API search by a summary column: 200 ($code)" [ "$code" = 200 ]
+check "API search: 2011-SA1 with its summary" [ "$(jq -r '.products[0].product + " " + (.products[0].summary.t_sol_front * 10000 | round | tostring)' "$T/api")" = "sa1 1179" ]
+code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products?sort=bogus")
+check "API search: an unknown sort column is a 400 ($code)" [ "$code" = 400 ]
+code=$(curl -s -o "$T/dl" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1/exports/bundle")
+check "catalog bundle download of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+finish
