@@ -85,6 +85,17 @@ int	cmd_token(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_review(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_migrate_to(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_serve(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_key(int argc, char **argv, struct cli_ctx *ctx);
+
+/* The key to sign exports with (cmd_key.c): the file opt, else
+ * $TRANSREG_KEY, which must hold the registry's current key.  *out is
+ * NULL when nothing is to be signed: unsigned_ok, or a registry without
+ * a key and no file given; a registry with a key and no file given is
+ * TR_EUSAGE.  Free *out with cli_signing_key_free. */
+struct tr_sign_key;
+int	cli_signing_key(struct cli_ctx *ctx, const char *opt, int unsigned_ok,
+	    struct tr_sign_key **out, struct tr_err *err);
+void	cli_signing_key_free(struct tr_sign_key *k);
 
 /* After a successful submit of slug@version: run the QA checks under
  * the default profile and store the run (cmd_review.c).  Prints the

@@ -1,15 +1,19 @@
 /* cmd_export.c - transreg export: write a version's exports into a
- * directory (atomically, recording each file's hash), or recognise an
- * exported file with --verify. */
+ * directory (atomically, recording each file's hash, each signed by the
+ * registry's key into FILE.minisig when it has one), or recognise an
+ * exported file and check its signature with --verify. */
 #include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 #include "common/hash.h"
+#include "common/sign.h"
 #include "common/version.h"
+#include "db/keys.h"
 #include "export/export.h"
 
 #define MAX_FORMATS	16
@@ -31,10 +35,35 @@ ensure_dir(const char *dir, struct tr_err *err)
 	return 0;
 }
 
+/* path.minisig: the signature of the n bytes at data, by key. */
+static int
+write_sig(const struct tr_sign_key *key, const char *path,
+    const struct tr_export_format *fmt, const char *name, const void *data,
+    size_t n, const char *hex, const char *slug, int version,
+    struct tr_err *err)
+{
+	struct tr_buf sig;
+	char comment[TR_SIGN_COMMENT_MAX], spath[4200], shex[TR_SHA256_HEX];
+	int rc;
+
+	snprintf(spath, sizeof(spath), "%s.minisig", path);
+	if ((rc = tr_sign_export_comment(slug, version, fmt->name, name, hex,
+	    comment, sizeof(comment), err)) < 0 ||
+	    (rc = tr_sign_file(key, data, n, comment, &sig, err)) < 0)
+		return rc;
+	rc = tr_file_write_atomic(spath, sig.data, sig.len, err);
+	tr_sha256_hex(sig.data, sig.len, shex);
+	tr_buf_release(&sig);
+	if (rc == 0)
+		printf("%s\t%s\t%s\n", fmt->name, spath, shex);
+	return rc;
+}
+
 static int
 write_out(struct cli_ctx *ctx, const char *dir,
     const struct tr_export_format *fmt, const struct tr_export_out *out,
-    const char *slug, int version, struct tr_err *err)
+    const char *slug, int version, const struct tr_sign_key *key,
+    struct tr_err *err)
 {
 	struct tr_db_export_rec recs[TR_EXPORT_MAX_FILES];
 	char hex[TR_EXPORT_MAX_FILES][TR_SHA256_HEX], path[4096];
@@ -59,6 +88,10 @@ write_out(struct cli_ctx *ctx, const char *dir,
 		recs[i].size = f->data.len;
 		recs[i].tool_version = TR_VERSION;
 		printf("%s\t%s\t%s\n", fmt->name, path, hex[i]);
+		if (key != NULL && (rc = write_sig(key, path, fmt, f->name,
+		    f->data.data, f->data.len, hex[i], slug, version,
+		    err)) < 0)
+			return rc;
 	}
 	return tr_db_export_record(ctx->db, slug, version, recs, out->n,
 	    ctx->actor, err);
@@ -66,10 +99,12 @@ write_out(struct cli_ctx *ctx, const char *dir,
 
 static int
 do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
-    size_t nfmt, const char *dir, int flags)
+    size_t nfmt, const char *dir, int flags, const char *keyfile,
+    int unsigned_ok)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version *v = NULL;
+	struct tr_sign_key *key = NULL;
 	struct tr_qa_run run;
 	struct tr_export_ctx ec;
 	const struct tr_export_format *fmt[MAX_FORMATS];
@@ -85,6 +120,11 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 			return cli_usage_error("export", "unknown format '%s'; "
 			    "see 'transreg export --list'", formats[i]);
 	memset(&run, 0, sizeof(run));
+	if (cli_signing_key(ctx, keyfile, unsigned_ok, &key, &err) < 0) {
+		rc = err.code == TR_EUSAGE ? cli_usage_error("export", "%s",
+		    err.msg) : cli_fail(&err);
+		goto done;
+	}
 	if (tr_db_load_version(ctx->db, slug, version, TR_DB_LOAD_RAW, &v,
 	    &err) < 0 || ensure_dir(dir, &err) < 0 ||
 	    cli_qa_run(ctx, &v->sub, NULL, "default", NULL, 0, &run, &err) < 0) {
@@ -103,15 +143,74 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 		struct tr_export_out out;
 
 		if (tr_export_run(fmt[i], &ec, &out, &err) < 0 ||
-		    write_out(ctx, dir, fmt[i], &out, slug, v->version,
+		    write_out(ctx, dir, fmt[i], &out, slug, v->version, key,
 		    &err) < 0)
 			rc = cli_fail(&err);
 		tr_export_out_release(&out);
 	}
 done:
+	cli_signing_key_free(key);
 	tr_qa_run_release(&run);
 	tr_version_free(v);
 	return rc;
+}
+
+/* Check path.minisig, if there is one, against the n bytes of the file
+ * (SHA-256 hex) and the registry's keys, and say what it proves. */
+static int
+verify_sig(struct cli_ctx *ctx, const char *path, const void *data, size_t n,
+    const char *hex)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_buf b = TR_BUF_INIT;
+	struct tr_sign_sig sig;
+	struct tr_sign_pub pub;
+	struct tr_db_key k;
+	char spath[4200], id[TR_SIGN_ID_HEX], field[TR_SHA256_HEX + 8];
+	int rc;
+
+	snprintf(spath, sizeof(spath), "%s.minisig", path);
+	if (access(spath, F_OK) != 0) {
+		printf("%s: not signed (no %s)\n", path, spath);
+		return CLI_EXIT_OK;
+	}
+	if (tr_file_read(spath, TR_SIGN_FILE_MAX, &b, &err) < 0)
+		return cli_fail(&err);
+	rc = tr_sign_parse(b.data, b.len, &sig, &err);
+	tr_buf_release(&b);
+	if (rc < 0) {
+		if (strcmp(err.where, "signature") == 0)
+			snprintf(err.where, sizeof(err.where), "%.200s", spath);
+		return cli_fail(&err);
+	}
+	tr_sign_id_hex(sig.id, id);
+	if (tr_db_key_find(ctx->db, id, &k, &err) < 0) {
+		if (err.code != TR_ENOTFOUND)
+			return cli_fail(&err);
+		fprintf(stderr, "transreg: %s: signed by key %s, which is not "
+		    "one of this registry's keys\n", spath, id);
+		return CLI_EXIT_FAIL;
+	}
+	if (tr_sign_pub_parse(k.public_key, &pub, &err) < 0 ||
+	    tr_sign_verify(&sig, &pub, data, n, &err) < 0) {
+		fprintf(stderr, "transreg: %s: BAD signature by key %s: %s\n",
+		    spath, id, err.msg);
+		return CLI_EXIT_FAIL;
+	}
+	if (tr_sign_comment_field(sig.trusted, "sha256", field,
+	    sizeof(field)) == 0 && strcmp(field, hex) != 0) {
+		fprintf(stderr, "transreg: %s: the signed comment names sha256 "
+		    "%.16s..., not this file's %.16s...\n", spath, field, hex);
+		return CLI_EXIT_FAIL;
+	}
+	if (k.valid_until[0] != '\0')
+		printf("%s: good signature by registry key %s (retired %s, "
+		    "valid from %s): %s\n", path, id, k.valid_until,
+		    k.valid_from, sig.trusted);
+	else
+		printf("%s: good signature by registry key %s (current, valid "
+		    "from %s): %s\n", path, id, k.valid_from, sig.trusted);
+	return CLI_EXIT_OK;
 }
 
 static int
@@ -121,34 +220,39 @@ do_verify(struct cli_ctx *ctx, const char *path)
 	struct tr_buf b = TR_BUF_INIT;
 	struct tr_export_match m;
 	char hex[TR_SHA256_HEX];
-	int rc;
+	int rc, src;
 
 	if (tr_file_read(path, TR_EXPORT_MAX_BYTES, &b, &err) < 0)
 		return cli_fail(&err);
-	tr_sha256_hex(b.data, b.len, hex);
-	tr_buf_release(&b);
+	tr_sha256_hex(b.data ? (const void *)b.data : "", b.len, hex);
 	rc = tr_db_export_lookup(ctx->db, hex, &m, &err);
 	if (rc == TR_ENOTFOUND) {
 		fprintf(stderr, "transreg: %s: not a recorded export: modified, "
 		    "or not from this registry (sha256 %.16s...)\n", path, hex);
-		return CLI_EXIT_FAIL;
+		rc = CLI_EXIT_FAIL;
+	} else if (rc < 0)
+		rc = cli_fail(&err);
+	else {
+		if (m.version < m.latest_version)
+			printf("%s: unmodified export '%s' of %s@%d (%s), "
+			    "superseded by %s@%d\n", path, m.format, m.slug,
+			    m.version, m.status, m.slug, m.latest_version);
+		else if (strcmp(m.status, "withdrawn") == 0 ||
+		    strcmp(m.status, "rejected") == 0)
+			printf("%s: unmodified export '%s' of %s@%d, which is "
+			    "%s\n", path, m.format, m.slug, m.version,
+			    m.status);
+		else
+			printf("%s: unmodified export '%s' of %s@%d (%s), "
+			    "current\n", path, m.format, m.slug, m.version,
+			    m.status);
+		rc = m.version < m.latest_version ? CLI_EXIT_FAIL :
+		    CLI_EXIT_OK;
+		tr_export_match_release(&m);
 	}
-	if (rc < 0)
-		return cli_fail(&err);
-	if (m.version < m.latest_version)
-		printf("%s: unmodified export '%s' of %s@%d (%s), superseded by "
-		    "%s@%d\n", path, m.format, m.slug, m.version, m.status,
-		    m.slug, m.latest_version);
-	else if (strcmp(m.status, "withdrawn") == 0 ||
-	    strcmp(m.status, "rejected") == 0)
-		printf("%s: unmodified export '%s' of %s@%d, which is %s\n",
-		    path, m.format, m.slug, m.version, m.status);
-	else
-		printf("%s: unmodified export '%s' of %s@%d (%s), current\n",
-		    path, m.format, m.slug, m.version, m.status);
-	rc = m.version < m.latest_version ? CLI_EXIT_FAIL : CLI_EXIT_OK;
-	tr_export_match_release(&m);
-	return rc;
+	src = verify_sig(ctx, path, b.data, b.len, hex);
+	tr_buf_release(&b);
+	return src != CLI_EXIT_OK ? src : rc;
 }
 
 static void
@@ -169,11 +273,14 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		{ "classic", no_argument, NULL, 'c' },
 		{ "verify", required_argument, NULL, 'v' },
 		{ "list", no_argument, NULL, 'l' },
+		{ "key", required_argument, NULL, 'k' },
+		{ "unsigned", no_argument, NULL, 'u' },
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *formats[MAX_FORMATS], *dir = NULL, *verify = NULL;
+	const char *keyfile = NULL;
 	size_t nfmt = 0;
-	int c, rc, flags = 0;
+	int c, rc, flags = 0, unsigned_ok = 0;
 
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
@@ -187,11 +294,14 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		case 'c': flags |= TR_EXPORT_CLASSIC; break;
 		case 'v': verify = optarg; break;
 		case 'l': list_formats(); return CLI_EXIT_OK;
+		case 'k': keyfile = optarg; break;
+		case 'u': unsigned_ok = 1; break;
 		default: return cli_usage_error("export", "bad option");
 		}
 	}
 	if (verify != NULL) {
-		if (optind != argc || nfmt > 0 || dir != NULL)
+		if (optind != argc || nfmt > 0 || dir != NULL ||
+		    keyfile != NULL || unsigned_ok)
 			return cli_usage_error("export", "--verify FILE takes "
 			    "nothing else");
 		if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
@@ -204,5 +314,9 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 	/* The registry is opened here, not by main(): --list needs none. */
 	if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
 		return rc;
-	return do_export(ctx, argv[optind], formats, nfmt, dir, flags);
+	if (keyfile != NULL && unsigned_ok)
+		return cli_usage_error("export", "--key and --unsigned "
+		    "contradict each other");
+	return do_export(ctx, argv[optind], formats, nfmt, dir, flags,
+	    keyfile, unsigned_ok);
 }

@@ -36,7 +36,7 @@ const struct cli_cmd cli_cmds[] = {
 	    "DIR [--profile NAME|FILE]" },
 	{ "export", cmd_export, 0,               "write a version's exports, or "
 	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
-	    "[--classic] | --verify FILE | --list" },
+	    "[--classic] [--key FILE | --unsigned] | --verify FILE | --list" },
 	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "
 	    "versions", "PRODUCT@A PRODUCT@B [--json]" },
 	{ "devices", cmd_devices, 0,           "list USB HID devices (sensors)",
@@ -57,6 +57,9 @@ const struct cli_cmd cli_cmds[] = {
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
 	    "[--max-upload BYTES] [--timeout SECONDS]" },
+	{ "key",    cmd_key,    CMD_NEED_DB,   "the registry's signing key: "
+	    "create, rotate, show", "init [--key FILE] | rotate --key FILE | "
+	    "show | list [--json]" },
 	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "
 	    "PostgreSQL and verify the copy", "[--verify-only] postgresql://..." },
 	{ NULL, NULL, 0, NULL, NULL }
