@@ -60,8 +60,13 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 		{ "threads", required_argument, NULL, 't' },
 		{ "max-upload", required_argument, NULL, 'm' },
 		{ "timeout", required_argument, NULL, 'T' },
+		{ "key", required_argument, NULL, 'k' },
+		{ "unsigned", no_argument, NULL, 'u' },
 		{ NULL, 0, NULL, 0 }
 	};
+	struct tr_sign_key *key = NULL;
+	const char *keyfile = NULL;
+	int unsigned_ok = 0, rc;
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_server_opts o;
 	char addr[128];
@@ -100,6 +105,8 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 				    "'%s' is %s (1..3600 seconds)", optarg, why);
 			o.timeout_s = (unsigned)v;
 			break;
+		case 'k': keyfile = optarg; break;
+		case 'u': unsigned_ok = 1; break;
 		default:
 			return cli_usage_error("serve", "bad option");
 		}
@@ -107,8 +114,22 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 	if (optind != argc)
 		return cli_usage_error("serve", "unexpected argument '%s'",
 		    argv[optind]);
+	if (keyfile != NULL && unsigned_ok)
+		return cli_usage_error("serve", "--key and --unsigned "
+		    "contradict each other");
+	/* The signing key, checked against the registry before serving. */
+	if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
+		return rc;
+	if (cli_signing_key(ctx, keyfile, unsigned_ok, &key, &err) < 0) {
+		rc = err.code == TR_EUSAGE ? cli_usage_error("serve", "%s",
+		    err.msg) : cli_fail(&err);
+		return rc;
+	}
+	tr_db_close(ctx->db);
+	ctx->db = NULL;
 	o.db_uri = ctx->db_path;
-	if (tr_server_run(&o, &err) < 0)
-		return cli_fail(&err);
-	return CLI_EXIT_OK;
+	o.key = key;
+	rc = tr_server_run(&o, &err) < 0 ? cli_fail(&err) : CLI_EXIT_OK;
+	cli_signing_key_free(key);
+	return rc;
 }

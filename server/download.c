@@ -20,7 +20,9 @@
 #include <archive_entry.h>
 
 #include "common/hash.h"
+#include "common/sign.h"
 #include "common/version.h"
+#include "db/keys.h"
 #include "export/export.h"
 #include "qa/qa.h"
 #include "server/server_int.h"
@@ -116,14 +118,15 @@ done:
 	return rc;
 }
 
-/* Record the files of out unless the first is already recorded for
- * this version and format (a download served before). */
+/* Record the files of out, and whole (the .tar.gz of them) when not
+ * NULL, unless the last of these is already recorded for this version
+ * and format (a download served before). */
 static int
 record(struct tr_req *r, const struct tr_export_format *fmt,
-    const struct tr_export_out *out, const char *slug, int version,
-    struct tr_err *err)
+    const struct tr_export_out *out, const struct tr_bcache_entry *whole,
+    const char *slug, int version, struct tr_err *err)
 {
-	struct tr_db_export_rec recs[TR_EXPORT_MAX_FILES];
+	struct tr_db_export_rec recs[TR_EXPORT_MAX_FILES + 1];
 	char (*hex)[TR_SHA256_HEX];
 	struct tr_export_match m;
 	size_t i;
@@ -131,7 +134,7 @@ record(struct tr_req *r, const struct tr_export_format *fmt,
 
 	if (out->n == 0)
 		return 0;
-	if ((hex = calloc(out->n, sizeof(*hex))) == NULL)
+	if ((hex = calloc(out->n + 1, sizeof(*hex))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	for (i = 0; i < out->n; i++) {
 		const struct tr_export_file *f = &out->file[i];
@@ -145,15 +148,26 @@ record(struct tr_req *r, const struct tr_export_format *fmt,
 		recs[i].size = f->data.len;
 		recs[i].tool_version = TR_VERSION;
 	}
+	/* A .tar.gz of several files is recorded too, so that 'export
+	 * --verify' recognises the download itself. */
+	if (whole != NULL) {
+		tr_sha256_hex(whole->body.data ? (const void *)whole->body.data :
+		    "", whole->body.len, hex[i]);
+		recs[i] = recs[0];
+		recs[i].file_name = whole->name;
+		recs[i].sha256 = hex[i];
+		recs[i].size = whole->body.len;
+		i++;
+	}
 	memset(&m, 0, sizeof(m));
-	rc = tr_db_export_lookup(r->db, hex[0], &m, err);
+	rc = tr_db_export_lookup(r->db, hex[i - 1], &m, err);
 	if (rc == 0) {
 		seen = strcmp(m.slug, slug) == 0 && m.version == version &&
 		    strcmp(m.format, fmt->name) == 0;
 		tr_export_match_release(&m);
 	} else if (rc != TR_ENOTFOUND)
 		goto done;
-	rc = seen ? 0 : tr_db_export_record(r->db, slug, version, recs, out->n,
+	rc = seen ? 0 : tr_db_export_record(r->db, slug, version, recs, i,
 	    r->who.label[0] ? r->who.label : "http:anonymous", err);
 done:
 	free(hex);
@@ -219,7 +233,8 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		snprintf(e->name, sizeof(e->name), "%s-v%d-%s.tar.gz",
 		    slug, v->version, fmt->name);
 	}
-	if (record(r, fmt, out, slug, v->version, &err) < 0) {
+	if (record(r, fmt, out, out->n > 1 ? e : NULL, slug, v->version,
+	    &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;
 	}
@@ -238,16 +253,96 @@ done:
 	return rc;
 }
 
+/* The signature of the download c (key ckey in the cache), made with
+ * the server's key if that is still the registry's current key: the
+ * .minisig of the same bytes, cached beside them under the key id. */
+static const struct tr_bcache_entry *
+signature(struct tr_req *r, struct tr_resp *resp, const char *slug,
+    int version, const struct tr_export_format *fmt,
+    const struct tr_bcache_entry *c)
+{
+	const struct tr_sign_key *k = r->srv->o.key;
+	const struct tr_bcache_entry *s;
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_bcache_entry e;
+	struct tr_sign_pub p;
+	struct tr_db_key cur;
+	char hex[TR_SHA256_HEX], id[TR_SIGN_ID_HEX], b64[TR_SIGN_PUB_B64];
+	char comment[TR_SIGN_COMMENT_MAX];
+	size_t n;
+
+	if (k == NULL) {
+		tr_srv__error(resp, 404, "not_found", "this server does not "
+		    "sign its exports (it was started without a key)");
+		return NULL;
+	}
+	tr_sign_key_pub(k, &p);
+	tr_sign_id_hex(p.id, id);
+	tr_sign_pub_b64(&p, b64);
+	/* Rotated since the server started: sign nothing more with it. */
+	if (tr_db_key_current(r->db, &cur, &err) < 0 ||
+	    strcmp(cur.key_id, id) != 0 || strcmp(cur.public_key, b64) != 0) {
+		if (err.code != 0 && err.code != TR_ENOTFOUND)
+			tr_srv__from_err(resp, &err);
+		else
+			tr_srv__error(resp, 503, "key_retired", "this server's "
+			    "signing key %s is no longer the registry's current "
+			    "key; restart it with the current one", id);
+		return NULL;
+	}
+	memset(&e, 0, sizeof(e));
+	n = (size_t)snprintf(e.key, sizeof(e.key), "%s#minisig/%s", c->key,
+	    id);
+	if (n >= sizeof(e.key)) {
+		tr_srv__error(resp, 500, "internal", "cache key too long");
+		return NULL;
+	}
+	if ((s = tr_bcache_get(&r->slot->exp, e.key)) != NULL)
+		return s;
+	/* The tag is the body's SHA-256 in quotes. */
+	n = strlen(c->tag);
+	if (n != TR_SHA256_HEX + 1) {
+		tr_srv__error(resp, 500, "internal", "bad cache tag");
+		return NULL;
+	}
+	memcpy(hex, c->tag + 1, TR_SHA256_HEX - 1);
+	hex[TR_SHA256_HEX - 1] = '\0';
+	if (tr_sign_export_comment(slug, version, fmt->name, c->name, hex,
+	    comment, sizeof(comment), &err) < 0 ||
+	    tr_sign_file(k, c->body.data, c->body.len, comment, &e.body,
+	    &err) < 0) {
+		tr_srv__from_err(resp, &err);
+		return NULL;
+	}
+	e.ctype = "text/plain; charset=us-ascii";
+	snprintf(e.name, sizeof(e.name), "%.180s.minisig", c->name);
+	tr_sha256_hex(e.body.data, e.body.len, hex);
+	snprintf(e.tag, sizeof(e.tag), "\"%s\"", hex);
+	return tr_bcache_put(&r->slot->exp, &e);	/* c is stale now */
+}
+
 void
 tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version, const char *format)
 {
 	struct tr_err err = TR_ERR_INIT;
-	const struct tr_export_format *fmt = tr_export_format_find(format);
+	const struct tr_export_format *fmt;
 	const struct tr_bcache_entry *c;
 	struct tr_version_state st;
 	struct tr_bcache_entry e;
+	char name[64];
+	size_t len = strlen(format);
+	int sig = 0;
 
+	/* FORMAT.minisig: the signature of the download FORMAT. */
+	if (len > 8 && strcmp(format + len - 8, ".minisig") == 0 &&
+	    len - 8 < sizeof(name)) {
+		memcpy(name, format, len - 8);
+		name[len - 8] = '\0';
+		format = name;
+		sig = 1;
+	}
+	fmt = tr_export_format_find(format);
 	if (fmt == NULL) {
 		tr_srv__error(resp, 404, "not_found", "no export format "
 		    "'%.40s'", format);
@@ -274,6 +369,8 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 			return;
 		c = tr_bcache_put(&r->slot->exp, &e);
 	}
+	if (sig && (c = signature(r, resp, slug, version, fmt, c)) == NULL)
+		return;
 	snprintf(resp->etag, sizeof(resp->etag), "%s", c->tag);
 	resp->cache = "no-cache";
 	if (tr_srv__etag_matches(tr_srv__header(r, "If-None-Match"),

@@ -196,6 +196,9 @@ route_api(struct tr_req *r, struct tr_resp *resp)
 	} else if (n == 3 && seg_is(r, 2, "products")) {
 		if (method_ok(r, resp, M_GET))
 			tr_api_products(r, resp);
+	} else if (n == 3 && seg_is(r, 2, "keys")) {
+		if (method_ok(r, resp, M_GET))
+			tr_api_keys(r, resp);
 	} else if (n == 3 && seg_is(r, 2, "submissions")) {
 		if (method_ok(r, resp, M_POST))
 			tr_api_submit(r, resp);

@@ -10,6 +10,8 @@
 
 #include "common/err.h"
 
+struct tr_sign_key;
+
 #define TR_SERVER_THREADS_DEFAULT	4
 #define TR_SERVER_THREADS_MAX		64
 #define TR_SERVER_UPLOAD_DEFAULT	(64UL << 20)	/* bytes */
@@ -27,6 +29,9 @@ struct tr_server_opts {
 	unsigned	 timeout_s;	/* a connection idle this long is closed */
 	FILE		*announce;	/* "listening on http://ADDR:PORT/" */
 	FILE		*log;		/* access log lines; NULL: none */
+	const struct tr_sign_key *key;	/* signs exports (FORMAT.minisig),
+					 * the registry's current key;
+					 * NULL: none are signed */
 };
 
 /* Fill o with the defaults: 127.0.0.1:8080, 4 threads, 64 MiB, 30 s,

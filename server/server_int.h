@@ -132,7 +132,11 @@ struct tr_search;
 int	tr_api_search_args(struct tr_req *r, struct tr_search *q,
 	    struct tr_resp *resp);
 
-/* ---- download.c: exports ---- */
+/* ---- keys.c: GET /api/v1/keys ---- */
+
+void	tr_api_keys(struct tr_req *r, struct tr_resp *resp);
+
+/* ---- download.c: exports (FORMAT.minisig: their signatures) ---- */
 
 void	tr_srv_export(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug, int version, const char *format);

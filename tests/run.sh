@@ -11,7 +11,7 @@ export TRANSREG_BIN="$build/transreg"
 export TRANSREG_BUILD="$build"
 export TR_TEST_SRCDIR="$top/tests"
 export TR_TOP="$top"
-unset TRANSREG_DB TRANSREG_ACTOR
+unset TRANSREG_DB TRANSREG_ACTOR TRANSREG_KEY
 
 passed=0
 failed=0

@@ -16,6 +16,8 @@ pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libs
 pkgs="$pkgs chromium"
 # and cuts the plots out of its screenshot with oiiotool.
 pkgs="$pkgs openimageio-tools"
+# The signature tests verify every signed export with the real minisign.
+pkgs="$pkgs minisign"
 for g in "$@"; do
 	case $g in
 	build) ;;
