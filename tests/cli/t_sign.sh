@@ -163,15 +163,19 @@ tr --db "$db" export --verify "$T/h.txt"
 check "a signature minisign made with the key file verifies here" grep -q "good signature by registry key $ID1" "$T/out"
 
 # ---- the server: /api/v1/keys and FORMAT.minisig ----
+nserve=0
 start_server() {
+	nserve=$((nserve + 1))
+	so=$T/serve$nserve.out
+	: >"$so"
 	"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
-	    --timeout 10 "$@" >"$T/serve.out" 2>"$T/serve.err" &
+	    --timeout 10 "$@" >"$so" 2>"$T/serve$nserve.err" &
 	spid=$!
 	B=
 	i=0
 	while [ "$i" -lt 100 ]; do
 		B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-		    "$T/serve.out")
+		    "$so")
 		[ -n "$B" ] && break
 		kill -0 "$spid" 2>/dev/null || break
 		sleep 0.1
