@@ -56,7 +56,7 @@ const struct cli_cmd cli_cmds[] = {
 	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
-	    "[--max-upload BYTES] [--timeout SECONDS]" },
+	    "[--max-upload BYTES] [--timeout SECONDS] [--key FILE | --unsigned]" },
 	{ "key",    cmd_key,    CMD_NEED_DB,   "the registry's signing key: "
 	    "create, rotate, show", "init [--key FILE] | rotate --key FILE | "
 	    "show | list [--json]" },

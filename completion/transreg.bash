@@ -122,7 +122,7 @@ _transreg()
 			COMPREPLY=($(compgen -d -- "$cur"))
 		fi
 		return 0 ;;
-	--files | --verify | --replay)
+	--files | --verify | --replay | --key)
 		COMPREPLY=($(compgen -f -- "$cur"))
 		return 0 ;;
 	--profile)
@@ -158,6 +158,9 @@ _transreg()
 	token)
 		[[ $prev == token ]] &&
 		    COMPREPLY=($(compgen -W "create list revoke" -- "$cur")) ;;
+	key)
+		[[ $prev == key ]] &&
+		    COMPREPLY=($(compgen -W "init rotate show list" -- "$cur")) ;;
 	review)
 		if [[ $prev == review ]]; then
 			COMPREPLY=($(compgen -W "approve reject withdraw log queue" \
