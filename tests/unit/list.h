@@ -16,3 +16,4 @@
 #include "tests/unit/list_search.h"
 #include "tests/unit/list_tarball.h"
 #include "tests/unit/list_bcache.h"
+#include "tests/unit/list_sign.h"
