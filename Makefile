@@ -28,11 +28,11 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
 PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw \
-    libmicrohttpd
+    libmicrohttpd libcurl
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
     echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw \
-    -lmicrohttpd) -lpthread -lm -ldl
+    -lmicrohttpd -lcurl) -lpthread -lm -ldl
 
 # The PostgreSQL engine (libpq) is built in unless WITH_PG=0; such a
 # build refuses postgresql:// URIs.
@@ -216,7 +216,8 @@ PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
 BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
 VERSION = $(shell sed -n 's/^\#define TR_VERSION[^"]*"\(.*\)"/\1/p' \
     common/version.h)
-PUBLIC_HDR = $(sort $(wildcard common/*.h)) db/db.h ingest/ingest.h \
+PUBLIC_HDR = $(sort $(wildcard common/*.h)) db/db.h db/keys.h db/mirror.h \
+    ingest/ingest.h \
     ingest/hid.h qa/qa.h qa/json.h export/export.h export/rad.h \
     export/record.h export/report.h
 HDR_DIRS = common db ingest qa export

@@ -86,6 +86,7 @@ int	cmd_review(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_migrate_to(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_serve(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_key(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_mirror(int argc, char **argv, struct cli_ctx *ctx);
 
 /* The key to sign exports with (cmd_key.c): the file opt, else
  * $TRANSREG_KEY, which must hold the registry's current key.  *out is

@@ -60,6 +60,8 @@ const struct cli_cmd cli_cmds[] = {
 	{ "key",    cmd_key,    CMD_NEED_DB,   "the registry's signing key: "
 	    "create, rotate, show", "init [--key FILE] | rotate --key FILE | "
 	    "show | list [--json]" },
+	{ "mirror", cmd_mirror, CMD_NEED_DB,   "copy a remote registry's "
+	    "signed exports, verifying each", "pull URL [--trust PUBKEY]..." },
 	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "
 	    "PostgreSQL and verify the copy", "[--verify-only] postgresql://..." },
 	{ NULL, NULL, 0, NULL, NULL }

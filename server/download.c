@@ -343,6 +343,9 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		sig = 1;
 	}
 	fmt = tr_export_format_find(format);
+	if (fmt == NULL && tr_srv_mirror_export(r, resp, slug, version, format,
+	    sig))
+		return;
 	if (fmt == NULL) {
 		tr_srv__error(resp, 404, "not_found", "no export format "
 		    "'%.40s'", format);
@@ -352,6 +355,11 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	memset(&st, 0, sizeof(st));
 	if (tr_db_version_state(r->db, slug, version, &st, &err) < 0 ||
 	    !tr_access_may_see(&r->who, st.status, st.manufacturer)) {
+		if (err.code == TR_ENOTFOUND && tr_srv_mirror_export(r, resp,
+		    slug, version, format, sig)) {
+			tr_version_state_release(&st);
+			return;
+		}
 		if (err.code != 0 && err.code != TR_ENOTFOUND)
 			tr_srv__from_err(resp, &err);
 		else

@@ -132,6 +132,13 @@ struct tr_search;
 int	tr_api_search_args(struct tr_req *r, struct tr_search *q,
 	    struct tr_resp *resp);
 
+/* ---- mirror.c: exports mirrored from another registry ---- */
+
+/* Serve format (sig: its .minisig) of slug@version if this registry
+ * mirrors it: 1 with resp filled, 0 if it does not. */
+int	tr_srv_mirror_export(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version, const char *format, int sig);
+
 /* ---- keys.c: GET /api/v1/keys ---- */
 
 void	tr_api_keys(struct tr_req *r, struct tr_resp *resp);
