@@ -14,6 +14,7 @@
 #include "common/sign.h"
 #include "common/version.h"
 #include "db/keys.h"
+#include "db/mirror.h"
 #include "export/export.h"
 
 #define MAX_FORMATS	16
@@ -167,6 +168,7 @@ verify_sig(struct cli_ctx *ctx, const char *path, const void *data, size_t n,
 	struct tr_sign_pub pub;
 	struct tr_db_key k;
 	char spath[4200], id[TR_SIGN_ID_HEX], field[TR_SHA256_HEX + 8];
+	char origin[512];
 	int rc;
 
 	snprintf(spath, sizeof(spath), "%s.minisig", path);
@@ -184,12 +186,19 @@ verify_sig(struct cli_ctx *ctx, const char *path, const void *data, size_t n,
 		return cli_fail(&err);
 	}
 	tr_sign_id_hex(sig.id, id);
+	origin[0] = '\0';
 	if (tr_db_key_find(ctx->db, id, &k, &err) < 0) {
 		if (err.code != TR_ENOTFOUND)
 			return cli_fail(&err);
-		fprintf(stderr, "transreg: %s: signed by key %s, which is not "
-		    "one of this registry's keys\n", spath, id);
-		return CLI_EXIT_FAIL;
+		/* A registry this one mirrors? */
+		if (tr_db_mirror_key_find(ctx->db, id, &k, origin,
+		    sizeof(origin), &err) < 0) {
+			if (err.code != TR_ENOTFOUND)
+				return cli_fail(&err);
+			fprintf(stderr, "transreg: %s: signed by key %s, which "
+			    "is not one of this registry's keys\n", spath, id);
+			return CLI_EXIT_FAIL;
+		}
 	}
 	if (tr_sign_pub_parse(k.public_key, &pub, &err) < 0 ||
 	    tr_sign_verify(&sig, &pub, data, n, &err) < 0) {
@@ -203,7 +212,11 @@ verify_sig(struct cli_ctx *ctx, const char *path, const void *data, size_t n,
 		    "%.16s..., not this file's %.16s...\n", spath, field, hex);
 		return CLI_EXIT_FAIL;
 	}
-	if (k.valid_until[0] != '\0')
+	if (origin[0] != '\0')
+		printf("%s: good signature by key %s of the mirrored registry "
+		    "%s (trusted since %s): %s\n", path, id, origin,
+		    k.valid_from, sig.trusted);
+	else if (k.valid_until[0] != '\0')
 		printf("%s: good signature by registry key %s (retired %s, "
 		    "valid from %s): %s\n", path, id, k.valid_until,
 		    k.valid_from, sig.trusted);
@@ -220,13 +233,28 @@ do_verify(struct cli_ctx *ctx, const char *path)
 	struct tr_buf b = TR_BUF_INIT;
 	struct tr_export_match m;
 	char hex[TR_SHA256_HEX];
-	int rc, src;
+	int rc, src, mirrored = 0;
 
 	if (tr_file_read(path, TR_EXPORT_MAX_BYTES, &b, &err) < 0)
 		return cli_fail(&err);
 	tr_sha256_hex(b.data ? (const void *)b.data : "", b.len, hex);
 	rc = tr_db_export_lookup(ctx->db, hex, &m, &err);
 	if (rc == TR_ENOTFOUND) {
+		struct tr_db_mirror_file mf;
+
+		/* Not this registry's own: one it mirrors? */
+		rc = tr_db_mirror_get(ctx->db, NULL, 0, NULL, hex, &mf, &err);
+		if (rc == 0) {
+			printf("%s: unmodified export '%s' of %s@%d, mirrored "
+			    "from %s\n", path, mf.format, mf.product,
+			    mf.version, mf.origin);
+			tr_db_mirror_file_release(&mf);
+			mirrored = 1;
+		}
+	}
+	if (mirrored)
+		rc = CLI_EXIT_OK;
+	else if (rc == TR_ENOTFOUND) {
 		fprintf(stderr, "transreg: %s: not a recorded export: modified, "
 		    "or not from this registry (sha256 %.16s...)\n", path, hex);
 		rc = CLI_EXIT_FAIL;

@@ -54,11 +54,44 @@ done:
 	return 0;
 }
 
-static int
-owner_check(struct tr_db *db, const char *origin, const char *product,
-    struct tr_err *err)
+int
+tr_db_mirror_key_find(struct tr_db *db, const char *key_id,
+    struct tr_db_key *out, char *origin, size_t len, struct tr_err *err)
 {
 	struct tr_stmt *st = NULL;
+	const char *s;
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	if ((rc = tr_db__prepare(db, "SELECT key_id, public_key, trusted_at, "
+	    "origin FROM mirror_key WHERE key_id = ? ORDER BY id LIMIT 1", &st,
+	    err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "t", key_id)) < 0 ||
+	    (rc = tr_db__step(db, st, err)) < 0)
+		goto done;
+	if (rc == 0) {
+		rc = tr_err_set(err, TR_ENOTFOUND, "key %.20s is not trusted "
+		    "for any mirrored registry", key_id);
+		goto done;
+	}
+	s = db->eng->column_text(st, 0);
+	snprintf(out->key_id, sizeof(out->key_id), "%s", s ? s : "");
+	s = db->eng->column_text(st, 1);
+	snprintf(out->public_key, sizeof(out->public_key), "%s", s ? s : "");
+	s = db->eng->column_text(st, 2);
+	snprintf(out->valid_from, sizeof(out->valid_from), "%s", s ? s : "");
+	s = db->eng->column_text(st, 3);
+	snprintf(origin, len, "%s", s ? s : "");
+	rc = 0;
+done:
+	tr_db__finalize(db, st);
+	return rc;
+}
+
+static int
+owner_check(struct tr_db *db, const char *product, struct tr_err *err)
+{
 	int64_t own = 0;
 	int rc;
 
@@ -68,23 +101,7 @@ owner_check(struct tr_db *db, const char *origin, const char *product,
 	if (own > 0)
 		return tr_err_set(err, TR_EEXISTS, "product '%s' is this "
 		    "registry's own; it is not mirrored over it", product);
-	if ((rc = tr_db__prepare(db, "SELECT origin FROM mirror_export WHERE "
-	    "product = ? AND origin <> ? LIMIT 1", &st, err)) < 0)
-		return rc;
-	if ((rc = tr_db__bind(db, st, err, "tt", product, origin)) < 0 ||
-	    (rc = tr_db__step(db, st, err)) < 0)
-		goto done;
-	if (rc == 1) {
-		const char *o = db->eng->column_text(st, 0);
-
-		rc = tr_err_set(err, TR_EEXISTS, "product '%s' is mirrored "
-		    "from %.200s already", product, o ? o : "?");
-		goto done;
-	}
-	rc = 0;
-done:
-	tr_db__finalize(db, st);
-	return rc;
+	return 0;
 }
 
 int
@@ -94,8 +111,9 @@ tr_db_mirror_have(struct tr_db *db, const char *origin, const char *product,
 	int64_t n = 0;
 	int rc;
 
+	(void)origin;
 	*have = 0;
-	if ((rc = owner_check(db, origin, product, err)) < 0)
+	if ((rc = owner_check(db, product, err)) < 0)
 		return rc;
 	if ((rc = tr_db__run(db, err, &n, "SELECT count(*) FROM mirror_export "
 	    "WHERE product = ? AND version = ? AND format = ?", "tit", product,
@@ -125,7 +143,7 @@ store(struct tr_db *db, const char *origin, const struct tr_sign_pub *keys,
 			return rc;
 	}
 	for (i = 0; i < n; i++) {
-		if ((rc = owner_check(db, origin, recs[i].product, err)) < 0 ||
+		if ((rc = owner_check(db, recs[i].product, err)) < 0 ||
 		    (rc = tr_db__run(db, err, NULL, "INSERT INTO mirror_export "
 		    "(origin, product, version, format, file_name, media_type, "
 		    "body, sha256, signature, key_id, fetched_at) VALUES (?, ?, "

@@ -34,8 +34,14 @@ struct tr_db_mirror_rec {
 int	tr_db_mirror_keys(struct tr_db *db, const char *origin,
 	    struct tr_db_key **out, size_t *n, struct tr_err *err);
 
-/* Whether product@version has format mirrored (*have 0 or 1); TR_EEXISTS
- * if product is this registry's own, or mirrored from another origin. */
+/* A trusted key of any origin by its key id, with that origin (the
+ * first that trusted it); TR_ENOTFOUND when none. */
+int	tr_db_mirror_key_find(struct tr_db *db, const char *key_id,
+	    struct tr_db_key *out, char *origin, size_t len,
+	    struct tr_err *err);
+
+/* Whether product@version has format mirrored, from any origin (*have 0
+ * or 1); TR_EEXISTS if product is this registry's own. */
 int	tr_db_mirror_have(struct tr_db *db, const char *origin,
 	    const char *product, int version, const char *format, int *have,
 	    struct tr_err *err);

@@ -18,6 +18,9 @@ pkgs="$pkgs chromium"
 pkgs="$pkgs openimageio-tools"
 # The signature tests verify every signed export with the real minisign.
 pkgs="$pkgs minisign"
+# The mirror test replays a registry's answers, tampered, from a fake
+# server in Python (tests/cli/fake_registry.py).
+pkgs="$pkgs python3"
 for g in "$@"; do
 	case $g in
 	build) ;;
