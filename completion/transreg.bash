@@ -134,7 +134,7 @@ _transreg()
 		return 0 ;;
 	--device | --serial | --angles | --reports | --timeout | --reason | \
 	    --override | --superseded-by | --name | --manufacturer | \
-	    --listen | --threads | --max-upload)
+	    --listen | --threads | --max-upload | --trust)
 		return 0 ;;
 	esac
 
@@ -158,6 +158,9 @@ _transreg()
 	token)
 		[[ $prev == token ]] &&
 		    COMPREPLY=($(compgen -W "create list revoke" -- "$cur")) ;;
+	mirror)
+		[[ $prev == mirror ]] &&
+		    COMPREPLY=($(compgen -W "pull" -- "$cur")) ;;
 	key)
 		[[ $prev == key ]] &&
 		    COMPREPLY=($(compgen -W "init rotate show list" -- "$cur")) ;;
