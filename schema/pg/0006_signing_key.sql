@@ -19,7 +19,7 @@ CREATE TABLE signing_key (
 	created_by	TEXT NOT NULL
 );
 
-CREATE UNIQUE INDEX signing_key_one_current ON signing_key((1))
+CREATE UNIQUE INDEX signing_key_one_current ON signing_key((valid_until IS NULL))
 WHERE valid_until IS NULL;
 
 CREATE FUNCTION tr_signing_key_retire_only() RETURNS trigger

@@ -292,14 +292,14 @@ check "serve --unsigned: no signatures (404)" [ "$code" = 404 ]
 stop_server
 
 # ---- the registry keeps the history ----
-if ! is_pg "$db"; then
-	sqlite3 "$db" "UPDATE signing_key SET public_key = '$PUB2' WHERE key_id = '$ID1'" 2>"$T/sqlerr"
-	check "a listed public key cannot be changed" grep -q "signing keys can only be retired" "$T/sqlerr"
-	sqlite3 "$db" "DELETE FROM signing_key" 2>"$T/sqlerr"
-	check "nor deleted" grep -q "signing keys can only be retired" "$T/sqlerr"
-	sqlite3 "$db" "UPDATE signing_key SET valid_until = NULL" 2>"$T/sqlerr"
-	check "nor brought back" grep -q "signing keys can only be retired" "$T/sqlerr"
-fi
+dbsql "$db" "UPDATE signing_key SET public_key = '$PUB2' WHERE key_id = '$ID1'" 2>"$T/sqlerr"
+check "a listed public key cannot be changed" grep -q "signing keys can only be retired" "$T/sqlerr"
+dbsql "$db" "DELETE FROM signing_key" 2>"$T/sqlerr"
+check "nor deleted" grep -q "signing keys can only be retired" "$T/sqlerr"
+dbsql "$db" "UPDATE signing_key SET valid_until = NULL" 2>"$T/sqlerr"
+check "nor brought back" grep -q "signing keys can only be retired" "$T/sqlerr"
+dbsql "$db" "INSERT INTO signing_key (key_id, public_key, valid_from, created_by) VALUES ('0000000000000000', '$(printf '%056d' 0)', '2026-01-01T00:00:00Z', 'x')" 2>"$T/sqlerr"
+check "nor a second current key added" [ "$(dbsql "$db" 'SELECT count(*) FROM signing_key WHERE valid_until IS NULL')" = 1 ]
 tr --db "$db" log
 check "init and rotation are in the audit log" [ "$(grep -c "	key	" "$T/out")" -ge 2 ]
 finish
