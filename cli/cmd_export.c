@@ -173,7 +173,9 @@ verify_sig(struct cli_ctx *ctx, const char *path, const void *data, size_t n,
 
 	snprintf(spath, sizeof(spath), "%s.minisig", path);
 	if (access(spath, F_OK) != 0) {
-		printf("%s: not signed (no %s)\n", path, spath);
+		/* Worth saying only where files are signed. */
+		if (tr_db_key_current(ctx->db, &k, &err) == 0)
+			printf("%s: not signed (no %s)\n", path, spath);
 		return CLI_EXIT_OK;
 	}
 	if (tr_file_read(spath, TR_SIGN_FILE_MAX, &b, &err) < 0)

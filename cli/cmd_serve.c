@@ -117,12 +117,16 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 	if (keyfile != NULL && unsigned_ok)
 		return cli_usage_error("serve", "--key and --unsigned "
 		    "contradict each other");
-	/* The signing key, checked against the registry before serving. */
-	if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
-		return rc;
-	if (cli_signing_key(ctx, keyfile, unsigned_ok, &key, &err) < 0) {
+	/* The signing key, checked against the registry before serving
+	 * (which opens the registry itself, once per worker). */
+	if (tr_db_open(&ctx->db, ctx->db_path, 0, &err) < 0 ||
+	    tr_db_check_schema(ctx->db, &err) < 0 ||
+	    cli_signing_key(ctx, keyfile, unsigned_ok, &key, &err) < 0) {
 		rc = err.code == TR_EUSAGE ? cli_usage_error("serve", "%s",
 		    err.msg) : cli_fail(&err);
+		if (ctx->db != NULL)
+			tr_db_close(ctx->db);
+		ctx->db = NULL;
 		return rc;
 	}
 	tr_db_close(ctx->db);
