@@ -698,13 +698,15 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 	tr_xmlw_printf(w, "</div>\n");
 }
 
+/* A link per export format; with a signing key, one per signature. */
 static void
-downloads(struct tr_xmlw *w, const char *slug, int version)
+downloads(struct tr_xmlw *w, const char *slug, int version, int sig)
 {
 	const struct tr_export_format *f;
 
 	tr_xmlw_printf(w, "<h2 id=\"downloads\">Downloads</h2>\n<table>\n"
-	    "<thead><tr><th>Format</th><th>What</th></tr></thead>\n<tbody>\n");
+	    "<thead><tr><th>Format</th><th>What</th>%s</tr></thead>\n"
+	    "<tbody>\n", sig ? "<th>Signature</th>" : "");
 	for (f = tr_export_formats; f->name != NULL; f++) {
 		tr_xmlw_printf(w, "<tr><td><a href=\"/api/v1/products/");
 		tr_xmlw_text(w, slug, 0);
@@ -714,9 +716,20 @@ downloads(struct tr_xmlw *w, const char *slug, int version)
 		tr_xmlw_text(w, f->name, 0);
 		tr_xmlw_printf(w, "</a></td><td>");
 		tr_xmlw_text(w, f->summary, 0);
+		if (sig) {
+			tr_xmlw_printf(w, "</td><td><a href=\"/api/v1/products/");
+			tr_xmlw_text(w, slug, 0);
+			tr_xmlw_printf(w, "/versions/%d/exports/", version);
+			tr_xmlw_text(w, f->name, 0);
+			tr_xmlw_printf(w, ".minisig\">minisig</a>");
+		}
 		tr_xmlw_printf(w, "</td></tr>\n");
 	}
 	tr_xmlw_printf(w, "</tbody>\n</table>\n");
+	if (sig)
+		tr_xmlw_printf(w, "<p>Check a download with <code>minisign -Vm "
+		    "FILE -P KEY</code> and the registry's public key "
+		    "(<a href=\"/api/v1/keys\">/api/v1/keys</a>).</p>\n");
 }
 
 /* The report of v in memory (the default profile's run, not stored),
@@ -855,7 +868,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	qa_section(&w, qa_text);
 	plots(&w, rep, r->slot->rep_maps, r->slot->rep_n_maps, slug,
 	    v->version);
-	downloads(&w, slug, v->version);
+	downloads(&w, slug, v->version, r->srv->o.key != NULL);
 	page_end(resp, &w, 200);
 done:
 	free(qa_text);

@@ -237,6 +237,13 @@ tr --db "$db" export --verify "$T/dl/$P-v1-scene.tar.gz"
 check "export --verify recognises a downloaded .tar.gz and its signature" every '[ "$rc" -eq 0 ]' \
     'grep -q "unmodified export '\''scene'\''" "$T/out"' \
     'grep -q "good signature by registry key $ID1" "$T/out"'
+req "$B/products/$P/versions/1"
+ok_links=1
+for f in $(cat "$T/formats"); do
+	grep -q "href=\"/api/v1/products/$P/versions/1/exports/$f.minisig\">minisig</a>" "$T/body" || ok_links=0
+done
+check "the product page links each format's signature" [ "$ok_links" = 1 ]
+check "and the public keys" grep -q 'href="/api/v1/keys"' "$T/body"
 req "$A/products/$P/versions/1/exports/nosuch.minisig"
 check "the signature of no format: 404" [ "$code" = 404 ]
 req "$A/products/$P/versions/9/exports/json.minisig"
@@ -289,6 +296,9 @@ stop_server
 start_server --unsigned
 req "$A/products/$P/versions/1/exports/json.minisig"
 check "serve --unsigned: no signatures (404)" [ "$code" = 404 ]
+req "$B/products/$P/versions/1"
+check "and the product page links none" every '[ "$code" = 200 ]' '! grep -q "minisig" "$T/body"'
+
 stop_server
 
 # ---- the registry keeps the history ----
