@@ -85,6 +85,10 @@ int	cmd_token(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_review(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_migrate_to(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_serve(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_manifest(int argc, char **argv, struct cli_ctx *ctx);
+/* After a failed read of path as a manifest: when it is a data file, say
+ * what a manifest is and how to start one (cmd_manifest.c). */
+void	cli_not_a_manifest(const char *path);
 int	cmd_key(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_mirror(int argc, char **argv, struct cli_ctx *ctx);
 

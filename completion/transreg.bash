@@ -46,7 +46,7 @@ _transreg_products()
 
 	db=$(_transreg_db)
 	[[ -n $db ]] || return 0
-	while IFS=$'\t' read -r line _; do
+	while read -r line _; do
 		slug=${line%@*}
 		n=${line##*@}
 		[[ -n $slug && $n =~ ^[0-9]+$ ]] || continue
@@ -155,6 +155,12 @@ _transreg()
 	capture)
 		[[ $prev == capture ]] &&
 		    COMPREPLY=($(compgen -W sphere -- "$cur")) ;;
+	manifest)
+		if [[ $prev == manifest ]]; then
+			COMPREPLY=($(compgen -W init -- "$cur"))
+		else
+			COMPREPLY=($(compgen -f -- "$cur"))
+		fi ;;
 	token)
 		[[ $prev == token ]] &&
 		    COMPREPLY=($(compgen -W "create list revoke" -- "$cur")) ;;

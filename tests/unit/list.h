@@ -16,4 +16,5 @@
 #include "tests/unit/list_search.h"
 #include "tests/unit/list_tarball.h"
 #include "tests/unit/list_bcache.h"
+#include "tests/unit/list_textw.h"
 #include "tests/unit/list_sign.h"
