@@ -2,7 +2,8 @@
  * registry's key list (db/keys.h).  The numbers come from outside: RFC
  * 8032's first Ed25519 test vector, RFC 7693's BLAKE2b-512 of "abc",
  * key ids worked out by hand; that the real minisign agrees is checked
- * by tests/cli/t_sign.sh. */
+ * by tests/cli/t_sign.sh.  Also the store of mirrored exports
+ * (db/mirror.h). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 
 #include "common/sign.h"
 #include "db/keys.h"
+#include "db/mirror.h"
 #include "tests/unit/test.h"
 #include "tests/unit/testdb.h"
 
@@ -378,5 +380,83 @@ sign_db_keys_rotate(void)
 	CHECK_STR(cur.key_id, id2);
 	tr_sign_key_wipe(&k1);
 	tr_sign_key_wipe(&k2);
+	testdb_drop(db);
+}
+
+void
+sign_db_mirror_store_and_find(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = testdb_open("mirror");
+	struct tr_sign_key k;
+	struct tr_sign_pub p;
+	struct tr_db_mirror_rec rec;
+	struct tr_db_mirror_file f;
+	struct tr_db_key *keys = NULL, key;
+	static const unsigned char body[] = { 'a', 0, 'b', 0xff, '\n' };
+	char id[TR_SIGN_ID_HEX], origin[64];
+	size_t n = 0;
+	int have = -1;
+
+	if (db == NULL)
+		return;
+	CHECK_INT(tr_db_migrate(db, NULL, &err), 0);
+	CHECK_INT(tr_sign_keygen(&k, &err), 0);
+	tr_sign_key_pub(&k, &p);
+	tr_sign_id_hex(p.id, id);
+	memset(&rec, 0, sizeof(rec));
+	rec.product = "far-panel";
+	rec.version = 2;
+	rec.format = "json";
+	rec.file_name = "far-panel-v2.json";
+	rec.media_type = "application/json";
+	rec.body = body;
+	rec.len = sizeof(body);
+	rec.sha256 = "00ff";
+	rec.signature = "untrusted comment: x\n";
+	rec.key_id = id;
+	CHECK_INT(tr_db_mirror_have(db, "http://o", "far-panel", 2, "json",
+	    &have, &err), 0);
+	CHECK_INT(have, 0);
+	CHECK_INT(tr_db_mirror_store(db, "http://o", &p, 1, &rec, 1, &err), 0);
+	CHECK_INT(tr_db_mirror_have(db, "http://o", "far-panel", 2, "json",
+	    &have, &err), 0);
+	CHECK_INT(have, 1);
+	CHECK_INT(tr_db_mirror_have(db, "http://o", "far-panel", 1, "json",
+	    &have, &err), 0);
+	CHECK_INT(have, 0);
+	/* Stored again: kept as it was, nothing twice. */
+	CHECK_INT(tr_db_mirror_store(db, "http://o", &p, 1, &rec, 1, &err), 0);
+	/* By product, version and format, and by hash: the bytes as given,
+	 * NUL and 0xff included. */
+	CHECK_INT(tr_db_mirror_get(db, "far-panel", 2, "json", NULL, &f, &err),
+	    0);
+	CHECK_INT(f.body.len, sizeof(body));
+	CHECK(f.body.data != NULL && memcmp(f.body.data, body,
+	    sizeof(body)) == 0);
+	CHECK_STR(f.origin, "http://o");
+	CHECK_STR(f.signature, "untrusted comment: x\n");
+	tr_db_mirror_file_release(&f);
+	CHECK_INT(tr_db_mirror_get(db, NULL, 0, NULL, "00ff", &f, &err), 0);
+	CHECK_STR(f.product, "far-panel");
+	CHECK_INT(f.version, 2);
+	tr_db_mirror_file_release(&f);
+	CHECK_INT(tr_db_mirror_get(db, "far-panel", 2, "xml", NULL, &f, &err),
+	    TR_ENOTFOUND);
+	/* The key, trusted for that origin. */
+	CHECK_INT(tr_db_mirror_keys(db, "http://o", &keys, &n, &err), 0);
+	CHECK_INT(n, 1);
+	if (n == 1)
+		CHECK_STR(keys[0].key_id, id);
+	free(keys);
+	CHECK_INT(tr_db_mirror_keys(db, "http://other", &keys, &n, &err), 0);
+	CHECK_INT(n, 0);
+	free(keys);
+	CHECK_INT(tr_db_mirror_key_find(db, id, &key, origin, sizeof(origin),
+	    &err), 0);
+	CHECK_STR(origin, "http://o");
+	CHECK_INT(tr_db_mirror_key_find(db, "0000000000000000", &key, origin,
+	    sizeof(origin), &err), TR_ENOTFOUND);
+	tr_sign_key_wipe(&k);
 	testdb_drop(db);
 }
