@@ -199,8 +199,13 @@ pull_export(struct pull *pl, const char *slug, int version,
 	if ((rc = get(pl->curl, url, TR_MIRROR_MAX_BYTES, body, err)) < 0)
 		return rc;
 	strncat(url, ".minisig", sizeof(url) - strlen(url) - 1);
-	if ((rc = get(pl->curl, url, TR_SIGN_FILE_MAX, sig, err)) < 0)
+	if ((rc = get(pl->curl, url, TR_SIGN_FILE_MAX, sig, err)) < 0) {
+		if (rc == TR_ENOTFOUND)
+			snprintf(err->msg, sizeof(err->msg), "HTTP 404: the "
+			    "origin serves no signature, and nothing unsigned "
+			    "is mirrored");
 		return rc;
+	}
 	if (sig->body.len == 0 || memchr(sig->body.data, '\0',
 	    sig->body.len) != NULL)
 		return tr_err_at(err, TR_EPARSE, url, 0, 0, "not a signature "

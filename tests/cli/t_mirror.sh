@@ -241,6 +241,12 @@ jq '.exports[0].format = "../../keys"' "$x" >"$T/v.json"
 cp "$T/v.json" "$x"
 tamper "a format name that is a path" "not a format name"
 
+# No signature at all.
+FD=$T/nosig
+cp -R "$R" "$FD"
+rm "$(file "$E/json.minisig")"
+tamper "an export without a signature" "serves no signature"
+
 # A signature file that is not one.
 FD=$T/junk
 cp -R "$R" "$FD"
