@@ -8,7 +8,7 @@
  * with).  A version is stored in one transaction once all its exports
  * have passed; the first answer that fails stops the pull, so a pull
  * resumes after the versions stored, and pulling again stores nothing
- * twice. */
+ * twice.  transreg mirror list: what is mirrored. */
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -475,6 +475,54 @@ mirror_pull(int argc, char **argv, struct cli_ctx *ctx)
 	return CLI_EXIT_OK;
 }
 
+static int
+list_row(const struct tr_db_mirror_file *f, void *arg)
+{
+	json_t *arr = arg;
+
+	if (arr != NULL)
+		return json_array_append_new(arr, json_pack("{s:s, s:i, s:s, "
+		    "s:s, s:s, s:s, s:s, s:s}", "product", f->product, "version",
+		    f->version, "format", f->format, "file", f->file_name,
+		    "sha256", f->sha256, "key_id", f->key_id, "origin",
+		    f->origin, "fetched_at", f->fetched_at)) == 0 ? 0 : -1;
+	printf("%s@%d\t%s\t%s\t%s\t%s\t%s\n", f->product, f->version,
+	    f->format, f->file_name, f->sha256, f->key_id, f->origin);
+	return 0;
+}
+
+static int
+mirror_list(int argc, char **argv, struct cli_ctx *ctx)
+{
+	static const struct option opts[] = {
+		{ "json", no_argument, NULL, 'j' },
+		{ NULL, 0, NULL, 0 }
+	};
+	struct tr_err err = TR_ERR_INIT;
+	json_t *arr = NULL;
+	int c, rc;
+
+	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+		if (c != 'j')
+			return cli_usage_error("mirror", "bad option");
+		if (arr == NULL)
+			arr = json_array();
+	}
+	if (optind != argc) {
+		json_decref(arr);
+		return cli_usage_error("mirror", "list takes no arguments");
+	}
+	rc = tr_db_mirror_each(ctx->db, list_row, arr, &err);
+	if (rc < 0 && err.code != 0)
+		rc = cli_fail(&err);
+	else if (rc != 0)
+		rc = cli_error(CLI_EXIT_FAIL, "out of memory");
+	else if (arr != NULL)
+		cli_print_json(arr);
+	json_decref(arr);
+	return rc;
+}
+
 int
 cmd_mirror(int argc, char **argv, struct cli_ctx *ctx)
 {
@@ -482,5 +530,7 @@ cmd_mirror(int argc, char **argv, struct cli_ctx *ctx)
 		return cli_usage_error("mirror", "no subcommand given");
 	if (strcmp(argv[1], "pull") == 0)
 		return mirror_pull(argc - 1, argv + 1, ctx);
-	return cli_usage_error("mirror", "'%s' is not pull", argv[1]);
+	if (strcmp(argv[1], "list") == 0)
+		return mirror_list(argc - 1, argv + 1, ctx);
+	return cli_usage_error("mirror", "'%s' is not pull or list", argv[1]);
 }

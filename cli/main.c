@@ -64,7 +64,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "create, rotate, show", "init [--key FILE] | rotate --key FILE | "
 	    "show | list [--json]" },
 	{ "mirror", cmd_mirror, CMD_NEED_DB,   "copy a remote registry's "
-	    "signed exports, verifying each", "pull URL [--trust PUBKEY]..." },
+	    "signed exports, verifying each", "pull URL [--trust PUBKEY]... | "
+	    "list [--json]" },
 	{ "migrate-to", cmd_migrate_to, CMD_NEED_DB, "copy the registry into "
 	    "PostgreSQL and verify the copy", "[--verify-only] postgresql://..." },
 	{ NULL, NULL, 0, NULL, NULL }

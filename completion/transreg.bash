@@ -166,7 +166,7 @@ _transreg()
 		    COMPREPLY=($(compgen -W "create list revoke" -- "$cur")) ;;
 	mirror)
 		[[ $prev == mirror ]] &&
-		    COMPREPLY=($(compgen -W "pull" -- "$cur")) ;;
+		    COMPREPLY=($(compgen -W "pull list" -- "$cur")) ;;
 	key)
 		[[ $prev == key ]] &&
 		    COMPREPLY=($(compgen -W "init rotate show list" -- "$cur")) ;;

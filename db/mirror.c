@@ -188,6 +188,7 @@ tr_db_mirror_file_release(struct tr_db_mirror_file *f)
 	free(f->sha256);
 	free(f->signature);
 	free(f->key_id);
+	free(f->fetched_at);
 	tr_buf_release(&f->body);
 	memset(f, 0, sizeof(*f));
 }
@@ -245,4 +246,45 @@ tr_db_mirror_get(struct tr_db *db, const char *product, int version,
 done:
 	tr_db__finalize(db, st);
 	return rc;
+}
+
+int
+tr_db_mirror_each(struct tr_db *db,
+    int (*fn)(const struct tr_db_mirror_file *f, void *arg), void *arg,
+    struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	struct tr_db_mirror_file f;
+	int rc, stop = 0;
+
+	if ((rc = tr_db__prepare(db, "SELECT origin, product, version, format, "
+	    "file_name, media_type, sha256, key_id, fetched_at FROM "
+	    "mirror_export ORDER BY product, version, format", &st, err)) < 0)
+		return rc;
+	while ((rc = tr_db__step(db, st, err)) == 1) {
+		memset(&f, 0, sizeof(f));
+		f.origin = tr_db__col_dup(db, st, 0);
+		f.product = tr_db__col_dup(db, st, 1);
+		f.version = (int)db->eng->column_int(st, 2);
+		f.format = tr_db__col_dup(db, st, 3);
+		f.file_name = tr_db__col_dup(db, st, 4);
+		f.media_type = tr_db__col_dup(db, st, 5);
+		f.sha256 = tr_db__col_dup(db, st, 6);
+		f.key_id = tr_db__col_dup(db, st, 7);
+		f.fetched_at = tr_db__col_dup(db, st, 8);
+		if (f.origin == NULL || f.product == NULL || f.format == NULL ||
+		    f.file_name == NULL || f.media_type == NULL ||
+		    f.sha256 == NULL || f.key_id == NULL ||
+		    f.fetched_at == NULL) {
+			tr_db_mirror_file_release(&f);
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+			break;
+		}
+		stop = fn(&f, arg);
+		tr_db_mirror_file_release(&f);
+		if (stop != 0)
+			break;
+	}
+	tr_db__finalize(db, st);
+	return rc < 0 ? rc : stop;
 }

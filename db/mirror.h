@@ -65,11 +65,18 @@ struct tr_db_mirror_file {
 	char		*sha256;
 	char		*signature;
 	char		*key_id;
+	char		*fetched_at;	/* tr_db_mirror_each only */
 	struct tr_buf	 body;
 };
 int	tr_db_mirror_get(struct tr_db *db, const char *product, int version,
 	    const char *format, const char *sha256,
 	    struct tr_db_mirror_file *out, struct tr_err *err);
 void	tr_db_mirror_file_release(struct tr_db_mirror_file *f);
+
+/* Every mirrored export, by product, version and format, to fn (body
+ * left empty); stops at fn's first non-zero return, which it returns. */
+int	tr_db_mirror_each(struct tr_db *db,
+	    int (*fn)(const struct tr_db_mirror_file *f, void *arg), void *arg,
+	    struct tr_err *err);
 
 #endif

@@ -112,6 +112,12 @@ check "the unpublished version is not" \
     [ "$(dbsql "$mirror" "SELECT count(*) FROM mirror_export WHERE product = '$U'")" = 0 ]
 check "the trusted key is remembered for the origin" \
     [ "$(dbsql "$mirror" 'SELECT public_key FROM mirror_key')" = "$PUB" ]
+tr --db "$mirror" mirror list --json
+check "mirror list: every mirrored export, with its origin and key" every '[ "$(jq length "$T/out")" = $((2 * NFMT)) ]' \
+    "[ \"\$(jq -r '[.[].origin] | unique | .[]' \"\$T/out\")\" = \"$O\" ]" \
+    "[ \"\$(jq -r '[.[].key_id] | unique | length' \"\$T/out\")\" = 1 ]"
+tr --db "$mirror" mirror list
+check "mirror list: one line per export" [ "$(wc -l <"$T/out")" = $((2 * NFMT)) ]
 before=$(dbsum "$mirror")
 tr --db "$mirror" mirror pull "$O"
 check "pulling again needs no --trust and stores nothing" every '[ "$rc" -eq 0 ]' \
