@@ -22,7 +22,7 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--q TEXT] [--manufacturer SLUG] [--type TYPE] [--t0 MIN..MAX] "
 	    "[--tdd MIN..MAX] [--qa VERDICT] [--sort [-]KEY] [--json]" },
 	{ "show",   cmd_show,   CMD_NEED_DB,   "show a product version",
-	    "PRODUCT[@VERSION] [--json]" },
+	    "PRODUCT[@VERSION] [--full] [--json]" },
 	{ "log",    cmd_log,    CMD_NEED_DB,   "print the audit log",
 	    "[--json]" },
 	{ "verify", cmd_verify, CMD_NEED_DB,   "re-hash every stored raw file",
@@ -57,7 +57,9 @@ const struct cli_cmd cli_cmds[] = {
 	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
-	    "[--max-upload BYTES] [--timeout SECONDS] [--key FILE | --unsigned]" },
+	    "[--max-upload BYTES] [--timeout SECONDS] [--per-address N] "
+	    "[--head-timeout SECONDS] [--body-timeout SECONDS] "
+	    "[--key FILE | --unsigned]" },
 	{ "manifest", cmd_manifest, 0,          "write a starting manifest for "
 	    "data files", "init [--out FILE] [--force] FILE..." },
 	{ "key",    cmd_key,    CMD_NEED_DB,   "the registry's signing key: "

@@ -10,18 +10,6 @@
 
 /* ---- writing ------------------------------------------------------- */
 
-static int
-audit(struct tr_db *db, const char *actor, const char *action,
-    const char *target, const char *detail, struct tr_err *err)
-{
-	char now[32];
-
-	tr_db__now(now);
-	return tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, actor, "
-	    "action, target, detail) VALUES (?, ?, ?, ?, ?)", "ttttt", now,
-	    actor, action, target, detail);
-}
-
 /* Look up or create the manufacturer; *id gets its row id. */
 static int
 put_manufacturer(struct tr_db *db, const struct tr_submission *sub,
@@ -41,11 +29,12 @@ put_manufacturer(struct tr_db *db, const struct tr_submission *sub,
 	    "tttt", sub->manufacturer_slug, sub->manufacturer_name,
 	    sub->manufacturer_contact, now)) < 0)
 		return rc;
-	return audit(db, actor, "manufacturer.create",
+	return tr_db__audit(db, NULL, actor, "manufacturer.create",
 	    sub->manufacturer_slug, sub->manufacturer_name, err);
 }
 
-/* Look up or create the product; refuse one owned by another maker. */
+/* Look up or create the product; refuse one owned by another maker
+ * without naming it. */
 static int
 put_product(struct tr_db *db, const struct tr_submission *sub,
     int64_t mfr_id, const char *actor, int64_t *id, struct tr_err *err)
@@ -54,9 +43,8 @@ put_product(struct tr_db *db, const struct tr_submission *sub,
 	char now[32];
 	int rc;
 
-	if ((rc = tr_db__prepare(db, "SELECT p.id, p.manufacturer_id, m.slug "
-	    "FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id "
-	    "WHERE p.slug = ?", &st, err)) < 0)
+	if ((rc = tr_db__prepare(db, "SELECT p.id, p.manufacturer_id "
+	    "FROM product p WHERE p.slug = ?", &st, err)) < 0)
 		return rc;
 	if ((rc = tr_db__bind(db, st, err, "t", sub->product_slug)) < 0)
 		goto done;
@@ -65,11 +53,12 @@ put_product(struct tr_db *db, const struct tr_submission *sub,
 	if (rc == 1) {
 		*id = db->eng->column_int(st, 0);
 		if (db->eng->column_int(st, 1) != mfr_id)
+			/* Not whose it is: the owner's versions may all be
+			 * unpublished, and the submitter may not see them. */
 			rc = tr_err_field(err, TR_EPERM, NULL, "product.slug",
-			    "product '%s' belongs to manufacturer '%s', not "
-			    "'%s'", sub->product_slug,
-			    db->eng->column_text(st, 2),
-			    sub->manufacturer_slug);
+			    "product '%s' is taken by another manufacturer, "
+			    "not '%s': choose another product slug",
+			    sub->product_slug, sub->manufacturer_slug);
 		else
 			rc = 0;
 		goto done;
@@ -79,7 +68,7 @@ put_product(struct tr_db *db, const struct tr_submission *sub,
 	    "manufacturer_id, created_at) VALUES (?, ?, ?) RETURNING id",
 	    "tit", sub->product_slug, mfr_id, now)) < 0)
 		goto done;
-	rc = audit(db, actor, "product.create", sub->product_slug,
+	rc = tr_db__audit(db, NULL, actor, "product.create", sub->product_slug,
 	    sub->manufacturer_slug, err);
 done:
 	tr_db__finalize(db, st);
@@ -281,7 +270,7 @@ put_version(struct tr_db *db, const struct tr_submission *sub,
 			goto done;
 	snprintf(target, sizeof(target), "%s@%lld", sub->product_slug,
 	    (long long)next);
-	if ((rc = audit(db, actor, "version.submit", target,
+	if ((rc = tr_db__audit(db, NULL, actor, "version.submit", target,
 	    sub->content_sha256, err)) < 0)
 		goto done;
 	*version_out = (int)next;

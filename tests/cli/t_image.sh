@@ -22,7 +22,7 @@ check "one luminance-image set" \
 check "in sectors" [ "$(jq -r '.measurements[0].layout' "$T/show.json")" = sectors ]
 check "two incidences of 91 sectors" \
     [ "$(jq '[.measurements[0].incidences[].samples] | @csv' "$T/show.json")" = '"91,91"' ]
-tr --db "$db" show cam-panel
+tr --db "$db" show --full cam-panel
 check "show (text)" grep -q 'btdf front (luminance-image, sectors), 2 incidences' "$T/out"
 
 # The images and the mask are raw files, byte for byte, the mask once.
@@ -75,7 +75,7 @@ cp "$TRANSREG_BIN" "$T/bare/transreg"
 "$T/bare/transreg" --db "$db" submit "$d/manifest.json" >"$T/out" 2>"$T/err"
 rc=$?
 if [ "$rc" -eq 0 ]; then
-	ok "no plugin: submit fails # skip: an installed plugin was found"
+	skip "no plugin: submit fails" "an installed plugin was found"
 else
 	check "no plugin: submit fails naming the plugin" grep -q \
 	    "no image support: cannot load transreg-image.so" "$T/err"

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "common/textw.h"
-#include "export/xmlw.h"
+#include "common/xmlw.h"
 
 #define REPLACEMENT	"\xef\xbf\xbd"	/* U+FFFD in UTF-8 */
 
