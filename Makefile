@@ -41,11 +41,11 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
 PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw \
-    libmicrohttpd
+    libmicrohttpd libcurl
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
     echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw \
-    -lmicrohttpd) -lpthread -lm -ldl
+    -lmicrohttpd -lcurl) -lpthread -lm -ldl
 
 # The PostgreSQL engine (libpq) is built in unless WITH_PG=0; such a
 # build refuses postgresql:// URIs.

@@ -78,6 +78,18 @@ int	cmd_manifest(int argc, char **argv, struct cli_ctx *ctx);
 /* After a failed read of path as a manifest: when it is a data file, say
  * what a manifest is and how to start one (cmd_manifest.c). */
 void	cli_not_a_manifest(const char *path);
+int	cmd_key(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_mirror(int argc, char **argv, struct cli_ctx *ctx);
+
+/* The key to sign exports with (cmd_key.c): the file opt, else
+ * $TRANSREG_KEY, which must hold the registry's current key.  *out is
+ * NULL when nothing is to be signed: unsigned_ok, or a registry without
+ * a key and no file given; a registry with a key and no file given is
+ * TR_EUSAGE.  Free *out with cli_signing_key_free. */
+struct tr_sign_key;
+int	cli_signing_key(struct cli_ctx *ctx, const char *opt, int unsigned_ok,
+	    struct tr_sign_key **out, struct tr_err *err);
+void	cli_signing_key_free(struct tr_sign_key *k);
 
 int	cmd_help(int argc, char **argv, struct cli_ctx *ctx);
 

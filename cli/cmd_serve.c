@@ -64,8 +64,13 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 		{ "per-address", required_argument, NULL, 'P' },
 		{ "head-timeout", required_argument, NULL, 'H' },
 		{ "body-timeout", required_argument, NULL, 'B' },
+		{ "key", required_argument, NULL, 'k' },
+		{ "unsigned", no_argument, NULL, 'u' },
 		{ NULL, 0, NULL, 0 }
 	};
+	struct tr_sign_key *key = NULL;
+	const char *keyfile = NULL;
+	int unsigned_ok = 0, rc;
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_server_opts o;
 	char addr[128];
@@ -125,6 +130,8 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 			else
 				o.body_timeout_s = (unsigned)v;
 			break;
+		case 'k': keyfile = optarg; break;
+		case 'u': unsigned_ok = 1; break;
 		default:
 			return cli_usage_error("serve", "bad option");
 		}
@@ -132,8 +139,26 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 	if (optind != argc)
 		return cli_usage_error("serve", "unexpected argument '%s'",
 		    argv[optind]);
+	if (keyfile != NULL && unsigned_ok)
+		return cli_usage_error("serve", "--key and --unsigned "
+		    "contradict each other");
+	/* The signing key, checked against the registry before serving
+	 * (which opens the registry itself, once per worker). */
+	if (tr_db_open(&ctx->db, ctx->db_path, 0, &err) < 0 ||
+	    tr_db_check_schema(ctx->db, &err) < 0 ||
+	    cli_signing_key(ctx, keyfile, unsigned_ok, &key, &err) < 0) {
+		rc = err.code == TR_EUSAGE ? cli_usage_error("serve", "%s",
+		    err.msg) : cli_fail(&err);
+		if (ctx->db != NULL)
+			tr_db_close(ctx->db);
+		ctx->db = NULL;
+		return rc;
+	}
+	tr_db_close(ctx->db);
+	ctx->db = NULL;
 	o.db_uri = ctx->db_path;
-	if (tr_server_run(&o, &err) < 0)
-		return cli_fail(&err);
-	return CLI_EXIT_OK;
+	o.key = key;
+	rc = tr_server_run(&o, &err) < 0 ? cli_fail(&err) : CLI_EXIT_OK;
+	cli_signing_key_free(key);
+	return rc;
 }

@@ -122,7 +122,7 @@ _transreg()
 			COMPREPLY=($(compgen -d -- "$cur"))
 		fi
 		return 0 ;;
-	--files | --verify | --replay)
+	--files | --verify | --replay | --key)
 		COMPREPLY=($(compgen -f -- "$cur"))
 		return 0 ;;
 	--profile)
@@ -135,7 +135,7 @@ _transreg()
 	--device | --serial | --angles | --reports | --timeout | --reason | \
 	    --override | --superseded-by | --name | --manufacturer | \
 	    --listen | --threads | --max-upload | --per-address | \
-	    --head-timeout | --body-timeout)
+	    --head-timeout | --body-timeout | --trust)
 		return 0 ;;
 	esac
 
@@ -165,6 +165,12 @@ _transreg()
 	token)
 		[[ $prev == token ]] &&
 		    COMPREPLY=($(compgen -W "create list revoke" -- "$cur")) ;;
+	mirror)
+		[[ $prev == mirror ]] &&
+		    COMPREPLY=($(compgen -W "pull list" -- "$cur")) ;;
+	key)
+		[[ $prev == key ]] &&
+		    COMPREPLY=($(compgen -W "init rotate show list" -- "$cur")) ;;
 	review)
 		if [[ $prev == review ]]; then
 			COMPREPLY=($(compgen -W "approve reject withdraw log queue" \

@@ -29,7 +29,7 @@ export TRANSREG_BIN="$build/transreg"
 export TRANSREG_BUILD="$build"
 export TR_TEST_SRCDIR="$top/tests"
 export TR_TOP="$top"
-unset TRANSREG_DB TRANSREG_ACTOR
+unset TRANSREG_DB TRANSREG_ACTOR TRANSREG_KEY
 
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT

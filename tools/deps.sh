@@ -10,12 +10,17 @@
 # from every make target.
 set -eu
 
-pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev libopenimageio-dev libmicrohttpd-dev curl man-db groff-base bsdextrautils"
+pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev libopenimageio-dev libmicrohttpd-dev libcurl4-openssl-dev curl man-db groff-base bsdextrautils"
 # make check runs the browser test (tests/cli/t_browser.sh): headless
 # Chromium against the server.
 pkgs="$pkgs chromium"
 # and cuts the plots out of its screenshot with oiiotool.
 pkgs="$pkgs openimageio-tools"
+# The signature tests verify every signed export with the real minisign.
+pkgs="$pkgs minisign"
+# The mirror test replays a registry's answers, tampered, from a fake
+# server in Python (tests/cli/fake_registry.py).
+pkgs="$pkgs python3"
 for g in "$@"; do
 	case $g in
 	build) ;;

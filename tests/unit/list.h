@@ -18,3 +18,4 @@
 #include "tests/unit/list_bcache.h"
 #include "tests/unit/list_textw.h"
 #include "tests/unit/list_bsdfdoc.h"
+#include "tests/unit/list_sign.h"
