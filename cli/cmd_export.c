@@ -324,6 +324,15 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
 		case 'f':
+			if (strcmp(optarg, "all") == 0) {
+				/* every format of the table, in its order */
+				const struct tr_export_format *f;
+
+				for (f = tr_export_formats; f->name != NULL &&
+				    nfmt < MAX_FORMATS; f++)
+					formats[nfmt++] = f->name;
+				break;
+			}
 			if (nfmt == MAX_FORMATS)
 				return cli_usage_error("export", "too many "
 				    "--format options");

@@ -27,10 +27,8 @@ say transreg --db "$db" check lumen-sandwich-70
 "$bin" --db "$db" check lumen-sandwich-70
 say transreg --db "$db" report lumen-sandwich-70 --out "$dir/report"
 "$bin" --db "$db" report lumen-sandwich-70 --out "$dir/report"
-say transreg --db "$db" export lumen-sandwich-70 "--format F... (every format)" --out "$dir/export"
-formats=$("$bin" --db "$db" export --list | awk '{ printf " --format %s", $1 }')
-# shellcheck disable=SC2086
-"$bin" --db "$db" export lumen-sandwich-70 $formats --out "$dir/export" |
+say transreg --db "$db" export lumen-sandwich-70 --format all --out "$dir/export"
+"$bin" --db "$db" export lumen-sandwich-70 --format all --out "$dir/export" |
     awk -F'\t' '{ printf "%-14s %s\n", $1, $2 }'
 say transreg --db "$db" verify -q
 "$bin" --db "$db" verify -q

@@ -42,6 +42,15 @@ check "record states the Radiance fidelity" [ "$(jq -r '.radiance_fidelity["tran
 
 tr --db "$db" export lumen-sandwich-70 --format json --format bundle --out "$T/b"
 check "two formats in one call" [ "$rc" -eq 0 ]
+tr --db "$db" export --list
+awk '{ print $1 }' "$T/out" | sort >"$T/all.want"
+tr --db "$db" export lumen-sandwich-70 --format all --out "$T/all"
+check "--format all writes them all" [ "$rc" -eq 0 ]
+cut -f1 "$T/out" | sort -u >"$T/all.got"
+check "one or more files of every format of --list" cmp -s "$T/all.want" \
+    "$T/all.got"
+check "the same json as --format json" cmp -s "$J" \
+    "$T/all/lumen-sandwich-70-v1.json"
 check "json is byte-identical when exported again" cmp -s "$J" "$T/b/lumen-sandwich-70-v1.json"
 B=$T/b/lumen-sandwich-70-v1.tar.gz
 tr --db "$db" export lumen-sandwich-70 --format bundle --out "$T/c"

@@ -43,10 +43,27 @@ REV=$(cat "$T/out")
 tr --db "$S" --token "$REV" review approve $P@1 --reason "looks right"
 check "source: a review approve" [ "$rc" -eq 0 ]
 check "source: version 1 published" [ "$(sqlite3 "$S" 'SELECT status FROM product_version WHERE version = 1')" = published ]
+# A BSDF XML product (schema 0006: the document, its fields, blocks and
+# summary), as it came from LBNL.
+mkdir "$T/xml"
+cp "$TR_TOP/../shared/fixtures/bsdf-xml/ec60.xml" "$T/xml/"
+cat >"$T/xml/manifest.json" <<EOF
+{ "format": "transreg-submission/1",
+  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
+  "product": {"slug": "ec60", "name": "ec60", "type": "other"},
+  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "ec60.xml",
+                     "provenance": {"lab": "LBNL"}} ] }
+EOF
+tr --db "$S" submit "$T/xml/manifest.json"
+check "source: a BSDF XML product" [ "$rc" -eq 0 ]
 tables=$(sqlite3 "$S" "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%' AND name <> 'schema_migration' ORDER BY name")
 ntables=$(echo "$tables" | wc -l)
+# A signing key and mirrored exports (schema 0007, 0008) need a key file
+# and a remote registry: their tables are covered on PostgreSQL by
+# tests/cli/t_sign.sh and t_mirror.sh, and may be empty here.
 empty=
 for t in $tables; do
+	case $t in signing_key | mirror_export | mirror_key) continue ;; esac
 	[ "$(sqlite3 "$S" "SELECT count(*) FROM \"$t\"")" -gt 0 ] || empty="$empty $t"
 done
 check "source: every table has rows${empty:+ (not:$empty)}" [ -z "$empty" ]
@@ -122,7 +139,7 @@ same "the reviewer's token works on the copy" --token "$REV" review queue
 before=$(dbsum "$PG")
 tr --db "$S" migrate-to "$PG"
 check "a second migrate-to fails" [ "$rc" -eq 1 ]
-check "saying the target holds products" grep -q 'the target registry already holds 1 product; migrate-to copies into an empty registry only' "$T/err"
+check "saying the target holds products" grep -q 'the target registry already holds 2 products; migrate-to copies into an empty registry only' "$T/err"
 check "the target is unchanged" [ "$(dbsum "$PG")" = "$before" ]
 
 # --verify-only, then one raw file byte tampered in PostgreSQL.
