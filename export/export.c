@@ -8,11 +8,11 @@
 #include "export/formats_int.h"
 
 const struct tr_export_format tr_export_formats[] = {
-#define TR_EXPORT_FORMAT(name, version, summary, fn) \
-	{ name, version, summary, fn },
+#define TR_EXPORT_FORMAT(name, version, summary, use, fn) \
+	{ name, version, summary, use, fn },
 #include "export/formats_int.h"
 #undef TR_EXPORT_FORMAT
-	{ NULL, 0, NULL, NULL }
+	{ NULL, 0, NULL, NULL, NULL }
 };
 
 const struct tr_export_format *

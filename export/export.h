@@ -49,6 +49,7 @@ struct tr_export_format {
 	const char	*name;		/* "trans-normal" */
 	int		 version;	/* of the format's layout and rules */
 	const char	*summary;
+	const char	*use;		/* what a practitioner takes it for */
 	int		(*write)(const struct tr_export_ctx *ctx,
 			    struct tr_export_out *out, struct tr_err *err);
 };

@@ -1,5 +1,5 @@
 /* formats_int.h - every export format: TR_EXPORT_FORMAT(name, version,
- * summary, writer) rows, expanded by export.c into tr_export_formats[];
+ * summary, use, writer) rows (use: what a practitioner takes it for), expanded by export.c into tr_export_formats[];
  * the writers are declared above them.  Add a format by adding its
  * writer file, its declaration and one row. */
 #ifndef TR_EXPORT_FORMATS_INT_H
@@ -35,18 +35,38 @@ int	tr_export__scene(const struct tr_export_ctx *ctx,
 /* -- rows -- */
 TR_EXPORT_FORMAT("bsdf-xml", 1, "WINDOW BSDF XML: an imported file as it "
     "came in (every band and block), else Klems Full, Visible",
+    "WINDOW or IGSDB work (thermal and solar too when the file came "
+    "with them); Radiance's BSDF material for annual simulations with "
+    "complex fenestration",
     tr_export__bsdf_xml)
 TR_EXPORT_FORMAT("trans-normal", 1, "Radiance trans, total "
-    "transmittance T(0)", tr_export__trans_normal)
+    "transmittance T(0)",
+    "a quick Radiance model for direct sun near normal incidence; "
+    "states how far it strays at other angles",
+    tr_export__trans_normal)
 TR_EXPORT_FORMAT("trans-diffuse", 1, "Radiance trans, total "
-    "transmittance T_dd (diffuse-diffuse)", tr_export__trans_diffuse)
+    "transmittance T_dd (diffuse-diffuse)",
+    "a quick Radiance model under a uniform or overcast sky: daylight "
+    "factors",
+    tr_export__trans_diffuse)
 TR_EXPORT_FORMAT("transdata", 1, "Radiance transdata with .cal and .dat: "
-    "the sphere's T(theta) for direct light", tr_export__transdata)
+    "the sphere's T(theta) for direct light",
+    "Radiance daylight simulations, annual ones (daylight autonomy) "
+    "included, with transmission that follows the angle of incidence",
+    tr_export__transdata)
 TR_EXPORT_FORMAT("bundle", 1, "tar.gz of every export, the QA report, "
-    "the raw files and SHA256SUMS", tr_export__bundle)
+    "the raw files and SHA256SUMS",
+    "an archive, a review or a tender: everything, with the raw files "
+    "and the checksums",
+    tr_export__bundle)
 TR_EXPORT_FORMAT("json", 1, "JSON record: product, derived quantities, "
-    "QA summary, provenance, hashes of the other exports", tr_export__json)
+    "QA summary, provenance, hashes of the other exports",
+    "databases and scripts: every number with its provenance and the QA "
+    "verdicts",
+    tr_export__json)
 TR_EXPORT_FORMAT("scene", 1, "Radiance reference room: the seed study's "
     "side-lit test room with the product in every exported form",
+    "checking the product in the study's reference room with Radiance, "
+    "model against model",
     tr_export__scene)
 #endif

@@ -359,9 +359,9 @@ tr_api_version(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	for (f = tr_export_formats; f->name != NULL; f++) {
 		snprintf(url, sizeof(url), "/api/v1/products/%s/versions/%d/"
 		    "exports/%s", slug, v->version, f->name);
-		json_array_append_new(arr, json_pack("{s:s, s:i, s:s, s:s}",
-		    "format", f->name, "format_version", f->version, "summary",
-		    f->summary, "url", url));
+		json_array_append_new(arr, json_pack("{s:s, s:i, s:s, s:s, "
+		    "s:s}", "format", f->name, "format_version", f->version,
+		    "summary", f->summary, "use", f->use, "url", url));
 	}
 	json_object_set_new(root, "exports", arr);
 	arr = json_array();

@@ -739,8 +739,8 @@ downloads(struct tr_xmlw *w, const char *slug, int version, int sig)
 	const struct tr_export_format *f;
 
 	tr_xmlw_printf(w, "<h2 id=\"downloads\">Downloads</h2>\n<table>\n"
-	    "<thead><tr><th>Format</th><th>What</th>%s</tr></thead>\n"
-	    "<tbody>\n", sig ? "<th>Signature</th>" : "");
+	    "<thead><tr><th>Format</th><th>What</th><th>Use it for</th>%s"
+	    "</tr></thead>\n<tbody>\n", sig ? "<th>Signature</th>" : "");
 	for (f = tr_export_formats; f->name != NULL; f++) {
 		tr_xmlw_printf(w, "<tr><td><a href=\"/api/v1/products/");
 		tr_xmlw_text(w, slug, 0);
@@ -750,6 +750,8 @@ downloads(struct tr_xmlw *w, const char *slug, int version, int sig)
 		tr_xmlw_text(w, f->name, 0);
 		tr_xmlw_printf(w, "</a></td><td>");
 		tr_xmlw_text(w, f->summary, 0);
+		tr_xmlw_printf(w, "</td><td>");
+		tr_xmlw_text(w, f->use, 0);
 		if (sig) {
 			tr_xmlw_printf(w, "</td><td><a href=\"/api/v1/products/");
 			tr_xmlw_text(w, slug, 0);

@@ -173,7 +173,13 @@ check "version: QA run as the CLI's" [ "$(jq -r .qa.verdict "$T/body")" = "$VERD
 check "version: derived T(0) as the CLI's" [ "$(jq -r .derived.t_normal.value "$T/body")" = "$T0" ]
 check "version: provenance of the measurements" [ "$(jq -r '.measurements[0].provenance.lab' "$T/body")" != null ]
 check "version: one export link per format" [ "$(jq -r '.exports | length' "$T/body")" = "$NFMT" ]
+check "version: each export says what it is for" [ "$(jq -r '[.exports[] | select(.use | length > 20)] | length' "$T/body")" = "$NFMT" ]
 check "version: the review history" [ "$(jq -r '.review_events[0].to' "$T/body")" = published ]
+req "$B/products/$P/versions/1"
+check "version page: the downloads table has a 'Use it for' column" \
+    grep -q '<th>Format</th><th>What</th><th>Use it for</th>' "$T/body"
+check "and transdata's row says it is for annual simulations" grep -q \
+    'Radiance daylight simulations, annual ones (daylight autonomy)' "$T/body"
 req "$A/products/nope"
 check "unknown product: 404 not_found" [ "$code" = 404 -a "$(ecode)" = not_found ]
 req "$A/products/$P/versions/9"
