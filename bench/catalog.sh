@@ -34,7 +34,7 @@ command -v curl >/dev/null 2>&1 || fail "curl is not installed"
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/transreg-bench-cat.XXXXXX")
 spid=
-trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid" 2>/dev/null; fi; rm -rf "$tmp"' EXIT INT TERM
+trap 'if [ -n "$spid" ]; then kill -KILL "$spid" 2>/dev/null; fi; rm -rf "$tmp"' EXIT INT TERM
 
 mkdir -p "$tmp/sa1"
 cp "$fx" "$tmp/sa1/"
@@ -73,9 +73,14 @@ start() {
 	cat "$tmp/serve.err" >&2
 	fail "serve did not start"
 }
-stop() {
+stop() {		# TERM, then KILL after 10 s; never an unbounded wait
 	kill "$spid" 2>/dev/null || true
-	wait "$spid" 2>/dev/null || true
+	i=0
+	while kill -0 "$spid" 2>/dev/null && [ "$i" -lt 100 ]; do
+		sleep 0.1
+		i=$((i + 1))
+	done
+	kill -KILL "$spid" 2>/dev/null || true
 	spid=
 }
 get() {		# URL: print the request's total time in seconds, or "fail"

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "export/bsdfplot.h"
 #include "export/btdfmap.h"
 #include "export/export.h"
 #include "export/report.h"
@@ -254,6 +255,48 @@ gonio_rel_unc(const struct tr_gonio_set *gs, const struct tr_qa_profile *p)
 	if (gs->prov.relative_uncertainty > 0)
 		return gs->prov.relative_uncertainty;
 	return p->default_rel_unc;
+}
+
+/* emit() for export/bsdfplot.c. */
+static int
+emit_cb(void *arg, struct tr_xmlw *w, const char *name)
+{
+	return emit(arg, w, name);
+}
+
+/* The BSDF XML plots (bands.svg, matrix-*.svg) in the Markdown or HTML
+ * page. */
+static void
+bsdf_links(struct report *r, struct tr_xmlw *w, int html)
+{
+	const struct tr_bsdf_doc *d;
+	char name[160];
+	size_t i;
+
+	if (!tr_bsdfplot_has(r->sub))
+		return;
+	d = &r->sub->docs[0];
+	tr_xmlw_printf(w, html ? "<h2>BSDF XML, as it came in</h2>\n<figure>"
+	    "<img src=\"bands.svg\" alt=\"T and R against the angle of "
+	    "incidence per side and band\"><figcaption>T(&theta;) and "
+	    "R(&theta;) per side and band (dashed: not Visible)</figcaption>"
+	    "</figure>\n<p>Heat maps of the matrices (log scale):</p>\n<ul>\n" :
+	    "\n## BSDF XML, as it came in\n\n![T and R per side and band]"
+	    "(bands.svg)\n\nHeat maps of the matrices (log scale):\n\n");
+	for (i = 0; i < d->n_blocks; i++) {
+		const struct tr_bsdf_block *b = &d->blocks[i];
+
+		if (b->tree != 0)
+			continue;
+		tr_bsdfplot_matrix_name(b, name, sizeof(name));
+		tr_xmlw_printf(w, html ? "<li><a href=\"%s\">" : "- [", name);
+		tr_xmlw_text(w, b->wavelength, html ? 0 : TR_XMLW_MD);
+		tr_xmlw_printf(w, " ");
+		tr_xmlw_text(w, b->direction, html ? 0 : TR_XMLW_MD);
+		tr_xmlw_printf(w, html ? "</a></li>\n" : "](%s)\n", name);
+	}
+	if (html)
+		tr_xmlw_printf(w, "</ul>\n");
 }
 
 /* --- transmittance.svg ----------------------------------------------- */
@@ -776,6 +819,7 @@ write_md(struct report *r)
 	if (gs->table.dropped > 0)
 		tr_xmlw_printf(&w, "\n(%zu more rows not kept by the check)\n",
 		    gs->table.dropped);
+	bsdf_links(r, &w, 0);
 	tr_xmlw_printf(&w, "\n## Plots\n\n![T_dh(\xce\xb8_in), gonio against "
 	    "sphere](transmittance.svg)\n\n[transmittance.svg]"
 	    "(transmittance.svg): T_dh against the angle of incidence, the "
@@ -943,6 +987,7 @@ write_html(struct report *r)
 	if (gs->table.dropped > 0)
 		tr_xmlw_printf(&w, "<p>(%zu more rows not kept by the check)"
 		    "</p>\n", gs->table.dropped);
+	bsdf_links(r, &w, 1);
 	tr_xmlw_printf(&w, "<h2>Plots</h2>\n<figure><a href=\"transmittance."
 	    "svg\"><img src=\"transmittance.svg\" width=\"800\" height=\"500\" "
 	    "alt=\"T_dh against the angle of incidence, gonio against sphere"
@@ -1071,7 +1116,8 @@ build(const char *dir, struct tr_export_out *out,
 	if ((out == NULL && (rc = make_dirs(dir, err)) < 0) ||
 	    (rc = name_plots(&r)) < 0)
 		goto done;
-	if ((rc = write_transmittance(&r)) < 0)
+	if ((rc = write_transmittance(&r)) < 0 ||
+	    (rc = tr_bsdfplot_write(r.sub, r.tname, emit_cb, &r, err)) < 0)
 		goto done;
 	for (i = 0; i < r.n_plots; i++)
 		if ((rc = write_polar(&r, &r.plots[i])) < 0)

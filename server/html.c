@@ -694,6 +694,28 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 	tr_xmlw_printf(w, "<h2 id=\"plots\">Plots</h2>\n<div class=\"plots\">"
 	    "\n");
 	for (i = 0; i < rep->n; i++) {
+		/* A BSDF XML product: T and R per side and band, and the
+		 * heat maps of its matrices (export/bsdfplot.c). */
+		if (strcmp(rep->file[i].name, "bands.svg") == 0) {
+			tr_xmlw_printf(w, "<figure><img src=\"");
+			report_src(w, slug, version, rep->file[i].name);
+			tr_xmlw_printf(w, "\" alt=\"T and R against the angle of "
+			    "incidence per side and band\"><figcaption>T(&theta;) "
+			    "and R(&theta;) per side and band</figcaption>"
+			    "</figure>\n");
+			continue;
+		}
+		if (strncmp(rep->file[i].name, "matrix-", 7) == 0) {
+			tr_xmlw_printf(w, "<figure class=\"btdf\"><img "
+			    "class=\"polar\" src=\"");
+			report_src(w, slug, version, rep->file[i].name);
+			tr_xmlw_printf(w, "\" alt=\"heat map ");
+			tr_xmlw_text(w, rep->file[i].name, 0);
+			tr_xmlw_printf(w, "\"><figcaption>");
+			tr_xmlw_text(w, rep->file[i].name, 0);
+			tr_xmlw_printf(w, "</figcaption></figure>\n");
+			continue;
+		}
 		if (strcmp(rep->file[i].name, "transmittance.svg") != 0)
 			continue;
 		tr_xmlw_printf(w, "<figure><img src=\"");

@@ -65,6 +65,9 @@ done
 # The 145-incidence product: a handful of polar plots, not 290.
 np=$(ls "$T/r-sa1" | grep -c '^btdf-.*\.svg$')
 check "2011-SA1: a handful of polar plots per side ($np)" [ "$np" -ge 2 ] && [ "$np" -le 16 ]
+check "2011-SA1: the report has T and R per side and band" [ -s "$T/r-sa1/bands.svg" ]
+check "2011-SA1: and a heat map of each of its 8 matrices" [ "$(ls "$T/r-sa1" | grep -c '^matrix-.*\.svg$')" = 8 ]
+check "2011-SA1: the heat maps are listed in the report" grep -q 'matrix-solar-transmission-front.svg' "$T/r-sa1/index.html"
 check "2011-SA1: the bundle holds the export as it came in" sh -c "tar -xzOf '$T'/b-sa1/*.tar.gz --wildcards '*sa1-v1.xml' | grep -q '<Wavelength unit=\"Integral\">Solar</Wavelength>'"
 check "2011-SA1: the export keeps the thermal data" grep -q '<ThermalConductivity>0.15</ThermalConductivity>' "$T/x-sa1/sa1-v1.xml"
 check "2011-SA1: and the device type" grep -q '<DeviceType>Other</DeviceType>' "$T/x-sa1/sa1-v1.xml"
@@ -151,6 +154,9 @@ check "catalog page of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
 check "catalog page: a polar plot of the report" grep -q 'src="/products/sa1/versions/1/report/btdf-0-0.svg"' "$T/page"
 code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1")
 check "API version of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+check "catalog page: T and R per side and band" grep -q 'src="/products/sa1/versions/1/report/bands.svg"' "$T/page"
+code=$(curl -s -o "$T/hm" -w '%{http_code}' --max-time 120 "$B/products/sa1/versions/1/report/matrix-visible-transmission-front.svg")
+check "catalog: a heat map is served ($code)" [ "$code" = 200 ] && grep -q '<svg' "$T/hm"
 check "catalog page: the summary" grep -q '<tr><td>T_vis front</td><td>0.0959</td></tr>' "$T/page"
 check "catalog page: the file's thermal data" grep -q '<dt>Material/ThermalConductivity</dt><dd>0.15</dd>' "$T/page"
 code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products?sort=-t_sol_front&t_vis_front_min=0.05")
