@@ -1081,3 +1081,59 @@ bsdfxml_manifest(void)
 	}
 	tr_buf_release(&b);
 }
+
+/* IncidentDataStructure Rows (Radiance's transposed layout: the file's row
+ * k is incident patch k) gives the transposed sets of the same text read
+ * as Columns, for Klems Half; and the document keeps the values in the
+ * registry's outgoing-row order either way. */
+void
+bsdfxml_rows(void)
+{
+	struct tr_buf c = TR_BUF_INIT, r = TR_BUF_INIT;
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_gonio_set *sc = NULL, *sr = NULL;
+	struct tr_bsdf_doc dc, dr;
+	size_t nc = 0, nr = 0, i, o, bad = 0;
+	const char *p;
+
+	put_head(&c, &half);
+	put_block(&c, "Visible", "Transmission Front", half.name, NULL, 77,
+	    S_SPACES);
+	put_tail(&c);
+	p = strstr((const char *)c.data, "Columns<");
+	CHECK(p != NULL);
+	if (p == NULL)
+		return;
+	tr_buf_add(&r, c.data, (size_t)(p - (const char *)c.data), NULL);
+	tr_buf_puts(&r, "Rows<", NULL);
+	tr_buf_puts(&r, p + strlen("Columns<"), NULL);
+	CHECK_INT(tr_ingest_bsdf_xml_doc("c.xml", c.data, c.len, NULL, &sc,
+	    &nc, &dc, &err), 0);
+	CHECK_INT(tr_ingest_bsdf_xml_doc("r.xml", r.data, r.len, NULL, &sr,
+	    &nr, &dr, &err), 0);
+	CHECK_STR(err.msg, "");
+	CHECK_INT(nc, 1);
+	CHECK_INT(nr, 1);
+	if (nc == 1 && nr == 1) {
+		CHECK_INT(sr[0].n_inc, 77);
+		for (i = 0; i < 77; i++)
+			for (o = 0; o < 77; o++)
+				if (sr[0].inc[i].value[o] !=
+				    sc[0].inc[o].value[i])
+					bad++;
+		CHECK_INT(bad, 0);
+		/* Columns: the text's element [o][i] is made_value(o, i). */
+		CHECK(sc[0].inc[3].value[5] == made_value(5, 3));
+		CHECK_STR(dr.structure, "Rows");
+		CHECK(dr.n_blocks == 1 && dr.blocks[0].value[5 * 77 + 3] ==
+		    made_value(3, 5));
+	}
+	if (nc == 1)
+		tr_bsdf_doc_release(&dc);
+	if (nr == 1)
+		tr_bsdf_doc_release(&dr);
+	free_sets(sc, nc);
+	free_sets(sr, nr);
+	tr_buf_release(&c);
+	tr_buf_release(&r);
+}
