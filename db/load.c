@@ -6,6 +6,7 @@
 #include "common/buf.h"
 #include "common/hash.h"
 #include "db/db_int.h"
+#include "ingest/ingest.h"
 
 static double
 col_real_or(struct tr_db *db, struct tr_stmt *st, int i, double dflt)
@@ -423,6 +424,66 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
+/* A version stored before schema 0006 has bsdf-xml sets but no stored
+ * document: read its raw file again (kept byte for byte), so that it too
+ * is exported as it came in.  Nothing is written; a file that cannot be
+ * read leaves the version without a document (the export then builds
+ * one from the sets, and says so). */
+static int
+reread_doc(struct tr_db *db, struct tr_version *v, struct tr_err *err)
+{
+	static const char *const bands[] = { "Visible", "Solar" };
+	struct tr_submission *s = &v->sub;
+	struct tr_stmt *st = NULL;
+	const char *path = NULL;
+	size_t i, k, n;
+	int rc;
+
+	for (i = 0; i < s->n_sets && path == NULL; i++)
+		if (s->sets[i].format != NULL && strcmp(s->sets[i].format,
+		    "bsdf-xml") == 0 && s->sets[i].n_inc > 0)
+			path = s->sets[i].inc[0].source;
+	if (path == NULL)
+		return 0;
+	if ((rc = tr_db__prepare(db, "SELECT content FROM raw_file WHERE "
+	    "version_id = ? AND path = ?", &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "it", v->id, path)) < 0 ||
+	    (rc = tr_db__step(db, st, err)) <= 0)
+		goto done;
+	{
+		const void *data = db->eng->column_blob(st, 0, &n);
+		struct tr_err e2 = TR_ERR_INIT;
+		struct tr_gonio_set *sets = NULL;
+		struct tr_bsdf_doc doc;
+		size_t ns = 0;
+
+		for (k = 0; k < 2 && data != NULL; k++) {
+			if (tr_ingest_bsdf_xml_doc(path, data, n, bands[k],
+			    &sets, &ns, &doc, &e2) < 0) {
+				tr_err_clear(&e2);
+				continue;
+			}
+			for (i = 0; i < ns; i++)
+				tr_gonio_set_release(&sets[i]);
+			free(sets);
+			if ((s->docs = calloc(1, sizeof(*s->docs))) == NULL ||
+			    (doc.source = tr_strdup(path)) == NULL) {
+				tr_bsdf_doc_release(&doc);
+				rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+				goto done;
+			}
+			s->docs[0] = doc;
+			s->n_docs = 1;
+			break;
+		}
+	}
+	rc = 0;
+done:
+	tr_db__finalize(db, st);
+	return rc < 0 ? rc : 0;
+}
+
 static int
 load_docs(struct tr_db *db, struct tr_version *v, struct tr_err *err)
 {
@@ -435,7 +496,7 @@ load_docs(struct tr_db *db, struct tr_version *v, struct tr_err *err)
 	    "WHERE version_id = ?", "i", v->id)) < 0)
 		return rc;
 	if (n == 0)
-		return 0;
+		return reread_doc(db, v, err);
 	if (n > TR_MAX_SETS)
 		return tr_err_set(err, TR_EDB, "bad document count %lld",
 		    (long long)n);

@@ -117,6 +117,23 @@ check "list --range t_vis_back=0.3:1: the blind only" [ "$(cut -f1 "$T/out")" = 
 tr --db "$db" list --sort nonsense
 check "list --sort: an unknown column refused" [ "$rc" -ne 0 ]
 
+# A version stored before schema 0006 (no stored document; made here by
+# removing it from a copy of the SQLite registry) is exported as it came
+# in all the same: its raw file is read again at load.
+if [ -z "${TRANSREG_TEST_PG:-}" ] && command -v sqlite3 >/dev/null 2>&1; then
+	cp "$db" "$T/legacy.db"
+	sqlite3 "$T/legacy.db" "DROP TRIGGER bsdf_block_nodelete;
+	    DROP TRIGGER bsdf_field_nodelete; DROP TRIGGER bsdf_doc_nodelete;
+	    DROP TRIGGER bsdf_summary_nodelete; DELETE FROM bsdf_summary;
+	    DELETE FROM bsdf_block; DELETE FROM bsdf_field;
+	    DELETE FROM bsdf_doc;"
+	tr --db "$T/legacy.db" export sa1 --format bsdf-xml --out "$T/lx"
+	check "a version without a stored document: exported" [ "$rc" -eq 0 ]
+	check "as it came in, the same document" cmp -s "$T/lx/sa1-v1.xml" "$T/x-sa1/sa1-v1.xml"
+else
+	echo "# not run: the pre-0006 version (PostgreSQL, or no sqlite3)"
+fi
+
 # The small ones declare Klems Full but hold 2 x 2 matrices: refused.
 for f in 2011-SA1-Small-CommaSeparated.XML 2011-SA1-Small-TabSeparated.XML; do
 	minimal "$T/small" "$f" small
@@ -131,7 +148,7 @@ tr --db "$db" review approve sa1@1 --reason "published for the real-file test"
 check "2011-SA1 published" [ "$rc" -eq 0 ]
 [ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
 if ! command -v curl >/dev/null 2>&1; then
-	ok "# skip catalog: no curl"
+	notok "curl is installed (the catalog checks need it)"
 	finish
 fi
 "$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
