@@ -16,7 +16,8 @@
  * down four decades (the report's colour ramp, export/svg.c); cells of
  * one row with the same colour step are drawn as one rectangle, which
  * keeps the file small.  Zero and values below the scale are the
- * ramp's bottom. */
+ * ramp's bottom.  At most MAX_MAPS heat maps, the first blocks of the
+ * file. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -35,6 +36,7 @@
 #define LEVELS		32
 #define DECADES		4.0
 #define CELL		4		/* heat map pixels per patch */
+#define MAX_MAPS	32		/* heat maps per report */
 
 static const char *const dir_colour[4] = {
 	"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"
@@ -97,6 +99,19 @@ tr_bsdfplot_matrix_name(const struct tr_bsdf_block *b, char *out,
 	slug_part(wl, sizeof(wl), b->wavelength);
 	slug_part(dir, sizeof(dir), b->direction);
 	snprintf(out, len, "matrix-%s-%s.svg", wl[0] ? wl : "band", dir);
+}
+
+int
+tr_bsdfplot_block_plotted(const struct tr_bsdf_doc *d, size_t i)
+{
+	size_t k, n = 0;
+
+	if (i >= d->n_blocks || klems_of(&d->blocks[i]) == NULL)
+		return 0;
+	for (k = 0; k < i; k++)
+		if (klems_of(&d->blocks[k]) != NULL)
+			n++;
+	return n < MAX_MAPS;
 }
 
 int
@@ -306,7 +321,7 @@ tr_bsdfplot_write(const struct tr_submission *s, const char *tname,
 	const struct tr_bsdf_doc *d;
 	struct tr_xmlw w;
 	char title[512], name[160];
-	size_t i;
+	size_t i, k;
 	int rc;
 
 	if (!tr_bsdfplot_has(s))
@@ -318,11 +333,12 @@ tr_bsdfplot_write(const struct tr_submission *s, const char *tname,
 	if ((rc = write_bands(d, title, &w)) == 0)
 		rc = emit(arg, &w, "bands.svg");
 	tr_xmlw_release(&w);
-	for (i = 0; i < d->n_blocks && rc == 0; i++) {
+	for (i = 0, k = 0; i < d->n_blocks && rc == 0 && k < MAX_MAPS; i++) {
 		const struct tr_bsdf_block *bl = &d->blocks[i];
 
 		if (klems_of(bl) == NULL)
 			continue;
+		k++;
 		tr_xmlw_init(&w, err);
 		snprintf(title, sizeof(title), "%s: %s %s, %s (log scale)",
 		    tname, bl->wavelength, bl->direction, bl->column_basis);

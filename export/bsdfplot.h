@@ -11,6 +11,8 @@
 
 /* Nonzero when s has a BSDF XML document with a Klems block to plot. */
 int	tr_bsdfplot_has(const struct tr_submission *s);
+/* Nonzero when block i of d gets a heat map. */
+int	tr_bsdfplot_block_plotted(const struct tr_bsdf_doc *d, size_t i);
 /* The heat map's file name of block b: "matrix-visible-transmission-
  * front.svg". */
 void	tr_bsdfplot_matrix_name(const struct tr_bsdf_block *b, char *out,

@@ -286,7 +286,7 @@ bsdf_links(struct report *r, struct tr_xmlw *w, int html)
 	for (i = 0; i < d->n_blocks; i++) {
 		const struct tr_bsdf_block *b = &d->blocks[i];
 
-		if (b->tree != 0)
+		if (!tr_bsdfplot_block_plotted(d, i))
 			continue;
 		tr_bsdfplot_matrix_name(b, name, sizeof(name));
 		tr_xmlw_printf(w, html ? "<li><a href=\"%s\">" : "- [", name);
@@ -555,6 +555,10 @@ done:
  * nearest each of theta_in 0, 15, ..., 75 degrees, nearest azimuth 0
  * among those.  keep[k] is set for the chosen; returns how many. */
 #define POLAR_ALL	24
+#define POLAR_MAX	48		/* per report: 3 files each, so that a
+					 * report stays well inside
+					 * TR_EXPORT_MAX_FILES whatever the
+					 * number of sets */
 static size_t
 choose_plots(const struct tr_gonio_set *gs, unsigned char *keep)
 {
@@ -619,7 +623,7 @@ name_plots(struct report *r)
 		for (k = 0; k < gs->n_inc; k++) {
 			struct plot *pl = &r->plots[r->n_plots];
 
-			if (!keep[k])
+			if (!keep[k] || r->n_plots >= POLAR_MAX)
 				continue;
 			extra[0] = '\0';
 			if (same_side > 0)
