@@ -7,6 +7,11 @@
 # uploads in flight hold at most 4 x --max-upload (a fifth is 503).
 . tests/cli/lib.sh
 . tests/security/lib.sh
+# The server's temporary files in a directory of this test's own, so
+# that counting them is not disturbed by other tests running beside it.
+mkdir "$T/tmp"
+TMPDIR=$T/tmp
+export TMPDIR
 db=$(newdb)
 setup_registry "$db"
 MiB=1048576
@@ -41,7 +46,7 @@ check "16 anonymous 60 MiB uploads: peak RSS grows by less than 32 MiB ($grow Mi
 check "the server refused them with 401 (access log)" \
     [ "$(grep -c '"POST /api/v1/submissions" 401 ' "$T/s.err")" = 16 ]
 check "no upload file is left behind" \
-    [ "$(ls "${TMPDIR:-/tmp}" | grep -c '^transreg-upload-')" = 0 ]
+    [ "$(ls "$TMPDIR" | grep -c '^transreg-upload-')" = 0 ]
 
 stop_server
 
@@ -69,7 +74,7 @@ check "a manufacturer's 60 MiB upload is read (422: no tarball)" \
 check "streamed to a file: peak RSS grows by less than 24 MiB ($grow MiB)" \
     [ "$grow" -lt 24 ]
 check "its temporary file is removed" \
-    [ "$(ls "${TMPDIR:-/tmp}" | grep -c '^transreg-upload-')" = 0 ]
+    [ "$(ls "$TMPDIR" | grep -c '^transreg-upload-')" = 0 ]
 stop_server
 
 # The budget of uploads in flight, 4 x --max-upload: four uploads that
