@@ -14,6 +14,11 @@
 # search strings.  Then parallel downloads, a slow client cut off by the
 # idle timeout, and a clean stop on SIGTERM.  docs/server.md.
 . tests/cli/lib.sh
+# The server's temporary upload directories in this test's own, so that
+# counting them is not disturbed by other tests running beside it.
+mkdir "$T/tmp"
+TMPDIR=$T/tmp
+export TMPDIR
 db=$(newdb)
 P=lumen-sandwich-70
 spid=
@@ -420,7 +425,7 @@ check "QA ran as after transreg submit" [ "$(jq -r .qa.verdict "$T/body")" = "$V
 check "the QA run is stored" [ "$(dbsql "$db" 'SELECT count(*) FROM qa_run')" = $((qa_runs + 1)) ]
 check "the version is submitted" [ "$(dbsql "$db" "SELECT v.status FROM product_version v JOIN product p ON p.id = v.product_id WHERE p.slug = '$P' AND v.version = 2")" = submitted ]
 check "audited under the token's label" [ "$(dbsql "$db" "SELECT count(*) FROM audit_log WHERE actor = 'lumen-lab' AND target = '$P@2'")" -ge 2 ]
-check "no upload directory is left behind" [ "$(ls "${TMPDIR:-/tmp}" | grep -c '^transreg-upload-')" = 0 ]
+check "no upload directory is left behind" [ "$(ls "$TMPDIR" | grep -c '^transreg-upload-')" = 0 ]
 
 before=$(dbsum "$db")
 req "$A/products/$P/versions/2"
