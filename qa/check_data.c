@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "num/harmonic.h"
 #include "qa/qa_int.h"
 
 /* Codes of the "kind" column of the coverage and provenance tables. */
@@ -30,46 +31,51 @@ curve_kind(const struct tr_sphere_curve *cv)
 
 static const char *const nf_cols[] = {
 	"set", "theta_in", "phi_in", "mean_bsdf", "low_signal",
-	"share_below", "amp_below", "amp_ripple", "amp_above", "n_rings",
+	"share_below", "amp_below", "amp_ripple", "amp_above", "n_bands",
 	"ripple", "detection_limit", NULL
 };
 
-/* Coherent azimuthal harmonics o-1, o, o+1 of the regular rings of one
- * incidence, each ring normalised by its mean: amplitudes in amp[3]. */
-static size_t
-harmonics(const struct tr_num_quad *q, const struct tr_incidence *inc,
-    int o, double amp[3])
+/* Coherent azimuthal harmonics o-1, o, o+1 of one incidence, each
+ * relative to its band's mean: least-squares fits of harmonics 0..o+1 in
+ * theta_out bands of band_deg (num/harmonic.h), averaged over the bands
+ * that determine them (the artefact has the same phase in every band,
+ * noise averages out).  Amplitudes in amp[3]; returns the number of
+ * bands, or a negative TR_E* code. */
+static int
+harmonics(const struct tr_incidence *inc, int o, double band_deg,
+    double amp[3], struct tr_err *err)
 {
-	double re[3] = { 0, 0, 0 }, im[3] = { 0, 0, 0 };
-	size_t r, k, nr = 0;
-	int h;
+	double re[3] = { 0, 0, 0 }, im[3] = { 0, 0, 0 }, lo;
+	struct tr_num_harm hf;
+	size_t *idx, k, nb;
+	int h, rc, nbands = 0, last;
 
-	for (r = 0; r < q->n_ring; r++) {
-		const struct tr_num_ring *g = &q->ring[r];
-		double m = 0;
-
-		if (!g->regular || g->n < (size_t)(2 * (o + 1) + 1))
-			continue;
-		for (k = 0; k < g->n; k++)
-			m += inc->value[q->order[g->start + k]];
-		m /= (double)g->n;
-		if (!(m > 0))
-			continue;
-		for (k = 0; k < g->n; k++) {
-			size_t i = q->order[g->start + k];
-			double f = inc->value[i] / m / (double)g->n;
-			double ph = inc->phi_deg[i] * TR_NUM_D2R;
-
-			for (h = 0; h < 3; h++) {
-				re[h] += f * cos((o - 1 + h) * ph);
-				im[h] += f * sin((o - 1 + h) * ph);
-			}
+	if ((idx = malloc((inc->n ? inc->n : 1) * sizeof(size_t))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (lo = 0; lo < 90; lo += band_deg) {
+		last = lo + band_deg >= 90;
+		for (k = nb = 0; k < inc->n; k++)
+			if (inc->theta_deg[k] >= lo && (inc->theta_deg[k] <
+			    lo + band_deg || last))
+				idx[nb++] = k;
+		rc = tr_num_harm_fit(inc->theta_deg, inc->phi_deg, inc->value,
+		    idx, nb, o + 1, &hf, err);
+		if (rc < 0) {
+			free(idx);
+			return rc;
 		}
-		nr++;
+		if (rc > 0 || !(hf.a[0] > 0))
+			continue;
+		for (h = 0; h < 3; h++) {
+			re[h] += hf.a[o - 1 + h] / hf.a[0];
+			im[h] += hf.b[o - 1 + h] / hf.a[0];
+		}
+		nbands++;
 	}
+	free(idx);
 	for (h = 0; h < 3; h++)
-		amp[h] = nr ? 2 * hypot(re[h], im[h]) / (double)nr : NAN;
-	return nr;
+		amp[h] = nbands ? hypot(re[h], im[h]) / nbands : NAN;
+	return nbands;
 }
 
 int
@@ -78,9 +84,10 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 {
 	const struct tr_qa_profile *p = c->p;
 	size_t i, j, k, ninc = 0, nlow = 0, nrip = 0, nrip_low = 0;
-	size_t nbelow = 0, nsamp = 0, n_xml = 0;
+	size_t nbelow = 0, nsamp = 0, n_xml = 0, nbl = 0;
 	double wbelow = 0, wall = 0, max_amp = NAN, lim_min = NAN, row[12];
-	char list[96] = "", dflt[96] = "";
+	double max_share = NAN, sh;
+	char list[96] = "", dflt[96] = "", bl_list[96] = "";
 	int o = p->ripple_order < 1 ? 1 : p->ripple_order, rc, any_dflt = 0;
 
 	tr_qa__table_cols(r, nf_cols);
@@ -102,8 +109,8 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			const struct tr_incidence *inc = &s->gs->inc[j];
 			const struct tr_num_quad *q = &s->quad[j];
 			double wb = 0, amp[3], mean;
-			size_t nb = 0, nr;
-			int low, rip;
+			size_t nb = 0;
+			int low, rip, nr;
 
 			for (k = 0; k < inc->n; k++)
 				if (inc->value[k] < lim) {
@@ -113,7 +120,10 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			mean = q->covered_sr > 0 ? s->tau[j] / q->covered_sr :
 			    0;
 			low = mean < p->low_signal_factor * lim;
-			nr = harmonics(q, inc, o, amp);
+			if ((nr = harmonics(inc, o, p->ripple_band_deg, amp,
+			    err)) < 0)
+				return nr;
+			sh = q->covered_sr > 0 ? wb / q->covered_sr : NAN;
 			rip = nr > 0 && amp[1] >= p->ripple_min_amp &&
 			    amp[1] >= p->ripple_ratio * fmax(amp[0], amp[2]);
 			row[0] = (double)s->index;
@@ -121,7 +131,7 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			row[2] = inc->phi_in_deg;
 			row[3] = mean;
 			row[4] = low;
-			row[5] = q->covered_sr > 0 ? wb / q->covered_sr : NAN;
+			row[5] = sh;
 			row[6] = amp[0];
 			row[7] = amp[1];
 			row[8] = amp[2];
@@ -139,6 +149,13 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 				    inc->theta_in_deg);
 			if (rip && !(amp[1] <= max_amp))
 				max_amp = amp[1];
+			if (!(sh <= max_share))
+				max_share = sh;
+			if (sh > p->below_limit_warn) {
+				nbl++;
+				tr_qa__list_add(bl_list, sizeof(bl_list),
+				    inc->theta_in_deg);
+			}
 			nbelow += nb;
 			nsamp += inc->n;
 			wbelow += wb;
@@ -155,6 +172,8 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	tr_qa__metric(r, "share_below_limit", wall > 0 ? wbelow / wall : NAN);
 	tr_qa__metric(r, "share_below_limit_count", nsamp ?
 	    (double)nbelow / (double)nsamp : NAN);
+	tr_qa__metric(r, "max_share_below_limit", max_share);
+	tr_qa__metric(r, "n_below_limit_warn", (double)nbl);
 	tr_qa__metric(r, "n_low_signal", (double)nlow);
 	tr_qa__metric(r, "ripple_order", o);
 	tr_qa__metric(r, "n_ripple", (double)nrip);
@@ -170,17 +189,26 @@ tr_qa__check_noise(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			tr_qa__reason(r, "no goniophotometer data");
 		return 0;
 	}
-	if (nrip > 0) {
+	if (nrip > 0 && nbl > 0) {
+		r->verdict = TR_QA_WARN;
+		tr_qa__reason(r, "%d-fold azimuthal ripple at %zu incidences "
+		    "(theta_in %s), %zu of them low-signal: an instrument "
+		    "artefact near the detection limit; and up to %.0f%% of "
+		    "the outgoing hemisphere below the detection limit %g "
+		    "sr^-1%s at %zu incidences (theta_in %s)", o, nrip, list,
+		    nrip_low, 100 * max_share, lim_min, dflt, nbl, bl_list);
+	} else if (nrip > 0) {
 		r->verdict = TR_QA_WARN;
 		tr_qa__reason(r, "%d-fold azimuthal ripple at %zu incidences "
 		    "(theta_in %s), %zu of them low-signal: an instrument "
 		    "artefact near the detection limit", o, nrip, list,
 		    nrip_low);
-	} else if (wall > 0 && wbelow / wall > p->below_limit_warn) {
+	} else if (nbl > 0) {
 		r->verdict = TR_QA_WARN;
-		tr_qa__reason(r, "%.0f%% of the outgoing hemisphere below the "
-		    "detection limit %g sr^-1%s", 100 * wbelow / wall, lim_min,
-		    dflt);
+		tr_qa__reason(r, "up to %.0f%% of the outgoing hemisphere "
+		    "below the detection limit %g sr^-1%s at %zu incidences "
+		    "(theta_in %s); %.1f%% over all", 100 * max_share, lim_min,
+		    dflt, nbl, bl_list, 100 * wbelow / wall);
 	} else {
 		r->verdict = TR_QA_PASS;
 		tr_qa__reason(r, "%.1f%% of the outgoing hemisphere below the "

@@ -41,6 +41,7 @@ static const struct param {
 	I(ripple_order, 2, 36),
 	D(ripple_min_amp, 0, 1),
 	D(ripple_ratio, 1, 1000),
+	D(ripple_band_deg, 2, 45),
 	D(gs_fail_share, 0, 1),
 	D(cone_half_angle_deg, 0.1, 45),
 	D(cone_bg_width_deg, 0, 30),

@@ -82,6 +82,7 @@ struct tr_qa_profile {
 	int	ripple_order;		/* 6: the screen-position artefact */
 	double	ripple_min_amp;		/* 0.02 of the ring mean */
 	double	ripple_ratio;		/* 3: vs the neighbouring harmonics */
+	double	ripple_band_deg;	/* 10: theta_out bands of the fit */
 	double	gs_fail_share;		/* 0.5: "most" angles without overlap */
 	double	cone_half_angle_deg;	/* 15: specular cone */
 	double	cone_bg_width_deg;	/* 5: background annulus outside it */

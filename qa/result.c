@@ -17,7 +17,7 @@ static const struct {
 	{ "gonio-sphere-agreement",	1 },
 	{ "energy-conservation",	1 },
 	{ "reciprocity",		1 },
-	{ "noise-floor",		1 },
+	{ "noise-floor",		2 },
 	{ "coverage",			1 },
 	{ "provenance-complete",	1 },
 	{ "reflectance-split",		1 }
@@ -82,6 +82,7 @@ tr_qa_profile_init(struct tr_qa_profile *p)
 	p->ripple_order = 6;
 	p->ripple_min_amp = 0.02;
 	p->ripple_ratio = 3;
+	p->ripple_band_deg = 10;
 	p->gs_fail_share = 0.5;
 	p->cone_half_angle_deg = 15;
 	p->cone_bg_width_deg = 5;
