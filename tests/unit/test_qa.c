@@ -9,6 +9,7 @@
 #include "common/model.h"
 #include "ingest/ingest.h"
 #include "num/curve.h"
+#include "num/harmonic.h"
 #include "num/quad.h"
 #include "qa/qa.h"
 #include "tests/unit/test.h"
@@ -765,6 +766,275 @@ coverage_case(const double *thi, size_t n, double max_out, double s_max,
 		c->uncertainty[k] = 0.01;
 	}
 	return s;
+}
+
+/* --- least-squares harmonics on any sampling ----------------------------- */
+
+/* An analytic band function: a radial gradient and harmonics 3, 6, 7. */
+static double
+band_f(double th, double ph)
+{
+	double t = th - 45, p = ph * D2R;
+
+	return 2 + 0.03 * t + 0.5 * cos(3 * p) - 0.2 * sin(6 * p) +
+	    0.1 * cos(7 * p) + 0.004 * t * cos(p);
+}
+
+void
+num_harm_fit_analytic(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_num_harm hf;
+	struct model m = { .rng = 7 };
+	double th[400], ph[400], v[400], re, im;
+	int k, j;
+
+	/* Scattered points in 40..50 degrees: the model is exact, so the
+	 * fit recovers it (the mean theta is 45 up to sampling: shift). */
+	for (k = 0; k < 400; k++) {
+		th[k] = 45 + 5 * rnd(&m);
+		ph[k] = 180 + 180 * rnd(&m);
+		v[k] = band_f(th[k], ph[k]);
+	}
+	CHECK_INT(tr_num_harm_fit(th, ph, v, NULL, 400, 7, &hf, &err), 0);
+	CHECK_INT(hf.radial, 1);
+	CHECK_NEAR(hf.a[0], 2 + 0.03 * (hf.theta_c_deg - 45), 1e-9);
+	CHECK_NEAR(hf.a[3], 0.5, 1e-9);
+	CHECK_NEAR(hf.b[3], 0, 1e-9);
+	CHECK_NEAR(hf.b[6], -0.2, 1e-9);
+	CHECK_NEAR(hf.a[6], 0, 1e-9);
+	CHECK_NEAR(hf.a[7], 0.1, 1e-9);
+	CHECK_NEAR(hf.a[1], 0.004 * (hf.theta_c_deg - 45), 1e-9);
+	CHECK_NEAR(hf.a[5], 0, 1e-9);
+	CHECK(hf.rms < 1e-9);
+	/* One regular ring of 15: the fit is the discrete Fourier transform,
+	 * written out here: a_m = (2/n) sum f cos(m phi). */
+	for (k = 0; k < 15; k++) {
+		th[k] = 30;
+		ph[k] = 24.0 * k;
+		v[k] = 1 + 0.3 * cos(6 * (ph[k] - 90) * D2R) +
+		    0.05 * rnd(&m);
+	}
+	CHECK_INT(tr_num_harm_fit(th, ph, v, NULL, 15, 7, &hf, &err), 0);
+	CHECK_INT(hf.radial, 0);
+	for (j = 0; j <= 7; j++) {
+		re = im = 0;
+		for (k = 0; k < 15; k++) {
+			re += v[k] * cos(j * ph[k] * D2R);
+			im += v[k] * sin(j * ph[k] * D2R);
+		}
+		CHECK_NEAR(hf.a[j], (j ? 2 : 1) * re / 15, 1e-12);
+		CHECK_NEAR(hf.b[j], j ? 2 * im / 15 : 0, 1e-12);
+	}
+	/* What cannot determine harmonic 7: 14 samples, a half circle. */
+	CHECK_INT(tr_num_harm_fit(th, ph, v, NULL, 14, 7, &hf, &err), 1);
+	for (k = 0; k < 100; k++) {
+		th[k] = 30 + 0.1 * k;
+		ph[k] = 1.8 * k;
+		v[k] = 1;
+	}
+	CHECK_INT(tr_num_harm_fit(th, ph, v, NULL, 100, 7, &hf, &err), 1);
+	CHECK(hf.max_gap_deg > 180);
+	CHECK_INT(tr_num_harm_fit(th, ph, v, NULL, 100, TR_NUM_HARM_MAX + 1,
+	    &hf, &err), TR_ERANGE);
+	v[3] = NAN;
+	CHECK_INT(tr_num_harm_fit(th, ph, v, NULL, 100, 7, &hf, &err),
+	    TR_ERANGE);
+}
+
+enum { SAMP_RANDOM, SAMP_GOLDEN, SAMP_SPIRAL };
+
+/* The example's BTDF shape: tau / pi (1 + 0.3 (cos theta_out - 2/3)),
+ * a = tau / pi, times a 6-fold ripple fixed to the plane of incidence,
+ * times +-noise.  b > 0 adds a Gaussian forward lobe of height b a. */
+static double
+f_scatter(struct model *m, double thi, double phi, double tho, double pho)
+{
+	double v = m->a * (1 + 0.3 * (cos(tho * D2R) - 2.0 / 3.0));
+
+	if (m->b > 0) {
+		double u[3], w[3], g;
+
+		unit(thi, phi + 180, u);
+		unit(tho, pho, w);
+		g = acos(fmin(1.0, u[0] * w[0] + u[1] * w[1] + u[2] * w[2])) /
+		    D2R;
+		v += m->b * m->a * exp(-g * g / (2 * 15.0 * 15.0));
+	}
+	v *= 1 + m->ripple * cos(6 * (pho - phi) * D2R);
+	return v * (1 + m->noise * rnd(m));
+}
+
+/* n scattered outgoing directions: deterministic uniform random in
+ * projected solid angle, a golden-angle spiral, or a PAB-Opto style
+ * spiral of 10-degree azimuth steps whose theta grows 3 degrees a turn. */
+static void
+fill_scattered(struct tr_incidence *inc, int how, size_t n, double thi,
+    double phi, bsdf_fn f, struct model *m)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct model pos = { .rng = 99 + (uint64_t)thi };
+	size_t k;
+
+	CHECK_INT(tr_incidence_alloc(inc, n, 0, &err), 0);
+	inc->theta_in_deg = thi;
+	inc->phi_in_deg = phi;
+	for (k = 0; k < n; k++) {
+		double th, ph;
+
+		if (how == SAMP_RANDOM) {
+			th = asin(sqrt((rnd(&pos) + 1) / 2)) / D2R;
+			ph = 180 + 180 * rnd(&pos);
+		} else if (how == SAMP_GOLDEN) {
+			th = asin(sqrt((k + 0.5) / (double)n)) / D2R;
+			ph = fmod(137.50776405 * (double)k, 360);
+		} else {
+			th = 90.0 * (double)k / (double)n;
+			ph = fmod(10.0 * (double)k, 360);
+		}
+		inc->theta_deg[k] = th;
+		inc->phi_deg[k] = ph;
+		inc->value[k] = f(m, thi, phi, th, ph);
+	}
+}
+
+static const double sc_thi[] = { 0, 15, 30, 45, 60, 75 };
+
+/* A scattered-sample product: six incidences in the plane phi_in = 90,
+ * tau/pi 0.08 up to 45 degrees, 0.03 and 0.022 (low signal, below 2.5 x
+ * the 0.015 limit) at 60 and 75, with ripple r60 and r75 there. */
+static struct tr_submission *
+scattered_product(int how, double r60, double r75, double lobe)
+{
+	struct tr_submission *s = sub_new();
+	struct tr_gonio_set *g = add_set(s, TR_KIND_BTDF, TR_LAYOUT_POINTS, 6,
+	    0.10);
+	size_t i;
+
+	g->format = tr_strdup("pab-opto");
+	for (i = 0; i < 6; i++) {
+		struct model m = { .a = sc_thi[i] < 60 ? 0.08 : sc_thi[i] < 70 ?
+		    0.03 : 0.022, .b = lobe, .noise = 0.04, .rng = 10 + i };
+
+		m.ripple = sc_thi[i] == 60 ? r60 : sc_thi[i] == 75 ? r75 : 0;
+		fill_scattered(&g->inc[i], how, 1080, sc_thi[i], 90, f_scatter,
+		    &m);
+	}
+	return s;
+}
+
+void
+qa_ripple_scattered(void)
+{
+	static const char *const hows[] = { "random", "golden", "spiral" };
+	struct tr_qa_run run;
+	const struct tr_qa_result *r;
+	int how;
+	size_t i;
+
+	(void)hows;
+	for (how = SAMP_RANDOM; how <= SAMP_SPIRAL; how++) {
+		struct tr_submission *s = scattered_product(how, 0.10, 0.30, 0);
+
+		r = run_one(s, NULL, &run, "noise-floor");
+		CHECK_STR(tr_qa_verdict_name(r->verdict), "warn");
+		CHECK_INT(METRIC(r, "n_ripple"), 2);
+		CHECK_INT(METRIC(r, "n_ripple_low_signal"), 2);
+		CHECK_CONTAINS(r->reason, "6-fold azimuthal ripple at 2 "
+		    "incidences (theta_in 60, 75)");
+		for (i = 0; i < 6; i++) {
+			double want = sc_thi[i] == 60 ? 0.10 : sc_thi[i] == 75 ?
+			    0.30 : 0;
+
+			CHECK(tr_qa_table_get(&r->table, i, "n_bands") >= 5);
+			CHECK_NEAR(tr_qa_table_get(&r->table, i, "amp_ripple"),
+			    want, 0.01);
+			CHECK_INT(tr_qa_table_get(&r->table, i, "ripple"),
+			    want > 0);
+			CHECK_INT(tr_qa_table_get(&r->table, i, "low_signal"),
+			    sc_thi[i] >= 60);
+			/* 0.022 (1 - 0.3) (1 + 0.3 (cos 90 - 2/3)) = 0.0123:
+			 * the troughs near the horizon at 75 are below the
+			 * limit, the rest is above it. */
+			if (sc_thi[i] == 75)
+				CHECK(tr_qa_table_get(&r->table, i,
+				    "share_below") > 0.01 &&
+				    tr_qa_table_get(&r->table, i,
+				    "share_below") < 0.25);
+			else
+				CHECK_NEAR(tr_qa_table_get(&r->table, i,
+				    "share_below"), 0, 0);
+		}
+		CHECK_INT(METRIC(r, "n_below_limit_warn"), 0);
+		NOTE("%s: A6 at 60 %.4f, 75 %.4f (5: %.4f, 7: %.4f)\n",
+		    hows[how], tr_qa_table_get(&r->table, 4, "amp_ripple"),
+		    tr_qa_table_get(&r->table, 5, "amp_ripple"),
+		    tr_qa_table_get(&r->table, 5, "amp_below"),
+		    tr_qa_table_get(&r->table, 5, "amp_above"));
+		tr_qa_run_release(&run);
+		tr_submission_free(s);
+
+		/* The same product without the artefact, with and without
+		 * a forward lobe, passes. */
+		s = scattered_product(how, 0, 0, 0);
+		r = run_one(s, NULL, &run, "noise-floor");
+		CHECK_STR(tr_qa_verdict_name(r->verdict), "pass");
+		CHECK_INT(METRIC(r, "n_ripple"), 0);
+		CHECK_INT(METRIC(r, "n_low_signal"), 2);
+		tr_qa_run_release(&run);
+		tr_submission_free(s);
+		s = scattered_product(how, 0, 0, 0.5);
+		r = run_one(s, NULL, &run, "noise-floor");
+		CHECK_STR(tr_qa_verdict_name(r->verdict), "pass");
+		CHECK_INT(METRIC(r, "n_ripple"), 0);
+		for (i = 0; i < 6; i++)
+			CHECK(tr_qa_table_get(&r->table, i, "amp_ripple") <
+			    0.02);
+		tr_qa_run_release(&run);
+		tr_submission_free(s);
+	}
+}
+
+/* tau/pi = a inside theta_out < cut_deg (= m->sigma_deg), b outside. */
+static double
+f_step(struct model *m, double thi, double phi, double tho, double pho)
+{
+	(void)thi, (void)phi, (void)pho;
+	return tho < m->sigma_deg ? m->a : m->b;
+}
+
+void
+qa_below_limit_per_incidence(void)
+{
+	struct tr_submission *s = sub_new();
+	struct tr_gonio_set *g = add_set(s, TR_KIND_BTDF, TR_LAYOUT_POINTS, 6,
+	    0.10);
+	/* cos^2(cut) = 0.74: 74 % of pi lies outside theta_out = cut. */
+	double cut = acos(sqrt(0.74)) / D2R, all;
+	struct model dark = { .a = 0.05, .b = 0.01, .sigma_deg = cut };
+	struct model clear = { .a = 0.05, .b = 0.05, .sigma_deg = cut };
+	struct tr_qa_run run;
+	const struct tr_qa_result *r;
+	size_t i;
+
+	for (i = 0; i < 6; i++)
+		fill_lattice(&g->inc[i], sc_thi[i], 0, 1, 89, 5, f_step,
+		    sc_thi[i] == 75 ? &dark : &clear);
+	r = run_one(s, NULL, &run, "noise-floor");
+	/* The lattice cells split at ring midpoints: within a degree. */
+	CHECK_NEAR(tr_qa_table_get(&r->table, 5, "share_below"), 0.74, 0.02);
+	CHECK_NEAR(tr_qa_table_get(&r->table, 0, "share_below"), 0, 0);
+	all = METRIC(r, "share_below_limit");
+	CHECK_NEAR(all, 0.74 / 6, 0.005);
+	CHECK(all < 0.25);		/* the average alone would pass */
+	CHECK_STR(tr_qa_verdict_name(r->verdict), "warn");
+	CHECK_INT(METRIC(r, "n_below_limit_warn"), 1);
+	CHECK_NEAR(METRIC(r, "max_share_below_limit"), 0.74, 0.02);
+	CHECK_CONTAINS(r->reason, "below the detection limit 0.015 sr^-1 at "
+	    "1 incidences (theta_in 75)");
+	NOTE("below: %s\n", r->reason);
+	tr_qa_run_release(&run);
+	tr_submission_free(s);
 }
 
 void
