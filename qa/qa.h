@@ -13,7 +13,7 @@
 #include "common/err.h"
 #include "common/model.h"
 
-#define TR_QA_RULESET_VERSION	1	/* bumped when any rule changes */
+#define TR_QA_RULESET_VERSION	2	/* bumped when any rule changes */
 #define TR_QA_NAME_MAX		48	/* rule, metric and column names */
 #define TR_QA_REASON_MAX	256
 #define TR_QA_MAX_METRICS	32	/* per result */

@@ -62,7 +62,7 @@ check "make demo: examples/demo.sh exits 0" [ $? -eq 0 ]
 check "the demo submits the example" grep -qx 'lumen-sandwich-70@1' "$T/demo.out"
 check "the demo publishes and shows it" grep -q '^  status:       published$' "$T/demo.out"
 check "the demo checks it" \
-    grep -q '^lumen-sandwich-70@1: transreg-qa/1, profile default: warn$' "$T/demo.out"
+    grep -q '^lumen-sandwich-70@1: transreg-qa/2, profile default: warn$' "$T/demo.out"
 check "the demo verifies the 18 raw files" grep -qx 'verified 18 raw files' "$T/demo.out"
 check "the demo writes the QA report" test -s "$T/w/build/demo/report/index.html"
 nfmt=$("$TRANSREG_BIN" --db "$T/w/build/demo/transreg.db" export --list | wc -l)
