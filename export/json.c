@@ -69,23 +69,32 @@ fidelity(const struct tr_export_ctx *ctx)
 		rows = json_array();
 		for (k = 0; k < f.n; k++)
 			json_array_append_new(rows, json_pack("{s:o, s:o, s:o, "
-			    "s:o, s:o}", "theta_deg", jnum(f.row[k].theta_deg),
+			    "s:o, s:o, s:o, s:o}", "theta_deg",
+			    jnum(f.row[k].theta_deg),
 			    "measured", jnum(f.row[k].measured), "target",
 			    jnum(f.row[k].target), "rendered",
 			    jnum(f.row[k].rendered), "deviation",
-			    jnum(f.row[k].deviation)));
+			    jnum(f.row[k].deviation), "reflectance_rendered",
+			    jnum(f.row[k].r_rendered), "reflectance_deviation",
+			    jnum(f.row[k].r_deviation)));
 		reals = json_array();
 		for (k = 0; k < f.n_reals && k < 7; k++)
 			json_array_append_new(reals, jnum(f.reals[k]));
 		json_object_set_new(o, formats[i], json_pack("{s:s, s:s, s:b, "
-		    "s:o, s:s, s:o, s:{s:o, s:o, s:o, s:o}, s:o}", "material",
+		    "s:o, s:s, s:o, s:{s:o, s:o, s:o, s:o, s:o, s:o}, s:o, "
+		    "s:o, s:o}", "material",
 		    f.material, "method", f.method, "fresnel", f.fresnel,
 		    "reals", reals, "curve_source", f.curve_source ?
 		    f.curve_source : "none", "angles", rows, "uniform_sky",
 		    "measured", jnum(f.sky_measured), "target",
 		    jnum(f.sky_target), "rendered", jnum(f.sky_rendered),
-		    "deviation", jnum(f.sky_deviation), "max_abs_deviation",
-		    jnum(f.max_abs_deviation)));
+		    "deviation", jnum(f.sky_deviation),
+		    "reflectance_rendered", jnum(f.sky_r_rendered),
+		    "reflectance_deviation", jnum(f.sky_r_deviation),
+		    "max_abs_deviation", jnum(f.max_abs_deviation),
+		    "reflectance_measured", jnum(f.r_measured),
+		    "reflectance_max_abs_deviation",
+		    jnum(f.r_max_abs_deviation)));
 		tr_rad_fidelity_release(&f);
 	}
 	return o;

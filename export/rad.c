@@ -103,6 +103,43 @@ tr_rad_transdata_rendered_sky(const double r[6])
 	return r[0] * r[4] * (1 - r[3]);
 }
 
+double
+tr_rad_trans_reflected(const double a[7], double theta_deg)
+{
+	double d = a[0] * (1 - a[3]) * (1 - a[5]), f;
+
+	if (!tr_rad_trans_fresnel(a))
+		return a[3] + d;
+	f = tr_rad_fresnel(cos(theta_deg * TR_NUM_D2R));
+	return a[3] + f * (1 - a[3]) + d * (1 - f) * tr_rad_fresnel_k();
+}
+
+double
+tr_rad_trans_reflected_sky(const double a[7])
+{
+	double d = a[0] * (1 - a[3]) * (1 - a[5]), k = tr_rad_fresnel_k();
+
+	if (!tr_rad_trans_fresnel(a))
+		return a[3] + d;
+	return a[3] + (1 - a[3]) * (1 - k) + d * k;
+}
+
+double
+tr_rad_transdata_reflected(const double r[6], const double *theta_deg,
+    const double *value, size_t n, double theta_deg_in, int shaped)
+{
+	double f = shaped ? interp(theta_deg, value, n, theta_deg_in) :
+	    1 / TR_NUM_PI;
+
+	return r[0] * (1 - r[3]) * (1 - r[4]) + r[3] * TR_NUM_PI * f;
+}
+
+double
+tr_rad_transdata_reflected_sky(const double r[6])
+{
+	return r[0] * (1 - r[4] * (1 - r[3]));
+}
+
 /* --- numbers ----------------------------------------------------------- */
 
 enum fmt_flags {
@@ -573,6 +610,8 @@ fidelity_of(const struct mat *m, struct tr_rad_fidelity *f,
 	f->fresnel = m->v != V_TRANSDATA && tr_rad_trans_fresnel(m->a);
 	f->curve_source = m->curve_src;
 	f->max_abs_deviation = NAN;
+	f->r_max_abs_deviation = NAN;
+	f->r_measured = m->rd + m->rs;
 	if (cv->n > 0 && (f->row = calloc(cv->n, sizeof(*f->row))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	f->n = cv->n;
@@ -591,6 +630,14 @@ fidelity_of(const struct mat *m, struct tr_rad_fidelity *f,
 		}
 		r->deviation = ratio_dev(r->rendered, r->measured);
 		r->vs_target = ratio_dev(r->rendered, r->target);
+		r->r_rendered = m->v == V_TRANSDATA ?
+		    tr_rad_transdata_reflected(m->a, m->dth, m->dv, m->nd,
+		    r->theta_deg, m->classic) :
+		    tr_rad_trans_reflected(m->a, r->theta_deg);
+		r->r_deviation = ratio_dev(r->r_rendered, f->r_measured);
+		if (isfinite(r->r_deviation) && !(fabs(r->r_deviation) <=
+		    f->r_max_abs_deviation))
+			f->r_max_abs_deviation = fabs(r->r_deviation);
 		if (isfinite(r->deviation) && !(fabs(r->deviation) <=
 		    f->max_abs_deviation))
 			f->max_abs_deviation = fabs(r->deviation);
@@ -604,6 +651,13 @@ fidelity_of(const struct mat *m, struct tr_rad_fidelity *f,
 		f->sky_rendered = tr_rad_trans_rendered_sky(m->a);
 	}
 	f->sky_deviation = ratio_dev(f->sky_rendered, f->sky_measured);
+	f->sky_r_rendered = m->v == V_TRANSDATA ?
+	    tr_rad_transdata_reflected_sky(m->a) :
+	    tr_rad_trans_reflected_sky(m->a);
+	f->sky_r_deviation = ratio_dev(f->sky_r_rendered, f->r_measured);
+	if (isfinite(f->sky_r_deviation) && !(fabs(f->sky_r_deviation) <=
+	    f->r_max_abs_deviation))
+		f->r_max_abs_deviation = fabs(f->sky_r_deviation);
 	return 0;
 }
 
@@ -687,24 +741,35 @@ fidelity_table(struct tr_textw *w, const struct mat *m,
 	    "  sky = a uniform diffuse sky (measured: T_dd)",
 	    m->v == V_TRANSDATA ? "1.6 and 3.2, no Fresnel term" :
 	    "1.6, measured with rtrace", m->curve_src);
+	tr_textw_para(w, "# ", "and the reflectance it renders on the same "
+	    "side (%s; docs/exports.md), against Rd + Rs = %s:\n"
+	    "  R = rendered: direct light at theta; sky: indirect light\n"
+	    "  R-dev = R / (Rd + Rs) - 1",
+	    m->v == V_TRANSDATA ? "3.2 direct, 3.3 indirect" : "1.1, 1.3",
+	    fmt(f->r_measured, 4, 0).s);
 	tr_textw_printf(w, "#   theta  measured    target  rendered  deviation  "
 	    ""
-	    "vs-target\n");
+	    "vs-target       R     R-dev\n");
 	for (i = 0; i < f->n; i++) {
 		const struct tr_rad_fidelity_row *r = &f->row[i];
 
-		tr_textw_printf(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n",
+		tr_textw_printf(w, "#  %6s  %8s  %8s  %8s  %9s  %9s  %6s  "
+		    "%8s\n",
 		    fmt(r->theta_deg, 2, F_TRIM).s, fmt(r->measured, 4, 0).s,
 		    fmt(r->target, 4, 0).s, fmt(r->rendered, 4, 0).s,
 		    fmt(r->deviation, 2, F_PCT | F_PLUS).s,
-		    fmt(r->vs_target, 2, F_PCT | F_PLUS).s);
+		    fmt(r->vs_target, 2, F_PCT | F_PLUS).s,
+		    fmt(r->r_rendered, 4, 0).s,
+		    fmt(r->r_deviation, 2, F_PCT | F_PLUS).s);
 	}
-	tr_textw_printf(w, "#  %6s  %8s  %8s  %8s  %9s  %9s\n", "sky",
+	tr_textw_printf(w, "#  %6s  %8s  %8s  %8s  %9s  %9s  %6s  %8s\n",
+	    "sky",
 	    fmt(f->sky_measured, 4, 0).s, fmt(f->sky_target, 4, 0).s,
 	    fmt(f->sky_rendered, 4, 0).s,
 	    fmt(f->sky_deviation, 2, F_PCT | F_PLUS).s,
 	    fmt(ratio_dev(f->sky_rendered, f->sky_target), 2,
-	    F_PCT | F_PLUS).s);
+	    F_PCT | F_PLUS).s, fmt(f->sky_r_rendered, 4, 0).s,
+	    fmt(f->sky_r_deviation, 2, F_PCT | F_PLUS).s);
 }
 
 static void

@@ -72,6 +72,38 @@ double	tr_rad_transdata_rendered(const double r[6], const double *theta_deg,
 /* Indirect (ambient, sky) light through transdata: C A5 (1 - A4). */
 double	tr_rad_transdata_rendered_sky(const double r[6]);
 
+/* The directional-hemispherical reflectance Radiance renders for a trans
+ * material (reals a[0..6]) for direct light incident at theta_deg, by
+ * the reasoning of radiance-materials.md 1.1, 1.3 and 1.6 applied to
+ * rspec and rdiff = (1 - rspec)(1 - A6):
+ *   Fresnel branch:  A4 + F(cos theta)(1 - A4)
+ *                    + C (1 - A4)(1 - A6)(1 - F(cos theta)) K
+ *   otherwise:       A4 + C (1 - A4)(1 - A6)   (= Rs + Rd of 1.1)
+ * the mirror part rspec at the incidence angle, the diffuse part with
+ * the source side's 1 - F and the exit side's K, as for T. */
+double	tr_rad_trans_reflected(const double a[7], double theta_deg);
+
+/* The same under a uniform diffuse sky (ambient): the mirror ray sees
+ * rspec at the view angle, the diffuse part rdiff, both averaged with
+ * 2 mu d mu: A4 + (1 - A4)(1 - K) + C (1 - A4)(1 - A6) K in the Fresnel
+ * branch, A4 + C (1 - A4)(1 - A6) otherwise. */
+double	tr_rad_trans_reflected_sky(const double a[7]);
+
+/* The reflectance Radiance renders for a transdata material (reals
+ * r[0..5], data as for tr_rad_transdata_rendered) for direct light on
+ * the viewer's side at theta_deg (radiance-materials.md 3.2):
+ * C (1 - A4)(1 - A5) + A4 pi f, f = the data value at theta_deg when
+ * shaped (the function returns v on both sides, --classic), else 1/pi
+ * (the default function's value on the viewer's side).  NaN outside the
+ * axis when shaped. */
+double	tr_rad_transdata_reflected(const double r[6], const double *theta_deg,
+	    const double *value, size_t n, double theta_deg_in, int shaped);
+
+/* Indirect (ambient, sky) light reflected by transdata, lumped diffuse
+ * (3.3): C (1 - A5 (1 - A4)) = C rdiff + C rspec, i.e. Rd + C Rs, not
+ * Rd + Rs. */
+double	tr_rad_transdata_reflected_sky(const double r[6]);
+
 /* --- fidelity of an export ------------------------------------------- */
 
 /* One angle of the measured curve. */
@@ -87,6 +119,9 @@ struct tr_rad_fidelity_row {
 					 * measured <= 0 */
 	double	vs_target;		/* rendered / target - 1; NaN when
 					 * target <= 0 */
+	double	r_rendered;		/* reflectance rendered for direct
+					 * light at theta (model above) */
+	double	r_deviation;		/* r_rendered / (Rd + Rs) - 1 */
 };
 
 struct tr_rad_fidelity {
@@ -112,6 +147,11 @@ struct tr_rad_fidelity {
 	double		 sky_rendered;
 	double		 sky_deviation;	/* rendered / measured - 1 */
 	double		 max_abs_deviation;	/* over the rows, NaN if none */
+	double		 r_measured;	/* Rd + Rs, the inputs */
+	double		 sky_r_rendered;	/* reflectance for indirect
+					 * light (a uniform sky) */
+	double		 sky_r_deviation;	/* / (Rd + Rs) - 1 */
+	double		 r_max_abs_deviation;	/* over rows and sky */
 };
 
 /* Compute the fidelity of export format (one of "trans-normal",

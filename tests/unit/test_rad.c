@@ -1292,6 +1292,147 @@ rad_transdata_proof(void)
 	transdata_case(th3, tv3, 3, 0);		/* a measured 90 */
 }
 
+/* --- the reflectance the fidelity tables state ---------------------------- */
+
+/* R and R-dev of the table row with prefix pre ("#  %6g  " or "#     sky  "):
+ * the 7th and 8th fields.  0, or -1 when the row is missing. */
+static int
+table_r(const char *text, const char *pre, double *r, double *dev)
+{
+	char line[200], f[9][32];
+	const char *p;
+	double pct;
+	size_t k, n;
+
+	line_with(text, pre, line, sizeof(line));
+	if (line[0] != '#')
+		return -1;
+	for (p = line + 1, k = 0; k < 9; k++)
+		p = next_tok(p, f[k], sizeof(f[k]));
+	if (f[7][0] == '\0' || f[8][0] != '\0')
+		return -1;
+	n = strlen(f[7]);
+	if (f[7][n - 1] != '%')
+		return -1;
+	f[7][n - 1] = '\0';
+	if (tok_num(f[6], r) < 0 || tok_num(f[7], &pct) < 0)
+		return -1;
+	*dev = pct / 100;
+	return 0;
+}
+
+/* What trans reflects (radiance-materials.md 1.1, 1.3), integrated
+ * numerically here over the exit side's view angles mu: the mirror part
+ * rspec(cos theta), and the diffuse part C rdiff(mu) (1 - F(cos theta_l)),
+ * rdiff(mu) = (1 - rspec(mu))(1 - A6), weighted 2 mu d mu.  theta < 0: a
+ * uniform sky, where ambient rays see rspec(mu) + C rdiff(mu). */
+static double
+trans_reflects(const double *r, double theta_deg)
+{
+	int fr = r[4] * r[4] <= 1e-6 && r[3] >= 0.018, i, n = 2000;
+	double h = 1.0 / n, s = 0, cl = cos(theta_deg * D2R);
+
+	for (i = 0; i <= n; i++) {
+		double mu = i * h, rsp = r[3] + (fr ? fresnel(mu) *
+		    (1 - r[3]) : 0), g;
+
+		if (theta_deg < 0)
+			g = 2 * mu * (rsp + r[0] * (1 - rsp) * (1 - r[5]));
+		else
+			g = 2 * mu * r[0] * (1 - rsp) * (1 - r[5]) *
+			    (fr ? 1 - fresnel(cl) : 1);
+		s += g * (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2));
+	}
+	s *= h / 3;
+	if (theta_deg >= 0)
+		s += r[3] + (fr ? fresnel(cl) * (1 - r[3]) : 0);
+	return s;
+}
+
+/* The rendered reflectance in each header, recomputed from the parsed
+ * files: direct light at every angle, indirect light under the sky. */
+static void
+reflect_case(const char *format, int flags, double want_sky)
+{
+	struct fix f;
+	struct tr_export_out out;
+	struct tr_err err = TR_ERR_INIT;
+	struct prim m;
+	struct cal *c = malloc(sizeof(*c));
+	struct dat d;
+	const struct tr_export_file *frad;
+	char pre[32];
+	double r, dev, want, l[3];
+	size_t i;
+	int bad = 0, td = strcmp(format, "transdata") == 0;
+
+	CHECK(c != NULL);
+	if (c == NULL)
+		return;
+	fix_paper(&f, 0.24, 0.1621);
+	CHECK_INT(run_fmt(&f, format, flags, &out, &err), 0);
+	frad = file_named(&out, td ? "-transdata.rad" : ".rad");
+	CHECK(frad != NULL);
+	if (frad == NULL)
+		goto done;
+	CHECK_INT(parse_prim(text_of(frad), &m), 0);
+	CHECK_CONTAINS(text_of(frad), "against Rd + Rs = 0.2900");
+	if (td) {
+		CHECK_INT(parse_cal(text_of(file_named(&out,
+		    "-transdata.cal")), c), 0);
+		CHECK_INT(parse_dat(text_of(file_named(&out,
+		    "-transdata.dat")), &d), 0);
+	}
+	for (i = 0; i < 16; i++) {
+		snprintf(pre, sizeof(pre), "#  %6g  ", ex_theta[i]);
+		CHECK_INT(table_r(text_of(frad), pre, &r, &dev), 0);
+		if (td) {
+			/* light on the viewer's side, incident at theta */
+			l[0] = sin(ex_theta[i] * D2R);
+			l[1] = 0;
+			l[2] = cos(ex_theta[i] * D2R);
+			want = transdata_direct(&m, c, &d, l, &bad);
+		} else
+			want = trans_reflects(m.r, ex_theta[i]);
+		CHECK_NEAR(r, want, 0.00005);
+		CHECK_NEAR(dev, want / 0.29 - 1, 0.00005);
+		if (!(flags & TR_EXPORT_CLASSIC) && ex_theta[i] == 0)
+			CHECK_NEAR(r, 0.29, 0.00005);
+	}
+	CHECK_INT(table_r(text_of(frad), "#     sky  ", &r, &dev), 0);
+	/* transdata's ambient reflection is lumped: C (1 - trans) (3.3) */
+	want = td ? m.r[0] * (1 - m.r[4] * (1 - m.r[3])) :
+	    trans_reflects(m.r, -1);
+	CHECK_NEAR(r, want, 0.00005);
+	CHECK_NEAR(r, want_sky, 0.0001);
+	CHECK_NEAR(dev, want / 0.29 - 1, 0.00005);
+	CHECK_INT(bad, 0);
+	NOTE("%s%s: R(0) %.4f sky %.4f\n", format, flags ? " --classic" : "",
+	    trans_reflects(m.r, 0), r);
+done:
+	tr_export_out_release(&out);
+	free(c);
+}
+
+void
+rad_reflectance_stated(void)
+{
+	/* Rd 0.21 and Rs 0.08: trans outside the Fresnel branch reflects
+	 * Rd + Rs; transdata's indirect light sees Rd + C Rs with C =
+	 * (0.21 + 0.1621) / 0.92 = 0.404457: 0.21 + 0.032357 = 0.242357. */
+	reflect_case("trans-normal", 0, 0.29);
+	reflect_case("trans-diffuse", 0, 0.29);
+	reflect_case("transdata", 0, 0.21 + 0.08 * 0.3721 / 0.92);
+	reflect_case("transdata", TR_EXPORT_CLASSIC, 0.21 + 0.08 * 0.3721 /
+	    0.92);
+	/* The textbook trans (Fresnel branch) under the sky: A4 + (1 -
+	 * A4)(1 - K) + Rd K = 0.08 + 0.92 (1 - K) + 0.21 K. */
+	reflect_case("trans-diffuse", TR_EXPORT_CLASSIC, 0.08 + 0.92 *
+	    (1 - k_numeric()) + 0.21 * k_numeric());
+	reflect_case("trans-normal", TR_EXPORT_CLASSIC, 0.08 + 0.92 *
+	    (1 - k_numeric()) + 0.21 * k_numeric());
+}
+
 void
 rad_transdata_paper(void)
 {
