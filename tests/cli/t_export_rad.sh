@@ -62,7 +62,10 @@ check "and the formulas" grep -q '^#   A6 = (Td + Ts) / (Rd + Td + Ts) = ' "$B-t
 check "and the fidelity table, one row per sphere angle" [ "$(grep -c '^#  *[0-9][0-9.]*  *0\.[0-9]*  *0\.[0-9]*  *0\.[0-9]* ' "$B-trans-normal.rad")" = 16 ]
 check "and the uniform sky" grep -q '^#     sky  ' "$B-trans-diffuse.rad"
 check "the default renders the target: 0% at 75 degrees" grep -q '^#      75    0.0850    0.2400    0.2400  .*+0.00%$' "$B-trans-normal.rad"
-check "transdata renders the sphere curve" grep -q '^#      45    0.1670    0.1670    0.1670     +0.00%     +0.00%$' "$B-transdata.rad"
+check "transdata renders the sphere curve" grep -q '^#      45    0.1670    0.1670    0.1670     +0.00%     +0.00%  0.2902    +0.00%$' "$B-transdata.rad"
+check "and states the reflectance: Rd + Rs direct" grep -q 'against Rd + Rs = 0.2902:$' "$B-transdata.rad"
+check "and Rd + C Rs for indirect light" grep -q '^#     sky    0.1621    0.1621    0.1621     +0.00%     +0.00%  0.2434   -16.13%$' "$B-transdata.rad"
+check "trans-diffuse reflects Rd + Rs under the sky" grep -q '^#     sky    0.1621    0.1621    0.1621     +0.00%     +0.00%  0.2902    +0.00%$' "$B-trans-diffuse.rad"
 check "transdata says where Radiance finds its files" grep -q 'RAYPATH' "$B-transdata.rad"
 
 tr --db "$db" export lumen-sandwich-70 --format trans-normal \
@@ -78,7 +81,7 @@ tr --db "$db" export lumen-sandwich-70 --classic --format trans-normal \
 check "--classic exports" [ "$rc" -eq 0 ]
 check "--classic trans-normal differs" sh -c "! cmp -s '$B-trans-normal.rad' '$T/classic/lumen-sandwich-70-v1-trans-normal.rad'"
 check "--classic has roughness 0" sh -c "grep -q '^7 .* 0 [0-9.]* 0\$' '$T/classic/lumen-sandwich-70-v1-trans-normal.rad'"
-check "--classic states its Fresnel loss at 75 degrees" grep -q '^#      75 .* -25.9[0-9]%$' "$T/classic/lumen-sandwich-70-v1-trans-normal.rad"
+check "--classic states its Fresnel loss at 75 degrees" grep -q '^#      75 .* -25.9[0-9]%  0.4353   +50.01%$' "$T/classic/lumen-sandwich-70-v1-trans-normal.rad"
 check "--classic transdata .cal differs" sh -c "! cmp -s '$B-transdata.cal' '$T/classic/lumen-sandwich-70-v1-transdata.cal'"
 
 tr --db "$db" export --verify "$B-trans-normal.rad"

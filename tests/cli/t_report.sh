@@ -47,7 +47,8 @@ check "SVGs are SVG" grep -q '<svg xmlns="http://www.w3.org/2000/svg"' \
 
 rows=$(grep -cE '^\| [a-z-]+ \| [0-9]+ \| (pass|warn|fail|not-applicable) \| ' "$out/qa.md")
 check "qa.md has the 9 checks ($rows)" [ "$rows" -eq 9 ]
-check "qa.md names each check" [ "$(grep -cE '^\| (rotational-invariance|ideal-diffuser|gonio-sphere-agreement|energy-conservation|reciprocity|noise-floor|coverage|provenance-complete|reflectance-split) \| 1 \| ' "$out/qa.md")" -eq 9 ]
+check "qa.md names each check" [ "$(grep -cE '^\| (rotational-invariance|ideal-diffuser|gonio-sphere-agreement|energy-conservation|reciprocity|noise-floor|coverage|provenance-complete|reflectance-split) \| [0-9]+ \| ' "$out/qa.md")" -eq 9 ]
+check "qa.md gives noise-floor's rule version 2" grep -qE '^\| noise-floor \| 2 \| ' "$out/qa.md"
 check "qa.md shows the gonio-sphere verdict" \
     grep -q '^| gonio-sphere-agreement | 1 | warn | no overlap' "$out/qa.md"
 check "qa.md has the derived quantities" \
