@@ -240,20 +240,277 @@ tr_db__col_dup(struct tr_db *db, struct tr_stmt *st, int i)
 	return s ? strdup(s) : NULL;
 }
 
+/* One field of a hashed audit row: its length in bytes in decimal, ':',
+ * the bytes and '\n'; SQL NULL is "-\n" (docs/trust.md). */
+static void
+chain_field(struct tr_sha256 *h, const char *s)
+{
+	char len[32];
+	int k;
+
+	if (s == NULL) {
+		tr_sha256_update(h, "-\n", 2);
+		return;
+	}
+	k = snprintf(len, sizeof(len), "%zu:", strlen(s));
+	tr_sha256_update(h, len, (size_t)k);
+	tr_sha256_update(h, s, strlen(s));
+	tr_sha256_update(h, "\n", 1);
+}
+
+static void
+chain_fields(struct tr_sha256 *h, int64_t id, const char *at,
+    const char *actor, const char *action, const char *target,
+    const char *detail)
+{
+	char num[32];
+
+	snprintf(num, sizeof(num), "%lld", (long long)id);
+	chain_field(h, num);
+	chain_field(h, at);
+	chain_field(h, actor);
+	chain_field(h, action);
+	chain_field(h, target);
+	chain_field(h, detail);
+}
+
+void
+tr_db_audit_hash(int64_t id, const char *at, const char *actor,
+    const char *action, const char *target, const char *detail,
+    const char *prev_hash, char hex[TR_SHA256_HEX])
+{
+	struct tr_sha256 h;
+
+	tr_sha256_init(&h);
+	tr_sha256_update(&h, TR_AUDIT_ROW_TAG, strlen(TR_AUDIT_ROW_TAG));
+	chain_fields(&h, id, at, actor, action, target, detail);
+	chain_field(&h, prev_hash);
+	tr_sha256_final_hex(&h, hex);
+}
+
+static void
+prefix_init(struct tr_sha256 *h)
+{
+	tr_sha256_init(h);
+	tr_sha256_update(h, TR_AUDIT_PREFIX_TAG, strlen(TR_AUDIT_PREFIX_TAG));
+}
+
+
+/* Where the unchained prefix ends (schema 0009's audit_chain). */
+static int
+chain_start(struct tr_db *db, int64_t *last_unchained, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	int rc;
+
+	if ((rc = tr_db__prepare(db, "SELECT last_unchained FROM audit_chain "
+	    "WHERE id = 1", &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__step(db, st, err)) == 1) {
+		*last_unchained = db->eng->column_int(st, 0);
+		rc = 0;
+	} else if (rc == 0)
+		rc = tr_err_set(err, TR_EDB, "the audit chain has no start "
+		    "(table audit_chain is empty)");
+	tr_db__finalize(db, st);
+	return rc;
+}
+
+/* The SHA-256 of the unchained prefix: every row with id <= last, in id
+ * order, fields as in a row's hash, after TR_AUDIT_PREFIX_TAG. */
+static int
+prefix_hash(struct tr_db *db, int64_t last, char hex[TR_SHA256_HEX],
+    struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	struct tr_sha256 h;
+	int rc;
+
+	prefix_init(&h);
+	if ((rc = tr_db__prepare(db, "SELECT id, at, actor, action, target, "
+	    "detail FROM audit_log WHERE id <= ? ORDER BY id", &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "i", last)) < 0)
+		goto done;
+	while ((rc = tr_db__step(db, st, err)) == 1) {
+		char *f[5];
+		int i;
+
+		for (i = 0; i < 5; i++)
+			f[i] = tr_db__col_dup(db, st, i + 1);
+		chain_fields(&h, db->eng->column_int(st, 0), f[0], f[1],
+		    f[2], f[3], f[4]);
+		for (i = 0; i < 5; i++)
+			free(f[i]);
+	}
+done:
+	tr_db__finalize(db, st);
+	if (rc < 0)
+		return rc;
+	tr_sha256_final_hex(&h, hex);
+	return 0;
+}
+
+/* Every write of the log goes through here, inside the caller's write
+ * transaction (which holds the write lock on either engine: BEGIN
+ * IMMEDIATE, the advisory lock of db_pg.c), so the last row read here is
+ * the last row there is.  The new row's id is the last one's + 1, given
+ * explicitly because it is hashed: two writers chaining onto the same
+ * row would both take that id, and the primary key refuses the second,
+ * so the chain cannot fork whatever the locking. */
 int
 tr_db__audit(struct tr_db *db, const char *now, const char *actor,
     const char *action, const char *target, const char *detail,
     struct tr_err *err)
 {
-	char buf[32];
+	struct tr_stmt *st = NULL;
+	char buf[32], prev[TR_SHA256_HEX], hex[TR_SHA256_HEX];
+	int64_t last_id = 0, start, id;
+	int has_hash = 0, rc;
 
 	if (now == NULL) {
 		tr_db__now(buf);
 		now = buf;
 	}
-	return tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, actor, "
-	    "action, target, detail) VALUES (?, ?, ?, ?, ?)", "ttttt", now,
-	    actor, action, target, detail);
+	if ((rc = chain_start(db, &start, err)) < 0)
+		return rc;
+	if ((rc = tr_db__prepare(db, "SELECT id, hash FROM audit_log "
+	    "ORDER BY id DESC LIMIT 1", &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__step(db, st, err)) == 1) {
+		const char *h = db->eng->column_text(st, 1);
+
+		last_id = db->eng->column_int(st, 0);
+		if (db->eng->column_type(st, 1) != TR_COL_NULL && h != NULL) {
+			snprintf(prev, sizeof(prev), "%s", h);
+			has_hash = 1;
+		}
+	}
+	tr_db__finalize(db, st);
+	if (rc < 0)
+		return rc;
+	if (!has_hash) {
+		/* The first chained row: it chains onto the prefix. */
+		if (last_id > start)
+			return tr_err_set(err, TR_EDB, "the audit log's last "
+			    "entry %lld has no hash; see 'transreg verify "
+			    "--log'", (long long)last_id);
+		if ((rc = prefix_hash(db, start, prev, err)) < 0)
+			return rc;
+	}
+	id = (last_id > start ? last_id : start) + 1;
+	tr_db_audit_hash(id, now, actor, action, target, detail, prev, hex);
+	return tr_db__run(db, err, NULL, "INSERT INTO audit_log (id, at, "
+	    "actor, action, target, detail, prev_hash, hash) VALUES "
+	    "(?, ?, ?, ?, ?, ?, ?, ?)", "itttttt" "t", id, now, actor, action,
+	    target, detail, prev, hex);
+}
+
+/* A failure of tr_db_verify_log: entry id, and why. */
+static int
+log_bad(struct tr_log_check *c, int64_t id, const char *fmt, ...)
+{
+	va_list ap;
+
+	c->ok = 0;
+	c->bad_id = id;
+	va_start(ap, fmt);
+	vsnprintf(c->reason, sizeof(c->reason), fmt, ap);
+	va_end(ap);
+	return 1;
+}
+
+/* One row of the walk; 1 when it does not fit (c filled in). */
+static int
+log_row(struct tr_log_check *c, struct tr_sha256 *prefix, int64_t id,
+    char *const f[7], char want_prev[TR_SHA256_HEX], int64_t *last_id)
+{
+	char hex[TR_SHA256_HEX];
+
+	if (id <= c->last_unchained) {
+		if (f[5] != NULL || f[6] != NULL)
+			return log_bad(c, id, "entry %lld predates the chain "
+			    "(schema 0009) but carries a hash", (long long)id);
+		chain_fields(prefix, id, f[0], f[1], f[2], f[3], f[4]);
+		c->n_prefix++;
+		*last_id = id;
+		return 0;
+	}
+	if (c->n_chained == 0) {
+		tr_sha256_final_hex(prefix, want_prev);
+		*last_id = c->last_unchained;
+	}
+	if (id != *last_id + 1)
+		return log_bad(c, id, "entr%s %lld%s%.0lld %s missing before "
+		    "entry %lld", id - *last_id > 2 ? "ies" : "y",
+		    (long long)*last_id + 1, id - *last_id > 2 ? ".." : "",
+		    id - *last_id > 2 ? (long long)id - 1 : 0,
+		    id - *last_id > 2 ? "are" : "is", (long long)id);
+	if (f[5] == NULL || f[6] == NULL)
+		return log_bad(c, id, "entry %lld has no hash", (long long)id);
+	if (strcmp(f[5], want_prev) != 0) {
+		if (c->n_chained == 0)
+			return log_bad(c, id, "entry %lld: prev_hash is not the "
+			    "hash of the %ld entries that predate the chain "
+			    "(one of them was changed or removed)",
+			    (long long)id, c->n_prefix);
+		return log_bad(c, id, "entry %lld: prev_hash is not the hash "
+		    "of entry %lld", (long long)id, (long long)*last_id);
+	}
+	tr_db_audit_hash(id, f[0], f[1], f[2], f[3], f[4], f[5], hex);
+	if (strcmp(hex, f[6]) != 0)
+		return log_bad(c, id, "entry %lld does not match its hash "
+		    "(its fields were changed)", (long long)id);
+	snprintf(want_prev, TR_SHA256_HEX, "%s", f[6]);
+	c->n_chained++;
+	c->head_id = id;
+	snprintf(c->head, sizeof(c->head), "%s", f[6]);
+	*last_id = id;
+	return 0;
+}
+
+int
+tr_db_verify_log(struct tr_db *db, struct tr_log_check *c,
+    struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	struct tr_sha256 prefix;
+	char want_prev[TR_SHA256_HEX] = "";
+	int64_t last_id = 0;
+	int rc;
+
+	memset(c, 0, sizeof(*c));
+	c->ok = 1;
+	if ((rc = chain_start(db, &c->last_unchained, err)) < 0)
+		return rc;
+	prefix_init(&prefix);
+	if ((rc = tr_db__prepare(db, "SELECT id, at, actor, action, target, "
+	    "detail, prev_hash, hash FROM audit_log ORDER BY id", &st,
+	    err)) < 0)
+		return rc;
+	while ((rc = tr_db__step(db, st, err)) == 1) {
+		char *f[7];
+		int i, stop;
+
+		for (i = 0; i < 7; i++)
+			f[i] = tr_db__col_dup(db, st, i + 1);
+		stop = log_row(c, &prefix, db->eng->column_int(st, 0), f,
+		    want_prev, &last_id);
+		for (i = 0; i < 7; i++)
+			free(f[i]);
+		if (stop) {
+			rc = 0;
+			break;
+		}
+	}
+	tr_db__finalize(db, st);
+	if (rc < 0)
+		return rc;
+	if (c->ok && c->n_chained == 0)
+		/* No chained entry yet: the head is the prefix's hash, which
+		 * the first chained entry will carry as its prev_hash. */
+		tr_sha256_final_hex(&prefix, c->head);
+	return 0;
 }
 
 void

@@ -108,6 +108,37 @@ int	tr_db_audit_each(struct tr_db *db,
 	    int (*cb)(const struct tr_audit_row *row, void *arg), void *arg,
 	    struct tr_err *err);
 
+/* The audit chain (schema 0009; docs/trust.md).  A row's hash is the
+ * SHA-256 of TR_AUDIT_ROW_TAG and then, each as its length in bytes in
+ * decimal, ':', the bytes and '\n' (SQL NULL as "-\n"): id (decimal),
+ * at, actor, action, target, detail and prev_hash.  The first chained
+ * row's prev_hash is the SHA-256 of TR_AUDIT_PREFIX_TAG and the rows
+ * written before schema 0009 (ids up to audit_chain.last_unchained), in
+ * id order, each as id, at, actor, action, target, detail. */
+#define TR_AUDIT_ROW_TAG	"transreg audit v1\n"
+#define TR_AUDIT_PREFIX_TAG	"transreg audit prefix v1\n"
+void	tr_db_audit_hash(int64_t id, const char *at, const char *actor,
+	    const char *action, const char *target, const char *detail,
+	    const char *prev_hash, char hex[65]);
+
+/* Walk the chain: ok = 1, or 0 with bad_id the first entry that does not
+ * fit and reason saying why.  head is the last chained entry's hash
+ * (head_id; with no chained entry yet, the prefix's hash and head_id 0).
+ * Returns 0 even when the chain is broken; negative on an engine
+ * error. */
+struct tr_log_check {
+	int64_t	 last_unchained;	/* entries 1..this predate the chain */
+	long	 n_prefix;		/* of those, how many there are */
+	long	 n_chained;		/* entries checked after them */
+	int64_t	 head_id;
+	char	 head[65];
+	int	 ok;
+	int64_t	 bad_id;
+	char	 reason[256];
+};
+int	tr_db_verify_log(struct tr_db *db, struct tr_log_check *c,
+	    struct tr_err *err);
+
 /* Re-hash every stored raw file.  cb is called for each file with ok = 1
  * when size and SHA-256 match, 0 when not; *n_checked and *n_bad (may be
  * NULL) get the counts.  Returns 0 even when files are bad (check

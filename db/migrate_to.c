@@ -332,7 +332,9 @@ tr_db_copy_to(struct tr_db *src, struct tr_db *dst,
 	for (i = 0; i < s->n; i++) {
 		if ((rc = count_rows(dst, s->t[i].name, &n, err)) < 0)
 			goto done;
-		if (n > 0) {
+		/* audit_chain's one row is made by the migration; the
+		 * source's replaces it, with the audit log it describes. */
+		if (n > 0 && strcmp(s->t[i].name, "audit_chain") != 0) {
 			rc = tr_err_set(err, TR_EEXISTS, "the target registry "
 			    "is not empty: table '%s' holds %lld rows; "
 			    "migrate-to copies into an empty registry only",
@@ -350,6 +352,8 @@ tr_db_copy_to(struct tr_db *src, struct tr_db *dst,
 		    "needs a PostgreSQL superuser): %.300s", msg);
 		goto done;
 	}
+	if ((rc = tr_db__exec(dst, "DELETE FROM audit_chain", err)) < 0)
+		goto done;
 	for (i = 0; i < s->n; i++) {
 		if ((rc = copy_table(src, dst, &s->t[i], &rows, err)) < 0)
 			goto done;
