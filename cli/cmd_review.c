@@ -11,6 +11,7 @@
 #include <jansson.h>
 
 #include "cli/cli.h"
+#include "db/keys.h"
 #include "qa/qa.h"
 
 static const char *
@@ -32,12 +33,16 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 		{ "reason", required_argument, NULL, 'r' },
 		{ "override", required_argument, NULL, 'o' },
 		{ "superseded-by", required_argument, NULL, 's' },
+		{ "key", required_argument, NULL, 'k' },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_review_req req;
+	struct tr_sign_key *key = NULL;
+	struct tr_db_key cur;
+	const char *keyfile = NULL;
 	char slug[128], *end;
-	int c, version;
+	int c, version, rc, signed_it;
 	long v;
 
 	memset(&req, 0, sizeof(req));
@@ -46,6 +51,7 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 		switch (c) {
 		case 'r': req.reason = optarg; break;
 		case 'o': req.override_reason = optarg; break;
+		case 'k': keyfile = optarg; break;
 		case 's':
 			v = strtol(optarg, &end, 10);
 			if (*optarg < '1' || *optarg > '9' || *end != '\0' ||
@@ -64,11 +70,36 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 	if (req.reason == NULL || req.reason[0] == '\0')
 		return cli_usage_error("review", "%s needs --reason TEXT",
 		    argv[0]);
-	if (tr_db_review(ctx->db, &ctx->principal, slug, version, &req,
-	    &err) < 0)
+	if (keyfile != NULL && strcmp(req.to, "published") != 0)
+		return cli_usage_error("review", "--key signs the release "
+		    "statement of a version approved");
+	if (keyfile == NULL)
+		keyfile = getenv("TRANSREG_KEY");
+	/* Publishing with the registry's key signs a release statement
+	 * (docs/trust.md); without it, the version is published unsigned,
+	 * and said so. */
+	if (strcmp(req.to, "published") == 0) {
+		if (keyfile != NULL && cli_signing_key(ctx, keyfile, 0, &key,
+		    &err) < 0)
+			return cli_fail(&err);
+		if (keyfile == NULL && tr_db_key_current(ctx->db, &cur,
+		    &err) == 0)
+			fprintf(stderr, "transreg: %s@%d: no release statement "
+			    "signed: give --key FILE or set TRANSREG_KEY\n",
+			    slug, version);
+		err = (struct tr_err)TR_ERR_INIT;
+	}
+	req.key = key;
+	rc = tr_db_review(ctx->db, &ctx->principal, slug, version, &req,
+	    &err);
+	signed_it = key != NULL;
+	cli_signing_key_free(key);
+	if (rc < 0)
 		return err.code == TR_EUSAGE ?
 		    cli_usage_error("review", "%s", err.msg) : cli_fail(&err);
 	printf("%s@%d\t%s\n", slug, version, req.to);
+	if (signed_it)
+		printf("%s@%d\trelease statement signed\n", slug, version);
 	return CLI_EXIT_OK;
 }
 

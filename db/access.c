@@ -18,6 +18,7 @@
 
 #include "common/hash.h"
 #include "db/db_int.h"
+#include "db/release.h"
 
 #define TOKEN_PREFIX	"trg_"
 #define TOKEN_BYTES	32
@@ -686,8 +687,12 @@ review_tx(struct tr_db *db, void *arg, struct tr_err *err)
 		    a->slug, sup);
 	else
 		snprintf(detail, dlen, "%s", req->reason);
-	rc = tr_db__audit(db, NULL, a->by->label, action_for(req->to), target,
-	    detail, err);
+	if ((rc = tr_db__audit(db, now, a->by->label, action_for(req->to),
+	    target, detail, err)) < 0)
+		goto done;
+	if (req->key != NULL && strcmp(req->to, "published") == 0)
+		rc = tr_db__release_make(db, req->key, vid, a->slug, vnum,
+		    verdict, override != NULL, a->by->label, now, err);
 done:
 	free(detail);
 	free(status);

@@ -12,6 +12,8 @@
 #include "common/err.h"
 #include "common/model.h"
 
+struct tr_sign_key;
+
 struct tr_db;				/* opaque */
 
 enum tr_db_open_flags {
@@ -350,6 +352,10 @@ struct tr_review_req {
 	int		 superseded_by;	/* withdrawn: the version that
 					 * replaces it; 0 = the newest later
 					 * published version, if any */
+	const struct tr_sign_key *key;	/* publishing: the registry's
+					 * current key, to sign the release
+					 * statement (db/release.h) in the
+					 * same transaction; NULL: none */
 };
 
 /* Move slug@version to req->to in one transaction: the role check, the
