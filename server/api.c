@@ -424,6 +424,9 @@ tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		    "become %s", slug, version, st.status, req.to);
 		goto done;
 	}
+	/* Publishing signs the release statement with the server's key,
+	 * if it was started with one (refused if that key was retired). */
+	req.key = r->srv->o.key;
 	if (tr_db_review(r->db, &r->who, slug, version, &req, &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;

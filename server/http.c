@@ -196,6 +196,12 @@ route_api(struct tr_req *r, struct tr_resp *resp)
 	    seg_is(r, 4, "versions") && seg_is(r, 6, "review")) {
 		if (method_ok(r, resp, M_POST))
 			tr_api_review(r, resp, r->seg[3], version);
+	} else if (n == 7 && seg_is(r, 2, "products") &&
+	    seg_is(r, 4, "versions") && (seg_is(r, 6, "release") ||
+	    seg_is(r, 6, "release.minisig"))) {
+		if (method_ok(r, resp, M_GET))
+			tr_api_release(r, resp, r->seg[3], version,
+			    seg_is(r, 6, "release.minisig"));
 	} else if (n == 8 && seg_is(r, 2, "products") &&
 	    seg_is(r, 4, "versions") && seg_is(r, 6, "exports")) {
 		if (method_ok(r, resp, M_GET))

@@ -147,6 +147,9 @@ void	tr_api_product(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug);
 void	tr_api_version(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug, int version);
+/* release.c: a version's release statement (sig: its .minisig). */
+void	tr_api_release(struct tr_req *r, struct tr_resp *resp,
+	    const char *slug, int version, int sig);
 void	tr_api_review(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug, int version);
 void	tr_api_submit(struct tr_req *r, struct tr_resp *resp);

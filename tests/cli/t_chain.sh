@@ -9,6 +9,9 @@
 . tests/cli/lib.sh
 export LC_ALL=C			# ${#s} is a length in bytes
 P=lumen-sandwich-70
+spid=
+trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
+    rm -rf "$T"' EXIT
 
 # behind DB SQL: run SQL on audit_log (and audit_chain) with their
 # append-only triggers lifted, as someone with database access could.
@@ -211,6 +214,152 @@ behind "$db" "DELETE FROM audit_chain"
 tr --db "$db" verify --log
 check "a registry whose chain start was removed fails" [ "$rc" -eq 1 ]
 check "saying so" grep -q 'audit chain has no start' "$T/err"
+
+# ---- signed release statements -----------------------------------------
+db=$(newdb rel)
+tr --db "$db" init
+tr --db "$db" submit "$EX/manifest.json"
+tr --db "$db" key init --key "$T/reg.key"
+PUB=$(dbsql "$db" "SELECT public_key FROM signing_key")
+KID=$(dbsql "$db" "SELECT key_id FROM signing_key")
+tr --db "$db" export "$P@1" --format json --out "$T/ex" --key "$T/reg.key"
+check "an export of the submitted version is recorded" [ "$rc" -eq 0 -a -f "$T/ex/$P-v1.json" ]
+tr --db "$db" review approve "$P@1" --reason "published with a statement" --key "$T/other.key"
+check "publishing with a key file that is not there fails" [ "$rc" -ne 0 ]
+check "and publishes nothing" [ "$(dbsql "$db" "SELECT status FROM product_version")" = submitted ]
+TRANSREG_KEY=$T/reg.key tr --db "$db" review approve "$P@1" --reason "published with a statement"
+check "publishing with the registry's key signs a statement" grep -qx "$P@1	release statement signed" "$T/out"
+tr --db "$db" verify --release "$P@1"
+check "verify --release checks it" [ "$rc" -eq 0 ]
+check "naming the key" grep -q "good release statement, signed by registry key $KID" "$T/err"
+cp "$T/out" "$T/stmt"
+line() { sed -n "s/^$1=//p" "$T/stmt"; }
+check "it is a transreg release statement" [ "$(head -n 1 "$T/stmt")" = "transreg release v1" ]
+check "of the product and version" [ "$(line product)" = "$P" -a "$(line version)" = 1 ]
+check "with the version's content hash" [ "$(line content_sha256)" = \
+    "$(dbsql "$db" "SELECT content_sha256 FROM product_version")" ]
+check "its QA verdict" [ "$(line qa_verdict)" = \
+    "$(dbsql "$db" "SELECT verdict FROM qa_run ORDER BY id DESC LIMIT 1")" -a "$(line qa_override)" = no ]
+check "the reviewer" [ "$(line reviewer)" = cli:root ]
+hid=$(line audit_head | cut -d' ' -f1)
+check "the audit chain's head at publishing: the publish entry" [ \
+    "$(dbsql "$db" "SELECT action FROM audit_log WHERE id = $hid")" = version.publish -a \
+    "$(line audit_head | cut -d' ' -f2)" = "$(col "$db" "$hid" hash)" ]
+check "and the SHA-256 of the export recorded, as sha256sum computes it" \
+    grep -qx "export=json $P-v1.json $(sha256sum <"$T/ex/$P-v1.json" | cut -d' ' -f1)" "$T/stmt"
+dbsql "$db" "SELECT signature FROM release_statement" >"$T/stmt.minisig"
+if command -v minisign >/dev/null; then
+	minisign -Vm "$T/stmt" -x "$T/stmt.minisig" -P "$PUB" >"$T/mout" 2>&1
+	check "minisign verifies the statement with the registry's public key" [ $? -eq 0 ]
+	check "its trusted comment names the statement's hash" grep -q \
+	    "transreg release product=$P version=1 sha256=$(sha256sum <"$T/stmt" | cut -d' ' -f1)" "$T/mout"
+else
+	skip "minisign verifies the statement" "no minisign"
+	skip "its trusted comment names the statement's hash" "no minisign"
+fi
+tr --db "$db" verify --log
+check "verify --log checks the statement's anchor" grep -q '^ok  release statement of lumen-sandwich-70@1' "$T/out"
+
+# A forged statement: the signature no longer fits.
+rel_behind() {
+	if is_pg "$1"; then
+		dbsql "$1" "ALTER TABLE release_statement DISABLE TRIGGER USER; $2;
+		    ALTER TABLE release_statement ENABLE TRIGGER USER"
+	else
+		t=$(dbsql "$1" "SELECT group_concat(sql, ';' || char(10)) FROM
+		    sqlite_master WHERE type = 'trigger' AND tbl_name = 'release_statement'")
+		dbsql "$1" "DROP TRIGGER release_statement_noupdate;
+		    DROP TRIGGER release_statement_nodelete; $2; $t"
+	fi
+}
+rel_behind "$db" "UPDATE release_statement SET statement =
+    replace(statement, 'qa_verdict=warn', 'qa_verdict=pass')"
+tr --db "$db" verify --release "$P@1"
+check "an edited statement fails verify --release" [ "$rc" -eq 1 ]
+check "saying the signature does not verify" grep -q 'the signature does not' "$T/err"
+rel_behind "$db" "UPDATE release_statement SET statement =
+    replace(statement, 'qa_verdict=pass', 'qa_verdict=warn')"
+tr --db "$db" verify --release "$P@1"
+check "restored, it verifies" [ "$rc" -eq 0 ]
+
+# The whole chain recomputed after an edit: the chain walk cannot tell,
+# the signed head can.
+tr --db "$db" token create --role reviewer --name later
+N=$(dbsql "$db" "SELECT max(id) FROM audit_log")
+behind "$db" "UPDATE audit_log SET detail = 'rewritten' WHERE id = 2"
+i=2
+while [ "$i" -le "$N" ]; do
+	[ "$i" -eq 2 ] || behind "$db" "UPDATE audit_log SET prev_hash =
+	    '$(col "$db" $((i - 1)) hash)' WHERE id = $i"
+	behind "$db" "UPDATE audit_log SET hash = '$(rowhash "$db" "$i")' WHERE id = $i"
+	i=$((i + 1))
+done
+tr --db "$db" verify --log
+check "a chain recomputed from entry 2 on passes the walk" grep -q "verified the audit chain: $N entries" "$T/out"
+check "but not the signed head: verify --log fails" [ "$rc" -eq 1 ]
+check "naming the statement and the entry" grep -q \
+    "^BAD release statement of $P@1: audit entry $hid's hash is not the one the statement signed" "$T/out"
+tr --db "$db" verify --release "$P@1"
+check "verify --release fails too" [ "$rc" -eq 1 ]
+behind "$db" "DELETE FROM audit_log WHERE id > 0"
+tr --db "$db" verify --log
+check "an emptied log is caught by the statement" grep -q \
+    "audit entry $hid, which the statement anchors, is missing" "$T/out"
+
+# Withdrawn or rejected: no statement; publishing with no key: said so.
+tr --db "$db" submit "$EX/manifest.json"
+tr --db "$db" review approve "$P@2" --reason "no key at hand"
+check "publishing without the key still publishes" [ "$rc" -eq 0 ]
+check "saying no statement was signed" grep -q "$P@2: no release statement signed" "$T/err"
+tr --db "$db" verify --release "$P@2"
+check "verify --release of a version without one fails" [ "$rc" -eq 1 ]
+check "saying so" grep -q "has no release statement" "$T/err"
+tr --db "$db" review reject "$P@2" --reason x --key "$T/reg.key"
+check "--key is for approving" [ "$rc" -eq 2 ]
+
+# The server: publishing through the API signs with the server's key;
+# the statement and its signature are served.
+tr --db "$db" submit "$EX/manifest.json"
+tr --db "$db" token create --role reviewer --name rev-api
+REV=$(cat "$T/out")
+so=$T/serve.out
+"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
+    --timeout 10 --key "$T/reg.key" >"$so" 2>"$T/serve.err" &
+spid=$!
+B=
+i=0
+while [ "$i" -lt 100 ]; do
+	B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' "$so")
+	[ -n "$B" ] && break
+	kill -0 "$spid" 2>/dev/null || break
+	sleep 0.1
+	i=$((i + 1))
+done
+A=$B/api/v1/products/$P/versions
+code=$(curl -s -o "$T/body" -w '%{http_code}' --max-time 60 -X POST \
+    -H "Authorization: Bearer $REV" -H 'Content-Type: application/json' \
+    --data '{"action": "approve", "reason": "via the API"}' "$A/3/review")
+check "a reviewer publishes through the API" [ "$code" = 200 ]
+code=$(curl -s -o "$T/api.stmt" -w '%{http_code}' --max-time 60 "$A/3/release")
+check "GET .../release: 200" [ "$code" = 200 ]
+check "the statement names the API's reviewer" grep -qx 'reviewer=rev-api' "$T/api.stmt"
+code=$(curl -s -o "$T/api.sig" -w '%{http_code}' --max-time 60 "$A/3/release.minisig")
+check "GET .../release.minisig: 200" [ "$code" = 200 ]
+if command -v minisign >/dev/null; then
+	minisign -Vm "$T/api.stmt" -x "$T/api.sig" -P "$PUB" >"$T/mout" 2>&1
+	check "minisign verifies the served statement" [ $? -eq 0 ]
+else
+	skip "minisign verifies the served statement" "no minisign"
+fi
+code=$(curl -s -o "$T/body" -w '%{http_code}' --max-time 60 "$A/2/release")
+check "a version without a statement: 404" [ "$code" = 404 ]
+code=$(curl -s -o "$T/body" -w '%{http_code}' --max-time 60 "$A/9/release")
+check "a version that does not exist: 404" [ "$code" = 404 ]
+kill -TERM "$spid" 2>/dev/null
+wait "$spid"
+spid=
+tr --db "$db" verify --release "$P@3"
+check "the API's statement verifies on the CLI" [ "$rc" -eq 0 ]
 
 echo "1..$n"
 [ "$nfail" -eq 0 ]
