@@ -26,8 +26,9 @@ const struct cli_cmd cli_cmds[] = {
 	    "PRODUCT[@VERSION] [--full] [--json]" },
 	{ "log",    cmd_log,    CMD_NEED_DB,   "print the audit log",
 	    "[--json]" },
-	{ "verify", cmd_verify, CMD_NEED_DB,   "re-hash every stored raw file",
-	    "[-q]" },
+	{ "verify", cmd_verify, CMD_NEED_DB,   "re-hash the raw files, or check "
+	    "the audit chain and release statements",
+	    "[-q] [--log | --release PRODUCT@VERSION]" },
 	{ "check",  cmd_check,  0,             "run the QA checks on a version "
 	    "or on files", "(PRODUCT[@VERSION] | --files MANIFEST.json) "
 	    "[--json] [--profile NAME|FILE]" },
@@ -55,7 +56,7 @@ const struct cli_cmd cli_cmds[] = {
 	{ "review", cmd_review, CMD_NEED_DB,   "publish, reject or withdraw a "
 	    "version; the review history", "(approve | reject | withdraw) "
 	    "PRODUCT@VERSION --reason TEXT [--override TEXT] [--superseded-by "
-	    "N] | log PRODUCT[@VERSION] [--json] | queue" },
+	    "N] [--key FILE] | log PRODUCT[@VERSION] [--json] | queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
 	    "[--max-upload BYTES] [--timeout SECONDS] [--per-address N] "

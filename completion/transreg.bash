@@ -122,6 +122,9 @@ _transreg()
 			COMPREPLY=($(compgen -d -- "$cur"))
 		fi
 		return 0 ;;
+	--release)
+		_transreg_products "$prog" "$cur"
+		return 0 ;;
 	--files | --verify | --replay | --key)
 		COMPREPLY=($(compgen -f -- "$cur"))
 		return 0 ;;
