@@ -361,3 +361,57 @@ db_verify_counts(void)
 	tr_submission_free(s);
 	testdb_drop(db);
 }
+
+/* The audit chain's hash: a vector computed outside transreg (printf
+ * and sha256sum over the layout docs/trust.md gives), the empty prefix,
+ * and a NULL detail hashed apart from an empty one. */
+void
+db_audit_hash_vector(void)
+{
+	char hex[TR_SHA256_HEX], h2[TR_SHA256_HEX];
+
+	tr_sha256_hex(TR_AUDIT_PREFIX_TAG, strlen(TR_AUDIT_PREFIX_TAG), hex);
+	CHECK_STR(hex, "cf71ef73550f54a30beb0bd39f2a4b28f82a997afe6f88d1a95b"
+	    "9dbc9ad41d4e");
+	tr_db_audit_hash(1, "2026-12-19T21:45:07Z", "cli:root",
+	    "manufacturer.create", "lumen-panels", "Lumen Panels AG", hex, h2);
+	CHECK_STR(h2, "f29b68709fd7a954e19181895afba672668022c74a8723f88f0f5d"
+	    "4d8acc2171");
+	tr_db_audit_hash(1, "t", "a", "b", "c", NULL, hex, h2);
+	tr_db_audit_hash(1, "t", "a", "b", "c", "", hex, hex);
+	CHECK(strcmp(h2, hex) != 0);
+}
+
+/* Entries written through tr_db__audit chain onto one another, with
+ * consecutive ids; tr_db_verify_log accepts them and names the entry
+ * edited behind its back (the append-only trigger dropped). */
+void
+db_audit_chain_walk(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_log_check c;
+	int i;
+
+	for (i = 0; i < 5; i++)
+		CHECK_INT(tr_db__audit(db, "2026-01-01T00:00:00Z", "test",
+		    "x", "y", i == 2 ? NULL : "d", &err), 0);
+	CHECK_INT(tr_db_verify_log(db, &c, &err), 0);
+	CHECK_INT(c.ok, 1);
+	CHECK_INT(c.n_chained, 5);
+	CHECK_INT(c.head_id, 5);
+	CHECK_INT(c.n_prefix, 0);
+	if (strcmp(tr_db_engine_name(db), "postgresql") == 0)
+		CHECK_INT(tr_db__exec(db, "ALTER TABLE audit_log DISABLE "
+		    "TRIGGER USER; UPDATE audit_log SET target = 'z' WHERE "
+		    "id = 3; ALTER TABLE audit_log ENABLE TRIGGER USER",
+		    &err), 0);
+	else
+		CHECK_INT(tr_db__exec(db, "DROP TRIGGER audit_log_noupdate; "
+		    "UPDATE audit_log SET target = 'z' WHERE id = 3", &err), 0);
+	CHECK_INT(tr_db_verify_log(db, &c, &err), 0);
+	CHECK_INT(c.ok, 0);
+	CHECK_INT(c.bad_id, 3);
+	CHECK_CONTAINS(c.reason, "does not match its hash");
+	testdb_drop(db);
+}
