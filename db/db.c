@@ -372,6 +372,16 @@ tr_db__audit(struct tr_db *db, const char *now, const char *actor,
 		tr_db__now(buf);
 		now = buf;
 	}
+	/* A registry not yet at schema 0009 (only while it is being
+	 * migrated, or in a test that builds an old one): unchained, as
+	 * before; its rows become the chain's prefix. */
+	if ((rc = tr_db__run(db, err, &id, "SELECT count(*) FROM "
+	    "schema_migration WHERE version = 9", "")) < 0)
+		return rc;
+	if (id == 0)
+		return tr_db__run(db, err, NULL, "INSERT INTO audit_log (at, "
+		    "actor, action, target, detail) VALUES (?, ?, ?, ?, ?)",
+		    "ttttt", now, actor, action, target, detail);
 	if ((rc = chain_start(db, &start, err)) < 0)
 		return rc;
 	if ((rc = tr_db__prepare(db, "SELECT id, hash FROM audit_log "
