@@ -128,6 +128,11 @@ run_engine() {
 	fi
 	"$bin" --db "$db" verify -q >/dev/null 2>&1
 	check "$eng: verify passes afterwards" [ $? -eq 0 ]
+	# The audit chain stayed linear under the race (docs/trust.md).
+	"$bin" --db "$db" verify --log >"$T/chain" 2>&1
+	check "$eng: the audit chain verifies afterwards ($(sed -n \
+	    's/^verified the audit chain: \([0-9]*\) entries.*/\1 entries/p' \
+	    "$T/chain"))" [ $? -eq 0 ]
 }
 
 check() {

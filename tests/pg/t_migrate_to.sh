@@ -40,7 +40,9 @@ J=$T/exp/$P-v1.json
 B=$T/exp/$P-v1.tar.gz
 tr --db "$S" token create --role reviewer --name rev-anna
 REV=$(cat "$T/out")
-tr --db "$S" --token "$REV" review approve $P@1 --reason "looks right"
+tr --db "$S" key init --key "$T/reg.key"
+tr --db "$S" --token "$REV" review approve $P@1 --reason "looks right" --key "$T/reg.key"
+check "source: published with a signed release statement" grep -q 'release statement signed' "$T/out"
 check "source: a review approve" [ "$rc" -eq 0 ]
 check "source: version 1 published" [ "$(sqlite3 "$S" 'SELECT status FROM product_version WHERE version = 1')" = published ]
 tables=$(sqlite3 "$S" "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%' AND name <> 'schema_migration' ORDER BY name")
@@ -104,6 +106,12 @@ same "list --json equal" list --json
 same "verify equal" verify
 tr --db "$PG" verify
 check "verify passes on the copy" [ "$rc" -eq 0 ]
+same "verify --log equal: the same audit chain and head" verify --log
+tr --db "$PG" verify --log
+check "the audit chain verifies on the copy" [ "$rc" -eq 0 ]
+same "verify --release equal" verify --release $P@1
+tr --db "$PG" verify --release $P@1
+check "the release statement verifies on the copy" [ "$rc" -eq 0 ]
 same "export --verify of the json equal" export --verify "$J"
 check "export --verify recognises the json" grep -q "$P@1" "$T/b"
 same "export --verify of the bundle equal" export --verify "$B"
