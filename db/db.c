@@ -450,12 +450,13 @@ log_row(struct tr_log_check *c, struct tr_sha256 *prefix, int64_t id,
 		tr_sha256_final_hex(prefix, want_prev);
 		*last_id = c->last_unchained;
 	}
+	if (id == *last_id + 2)
+		return log_bad(c, id, "entry %lld is missing before entry %lld",
+		    (long long)id - 1, (long long)id);
 	if (id != *last_id + 1)
-		return log_bad(c, id, "entr%s %lld%s%.0lld %s missing before "
-		    "entry %lld", id - *last_id > 2 ? "ies" : "y",
-		    (long long)*last_id + 1, id - *last_id > 2 ? ".." : "",
-		    id - *last_id > 2 ? (long long)id - 1 : 0,
-		    id - *last_id > 2 ? "are" : "is", (long long)id);
+		return log_bad(c, id, "entries %lld..%lld are missing before "
+		    "entry %lld", (long long)*last_id + 1, (long long)id - 1,
+		    (long long)id);
 	if (f[5] == NULL || f[6] == NULL)
 		return log_bad(c, id, "entry %lld has no hash", (long long)id);
 	if (strcmp(f[5], want_prev) != 0) {
