@@ -12,6 +12,8 @@
 #include "common/err.h"
 #include "common/model.h"
 
+struct tr_sign_key;
+
 struct tr_db;				/* opaque */
 
 enum tr_db_open_flags {
@@ -106,6 +108,37 @@ struct tr_audit_row {
 };
 int	tr_db_audit_each(struct tr_db *db,
 	    int (*cb)(const struct tr_audit_row *row, void *arg), void *arg,
+	    struct tr_err *err);
+
+/* The audit chain (schema 0009; docs/trust.md).  A row's hash is the
+ * SHA-256 of TR_AUDIT_ROW_TAG and then, each as its length in bytes in
+ * decimal, ':', the bytes and '\n' (SQL NULL as "-\n"): id (decimal),
+ * at, actor, action, target, detail and prev_hash.  The first chained
+ * row's prev_hash is the SHA-256 of TR_AUDIT_PREFIX_TAG and the rows
+ * written before schema 0009 (ids up to audit_chain.last_unchained), in
+ * id order, each as id, at, actor, action, target, detail. */
+#define TR_AUDIT_ROW_TAG	"transreg audit v1\n"
+#define TR_AUDIT_PREFIX_TAG	"transreg audit prefix v1\n"
+void	tr_db_audit_hash(int64_t id, const char *at, const char *actor,
+	    const char *action, const char *target, const char *detail,
+	    const char *prev_hash, char hex[65]);
+
+/* Walk the chain: ok = 1, or 0 with bad_id the first entry that does not
+ * fit and reason saying why.  head is the last chained entry's hash
+ * (head_id; with no chained entry yet, the prefix's hash and head_id 0).
+ * Returns 0 even when the chain is broken; negative on an engine
+ * error. */
+struct tr_log_check {
+	int64_t	 last_unchained;	/* entries 1..this predate the chain */
+	long	 n_prefix;		/* of those, how many there are */
+	long	 n_chained;		/* entries checked after them */
+	int64_t	 head_id;
+	char	 head[65];
+	int	 ok;
+	int64_t	 bad_id;
+	char	 reason[256];
+};
+int	tr_db_verify_log(struct tr_db *db, struct tr_log_check *c,
 	    struct tr_err *err);
 
 /* Re-hash every stored raw file.  cb is called for each file with ok = 1
@@ -319,6 +352,10 @@ struct tr_review_req {
 	int		 superseded_by;	/* withdrawn: the version that
 					 * replaces it; 0 = the newest later
 					 * published version, if any */
+	const struct tr_sign_key *key;	/* publishing: the registry's
+					 * current key, to sign the release
+					 * statement (db/release.h) in the
+					 * same transaction; NULL: none */
 };
 
 /* Move slug@version to req->to in one transaction: the role check, the
