@@ -67,7 +67,9 @@ check "the registry lists the key id" [ "$(printf %s "$ID1" | wc -c)" = 16 ]
 # minisign's own reading of the secret key file: its public half, its id.
 minisign -R -s "$K1" -p "$T/k1.pub" </dev/null >/dev/null 2>&1
 check "minisign reads the secret key file: same public key" [ "$(sed -n 2p "$T/k1.pub")" = "$PUB1" ]
-check "minisign names the same key id" grep -q "minisign public key $ID1\$" "$T/k1.pub"
+# minisign prints the id as a number in hex, without leading zeros.
+check "minisign names the same key id" grep -qi \
+    "minisign public key $(printf %s "$ID1" | sed 's/^0*//')\$" "$T/k1.pub"
 SECRET=$(sed -n 2p "$K1")
 if is_pg "$db"; then
 	dbsql "$db" 'SELECT * FROM signing_key' >"$T/dump"
