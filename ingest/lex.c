@@ -198,6 +198,8 @@ tr_ingest__lex_header(const struct tr_ingest__lex *lx,
     size_t n_names, struct tr_err *err)
 {
 	char want[256], what[1024];
+	/* f holds at most n_names + 1 of the line's n fields */
+	size_t nf = n < n_names + 1 ? n : n_names + 1;
 	size_t i, used = 0, nbad = 0;
 	long col = 0;
 	const char *why;
@@ -206,22 +208,22 @@ tr_ingest__lex_header(const struct tr_ingest__lex *lx,
 
 	join(want, sizeof(want), names, n_names);
 	/* A first line of numbers is data: the header is missing. */
-	for (i = 0; i < n && tr_parse_double(f[i].s, -HUGE_VAL, HUGE_VAL, &x,
+	for (i = 0; i < nf && tr_parse_double(f[i].s, -HUGE_VAL, HUGE_VAL, &x,
 	    &why) == 0; i++)
 		;
-	if (n > 0 && i == n)
+	if (nf > 0 && i == nf)
 		return tr_err_at(err, TR_EPARSE, lx->name, lx->line, 1,
 		    "no header: the first line holds numbers; the file must "
 		    "start with the header '%s'", want);
 	/* Every difference at once, so that one run shows them all; names
 	 * are compared without regard to case. */
 	what[0] = '\0';
-	for (i = 0; i < (n > n_names ? n : n_names); i++) {
-		if (i < n && i < n_names && strcasecmp(f[i].s, names[i]) == 0)
+	for (i = 0; i < (nf > n_names ? nf : n_names); i++) {
+		if (i < nf && i < n_names && strcasecmp(f[i].s, names[i]) == 0)
 			continue;
 		if (col == 0)
-			col = i < n ? f[i].col : (n > 0 ? f[n - 1].col : 1);
-		if (i >= n)
+			col = i < nf ? f[i].col : (nf > 0 ? f[nf - 1].col : 1);
+		if (i >= nf)
 			w = snprintf(what + used, sizeof(what) - used, "%s"
 			    "field %zu '%s' is missing", nbad ? "; " : "",
 			    i + 1, names[i]);
@@ -237,6 +239,9 @@ tr_ingest__lex_header(const struct tr_ingest__lex *lx,
 		if (w > 0 && (size_t)w < sizeof(what) - used)
 			used += (size_t)w;
 	}
+	if (n > nf)
+		(void)snprintf(what + used, sizeof(what) - used, " (the line has "
+		    "%zu fields, %zu too many)", n, n - n_names);
 	if (nbad > 0)
 		return tr_err_at(err, TR_EPARSE, lx->name, lx->line, col,
 		    "bad header: %s (expected '%s'; case does not matter)",

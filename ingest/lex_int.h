@@ -74,7 +74,8 @@ int	tr_ingest__lex_fields(const struct tr_ingest__lex *lx,
 	    struct tr_err *err);
 
 /* Check that the n fields f of the current line are exactly the n_names
- * names (a CSV header), without regard to case; one message names every
+ * names (a CSV header; f as split by tr_ingest__lex_csv with room for
+ * n_names + 1 fields, n the line's count), without regard to case; one message names every
  * field that differs, is missing or is one too many, and the expected
  * header.  A line of numbers is reported as a missing header.  Returns 0
  * or TR_EPARSE. */

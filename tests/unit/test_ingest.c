@@ -966,6 +966,10 @@ sphere_err_syntax(void)
 	SPHERE_FAILS("theta_deg\n0\n", 0.1, TR_EPARSE, "s.csv:1:1",
 	    "bad header: field 2 'value' is missing; field 3 'uncertainty' is "
 	    "missing");
+	/* More fields than the reader keeps (it keeps 4): named, counted. */
+	SPHERE_FAILS("theta_deg,value,uncertainty,a,b,c,d,e\n", 0.1,
+	    TR_EPARSE, "s.csv:1:29", "bad header: field 4 'a' is one too many "
+	    "(the line has 8 fields, 5 too many) (expected");
 	/* No header at all: the first line is data. */
 	SPHERE_FAILS("0,0.24,0.01\n15,0.23,0.01\n", 0.1, TR_EPARSE,
 	    "s.csv:1:1", "no header: the first line holds numbers; the file "
