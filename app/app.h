@@ -7,6 +7,8 @@
 #ifndef TR_APP_APP_H
 #define TR_APP_APP_H
 
+#include <jansson.h>
+
 #include "common/err.h"
 #include "common/model.h"
 #include "db/db.h"
@@ -70,5 +72,15 @@ int	tr_app_report_build(struct tr_export_out *out,
 	    const struct tr_version *v, const char *slug,
 	    const struct tr_qa_profile *prof, const char *label,
 	    struct tr_err *err);
+
+/* --- the catalog's search (app/search.c) ------------------------------ */
+
+/* One product of a search as the API lists it (docs/server.md) and
+ * 'transreg list --json' prints it: identity, latest visible version,
+ * QA verdict, T(0) and T_dd (null when unknown), the versions the caller
+ * may see, url when not NULL, and the BSDF XML summary columns it has.
+ * NULL when out of memory. */
+json_t	*tr_app_search_row_json(const struct tr_search_row *w,
+	    const char *url);
 
 #endif

@@ -9,45 +9,11 @@
 
 #include <jansson.h>
 
+#include "app/app.h"
 #include "cli/cli.h"
 #include "common/num.h"
 #include "common/textw.h"
 #include "qa/summary.h"
-
-static json_t *
-num_or_null(double v)
-{
-	return isnan(v) ? json_null() : json_real(v);
-}
-
-static json_t *
-str_or_null(const char *s)
-{
-	return s != NULL ? json_string(s) : json_null();
-}
-
-/* The API's product object (docs/server.md), the version count and the
- * BSDF XML summary columns it has. */
-static json_t *
-row_json(const struct tr_search_row *w)
-{
-	json_t *o, *sum = json_object();
-	int c;
-
-	for (c = 0; c < TR_SEARCH_SUM_COLS; c++)
-		if (!isnan(w->sum[c]))
-			json_object_set_new(sum, tr_summary_name(c),
-			    json_real(w->sum[c]));
-	o = json_pack("{s:s, s:s, s:s, s:{s:s, s:s}, s:i, s:s, s:s, s:o, "
-	    "s:o, s:o, s:i}", "product", w->slug, "name", w->name, "type",
-	    w->type, "manufacturer", "slug", w->manufacturer, "name",
-	    w->manufacturer_name, "version", w->version, "status", w->status,
-	    "created_at", w->created_at, "qa", str_or_null(w->qa_verdict),
-	    "t0", num_or_null(w->t0), "tdd", num_or_null(w->tdd), "versions",
-	    w->n_versions);
-	json_object_set_new(o, "summary", sum);
-	return o;
-}
 
 static void
 num_cell(char *buf, size_t len, double v)
@@ -186,7 +152,8 @@ cmd_list(int argc, char **argv, struct cli_ctx *ctx)
 			const struct tr_search_row *w = &res.rows[i];
 
 			if (json) {
-				json_array_append_new(arr, row_json(w));
+				json_array_append_new(arr,
+				    tr_app_search_row_json(w, NULL));
 				continue;
 			}
 			snprintf(ref, sizeof(ref), "%s@%d", w->slug,

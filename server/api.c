@@ -101,12 +101,6 @@ tr_api_search_args(struct tr_req *r, struct tr_search *q,
 	return 0;
 }
 
-static json_t *
-num_or_null(double v)
-{
-	return isnan(v) ? json_null() : json_real(v);
-}
-
 void
 tr_api_products(struct tr_req *r, struct tr_resp *resp)
 {
@@ -126,28 +120,10 @@ tr_api_products(struct tr_req *r, struct tr_resp *resp)
 	}
 	arr = json_array();
 	for (i = 0; i < res.n; i++) {
-		const struct tr_search_row *w = &res.rows[i];
-		json_t *sum = json_object(), *row;
-		int c;
-
-		for (c = 0; c < TR_SEARCH_SUM_COLS; c++)
-			if (!isnan(w->sum[c]))
-				json_object_set_new(sum, tr_summary_name(c),
-				    json_real(w->sum[c]));
-		snprintf(url, sizeof(url), "/api/v1/products/%s", w->slug);
-		row = json_pack("{s:s, s:s, s:s, s:{s:s, "
-		    "s:s}, s:i, s:s, s:s, s:o, s:o, s:o, s:i, s:s}", "product",
-		    w->slug, "name", w->name, "type", w->type, "manufacturer",
-		    "slug", w->manufacturer, "name", w->manufacturer_name,
-		    "version", w->version, "status", w->status, "created_at",
-		    w->created_at, "qa", tr_record_str(w->qa_verdict), "t0",
-		    num_or_null(w->t0), "tdd", num_or_null(w->tdd), "versions",
-		    w->n_versions, "url", url);
-		if (row != NULL)
-			json_object_set_new(row, "summary", sum);
-		else
-			json_decref(sum);
-		json_array_append_new(arr, row);
+		snprintf(url, sizeof(url), "/api/v1/products/%s",
+		    res.rows[i].slug);
+		json_array_append_new(arr, tr_app_search_row_json(&res.rows[i],
+		    url));
 	}
 	tr_srv__json(resp, 200, json_pack("{s:I, s:I, s:I, s:o}", "total",
 	    (json_int_t)res.total, "limit", (json_int_t)(q.limit ? q.limit :
