@@ -197,8 +197,8 @@ put_material(const struct tr_bsdf_field *f, struct tr_buf *b,
 	    "schema's type, not written\n", el, f->value);
 }
 
-static int
-put_basis(const struct tr_klems_basis *kb, struct tr_buf *b,
+int
+tr_export__angle_basis(const struct tr_klems_basis *kb, struct tr_buf *b,
     struct tr_err *err)
 {
 	char th[TR_XMLW_NUM_MAX], lo[TR_XMLW_NUM_MAX], hi[TR_XMLW_NUM_MAX];
@@ -418,7 +418,7 @@ tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
 	    "Columns")) < 0)
 		goto done;
 	for (j = 0; j < n_used && rc == 0; j++)
-		rc = put_basis(used[j], &body, err);
+		rc = tr_export__angle_basis(used[j], &body, err);
 	if (rc < 0 || (rc = tr_buf_puts(&body, "\t\t</DataDefinition>\n",
 	    err)) < 0)
 		goto done;

@@ -1032,33 +1032,13 @@ put_element(struct tr_buf *b, const char *indent, const char *name,
 static int
 put_basis(const struct geom *g, struct tr_buf *b, struct tr_err *err)
 {
-	char th[TR_XMLW_NUM_MAX], lo[TR_XMLW_NUM_MAX], hi[TR_XMLW_NUM_MAX];
-	int k, rc;
+	int rc;
 
-	if ((rc = tr_buf_printf(b, err, "\t\t<DataDefinition>\n"
-	    "\t\t\t<IncidentDataStructure>Columns</IncidentDataStructure>\n"
-	    "\t\t\t<AngleBasis>\n"
-	    "\t\t\t\t<AngleBasisName>%s</AngleBasisName>\n", g->b->name)) < 0)
+	if ((rc = tr_buf_puts(b, "\t\t<DataDefinition>\n"
+	    "\t\t\t<IncidentDataStructure>Columns</IncidentDataStructure>\n",
+	    err)) < 0 || (rc = tr_export__angle_basis(g->b, b, err)) < 0)
 		return rc;
-	for (k = 0; k < g->b->nbands && rc == 0; k++) {
-		const struct tr_klems_band *bd = &g->b->band[k];
-
-		fmt_g6(th, bd->theta_deg);
-		fmt_g6(lo, bd->lo_deg);
-		fmt_g6(hi, bd->hi_deg);
-		rc = tr_buf_printf(b, err, "\t\t\t\t<AngleBasisBlock>\n"
-		    "\t\t\t\t\t<Theta>%s</Theta>\n"
-		    "\t\t\t\t\t<nPhis>%d</nPhis>\n"
-		    "\t\t\t\t\t<ThetaBounds>\n"
-		    "\t\t\t\t\t\t<LowerTheta>%s</LowerTheta>\n"
-		    "\t\t\t\t\t\t<UpperTheta>%s</UpperTheta>\n"
-		    "\t\t\t\t\t</ThetaBounds>\n"
-		    "\t\t\t\t</AngleBasisBlock>\n", th, bd->nphi, lo, hi);
-	}
-	if (rc == 0)
-		rc = tr_buf_puts(b, "\t\t\t</AngleBasis>\n"
-		    "\t\t</DataDefinition>\n", err);
-	return rc;
+	return tr_buf_puts(b, "\t\t</DataDefinition>\n", err);
 }
 
 static int

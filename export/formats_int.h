@@ -13,6 +13,11 @@ int	tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
  * as it came in (export/bsdfdoc.c). */
 int	tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
+/* Append kb as an <AngleBasis> element, every angle in the fewest digits
+ * that read back exactly (bsdfdoc.c). */
+struct tr_klems_basis;
+int	tr_export__angle_basis(const struct tr_klems_basis *kb,
+	    struct tr_buf *b, struct tr_err *err);
 /* Append text to b as an XML comment: escaped, no "--" (bsdfxml.c). */
 int	tr_export__xml_comment(struct tr_buf *b, const char *text,
 	    struct tr_err *err);
