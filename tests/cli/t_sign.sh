@@ -103,10 +103,10 @@ all=1 comments=1 nfiles=0
 mkdir "$T/c"
 for f in $(cat "$T/formats"); do
 	TRANSREG_KEY=$K1 tr --db "$db" export "$P@1" --format "$f" --out "$T/c/$f"
-	[ "$rc" -eq 0 ] || all=0
+	[ "$rc" -eq 0 ] || { all=0; echo "# export --format $f: exit $rc: $(head -c 2000 "$T/err")"; }
 	for file in $(awk -F'\t' '$2 !~ /\.minisig$/ { print $2 }' "$T/out"); do
 		nfiles=$((nfiles + 1))
-		[ -f "$file.minisig" ] || { all=0; continue; }
+		[ -f "$file.minisig" ] || { all=0; echo "# no $file.minisig"; continue; }
 		mverify "$file" "$PUB1" || { all=0; echo "# minisign refused $file: $(cat "$T/mout")"; }
 		want="transreg export product=$P version=1 format=$f file=$(basename "$file") sha256=$(sha256sum "$file" | cut -d' ' -f1)"
 		grep -qxF "Trusted comment: $want" "$T/mout" || comments=0
