@@ -277,7 +277,8 @@ do_verify(struct cli_ctx *ctx, const char *path)
 			    "superseded by %s@%d\n", path, m.format, m.slug,
 			    m.version, m.status, m.slug, m.latest_version);
 		else if (strcmp(m.status, "withdrawn") == 0 ||
-		    strcmp(m.status, "rejected") == 0)
+		    strcmp(m.status, "rejected") == 0 ||
+		    strcmp(m.status, "retracted") == 0)
 			printf("%s: unmodified export '%s' of %s@%d, which is "
 			    "%s\n", path, m.format, m.slug, m.version,
 			    m.status);

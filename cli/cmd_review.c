@@ -1,5 +1,5 @@
 /* cmd_review.c - transreg review: approve (publish), reject or withdraw a
- * version with a reason, the review history of a product, and the queue
+ * version with a reason, or retract one's own submitted version, the review history of a product, and the queue
  * of versions awaiting review.  The role checks and the QA rule are the
  * library's (tr_db_review); docs/review.md.  Also the QA run that follows
  * a submission. */
@@ -23,6 +23,8 @@ target_status(const char *verb)
 		return "rejected";
 	if (strcmp(verb, "withdraw") == 0)
 		return "withdrawn";
+	if (strcmp(verb, "retract") == 0)
+		return "retracted";
 	return NULL;
 }
 
@@ -211,5 +213,5 @@ cmd_review(int argc, char **argv, struct cli_ctx *ctx)
 	if (strcmp(argv[1], "queue") == 0)
 		return queue(argc - 1, argv + 1, ctx);
 	return cli_usage_error("review", "'%s' is not approve, reject, "
-	    "withdraw, log or queue", argv[1]);
+	    "withdraw, retract, log or queue", argv[1]);
 }

@@ -53,8 +53,9 @@ const struct cli_cmd cli_cmds[] = {
 	{ "token",  cmd_token,  CMD_NEED_DB,   "create, list and revoke access "
 	    "tokens", "create --role ROLE [--manufacturer SLUG] --name LABEL "
 	    "| list [--json] | revoke LABEL" },
-	{ "review", cmd_review, CMD_NEED_DB,   "publish, reject or withdraw a "
-	    "version; the review history", "(approve | reject | withdraw) "
+	{ "review", cmd_review, CMD_NEED_DB,   "publish, reject, withdraw or "
+	    "retract a version; the review history", "(approve | reject | "
+	    "withdraw | retract) "
 	    "PRODUCT@VERSION --reason TEXT [--override TEXT] [--superseded-by "
 	    "N] [--key FILE] | log PRODUCT[@VERSION] [--json] | queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "

@@ -176,7 +176,7 @@ _transreg()
 		    COMPREPLY=($(compgen -W "init rotate show list" -- "$cur")) ;;
 	review)
 		if [[ $prev == review ]]; then
-			COMPREPLY=($(compgen -W "approve reject withdraw log queue" \
+			COMPREPLY=($(compgen -W "approve reject withdraw retract log queue" \
 			    -- "$cur"))
 		else
 			_transreg_products "$prog" "$cur"

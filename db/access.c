@@ -34,6 +34,7 @@ static const struct {
 } transitions[] = {
 	{ "submitted",	"published" },
 	{ "submitted",	"rejected" },
+	{ "submitted",	"retracted" },
 	{ "published",	"withdrawn" },
 };
 
@@ -118,6 +119,17 @@ tr_access_may_transition(const struct tr_principal *p, const char *from,
 	if (!tr_status_transition_allowed(from, to))
 		return tr_err_set(err, TR_EPERM, "a %s version cannot become "
 		    "%s", from ? from : "?", to ? to : "?");
+	/* Retracting is the owner's own step: a reviewer rejects instead
+	 * (the local operator, an admin, may act for the owner). */
+	if (strcmp(to, "retracted") == 0) {
+		if (p->role == TR_ROLE_ADMIN || (p->role ==
+		    TR_ROLE_MANUFACTURER && mfr_slug != NULL &&
+		    strcmp(p->manufacturer, mfr_slug) == 0))
+			return 0;
+		return tr_err_set(err, TR_EPERM, "%s (%s) may not retract a "
+		    "version: only its manufacturer may; a reviewer rejects "
+		    "it", who(p), tr_role_name(p->role));
+	}
 	if (p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER)
 		return 0;
 	if (p->role == TR_ROLE_MANUFACTURER && strcmp(to, "withdrawn") == 0 &&
@@ -601,6 +613,8 @@ action_for(const char *to)
 		return "version.publish";
 	if (strcmp(to, "rejected") == 0)
 		return "version.reject";
+	if (strcmp(to, "retracted") == 0)
+		return "version.retract";
 	return "version.withdraw";
 }
 
@@ -710,9 +724,10 @@ tr_db_review(struct tr_db *db, const struct tr_principal *by,
 
 	if (req->to == NULL || (strcmp(req->to, "published") != 0 &&
 	    strcmp(req->to, "rejected") != 0 &&
+	    strcmp(req->to, "retracted") != 0 &&
 	    strcmp(req->to, "withdrawn") != 0))
 		return tr_err_set(err, TR_EUSAGE, "a review makes a version "
-		    "published, rejected or withdrawn");
+		    "published, rejected, retracted or withdrawn");
 	if (by->role == TR_ROLE_ANONYMOUS)
 		return tr_err_set(err, TR_EPERM, "an anonymous reader may not "
 		    "review");

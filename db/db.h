@@ -290,7 +290,8 @@ int	tr_access_may_submit(const struct tr_principal *p,
 /* Change a version of manufacturer mfr_slug from status from to to:
  * the transition must be in the table, and publishing and rejecting are
  * for reviewers and admins; withdrawing also for the owning
- * manufacturer. */
+ * manufacturer; retracting (a submitted version taken back before
+ * review) for the owning manufacturer and admins only. */
 int	tr_access_may_transition(const struct tr_principal *p,
 	    const char *from, const char *to, const char *mfr_slug,
 	    struct tr_err *err);
@@ -303,7 +304,8 @@ int	tr_access_may_see(const struct tr_principal *p, const char *status,
 	    const char *mfr_slug);
 
 /* The transition table: 1 when a version may go from status from to to
- * (submitted -> published | rejected, published -> withdrawn).  The
+ * (submitted -> published | rejected | retracted, published ->
+ * withdrawn).  The
  * database refuses any other (trigger product_version_transition). */
 int	tr_status_transition_allowed(const char *from, const char *to);
 
@@ -345,7 +347,8 @@ int	tr_db_submit_as(struct tr_db *db, const struct tr_submission *sub,
 
 /* A review decision on slug@version. */
 struct tr_review_req {
-	const char	*to;		/* published, rejected, withdrawn */
+	const char	*to;		/* published, rejected, retracted,
+					 * withdrawn */
 	const char	*reason;	/* required */
 	const char	*override_reason;	/* publishing past failed or
 					 * missing QA; else must be NULL */

@@ -48,7 +48,7 @@ static const char css[] =
     ".status{font-weight:600;padding:.05em .45em;border-radius:.3em;"
     "white-space:nowrap;background:#e6e8ec;color:#333}\n"
     ".st-published{background:#d8f0dc;color:#145a22}"
-    ".st-withdrawn{background:#f8d7d7;color:#8a1515}"
+    ".st-withdrawn,.st-retracted{background:#f8d7d7;color:#8a1515}"
     ".st-submitted{background:#fdf0c8;color:#6b4b00}"
     ".st-rejected{background:#e6e8ec;color:#555}\n"
     ".time{white-space:nowrap;font-variant-numeric:tabular-nums}\n"
@@ -181,7 +181,7 @@ static void
 status_span(struct tr_xmlw *w, const char *st)
 {
 	static const char *const known[] = { "submitted", "published",
-	    "rejected", "withdrawn", NULL };
+	    "rejected", "withdrawn", "retracted", NULL };
 	const char *cls = "other";
 	int i;
 

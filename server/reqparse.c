@@ -22,6 +22,8 @@ action_status(const char *a)
 		return "rejected";
 	if (strcmp(a, "withdraw") == 0)
 		return "withdrawn";
+	if (strcmp(a, "retract") == 0)
+		return "retracted";
 	return NULL;
 }
 

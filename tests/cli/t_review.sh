@@ -1,6 +1,6 @@
 # t_review.sh - roles and the review workflow: tokens of each role,
 # submit with a manufacturer token (QA runs), ownership, approve, reject,
-# the QA override, withdraw, revoked tokens, the audit log's labels, and
+# the QA override, withdraw, retract, revoked tokens, the audit log's labels, and
 # the database refusing illegal status changes (docs/review.md).
 . tests/cli/lib.sh
 db=$(newdb)
@@ -175,5 +175,85 @@ dbsql "$db" "UPDATE access_token SET revoked_at = NULL WHERE label = 'rev-gone'"
 check "a revocation cannot be undone" grep -q 'tokens can only be revoked' "$T/sqlerr"
 dbsql "$db" "DELETE FROM access_token" 2>"$T/sqlerr"
 check "tokens cannot be deleted" grep -q 'tokens can only be revoked' "$T/sqlerr"
+
+# Retract: the manufacturer takes back its own submitted version before
+# review (schema 0010); a review event and an audit entry like any other.
+tr --db "$db" --token "$MFR" submit "$EX/manifest.json"
+check "version 5 submitted" grep -qx "$P@5" "$T/out"
+before=$(dbsum "$db")
+tr --db "$db" --token "$REV" review retract $P@5 --reason "not mine to take back"
+check "a reviewer may not retract" [ "$rc" -eq 1 ]
+check "and is told to reject instead" grep -q "may not retract a version: only its manufacturer may; a reviewer rejects it" "$T/err"
+tr --db "$db" --token "$OTH" review retract $P@5 --reason "not theirs"
+check "another manufacturer may not retract" [ "$rc" -eq 1 ]
+tr --db "$db" --token "$MFR" review retract $P@5
+check "retract needs --reason" [ "$rc" -eq 2 ]
+check "registry unchanged by the refusals" [ "$(dbsum "$db")" = "$before" ]
+tr --db "$db" --token "$MFR" review retract $P@5 --reason "sphere curve in radians; resubmitting"
+check "the owner retracts its submitted version" [ "$rc" -eq 0 ]
+check "saying its new status" grep -qx "$P@5	retracted" "$T/out"
+check "the version is retracted" [ "$(dbsql "$db" 'SELECT status FROM product_version WHERE version = 5')" = retracted ]
+check "a review event submitted -> retracted" [ "$(dbsql "$db" "SELECT e.from_status || '>' || e.to_status || ' ' || e.actor FROM review_event e JOIN product_version v ON v.id = e.version_id WHERE v.version = 5")" = "submitted>retracted lumen-lab" ]
+tr --db "$db" --token "$REV" review queue
+check "it leaves the review queue" sh -c "! grep -q '^$P@5	' '$T/out'"
+check "while version 4 waits" grep -q "^$P@4	" "$T/out"
+tr --db "$db" --token "$REV" review approve $P@5 --reason "too late" --override x
+check "a retracted version cannot be published" [ "$rc" -eq 1 ]
+check "saying so" grep -q 'a retracted version cannot become published' "$T/err"
+tr --db "$db" --token "$MFR" review retract $P@5 --reason "again"
+check "nor retracted twice" [ "$rc" -eq 1 ]
+tr --db "$db" --token "$MFR" review retract $P@3 --reason "published already"
+check "a published version cannot be retracted (withdraw it)" grep -q 'a published version cannot become retracted' "$T/err"
+tr --db "$db" review log $P@5
+check "review log shows the retraction" grep -q "submitted -> retracted	lumen-lab	sphere curve in radians; resubmitting" "$T/out"
+tr --db "$db" log
+check "audited as version.retract" grep -q "lumen-lab	version.retract	$P@5	sphere curve in radians; resubmitting" "$T/out"
+tr --db "$db" --token "$MFR" show $P@5
+check "show states the status" grep -q 'retracted' "$T/out"
+tr --db "$db" list
+check "list shows readers no retracted version" sh -c "! grep -q '	5	retracted' '$T/out'"
+dbsql "$db" "UPDATE product_version SET status = 'submitted' WHERE version = 5" 2>"$T/sqlerr"
+check "trigger: retracted -> submitted refused" grep -q 'illegal status transition' "$T/sqlerr"
+dbsql "$db" "UPDATE product_version SET status = 'retracted' WHERE version = 3" 2>"$T/sqlerr"
+check "trigger: published -> retracted refused" grep -q 'illegal status transition' "$T/sqlerr"
+dbsql "$db" "INSERT INTO product_version (product_id, version, status, name, type, submitter, created_at, content_sha256, manifest_json) SELECT product_id, 99, 'gone', 'n', 't', 's', 'c', 'h', '{}' FROM product_version LIMIT 1" 2>"$T/sqlerr"
+check "the status CHECK still holds after 0010" grep -qi 'check constraint' "$T/sqlerr"
+if is_pg "$db"; then
+	check "0010 replaced the status constraint" [ "$(dbsql "$db" "SELECT count(*) FROM pg_constraint WHERE conname = 'product_version_status_check' AND pg_get_constraintdef(oid) LIKE '%retracted%'")" = 1 ]
+else
+	check "integrity_check after 0010's schema edit" [ "$(dbsql "$db" 'PRAGMA integrity_check')" = ok ]
+fi
+
+# Upgrading a schema 9 registry that holds a submitted version: 0010
+# widens the status constraint in place (SQLite: writable_schema) and
+# keeps every row; the version can then be retracted.
+db=$(newdb old)
+if is_pg "$db"; then
+	dir=$TR_TOP/schema/pg
+	run_sql() { psql -X -q -v ON_ERROR_STOP=1 -d "$db" -f "$1" >/dev/null; }
+else
+	dir=$TR_TOP/schema
+	run_sql() { sqlite3 "$db" <"$1"; }
+fi
+dbsql "$db" "CREATE TABLE schema_migration (version INTEGER PRIMARY KEY,
+    name TEXT NOT NULL, sha256 TEXT NOT NULL, applied_at TEXT NOT NULL)"
+for f in "$dir"/000[1-9]_*.sql; do
+	b=$(basename "$f" .sql)
+	run_sql "$f"
+	dbsql "$db" "INSERT INTO schema_migration VALUES (${b%%_*}, '$b',
+	    '$(sha256sum <"$f" | cut -d' ' -f1)', '2026-01-01T00:00:00Z')"
+done
+dbsql "$db" "INSERT INTO manufacturer (id, slug, name, created_at) VALUES
+    (1, 'old-co', 'Old Co', 'c'); INSERT INTO product (id, slug,
+    manufacturer_id, created_at) VALUES (1, 'old-panel', 1, 'c');
+    INSERT INTO product_version (product_id, version, name, type,
+    submitter, created_at, content_sha256, manifest_json) VALUES
+    (1, 1, 'Old panel', 'translucent-panel', 'cli:old', 'c', 'h', '{}')"
+rows=$(dbsql "$db" "SELECT id, product_id, version, status, name, type, submitter, content_sha256 FROM product_version")
+tr --db "$db" init
+check "transreg init upgrades a schema 9 registry to 10" grep -q 'schema 10 (1 migration applied)' "$T/out"
+check "its version rows unchanged" [ "$(dbsql "$db" "SELECT id, product_id, version, status, name, type, submitter, content_sha256 FROM product_version")" = "$rows" ]
+tr --db "$db" review retract old-panel@1 --reason "taken back after the upgrade"
+check "and its submitted version can be retracted" [ "$rc" -eq 0 -a "$(dbsql "$db" 'SELECT status FROM product_version')" = retracted ]
 
 finish

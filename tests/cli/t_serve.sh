@@ -552,6 +552,24 @@ check "its versions row: the override reason" grep -qF '<p class="override"><str
 check "and the event with its failing verdict" grep -qF '<span class="verdict v-fail">fail</span>): <span class="reason">looked at</span><br><strong class="override">QA override: lab tolerance &lt;i&gt;15%&lt;/i&gt; &amp; more</strong>' "$T/row3"
 check "no markup from the override" [ "$(grep -c '<i>15' "$T/body")" = 0 ]
 
+# Retract: the owner takes back its submitted version 4 with its token.
+tr --db "$db" --token "$MFR" submit "$EX/manifest.json"
+check "version 4 submitted by the manufacturer" grep -qx "$P@4" "$T/out"
+before=$(dbsum "$db")
+review "$REV" 4 '{"action": "retract", "reason": "not the reviewer'"'"'s"}'
+refused "a reviewer retracting" 403 forbidden
+review "$OTH" 4 '{"action": "retract", "reason": "not theirs"}'
+refused "another manufacturer retracting" 404 not_found
+review "$MFR" 4 '{"action": "retract", "reason": "wrong sample; resubmitting"}'
+check "the owner retracts version 4: 200" [ "$code" = 200 -a "$(jq -r '"\(.status) \(.by)"' "$T/body")" = "retracted lumen-lab" ]
+req -H "Authorization: Bearer $MFR" "$A/products/$P/versions/4"
+check "its review events end submitted -> retracted" [ "$(jq -r '.review_events[-1] | "\(.from)>\(.to) \(.reason)"' "$T/body")" = "submitted>retracted wrong sample; resubmitting" ]
+before=$(dbsum "$db")
+review "$REV" 4 '{"action": "approve", "reason": "too late", "override": "x"}'
+refused "approving a retracted version" 409 conflict
+req "$A/products/$P/versions/4"
+check "readers do not see it" [ "$code" = 404 ]
+
 # ---- concurrency: parallel readers on the worker threads ----
 : >"$T/par"
 for i in 1 2 3 4 5 6 7 8; do
