@@ -83,4 +83,35 @@ int	tr_app_report_build(struct tr_export_out *out,
 json_t	*tr_app_search_row_json(const struct tr_search_row *w,
 	    const char *url);
 
+/* --- several versions side by side (app/compare.c) ------------------- */
+
+/* What 'transreg compare' and the catalog's compare page show of one
+ * version: its T_dh(theta_in) curve (the sphere's when it has one, else
+ * the goniophotometer's; source says which, NULL when neither), T(0),
+ * T_dd and R_dh (NaN when unknown) and the verdict, all from a QA run
+ * under the default profile.  name, type, status and verdict are
+ * borrowed (from the version, which must outlive the item). */
+#define TR_APP_COMPARE_MAX	8	/* versions on one comparison */
+struct tr_app_cmp_item {
+	char		 label[160];	/* slug@version */
+	const char	*name, *type, *status, *verdict, *source;
+	size_t		 n;
+	double		*theta_deg, *value;	/* owned */
+	double		 t0, tdd, rdh;
+};
+
+/* Fill it from version v of product slug.  Returns 0 or a TR_E* code;
+ * release it with tr_app_compare_item_release either way. */
+int	tr_app_compare_item(const struct tr_version *v, const char *slug,
+	    struct tr_app_cmp_item *it, struct tr_err *err);
+void	tr_app_compare_item_release(struct tr_app_cmp_item *it);
+
+/* The union of the n items' angles, increasing, each once, into *theta
+ * (malloc'ed, the caller frees) and *n_theta.  0 or TR_ENOMEM. */
+int	tr_app_compare_angles(const struct tr_app_cmp_item *it, size_t n,
+	    double **theta, size_t *n_theta, struct tr_err *err);
+
+/* it's value at exactly theta_deg, or NaN when it has none there. */
+double	tr_app_compare_at(const struct tr_app_cmp_item *it, double theta_deg);
+
 #endif

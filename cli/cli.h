@@ -68,6 +68,7 @@ int	cmd_audit(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_report(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_export(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_diff(int argc, char **argv, struct cli_ctx *ctx);
+int	cmd_compare(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_devices(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_capture(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_token(int argc, char **argv, struct cli_ctx *ctx);

@@ -1,8 +1,11 @@
 /* cmd_diff.c - transreg diff PRODUCT@A PRODUCT@B [--json]: what changed
- * between two versions: metadata, provenance fields, measurement
- * summaries, T(theta) per sphere angle, derived quantities (T(0), T_dd,
- * Rd, Rs), QA verdicts and raw files.  Exit 0 when nothing differs, 1
- * when something does (as diff(1)). */
+ * between two versions, optical values first: T(theta) per sphere angle
+ * and T_dh(theta_in) per gonio incidence, the derived quantities (T(0),
+ * T_dd, R_dh, Rd, Rs), QA verdicts; then the measurement sets, the
+ * metadata, provenance fields and raw files.  Measurement sets are paired
+ * by (kind, side, band), sphere curves by (quantity, side), never by their
+ * position in the manifest.  Exit 0 when nothing differs, 1 when
+ * something does (as diff(1)). */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -20,9 +23,11 @@ struct side {
 };
 
 struct differ {
-	json_t	*changes;		/* array of {what, a, b} */
-	int	 json;
-	int	 n;
+	json_t		*changes;	/* array of {section, what, a, b} */
+	int		 json;
+	int		 n;
+	const char	*section;	/* of the changes emitted now */
+	const char	*printed;	/* the last section headed */
 };
 
 static json_t *
@@ -49,9 +54,14 @@ emit(struct differ *d, const char *what, json_t *a, json_t *b)
 	}
 	d->n++;
 	if (d->json) {
-		json_array_append_new(d->changes, json_pack("{s:s, s:o, s:o}",
-		    "what", what, "a", a, "b", b));
+		json_array_append_new(d->changes, json_pack("{s:s, s:s, s:o, "
+		    "s:o}", "section", d->section, "what", what, "a", a,
+		    "b", b));
 		return;
+	}
+	if (d->printed != d->section) {
+		printf(" %s:\n", d->section);
+		d->printed = d->section;
 	}
 	sa = json_dumps(a, JSON_ENCODE_ANY | JSON_REAL_PRECISION(6));
 	sb = json_dumps(b, JSON_ENCODE_ANY | JSON_REAL_PRECISION(6));
@@ -111,78 +121,238 @@ total_samples(const struct tr_gonio_set *s)
 	return n;
 }
 
-static void
-diff_sets(struct differ *d, const struct tr_submission *a,
-    const struct tr_submission *b)
+/* The band of a gonio set: for a BSDF XML file the manifest's
+ * "wavelength" of the measurement holding that file (default Visible,
+ * as the reader's); every other format is photopic, "Visible". */
+static const char *
+set_band(const struct tr_submission *sub, const struct tr_gonio_set *s)
 {
-	size_t i, n = a->n_sets > b->n_sets ? a->n_sets : b->n_sets;
-	char w[128];
+	json_t *root, *ms, *m;
+	const char *src, *wl = "Visible";
+	size_t i;
 
-	for (i = 0; i < n; i++) {
-		const struct tr_gonio_set *x = i < a->n_sets ? &a->sets[i] :
-		    NULL, *y = i < b->n_sets ? &b->sets[i] : NULL;
+	if (s->format == NULL || strcmp(s->format, "bsdf-xml") != 0 ||
+	    s->n_inc == 0 || (src = s->inc[0].source) == NULL ||
+	    sub->manifest_json == NULL)
+		return "Visible";
+	if ((root = json_loads(sub->manifest_json, 0, NULL)) == NULL)
+		return "Visible";
+	ms = json_object_get(root, "measurements");
+	json_array_foreach(ms, i, m) {
+		const char *f = json_string_value(json_object_get(m, "file"));
+		const char *w = json_string_value(json_object_get(m,
+		    "wavelength"));
 
-		snprintf(w, sizeof(w), "measurements[%zu]", i);
-		if (x == NULL || y == NULL) {
-			const struct tr_gonio_set *z = x ? x : y;
-			json_t *j = json_pack("s++", tr_kind_name(z->kind), " ",
-			    tr_side_name(z->side));
-
-			/* j goes to exactly one side; emit takes both. */
-			emit(d, w, x ? j : json_null(), y ? j : json_null());
-			continue;
+		if (f != NULL && strcmp(f, src) == 0) {
+			if (w == NULL)
+				break;
+			/* The known band names are static strings. */
+			if (strcmp(w, "Solar") == 0)
+				wl = "Solar";
+			else if (strcmp(w, "NIR") == 0)
+				wl = "NIR";
+			else if (strcmp(w, "Visible") != 0)
+				wl = "other band";
+			break;
 		}
-		snprintf(w, sizeof(w), "measurements[%zu].kind", i);
-		diff_str(d, w, tr_kind_name(x->kind), tr_kind_name(y->kind));
-		snprintf(w, sizeof(w), "measurements[%zu].side", i);
-		diff_str(d, w, tr_side_name(x->side), tr_side_name(y->side));
-		snprintf(w, sizeof(w), "measurements[%zu].format", i);
-		diff_str(d, w, x->format, y->format);
-		snprintf(w, sizeof(w), "measurements[%zu].incidences", i);
-		emit(d, w, json_integer((json_int_t)x->n_inc),
-		    json_integer((json_int_t)y->n_inc));
-		snprintf(w, sizeof(w), "measurements[%zu].samples", i);
-		emit(d, w, json_integer((json_int_t)total_samples(x)),
-		    json_integer((json_int_t)total_samples(y)));
-		snprintf(w, sizeof(w), "measurements[%zu].provenance", i);
-		diff_prov(d, w, &x->prov, &y->prov);
+	}
+	json_decref(root);
+	return wl;
+}
+
+static void
+set_key(const struct tr_submission *sub, const struct tr_gonio_set *s,
+    char *buf, size_t len)
+{
+	snprintf(buf, len, "%s %s %s", tr_kind_name(s->kind),
+	    tr_side_name(s->side), set_band(sub, s));
+}
+
+/* The k-th set of sub (0-based) with key, or NULL. */
+static const struct tr_gonio_set *
+nth_set(const struct tr_submission *sub, const char *key, size_t k)
+{
+	char kb[96];
+	size_t i;
+
+	for (i = 0; i < sub->n_sets; i++) {
+		set_key(sub, &sub->sets[i], kb, sizeof(kb));
+		if (strcmp(kb, key) == 0 && k-- == 0)
+			return &sub->sets[i];
+	}
+	return NULL;
+}
+
+/* Call fn for each pair of sets with the same key: those of a in order,
+ * then those of b that a lacks.  A key that occurs twice on a side is
+ * paired in order of occurrence, labelled "key #2". */
+static void
+each_set_pair(struct differ *d, const struct tr_submission *a,
+    const struct tr_submission *b, void (*fn)(struct differ *,
+    const char *, const struct tr_gonio_set *, const struct tr_gonio_set *))
+{
+	char key[96], label[120];
+	size_t i, k, j;
+
+	for (i = 0; i < a->n_sets + b->n_sets; i++) {
+		const struct tr_submission *own = i < a->n_sets ? a : b;
+		const struct tr_gonio_set *s = i < a->n_sets ? &a->sets[i] :
+		    &b->sets[i - a->n_sets];
+
+		set_key(own, s, key, sizeof(key));
+		/* its rank among own's sets with this key */
+		for (k = 0, j = 0; &own->sets[j] != s; j++) {
+			char kb[96];
+
+			set_key(own, &own->sets[j], kb, sizeof(kb));
+			k += strcmp(kb, key) == 0;
+		}
+		if (own == b && nth_set(a, key, k) != NULL)
+			continue;	/* paired already */
+		if (k == 0)
+			snprintf(label, sizeof(label), "%s", key);
+		else
+			snprintf(label, sizeof(label), "%s #%zu", key, k + 1);
+		fn(d, label, own == a ? s : nth_set(a, key, k),
+		    own == b ? s : nth_set(b, key, k));
 	}
 }
 
-/* T(theta) per angle over the union of both curves' angles. */
+static void
+set_summary(struct differ *d, const char *label, const struct tr_gonio_set *x,
+    const struct tr_gonio_set *y)
+{
+	char w[160];
+
+	if (x == NULL || y == NULL) {
+		json_t *j = json_string("present");
+
+		snprintf(w, sizeof(w), "%s", label);
+		/* j goes to exactly one side; emit takes both. */
+		emit(d, w, x ? j : json_null(), y ? j : json_null());
+		return;
+	}
+	snprintf(w, sizeof(w), "%s.format", label);
+	diff_str(d, w, x->format, y->format);
+	snprintf(w, sizeof(w), "%s.incidences", label);
+	emit(d, w, json_integer((json_int_t)x->n_inc),
+	    json_integer((json_int_t)y->n_inc));
+	snprintf(w, sizeof(w), "%s.samples", label);
+	emit(d, w, json_integer((json_int_t)total_samples(x)),
+	    json_integer((json_int_t)total_samples(y)));
+}
+
+static void
+set_prov(struct differ *d, const char *label, const struct tr_gonio_set *x,
+    const struct tr_gonio_set *y)
+{
+	char w[160];
+
+	if (x == NULL || y == NULL)
+		return;		/* the set itself is listed */
+	snprintf(w, sizeof(w), "%s.provenance", label);
+	diff_prov(d, w, &x->prov, &y->prov);
+}
+
+/* The curve of sub with quantity q and side sd, or NULL. */
+static const struct tr_sphere_curve *
+find_curve(const struct tr_submission *sub, enum tr_quantity q,
+    enum tr_side sd)
+{
+	size_t i;
+
+	for (i = 0; i < sub->n_curves; i++)
+		if (sub->curves[i].quantity == q && sub->curves[i].side == sd)
+			return &sub->curves[i];
+	return NULL;
+}
+
+static const char *
+curve_label(enum tr_quantity q, enum tr_side sd)
+{
+	if (q == TR_Q_TRANSMITTANCE)
+		return sd == TR_SIDE_FRONT ? "sphere-transmittance front" :
+		    "sphere-transmittance back";
+	return sd == TR_SIDE_FRONT ? "sphere-reflectance front" :
+	    "sphere-reflectance back";
+}
+
+/* Values per angle over the union of both curves' angles; sym is "T". */
+static void
+diff_points(struct differ *d, const char *label, const char *sym,
+    size_t nx, const double *xt, const double *xv, size_t ny,
+    const double *yt, const double *yv)
+{
+	size_t i = 0, j = 0;
+	char w[160];
+
+	while (i < nx || j < ny) {
+		double tx = i < nx ? xt[i] : HUGE_VAL;
+		double ty = j < ny ? yt[j] : HUGE_VAL;
+		double t = tx < ty ? tx : ty;
+
+		snprintf(w, sizeof(w), "%s %s(%g)", label, sym, t);
+		emit(d, w, tx == t ? json_real(xv[i]) : json_null(),
+		    ty == t ? json_real(yv[j]) : json_null());
+		if (tx == t)
+			i++;
+		if (ty == t)
+			j++;
+	}
+}
+
+/* T(theta) (R(theta)) per angle of the sphere curves, paired by
+ * quantity and side. */
 static void
 diff_curves(struct differ *d, const struct tr_submission *a,
     const struct tr_submission *b)
 {
-	size_t c, n = a->n_curves > b->n_curves ? a->n_curves : b->n_curves;
-	char w[128];
+	int q, sd;
 
-	for (c = 0; c < n; c++) {
-		const struct tr_sphere_curve *x = c < a->n_curves ?
-		    &a->curves[c] : NULL, *y = c < b->n_curves ?
-		    &b->curves[c] : NULL;
-		size_t i = 0, j = 0;
+	for (q = TR_Q_TRANSMITTANCE; q <= TR_Q_REFLECTANCE; q++)
+		for (sd = TR_SIDE_FRONT; sd <= TR_SIDE_BACK; sd++) {
+			const struct tr_sphere_curve *x = find_curve(a,
+			    (enum tr_quantity)q, (enum tr_side)sd);
+			const struct tr_sphere_curve *y = find_curve(b,
+			    (enum tr_quantity)q, (enum tr_side)sd);
 
-		snprintf(w, sizeof(w), "sphere[%zu].provenance", c);
-		if (x != NULL && y != NULL)
-			diff_prov(d, w, &x->prov, &y->prov);
-		while ((x && i < x->n) || (y && j < y->n)) {
-			double tx = x && i < x->n ? x->theta_deg[i] : HUGE_VAL;
-			double ty = y && j < y->n ? y->theta_deg[j] : HUGE_VAL;
-			double t = tx < ty ? tx : ty;
-
-			snprintf(w, sizeof(w), "sphere[%zu] %s(%g)", c,
-			    (x ? x->quantity : y->quantity) ==
-			    TR_Q_TRANSMITTANCE ? "T" : "R", t);
-			emit(d, w, tx == t ? json_real(x->value[i]) :
-			    json_null(), ty == t ? json_real(y->value[j]) :
-			    json_null());
-			if (tx == t)
-				i++;
-			if (ty == t)
-				j++;
+			if (x == NULL && y == NULL)
+				continue;
+			diff_points(d, curve_label((enum tr_quantity)q,
+			    (enum tr_side)sd), q == TR_Q_TRANSMITTANCE ? "T" :
+			    "R", x ? x->n : 0, x ? x->theta_deg : NULL,
+			    x ? x->value : NULL, y ? y->n : 0,
+			    y ? y->theta_deg : NULL, y ? y->value : NULL);
 		}
-	}
+}
+
+static void
+diff_curve_prov(struct differ *d, const struct tr_submission *a,
+    const struct tr_submission *b)
+{
+	char w[160];
+	int q, sd;
+
+	for (q = TR_Q_TRANSMITTANCE; q <= TR_Q_REFLECTANCE; q++)
+		for (sd = TR_SIDE_FRONT; sd <= TR_SIDE_BACK; sd++) {
+			const struct tr_sphere_curve *x = find_curve(a,
+			    (enum tr_quantity)q, (enum tr_side)sd);
+			const struct tr_sphere_curve *y = find_curve(b,
+			    (enum tr_quantity)q, (enum tr_side)sd);
+
+			snprintf(w, sizeof(w), "%s.provenance",
+			    curve_label((enum tr_quantity)q, (enum tr_side)sd));
+			if (x != NULL && y != NULL)
+				diff_prov(d, w, &x->prov, &y->prov);
+			else if (x != NULL || y != NULL) {
+				json_t *j = json_string("present");
+
+				snprintf(w, sizeof(w), "%s", curve_label(
+				    (enum tr_quantity)q, (enum tr_side)sd));
+				emit(d, w, x ? j : json_null(),
+				    y ? j : json_null());
+			}
+		}
 }
 
 static json_t *
@@ -196,17 +366,31 @@ static void
 diff_derived(struct differ *d, const struct tr_qa_run *a,
     const struct tr_qa_run *b)
 {
-	size_t i;
-	char w[128];
-
+	diff_points(d, "gonio", "T_dh", a->derived.tdh_gonio.n,
+	    a->derived.tdh_gonio.theta_deg, a->derived.tdh_gonio.value,
+	    b->derived.tdh_gonio.n, b->derived.tdh_gonio.theta_deg,
+	    b->derived.tdh_gonio.value);
 	emit(d, "derived.T(0)", quantity(&a->derived.t0),
 	    quantity(&b->derived.t0));
 	emit(d, "derived.T_dd", quantity(&a->derived.tdd),
 	    quantity(&b->derived.tdd));
+	emit(d, "derived.R_dh", quantity(&a->derived.rdh),
+	    quantity(&b->derived.rdh));
 	emit(d, "derived.R_diffuse", quantity(&a->derived.rd),
 	    quantity(&b->derived.rd));
 	emit(d, "derived.R_specular", quantity(&a->derived.rs),
 	    quantity(&b->derived.rs));
+}
+
+static void
+diff_verdicts(struct differ *d, const struct tr_qa_run *a,
+    const struct tr_qa_run *b)
+{
+	size_t i;
+	char w[128];
+
+	diff_str(d, "qa", tr_qa_verdict_name(tr_qa_run_verdict(a)),
+	    tr_qa_verdict_name(tr_qa_run_verdict(b)));
 	for (i = 0; i < a->n_results && i < b->n_results; i++) {
 		snprintf(w, sizeof(w), "qa.%s", a->results[i].name);
 		diff_str(d, w, tr_qa_verdict_name(a->results[i].verdict),
@@ -289,6 +473,14 @@ cmd_diff(int argc, char **argv, struct cli_ctx *ctx)
 	d.changes = json_array();
 	if (!d.json)
 		printf("%s -> %s\n", a.label, b.label);
+	d.section = "optical";
+	diff_curves(&d, x, y);
+	diff_derived(&d, &a.run, &b.run);
+	d.section = "qa";
+	diff_verdicts(&d, &a.run, &b.run);
+	d.section = "measurements";
+	each_set_pair(&d, x, y, set_summary);
+	d.section = "metadata";
 	diff_str(&d, "status", a.v->status, b.v->status);
 	diff_str(&d, "name", x->product_name, y->product_name);
 	diff_str(&d, "type", x->product_type, y->product_type);
@@ -299,10 +491,11 @@ cmd_diff(int argc, char **argv, struct cli_ctx *ctx)
 	    y->diffuse_reflectance);
 	diff_num(&d, "surface.specular_reflectance", x->specular_reflectance,
 	    y->specular_reflectance);
+	d.section = "provenance";
+	each_set_pair(&d, x, y, set_prov);
+	diff_curve_prov(&d, x, y);
+	d.section = "files";
 	diff_str(&d, "content_sha256", x->content_sha256, y->content_sha256);
-	diff_sets(&d, x, y);
-	diff_curves(&d, x, y);
-	diff_derived(&d, &a.run, &b.run);
 	diff_raw(&d, x, y);
 	if (d.json) {
 		json_t *j = json_pack("{s:s, s:s, s:i, s:O}", "a", a.label, "b",

@@ -42,6 +42,9 @@ const struct cli_cmd cli_cmds[] = {
 	    "[--classic] [--key FILE | --unsigned] | --verify FILE | --list" },
 	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "
 	    "versions", "PRODUCT@A PRODUCT@B [--json]" },
+	{ "compare", cmd_compare, CMD_NEED_DB, "several products' T(theta) "
+	    "and summary side by side", "PRODUCT[@V] PRODUCT[@V]... "
+	    "[--json]" },
 	{ "devices", cmd_devices, 0,           "list USB HID devices (sensors)",
 	    "[--sensors]" },
 	{ "capture", cmd_capture, 0,           "record a sphere transmittance "

@@ -151,7 +151,7 @@ _transreg()
 	fi
 
 	case $cmd in
-	show | check | report | export | diff)
+	show | check | report | export | diff | compare)
 		_transreg_products "$prog" "$cur" ;;
 	submit)
 		COMPREPLY=($(compgen -f -X '!*.json' -- "$cur") \

@@ -538,6 +538,82 @@ done:
 	return w->rc;
 }
 
+/* --- several products' transmittance ------------------------------- */
+
+/* Okabe and Ito's colour-blind-safe palette (without its yellow, too
+ * pale on white), and black. */
+static const char *const cmp_rgb[TR_SVG_CMP_MAX] = {
+	"#0072b2", "#d55e00", "#009e73", "#cc79a7", "#56b4e9", "#e69f00",
+	"#000000", "#7a5195"
+};
+
+int
+tr_svg_compare(struct tr_xmlw *w, const struct tr_svg_cplot *p)
+{
+	struct tr_svg_axis ya;
+	double vmax = 0, ly;
+	size_t i, k;
+
+	if (w->rc < 0)
+		return w->rc;
+	if (p->n > TR_SVG_CMP_MAX)
+		return w->rc = tr_err_set(w->err, TR_EUSAGE, "at most %d "
+		    "products on one plot, not %zu", TR_SVG_CMP_MAX, p->n);
+	for (i = 0; i < p->n; i++)
+		for (k = 0; k < p->series[i].n; k++)
+			if (isfinite(p->series[i].value[k]))
+				vmax = fmax(vmax, p->series[i].value[k]);
+	tr_svg_nice_axis(0, vmax > 0 ? vmax * 1.04 : 1, 6, &ya);
+	doc_open(w, TW, TH, p->title);
+	titles(w, PX0, p->title, p->subtitle);
+	t_axes(w, &ya);
+	for (i = 0; i < p->n; i++) {
+		const struct tr_svg_cseries *c = &p->series[i];
+		int first = 1;
+
+		if (c->n == 0)
+			continue;
+		tr_xmlw_printf(w, "<path fill=\"none\" stroke=\"%s\" "
+		    "stroke-width=\"2\" stroke-linejoin=\"round\" d=\"",
+		    cmp_rgb[i]);
+		for (k = 0; k < c->n; k++) {
+			if (!isfinite(c->value[k]))
+				continue;
+			tr_xmlw_printf(w, "%s%.2f %.2f", first ? "M" : "L",
+			    tx(c->theta_deg[k]), ty(&ya, c->value[k]));
+			first = 0;
+		}
+		tr_xmlw_printf(w, "\"/>\n");
+		for (k = 0; k < c->n; k++)
+			if (isfinite(c->value[k]))
+				marker(w, (enum shape)(i % N_STYLES),
+				    tx(c->theta_deg[k]), ty(&ya, c->value[k]),
+				    cmp_rgb[i]);
+	}
+	t_frame(w, &ya);
+	ly = PY0 + 12;
+	for (i = 0; i < p->n; i++) {
+		const struct tr_svg_cseries *c = &p->series[i];
+
+		tr_xmlw_printf(w, "<path d=\"M%.2f %.2fH%.2f\" stroke=\"%s\" "
+		    "stroke-width=\"2\"/>\n", LX, ly, LX + 24, cmp_rgb[i]);
+		marker(w, (enum shape)(i % N_STYLES), LX + 12, ly, cmp_rgb[i]);
+		legend_text(w, ly, "", c->label);
+		ly += 15;
+		if (c->note != NULL) {
+			tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" "
+			    "font-size=\"11\" fill=\"#555555\">", LX + 32,
+			    ly + 4);
+			tr_xmlw_text(w, c->note, TR_XMLW_LINE);
+			tr_xmlw_printf(w, "</text>\n");
+			ly += 15;
+		}
+		ly += 9;
+	}
+	tr_xmlw_printf(w, "</svg>\n");
+	return w->rc;
+}
+
 /* --- polar plots ----------------------------------------------------- */
 
 #define PW	600

@@ -67,6 +67,30 @@ struct tr_svg_tplot {
  * writer's error state (0 or a TR_E* code). */
 int	tr_svg_transmittance(struct tr_xmlw *w, const struct tr_svg_tplot *p);
 
+/* Several products' T_dh(theta_in) on one plot (the catalog's compare
+ * page): one line with markers per series, in up to TR_SVG_CMP_MAX
+ * distinct colours and marker shapes, a legend naming each. */
+#define TR_SVG_CMP_MAX	8
+struct tr_svg_cseries {
+	const char	*label;		/* "lumen-sandwich-70@1" */
+	const char	*note;		/* second legend line ("sphere"); or NULL */
+	size_t		 n;		/* theta increasing */
+	const double	*theta_deg;
+	const double	*value;
+};
+struct tr_svg_cplot {
+	const char	*title;
+	const char	*subtitle;	/* may be NULL */
+	size_t		 n;		/* at most TR_SVG_CMP_MAX */
+	const struct tr_svg_cseries *series;
+};
+
+/* Append the comparison plot: the transmittance plot's axes (theta_in
+ * 0..90 degrees, T_dh from 0 to a round bound over every series), each
+ * series as a line with its markers.  TR_EUSAGE for more than
+ * TR_SVG_CMP_MAX series.  Returns the writer's error state. */
+int	tr_svg_compare(struct tr_xmlw *w, const struct tr_svg_cplot *p);
+
 /* One sample of a polar plot: a cell of the hemisphere, or a dot when
  * th_hi <= th_lo (scattered points). */
 struct tr_svg_cell {

@@ -18,6 +18,7 @@
 #include "export/export.h"
 #include "export/qaview.h"
 #include "export/report.h"
+#include "export/svg.h"
 #include "qa/qa.h"
 #include "qa/summary.h"
 #include "server/server_int.h"
@@ -334,14 +335,21 @@ tr_html_catalog(struct tr_req *r, struct tr_resp *resp)
 		    (int)(q.offset + shown));
 	tr_xmlw_printf(&w, ".</p>\n");
 	if (res.n > 0) {
-		tr_xmlw_printf(&w, "<table class=\"catalog\">\n<thead><tr><th>"
+		tr_xmlw_printf(&w, "<form method=\"get\" action=\"/compare\">"
+		    "\n<table class=\"catalog\">\n<thead><tr><th>Compare</th><th>"
 		    "Product</th><th>Manufacturer</th><th>Type</th><th>Version"
 		    "</th><th>QA</th><th>T(0)</th><th>T<sub>dd</sub></th></tr>"
 		    "</thead>\n<tbody>\n");
 		for (i = 0; i < res.n; i++) {
 			const struct tr_search_row *row = &res.rows[i];
 
-			tr_xmlw_printf(&w, "<tr><td><a href=\"/products/");
+			tr_xmlw_printf(&w, "<tr><td><input type=\"checkbox\" "
+			    "name=\"p\" value=\"");
+			tr_xmlw_text(&w, row->slug, 0);
+			tr_xmlw_printf(&w, "@%d\" aria-label=\"compare ",
+			    row->version);
+			tr_xmlw_text(&w, row->slug, 0);
+			tr_xmlw_printf(&w, "\"></td><td><a href=\"/products/");
 			tr_xmlw_text(&w, row->slug, 0);
 			tr_xmlw_printf(&w, "\">");
 			tr_xmlw_text(&w, row->name, 0);
@@ -359,7 +367,10 @@ tr_html_catalog(struct tr_req *r, struct tr_resp *resp)
 			fixed_or_dash(&w, row->tdd, 3);
 			tr_xmlw_printf(&w, "</td></tr>\n");
 		}
-		tr_xmlw_printf(&w, "</tbody>\n</table>\n");
+		tr_xmlw_printf(&w, "</tbody>\n</table>\n<p><button type=\""
+		    "submit\">Compare the products ticked</button> (up to %d: "
+		    "T(&theta;) on one plot)</p>\n</form>\n",
+		    TR_APP_COMPARE_MAX);
 	} else
 		tr_xmlw_printf(&w, "<p>No product matches.</p>\n");
 	tr_xmlw_printf(&w, "<p class=\"pages\">");
@@ -372,6 +383,165 @@ tr_html_catalog(struct tr_req *r, struct tr_resp *resp)
 	    "/api/v1/products\">/api/v1/products</a>.</p>\n");
 	tr_search_result_release(&res);
 	page_end(resp, &w, 200);
+}
+
+/* ---- several products side by side -------------------------------- */
+
+/* "slug" or "slug@N" into slug and *version (0: the latest visible). */
+static int
+parse_ref(const char *ref, char *slug, size_t len, int *version)
+{
+	const char *at = strchr(ref, '@');
+	size_t n = at ? (size_t)(at - ref) : strlen(ref);
+
+	*version = 0;
+	if (n == 0 || n >= len)
+		return -1;
+	memcpy(slug, ref, n);
+	slug[n] = '\0';
+	if (at != NULL && (*version = tr_srv__parse_version(at + 1)) <= 0)
+		return -1;
+	return 0;
+}
+
+static void
+cmp_cell(struct tr_xmlw *w, double v)
+{
+	tr_xmlw_printf(w, "<td class=\"num\">");
+	fixed_or_dash(w, v, 4);
+	tr_xmlw_printf(w, "</td>");
+}
+
+void
+tr_html_compare(struct tr_req *r, struct tr_resp *resp)
+{
+	struct tr_err err = TR_ERR_INIT;
+	const char *refs[TR_APP_COMPARE_MAX];
+	struct tr_version *v[TR_APP_COMPARE_MAX];
+	struct tr_app_cmp_item it[TR_APP_COMPARE_MAX];
+	struct tr_svg_cseries ser[TR_APP_COMPARE_MAX];
+	struct tr_svg_cplot cp;
+	struct tr_xmlw w, svg;
+	double *th = NULL;
+	size_t i, k, n, n_th = 0;
+	const char *p;
+
+	memset(v, 0, sizeof(v));
+	memset(it, 0, sizeof(it));
+	n = tr_srv__args(r, "p", refs, TR_APP_COMPARE_MAX);
+	if (n == 0 || n > TR_APP_COMPARE_MAX) {
+		char msg[160];
+
+		snprintf(msg, sizeof(msg), "Tick 1 to %d products in the "
+		    "catalog to compare them (here: %zu).", TR_APP_COMPARE_MAX,
+		    n);
+		tr_html_error(resp, 400, "Nothing to compare", msg);
+		return;
+	}
+	for (i = 0; i < n; i++) {
+		char slug[128];
+		int version;
+
+		if (parse_ref(refs[i], slug, sizeof(slug), &version) < 0) {
+			tr_html_error(resp, 400, "Bad request", "Each p is "
+			    "PRODUCT or PRODUCT@VERSION.");
+			goto done;
+		}
+		if (tr_srv__load_visible(r, resp, slug, version, 0, &v[i]) < 0) {
+			json_error_to_html(resp);
+			goto done;
+		}
+		if (tr_app_compare_item(v[i], slug, &it[i], &err) < 0) {
+			tr_srv__from_err(resp, &err);
+			json_error_to_html(resp);
+			goto done;
+		}
+		ser[i].label = it[i].label;
+		ser[i].note = it[i].source == NULL ? "no T(theta)" :
+		    strcmp(it[i].source, "sphere") == 0 ?
+		    "integrating sphere" : "goniophotometer";
+		ser[i].n = it[i].n;
+		ser[i].theta_deg = it[i].theta_deg;
+		ser[i].value = it[i].value;
+	}
+	if (tr_app_compare_angles(it, n, &th, &n_th, &err) < 0) {
+		tr_srv__from_err(resp, &err);
+		json_error_to_html(resp);
+		goto done;
+	}
+	cp.title = "Directional-hemispherical transmittance";
+	cp.subtitle = "T_dh(\xce\xb8_in) of each product: its sphere curve, else "
+	    "its goniophotometer's";
+	cp.n = n;
+	cp.series = ser;
+	tr_xmlw_init(&svg, &err);
+	tr_svg_compare(&svg, &cp);
+	tr_xmlw_init(&w, &err);
+	page_start(&w, "Compare");
+	tr_xmlw_printf(&w, "<h1>Compare %zu products</h1>\n<figure "
+	    "class=\"compare\" id=\"compare-plot\">\n", n);
+	/* Inline, without the XML declaration, so that its text is part
+	 * of the page (and searchable). */
+	p = svg.rc == 0 && svg.buf.data ? (const char *)svg.buf.data : "";
+	if (strncmp(p, "<?xml", 5) == 0 && strchr(p, '\n') != NULL)
+		p = strchr(p, '\n') + 1;
+	tr_xmlw_printf(&w, "%s", p);
+	tr_xmlw_printf(&w, "<figcaption>T<sub>dh</sub>(&theta;<sub>in"
+	    "</sub>): measured values only, none interpolated.</figcaption>"
+	    "\n</figure>\n<table class=\"compare\">\n<thead><tr><th>"
+	    "</th>");
+	for (i = 0; i < n; i++) {
+		tr_xmlw_printf(&w, "<th><a href=\"/products/");
+		tr_xmlw_text(&w, v[i]->sub.product_slug, 0);
+		tr_xmlw_printf(&w, "/versions/%d\">", v[i]->version);
+		tr_xmlw_text(&w, it[i].label, 0);
+		tr_xmlw_printf(&w, "</a><br>");
+		tr_xmlw_text(&w, it[i].name, 0);
+		tr_xmlw_printf(&w, "</th>");
+	}
+	tr_xmlw_printf(&w, "</tr></thead>\n<tbody>\n");
+	for (k = 0; k < n_th; k++) {
+		char a[TR_XMLW_NUM_MAX];
+
+		tr_xmlw_fixed_trim(a, th[k], 2);
+		tr_xmlw_printf(&w, "<tr><th>T(%s&deg;)</th>", a);
+		for (i = 0; i < n; i++)
+			cmp_cell(&w, tr_app_compare_at(&it[i], th[k]));
+		tr_xmlw_printf(&w, "</tr>\n");
+	}
+	tr_xmlw_printf(&w, "<tr class=\"summary\"><th>T(0)</th>");
+	for (i = 0; i < n; i++)
+		cmp_cell(&w, it[i].t0);
+	tr_xmlw_printf(&w, "</tr>\n<tr><th>T<sub>dd</sub></th>");
+	for (i = 0; i < n; i++)
+		cmp_cell(&w, it[i].tdd);
+	tr_xmlw_printf(&w, "</tr>\n<tr><th>R<sub>dh</sub></th>");
+	for (i = 0; i < n; i++)
+		cmp_cell(&w, it[i].rdh);
+	tr_xmlw_printf(&w, "</tr>\n<tr><th>QA</th>");
+	for (i = 0; i < n; i++) {
+		tr_xmlw_printf(&w, "<td>");
+		verdict_badge(&w, it[i].verdict);
+		tr_xmlw_printf(&w, "</td>");
+	}
+	tr_xmlw_printf(&w, "</tr>\n<tr><th>Status</th>");
+	for (i = 0; i < n; i++) {
+		tr_xmlw_printf(&w, "<td>");
+		status_span(&w, it[i].status);
+		tr_xmlw_printf(&w, "</td>");
+	}
+	tr_xmlw_printf(&w, "</tr>\n</tbody>\n</table>\n<p>The same values: "
+	    "<code>transreg compare</code>.</p>\n");
+	if (svg.rc < 0 && w.rc == 0)
+		w.rc = svg.rc;
+	tr_xmlw_release(&svg);
+	page_end(resp, &w, 200);
+done:
+	free(th);
+	for (i = 0; i < TR_APP_COMPARE_MAX; i++) {
+		tr_app_compare_item_release(&it[i]);
+		tr_version_free(v[i]);
+	}
 }
 
 /* ---- a product version -------------------------------------------- */

@@ -106,6 +106,42 @@ tr_srv__arg(struct tr_req *r, const char *name)
 	    name);
 }
 
+struct args_acc {
+	const char	 *name;
+	const char	**vals;
+	size_t		  max, n;
+};
+
+static enum MHD_Result
+args_one(void *cls, enum MHD_ValueKind kind, const char *key,
+    const char *value)
+{
+	struct args_acc *a = cls;
+
+	(void)kind;
+	if (key != NULL && strcmp(key, a->name) == 0) {
+		if (a->n < a->max)
+			a->vals[a->n] = value ? value : "";
+		a->n++;
+	}
+	return MHD_YES;
+}
+
+size_t
+tr_srv__args(struct tr_req *r, const char *name, const char **vals,
+    size_t max)
+{
+	struct args_acc a;
+
+	a.name = name;
+	a.vals = vals;
+	a.max = max;
+	a.n = 0;
+	MHD_get_connection_values(r->conn, MHD_GET_ARGUMENT_KIND, args_one,
+	    &a);
+	return a.n;
+}
+
 const char *
 tr_srv__header(struct tr_req *r, const char *name)
 {
@@ -225,6 +261,8 @@ route_html(struct tr_req *r, struct tr_resp *resp)
 	}
 	if (n == 0)
 		tr_html_catalog(r, resp);
+	else if (n == 1 && seg_is(r, 0, "compare"))
+		tr_html_compare(r, resp);
 	else if (n == 2 && seg_is(r, 0, "static") && seg_is(r, 1, "style.css"))
 		tr_html_css(r, resp);
 	else if (n == 2 && seg_is(r, 0, "products"))

@@ -109,6 +109,11 @@ struct tr_resp {
 
 /* A query argument of the request, or NULL. */
 const char	*tr_srv__arg(struct tr_req *r, const char *name);
+/* Every value of query argument name, in order, into vals (at most max;
+ * borrowed for the request); returns how many there are, which may
+ * exceed max. */
+size_t		 tr_srv__args(struct tr_req *r, const char *name,
+		    const char **vals, size_t max);
 /* A request header, or NULL. */
 const char	*tr_srv__header(struct tr_req *r, const char *name);
 /* Authenticate the request's bearer token into r->who (anonymous when
@@ -199,6 +204,9 @@ int	tr_srv__load_visible(struct tr_req *r, struct tr_resp *resp,
 /* ---- html.c: the catalog ---- */
 
 void	tr_html_catalog(struct tr_req *r, struct tr_resp *resp);
+/* GET /compare?p=SLUG[@N]&p=...: up to TR_APP_COMPARE_MAX versions the
+ * caller may see, one T(theta) plot and a table (html.c). */
+void	tr_html_compare(struct tr_req *r, struct tr_resp *resp);
 void	tr_html_product(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug, int version);
 void	tr_html_report_file(struct tr_req *r, struct tr_resp *resp,

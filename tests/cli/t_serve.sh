@@ -274,6 +274,25 @@ check "catalog: a search form (GET)" grep -q '<form class="search" method="get" 
 check "catalog: HTML in a name is escaped" grep -q 'Panel &lt;b&gt;bold&lt;/b&gt; &amp; &lt;script&gt;alert(1)&lt;/script&gt;' "$T/body"
 check "catalog: no markup from a name" [ "$(grep -c '<script>\|<b>bold' "$T/body")" = 0 ]
 check "catalog: no JavaScript at all" [ "$(grep -ci '<script' "$T/body")" = 0 ]
+check "catalog: a compare form around the results" grep -q '<form method="get" action="/compare">' "$T/body"
+check "catalog: a checkbox per product, naming its version" grep -q "<input type=\"checkbox\" name=\"p\" value=\"$P@1\"" "$T/body"
+req "$B/compare?p=$P@1&p=$H"
+check "compare page: 200 text/html" [ "$code" = 200 -a "$(hdr Content-Type)" = "text/html; charset=utf-8" ]
+check "compare page: one inline SVG plot" [ "$(grep -c '<svg ' "$T/body")" = 1 ]
+check "compare page: its tick labels" sh -c "grep -q '>45°</text>' '$T/body' && grep -q '>0.10</text>' '$T/body'"
+check "compare page: a legend entry per product" sh -c "grep -q '>$P@1</text>' '$T/body' && grep -q '>$H@1</text>' '$T/body'"
+check "compare page: a line per product" [ "$(grep -c '<path fill="none" stroke="#[0-9a-f]*" stroke-width="2" stroke-linejoin' "$T/body")" = 2 ]
+check "compare page: the HTML name escaped" grep -q 'Panel &lt;b&gt;bold&lt;/b&gt;' "$T/body"
+check "compare page: no markup from it" [ "$(grep -c '<script\|<b>bold' "$T/body")" = 0 ]
+check "compare page: T_dd of the example as the CLI" grep -q "<td class=\"num\">$(printf '%.4f' "$TDD")</td>" "$T/body"
+req "$B/compare"
+check "compare page without products: 400" [ "$code" = 400 ]
+req "$B/compare?p=$P&p=$P&p=$P&p=$P&p=$P&p=$P&p=$P&p=$P&p=$P"
+check "compare page with 9 products: 400" [ "$code" = 400 ]
+req "$B/compare?p=$P@1&p=nosuch"
+check "compare page with a missing product: 404" [ "$code" = 404 ]
+req "$B/compare?p=$P@x"
+check "compare page with a bad version: 400" [ "$code" = 400 ]
 req "$B/?q=%3Cscript%3E%22x"
 check "catalog: the query text is escaped in the form" grep -q 'value="&lt;script&gt;&quot;x"' "$T/body"
 check "catalog: and filters" grep -q '0 products' "$T/body"
