@@ -245,6 +245,17 @@ int	tr_db_export_lookup(struct tr_db *db, const char *sha256,
 	    struct tr_export_match *out, struct tr_err *err);
 void	tr_export_match_release(struct tr_export_match *m);
 
+/* The size in *size of the download of format (format_version, made by
+ * tool_version) of slug@version as recorded since the version's last
+ * status change (a download's bytes state the status): the record named
+ * tarball (a format of several files is served as that .tar.gz; NULL
+ * for none), else the one file a format of one file was recorded as.
+ * TR_ENOTFOUND when there is no such record (build it to know). */
+int	tr_db_export_download_size(struct tr_db *db, const char *slug,
+	    int version, const char *format, int format_version,
+	    const char *tool_version, const char *tarball, int64_t *size,
+	    struct tr_err *err);
+
 /* ---- access: tokens, roles, review (schema 0004; db/access.c) ----
  *
  * A principal is who acts: anonymous (a reader with no token), or the

@@ -111,3 +111,60 @@ done:
 	tr_db__finalize(db, st);
 	return rc;
 }
+
+int
+tr_db_export_download_size(struct tr_db *db, const char *slug, int version,
+    const char *format, int format_version, const char *tool_version,
+    const char *tarball, int64_t *size, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	char *single = NULL;
+	int64_t single_size = -1;
+	int rc, several = 0;
+
+	*size = -1;
+	if ((rc = tr_db__prepare(db, "SELECT e.file_name, e.size FROM "
+	    "export_file e JOIN product_version v ON v.id = e.version_id "
+	    "JOIN product p ON p.id = v.product_id WHERE p.slug = ? AND "
+	    "v.version = ? AND e.format = ? AND e.format_version = ? AND "
+	    "e.tool_version = ? AND e.created_at > coalesce((SELECT max(r.at) "
+	    "FROM review_event r WHERE r.version_id = v.id), '') "
+	    "ORDER BY e.id DESC", &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "titit", slug, (int64_t)version,
+	    format, (int64_t)format_version, tool_version)) < 0)
+		goto done;
+	while ((rc = tr_db__step(db, st, err)) == 1) {
+		const char *name = db->eng->column_type(st, 0) == TR_COL_NULL ?
+		    NULL : db->eng->column_text(st, 0);
+		int64_t n = db->eng->column_int(st, 1);
+
+		if (name == NULL)
+			continue;
+		if (tarball != NULL && strcmp(name, tarball) == 0) {
+			*size = n;
+			rc = 0;
+			goto done;
+		}
+		if (single == NULL) {
+			if ((single = tr_strdup(name)) == NULL) {
+				rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+				goto done;
+			}
+			single_size = n;
+		} else if (strcmp(single, name) != 0)
+			several = 1;
+	}
+	if (rc < 0)
+		goto done;
+	if (single != NULL && !several) {
+		*size = single_size;
+		rc = 0;
+	} else
+		rc = tr_err_set(err, TR_ENOTFOUND, "no recorded download of "
+		    "'%s' since the last status change", format);
+done:
+	free(single);
+	tr_db__finalize(db, st);
+	return rc;
+}

@@ -383,3 +383,44 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		snprintf(resp->disposition, sizeof(resp->disposition),
 		    "attachment; filename=\"%s\"", c->name);
 }
+
+/* The size of the download of fmt of slug@version in status: from this
+ * worker's cache, else the export records (any worker's, any earlier
+ * run's download since the last status change), else built now, as a
+ * download would build it (recorded, and kept in the cache for the
+ * download that likely follows).  0, or -1 when it cannot be had. */
+int
+tr_srv__export_size(struct tr_req *r, const char *slug, int version,
+    const char *status, const struct tr_export_format *fmt, size_t *size)
+{
+	struct tr_err err = TR_ERR_INIT;
+	const struct tr_bcache_entry *c;
+	struct tr_bcache_entry e;
+	struct tr_resp scratch;
+	char tarball[200];
+	int64_t n;
+
+	memset(&e, 0, sizeof(e));
+	snprintf(e.key, sizeof(e.key), "%s@%d/%s/%s", slug, version,
+	    fmt->name, status);
+	if ((c = tr_bcache_get(&r->slot->exp, e.key)) != NULL) {
+		*size = c->body.len;
+		return 0;
+	}
+	snprintf(tarball, sizeof(tarball), "%s-v%d-%s.tar.gz", slug, version,
+	    fmt->name);
+	if (tr_db_export_download_size(r->db, slug, version, fmt->name,
+	    fmt->version, TR_VERSION, tarball, &n, &err) == 0 && n >= 0) {
+		*size = (size_t)n;
+		return 0;
+	}
+	memset(&scratch, 0, sizeof(scratch));
+	if (build(r, &scratch, slug, version, fmt, &e) < 0) {
+		free(scratch.data);
+		return -1;
+	}
+	free(scratch.data);
+	*size = e.body.len;
+	tr_bcache_put(&r->slot->exp, &e);
+	return 0;
+}

@@ -924,15 +924,31 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 	tr_xmlw_printf(w, "</div>\n");
 }
 
-/* A link per export format; with a signing key, one per signature. */
+/* A size as people read it: bytes below 1 KiB, else KiB or MiB with one
+ * decimal (1 KiB = 1024 bytes). */
 static void
-downloads(struct tr_xmlw *w, const char *slug, int version, int sig)
+human_size(char *buf, size_t len, size_t n)
+{
+	if (n < 1024)
+		snprintf(buf, len, "%zu bytes", n);
+	else if (n < 1024 * 1024)
+		snprintf(buf, len, "%.1f KiB", (double)n / 1024);
+	else
+		snprintf(buf, len, "%.1f MiB", (double)n / (1024.0 * 1024));
+}
+
+/* A link per export format with the download's size; with a signing
+ * key, one per signature. */
+static void
+downloads(struct tr_req *r, struct tr_xmlw *w, const char *slug,
+    int version, const char *status, int sig)
 {
 	const struct tr_export_format *f;
 
-	tr_xmlw_printf(w, "<h2 id=\"downloads\">Downloads</h2>\n<table>\n"
-	    "<thead><tr><th>Format</th><th>What</th><th>Use it for</th>%s"
-	    "</tr></thead>\n<tbody>\n", sig ? "<th>Signature</th>" : "");
+	tr_xmlw_printf(w, "<h2 id=\"downloads\">Downloads</h2>\n<table "
+	    "class=\"downloads\">\n<thead><tr><th>Format</th><th>What</th>"
+	    "<th>Use it for</th><th>Size</th>%s</tr></thead>\n<tbody>\n",
+	    sig ? "<th>Signature</th>" : "");
 	for (f = tr_export_formats; f->name != NULL; f++) {
 		tr_xmlw_printf(w, "<tr><td><a href=\"/api/v1/products/");
 		tr_xmlw_text(w, slug, 0);
@@ -944,6 +960,20 @@ downloads(struct tr_xmlw *w, const char *slug, int version, int sig)
 		tr_xmlw_text(w, f->summary, 0);
 		tr_xmlw_printf(w, "</td><td>");
 		tr_xmlw_text(w, f->use, 0);
+		{
+			char hs[40];
+			size_t n;
+
+			if (tr_srv__export_size(r, slug, version, status, f,
+			    &n) == 0) {
+				human_size(hs, sizeof(hs), n);
+				tr_xmlw_printf(w, "</td><td class=\"num\" "
+				    "data-bytes=\"%zu\" title=\"%zu bytes\">%s",
+				    n, n, hs);
+			} else
+				tr_xmlw_printf(w, "</td><td class=\"num\">"
+				    "unknown");
+		}
 		if (sig) {
 			tr_xmlw_printf(w, "</td><td><a href=\"/api/v1/products/");
 			tr_xmlw_text(w, slug, 0);
@@ -1086,7 +1116,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	qa_section(&w, qa_text);
 	plots(&w, rep, r->slot->rep_maps, r->slot->rep_n_maps, slug,
 	    v->version);
-	downloads(&w, slug, v->version, r->srv->o.key != NULL);
+	downloads(r, &w, slug, v->version, v->status, r->srv->o.key != NULL);
 	page_end(resp, &w, 200);
 done:
 	free(qa_text);

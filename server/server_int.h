@@ -19,6 +19,7 @@ struct json_t;
 
 struct tr_export_out;
 struct tr_report_map;
+struct tr_export_format;
 
 /* One database connection, owned by the worker thread that first used
  * it: SQLite connections are never shared between threads.  The slot
@@ -183,6 +184,12 @@ void	tr_api_keys(struct tr_req *r, struct tr_resp *resp);
 
 /* ---- download.c: exports (FORMAT.minisig: their signatures) ---- */
 
+/* The size of the download of fmt of slug@version in status (this
+ * worker's cache, the export records, else built as a download would
+ * be).  0, or -1 when it cannot be had (download.c). */
+int	tr_srv__export_size(struct tr_req *r, const char *slug, int version,
+	    const char *status, const struct tr_export_format *fmt,
+	    size_t *size);
 void	tr_srv_export(struct tr_req *r, struct tr_resp *resp,
 	    const char *slug, int version, const char *format);
 

@@ -312,6 +312,18 @@ check "product page: polar BTDF plots" grep -q "src=\"/products/$P/versions/1/re
 ok_links=1
 while read -r f; do grep -q "href=\"/api/v1/products/$P/versions/1/exports/$f\"" "$T/body" || ok_links=0; done <"$T/formats"
 check "product page: a download link per export format" [ "$ok_links" = 1 ]
+# The downloads table gives each download's size: the bytes a GET of it
+# returns, and the same number in KiB/MiB as people read it.
+sed 's|</tr>|&\n|g' "$T/body" | sed -n 's|.*/exports/\([a-z-]*\)">.*data-bytes="\([0-9]*\)" title="[0-9]* bytes">\([^<]*\)<.*|\1 \2 \3|p' >"$T/sizes"
+check "downloads: a size per format" [ "$(wc -l <"$T/sizes")" = "$NFMT" ]
+ok_sizes=1
+while read -r f n human; do
+	got=$(curl -s -o /dev/null -w '%{size_download}' --max-time 120 "$A/products/$P/versions/1/exports/$f")
+	[ "$got" = "$n" ] || { ok_sizes=0; echo "# $f: table $n, download $got"; }
+	want=$(awk -v n="$n" 'BEGIN { if (n < 1024) printf "%d bytes", n; else if (n < 1048576) printf "%.1f KiB", n / 1024; else printf "%.1f MiB", n / 1048576 }')
+	[ "$human" = "$want" ] || { ok_sizes=0; echo "# $f: '$human', want '$want'"; }
+done <"$T/sizes"
+check "downloads: each size is the download's byte count, and readable" [ "$ok_sizes" = 1 ]
 req "$B/products/$P/versions/1/report/transmittance.svg"
 check "plot: image/svg+xml" [ "$code" = 200 -a "$(hdr Content-Type)" = image/svg+xml ]
 check "plot: an SVG document" grep -q '<svg' "$T/body"
