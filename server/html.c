@@ -1038,10 +1038,88 @@ cached_report(struct tr_req *r, const char *slug, int version)
 	    r->slot->rep : NULL;
 }
 
+/* GET /products/SLUG: the product as a whole, distinct from any one
+ * version's page: the latest visible version's summary (the numbers of
+ * 'transreg show', from a QA run under the default profile) with a link
+ * to its full page, and every version the reader may see. */
+static void
+product_overview(struct tr_req *r, struct tr_resp *resp, const char *slug)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_app_cmp_item it;
+	struct tr_version *v = NULL;
+	const struct tr_submission *s;
+	struct tr_xmlw w;
+	char num[TR_XMLW_NUM_MAX], title[300];
+	size_t i, shown = 0;
+
+	memset(&it, 0, sizeof(it));
+	if (tr_srv__load_visible(r, resp, slug, 0, 0, &v) < 0) {
+		json_error_to_html(resp);
+		return;
+	}
+	s = &v->sub;
+	if (tr_app_compare_item(v, slug, &it, &err) < 0) {
+		tr_srv__from_err(resp, &err);
+		json_error_to_html(resp);
+		goto done;
+	}
+	for (i = 0; i < v->n_versions; i++)
+		shown += tr_access_may_see(&r->who, v->versions[i].status,
+		    s->manufacturer_slug) != 0;
+	snprintf(title, sizeof(title), "%s", s->product_name);
+	tr_xmlw_init(&w, &err);
+	page_start(&w, title);
+	tr_xmlw_printf(&w, "<h1>");
+	tr_xmlw_text(&w, s->product_name, 0);
+	tr_xmlw_printf(&w, "</h1>\n<p class=\"product-summary\">Product "
+	    "<code>");
+	tr_xmlw_text(&w, slug, 0);
+	tr_xmlw_printf(&w, "</code> by ");
+	tr_xmlw_text(&w, v->manufacturer_name ? v->manufacturer_name :
+	    s->manufacturer_name, 0);
+	tr_xmlw_printf(&w, ": %zu version%s shown, the latest is version %d "
+	    "(", shown, shown == 1 ? "" : "s", v->version);
+	status_span(&w, v->status);
+	tr_xmlw_printf(&w, ").</p>\n<h2 id=\"latest\">Latest version: "
+	    "summary</h2>\n<dl class=\"meta\">\n");
+	meta_row(&w, "Type", s->product_type);
+	if (s->thickness_mm >= 0) {
+		tr_xmlw_fixed_trim(num, s->thickness_mm, 3);
+		tr_xmlw_printf(&w, "<dt>Thickness</dt><dd>%s mm</dd>\n", num);
+	}
+	tr_xmlw_printf(&w, "<dt>T(0)</dt><dd>");
+	fixed_or_dash(&w, it.t0, 4);
+	tr_xmlw_printf(&w, "</dd>\n<dt>T<sub>dd</sub></dt><dd>");
+	fixed_or_dash(&w, it.tdd, 4);
+	tr_xmlw_printf(&w, "</dd>\n<dt>R<sub>dh</sub></dt><dd>");
+	fixed_or_dash(&w, it.rdh, 4);
+	tr_xmlw_printf(&w, "</dd>\n<dt>QA</dt><dd>");
+	verdict_badge(&w, it.verdict);
+	tr_xmlw_printf(&w, " (default profile)</dd>\n");
+	meta_row(&w, "Description", s->description);
+	tr_xmlw_printf(&w, "</dl>\n<p><a class=\"latest\" href=\"/products/");
+	tr_xmlw_text(&w, slug, 0);
+	tr_xmlw_printf(&w, "/versions/%d\">Version %d in full: provenance, QA "
+	    "table, plots and downloads</a> &middot; <a href=\"/api/v1/"
+	    "products/", v->version, v->version);
+	tr_xmlw_text(&w, slug, 0);
+	tr_xmlw_printf(&w, "\">this product as JSON</a></p>\n");
+	versions_table(r, &w, v, slug);
+	page_end(resp, &w, 200);
+done:
+	tr_app_compare_item_release(&it);
+	tr_version_free(v);
+}
+
 void
 tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version)
 {
+	if (version == 0) {
+		product_overview(r, resp, slug);
+		return;
+	}
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version_state st;
 	const struct tr_export_out *rep = NULL;

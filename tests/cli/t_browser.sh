@@ -97,10 +97,17 @@ check "and makes no element" [ "$(grep -c -e '<script' -e '<b>bold' \
 check "the catalog has a search form" grep -q '<form[^>]*method="get"' \
     "$T/catalog.html"
 
-# The product page.
-page=$base/products/$P
+# The product page: the latest version's summary and every version; not
+# the version page.
+browse --dump-dom "$base/products/$P" >"$T/overview.html"
+check "chromium loads the product page" [ "$?" -eq 0 -a -s "$T/overview.html" ]
+check "it summarises the latest version" grep -q 'Latest version: summary' "$T/overview.html"
+check "and links its full page" grep -q "href=\"/products/$P/versions/1\"" "$T/overview.html"
+
+# The version page.
+page=$base/products/$P/versions/1
 browse --dump-dom "$page" >"$T/product.html"
-check "chromium loads the product page" [ "$?" -eq 0 -a -s "$T/product.html" ]
+check "chromium loads the version page" [ "$?" -eq 0 -a -s "$T/product.html" ]
 check "the page names the product" grep -q "<h1[^>]*>[^<]*$NAME" "$T/product.html"
 # One table row per line, to look at rows.
 sed 's|</tr>|&\n|g' "$T/product.html" >"$T/rows"

@@ -300,8 +300,20 @@ req "$B/?t0_min=bogus"
 check "catalog: a bad filter is 400" [ "$code" = 400 ]
 req "$B/products/$H"
 check "product page of the HTML name: escaped" grep -q '<h1>Panel &lt;b&gt;bold&lt;/b&gt; &amp; &lt;script&gt;alert(1)&lt;/script&gt;</h1>' "$T/body"
+# The product page (all versions, the latest one's summary) is not the
+# version page (the full record of one version).
 req "$B/products/$P"
+cp "$T/body" "$T/prodpage"
 check "product page: 200" [ "$code" = 200 ]
+check "product page: the latest version's summary" grep -q '<h2 id="latest">Latest version: summary</h2>' "$T/prodpage"
+check "product page: its T(0) and T_dd as the CLI derives them" sh -c "grep -q '<dt>T(0)</dt><dd>$(printf '%.4f' "$T0")</dd>' '$T/prodpage' && grep -q '<dt>T<sub>dd</sub></dt><dd>$(printf '%.4f' "$TDD")</dd>' '$T/prodpage'"
+check "product page: its QA verdict" grep -q "<dt>QA</dt><dd><span class=\"verdict v-$VERDICT\">$VERDICT</span>" "$T/prodpage"
+check "product page: the versions table" grep -q '<h2 id="versions">Versions</h2>' "$T/prodpage"
+check "product page: a link to the latest version's page" grep -q "<a class=\"latest\" href=\"/products/$P/versions/1\">" "$T/prodpage"
+check "product page: no plots or downloads (they are the version's)" [ "$(grep -c 'id="plots"\|id="downloads"' "$T/prodpage")" = 0 ]
+req "$B/products/$P/versions/1"
+check "version page: 200" [ "$code" = 200 ]
+check "the product page and the latest version's page differ" sh -c "! cmp -s '$T/prodpage' '$T/body'"
 check "product page: versions table" grep -q '<h2 id="versions">Versions</h2>' "$T/body"
 check "product page: provenance" grep -q '<h2 id="provenance">Provenance</h2>' "$T/body"
 ok_checks=1
@@ -356,7 +368,7 @@ for f in "$T"/rep/btdf-*.png "$T"/rep/btdf-*.exr; do
 	cmp -s "$T/m" "$f" || { same=0; echo "# ${f##*/} differs"; }
 done
 check "every map served equals the report's" [ "$same" = 1 ]
-req "$B/products/$P"
+req "$B/products/$P/versions/1"
 sed -n 's/^- set \([0-9]*\), \(.*\): \[\(btdf-[^]]*\.png\)\].*(colour bar \(.*\)), \[\(btdf-[^]]*\.exr\)\].*/\1|\2|\3|\4|\5/p' \
     "$T/rep/qa.md" >"$T/maps"
 nmaps=0
