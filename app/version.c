@@ -25,9 +25,10 @@ tr_app_export_ctx(const struct tr_version *v, const char *slug, int flags,
 
 static void
 report_info(const struct tr_version *v, const char *slug, const char *label,
-    struct tr_report_info *info)
+    int per_incidence_scale, struct tr_report_info *info)
 {
 	memset(info, 0, sizeof(*info));
+	info->per_incidence_scale = per_incidence_scale;
 	info->product = slug;
 	info->version = v->version;
 	info->created_at = v->created_at;
@@ -38,7 +39,8 @@ report_info(const struct tr_version *v, const char *slug, const char *label,
  * else built into out. */
 static int
 report(const struct tr_version *v, const char *slug,
-    const struct tr_qa_profile *prof, const char *label, const char *dir,
+    const struct tr_qa_profile *prof, const char *label, int per_inc,
+    const char *dir,
     void (*wrote)(const char *path, void *arg), void *arg,
     struct tr_export_out *out, struct tr_report_map **maps, size_t *n_maps,
     struct tr_err *err)
@@ -49,7 +51,7 @@ report(const struct tr_version *v, const char *slug,
 
 	memset(&run, 0, sizeof(run));
 	if ((rc = tr_qa_run_checks(&v->sub, prof, &run, err)) == 0) {
-		report_info(v, slug, label, &info);
+		report_info(v, slug, label, per_inc, &info);
 		rc = dir != NULL ? tr_report_write(dir, &v->sub, &run, &info,
 		    wrote, arg, err) : tr_report_build_maps(out, maps, n_maps,
 		    &v->sub, &run, &info, err);
@@ -61,11 +63,11 @@ report(const struct tr_version *v, const char *slug,
 int
 tr_app_report_write(const char *dir, const struct tr_version *v,
     const char *slug, const struct tr_qa_profile *prof, const char *label,
-    void (*wrote)(const char *path, void *arg), void *arg,
-    struct tr_err *err)
+    int per_incidence_scale, void (*wrote)(const char *path, void *arg),
+    void *arg, struct tr_err *err)
 {
-	return report(v, slug, prof, label, dir, wrote, arg, NULL, NULL, NULL,
-	    err);
+	return report(v, slug, prof, label, per_incidence_scale, dir, wrote,
+	    arg, NULL, NULL, NULL, err);
 }
 
 int
@@ -73,6 +75,6 @@ tr_app_report_build(struct tr_export_out *out, struct tr_report_map **maps,
     size_t *n_maps, const struct tr_version *v, const char *slug,
     const struct tr_qa_profile *prof, const char *label, struct tr_err *err)
 {
-	return report(v, slug, prof, label, NULL, NULL, NULL, out, maps,
+	return report(v, slug, prof, label, 0, NULL, NULL, NULL, out, maps,
 	    n_maps, err);
 }

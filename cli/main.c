@@ -36,7 +36,7 @@ const struct cli_cmd cli_cmds[] = {
 	    "whole registry", "[--json] [--profile NAME|FILE] [--stale]" },
 	{ "report", cmd_report, CMD_NEED_DB,   "write plots and the QA table "
 	    "of a version (the run is not stored)", "PRODUCT[@VERSION] --out "
-	    "DIR [--profile NAME|FILE]" },
+	    "DIR [--profile NAME|FILE] [--scale product|incidence]" },
 	{ "export", cmd_export, 0,               "write a version's exports, or "
 	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
 	    "[--classic] [--key FILE | --unsigned] | --verify FILE | --list" },

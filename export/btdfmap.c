@@ -15,10 +15,6 @@
 #define BANDS		91		/* theta 0..90 in 1-degree bands */
 #define S		TR_BTDFMAP_SIDE
 #define W		TR_BTDFMAP_PNG_WIDTH
-#define BAR_X0		(S + 24)	/* the colour bar's columns */
-#define BAR_X1		(S + 40)
-#define BAR_Y0		16		/* its rows: top (hi) */
-#define BAR_Y1		(S - 16)	/* bottom (lo) */
 
 #ifndef M_PI
 #define M_PI		3.14159265358979323846
@@ -184,9 +180,9 @@ put_ramp(float *rgb, int x, int y, double t)
 
 int
 tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
-    double nn_radius_deg, unsigned char **png, size_t *png_len,
-    unsigned char **exr, size_t *exr_len, struct tr_btdfmap_scale *scale,
-    struct tr_err *err)
+    double nn_radius_deg, const struct tr_svg_stats *shared,
+    unsigned char **png, size_t *png_len, unsigned char **exr,
+    size_t *exr_len, struct tr_btdfmap_scale *scale, struct tr_err *err)
 {
 	struct bands cb, db;
 	struct tr_svg_stats st;
@@ -214,7 +210,7 @@ tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
 	}
-	pick_scale(scale, &st, &fit);
+	pick_scale(scale, shared != NULL ? shared : &st, &fit);
 	for (i = 0; i < (size_t)W * S * 3; i++)
 		rgb[i] = 1;
 	for (y = 0; y < S; y++)
@@ -241,16 +237,6 @@ tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 			 * PNG only; the EXR is data). */
 			if (fabs(th - 30) < 0.25 || fabs(th - 60) < 0.25)
 				put(rgb, x, y, 1, 1, 1);
-		}
-	/* The colour bar, lo at the bottom, in a dark frame. */
-	for (y = BAR_Y0 - 1; y <= BAR_Y1; y++)
-		for (x = BAR_X0 - 1; x <= BAR_X1; x++) {
-			if (y == BAR_Y0 - 1 || y == BAR_Y1 || x == BAR_X0 - 1 ||
-			    x == BAR_X1)
-				put(rgb, x, y, 0.2, 0.2, 0.2);
-			else
-				put_ramp(rgb, x, y, (BAR_Y1 - 1 - y) /
-				    (double)(BAR_Y1 - 1 - BAR_Y0));
 		}
 	if ((rc = tr_image_encode("png", rgb, W, S, 3, png, png_len,
 	    err)) < 0 ||

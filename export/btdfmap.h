@@ -9,7 +9,9 @@
  * (sector, lattice cell) holding the direction of its centre, or of the
  * nearest scattered sample within nn_radius_deg; pixels outside the disk
  * or covered by no cell are NaN in the EXR and grey (outside: white) in
- * the PNG, which also has thin white rings at 30 and 60 degrees.  Encoded through common/image.h, so equal input gives equal
+ * the PNG, which also has thin white rings at 30 and 60 degrees.  The
+ * PNG is the map alone: its colour bar, with ticks and unit, is an SVG
+ * (tr_svg_colour_bar), since a raster has no legible text.  Encoded through common/image.h, so equal input gives equal
  * bytes. */
 #ifndef TR_EXPORT_BTDFMAP_H
 #define TR_EXPORT_BTDFMAP_H
@@ -20,7 +22,7 @@
 #include "export/svg.h"
 
 #define TR_BTDFMAP_SIDE		256	/* the map, pixels */
-#define TR_BTDFMAP_PNG_WIDTH	320	/* the map and its colour bar */
+#define TR_BTDFMAP_PNG_WIDTH	TR_BTDFMAP_SIDE	/* the map alone */
 
 /* The colour scale of a map, chosen as the SVG plot's: linear from 0 to
  * hi (a round number), or logarithmic over the decades lo..hi when the
@@ -30,13 +32,16 @@ struct tr_btdfmap_scale {
 	double	lo, hi;			/* log: decades; linear: values */
 };
 
-/* Render the n cells (export/svg.h; dots when th_hi <= th_lo).  On
- * success *png and *exr (malloc'ed, free()) hold the two files, *scale
- * the PNG's colour scale (its bar runs from lo at the bottom to hi at the
- * top).  Returns 0, TR_ENOMEM or the encoder's error. */
+/* Render the n cells (export/svg.h; dots when th_hi <= th_lo) on the
+ * colour scale fitted to shared (e.g. every BTDF value of the product,
+ * so that all its maps read alike), or to these cells when shared is
+ * NULL.  On success *png and *exr (malloc'ed, free()) hold the two
+ * files, *scale the PNG's colour scale.  Returns 0, TR_ENOMEM or the
+ * encoder's error. */
 int	tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
-	    double nn_radius_deg, unsigned char **png, size_t *png_len,
-	    unsigned char **exr, size_t *exr_len,
-	    struct tr_btdfmap_scale *scale, struct tr_err *err);
+	    double nn_radius_deg, const struct tr_svg_stats *shared,
+	    unsigned char **png, size_t *png_len, unsigned char **exr,
+	    size_t *exr_len, struct tr_btdfmap_scale *scale,
+	    struct tr_err *err);
 
 #endif

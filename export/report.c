@@ -27,6 +27,7 @@
 struct plot {
 	char		 name[NAME_MAX_LEN];
 	char		 png[NAME_MAX_LEN], exr[NAME_MAX_LEN];
+	char		 bar[NAME_MAX_LEN];	/* the PNG's colour bar (SVG) */
 	size_t		 set, inc;
 	struct tr_btdfmap_scale scale;	/* of the PNG */
 };
@@ -50,7 +51,13 @@ struct report {
 	size_t				 n_plots;
 	struct plot			*plots;
 	int				 no_maps;	/* no image plugin */
+	int				 shared;	/* one colour scale */
+	struct tr_svg_stats		 scale;		/* its data: every
+							 * BTDF value */
 };
+
+/* The file of the product's one colour bar (shared scale). */
+#define SCALE_BAR	"btdf-scale.svg"
 
 static const char no_maps_text[] = "not written: this transreg has no "
     "image support (its OpenImageIO plugin, transreg-image.so, is not "
@@ -471,11 +478,53 @@ cells_of(const struct tr_gonio_set *gs, const struct tr_incidence *inc,
 	return 0;
 }
 
+/* A colour bar as its own SVG (the PNG maps have none), on the scale
+ * of r->scale (shared) or of these n cells. */
+static int
+write_bar(struct report *r, const char *name, const struct tr_svg_cell *cells,
+    size_t n, double det)
+{
+	struct tr_svg_stats own;
+	struct tr_xmlw w;
+	double *v = NULL;
+	size_t i;
+	int rc;
+
+	if (!r->shared) {
+		if ((v = malloc((n ? n : 1) * sizeof(double))) == NULL)
+			return tr_err_set(r->err, TR_ENOMEM, "out of memory");
+		for (i = 0; i < n; i++)
+			v[i] = cells[i].value;
+		rc = tr_svg_value_stats(v, n, &own);
+		free(v);
+		if (rc < 0)
+			return tr_err_set(r->err, TR_ENOMEM, "out of memory");
+	}
+	tr_xmlw_init(&w, r->err);
+	if ((rc = tr_svg_colour_bar(&w, r->shared ? &r->scale : &own,
+	    "BTDF colour bar", "BTDF", det)) == 0)
+		rc = emit(r, &w, name);
+	tr_xmlw_release(&w);
+	return rc;
+}
+
+/* The detection limit marked on the colour bars of set gs. */
+static double
+det_limit(const struct report *r, const struct tr_gonio_set *gs)
+{
+	const struct tr_qa_profile *prof = &r->run->profile;
+
+	return prof->detection_limit >= 0 ? prof->detection_limit :
+	    gs->prov.detection_limit >= 0 ? gs->prov.detection_limit :
+	    prof->default_detection_limit;
+}
+
 /* The PNG and EXR maps of pl's incidence. */
 static int
 write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
     size_t n, const struct tr_num_quad *q)
 {
+	double det = det_limit(r, &r->sub->sets[pl->set]);
 	unsigned char *png = NULL, *exr = NULL;
 	size_t npng = 0, nexr = 0;
 	int rc;
@@ -483,8 +532,8 @@ write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
 	if (r->no_maps)
 		return 0;
 	rc = tr_btdfmap_render(cells, n, q->method == TR_NUM_QUAD_NEAREST ?
-	    q->nn_radius_deg : 0, &png, &npng, &exr, &nexr, &pl->scale,
-	    r->err);
+	    q->nn_radius_deg : 0, r->shared ? &r->scale : NULL, &png, &npng,
+	    &exr, &nexr, &pl->scale, r->err);
 	if (rc == TR_ENOTFOUND) {	/* the report goes on without maps */
 		r->no_maps = 1;
 		tr_err_clear(r->err);
@@ -494,6 +543,8 @@ write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
 		rc = emit_bytes(r, exr, nexr, pl->exr);
 	free(png);
 	free(exr);
+	if (rc == 0 && !r->shared)
+		rc = write_bar(r, pl->bar, cells, n, det);
 	return rc;
 }
 
@@ -537,9 +588,8 @@ write_polar(struct report *r, struct plot *pl)
 	pp.theta_in_deg = inc->theta_in_deg;
 	pp.phi_in_deg = inc->phi_in_deg;
 	pp.transmitted = 1;
-	pp.det_limit = prof->detection_limit >= 0 ? prof->detection_limit :
-	    gs->prov.detection_limit >= 0 ? gs->prov.detection_limit :
-	    prof->default_detection_limit;
+	pp.det_limit = det_limit(r, gs);
+	pp.scale = r->shared ? &r->scale : NULL;
 	pp.n = inc->n;
 	pp.cells = cells;
 	if ((rc = tr_svg_polar(&w, &pp)) == 0 &&
@@ -647,6 +697,11 @@ name_plots(struct report *r)
 			    pl->name);
 			say(pl->exr, sizeof(pl->exr), "%.*s.exr", (int)n,
 			    pl->name);
+			if (r->shared)
+				say(pl->bar, sizeof(pl->bar), SCALE_BAR);
+			else
+				say(pl->bar, sizeof(pl->bar), "%.*s-scale.svg",
+				    (int)n, pl->name);
 			pl->set = i;
 			pl->inc = k;
 			r->n_plots++;
@@ -833,11 +888,14 @@ write_md(struct report *r)
 	if (r->n_plots > 0 && r->no_maps)
 		tr_xmlw_printf(&w, "\nBTDF maps: %s.\n", no_maps_text);
 	if (r->n_plots > 0 && !r->no_maps)
-		tr_xmlw_printf(&w, "\nBTDF maps (PNG: false colour, the colour "
-		    "bar from its lowest value at the bottom to its highest at "
-		    "the top; EXR: the BTDF in sr\xe2\x81\xbb\xc2\xb9 as 32-bit "
+		tr_xmlw_printf(&w, "\nBTDF maps (PNG: false colour, %s; "
+		    "EXR: the BTDF in sr\xe2\x81\xbb\xc2\xb9 as 32-bit "
 		    "float, NaN where not measured; both equidistant, "
-		    "\xcf\x86_out 0 to the right, counter-clockwise):\n\n");
+		    "\xcf\x86_out 0 to the right, counter-clockwise):\n\n",
+		    r->shared ? "one colour scale for every incidence of the "
+		    "product, its bar with ticks in [" SCALE_BAR "](" SCALE_BAR
+		    ")" : "each incidence on its own colour scale, its bar "
+		    "with ticks in btdf-THETA-PHI-scale.svg");
 	for (i = 0; !r->no_maps && i < r->n_plots; i++) {
 		char sc[LABEL_MAX];
 
@@ -994,7 +1052,7 @@ write_html(struct report *r)
 			    r->plots[i].set);
 		plot_caption(r, &r->plots[i], cap, sizeof(cap));
 		tr_xmlw_printf(&w, "<figure><a href=\"%s\"><img src=\"%s\" "
-		    "width=\"360\" height=\"300\" alt=\"BTDF polar plot, ",
+		    "width=\"600\" height=\"560\" alt=\"BTDF polar plot, ",
 		    r->plots[i].name, r->plots[i].name);
 		tr_xmlw_text(&w, cap, 0);
 		tr_xmlw_printf(&w, "\"></a><figcaption>");
@@ -1007,11 +1065,13 @@ write_html(struct report *r)
 	if (r->n_plots > 0 && !r->no_maps)
 		tr_xmlw_printf(&w, "</div>\n<h2>BTDF maps</h2>\n<p>False "
 		    "colour, equidistant (radius \xce\xb8<sub>out</sub>, "
-		    "\xcf\x86<sub>out</sub> 0 to the right, counter-clockwise); "
-		    "the bar runs from the lowest value of its scale at the "
-		    "bottom to the highest at the top; grey: not measured. Each "
-		    "map's EXR holds the BTDF in sr<sup>\xe2\x88\x92" "1</sup> "
-		    "as 32-bit float (NaN where not measured).</p>\n<div>\n");
+		    "\xcf\x86<sub>out</sub> 0 to the right, counter-clockwise), "
+		    "%s, the colour bar beside each map; grey: not measured. "
+		    "Each map's EXR holds the BTDF in sr<sup>\xe2\x88\x92" "1"
+		    "</sup> as 32-bit float (NaN where not measured).</p>\n"
+		    "<div>\n", r->shared ? "one colour scale for every "
+		    "incidence of the product" : "each incidence on its own "
+		    "colour scale");
 	for (i = 0; !r->no_maps && i < r->n_plots; i++) {
 		char sc[LABEL_MAX];
 
@@ -1021,7 +1081,10 @@ write_html(struct report *r)
 		    "height=\"%d\" alt=\"BTDF map, ", r->plots[i].png,
 		    TR_BTDFMAP_PNG_WIDTH, TR_BTDFMAP_SIDE);
 		tr_xmlw_text(&w, cap, 0);
-		tr_xmlw_printf(&w, "\"><figcaption>set %zu, ", r->plots[i].set);
+		tr_xmlw_printf(&w, "\"><img src=\"%s\" width=\"190\" "
+		    "height=\"300\" alt=\"colour bar, BTDF in sr\xe2\x81\xbb"
+		    "\xc2\xb9\">", r->plots[i].bar);
+		tr_xmlw_printf(&w, "<figcaption>set %zu, ", r->plots[i].set);
 		tr_xmlw_text(&w, cap, 0);
 		tr_xmlw_printf(&w, "<br>bar: %s<br><a href=\"%s\">float map "
 		    "(EXR)</a></figcaption></figure>\n", sc, r->plots[i].exr);
@@ -1035,6 +1098,38 @@ write_html(struct report *r)
 }
 
 /* --- the whole report ------------------------------------------------ */
+
+/* The product's colour scale: fitted to every value of every BTDF
+ * incidence, so that all its polar plots and maps share one scale and
+ * show how the transmission falls off with the angle of incidence. */
+static int
+product_scale(struct report *r)
+{
+	const struct tr_submission *sub = r->sub;
+	size_t i, k, n = 0, m = 0;
+	double *v;
+	int rc;
+
+	for (i = 0; i < sub->n_sets; i++)
+		if (sub->sets[i].kind == TR_KIND_BTDF)
+			for (k = 0; k < sub->sets[i].n_inc; k++)
+				n += sub->sets[i].inc[k].n;
+	if ((v = malloc((n ? n : 1) * sizeof(double))) == NULL)
+		return tr_err_set(r->err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < sub->n_sets; i++)
+		if (sub->sets[i].kind == TR_KIND_BTDF)
+			for (k = 0; k < sub->sets[i].n_inc; k++) {
+				const struct tr_incidence *inc =
+				    &sub->sets[i].inc[k];
+
+				memcpy(v + m, inc->value, inc->n *
+				    sizeof(double));
+				m += inc->n;
+			}
+	rc = tr_svg_value_stats(v, m, &r->scale);
+	free(v);
+	return rc < 0 ? tr_err_set(r->err, TR_ENOMEM, "out of memory") : 0;
+}
 
 /* The plots as the caller of tr_report_build_maps sees them: the same
  * caption and scale text as qa.md. */
@@ -1056,6 +1151,7 @@ tell_maps(const struct report *r, struct tr_report_map **maps,
 		if (!r->no_maps) {
 			say(m[i].png, sizeof(m[i].png), "%s", pl->png);
 			say(m[i].exr, sizeof(m[i].exr), "%s", pl->exr);
+			say(m[i].bar, sizeof(m[i].bar), "%s", pl->bar);
 			scale_text(pl, 0, m[i].scale, sizeof(m[i].scale));
 		}
 		plot_caption(r, pl, m[i].caption, sizeof(m[i].caption));
@@ -1073,7 +1169,8 @@ build(const char *dir, struct tr_export_out *out,
     void (*wrote)(const char *path, void *arg), void *arg,
     struct tr_report_map **maps, size_t *n_maps, struct tr_err *err)
 {
-	static const struct tr_report_info no_info = { NULL, 0, NULL, NULL };
+	static const struct tr_report_info no_info = { NULL, 0, NULL, NULL,
+	    0 };
 	struct report r;
 	size_t i;
 	int rc;
@@ -1101,6 +1198,9 @@ build(const char *dir, struct tr_export_out *out,
 	if (run->n_results != TR_QA_N_RULES)
 		return tr_err_set(err, TR_EUSAGE, "the QA run has %zu results, "
 		    "expected %d", run->n_results, TR_QA_N_RULES);
+	r.shared = !info->per_incidence_scale;
+	if (r.shared && (rc = product_scale(&r)) < 0)
+		goto done;
 	if ((out == NULL && (rc = make_dirs(dir, err)) < 0) ||
 	    (rc = name_plots(&r)) < 0)
 		goto done;
@@ -1110,6 +1210,11 @@ build(const char *dir, struct tr_export_out *out,
 	for (i = 0; i < r.n_plots; i++)
 		if ((rc = write_polar(&r, &r.plots[i])) < 0)
 			goto done;
+	/* The one colour bar of the shared scale, for every map. */
+	if (r.shared && r.n_plots > 0 && !r.no_maps && (rc = write_bar(&r,
+	    SCALE_BAR, NULL, 0, det_limit(&r, &r.sub->sets[r.plots[0].set])))
+	    < 0)
+		goto done;
 	if ((rc = write_md(&r)) < 0 || (rc = write_html(&r)) < 0)
 		goto done;
 	if (maps != NULL)

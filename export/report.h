@@ -22,6 +22,10 @@ struct tr_report_info {
 	const char	*created_at;	/* the version's; NULL: not shown */
 	const char	*profile;	/* label of the QA profile; NULL:
 					 * "default" */
+	int		 per_incidence_scale;	/* 0: one colour scale for
+					 * every polar plot and map of the
+					 * product (fitted to all its BTDF
+					 * values); 1: each its own */
 };
 
 /* Write the report of sub and its QA run into dir, creating dir and its
@@ -33,8 +37,12 @@ struct tr_report_info {
  *   btdf-THETA-PHI.svg      per BTDF incidence (front side; a back-side
  *                           set is "btdf-back-THETA-PHI.svg", a further
  *                           set of the same side adds "-sN"): polar plot
- *   btdf-THETA-PHI.png      the same incidence as a false-colour map with
- *                           its colour bar (export/btdfmap.h)
+ *   btdf-THETA-PHI.png      the same incidence as a false-colour map
+ *                           (export/btdfmap.h)
+ *   btdf-scale.svg          the maps' colour bar, ticks and unit: one for
+ *                           the product, whose plots and maps share one
+ *                           scale; with per_incidence_scale, one per map,
+ *                           btdf-THETA-PHI-scale.svg
  *   btdf-THETA-PHI.exr      and as a float map of the BSDF, NaN where
  *                           nothing was measured (the two maps are left
  *                           out, and qa.md and index.html say so, when
@@ -64,6 +72,7 @@ int	tr_report_build(struct tr_export_out *out,
  * were left out), the caption and the PNG's colour scale as text. */
 struct tr_report_map {
 	char	 svg[160], png[160], exr[160];
+	char	 bar[160];		/* the map's colour bar (SVG) */
 	char	 caption[128];		/* "θ_in 0°, φ_in 0°" (UTF-8) */
 	char	 scale[128];		/* "0 to 0.08 sr⁻¹, linear" */
 	size_t	 set;			/* index in sub->sets */

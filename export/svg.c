@@ -315,7 +315,7 @@ t_frame(struct tr_xmlw *w, const struct tr_svg_axis *ya)
 	tr_xmlw_printf(w, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
 	    "height=\"%.2f\" fill=\"none\" stroke=\"#333333\" "
 	    "stroke-width=\"1\"/>\n", PX0, PY0, PX1 - PX0, PY1 - PY0);
-	tr_xmlw_printf(w, "<g font-size=\"11\" fill=\"#222222\">\n");
+	tr_xmlw_printf(w, "<g font-size=\"12\" fill=\"#222222\">\n");
 	for (k = 0; k <= 90; k += 15) {
 		tr_xmlw_printf(w, "<path d=\"M%.2f %.2fV%.2f\" "
 		    "stroke=\"#333333\"/>\n", tx(k), PY1, PY1 + 5);
@@ -524,11 +524,11 @@ tr_svg_transmittance(struct tr_xmlw *w, const struct tr_svg_tplot *p)
 		ly += 22;
 	}
 	if (m > 0 && p->n_gonio > 0) {
-		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"10\" "
+		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"11\" "
 		    "fill=\"#666666\">gonio points drawn up to ", LX, ly + 4);
 		put_num(w, max_off, 1);
 		tr_xmlw_printf(w, "\xc2\xb0 off their angle</text>\n<text x=\""
-		    "%.2f\" y=\"%.2f\" font-size=\"10\" fill=\"#666666\">so "
+		    "%.2f\" y=\"%.2f\" font-size=\"11\" fill=\"#666666\">so "
 		    "that the bars stay apart</text>\n", LX, ly + 17);
 	}
 	tr_xmlw_printf(w, "</svg>\n");
@@ -602,7 +602,7 @@ tr_svg_compare(struct tr_xmlw *w, const struct tr_svg_cplot *p)
 		ly += 15;
 		if (c->note != NULL) {
 			tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" "
-			    "font-size=\"11\" fill=\"#555555\">", LX + 32,
+			    "font-size=\"11.5\" fill=\"#555555\">", LX + 32,
 			    ly + 4);
 			tr_xmlw_text(w, c->note, TR_XMLW_LINE);
 			tr_xmlw_printf(w, "</text>\n");
@@ -617,7 +617,7 @@ tr_svg_compare(struct tr_xmlw *w, const struct tr_svg_cplot *p)
 /* --- polar plots ----------------------------------------------------- */
 
 #define PW	600
-#define PH	530
+#define PH	560
 #define CX	235.0
 #define CY	280.0
 #define RAD	170.0
@@ -767,15 +767,15 @@ polar_grid(struct tr_xmlw *w)
 	    "fill=\"none\" stroke=\"#333333\" stroke-width=\"1.2\"/>\n", CX, CY,
 	    RAD);
 	/* ring labels, along phi = 112.5, with a white halo */
-	tr_xmlw_printf(w, "<g font-size=\"10\" fill=\"#111111\" stroke=\""
+	tr_xmlw_printf(w, "<g font-size=\"12\" fill=\"#111111\" stroke=\""
 	    "#ffffff\" stroke-width=\"2.5\" stroke-opacity=\"0.8\" "
 	    "paint-order=\"stroke\" text-anchor=\"middle\">\n");
 	for (k = 30; k <= 90; k += 30) {
 		polar_xy(k - 4, 112.5, &x, &y);
 		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\">%d\xc2\xb0</text>"
-		    "\n", x, y + 3.5, k);
+		    "\n", x, y + 4, k);
 	}
-	tr_xmlw_printf(w, "</g>\n<g font-size=\"11\" fill=\"#222222\">\n");
+	tr_xmlw_printf(w, "</g>\n<g font-size=\"12.5\" fill=\"#222222\">\n");
 	for (k = 0; k < 360; k += 30) {
 		double c = cos(k * TR_NUM_D2R);
 		const char *anchor = c > 0.3 ? "start" : c < -0.3 ? "end" :
@@ -790,9 +790,12 @@ polar_grid(struct tr_xmlw *w)
 	tr_xmlw_printf(w, "</g>\n");
 }
 
+/* The colour bar of scale s for quantity (in sr^-1), its top at y0 and
+ * bottom at y1, its left edge at BX_: a gradient, a tick and label per
+ * step (per decade on a log scale), the detection limit dashed. */
 static void
-colour_bar(struct tr_xmlw *w, const struct tr_svg_polar *p,
-    const struct tr_svg_scale *s)
+colour_bar(struct tr_xmlw *w, const char *quantity, double det_limit,
+    const struct tr_svg_scale *s, double BX_, double BY0_, double BY1_)
 {
 	size_t i;
 	int k, nt;
@@ -807,25 +810,25 @@ colour_bar(struct tr_xmlw *w, const struct tr_svg_polar *p,
 	}
 	tr_xmlw_printf(w, "</linearGradient></defs>\n<rect x=\"%.2f\" y=\""
 	    "%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"url(#ramp)\" "
-	    "stroke=\"#333333\" stroke-width=\"0.8\"/>\n", BX, BY0, BW,
-	    BY1 - BY0);
-	tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"11.5\" "
-	    "text-anchor=\"middle\" fill=\"#111111\">", BX + BW / 2, BY0 - 24);
-	tr_xmlw_text(w, p->quantity ? p->quantity : "value", 0);
+	    "stroke=\"#333333\" stroke-width=\"0.8\"/>\n", BX_, BY0_, BW,
+	    BY1_ - BY0_);
+	tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"13\" "
+	    "text-anchor=\"middle\" fill=\"#111111\">", BX_ + BW / 2, BY0_ - 26);
+	tr_xmlw_text(w, quantity ? quantity : "value", 0);
 	tr_xmlw_printf(w, " (sr\xe2\x81\xbb\xc2\xb9)</text>\n");
 	if (s->log)
-		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"10\" "
+		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"11.5\" "
 		    "text-anchor=\"middle\" fill=\"#444444\">log scale</text>\n",
-		    BX + BW / 2, BY0 - 10);
-	tr_xmlw_printf(w, "<g font-size=\"10.5\" fill=\"#222222\">\n");
+		    BX_ + BW / 2, BY0_ - 10);
+	tr_xmlw_printf(w, "<g font-size=\"12\" fill=\"#222222\">\n");
 	nt = s->log ? (int)lround(s->hi - s->lo) :
 	    (int)lround(s->ax.hi / s->ax.step);
 	for (k = 0; k <= nt; k++) {
-		double y = BY1 - (BY1 - BY0) * k / (double)nt;
+		double y = BY1_ - (BY1_ - BY0_) * k / (double)nt;
 
 		tr_xmlw_printf(w, "<path d=\"M%.2f %.2fH%.2f\" "
 		    "stroke=\"#333333\"/>\n<text x=\"%.2f\" y=\"%.2f\">",
-		    BX + BW, y, BX + BW + 4, BX + BW + 7, y + 3.5);
+		    BX_ + BW, y, BX_ + BW + 4, BX_ + BW + 7, y + 4);
 		if (s->log) {
 			int e = (int)lround(s->lo) + k;
 
@@ -835,23 +838,41 @@ colour_bar(struct tr_xmlw *w, const struct tr_svg_polar *p,
 		tr_xmlw_printf(w, "</text>\n");
 	}
 	tr_xmlw_printf(w, "</g>\n");
-	if (isfinite(p->det_limit) && p->det_limit > 0) {
-		double t = tr_svg_scale_t(s, p->det_limit), y;
-		int dec = 3 - (int)fmin(0, floor(log10(p->det_limit)) + 2);
+	if (isfinite(det_limit) && det_limit > 0) {
+		double t = tr_svg_scale_t(s, det_limit), y;
+		int dec = 3 - (int)fmin(0, floor(log10(det_limit)) + 2);
 
 		if (t >= 0 && t <= 1) {
-			y = BY1 - (BY1 - BY0) * t;
+			y = BY1_ - (BY1_ - BY0_) * t;
 			tr_xmlw_printf(w, "<path d=\"M%.2f %.2fH%.2f\" stroke=\""
 			    "#000000\" stroke-width=\"1.2\" stroke-dasharray=\""
-			    "3 2\"/>\n", BX - 4, y, BX + BW);
+			    "3 2\"/>\n", BX_ - 4, y, BX_ + BW);
 		}
-		tr_xmlw_printf(w, "<g font-size=\"10\" fill=\"#444444\">"
+		tr_xmlw_printf(w, "<g font-size=\"11.5\" fill=\"#444444\">"
 		    "<text x=\"%.2f\" y=\"%.2f\">dashed: detection</text>"
-		    "<text x=\"%.2f\" y=\"%.2f\">limit ", BX - 12, BY1 + 20,
-		    BX - 12, BY1 + 33);
-		put_num(w, p->det_limit, dec > 9 ? 9 : dec);
+		    "<text x=\"%.2f\" y=\"%.2f\">limit ", BX_ - 12, BY1_ + 20,
+		    BX_ - 12, BY1_ + 35);
+		put_num(w, det_limit, dec > 9 ? 9 : dec);
 		tr_xmlw_printf(w, " sr\xe2\x81\xbb\xc2\xb9</text></g>\n");
 	}
+}
+
+#define CBW	190			/* the colour bar alone */
+#define CBH	300
+
+int
+tr_svg_colour_bar(struct tr_xmlw *w, const struct tr_svg_stats *st,
+    const char *title, const char *quantity, double det_limit)
+{
+	struct tr_svg_scale s;
+
+	if (w->rc < 0)
+		return w->rc;
+	tr_svg_scale_fit(st, &s);
+	doc_open(w, CBW, CBH, title);
+	colour_bar(w, quantity, det_limit, &s, 40, 48, CBH - 52);
+	tr_xmlw_printf(w, "</svg>\n");
+	return w->rc;
 }
 
 int
@@ -868,7 +889,7 @@ tr_svg_polar(struct tr_xmlw *w, const struct tr_svg_polar *p)
 	doc_open(w, PW, PH, p->title);
 	titles(w, 20, p->title, p->subtitle);
 	if (p->note != NULL && *p->note != '\0') {
-		tr_xmlw_printf(w, "<text x=\"20\" y=\"63\" font-size=\"11\" "
+		tr_xmlw_printf(w, "<text x=\"20\" y=\"64\" font-size=\"12\" "
 		    "fill=\"#555555\">");
 		tr_xmlw_text(w, p->note, TR_XMLW_LINE);
 		tr_xmlw_printf(w, "</text>\n");
@@ -912,13 +933,13 @@ tr_svg_polar(struct tr_xmlw *w, const struct tr_svg_polar *p)
 	    "<path d=\"M%.2f %.2fH%.2fM%.2f %.2fV%.2f\" stroke=\"#000000\" "
 	    "stroke-width=\"1.3\"/></g>\n", x, y, x, y, x - 6, y, x + 6, x,
 	    y - 6, y + 6);
-	colour_bar(w, p, &s);
-	tr_xmlw_printf(w, "<g font-size=\"10.5\" fill=\"#333333\">\n<text "
+	colour_bar(w, p->quantity, p->det_limit, &s, BX, BY0, BY1);
+	tr_xmlw_printf(w, "<g font-size=\"12\" fill=\"#333333\">\n<text "
 	    "x=\"20\" y=\"%d\">radius " SUB("\xce\xb8", "out") ": 0\xc2\xb0 at "
-	    "the centre, 90\xc2\xb0 on the rim;" SUB_END " angle "
-	    SUB("\xcf\x86", "out") ": counter-clockwise from +X, seen from the "
-	    "front" SUB_END "</text>\n<text x=\"20\" y=\"%d\">", PH - 28,
-	    PH - 12);
+	    "the centre, 90\xc2\xb0 on the rim;" SUB_END "</text>\n<text "
+	    "x=\"20\" y=\"%d\">angle " SUB("\xcf\x86", "out") ": counter-"
+	    "clockwise from +X, seen from the front" SUB_END "</text>\n"
+	    "<text x=\"20\" y=\"%d\">", PH - 46, PH - 29, PH - 12);
 	if (p->theta_in_deg > 0.5)
 		tr_xmlw_printf(w, "<tspan fill=\"#d02020\">\xe2\x96\xb2</tspan> "
 		    "azimuth of the source (" SUB("\xcf\x86", "in") ");" SUB_END

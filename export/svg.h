@@ -147,4 +147,14 @@ struct tr_svg_polar {
  * marked.  Returns the writer's error state. */
 int	tr_svg_polar(struct tr_xmlw *w, const struct tr_svg_polar *p);
 
+/* Append a document holding only the colour bar of the scale fitted to
+ * st, as the polar plots draw it: the ramp, a labelled tick per step
+ * (per decade, "log scale", on a logarithmic scale), the axis title
+ * "QUANTITY (sr^-1)", the detection limit dashed when finite and > 0;
+ * title is the document's <title>.  The false-colour PNG maps use it as
+ * their bar (a raster has no legible text).  Returns the writer's
+ * error state. */
+int	tr_svg_colour_bar(struct tr_xmlw *w, const struct tr_svg_stats *st,
+	    const char *title, const char *quantity, double det_limit);
+
 #endif

@@ -61,9 +61,10 @@ static const char css[] =
     "padding:.5em 1em;margin:1em 0}\n"
     ".plots{display:flex;flex-wrap:wrap;gap:1em}.plots figure{margin:0;"
     "background:#fff;border:1px solid #d5d9e0;padding:.5em}\n"
-    ".plots img{max-width:100%;height:auto}.plots img.polar{width:360px}\n"
-    ".plots figure.btdf{width:320px}.btdf img{display:block}"
-    ".btdf img.polar{width:320px;margin-bottom:.3em}\n"
+    ".plots img{max-width:100%;height:auto}\n"
+    ".plots figure.btdf{width:600px}.btdf img{display:block}"
+    ".btdf img.polar{width:600px;margin-bottom:.3em}"
+    ".btdf .mapbar{display:flex;gap:1em;align-items:flex-start}\n"
     "figcaption{font-size:.85em;color:#555}\n"
     ".pages{margin:1em 0}.pages a{margin-right:1em}\n"
     "dl.meta{display:grid;grid-template-columns:max-content auto;"
@@ -885,9 +886,12 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 	    "polar plot; below: false-colour map (radius &theta;<sub>out"
 	    "</sub>, &phi;<sub>out</sub> 0 to the right, counter-clockwise; "
 	    "grey: not measured) with its colour bar, BTDF in sr<sup>&minus;1"
-	    "</sup>. The float map (EXR) holds the BTDF in sr<sup>&minus;1"
-	    "</sup> as 32-bit float, NaN where not measured.</p>\n"
-	    "<div class=\"plots\">\n");
+	    "</sup>. Every incidence of the product is drawn on the same "
+	    "colour scale, so that the maps show how the transmission falls "
+	    "off with the angle of incidence (<code>transreg report --scale "
+	    "incidence</code> gives each its own). The float map (EXR) holds "
+	    "the BTDF in sr<sup>&minus;1</sup> as 32-bit float, NaN where not "
+	    "measured.</p>\n<div class=\"plots\">\n");
 	for (i = 0; i < n_maps; i++) {
 		const struct tr_report_map *m = &maps[i];
 
@@ -899,14 +903,18 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 		tr_xmlw_text(w, m->caption, 0);
 		tr_xmlw_printf(w, "\">");
 		if (m->png[0] != '\0') {
-			tr_xmlw_printf(w, "<img class=\"map\" width=\"%d\" "
-			    "height=\"%d\" src=\"", TR_BTDFMAP_PNG_WIDTH,
-			    TR_BTDFMAP_SIDE);
+			tr_xmlw_printf(w, "<div class=\"mapbar\"><img "
+			    "class=\"map\" width=\"%d\" height=\"%d\" src=\"",
+			    TR_BTDFMAP_PNG_WIDTH, TR_BTDFMAP_SIDE);
 			report_src(w, slug, version, m->png);
 			tr_xmlw_printf(w, "\" alt=\"");
 			tr_xmlw_text(w, "BTDF map, ", 0);
 			tr_xmlw_text(w, m->caption, 0);
-			tr_xmlw_printf(w, "\">");
+			tr_xmlw_printf(w, "\"><img class=\"bar\" width=\"190\" "
+			    "height=\"300\" src=\"");
+			report_src(w, slug, version, m->bar);
+			tr_xmlw_printf(w, "\" alt=\"colour bar of the map, BTDF "
+			    "in sr&#8315;&#185;\"></div>");
 		}
 		tr_xmlw_printf(w, "<figcaption>set %zu, ", m->set);
 		tr_xmlw_text(w, m->caption, 0);

@@ -11,7 +11,7 @@ runs0=$(dbsql "$db" 'SELECT count(*) FROM qa_run')
 
 tr --db "$db" report lumen-sandwich-70 --out "$out"
 check "report succeeds" [ "$rc" -eq 0 ]
-check "report prints 48 files (1 + 15 x 3 + 2)" [ "$(wc -l <"$T/out")" -eq 48 ]
+check "report prints 49 files (1 + 15 x 3 + 1 colour bar + 2)" [ "$(wc -l <"$T/out")" -eq 49 ]
 cp "$T/out" "$T/list1"
 missing=0
 while read -r f; do [ -f "$f" ] || missing=$((missing + 1)); done <"$T/list1"
@@ -21,7 +21,7 @@ check "the list starts with transmittance.svg" \
 for f in transmittance.svg qa.md index.html; do
 	check "$f is written" [ -s "$out/$f" ]
 done
-nb=$(ls "$out"/btdf-*.svg | wc -l)
+nb=$(ls "$out"/btdf-*.svg | grep -vc 'scale\.svg$')
 check "15 btdf polar plots ($nb)" [ "$nb" -eq 15 ]
 check "15 PNG and 15 EXR maps" [ "$(ls "$out"/btdf-*.png | wc -l)" -eq 15 -a \
     "$(ls "$out"/btdf-*.exr | wc -l)" -eq 15 ]
@@ -59,7 +59,28 @@ check "qa.md marks 60 and 75 degrees without overlap" \
     [ "$(grep -c '| \*\*no\*\* |' "$out/qa.md")" -eq 4 ]
 check "qa.md links the plots" grep -q '](btdf-75-180.svg)' "$out/qa.md"
 check "index.html embeds the plots" \
-    [ "$(grep -c '<img src="btdf-[^"]*\.svg' "$out/index.html")" -eq 15 ]
+    [ "$(grep -c '<img src="btdf-[0-9-]*\.svg' "$out/index.html")" -eq 15 ]
+check "and beside each map its colour bar, one for the product" \
+    [ "$(grep -c '<img src="btdf-scale\.svg' "$out/index.html")" -eq 15 ]
+# One colour scale for the product: its bar reaches the largest BTDF of
+# any incidence (read from the lab's files), and every polar plot's bar
+# has the same ticks; --scale incidence gives each map its own.
+max=$(cat "$EX"/btdf/*.txt | awk '!/^#/ && NF == 3 && $3 + 0 > m { m = $3 + 0 } END { print m }')
+top=$(sed -n 's|.*<text x="[0-9.]*" y="[0-9.]*">\([0-9.]*\)</text>|\1|p' "$out/btdf-scale.svg" | sort -g | tail -n 1)
+log=$(grep -c 'log scale' "$out/btdf-scale.svg")
+check "the product's bar covers its largest BTDF, $max sr^-1 (top tick $top)" \
+    awk -v m="$max" -v t="$top" 'BEGIN { exit !(t >= m && m > 0) }'
+ticks() { sed -n '/<linearGradient/,/<\/g>/p' "$1" | grep -o '>[0-9.]*</text>' | command tr '\n' ' '; }
+t0=$(ticks "$out/btdf-0-0.svg")
+same=1
+for f in "$out"/btdf-[0-9]*.svg; do [ "$(ticks "$f")" = "$t0" ] || same=0; done
+check "every polar plot has the product's ticks" [ "$same" = 1 -a -n "$t0" -a "$(ticks "$out/btdf-scale.svg")" = "$t0" ]
+tr --db "$db" report lumen-sandwich-70 --out "$T/perinc" --scale incidence
+check "--scale incidence" [ "$rc" -eq 0 -a "$(ls "$T/perinc"/btdf-*-scale.svg | wc -l)" -eq 15 -a ! -e "$T/perinc/btdf-scale.svg" ]
+check "there the 75-degree plot has its own ticks, not the 0-degree ones" \
+    [ "$(ticks "$T/perinc/btdf-75-180.svg")" != "$(ticks "$T/perinc/btdf-0-0.svg")" ]
+tr --db "$db" report lumen-sandwich-70 --out "$T/bad" --scale sometimes
+check "--scale takes product or incidence" [ "$rc" -eq 2 ]
 check "index.html embeds the PNG maps" \
     [ "$(grep -c '<img src="btdf-[^"]*\.png' "$out/index.html")" -eq 15 ]
 check "qa.md links the EXR maps" grep -q '](btdf-75-180.exr)' "$out/qa.md"
@@ -100,5 +121,11 @@ tr --db "$db" report 'bad@x' --out "$T/z"
 check "a bad PRODUCT@VERSION is a usage error" [ "$rc" -eq 2 ]
 tr report --help
 check "--help says the run is not stored" grep -q 'not stored' "$T/out"
+
+# Legible at 100 % zoom: every text of every plot is at least 11 px in
+# the plot's own units, and the catalog shows the plots at their own
+# width (t_serve.sh checks its style sheet), so at least 11 CSS px.
+small=$(cat "$out"/*.svg | grep -o 'font-size="[0-9.]*"' | sed 's/[^0-9.]//g' | sort -g | head -n 1)
+check "the smallest text in the plots is 11 px or more ($small)" awk -v s="$small" 'BEGIN { exit !(s >= 11) }'
 
 finish

@@ -554,6 +554,9 @@ check "no markup from the reason" [ "$(grep -c 'anna <b>' "$T/body")" = 0 ]
 check "version 1's approval reason in its row" sh -c "sed 's|</tr>|&\n|g' '$T/body' | grep 'versions/1\">1</a>' | grep -q 'published for the server test'"
 req "$B/static/style.css"
 check "time cells do not wrap (style sheet)" grep -q '\.time{white-space:nowrap' "$T/body"
+check "polar plots shown at their own 600 px width (style sheet), so their text keeps its size" grep -q '\.btdf img\.polar{width:600px' "$T/body"
+req "$B/products/$P/versions/1/report/btdf-0-0.svg"
+check "and that width is the plot's" grep -q '<svg [^>]*width="600" [^>]*viewBox="0 0 600 ' "$T/body"
 
 before=$(dbsum "$db")
 review "$OTH" 1 '{"action": "withdraw", "reason": "not theirs"}'

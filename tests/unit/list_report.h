@@ -1,4 +1,5 @@
 T(report_writes_files)
+T(report_one_scale_per_product)
 T(report_svg_well_formed)
 T(report_escapes_names)
 T(report_is_deterministic)

@@ -364,7 +364,7 @@ static const char *const expected_files[] = {
 	"btdf-30-90.svg", "btdf-30-90.png", "btdf-30-90.exr",
 	"btdf-60-90.svg", "btdf-60-90.png", "btdf-60-90.exr",
 	"btdf-back-0-0.svg", "btdf-back-0-0.png", "btdf-back-0-0.exr",
-	"qa.md", "index.html"
+	"btdf-scale.svg", "qa.md", "index.html"
 };
 #define N_EXPECTED	(sizeof(expected_files) / sizeof(expected_files[0]))
 
@@ -412,17 +412,10 @@ report_writes_files(void)
 
 		CHECK_INT(tr_image_decode("btdf-30-90.png", b.data, b.len, 0,
 		    0, &im, &err), 0);
-		CHECK_INT(im.width, TR_BTDFMAP_PNG_WIDTH);
+		CHECK_INT(im.width, TR_BTDFMAP_SIDE);	/* the map alone */
 		CHECK_INT(im.height, TR_BTDFMAP_SIDE);
-		if (im.pix != NULL) {
-			struct tr_svg_rgb top = tr_svg_ramp(1);
-			double y = (0.2126 * top.r + 0.7152 * top.g + 0.0722 *
-			    top.b) / 255;
-
-			/* column 288, row 16: the top row of the bar */
-			CHECK_NEAR(im.pix[16 * im.width + 288], y, 0.005);
+		if (im.pix != NULL)
 			CHECK_NEAR(im.pix[0], 1, 1e-6);	/* white corner */
-		}
 		tr_image_release(&im);
 		tr_buf_release(&b);
 		CHECK(slurp(f.dir, "btdf-30-90.exr", &b) == 0);
@@ -436,6 +429,85 @@ report_writes_files(void)
 		tr_image_release(&im);
 	}
 	tr_buf_release(&b);
+	fixture_release(&f);
+}
+
+/* The colour bar of a polar plot: from its gradient to the end of its
+ * tick labels, into out (NUL-terminated); "" when missing. */
+static void
+bar_of(const char *svg, char *out, size_t len)
+{
+	const char *a = strstr(svg, "<defs><linearGradient"), *b;
+
+	out[0] = '\0';
+	if (a == NULL || (b = strstr(a, "</text>\n</g>\n")) == NULL ||
+	    (size_t)(b - a) >= len)
+		return;
+	memcpy(out, a, (size_t)(b - a));
+	out[b - a] = '\0';
+}
+
+/* One colour scale for the product: every polar plot has the same bar,
+ * the maps one bar file with its ticks and unit; per incidence, each
+ * plot its own scale and each map its own bar file. */
+void
+report_one_scale_per_product(void)
+{
+	static const char *const polar[] = { "btdf-0-0.svg", "btdf-30-90.svg",
+	    "btdf-60-90.svg", "btdf-back-0-0.svg" };
+	struct fixture f;
+	struct tr_buf b;
+	char first[8192], bar[8192];
+	size_t i;
+	int differ = 0;
+
+	fixture_init(&f, "Panel One");
+	CHECK_INT(write_report(&f, f.dir), 0);
+	for (i = 0; i < 4; i++) {
+		CHECK(slurp(f.dir, polar[i], &b) == 0);
+		bar_of((const char *)b.data, i ? bar : first, sizeof(bar));
+		tr_buf_release(&b);
+		if (i > 0)
+			CHECK_STR(bar, first);
+	}
+	CHECK(first[0] != '\0');
+	CHECK(slurp(f.dir, "btdf-scale.svg", &b) == 0);
+	CHECK_CONTAINS((char *)b.data, "BTDF (sr\xe2\x81\xbb\xc2\xb9)");
+	bar_of((const char *)b.data, bar, sizeof(bar));
+	tr_buf_release(&b);
+	/* the same ticks as the plots' bars (which sit elsewhere) */
+	{
+		const char *p = strstr(first, "<g font-size=\"12\""), *q =
+		    strstr(bar, "<g font-size=\"12\"");
+		size_t nt = 0;
+
+		CHECK(p != NULL && q != NULL);
+		for (; p != NULL && (p = strstr(p, "<text")) != NULL; p++)
+			nt++;
+		CHECK(nt >= 3);		/* labelled ticks */
+	}
+	CHECK(slurp(f.dir, "btdf-0-0-scale.svg", &b) != 0);
+	fixture_release(&f);
+
+	fixture_init(&f, "Panel One");
+	f.info.per_incidence_scale = 1;
+	CHECK_INT(write_report(&f, f.dir), 0);
+	for (i = 0; i < 4; i++) {
+		char name[64];
+
+		CHECK(slurp(f.dir, polar[i], &b) == 0);
+		bar_of((const char *)b.data, i ? bar : first, sizeof(bar));
+		tr_buf_release(&b);
+		if (i > 0 && strcmp(bar, first) != 0)
+			differ = 1;
+		snprintf(name, sizeof(name), "%.*s-scale.svg",
+		    (int)strlen(polar[i]) - 4, polar[i]);
+		CHECK(slurp(f.dir, name, &b) == 0);
+		CHECK_CONTAINS((char *)b.data, "BTDF (sr");
+		tr_buf_release(&b);
+	}
+	CHECK(differ);		/* the fixture's incidences differ */
+	CHECK(slurp(f.dir, "btdf-scale.svg", &b) != 0);
 	fixture_release(&f);
 }
 
