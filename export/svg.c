@@ -527,9 +527,11 @@ tr_svg_transmittance(struct tr_xmlw *w, const struct tr_svg_tplot *p)
 		tr_xmlw_printf(w, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"11\" "
 		    "fill=\"#666666\">gonio points drawn up to ", LX, ly + 4);
 		put_num(w, max_off, 1);
-		tr_xmlw_printf(w, "\xc2\xb0 off their angle</text>\n<text x=\""
-		    "%.2f\" y=\"%.2f\" font-size=\"11\" fill=\"#666666\">so "
-		    "that the bars stay apart</text>\n", LX, ly + 17);
+		tr_xmlw_printf(w, "\xc2\xb0</text>\n<text x=\"%.2f\" y=\"%.2f\" "
+		    "font-size=\"11\" fill=\"#666666\">off their angle, so "
+		    "that</text>\n<text x=\"%.2f\" y=\"%.2f\" font-size=\"11\" "
+		    "fill=\"#666666\">the bars stay apart</text>\n", LX,
+		    ly + 18, LX, ly + 32);
 	}
 	tr_xmlw_printf(w, "</svg>\n");
 done:

@@ -6,8 +6,10 @@
 # the verdict 'transreg check' gives, the transmittance and polar BTDF
 # plots that 'transreg report' draws, its PNG map per BTDF incidence
 # (fetched by chromium), a download link per export format, the HTML
-# name as text.  Then screenshots of the product page, its top and its
-# plots: PNGs of the window's size, not blank pages.
+# name as text.  Then screenshots of the version page, its top and its
+# plots: PNGs of the window's size, not blank pages, the plots found in
+# them with their tick labels drawn (plotshot.py); the same for the
+# compare page, whose plot is also in the DOM.
 # TR_SCREENSHOT_OUT=FILE and TR_SCREENSHOT_PLOTS_OUT=FILE copy them out
 # (docs/catalog-product.png and docs/catalog-product-plots.png).
 # Chromium and oiiotool come from tools/deps.sh; a missing one is a
@@ -136,6 +138,7 @@ check "the page's plot is the report's transmittance plot" \
 npolar=0
 for f in "$T"/rep/btdf-*.svg; do
 	[ -f "$f" ] || continue
+	case $f in *scale.svg) continue ;; esac
 	npolar=$((npolar + 1))
 	grep -q "<img[^>]*src=\"[^\"]*/$(basename "$f")\"" "$T/product.html" ||
 	    echo "# no polar plot $(basename "$f") on the page"
@@ -205,6 +208,69 @@ if command -v oiiotool >/dev/null; then
 	[ -n "${TR_SCREENSHOT_PLOTS_OUT:-}" ] && cp "$T/plots.png" "$TR_SCREENSHOT_PLOTS_OUT"
 else
 	skip "its plots and maps are not blank" "oiiotool not installed (sh tools/deps.sh browser)"
+fi
+
+# Readable plots.  The tick labels are text: in the plots' SVG (the page
+# shows them as images) and, on the compare page, in the DOM itself.  In
+# the screenshots (decoded by OpenImageIO's oiiotool, read by
+# plotshot.py) each plot's area is not uniform, and its tick labels are
+# there as separate marks of text, each at least 7 px tall at 100 % zoom.
+grep -q '>45°</text>' "$T/plot.svg" && grep -q '>0.10</text>' "$T/plot.svg"
+check "the transmittance plot's SVG has its tick labels (45°, 0.10)" [ "$?" -eq 0 ]
+curl -s -o "$T/polar.svg" "$base/products/$P/versions/1/report/btdf-0-0.svg"
+check "a polar plot's SVG has its colour bar's ticks and unit" \
+    sh -c "grep -q 'BTDF (sr⁻¹)' '$T/polar.svg' && [ \$(sed -n '/<linearGradient/,/<\/g>/p' '$T/polar.svg' | grep -c '>[0-9.]*</text>') -ge 4 ]"
+bar=$(grep -o '<img[^>]*class="bar"[^>]*src="[^"]*"' "$T/product.html" | head -1 | sed 's|.*src="\([^"]*\)"|\1|')
+curl -s -o "$T/bar.svg" "$base$bar"
+check "the maps' colour bar is labelled: unit and ticks ($bar)" \
+    sh -c "grep -q 'BTDF (sr⁻¹)' '$T/bar.svg' && [ \$(grep -c '>[0-9.]*</text>' '$T/bar.svg') -ge 4 ]"
+if command -v oiiotool >/dev/null && command -v python3 >/dev/null; then
+	oiiotool "$T/full.png" -o "$T/full.ppm"
+	# The transmittance plot: an 860 px SVG in a figure of 876 white
+	# pixels; y labels left of its frame, x labels below it.
+	python3 "$TR_TEST_SRCDIR/cli/plotshot.py" "$T/full.ppm" 870 882 1 \
+	    38,72,63,453 60,648,444,462 >"$T/shot1"
+	check "the version page's transmittance plot is found in the screenshot" [ "$?" -eq 0 ]
+	read -r _ _ _ _ _ _ std _ ny _ hy _ nx <"$T/shot1"
+	check "its area is not uniform (std $std)" awk -v s="${std:-0}" 'BEGIN { exit !(s > 0.05) }'
+	check "its y-axis tick labels are drawn: 7 of them ($ny), ${hy:-0} px tall" [ "${ny:-0}" -eq 7 -a "${hy:-0}" -ge 7 ]
+	check "its x-axis tick labels are drawn: 7 of them ($nx)" [ "${nx:-0}" -eq 7 ]
+	# The first polar plot: 600 px in a figure of 616; its colour bar's
+	# tick labels right of the bar.
+	python3 "$TR_TEST_SRCDIR/cli/plotshot.py" "$T/full.ppm" 610 622 1 \
+	    514,572,112,428 0,1,0,1 >"$T/shot2"
+	check "the first polar plot is found in the screenshot" [ "$?" -eq 0 ]
+	read -r _ _ _ _ _ _ std _ ny _ hy _ <"$T/shot2"
+	check "its area is not uniform (std $std)" awk -v s="${std:-0}" 'BEGIN { exit !(s > 0.05) }'
+	check "its colour bar's tick labels are drawn: 5 ($ny), ${hy:-0} px tall" [ "${ny:-0}" -eq 5 -a "${hy:-0}" -ge 7 ]
+else
+	skip "the version page's plots in the screenshot" "oiiotool or python3 not installed (sh tools/deps.sh browser)"
+fi
+
+# The compare page, reached from the catalog's checkboxes.
+check "the catalog offers each product for comparison" \
+    grep -q "<input type=\"checkbox\" name=\"p\" value=\"$P@1\"" "$T/catalog.html"
+cmp_url="$base/compare?p=$P@1&p=$H@1"
+browse --dump-dom "$cmp_url" >"$T/compare.html"
+check "chromium loads the compare page" [ "$?" -eq 0 -a -s "$T/compare.html" ]
+check "its plot is in the DOM, with its tick labels" \
+    sh -c "grep -q '<svg' '$T/compare.html' && grep -q '>45°</text>' '$T/compare.html' && grep -q '>0.10</text>' '$T/compare.html'"
+check "and a legend entry per product" \
+    sh -c "grep -q '>$P@1</text>' '$T/compare.html' && grep -q '>$H@1</text>' '$T/compare.html'"
+browse --screenshot="$T/compare.png" --window-size=1200,1400 "$cmp_url" >/dev/null
+check "chromium saves a screenshot of the compare page" [ "$?" -eq 0 -a -s "$T/compare.png" ]
+[ -n "${TR_SCREENSHOT_COMPARE_OUT:-}" ] && cp "$T/compare.png" "$TR_SCREENSHOT_COMPARE_OUT"
+if command -v oiiotool >/dev/null && command -v python3 >/dev/null; then
+	oiiotool "$T/compare.png" -o "$T/compare.ppm"
+	python3 "$TR_TEST_SRCDIR/cli/plotshot.py" "$T/compare.ppm" 850 870 1 \
+	    30,64,55,445 52,640,436,454 >"$T/shot3"
+	check "the compare plot is found in the screenshot" [ "$?" -eq 0 ]
+	read -r _ _ _ _ _ _ std _ ny _ hy _ nx <"$T/shot3"
+	check "its area is not uniform (std $std)" awk -v s="${std:-0}" 'BEGIN { exit !(s > 0.05) }'
+	check "its y-axis tick labels are drawn: 6 or more ($ny), ${hy:-0} px tall" [ "${ny:-0}" -ge 6 -a "${hy:-0}" -ge 7 ]
+	check "its x-axis tick labels are drawn: 7 of them ($nx)" [ "${nx:-0}" -eq 7 ]
+else
+	skip "the compare page's plot in the screenshot" "oiiotool or python3 not installed (sh tools/deps.sh browser)"
 fi
 
 stop
