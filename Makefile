@@ -193,8 +193,14 @@ asan:
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan \
 	    SANITIZE=address,undefined CFLAGS='-O1 -g' check
 
+# The demo wants the image plugin too (the report's PNG and EXR maps);
+# without OpenImageIO it goes on without it, and says so.
 demo: deps
 	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	@$(MAKE) --no-print-directory $(IMAGE_SO) || echo "make demo: skipped \
+	the image plugin $(IMAGE_SO): it did not build (it needs OpenImageIO: \
+	sh tools/deps.sh); the report and the bundle will have no PNG or EXR \
+	maps, and say so" >&2
 	sh examples/demo.sh $(BUILD)/transreg
 
 bench: deps

@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include "app/app.h"
+#include <jansson.h>
+
 #include "cli/cli.h"
 #include "common/hash.h"
 #include "common/sign.h"
@@ -237,6 +239,46 @@ verify_sig(struct cli_ctx *ctx, const char *path, const void *data, size_t n,
 	return CLI_EXIT_OK;
 }
 
+/* What a bundle holds, from its bundle.json: two bundles of the same
+ * version differ when one was made without the image plugin. */
+static void
+bundle_parts(const char *path, const void *data, size_t len)
+{
+	struct tr_err err = TR_ERR_INIT;
+	json_t *j = NULL, *rep;
+	const char *maps, *why;
+	int rc;
+
+	rc = tr_export_bundle_parts(data, len, &j, &err);
+	if (rc == TR_ENOTFOUND) {
+		printf("%s: a bundle that does not list its parts (made before "
+		    "bundle.json); whether its report has its maps, only its "
+		    "contents tell\n", path);
+		return;
+	}
+	if (rc < 0) {
+		printf("%s: its list of parts cannot be read: %s\n", path,
+		    err.msg);
+		return;
+	}
+	rep = json_object_get(j, "report");
+	maps = json_string_value(json_object_get(rep, "maps"));
+	why = json_string_value(json_object_get(rep, "maps_missing_because"));
+	printf("%s: holds %zu exports, the QA report ", path,
+	    json_array_size(json_object_get(j, "exports")));
+	if (maps != NULL && strcmp(maps, "included") == 0)
+		printf("with its %d PNG and EXR maps",
+		    (int)json_integer_value(json_object_get(rep, "png_maps")));
+	else if (maps != NULL && strcmp(maps, "missing") == 0)
+		printf("WITHOUT its PNG and EXR maps (%s)", why ? why :
+		    "reason not recorded");
+	else
+		printf("(no BTDF: no maps)");
+	printf(" and %d raw files\n",
+	    (int)json_integer_value(json_object_get(j, "raw_files")));
+	json_decref(j);
+}
+
 static int
 do_verify(struct cli_ctx *ctx, const char *path)
 {
@@ -288,6 +330,8 @@ do_verify(struct cli_ctx *ctx, const char *path)
 			    m.status);
 		rc = m.version < m.latest_version ? CLI_EXIT_FAIL :
 		    CLI_EXIT_OK;
+		if (strcmp(m.format, "bundle") == 0)
+			bundle_parts(path, b.data, b.len);
 		tr_export_match_release(&m);
 	}
 	src = verify_sig(ctx, path, b.data, b.len, hex);

@@ -27,9 +27,22 @@ say transreg --db "$db" check lumen-sandwich-70
 "$bin" --db "$db" check lumen-sandwich-70
 say transreg --db "$db" report lumen-sandwich-70 --out "$dir/report"
 "$bin" --db "$db" report lumen-sandwich-70 --out "$dir/report"
+# The maps need the image plugin (transreg-image.so beside the program,
+# or installed): say which report this is.
+nmaps=$(ls "$dir/report" | grep -c '^btdf-.*\.png$' || :)
+if [ "$nmaps" -gt 0 ]; then
+	printf '\nThe report has %s PNG and %s EXR maps (image plugin found).\n' \
+	    "$nmaps" "$nmaps"
+else
+	printf '\nThe report has NO PNG or EXR maps: this transreg found no image '
+	printf 'plugin\n(transreg-image.so, OpenImageIO; build it with '
+	printf "'make', after 'sh tools/deps.sh').\n"
+fi
 say transreg --db "$db" export lumen-sandwich-70 --format all --out "$dir/export"
 "$bin" --db "$db" export lumen-sandwich-70 --format all --out "$dir/export" |
     awk -F'\t' '{ printf "%-14s %s\n", $1, $2 }'
+say transreg --db "$db" export --verify "$dir/export/lumen-sandwich-70-v1.tar.gz"
+"$bin" --db "$db" export --verify "$dir/export/lumen-sandwich-70-v1.tar.gz"
 say transreg --db "$db" verify -q
 "$bin" --db "$db" verify -q
 printf '\nThe registry is %s; the QA report is %s/report/index.html;\n' \

@@ -1,14 +1,18 @@
 /* bundle.c - the bundle export: one .tar.gz (libarchive) holding every
- * other export of the version, the QA report, the raw files as submitted
- * and a SHA256SUMS file over all of them.  Deterministic: entries in a
- * fixed order, mtime = the version's creation time, owner 0, no gzip
- * timestamp. */
+ * other export of the version, the QA report, the raw files as submitted,
+ * bundle.json saying which parts it holds (the optional ones among them:
+ * the report's PNG and EXR maps need the image plugin) and a SHA256SUMS
+ * file over all of them.  Deterministic: entries in a fixed order, mtime
+ * = the version's creation time, owner 0, no gzip timestamp.  Also the
+ * reader of bundle.json, for 'export --verify'. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include <archive.h>
 #include <archive_entry.h>
+#include <jansson.h>
 
 #include "common/hash.h"
 #include "export/formats_int.h"
@@ -62,6 +66,9 @@ struct bundle {
 	time_t		 mtime;
 	struct tr_buf	 sums;		/* SHA256SUMS */
 	struct tr_err	*err;
+	json_t		*formats;	/* the exports held, by name */
+	size_t		 n_polar, n_png, n_exr;	/* the report's */
+	size_t		 n_raw;
 };
 
 static int
@@ -121,6 +128,9 @@ add_exports(struct bundle *bd, const struct tr_export_ctx *ctx)
 		for (i = 0; rc == 0 && i < out.n; i++)
 			rc = add_entry(bd, out.file[i].name,
 			    out.file[i].data.data, out.file[i].data.len);
+		if (rc == 0)
+			json_array_append_new(bd->formats,
+			    json_string(f->name));
 		tr_export_out_release(&out);
 	}
 	return rc;
@@ -143,6 +153,19 @@ add_report(struct bundle *bd, const struct tr_export_ctx *ctx)
 	memset(&out, 0, sizeof(out));
 	rc = tr_report_build(&out, ctx->sub, ctx->qa, &info, bd->err);
 	for (i = 0; rc == 0 && i < out.n; i++) {
+		const char *nm = out.file[i].name;
+		size_t len = strlen(nm);
+
+		if (strncmp(nm, "btdf-", 5) == 0 && len > 4) {
+			if (strcmp(nm + len - 4, ".png") == 0)
+				bd->n_png++;
+			else if (strcmp(nm + len - 4, ".exr") == 0)
+				bd->n_exr++;
+			else if (strcmp(nm + len - 4, ".svg") == 0 &&
+			    (len < 10 || strcmp(nm + len - 10, "-scale.svg")
+			    != 0) && strcmp(nm, "btdf-scale.svg") != 0)
+				bd->n_polar++;
+		}
 		snprintf(path, sizeof(path), "report/%s", out.file[i].name);
 		rc = add_entry(bd, path, out.file[i].data.data,
 		    out.file[i].data.len);
@@ -165,6 +188,100 @@ add_raw(struct bundle *bd, const struct tr_submission *s)
 		snprintf(path, sizeof(path), "raw/%s", s->raw[i].path);
 		rc = add_entry(bd, path, s->raw[i].data, s->raw[i].size);
 	}
+	bd->n_raw = s->n_raw;
+	return rc;
+}
+
+/* bundle.json: what the bundle holds, the optional parts said outright
+ * (TR_BUNDLE_PARTS_VERSION; docs/exports.md, "bundle"). */
+static int
+add_parts(struct bundle *bd, const struct tr_export_ctx *ctx)
+{
+	const char *maps = bd->n_polar == 0 ? "not-applicable" :
+	    bd->n_png == bd->n_polar && bd->n_exr == bd->n_polar ? "included" :
+	    "missing";
+	json_t *j;
+	char *text;
+	int rc;
+
+	j = json_pack("{s:i, s:s, s:i, s:O, s:{s:s, s:i, s:i, s:i, s:s?}, "
+	    "s:i}", "bundle_parts", TR_BUNDLE_PARTS_VERSION, "product",
+	    ctx->slug, "version", ctx->version, "exports", bd->formats,
+	    "report", "maps", maps, "polar_plots", (int)bd->n_polar,
+	    "png_maps", (int)bd->n_png, "exr_maps", (int)bd->n_exr,
+	    "maps_missing_because", strcmp(maps, "missing") == 0 ?
+	    "made without image support: the OpenImageIO plugin "
+	    "(transreg-image.so) was not found" : NULL, "raw_files",
+	    (int)bd->n_raw);
+	if (j == NULL)
+		return tr_err_set(bd->err, TR_ENOMEM, "out of memory");
+	text = json_dumps(j, JSON_INDENT(2) | JSON_SORT_KEYS);
+	json_decref(j);
+	if (text == NULL)
+		return tr_err_set(bd->err, TR_ENOMEM, "out of memory");
+	rc = add_entry(bd, "bundle.json", text, strlen(text));
+	free(text);
+	return rc;
+}
+
+int
+tr_export_bundle_parts(const void *data, size_t len, json_t **out,
+    struct tr_err *err)
+{
+	struct archive *a;
+	struct archive_entry *e;
+	json_error_t je;
+	char *buf = NULL;
+	int rc = TR_ENOTFOUND;
+
+	*out = NULL;
+	if ((a = archive_read_new()) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	archive_read_support_filter_gzip(a);
+	archive_read_support_format_tar(a);
+	if (archive_read_open_memory(a, data, len) != ARCHIVE_OK) {
+		rc = tr_err_set(err, TR_EPARSE, "not a bundle: %s",
+		    archive_error_string(a));
+		goto done;
+	}
+	while (archive_read_next_header(a, &e) == ARCHIVE_OK) {
+		const char *p = archive_entry_pathname(e), *slash;
+		la_int64_t n = archive_entry_size(e);
+
+		/* TOP/bundle.json, one level down */
+		if (p == NULL || (slash = strchr(p, '/')) == NULL ||
+		    strcmp(slash + 1, "bundle.json") != 0)
+			continue;
+		if (n < 0 || n > TR_BUNDLE_PARTS_MAX) {
+			rc = tr_err_set(err, TR_ETOOBIG, "bundle.json is larger "
+			    "than %d bytes", TR_BUNDLE_PARTS_MAX);
+			goto done;
+		}
+		if ((buf = malloc((size_t)n + 1)) == NULL) {
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+			goto done;
+		}
+		if (archive_read_data(a, buf, (size_t)n) != (la_ssize_t)n) {
+			rc = tr_err_set(err, TR_EPARSE, "bundle.json: %s",
+			    archive_error_string(a));
+			goto done;
+		}
+		buf[n] = '\0';
+		if ((*out = json_loadb(buf, (size_t)n, JSON_REJECT_DUPLICATES,
+		    &je)) == NULL || !json_is_object(*out)) {
+			json_decref(*out);
+			*out = NULL;
+			rc = tr_err_set(err, TR_EPARSE, "bundle.json:%d:%d: %s",
+			    je.line, je.column, je.text);
+			goto done;
+		}
+		rc = 0;
+		goto done;
+	}
+	rc = tr_err_set(err, TR_ENOTFOUND, "the bundle has no bundle.json");
+done:
+	free(buf);
+	archive_read_free(a);
 	return rc;
 }
 
@@ -188,11 +305,15 @@ tr_export__bundle(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	bd.mtime = parse_utc(ctx->created_at);
 	bd.err = err;
 	tr_buf_init(&bd.sums, 1 << 20);
+	if ((bd.formats = json_array()) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	sk.b = b;
 	sk.err = err;
 	sk.rc = 0;
-	if ((bd.a = archive_write_new()) == NULL)
+	if ((bd.a = archive_write_new()) == NULL) {
+		json_decref(bd.formats);
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	}
 	if (archive_write_set_format_ustar(bd.a) != ARCHIVE_OK ||
 	    archive_write_add_filter_gzip(bd.a) != ARCHIVE_OK ||
 	    archive_write_set_options(bd.a, "gzip:!timestamp") != ARCHIVE_OK ||
@@ -205,7 +326,8 @@ tr_export__bundle(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	}
 	if ((rc = add_exports(&bd, ctx)) < 0 || (rc = add_report(&bd,
 	    ctx)) < 0 || (rc = add_raw(&bd,
-	    ctx->sub)) < 0 || (rc = add_entry(&bd, "SHA256SUMS",
+	    ctx->sub)) < 0 || (rc = add_parts(&bd, ctx)) < 0 ||
+	    (rc = add_entry(&bd, "SHA256SUMS",
 	    bd.sums.data, bd.sums.len)) < 0)
 		goto done;
 	if (archive_write_close(bd.a) != ARCHIVE_OK)
@@ -214,5 +336,6 @@ tr_export__bundle(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 done:
 	archive_write_free(bd.a);
 	tr_buf_release(&bd.sums);
+	json_decref(bd.formats);
 	return rc;
 }

@@ -66,6 +66,33 @@ nsum=$(wc -l <"$T/unpack/lumen-sandwich-70-v1/SHA256SUMS")
 nfile=$(find "$T/unpack" -type f ! -name SHA256SUMS | wc -l)
 check "SHA256SUMS lists every file ($nsum)" [ "$nsum" = "$nfile" ]
 
+# The bundle lists its parts; the optional one is the report's maps,
+# which need the image plugin.  A program without it (a copy with no
+# plugin beside it) makes a bundle without them, and verify tells the two
+# apart.
+P1=$T/unpack/lumen-sandwich-70-v1/bundle.json
+check "bundle.json lists the exports it holds: the JSON record and the formats of its exports" [ "$(jq -r '.exports | sort | join(" ")' "$P1")" = "$(jq -r '[.exports[].format] + ["json"] | unique | join(" ")' "$T/unpack/lumen-sandwich-70-v1/lumen-sandwich-70-v1.json")" ]
+check "bundle.json: the report's 15 maps included" [ "$(jq -r '"\(.report.maps) \(.report.png_maps) \(.report.exr_maps)"' "$P1")" = "included 15 15" ]
+check "as many maps as the bundle holds" [ "$(ls "$T/unpack/lumen-sandwich-70-v1/report" | grep -c '^btdf-.*\.png$')" = 15 ]
+check "bundle.json: the raw files, as many as the manifest names plus itself" [ "$(jq -r .raw_files "$P1")" = "$(find "$T/unpack/lumen-sandwich-70-v1/raw" -type f | wc -l)" ]
+tr --db "$db" export --verify "$B"
+check "verify names a bundle's parts" grep -q "^$B: holds [0-9]* exports, the QA report with its 15 PNG and EXR maps and 18 raw files\$" "$T/out"
+inst=$(strings "$TRANSREG_BIN" | grep '/transreg-image\.so$' | head -n 1)
+if [ -n "$inst" ] && [ -e "$inst" ]; then
+	skip "a bundle made without the image plugin" "one is installed at $inst"
+else
+	mkdir "$T/noplug"
+	cp "$TRANSREG_BIN" "$T/noplug/transreg"
+	"$T/noplug/transreg" --db "$db" export lumen-sandwich-70 --format bundle --out "$T/np" >/dev/null 2>&1
+	check "a program without the plugin makes a bundle" [ -s "$T/np/lumen-sandwich-70-v1.tar.gz" ]
+	check "which differs" sh -c "! cmp -s '$B' '$T/np/lumen-sandwich-70-v1.tar.gz'"
+	tar -xzOf "$T/np/lumen-sandwich-70-v1.tar.gz" lumen-sandwich-70-v1/bundle.json >"$T/np.json"
+	check "its bundle.json says the maps are missing, and why" [ "$(jq -r '"\(.report.maps) \(.report.png_maps)"' "$T/np.json")" = "missing 0" -a "$(jq -r '.report.maps_missing_because' "$T/np.json" | grep -c 'image support')" = 1 ]
+	tr --db "$db" export --verify "$T/np/lumen-sandwich-70-v1.tar.gz"
+	check "verify: also current" grep -q 'current$' "$T/out"
+	check "but WITHOUT its maps, said so" grep -q 'the QA report WITHOUT its PNG and EXR maps (made without image support' "$T/out"
+fi
+
 tr --db "$db" export --verify "$J"
 check "verify: unmodified and current" grep -q 'current' "$T/out"
 cp "$J" "$T/changed.json"

@@ -44,6 +44,8 @@ recipe() {
 recipe demo >"$T/demo.mk"
 check "make demo installs the packages first" grep -q '^demo: deps' "$T/demo.mk"
 check "make demo builds the program" grep -q 'MAKE.*\$(BUILD)/transreg$' "$T/demo.mk"
+check "make demo builds the image plugin, or says it skipped it and why" \
+    sh -c "grep -q 'MAKE.*\$(IMAGE_SO) || echo \"make demo: skipped' '$T/demo.mk' && grep -q 'it needs OpenImageIO' '$T/demo.mk'"
 check "make demo runs examples/demo.sh on it" \
     grep -q '	sh examples/demo.sh \$(BUILD)/transreg$' "$T/demo.mk"
 recipe check >"$T/check.mk"
@@ -70,6 +72,22 @@ nexp=$(awk '$2 ~ /^build\/demo\/export\// { print $1 }' "$T/demo.out" | sort -u 
 check "the demo exports every format ($nfmt)" [ "$nexp" -eq "$nfmt" ]
 tar -tzf "$T/w/build/demo/export/lumen-sandwich-70-v1.tar.gz" >"$T/tar" 2>&1
 check "the demo's bundle is a tar.gz" [ $? -eq 0 ]
+check "the demo says its report has the maps" grep -q '^The report has 15 PNG and 15 EXR maps (image plugin found)\.$' "$T/demo.out"
+check "and its bundle holds them" grep -q 'lumen-sandwich-70-v1.tar.gz: holds [0-9]* exports, the QA report with its 15 PNG and EXR maps and 18 raw files$' "$T/demo.out"
+# A program with no plugin beside it (and none installed where it was
+# built to look): the demo says what it lacks.
+inst=$(strings "$TRANSREG_BIN" | grep '/transreg-image\.so$' | head -n 1)
+if [ -n "$inst" ] && [ -e "$inst" ]; then
+	skip "the demo without the image plugin" "one is installed at $inst"
+else
+mkdir -p "$T/w2/build"
+cp -R "$TR_TOP/examples" "$T/w2/examples"
+cp "$TRANSREG_BIN" "$T/w2/build/transreg"
+(cd "$T/w2" && sh examples/demo.sh build/transreg) >"$T/demo2.out" 2>&1
+check "without the image plugin the demo runs too" [ $? -eq 0 ]
+check "and says the report has no maps, and why" grep -q '^The report has NO PNG or EXR maps: this transreg found no image plugin$' "$T/demo2.out"
+check "and that its bundle lacks them" grep -q 'holds [0-9]* exports, the QA report WITHOUT its PNG and EXR maps (made without image support' "$T/demo2.out"
+fi
 # The command the demo suggests at its end.
 try=$(sed -n 's/^Try: //p' "$T/demo.out")
 (cd "$T/w" && sh -c "$try") >"$T/out" 2>"$T/err"
