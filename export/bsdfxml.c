@@ -163,6 +163,8 @@ struct meas {
 /* One matrix, M[o * NP + i], and what its comment says about it. */
 struct block_out {
 	int		 present;
+	int		 derived;	/* reflection not measured: made by
+					 * fill_reflection */
 	double		*m;
 	struct tr_buf	 note;
 };
@@ -1256,6 +1258,84 @@ pair_transmission(const struct geom *g, struct block_out *blk, double *tmp,
 	    "patch half a turn round\n", err);
 }
 
+/* A reflection block of side k from the declared surface reflectances
+ * (manifest "surface"): Lambertian diffuse_reflectance / pi in every
+ * element plus specular_reflectance / Lambda_i on the diagonal (the
+ * mirror patch), so that every column's R_dh is their sum. */
+static int
+declared_reflection(const struct tr_submission *s, const struct geom *g,
+    struct block_out *out, struct tr_err *err)
+{
+	char rd[TR_XMLW_NUM_MAX], rs[TR_XMLW_NUM_MAX];
+	double spec = s->specular_reflectance > 0 ? s->specular_reflectance :
+	    0;
+	int o, i;
+
+	if ((out->m = malloc(sizeof(double) * NP * NP)) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	out->present = out->derived = 1;
+	for (o = 0; o < NP; o++)
+		for (i = 0; i < NP; i++)
+			out->m[o * NP + i] = s->diffuse_reflectance / M_PI +
+			    (o == i ? spec / g->patch[i].lambda_sr : 0);
+	tr_xmlw_fixed(rd, s->diffuse_reflectance, 4);
+	tr_xmlw_fixed(rs, spec, 4);
+	return tr_buf_printf(&out->note, err, "  written: from the declared "
+	    "surface reflectances (manifest), diffuse %s / pi everywhere plus "
+	    "specular %s / Lambda on the mirror patch\n", rd, rs);
+}
+
+/* Write both reflection blocks whenever the data allow: a side without a
+ * BRDF set takes the other side's block index for index (the
+ * assumption, stated in the comment: the two faces reflect alike, i.e.
+ * the panel is mirror-symmetric through its mid-plane; in Radiance's
+ * frame both blocks use the same (theta, phi) of their own hemisphere),
+ * scaled to that side's sphere reflectance curve when there is one; with
+ * no BRDF set at all, both from the declared surface reflectances; with
+ * neither, none (Radiance then reflects nothing from either side). */
+static int
+fill_reflection(const struct tr_export_ctx *ctx, const struct geom *g,
+    struct block_out *blk, struct tr_err *err)
+{
+	const struct tr_submission *s = ctx->sub;
+	int k, rc;
+
+	if (!blk[RF].present && !blk[RB].present) {
+		if (s->diffuse_reflectance < 0)
+			return 0;
+		for (k = RF; k <= RB; k++) {
+			if ((rc = tr_buf_printf(&blk[k].note, err, "%s: no BRDF "
+			    "set\n", block_name[k])) < 0 ||
+			    (rc = declared_reflection(s, g, &blk[k], err)) < 0)
+				return rc;
+		}
+		return 0;
+	}
+	for (k = RF; k <= RB; k++) {
+		const struct block_out *from = &blk[k == RF ? RB : RF];
+		const struct tr_sphere_curve *c;
+
+		if (blk[k].present)
+			continue;
+		if ((blk[k].m = malloc(sizeof(double) * NP * NP)) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		memcpy(blk[k].m, from->m, sizeof(double) * NP * NP);
+		blk[k].present = blk[k].derived = 1;
+		if ((rc = tr_buf_printf(&blk[k].note, err, "%s: no BRDF set; "
+		    "ASSUMED equal to %s (the two faces reflect alike: the "
+		    "panel mirror-symmetric through its mid-plane), its matrix "
+		    "index for index\n", block_name[k],
+		    block_name[k == RF ? RB : RF])) < 0)
+			return rc;
+		c = find_curve(s, TR_Q_REFLECTANCE, k == RF ? TR_SIDE_FRONT :
+		    TR_SIDE_BACK);
+		if (c != NULL && (rc = scale_reciprocal(g, blk[k].m, c,
+		    &blk[k].note, err)) < 0)
+			return rc;
+	}
+	return 0;
+}
+
 int
 tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
     struct tr_export_out *out, struct tr_err *err)
@@ -1340,6 +1420,8 @@ tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 		    &blk[k].note, err)) < 0)
 			goto done;
 	}
+	if ((rc = fill_reflection(ctx, &g, blk, err)) < 0)
+		goto done;
 	for (k = 0; k < NBLOCK; k++) {
 		if (!blk[k].present) {
 			if ((rc = tr_buf_printf(&blk[k].note, err, "%s: not "

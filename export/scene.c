@@ -454,7 +454,13 @@ write_product(struct tr_textw *w, const struct scene *sc, size_t k)
 		    "requires. Up vector 0 0 1 (the local Y axis is the "
 		    "room's z); thickness 0 (a plain BSDF surface, no proxy "
 		    "geometry); no added diffuse components. Radiance finds "
-		    "the XML along RAYPATH (the current directory first).",
+		    "the XML along RAYPATH (the current directory first). The "
+		    "XML has both reflection blocks whenever the data or the "
+		    "declared reflectances allow (its opening comment says "
+		    "what each came from): its Reflection Back is the room "
+		    "side, so that light in the room is reflected by the pane "
+		    "as in the other three models, not lost on a black "
+		    "surface.",
 		    models[k].what, sc->material[k]);
 		tr_textw_printf(w, "\nvoid BSDF %s\n6 0 %s 0 0 1 .\n0\n0\n\n",
 		    slug,

@@ -33,7 +33,7 @@ check "comment: content hash" grep -qE '^  content-sha256: [0-9a-f]{64}$' "$f"
 check "comment: the scale factors" grep -q 'scaled to the sphere transmittance curve' "$f"
 check "header from the product" grep -q '<Name>Lumen Sandwich 70 (synthetic)</Name>' "$f"
 check "thickness in millimetres" grep -q '<Thickness unit="Millimeter">70</Thickness>' "$f"
-check "three blocks: TF, TB, RF" [ "$(grep -c '<WavelengthDataDirection>' "$f")" = 3 ]
+check "four blocks: TF, TB, RF, RB (the room side assumed equal to RF)" [ "$(grep -c '<WavelengthDataDirection>' "$f")" = 4 ]
 
 # Transmission Front: every column's sum_o Lambda_o M[o][i] against the
 # sphere curve at the column's theta (linear; beyond the curve's last

@@ -125,6 +125,44 @@ check "bsdf: BSDF material, XML in the scene" \
 check "bsdf: up vector +z, thickness 0" \
     grep -q "^6 0 $B.xml 0 0 1 .\$" "$S/$B-product-bsdf.rad"
 
+# The BSDF's room side is not black: both reflection blocks are there,
+# and their hemispherical reflectances, computed here from the matrices
+# with the Klems Full projected solid angles (pi (sin^2 hi - sin^2 lo) /
+# nphi per band), are the example's 0.29 (Rd 0.21 + Rs 0.08 declared;
+# its BRDF set measured them) on both sides: the back is the front's
+# copy (stated in the comment), so the two agree column by column.
+awk '
+	BEGIN { split("0 5 15 25 35 45 55 65 75 90", tb, " ")
+		split("1 8 16 20 24 24 24 16 12", np, " ")
+		d2r = atan2(1, 1) / 45; p = 0
+		for (b = 1; b <= 9; b++) for (k = 0; k < np[b]; k++)
+			lam[p++] = 4 * atan2(1, 1) * \
+			    (sin(tb[b + 1] * d2r) ^ 2 - sin(tb[b] * d2r) ^ 2) / np[b] }
+	/<WavelengthDataDirection>/ { dir = $0; gsub(/.*<WavelengthDataDirection>|<\/.*/, "", dir) }
+	/<ScatteringData>/ { on = 1; row = 0; next }
+	/<\/ScatteringData>/ { on = 0; nb[dir] = row; next }
+	on && NF > 0 { for (i = 1; i <= NF; i++) { v = $i; sub(/,$/, "", v)
+		cs[dir, i - 1] += lam[row] * v }; row++ }
+	END {
+		for (i = 0; i < 145; i++) {
+			f = cs["Reflection Front", i]; b = cs["Reflection Back", i]
+			hf += lam[i] * f / (4 * atan2(1, 1))
+			hb += lam[i] * b / (4 * atan2(1, 1))
+			if (b - f > 1e-6 || f - b > 1e-6) diff++
+		}
+		printf "%d %d %.4f %.4f %d\n", nb["Reflection Front"],
+		    nb["Reflection Back"], hf, hb, diff
+	}' "$S/$B.xml" >"$T/refl"
+read -r nf nb hf hb ndiff <"$T/refl"
+check "bsdf: Reflection Front and Back, 145 rows each ($nf, $nb)" \
+    [ "$nf" -eq 145 -a "$nb" -eq 145 ]
+check "bsdf: room side reflects $hb, lit side $hf (0.29 +- 0.01)" awk \
+    -v f="$hf" -v b="$hb" -v n="$ndiff" 'BEGIN { exit !(f > 0.28 &&
+    f < 0.30 && b > 0.28 && b < 0.30 && n == 0) }'
+check "bsdf: the comment says the back block is assumed" grep -q \
+    "^Reflection Back: no BRDF set; ASSUMED equal to Reflection Front" \
+    "$S/$B.xml"
+
 # The sun: at solar noon on the equinox (21 March; Cooper's declination
 # -0.4 deg) at 45.32 N, altitude 90 - 45.32 + decl, 44.68 +- 0.5 by hand;
 # due south, which is 25.2 deg west (-x) of the facade's normal -y.

@@ -848,7 +848,13 @@ bxe_both_sides(void)
 	c = &s->curves[s->n_curves - 1];
 	c->quantity = TR_Q_REFLECTANCE;
 	CHECK_INT(export_doc(s, -1, &d), 0);
-	CHECK(d.have[0] && d.have[1] && d.have[2] && !d.have[3]);
+	CHECK(d.have[0] && d.have[1] && d.have[2] && d.have[3]);
+	CHECK_CONTAINS(d.text, "Reflection Back: no BRDF set; ASSUMED equal "
+	    "to Reflection Front");
+	for (k = 0; d.have[2] && d.have[3] && k < NP * NP; k++)
+		if (d.m[3][k] != d.m[2][k])
+			bad++;
+	CHECK_INT(bad, 0);		/* index for index */
 	CHECK_CONTAINS(d.text, "the mean of these data and the reciprocal");
 	for (k = 0; d.have[0] && k < NP * NP; k++)
 		CHECK_NEAR(d.m[0][k], 0.25 / PI, 1e-6);
@@ -865,6 +871,80 @@ bxe_both_sides(void)
 				bad++;
 	}
 	CHECK_INT(bad, 0);
+	doc_release(&d);
+	tr_submission_free(s);
+}
+
+/* Both reflection blocks whenever the data allow.  A back BRDF alone:
+ * Reflection Front is its copy, scaled to a front sphere reflectance
+ * curve (every column at the curve, still reciprocal).  No BRDF, a
+ * declared surface: both blocks Rd / pi plus Rs on the mirror patch, so
+ * every column's R_dh is Rd + Rs and a patch's off-diagonal value is
+ * Rd / pi.  No BRDF and nothing declared: no reflection block. */
+void
+bxe_reflection_filled(void)
+{
+	static const double thi[] = { 0, 20, 40, 60, 80, 20, 40, 60, 80 };
+	static const double phi[] = { 0, 0, 0, 0, 0, 90, 90, 90, 90 };
+	static const double rth[] = { 0, 30, 60, 90 };
+	static const double rv[] = { 0.30, 0.28, 0.24, 0.20 };
+	static const double tf = 0.2;
+	static const struct lobe l = { 0.2, 0.5, 10, 0 };
+	struct tr_submission *s = sub_new("Back BRDF");
+	struct tr_gonio_set *g;
+	struct doc d;
+	size_t i;
+	int o, k, bad = 0;
+
+	lattice_set(s, thi, phi, 9, 5, 85, 15, m_lambert, &tf);
+	g = add_set(s, TR_KIND_BRDF, TR_SIDE_BACK, TR_LAYOUT_POINTS, 9);
+	for (i = 0; i < 9; i++)
+		fill_lattice(&g->inc[i], thi[i], phi[i], 5, 85, 15, m_lobe, &l);
+	add_curve(s, TR_SIDE_FRONT, rth, rv, 4);
+	s->curves[s->n_curves - 1].quantity = TR_Q_REFLECTANCE;
+	CHECK_INT(export_doc(s, -1, &d), 0);
+	CHECK(d.have[2] && d.have[3]);
+	CHECK_CONTAINS(d.text, "Reflection Front: no BRDF set; ASSUMED equal "
+	    "to Reflection Back");
+	CHECK_CONTAINS(d.text, "reflectance curve (front side)");
+	for (k = 0; d.have[2] && k < NP; k++) {
+		double t, ph;
+
+		column_dir(k, &t, &ph);
+		CHECK_NEAR(colsum(d.m[2], k), tr_num_interp(rth, rv, 4, t, 1),
+		    2e-5);
+		for (o = 0; o < NP; o++)
+			if (fabs(d.m[2][o * NP + k] - d.m[2][rho(k) * NP +
+			    rho(o)]) > 1e-5 * d.m[2][o * NP + k])
+				bad++;
+	}
+	CHECK_INT(bad, 0);
+	doc_release(&d);
+	tr_submission_free(s);
+
+	s = sub_new("Declared surface");
+	lattice_set(s, thi, phi, 9, 5, 85, 15, m_lambert, &tf);
+	s->diffuse_reflectance = 0.21;
+	s->specular_reflectance = 0.08;
+	CHECK_INT(export_doc(s, -1, &d), 0);
+	CHECK(d.have[2] && d.have[3]);
+	CHECK_CONTAINS(d.text, "from the declared surface reflectances");
+	for (k = 2; k < 4 && d.have[k]; k++)
+		for (i = 0; i < NP; i++) {
+			CHECK_NEAR(colsum(d.m[k], (int)i), 0.29, 1e-5);
+			CHECK_NEAR(d.m[k][((i + 1) % NP) * NP + i], 0.21 / PI,
+			    1e-6);
+			CHECK_NEAR(d.m[k][i * NP + i], 0.21 / PI + 0.08 /
+			    lambda((int)i), 1e-5 * d.m[k][i * NP + i]);
+		}
+	doc_release(&d);
+	tr_submission_free(s);
+
+	s = sub_new("No reflectance");
+	lattice_set(s, thi, phi, 9, 5, 85, 15, m_lambert, &tf);
+	CHECK_INT(export_doc(s, -1, &d), 0);
+	CHECK(d.have[0] && d.have[1] && !d.have[2] && !d.have[3]);
+	CHECK_CONTAINS(d.text, "Reflection Back: not measured, not written");
 	doc_release(&d);
 	tr_submission_free(s);
 }
@@ -947,17 +1027,18 @@ bxe_roundtrip(void)
 	double worst = 0, want[TR_KLEMS_MAX_BANDS];
 	int k;
 
-	/* A lobe with a front BRDF too, so that three blocks travel. */
+	/* A lobe with a front BRDF too, so that all four blocks travel
+	 * (Reflection Back assumed equal to the front). */
 	lattice_set(s, thi, phi, 13, 2.5, 87.5, 7.5, m_lobe, &l);
 	r = add_set(s, TR_KIND_BRDF, TR_SIDE_FRONT, TR_LAYOUT_POINTS, 7);
 	for (i = 0; i < 7; i++)
 		fill_lattice(&r->inc[i], thi[i], 0, 2.5, 87.5, 7.5, m_lobe, &l);
 	CHECK_INT(export_doc(s, -1, &d), 0);
-	CHECK(d.have[0] && d.have[1] && d.have[2]);
+	CHECK(d.have[0] && d.have[1] && d.have[2] && d.have[3]);
 
 	CHECK_INT(tr_ingest_bsdf_xml("export.xml", (const unsigned char *)
 	    d.text, d.len, NULL, &sets, &n_sets, &err), 0);
-	CHECK_INT(n_sets, 3);
+	CHECK_INT(n_sets, 4);
 	/* The re-imported front transmission keeps its hemispherical values
 	 * (exact sector quadrature) within 1 % of the analytic ones. */
 	for (k = 0; k < tr_klems_full()->nbands; k++)
