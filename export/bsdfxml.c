@@ -1336,6 +1336,191 @@ fill_reflection(const struct tr_export_ctx *ctx, const struct geom *g,
 	return 0;
 }
 
+/* --- fidelity: what the Klems document renders ---------------------- */
+
+/* v as a signed percentage with 2 decimals ("+2.62%"), "-" for NaN. */
+static void
+fmt_pct(char out[TR_XMLW_NUM_MAX], double v)
+{
+	char num[TR_XMLW_NUM_MAX];
+
+	if (!isfinite(v)) {
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+		return;
+	}
+	tr_xmlw_fixed(num, fabs(v) * 100, 2);
+	snprintf(out, TR_XMLW_NUM_MAX, "%s%.40s%%", v < 0 && strcmp(num,
+	    "0.00") != 0 ? "-" : "+", num);
+}
+
+static void
+fmt_4(char out[TR_XMLW_NUM_MAX], double v)
+{
+	if (!isfinite(v))
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+	else
+		tr_xmlw_fixed(out, v, 4);
+}
+
+/* The band Radiance's Klems lookup puts theta in: the last whose lower
+ * bound is <= theta (fo_getndx in bsdf_m.c). */
+static int
+band_of(const struct tr_klems_basis *b, double theta_deg)
+{
+	int k = 0;
+
+	while (k + 1 < b->nbands && b->band[k + 1].lo_deg <= theta_deg)
+		k++;
+	return k;
+}
+
+/* The mean of the column sums of m over band k's patches; the largest
+ * relative spread of the band's columns about it in *spread. */
+static double
+band_sum(const struct geom *g, const double *m, int k, double *spread)
+{
+	double s = 0, mn = 1e300, mx = -1e300;
+	int i, n = 0;
+
+	for (i = 0; i < NP; i++)
+		if (g->patch[i].band == k) {
+			double c = column_sum(g, m, i);
+
+			s += c;
+			mn = c < mn ? c : mn;
+			mx = c > mx ? c : mx;
+			n++;
+		}
+	s /= n;
+	if (spread != NULL && s > 0 && (mx - s) / s > *spread)
+		*spread = (mx - s) / s;
+	if (spread != NULL && s > 0 && (s - mn) / s > *spread)
+		*spread = (s - mn) / s;
+	return s;
+}
+
+static double
+hemi_sum(const struct geom *g, const double *m)
+{
+	double s = 0;
+	int i;
+
+	for (i = 0; i < NP; i++)
+		s += g->patch[i].lambda_sr * column_sum(g, m, i);
+	return s / M_PI;
+}
+
+/* The fidelity table (docs/exports.md): per angle of the measured curve
+ * the band Radiance looks up and the T (Transmission Front) and R
+ * (Reflection Front) it renders there, against the curve and Rd + Rs;
+ * bands beyond the curve flagged extrapolated; the sky row is the
+ * matrices' hemispherical-hemispherical values. */
+static int
+fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
+    const struct block_out *blk, struct tr_buf *note, struct tr_err *err)
+{
+	const struct tr_qa_derived *d;
+	const struct tr_qa_curve *cv;
+	const char *src;
+	char a[TR_XMLW_NUM_MAX], b[TR_XMLW_NUM_MAX], c[TR_XMLW_NUM_MAX],
+	    e[TR_XMLW_NUM_MAX], f[TR_XMLW_NUM_MAX], h[2 * TR_XMLW_NUM_MAX +
+	    2], lo[TR_XMLW_NUM_MAX], hi[TR_XMLW_NUM_MAX];
+	double rm = NAN, spread = 0, last;
+	size_t j;
+	int k, rc;
+
+	if (ctx->qa == NULL || !blk[TF].present)
+		return 0;
+	d = &ctx->qa->derived;
+	if (d->tdh_sphere.n > 0) {
+		cv = &d->tdh_sphere;
+		src = "sphere";
+	} else {
+		cv = &d->tdh_gonio;
+		src = "gonio";
+	}
+	if (cv->n == 0)
+		return 0;
+	last = cv->theta_deg[cv->n - 1];
+	if (isfinite(d->rd.value) && isfinite(d->rs.value))
+		rm = d->rd.value + d->rs.value;
+	for (k = 0; k < g->b->nbands; k++)
+		(void)band_sum(g, blk[TF].m, k, &spread);
+	tr_xmlw_fixed(c, spread * 100, 2);
+	snprintf(a, sizeof(a), "%.40s%%", c);
+	fmt_4(b, rm);
+	if ((rc = tr_buf_printf(note, err, "fidelity: what Radiance renders "
+	    "from these matrices, against the measured %s curve. An incidence "
+	    "renders the column of the Klems patch it falls in, constant "
+	    "within the patch: the band is the last whose lower bound is at "
+	    "most theta (the lookup of Radiance, fo_getndx; just below a "
+	    "bound, the band below: edge gives that value). T = sum_o "
+	    "Lambda_o TF[o][i], R = the same of Reflection Front, each the "
+	    "mean over the patches of the band (the columns of T differ from "
+	    "it by at most %s); deviation = T / measured - "
+	    "1; R-dev = R / (Rd + Rs) - 1, Rd + Rs = %s (QA); sky: a uniform "
+	    "sky, T_dd (measured) against sum_i Lambda_i T(i) / pi of the "
+	    "matrix, R likewise. extrapolated: the centre of the band lies "
+	    "beyond the last angle of the curve, its value is not measured "
+	    "(the T_dd model beyond the curve)\n"
+	    "  theta  measured  band      centre         T  deviation       R  "
+	    "   R-dev  note\n", src, a, b)) < 0)
+		return rc;
+	for (j = 0; j < cv->n; j++) {
+		double th = cv->theta_deg[j], t, r = NAN;
+		const struct tr_klems_band *bd;
+		char note_txt[160] = "";
+
+		k = band_of(g->b, th);
+		bd = &g->b->band[k];
+		t = band_sum(g, blk[TF].m, k, NULL);
+		if (blk[RF].present)
+			r = band_sum(g, blk[RF].m, k, NULL);
+		if (k > 0 && th == bd->lo_deg) {
+			double tb = band_sum(g, blk[TF].m, k - 1, NULL);
+
+			fmt_4(a, tb);
+			fmt_pct(b, cv->value[j] > 0 ? tb / cv->value[j] - 1 :
+			    NAN);
+			snprintf(note_txt, sizeof(note_txt), "edge (below: %s, "
+			    "%s)", a, b);
+		}
+		if (bd->theta_deg > last + 1e-9) {
+			tr_xmlw_fixed_trim(a, last, 2);
+			snprintf(note_txt + strlen(note_txt), sizeof(note_txt) -
+			    strlen(note_txt), "%sextrapolated (beyond %s)",
+			    note_txt[0] != '\0' ? "; " : "", a);
+		}
+		tr_xmlw_fixed_trim(a, th, 2);
+		fmt_4(b, cv->value[j]);
+		tr_xmlw_fixed_trim(lo, bd->lo_deg, 1);
+		tr_xmlw_fixed_trim(hi, bd->hi_deg, 1);
+		snprintf(h, sizeof(h), "%s-%s", lo, hi);
+		tr_xmlw_fixed_trim(c, bd->theta_deg, 1);
+		fmt_4(e, t);
+		fmt_pct(f, cv->value[j] > 0 ? t / cv->value[j] - 1 : NAN);
+		fmt_4(lo, r);
+		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
+		if ((rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
+		    "%9s  %6s  %8s  %s\n", a, b, h, c, e, f, lo, hi,
+		    note_txt)) < 0)
+			return rc;
+	}
+	{
+		double t = hemi_sum(g, blk[TF].m), r = blk[RF].present ?
+		    hemi_sum(g, blk[RF].m) : NAN;
+
+		fmt_4(b, d->tdd.value);
+		fmt_4(e, t);
+		fmt_pct(f, d->tdd.value > 0 ? t / d->tdd.value - 1 : NAN);
+		fmt_4(lo, r);
+		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
+		rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
+		    "%9s  %6s  %8s\n", "sky", b, "all", "-", e, f, lo, hi);
+	}
+	return rc;
+}
+
 int
 tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
     struct tr_export_out *out, struct tr_err *err)
@@ -1445,6 +1630,8 @@ tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 		if (blk[k].note.len > 0 && (rc = tr_buf_add(&note,
 		    blk[k].note.data, blk[k].note.len, err)) < 0)
 			goto done;
+	if ((rc = fidelity_note(ctx, &g, blk, &note, err)) < 0)
+		goto done;
 
 	tr_export_basename(ctx, base, sizeof(base));
 	snprintf(name, sizeof(name), "%s.xml", base);

@@ -112,6 +112,96 @@ END {
 arc=$?
 check "TF column sums = sphere curve, TB = reciprocal of TF ($(cat "$T/sums"))" [ "$arc" -eq 0 ]
 
+# The fidelity table of the comment, recomputed here: for each angle of
+# the sphere CSV, the band Radiance looks up (the last whose lower bound
+# is <= theta), the mean over its patches of the written TF and RF column
+# sums, the deviation from the CSV, edge rows at a band's lower bound,
+# extrapolated where the band's centre is beyond the CSV's last angle;
+# the sky row: sum_i Lambda_i T(i) / pi.  Every printed number within
+# its last digit.
+awk -v sphere="$EX/sphere.csv" '
+function abs(x) { return x < 0 ? -x : x }
+function near(a, b, tol) { return abs(a - b) <= tol }
+BEGIN {
+	pi = atan2(0, -1)
+	nb = split("0 5 15 25 35 45 55 65 75", lo, " ")
+	split("5 15 25 35 45 55 65 75 90", hi, " ")
+	split("1 8 16 20 24 24 24 16 12", nphi, " ")
+	split("0 10 20 30 40 50 60 70 82.5", th, " ")
+	p = 0
+	for (b = 1; b <= nb; b++) {
+		c1 = cos(lo[b] * pi / 180); c2 = cos(hi[b] * pi / 180)
+		first[b] = p
+		for (k = 0; k < nphi[b]; k++) {
+			lam[p] = pi * (c1 * c1 - c2 * c2) / nphi[b]
+			band[p++] = b
+		}
+	}
+	ns = 0
+	while ((getline line < sphere) > 0) {
+		if (line ~ /^#/ || line ~ /^theta/)
+			continue
+		split(line, f, ",")
+		st[ns] = f[1] + 0; sv[ns] = f[2] + 0; ns++
+	}
+}
+/<WavelengthDataDirection>/ {
+	blk = $0
+	sub(/.*<WavelengthDataDirection>/, "", blk)
+	sub(/<.*/, "", blk)
+}
+/^  theta  measured  band/ { intab = 1; next }
+intab && /^-->/ { intab = 0 }
+intab { nr++; R[nr] = $0 }
+/<ScatteringData>/ { row = 0; inm = 1; next }
+/<\/ScatteringData>/ { inm = 0; next }
+inm {
+	for (i = 1; i <= NF; i++)
+		cs[blk, i - 1] += lam[row] * $i
+	row++
+}
+function bandmean(bl, b,   i, s, n) {
+	for (i = 0; i < 145; i++)
+		if (band[i] == b) { s += cs[bl, i]; n++ }
+	return s / n
+}
+END {
+	tf = "Transmission Front"; rf = "Reflection Front"
+	if (nr != ns + 1) { print "rows " nr " for " ns " angles"; exit 1 }
+	for (j = 0; j < ns; j++) {
+		n = split(R[j + 1], F, " ")
+		t = st[j]; b = 1
+		while (b < nb && lo[b + 1] <= t) b++
+		T = bandmean(tf, b); Rr = bandmean(rf, b)
+		dev = (T / sv[j] - 1) * 100
+		d = F[6]; sub(/%/, "", d)
+		if (F[1] != t || !near(F[2], sv[j], 5e-5) ||
+		    F[3] != lo[b] "-" hi[b] || F[4] != th[b] ||
+		    !near(F[5], T, 5e-5) || !near(d, dev, 0.006) ||
+		    !near(F[7], Rr, 5e-5)) { print "row " t ": " R[j + 1]; bad++ }
+		edge = (b > 1 && t == lo[b])
+		if (edge != (R[j + 1] ~ /edge \(below: /)) { print "edge " t; bad++ }
+		if (edge) {
+			e = R[j + 1]; sub(/.*below: /, "", e); sub(/,.*/, "", e)
+			if (!near(e, bandmean(tf, b - 1), 5e-5)) { print "below " t; bad++ }
+		}
+		ex = (th[b] > st[ns - 1])
+		if (ex != (R[j + 1] ~ /extrapolated/)) { print "extrap " t; bad++ }
+		if (ex) nex++
+		if (t == 45) d45 = dev
+		if (t == 75) d75 = dev
+	}
+	split(R[nr], F, " ")
+	for (i = 0; i < 145; i++) sky += lam[i] * cs[tf, i] / pi
+	if (F[1] != "sky" || !near(F[5], sky, 5e-5)) { print "sky " R[nr]; bad++ }
+	printf "bad=%d extrapolated=%d dev45=%.2f%% dev75=%.2f%% sky=%.4f\n",
+	    bad, nex, d45, d75, sky
+	exit !(bad == 0 && nex == 1)
+}' "$f" >"$T/fid"
+arc=$?
+check "fidelity table = the matrices' band sums vs the CSV ($(tail -1 "$T/fid"))" \
+    [ "$arc" -eq 0 ]
+
 # Deterministic: a second export gives the same bytes.
 tr --db "$db" export --format bsdf-xml --out "$T/y" lumen-sandwich-70
 check "exported again" [ "$rc" -eq 0 ]
