@@ -967,8 +967,8 @@ scale_reciprocal(const struct geom *g, double *m,
 
 /* --- the document ---------------------------------------------------- */
 
-static const char *
-device_type(const char *product_type)
+const char *
+tr_export__device_type(const char *product_type)
 {
 	static const struct {
 		const char *type, *device;
@@ -1120,7 +1120,7 @@ put_document(const struct tr_export_ctx *ctx, const struct geom *g,
 			goto done;
 	}
 	if ((rc = put_element(b, "\t\t\t", "DeviceType", "",
-	    device_type(s->product_type), err)) < 0 ||
+	    tr_export__device_type(s->product_type), err)) < 0 ||
 	    (s->description != NULL && (rc = put_element(b, "\t\t\t",
 	    "Comments", "", s->description, err)) < 0) ||
 	    (rc = tr_buf_puts(b, "\t\t</Material>\n", err)) < 0 ||

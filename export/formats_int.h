@@ -21,6 +21,12 @@ int	tr_export__angle_basis(const struct tr_klems_basis *kb,
 /* Append text to b as an XML comment: escaped, no "--" (bsdfxml.c). */
 int	tr_export__xml_comment(struct tr_buf *b, const char *text,
 	    struct tr_err *err);
+/* The bsdf-ttree export: TensorTree3 from gonio data (ttree.c). */
+int	tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
+	    struct tr_export_out *out, struct tr_err *err);
+/* WINDOW's DeviceType for a registry product type ("Other" when none
+ * fits; bsdfxml.c). */
+const char *tr_export__device_type(const char *product_type);
 int	tr_export__trans_normal(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
 int	tr_export__trans_diffuse(const struct tr_export_ctx *ctx,
@@ -44,6 +50,11 @@ TR_EXPORT_FORMAT("bsdf-xml", 1, "WINDOW BSDF XML: an imported file as it "
     "with them); Radiance's BSDF material for annual simulations with "
     "complex fenestration",
     tr_export__bsdf_xml)
+TR_EXPORT_FORMAT("bsdf-ttree", 1, "BSDF XML with Radiance tensor trees "
+    "(TensorTree3, isotropic) built from the gonio data",
+    "Radiance's BSDF material where T(theta) must follow the measured "
+    "curve more finely than the Klems bands (within 1 % at its angles)",
+    tr_export__bsdf_ttree)
 TR_EXPORT_FORMAT("trans-normal", 1, "Radiance trans, total "
     "transmittance T(0)",
     "a quick Radiance model for direct sun near normal incidence; "

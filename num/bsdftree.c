@@ -12,7 +12,8 @@
  *
  * Coordinates (Radiance's vectors, pointing away from the surface; "in"
  * toward the source): TensorTree4 (x0, x1) = SC(-in_x, -in_y),
- * (x2, x3) = SC(out_x, out_y); TensorTree3 x0 = 0.5 - 0.5 |in_xy|, the
+ * (x2, x3) = SC(out_x, out_y); TensorTree3 x0 = (0.5 - 1e-6) - 0.5 |in_xy|
+ * (Radiance's FTINY: normal incidence in the lower half), the
  * outgoing vector turned about Z by -atan2(-in_y, -in_x), then
  * (x1, x2) = SC(rot_x, rot_y).  SC is the Shirley-Chiu concentric map
  * of the unit disk onto the unit square.
@@ -198,7 +199,9 @@ tr_tree_eval(const void *tp, double ix, double iy, double ox, double oy)
 
 		if (ix == 0 && iy == 0)
 			c = 1, s = 0;
-		x[0] = 0.5 - 0.5 * sqrt(ix * ix + iy * iy);
+		/* Radiance's bsdf_t.c: (.5 - FTINY), FTINY = 1e-6, so that
+		 * normal incidence looks up the lower half, x0 < 0.5 */
+		x[0] = (0.5 - 1e-6) - 0.5 * sqrt(ix * ix + iy * iy);
 		sc(c * ox - s * oy, s * ox + c * oy, &x[1], &x[2]);
 	}
 	return lookup(t, x);

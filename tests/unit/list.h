@@ -9,6 +9,7 @@
 #include "tests/unit/list_bsdfxml.h"
 #include "tests/unit/list_rad.h"
 #include "tests/unit/list_bsdfxml_export.h"
+#include "tests/unit/list_ttree.h"
 #include "tests/unit/list_hid.h"
 #include "tests/unit/list_scene.h"
 #include "tests/unit/list_access.h"

@@ -1,0 +1,1008 @@
+/* ttree.c - the "bsdf-ttree" export: a BSDF XML document (WindowElement,
+ * shared/formats/bsdf-xml.md section 7) holding Radiance TensorTree3
+ * blocks (isotropic, LBNL/Shirley-Chiu) built from a version's
+ * goniophotometer sets, for products whose transmittance changes faster
+ * with the angle of incidence than the Klems bands can follow.
+ *
+ * Coordinates (Radiance's, bsdf-xml.md section 7 and bsdf_t.c): for an
+ * incident vector "in" (toward the source), x0 = (0.5 - 1e-6) -
+ * 0.5 |in_xy| (normal incidence just below 0.5, grazing near 0; the
+ * half x0 >= 0.5 is never looked up and is written { 0 }); the outgoing
+ * vector turned about Z so that the incident propagation azimuth is 0,
+ * then (x1, x2) = the Shirley-Chiu square point of its (x, y).  In that
+ * turned frame the through (or mirror) direction is (sin theta_in, 0):
+ * psi = 0.  The registry frame is a half turn about Y from Radiance's
+ * (export/bsdfxml.c), which makes registry outgoing azimuth phi_out =
+ * phi_in + 180 - psi.
+ *
+ * Cells.  Every leaf is a cube; a tree's x0 resolution is its outgoing
+ * resolution.  Transmission trees use 128 cells per unit in x0 (and in
+ * x1, x2) for x0 < 1/32 (theta_in above 69.6 degrees), 64 for x0 < 1/8
+ * (above 48.6) and 32 elsewhere: 102400 values.  Reflection trees use 32
+ * throughout.  Each x0 cell is one slice of outgoing values; its
+ * representative incidence is the angle of the measured curve (the QA
+ * transmittance curve: sphere, else gonio) that lies in it (the one
+ * nearest its centre when several do), else its centre.
+ *
+ * Values.  The outgoing distribution at theta_in is that of the measured
+ * incidences at the two bracketing measured theta_in (all incidences of
+ * one theta_in averaged, each turned to its own phi_in: rotationally
+ * invariant data only), linear in theta_in between them, the nearest
+ * beyond; each outgoing direction evaluated by num/quad.h's evaluator
+ * (bilinear on lattices, the sector, the nearest sample), a direction
+ * outside the covered part by the nearest covered theta_out below it.
+ * A block of a side with a sphere curve of its quantity is scaled slice
+ * by slice so that the slice's hemispherical sum, pi / N^2 sum v, is the
+ * curve at the slice's representative angle (tr_num_interp, the T_dd
+ * model beyond the curve): at every angle of the curve the tree renders
+ * the curve.  A narrow through peak is interpolated between the measured
+ * incidences, not moved (bsdf-xml's Klems export moves it).
+ *
+ * Blocks.  Transmission Front from the front BTDF set (required);
+ * Transmission Back from the back BTDF set, else by reciprocity of the
+ * front model, TB(theta_i, theta_o, psi) = TF(theta_o, theta_i, -psi)
+ * (Radiance does not apply reciprocity to isotropic trees, so both are
+ * written).  Reflection Front and Back from a BRDF set of that side; a
+ * side without one takes the other side's tree value for value, stated
+ * as an assumption (the faces reflect alike); with no BRDF set at all,
+ * both from the declared surface reflectances (Rd / pi everywhere, Rs
+ * in the mirror cell).  The opening comment says what each block came
+ * from and has the fidelity table: per angle of the curve, the T and R
+ * the tree renders there (its slice's sums, from the values as
+ * written), the worst deviation between the angles, and the sky. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "common/xmlw.h"
+#include "export/export.h"
+#include "export/formats_int.h"
+#include "num/angle.h"
+#include "num/curve.h"
+#include "num/quad.h"
+#include "qa/qa.h"
+
+#define TT_FTINY	1e-6		/* Radiance's, in x0 */
+#define RES		256		/* integer positions: 1 / RES */
+#define REFL_N		32
+#define SCALE_STEP	0.5		/* degrees, reciprocity's table */
+#define NSCALE		181
+#define SCALE_N		32		/* its outgoing grid */
+#define MAX_GROUPS	256
+
+enum { TF = 0, TB, RF, RB, NBLK };
+
+static const char *const blk_name[NBLK] = {
+	"Transmission Front", "Transmission Back", "Reflection Front",
+	"Reflection Back"
+};
+
+/* x0 regions of a tree: [lo, hi) with n cells per unit. */
+struct region {
+	double	lo, hi;
+	int	n;
+};
+
+static const struct region trans_regions[] = {
+	{ 0, 1.0 / 32, 128 }, { 1.0 / 32, 1.0 / 8, 64 }, { 1.0 / 8, 0.5, 32 },
+	{ 0, 0, 0 }
+};
+static const struct region refl_regions[] = {
+	{ 0, 0.5, REFL_N }, { 0, 0, 0 }
+};
+
+/* The measured incidences of one theta_in. */
+struct member {
+	double			 phi_in_deg;
+	struct tr_num_quad	 q;
+	struct tr_num_eval	 e;
+	int			 ok;
+};
+
+struct group {
+	double		 theta_deg;
+	size_t		 n;
+	struct member	*m;
+};
+
+enum mkind { M_DATA, M_RECIP, M_DECLARED };
+
+struct model {
+	enum mkind	 kind;
+	size_t		 ng;
+	struct group	*g;		/* M_DATA */
+	const struct tr_sphere_curve *curve;	/* M_DATA: scale to it */
+	const struct model *base;	/* M_RECIP */
+	double		 scale[NSCALE];	/* M_DATA used as a base */
+	int		 have_scale;
+	double		 rd, rs;	/* M_DECLARED */
+};
+
+/* One slice: the outgoing values of x0 cell j at n cells per unit. */
+struct slice {
+	int	 n, j;
+	double	 theta_deg;		/* representative incidence */
+	double	 t;			/* pi / n^2 sum v, as written */
+	double	*v;			/* n x n, x1 slower */
+};
+
+struct tree {
+	int		 present;
+	const struct region *reg;
+	size_t		 ns;
+	struct slice	*s;
+	struct tr_buf	 note;
+};
+
+/* --- numbers --------------------------------------------------------- */
+
+/* v as %.5g with '.' whatever the locale; zero without a sign. */
+static void
+fmt_g5(char out[TR_XMLW_NUM_MAX], double v)
+{
+	char tmp[48];
+	const char *p;
+	size_t n = 0;
+	int dot = 0;
+
+	if (v == 0)
+		v = 0;
+	snprintf(tmp, sizeof(tmp), "%.5g", v);
+	for (p = tmp; *p != '\0' && n + 1 < TR_XMLW_NUM_MAX; p++) {
+		if ((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' ||
+		    *p == 'e') {
+			out[n++] = *p;
+			dot = 0;
+		} else if (!dot) {
+			out[n++] = '.';
+			dot = 1;
+		}
+	}
+	out[n] = '\0';
+}
+
+/* The double that fmt_g5's text reads back as. */
+static double
+as_written(double v)
+{
+	char tmp[48];
+
+	snprintf(tmp, sizeof(tmp), "%.5g", v);
+	return strtod(tmp, NULL);
+}
+
+static void
+fmt_4(char out[TR_XMLW_NUM_MAX], double v)
+{
+	if (!isfinite(v))
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+	else
+		tr_xmlw_fixed(out, v, 4);
+}
+
+static void
+fmt_pct(char out[TR_XMLW_NUM_MAX], double v)
+{
+	char num[TR_XMLW_NUM_MAX];
+
+	if (!isfinite(v)) {
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+		return;
+	}
+	tr_xmlw_fixed(num, fabs(v) * 100, 2);
+	snprintf(out, TR_XMLW_NUM_MAX, "%s%.40s%%", v < 0 && strcmp(num,
+	    "0.00") != 0 ? "-" : "+", num);
+}
+
+/* x0 of incidence theta, and back. */
+static double
+x0_of(double theta_deg)
+{
+	return (0.5 - TT_FTINY) - 0.5 * sin(theta_deg * TR_NUM_D2R);
+}
+
+static double
+theta_of(double x0)
+{
+	double s = 2 * ((0.5 - TT_FTINY) - x0);
+
+	s = s < 0 ? 0 : s > 1 ? 1 : s;
+	return asin(s) / TR_NUM_D2R;
+}
+
+/* Shirley-Chiu: the unit square point (u, v) onto the unit disk. */
+static void
+square2disk(double u, double v, double *x, double *y)
+{
+	double a = 2 * u - 1, b = 2 * v - 1, r, phi;
+
+	if (a == 0 && b == 0) {
+		*x = *y = 0;
+		return;
+	}
+	if (fabs(a) > fabs(b)) {
+		r = a;
+		phi = TR_NUM_PI / 4 * (b / a);
+	} else {
+		r = b;
+		phi = TR_NUM_PI / 2 - TR_NUM_PI / 4 * (a / b);
+	}
+	*x = r * cos(phi);
+	*y = r * sin(phi);
+}
+
+/* --- the model ------------------------------------------------------- */
+
+static void
+model_release(struct model *m)
+{
+	size_t i, k;
+
+	for (i = 0; i < m->ng; i++) {
+		for (k = 0; k < m->g[i].n; k++) {
+			if (m->g[i].m[k].ok)
+				tr_num_eval_release(&m->g[i].m[k].e);
+			tr_num_quad_release(&m->g[i].m[k].q);
+		}
+		free(m->g[i].m);
+	}
+	free(m->g);
+	memset(m, 0, sizeof(*m));
+}
+
+static int
+cmp_group(const void *a, const void *b)
+{
+	double x = ((const struct group *)a)->theta_deg;
+	double y = ((const struct group *)b)->theta_deg;
+
+	return x < y ? -1 : x > y;
+}
+
+/* Group set's incidences by theta_in (within match degrees). */
+static int
+model_data(struct model *m, const struct tr_gonio_set *set, double match_deg,
+    double max_hole_deg, const struct tr_sphere_curve *curve,
+    struct tr_err *err)
+{
+	size_t i, k;
+	int rc;
+
+	memset(m, 0, sizeof(*m));
+	m->kind = M_DATA;
+	m->curve = curve;
+	if ((m->g = calloc(MAX_GROUPS, sizeof(*m->g))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < set->n_inc; i++) {
+		const struct tr_incidence *inc = &set->inc[i];
+		struct member *nm;
+
+		for (k = 0; k < m->ng; k++)
+			if (fabs(m->g[k].theta_deg - inc->theta_in_deg) <=
+			    match_deg)
+				break;
+		if (k == m->ng) {
+			if (m->ng == MAX_GROUPS)
+				return tr_err_set(err, TR_ETOOBIG, "more than "
+				    "%d incidence angles", MAX_GROUPS);
+			m->g[m->ng++].theta_deg = inc->theta_in_deg;
+		}
+		if ((nm = realloc(m->g[k].m, (m->g[k].n + 1) *
+		    sizeof(*nm))) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		m->g[k].m = nm;
+		nm = &nm[m->g[k].n++];
+		memset(nm, 0, sizeof(*nm));
+		nm->phi_in_deg = inc->phi_in_deg;
+		if ((rc = tr_num_quad_build(&nm->q, inc, set->layout,
+		    max_hole_deg, err)) < 0 ||
+		    (rc = tr_num_eval_init(&nm->e, &nm->q, inc, err)) < 0)
+			return rc;
+		nm->ok = 1;
+	}
+	qsort(m->g, m->ng, sizeof(*m->g), cmp_group);
+	return 0;
+}
+
+/* The mean of group g's incidences at turned outgoing (theta_o, psi). */
+static double
+group_value(const struct group *g, double theta_o_deg, double psi_deg)
+{
+	double s = 0;
+	size_t k;
+
+	for (k = 0; k < g->n; k++) {
+		double v = 0, th, ph = tr_num_wrap360(g->m[k].phi_in_deg +
+		    180 - psi_deg);
+
+		for (th = theta_o_deg; th >= 0; th -= 1)
+			if (tr_num_eval(&g->m[k].e, th, ph, &v) == 0)
+				break;
+		s += th >= 0 && v > 0 ? v : 0;
+	}
+	return g->n > 0 ? s / (double)g->n : 0;
+}
+
+/* The measured shape at theta_in: linear between the bracketing groups. */
+static double
+shape(const struct model *m, double theta_in_deg, double theta_o_deg,
+    double psi_deg)
+{
+	size_t k;
+	double w;
+
+	if (m->ng == 0)
+		return 0;
+	if (theta_in_deg <= m->g[0].theta_deg || m->ng == 1)
+		return group_value(&m->g[0], theta_o_deg, psi_deg);
+	if (theta_in_deg >= m->g[m->ng - 1].theta_deg)
+		return group_value(&m->g[m->ng - 1], theta_o_deg, psi_deg);
+	for (k = 0; k + 1 < m->ng && m->g[k + 1].theta_deg < theta_in_deg;
+	    k++)
+		;
+	w = (theta_in_deg - m->g[k].theta_deg) / (m->g[k + 1].theta_deg -
+	    m->g[k].theta_deg);
+	return (1 - w) * group_value(&m->g[k], theta_o_deg, psi_deg) +
+	    w * group_value(&m->g[k + 1], theta_o_deg, psi_deg);
+}
+
+/* Turned outgoing direction of square cell (i1, i2) of n. */
+static void
+cell_dir(int n, int i1, int i2, double *theta_o_deg, double *psi_deg)
+{
+	double x, y, r;
+
+	square2disk((i1 + 0.5) / n, (i2 + 0.5) / n, &x, &y);
+	r = sqrt(x * x + y * y);
+	*theta_o_deg = asin(r > 1 ? 1 : r) / TR_NUM_D2R;
+	*psi_deg = atan2(y, x) / TR_NUM_D2R;
+}
+
+/* The curve's value at theta (the T_dd model beyond it). */
+static double
+curve_at(const struct tr_sphere_curve *c, double theta_deg)
+{
+	return tr_num_interp(c->theta_deg, c->value, c->n, theta_deg, 1);
+}
+
+/* A data model's scale factor at theta, for reciprocity: the curve over
+ * the shape's hemispherical sum, on a table of SCALE_STEP degrees. */
+static int
+model_scale(struct model *m)
+{
+	int k, i1, i2;
+
+	for (k = 0; k < NSCALE; k++) {
+		double th = k * SCALE_STEP, s = 0;
+
+		if (m->curve == NULL) {
+			m->scale[k] = 1;
+			continue;
+		}
+		for (i1 = 0; i1 < SCALE_N; i1++)
+			for (i2 = 0; i2 < SCALE_N; i2++) {
+				double to, ps;
+
+				cell_dir(SCALE_N, i1, i2, &to, &ps);
+				s += shape(m, th, to, ps);
+			}
+		s *= TR_NUM_PI / (SCALE_N * SCALE_N);
+		m->scale[k] = s > 0 ? curve_at(m->curve, th) / s : 0;
+	}
+	m->have_scale = 1;
+	return 0;
+}
+
+static double
+scaled(const struct model *m, double theta_in_deg, double theta_o_deg,
+    double psi_deg)
+{
+	double x = theta_in_deg / SCALE_STEP, w;
+	int k = (int)x;
+
+	if (k >= NSCALE - 1) {
+		k = NSCALE - 2;
+		x = NSCALE - 1;
+	}
+	w = x - k;
+	return ((1 - w) * m->scale[k] + w * m->scale[k + 1]) *
+	    shape(m, theta_in_deg, theta_o_deg, psi_deg);
+}
+
+/* Fill slice sl (its n, theta set) from model m. */
+static void
+fill_slice(const struct model *m, struct slice *sl)
+{
+	int n = sl->n, i1, i2;
+	double s = 0, f = 1;
+
+	for (i1 = 0; i1 < n; i1++)
+		for (i2 = 0; i2 < n; i2++) {
+			double to, ps, v = 0;
+
+			cell_dir(n, i1, i2, &to, &ps);
+			if (m->kind == M_DATA)
+				v = shape(m, sl->theta_deg, to, ps);
+			else if (m->kind == M_RECIP)
+				v = scaled(m->base, to, sl->theta_deg, -ps);
+			else
+				v = m->rd / TR_NUM_PI;
+			sl->v[i1 * n + i2] = v;
+			s += v;
+		}
+	if (m->kind == M_DECLARED && m->rs > 0) {
+		/* the mirror direction (sin theta, 0): u = (1 + s) / 2, v =
+		 * 1/2, the upper cell at the boundary as the lookup does */
+		int u = (int)((1 + sin(sl->theta_deg * TR_NUM_D2R)) / 2 * n);
+
+		u = u >= n ? n - 1 : u;
+		sl->v[u * n + n / 2] += m->rs * n * n / TR_NUM_PI;
+	}
+	s *= TR_NUM_PI / ((double)n * n);
+	if (m->kind == M_DATA && m->curve != NULL && s > 0)
+		f = curve_at(m->curve, sl->theta_deg) / s;
+	for (s = 0, i1 = 0; i1 < n * n; i1++) {
+		sl->v[i1] = as_written(sl->v[i1] * f);
+		s += sl->v[i1];
+	}
+	sl->t = s * TR_NUM_PI / ((double)n * n);
+}
+
+/* --- the trees ------------------------------------------------------- */
+
+static void
+tree_release(struct tree *t)
+{
+	size_t i;
+
+	for (i = 0; i < t->ns; i++)
+		free(t->s[i].v);
+	free(t->s);
+	t->s = NULL;
+	t->ns = 0;
+	tr_buf_release(&t->note);
+}
+
+/* The representative angle of x0 cell [a, b): the curve angle in it
+ * nearest its centre, else the centre. */
+static double
+rep_theta(const double *ang, size_t n_ang, double a, double b)
+{
+	double c = (a + b) / 2, best = -1, bd = 1e300;
+	size_t k;
+
+	for (k = 0; k < n_ang; k++) {
+		double x = x0_of(ang[k]);
+
+		if (x >= a && x < b && fabs(x - c) < bd) {
+			bd = fabs(x - c);
+			best = ang[k];
+		}
+	}
+	return best >= 0 ? best : theta_of(c);
+}
+
+static int
+tree_build(struct tree *t, const struct region *reg, const struct model *m,
+    const double *ang, size_t n_ang, struct tr_err *err)
+{
+	const struct region *r;
+	size_t cap = 0;
+	int j;
+
+	t->reg = reg;
+	t->present = 1;
+	for (r = reg; r->n > 0; r++)
+		cap += (size_t)((r->hi - r->lo) * r->n + 0.5);
+	if ((t->s = calloc(cap, sizeof(*t->s))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (r = reg; r->n > 0; r++)
+		for (j = (int)(r->lo * r->n + 0.5); j < (int)(r->hi * r->n +
+		    0.5); j++) {
+			struct slice *sl = &t->s[t->ns++];
+
+			sl->n = r->n;
+			sl->j = j;
+			sl->theta_deg = rep_theta(ang, n_ang, (double)j / r->n,
+			    (double)(j + 1) / r->n);
+			if ((sl->v = malloc(sizeof(double) * (size_t)r->n *
+			    (size_t)r->n)) == NULL)
+				return tr_err_set(err, TR_ENOMEM, "out of "
+				    "memory");
+			fill_slice(m, sl);
+		}
+	return 0;
+}
+
+static int
+tree_copy(struct tree *dst, const struct tree *src, struct tr_err *err)
+{
+	size_t i;
+
+	dst->reg = src->reg;
+	dst->present = 1;
+	if ((dst->s = calloc(src->ns, sizeof(*dst->s))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < src->ns; i++) {
+		size_t nn = (size_t)src->s[i].n * (size_t)src->s[i].n;
+
+		dst->s[i] = src->s[i];
+		if ((dst->s[i].v = malloc(sizeof(double) * nn)) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		memcpy(dst->s[i].v, src->s[i].v, sizeof(double) * nn);
+		dst->ns++;
+	}
+	return 0;
+}
+
+/* The cells per unit of x0 over [a, b), or 0 when not uniform. */
+static int
+region_n(const struct region *reg, double a, double b)
+{
+	const struct region *r;
+
+	for (r = reg; r->n > 0; r++)
+		if (a >= r->lo && b <= r->hi)
+			return r->n;
+	return 0;
+}
+
+static const struct slice *
+slice_at(const struct tree *t, int n, int j)
+{
+	size_t i;
+
+	for (i = 0; i < t->ns; i++)
+		if (t->s[i].n == n && t->s[i].j == j)
+			return &t->s[i];
+	return NULL;
+}
+
+/* The slice holding incidence theta. */
+static const struct slice *
+slice_of(const struct tree *t, double theta_deg)
+{
+	const struct region *r;
+	double x = x0_of(theta_deg);
+
+	for (r = t->reg; r->n > 0; r++)
+		if (x >= r->lo && x < r->hi)
+			return slice_at(t, r->n, (int)(x * r->n));
+	return NULL;
+}
+
+/* The node at integer position (x, u, v) of side sz (units of 1/RES). */
+static int
+put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
+    int depth, struct tr_err *err)
+{
+	char num[TR_XMLW_NUM_MAX];
+	int n, g, i0, i1, i2, k, rc, col = 0;
+
+	if ((rc = tr_buf_printf(b, err, "%*s{", depth, "")) < 0)
+		return rc;
+	if (2 * x >= RES)
+		return tr_buf_puts(b, " 0 }\n", err);
+	n = region_n(t->reg, (double)x / RES, (double)(x + sz) / RES);
+	if (n == 0 || sz * n < RES) {
+		if ((rc = tr_buf_puts(b, "\n", err)) < 0)
+			return rc;
+		for (k = 0; k < 8; k++)
+			if ((rc = put_node(t, x + (k & 1 ? sz / 2 : 0),
+			    u + (k & 2 ? sz / 2 : 0), v + (k & 4 ? sz / 2 : 0),
+			    sz / 2, b, depth + 1, err)) < 0)
+				return rc;
+		return tr_buf_printf(b, err, "%*s}\n", depth, "");
+	}
+	g = sz * n / RES;
+	for (i0 = 0; i0 < g; i0++) {
+		const struct slice *sl = slice_at(t, n, x * n / RES + i0);
+
+		if (sl == NULL)
+			return tr_err_set(err, TR_EUSAGE, "tensor tree: no "
+			    "slice %d of %d", x * n / RES + i0, n);
+		for (i1 = 0; i1 < g; i1++)
+			for (i2 = 0; i2 < g; i2++) {
+				fmt_g5(num, sl->v[(u * n / RES + i1) * n +
+				    v * n / RES + i2]);
+				if ((rc = tr_buf_printf(b, err, "%s%s",
+				    col == 0 ? "\n" : " ", num)) < 0)
+					return rc;
+				col = (col + 1) % 16;
+			}
+	}
+	return tr_buf_puts(b, " }\n", err);
+}
+
+/* --- the document ---------------------------------------------------- */
+
+static int
+put_el(struct tr_buf *b, const char *indent, const char *name,
+    const char *attrs, const char *text, struct tr_err *err)
+{
+	int rc;
+
+	if ((rc = tr_buf_printf(b, err, "%s<%s%s>", indent, name, attrs)) < 0 ||
+	    (rc = tr_xmlw_escape(b, text, strcmp(name, "Comments") == 0 ? 0 :
+	    TR_XMLW_LINE, err)) < 0)
+		return rc;
+	return tr_buf_printf(b, err, "</%s>\n", name);
+}
+
+static int
+put_tree_block(const struct tree *t, int k, struct tr_buf *b,
+    struct tr_err *err)
+{
+	int rc;
+
+	if ((rc = tr_buf_printf(b, err, "\t\t<WavelengthData>\n"
+	    "\t\t\t<LayerNumber>System</LayerNumber>\n"
+	    "\t\t\t<Wavelength unit=\"Integral\">Visible</Wavelength>\n"
+	    "\t\t\t<SourceSpectrum>CIE Illuminant D65 1nm.ssp"
+	    "</SourceSpectrum>\n"
+	    "\t\t\t<DetectorSpectrum>ASTM E308 1931 Y.dsp</DetectorSpectrum>\n"
+	    "\t\t\t<WavelengthDataBlock>\n"
+	    "\t\t\t\t<WavelengthDataDirection>%s</WavelengthDataDirection>\n"
+	    "\t\t\t\t<AngleBasis>LBNL/Shirley-Chiu</AngleBasis>\n"
+	    "\t\t\t\t<ScatteringDataType>BTDF</ScatteringDataType>\n"
+	    "\t\t\t\t<ScatteringData>\n", blk_name[k])) < 0 ||
+	    (rc = put_node(t, 0, 0, 0, RES, b, 0, err)) < 0)
+		return rc;
+	return tr_buf_puts(b, "\t\t\t\t</ScatteringData>\n"
+	    "\t\t\t</WavelengthDataBlock>\n"
+	    "\t\t</WavelengthData>\n", err);
+}
+
+/* The fidelity table. */
+static int
+fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
+    struct tr_buf *note, struct tr_err *err)
+{
+	const struct tr_qa_derived *d = &ctx->qa->derived;
+	const struct tr_qa_curve *cv = d->tdh_sphere.n > 0 ? &d->tdh_sphere :
+	    &d->tdh_gonio;
+	const char *src = d->tdh_sphere.n > 0 ? "sphere" : "gonio";
+	char a[TR_XMLW_NUM_MAX], b[TR_XMLW_NUM_MAX], c[TR_XMLW_NUM_MAX],
+	    e[TR_XMLW_NUM_MAX], f[TR_XMLW_NUM_MAX], g[TR_XMLW_NUM_MAX],
+	    h[TR_XMLW_NUM_MAX], lo[TR_XMLW_NUM_MAX], hi[TR_XMLW_NUM_MAX];
+	double rm = NAN, last, worst = 0, worst_th = 0, tdd = 0, rdd = 0, th;
+	size_t j;
+	int rc;
+
+	if (cv->n == 0)
+		return 0;
+	last = cv->theta_deg[cv->n - 1];
+	if (isfinite(d->rd.value) && isfinite(d->rs.value))
+		rm = d->rd.value + d->rs.value;
+	/* Between the angles: every 0.1 degree of 0..min(75, last). */
+	for (th = 0; th <= (last < 75 ? last : 75) + 1e-9; th += 0.1) {
+		const struct slice *sl = slice_of(&tr[TF], th);
+		double want = tr_num_interp(cv->theta_deg, cv->value, cv->n, th,
+		    1);
+
+		if (sl != NULL && want > 0 && fabs(sl->t / want - 1) > worst) {
+			worst = fabs(sl->t / want - 1);
+			worst_th = th;
+		}
+	}
+	/* The sky: T_dd = sum over slices of T (sin^2 hi - sin^2 lo). */
+	for (j = 0; j < tr[TF].ns; j++) {
+		const struct slice *sl = &tr[TF].s[j];
+		double s1 = sin(theta_of((double)sl->j / sl->n) * TR_NUM_D2R);
+		double s2 = sin(theta_of((double)(sl->j + 1) / sl->n) *
+		    TR_NUM_D2R);
+
+		tdd += sl->t * (s1 * s1 - s2 * s2);
+	}
+	for (j = 0; tr[RF].present && j < tr[RF].ns; j++) {
+		const struct slice *sl = &tr[RF].s[j];
+		double s1 = sin(theta_of((double)sl->j / sl->n) * TR_NUM_D2R);
+		double s2 = sin(theta_of((double)(sl->j + 1) / sl->n) *
+		    TR_NUM_D2R);
+
+		rdd += sl->t * (s1 * s1 - s2 * s2);
+	}
+	if (!tr[RF].present)
+		rdd = NAN;
+	fmt_4(b, rm);
+	fmt_pct(a, worst);
+	tr_xmlw_fixed_trim(c, worst_th, 1);
+	tr_xmlw_fixed_trim(e, last < 75 ? last : 75, 2);
+	if ((rc = tr_buf_printf(note, err, "fidelity: what Radiance renders "
+	    "from these trees (nearest leaf, no interpolation), against the "
+	    "measured %s curve. An incidence renders the slice of the x0 cell "
+	    "it falls in (incidences cell theta lo-hi, the slice computed at "
+	    "rep); T = pi / N^2 times the sum of the slice of Transmission "
+	    "Front as written, R the same of Reflection Front; deviation = T "
+	    "/ measured - 1; R-dev = R / (Rd + Rs) - 1, Rd + Rs = %s (QA); "
+	    "sky: a uniform sky, T_dd (measured) against the integral of the "
+	    "step function T over sin^2 theta, R likewise; extrapolated: rep "
+	    "beyond the last angle of the curve. Between the angles of the "
+	    "curve (every 0.1 degree of 0-%s, against the curve linear "
+	    "between its angles) the worst deviation is %s, at %s degrees\n"
+	    "  theta  measured  cell          rep         T  deviation       R  "
+	    "   R-dev  note\n", src, b, e, a, c)) < 0)
+		return rc;
+	for (j = 0; j < cv->n; j++) {
+		const struct slice *sl = slice_of(&tr[TF], cv->theta_deg[j]);
+		const struct slice *sr = tr[RF].present ? slice_of(&tr[RF],
+		    cv->theta_deg[j]) : NULL;
+		char cell[2 * TR_XMLW_NUM_MAX + 2];
+
+		if (sl == NULL)
+			continue;
+		tr_xmlw_fixed_trim(a, cv->theta_deg[j], 2);
+		fmt_4(b, cv->value[j]);
+		tr_xmlw_fixed(lo, theta_of((double)(sl->j + 1) / sl->n), 2);
+		tr_xmlw_fixed(hi, theta_of((double)sl->j / sl->n), 2);
+		snprintf(cell, sizeof(cell), "%s-%s", lo, hi);
+		tr_xmlw_fixed(c, sl->theta_deg, 2);
+		fmt_4(e, sl->t);
+		fmt_pct(f, cv->value[j] > 0 ? sl->t / cv->value[j] - 1 : NAN);
+		fmt_4(g, sr != NULL ? sr->t : NAN);
+		fmt_pct(h, sr != NULL && rm > 0 ? sr->t / rm - 1 : NAN);
+		if ((rc = tr_buf_printf(note, err, "  %5s  %8s  %-12s  %5s  "
+		    "%8s  %9s  %6s  %8s  %s\n", a, b, cell, c, e, f, g, h,
+		    sl->theta_deg > last + 1e-9 ? "extrapolated" : "")) < 0)
+			return rc;
+	}
+	fmt_4(b, d->tdd.value);
+	fmt_4(e, tdd);
+	fmt_pct(f, d->tdd.value > 0 ? tdd / d->tdd.value - 1 : NAN);
+	fmt_4(g, rdd);
+	fmt_pct(h, rm > 0 ? rdd / rm - 1 : NAN);
+	return tr_buf_printf(note, err, "  %5s  %8s  %-12s  %5s  %8s  %9s  "
+	    "%6s  %8s\n", "sky", b, "all", "-", e, f, g, h);
+}
+
+static const struct tr_gonio_set *
+find_set(const struct tr_submission *sub, enum tr_kind kind,
+    enum tr_side side, size_t *index)
+{
+	size_t i;
+
+	for (i = 0; i < sub->n_sets; i++)
+		if (sub->sets[i].kind == kind && sub->sets[i].side == side &&
+		    sub->sets[i].n_inc > 0) {
+			*index = i;
+			return &sub->sets[i];
+		}
+	return NULL;
+}
+
+static const struct tr_sphere_curve *
+find_curve(const struct tr_submission *sub, enum tr_quantity q,
+    enum tr_side side)
+{
+	size_t i;
+
+	for (i = 0; i < sub->n_curves; i++)
+		if (sub->curves[i].quantity == q && sub->curves[i].side ==
+		    side && sub->curves[i].n > 0)
+			return &sub->curves[i];
+	return NULL;
+}
+
+static int
+note_from(struct tr_buf *note, int k, const struct tr_gonio_set *set,
+    size_t index, const struct tr_sphere_curve *c, struct tr_err *err)
+{
+	return tr_buf_printf(note, err, "%s: from set %zu (%s %s, %s, %s, "
+	    "%zu incidences)%s%s%s\n", blk_name[k], index,
+	    tr_kind_name(set->kind), tr_side_name(set->side),
+	    set->format ? set->format : "?", tr_layout_name(set->layout),
+	    set->n_inc, c != NULL ? "; each slice scaled to the sphere " : "",
+	    c != NULL ? tr_quantity_name(c->quantity) : "", c != NULL ?
+	    " curve of its side at its rep angle" : "");
+}
+
+int
+tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
+    struct tr_export_out *out, struct tr_err *err)
+{
+	const struct tr_submission *s = ctx->sub;
+	const struct tr_export_format *fmt = tr_export_format_find(
+	    "bsdf-ttree");
+	struct tr_qa_profile defprof;
+	const struct tr_qa_profile *prof;
+	struct model mt[2], mr[2];
+	struct tree tr[NBLK];
+	struct tr_buf head, body, *file;
+	const struct tr_gonio_set *set;
+	const struct tr_qa_curve *cv;
+	char base[150], name[160], num[TR_XMLW_NUM_MAX];
+	size_t index;
+	int k, iso, rc;
+
+	memset(mt, 0, sizeof(mt));
+	memset(mr, 0, sizeof(mr));
+	memset(tr, 0, sizeof(tr));
+	tr_buf_init(&head, TR_EXPORT_MAX_BYTES);
+	tr_buf_init(&body, TR_EXPORT_MAX_BYTES);
+	for (k = 0; k < NBLK; k++)
+		tr_buf_init(&tr[k].note, TR_EXPORT_MAX_BYTES);
+	tr_qa_profile_init(&defprof);
+	prof = ctx->qa != NULL ? &ctx->qa->profile : &defprof;
+	iso = prof->isotropic == 1 || (prof->isotropic < 0 && ctx->qa !=
+	    NULL && ctx->qa->n_results > TR_QA_ROTATIONAL_INVARIANCE &&
+	    ctx->qa->results[TR_QA_ROTATIONAL_INVARIANCE].verdict ==
+	    TR_QA_PASS);
+	if ((set = find_set(s, TR_KIND_BTDF, TR_SIDE_FRONT, &index)) == NULL) {
+		rc = tr_err_set(err, TR_ENOTFOUND, "no front BTDF measurement "
+		    "set to make the tensor tree's 'Transmission Front' from");
+		goto done;
+	}
+	if (ctx->qa == NULL) {
+		rc = tr_err_set(err, TR_ENOTFOUND, "bsdf-ttree needs the QA "
+		    "run's transmittance curve");
+		goto done;
+	}
+	if (!iso) {
+		rc = tr_err_set(err, TR_ENOTFOUND, "bsdf-ttree writes "
+		    "TensorTree3, for rotationally invariant data only: QA "
+		    "rotational-invariance did not pass and the profile does "
+		    "not declare the product isotropic (TensorTree4 is not "
+		    "written)");
+		goto done;
+	}
+	cv = ctx->qa->derived.tdh_sphere.n > 0 ? &ctx->qa->derived.tdh_sphere :
+	    &ctx->qa->derived.tdh_gonio;
+
+	/* Transmission. */
+	if ((rc = model_data(&mt[0], set, prof->theta_match_deg,
+	    prof->max_hole_deg, find_curve(s, TR_Q_TRANSMITTANCE,
+	    TR_SIDE_FRONT), err)) < 0 ||
+	    (rc = note_from(&tr[TF].note, TF, set, index, mt[0].curve,
+	    err)) < 0 ||
+	    (rc = tree_build(&tr[TF], trans_regions, &mt[0], cv->theta_deg,
+	    cv->n, err)) < 0)
+		goto done;
+	if ((set = find_set(s, TR_KIND_BTDF, TR_SIDE_BACK, &index)) != NULL) {
+		if ((rc = model_data(&mt[1], set, prof->theta_match_deg,
+		    prof->max_hole_deg, find_curve(s, TR_Q_TRANSMITTANCE,
+		    TR_SIDE_BACK), err)) < 0 ||
+		    (rc = note_from(&tr[TB].note, TB, set, index, mt[1].curve,
+		    err)) < 0)
+			goto done;
+	} else {
+		if ((rc = model_scale(&mt[0])) < 0 ||
+		    (rc = tr_buf_puts(&tr[TB].note, "Transmission Back: no "
+		    "back BTDF set; by reciprocity of the front model, "
+		    "TB(theta_i, theta_o, psi) = TF(theta_o, theta_i, -psi), "
+		    "TF scaled to its curve on a 0.5-degree table\n",
+		    err)) < 0)
+			goto done;
+		mt[1].kind = M_RECIP;
+		mt[1].base = &mt[0];
+	}
+	if ((rc = tree_build(&tr[TB], trans_regions, &mt[1], cv->theta_deg,
+	    cv->n, err)) < 0)
+		goto done;
+
+	/* Reflection. */
+	for (k = RF; k <= RB; k++) {
+		enum tr_side side = k == RF ? TR_SIDE_FRONT : TR_SIDE_BACK;
+
+		if ((set = find_set(s, TR_KIND_BRDF, side, &index)) == NULL)
+			continue;
+		if ((rc = model_data(&mr[k - RF], set, prof->theta_match_deg,
+		    prof->max_hole_deg, find_curve(s, TR_Q_REFLECTANCE, side),
+		    err)) < 0 ||
+		    (rc = note_from(&tr[k].note, k, set, index,
+		    mr[k - RF].curve, err)) < 0 ||
+		    (rc = tree_build(&tr[k], refl_regions, &mr[k - RF],
+		    cv->theta_deg, cv->n, err)) < 0)
+			goto done;
+	}
+	for (k = RF; k <= RB; k++) {
+		int o = k == RF ? RB : RF;
+
+		if (tr[k].present || !tr[o].present)
+			continue;
+		if ((rc = tree_copy(&tr[k], &tr[o], err)) < 0 ||
+		    (rc = tr_buf_printf(&tr[k].note, err, "%s: no BRDF set; "
+		    "ASSUMED equal to %s (the two faces reflect alike), value "
+		    "for value\n", blk_name[k], blk_name[o])) < 0)
+			goto done;
+	}
+	if (!tr[RF].present && s->diffuse_reflectance >= 0) {
+		mr[0].kind = M_DECLARED;
+		mr[0].rd = s->diffuse_reflectance;
+		mr[0].rs = s->specular_reflectance > 0 ?
+		    s->specular_reflectance : 0;
+		for (k = RF; k <= RB; k++)
+			if ((rc = tree_build(&tr[k], refl_regions, &mr[0],
+			    cv->theta_deg, cv->n, err)) < 0 ||
+			    (rc = tr_buf_printf(&tr[k].note, err, "%s: no BRDF "
+			    "set; from the declared surface reflectances "
+			    "(manifest), Rd / pi everywhere, Rs in the mirror "
+			    "cell\n", blk_name[k])) < 0)
+				goto done;
+	}
+	for (k = RF; k <= RB; k++)
+		if (!tr[k].present && (rc = tr_buf_printf(&tr[k].note, err,
+		    "%s: not measured, not written\n", blk_name[k])) < 0)
+			goto done;
+
+	/* The document. */
+	if ((rc = tr_buf_puts(&head, "transreg BSDF XML export, tensor "
+	    "trees\n", err)) < 0 ||
+	    (rc = tr_export_header(ctx, fmt, "  ", &head, err)) < 0 ||
+	    (rc = tr_buf_printf(&head, err, "structure: TensorTree3 "
+	    "(isotropic; the data are rotationally invariant), Visible, "
+	    "BSDF in sr^-1 (%%.5g); Radiance reads it, WINDOW and the "
+	    "BSDF-v1.7.7 schema do not\n"
+	    "cells: x0 = (0.5 - 1e-6) - 0.5 sin theta_in; transmission 128 "
+	    "cells per unit below x0 1/32 (theta_in above 69.6), 64 below 1/8 "
+	    "(above 48.6), 32 elsewhere; reflection 32; a slice per x0 cell, "
+	    "computed at its rep angle (an angle of the curve in the cell, "
+	    "else its centre)\n"
+	    "outgoing: the measured incidences of the two bracketing "
+	    "theta_in (those of one theta_in averaged, each turned to its "
+	    "phi_in), linear in theta_in; between samples the evaluator "
+	    "of num/quad.h\n")) < 0)
+		goto done;
+	for (k = 0; k < NBLK; k++)
+		if ((rc = tr_buf_add(&head, tr[k].note.data, tr[k].note.len,
+		    err)) < 0)
+			goto done;
+	if ((rc = fidelity_note(ctx, tr, &head, err)) < 0 ||
+	    (rc = tr_buf_add(&head, "", 1, err)) < 0)
+		goto done;
+	if ((rc = tr_buf_puts(&body, "<WindowElement xmlns=\"http://windows."
+	    "lbl.gov\" xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+	    "xsi:schemaLocation=\"http://windows.lbl.gov BSDF-v1.7.7.xsd\">\n"
+	    "\t<WindowElementType>System</WindowElementType>\n"
+	    "\t<FileType>BSDF</FileType>\n"
+	    "\t<Optical>\n"
+	    "\t<Layer>\n"
+	    "\t\t<Material>\n", err)) < 0 ||
+	    (rc = put_el(&body, "\t\t\t", "Name", "", s->product_name ?
+	    s->product_name : ctx->slug, err)) < 0 ||
+	    (s->manufacturer_name != NULL && (rc = put_el(&body, "\t\t\t",
+	    "Manufacturer", "", s->manufacturer_name, err)) < 0))
+		goto done;
+	if (s->thickness_mm >= 0) {
+		tr_xmlw_fixed_trim(num, s->thickness_mm, 6);
+		if ((rc = put_el(&body, "\t\t\t", "Thickness",
+		    " unit=\"Millimeter\"", num, err)) < 0)
+			goto done;
+	}
+	if ((rc = put_el(&body, "\t\t\t", "DeviceType", "",
+	    tr_export__device_type(s->product_type), err)) < 0 ||
+	    (rc = tr_buf_puts(&body, "\t\t</Material>\n"
+	    "\t\t<DataDefinition>\n"
+	    "\t\t\t<IncidentDataStructure>TensorTree3</IncidentDataStructure>\n"
+	    "\t\t</DataDefinition>\n", err)) < 0)
+		goto done;
+	for (k = 0; k < NBLK; k++)
+		if (tr[k].present && (rc = put_tree_block(&tr[k], k, &body,
+		    err)) < 0)
+			goto done;
+	if ((rc = tr_buf_puts(&body, "\t</Layer>\n\t</Optical>\n"
+	    "</WindowElement>\n", err)) < 0)
+		goto done;
+	tr_export_basename(ctx, base, sizeof(base));
+	snprintf(name, sizeof(name), "%s-ttree.xml", base);
+	if ((rc = tr_export_out_add(out, name, "application/xml", &file,
+	    err)) < 0 ||
+	    (rc = tr_buf_puts(file, "<?xml version=\"1.0\" "
+	    "encoding=\"UTF-8\"?>\n", err)) < 0 ||
+	    (rc = tr_export__xml_comment(file, (const char *)head.data,
+	    err)) < 0)
+		goto done;
+	rc = tr_buf_add(file, body.data, body.len, err);
+done:
+	for (k = 0; k < NBLK; k++)
+		tree_release(&tr[k]);
+	for (k = 0; k < 2; k++) {
+		if (mt[k].kind == M_DATA)
+			model_release(&mt[k]);
+		if (mr[k].kind == M_DATA)
+			model_release(&mr[k]);
+	}
+	tr_buf_release(&head);
+	tr_buf_release(&body);
+	return rc;
+}

@@ -1,0 +1,4 @@
+/* list_ttree.h - tests of the bsdf-ttree export (test_ttree.c). */
+T(ttree_example)
+T(ttree_declared)
+T(ttree_anisotropic)

@@ -1,0 +1,309 @@
+/* test_ttree.c - the bsdf-ttree export (export/ttree.c), checked on the
+ * committed example.
+ *
+ * The written document is read back with the BSDF XML reader
+ * (ingest/bsdfxml.c, which keeps a tree's shape and leaves) and each tree
+ * evaluated with num/bsdftree.c, the lookup the reader uses, written
+ * apart from the exporter: T(theta) = the integral of the tree over the
+ * outgoing hemisphere, cos-weighted (hemi() below), against the
+ * example's sphere curve as ingested from its CSV. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "common/model.h"
+#include "export/export.h"
+#include "ingest/ingest.h"
+#include "num/bsdftree.h"
+#include "qa/qa.h"
+#include "tests/unit/test.h"
+
+#define T(name) void name(void);
+#include "tests/unit/list_ttree.h"
+#undef T
+
+#define PI	3.14159265358979323846
+#define D2R	(PI / 180.0)
+#define NQ	128		/* quadrature cells per side */
+
+struct tt {
+	struct tr_submission	*sub;
+	struct tr_qa_run	 run;
+	struct tr_bsdf_doc	 doc;
+	struct tr_gonio_set	*sets;
+	size_t			 n_sets;
+	char			*text;
+	int			 rc;
+};
+
+/* Export the example (its BRDF set dropped when no_brdf) as bsdf-ttree
+ * with profile isotropic iso (-1: from QA), read it back. */
+static int
+tt_load(struct tt *t, int no_brdf, int iso)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_qa_profile prof;
+	struct tr_export_ctx ctx;
+	struct tr_export_out out;
+	const struct tr_export_format *f = tr_export_format_find("bsdf-ttree");
+	char path[1024];
+	size_t i, k;
+
+	memset(t, 0, sizeof(*t));
+	CHECK(f != NULL);
+	snprintf(path, sizeof(path), "%s/../examples/lumen-sandwich-70/"
+	    "manifest.json", test_srcdir());
+	CHECK_INT(tr_ingest_manifest(path, &t->sub, &err), 0);
+	if (t->sub == NULL || f == NULL)
+		return -1;
+	if (no_brdf) {
+		for (i = 0, k = 0; i < t->sub->n_sets; i++)
+			if (t->sub->sets[i].kind == TR_KIND_BRDF)
+				tr_gonio_set_release(&t->sub->sets[i]);
+			else
+				t->sub->sets[k++] = t->sub->sets[i];
+		t->sub->n_sets = k;
+	}
+	tr_qa_profile_init(&prof);
+	prof.isotropic = iso;
+	CHECK_INT(tr_qa_run_checks(t->sub, &prof, &t->run, &err), 0);
+	memset(&ctx, 0, sizeof(ctx));
+	ctx.sub = t->sub;
+	ctx.slug = "lumen-sandwich-70";
+	ctx.version = 1;
+	ctx.status = "submitted";
+	ctx.created_at = "2026-01-01T00:00:00Z";
+	ctx.qa = &t->run;
+	t->rc = tr_export_run(f, &ctx, &out, &err);
+	if (t->rc == 0) {
+		CHECK_INT(out.n, 1);
+		CHECK_STR(out.file[0].name, "lumen-sandwich-70-v1-ttree.xml");
+		t->text = malloc(out.file[0].data.len + 1);
+		memcpy(t->text, out.file[0].data.data, out.file[0].data.len);
+		t->text[out.file[0].data.len] = '\0';
+		CHECK_INT(tr_ingest_bsdf_xml_doc("ttree.xml", (const unsigned
+		    char *)t->text, out.file[0].data.len, "Visible", &t->sets,
+		    &t->n_sets, &t->doc, &err), 0);
+		if (err.code != 0)
+			fprintf(stderr, "  read back: %s: %s\n", err.where,
+			    err.msg);
+	} else {
+		fprintf(stderr, "  # export: %s\n", err.msg);
+	}
+	tr_export_out_release(&out);
+	return t->rc;
+}
+
+static void
+tt_release(struct tt *t)
+{
+	size_t i;
+
+	for (i = 0; i < t->n_sets; i++)
+		tr_gonio_set_release(&t->sets[i]);
+	free(t->sets);
+	tr_bsdf_doc_release(&t->doc);
+	tr_qa_run_release(&t->run);
+	tr_submission_free(t->sub);
+	free(t->text);
+}
+
+/* T (or R) of tree at incidence theta, azimuth alpha of the vector
+ * toward the source (a multiple of 90 degrees): the mean of f over the
+ * centres of NQ x NQ equal cells of the unit square carried onto the
+ * unit disk by the concentric (Shirley-Chiu) map, which keeps area, so
+ * each point stands for pi / NQ^2 of projected solid angle.  With NQ =
+ * 128, the finest cells the writer uses, every point is a leaf cell's
+ * centre after the lookup's turn by a multiple of 90 degrees, and the
+ * sum is the tree's exact integral. */
+static double
+hemi(const void *tree, double theta_deg, double alpha_deg)
+{
+	double ix = -sin(theta_deg * D2R) * cos(alpha_deg * D2R);
+	double iy = -sin(theta_deg * D2R) * sin(alpha_deg * D2R), s = 0;
+	int i, j;
+
+	if (fabs(ix) < 1e-15)
+		ix = 0;
+	if (fabs(iy) < 1e-15)
+		iy = 0;
+	for (i = 0; i < NQ; i++)
+		for (j = 0; j < NQ; j++) {
+			double a = 2 * (i + 0.5) / NQ - 1;
+			double b = 2 * (j + 0.5) / NQ - 1, r, ph;
+
+			if (fabs(a) > fabs(b)) {
+				r = a;
+				ph = PI / 4 * b / a;
+			} else {
+				r = b;
+				ph = PI / 2 - PI / 4 * a / b;
+			}
+			s += tr_tree_eval(tree, ix, iy, r * cos(ph),
+			    r * sin(ph));
+		}
+	return s * PI / (NQ * NQ);
+}
+
+static const struct tr_sphere_curve *
+sphere(const struct tr_submission *s)
+{
+	size_t i;
+
+	for (i = 0; i < s->n_curves; i++)
+		if (s->curves[i].quantity == TR_Q_TRANSMITTANCE)
+			return &s->curves[i];
+	return NULL;
+}
+
+/* The row of the comment's fidelity table for theta: its T column. */
+static double
+table_t(const char *text, double theta_deg)
+{
+	const char *p = strstr(text, "  theta  measured  cell");
+	char want[48];
+
+	if (p == NULL)
+		return NAN;
+	snprintf(want, sizeof(want), "\n  %5g  ", theta_deg);
+	if ((p = strstr(p, want)) == NULL)
+		return NAN;
+	p += strlen(want);
+	{
+		char *q;
+
+		(void)strtod(p, &q);		/* measured */
+		while (*q == ' ')
+			q++;
+		while (*q != ' ' && *q != '\0')	/* cell */
+			q++;
+		(void)strtod(q, &q);		/* rep */
+		p = q;
+	}
+	return strtod(p, NULL);			/* T */
+}
+
+void
+ttree_example(void)
+{
+	static const double alpha[] = { 0, 90, 180 };
+	struct tr_err err = TR_ERR_INIT;
+	const struct tr_bsdf_block *tf, *tb, *rf, *rb;
+	const struct tr_sphere_curve *c;
+	struct tt t;
+	void *ttf = NULL, *ttb = NULL, *trf = NULL;
+	double worst = 0, worst_th = 0, tdd_f = 0, tdd_b = 0, rmin = 1,
+	    rmax = 0;
+	size_t i, a;
+
+	if (tt_load(&t, 0, -1) < 0)
+		goto done;
+	CHECK_CONTAINS(t.text, "export: bsdf-ttree/1");
+	CHECK_CONTAINS(t.text, "<IncidentDataStructure>TensorTree3"
+	    "</IncidentDataStructure>");
+	CHECK_CONTAINS(t.text, "Reflection Back: no BRDF set; ASSUMED equal "
+	    "to Reflection Front");
+	tf = tr_bsdf_doc_find(&t.doc, "Visible", "Transmission Front");
+	tb = tr_bsdf_doc_find(&t.doc, "Visible", "Transmission Back");
+	rf = tr_bsdf_doc_find(&t.doc, "Visible", "Reflection Front");
+	rb = tr_bsdf_doc_find(&t.doc, "Visible", "Reflection Back");
+	CHECK(tf != NULL && tb != NULL && rf != NULL && rb != NULL);
+	c = sphere(t.sub);
+	CHECK(c != NULL);
+	if (tf == NULL || tb == NULL || rf == NULL || rb == NULL || c == NULL)
+		goto done;
+	CHECK_INT(tf->tree, 3);
+	/* Reflection Back is Reflection Front, value for value. */
+	CHECK(rf->n == rb->n && memcmp(rf->value, rb->value, rf->n *
+	    sizeof(double)) == 0);
+	ttf = tr_tree_open(tf, &err);
+	ttb = tr_tree_open(tb, &err);
+	trf = tr_tree_open(rf, &err);
+	CHECK(ttf != NULL && ttb != NULL && trf != NULL);
+	if (ttf == NULL || ttb == NULL || trf == NULL)
+		goto done;
+	/* T(theta) within 1 % of the sphere curve at every angle of it to
+	 * 75 degrees, at three azimuths (isotropic), and the comment's table
+	 * says the same number (%.4f). */
+	for (i = 0; i < c->n; i++) {
+		double th = c->theta_deg[i], tab;
+
+		if (th > 75)
+			continue;
+		for (a = 0; a < sizeof(alpha) / sizeof(alpha[0]); a++) {
+			double v = hemi(ttf, th, alpha[a]);
+			double e = fabs(v / c->value[i] - 1);
+
+			if (e > worst) {
+				worst = e;
+				worst_th = th;
+			}
+			CHECK(e <= 0.01);
+		}
+		tab = table_t(t.text, th);
+		CHECK_NEAR(tab, hemi(ttf, th, 0), 0.00006);
+	}
+	printf("# ttree_example: T(theta) vs the sphere CSV, worst %.3f%% "
+	    "at %g deg\n", worst * 100, worst_th);
+	/* Reciprocity: the back tree's hemispherical-hemispherical
+	 * transmittance is the front's (0.5-degree steps in theta). */
+	for (i = 0; i < 90; i++) {
+		double th = i + 0.5, w = sin(2 * th * D2R) * D2R;
+
+		tdd_f += w * hemi(ttf, th, 0);
+		tdd_b += w * hemi(ttb, th, 0);
+		if (i % 10 == 0) {
+			double r = hemi(trf, th, 0);
+
+			rmin = r < rmin ? r : rmin;
+			rmax = r > rmax ? r : rmax;
+		}
+	}
+	printf("# ttree_example: T_dd front %.4f back %.4f; R %.4f..%.4f\n",
+	    tdd_f, tdd_b, rmin, rmax);
+	CHECK(fabs(tdd_b / tdd_f - 1) <= 0.02);
+	CHECK(fabs(tdd_f / 0.1621 - 1) <= 0.02);	/* the example's T_dd */
+	/* The BRDF set's reflectance, Rd + Rs = 0.29 declared and split. */
+	CHECK(rmin > 0.27 && rmax < 0.31);
+done:
+	tr_tree_close(ttf);
+	tr_tree_close(ttb);
+	tr_tree_close(trf);
+	tt_release(&t);
+}
+
+/* No BRDF set: both reflection trees from the declared 0.21 + 0.08. */
+void
+ttree_declared(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	const struct tr_bsdf_block *rf, *rb;
+	struct tt t;
+	void *tr = NULL;
+	double th;
+
+	if (tt_load(&t, 1, -1) < 0)
+		goto done;
+	CHECK_CONTAINS(t.text, "from the declared surface reflectances");
+	rf = tr_bsdf_doc_find(&t.doc, "Visible", "Reflection Front");
+	rb = tr_bsdf_doc_find(&t.doc, "Visible", "Reflection Back");
+	CHECK(rf != NULL && rb != NULL);
+	if (rf == NULL || (tr = tr_tree_open(rf, &err)) == NULL)
+		goto done;
+	for (th = 0; th <= 75; th += 15)
+		CHECK_NEAR(hemi(tr, th, 0), 0.29, 0.0002);
+done:
+	tr_tree_close(tr);
+	tt_release(&t);
+}
+
+/* Not rotationally invariant (the profile says so): no TensorTree3. */
+void
+ttree_anisotropic(void)
+{
+	struct tt t;
+
+	CHECK_INT(tt_load(&t, 0, 0), TR_ENOTFOUND);
+	tt_release(&t);
+}
