@@ -34,8 +34,10 @@
  * A block of a side with a sphere curve of its quantity is scaled slice
  * by slice so that the slice's hemispherical sum, pi / N^2 sum v, is the
  * curve at the slice's representative angle (tr_num_interp, the T_dd
- * model beyond the curve): at every angle of the curve the tree renders
- * the curve.  A narrow through peak is interpolated between the measured
+ * model beyond the curve), else to the measured incidences' own
+ * hemispherical sums (QA quadrature; linear in theta_in, beyond the last
+ * the T_dd model for transmission, the last value for reflection): at
+ * every angle of the curve the tree renders the curve.  A narrow through peak is interpolated between the measured
  * incidences, not moved (bsdf-xml's Klems export moves it).
  *
  * Blocks.  Transmission Front from the front BTDF set (required);
@@ -104,6 +106,7 @@ struct group {
 	double		 theta_deg;
 	size_t		 n;
 	struct member	*m;
+	double		 tdh;		/* mean of the members' own T_dh */
 };
 
 enum mkind { M_DATA, M_RECIP, M_DECLARED };
@@ -112,7 +115,11 @@ struct model {
 	enum mkind	 kind;
 	size_t		 ng;
 	struct group	*g;		/* M_DATA */
-	const struct tr_sphere_curve *curve;	/* M_DATA: scale to it */
+	const struct tr_sphere_curve *curve;	/* M_DATA: scale to it, else
+					 * to the groups' own T_dh */
+	double		 gth[MAX_GROUPS], gt[MAX_GROUPS];
+	int		 shaped;	/* beyond the groups: the T_dd model
+					 * (transmission), else the last */
 	const struct model *base;	/* M_RECIP */
 	double		 scale[NSCALE];	/* M_DATA used as a base */
 	int		 have_scale;
@@ -272,8 +279,30 @@ model_data(struct model *m, const struct tr_gonio_set *set, double match_deg,
 	memset(m, 0, sizeof(*m));
 	m->kind = M_DATA;
 	m->curve = curve;
+	m->shaped = set->kind == TR_KIND_BTDF;
 	if ((m->g = calloc(MAX_GROUPS, sizeof(*m->g))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	/* Two passes: the members' arrays must not move once an evaluator
+	 * points into them. */
+	for (i = 0; i < set->n_inc; i++) {
+		for (k = 0; k < m->ng; k++)
+			if (fabs(m->g[k].theta_deg - set->inc[i].theta_in_deg) <=
+			    match_deg)
+				break;
+		if (k == m->ng) {
+			if (m->ng == MAX_GROUPS)
+				return tr_err_set(err, TR_ETOOBIG, "more than "
+				    "%d incidence angles", MAX_GROUPS);
+			m->g[m->ng++].theta_deg = set->inc[i].theta_in_deg;
+		}
+		m->g[k].n++;
+	}
+	for (k = 0; k < m->ng; k++) {
+		if ((m->g[k].m = calloc(m->g[k].n, sizeof(*m->g[k].m))) ==
+		    NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		m->g[k].n = 0;
+	}
 	for (i = 0; i < set->n_inc; i++) {
 		const struct tr_incidence *inc = &set->inc[i];
 		struct member *nm;
@@ -282,26 +311,21 @@ model_data(struct model *m, const struct tr_gonio_set *set, double match_deg,
 			if (fabs(m->g[k].theta_deg - inc->theta_in_deg) <=
 			    match_deg)
 				break;
-		if (k == m->ng) {
-			if (m->ng == MAX_GROUPS)
-				return tr_err_set(err, TR_ETOOBIG, "more than "
-				    "%d incidence angles", MAX_GROUPS);
-			m->g[m->ng++].theta_deg = inc->theta_in_deg;
-		}
-		if ((nm = realloc(m->g[k].m, (m->g[k].n + 1) *
-		    sizeof(*nm))) == NULL)
-			return tr_err_set(err, TR_ENOMEM, "out of memory");
-		m->g[k].m = nm;
-		nm = &nm[m->g[k].n++];
-		memset(nm, 0, sizeof(*nm));
+		nm = &m->g[k].m[m->g[k].n++];
 		nm->phi_in_deg = inc->phi_in_deg;
 		if ((rc = tr_num_quad_build(&nm->q, inc, set->layout,
 		    max_hole_deg, err)) < 0 ||
 		    (rc = tr_num_eval_init(&nm->e, &nm->q, inc, err)) < 0)
 			return rc;
 		nm->ok = 1;
+		m->g[k].tdh += tr_num_quad_integrate(&nm->q, inc->value);
 	}
 	qsort(m->g, m->ng, sizeof(*m->g), cmp_group);
+	for (k = 0; k < m->ng; k++) {
+		m->g[k].tdh /= (double)m->g[k].n;
+		m->gth[k] = m->g[k].theta_deg;
+		m->gt[k] = m->g[k].tdh;
+	}
 	return 0;
 }
 
@@ -359,11 +383,23 @@ cell_dir(int n, int i1, int i2, double *theta_o_deg, double *psi_deg)
 	*psi_deg = atan2(y, x) / TR_NUM_D2R;
 }
 
-/* The curve's value at theta (the T_dd model beyond it). */
+/* What a data model's slice at theta is scaled to: its sphere curve,
+ * else its measured incidences' own T_dh, linear in theta_in (the T_dd
+ * model beyond either). */
 static double
-curve_at(const struct tr_sphere_curve *c, double theta_deg)
+target_at(const struct model *m, double theta_deg)
 {
-	return tr_num_interp(c->theta_deg, c->value, c->n, theta_deg, 1);
+	if (m->curve != NULL)
+		return tr_num_interp(m->curve->theta_deg, m->curve->value,
+		    m->curve->n, theta_deg, 1);
+	if (m->ng == 1 || m->gth[m->ng - 1] < m->gth[0] + 1e-9)
+		return m->gt[0];
+	if (!m->shaped) {
+		theta_deg = theta_deg < m->gth[0] ? m->gth[0] : theta_deg;
+		theta_deg = theta_deg > m->gth[m->ng - 1] ? m->gth[m->ng - 1] :
+		    theta_deg;
+	}
+	return tr_num_interp(m->gth, m->gt, m->ng, theta_deg, m->shaped);
 }
 
 /* A data model's scale factor at theta, for reciprocity: the curve over
@@ -376,10 +412,6 @@ model_scale(struct model *m)
 	for (k = 0; k < NSCALE; k++) {
 		double th = k * SCALE_STEP, s = 0;
 
-		if (m->curve == NULL) {
-			m->scale[k] = 1;
-			continue;
-		}
 		for (i1 = 0; i1 < SCALE_N; i1++)
 			for (i2 = 0; i2 < SCALE_N; i2++) {
 				double to, ps;
@@ -388,7 +420,7 @@ model_scale(struct model *m)
 				s += shape(m, th, to, ps);
 			}
 		s *= TR_NUM_PI / (SCALE_N * SCALE_N);
-		m->scale[k] = s > 0 ? curve_at(m->curve, th) / s : 0;
+		m->scale[k] = s > 0 ? target_at(m, th) / s : 0;
 	}
 	m->have_scale = 1;
 	return 0;
@@ -440,8 +472,8 @@ fill_slice(const struct model *m, struct slice *sl)
 		sl->v[u * n + n / 2] += m->rs * n * n / TR_NUM_PI;
 	}
 	s *= TR_NUM_PI / ((double)n * n);
-	if (m->kind == M_DATA && m->curve != NULL && s > 0)
-		f = curve_at(m->curve, sl->theta_deg) / s;
+	if (m->kind == M_DATA && s > 0)
+		f = target_at(m, sl->theta_deg) / s;
 	for (s = 0, i1 = 0; i1 < n * n; i1++) {
 		sl->v[i1] = as_written(sl->v[i1] * f);
 		s += sl->v[i1];
@@ -792,8 +824,10 @@ note_from(struct tr_buf *note, int k, const struct tr_gonio_set *set,
 	    "%zu incidences)%s%s%s\n", blk_name[k], index,
 	    tr_kind_name(set->kind), tr_side_name(set->side),
 	    set->format ? set->format : "?", tr_layout_name(set->layout),
-	    set->n_inc, c != NULL ? "; each slice scaled to the sphere " : "",
-	    c != NULL ? tr_quantity_name(c->quantity) : "", c != NULL ?
+	    set->n_inc, c != NULL ? "; each slice scaled to the sphere " :
+	    "; each slice scaled to the hemispherical sums of the incidences "
+	    "themselves (QA quadrature), linear in theta_in", c != NULL ?
+	    tr_quantity_name(c->quantity) : "", c != NULL ?
 	    " curve of its side at its rep angle" : "");
 }
 

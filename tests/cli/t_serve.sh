@@ -223,7 +223,7 @@ while read -r f; do
 	sum=$(sha256sum "$T/body" | cut -d' ' -f1)
 	check "download $f: ETag is the SHA-256" [ "$(hdr ETag)" = "\"$sum\"" ]
 	case $f in
-	bsdf-xml) want=application/xml ;;
+	bsdf-xml|bsdf-ttree) want=application/xml ;;
 	json) want=application/json ;;
 	bundle|transdata|scene) want=application/gzip ;;
 	*) want=text/plain ;;
