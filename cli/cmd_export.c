@@ -314,12 +314,13 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		{ "list", no_argument, NULL, 'l' },
 		{ "key", required_argument, NULL, 'k' },
 		{ "unsigned", no_argument, NULL, 'u' },
+		{ "variant", required_argument, NULL, 'V' },
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *formats[MAX_FORMATS], *dir = NULL, *verify = NULL;
 	const char *keyfile = NULL;
-	size_t nfmt = 0;
-	int c, rc, flags = 0, unsigned_ok = 0;
+	size_t nfmt = 0, i, k;
+	int c, rc, flags = 0, unsigned_ok = 0, all = 0;
 
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
@@ -328,6 +329,7 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 				/* every format of the table, in its order */
 				const struct tr_export_format *f;
 
+				all = 1;
 				for (f = tr_export_formats; f->name != NULL &&
 				    nfmt < MAX_FORMATS; f++)
 					formats[nfmt++] = f->name;
@@ -344,9 +346,36 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		case 'l': list_formats(); return CLI_EXIT_OK;
 		case 'k': keyfile = optarg; break;
 		case 'u': unsigned_ok = 1; break;
+		case 'V':
+			if (strcmp(optarg, "low") == 0)
+				flags |= TR_EXPORT_LOW;
+			else if (strcmp(optarg, "high") == 0)
+				flags |= TR_EXPORT_HIGH;
+			else
+				return cli_usage_error("export", "--variant is "
+				    "low or high, not '%s'", optarg);
+			break;
 		default: return cli_usage_error("export", "bad option");
 		}
 	}
+	/* A variant: with all, the formats that have one; a format named
+	 * that has none is a usage error. */
+	for (i = 0, k = 0; (flags & (TR_EXPORT_LOW | TR_EXPORT_HIGH)) &&
+	    i < nfmt; i++) {
+		const struct tr_export_format *f =
+		    tr_export_format_find(formats[i]);
+
+		if (f != NULL && tr_export_format_has_variants(f))
+			formats[k++] = formats[i];
+		else if (!all)
+			return cli_usage_error("export", "'%s' has no --variant "
+			    "(trans-normal, trans-diffuse, transdata and "
+			    "bsdf-xml have)", formats[i]);
+		if (i + 1 == nfmt)
+			nfmt = k;
+	}
+	if ((flags & TR_EXPORT_LOW) && (flags & TR_EXPORT_HIGH))
+		return cli_usage_error("export", "give one --variant");
 	if (verify != NULL) {
 		if (optind != argc || nfmt > 0 || dir != NULL ||
 		    keyfile != NULL || unsigned_ok)

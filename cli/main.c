@@ -39,7 +39,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "DIR [--profile NAME|FILE]" },
 	{ "export", cmd_export, 0,               "write a version's exports, or "
 	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
-	    "[--classic] [--key FILE | --unsigned] | --verify FILE | --list" },
+	    "[--classic] [--variant low|high] [--key FILE | --unsigned] | "
+	    "--verify FILE | --list" },
 	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "
 	    "versions", "PRODUCT@A PRODUCT@B [--json]" },
 	{ "devices", cmd_devices, 0,           "list USB HID devices (sensors)",

@@ -1336,6 +1336,37 @@ fill_reflection(const struct tr_export_ctx *ctx, const struct geom *g,
 	return 0;
 }
 
+/* The -1/+1 sigma variant (export/uncert.c): every transmission value
+ * times 1 -/+ u_T, every reflection value times 1 -/+ u_R. */
+static int
+apply_variant(const struct tr_export_ctx *ctx, struct block_out *blk,
+    struct tr_err *err)
+{
+	struct tr_export__unc u;
+	char num[TR_XMLW_NUM_MAX];
+	size_t j;
+	int k, rc;
+
+	tr_export__uncertainty(ctx, &u);
+	if (u.sign == 0)
+		return 0;
+	for (k = 0; k < NBLOCK; k++) {
+		double f = k <= TB ? u.ft : u.fr;
+
+		if (!blk[k].present)
+			continue;
+		for (j = 0; j < (size_t)NP * NP; j++)
+			blk[k].m[j] *= f;
+		tr_xmlw_fixed(num, f, 4);
+		if ((rc = tr_buf_printf(&blk[k].note, err, "  variant %s: "
+		    "every value x %s (%s1 sigma of the %s)\n",
+		    u.sign < 0 ? "low" : "high", num, u.sign < 0 ? "-" : "+",
+		    k <= TB ? "transmittance" : "reflectance")) < 0)
+			return rc;
+	}
+	return 0;
+}
+
 /* --- fidelity: what the Klems document renders ---------------------- */
 
 /* v as a signed percentage with 2 decimals ("+2.62%"), "-" for NaN. */
@@ -1426,11 +1457,13 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 	    e[TR_XMLW_NUM_MAX], f[TR_XMLW_NUM_MAX], h[2 * TR_XMLW_NUM_MAX +
 	    2], lo[TR_XMLW_NUM_MAX], hi[TR_XMLW_NUM_MAX];
 	double rm = NAN, spread = 0, last;
+	struct tr_export__unc u;
 	size_t j;
 	int k, rc;
 
 	if (ctx->qa == NULL || !blk[TF].present)
 		return 0;
+	tr_export__uncertainty(ctx, &u);
 	d = &ctx->qa->derived;
 	if (d->tdh_sphere.n > 0) {
 		cv = &d->tdh_sphere;
@@ -1443,7 +1476,7 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 		return 0;
 	last = cv->theta_deg[cv->n - 1];
 	if (isfinite(d->rd.value) && isfinite(d->rs.value))
-		rm = d->rd.value + d->rs.value;
+		rm = (d->rd.value + d->rs.value) * u.fr;
 	for (k = 0; k < g->b->nbands; k++)
 		(void)band_sum(g, blk[TF].m, k, &spread);
 	tr_xmlw_fixed(c, spread * 100, 2);
@@ -1462,12 +1495,15 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 	    "sky, T_dd (measured) against sum_i Lambda_i T(i) / pi of the "
 	    "matrix, R likewise. extrapolated: the centre of the band lies "
 	    "beyond the last angle of the curve, its value is not measured "
-	    "(the T_dd model beyond the curve)\n"
+	    "(the T_dd model beyond the curve)%s\n"
 	    "  theta  measured  band      centre         T  deviation       R  "
-	    "   R-dev  note\n", src, a, b)) < 0)
+	    "   R-dev  note\n", src, a, b, u.sign != 0 ? "; variant: measured "
+	    "and Rd + Rs are those of the variant (see its line above)" :
+	    "")) < 0)
 		return rc;
 	for (j = 0; j < cv->n; j++) {
-		double th = cv->theta_deg[j], t, r = NAN;
+		double th = cv->theta_deg[j], t, r = NAN, mv = cv->value[j] *
+		    u.ft;
 		const struct tr_klems_band *bd;
 		char note_txt[160] = "";
 
@@ -1480,8 +1516,7 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 			double tb = band_sum(g, blk[TF].m, k - 1, NULL);
 
 			fmt_4(a, tb);
-			fmt_pct(b, cv->value[j] > 0 ? tb / cv->value[j] - 1 :
-			    NAN);
+			fmt_pct(b, mv > 0 ? tb / mv - 1 : NAN);
 			snprintf(note_txt, sizeof(note_txt), "edge (below: %s, "
 			    "%s)", a, b);
 		}
@@ -1492,13 +1527,13 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 			    note_txt[0] != '\0' ? "; " : "", a);
 		}
 		tr_xmlw_fixed_trim(a, th, 2);
-		fmt_4(b, cv->value[j]);
+		fmt_4(b, mv);
 		tr_xmlw_fixed_trim(lo, bd->lo_deg, 1);
 		tr_xmlw_fixed_trim(hi, bd->hi_deg, 1);
 		snprintf(h, sizeof(h), "%s-%s", lo, hi);
 		tr_xmlw_fixed_trim(c, bd->theta_deg, 1);
 		fmt_4(e, t);
-		fmt_pct(f, cv->value[j] > 0 ? t / cv->value[j] - 1 : NAN);
+		fmt_pct(f, mv > 0 ? t / mv - 1 : NAN);
 		fmt_4(lo, r);
 		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
 		if ((rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
@@ -1510,9 +1545,11 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 		double t = hemi_sum(g, blk[TF].m), r = blk[RF].present ?
 		    hemi_sum(g, blk[RF].m) : NAN;
 
-		fmt_4(b, d->tdd.value);
+		double tdd = d->tdd.value * u.ft;
+
+		fmt_4(b, tdd);
 		fmt_4(e, t);
-		fmt_pct(f, d->tdd.value > 0 ? t / d->tdd.value - 1 : NAN);
+		fmt_pct(f, tdd > 0 ? t / tdd - 1 : NAN);
 		fmt_4(lo, r);
 		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
 		rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
@@ -1605,7 +1642,8 @@ tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 		    &blk[k].note, err)) < 0)
 			goto done;
 	}
-	if ((rc = fill_reflection(ctx, &g, blk, err)) < 0)
+	if ((rc = fill_reflection(ctx, &g, blk, err)) < 0 ||
+	    (rc = apply_variant(ctx, blk, err)) < 0)
 		goto done;
 	for (k = 0; k < NBLOCK; k++) {
 		if (!blk[k].present) {

@@ -37,7 +37,34 @@ tr_export_run(const struct tr_export_format *fmt,
 	if (!tr_slug_valid(ctx->slug))
 		return tr_err_set(err, TR_EUSAGE, "export: the product slug is "
 		    "not a slug (a-z, 0-9, '-')");
+	if ((ctx->flags & (TR_EXPORT_LOW | TR_EXPORT_HIGH)) != 0) {
+		if ((ctx->flags & TR_EXPORT_LOW) && (ctx->flags &
+		    TR_EXPORT_HIGH))
+			return tr_err_set(err, TR_EUSAGE, "export: one variant, "
+			    "low or high");
+		if (!tr_export_format_has_variants(fmt))
+			return tr_err_set(err, TR_EUSAGE, "'%s' has no -1/+1 "
+			    "sigma variant (trans-normal, trans-diffuse, "
+			    "transdata and bsdf-xml have)", fmt->name);
+		if (strcmp(fmt->name, "bsdf-xml") == 0 && ctx->sub->n_docs > 0)
+			return tr_err_set(err, TR_EUSAGE, "bsdf-xml: a product "
+			    "that came as BSDF XML goes out as measured, with "
+			    "no variant");
+	}
 	return fmt->write(ctx, out, err);
+}
+
+int
+tr_export_format_has_variants(const struct tr_export_format *fmt)
+{
+	static const char *const with[] = { "trans-normal", "trans-diffuse",
+		"transdata", "bsdf-xml", NULL };
+	int i;
+
+	for (i = 0; with[i] != NULL; i++)
+		if (strcmp(fmt->name, with[i]) == 0)
+			return 1;
+	return 0;
 }
 
 int
@@ -76,7 +103,10 @@ tr_export_out_release(struct tr_export_out *out)
 void
 tr_export_basename(const struct tr_export_ctx *ctx, char *buf, size_t len)
 {
-	snprintf(buf, len, "%s-v%d", ctx->slug, ctx->version);
+	const char *v = tr_export__variant_name(ctx->flags);
+
+	snprintf(buf, len, "%s-v%d%s%s", ctx->slug, ctx->version,
+	    v != NULL ? "-" : "", v != NULL ? v : "");
 }
 
 int
@@ -106,5 +136,7 @@ tr_export_header(const struct tr_export_ctx *ctx,
 	tr_textw_printf(&w, "\n%sversion-created: ", prefix);
 	tr_textw_text(&w, ctx->created_at);
 	tr_textw_printf(&w, "\n");
-	return w.rc;
+	if (w.rc < 0)
+		return w.rc;
+	return tr_export__uncertainty_lines(ctx, prefix, b, err);
 }

@@ -18,8 +18,12 @@
 #define TR_EXPORT_MAX_BYTES	(256UL << 20)	/* per file */
 
 enum tr_export_flags {
-	TR_EXPORT_CLASSIC = 1 << 0	/* Radiance: the textbook inversion,
+	TR_EXPORT_CLASSIC = 1 << 0,	/* Radiance: the textbook inversion,
 					 * without Fresnel compensation */
+	TR_EXPORT_LOW = 1 << 1,		/* the -1 sigma variant: every
+					 * transmittance and reflectance at
+					 * (1 - u); file names end "-low" */
+	TR_EXPORT_HIGH = 1 << 2		/* the +1 sigma variant ("-high") */
 };
 
 /* What a writer is given.  qa is a run of the default profile over the
@@ -61,10 +65,16 @@ extern const struct tr_export_format tr_export_formats[];
 const struct tr_export_format *tr_export_format_find(const char *name);
 
 /* Run format fmt on ctx into *out (initialised here; release with
- * tr_export_out_release whatever the return value). */
+ * tr_export_out_release whatever the return value).  A variant
+ * (TR_EXPORT_LOW or HIGH) is made only by the formats for which
+ * tr_export_format_has_variants() is 1: TR_EUSAGE for the others. */
 int	tr_export_run(const struct tr_export_format *fmt,
 	    const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	    struct tr_err *err);
+
+/* 1 when fmt writes -1/+1 sigma variants (trans-normal, trans-diffuse,
+ * transdata, bsdf-xml), else 0. */
+int	tr_export_format_has_variants(const struct tr_export_format *fmt);
 
 /* Add a file called name to out; *buf gets its (empty) buffer, capped at
  * TR_EXPORT_MAX_BYTES.  TR_ETOOBIG past TR_EXPORT_MAX_FILES. */
@@ -72,14 +82,17 @@ int	tr_export_out_add(struct tr_export_out *out, const char *name,
 	    const char *media_type, struct tr_buf **buf, struct tr_err *err);
 void	tr_export_out_release(struct tr_export_out *out);
 
-/* The base of every file name: "SLUG-vN". */
+/* The base of every file name: "SLUG-vN", "SLUG-vN-low" or
+ * "SLUG-vN-high" for a variant. */
 void	tr_export_basename(const struct tr_export_ctx *ctx, char *buf,
 	    size_t len);
 
 /* Append the identification block every export carries, one line each,
  * every line starting with prefix ("# " for Radiance files): product,
  * version, status, manufacturer, export format and its version, transreg
- * version, the version's content hash and creation time. */
+ * version, the version's content hash and creation time, then the
+ * relative uncertainty of its transmittance and reflectance and its
+ * variant (export/uncert.c). */
 int	tr_export_header(const struct tr_export_ctx *ctx,
 	    const struct tr_export_format *fmt, const char *prefix,
 	    struct tr_buf *b, struct tr_err *err);

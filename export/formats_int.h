@@ -27,6 +27,21 @@ int	tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 /* WINDOW's DeviceType for a registry product type ("Other" when none
  * fits; bsdfxml.c). */
 const char *tr_export__device_type(const char *product_type);
+/* The relative standard uncertainties of a version's numbers and the
+ * factors of ctx's variant (uncert.c). */
+struct tr_export__unc {
+	double	t, r;			/* relative, 1 sigma; NaN: no data */
+	char	t_why[160], r_why[160];	/* where each came from */
+	int	sign;			/* -1 low, +1 high, 0 nominal */
+	double	ft, fr;			/* 1 + sign u (1 when NaN) */
+};
+void	tr_export__uncertainty(const struct tr_export_ctx *ctx,
+	    struct tr_export__unc *u);
+/* "low", "high" or NULL for flags. */
+const char *tr_export__variant_name(int flags);
+/* Append the "uncertainty:" and "variant:" lines, each after prefix. */
+int	tr_export__uncertainty_lines(const struct tr_export_ctx *ctx,
+	    const char *prefix, struct tr_buf *b, struct tr_err *err);
 int	tr_export__trans_normal(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
 int	tr_export__trans_diffuse(const struct tr_export_ctx *ctx,

@@ -144,6 +144,48 @@ other_exports(const struct tr_export_ctx *ctx, json_t *files,
 	return 0;
 }
 
+/* The uncertainty of the record's numbers (export/uncert.c). */
+static json_t *
+uncertainty(const struct tr_export_ctx *ctx)
+{
+	struct tr_export__unc u;
+
+	tr_export__uncertainty(ctx, &u);
+	return json_pack("{s:s, s:{s:o, s:s}, s:{s:o, s:s}}",
+	    "meaning", "relative standard uncertainty (1 sigma); the study: "
+	    "gonio 15 %, sphere 5 %, unless the manifest declares other",
+	    "transmittance", "relative", jnum(u.t), "from",
+	    isfinite(u.t) ? u.t_why : "no transmittance data",
+	    "reflectance", "relative", jnum(u.r), "from",
+	    isfinite(u.r) ? u.r_why : "no reflectance data");
+}
+
+/* T(theta), the QA curve the exports are made from, with its band:
+ * value (1 -/+ u_T) at every angle. */
+static json_t *
+transmittance_curve(const struct tr_export_ctx *ctx)
+{
+	const struct tr_qa_derived *d = &ctx->qa->derived;
+	const struct tr_qa_curve *cv = d->tdh_sphere.n > 0 ? &d->tdh_sphere :
+	    &d->tdh_gonio;
+	struct tr_export__unc u;
+	json_t *pts = json_array();
+	size_t i;
+
+	tr_export__uncertainty(ctx, &u);
+	for (i = 0; i < cv->n; i++)
+		json_array_append_new(pts, json_pack("{s:o, s:o, s:o, s:o}",
+		    "theta_deg", jnum(cv->theta_deg[i]), "value",
+		    jnum(cv->value[i]), "low", jnum(isfinite(u.t) ?
+		    cv->value[i] * (1 - u.t) : NAN), "high",
+		    jnum(isfinite(u.t) ? cv->value[i] * (1 + u.t) : NAN)));
+	return json_pack("{s:s, s:s, s:o, s:s, s:o}", "source",
+	    cv->n == 0 ? "none" : d->tdh_sphere.n > 0 ? "sphere" : "gonio",
+	    "side", tr_side_name(d->side), "relative_uncertainty", jnum(u.t),
+	    "band", "low = value (1 - u), high = value (1 + u): the -1/+1 "
+	    "sigma variants' curve", "points", pts);
+}
+
 int
 tr_export__json(const struct tr_export_ctx *ctx, struct tr_export_out *out,
     struct tr_err *err)
@@ -195,8 +237,12 @@ tr_export__json(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	    "measurements", sets, "sphere_curves", curves,
 	    "raw_files", tr_record_raw_files(s),
 	    "exports", files, "exports_unavailable", unavailable);
-	if (root != NULL)
+	if (root != NULL) {
 		json_object_set_new(root, "radiance_fidelity", fidelity(ctx));
+		json_object_set_new(root, "uncertainty", uncertainty(ctx));
+		json_object_set_new(root, "transmittance_curve",
+		    transmittance_curve(ctx));
+	}
 	json_object_set_new(root, "summary", tr_record_summary(ctx->sub));
 	if (root == NULL)
 		return tr_err_set(err, TR_ENOMEM, "cannot build the JSON record");

@@ -263,8 +263,11 @@ struct mat {
 	double		 c, a5, a6, a7;	/* exact (a5: transdata's trans) */
 	size_t		 n_reals;
 	double		 a[7];		/* as written */
-	/* the measured curve */
+	/* the measured curve (a variant's: vc, its values vv) */
 	const struct tr_qa_curve *curve;
+	struct tr_qa_curve vc;
+	double		*vv;
+	double		 ft, fr;	/* the variant's factors, 1 nominal */
 	const char	*curve_src;
 	double		 tdd;		/* T_dd: the sky's measured value */
 	/* transdata's data file */
@@ -278,6 +281,8 @@ mat_release(struct mat *m)
 {
 	free(m->dth);
 	free(m->dv);
+	free(m->vv);
+	m->vv = NULL;
 	m->dth = m->dv = NULL;
 	m->nd = 0;
 }
@@ -486,6 +491,39 @@ invert_transdata(struct mat *m, struct tr_err *err)
 	return 0;
 }
 
+/* The -1/+1 sigma variant of flags (export/uncert.c): T, T_dd and the
+ * curve times 1 -/+ u_T, Rd and Rs times 1 -/+ u_R. */
+static int
+apply_variant(const struct tr_export_ctx *ctx, int flags, struct mat *m,
+    struct tr_err *err)
+{
+	struct tr_export__unc u;
+	int sign = (flags & TR_EXPORT_LOW) ? -1 : (flags & TR_EXPORT_HIGH) ?
+	    1 : 0;
+	size_t i;
+
+	m->ft = m->fr = 1;
+	if (sign == 0 || m->curve == NULL)
+		return 0;
+	tr_export__uncertainty(ctx, &u);
+	m->ft = isfinite(u.t) ? 1 + sign * u.t : 1;
+	m->fr = isfinite(u.r) ? 1 + sign * u.r : 1;
+	if (m->curve->n > 0 && (m->vv = malloc(sizeof(double) *
+	    m->curve->n)) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < m->curve->n; i++)
+		m->vv[i] = m->curve->value[i] * m->ft;
+	m->vc.n = m->curve->n;
+	m->vc.theta_deg = m->curve->theta_deg;
+	m->vc.value = m->vv;
+	m->curve = &m->vc;
+	m->t *= m->ft;
+	m->tdd *= m->ft;
+	m->rd *= m->fr;
+	m->rs *= m->fr;
+	return 0;
+}
+
 static int
 build(const struct tr_export_ctx *ctx, int flags, enum variant v,
     struct mat *m, struct tr_err *err)
@@ -560,6 +598,8 @@ build(const struct tr_export_ctx *ctx, int flags, enum variant v,
 			m->curve_src = "gonio";
 		}
 	}
+	if ((rc = apply_variant(ctx, flags, m, err)) < 0)
+		return rc;
 	if ((rc = need(m->rd, name, "the diffuse reflectance Rd: no BRDF and "
 	    "no declared 'diffuse_reflectance'", err)) < 0 ||
 	    (rc = need(m->rs, name, "the specular reflectance Rs: no BRDF "
