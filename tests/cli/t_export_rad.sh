@@ -96,6 +96,142 @@ tr --db "$db" export --verify "$T/changed.rad"
 check "verify: a one-byte change is rejected" [ "$rc" -eq 1 ]
 check "and said so" grep -q 'not a recorded export' "$T/err"
 
+# Uncertainty: every file states it, nominal.
+check "the header states the uncertainty (sphere 5 %, BRDF 10 %, declared)" \
+    grep -q '^# uncertainty: 1 sigma, relative .*: transmittance 5 % (sphere transmittance curve (front), declared), reflectance 10 % (gonio set 1, declared)$' \
+    "$B-transdata.rad"
+check "and that it is the nominal variant" \
+    grep -q '^# variant: nominal' "$B-trans-normal.rad"
+
+# The -1/+1 sigma variants, recomputed from the reals alone: trans
+# (classic, the textbook inversion) T = C (1 - A4) A6 and R = C (1 - A4)
+# (1 - A6) + A4; transdata T(theta) = pi C A5 (1 - A4) dat(theta) and
+# R = C (1 - A4) (1 - A5) + A4 (radiance-materials.md); each against the
+# nominal file's: T x 0.95 / 1.05 (sphere 5 %), R x 0.90 / 1.10 (BRDF
+# 10 %); transdata's T(theta) also against the sphere CSV itself.
+for v in low high; do
+	tr --db "$db" export lumen-sandwich-70 --variant $v --classic \
+	    --format trans-normal --format trans-diffuse --format transdata \
+	    --out "$T/var-$v"
+	check "--variant $v --classic exports the three" [ "$rc" -eq 0 ]
+done
+tr --db "$db" export lumen-sandwich-70 --classic --format trans-normal \
+    --format trans-diffuse --out "$T/var-nominal"
+VB=lumen-sandwich-70-v1
+check "variant file names end -low / -high" [ -f \
+    "$T/var-low/$VB-low-trans-normal.rad" -a -f \
+    "$T/var-high/$VB-high-transdata.dat" -a -f \
+    "$T/var-low/$VB-low-transdata.cal" ]
+check "the low transdata names its own .dat and .cal" grep -q \
+    "^4 tshape $VB-low-transdata.dat $VB-low-transdata.cal inc_deg\$" \
+    "$T/var-low/$VB-low-transdata.rad"
+check "the header says the variant and its factors" grep -q \
+    '^# variant: low (-1 sigma): every transmittance below is the measured one x 0.9500, every reflectance x 0.9000' \
+    "$T/var-low/$VB-low-trans-diffuse.rad"
+reals() { prim "$1" | tail -n "$2" | paste -sd ' ' -; }
+trans_tr() { echo "$1" | awk '{ printf "%.7f %.7f\n", $1 * (1 - $4) * $6,
+    $1 * (1 - $4) * (1 - $6) + $4 }'; }
+ratio_ok() {	# nominal-T nominal-R variant-T variant-R fT fR
+	awk -v a="$1" -v b="$2" -v c="$3" -v d="$4" -v ft="$5" -v fr="$6" \
+	    'BEGIN { e1 = c / (a * ft) - 1; e2 = d / (b * fr) - 1
+	    exit !(e1 < 3e-5 && e1 > -3e-5 && e2 < 3e-5 && e2 > -3e-5) }'
+}
+for m in trans-normal trans-diffuse; do
+	set -- $(trans_tr "$(reals "$T/var-nominal/$VB-$m.rad" 7)")
+	tn=$1 rn=$2
+	set -- $(trans_tr "$(reals "$T/var-low/$VB-low-$m.rad" 7)")
+	tl=$1 rl=$2
+	set -- $(trans_tr "$(reals "$T/var-high/$VB-high-$m.rad" 7)")
+	th=$1 rh=$2
+	check "$m low: T $tl = $tn x 0.95, R $rl = $rn x 0.90" \
+	    ratio_ok "$tn" "$rn" "$tl" "$rl" 0.95 0.90
+	check "$m high: T $th = $tn x 1.05, R $rh = $rn x 1.10" \
+	    ratio_ok "$tn" "$rn" "$th" "$rh" 1.05 1.10
+done
+for v in low high; do
+	f=0.95; [ $v = high ] && f=1.05
+	r=$(reals "$T/var-$v/$VB-$v-transdata.rad" 6)
+	prim "$T/var-$v/$VB-$v-transdata.dat" | sed -n '22,$p' >"$T/dat-$v"
+	awk -v r="$r" -v f="$f" -v csv="$EX/sphere.csv" '
+	BEGIN { split(r, a, " "); k = atan2(0, -1) * a[1] * a[5] * (1 - a[4])
+		while ((getline l < csv) > 0) {
+			if (l ~ /^#/ || l ~ /^theta/) continue
+			split(l, c, ","); want[n++] = c[2] * f } }
+	{ t = k * $1; if (NR <= n) { e = t / want[NR - 1] - 1
+		if (e > 2e-5 || e < -2e-5) bad++ } }
+	END { exit !(NR == 17 && bad == 0) }' "$T/dat-$v"
+	check "transdata $v: pi C A5 (1 - A4) dat = the sphere CSV x $f" \
+	    [ $? -eq 0 ]
+done
+set -- $(reals "$B-transdata.rad" 6)
+rn=$(echo "$1 $4 $5" | awk '{ printf "%.7f", $1 * (1 - $2) * (1 - $3) + $2 }')
+set -- $(reals "$T/var-low/$VB-low-transdata.rad" 6)
+rl=$(echo "$1 $4 $5" | awk '{ printf "%.7f", $1 * (1 - $2) * (1 - $3) + $2 }')
+check "transdata low: R $rl = $rn x 0.90" awk -v a="$rn" -v b="$rl" \
+    'BEGIN { e = b / (a * 0.9) - 1; exit !(e < 3e-5 && e > -3e-5) }'
+
+# The Klems document's variant: every column sum of the transmission
+# blocks x 0.95, of the reflection blocks x 0.90, against the nominal.
+tr --db "$db" export lumen-sandwich-70 --variant low --format bsdf-xml \
+    --out "$T/var-low"
+tr --db "$db" export lumen-sandwich-70 --format bsdf-xml --out "$T/var-nominal"
+awk '
+BEGIN { pi = atan2(0, -1)
+	split("0 5 15 25 35 45 55 65 75 90", tb, " ")
+	split("1 8 16 20 24 24 24 16 12", np, " ")
+	p = 0
+	for (b = 1; b <= 9; b++) for (k = 0; k < np[b]; k++) {
+		c1 = cos(tb[b] * pi / 180); c2 = cos(tb[b + 1] * pi / 180)
+		lam[p++] = pi * (c1 * c1 - c2 * c2) / np[b] } }
+FNR == 1 { file++ }
+/<WavelengthDataDirection>/ { d = $0; gsub(/.*<WavelengthDataDirection>|<\/.*/, "", d) }
+/<ScatteringData>/ { on = 1; row = 0; next }
+/<\/ScatteringData>/ { on = 0; next }
+on { for (i = 1; i <= NF; i++) cs[file, d, i - 1] += lam[row] * $i; row++ }
+END {
+	n = split("Transmission Front,Transmission Back,Reflection Front,Reflection Back", D, ",")
+	for (k = 1; k <= n; k++) {
+		f = k <= 2 ? 0.95 : 0.90
+		for (i = 0; i < 145; i++) {
+			e = cs[2, D[k], i] / (cs[1, D[k], i] * f) - 1
+			if (!(e < 2e-5 && e > -2e-5)) bad++
+		}
+	}
+	exit bad > 0
+}' "$T/var-nominal/$VB.xml" "$T/var-low/$VB-low.xml"
+check "bsdf-xml low: TF, TB columns x 0.95, RF, RB x 0.90" [ $? -eq 0 ]
+
+# What has no variant.
+tr --db "$db" export lumen-sandwich-70 --variant low --format scene \
+    --out "$T/var-bad"
+check "--variant with scene is a usage error" [ "$rc" -eq 2 ]
+tr --db "$db" export lumen-sandwich-70 --variant medium --format json \
+    --out "$T/var-bad"
+check "--variant medium is a usage error" [ "$rc" -eq 2 ]
+tr --db "$db" export lumen-sandwich-70 --variant high --format all \
+    --out "$T/var-all"
+check "--variant high --format all writes the four formats' six files" \
+    [ "$rc" -eq 0 -a "$(ls "$T/var-all" | wc -l)" -eq 6 ]
+
+# The JSON record: T(theta) with its band, low/high = value (1 -/+ 0.05),
+# against the CSV.
+tr --db "$db" export lumen-sandwich-70 --format json --out "$T/j"
+jq -r '.transmittance_curve | .source + " " + (.relative_uncertainty |
+    tostring) + " " + (.points | map("\(.theta_deg),\(.value),\(.low),\(.high)")
+    | join(" "))' "$T/j/$VB.json" >"$T/jband"
+awk -v csv="$EX/sphere.csv" '
+BEGIN { while ((getline l < csv) > 0) {
+	if (l ~ /^#/ || l ~ /^theta/) continue
+	split(l, c, ","); th[n] = c[1]; v[n++] = c[2] } }
+{ if ($1 != "sphere" || $2 != 0.05 || NF != n + 2) exit 1
+  for (i = 0; i < n; i++) { split($(i + 3), p, ",")
+	if (p[1] != th[i] || p[2] - v[i] > 1e-12 || v[i] - p[2] > 1e-12 ||
+	    p[3] - v[i] * 0.95 > 1e-9 || v[i] * 0.95 - p[3] > 1e-9 ||
+	    p[4] - v[i] * 1.05 > 1e-9 || v[i] * 1.05 - p[4] > 1e-9) exit 1 } }
+' "$T/jband"
+check "json: transmittance_curve = the CSV with its 5 % band" [ $? -eq 0 ]
+check "json: the uncertainty of T and R" [ "$(jq -r '[.uncertainty.transmittance.relative, .uncertainty.reflectance.relative] | map(tostring) | join(" ")' "$T/j/$VB.json")" = "0.05 0.1" ]
+
 tr --db "$db" submit "$EX/manifest.json"
 tr --db "$db" export --verify "$B-trans-normal.rad"
 check "verify: a v1 export after version 2 is superseded" grep -q 'superseded by lumen-sandwich-70@2' "$T/out"

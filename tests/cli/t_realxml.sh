@@ -54,6 +54,11 @@ for spec in 2011-SA1.XML:sa1:klems ec60.xml:ec60:klems \
 		xmllint --noout --schema "$XSD" "$x" >"$T/lint" 2>&1
 		check "$f: the export validates against BSDF-v1.7.7.xsd" grep -q ' validates$' "$T/lint"
 	fi
+	tr --db "$db" export "$slug" --variant low --format bsdf-xml \
+	    --out "$T/v-$slug"
+	check "$f: no -1 sigma variant of a measured BSDF XML file" \
+	    [ "$rc" -eq 1 -a ! -e "$T/v-$slug/$slug-v1-low.xml" ]
+	check "$f: and the reason said" grep -q 'goes out as measured, with no variant' "$T/err"
 	tr --db "$db" export "$slug" --format bundle --out "$T/b-$slug"
 	check "$f: bundle" [ "$rc" -eq 0 ]
 	[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
