@@ -163,6 +163,8 @@ struct meas {
 /* One matrix, M[o * NP + i], and what its comment says about it. */
 struct block_out {
 	int		 present;
+	int		 derived;	/* reflection not measured: made by
+					 * fill_reflection */
 	double		*m;
 	struct tr_buf	 note;
 };
@@ -965,8 +967,8 @@ scale_reciprocal(const struct geom *g, double *m,
 
 /* --- the document ---------------------------------------------------- */
 
-static const char *
-device_type(const char *product_type)
+const char *
+tr_export__device_type(const char *product_type)
 {
 	static const struct {
 		const char *type, *device;
@@ -1118,7 +1120,7 @@ put_document(const struct tr_export_ctx *ctx, const struct geom *g,
 			goto done;
 	}
 	if ((rc = put_element(b, "\t\t\t", "DeviceType", "",
-	    device_type(s->product_type), err)) < 0 ||
+	    tr_export__device_type(s->product_type), err)) < 0 ||
 	    (s->description != NULL && (rc = put_element(b, "\t\t\t",
 	    "Comments", "", s->description, err)) < 0) ||
 	    (rc = tr_buf_puts(b, "\t\t</Material>\n", err)) < 0 ||
@@ -1256,6 +1258,306 @@ pair_transmission(const struct geom *g, struct block_out *blk, double *tmp,
 	    "patch half a turn round\n", err);
 }
 
+/* A reflection block of side k from the declared surface reflectances
+ * (manifest "surface"): Lambertian diffuse_reflectance / pi in every
+ * element plus specular_reflectance / Lambda_i on the diagonal (the
+ * mirror patch), so that every column's R_dh is their sum. */
+static int
+declared_reflection(const struct tr_submission *s, const struct geom *g,
+    struct block_out *out, struct tr_err *err)
+{
+	char rd[TR_XMLW_NUM_MAX], rs[TR_XMLW_NUM_MAX];
+	double spec = s->specular_reflectance > 0 ? s->specular_reflectance :
+	    0;
+	int o, i;
+
+	if ((out->m = malloc(sizeof(double) * NP * NP)) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	out->present = out->derived = 1;
+	for (o = 0; o < NP; o++)
+		for (i = 0; i < NP; i++)
+			out->m[o * NP + i] = s->diffuse_reflectance / M_PI +
+			    (o == i ? spec / g->patch[i].lambda_sr : 0);
+	tr_xmlw_fixed(rd, s->diffuse_reflectance, 4);
+	tr_xmlw_fixed(rs, spec, 4);
+	return tr_buf_printf(&out->note, err, "  written: from the declared "
+	    "surface reflectances (manifest), diffuse %s / pi everywhere plus "
+	    "specular %s / Lambda on the mirror patch\n", rd, rs);
+}
+
+/* Write both reflection blocks whenever the data allow: a side without a
+ * BRDF set takes the other side's block index for index (the
+ * assumption, stated in the comment: the two faces reflect alike, i.e.
+ * the panel is mirror-symmetric through its mid-plane; in Radiance's
+ * frame both blocks use the same (theta, phi) of their own hemisphere),
+ * scaled to that side's sphere reflectance curve when there is one; with
+ * no BRDF set at all, both from the declared surface reflectances; with
+ * neither, none (Radiance then reflects nothing from either side). */
+static int
+fill_reflection(const struct tr_export_ctx *ctx, const struct geom *g,
+    struct block_out *blk, struct tr_err *err)
+{
+	const struct tr_submission *s = ctx->sub;
+	int k, rc;
+
+	if (!blk[RF].present && !blk[RB].present) {
+		if (s->diffuse_reflectance < 0)
+			return 0;
+		for (k = RF; k <= RB; k++) {
+			if ((rc = tr_buf_printf(&blk[k].note, err, "%s: no BRDF "
+			    "set\n", block_name[k])) < 0 ||
+			    (rc = declared_reflection(s, g, &blk[k], err)) < 0)
+				return rc;
+		}
+		return 0;
+	}
+	for (k = RF; k <= RB; k++) {
+		const struct block_out *from = &blk[k == RF ? RB : RF];
+		const struct tr_sphere_curve *c;
+
+		if (blk[k].present)
+			continue;
+		if ((blk[k].m = malloc(sizeof(double) * NP * NP)) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		memcpy(blk[k].m, from->m, sizeof(double) * NP * NP);
+		blk[k].present = blk[k].derived = 1;
+		if ((rc = tr_buf_printf(&blk[k].note, err, "%s: no BRDF set; "
+		    "ASSUMED equal to %s (the two faces reflect alike: the "
+		    "panel mirror-symmetric through its mid-plane), its matrix "
+		    "index for index\n", block_name[k],
+		    block_name[k == RF ? RB : RF])) < 0)
+			return rc;
+		c = find_curve(s, TR_Q_REFLECTANCE, k == RF ? TR_SIDE_FRONT :
+		    TR_SIDE_BACK);
+		if (c != NULL && (rc = scale_reciprocal(g, blk[k].m, c,
+		    &blk[k].note, err)) < 0)
+			return rc;
+	}
+	return 0;
+}
+
+/* The -1/+1 sigma variant (export/uncert.c): every transmission value
+ * times 1 -/+ u_T, every reflection value times 1 -/+ u_R. */
+static int
+apply_variant(const struct tr_export_ctx *ctx, struct block_out *blk,
+    struct tr_err *err)
+{
+	struct tr_export__unc u;
+	char num[TR_XMLW_NUM_MAX];
+	size_t j;
+	int k, rc;
+
+	tr_export__uncertainty(ctx, &u);
+	if (u.sign == 0)
+		return 0;
+	for (k = 0; k < NBLOCK; k++) {
+		double f = k <= TB ? u.ft : u.fr;
+
+		if (!blk[k].present)
+			continue;
+		for (j = 0; j < (size_t)NP * NP; j++)
+			blk[k].m[j] *= f;
+		tr_xmlw_fixed(num, f, 4);
+		if ((rc = tr_buf_printf(&blk[k].note, err, "  variant %s: "
+		    "every value x %s (%s1 sigma of the %s)\n",
+		    u.sign < 0 ? "low" : "high", num, u.sign < 0 ? "-" : "+",
+		    k <= TB ? "transmittance" : "reflectance")) < 0)
+			return rc;
+	}
+	return 0;
+}
+
+/* --- fidelity: what the Klems document renders ---------------------- */
+
+/* v as a signed percentage with 2 decimals ("+2.62%"), "-" for NaN. */
+static void
+fmt_pct(char out[TR_XMLW_NUM_MAX], double v)
+{
+	char num[TR_XMLW_NUM_MAX];
+
+	if (!isfinite(v)) {
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+		return;
+	}
+	tr_xmlw_fixed(num, fabs(v) * 100, 2);
+	snprintf(out, TR_XMLW_NUM_MAX, "%s%.40s%%", v < 0 && strcmp(num,
+	    "0.00") != 0 ? "-" : "+", num);
+}
+
+static void
+fmt_4(char out[TR_XMLW_NUM_MAX], double v)
+{
+	if (!isfinite(v))
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+	else
+		tr_xmlw_fixed(out, v, 4);
+}
+
+/* The band Radiance's Klems lookup puts theta in: the last whose lower
+ * bound is <= theta (fo_getndx in bsdf_m.c). */
+static int
+band_of(const struct tr_klems_basis *b, double theta_deg)
+{
+	int k = 0;
+
+	while (k + 1 < b->nbands && b->band[k + 1].lo_deg <= theta_deg)
+		k++;
+	return k;
+}
+
+/* The mean of the column sums of m over band k's patches; the largest
+ * relative spread of the band's columns about it in *spread. */
+static double
+band_sum(const struct geom *g, const double *m, int k, double *spread)
+{
+	double s = 0, mn = 1e300, mx = -1e300;
+	int i, n = 0;
+
+	for (i = 0; i < NP; i++)
+		if (g->patch[i].band == k) {
+			double c = column_sum(g, m, i);
+
+			s += c;
+			mn = c < mn ? c : mn;
+			mx = c > mx ? c : mx;
+			n++;
+		}
+	s /= n;
+	if (spread != NULL && s > 0 && (mx - s) / s > *spread)
+		*spread = (mx - s) / s;
+	if (spread != NULL && s > 0 && (s - mn) / s > *spread)
+		*spread = (s - mn) / s;
+	return s;
+}
+
+static double
+hemi_sum(const struct geom *g, const double *m)
+{
+	double s = 0;
+	int i;
+
+	for (i = 0; i < NP; i++)
+		s += g->patch[i].lambda_sr * column_sum(g, m, i);
+	return s / M_PI;
+}
+
+/* The fidelity table (docs/exports.md): per angle of the measured curve
+ * the band Radiance looks up and the T (Transmission Front) and R
+ * (Reflection Front) it renders there, against the curve and Rd + Rs;
+ * bands beyond the curve flagged extrapolated; the sky row is the
+ * matrices' hemispherical-hemispherical values. */
+static int
+fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
+    const struct block_out *blk, struct tr_buf *note, struct tr_err *err)
+{
+	const struct tr_qa_derived *d;
+	const struct tr_qa_curve *cv;
+	const char *src;
+	char a[TR_XMLW_NUM_MAX], b[TR_XMLW_NUM_MAX], c[TR_XMLW_NUM_MAX],
+	    e[TR_XMLW_NUM_MAX], f[TR_XMLW_NUM_MAX], h[2 * TR_XMLW_NUM_MAX +
+	    2], lo[TR_XMLW_NUM_MAX], hi[TR_XMLW_NUM_MAX];
+	double rm = NAN, spread = 0, last;
+	struct tr_export__unc u;
+	size_t j;
+	int k, rc;
+
+	if (ctx->qa == NULL || !blk[TF].present)
+		return 0;
+	tr_export__uncertainty(ctx, &u);
+	d = &ctx->qa->derived;
+	if (d->tdh_sphere.n > 0) {
+		cv = &d->tdh_sphere;
+		src = "sphere";
+	} else {
+		cv = &d->tdh_gonio;
+		src = "gonio";
+	}
+	if (cv->n == 0)
+		return 0;
+	last = cv->theta_deg[cv->n - 1];
+	if (isfinite(d->rd.value) && isfinite(d->rs.value))
+		rm = (d->rd.value + d->rs.value) * u.fr;
+	for (k = 0; k < g->b->nbands; k++)
+		(void)band_sum(g, blk[TF].m, k, &spread);
+	tr_xmlw_fixed(c, spread * 100, 2);
+	snprintf(a, sizeof(a), "%.40s%%", c);
+	fmt_4(b, rm);
+	if ((rc = tr_buf_printf(note, err, "fidelity: what Radiance renders "
+	    "from these matrices, against the measured %s curve. An incidence "
+	    "renders the column of the Klems patch it falls in, constant "
+	    "within the patch: the band is the last whose lower bound is at "
+	    "most theta (the lookup of Radiance, fo_getndx; just below a "
+	    "bound, the band below: edge gives that value). T = sum_o "
+	    "Lambda_o TF[o][i], R = the same of Reflection Front, each the "
+	    "mean over the patches of the band (the columns of T differ from "
+	    "it by at most %s); deviation = T / measured - "
+	    "1; R-dev = R / (Rd + Rs) - 1, Rd + Rs = %s (QA); sky: a uniform "
+	    "sky, T_dd (measured) against sum_i Lambda_i T(i) / pi of the "
+	    "matrix, R likewise. extrapolated: the centre of the band lies "
+	    "beyond the last angle of the curve, its value is not measured "
+	    "(the T_dd model beyond the curve)%s\n"
+	    "  theta  measured  band      centre         T  deviation       R  "
+	    "   R-dev  note\n", src, a, b, u.sign != 0 ? "; variant: measured "
+	    "and Rd + Rs are those of the variant (see its line above)" :
+	    "")) < 0)
+		return rc;
+	for (j = 0; j < cv->n; j++) {
+		double th = cv->theta_deg[j], t, r = NAN, mv = cv->value[j] *
+		    u.ft;
+		const struct tr_klems_band *bd;
+		char note_txt[160] = "";
+
+		k = band_of(g->b, th);
+		bd = &g->b->band[k];
+		t = band_sum(g, blk[TF].m, k, NULL);
+		if (blk[RF].present)
+			r = band_sum(g, blk[RF].m, k, NULL);
+		if (k > 0 && th == bd->lo_deg) {
+			double tb = band_sum(g, blk[TF].m, k - 1, NULL);
+
+			fmt_4(a, tb);
+			fmt_pct(b, mv > 0 ? tb / mv - 1 : NAN);
+			snprintf(note_txt, sizeof(note_txt), "edge (below: %s, "
+			    "%s)", a, b);
+		}
+		if (bd->theta_deg > last + 1e-9) {
+			tr_xmlw_fixed_trim(a, last, 2);
+			snprintf(note_txt + strlen(note_txt), sizeof(note_txt) -
+			    strlen(note_txt), "%sextrapolated (beyond %s)",
+			    note_txt[0] != '\0' ? "; " : "", a);
+		}
+		tr_xmlw_fixed_trim(a, th, 2);
+		fmt_4(b, mv);
+		tr_xmlw_fixed_trim(lo, bd->lo_deg, 1);
+		tr_xmlw_fixed_trim(hi, bd->hi_deg, 1);
+		snprintf(h, sizeof(h), "%s-%s", lo, hi);
+		tr_xmlw_fixed_trim(c, bd->theta_deg, 1);
+		fmt_4(e, t);
+		fmt_pct(f, mv > 0 ? t / mv - 1 : NAN);
+		fmt_4(lo, r);
+		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
+		if ((rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
+		    "%9s  %6s  %8s  %s\n", a, b, h, c, e, f, lo, hi,
+		    note_txt)) < 0)
+			return rc;
+	}
+	{
+		double t = hemi_sum(g, blk[TF].m), r = blk[RF].present ?
+		    hemi_sum(g, blk[RF].m) : NAN;
+
+		double tdd = d->tdd.value * u.ft;
+
+		fmt_4(b, tdd);
+		fmt_4(e, t);
+		fmt_pct(f, tdd > 0 ? t / tdd - 1 : NAN);
+		fmt_4(lo, r);
+		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
+		rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
+		    "%9s  %6s  %8s\n", "sky", b, "all", "-", e, f, lo, hi);
+	}
+	return rc;
+}
+
 int
 tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
     struct tr_export_out *out, struct tr_err *err)
@@ -1340,6 +1642,9 @@ tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 		    &blk[k].note, err)) < 0)
 			goto done;
 	}
+	if ((rc = fill_reflection(ctx, &g, blk, err)) < 0 ||
+	    (rc = apply_variant(ctx, blk, err)) < 0)
+		goto done;
 	for (k = 0; k < NBLOCK; k++) {
 		if (!blk[k].present) {
 			if ((rc = tr_buf_printf(&blk[k].note, err, "%s: not "
@@ -1363,6 +1668,8 @@ tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 		if (blk[k].note.len > 0 && (rc = tr_buf_add(&note,
 		    blk[k].note.data, blk[k].note.len, err)) < 0)
 			goto done;
+	if ((rc = fidelity_note(ctx, &g, blk, &note, err)) < 0)
+		goto done;
 
 	tr_export_basename(ctx, base, sizeof(base));
 	snprintf(name, sizeof(name), "%s.xml", base);
