@@ -4,6 +4,7 @@
  *
  *	mkexample example OUTDIR
  *	mkexample large OUTDIR NFILES NSAMPLES
+ *	mkexample klems OUTDIR NFILES NSAMPLES
  *
  * The example is a translucent sandwich panel modelled on the panel of
  * the validation study (Reinhart and Andersen 2006): an almost ideal
@@ -128,7 +129,9 @@ usage(void)
 {
 	fprintf(stderr,
 	    "usage: %s example OUTDIR\n"
-	    "       %s large OUTDIR NFILES NSAMPLES\n", progname, progname);
+	    "       %s large OUTDIR NFILES NSAMPLES\n"
+	    "       %s klems OUTDIR NFILES NSAMPLES\n", progname, progname,
+	    progname);
 	exit(2);
 }
 
@@ -917,6 +920,103 @@ cmd_large(const char *outdir, long nfiles, long nsamples)
 	free(theta);
 }
 
+/* Incidence k of n for the flat Klems set (bench-klems's incidences):
+ * n 15: the example's (theta_in 0, then 15, 20, 30, 40, 45, 60, 75 on
+ * phi_in 90 and 180); n 145: the centres of the Klems Full patches; any
+ * other n: spread over theta_in 0..75 on phi_in 0. */
+static void
+klems_incidence(long k, long n, double *th, double *ph)
+{
+	static const double ex_th[] = { 15, 20, 30, 40, 45, 60, 75 };
+	static const struct { double theta; int n; } full[] = {
+		{ 0, 1 }, { 10, 8 }, { 20, 16 }, { 30, 20 }, { 40, 24 },
+		{ 50, 24 }, { 60, 24 }, { 70, 16 }, { 82.5, 12 }
+	};
+	long b, left = k;
+
+	if (n == 15) {
+		*th = k == 0 ? 0 : ex_th[(k - 1) % 7];
+		*ph = k == 0 ? 0 : k <= 7 ? 90 : 180;
+		return;
+	}
+	if (n == 145) {
+		for (b = 0; b < 9 && left >= full[b].n; b++)
+			left -= full[b].n;
+		*th = full[b].theta;
+		*ph = 360.0 * (double)left / (double)full[b].n;
+		return;
+	}
+	*th = n > 1 ? 75.0 * (double)k / (double)(n - 1) : 0;
+	*ph = 0;
+}
+
+/* mkexample klems: NFILES PAB-Opto BTDF files of a Lambertian
+ * transmitter T = 0.2 (every value 0.2 / pi, so the Klems matrix built
+ * from them has columns summing to exactly 0.2: the analytic case the
+ * Klems-path benchmark checks), each with NSAMPLES outgoing directions on
+ * a golden-angle spiral, uniform in solid angle over the transmission
+ * hemisphere and turned by a different angle per file. */
+static void
+cmd_klems(const char *outdir, long nfiles, long nsamples)
+{
+	const double golden = PI * (3.0 - sqrt(5.0));
+	char (*names)[32];
+	char dir[PATH_CAP], line[128];
+	struct out o;
+	long k, j;
+	int len;
+
+	names = malloc((size_t)nfiles * sizeof(*names));
+	if (names == NULL)
+		die("out of memory");
+	join(dir, sizeof(dir), outdir, "btdf");
+	mkdirs(dir);
+	for (k = 0; k < nfiles; k++) {
+		double ti, pi, turn = 0.7 * (double)k;
+
+		klems_incidence(k, nfiles, &ti, &pi);
+		snprintf(names[k], 32, "btdf/k%04ld.txt", k);
+		out_open(&o, dir, names[k] + 5);
+		out_printf(&o, "#sample_name \"Flat 0.2 (synthetic)\"\n");
+		out_printf(&o, "#comment synthetic data written by mkexample\n");
+		out_printf(&o, "#format: theta phi BSDF\n");
+		out_printf(&o, "#intheta %g\n", ti);
+		out_printf(&o, "#inphi %g\n", pi);
+		out_printf(&o, "#upphi 0\n");
+		out_printf(&o, "#colorimetry: CIE-Y\n");
+		out_printf(&o, "#datapoints_in_file: %ld\n", nsamples);
+		for (j = 0; j < nsamples; j++) {
+			double z = 1.0 - ((double)j + 0.5) / (double)nsamples;
+			double th = acos(z) / D2R;
+			double ph = fmod((golden * (double)j + turn) / D2R,
+			    360.0);
+
+			len = snprintf(line, sizeof(line), "%.4f %.4f %.6f\n",
+			    180.0 - th, ph, 0.2 / PI);
+			if (len < 0 || (size_t)len >= sizeof(line))
+				die("'%s': line too long", o.path);
+			fputs(line, o.fp);
+		}
+		out_close(&o);
+	}
+
+	out_open(&o, outdir, "manifest.json");
+	json_head(&o, "flat-klems", "Flat 0.2 (synthetic)",
+	    "Synthetic benchmark product: a Lambertian transmitter T = 0.2");
+	json_kv_str(&o, 2, "note", "synthetic benchmark data", 0);
+	fputs("  \"measurements\": [\n", o.fp);
+	fputs("    {\n", o.fp);
+	json_kv_str(&o, 6, "kind", "btdf", 0);
+	json_kv_str(&o, 6, "side", "front", 0);
+	json_kv_str(&o, 6, "format", "pab-opto", 0);
+	json_files(&o, 6, names, (size_t)nfiles);
+	json_prov(&o, 6, &large_prov);
+	fputs("    }\n", o.fp);
+	fputs("  ]\n}\n", o.fp);
+	out_close(&o);
+	free(names);
+}
+
 int
 main(int argc, char **argv)
 {
@@ -924,6 +1024,10 @@ main(int argc, char **argv)
 		cmd_example(argv[2]);
 	else if (argc >= 2 && strcmp(argv[1], "large") == 0 && argc == 5)
 		cmd_large(argv[2],
+		    parse_count(argv[3], 1, MAX_LARGE_FILES, "NFILES"),
+		    parse_count(argv[4], 2, MAX_LARGE_SAMPLES, "NSAMPLES"));
+	else if (argc >= 2 && strcmp(argv[1], "klems") == 0 && argc == 5)
+		cmd_klems(argv[2],
 		    parse_count(argv[3], 1, MAX_LARGE_FILES, "NFILES"),
 		    parse_count(argv[4], 2, MAX_LARGE_SAMPLES, "NSAMPLES"));
 	else
