@@ -92,7 +92,7 @@ SERVER_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard server/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
 BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit $(BUILD)/bench-klems \
-    $(BUILD)/bench-lumimg
+    $(BUILD)/bench-lumimg $(BUILD)/bench-load $(BUILD)/bench-run
 SCHEMA = $(sort $(wildcard schema/*.sql))
 SCHEMA_PG = $(sort $(wildcard schema/pg/*.sql))
 MAN_PAGES = $(sort $(wildcard man/*.1))
@@ -132,6 +132,12 @@ $(BUILD)/bench-klems: $(BUILD)/bench/bench_klems.o $(BUILD)/libtransreg.a
 
 $(BUILD)/bench-lumimg: $(BUILD)/bench/bench_lumimg.o $(BUILD)/libtransreg.a
 	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+
+$(BUILD)/bench-load: $(BUILD)/bench/bench_load.o $(BUILD)/libtransreg.a
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+
+$(BUILD)/bench-run: $(BUILD)/bench/bench_run.o
+	$(call say,LINK,$@)$(CC) $(SAN) $(LDFLAGS) -o $@ $^
 
 $(BUILD)/gen/schema_sql.c: $(SCHEMA) tools/sql2c.sh
 	@mkdir -p $(@D)

@@ -1,6 +1,7 @@
 /* bench_klems.c - building the Klems BSDF XML document (the bsdf-xml
  * export) from a large scattered goniophotometer set, made in memory.
  * Usage: bench-klems N_INCIDENCES [N_SAMPLES]
+ *        bench-klems --check FILE
  *   N_INCIDENCES 15: the example's incidences (theta_in 0, and 15, 20,
  *   30, 40, 45, 60, 75 on phi_in 90 and 180); 145: the centres of the
  *   Klems Full patches; any other n: n incidences spread over theta_in
@@ -13,7 +14,12 @@
  * rescaled).  Prints the best of 3 wall times, the peak resident set
  * size (getrusage), and the accuracy: the largest deviation of a
  * Transmission Front column's T_dh = sum_o Lambda_o M[o][i], read back
- * from the document, from 0.2. */
+ * from the document, from 0.2.
+ * With --check, only that accuracy of the BSDF XML file FILE (the
+ * Klems-path row of bench/run.sh reads back what 'transreg export' and,
+ * when it is there, Radiance's bsdf2klems wrote for the flat sets of
+ * 'mkexample klems'): "klems_check_max_rel_err=E" on stdout, exit 0, or
+ * 1 when the file has no readable Transmission Front block. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +27,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "common/buf.h"
 #include "export/export.h"
 #include "num/klems.h"
 #include "qa/qa.h"
@@ -122,6 +129,9 @@ accuracy(const char *doc)
 	if ((m = malloc(sizeof(double) * NP * NP)) == NULL)
 		return -1;
 	for (k = 0; k < NP * NP; k++) {
+		while (*p == ',' || *p == ' ' || *p == '\t' || *p == '\n' ||
+		    *p == '\r')
+			p++;		/* some writers put commas between */
 		m[k] = strtod(p, &end);
 		if (end == p) {
 			free(m);
@@ -141,6 +151,32 @@ accuracy(const char *doc)
 	return worst;
 }
 
+/* bench-klems --check FILE. */
+static int
+check_file(const char *path)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_buf b;
+	double acc;
+
+	tr_buf_init(&b, TR_MAX_FILE_BYTES);
+	if (tr_file_read(path, TR_MAX_FILE_BYTES, &b, &err) < 0 ||
+	    tr_buf_add(&b, "", 1, &err) < 0) {
+		fprintf(stderr, "bench-klems: '%s': %s\n", path, err.msg);
+		tr_buf_release(&b);
+		return 1;
+	}
+	acc = accuracy((const char *)b.data);
+	tr_buf_release(&b);
+	if (acc < 0) {
+		fprintf(stderr, "bench-klems: '%s': no Transmission Front "
+		    "matrix of 145 x 145 numbers\n", path);
+		return 1;
+	}
+	printf("klems_check_max_rel_err=%.6g\n", acc);
+	return 0;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -154,10 +190,13 @@ main(int argc, char **argv)
 	long rss_data;
 	int r;
 
+	if (argc == 3 && strcmp(argv[1], "--check") == 0)
+		return check_file(argv[2]);
 	if (argc < 2 || argc > 3 || (n_inc = strtoul(argv[1], NULL, 10)) == 0 ||
 	    n_inc > TR_MAX_INCIDENCES || (argc == 3 && ((n_samples =
 	    strtoul(argv[2], NULL, 10)) < 10 || n_samples > TR_MAX_SAMPLES))) {
-		fprintf(stderr, "usage: bench-klems N_INCIDENCES [N_SAMPLES]\n");
+		fprintf(stderr, "usage: bench-klems N_INCIDENCES [N_SAMPLES]\n"
+		    "       bench-klems --check FILE\n");
 		return 2;
 	}
 	if ((fmt = tr_export_format_find("bsdf-xml")) == NULL) {

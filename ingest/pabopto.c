@@ -529,6 +529,33 @@ earlier_twin(const struct rec *r, const struct cell *c, size_t n, size_t i)
 	return NONE;
 }
 
+/* Can any two records be twins?  Twins lie in the same or neighbouring
+ * cells (|dkt| <= 1, |dkp| <= 1 around the circle), and c is sorted, so
+ * neighbouring cells are next to each other in c: within a row (one kt)
+ * the kp of consecutive entries, across rows the kt of consecutive rows.
+ * 0 when no pair of records is that close (then there is no duplicate);
+ * 1 when some pair may be (then the exact search below decides). */
+static int
+may_have_twins(const struct cell *c, size_t n)
+{
+	size_t i, row = 0;
+
+	for (i = 1; i <= n; i++) {
+		if (i < n && c[i].kt == c[row].kt) {
+			if (c[i].kp - c[i - 1].kp <= 1)
+				return 1;
+			continue;
+		}
+		/* Row [row, i): its ends meet around the circle? */
+		if (i - row > 1 && c[row].kp + PHI_CELLS - c[i - 1].kp <= 2)
+			return 1;
+		if (i < n && c[i].kt - c[row].kt <= 1)
+			return 1;
+		row = i;
+	}
+	return 0;
+}
+
 static int
 check_duplicates(struct pab *p, struct tr_err *err)
 {
@@ -541,6 +568,10 @@ check_duplicates(struct pab *p, struct tr_err *err)
 	for (i = 0; i < p->n; i++)
 		c[i] = cell_of(&p->r[i], i);
 	qsort(c, p->n, sizeof(*c), cell_cmp);
+	if (!may_have_twins(c, p->n)) {
+		free(c);
+		return 0;
+	}
 	for (i = 0; i < p->n && rc == 0; i++)
 		if ((j = earlier_twin(p->r, c, p->n, i)) != NONE)
 			rc = tr_err_at(err, TR_EPARSE, p->lx.name, p->r[i].line,

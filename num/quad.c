@@ -155,16 +155,28 @@ nearest_weights(struct tr_num_quad *q, const struct tr_incidence *inc,
 {
 	struct tr_num_nn nn;
 	double v[3], rad = q->nn_radius_deg * TR_NUM_D2R;
+	double cp[TR_NUM__NPH], sp[TR_NUM__NPH];
 	size_t s;
 	int i, j, rc;
 
 	if ((rc = tr_num_nn_build(&nn, inc, err)) < 0)
 		return rc;
+	/* The cells' centres as tr_num_dir(i + 0.5, j + 0.5) gives them, with
+	 * the same products of the same sines and cosines, computed once per
+	 * row and column rather than per cell. */
+	for (j = 0; j < TR_NUM__NPH; j++) {
+		cp[j] = cos((j + 0.5) * TR_NUM_D2R);
+		sp[j] = sin((j + 0.5) * TR_NUM_D2R);
+	}
 	for (i = 0; i < TR_NUM__NTH; i++) {
 		double lam = tr_num_sector_lambda_sr(i, i + 1, 1.0);
+		double st = sin((i + 0.5) * TR_NUM_D2R);
+		double ct = cos((i + 0.5) * TR_NUM_D2R);
 
 		for (j = 0; j < TR_NUM__NPH; j++) {
-			tr_num_dir(i + 0.5, j + 0.5, v);
+			v[0] = st * cp[j];
+			v[1] = st * sp[j];
+			v[2] = ct;
 			if ((s = tr_num_nn_find(&nn, v, rad, NULL)) !=
 			    TR_NUM_NONE)
 				q->weight_sr[s] += lam;
