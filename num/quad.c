@@ -156,7 +156,7 @@ nearest_weights(struct tr_num_quad *q, const struct tr_incidence *inc,
 	struct tr_num_nn nn;
 	double v[3], rad = q->nn_radius_deg * TR_NUM_D2R;
 	double cp[TR_NUM__NPH], sp[TR_NUM__NPH];
-	size_t s;
+	size_t s, guess = TR_NUM_NONE;
 	int i, j, rc;
 
 	if ((rc = tr_num_nn_build(&nn, inc, err)) < 0)
@@ -177,9 +177,11 @@ nearest_weights(struct tr_num_quad *q, const struct tr_incidence *inc,
 			v[0] = st * cp[j];
 			v[1] = st * sp[j];
 			v[2] = ct;
-			if ((s = tr_num_nn_find(&nn, v, rad, NULL)) !=
-			    TR_NUM_NONE)
+			if ((s = tr_num_nn_find_near(&nn, v, rad, guess,
+			    NULL)) != TR_NUM_NONE) {
 				q->weight_sr[s] += lam;
+				guess = s;
+			}
 		}
 	}
 	tr_num_nn_release(&nn);

@@ -105,6 +105,12 @@ void	tr_num_nn_release(struct tr_num_nn *nn);
  * angle in *ang (may be NULL). */
 size_t	tr_num_nn_find(const struct tr_num_nn *nn, const double v[3],
 	    double max_rad, double *ang);
+/* The same answer as tr_num_nn_find, found faster when sample guess (an
+ * index, or TR_NUM_NONE) is near v: the nearest sample of a neighbouring
+ * query, say.  Its distance bounds the search; among samples as near as
+ * each other the same one is returned. */
+size_t	tr_num_nn_find_near(const struct tr_num_nn *nn, const double v[3],
+	    double max_rad, size_t guess, double *ang);
 
 /* --- evaluation between samples (num/field.c) ------------------------ */
 
