@@ -57,6 +57,14 @@ int	tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
 int	tr_app_export_ctx(const struct tr_version *v, const char *slug,
 	    int flags, struct tr_qa_run *run, struct tr_export_ctx *ec,
 	    struct tr_err *err);
+/* The same for the n formats fmt only: the QA run holds what they read
+ * (the union of their qa_need, tr_qa_run_some), so that a writer that
+ * reads one rule's verdict does not wait for every check.  The context
+ * is for those formats only. */
+int	tr_app_export_ctx_for(const struct tr_version *v, const char *slug,
+	    int flags, const struct tr_export_format *const *fmt, size_t n,
+	    struct tr_qa_run *run, struct tr_export_ctx *ec,
+	    struct tr_err *err);
 
 /* The report of version v of product slug under prof (NULL: the
  * defaults) labelled label: its QA run (stored nowhere: a report is a

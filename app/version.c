@@ -4,13 +4,14 @@
 
 #include "app/app.h"
 
-int
-tr_app_export_ctx(const struct tr_version *v, const char *slug, int flags,
-    struct tr_qa_run *run, struct tr_export_ctx *ec, struct tr_err *err)
+static int
+export_ctx(const struct tr_version *v, const char *slug, int flags,
+    unsigned need, struct tr_qa_run *run, struct tr_export_ctx *ec,
+    struct tr_err *err)
 {
 	int rc;
 
-	if ((rc = tr_qa_run_checks(&v->sub, NULL, run, err)) < 0)
+	if ((rc = tr_qa_run_some(&v->sub, NULL, need, run, err)) < 0)
 		return rc;
 	memset(ec, 0, sizeof(*ec));
 	ec->sub = &v->sub;
@@ -21,6 +22,26 @@ tr_app_export_ctx(const struct tr_version *v, const char *slug, int flags,
 	ec->qa = run;
 	ec->flags = flags;
 	return 0;
+}
+
+int
+tr_app_export_ctx(const struct tr_version *v, const char *slug, int flags,
+    struct tr_qa_run *run, struct tr_export_ctx *ec, struct tr_err *err)
+{
+	return export_ctx(v, slug, flags, TR_QA_NEED_ALL, run, ec, err);
+}
+
+int
+tr_app_export_ctx_for(const struct tr_version *v, const char *slug,
+    int flags, const struct tr_export_format *const *fmt, size_t n,
+    struct tr_qa_run *run, struct tr_export_ctx *ec, struct tr_err *err)
+{
+	unsigned need = 0;
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		need |= fmt[i]->qa_need;
+	return export_ctx(v, slug, flags, need, run, ec, err);
 }
 
 static void

@@ -4,6 +4,7 @@
  * fixed order, mtime = the version's creation time, owner 0, no gzip
  * timestamp. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -103,25 +104,26 @@ add_exports(struct bundle *bd, const struct tr_export_ctx *ctx)
 	int rc = 0;
 
 	for (f = tr_export_formats; f->name != NULL && rc == 0; f++) {
-		struct tr_export_out out;
+		struct tr_export_out tmp;
+		const struct tr_export_out *out;
 		struct tr_err why = TR_ERR_INIT;
 		size_t i;
 
 		if (strcmp(f->name, "bundle") == 0)
 			continue;
-		rc = tr_export_run(f, ctx, &out, &why);
+		rc = tr_export__other(ctx, f, &tmp, &out, &why);
 		if (rc < 0 && rc != TR_ENOMEM) {
 			rc = 0;		/* not made from these data; the JSON
 					 * record says why */
-			tr_export_out_release(&out);
+			tr_export_out_release(&tmp);
 			continue;
 		}
 		if (rc < 0)
 			rc = tr_err_set(bd->err, rc, "%s", why.msg);
-		for (i = 0; rc == 0 && i < out.n; i++)
-			rc = add_entry(bd, out.file[i].name,
-			    out.file[i].data.data, out.file[i].data.len);
-		tr_export_out_release(&out);
+		for (i = 0; rc == 0 && i < out->n; i++)
+			rc = add_entry(bd, out->file[i].name,
+			    out->file[i].data.data, out->file[i].data.len);
+		tr_export_out_release(&tmp);
 	}
 	return rc;
 }
@@ -168,8 +170,35 @@ add_raw(struct bundle *bd, const struct tr_submission *s)
 	return rc;
 }
 
+static int bundle_write(const struct tr_export_ctx *ctx,
+    struct tr_export_out *out, struct tr_err *err);
+
+/* Every other writer runs once, through a memo (this one's, unless the
+ * caller has one): the JSON record and the scene take what the bundle's
+ * own pass already made. */
 int
 tr_export__bundle(const struct tr_export_ctx *ctx, struct tr_export_out *out,
+    struct tr_err *err)
+{
+	struct tr_export_memo *memo;
+	struct tr_export_ctx c;
+	int rc;
+
+	if (ctx->memo != NULL)
+		return bundle_write(ctx, out, err);
+	if ((memo = malloc(sizeof(*memo))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	tr_export_memo_init(memo);
+	c = *ctx;
+	c.memo = memo;
+	rc = bundle_write(&c, out, err);
+	tr_export_memo_release(memo);
+	free(memo);
+	return rc;
+}
+
+static int
+bundle_write(const struct tr_export_ctx *ctx, struct tr_export_out *out,
     struct tr_err *err)
 {
 	struct bundle bd;

@@ -1,5 +1,6 @@
 /* export.c - the table of export formats and what every writer shares. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "common/textw.h"
@@ -8,11 +9,11 @@
 #include "export/formats_int.h"
 
 const struct tr_export_format tr_export_formats[] = {
-#define TR_EXPORT_FORMAT(name, version, summary, use, fn) \
-	{ name, version, summary, use, fn },
+#define TR_EXPORT_FORMAT(name, version, summary, use, fn, qa_need) \
+	{ name, version, summary, use, fn, qa_need },
 #include "export/formats_int.h"
 #undef TR_EXPORT_FORMAT
-	{ NULL, 0, NULL, NULL, NULL }
+	{ NULL, 0, NULL, NULL, NULL, 0 }
 };
 
 const struct tr_export_format *
@@ -71,6 +72,63 @@ tr_export_out_release(struct tr_export_out *out)
 	for (i = 0; i < out->n && i < TR_EXPORT_MAX_FILES; i++)
 		tr_buf_release(&out->file[i].data);
 	out->n = 0;
+}
+
+void
+tr_export_memo_init(struct tr_export_memo *m)
+{
+	memset(m, 0, sizeof(*m));
+}
+
+void
+tr_export_memo_release(struct tr_export_memo *m)
+{
+	size_t i;
+
+	if (m == NULL)
+		return;
+	for (i = 0; i < TR_EXPORT_MAX_FORMATS; i++) {
+		tr_export_out_release(m->row[i].out);
+		free(m->row[i].out);
+	}
+	memset(m, 0, sizeof(*m));
+}
+
+int
+tr_export__other(const struct tr_export_ctx *ctx,
+    const struct tr_export_format *f, struct tr_export_out *tmp,
+    const struct tr_export_out **out, struct tr_err *why)
+{
+	size_t k = (size_t)(f - tr_export_formats);
+	struct tr_export_memo_row *r;
+
+	memset(tmp, 0, sizeof(*tmp));
+	if (ctx->memo == NULL || k >= TR_EXPORT_MAX_FORMATS) {
+		*out = tmp;
+		return tr_export_run(f, ctx, tmp, why);
+	}
+	r = &ctx->memo->row[k];
+	if (!r->done) {
+		if ((r->out = malloc(sizeof(*r->out))) == NULL) {
+			*out = tmp;
+			return tr_err_set(why, TR_ENOMEM, "out of memory");
+		}
+		tr_err_clear(&r->why);
+		r->rc = tr_export_run(f, ctx, r->out, &r->why);
+		if (r->rc == TR_ENOMEM) {	/* not kept: may pass */
+			*why = r->why;
+			tr_export_out_release(r->out);
+			free(r->out);
+			r->out = NULL;
+			*out = tmp;
+			return TR_ENOMEM;
+		}
+		r->done = 1;
+	}
+	*out = r->out;
+	if (r->rc < 0)
+		*why = r->why;
+	return r->rc;
 }
 
 void

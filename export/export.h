@@ -32,7 +32,25 @@ struct tr_export_ctx {
 	const char	*created_at;	/* the version's own creation time */
 	const struct tr_qa_run *qa;
 	int		 flags;
+	struct tr_export_memo *memo;	/* NULL, or the outputs already
+					 * made from this context */
 };
+
+/* The outputs of the formats made so far from one context, so that a
+ * writer that embeds or lists others (the bundle, the JSON record, the
+ * scene) takes what another one of them already made instead of making
+ * it again: each writer's output depends on the context alone.  Filled
+ * by the writers through ctx->memo; tr_export_memo_release frees it. */
+#define TR_EXPORT_MAX_FORMATS	16
+struct tr_export_memo {
+	struct tr_export_memo_row {
+		int		 done, rc;
+		struct tr_err	 why;
+		struct tr_export_out *out;
+	} row[TR_EXPORT_MAX_FORMATS];
+};
+void	tr_export_memo_init(struct tr_export_memo *m);
+void	tr_export_memo_release(struct tr_export_memo *m);	/* NULL: no-op */
 
 struct tr_export_file {
 	char		 name[160];	/* file name, no directory */
@@ -52,6 +70,8 @@ struct tr_export_format {
 	const char	*use;		/* what a practitioner takes it for */
 	int		(*write)(const struct tr_export_ctx *ctx,
 			    struct tr_export_out *out, struct tr_err *err);
+	unsigned	 qa_need;	/* what it reads of ctx->qa: a
+					 * tr_qa_run_some mask */
 };
 
 /* The formats, ending with name == NULL. */

@@ -1,5 +1,8 @@
 /* formats_int.h - every export format: TR_EXPORT_FORMAT(name, version,
- * summary, use, writer) rows (use: what a practitioner takes it for), expanded by export.c into tr_export_formats[];
+ * summary, use, writer, qa_need) rows (use: what a practitioner takes it
+ * for; qa_need: what the writer reads of the QA run, a tr_qa_run_some
+ * mask, TR_QA_NEED_ALL unless the writer reads less), expanded by
+ * export.c into tr_export_formats[];
  * the writers are declared above them.  Add a format by adding its
  * writer file, its declaration and one row. */
 #ifndef TR_EXPORT_FORMATS_INT_H
@@ -7,6 +10,14 @@
 #include "export/export.h"
 
 /* -- declarations -- */
+/* The output of format f (another one) from ctx, for a writer that
+ * embeds or lists it: taken from ctx->memo when made already, else made
+ * now into *tmp (released by the caller with tr_export_out_release) or,
+ * with a memo, kept there.  *out points at it (borrowed).  Returns what
+ * tr_export_run returned, with why filled in as it filled it. */
+int	tr_export__other(const struct tr_export_ctx *ctx,
+	    const struct tr_export_format *f, struct tr_export_out *tmp,
+	    const struct tr_export_out **out, struct tr_err *why);
 int	tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
 /* The bsdf-xml export of a product that came as BSDF XML: the document
@@ -43,35 +54,35 @@ TR_EXPORT_FORMAT("bsdf-xml", 1, "WINDOW BSDF XML: an imported file as it "
     "WINDOW or IGSDB work (thermal and solar too when the file came "
     "with them); Radiance's BSDF material for annual simulations with "
     "complex fenestration",
-    tr_export__bsdf_xml)
+    tr_export__bsdf_xml, 1u << TR_QA_ROTATIONAL_INVARIANCE)
 TR_EXPORT_FORMAT("trans-normal", 1, "Radiance trans, total "
     "transmittance T(0)",
     "a quick Radiance model for direct sun near normal incidence; "
     "states how far it strays at other angles",
-    tr_export__trans_normal)
+    tr_export__trans_normal, TR_QA_NEED_ALL)
 TR_EXPORT_FORMAT("trans-diffuse", 1, "Radiance trans, total "
     "transmittance T_dd (diffuse-diffuse)",
     "a quick Radiance model under a uniform or overcast sky: daylight "
     "factors",
-    tr_export__trans_diffuse)
+    tr_export__trans_diffuse, TR_QA_NEED_ALL)
 TR_EXPORT_FORMAT("transdata", 1, "Radiance transdata with .cal and .dat: "
     "the sphere's T(theta) for direct light",
     "Radiance daylight simulations, annual ones (daylight autonomy) "
     "included, with transmission that follows the angle of incidence",
-    tr_export__transdata)
+    tr_export__transdata, TR_QA_NEED_ALL)
 TR_EXPORT_FORMAT("bundle", 1, "tar.gz of every export, the QA report, "
     "the raw files and SHA256SUMS",
     "an archive, a review or a tender: everything, with the raw files "
     "and the checksums",
-    tr_export__bundle)
+    tr_export__bundle, TR_QA_NEED_ALL)
 TR_EXPORT_FORMAT("json", 1, "JSON record: product, derived quantities, "
     "QA summary, provenance, hashes of the other exports",
     "databases and scripts: every number with its provenance and the QA "
     "verdicts",
-    tr_export__json)
+    tr_export__json, TR_QA_NEED_ALL)
 TR_EXPORT_FORMAT("scene", 1, "Radiance reference room: the seed study's "
     "side-lit test room with the product in every exported form",
     "checking the product in the study's reference room with Radiance, "
     "model against model",
-    tr_export__scene)
+    tr_export__scene, TR_QA_NEED_ALL)
 #endif

@@ -109,7 +109,8 @@ other_exports(const struct tr_export_ctx *ctx, json_t *files,
 	const struct tr_export_format *f;
 
 	for (f = tr_export_formats; f->name != NULL; f++) {
-		struct tr_export_out out;
+		struct tr_export_out tmp;
+		const struct tr_export_out *out;
 		struct tr_err why = TR_ERR_INIT;
 		size_t i;
 		int rc;
@@ -117,35 +118,62 @@ other_exports(const struct tr_export_ctx *ctx, json_t *files,
 		if (strcmp(f->name, "json") == 0 || strcmp(f->name, "bundle")
 		    == 0)
 			continue;
-		rc = tr_export_run(f, ctx, &out, &why);
+		rc = tr_export__other(ctx, f, &tmp, &out, &why);
 		if (rc == TR_ENOMEM) {
-			tr_export_out_release(&out);
+			tr_export_out_release(&tmp);
 			return tr_err_set(err, TR_ENOMEM, "out of memory");
 		}
 		if (rc < 0) {
 			json_array_append_new(unavailable, json_pack("{s:s, s:s}",
 			    "format", f->name, "reason", why.msg));
-			tr_export_out_release(&out);
+			tr_export_out_release(&tmp);
 			continue;
 		}
-		for (i = 0; i < out.n; i++) {
+		for (i = 0; i < out->n; i++) {
 			char hex[TR_SHA256_HEX];
 
-			tr_sha256_hex(out.file[i].data.data ?
-			    (const void *)out.file[i].data.data : "",
-			    out.file[i].data.len, hex);
+			tr_sha256_hex(out->file[i].data.data ?
+			    (const void *)out->file[i].data.data : "",
+			    out->file[i].data.len, hex);
 			json_array_append_new(files, json_pack("{s:s, s:i, s:s, "
 			    "s:s, s:I}", "format", f->name, "format_version",
-			    f->version, "file", out.file[i].name, "sha256", hex,
-			    "size", (json_int_t)out.file[i].data.len));
+			    f->version, "file", out->file[i].name, "sha256", hex,
+			    "size", (json_int_t)out->file[i].data.len));
 		}
-		tr_export_out_release(&out);
+		tr_export_out_release(&tmp);
 	}
 	return 0;
 }
 
+static int
+json_write(const struct tr_export_ctx *ctx, struct tr_export_out *out,
+    struct tr_err *err);
+
+/* The other writers run through a memo (this one's, unless the caller
+ * has one), so that the scene takes the models they already made. */
 int
 tr_export__json(const struct tr_export_ctx *ctx, struct tr_export_out *out,
+    struct tr_err *err)
+{
+	struct tr_export_memo *memo;
+	struct tr_export_ctx c;
+	int rc;
+
+	if (ctx->memo != NULL)
+		return json_write(ctx, out, err);
+	if ((memo = malloc(sizeof(*memo))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	tr_export_memo_init(memo);
+	c = *ctx;
+	c.memo = memo;
+	rc = json_write(&c, out, err);
+	tr_export_memo_release(memo);
+	free(memo);
+	return rc;
+}
+
+static int
+json_write(const struct tr_export_ctx *ctx, struct tr_export_out *out,
     struct tr_err *err)
 {
 	const struct tr_export_format *self = tr_export_format_find("json");

@@ -196,7 +196,8 @@ struct scene {
 	const struct tr_export_format	*fmt;
 	char		 base[170];	/* SLUG-vN-scene */
 	char		 room[200], sky[200], pts[200], run[200];
-	struct tr_export_out *mout[NMODEL];	/* each model's export */
+	const struct tr_export_out *mout[NMODEL];	/* each model's export */
+	struct tr_export_out *mtmp[NMODEL];	/* made here (else memo's) */
 	int		 have[NMODEL];
 	char		 why[NMODEL][512];
 	char		 material[NMODEL][200];	/* its material file */
@@ -668,11 +669,11 @@ tr_export__scene(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 			    "not in the table", models[k].format);
 			continue;
 		}
-		if ((sc.mout[k] = malloc(sizeof(*sc.mout[k]))) == NULL) {
+		if ((sc.mtmp[k] = malloc(sizeof(*sc.mtmp[k]))) == NULL) {
 			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 			goto done;
 		}
-		rc = tr_export_run(f, ctx, sc.mout[k], &e);
+		rc = tr_export__other(ctx, f, sc.mtmp[k], &sc.mout[k], &e);
 		if (rc == TR_ENOMEM) {
 			rc = tr_err_set(err, TR_ENOMEM, "%s", e.msg);
 			goto done;
@@ -719,9 +720,9 @@ tr_export__scene(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 		goto done;
 done:
 	for (k = 0; k < NMODEL; k++) {
-		if (sc.mout[k] != NULL)
-			tr_export_out_release(sc.mout[k]);
-		free(sc.mout[k]);
+		if (sc.mtmp[k] != NULL)
+			tr_export_out_release(sc.mtmp[k]);
+		free(sc.mtmp[k]);
 	}
 	return rc;
 }

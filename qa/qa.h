@@ -168,6 +168,23 @@ int	tr_qa_run_checks(const struct tr_submission *sub,
 	    const struct tr_qa_profile *prof, struct tr_qa_run *out,
 	    struct tr_err *err);
 
+/* What a caller reads of a run, for tr_qa_run_some: 1 << rule for a
+ * rule's result, TR_QA_NEED_DERIVED for the derived quantities. */
+#define TR_QA_NEED_DERIVED	(1u << TR_QA_N_RULES)
+#define TR_QA_NEED_ALL		((1u << (TR_QA_N_RULES + 1)) - 1)
+
+/* As tr_qa_run_checks, for a caller that reads only the parts in need:
+ * the rules in rule order up to the last one in need (each as in the
+ * whole run, since a rule may use what an earlier one decided:
+ * rotational invariance decides isotropy), and the derived quantities
+ * only with TR_QA_NEED_DERIVED.  The rules not run keep the name,
+ * version and verdict TR_QA_NA of an unrun rule, with no metrics; a run
+ * made so is for that caller only, never stored or shown.  need ==
+ * TR_QA_NEED_ALL is tr_qa_run_checks. */
+int	tr_qa_run_some(const struct tr_submission *sub,
+	    const struct tr_qa_profile *prof, unsigned need,
+	    struct tr_qa_run *out, struct tr_err *err);
+
 /* Free the tables and curves of run and reset it.  NULL is a no-op. */
 void	tr_qa_run_release(struct tr_qa_run *run);
 

@@ -279,6 +279,14 @@ tr_qa_run_checks(const struct tr_submission *sub,
     const struct tr_qa_profile *prof, struct tr_qa_run *out,
     struct tr_err *err)
 {
+	return tr_qa_run_some(sub, prof, TR_QA_NEED_ALL, out, err);
+}
+
+int
+tr_qa_run_some(const struct tr_submission *sub,
+    const struct tr_qa_profile *prof, unsigned need, struct tr_qa_run *out,
+    struct tr_err *err)
+{
 	/* In rule order; rotational invariance first: it decides isotropy. */
 	static const check_fn fns[TR_QA_N_RULES] = {
 		tr_qa__check_rotational,
@@ -292,9 +300,12 @@ tr_qa_run_checks(const struct tr_submission *sub,
 		tr_qa__check_split
 	};
 	struct tr_qa__ctx c;
-	size_t i;
+	size_t i, n_run = 0;
 	int rc = 0;
 
+	for (i = 0; i < TR_QA_N_RULES; i++)
+		if (need & (1u << i))
+			n_run = i + 1;
 	memset(out, 0, sizeof(*out));
 	out->ruleset_version = TR_QA_RULESET_VERSION;
 	if (prof != NULL)
@@ -319,10 +330,11 @@ tr_qa_run_checks(const struct tr_submission *sub,
 		if ((rc = set_prepare(&c, i, &c.sets[i], err)) < 0)
 			goto done;
 	}
-	for (i = 0; i < TR_QA_N_RULES; i++)
+	for (i = 0; i < n_run; i++)
 		if ((rc = fns[i](&c, &out->results[i], err)) < 0)
 			goto done;
-	rc = derive(&c, &out->derived, err);
+	if (need & TR_QA_NEED_DERIVED)
+		rc = derive(&c, &out->derived, err);
 done:
 	for (i = 0; i < c.n_sets; i++)
 		set_release(&c.sets[i]);
