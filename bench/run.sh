@@ -7,6 +7,13 @@
 #   `BUILD/transreg --db DB submit manifest.json`, best of 3, each into a
 #   freshly initialised registry, and reports MB/s over all input bytes
 #   (manifest + data files; MB = 10^6 bytes) and the ratio to strtod.
+#   Then audit checks against reading the same BLOBs (bench-audit), the
+#   Klems document build in memory (bench-klems), luminance images,
+#   every export of the example against loading the version
+#   (bench-load, a whole process), the Klems path from PAB-Opto files
+#   (bench/klems-path.sh, against Radiance's chain when it is on PATH),
+#   and a table of the core pipeline's rows (issue 17) with the
+#   reference each was measured against in this run.
 #   Then bench/catalog.sh: the catalog page of a 145-incidence product,
 #   cold and cached.  Last, bench/http.sh: HTTP req/s and latency of
 #   transreg serve (wrk),
@@ -47,6 +54,7 @@ set_dir=$tmp/large
 "$build/bench-parse" "$set_dir" >"$tmp/parse.out" || fail "bench-parse failed"
 grep '^parse ' "$tmp/parse.out"
 strtod=$(sed -n 's/^strtod_mbps=//p' "$tmp/parse.out")
+parse_mbps=$(sed -n 's/^pabopto_mbps=//p' "$tmp/parse.out")
 [ -n "$strtod" ] || fail "bench-parse printed no strtod_mbps line"
 
 # Submit throughput.
@@ -92,6 +100,8 @@ while [ "$i" -lt "$REPS" ]; do
 	}')
 done
 
+submit_mbps=$(awk -v bytes="$bytes" -v t="$best" 'BEGIN {
+	printf "%.3f\n", bytes / 1e6 / (t > 0 ? t : 1e-6) }')
 awk -v bytes="$bytes" -v t="$best" -v strtod="$strtod" -v reps="$REPS" \
     -v nfiles="$NFILES" 'BEGIN {
 	if (t <= 0)
@@ -153,6 +163,7 @@ for n in 100 1000; do
 	eval "cli_$n=\$(awk -v a=$t0 -v b=$t1 'BEGIN { print b - a }')"
 	eval "lib_$n=\$(sed -n 's/^audit_s=//p' \"\$tmp/audit-$n.out\")"
 	eval "rss_$n=\$(sed -n 's/^peak_rss_kib=//p' \"\$tmp/audit-$n.out\")"
+	eval "read_$n=\$(sed -n 's/^read_s=//p' \"\$tmp/audit-$n.out\")"
 done
 # shellcheck disable=SC2154
 awk -v l1="$lib_100" -v l2="$lib_1000" -v c1="$cli_100" -v c2="$cli_1000" \
@@ -182,7 +193,9 @@ grep '^lumimg ' "$tmp/lumimg.out"
 
 # Every other export format of the example product, each through the
 # whole 'transreg export' command (load, QA, write, record): best of 3,
-# and as a ratio to 'transreg show' of the same version (loading it).
+# and as a ratio to BUILD/bench-load, a whole process that opens the
+# registry and loads the same version as the export does (raw files
+# included) and does nothing else.
 edb=$tmp/export.db
 "$tr" --db "$edb" init >/dev/null
 "$tr" --db "$edb" submit "$top/examples/lumen-sandwich-70/manifest.json" \
@@ -198,14 +211,79 @@ best_of3() {	# command...: print the best wall time of three runs
 	done
 	echo "$b"
 }
-base=$(best_of3 "$tr" --db "$edb" show lumen-sandwich-70)
+[ -x "$build/bench-load" ] || fail "'$build/bench-load' is not built"
+base=$(best_of3 "$build/bench-load" "$edb" lumen-sandwich-70)
+printf 'load lumen-sandwich-70 (bench-load): %.3f s\n' "$base"
 for f in $("$tr" --db "$edb" export --list | awk '{ print $1 }'); do
 	t=$(best_of3 "$tr" --db "$edb" export lumen-sandwich-70 --format "$f" \
 	    --out "$tmp/exp-$f")
 	awk -v f="$f" -v t="$t" -v b="$base" 'BEGIN {
 		printf "export %-14s %.3f s (%.1fx loading the version)\n",
 		    f, t, t / b }'
+	case $f in
+	json) export_json=$t ;;
+	bundle) export_bundle=$t ;;
+	esac
 done
+
+# The Klems path: PAB-Opto files to a Klems BSDF XML document, whole
+# processes, against Radiance's pabopto2bsdf + bsdf2klems when they are
+# on PATH (bench/klems-path.sh).
+sh "$top/bench/klems-path.sh" "$build" >"$tmp/klems-path.out" ||
+    fail "bench/klems-path.sh failed"
+grep '^klems path' "$tmp/klems-path.out"
+kp() {	# kp KEY: a value klems-path.sh printed, or empty
+	sed -n "s/^$1=//p" "$tmp/klems-path.out"
+}
+
+# The core pipeline's rows, each with the reference measured above in
+# this run (issue 17's table).
+# shellcheck disable=SC2154
+awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
+    -v a100="$lib_100" -v r100="$read_100" -v a1000="$lib_1000" \
+    -v r1000="$read_1000" -v load="$base" -v json="${export_json:-}" \
+    -v bundle="${export_bundle:-}" \
+    -v k15="$(kp klems_path_15_s)" -v k145="$(kp klems_path_145_s)" \
+    -v m145="$(kp klems_path_145_peak_rss_kib)" \
+    -v e145="$(kp klems_path_145_max_rel_err)" \
+    -v rk15="$(kp klems_path_15_radiance_s)" \
+    -v rk145="$(kp klems_path_145_radiance_s)" 'BEGIN {
+	print ""
+	print "| work | transreg | reference in this run | ratio | goal |"
+	print "|---|---|---|---|---|"
+	printf "| parse PAB-Opto | %.1f MB/s | strtod loop %.1f MB/s | " \
+	    "%.2fx | >= 0.5x |\n", parse, strtod, parse / strtod
+	printf "| submit | %.1f MB/s | strtod loop %.1f MB/s | %.2fx | " \
+	    ">= 0.3x |\n", submit, strtod, submit / strtod
+	printf "| audit checks, 100 products | %.3f s | reading the BLOBs " \
+	    "%.3f s | %.1fx | <= 3x |\n", a100, r100, a100 / r100
+	printf "| audit checks, 1000 products | %.3f s | reading the BLOBs " \
+	    "%.3f s | %.1fx | <= 3x |\n", a1000, r1000, a1000 / r1000
+	if (json != "")
+		printf "| export json of the example | %.3f s | loading the " \
+		    "version %.3f s | %.1fx | <= 5x |\n", json, load,
+		    json / load
+	if (bundle != "")
+		printf "| export bundle of the example | %.3f s | loading the " \
+		    "version %.3f s | %.1fx | <= 10x |\n", bundle, load,
+		    bundle / load
+	if (rk15 != "")
+		printf "| Klems path 15 x 2000 | %.3f s | Radiance %.1f s | " \
+		    "%.1fx faster | >= 100x |\n", k15, rk15, rk15 / k15
+	else
+		printf "| Klems path 15 x 2000 | %.3f s | Radiance not on " \
+		    "PATH: not measured | - | >= 100x |\n", k15
+	if (rk145 != "")
+		printf "| Klems path 145 x 5000 | %.3f s, %.1f MiB, error " \
+		    "%.3f %% | Radiance %.1f s | %.1fx faster | >= 50x, " \
+		    "< 64 MiB |\n", k145, m145 / 1024, e145 * 100, rk145,
+		    rk145 / k145
+	else
+		printf "| Klems path 145 x 5000 | %.3f s, %.1f MiB, error " \
+		    "%.3f %% | Radiance not on PATH: not measured | - | " \
+		    ">= 50x, < 64 MiB |\n", k145, m145 / 1024, e145 * 100
+	print ""
+}'
 
 # The catalog page of a 145-incidence product, cold and cached
 # (bench/catalog.sh).

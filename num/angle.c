@@ -6,7 +6,11 @@
 double
 tr_num_wrap360(double phi_deg)
 {
-	double p = fmod(phi_deg, 360.0);
+	double p;
+
+	if (phi_deg > 0 && phi_deg < 360.0)
+		return phi_deg;		/* what fmod would give, faster */
+	p = fmod(phi_deg, 360.0);
 
 	if (p < 0)
 		p += 360.0;

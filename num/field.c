@@ -326,9 +326,48 @@ mark_cell(unsigned char *cov, const struct tr_num_cell *c)
 		i1 = TR_NUM__NTH - 1;
 	if (j1 - j0 >= TR_NUM__NPH)
 		j1 = j0 + TR_NUM__NPH - 1;
-	for (i = i0; i <= i1; i++)
-		for (j = j0; j <= j1; j++)
-			cov[i * TR_NUM__NPH + (int)tr_num_wrap360(j)] = 1;
+	if (j1 < j0)
+		return;
+	/* Columns j0..j1 around the circle (tr_num_wrap360 of each): one
+	 * run, or two when they pass 360. */
+	j = j0 % TR_NUM__NPH;
+	if (j < 0)
+		j += TR_NUM__NPH;
+	for (i = i0; i <= i1; i++) {
+		unsigned char *row = cov + i * TR_NUM__NPH;
+		int len = j1 - j0 + 1, first = TR_NUM__NPH - j;
+
+		if (len <= first)
+			memset(row + j, 1, (size_t)len);
+		else {
+			memset(row + j, 1, (size_t)first);
+			memset(row, 1, (size_t)(len - first));
+		}
+	}
+}
+
+/* Row i of prv and nxt: the nearest covered column on either side of
+ * each column, around the circle (or -1 when the row has none). */
+static void
+nearest_covered(const unsigned char *cov, short *prv, short *nxt, int i)
+{
+	const unsigned char *row = cov + i * TR_NUM__NPH;
+	short *pr = prv + i * TR_NUM__NPH, *nx = nxt + i * TR_NUM__NPH;
+	int last = -1, pass, j;
+
+	for (pass = 0; pass < 2; pass++)
+		for (j = 0; j < TR_NUM__NPH; j++) {
+			if (row[j])
+				last = j;
+			pr[j] = (short)last;
+		}
+	last = -1;
+	for (pass = 0; pass < 2; pass++)
+		for (j = TR_NUM__NPH - 1; j >= 0; j--) {
+			if (row[j])
+				last = j;
+			nx[j] = (short)last;
+		}
 }
 
 int
@@ -339,6 +378,8 @@ tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
 	unsigned char *cov;
 	short *prv, *nxt;
 	double st[TR_NUM__NTH], ct[TR_NUM__NTH], cp[TR_NUM__NPH], worst = 1;
+	double cd[TR_NUM__NTH];		/* cos(d degrees) */
+	unsigned char row_done[TR_NUM__NTH];	/* prv, nxt filled */
 	size_t k, ncov = 0, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
 	int i, j, d;
 
@@ -369,31 +410,13 @@ tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
 	for (i = 0; i < TR_NUM__NTH; i++) {
 		st[i] = sin((i + 0.5) * TR_NUM_D2R);
 		ct[i] = cos((i + 0.5) * TR_NUM_D2R);
+		cd[i] = cos(i * TR_NUM_D2R);
 	}
 	for (j = 0; j < TR_NUM__NPH; j++)
 		cp[j] = cos(j * TR_NUM_D2R);
-	/* Per row, the nearest covered column on either side (or -1). */
-	for (i = 0; i < TR_NUM__NTH; i++) {
-		unsigned char *row = cov + i * TR_NUM__NPH;
-		short *pr = prv + i * TR_NUM__NPH, *nx = nxt + i * TR_NUM__NPH;
-		int last = -1, pass;
-
-		for (pass = 0; pass < 2; pass++)
-			for (j = 0; j < TR_NUM__NPH; j++) {
-				if (row[j])
-					last = j;
-				pr[j] = (short)last;
-			}
-		last = -1;
-		for (pass = 0; pass < 2; pass++)
-			for (j = TR_NUM__NPH - 1; j >= 0; j--) {
-				if (row[j])
-					last = j;
-				nx[j] = (short)last;
-			}
-		for (j = 0; j < TR_NUM__NPH; j++)
-			ncov += row[j];
-	}
+	for (k = 0; k < ntest; k++)
+		ncov += cov[k];
+	memset(row_done, 0, sizeof(row_done));
 	if (ncov == 0)
 		worst = -1;		/* 180 degrees */
 	for (k = 0; ncov > 0 && ncov < ntest && k < ntest; k++) {
@@ -405,8 +428,10 @@ tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
 		for (d = 0; d < TR_NUM__NTH; d++) {
 			int side, ir;
 
-			if (best >= cos(d * TR_NUM_D2R))
+			if (best >= cd[d])
 				break;	/* rows this far cannot be nearer */
+			if (best >= worst)
+				break;	/* this cell cannot lower worst */
 			for (side = 0; side < (d ? 2 : 1); side++) {
 				short cand[2];
 				int c;
@@ -414,6 +439,10 @@ tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
 				ir = side ? iq - d : iq + d;
 				if (ir < 0 || ir >= TR_NUM__NTH)
 					continue;
+				if (!row_done[ir]) {
+					nearest_covered(cov, prv, nxt, ir);
+					row_done[ir] = 1;
+				}
 				cand[0] = prv[ir * TR_NUM__NPH + jq];
 				cand[1] = nxt[ir * TR_NUM__NPH + jq];
 				for (c = 0; c < 2; c++) {
