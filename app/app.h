@@ -45,6 +45,15 @@ int	tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
 	    const struct tr_principal *who, const char *actor, int qa,
 	    int *version, struct tr_qa_run *run, struct tr_err *qa_err,
 	    struct tr_err *err);
+/* The same, dropping the raw files' bytes once they are stored and
+ * before the QA run (which reads none of them): the raw file list keeps
+ * each path, size and hash, data becomes NULL.  For a caller that needs
+ * no raw byte afterwards (the CLI), so that a large submission's peak
+ * memory does not hold the files and the QA's arrays at once. */
+int	tr_app_submit_drop_raw(struct tr_db *db, struct tr_submission *sub,
+	    const struct tr_principal *who, const char *actor, int qa,
+	    int *version, struct tr_qa_run *run, struct tr_err *qa_err,
+	    struct tr_err *err);
 
 /* --- a stored version (app/version.c) -------------------------------- */
 

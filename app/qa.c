@@ -103,3 +103,24 @@ tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
 		    qa_err);
 	return 0;
 }
+
+int
+tr_app_submit_drop_raw(struct tr_db *db, struct tr_submission *sub,
+    const struct tr_principal *who, const char *actor, int qa,
+    int *version, struct tr_qa_run *run, struct tr_err *qa_err,
+    struct tr_err *err)
+{
+	size_t i;
+	int rc;
+
+	if ((rc = tr_db_submit_as(db, sub, who, version, err)) < 0)
+		return rc;
+	for (i = 0; i < sub->n_raw; i++) {
+		free(sub->raw[i].data);
+		sub->raw[i].data = NULL;
+	}
+	if (qa)
+		(void)tr_app_qa_after_submit(db, sub, *version, actor, run,
+		    qa_err);
+	return 0;
+}

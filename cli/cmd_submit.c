@@ -24,8 +24,8 @@ submit_one(struct cli_ctx *ctx, const char *path, int qa)
 		cli_not_a_manifest(path);
 		return rc;
 	}
-	if ((rc = tr_app_submit(ctx->db, sub, &ctx->principal, ctx->actor, qa,
-	    &version, &run, &qa_err, &err)) < 0) {
+	if ((rc = tr_app_submit_drop_raw(ctx->db, sub, &ctx->principal,
+	    ctx->actor, qa, &version, &run, &qa_err, &err)) < 0) {
 		tr_submission_free(sub);
 		return cli_fail(&err);
 	}

@@ -189,6 +189,16 @@ tr_file_read(const char *path, size_t max, struct tr_buf *b,
 	if (b->data == NULL && (rc = tr_buf_grow(b, 0, err)) < 0)
 		goto done;
 	b->data[b->len] = '\0';
+	/* A file is read whole and kept: give back the doubling's slack
+	 * (up to half the buffer; a submission holds all its files). */
+	if (b->cap - b->len - 1 > 4096) {
+		unsigned char *p = realloc(b->data, b->len + 1);
+
+		if (p != NULL) {
+			b->data = p;
+			b->cap = b->len + 1;
+		}
+	}
 done:
 	fclose(fp);
 	return rc;

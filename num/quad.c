@@ -281,6 +281,20 @@ tr_num_quad_release(struct tr_num_quad *q)
 	memset(q, 0, sizeof(*q));
 }
 
+void
+tr_num_quad_drop_rings(struct tr_num_quad *q)
+{
+	if (q == NULL || q->method != TR_NUM_QUAD_NEAREST)
+		return;
+	free(q->ring);
+	free(q->order);
+	free(q->ring_of);
+	q->ring = NULL;
+	q->order = NULL;
+	q->ring_of = NULL;
+	q->n_ring = 0;
+}
+
 double
 tr_num_quad_integrate(const struct tr_num_quad *q, const double *value)
 {

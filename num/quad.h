@@ -69,6 +69,12 @@ struct tr_num_quad {
 int	tr_num_quad_build(struct tr_num_quad *q, const struct tr_incidence *inc,
 	    enum tr_layout layout, double max_hole_deg, struct tr_err *err);
 void	tr_num_quad_release(struct tr_num_quad *q);	/* NULL is a no-op */
+/* Free the rings of a TR_NUM_QUAD_NEAREST quadrature (ring, order and
+ * ring_of; n_ring becomes 0), keeping its weights and totals: for a
+ * caller that holds many at once and reads them only through the
+ * weights and tr_num_eval (which, for NEAREST, reads no ring).  Other
+ * methods are left as they are (their evaluation reads the rings). */
+void	tr_num_quad_drop_rings(struct tr_num_quad *q);
 
 /* sum weight_sr[i] value[i] over q->n values. */
 double	tr_num_quad_integrate(const struct tr_num_quad *q, const double *value);

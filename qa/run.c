@@ -115,6 +115,11 @@ set_prepare(struct tr_qa__ctx *c, size_t index, struct tr_qa__set *s,
 			return rc;
 		}
 		s->tau[i] = tr_num_quad_integrate(&s->quad[i], gs->inc[i].value);
+		/* Of a scattered set's rings the checks read only those of
+		 * the incidences near normal (the rotational check's ring
+		 * deviation): the others go, 80 bytes a sample. */
+		if (gs->inc[i].theta_in_deg > p->theta_match_deg)
+			tr_num_quad_drop_rings(&s->quad[i]);
 	}
 	return 0;
 }
