@@ -27,8 +27,11 @@ make_reg() {	# make_reg BIN DIR
 	"$1" --db "$2/reg.db" submit "$ex/manifest.json" >"$2/submit.out" 2>&1
 	"$1" --db "$2/reg.db" review approve lumen-sandwich-70@1 \
 	    --reason same >/dev/null
+	# The audit chain hashes its entries' times too: masked with them
+	# (two runs a second apart must not differ there).
 	sqlite3 "$2/reg.db" .dump |
-	    sed -E 's/[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]{8}Z/TIME/g' \
+	    sed -E 's/[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]{8}Z/TIME/g' |
+	    sed -E '/^INSERT INTO audit_log /s/[0-9a-f]{64}/HASH/g' \
 	    >"$2/reg.sql"
 }
 
