@@ -3,8 +3,10 @@
  * Usage: bench-run COMMAND [ARG...]
  *   Runs COMMAND (PATH is searched) with its stdout and stderr as they
  *   are, waits for it, and prints on stderr one line
- *   "bench-run: wall_s=S maxrss_kib=K" (wall clock of the child from
- *   fork to exit, CLOCK_MONOTONIC; ru_maxrss of the child from wait4).
+ *   "bench-run: wall_s=S maxrss_kib=K cpu_s=C" (wall clock of the child
+ *   from fork to exit, CLOCK_MONOTONIC; ru_maxrss of the child from
+ *   wait4; its user + system CPU time, which a loaded machine disturbs
+ *   less than the wall clock).
  *   Exits with the command's status (1 when it was killed by a signal,
  *   127 when it could not be run). */
 #include <errno.h>
@@ -54,8 +56,10 @@ main(int argc, char **argv)
 			return 127;
 		}
 	t1 = now_s();
-	fprintf(stderr, "bench-run: wall_s=%.6f maxrss_kib=%ld\n", t1 - t0,
-	    ru.ru_maxrss);
+	fprintf(stderr, "bench-run: wall_s=%.6f maxrss_kib=%ld cpu_s=%.6f\n",
+	    t1 - t0, ru.ru_maxrss, (double)ru.ru_utime.tv_sec +
+	    1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+	    1e-6 * (double)ru.ru_stime.tv_usec);
 	if (WIFEXITED(status))
 		return WEXITSTATUS(status);
 	return 1;

@@ -55,7 +55,7 @@ run() {
 		cat "$out.err" >&2
 		fail "'$*' failed"
 	}
-	sed -n 's/^bench-run: wall_s=\([0-9.]*\) maxrss_kib=\([0-9]*\)$/\1 \2/p' \
+	sed -n 's/^bench-run: wall_s=\([0-9.]*\) maxrss_kib=\([0-9]*\) cpu_s=\([0-9.]*\)$/\1 \2 \3/p' \
 	    "$out.err" >"$out.time"
 	[ -s "$out.time" ] || fail "bench-run printed no times for '$*'"
 }
@@ -84,9 +84,9 @@ while [ $# -ge 2 ]; do
 		run "$tmp/export" "$tr" --db "$db" export flat-klems \
 		    --format bsdf-xml --out "$tmp/out"
 		line=$(cat "$tmp/init.time" "$tmp/submit.time" \
-		    "$tmp/export.time" | awk '{ t[NR] = $1; m = $2 > m ? $2 : m }
-		    END { printf "%.6f %.6f %.6f %.6f %d\n", t[1] + t[2] + t[3],
-		    t[1], t[2], t[3], m }')
+		    "$tmp/export.time" | awk '{ t[NR] = $1; m = $2 > m ? $2 : m
+		    c += $3 } END { printf "%.6f %.6f %.6f %.6f %d %.6f\n",
+		    t[1] + t[2] + t[3], t[1], t[2], t[3], m, c }')
 		total=${line%% *}
 		if [ -z "$best" ] || awk -v a="$total" -v b="$best" \
 		    'BEGIN { exit !(a < b) }'; then
@@ -100,12 +100,13 @@ while [ $# -ge 2 ]; do
 	echo "$best_line" | awk -v n="$n" -v s="$s" -v e="$err" \
 	    -v bytes="$bytes" -v reps="$REPS" '{
 		printf "klems path %d x %d, transreg: %.3f s (init %.3f + " \
-		    "submit %.3f + export %.3f, best of %d), peak RSS %.1f " \
-		    "MiB, flat T = 0.2: largest column error %.3f %%, " \
-		    "%.1f MB in\n", n, s, $1, $2, $3, $4, reps, $5 / 1024,
-		    e * 100, bytes / 1e6
-		printf "klems_path_%d_s=%.6f\nklems_path_%d_peak_rss_kib=%d\n" \
-		    "klems_path_%d_max_rel_err=%g\n", n, $1, n, $5, n, e
+		    "submit %.3f + export %.3f, best of %d; CPU %.3f s), " \
+		    "peak RSS %.1f MiB, flat T = 0.2: largest column error " \
+		    "%.3f %%, %.1f MB in\n", n, s, $1, $2, $3, $4, reps, $6,
+		    $5 / 1024, e * 100, bytes / 1e6
+		printf "klems_path_%d_s=%.6f\nklems_path_%d_cpu_s=%.6f\n" \
+		    "klems_path_%d_peak_rss_kib=%d\n" \
+		    "klems_path_%d_max_rel_err=%g\n", n, $1, n, $6, n, $5, n, e
 	}'
 	if [ "$have_radiance" -eq 0 ]; then
 		echo "klems path $n x $s, Radiance: not measured: pabopto2bsdf" \
