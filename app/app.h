@@ -74,6 +74,19 @@ int	tr_app_export_ctx_for(const struct tr_version *v, const char *slug,
 	    int flags, const struct tr_export_format *const *fmt, size_t n,
 	    struct tr_qa_run *run, struct tr_export_ctx *ec,
 	    struct tr_err *err);
+/* The same, taking the verdicts from the version's latest stored QA run
+ * instead of running the checks, when the formats read nothing but
+ * verdicts (no derived quantity) and that run is this build's: the
+ * default profile with today's default parameters, ruleset
+ * TR_QA_RULESET_VERSION, and each verdict read of a rule at today's
+ * version.  Otherwise (no such run, a read or parse failure of it) the
+ * checks run as in tr_app_export_ctx_for.  *run then holds the verdicts
+ * and the default profile only. */
+int	tr_app_export_ctx_stored(struct tr_db *db, const struct tr_version *v,
+	    const char *slug, int flags,
+	    const struct tr_export_format *const *fmt, size_t n,
+	    struct tr_qa_run *run, struct tr_export_ctx *ec,
+	    struct tr_err *err);
 
 /* The report of version v of product slug under prof (NULL: the
  * defaults) labelled label: its QA run (stored nowhere: a report is a

@@ -1,8 +1,13 @@
 /* version.c - what a stored version becomes: the context every export
  * is written from, and the QA report, each with the QA run behind it. */
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include <jansson.h>
+
 #include "app/app.h"
+#include "qa/json.h"
 
 static int
 export_ctx(const struct tr_version *v, const char *slug, int flags,
@@ -41,6 +46,99 @@ tr_app_export_ctx_for(const struct tr_version *v, const char *slug,
 
 	for (i = 0; i < n; i++)
 		need |= fmt[i]->qa_need;
+	return export_ctx(v, slug, flags, need, run, ec, err);
+}
+
+/* The stored run's verdicts for the rules in need into run (prepared by
+ * tr_qa_run_some with need 0): 1 when every one was found and is this
+ * build's, else 0. */
+static int
+stored_verdicts(const char *text, unsigned need, struct tr_qa_run *run)
+{
+	struct tr_qa_profile def;
+	json_t *root, *results, *r, *params;
+	char ruleset[64];
+	size_t i, k;
+	int ok = 0, rule, found;
+
+	if ((root = json_loads(text, 0, NULL)) == NULL)
+		return 0;
+	snprintf(ruleset, sizeof(ruleset), "transreg-qa/%d",
+	    TR_QA_RULESET_VERSION);
+	tr_qa_profile_init(&def);
+	params = tr_qa_profile_json(&def);
+	results = json_object_get(root, "results");
+	if (json_is_array(results) && params != NULL &&
+	    json_equal(json_object_get(root, "parameters"), params) &&
+	    json_is_string(json_object_get(root, "ruleset")) &&
+	    strcmp(json_string_value(json_object_get(root, "ruleset")),
+	    ruleset) == 0 &&
+	    json_is_string(json_object_get(root, "profile")) &&
+	    strcmp(json_string_value(json_object_get(root, "profile")),
+	    "default") == 0) {
+		ok = 1;
+		for (rule = 0; ok && rule < TR_QA_N_RULES; rule++) {
+			if (!(need & (1u << rule)))
+				continue;
+			found = 0;
+			json_array_foreach(results, i, r) {
+				const char *name = json_string_value(
+				    json_object_get(r, "check"));
+				const char *vd = json_string_value(
+				    json_object_get(r, "verdict"));
+				json_t *rv = json_object_get(r, "rule_version");
+
+				if (name == NULL || vd == NULL || strcmp(name,
+				    tr_qa_rule_name((enum tr_qa_rule)rule)) != 0)
+					continue;
+				if (!json_is_integer(rv) ||
+				    json_integer_value(rv) != tr_qa_rule_version(
+				    (enum tr_qa_rule)rule))
+					break;
+				for (k = 0; k <= TR_QA_NA; k++)
+					if (strcmp(vd, tr_qa_verdict_name(
+					    (enum tr_qa_verdict)k)) == 0) {
+						run->results[rule].verdict =
+						    (enum tr_qa_verdict)k;
+						found = 1;
+					}
+				break;
+			}
+			ok = found;
+		}
+	}
+	json_decref(params);
+	json_decref(root);
+	return ok;
+}
+
+int
+tr_app_export_ctx_stored(struct tr_db *db, const struct tr_version *v,
+    const char *slug, int flags, const struct tr_export_format *const *fmt,
+    size_t n, struct tr_qa_run *run, struct tr_export_ctx *ec,
+    struct tr_err *err)
+{
+	struct tr_err why = TR_ERR_INIT;
+	unsigned need = 0;
+	char *text = NULL;
+	size_t i;
+	int rc;
+
+	for (i = 0; i < n; i++)
+		need |= fmt[i]->qa_need;
+	if ((need & TR_QA_NEED_DERIVED) || tr_db_qa_latest_verdicts_json(db,
+	    slug, v->version, &text, &why) < 0 || text == NULL) {
+		free(text);
+		return export_ctx(v, slug, flags, need, run, ec, err);
+	}
+	/* An empty run (no check runs, no set is read), then the verdicts. */
+	if ((rc = export_ctx(v, slug, flags, 0, run, ec, err)) < 0 ||
+	    stored_verdicts(text, need, run)) {
+		free(text);
+		return rc;
+	}
+	free(text);
+	tr_qa_run_release(run);
 	return export_ctx(v, slug, flags, need, run, ec, err);
 }
 

@@ -130,8 +130,8 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	}
 	if (tr_db_load_version(ctx->db, slug, version, TR_DB_LOAD_RAW, &v,
 	    &err) < 0 || ensure_dir(dir, &err) < 0 ||
-	    tr_app_export_ctx_for(v, slug, flags, fmt, nfmt, &run, &ec,
-	    &err) < 0) {
+	    tr_app_export_ctx_stored(ctx->db, v, slug, flags, fmt, nfmt, &run,
+	    &ec, &err) < 0) {
 		rc = cli_fail(&err);
 		goto done;
 	}

@@ -330,7 +330,9 @@ tr_qa_run_some(const struct tr_submission *sub,
 	c.sets = calloc(sub->n_sets ? sub->n_sets : 1, sizeof(*c.sets));
 	if (c.sets == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	for (i = 0; i < sub->n_sets; i++) {
+	/* Nothing to run, nothing derived: no set is read either. */
+	for (i = 0; (n_run > 0 || (need & TR_QA_NEED_DERIVED)) &&
+	    i < sub->n_sets; i++) {
 		c.n_sets = i + 1;
 		if ((rc = set_prepare(&c, i, &c.sets[i], err)) < 0)
 			goto done;
