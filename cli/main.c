@@ -2,6 +2,9 @@
  * the checks every command shares (opening the registry, flushing
  * stdout). */
 #include <getopt.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <pwd.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -255,6 +258,25 @@ open_db(const struct cli_cmd *cmd, struct cli_ctx *ctx)
 	return (cmd->flags & CMD_NEED_DB) ? authenticate(ctx) : CLI_EXIT_OK;
 }
 
+/* A command other than the server runs once over its data: the Klems
+ * writer triangulates each incidence into blocks of a few MB and frees
+ * them, and glibc would map and unmap each (zeroed pages, 15 % of an
+ * export of 145 incidences).  Keep them in the heap instead, reused by
+ * the next incidence; the peak RSS stays the same.  The server keeps
+ * glibc's defaults (many threads, long-lived). */
+static void
+one_pass_malloc(const char *cmd)
+{
+#if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
+	if (strcmp(cmd, "serve") != 0) {
+		(void)mallopt(M_MMAP_THRESHOLD, 32 << 20);
+		(void)mallopt(M_TRIM_THRESHOLD, 64 << 20);
+	}
+#else
+	(void)cmd;
+#endif
+}
+
 int
 main(int argc, char **argv)
 {
@@ -313,6 +335,7 @@ main(int argc, char **argv)
 		return rc;
 	}
 	optind = 1;
+	one_pass_malloc(cmd->name);
 	rc = cmd->fn(argc - i, argv + i, &ctx);
 	tr_db_close(ctx.db);
 	if (fflush(stdout) != 0 || ferror(stdout)) {
