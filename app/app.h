@@ -45,6 +45,15 @@ int	tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
 	    const struct tr_principal *who, const char *actor, int qa,
 	    int *version, struct tr_qa_run *run, struct tr_err *qa_err,
 	    struct tr_err *err);
+/* The same, dropping the raw files' bytes once they are stored and
+ * before the QA run (which reads none of them): the raw file list keeps
+ * each path, size and hash, data becomes NULL.  For a caller that needs
+ * no raw byte afterwards (the CLI), so that a large submission's peak
+ * memory does not hold the files and the QA's arrays at once. */
+int	tr_app_submit_drop_raw(struct tr_db *db, struct tr_submission *sub,
+	    const struct tr_principal *who, const char *actor, int qa,
+	    int *version, struct tr_qa_run *run, struct tr_err *qa_err,
+	    struct tr_err *err);
 
 /* --- a stored version (app/version.c) -------------------------------- */
 
@@ -56,6 +65,27 @@ int	tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
  * Returns 0 or a TR_E* code. */
 int	tr_app_export_ctx(const struct tr_version *v, const char *slug,
 	    int flags, struct tr_qa_run *run, struct tr_export_ctx *ec,
+	    struct tr_err *err);
+/* The same for the n formats fmt only: the QA run holds what they read
+ * (the union of their qa_need, tr_qa_run_some), so that a writer that
+ * reads one rule's verdict does not wait for every check.  The context
+ * is for those formats only. */
+int	tr_app_export_ctx_for(const struct tr_version *v, const char *slug,
+	    int flags, const struct tr_export_format *const *fmt, size_t n,
+	    struct tr_qa_run *run, struct tr_export_ctx *ec,
+	    struct tr_err *err);
+/* The same, taking the verdicts from the version's latest stored QA run
+ * instead of running the checks, when the formats read nothing but
+ * verdicts (no derived quantity) and that run is this build's: the
+ * default profile with today's default parameters, ruleset
+ * TR_QA_RULESET_VERSION, and each verdict read of a rule at today's
+ * version.  Otherwise (no such run, a read or parse failure of it) the
+ * checks run as in tr_app_export_ctx_for.  *run then holds the verdicts
+ * and the default profile only. */
+int	tr_app_export_ctx_stored(struct tr_db *db, const struct tr_version *v,
+	    const char *slug, int flags,
+	    const struct tr_export_format *const *fmt, size_t n,
+	    struct tr_qa_run *run, struct tr_export_ctx *ec,
 	    struct tr_err *err);
 
 /* The report of version v of product slug under prof (NULL: the

@@ -115,6 +115,11 @@ set_prepare(struct tr_qa__ctx *c, size_t index, struct tr_qa__set *s,
 			return rc;
 		}
 		s->tau[i] = tr_num_quad_integrate(&s->quad[i], gs->inc[i].value);
+		/* Of a scattered set's rings the checks read only those of
+		 * the incidences near normal (the rotational check's ring
+		 * deviation): the others go, 80 bytes a sample. */
+		if (gs->inc[i].theta_in_deg > p->theta_match_deg)
+			tr_num_quad_drop_rings(&s->quad[i]);
 	}
 	return 0;
 }
@@ -279,6 +284,14 @@ tr_qa_run_checks(const struct tr_submission *sub,
     const struct tr_qa_profile *prof, struct tr_qa_run *out,
     struct tr_err *err)
 {
+	return tr_qa_run_some(sub, prof, TR_QA_NEED_ALL, out, err);
+}
+
+int
+tr_qa_run_some(const struct tr_submission *sub,
+    const struct tr_qa_profile *prof, unsigned need, struct tr_qa_run *out,
+    struct tr_err *err)
+{
 	/* In rule order; rotational invariance first: it decides isotropy. */
 	static const check_fn fns[TR_QA_N_RULES] = {
 		tr_qa__check_rotational,
@@ -292,9 +305,12 @@ tr_qa_run_checks(const struct tr_submission *sub,
 		tr_qa__check_split
 	};
 	struct tr_qa__ctx c;
-	size_t i;
+	size_t i, n_run = 0;
 	int rc = 0;
 
+	for (i = 0; i < TR_QA_N_RULES; i++)
+		if (need & (1u << i))
+			n_run = i + 1;
 	memset(out, 0, sizeof(*out));
 	out->ruleset_version = TR_QA_RULESET_VERSION;
 	if (prof != NULL)
@@ -314,15 +330,18 @@ tr_qa_run_checks(const struct tr_submission *sub,
 	c.sets = calloc(sub->n_sets ? sub->n_sets : 1, sizeof(*c.sets));
 	if (c.sets == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	for (i = 0; i < sub->n_sets; i++) {
+	/* Nothing to run, nothing derived: no set is read either. */
+	for (i = 0; (n_run > 0 || (need & TR_QA_NEED_DERIVED)) &&
+	    i < sub->n_sets; i++) {
 		c.n_sets = i + 1;
 		if ((rc = set_prepare(&c, i, &c.sets[i], err)) < 0)
 			goto done;
 	}
-	for (i = 0; i < TR_QA_N_RULES; i++)
+	for (i = 0; i < n_run; i++)
 		if ((rc = fns[i](&c, &out->results[i], err)) < 0)
 			goto done;
-	rc = derive(&c, &out->derived, err);
+	if (need & TR_QA_NEED_DERIVED)
+		rc = derive(&c, &out->derived, err);
 done:
 	for (i = 0; i < c.n_sets; i++)
 		set_release(&c.sets[i]);
