@@ -340,6 +340,13 @@ tr_qa_run_some(const struct tr_submission *sub,
 	for (i = 0; i < n_run; i++)
 		if ((rc = fns[i](&c, &out->results[i], err)) < 0)
 			goto done;
+	/* The derived reflectances (Rd, Rs, R_dh) are the split check's
+	 * means (c.have_split): it runs for them when it was not asked for.
+	 * It reads the prepared sets alone. */
+	if ((need & TR_QA_NEED_DERIVED) && n_run < TR_QA_N_RULES &&
+	    (rc = fns[TR_QA_N_RULES - 1](&c, &out->results[TR_QA_N_RULES - 1],
+	    err)) < 0)
+		goto done;
 	if (need & TR_QA_NEED_DERIVED)
 		rc = derive(&c, &out->derived, err);
 done:
