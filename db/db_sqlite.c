@@ -1,4 +1,16 @@
-/* db_sqlite.c - the SQLite engine: WAL, foreign keys, busy timeout. */
+/* db_sqlite.c - the SQLite engine: WAL, foreign keys, busy timeout, and
+ * a cache of prepared statements per connection.
+ *
+ * The statement cache: the library prepares the same few SQL texts over
+ * and over (a server worker answers each download after looking up the
+ * version's state, two or three statements), and parsing them was most
+ * of that request's time (docs/performance.md).  A finalized statement
+ * whose SQL text is in the cache is reset and kept instead; preparing
+ * the same text again (the same bytes: compared in full, whoever owns
+ * the string) takes it back.  A statement in use is never handed out
+ * twice: a second prepare of its text, while the first is not yet
+ * finalized, gets a fresh one.  Least recently used out first; SQLite
+ * re-prepares a kept statement itself after a schema change. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,10 +23,23 @@
 #include "db/db_int.h"
 
 #define BUSY_TIMEOUT_MS	30000
+#define STMT_CACHE	48		/* kept statements per connection */
+#define STMT_CACHE_SQL	4096		/* longer texts are not kept */
 
 struct tr_stmt {
 	sqlite3_stmt	*st;
 	sqlite3		*conn;
+	struct sq_conn	*owner;		/* in owner's cache; NULL: not kept */
+	char		*sql;		/* its text, when kept */
+	int		 in_use;	/* handed out, not finalized yet */
+	unsigned long	 used;		/* owner's clock at the last prepare */
+};
+
+/* db->conn of this engine. */
+struct sq_conn {
+	sqlite3		*h;
+	unsigned long	 clock;
+	struct tr_stmt	*kept[STMT_CACHE];
 };
 
 static int
@@ -64,6 +89,7 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 {
 	const char *path = strip_scheme(uri);
 	sqlite3 *conn = NULL;
+	struct sq_conn *sc;
 	struct stat st;
 	int oflags;
 
@@ -76,16 +102,20 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	    SQLITE_OPEN_READWRITE | ((flags & TR_DB_CREATE) ?
 	    SQLITE_OPEN_CREATE : 0);
 	oflags |= SQLITE_OPEN_NOMUTEX;
+	if ((sc = calloc(1, sizeof(*sc))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	if (sqlite3_open_v2(path, &conn, oflags, NULL) != SQLITE_OK) {
 		tr_err_set(err, TR_EDB, "cannot open registry: %s",
 		    conn ? sqlite3_errmsg(conn) : "out of memory");
 		snprintf(err->where, sizeof(err->where), "%s", path);
 		sqlite3_close(conn);
+		free(sc);
 		return TR_EDB;
 	}
 	sqlite3_extended_result_codes(conn, 1);
 	sqlite3_busy_timeout(conn, BUSY_TIMEOUT_MS);
-	db->conn = conn;
+	sc->h = conn;
+	db->conn = sc;
 	if (sqlite3_exec(conn, "PRAGMA foreign_keys = ON", NULL, NULL, NULL)
 	    != SQLITE_OK)
 		return open_err(conn, path, err);
@@ -103,18 +133,47 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	return 0;
 }
 
+static sqlite3 *
+H(struct tr_db *db)
+{
+	return ((struct sq_conn *)db->conn)->h;
+}
+
+static void
+stmt_free(struct tr_stmt *s)
+{
+	sqlite3_finalize(s->st);
+	free(s->sql);
+	free(s);
+}
+
 static void
 sq_close(struct tr_db *db)
 {
-	sqlite3_close(db->conn);
+	struct sq_conn *sc = db->conn;
+	size_t i;
+
+	for (i = 0; i < STMT_CACHE; i++) {
+		struct tr_stmt *s = sc->kept[i];
+
+		if (s == NULL)
+			continue;
+		if (s->in_use)
+			s->owner = NULL;	/* finalized by its user */
+		else
+			stmt_free(s);
+	}
+	/* A statement still in use keeps the handle until finalized. */
+	sqlite3_close_v2(sc->h);
+	free(sc);
 	db->conn = NULL;
 }
 
 static int
 sq_exec(struct tr_db *db, const char *sql, struct tr_err *err)
 {
-	if (sqlite3_exec(db->conn, sql, NULL, NULL, NULL) != SQLITE_OK)
-		return engine_err(db->conn, err, "database");
+	if (sqlite3_exec(H(db), sql, NULL, NULL, NULL) != SQLITE_OK)
+		return engine_err(H(db), err, "database");
 	return 0;
 }
 
@@ -133,22 +192,57 @@ sq_commit(struct tr_db *db, struct tr_err *err)
 static void
 sq_rollback(struct tr_db *db)
 {
-	if (!sqlite3_get_autocommit(db->conn))
-		sqlite3_exec(db->conn, "ROLLBACK", NULL, NULL, NULL);
+	if (!sqlite3_get_autocommit(H(db)))
+		sqlite3_exec(H(db), "ROLLBACK", NULL, NULL, NULL);
 }
 
 static int
 sq_prepare(struct tr_db *db, const char *sql, struct tr_stmt **out,
     struct tr_err *err)
 {
-	struct tr_stmt *s;
+	struct sq_conn *sc = db->conn;
+	struct tr_stmt *s, *old = NULL;
+	size_t i, free_i = STMT_CACHE, old_i = 0, n = strlen(sql);
 
+	sc->clock++;
+	for (i = 0; i < STMT_CACHE; i++) {
+		s = sc->kept[i];
+		if (s == NULL) {
+			free_i = i;
+			continue;
+		}
+		if (!s->in_use && strcmp(s->sql, sql) == 0) {
+			s->in_use = 1;
+			s->used = sc->clock;
+			*out = s;
+			return 0;
+		}
+		if (!s->in_use && (old == NULL || s->used < old->used)) {
+			old = s;
+			old_i = i;
+		}
+	}
 	if ((s = calloc(1, sizeof(*s))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	s->conn = db->conn;
-	if (sqlite3_prepare_v2(db->conn, sql, -1, &s->st, NULL) != SQLITE_OK) {
+	s->conn = sc->h;
+	if (sqlite3_prepare_v3(sc->h, sql, (int)n + 1, n < STMT_CACHE_SQL ?
+	    SQLITE_PREPARE_PERSISTENT : 0, &s->st, NULL) != SQLITE_OK) {
 		free(s);
-		return engine_err(db->conn, err, "database");
+		return engine_err(sc->h, err, "database");
+	}
+	s->in_use = 1;
+	s->used = sc->clock;
+	/* Keep it: in a free place, else instead of the least recently
+	 * used statement not in use. */
+	if (n < STMT_CACHE_SQL && (free_i < STMT_CACHE || old != NULL) &&
+	    (s->sql = malloc(n + 1)) != NULL) {
+		memcpy(s->sql, sql, n + 1);
+		if (free_i == STMT_CACHE) {
+			stmt_free(old);
+			free_i = old_i;
+		}
+		sc->kept[free_i] = s;
+		s->owner = sc;
 	}
 	*out = s;
 	return 0;
@@ -252,8 +346,15 @@ sq_finalize(struct tr_stmt *s)
 {
 	if (s == NULL)
 		return;
-	sqlite3_finalize(s->st);
-	free(s);
+	if (s->owner == NULL) {
+		stmt_free(s);
+		return;
+	}
+	/* Kept: ready for its next prepare, holding no read transaction
+	 * and no bound copies. */
+	sqlite3_reset(s->st);
+	sqlite3_clear_bindings(s->st);
+	s->in_use = 0;
 }
 
 static int
