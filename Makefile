@@ -7,7 +7,10 @@
 #   make asan       the same under AddressSanitizer + UBSan
 #   make demo       build, create a registry, submit the example, show it
 #   make bench      parse and submit throughput, as ratios to strtod;
-#                   HTTP req/s and latency, as ratios to a static server
+#                   HTTP req/s and latency, as ratios to a static server;
+#                   one vs two server processes on one registry
+#   make bench-scale  10 000 products / 50 000 versions: search and page
+#                   latency, audit per version, database size per product
 #   make fuzz       run every fuzz target (clang), FUZZ_SECONDS each
 #   make reliability  concurrency (both engines), SIGKILL crash consistency,
 #                   disk full / read-only, valgrind, a short fuzz run
@@ -203,6 +206,11 @@ bench: deps
 	    $(IMAGE_SO)
 	sh bench/run.sh $(BUILD)
 
+bench-scale: deps
+	@sh tools/deps.sh bench
+	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	sh bench/scale.sh $(BUILD)
+
 fuzz:
 	@sh tools/deps.sh fuzz
 	sh tests/fuzz/run.sh $(BUILD) $(FUZZ_SECONDS)
@@ -300,7 +308,7 @@ uninstall:
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps check check-pg asan demo bench fuzz reliability examples \
+.PHONY: all deps check check-pg asan demo bench bench-scale fuzz reliability examples \
     install uninstall clean
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SERVER_OBJ:.o=.d) \

@@ -23,7 +23,9 @@
 #   cycle through those downloads of one version (a wrk Lua script),
 #   against lighttpd cycling through the same files: a worker that
 #   kept only its last download would build json on every other
-#   request.
+#   request.  Last, bench/scaleout.sh: throughput of one and of two
+#   server processes on one registry, SQLite and (when its server is
+#   installed) PostgreSQL.
 # Needs wrk and lighttpd (sh tools/deps.sh bench), and curl.
 set -eu
 
@@ -268,3 +270,19 @@ for c in $([ -n "$ALTERNATE" ] && echo "$CONNS"); do
 done
 # The server stayed up throughout.
 kill -0 "$spid" 2>/dev/null || fail "the server died during the bench"
+kill "$spid" 2>/dev/null && wait "$spid" 2>/dev/null
+spid=
+
+# One and two server processes on one registry (bench/scaleout.sh): on
+# SQLite, then on PostgreSQL in a private cluster (tests/pg/with-pg.sh),
+# when its server programs are installed (sh tools/deps.sh bench).
+sh "$top/bench/scaleout.sh" "$build" || fail "bench/scaleout.sh failed"
+if command -v initdb >/dev/null 2>&1 || command -v pg_config >/dev/null 2>&1 ||
+    ls -d /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1; then
+	TRANSREG_TEST_PG= sh "$top/tests/pg/with-pg.sh" sh -c \
+	    'sh "$0" "$1" "$TRANSREG_TEST_PG"' "$top/bench/scaleout.sh" \
+	    "$build" || fail "bench/scaleout.sh on PostgreSQL failed"
+else
+	echo "scaleout: postgresql not measured: no PostgreSQL server" \
+	    "installed (sh tools/deps.sh bench)"
+fi

@@ -12,7 +12,8 @@
 #   10 ms, product page p99 below 50 ms).  Then 'transreg audit' on a
 #   registry of a tenth of the products and on the whole one (time per
 #   version: linear means the same), and the database size per product
-#   and per version.
+#   and per version.  SCALE_KEEP=FILE keeps a copy of the generated
+#   registry there.
 #
 # The registry: NT (20) template products, each submitted 5 times with
 # 'transreg submit' (QA runs, so every run and result is real), from a
@@ -268,6 +269,8 @@ db=$tmp/scale.db
 t0=$(now)
 mkreg "$db" "$NPROD"
 gen_s=$(elapsed "$t0")
+# SCALE_KEEP=FILE keeps a copy of the registry (to profile it).
+[ -n "${SCALE_KEEP:-}" ] && cp "$db" "$SCALE_KEEP"
 nver=$(sqlite3 "$db" 'SELECT count(*) FROM product_version')
 bytes=$(wc -c <"$db" | awk '{ print $1 }')
 echo "scale: $NPROD products, $nver versions, generated in $gen_s s" \

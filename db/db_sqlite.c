@@ -23,6 +23,7 @@
 #include "db/db_int.h"
 
 #define BUSY_TIMEOUT_MS	30000
+#define MMAP_BYTES	"2147418112"	/* SQLite's default maximum */
 #define STMT_CACHE	48		/* kept statements per connection */
 #define STMT_CACHE_SQL	4096		/* longer texts are not kept */
 
@@ -122,6 +123,14 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	if (!(flags & TR_DB_READONLY) && sqlite3_exec(conn,
 	    "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL",
 	    NULL, NULL, NULL) != SQLITE_OK)
+		return open_err(conn, path, err);
+	/* Reads through a memory map of the file instead of a pread and
+	 * a copy per page: a search over every product touches each
+	 * product's rows (docs/performance.md).  Writes still go through
+	 * the WAL as before; SQLite caps the size at its compiled-in
+	 * maximum. */
+	if (sqlite3_exec(conn, "PRAGMA mmap_size = " MMAP_BYTES, NULL, NULL,
+	    NULL) != SQLITE_OK)
 		return open_err(conn, path, err);
 	/* A file that is not a database shows up here, not at open. */
 	if (sqlite3_exec(conn, "SELECT count(*) FROM sqlite_schema", NULL,

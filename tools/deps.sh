@@ -5,7 +5,8 @@
 #   (valgrind, and clang for its fuzz run: make reliability), browser
 #   (chromium, for tests/cli/t_browser.sh; also in the default set, as
 #   make check runs that test), bench (wrk, and lighttpd as the
-#   static-file baseline: make bench)
+#   static-file baseline, and the PostgreSQL server for the scale-out
+#   rows: make bench, make bench-scale)
 # Runs apt-get only when something is missing, so it is cheap to call
 # from every make target.
 set -eu
@@ -28,7 +29,7 @@ for g in "$@"; do
 	pg) pkgs="$pkgs postgresql postgresql-client" ;;
 	reliability) pkgs="$pkgs valgrind clang libclang-rt-dev util-linux" ;;
 	browser) pkgs="$pkgs chromium openimageio-tools" ;;
-	bench) pkgs="$pkgs wrk lighttpd" ;;
+	bench) pkgs="$pkgs wrk lighttpd sqlite3 jq postgresql postgresql-client" ;;
 	*) echo "deps.sh: unknown group '$g'" >&2; exit 2 ;;
 	esac
 done

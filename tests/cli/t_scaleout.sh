@@ -29,7 +29,7 @@ start() {
 	i=0
 	while [ "$i" -lt 100 ]; do
 		url=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-		    "$T/$1.out")
+		    "$T/$1.out" 2>/dev/null)
 		[ -n "$url" ] && break
 		kill -0 "$spid" 2>/dev/null || break
 		sleep 0.1
