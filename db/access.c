@@ -832,6 +832,17 @@ tr_db_version_state(struct tr_db *db, const char *slug, int version,
 }
 
 int
+tr_db_version_status(struct tr_db *db, const char *slug, int version,
+    struct tr_version_state *out, struct tr_err *err)
+{
+	int64_t vid;
+
+	memset(out, 0, sizeof(*out));
+	return find_version(db, slug, version, &vid, &out->version,
+	    &out->status, &out->manufacturer, err);
+}
+
+int
 tr_db_may_see_version(struct tr_db *db, const struct tr_principal *p,
     const char *slug, int version, int *yes, struct tr_err *err)
 {

@@ -396,6 +396,11 @@ struct tr_version_state {
 int	tr_db_version_state(struct tr_db *db, const char *slug, int version,
 	    struct tr_version_state *out, struct tr_err *err);
 void	tr_version_state_release(struct tr_version_state *s);
+/* The same without the reasons (one statement; withdrawn_reason and
+ * override_reason left NULL, superseded_by 0): what a download needs,
+ * its status and owner, on every request. */
+int	tr_db_version_status(struct tr_db *db, const char *slug, int version,
+	    struct tr_version_state *out, struct tr_err *err);
 
 /* Whether principal p may see slug@version (0 = latest): *yes gets
  * tr_access_may_see of its status and owner.  TR_ENOTFOUND as

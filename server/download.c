@@ -346,7 +346,7 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	}
 	/* Who may see it, and the status the bytes state, every time. */
 	memset(&st, 0, sizeof(st));
-	if (tr_db_version_state(r->db, slug, version, &st, &err) < 0 ||
+	if (tr_db_version_status(r->db, slug, version, &st, &err) < 0 ||
 	    !tr_access_may_see(&r->who, st.status, st.manufacturer)) {
 		if (err.code == TR_ENOTFOUND && tr_srv_mirror_export(r, resp,
 		    slug, version, format, sig)) {
