@@ -33,7 +33,11 @@
 #include "export/export.h"
 #include "server/server_int.h"
 
-#define CONN_MEMORY_LIMIT	(128UL << 10)	/* headers and buffers */
+/* Headers and buffers of a connection.  libmicrohttpd clears its pool
+ * between the requests of a keep-alive connection, so the size is paid
+ * on every request (a memset of 128 KiB was 8 % of a cached download:
+ * docs/performance.md); 32 KiB is libmicrohttpd's own default. */
+#define CONN_MEMORY_LIMIT	(32UL << 10)
 
 void
 tr_server_opts_init(struct tr_server_opts *o)
