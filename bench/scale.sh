@@ -119,13 +119,13 @@ template() {
 
 # mkreg DB N: the registry of N products.
 mkreg() {
-	db=$1
+	mdb=$1
 	n=$2
-	"$tr" --db "$db" init >/dev/null 2>&1 || fail "'transreg init' failed"
+	"$tr" --db "$mdb" init >/dev/null 2>&1 || fail "'transreg init' failed"
 	v=1
 	while [ "$v" -le "$NV" ]; do
 		# shellcheck disable=SC2046
-		"$tr" --db "$db" submit $(t=1; while [ "$t" -le "$NT" ]; do
+		"$tr" --db "$mdb" submit $(t=1; while [ "$t" -le "$NT" ]; do
 		    printf '%s/tpl/%d/m%d.json ' "$tmp" "$t" "$v";
 		    t=$((t + 1)); done) >/dev/null 2>"$tmp/err" ||
 		    { tail -3 "$tmp/err" >&2; fail "submitting version $v failed"; }
@@ -136,21 +136,21 @@ mkreg() {
 		slug=$(printf 'scale-%05d' "$t")
 		for v in 1 2 3 4; do
 			# An override only where QA failed.
-			"$tr" --db "$db" review approve "$slug@$v" \
+			"$tr" --db "$mdb" review approve "$slug@$v" \
 			    --reason "bench" >/dev/null 2>"$tmp/err" ||
-			"$tr" --db "$db" review approve "$slug@$v" \
+			"$tr" --db "$mdb" review approve "$slug@$v" \
 			    --reason "bench" --override "bench data" \
 			    >/dev/null 2>"$tmp/err" ||
 			    { cat "$tmp/err" >&2; fail "approve $slug@$v failed"; }
 		done
-		"$tr" --db "$db" review withdraw "$slug@1" --reason "bench" \
+		"$tr" --db "$mdb" review withdraw "$slug@1" --reason "bench" \
 		    --superseded-by 2 >/dev/null 2>"$tmp/err" ||
 		    { cat "$tmp/err" >&2; fail "withdraw $slug@1 failed"; }
 		t=$((t + 1))
 	done
 	# The copies k = 1 .. n/NT - 1 of every template row: ids shifted
 	# by k times the table's largest id, slugs numbered k * NT + t.
-	sqlite3 "$db" <<-EOF >/dev/null || fail "copying the templates failed"
+	sqlite3 "$mdb" <<-EOF >/dev/null || fail "copying the templates failed"
 		PRAGMA journal_mode = WAL;
 	BEGIN;
 	CREATE TEMP TABLE k AS WITH RECURSIVE s(k) AS (SELECT 1
@@ -254,9 +254,9 @@ mkreg() {
 	PRAGMA wal_checkpoint(TRUNCATE);
 	ANALYZE;
 	EOF
-	bad=$(sqlite3 "$db" 'PRAGMA foreign_key_check' | wc -l)
+	bad=$(sqlite3 "$mdb" 'PRAGMA foreign_key_check' | wc -l)
 	[ "$bad" -eq 0 ] || fail "the copies break $bad foreign keys"
-	got=$(sqlite3 "$db" 'SELECT count(*) FROM product')
+	got=$(sqlite3 "$mdb" 'SELECT count(*) FROM product')
 	[ "$got" -eq "$n" ] || fail "made $got products, not $n"
 }
 
