@@ -92,7 +92,12 @@ struct tr_version {
 };
 
 enum tr_db_load_flags {
-	TR_DB_LOAD_RAW = 1 << 0		/* also load raw file contents */
+	TR_DB_LOAD_RAW = 1 << 0,	/* also load raw file contents */
+	TR_DB_LOAD_HEAD = 1 << 1	/* the version's head (identity,
+					 * product, manufacturer, note) and
+					 * the product's versions only: no
+					 * raw files, measurements, curves or
+					 * documents (sub has none) */
 };
 
 /* Load product slug at version (0 = latest).  TR_ENOTFOUND when either is

@@ -677,10 +677,11 @@ tr_db_load_version(struct tr_db *db, const char *slug, int version,
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	tr_submission_init(&v->sub);
 	if ((rc = load_head(db, slug, version, v, &product_id, err)) < 0 ||
-	    (rc = load_raw(db, v, flags & TR_DB_LOAD_RAW, err)) < 0 ||
+	    (!(flags & TR_DB_LOAD_HEAD) &&
+	    ((rc = load_raw(db, v, flags & TR_DB_LOAD_RAW, err)) < 0 ||
 	    (rc = load_sets(db, v, err)) < 0 ||
 	    (rc = load_curves(db, v, err)) < 0 ||
-	    (rc = load_docs(db, v, err)) < 0 ||
+	    (rc = load_docs(db, v, err)) < 0)) ||
 	    (rc = load_versions(db, product_id, v, err)) < 0) {
 		tr_version_free(v);
 		return rc;

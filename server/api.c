@@ -260,7 +260,8 @@ tr_api_product(struct tr_req *r, struct tr_resp *resp, const char *slug)
 	struct tr_version *v = NULL;
 	const struct tr_submission *s;
 
-	if (tr_srv__load_visible(r, resp, slug, 0, 0, &v) < 0)
+	/* The product's identity and versions: none of the data. */
+	if (tr_srv__load_visible(r, resp, slug, 0, TR_DB_LOAD_HEAD, &v) < 0)
 		return;
 	s = &v->sub;
 	tr_srv__json(resp, 200, json_pack("{s:s, s:s, s:s, s:o, s:{s:s, s:s},"
