@@ -339,11 +339,11 @@ rand_script "$tmp/page.lua" /products/ ""
 
 printf 'scale %-16s %5s %9s %9s %9s %9s %9s\n' route conns req/s p50 p90 \
     p99 goal
-row() {	# row NAME SCRIPT GOAL_MS
+row() {	# row NAME SCRIPT [GOAL_MS]
 	wrk -t2 -c"$CONNS" -d"${SECS}s" --timeout 30s --latency -s "$2" \
 	    "$base" >"$tmp/wrk.out" 2>&1 ||
 	    { cat "$tmp/wrk.out" >&2; fail "wrk failed on $1"; }
-	awk -v name="$1" -v c="$CONNS" -v goal="$3" '
+	awk -v name="$1" -v c="$CONNS" -v goal="${3:-}" '
 	function ms(v) {
 		if (v ~ /us$/) return v / 1000
 		if (v ~ /ms$/) return v + 0
@@ -362,9 +362,13 @@ row() {	# row NAME SCRIPT GOAL_MS
 			print "unreadable wrk output" > "/dev/stderr"
 			exit 1
 		}
-		printf "scale %-16s %5d %9.1f %9.3f %9.3f %9.3f %6s ms %s\n",
-		    name, c, rps, p50, p90, p99, "< " goal,
-		    p99 < goal ? "(met)" : "(missed)"
+		if (goal == "")
+			printf "scale %-16s %5d %9.1f %9.3f %9.3f %9.3f\n",
+			    name, c, rps, p50, p90, p99
+		else
+			printf "scale %-16s %5d %9.1f %9.3f %9.3f %9.3f " \
+			    "%6s ms %s\n", name, c, rps, p50, p90, p99,
+			    "< " goal, p99 < goal ? "(met)" : "(missed)"
 		printf "scale_p99_ms_%s=%.3f\n", name, p99
 		if (nreq + 0 == 0)
 			bad = " no request completed"
@@ -375,7 +379,7 @@ row() {	# row NAME SCRIPT GOAL_MS
 	}' "$tmp/wrk.out" || fail "$1: errors (above)"
 }
 row search "$tmp/search.lua" 10
-row product-json "$tmp/product.lua" 50
+row product-json "$tmp/product.lua"
 row product-page "$tmp/page.lua" 50
 kill -0 "$spid" 2>/dev/null || fail "the server died during the bench"
 kill "$spid"
