@@ -16,6 +16,7 @@
 #include "export/export.h"
 #include "ingest/ingest.h"
 #include "num/bsdftree.h"
+#include "num/curve.h"
 #include "qa/qa.h"
 #include "tests/unit/test.h"
 
@@ -246,6 +247,37 @@ ttree_example(void)
 	}
 	printf("# ttree_example: T(theta) vs the sphere CSV, worst %.3f%% "
 	    "at %g deg\n", worst * 100, worst_th);
+	/* Between the angles: the comment's worst deviation (the curve
+	 * linear between its angles) is the tree's at that angle, and no
+	 * angle of a 0.5-degree scan of 0..75 exceeds it. */
+	{
+		const char *p = strstr(t.text, "the worst deviation is ");
+		double stated = NAN, at = NAN, scan = 0, th;
+		char *q;
+
+		CHECK(p != NULL);
+		if (p != NULL) {
+			stated = fabs(strtod(p + strlen("the worst deviation "
+			    "is "), &q)) / 100;
+			if ((p = strstr(q, ", at ")) != NULL)
+				at = strtod(p + 5, NULL);
+		}
+		CHECK(isfinite(stated) && isfinite(at));
+		if (isfinite(at))
+			CHECK_NEAR(fabs(hemi(ttf, at, 0) / tr_num_interp(
+			    c->theta_deg, c->value, c->n, at, 1) - 1), stated,
+			    0.0002);
+		for (th = 0; th <= 75; th += 0.5) {
+			double e = fabs(hemi(ttf, th, 0) / tr_num_interp(
+			    c->theta_deg, c->value, c->n, th, 1) - 1);
+
+			scan = e > scan ? e : scan;
+		}
+		CHECK(scan <= stated + 0.0002);
+		printf("# ttree_example: between the angles, stated %.2f%% at "
+		    "%g deg, a 0.5-degree scan %.2f%%\n", stated * 100, at,
+		    scan * 100);
+	}
 	/* Reciprocity: the back tree's hemispherical-hemispherical
 	 * transmittance is the front's (0.5-degree steps in theta). */
 	for (i = 0; i < 90; i++) {
