@@ -59,7 +59,7 @@ int	tr_export__scene(const struct tr_export_ctx *ctx,
 
 #ifdef TR_EXPORT_FORMAT
 /* -- rows -- */
-TR_EXPORT_FORMAT("bsdf-xml", 1, "WINDOW BSDF XML: an imported file as it "
+TR_EXPORT_FORMAT("bsdf-xml", 2, "WINDOW BSDF XML: an imported file as it "
     "came in (every band and block), else Klems Full, Visible",
     "WINDOW or IGSDB work (thermal and solar too when the file came "
     "with them); Radiance's BSDF material for annual simulations with "

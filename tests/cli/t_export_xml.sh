@@ -10,7 +10,7 @@ f=$T/x/lumen-sandwich-70-v1.xml
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
 tr --db "$db" export --list
-check "bsdf-xml is listed" grep -q '^bsdf-xml  *1  WINDOW BSDF XML: an imported file as it came in (every band and block), else Klems Full, Visible' "$T/out"
+check "bsdf-xml is listed" grep -q '^bsdf-xml  *2  WINDOW BSDF XML: an imported file as it came in (every band and block), else Klems Full, Visible' "$T/out"
 
 tr --db "$db" export --format bsdf-xml --out "$T/x" lumen-sandwich-70
 check "export --format bsdf-xml" [ "$rc" -eq 0 ]
@@ -28,7 +28,7 @@ fi
 
 # The document names itself in its opening comment.
 check "comment: product and version" grep -q '^  product: lumen-sandwich-70@1 (submitted)$' "$f"
-check "comment: export format and version" grep -q '^  export: bsdf-xml/1$' "$f"
+check "comment: export format and version" grep -q '^  export: bsdf-xml/2$' "$f"
 check "comment: content hash" grep -qE '^  content-sha256: [0-9a-f]{64}$' "$f"
 check "comment: the scale factors" grep -q 'scaled to the sphere transmittance curve' "$f"
 check "header from the product" grep -q '<Name>Lumen Sandwich 70 (synthetic)</Name>' "$f"

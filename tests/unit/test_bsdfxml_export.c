@@ -971,7 +971,7 @@ bxe_deterministic(void)
 	for (p = c0 + 4; c0 && c1 && p + 1 < c1; p++)
 		CHECK(!(p[0] == '-' && p[1] == '-'));
 	CHECK(c1 && c1[-1] != '-');
-	CHECK_CONTAINS(a.text, "export: bsdf-xml/1");
+	CHECK_CONTAINS(a.text, "export: bsdf-xml/2");
 	CHECK_CONTAINS(a.text, "product: test-panel@1 (submitted)");
 	CHECK_CONTAINS(a.text, "content-sha256: aaaaaaaa");
 	CHECK_CONTAINS(a.text, "transreg: ");
