@@ -19,6 +19,7 @@
 #include "db/keys.h"
 #include "db/mirror.h"
 #include "export/export.h"
+#include "ingest/bundleparts.h"
 
 #define MAX_FORMATS	16
 
@@ -249,7 +250,7 @@ bundle_parts(const char *path, const void *data, size_t len)
 	const char *maps, *why;
 	int rc;
 
-	rc = tr_export_bundle_parts(data, len, &j, &err);
+	rc = tr_ingest_bundle_parts(data, len, &j, &err);
 	if (rc == TR_ENOTFOUND) {
 		printf("%s: a bundle that does not list its parts (made before "
 		    "bundle.json); whether its report has its maps, only its "

@@ -84,20 +84,4 @@ int	tr_export_header(const struct tr_export_ctx *ctx,
 	    const struct tr_export_format *fmt, const char *prefix,
 	    struct tr_buf *b, struct tr_err *err);
 
-/* bundle.json, the bundle's list of its parts: "bundle_parts" (this
- * version), "product", "version", "exports" (the formats held), "report"
- * {"maps": "included" | "missing" | "not-applicable", "polar_plots",
- * "png_maps", "exr_maps", "maps_missing_because" when missing},
- * "raw_files".  The maps are the optional part: they need the image
- * plugin. */
-#define TR_BUNDLE_PARTS_VERSION	1
-#define TR_BUNDLE_PARTS_MAX	65536	/* bytes of bundle.json read */
-struct json_t;
-/* Read bundle.json from the bundle (a .tar.gz in memory) into *out
- * (json_decref it).  TR_ENOTFOUND when the bundle has none (made before
- * transreg wrote it), TR_EPARSE when it is not a bundle or the JSON is
- * bad, TR_ETOOBIG. */
-int	tr_export_bundle_parts(const void *data, size_t len,
-	    struct json_t **out, struct tr_err *err);
-
 #endif
