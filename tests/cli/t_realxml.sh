@@ -166,7 +166,7 @@ while [ "$i" -lt 100 ]; do
 done
 check "serve starts" [ -n "$B" ]
 [ -n "$B" ] || finish
-code=$(curl -s -o "$T/page" -w '%{http_code}' --max-time 120 "$B/products/sa1")
+code=$(curl -s -o "$T/page" -w '%{http_code}' --max-time 120 "$B/products/sa1/versions/1")
 check "catalog page of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
 check "catalog page: a polar plot of the report" grep -q 'src="/products/sa1/versions/1/report/btdf-0-0.svg"' "$T/page"
 code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1")
