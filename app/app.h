@@ -61,9 +61,9 @@ int	tr_app_export_ctx(const struct tr_version *v, const char *slug,
 /* The report of version v of product slug under prof (NULL: the
  * defaults) labelled label: its QA run (stored nowhere: a report is a
  * view) and the report itself, written into dir (tr_report_write, wrote
- * called per file; per_incidence_scale as in struct tr_report_info) or
- * built in memory with its plots (tr_report_build_maps, one colour scale
- * for the product).  Returns 0 or a TR_E* code. */
+ * called per file) or built in memory with its plots
+ * (tr_report_build_maps); per_incidence_scale as in struct
+ * tr_report_info.  Returns 0 or a TR_E* code. */
 int	tr_app_report_write(const char *dir, const struct tr_version *v,
 	    const char *slug, const struct tr_qa_profile *prof,
 	    const char *label, int per_incidence_scale,
@@ -73,7 +73,7 @@ int	tr_app_report_build(struct tr_export_out *out,
 	    struct tr_report_map **maps, size_t *n_maps,
 	    const struct tr_version *v, const char *slug,
 	    const struct tr_qa_profile *prof, const char *label,
-	    struct tr_err *err);
+	    int per_incidence_scale, struct tr_err *err);
 
 /* --- the catalog's search (app/search.c) ------------------------------ */
 

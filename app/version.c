@@ -73,8 +73,9 @@ tr_app_report_write(const char *dir, const struct tr_version *v,
 int
 tr_app_report_build(struct tr_export_out *out, struct tr_report_map **maps,
     size_t *n_maps, const struct tr_version *v, const char *slug,
-    const struct tr_qa_profile *prof, const char *label, struct tr_err *err)
+    const struct tr_qa_profile *prof, const char *label,
+    int per_incidence_scale, struct tr_err *err)
 {
-	return report(v, slug, prof, label, 0, NULL, NULL, NULL, out, maps,
-	    n_maps, err);
+	return report(v, slug, prof, label, per_incidence_scale, NULL, NULL,
+	    NULL, out, maps, n_maps, err);
 }

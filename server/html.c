@@ -824,15 +824,31 @@ versions_table(struct tr_req *r, struct tr_xmlw *w,
 	tr_xmlw_printf(w, "</tbody>\n</table>\n");
 }
 
-/* The src of a report file of slug@version. */
+/* Whether the request asks for each incidence on its own colour scale
+ * (?scale=incidence) rather than the product's one: 1, 0, or -1 for a
+ * scale that is neither. */
+static int
+per_incidence(struct tr_req *r)
+{
+	const char *s = tr_srv__arg(r, "scale");
+
+	if (s == NULL || strcmp(s, "product") == 0)
+		return 0;
+	return strcmp(s, "incidence") == 0 ? 1 : -1;
+}
+
+/* The src of a report file of slug@version (of its per-incidence
+ * report when per_inc). */
 static void
 report_src(struct tr_xmlw *w, const char *slug, int version,
-    const char *name)
+    const char *name, int per_inc)
 {
 	tr_xmlw_printf(w, "/products/");
 	tr_xmlw_text(w, slug, 0);
 	tr_xmlw_printf(w, "/versions/%d/report/", version);
 	tr_xmlw_text(w, name, 0);
+	if (per_inc)
+		tr_xmlw_printf(w, "?scale=incidence");
 }
 
 /* The plots of the report, from the report library: the transmittance
@@ -842,7 +858,7 @@ report_src(struct tr_xmlw *w, const char *slug, int version,
 static void
 plots(struct tr_xmlw *w, const struct tr_export_out *rep,
     const struct tr_report_map *maps, size_t n_maps, const char *slug,
-    int version)
+    int version, int per_inc)
 {
 	size_t i;
 
@@ -853,7 +869,7 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 		 * heat maps of its matrices (export/bsdfplot.c). */
 		if (strcmp(rep->file[i].name, "bands.svg") == 0) {
 			tr_xmlw_printf(w, "<figure><img src=\"");
-			report_src(w, slug, version, rep->file[i].name);
+			report_src(w, slug, version, rep->file[i].name, per_inc);
 			tr_xmlw_printf(w, "\" alt=\"T and R against the angle of "
 			    "incidence per side and band\"><figcaption>T(&theta;) "
 			    "and R(&theta;) per side and band</figcaption>"
@@ -863,7 +879,7 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 		if (strncmp(rep->file[i].name, "matrix-", 7) == 0) {
 			tr_xmlw_printf(w, "<figure class=\"btdf\"><img "
 			    "class=\"polar\" src=\"");
-			report_src(w, slug, version, rep->file[i].name);
+			report_src(w, slug, version, rep->file[i].name, per_inc);
 			tr_xmlw_printf(w, "\" alt=\"heat map ");
 			tr_xmlw_text(w, rep->file[i].name, 0);
 			tr_xmlw_printf(w, "\"><figcaption>");
@@ -874,7 +890,7 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 		if (strcmp(rep->file[i].name, "transmittance.svg") != 0)
 			continue;
 		tr_xmlw_printf(w, "<figure><img src=\"");
-		report_src(w, slug, version, rep->file[i].name);
+		report_src(w, slug, version, rep->file[i].name, per_inc);
 		tr_xmlw_printf(w, "\" alt=\"transmittance against the angle of "
 		    "incidence\"><figcaption>T(&theta;): sphere curve and "
 		    "goniophotometer</figcaption></figure>\n");
@@ -886,18 +902,21 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 	    "polar plot; below: false-colour map (radius &theta;<sub>out"
 	    "</sub>, &phi;<sub>out</sub> 0 to the right, counter-clockwise; "
 	    "grey: not measured) with its colour bar, BTDF in sr<sup>&minus;1"
-	    "</sup>. Every incidence of the product is drawn on the same "
-	    "colour scale, so that the maps show how the transmission falls "
-	    "off with the angle of incidence (<code>transreg report --scale "
-	    "incidence</code> gives each its own). The float map (EXR) holds "
-	    "the BTDF in sr<sup>&minus;1</sup> as 32-bit float, NaN where not "
-	    "measured.</p>\n<div class=\"plots\">\n");
+	    "</sup>. %s The float map (EXR) holds the BTDF in sr<sup>&minus;1"
+	    "</sup> as 32-bit float, NaN where not measured.</p>\n"
+	    "<div class=\"plots\">\n", per_inc ? "Each incidence is drawn on "
+	    "its own colour scale here (<a href=\"?scale=product#maps\">one "
+	    "scale for the product</a>)." : "Every incidence of the product "
+	    "is drawn on the same colour scale, so that the maps show how the "
+	    "transmission falls off with the angle of incidence (<a href=\""
+	    "?scale=incidence#maps\">each on its own scale</a>; <code>"
+	    "transreg report --scale incidence</code>).");
 	for (i = 0; i < n_maps; i++) {
 		const struct tr_report_map *m = &maps[i];
 
 		tr_xmlw_printf(w, "<figure class=\"btdf\"><img class=\"polar\" "
 		    "src=\"");
-		report_src(w, slug, version, m->svg);
+		report_src(w, slug, version, m->svg, per_inc);
 		tr_xmlw_printf(w, "\" alt=\"");
 		tr_xmlw_text(w, "polar BTDF plot, ", 0);
 		tr_xmlw_text(w, m->caption, 0);
@@ -906,13 +925,13 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 			tr_xmlw_printf(w, "<div class=\"mapbar\"><img "
 			    "class=\"map\" width=\"%d\" height=\"%d\" src=\"",
 			    TR_BTDFMAP_PNG_WIDTH, TR_BTDFMAP_SIDE);
-			report_src(w, slug, version, m->png);
+			report_src(w, slug, version, m->png, per_inc);
 			tr_xmlw_printf(w, "\" alt=\"");
 			tr_xmlw_text(w, "BTDF map, ", 0);
 			tr_xmlw_text(w, m->caption, 0);
 			tr_xmlw_printf(w, "\"><img class=\"bar\" width=\"190\" "
 			    "height=\"300\" src=\"");
-			report_src(w, slug, version, m->bar);
+			report_src(w, slug, version, m->bar, per_inc);
 			tr_xmlw_printf(w, "\" alt=\"colour bar of the map, BTDF "
 			    "in sr&#8315;&#185;\"></div>");
 		}
@@ -922,7 +941,7 @@ plots(struct tr_xmlw *w, const struct tr_export_out *rep,
 			tr_xmlw_printf(w, "<br><span class=\"scale\">scale: ");
 			tr_xmlw_text(w, m->scale, 0);
 			tr_xmlw_printf(w, "</span><br><a href=\"");
-			report_src(w, slug, version, m->exr);
+			report_src(w, slug, version, m->exr, per_inc);
 			tr_xmlw_printf(w, "\">float map (EXR)</a>");
 		} else
 			tr_xmlw_printf(w, "<br>no map: this server has no image "
@@ -1002,13 +1021,14 @@ downloads(struct tr_req *r, struct tr_xmlw *w, const char *slug,
  * borrowed from this thread's slot, which keeps the last one built. */
 static const struct tr_export_out *
 report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
-    struct tr_err *err)
+    int per_inc, struct tr_err *err)
 {
 	struct tr_slot *s = r->slot;
 	char key[sizeof(s->rep_key)];
 	int rc;
 
-	snprintf(key, sizeof(key), "%s@%d", slug, v->version);
+	snprintf(key, sizeof(key), "%s@%d%s", slug, v->version, per_inc ?
+	    "#incidence" : "");
 	if (s->rep != NULL && strcmp(s->rep_key, key) == 0)
 		return s->rep;
 	if (s->rep == NULL && (s->rep = calloc(1, sizeof(*s->rep))) == NULL) {
@@ -1022,7 +1042,7 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 	s->rep_maps = NULL;
 	s->rep_n_maps = 0;
 	rc = tr_app_report_build(s->rep, &s->rep_maps, &s->rep_n_maps, v, slug,
-	    NULL, "default", err);
+	    NULL, "default", per_inc, err);
 	if (rc < 0) {
 		tr_export_out_release(s->rep);
 		s->rep->n = 0;
@@ -1037,11 +1057,12 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 
 /* The cached report of slug@version, if it is the one in the slot. */
 static const struct tr_export_out *
-cached_report(struct tr_req *r, const char *slug, int version)
+cached_report(struct tr_req *r, const char *slug, int version, int per_inc)
 {
 	char key[sizeof(r->slot->rep_key)];
 
-	snprintf(key, sizeof(key), "%s@%d", slug, version);
+	snprintf(key, sizeof(key), "%s@%d%s", slug, version, per_inc ?
+	    "#incidence" : "");
 	return r->slot->rep != NULL && strcmp(r->slot->rep_key, key) == 0 ?
 	    r->slot->rep : NULL;
 }
@@ -1124,10 +1145,6 @@ void
 tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version)
 {
-	if (version == 0) {
-		product_overview(r, resp, slug);
-		return;
-	}
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version_state st;
 	const struct tr_export_out *rep = NULL;
@@ -1135,7 +1152,18 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	const struct tr_submission *s;
 	struct tr_xmlw w;
 	char *qa_text = NULL, title[300], num[TR_XMLW_NUM_MAX];
+	int per_inc = per_incidence(r);
 
+	if (version == 0) {
+		product_overview(r, resp, slug);
+		return;
+	}
+	if (per_inc < 0) {
+		tr_html_error(resp, 400, "Bad request", "The colour scale is "
+		    "'product' (one for every incidence) or 'incidence' (each "
+		    "its own).");
+		return;
+	}
 	memset(&st, 0, sizeof(st));
 	if (tr_srv__load_visible(r, resp, slug, version, 0, &v) < 0) {
 		json_error_to_html(resp);
@@ -1145,7 +1173,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	if (tr_db_qa_latest_verdicts_json(r->db, slug, v->version,
 	    &qa_text, &err) < 0 ||
 	    tr_db_version_state(r->db, slug, v->version, &st, &err) < 0 ||
-	    (rep = report_of(r, v, slug, &err)) == NULL) {
+	    (rep = report_of(r, v, slug, per_inc, &err)) == NULL) {
 		if (err.code == 0)
 			tr_err_set(&err, TR_ENOMEM, "out of memory");
 		tr_srv__from_err(resp, &err);
@@ -1201,7 +1229,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	provenance(&w, s);
 	qa_section(&w, qa_text);
 	plots(&w, rep, r->slot->rep_maps, r->slot->rep_n_maps, slug,
-	    v->version);
+	    v->version, per_inc);
 	downloads(r, &w, slug, v->version, v->status, r->srv->o.key != NULL);
 	page_end(resp, &w, 200);
 done:
@@ -1245,15 +1273,15 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 	const char *ctype = report_type(name);
 	char hex[TR_SHA256_HEX];
 	size_t i;
-	int yes = 0;
+	int yes = 0, per_inc = per_incidence(r);
 
-	if (ctype == NULL) {
+	if (ctype == NULL || per_inc < 0) {
 		tr_html_error(resp, 404, "Not found", "The report serves its "
 		    "plots and maps only.");
 		return;
 	}
 	/* Who may see it is asked every time; only the plots are kept. */
-	if ((rep = cached_report(r, slug, version)) != NULL) {
+	if ((rep = cached_report(r, slug, version, per_inc)) != NULL) {
 		if (tr_db_may_see_version(r->db, &r->who, slug, version, &yes,
 		    &err) < 0 && err.code != TR_ENOTFOUND) {
 			tr_srv__from_err(resp, &err);
@@ -1271,7 +1299,7 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 			json_error_to_html(resp);
 			return;
 		}
-		if ((rep = report_of(r, v, slug, &err)) == NULL) {
+		if ((rep = report_of(r, v, slug, per_inc, &err)) == NULL) {
 			tr_srv__from_err(resp, &err);
 			tr_version_free(v);
 			return;

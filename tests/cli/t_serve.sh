@@ -557,6 +557,24 @@ check "time cells do not wrap (style sheet)" grep -q '\.time{white-space:nowrap'
 check "polar plots shown at their own 600 px width (style sheet), so their text keeps its size" grep -q '\.btdf img\.polar{width:600px' "$T/body"
 req "$B/products/$P/versions/1/report/btdf-0-0.svg"
 check "and that width is the plot's" grep -q '<svg [^>]*width="600" [^>]*viewBox="0 0 600 ' "$T/body"
+# One colour scale for the product on the version page, each incidence
+# its own on request (?scale=incidence, as 'report --scale incidence').
+req "$B/products/$P/versions/1"
+check "version page: the maps share the product's colour bar" [ "$(grep -o 'class="bar" [^>]*src="[^"]*"' "$T/body" | sort -u | sed 's/.*src="//')" = "/products/$P/versions/1/report/btdf-scale.svg\"" ]
+check "and it links the per-incidence scale" grep -q 'href="?scale=incidence#maps"' "$T/body"
+req "$B/products/$P/versions/1?scale=incidence"
+check "?scale=incidence: 200" [ "$code" = 200 ]
+check "?scale=incidence: a colour bar per map" [ "$(grep -o "class=\"bar\" [^>]*src=\"/products/$P/versions/1/report/btdf-[0-9-]*-scale.svg?scale=incidence\"" "$T/body" | sort -u | wc -l)" = 15 ]
+check "?scale=incidence: its polar plots from that report" grep -q "src=\"/products/$P/versions/1/report/btdf-75-180.svg?scale=incidence\"" "$T/body"
+tr --db "$db" report "$P@1" --out "$T/perinc" --scale incidence
+req "$B/products/$P/versions/1/report/btdf-75-180-scale.svg?scale=incidence"
+check "a per-incidence bar is served, the same as report --scale incidence" sh -c "[ '$code' = 200 ] && cmp -s '$T/body' '$T/perinc/btdf-75-180-scale.svg'"
+req "$B/products/$P/versions/1/report/btdf-75-180.svg?scale=incidence"
+check "and its polar plot" cmp -s "$T/body" "$T/perinc/btdf-75-180.svg"
+req "$B/products/$P/versions/1/report/btdf-75-180-scale.svg"
+check "not in the product-scale report: 404" [ "$code" = 404 ]
+req "$B/products/$P/versions/1?scale=sometimes"
+check "an unknown scale: 400" [ "$code" = 400 ]
 
 before=$(dbsum "$db")
 review "$OTH" 1 '{"action": "withdraw", "reason": "not theirs"}'
