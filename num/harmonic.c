@@ -38,10 +38,10 @@ max_gap(double *ph, size_t n)
 /* The basis row of one sample: cos(m phi), sin(m phi) for m = 0..M
  * (no sin 0), then the same times t when radial.  Returns its length. */
 static size_t
-basis(double phi_rad, double t, int M, int radial, double *row)
+basis(double c1, double s1, double t, int M, int radial, double *row)
 {
 	size_t p = 0, h = 2 * (size_t)M + 1, k;
-	double c1 = cos(phi_rad), s1 = sin(phi_rad), c = 1, s = 0, cn;
+	double c = 1, s = 0, cn;
 	int m;
 
 	row[p++] = 1;
@@ -61,9 +61,10 @@ basis(double phi_rad, double t, int M, int radial, double *row)
 /* Solve the normal equations of the samples with p unknowns into x.
  * 0, 1 when ill-conditioned. */
 static int
-solve(const double *th, const double *ph, const double *v, const size_t *idx,
-    size_t n, double thc, int M, int radial, size_t p, double *mat,
-    double *rhs, double *row, double *x, double *rms)
+solve(const double *th, const double *cph, const double *sph,
+    const double *v, const size_t *idx, size_t n, double thc, int M,
+    int radial, size_t p, double *mat, double *rhs, double *row, double *x,
+    double *rms)
 {
 	size_t i, j, k;
 	double ss = 0, *sc = x;		/* x holds the scales until solved */
@@ -73,7 +74,7 @@ solve(const double *th, const double *ph, const double *v, const size_t *idx,
 	for (k = 0; k < n; k++) {
 		size_t s = idx ? idx[k] : k;
 
-		basis(ph[s] * TR_NUM_D2R, th[s] - thc, M, radial, row);
+		basis(cph[k], sph[k], th[s] - thc, M, radial, row);
 		for (i = 0; i < p; i++) {
 			rhs[i] += row[i] * v[s];
 			for (j = 0; j <= i; j++)
@@ -129,7 +130,7 @@ solve(const double *th, const double *ph, const double *v, const size_t *idx,
 		size_t s = idx ? idx[k] : k;
 		double f = 0;
 
-		basis(ph[s] * TR_NUM_D2R, th[s] - thc, M, radial, row);
+		basis(cph[k], sph[k], th[s] - thc, M, radial, row);
 		for (i = 0; i < p; i++)
 			f += row[i] * x[i];
 		ss += (v[s] - f) * (v[s] - f);
@@ -144,7 +145,7 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
     struct tr_num_harm *out, struct tr_err *err)
 {
 	size_t k, h, p, need;
-	double *buf = NULL, *ph, thc = 0, rms = 0;
+	double *buf = NULL, *ph, *cph, *sph, thc = 0, rms = 0;
 	int rc, radial, m;
 
 	memset(out, 0, sizeof(*out));
@@ -171,10 +172,15 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 	thc /= (double)n;
 	out->theta_c_deg = thc;
 	p = 2 * h;
-	/* phases (n), matrix (p p), rhs, row, x (p each) */
-	if ((buf = malloc((n + p * p + 3 * p) * sizeof(double))) == NULL)
+	/* phases (n), matrix (p p), rhs, row, x (p each), then each
+	 * sample's cos and sin of phi (n each), worked out once for every
+	 * pass of every fit */
+	if ((buf = malloc((n + p * p + 3 * p + 2 * n) * sizeof(double))) ==
+	    NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	ph = buf;
+	cph = buf + n + p * p + 3 * p;
+	sph = cph + n;
 	for (k = 0; k < n; k++)
 		ph[k] = tr_num_wrap360(phi_deg[idx ? idx[k] : k]);
 	out->max_gap_deg = max_gap(ph, n);
@@ -182,13 +188,19 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 		rc = 1;
 		goto done;
 	}
+	for (k = 0; k < n; k++) {
+		double a = phi_deg[idx ? idx[k] : k] * TR_NUM_D2R;
+
+		cph[k] = cos(a);
+		sph[k] = sin(a);
+	}
 	rc = 1;
 	for (radial = 1; radial >= 0 && rc == 1; radial--) {
 		p = radial ? 2 * h : h;
 		need = radial ? 2 * p : h;
 		if (n < need)
 			continue;
-		rc = solve(theta_deg, phi_deg, value, idx, n, thc, m_max,
+		rc = solve(theta_deg, cph, sph, value, idx, n, thc, m_max,
 		    radial, p, buf + n, buf + n + p * p, buf + n + p * p + p,
 		    buf + n + p * p + 2 * p, &rms);
 		if (rc == 0)
