@@ -27,7 +27,10 @@ max_gap(double *ph, size_t n)
 
 	if (n == 0)
 		return 360;
-	qsort(ph, n, sizeof(double), dbl_cmp);
+	for (k = 1; k < n && ph[k - 1] <= ph[k]; k++)
+		;
+	if (k < n)		/* not in order already */
+		qsort(ph, n, sizeof(double), dbl_cmp);
 	g = ph[0] + 360 - ph[n - 1];
 	for (k = 1; k < n; k++)
 		if (ph[k] - ph[k - 1] > g)

@@ -216,7 +216,13 @@ tr_num_quad_build(struct tr_num_quad *q, const struct tr_incidence *inc,
 		keys[i].phi_deg = tr_num_wrap360(inc->phi_deg[i]);
 		keys[i].index = i;
 	}
-	qsort(keys, n, sizeof(*keys), tr_num_dirkey_cmp);
+	/* Often already in order (a file of rings): then no sort, the same
+	 * order (the comparison is total: the index breaks ties). */
+	for (i = 1; i < n && tr_num_dirkey_cmp(&keys[i - 1], &keys[i]) < 0;
+	    i++)
+		;
+	if (i < n)
+		qsort(keys, n, sizeof(*keys), tr_num_dirkey_cmp);
 	nr = 0;
 	for (i = 0; i < n; i++) {
 		if (i == 0 || keys[i].theta_deg - q->ring[nr - 1].theta_deg >
