@@ -1369,3 +1369,145 @@ qa_example_product(void)
 	tr_qa_run_release(&run);
 	tr_submission_free(s);
 }
+
+/* The nearest sample against an exhaustive scan of the same squared
+ * distances; and tr_num_nn_find_near, whatever its guess, returns what
+ * tr_num_nn_find returns (among equally near samples, the same one). */
+static int
+nn_agree(const struct tr_incidence *inc, double max_rad_deg)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_num_nn nn;
+	size_t prev = TR_NUM_NONE, i, k, bad = 0, nnone = 0, nties = 0;
+	double max_chord = 2 * sin(max_rad_deg * D2R / 2);
+	int a, b;
+
+	if (tr_num_nn_build(&nn, inc, &err) < 0)
+		return -1;
+	for (a = 0; a < 90; a++)
+		for (b = 0; b < 360; b++) {
+			double v[3], best2 = INFINITY, d2f = INFINITY;
+			size_t got, g2, g3, g4, ntie = 0;
+
+			v[0] = sin((a + 0.5) * D2R) * cos((b + 0.5) * D2R);
+			v[1] = sin((a + 0.5) * D2R) * sin((b + 0.5) * D2R);
+			v[2] = cos((a + 0.5) * D2R);
+			for (k = 0; k < inc->n; k++) {
+				const double *p = nn.xyz + 3 * k;
+				double dx = p[0] - v[0], dy = p[1] - v[1];
+				double dz = p[2] - v[2], d2 = dx * dx + dy * dy +
+				    dz * dz;
+
+				if (d2 < best2) {
+					best2 = d2;
+					ntie = 1;
+				} else if (d2 == best2)
+					ntie++;
+			}
+			got = tr_num_nn_find(&nn, v, max_rad_deg * D2R, NULL);
+			if (got != TR_NUM_NONE) {
+				const double *p = nn.xyz + 3 * got;
+
+				d2f = (p[0] - v[0]) * (p[0] - v[0]) + (p[1] -
+				    v[1]) * (p[1] - v[1]) + (p[2] - v[2]) *
+				    (p[2] - v[2]);
+			}
+			if (sqrt(best2) > max_chord) {
+				nnone++;
+				bad += got != TR_NUM_NONE;
+			} else
+				bad += d2f != best2;
+			nties += ntie > 1;
+			g2 = tr_num_nn_find_near(&nn, v, max_rad_deg * D2R,
+			    TR_NUM_NONE, NULL);
+			g3 = tr_num_nn_find_near(&nn, v, max_rad_deg * D2R,
+			    prev, NULL);
+			g4 = tr_num_nn_find_near(&nn, v, max_rad_deg * D2R,
+			    (size_t)(a * 360 + b) % inc->n, NULL);
+			bad += (g2 != got) + (g3 != got) + (g4 != got);
+			if (got != TR_NUM_NONE)
+				prev = got;
+		}
+	for (i = 0; i < inc->n; i += 7)		/* at the samples */
+		bad += tr_num_nn_find(&nn, nn.xyz + 3 * i, PI, NULL) != i;
+	tr_num_nn_release(&nn);
+	NOTE("nn: %zu cells with ties, %zu beyond the radius, %zu bad\n",
+	    nties, nnone, bad);
+	return bad == 0 && (max_rad_deg < 90 ? nnone > 0 : 1) ? 0 : 1;
+}
+
+void
+num_nn_near_same(void)
+{
+	struct tr_incidence inc;
+	struct tr_err err = TR_ERR_INIT;
+	size_t k, n = 0;
+	int t, p;
+
+	/* A lattice (the example's 5 x 15 degrees): cell centres are often
+	 * equally near two samples. */
+	memset(&inc, 0, sizeof(inc));
+	CHECK_INT(tr_incidence_alloc(&inc, 1 + 17 * 24, 0, &err), 0);
+	inc.theta_deg[n] = 0;
+	inc.phi_deg[n++] = 0;
+	for (t = 5; t <= 85; t += 5)
+		for (p = 0; p < 360; p += 15) {
+			inc.theta_deg[n] = t;
+			inc.phi_deg[n++] = p;
+		}
+	CHECK_INT(nn_agree(&inc, 180), 0);
+	CHECK_INT(nn_agree(&inc, 3), 0);	/* some cells too far */
+	tr_incidence_release(&inc);
+	/* Scattered: a spiral, and a sparse one. */
+	for (n = 3000; n >= 300; n /= 10) {
+		memset(&inc, 0, sizeof(inc));
+		CHECK_INT(tr_incidence_alloc(&inc, n, 0, &err), 0);
+		for (k = 0; k < n; k++) {
+			inc.theta_deg[k] = asin(sqrt((k + 0.5) / n)) / D2R;
+			inc.phi_deg[k] = fmod(k * 137.50776405003785, 360);
+		}
+		CHECK_INT(nn_agree(&inc, 180), 0);
+		CHECK_INT(nn_agree(&inc, 4), 0);
+		tr_incidence_release(&inc);
+	}
+}
+
+/* tr_qa_run_some: the rules up to the last one asked for, each as in the
+ * whole run; the rest unrun (NA, no metrics); need 0 runs nothing. */
+void
+qa_run_some_prefix(void)
+{
+	struct model m = { .a = 0.2 };
+	struct tr_submission *s = btdf_planes(f_lambert, &m);
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_qa_run all, some, none;
+	const struct tr_qa_result *ra, *rs;
+	size_t i;
+
+	CHECK_INT(tr_qa_run_checks(s, NULL, &all, &err), 0);
+	CHECK_INT(tr_qa_run_some(s, NULL, 1u << TR_QA_ROTATIONAL_INVARIANCE,
+	    &some, &err), 0);
+	CHECK_INT(tr_qa_run_some(s, NULL, 0, &none, &err), 0);
+	ra = tr_qa_run_result(&all, "rotational-invariance");
+	rs = tr_qa_run_result(&some, "rotational-invariance");
+	CHECK(ra != NULL && rs != NULL);
+	CHECK_INT(rs->verdict, ra->verdict);
+	CHECK_INT(rs->verdict, TR_QA_PASS);
+	CHECK_NEAR(METRIC(rs, "max_rel_dev"), METRIC(ra, "max_rel_dev"), 0);
+	CHECK_NEAR(METRIC(rs, "n_comparisons"), METRIC(ra, "n_comparisons"),
+	    0);
+	CHECK_INT(some.n_results, TR_QA_N_RULES);
+	for (i = 1; i < TR_QA_N_RULES; i++) {
+		CHECK_INT(some.results[i].verdict, TR_QA_NA);
+		CHECK_STR(some.results[i].name, all.results[i].name);
+	}
+	CHECK(all.results[TR_QA_IDEAL_DIFFUSER].verdict == TR_QA_PASS);
+	for (i = 0; i < TR_QA_N_RULES; i++)
+		CHECK_INT(none.results[i].verdict, TR_QA_NA);
+	CHECK(isfinite(all.derived.t0.value));
+	CHECK(!isfinite(some.derived.t0.value) || some.derived.t0.value == 0);
+	tr_qa_run_release(&all);
+	tr_qa_run_release(&some);
+	tr_qa_run_release(&none);
+	tr_submission_free(s);
+}
