@@ -244,6 +244,7 @@ awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
     -v r1000="$read_1000" -v load="$base" -v json="${export_json:-}" \
     -v bundle="${export_bundle:-}" \
     -v k15="$(kp klems_path_15_s)" -v k145="$(kp klems_path_145_s)" \
+    -v c15="$(kp klems_path_15_cpu_s)" -v c145="$(kp klems_path_145_cpu_s)" \
     -v m145="$(kp klems_path_145_peak_rss_kib)" \
     -v e145="$(kp klems_path_145_max_rel_err)" \
     -v rk15="$(kp klems_path_15_radiance_s)" \
@@ -268,20 +269,23 @@ awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
 		    "version %.3f s | %.1fx | <= 10x |\n", bundle, load,
 		    bundle / load
 	if (rk15 != "")
-		printf "| Klems path 15 x 2000 | %.3f s | Radiance %.1f s | " \
-		    "%.1fx faster | >= 100x |\n", k15, rk15, rk15 / k15
+		printf "| Klems path 15 x 2000 | %.3f s (CPU %.3f s) | " \
+		    "Radiance %.1f s | %.1fx faster | >= 100x |\n", k15, c15,
+		    rk15, rk15 / k15
 	else
-		printf "| Klems path 15 x 2000 | %.3f s | Radiance not on " \
-		    "PATH: not measured | - | >= 100x |\n", k15
+		printf "| Klems path 15 x 2000 | %.3f s (CPU %.3f s) | " \
+		    "Radiance not on PATH: not measured | - | >= 100x |\n",
+		    k15, c15
 	if (rk145 != "")
-		printf "| Klems path 145 x 5000 | %.3f s, %.1f MiB, error " \
-		    "%.3f %% | Radiance %.1f s | %.1fx faster | >= 50x, " \
-		    "< 64 MiB |\n", k145, m145 / 1024, e145 * 100, rk145,
-		    rk145 / k145
+		printf "| Klems path 145 x 5000 | %.3f s (CPU %.3f s), %.1f " \
+		    "MiB, error %.3f %% | Radiance %.1f s | %.1fx faster | " \
+		    ">= 50x, < 64 MiB |\n", k145, c145, m145 / 1024,
+		    e145 * 100, rk145, rk145 / k145
 	else
-		printf "| Klems path 145 x 5000 | %.3f s, %.1f MiB, error " \
-		    "%.3f %% | Radiance not on PATH: not measured | - | " \
-		    ">= 50x, < 64 MiB |\n", k145, m145 / 1024, e145 * 100
+		printf "| Klems path 145 x 5000 | %.3f s (CPU %.3f s), %.1f " \
+		    "MiB, error %.3f %% | Radiance not on PATH: not " \
+		    "measured | - | >= 50x, < 64 MiB |\n", k145, c145,
+		    m145 / 1024, e145 * 100
 	print ""
 }'
 
