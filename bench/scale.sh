@@ -287,7 +287,9 @@ spid=$!
 base=
 i=0
 while [ "$i" -lt 100 ]; do
-	base=$(sed -n 's|^listening on \(http://[^ ]*\)/$|\1|p' "$tmp/serve.out")
+	# (the file may not be there yet)
+	base=$(sed -n 's|^listening on \(http://[^ ]*\)/$|\1|p' \
+	    "$tmp/serve.out" 2>/dev/null || true)
 	[ -n "$base" ] && break
 	kill -0 "$spid" 2>/dev/null || break
 	sleep 0.1

@@ -143,7 +143,7 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 }
 
 static sqlite3 *
-H(struct tr_db *db)
+handle(struct tr_db *db)
 {
 	return ((struct sq_conn *)db->conn)->h;
 }
@@ -181,8 +181,8 @@ sq_close(struct tr_db *db)
 static int
 sq_exec(struct tr_db *db, const char *sql, struct tr_err *err)
 {
-	if (sqlite3_exec(H(db), sql, NULL, NULL, NULL) != SQLITE_OK)
-		return engine_err(H(db), err, "database");
+	if (sqlite3_exec(handle(db), sql, NULL, NULL, NULL) != SQLITE_OK)
+		return engine_err(handle(db), err, "database");
 	return 0;
 }
 
@@ -201,8 +201,8 @@ sq_commit(struct tr_db *db, struct tr_err *err)
 static void
 sq_rollback(struct tr_db *db)
 {
-	if (!sqlite3_get_autocommit(H(db)))
-		sqlite3_exec(H(db), "ROLLBACK", NULL, NULL, NULL);
+	if (!sqlite3_get_autocommit(handle(db)))
+		sqlite3_exec(handle(db), "ROLLBACK", NULL, NULL, NULL);
 }
 
 static int
