@@ -63,8 +63,9 @@ start() {
 	B=
 	i=0
 	while [ "$i" -lt 100 ]; do
+		# (the file may not be there yet)
 		B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-		    "$so")
+		    "$so" 2>/dev/null || true)
 		[ -n "$B" ] && return 0
 		kill -0 "$spid" 2>/dev/null || break
 		sleep 0.1
