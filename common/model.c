@@ -320,6 +320,8 @@ tr_bsdf_block_release(struct tr_bsdf_block *b)
 		return;
 	free(b->wavelength);
 	free(b->wavelength_unit);
+	free(b->wavelength_type);
+	free(b->layer_number);
 	free(b->source_spectrum);
 	free(b->detector_spectrum);
 	free(b->direction);
@@ -353,6 +355,18 @@ tr_bsdf_doc_release(struct tr_bsdf_doc *d)
 	memset(d, 0, sizeof(*d));
 }
 
+void
+tr_bsdf_material_path(char *buf, size_t len, int layer, int k)
+{
+	char l[24] = "", m[16] = "";
+
+	if (layer > 0)
+		snprintf(l, sizeof(l), "Layer%d/", layer + 1);
+	if (k > 0)
+		snprintf(m, sizeof(m), "%d", k + 1);
+	snprintf(buf, len, "%sMaterial%s", l, m);
+}
+
 const struct tr_bsdf_block *
 tr_bsdf_doc_find(const struct tr_bsdf_doc *d, const char *wl,
     const char *dir)
@@ -360,7 +374,8 @@ tr_bsdf_doc_find(const struct tr_bsdf_doc *d, const char *wl,
 	size_t i;
 
 	for (i = 0; d != NULL && i < d->n_blocks; i++)
-		if (d->blocks[i].wavelength != NULL &&
+		if (d->blocks[i].layer == 0 &&
+		    d->blocks[i].wavelength != NULL &&
 		    d->blocks[i].direction != NULL &&
 		    strcasecmp(d->blocks[i].wavelength, wl) == 0 &&
 		    strcasecmp(d->blocks[i].direction, dir) == 0)

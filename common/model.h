@@ -92,7 +92,8 @@ struct tr_sphere_curve {
  * of the band the manifest selects are also made gonio sets (for QA and
  * the derived models); this is what the bsdf-xml export writes back. */
 struct tr_bsdf_field {
-	char	*name;		/* "WindowElementType", "Material/Thickness" */
+	char	*name;		/* "WindowElementType", "Material/Thickness";
+				 * of a second Layer "Layer2/Material/Name" */
 	char	*unit;		/* its unit attribute as written, or NULL */
 	char	*value;		/* its text, white space trimmed */
 };
@@ -100,6 +101,11 @@ struct tr_bsdf_field {
 struct tr_bsdf_block {
 	char	*wavelength;		/* as written: "Visible", "Solar", "550" */
 	char	*wavelength_unit;	/* "Integral", "Nanometer" or NULL */
+	char	*wavelength_type;	/* its type attribute, or NULL */
+	int	 layer;			/* 0-based Layer element (Radiance
+					 * and the gonio sets use layer 0) */
+	char	*layer_number;		/* LayerNumber as written ("System",
+					 * "1"), or NULL: none */
 	char	*source_spectrum;	/* or NULL */
 	char	*detector_spectrum;	/* or NULL */
 	char	*direction;		/* "Transmission Front", ... */
@@ -177,8 +183,12 @@ void	tr_sphere_curve_release(struct tr_sphere_curve *c);
 void	tr_rawfile_release(struct tr_rawfile *f);
 void	tr_bsdf_block_release(struct tr_bsdf_block *b);
 void	tr_bsdf_doc_release(struct tr_bsdf_doc *d);
-/* The block of d for band wl and direction dir (case-insensitive), or
- * NULL. */
+/* The field-name prefix of Material k (0-based) of Layer layer: "Material"
+ * (0, 0), "Material2" (0, 1), "Layer2/Material" (1, 0), "Layer2/
+ * Material3" (1, 2); the fields are "PREFIX/Name" and so on. */
+void	tr_bsdf_material_path(char *buf, size_t len, int layer, int k);
+/* The block of d's first Layer for band wl and direction dir
+ * (case-insensitive), or NULL. */
 const struct tr_bsdf_block *tr_bsdf_doc_find(const struct tr_bsdf_doc *d,
 	    const char *wl, const char *dir);
 void	tr_submission_init(struct tr_submission *s);

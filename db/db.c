@@ -600,7 +600,7 @@ tr_db_migrate(struct tr_db *db, int *applied, struct tr_err *err)
 {
 	const struct tr_db__migration *m;
 	char now[32], hex[TR_SHA256_HEX];
-	int have, n = 0, rc;
+	int have, n = 0, rc, n_docs = 0;
 
 	if (applied != NULL)
 		*applied = 0;
@@ -629,6 +629,8 @@ tr_db_migrate(struct tr_db *db, int *applied, struct tr_err *err)
 		tr_sha256_hex(m->sql, strlen(m->sql), hex);
 		tr_db__now(now);
 		if ((rc = tr_db__exec(db, m->sql, err)) < 0 ||
+		    (m->version == 10 && (rc = tr_db__backfill_docs(db,
+		    &n_docs, err)) < 0) ||
 		    (rc = tr_db__run(db, err, NULL, "INSERT INTO "
 		    "schema_migration (version, name, sha256, applied_at) "
 		    "VALUES (?, ?, ?, ?)", "ittt", (int64_t)m->version,

@@ -90,6 +90,14 @@ int	tr_db__audit(struct tr_db *db, const char *now, const char *actor,
 	    const char *action, const char *target, const char *detail,
 	    struct tr_err *err);
 
+/* Schema 0010 (db/store.c): every version stored before 0006, which has
+ * bsdf-xml sets but no bsdf_doc, gets its documents and its bsdf_summary
+ * row, read again from its raw files (kept byte for byte); a file the
+ * reader refuses is left as it was.  *n_docs: documents stored.  Runs
+ * in the caller's transaction. */
+int	tr_db__backfill_docs(struct tr_db *db, int *n_docs,
+	    struct tr_err *err);
+
 /* Current UTC time as "YYYY-MM-DDTHH:MM:SSZ". */
 void	tr_db__now(char buf[32]);
 

@@ -8,6 +8,7 @@
 #include "common/buf.h"
 #include "common/hash.h"
 #include "db/db_int.h"
+#include "ingest/ingest.h"
 #include "qa/summary.h"
 
 /* ---- writing ------------------------------------------------------- */
@@ -226,8 +227,7 @@ done:
  * blocks (schema 0006). */
 static int
 put_doc(struct tr_db *db, int64_t version_id, size_t seq,
-    const struct tr_bsdf_doc *d, const struct tr_submission *sub,
-    const int64_t *raw_ids, struct tr_err *err)
+    const struct tr_bsdf_doc *d, int64_t raw_file_id, struct tr_err *err)
 {
 	struct tr_buf v;
 	int64_t doc_id;
@@ -238,8 +238,8 @@ put_doc(struct tr_db *db, int64_t version_id, size_t seq,
 	if ((rc = tr_db__run(db, err, &doc_id, "INSERT INTO bsdf_doc "
 	    "(version_id, seq, raw_file_id, structure, comments) VALUES "
 	    "(?, ?, ?, ?, ?) RETURNING id", "iiItt", version_id, (int64_t)seq,
-	    raw_id_for(sub, raw_ids, d->source), d->structure ? d->structure :
-	    "Columns", d->comments)) < 0)
+	    raw_file_id, d->structure ? d->structure : "Columns",
+	    d->comments)) < 0)
 		goto done;
 	for (i = 0; i < d->n_fields; i++)
 		if ((rc = tr_db__run(db, err, NULL, "INSERT INTO bsdf_field "
@@ -257,14 +257,16 @@ put_doc(struct tr_db *db, int64_t version_id, size_t seq,
 		    "(doc_id, seq, wavelength, wavelength_unit, source_spectrum, "
 		    "detector_spectrum, direction, column_basis, row_basis, "
 		    "data_type, tree, n_rows, n_cols, n_values, value, "
-		    "tree_shape) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-		    "?, ?, ?)", "iittttttttiiiibt", doc_id, (int64_t)i,
+		    "tree_shape, layer, layer_number, wavelength_type) VALUES "
+		    "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+		    "iittttttttiiiibtitt", doc_id, (int64_t)i,
 		    b->wavelength, b->wavelength_unit, b->source_spectrum,
 		    b->detector_spectrum, b->direction, b->column_basis,
 		    b->row_basis, b->data_type, (int64_t)b->tree,
 		    (int64_t)b->n_rows, (int64_t)b->n_cols, (int64_t)b->n,
 		    v.data ? (const void *)v.data : (const void *)"", v.len,
-		    b->tree_shape)) < 0)
+		    b->tree_shape, (int64_t)b->layer, b->layer_number,
+		    b->wavelength_type)) < 0)
 			goto done;
 	}
 	if (seq == 0) {
@@ -350,8 +352,8 @@ put_version(struct tr_db *db, const struct tr_submission *sub,
 		    raw_ids, err)) < 0)
 			goto done;
 	for (i = 0; i < sub->n_docs; i++)
-		if ((rc = put_doc(db, version_id, i, &sub->docs[i], sub,
-		    raw_ids, err)) < 0)
+		if ((rc = put_doc(db, version_id, i, &sub->docs[i],
+		    raw_id_for(sub, raw_ids, sub->docs[i].source), err)) < 0)
 			goto done;
 	snprintf(target, sizeof(target), "%s@%lld", sub->product_slug,
 	    (long long)next);
@@ -378,4 +380,138 @@ tr_db_submit(struct tr_db *db, const struct tr_submission *sub,
 		return rc;
 	}
 	return 0;
+}
+
+/* ---- schema 0010: documents of versions stored before 0006 ---------- */
+
+#define BACKFILL_MAX	100000		/* versions in one pass */
+
+/* The ids of rows a query (one integer column) returns, at most max. */
+static int
+ids_of(struct tr_db *db, const char *sql, int64_t arg, int64_t **out,
+    size_t *n, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	size_t cap = 0;
+	int64_t *v = NULL, *nv;
+	int rc;
+
+	*out = NULL;
+	*n = 0;
+	if ((rc = tr_db__prepare(db, sql, &st, err)) < 0)
+		return rc;
+	if (arg > 0 && (rc = tr_db__bind(db, st, err, "i", arg)) < 0)
+		goto done;
+	while ((rc = tr_db__step(db, st, err)) == 1 && *n < BACKFILL_MAX) {
+		if (*n == cap) {
+			cap = cap ? 2 * cap : 16;
+			if ((nv = realloc(v, cap * sizeof(*v))) == NULL) {
+				rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+				goto done;
+			}
+			v = nv;
+		}
+		v[(*n)++] = db->eng->column_int(st, 0);
+	}
+done:
+	tr_db__finalize(db, st);
+	if (rc < 0) {
+		free(v);
+		*n = 0;
+		return rc;
+	}
+	*out = v;
+	return 0;
+}
+
+/* One raw file of a version: read again as BSDF XML, stored as document
+ * seq with its summary (seq 0).  A file the reader now refuses is left
+ * as it was (*stored 0): its version keeps its sets, and the export says
+ * it built the document from them. */
+static int
+backfill_file(struct tr_db *db, int64_t version_id, int64_t raw_id,
+    size_t seq, int *stored, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	struct tr_err e2 = TR_ERR_INIT;
+	struct tr_gonio_set *sets = NULL;
+	struct tr_bsdf_doc doc;
+	unsigned char *data = NULL;
+	char *path = NULL;
+	size_t n = 0, i, ns = 0;
+	int rc;
+
+	*stored = 0;
+	memset(&doc, 0, sizeof(doc));
+	if ((rc = tr_db__prepare(db, "SELECT path, content FROM raw_file "
+	    "WHERE id = ?", &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "i", raw_id)) < 0 ||
+	    (rc = tr_db__step(db, st, err)) <= 0)
+		goto done;
+	{
+		const void *b = db->eng->column_blob(st, 1, &n);
+
+		path = tr_db__col_dup(db, st, 0);
+		if (path == NULL || (data = malloc(n ? n : 1)) == NULL) {
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+			goto done;
+		}
+		if (n > 0)
+			memcpy(data, b, n);
+	}
+	tr_db__finalize(db, st);
+	st = NULL;
+	if (tr_ingest_bsdf_xml_doc(path, data, n, NULL, &sets, &ns, &doc,
+	    &e2) < 0) {
+		rc = 0;
+		goto done;
+	}
+	if ((rc = put_doc(db, version_id, seq, &doc, raw_id, err)) == 0)
+		*stored = 1;
+done:
+	tr_db__finalize(db, st);
+	for (i = 0; i < ns; i++)
+		tr_gonio_set_release(&sets[i]);
+	free(sets);
+	tr_bsdf_doc_release(&doc);
+	free(data);
+	free(path);
+	return rc < 0 ? rc : 0;
+}
+
+int
+tr_db__backfill_docs(struct tr_db *db, int *n_docs, struct tr_err *err)
+{
+	int64_t *vers = NULL, *raws = NULL;
+	size_t nv = 0, nr = 0, i, k, seq;
+	int rc, stored;
+
+	*n_docs = 0;
+	if ((rc = ids_of(db, "SELECT v.id FROM product_version v WHERE NOT "
+	    "EXISTS (SELECT 1 FROM bsdf_doc d WHERE d.version_id = v.id) AND "
+	    "EXISTS (SELECT 1 FROM measurement_set s WHERE s.version_id = "
+	    "v.id AND s.format = 'bsdf-xml') ORDER BY v.id", 0, &vers, &nv,
+	    err)) < 0)
+		return rc;
+	for (i = 0; i < nv && rc == 0; i++) {
+		/* Its bsdf-xml files, in the order they were submitted. */
+		free(raws);
+		raws = NULL;
+		if ((rc = ids_of(db, "SELECT r.id FROM raw_file r WHERE "
+		    "r.id IN (SELECT n.raw_file_id FROM incidence n JOIN "
+		    "measurement_set s ON s.id = n.set_id WHERE s.version_id "
+		    "= ? AND s.format = 'bsdf-xml') ORDER BY r.seq", vers[i],
+		    &raws, &nr, err)) < 0)
+			break;
+		for (k = 0, seq = 0; k < nr && rc == 0; k++) {
+			rc = backfill_file(db, vers[i], raws[k], seq, &stored,
+			    err);
+			seq += (size_t)stored;
+			*n_docs += stored;
+		}
+	}
+	free(raws);
+	free(vers);
+	return rc;
 }

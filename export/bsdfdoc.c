@@ -135,12 +135,13 @@ is_number(const char *s, double *v)
 	    &why) == 0;
 }
 
-/* Write Material field f, or say in note why not. */
+/* Write Material field f (its element el, the name after "Material/"),
+ * or say in note why not. */
 static int
-put_material(const struct tr_bsdf_field *f, struct tr_buf *b,
-    struct tr_buf *note, int *have_name, struct tr_err *err)
+put_material(const struct tr_bsdf_field *f, const char *el,
+    struct tr_buf *b, struct tr_buf *note, int *have_name,
+    struct tr_err *err)
 {
-	const char *el = f->name + strlen("Material/");
 	char num[TR_XMLW_NUM_MAX];
 	double v;
 	int i, k;
@@ -296,10 +297,19 @@ put_block(const struct tr_bsdf_block *k, struct tr_buf *b,
 		unit = strcasecmp(unit, "Integral") == 0 ? "Integral" :
 		    "Nanometer";
 	}
-	if ((rc = tr_buf_puts(b, "\t\t<WavelengthData>\n"
-	    "\t\t\t<LayerNumber>System</LayerNumber>\n", err)) < 0 ||
-	    (rc = put_el(b, "\t\t\t", "Wavelength", unit, k->wavelength,
-	    err)) < 0 ||
+	/* A block stored without its LayerNumber (before schema 0010) was
+	 * written "System", as it is still. */
+	if ((rc = tr_buf_puts(b, "\t\t<WavelengthData>\n", err)) < 0 ||
+	    (rc = put_el(b, "\t\t\t", "LayerNumber", NULL, k->layer_number ?
+	    k->layer_number : "System", err)) < 0 ||
+	    (rc = tr_buf_puts(b, "\t\t\t<Wavelength unit=\"", err)) < 0 ||
+	    (rc = tr_xmlw_escape(b, unit, 0, err)) < 0 ||
+	    (k->wavelength_type != NULL && ((rc = tr_buf_puts(b, "\" type=\"",
+	    err)) < 0 || (rc = tr_xmlw_escape(b, k->wavelength_type, 0,
+	    err)) < 0)) ||
+	    (rc = tr_buf_puts(b, "\">", err)) < 0 ||
+	    (rc = tr_xmlw_escape(b, k->wavelength, 0, err)) < 0 ||
+	    (rc = tr_buf_puts(b, "</Wavelength>\n", err)) < 0 ||
 	    (k->source_spectrum != NULL && (rc = put_el(b, "\t\t\t",
 	    "SourceSpectrum", NULL, k->source_spectrum, err)) < 0) ||
 	    (k->detector_spectrum != NULL && (rc = put_el(b, "\t\t\t",
@@ -339,6 +349,125 @@ field(const struct tr_bsdf_doc *d, const char *name)
 	return NULL;
 }
 
+/* Does d have fields of Material k of Layer layer? */
+static int
+has_material(const struct tr_bsdf_doc *d, int layer, int k)
+{
+	char prefix[48];
+	size_t i, np;
+
+	tr_bsdf_material_path(prefix, sizeof(prefix) - 1, layer, k);
+	np = strlen(prefix);
+	prefix[np++] = '/';
+	prefix[np] = '\0';
+	for (i = 0; i < d->n_fields; i++)
+		if (strncmp(d->fields[i].name, prefix, np) == 0)
+			return 1;
+	return 0;
+}
+
+/* Material k of Layer layer: its LayerNumber attribute, if the file gave
+ * one that is an integer (the schema's type), and its elements. */
+static int
+put_material_el(const struct tr_submission *s, const char *slug,
+    const struct tr_bsdf_doc *d, int layer, int k, struct tr_buf *body,
+    struct tr_buf *note, struct tr_err *err)
+{
+	char prefix[48], fallback[64];
+	const char *why;
+	size_t i, np;
+	long ln;
+	int rc = 0, have_name = 0, attr = 0;
+
+	tr_bsdf_material_path(prefix, sizeof(prefix) - 1, layer, k);
+	np = strlen(prefix);
+	prefix[np++] = '/';
+	prefix[np] = '\0';
+	for (i = 0; i < d->n_fields && rc == 0; i++) {
+		const struct tr_bsdf_field *f = &d->fields[i];
+
+		if (strncmp(f->name, prefix, np) != 0 ||
+		    strcmp(f->name + np, "@LayerNumber") != 0)
+			continue;
+		if (tr_parse_long(f->value, 0, 1000000, &ln, &why) == 0)
+			attr = 1;
+		else
+			rc = tr_buf_printf(note, err, "  %s@LayerNumber = '%s': "
+			    "not an integer, not written\n", prefix, f->value);
+		break;
+	}
+	if (rc < 0 || (rc = tr_buf_puts(body, "\t\t<Material", err)) < 0 ||
+	    (attr && (rc = tr_buf_printf(body, err, " LayerNumber=\"%ld\"",
+	    ln)) < 0) || (rc = tr_buf_puts(body, ">\n", err)) < 0)
+		return rc;
+	for (i = 0; i < d->n_fields && rc == 0; i++)
+		if (strncmp(d->fields[i].name, prefix, np) == 0 &&
+		    d->fields[i].name[np] != '@')
+			rc = put_material(&d->fields[i], d->fields[i].name + np,
+			    body, note, &have_name, err);
+	if (k > 0)
+		snprintf(fallback, sizeof(fallback), "Material %d", k + 1);
+	else
+		snprintf(fallback, sizeof(fallback), "Layer %d", layer + 1);
+	if (rc < 0 || (!have_name && (rc = put_el(body, "\t\t\t", "Name",
+	    NULL, layer > 0 || k > 0 ? fallback : s->product_name ?
+	    s->product_name : slug, err)) < 0))
+		return rc;
+	return tr_buf_puts(body, "\t\t</Material>\n", err);
+}
+
+/* One Layer element: the Material fields of that layer (the first's
+ * "Material/...", the k-th's "Layerk/Material/..."), the DataDefinition
+ * with each angle basis its blocks use, the blocks. */
+static int
+put_layer(const struct tr_submission *s, const char *slug,
+    const struct tr_bsdf_doc *d, int layer, int tree, struct tr_buf *body,
+    struct tr_buf *note, struct tr_err *err)
+{
+	const struct tr_klems_basis *used[8];
+	size_t i, j, n_used = 0;
+	int rc, k;
+
+	for (i = 0; i < d->n_blocks; i++) {
+		const struct tr_klems_basis *kb;
+
+		if (d->blocks[i].layer != layer || d->blocks[i].tree != 0)
+			continue;
+		kb = tr_klems_find(d->blocks[i].column_basis);
+		for (j = 0; kb != NULL && j < n_used && used[j] != kb; j++)
+			;
+		if (kb != NULL && j == n_used && n_used < 8)
+			used[n_used++] = kb;
+	}
+	if ((rc = tr_buf_puts(body, "\t<Layer>\n", err)) < 0)
+		return rc;
+	/* The first Layer always has a Material (the product's name when
+	 * the file gave none); then every Material the file gave. */
+	for (k = 0; k < 64 && rc == 0; k++) {
+		if (!has_material(d, layer, k) && (k > 0 || layer > 0))
+			break;
+		rc = put_material_el(s, slug, d, layer, k, body, note, err);
+	}
+	if (rc < 0)
+		return rc;
+	if ((rc = tr_buf_printf(body, err, "\t\t<DataDefinition>\n"
+	    "\t\t\t<IncidentDataStructure>%s</IncidentDataStructure>\n",
+	    tree == 3 ? "TensorTree3" : tree == 4 ? "TensorTree4" :
+	    "Columns")) < 0)
+		return rc;
+	for (j = 0; j < n_used && rc == 0; j++)
+		rc = tr_export__angle_basis(used[j], body, err);
+	if (rc < 0 || (rc = tr_buf_puts(body, "\t\t</DataDefinition>\n",
+	    err)) < 0)
+		return rc;
+	for (i = 0; i < d->n_blocks && rc == 0; i++)
+		if (d->blocks[i].layer == layer)
+			rc = put_block(&d->blocks[i], body, note, err);
+	if (rc == 0)
+		rc = tr_buf_puts(body, "\t</Layer>\n", err);
+	return rc;
+}
+
 int
 tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
     struct tr_export_out *out, struct tr_err *err)
@@ -346,28 +475,20 @@ tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
 	const struct tr_submission *s = ctx->sub;
 	const struct tr_bsdf_doc *d = &s->docs[0];
 	const struct tr_export_format *fmt = tr_export_format_find("bsdf-xml");
-	const struct tr_klems_basis *used[8];
 	const struct tr_bsdf_field *f;
 	struct tr_buf head, note, body, *file;
 	char base[150], name[160];
-	size_t i, n_used = 0, j;
-	int rc, have_name = 0, tree = 0;
+	size_t i;
+	int rc, tree = 0, layer, n_layers = 1;
 
 	tr_buf_init(&head, TR_EXPORT_MAX_BYTES);
 	tr_buf_init(&note, TR_EXPORT_MAX_BYTES);
 	tr_buf_init(&body, TR_EXPORT_MAX_BYTES);
 	for (i = 0; i < d->n_blocks; i++) {
-		const struct tr_klems_basis *kb;
-
-		if (d->blocks[i].tree != 0) {
+		if (d->blocks[i].tree != 0)
 			tree = d->blocks[i].tree;
-			continue;
-		}
-		kb = tr_klems_find(d->blocks[i].column_basis);
-		for (j = 0; kb != NULL && j < n_used && used[j] != kb; j++)
-			;
-		if (kb != NULL && j == n_used && n_used < 8)
-			used[n_used++] = kb;
+		if (d->blocks[i].layer >= n_layers)
+			n_layers = d->blocks[i].layer + 1;
 	}
 	if ((rc = tr_buf_printf(&note, err, "as it came in: %s, %zu "
 	    "direction blocks (", d->source ? d->source : "the BSDF XML file",
@@ -402,29 +523,15 @@ tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
 	    "Material") == 0) ? (strcasecmp(f->value, "Layer") == 0 ?
 	    "Layer" : "Material") : "System", err)) < 0 ||
 	    (rc = tr_buf_puts(&body, "\t<FileType>BSDF</FileType>\n"
-	    "\t<Optical>\n\t<Layer>\n\t\t<Material>\n", err)) < 0)
+	    "\t<Optical>\n", err)) < 0)
 		goto done;
-	for (i = 0; i < d->n_fields && rc == 0; i++)
-		if (strncmp(d->fields[i].name, "Material/", 9) == 0)
-			rc = put_material(&d->fields[i], &body, &note,
-			    &have_name, err);
-	if (rc < 0 || (!have_name && (rc = put_el(&body, "\t\t\t", "Name",
-	    NULL, s->product_name ? s->product_name : ctx->slug, err)) < 0))
+	if (n_layers > 1 && (rc = tr_buf_printf(&note, err, "  %d Layer "
+	    "elements, each with its blocks (Radiance reads the first)\n",
+	    n_layers)) < 0)
 		goto done;
-	if ((rc = tr_buf_printf(&body, err, "\t\t</Material>\n"
-	    "\t\t<DataDefinition>\n"
-	    "\t\t\t<IncidentDataStructure>%s</IncidentDataStructure>\n",
-	    tree == 3 ? "TensorTree3" : tree == 4 ? "TensorTree4" :
-	    "Columns")) < 0)
-		goto done;
-	for (j = 0; j < n_used && rc == 0; j++)
-		rc = tr_export__angle_basis(used[j], &body, err);
-	if (rc < 0 || (rc = tr_buf_puts(&body, "\t\t</DataDefinition>\n",
-	    err)) < 0)
-		goto done;
-	for (i = 0; i < d->n_blocks && rc == 0; i++)
-		rc = put_block(&d->blocks[i], &body, &note, err);
-	if (rc < 0 || (rc = tr_buf_puts(&body, "\t</Layer>\n\t</Optical>\n"
+	for (layer = 0; layer < n_layers && rc == 0; layer++)
+		rc = put_layer(s, ctx->slug, d, layer, tree, &body, &note, err);
+	if (rc < 0 || (rc = tr_buf_puts(&body, "\t</Optical>\n"
 	    "</WindowElement>\n", err)) < 0)
 		goto done;
 	if (d->comments != NULL && (rc = tr_buf_printf(&note, err, "the "

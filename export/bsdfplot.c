@@ -55,13 +55,14 @@ dir_index(const char *d)
 	return -1;
 }
 
-/* A Klems block of a known direction: its basis, else NULL. */
+/* A Klems block of a known direction of the first Layer: its basis, else
+ * NULL. */
 static const struct tr_klems_basis *
 klems_of(const struct tr_bsdf_block *b)
 {
 	const struct tr_klems_basis *kb;
 
-	if (b->tree != 0 || dir_index(b->direction) < 0 ||
+	if (b->tree != 0 || b->layer != 0 || dir_index(b->direction) < 0 ||
 	    (kb = tr_klems_find(b->column_basis)) == NULL ||
 	    b->n_rows != (size_t)kb->npatches ||
 	    b->n_cols != (size_t)kb->npatches)

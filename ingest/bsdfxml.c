@@ -72,6 +72,7 @@
 #define MAX_POS		256		/* ScatteringData places kept */
 #define TEXT_MAX	256		/* a name-like element's text */
 #define SEEN_MAX	128		/* wavelengths listed in a message */
+#define MAX_LAYERS	16		/* Layer elements of one file */
 
 /* libxml2 2.12 made the structured error handler take a const error. */
 #if LIBXML_VERSION >= 21200
@@ -106,13 +107,16 @@ struct found {
 
 struct bx {
 	const char	*name;
-	const char	*wavelength;
+	const char	*wavelength;	/* the band of the sets; NULL: chosen */
+	const char	*band;		/* the band chosen */
+	int		 fallback;	/* no Visible: band chosen instead */
+	int		 layer;		/* the Layer being read, 0-based */
 	struct tr_err	*err;
 	xmlDocPtr	 doc_x;
 	struct tr_bsdf_doc doc;		/* the file as it came in */
 	long		 blk_line[TR_MAX_BSDF_BLOCKS];
 	struct pending {
-		xmlNodePtr	 sd;
+		xmlNodePtr	 sd, blk;
 		const struct tr_klems_basis *col, *row;
 		int		 absorbed;
 	}		 pend[TR_MAX_BSDF_BLOCKS];	/* values to read */
@@ -518,24 +522,32 @@ check_definition(struct bx *b, xmlNodePtr layer)
 {
 	char t[TEXT_MAX];
 	xmlNodePtr dd, c, ids;
-	int rc;
+	int rc, rows = 0, tree = 0;
 
 	if ((rc = only_child(b, layer, "DataDefinition", 1, &dd)) < 0 ||
 	    (rc = child_text(b, dd, "IncidentDataStructure", 1, t, sizeof(t),
 	    &ids)) < 0)
 		return rc;
 	if (strcasecmp(t, "Rows") == 0)
-		b->rows = 1;
+		rows = 1;
 	else if (strcasecmp(t, "TensorTree3") == 0)
-		b->tree = 3;
+		tree = 3;
 	else if (strcasecmp(t, "TensorTree4") == 0)
-		b->tree = 4;
+		tree = 4;
 	else if (strcasecmp(t, "Columns") != 0)
 		return fail(b, ids, TR_EPARSE, "IncidentDataStructure '%.64s' "
 		    "is not supported (Columns, Rows, TensorTree3, "
 		    "TensorTree4)", t);
-	if ((rc = keep(b, &b->doc.structure, b->rows ? "Rows" : b->tree == 3 ?
-	    "TensorTree3" : b->tree == 4 ? "TensorTree4" : "Columns")) < 0)
+	if (b->layer > 0 && (rows != b->rows || tree != b->tree))
+		return fail(b, ids, TR_EPARSE, "Layer %d's "
+		    "IncidentDataStructure '%.64s' differs from the first "
+		    "Layer's '%s' (transreg keeps one per file)", b->layer + 1,
+		    t, b->doc.structure);
+	b->rows = rows;
+	b->tree = tree;
+	if (b->layer == 0 && (rc = keep(b, &b->doc.structure, b->rows ?
+	    "Rows" : b->tree == 3 ? "TensorTree3" : b->tree == 4 ?
+	    "TensorTree4" : "Columns")) < 0)
 		return rc;
 	for (c = dd->children; c != NULL; c = c->next)
 		if (is_el(c, "AngleBasis") && (rc = check_basis(b, c)) < 0)
@@ -580,7 +592,7 @@ keep(struct bx *b, char **dst, const char *text)
  * document; when the band is the one wanted, note it for the sets too. */
 static int
 read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
-    const char *wl_unit, int wanted)
+    const char *wl_unit, const char *wl_type, const char *layer_no)
 {
 	const struct tr_klems_basis *col = NULL, *row = NULL;
 	char t[TEXT_MAX], cn[TEXT_MAX], rn[TEXT_MAX], ss[TEXT_MAX],
@@ -593,8 +605,8 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 	if ((rc = child_text(b, blk, "WavelengthDataDirection", 1, t,
 	    sizeof(t), &dn)) < 0)
 		return rc;
-	absorbed = strcasecmp(t, "Absorbed Front") == 0 ||
-	    strcasecmp(t, "Absorbed Back") == 0;
+	absorbed = strcasecmp(t, "Absorbed Front") == 0 ? 1 :
+	    strcasecmp(t, "Absorbed Back") == 0 ? 2 : 0;
 	for (d = 0; d < N_DIR; d++)
 		if (strcasecmp(t, dirs[d].name) == 0)
 			break;
@@ -603,12 +615,22 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 		    "'%.64s' (Transmission Front, Transmission Back, "
 		    "Reflection Front, Reflection Back, Absorbed Front, "
 		    "Absorbed Back)", t);
-	for (k = 0; k < b->doc.n_blocks; k++)
-		if (strcasecmp(b->doc.blocks[k].wavelength, wl) == 0 &&
-		    strcasecmp(b->doc.blocks[k].direction, t) == 0)
+	for (k = 0; k < b->doc.n_blocks; k++) {
+		const struct tr_bsdf_block *o = &b->doc.blocks[k];
+
+		/* No LayerNumber is the system's, as the export writes it. */
+		if (o->layer == b->layer &&
+		    strcasecmp(o->layer_number ? o->layer_number : "System",
+		    layer_no ? layer_no : "System") == 0 &&
+		    strcasecmp(o->wavelength, wl) == 0 &&
+		    strcasecmp(o->direction, t) == 0)
 			return fail(b, dn, TR_EPARSE, "second '%s' matrix for "
-			    "'%s' (the first is on line %ld)",
-			    d < N_DIR ? dirs[d].name : t, wl, b->blk_line[k]);
+			    "'%s'%s%s%s (the first is on line %ld)",
+			    d < N_DIR ? dirs[d].name : t, wl, d == N_DIR &&
+			    layer_no ? ", LayerNumber '" : "", d == N_DIR &&
+			    layer_no ? layer_no : "", d == N_DIR && layer_no ?
+			    "'" : "", b->blk_line[k]);
+	}
 	if (b->doc.n_blocks == TR_MAX_BSDF_BLOCKS)
 		return fail(b, blk, TR_ETOOBIG, "more than %d "
 		    "'WavelengthDataBlock's", TR_MAX_BSDF_BLOCKS);
@@ -649,13 +671,15 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 	b->blk_line[b->doc.n_blocks] = line_of(blk);
 	b->doc.n_blocks++;
 	db->tree = b->tree;
+	db->layer = b->layer;
 	if ((rc = keep(b, &db->wavelength, wl)) < 0 ||
 	    (rc = keep(b, &db->wavelength_unit, wl_unit)) < 0 ||
+	    (rc = keep(b, &db->wavelength_type, wl_type)) < 0 ||
+	    (rc = keep(b, &db->layer_number, layer_no)) < 0 ||
 	    (rc = keep(b, &db->source_spectrum, ss)) < 0 ||
 	    (rc = keep(b, &db->detector_spectrum, ds)) < 0 ||
 	    (rc = keep(b, &db->direction, d < N_DIR ? dirs[d].name :
-	    (strcasecmp(t, "Absorbed Front") == 0 ? "Absorbed Front" :
-	    "Absorbed Back"))) < 0 ||
+	    absorbed == 1 ? "Absorbed Front" : "Absorbed Back")) < 0 ||
 	    (rc = keep(b, &db->column_basis, col ? col->name : NULL)) < 0 ||
 	    (rc = keep(b, &db->row_basis, row ? row->name : NULL)) < 0 ||
 	    (rc = keep(b, &db->data_type, st ? t : NULL)) < 0)
@@ -669,15 +693,79 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 	b->pend[b->doc.n_blocks - 1].col = col;
 	b->pend[b->doc.n_blocks - 1].row = row;
 	b->pend[b->doc.n_blocks - 1].absorbed = absorbed;
-	if (wanted && d < N_DIR) {
-		b->found[d].block = blk;
-		b->found[d].data = sd;
-		b->found[d].basis = col;
-		b->found[d].doc_ix = b->doc.n_blocks - 1;
-		snprintf(b->found[d].wavelength,
-		    sizeof(b->found[d].wavelength), "%s", wl);
-	}
+	b->pend[b->doc.n_blocks - 1].blk = blk;
 	return 0;
+}
+
+/* The direction index of a block's direction, or N_DIR (absorbed). */
+static int
+dir_of(const struct tr_bsdf_block *k)
+{
+	int d;
+
+	for (d = 0; d < N_DIR; d++)
+		if (strcasecmp(k->direction, dirs[d].name) == 0)
+			return d;
+	return N_DIR;
+}
+
+/* Does the first Layer have a transmission or reflection matrix of band
+ * wl? */
+static int
+has_band(const struct bx *b, const char *wl)
+{
+	size_t k;
+
+	for (k = 0; k < b->doc.n_blocks; k++)
+		if (b->doc.blocks[k].layer == 0 &&
+		    dir_of(&b->doc.blocks[k]) < N_DIR &&
+		    strcasecmp(b->doc.blocks[k].wavelength, wl) == 0)
+			return 1;
+	return 0;
+}
+
+/* The band of the sets: the one asked for; else Visible, else Solar,
+ * else the first band of the first Layer with a matrix.  Then its
+ * blocks into found[]. */
+static int
+choose_band(struct bx *b)
+{
+	size_t k;
+	int d, n = 0;
+
+	if (b->wavelength != NULL)
+		b->band = b->wavelength;
+	else if (has_band(b, "Visible"))
+		b->band = "Visible";
+	else {
+		b->fallback = 1;
+		b->band = has_band(b, "Solar") ? "Solar" : NULL;
+		for (k = 0; b->band == NULL && k < b->doc.n_blocks; k++)
+			if (b->doc.blocks[k].layer == 0 &&
+			    dir_of(&b->doc.blocks[k]) < N_DIR)
+				b->band = b->doc.blocks[k].wavelength;
+	}
+	for (k = 0; b->band != NULL && k < b->doc.n_blocks; k++) {
+		const struct tr_bsdf_block *db = &b->doc.blocks[k];
+
+		if (db->layer != 0 || (d = dir_of(db)) == N_DIR ||
+		    strcasecmp(db->wavelength, b->band) != 0 ||
+		    b->found[d].block != NULL)
+			continue;
+		b->found[d].block = b->pend[k].blk;
+		b->found[d].data = b->pend[k].sd;
+		b->found[d].basis = b->pend[k].col;
+		b->found[d].doc_ix = k;
+		snprintf(b->found[d].wavelength,
+		    sizeof(b->found[d].wavelength), "%s", db->wavelength);
+		n++;
+	}
+	if (n > 0)
+		return 0;
+	return tr_err_at(b->err, TR_EPARSE, b->name, 0, 0, "no '%s' "
+	    "transmission or reflection matrix in the file (%s%s)",
+	    b->wavelength ? b->wavelength : "Visible", b->seen[0] ?
+	    "it has: " : "it has no WavelengthData", b->seen);
 }
 
 /* The values of every block, in file order. */
@@ -706,40 +794,46 @@ read_all_values(struct bx *b)
 static int
 read_wavelengths(struct bx *b, xmlNodePtr layer)
 {
-	char wl[TEXT_MAX];
-	xmlChar *unit;
-	xmlNodePtr c, k, w;
-	int rc, n_blk, d;
+	char wl[TEXT_MAX], ln[TEXT_MAX];
+	xmlChar *unit, *type;
+	xmlNodePtr c, k, w, lnp;
+	int rc, n_blk;
 
 	for (c = layer->children; c != NULL; c = c->next) {
 		if (!is_el(c, "WavelengthData"))
 			continue;
 		if ((rc = child_text(b, c, "Wavelength", 1, wl, sizeof(wl),
-		    &w)) < 0)
+		    &w)) < 0 ||
+		    (rc = child_text(b, c, "LayerNumber", 0, ln, sizeof(ln),
+		    &lnp)) < 0)
 			return rc;
-		saw(b, wl);
+		if (b->layer == 0)
+			saw(b, wl);
 		unit = xmlGetProp(w, (const xmlChar *)"unit");
-		for (k = c->children, n_blk = 0, rc = 0; k != NULL && rc == 0;
+		type = xmlGetProp(w, (const xmlChar *)"type");
+		rc = 0;
+		if ((unit != NULL && strlen((const char *)unit) >= TEXT_MAX) ||
+		    (type != NULL && strlen((const char *)type) >= TEXT_MAX))
+			rc = fail(b, w, TR_ETOOBIG, "an attribute of "
+			    "'Wavelength' is longer than %d bytes",
+			    TEXT_MAX - 1);
+		for (k = c->children, n_blk = 0; k != NULL && rc == 0;
 		    k = k->next)
 			if (is_el(k, "WavelengthDataBlock")) {
 				n_blk++;
-				rc = read_block(b, c, k, wl, (const char *)unit,
-				    strcasecmp(wl, b->wavelength) == 0);
+				rc = read_block(b, c, k, wl,
+				    (const char *)unit, (const char *)type,
+				    lnp ? ln : NULL);
 			}
 		xmlFree(unit);
+		xmlFree(type);
 		if (rc < 0)
 			return rc;
 		if (n_blk == 0)
 			return fail(b, c, TR_EPARSE, "'WavelengthData' has no "
 			    "'WavelengthDataBlock'");
 	}
-	for (d = 0; d < N_DIR; d++)
-		if (b->found[d].block != NULL)
-			return read_all_values(b);
-	return tr_err_at(b->err, TR_EPARSE, b->name, 0, 0, "no '%s' "
-	    "transmission or reflection matrix in the file (%s%s)",
-	    b->wavelength, b->seen[0] ? "it has: " : "it has no "
-	    "WavelengthData", b->seen);
+	return 0;
 }
 
 /* Keep a header element: its path, unit and text. */
@@ -763,6 +857,27 @@ keep_field(struct bx *b, xmlNodePtr e, const char *path)
 		rc = keep(b, &f->unit, (const char *)unit);
 	xmlFree(unit);
 	if (rc == 0 && (f->value = tr_strdup(t)) == NULL)
+		rc = tr_err_set(b->err, TR_ENOMEM, "out of memory");
+	return rc;
+}
+
+/* An attribute of element e kept as field "path/name". */
+static int
+keep_attr(struct bx *b, xmlNodePtr e, const char *path, const char *name,
+    const char *value)
+{
+	struct tr_bsdf_field *f;
+	char full[96], v[TEXT_MAX];
+	int rc;
+
+	if (b->doc.n_fields == TR_MAX_BSDF_FIELDS)
+		return fail(b, e, TR_ETOOBIG, "more than %d header elements",
+		    TR_MAX_BSDF_FIELDS);
+	snprintf(full, sizeof(full), "%s/%s", path, name);
+	printable(v, sizeof(v), value, strlen(value));
+	f = &b->doc.fields[b->doc.n_fields++];
+	if ((rc = keep(b, &f->name, full)) == 0 &&
+	    (f->value = tr_strdup(v)) == NULL)
 		rc = tr_err_set(b->err, TR_ENOMEM, "out of memory");
 	return rc;
 }
@@ -831,10 +946,62 @@ keep_comments(struct bx *b, xmlNodePtr first, int depth)
 	return 0;
 }
 
+/* One Layer: its Material (the first Layer's as "Material/...", the
+ * k-th's as "Layerk/Material/..."), Geometry, DataDefinition and
+ * WavelengthData. */
+static int
+read_layer(struct bx *b, xmlNodePtr layer)
+{
+	char path[32];
+	xmlNodePtr c, mat;
+	int rc = 0, k = 0;
+
+	/* A system's Layer may hold a Material per layer of the system
+	 * (BSDF-v1.7.7.xsd: Material maxOccurs unbounded, with a
+	 * LayerNumber attribute): the first is "Material/...", the k-th
+	 * "Materialk/...", its LayerNumber "Materialk/@LayerNumber". */
+	for (mat = layer->children; mat != NULL && rc == 0; mat = mat->next) {
+		xmlChar *ln;
+
+		if (!is_el(mat, "Material"))
+			continue;
+		if (k == MAX_LAYERS)
+			return fail(b, mat, TR_ETOOBIG, "more than %d "
+			    "'Material's in a 'Layer'", MAX_LAYERS);
+		if (b->layer == 0 && k == 0 &&
+		    (rc = only_child(b, mat, "Name", 0, &c)) == 0 && c != NULL)
+			rc = text_of(b, c, b->material, sizeof(b->material), 1);
+		tr_bsdf_material_path(path, sizeof(path), b->layer, k);
+		if (rc == 0 && (ln = xmlGetProp(mat,
+		    (const xmlChar *)"LayerNumber")) != NULL) {
+			rc = keep_attr(b, mat, path, "@LayerNumber",
+			    (const char *)ln);
+			xmlFree(ln);
+		}
+		if (rc == 0)
+			rc = keep_fields(b, mat, path, 0);
+		k++;
+	}
+	if (rc == 0 && (rc = only_child(b, layer, "Geometry", 0, &c)) == 0 &&
+	    c != NULL) {
+		xmlChar *fm = xmlGetProp(c, (const xmlChar *)"format");
+
+		b->geometry = 1;
+		if (fm != NULL)
+			snprintf(b->geometry_format,
+			    sizeof(b->geometry_format), "%.30s",
+			    (const char *)fm);
+		xmlFree(fm);
+	}
+	if (rc < 0 || (rc = check_definition(b, layer)) < 0)
+		return rc;
+	return read_wavelengths(b, layer);
+}
+
 static int
 walk(struct bx *b)
 {
-	xmlNodePtr root = xmlDocGetRootElement(b->doc_x), opt, layer, c, mat;
+	xmlNodePtr root = xmlDocGetRootElement(b->doc_x), opt, layer, c;
 	char t[TEXT_MAX];
 	int rc;
 
@@ -856,32 +1023,24 @@ walk(struct bx *b)
 		    is_el(c, "Checksum")) &&
 		    (rc = keep_field(b, c, ename(c))) < 0)
 			return rc;
-	if ((rc = only_child(b, root, "Optical", 1, &opt)) < 0 ||
-	    (rc = only_child(b, opt, "Layer", 1, &layer)) < 0)
+	if ((rc = only_child(b, root, "Optical", 1, &opt)) < 0)
 		return rc;
-	if ((rc = only_child(b, layer, "Material", 0, &mat)) < 0)
-		return rc;
-	if (mat != NULL && (rc = only_child(b, mat, "Name", 0, &c)) == 0 &&
-	    c != NULL)
-		rc = text_of(b, c, b->material, sizeof(b->material), 1);
-	if (rc == 0 && mat != NULL)
-		rc = keep_fields(b, mat, "Material", 0);
-	if (rc == 0 && (rc = only_child(b, layer, "Geometry", 0, &c)) == 0 &&
-	    c != NULL) {
-		xmlChar *fm = xmlGetProp(c, (const xmlChar *)"format");
-
-		b->geometry = 1;
-		if (fm != NULL)
-			snprintf(b->geometry_format,
-			    sizeof(b->geometry_format), "%.30s",
-			    (const char *)fm);
-		xmlFree(fm);
+	for (layer = opt->children; layer != NULL; layer = layer->next) {
+		if (!is_el(layer, "Layer"))
+			continue;
+		if (b->layer == MAX_LAYERS)
+			return fail(b, layer, TR_ETOOBIG, "more than %d 'Layer's "
+			    "in 'Optical'", MAX_LAYERS);
+		if ((rc = read_layer(b, layer)) < 0)
+			return rc;
+		b->layer++;
 	}
-	if (rc < 0 || (rc = check_definition(b, layer)) < 0)
+	if (b->layer == 0)
+		return fail(b, opt, TR_EPARSE, "'Optical' has no 'Layer'");
+	if ((rc = keep_comments(b, b->doc_x->children, 0)) < 0 ||
+	    (rc = choose_band(b)) < 0)
 		return rc;
-	if ((rc = keep_comments(b, b->doc_x->children, 0)) < 0)
-		return rc;
-	return read_wavelengths(b, layer);
+	return read_all_values(b);
 }
 
 /* --- ScatteringData ----------------------------------------------------- */
@@ -1213,9 +1372,11 @@ build_set(struct bx *b, int d, const double *m, struct tr_gonio_set *set)
 	set->side = dirs[d].side;
 	set->layout = TR_LAYOUT_SECTORS;
 	snprintf(note, sizeof(note), "bsdf-xml: '%s' %s matrix, %s (WINDOW "
-	    "front = exterior = registry front)%s%s%s", dirs[d].name,
+	    "front = exterior = registry front)%s%s%s%s%s", dirs[d].name,
 	    f->wavelength, kb->name, b->material[0] ? ", material '" : "",
-	    b->material, b->material[0] ? "'" : "");
+	    b->material, b->material[0] ? "'" : "", b->fallback ? ", the "
+	    "file has no Visible matrix" : "", b->layer > 1 ? ", the first "
+	    "of its Layers" : "");
 	if ((set->format = tr_strdup("bsdf-xml")) == NULL ||
 	    (set->prov.orientation = tr_strdup(note)) == NULL ||
 	    (set->inc = calloc(n, sizeof(*set->inc))) == NULL)
@@ -1346,7 +1507,7 @@ tr_ingest_bsdf_xml_doc(const char *name, const unsigned char *data,
 	if ((b = calloc(1, sizeof(*b))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	b->name = name != NULL ? name : "";
-	b->wavelength = wavelength != NULL ? wavelength : "Visible";
+	b->wavelength = wavelength;
 	b->err = err;
 	tr_buf_init(&b->comments, 2 * TR_MAX_TEXT);
 	/* The size cap, empty input and NUL bytes, as for every reader. */

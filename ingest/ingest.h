@@ -49,8 +49,10 @@ int	tr_ingest_sector_grid(const char *name, const unsigned char *data,
  * bytes at data (name is used in messages) with libxml2: no network, no
  * DTD, no entities (a DOCTYPE is refused).  Reads the Klems matrices
  * (LBNL/Klems Full, Half or Quarter; AngleBasis definitions must agree
- * with the standard ones) of the WavelengthData whose Wavelength is
- * wavelength, case-insensitively ("Visible" when NULL).  Each direction
+ * with the standard ones) of the first Layer's WavelengthData whose
+ * Wavelength is wavelength, case-insensitively; when NULL, "Visible", or
+ * if the file has no Visible matrix "Solar", else its first band with a
+ * matrix (the sets' orientation note says so).  Each direction
  * present becomes one set, in this order: Transmission Front = btdf
  * front, Transmission Back = btdf back, Reflection Front = brdf front,
  * Reflection Back = brdf back (WINDOW's front is the exterior, the
@@ -67,8 +69,10 @@ int	tr_ingest_bsdf_xml(const char *name, const unsigned char *data,
 	    size_t len, const char *wavelength, struct tr_gonio_set **sets,
 	    size_t *n_sets, struct tr_err *err);
 /* As tr_ingest_bsdf_xml, and the whole file as it came in into *doc
- * (when not NULL): every band and direction block (Absorbed ones too),
- * the root's and Material's elements, the comments (model.h, struct
+ * (when not NULL): every band and direction block of every Layer
+ * (Absorbed ones too), with its LayerNumber and Wavelength type, the
+ * root's and Material's elements (of a second Layer as "Layer2/Material/
+ * ..."), the comments (model.h, struct
  * tr_bsdf_doc; release with tr_bsdf_doc_release).  Any band name is
  * read; IncidentDataStructure Columns, Rows (kept as rows = outgoing),
  * TensorTree3 and TensorTree4 (the sets are then the tree's means over

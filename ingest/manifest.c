@@ -810,7 +810,7 @@ read_bsdf_measurement(struct mctx *m, json_t *meas, const char *parent,
 		    "digits, '-', '.', at most 32)", wavelength);
 	}
 	snprintf(pfield, sizeof(pfield), "%s.provenance", parent);
-	ba.wavelength = wavelength != NULL ? wavelength : "Visible";
+	ba.wavelength = wavelength;	/* NULL: Visible, else Solar, ... */
 	ba.prov = prov;
 	ba.prov_field = pfield;
 	return each_file(m, meas, parent, 0, add_bsdf_file, &ba);

@@ -1,7 +1,8 @@
 /* fuzz_bsdfxml.c - libFuzzer target for the BSDF XML reader, the whole
  * document kept (every band, Rows, tensor trees) and each tree looked up.
- * The first byte's low bit picks the wavelength asked for, so that both
- * the Visible and the Solar paths are reached. */
+ * The first byte's two low bits pick the wavelength asked for: none
+ * (the reader chooses: Visible, else Solar, else the first band), Visible
+ * or Solar, so that every path is reached. */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -19,7 +20,9 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct tr_bsdf_doc doc;
 	struct tr_err err = TR_ERR_INIT;
 	size_t n = 0, i, k;
-	const char *wl = size > 0 && (data[0] & 1) ? "Solar" : "Visible";
+	static const char *const wls[4] = { NULL, "Visible", "Solar",
+	    "Visible" };
+	const char *wl = size > 0 ? wls[data[0] & 3] : NULL;
 
 	if (tr_ingest_bsdf_xml_doc("fuzz", data, size, wl, &sets, &n, &doc,
 	    &err) == 0) {
@@ -27,7 +30,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			const struct tr_bsdf_block *b = &doc.blocks[i];
 			void *t;
 
-			if (b->n > 0 && b->value[b->n - 1] < 0)
+			if ((b->n > 0 && b->value[b->n - 1] < 0) ||
+			    b->layer < 0 || b->direction == NULL)
 				abort();
 			if (b->tree == 0)
 				continue;

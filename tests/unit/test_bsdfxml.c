@@ -873,8 +873,15 @@ bsdfxml_err_structure(void)
 	    "FileType is 'Non-BSDF', expected 'BSDF'");
 	DOC_FAILS("<Wavelength unit=\"Integral\">Visible</Wavelength>", "",
 	    TR_EPARSE, NULL, "'WavelengthData' has no 'Wavelength'");
+	/* A second Layer is read (Radiance reads the first): it must be
+	 * one too. */
 	DOC_FAILS("<Layer>", "<Layer></Layer><Layer>", TR_EPARSE, NULL,
-	    "second 'Layer' in 'Optical'");
+	    "'Layer' has no 'DataDefinition'");
+	DOC_FAILS("</Layer>", "</Layer><Layer><DataDefinition>"
+	    "<IncidentDataStructure>TensorTree3</IncidentDataStructure>"
+	    "</DataDefinition></Layer>", TR_EPARSE, NULL, "Layer 2's "
+	    "IncidentDataStructure 'TensorTree3' differs from the first "
+	    "Layer's 'Columns' (transreg keeps one per file)");
 	DOC_FAILS("<ScatteringData>", "<ScatteringData>1</ScatteringData>"
 	    "<ScatteringData>", TR_EPARSE, NULL, "second 'ScatteringData' in "
 	    "'WavelengthDataBlock'");
