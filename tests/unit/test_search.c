@@ -8,11 +8,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "db/db.h"
 #include "db/db_int.h"
 #include "db/migrate_int.h"
 #include "ingest/ingest.h"
+#include "common/buf.h"
+#include "qa/summary.h"
 #include "tests/unit/test.h"
 #include "tests/unit/testdb.h"
 
@@ -472,5 +475,123 @@ search_migration_backfill(void)
 		CHECK_NEAR(r.rows[0].tdd, 0.125, 0);
 	}
 	tr_search_result_release(&r);
+	testdb_drop(db);
+}
+
+/* A registry at schema 5 (before BSDF XML documents were kept) holding a
+ * version submitted from 2011-SA1.XML as transreg stored it then: its
+ * sets and raw files, no document.  Migrating it to the latest schema
+ * reads the raw file again (0010): the version gets its document, every
+ * block of both bands, and its bsdf_summary row, whose numbers are those
+ * of the file (T_vis front 0.0959, T_sol front 0.1179: the column sums
+ * test_bsdfdoc.c checks against the file) and the same as a version
+ * submitted today. */
+void
+search_bsdf_backfill(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_principal adm;
+	struct tr_submission *sub = NULL;
+	struct tr_summary sm;
+	struct tr_stmt *st = NULL;
+	const struct tr_db__migration *m;
+	struct tr_db *db = testdb_open("bsdfback");
+	struct tr_buf fx;
+	char dir[64], path[1200];
+	const char *man = "{ \"format\": \"transreg-submission/1\", "
+	    "\"manufacturer\": {\"slug\": \"lbnl\", \"name\": \"LBNL\"}, "
+	    "\"product\": {\"slug\": \"sa1\", \"name\": \"sa1\", \"type\": "
+	    "\"other\"}, \"measurements\": [ {\"kind\": \"bsdf\", \"format\": "
+	    "\"bsdf-xml\", \"file\": \"2011-SA1.XML\", \"provenance\": "
+	    "{\"lab\": \"LBNL\"}} ] }";
+	int64_t n = -1;
+	size_t i;
+	int v = 0, applied = 0, row = 0;
+
+	if (db == NULL)
+		return;
+	tr_buf_init(&fx, 0);
+	snprintf(dir, sizeof(dir), "/tmp/tr-backfill-XXXXXX");
+	CHECK(mkdtemp(dir) != NULL);
+	snprintf(path, sizeof(path), "%s/../../shared/fixtures/bsdf-xml/"
+	    "2011-SA1.XML", test_srcdir());
+	CHECK_INT(tr_file_read(path, 0, &fx, &err), 0);
+	snprintf(path, sizeof(path), "%s/2011-SA1.XML", dir);
+	CHECK_INT(tr_file_write_atomic(path, fx.data, fx.len, &err), 0);
+	snprintf(path, sizeof(path), "%s/manifest.json", dir);
+	CHECK_INT(tr_file_write_atomic(path, man, strlen(man), &err), 0);
+
+	m = strcmp(tr_db_engine_name(db), "sqlite") == 0 ? tr_db__migrations :
+	    tr_db__migrations_pg;
+	CHECK_INT(tr_db__exec(db, "CREATE TABLE schema_migration (version "
+	    "INTEGER PRIMARY KEY, name TEXT NOT NULL, sha256 TEXT NOT NULL, "
+	    "applied_at TEXT NOT NULL)", &err), 0);
+	for (; m->name != NULL && m->version <= 5; m++) {
+		CHECK_INT(tr_db__exec(db, m->sql, &err), 0);
+		CHECK_INT(tr_db__run(db, &err, NULL, "INSERT INTO schema_migration "
+		    "(version, name, sha256, applied_at) VALUES (?, ?, 'test', "
+		    "'2026-01-01T00:00:00Z')", "it", (int64_t)m->version,
+		    m->name), 0);
+	}
+	CHECK_INT(tr_ingest_manifest(path, &sub, &err), 0);
+	if (sub != NULL) {
+		/* What transreg stored before 0006: no document. */
+		for (i = 0; i < sub->n_docs; i++)
+			tr_bsdf_doc_release(&sub->docs[i]);
+		free(sub->docs);
+		sub->docs = NULL;
+		sub->n_docs = 0;
+		tr_principal_local(&adm, "cli:test");
+		CHECK_INT(tr_db_submit_as(db, sub, &adm, &v, &err), 0);
+	}
+	tr_submission_free(sub);
+	CHECK_INT(v, 1);
+
+	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
+	CHECK(applied >= 5);
+	CHECK_INT(tr_db_check_schema(db, &err), 0);
+	CHECK_INT(tr_db__run(db, &err, &n, "SELECT count(*) FROM bsdf_block",
+	    ""), 0);
+	CHECK_INT(n, 8);
+	/* The summary of the file read today, to compare with. */
+	{
+		struct tr_gonio_set *sets = NULL;
+		struct tr_bsdf_doc doc;
+		size_t ns = 0;
+
+		CHECK_INT(tr_ingest_bsdf_xml_doc("2011-SA1.XML", fx.data, fx.len,
+		    NULL, &sets, &ns, &doc, &err), 0);
+		CHECK_INT(tr_summary_of(&doc, &sm, &err), 0);
+		for (i = 0; i < ns; i++)
+			tr_gonio_set_release(&sets[i]);
+		free(sets);
+		tr_bsdf_doc_release(&doc);
+	}
+	CHECK_INT(tr_db__prepare(db, "SELECT t_vis_front, t_vis_back, "
+	    "tdd_front, t_sol_front FROM bsdf_summary", &st, &err), 0);
+	while (st != NULL && tr_db__step(db, st, &err) == 1) {
+		CHECK_NEAR(db->eng->column_real(st, 0), 0.0959, 5e-5);
+		CHECK_NEAR(db->eng->column_real(st, 0),
+		    sm.v[TR_SUM_T_VIS_FRONT], 0);
+		CHECK_NEAR(db->eng->column_real(st, 1),
+		    sm.v[TR_SUM_T_VIS_BACK], 0);
+		CHECK_NEAR(db->eng->column_real(st, 2),
+		    sm.v[TR_SUM_TDD_FRONT], 0);
+		CHECK_NEAR(db->eng->column_real(st, 3), 0.1179, 5e-5);
+		row++;
+	}
+	tr_db__finalize(db, st);
+	CHECK_INT(row, 1);
+	/* Migrating again finds nothing to do. */
+	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
+	CHECK_INT(applied, 0);
+	CHECK_INT(tr_db__run(db, &err, &n, "SELECT count(*) FROM bsdf_doc",
+	    ""), 0);
+	CHECK_INT(n, 1);
+	unlink(path);
+	snprintf(path, sizeof(path), "%s/2011-SA1.XML", dir);
+	unlink(path);
+	rmdir(dir);
+	tr_buf_release(&fx);
 	testdb_drop(db);
 }
