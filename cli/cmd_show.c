@@ -304,6 +304,28 @@ print_text(struct cli_ctx *ctx, const struct tr_version *v, int full,
 			putchar('\n');
 		}
 	}
+	{
+		/* The IGSDB columns, each with where it comes from or why
+		 * it cannot be derived (no silent blanks). */
+		struct tr_err serr = TR_ERR_INIT;
+		struct tr_summary sm;
+		int c;
+
+		if (tr_summary_of_sub(s, &sm, &serr) == 0) {
+			printf("  IGSDB summary (from the %s):\n", s->n_docs ?
+			    "BSDF XML document" : "gonio and sphere data");
+			for (c = 0; c < TR_SUM_N; c++) {
+				if (!isnan(sm.v[c]))
+					printf("    %-15s %.4f  %s\n",
+					    tr_summary_label(c), sm.v[c],
+					    sm.from[c] ? sm.from[c] : "");
+				else
+					printf("    %-15s -       %s\n",
+					    tr_summary_label(c), sm.why[c] ?
+					    sm.why[c] : "not derived");
+			}
+		}
+	}
 	printf("  raw files:    %zu\n", s->n_raw);
 	return 0;
 }

@@ -110,12 +110,25 @@ tr_record_summary(const struct tr_submission *s)
 	json_t *o;
 	int c;
 
-	if (s->n_docs == 0 || tr_summary_of(&s->docs[0], &sm, &err) < 0)
+	json_t *from, *why;
+
+	if (tr_summary_of_sub(s, &sm, &err) < 0)
 		return json_null();
 	o = json_object();
-	for (c = 0; c < TR_SUM_N; c++)
+	from = json_object();
+	why = json_object();
+	for (c = 0; c < TR_SUM_N; c++) {
 		json_object_set_new(o, tr_summary_name(c),
 		    tr_record_num(sm.v[c]));
+		if (!isnan(sm.v[c]) && sm.from[c] != NULL)
+			json_object_set_new(from, tr_summary_name(c),
+			    json_string(sm.from[c]));
+		if (isnan(sm.v[c]) && sm.why[c] != NULL)
+			json_object_set_new(why, tr_summary_name(c),
+			    json_string(sm.why[c]));
+	}
+	json_object_set_new(o, "sources", from);
+	json_object_set_new(o, "not_derived", why);
 	return o;
 }
 
@@ -173,6 +186,7 @@ tr_record_add_data(json_t *root, const struct tr_submission *s)
 	json_object_set_new(root, "sphere_curves", arr);
 	json_object_set_new(root, "raw_files", tr_record_raw_files(s));
 	json_object_set_new(root, "bsdf_xml", tr_record_bsdf(s));
+	json_object_set_new(root, "summary", tr_record_summary(s));
 }
 
 json_t *

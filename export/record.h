@@ -17,14 +17,16 @@ json_t	*tr_record_set(const struct tr_gonio_set *set);
 json_t	*tr_record_curve(const struct tr_sphere_curve *c);
 /* Raw files: path, size, sha256. */
 json_t	*tr_record_raw_files(const struct tr_submission *s);
-/* Set "measurements", "sphere_curves" and "raw_files" of root from s
+/* Set "measurements", "sphere_curves", "raw_files", "bsdf_xml" and
+ * "summary" of root from s
  * (as 'show --json' and the API's version detail give them). */
 void	 tr_record_add_data(json_t *root, const struct tr_submission *s);
 /* The BSDF XML document as a JSON object (its blocks, header fields,
  * comments and summary), or null when the version has none. */
 json_t	*tr_record_bsdf(const struct tr_submission *s);
-/* The summary (qa/summary.h) as {"t_vis_front": ...}, null without a
- * BSDF XML document. */
+/* The summary (qa/summary.h, tr_summary_of_sub) as {"t_vis_front": ...,
+ * "sources": {column: where from}, "not_derived": {column: why}}: of
+ * the BSDF XML document, else of the gonio sets and sphere curves. */
 json_t	*tr_record_summary(const struct tr_submission *s);
 /* Smallest and largest of v[0..n-1] (both 0 when n == 0). */
 void	 tr_record_range(const double *v, size_t n, double *lo, double *hi);

@@ -26,7 +26,12 @@ enum tr_summary_col {
 };
 
 struct tr_summary {
-	double	v[TR_SUM_N];
+	double		 v[TR_SUM_N];
+	const char	*from[TR_SUM_N];	/* where a value comes from
+						 * ("bsdf-xml", "sphere curve",
+						 * "gonio"), static text */
+	const char	*why[TR_SUM_N];		/* a NaN: why it cannot be
+						 * derived, static text */
 };
 
 /* The column's name ("t_vis_front": a stored column, an API parameter
@@ -45,5 +50,30 @@ int		 tr_summary_find(const char *name);
  * err set (out of memory). */
 int	tr_summary_of(const struct tr_bsdf_doc *d, struct tr_summary *out,
 	    struct tr_err *err);
+
+/* The same columns from gonio sets and sphere curves (a product without
+ * a BSDF XML document), each side from its own data:
+ *  - T_vis and R_vis at normal incidence: the sphere curve's value at 0
+ *    (its first angle within 2.5 deg), else the hemispherical integral
+ *    of the gonio incidences within 2.5 deg of the normal (their mean);
+ *  - T_dd and R_dd: the hemispherical average (num/curve.h, tr_num_tdd)
+ *    of the sphere curve, else of the gonio T(theta) or R(theta) (the
+ *    incidences within 2.5 deg of each other averaged), when it has two
+ *    angles or more;
+ *  - the direct part: the normal incidence's polar-cap sector (value
+ *    times its projected solid angle, as a BSDF matrix's normal patch)
+ *    when the gonio data are a sector grid; scattered gonio samples and
+ *    sphere curves cannot tell the through beam from light scattered
+ *    near it;
+ *  - T_sol, R_sol: never (one band).
+ * A column that cannot be derived is NaN with why[] saying so.  Returns
+ * 0, or TR_ENOMEM / TR_ERANGE (a set the quadrature refuses). */
+int	tr_summary_of_data(const struct tr_submission *s,
+	    struct tr_summary *out, struct tr_err *err);
+
+/* The summary of a submission: of its first BSDF XML document if it has
+ * one, else of its data (tr_summary_of_data). */
+int	tr_summary_of_sub(const struct tr_submission *s,
+	    struct tr_summary *out, struct tr_err *err);
 
 #endif

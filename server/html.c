@@ -386,21 +386,61 @@ meta_row(struct tr_xmlw *w, const char *k, const char *v)
 	tr_xmlw_printf(w, "</dd>\n");
 }
 
-/* A product that came as BSDF XML: the summary practitioners compare
- * (qa/summary.h), and the file's header (material, thermal data) as it
- * came in. */
+/* The summary's table (qa/summary.h): each value, with where it comes
+ * from when sources; then what cannot be derived, and why. */
+static void
+summary_table(struct tr_xmlw *w, const struct tr_summary *sm, int sources)
+{
+	char num[TR_XMLW_NUM_MAX];
+	int c, n = 0;
+
+	tr_xmlw_printf(w, "<table class=\"summary\"><tr><th>figure</th>"
+	    "<th>value</th>%s</tr>\n", sources ? "<th>from</th>" : "");
+	for (c = 0; c < TR_SUM_N; c++) {
+		if (isnan(sm->v[c]))
+			continue;
+		tr_xmlw_fixed(num, sm->v[c], 4);
+		tr_xmlw_printf(w, "<tr><td>%s</td><td>%s</td>",
+		    tr_summary_label(c), num);
+		if (sources) {
+			tr_xmlw_printf(w, "<td>");
+			tr_xmlw_text(w, sm->from[c] ? sm->from[c] : "", 0);
+			tr_xmlw_printf(w, "</td>");
+		}
+		tr_xmlw_printf(w, "</tr>\n");
+	}
+	tr_xmlw_printf(w, "</table>\n");
+	for (c = 0; c < TR_SUM_N; c++) {
+		if (!isnan(sm->v[c]))
+			continue;
+		tr_xmlw_printf(w, "%s<li>%s: ", n++ ? "" : "<p>Not derived:"
+		    "</p>\n<ul class=\"not-derived\">\n", tr_summary_label(c));
+		tr_xmlw_text(w, sm->why[c] ? sm->why[c] : "not derived", 0);
+		tr_xmlw_printf(w, "</li>\n");
+	}
+	if (n > 0)
+		tr_xmlw_printf(w, "</ul>\n");
+}
+
+/* The summary practitioners compare (qa/summary.h): of the gonio and
+ * sphere data, or of a BSDF XML file with the file's header (material,
+ * thermal data) as it came in. */
 static void
 bsdf_section(struct tr_xmlw *w, const struct tr_submission *s)
 {
 	const struct tr_bsdf_doc *d;
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_summary sm;
-	char num[TR_XMLW_NUM_MAX];
 	size_t i;
-	int c;
 
-	if (s->n_docs == 0)
+	if (s->n_docs == 0) {
+		/* Gonio sets and sphere curves: the columns they give. */
+		if (tr_summary_of_data(s, &sm, &err) < 0)
+			return;
+		tr_xmlw_printf(w, "<h2>Summary</h2>\n");
+		summary_table(w, &sm, 1);
 		return;
+	}
 	d = &s->docs[0];
 	tr_xmlw_printf(w, "<h2>BSDF XML</h2>\n<p>");
 	tr_xmlw_text(w, d->source ? d->source : "", 0);
@@ -408,18 +448,8 @@ bsdf_section(struct tr_xmlw *w, const struct tr_submission *s)
 	tr_xmlw_text(w, d->structure ? d->structure : "", 0);
 	tr_xmlw_printf(w, "; the bsdf-xml download holds every one as it "
 	    "came in.</p>\n");
-	if (tr_summary_of(d, &sm, &err) == 0) {
-		tr_xmlw_printf(w, "<table class=\"summary\"><tr><th>figure"
-		    "</th><th>value</th></tr>\n");
-		for (c = 0; c < TR_SUM_N; c++) {
-			if (isnan(sm.v[c]))
-				continue;
-			tr_xmlw_fixed(num, sm.v[c], 4);
-			tr_xmlw_printf(w, "<tr><td>%s</td><td>%s</td></tr>\n",
-			    tr_summary_label(c), num);
-		}
-		tr_xmlw_printf(w, "</table>\n");
-	}
+	if (tr_summary_of(d, &sm, &err) == 0)
+		summary_table(w, &sm, 0);
 	tr_xmlw_printf(w, "<dl class=\"meta\">\n");
 	for (i = 0; i < d->n_fields; i++) {
 		tr_xmlw_printf(w, "<dt>");

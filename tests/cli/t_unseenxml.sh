@@ -126,6 +126,34 @@ tr --db "$db" check --json tt4-rt
 b=$(jq -r '.derived.t_normal.value' "$T/out")
 check "tt4: the same T(0) from the export ($a, $b)" [ "$a" = "$b" ]
 
+# The same summary for a product of gonio sets and a sphere curve (the
+# example): T_vis front is the sphere curve's value at 0 deg (read from
+# the CSV here), and every column it cannot give says why.
+tr --db "$db" submit "$EX/manifest.json"
+check "the gonio/sphere example submits" [ "$rc" -eq 0 ]
+tr --db "$db" review approve lumen-sandwich-70@1 --reason "summary test"
+check "the example published" [ "$rc" -eq 0 ]
+tr --db "$db" show --json lumen-sandwich-70
+cp "$T/out" "$T/ex.json"
+want=$(awk -F, '$1 == "0" { print $2; exit }' "$EX/sphere.csv")
+got=$(jq -r '.summary.t_vis_front' "$T/ex.json")
+check "gonio/sphere summary: T_vis front $got = the sphere curve at 0 deg ($want)" \
+    awk -v a="$got" -v b="$want" 'BEGIN { exit !(a == b + 0 && b != "") }'
+check "gonio/sphere summary: said to be from the sphere curve" \
+    [ "$(jq -r '.summary.sources.t_vis_front' "$T/ex.json")" = "sphere curve" ]
+check "gonio/sphere summary: T_dd front as QA's T_dd" \
+    [ "$(jq -r '.summary.tdd_front * 10000 | round' "$T/ex.json")" = 1621 ]
+check "gonio/sphere summary: R at normal incidence from the BRDF sectors" \
+    [ "$(jq -r '.summary.sources.r_vis_front' "$T/ex.json")" = gonio ]
+check "gonio/sphere summary: no silent blanks (each null says why)" \
+    [ "$(jq '[.summary | to_entries[] | select(.value == null) | .key] - (.summary.not_derived | keys) | length' "$T/ex.json")" = 0 ]
+check "gonio/sphere summary: the direct part is said not to be told" \
+    sh -c "jq -r '.summary.not_derived.tdir_front' '$T/ex.json' | grep -q '^the direct part cannot be told'"
+tr --db "$db" show --full lumen-sandwich-70
+check "show --full: the IGSDB summary with its sources and reasons" \
+    sh -c "grep -q '^  IGSDB summary (from the gonio and sphere data):' '$T/out' && grep -qE '^    T_sol front +- +no Solar band' '$T/out'"
+slugs="$slugs lumen-sandwich-70"
+
 # Truly invalid files: refused, naming file, line and what is wrong.
 before=$(dbsum "$db")
 bad() {
@@ -194,6 +222,9 @@ check "serve starts" [ -n "$B" ]
 [ -n "$B" ] || finish
 for slug in $slugs; do
 	code=$(curl -s -o "$T/page" -w '%{http_code}' --max-time 120 "$B/products/$slug")
-	check "catalog page of $slug: 200 ($code)" [ "$code" = 200 ] && grep -q 'T_vis front\|summary' "$T/page"
+	check "catalog page of $slug: 200 ($code), with the summary" [ "$code" = 200 ] && grep -q '<tr><td>T_vis front</td><td>\|<tr><td>T_sol front</td><td>' "$T/page"
 done
+code=$(curl -s -o "$T/page" -w '%{http_code}' --max-time 120 "$B/products/lumen-sandwich-70")
+check "catalog page of the gonio/sphere example: its summary's sources" grep -q '<tr><td>T_vis front</td><td>0.2400</td><td>sphere curve</td></tr>' "$T/page"
+check "and what it cannot derive, with why" grep -q '<li>T_direct front: the direct part cannot be told' "$T/page"
 finish

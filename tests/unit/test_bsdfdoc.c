@@ -25,6 +25,7 @@
 #include <libxml/xmlschemas.h>
 
 #include "num/bsdftree.h"
+#include "num/klems.h"
 #include "common/buf.h"
 #include "db/db.h"
 #include "export/export.h"
@@ -526,4 +527,87 @@ bsdfdoc_tree(void)
 	}
 	tr_buf_release(&b);
 	tr_buf_release(&t);
+}
+
+/* The summary of a product without a BSDF XML document, on data whose
+ * answers are known in closed form: a front sphere curve T(theta) =
+ * 0.5 cos(theta) (T at 0 is 0.5; T_dd = 2 int 0.5 cos^2 sin = 1/3) and
+ * a back BTDF sector grid at normal incidence on the Klems Quarter
+ * patches, Lambertian at 0.1 sr^-1 (T = 0.1 pi exactly; its polar cap,
+ * 0-9 deg, holds 0.1 pi sin^2 9 deg).  Every other column says why it
+ * cannot be derived. */
+void
+bsdfdoc_summary_of_data(void)
+{
+	const struct tr_klems_basis *kb = tr_klems_find("LBNL/Klems Quarter");
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_submission s;
+	struct tr_sphere_curve cv;
+	struct tr_gonio_set gs;
+	struct tr_klems_patch p;
+	struct tr_summary sm;
+	double th[10], v[10], s9;
+	size_t k;
+	int o;
+
+	memset(&s, 0, sizeof(s));
+	memset(&cv, 0, sizeof(cv));
+	memset(&gs, 0, sizeof(gs));
+	for (k = 0; k < 10; k++) {
+		th[k] = 10.0 * (double)k;
+		v[k] = 0.5 * cos(th[k] * M_PI / 180);
+	}
+	cv.quantity = TR_Q_TRANSMITTANCE;
+	cv.side = TR_SIDE_FRONT;
+	cv.n = 10;
+	cv.theta_deg = th;
+	cv.value = v;
+	gs.kind = TR_KIND_BTDF;
+	gs.side = TR_SIDE_BACK;
+	gs.layout = TR_LAYOUT_SECTORS;
+	gs.n_inc = 1;
+	CHECK((gs.inc = calloc(1, sizeof(*gs.inc))) != NULL);
+	if (kb == NULL || gs.inc == NULL)
+		return;
+	CHECK_INT(tr_incidence_alloc(gs.inc, (size_t)kb->npatches, 1, &err),
+	    0);
+	for (o = 0; o < kb->npatches; o++) {
+		tr_klems_patch(kb, o, &p);
+		gs.inc->theta_deg[o] = p.theta_deg;
+		gs.inc->phi_deg[o] = p.phi_deg;
+		gs.inc->theta_lo_deg[o] = p.theta_lo_deg;
+		gs.inc->theta_hi_deg[o] = p.theta_hi_deg;
+		gs.inc->phi_lo_deg[o] = o == 0 ? 0 : p.phi_lo_deg;
+		gs.inc->phi_hi_deg[o] = o == 0 ? 360 : p.phi_hi_deg;
+		if (gs.inc->phi_lo_deg[o] < 0) {
+			gs.inc->phi_lo_deg[o] += 360;
+			gs.inc->phi_hi_deg[o] += 360;
+		}
+		gs.inc->value[o] = 0.1;
+	}
+	s.n_curves = 1;
+	s.curves = &cv;
+	s.n_sets = 1;
+	s.sets = &gs;
+	CHECK_INT(tr_summary_of_sub(&s, &sm, &err), 0);
+	CHECK_NEAR(sm.v[TR_SUM_T_VIS_FRONT], 0.5, 1e-12);
+	CHECK_STR(sm.from[TR_SUM_T_VIS_FRONT], "sphere curve");
+	CHECK_NEAR(sm.v[TR_SUM_TDD_FRONT], 1.0 / 3, 5e-3);
+	CHECK_NEAR(sm.v[TR_SUM_T_VIS_BACK], 0.1 * M_PI, 1e-9);
+	CHECK_STR(sm.from[TR_SUM_T_VIS_BACK], "gonio");
+	s9 = sin(9 * M_PI / 180);
+	CHECK_NEAR(sm.v[TR_SUM_TDIR_BACK], 0.1 * M_PI * s9 * s9, 1e-12);
+	CHECK(isnan(sm.v[TR_SUM_TDD_BACK]));
+	CHECK_CONTAINS(sm.why[TR_SUM_TDD_BACK], "fewer than two angles");
+	CHECK(isnan(sm.v[TR_SUM_R_VIS_FRONT]));
+	CHECK_STR(sm.why[TR_SUM_R_VIS_FRONT], "no reflectance measured on "
+	    "this side");
+	CHECK(isnan(sm.v[TR_SUM_TDIR_FRONT]));
+	CHECK_CONTAINS(sm.why[TR_SUM_TDIR_FRONT], "the direct part cannot "
+	    "be told");
+	CHECK(isnan(sm.v[TR_SUM_T_SOL_FRONT]));
+	CHECK_CONTAINS(sm.why[TR_SUM_T_SOL_FRONT], "no Solar band");
+	for (o = 0; o < TR_SUM_N; o++)
+		CHECK(!isnan(sm.v[o]) || sm.why[o] != NULL);
+	tr_gonio_set_release(&gs);
 }
