@@ -146,14 +146,16 @@ tr_record_bsdf(const struct tr_submission *s)
 	for (i = 0; i < d->n_blocks; i++) {
 		const struct tr_bsdf_block *b = &d->blocks[i];
 
-		json_array_append_new(blocks, json_pack("{s:s, s:o, s:s, s:o, "
-		    "s:I, s:I, s:I}", "wavelength", b->wavelength, "unit",
-		    tr_record_str(b->wavelength_unit), "direction",
+		json_array_append_new(blocks, json_pack("{s:s, s:o, s:o, s:s, "
+		    "s:o, s:I, s:I, s:I, s:I, s:o}", "wavelength",
+		    b->wavelength, "unit", tr_record_str(b->wavelength_unit),
+		    "type", tr_record_str(b->wavelength_type), "direction",
 		    b->direction, "basis", b->tree ? json_string(b->tree == 3 ?
 		    "TensorTree3" : "TensorTree4") :
 		    tr_record_str(b->column_basis), "rows",
 		    (json_int_t)b->n_rows, "columns", (json_int_t)b->n_cols,
-		    "values", (json_int_t)b->n));
+		    "values", (json_int_t)b->n, "layer", (json_int_t)b->layer +
+		    1, "layer_number", tr_record_str(b->layer_number)));
 	}
 	mat = json_object();
 	for (i = 0; i < d->n_fields; i++) {

@@ -169,21 +169,25 @@ gonio_curve(const struct tr_submission *s, enum tr_kind kind,
     enum tr_side side, double *th, double *val, size_t *n,
     struct tr_err *err)
 {
-	struct tv a[MAX_CURVE];
+	struct tv *a;
 	size_t m = 0, i, k, j;
-	int rc;
+	int rc = 0;
 
 	*n = 0;
-	for (i = 0; i < s->n_sets; i++) {
+	if ((a = malloc(MAX_CURVE * sizeof(*a))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < s->n_sets && rc == 0; i++) {
 		const struct tr_gonio_set *gs = &s->sets[i];
 
 		if (gs->kind != kind || gs->side != side)
 			continue;
-		for (k = 0; k < gs->n_inc && m < MAX_CURVE; k++) {
-			if ((rc = integral(gs, k, &a[m].v, err)) < 0)
-				return rc;
-			a[m++].th = gs->inc[k].theta_in_deg;
-		}
+		for (k = 0; k < gs->n_inc && m < MAX_CURVE && rc == 0; k++)
+			if ((rc = integral(gs, k, &a[m].v, err)) == 0)
+				a[m++].th = gs->inc[k].theta_in_deg;
+	}
+	if (rc < 0) {
+		free(a);
+		return rc;
 	}
 	qsort(a, m, sizeof(*a), tv_cmp);
 	for (i = 0; i < m; i = k) {
@@ -197,6 +201,7 @@ gonio_curve(const struct tr_submission *s, enum tr_kind kind,
 		th[*n] = st / (double)j;
 		val[(*n)++] = sv / (double)j;
 	}
+	free(a);
 	return 0;
 }
 
