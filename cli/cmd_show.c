@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include <jansson.h>
 
@@ -287,11 +288,22 @@ print_text(struct cli_ctx *ctx, const struct tr_version *v, int full,
 		    tr_text_line_str(val, sizeof(val), d->source) : "?",
 		    d->structure ? tr_text_line_str(name, sizeof(name),
 		    d->structure) : "?", d->n_blocks);
-		for (i = 0; i < d->n_blocks; i++)
+		for (i = 0; i < d->n_blocks; i++) {
+			const struct tr_bsdf_block *b = &d->blocks[i];
+
 			printf("%s %s %s", i ? "," : "",
 			    tr_text_line_str(name, sizeof(name),
-			    d->blocks[i].wavelength), tr_text_line_str(val,
-			    sizeof(val), d->blocks[i].direction));
+			    b->wavelength), tr_text_line_str(val,
+			    sizeof(val), b->direction));
+			/* Which Layer element, and which layer of a system,
+			 * when it is not the first's or the system's. */
+			if (b->layer > 0)
+				printf(" (Layer %d)", b->layer + 1);
+			if (b->layer_number != NULL &&
+			    strcasecmp(b->layer_number, "System") != 0)
+				printf(" (LayerNumber %s)", tr_text_line_str(val,
+				    sizeof(val), b->layer_number));
+		}
 		putchar('\n');
 		for (i = 0; i < d->n_fields; i++) {
 			printf("    %-28s ", tr_text_line_str(name,

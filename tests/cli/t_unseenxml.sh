@@ -102,7 +102,10 @@ done <"$T/gen/cases"
 # What the files say beyond the numbers.
 tr --db "$db" show --full nir-solar
 check "no Visible band: the Solar matrices are used, and said" grep -q "orientation: bsdf-xml: 'Transmission Front' Solar matrix, LBNL/Klems Quarter .*, the file has no Visible matrix" "$T/out"
+tr --db "$db" show --full w7-system
+check "w7-system: show names each absorptance's layer" grep -q 'Solar Absorbed Front (LayerNumber 2)' "$T/out"
 tr --db "$db" show --full two-layers
+check "two-layers: show names the second Layer's blocks" grep -q 'Visible Transmission Front (Layer 2) (LayerNumber 2)' "$T/out"
 check "two Layers: the sets are the first's, and said" grep -q "orientation: bsdf-xml: 'Transmission Front' Visible matrix, .*material 'Outer pane', the first of its Layers" "$T/out"
 check "spectral: the wavelength type is kept" grep -q '<Wavelength unit="Nanometer" type="Wavelength">550</Wavelength>' "$T/x-spectral/spectral-v1.xml"
 check "w7-system: the layer numbers are kept" grep -q '<LayerNumber>2</LayerNumber>' "$T/x-w7-system/w7-system-v1.xml"

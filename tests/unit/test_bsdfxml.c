@@ -1144,3 +1144,91 @@ bsdfxml_rows(void)
 	tr_buf_release(&c);
 	tr_buf_release(&r);
 }
+
+/* A system's absorptance per layer: Absorbed Front and Back of layers 1
+ * and 2 (WavelengthData LayerNumber), with a ScatteringDataType after the
+ * direction (which used to overwrite the direction's text, so that every
+ * absorbed block became "Absorbed Back").  Each block keeps its
+ * direction and LayerNumber; a second Absorbed Front of the same layer is
+ * refused naming it. */
+void
+bsdfxml_absorbed_layers(void)
+{
+	static const char *const want[4][2] = {
+		{ "Absorbed Front", "1" }, { "Absorbed Back", "1" },
+		{ "Absorbed Front", "2" }, { "Absorbed Back", "2" },
+	};
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_gonio_set *sets = NULL;
+	struct tr_bsdf_doc doc;
+	struct tr_buf ab = TR_BUF_INIT, d = TR_BUF_INIT, m = TR_BUF_INIT,
+	    g = TR_BUF_INIT;
+	size_t n = 0, i, k = 0;
+	const char *p;
+
+	for (i = 0; i < 41 * 41; i++)
+		tr_buf_puts(&m, "0.1 ", NULL);
+	tr_buf_add(&m, "", 1, NULL);
+	one_block(&g, (const char *)m.data);
+
+	for (i = 0; i < 4; i++)
+		tr_buf_printf(&ab, NULL, "<WavelengthData><LayerNumber>%s"
+		    "</LayerNumber><Wavelength unit=\"Integral\">Solar"
+		    "</Wavelength><WavelengthDataBlock><WavelengthDataDirection>"
+		    "%s</WavelengthDataDirection><ColumnAngleBasis>LBNL/Klems "
+		    "Quarter</ColumnAngleBasis><RowAngleBasis>LBNL/Klems Quarter"
+		    "</RowAngleBasis><ScatteringDataType>Fractional Diffuse"
+		    "</ScatteringDataType><ScatteringData>0.1 0.2 0.3"
+		    "</ScatteringData></WavelengthDataBlock></WavelengthData>",
+		    want[i][1], want[i][0]);
+	tr_buf_puts(&ab, "</Layer>", NULL);
+	p = strstr((const char *)g.data, "</Layer>");
+	CHECK(p != NULL);
+	if (p == NULL)
+		return;
+	tr_buf_add(&d, g.data, (size_t)(p - (const char *)g.data), NULL);
+	tr_buf_add(&d, ab.data, ab.len, NULL);
+	tr_buf_puts(&d, p + strlen("</Layer>"), NULL);
+	CHECK_INT(tr_ingest_bsdf_xml_doc("a.xml", d.data, d.len, NULL, &sets,
+	    &n, &doc, &err), 0);
+	if (err.code != 0)
+		test_fail(__FILE__, __LINE__, "%s: %s", err.where, err.msg);
+	for (i = 0; i < doc.n_blocks; i++) {
+		if (strncmp(doc.blocks[i].direction, "Absorbed", 8) != 0)
+			continue;
+		CHECK(k < 4);
+		if (k < 4) {
+			CHECK_STR(doc.blocks[i].direction, want[k][0]);
+			CHECK_STR(doc.blocks[i].layer_number, want[k][1]);
+			CHECK_INT(doc.blocks[i].n, 3);
+		}
+		k++;
+	}
+	CHECK_INT(k, 4);
+	for (i = 0; i < n; i++)
+		tr_gonio_set_release(&sets[i]);
+	free(sets);
+	tr_bsdf_doc_release(&doc);
+	/* The same layer twice. */
+	ab.len = 0;
+	for (i = 0; i < 2; i++)
+		tr_buf_printf(&ab, NULL, "<WavelengthData><LayerNumber>1"
+		    "</LayerNumber><Wavelength unit=\"Integral\">Solar"
+		    "</Wavelength><WavelengthDataBlock><WavelengthDataDirection>"
+		    "Absorbed Front</WavelengthDataDirection><ColumnAngleBasis>"
+		    "LBNL/Klems Quarter</ColumnAngleBasis><RowAngleBasis>"
+		    "LBNL/Klems Quarter</RowAngleBasis><ScatteringData>0.1"
+		    "</ScatteringData></WavelengthDataBlock></WavelengthData>");
+	tr_buf_puts(&ab, "</Layer>", NULL);
+	d.len = 0;
+	tr_buf_add(&d, g.data, (size_t)(p - (const char *)g.data), NULL);
+	tr_buf_add(&d, ab.data, ab.len, NULL);
+	tr_buf_puts(&d, p + strlen("</Layer>"), NULL);
+	fails(__LINE__, (const char *)d.data, d.len, TR_EPARSE, NULL,
+	    "second 'Absorbed Front' matrix for 'Solar', LayerNumber '1' (the "
+	    "first is on line");
+	tr_buf_release(&d);
+	tr_buf_release(&ab);
+	tr_buf_release(&g);
+	tr_buf_release(&m);
+}
