@@ -1510,8 +1510,19 @@ tr_ingest_bsdf_xml_doc(const char *name, const unsigned char *data,
 	b->wavelength = wavelength;
 	b->err = err;
 	tr_buf_init(&b->comments, 2 * TR_MAX_TEXT);
-	/* The size cap, empty input and NUL bytes, as for every reader. */
-	if ((rc = tr_ingest__lex_init(&b->lx, b->name, data, len, err)) == 0 &&
+	/* The size cap, empty input and NUL bytes, as for every reader;
+	 * except that a file with a UTF-16 byte order mark (which XML
+	 * allows, and Windows programs write) is all NULs and letters: it
+	 * gets the cap, and libxml2 decodes it (a U+0000 in it is an XML
+	 * error, with its line). */
+	if (len >= 2 && ((data[0] == 0xff && data[1] == 0xfe) ||
+	    (data[0] == 0xfe && data[1] == 0xff)))
+		rc = len > TR_MAX_FILE_BYTES ? tr_err_at(err, TR_ETOOBIG,
+		    b->name, 0, 0, "file is %zu bytes, above the cap of %lu "
+		    "bytes", len, TR_MAX_FILE_BYTES) : 0;
+	else
+		rc = tr_ingest__lex_init(&b->lx, b->name, data, len, err);
+	if (rc == 0 &&
 	    (rc = parse_xml(b, data, len)) == 0 &&
 	    (rc = walk(b)) == 0 && (rc = finish_doc(b)) == 0)
 		rc = b->tree != 0 ? build_tree_sets(b, sets, n_sets) :

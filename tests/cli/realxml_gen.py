@@ -356,6 +356,15 @@ def main():
     put("latin1.xml", None, "Visible", 4, "Columns",
         raw=t.encode("iso-8859-1"))
 
+    # UTF-16 (little-endian, with its byte order mark), as Windows
+    # programs save XML.
+    t = doc([layer("Columns", [("LBNL/Klems Quarter", True)],
+        klems_blocks("LBNL/Klems Quarter", [("Visible", "Integral")],
+                     seed0=125), material("Wide panel"))],
+        decl='<?xml version="1.0" encoding="UTF-16"?>')
+    put("utf16.xml", None, "Visible", 4, "Columns",
+        raw=t.replace("\n", "\r\n").encode("utf-16"))
+
     # No Material at all; no LayerNumber, Source/DetectorSpectrum or
     # ScatteringDataType (all optional).
     bl = []

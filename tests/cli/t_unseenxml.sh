@@ -1,11 +1,11 @@
 # t_unseenxml.sh - BSDF XML files of the kinds real tools write that the
 # four real fixtures do not cover (issue 14: "other real files of the
 # same kinds, which the tests have not seen, must pass the same way"):
-# Klems Half and Quarter, Rows, a WINDOW 7 system with absorptance per
-# layer, two Layer elements, spectral bands in nanometres, NIR/Solar
+# Klems Half and Quarter, Rows, a system (a Material and absorptance per
+# layer), two Layer elements, spectral bands in nanometres, NIR/Solar
 # only, every separator with comments and CRLF, a namespace prefix with
-# a UTF-8 BOM and an IGSDB-like root, ISO-8859-1, no Material, and an
-# anisotropic TensorTree4.  They are made by tests/cli/realxml_gen.py
+# a UTF-8 BOM and an IGSDB-like root, ISO-8859-1, UTF-16, no Material,
+# and an anisotropic TensorTree4.  They are made by tests/cli/realxml_gen.py
 # from the format notes (not from transreg), and checked by an
 # independent reader, tests/cli/realxml_read.py (Python's XML parser):
 #  - T(0) from transreg (check --json) equals the file's own column sum
@@ -114,6 +114,7 @@ check "w7-system: Absorbed Front stays Absorbed Front" [ "$(grep -c '<Wavelength
 check "two-layers: two Layer elements in the export" [ "$(grep -c '<Layer>' "$T/x-two-layers/two-layers-v1.xml")" = 2 ]
 check "two-layers: the second layer's material" grep -q '<Name>Inner shade</Name>' "$T/x-two-layers/two-layers-v1.xml"
 check "latin1: the name read as ISO-8859-1, written as UTF-8" grep -q "Store v$(printf '\303\251')nitien" "$T/x-latin1/latin1-v1.xml"
+check "utf16: written as UTF-8" grep -q '^<?xml version="1.0" encoding="UTF-8"?>' "$T/x-utf16/utf16-v1.xml"
 check "prefix-bom: the name with its accents" grep -q "Rollo Blickdicht $(printf '\303\251')cru" "$T/x-prefix-bom/prefix-bom-v1.xml"
 check "rows-half: written as Columns, and said" grep -q "Rows written as Columns" "$T/x-rows-half/rows-half-v1.xml"
 
