@@ -129,7 +129,7 @@ def basis_xml(name, window_order=True):
 
 def wd(wl, unit, direction, basis, text, layer="System", wtype=None,
        src="CIE Illuminant D65 1nm.ssp", det="ASTM E308 1931 Y.dsp",
-       dtype="BTDF"):
+       dtype="BTDF", reorder=False):
     t = ' type="%s"' % wtype if wtype else ""
     parts = ["<WavelengthData>"]
     if layer is not None:
@@ -152,6 +152,20 @@ def wd(wl, unit, direction, basis, text, layer="System", wtype=None,
     parts.append("<ScatteringData>%s</ScatteringData>" % text)
     parts.append("</WavelengthDataBlock>")
     parts.append("</WavelengthData>")
+    if reorder:
+        # The schema's choice groups leave the order free: the block
+        # first, its data before its bases and direction, LayerNumber
+        # last.
+        head = [x for x in parts[1:] if not x.startswith("<WavelengthDataBlock>")
+                and x.startswith(("<LayerNumber", "<Wavelength ",
+                                  "<SourceSpectrum", "<DetectorSpectrum"))]
+        blk = [x for x in parts if x not in head and x not in (
+            "<WavelengthData>", "</WavelengthData>",
+            "<WavelengthDataBlock>", "</WavelengthDataBlock>")]
+        blk.reverse()
+        head.reverse()
+        parts = (["<WavelengthData>", "<WavelengthDataBlock>"] + blk +
+                 ["</WavelengthDataBlock>"] + head + ["</WavelengthData>"])
     return "\n".join(parts)
 
 
@@ -182,7 +196,7 @@ def layer(structure, bases, blocks, mat):
 
 
 def klems_blocks(basis, bands, style="window", rows=False, messy=False,
-                 seed0=0, layer_no="System", wtype=None):
+                 seed0=0, layer_no="System", wtype=None, reorder=False):
     out = []
     seed = seed0
     for wl, unit in bands:
@@ -193,7 +207,8 @@ def klems_blocks(basis, bands, style="window", rows=False, messy=False,
             seed += 1
             out.append(wd(wl, unit, d, basis,
                           data_text(matrix(basis, seed), style, rows, messy),
-                          layer=layer_no, wtype=wtype, src=src, det=det))
+                          layer=layer_no, wtype=wtype, src=src, det=det,
+                          reorder=reorder))
     return out
 
 
@@ -261,10 +276,12 @@ def main():
              "<FileType>BSDF</FileType>"), None, "Visible", 4, "Columns")
 
     # IncidentDataStructure Rows (Radiance): each line one incident
-    # direction, non-reciprocal values so a transposition shows.
+    # direction, non-reciprocal values so a transposition shows; the
+    # children of WavelengthData and of each block in another order.
     put("rows-half.xml", doc([layer("Rows", [("LBNL/Klems Half", False)],
         klems_blocks("LBNL/Klems Half", [("Visible", "Integral")],
-                     style="g", rows=True, seed0=20), rad_mat)]),
+                     style="g", rows=True, seed0=20, reorder=True),
+        rad_mat)]),
         None, "Visible", 4, "Rows")
 
     # A system of two layers in the schema's shape: one Layer holding a
