@@ -436,7 +436,6 @@ done:
 static int
 reread_doc(struct tr_db *db, struct tr_version *v, struct tr_err *err)
 {
-	static const char *const bands[] = { "Visible", "Solar" };
 	struct tr_submission *s = &v->sub;
 	struct tr_stmt *st = NULL;
 	const char *path = NULL;
@@ -462,8 +461,9 @@ reread_doc(struct tr_db *db, struct tr_version *v, struct tr_err *err)
 		struct tr_bsdf_doc doc;
 		size_t ns = 0;
 
-		for (k = 0; k < 2 && data != NULL; k++) {
-			if (tr_ingest_bsdf_xml_doc(path, data, n, bands[k],
+		for (k = 0; k < 1 && data != NULL; k++) {
+			/* NULL: Visible, else Solar, else the first band */
+			if (tr_ingest_bsdf_xml_doc(path, data, n, NULL,
 			    &sets, &ns, &doc, &e2) < 0) {
 				tr_err_clear(&e2);
 				continue;
