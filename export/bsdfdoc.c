@@ -322,7 +322,7 @@ put_block(const struct tr_bsdf_block *k, struct tr_buf *b,
 		rc = put_el(b, "\t\t\t\t", "AngleBasis", NULL,
 		    "LBNL/Shirley-Chiu", err);
 	else if ((rc = put_el(b, "\t\t\t\t", "ColumnAngleBasis", NULL,
-	    k->column_basis, err)) == 0)
+	    k->column_basis, err)) == 0 && k->row_basis != NULL)
 		rc = put_el(b, "\t\t\t\t", "RowAngleBasis", NULL,
 		    k->row_basis, err);
 	if (rc < 0 || (rc = put_el(b, "\t\t\t\t", "ScatteringDataType", NULL,

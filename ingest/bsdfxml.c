@@ -588,8 +588,10 @@ keep(struct bx *b, char **dst, const char *text)
 	return 0;
 }
 
-/* Read one WavelengthDataBlock of band wl (WavelengthData wd) into the
- * document; when the band is the one wanted, note it for the sets too. */
+/* Read one WavelengthDataBlock of band wl (WavelengthData wd, of the
+ * Layer b->layer) into the document, with its band's unit and type and
+ * its LayerNumber (NULL: none); choose_band later picks the blocks of the
+ * sets. */
 static int
 read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
     const char *wl_unit, const char *wl_type, const char *layer_no)
@@ -598,7 +600,7 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 	char t[TEXT_MAX], cn[TEXT_MAX], rn[TEXT_MAX], ss[TEXT_MAX],
 	    ds[TEXT_MAX];
 	struct tr_bsdf_block *db;
-	xmlNodePtr dn, cb, rb, sd, st;
+	xmlNodePtr dn, cb, rb = NULL, sd, st;
 	size_t k;
 	int d, rc, absorbed;
 
@@ -638,10 +640,14 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 		if ((rc = child_text(b, blk, "ColumnAngleBasis", 1, cn,
 		    sizeof(cn), &cb)) < 0 ||
 		    (rc = find_basis(b, cb, cn, &col)) < 0 ||
-		    (rc = child_text(b, blk, "RowAngleBasis", 1, rn,
+		    (rc = child_text(b, blk, "RowAngleBasis", !absorbed, rn,
 		    sizeof(rn), &rb)) < 0 ||
-		    (rc = find_basis(b, rb, rn, &row)) < 0)
+		    (rb != NULL && (rc = find_basis(b, rb, rn, &row)) < 0))
 			return rc;
+		/* An absorptance (one value per incidence) may name only
+		 * its incident basis: the schema does not ask for both. */
+		if (rb == NULL)
+			row = col;
 		if (col != row && !absorbed)
 			return fail(b, rb, TR_EPARSE, "RowAngleBasis '%s' "
 			    "differs from ColumnAngleBasis '%s' (transreg reads "
@@ -681,7 +687,8 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 	    (rc = keep(b, &db->direction, d < N_DIR ? dirs[d].name :
 	    absorbed == 1 ? "Absorbed Front" : "Absorbed Back")) < 0 ||
 	    (rc = keep(b, &db->column_basis, col ? col->name : NULL)) < 0 ||
-	    (rc = keep(b, &db->row_basis, row ? row->name : NULL)) < 0 ||
+	    (rc = keep(b, &db->row_basis, rb != NULL && row ? row->name :
+	    NULL)) < 0 ||
 	    (rc = keep(b, &db->data_type, st ? t : NULL)) < 0)
 		return rc;
 	if (db->wavelength == NULL &&

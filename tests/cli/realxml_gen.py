@@ -295,10 +295,16 @@ def main():
         for side in ("Front", "Back"):
             vals = ", ".join("%.6f" % (0.05 + 0.01 * int(ln) + 0.001 * k)
                              for k in range(41))
-            blocks.append(wd("Solar", "Integral", "Absorbed " + side,
-                             "LBNL/Klems Quarter", "\n" + vals + "\n",
-                             layer=ln, src="ASTM E891 Table 1 Direct AM1_5.ssp",
-                             det="None", dtype=None))
+            b = wd("Solar", "Integral", "Absorbed " + side,
+                   "LBNL/Klems Quarter", "\n" + vals + "\n",
+                   layer=ln, src="ASTM E891 Table 1 Direct AM1_5.ssp",
+                   det="None", dtype=None)
+            if ln == "2":
+                # a vector names its incident basis only (the schema's
+                # choice group does not ask for RowAngleBasis)
+                b = b.replace("<RowAngleBasis>LBNL/Klems Quarter"
+                              "</RowAngleBasis>\n", "")
+            blocks.append(b)
     mats = ('<Material LayerNumber="1">\n<Name>Clear 6 mm</Name>\n'
             '<Thickness unit="Millimeter">6</Thickness>\n'
             '<DeviceType>Specular glass</DeviceType>\n</Material>\n'
