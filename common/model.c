@@ -322,6 +322,7 @@ tr_bsdf_block_release(struct tr_bsdf_block *b)
 	free(b->wavelength_unit);
 	free(b->wavelength_type);
 	free(b->layer_number);
+	free(b->comments);
 	free(b->source_spectrum);
 	free(b->detector_spectrum);
 	free(b->direction);

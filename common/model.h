@@ -106,6 +106,8 @@ struct tr_bsdf_block {
 					 * and the gonio sets use layer 0) */
 	char	*layer_number;		/* LayerNumber as written ("System",
 					 * "1"), or NULL: none */
+	char	*comments;		/* its WavelengthData's Comments
+					 * element, or NULL */
 	char	*source_spectrum;	/* or NULL */
 	char	*detector_spectrum;	/* or NULL */
 	char	*direction;		/* "Transmission Front", ... */

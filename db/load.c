@@ -369,8 +369,8 @@ load_doc_parts(struct tr_db *db, int64_t doc_id, struct tr_bsdf_doc *d,
 	if ((rc = tr_db__prepare(db, "SELECT wavelength, wavelength_unit, "
 	    "source_spectrum, detector_spectrum, direction, column_basis, "
 	    "row_basis, data_type, tree, n_rows, n_cols, n_values, value, "
-	    "tree_shape, layer, layer_number, wavelength_type FROM bsdf_block "
-	    "WHERE doc_id = ? ORDER BY seq", &st,
+	    "tree_shape, layer, layer_number, wavelength_type, comments FROM "
+	    "bsdf_block WHERE doc_id = ? ORDER BY seq", &st,
 	    err)) < 0)
 		return rc;
 	if ((rc = tr_db__bind(db, st, err, "i", doc_id)) < 0)
@@ -394,6 +394,7 @@ load_doc_parts(struct tr_db *db, int64_t doc_id, struct tr_bsdf_doc *d,
 		b->layer = (int)db->eng->column_int(st, 14);
 		b->layer_number = tr_db__col_dup(db, st, 15);
 		b->wavelength_type = tr_db__col_dup(db, st, 16);
+		b->comments = tr_db__col_dup(db, st, 17);
 		if (nv < 0 || nv > (1L << 22)) {
 			rc = tr_err_set(err, TR_EDB, "bad value count %lld",
 			    (long long)nv);

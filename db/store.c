@@ -257,16 +257,17 @@ put_doc(struct tr_db *db, int64_t version_id, size_t seq,
 		    "(doc_id, seq, wavelength, wavelength_unit, source_spectrum, "
 		    "detector_spectrum, direction, column_basis, row_basis, "
 		    "data_type, tree, n_rows, n_cols, n_values, value, "
-		    "tree_shape, layer, layer_number, wavelength_type) VALUES "
-		    "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-		    "iittttttttiiiibtitt", doc_id, (int64_t)i,
+		    "tree_shape, layer, layer_number, wavelength_type, "
+		    "comments) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+		    "?, ?, ?, ?, ?, ?, ?)", "iittttttttiiiibtittt", doc_id,
+		    (int64_t)i,
 		    b->wavelength, b->wavelength_unit, b->source_spectrum,
 		    b->detector_spectrum, b->direction, b->column_basis,
 		    b->row_basis, b->data_type, (int64_t)b->tree,
 		    (int64_t)b->n_rows, (int64_t)b->n_cols, (int64_t)b->n,
 		    v.data ? (const void *)v.data : (const void *)"", v.len,
 		    b->tree_shape, (int64_t)b->layer, b->layer_number,
-		    b->wavelength_type)) < 0)
+		    b->wavelength_type, b->comments)) < 0)
 			goto done;
 	}
 	if (seq == 0) {

@@ -314,6 +314,8 @@ put_block(const struct tr_bsdf_block *k, struct tr_buf *b,
 	    "SourceSpectrum", NULL, k->source_spectrum, err)) < 0) ||
 	    (k->detector_spectrum != NULL && (rc = put_el(b, "\t\t\t",
 	    "DetectorSpectrum", NULL, k->detector_spectrum, err)) < 0) ||
+	    (k->comments != NULL && (rc = put_el(b, "\t\t\t", "Comments",
+	    NULL, k->comments, err)) < 0) ||
 	    (rc = tr_buf_puts(b, "\t\t\t<WavelengthDataBlock>\n", err)) < 0 ||
 	    (rc = put_el(b, "\t\t\t\t", "WavelengthDataDirection", NULL,
 	    k->direction, err)) < 0)

@@ -594,7 +594,8 @@ keep(struct bx *b, char **dst, const char *text)
  * sets. */
 static int
 read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
-    const char *wl_unit, const char *wl_type, const char *layer_no)
+    const char *wl_unit, const char *wl_type, const char *layer_no,
+    const char *comments)
 {
 	const struct tr_klems_basis *col = NULL, *row = NULL;
 	char t[TEXT_MAX], cn[TEXT_MAX], rn[TEXT_MAX], ss[TEXT_MAX],
@@ -682,6 +683,7 @@ read_block(struct bx *b, xmlNodePtr wd, xmlNodePtr blk, const char *wl,
 	    (rc = keep(b, &db->wavelength_unit, wl_unit)) < 0 ||
 	    (rc = keep(b, &db->wavelength_type, wl_type)) < 0 ||
 	    (rc = keep(b, &db->layer_number, layer_no)) < 0 ||
+	    (rc = keep(b, &db->comments, comments)) < 0 ||
 	    (rc = keep(b, &db->source_spectrum, ss)) < 0 ||
 	    (rc = keep(b, &db->detector_spectrum, ds)) < 0 ||
 	    (rc = keep(b, &db->direction, d < N_DIR ? dirs[d].name :
@@ -801,9 +803,9 @@ read_all_values(struct bx *b)
 static int
 read_wavelengths(struct bx *b, xmlNodePtr layer)
 {
-	char wl[TEXT_MAX], ln[TEXT_MAX];
+	char wl[TEXT_MAX], ln[TEXT_MAX], cm[TR_MAX_TEXT];
 	xmlChar *unit, *type;
-	xmlNodePtr c, k, w, lnp;
+	xmlNodePtr c, k, w, lnp, cmp;
 	int rc, n_blk;
 
 	for (c = layer->children; c != NULL; c = c->next) {
@@ -812,7 +814,10 @@ read_wavelengths(struct bx *b, xmlNodePtr layer)
 		if ((rc = child_text(b, c, "Wavelength", 1, wl, sizeof(wl),
 		    &w)) < 0 ||
 		    (rc = child_text(b, c, "LayerNumber", 0, ln, sizeof(ln),
-		    &lnp)) < 0)
+		    &lnp)) < 0 ||
+		    (rc = only_child(b, c, "Comments", 0, &cmp)) < 0 ||
+		    (cmp != NULL && (rc = text_of(b, cmp, cm, sizeof(cm),
+		    1)) < 0))
 			return rc;
 		if (b->layer == 0)
 			saw(b, wl);
@@ -830,7 +835,7 @@ read_wavelengths(struct bx *b, xmlNodePtr layer)
 				n_blk++;
 				rc = read_block(b, c, k, wl,
 				    (const char *)unit, (const char *)type,
-				    lnp ? ln : NULL);
+				    lnp ? ln : NULL, cmp ? cm : NULL);
 			}
 		xmlFree(unit);
 		xmlFree(type);

@@ -253,9 +253,13 @@ def main():
     vs = [("Visible", "Integral"), ("Solar", "Integral")]
 
     # WINDOW 6 style, Klems Half: ThetaBounds before nPhis, a comma after
-    # every value, no FileType.
+    # every value, no FileType; a WavelengthData with its Comments.
+    bl = klems_blocks("LBNL/Klems Half", vs)
+    bl[0] = bl[0].replace("<WavelengthDataBlock>", "<Comments>Measured "
+                          "2019 &amp; smoothed &lt;5%</Comments>\n"
+                          "<WavelengthDataBlock>", 1)
     put("klems-half.xml", doc([layer("Columns", [("LBNL/Klems Half", True)],
-        klems_blocks("LBNL/Klems Half", vs),
+        bl,
         material("Half basis shade", "<ThermalConductivity>0.12"
                  "</ThermalConductivity>\n<EmissivityFront>0.84"
                  "</EmissivityFront>\n<EmissivityBack>0.83</EmissivityBack>\n"

@@ -12,7 +12,8 @@
 #       incidence, averaged.
 #   realxml_read.py same ORIGINAL EXPORT
 #       every block of ORIGINAL (by Layer, LayerNumber, Wavelength with
-#       its unit and type, direction) is in EXPORT with the same values:
+#       its unit and type, direction) is in EXPORT with the same values
+#       and its WavelengthData's Comments:
 #       matrices as M[o][i] (Rows transposed), trees leaf for leaf with
 #       the same nesting; prints "N blocks, M values equal", exit 1 on
 #       the first difference.
@@ -114,7 +115,8 @@ def blocks(path):
                 sd = kid(b, "ScatteringData")
                 key = (li, ln or "System", text(wl), wl.get("unit"),
                        wl.get("type"), d)
-                blk = {"key": key, "struct": struct}
+                blk = {"key": key, "struct": struct,
+                       "comments": text(kid(w, "Comments"))}
                 if struct.startswith("TensorTree"):
                     dim = int(struct[-1])
                     blk["tree"], _ = parse_tree(tree_tokens(sd), 0, dim)
@@ -216,6 +218,8 @@ def same(a_path, b_path):
         y = b.get(x["key"])
         if y is None:
             raise SystemExit("block %r is not in the export" % (x["key"],))
+        if x["comments"] != y["comments"]:
+            raise SystemExit("the Comments of %r differ" % (x["key"],))
         if "tree" in x:
             fa, fb = flat(x["tree"]), flat(y.get("tree", ("leaf", [])))
             if fa != fb:
