@@ -198,7 +198,11 @@ tr_tree_eval(const void *tp, double ix, double iy, double ox, double oy)
 
 		if (ix == 0 && iy == 0)
 			c = 1, s = 0;
-		x[0] = 0.5 - 0.5 * sqrt(ix * ix + iy * iy);
+		/* Only x0 in [0, 0.5) is used (bsdf-xml.md section 7):
+		 * normal incidence is just below 0.5, not in the upper half,
+		 * which writers fill with a single 0 (as Radiance keeps
+		 * it, by an FTINY below 0.5). */
+		x[0] = (0.5 - 1e-6) - 0.5 * sqrt(ix * ix + iy * iy);
 		sc(c * ox - s * oy, s * ox + c * oy, &x[1], &x[2]);
 	}
 	return lookup(t, x);

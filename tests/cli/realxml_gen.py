@@ -237,6 +237,30 @@ def tt4_text(seed):
     return "\n{\n" + "\n".join(nodes) + "\n}\n"
 
 
+def tt3_text(seed):
+    """An isotropic TensorTree3 as genBSDF writes one: a root of 8 nodes
+    (one per half of x0, x1, x2), those of the upper half of x0 (which
+    Radiance never reaches) a single 0, the others 4^3 leaf grids (last
+    coordinate fastest), with a comment inside."""
+    nodes = []
+    for c in range(8):
+        if c & 1:
+            nodes.append("  { 0 }")
+            continue
+        b = [(c >> d) & 1 for d in range(3)]
+        vals = []
+        for g in range(64):
+            j = [(g >> 4) & 3, (g >> 2) & 3, g & 3]
+            x = [0.5 * b[d] + 0.125 * j[d] + 0.0625 for d in range(3)]
+            r2 = (x[1] - 0.5) ** 2 + (x[2] - 0.5) ** 2
+            v = 0.08 + 0.3 * math.exp(-8 * r2) * (0.5 + x[0]) + 0.01 * seed
+            vals.append("%.5e" % v)
+        rows = [" ".join(vals[k:k + 16]) for k in range(0, 64, 16)]
+        nodes.append("  {\n    " + "\n    ".join(rows) + "\n  }")
+    nodes.insert(3, "  <!-- genBSDF: tree of depth 3 -->")
+    return "\n{\n" + "\n".join(nodes) + "\n}\n"
+
+
 def main():
     out = sys.argv[1]
     os.makedirs(out, exist_ok=True)
@@ -410,6 +434,14 @@ def main():
         material("Anisotropic prism film"))],
         head="<WindowElementType>System</WindowElementType>\n"
              "<FileType>BSDF</FileType>"), None, "Visible", 2, "TensorTree4")
+
+    # TensorTree3 (isotropic), Visible and Solar, front transmission.
+    bl = [wd(wl, "Integral", "Transmission Front", "tree", tt3_text(k))
+          for k, wl in enumerate(("Visible", "Solar"))]
+    put("tt3.xml", doc([layer("TensorTree3", [], bl,
+        material("Isotropic light shelf film"))],
+        head="<WindowElementType>System</WindowElementType>\n"
+             "<FileType>BSDF</FileType>"), None, "Visible", 1, "TensorTree3")
 
     with open(os.path.join(out, "cases"), "w") as f:
         f.write("\n".join(cases) + "\n")

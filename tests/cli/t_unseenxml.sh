@@ -5,7 +5,8 @@
 # layer), two Layer elements, spectral bands in nanometres, NIR/Solar
 # only, every separator with comments and CRLF, a namespace prefix with
 # a UTF-8 BOM and an IGSDB-like root, ISO-8859-1, UTF-16, no Material,
-# and an anisotropic TensorTree4.  They are made by tests/cli/realxml_gen.py
+# an anisotropic TensorTree4 and an isotropic TensorTree3 (Visible and
+# Solar, a comment inside its data).  They are made by tests/cli/realxml_gen.py
 # from the format notes (not from transreg), and checked by an
 # independent reader, tests/cli/realxml_read.py (Python's XML parser):
 #  - T(0) from transreg (check --json) equals the file's own column sum
@@ -71,7 +72,7 @@ while read -r f band ndir structure; do
 	python3 "$RD" same "$T/$slug/$f" "$x" >"$T/same" 2>&1
 	r=$?
 	check "$f: every block of every band in the export, value for value ($(cat "$T/same"))" [ "$r" -eq 0 ]
-	if [ "$structure" = TensorTree4 ]; then
+	if [ "${structure#TensorTree}" != "$structure" ]; then
 		:	# no trees in the XSD: the reader above checked it
 	elif ! command -v xmllint >/dev/null 2>&1 || [ ! -f "$XSD" ]; then
 		skip "$f: the export validates against BSDF-v1.7.7.xsd" "no xmllint or XSD"
