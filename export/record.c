@@ -110,12 +110,25 @@ tr_record_summary(const struct tr_submission *s)
 	json_t *o;
 	int c;
 
-	if (s->n_docs == 0 || tr_summary_of(&s->docs[0], &sm, &err) < 0)
+	json_t *from, *why;
+
+	if (tr_summary_of_sub(s, &sm, &err) < 0)
 		return json_null();
 	o = json_object();
-	for (c = 0; c < TR_SUM_N; c++)
+	from = json_object();
+	why = json_object();
+	for (c = 0; c < TR_SUM_N; c++) {
 		json_object_set_new(o, tr_summary_name(c),
 		    tr_record_num(sm.v[c]));
+		if (!isnan(sm.v[c]) && sm.from[c] != NULL)
+			json_object_set_new(from, tr_summary_name(c),
+			    json_string(sm.from[c]));
+		if (isnan(sm.v[c]) && sm.why[c] != NULL)
+			json_object_set_new(why, tr_summary_name(c),
+			    json_string(sm.why[c]));
+	}
+	json_object_set_new(o, "sources", from);
+	json_object_set_new(o, "not_derived", why);
 	return o;
 }
 
@@ -133,14 +146,16 @@ tr_record_bsdf(const struct tr_submission *s)
 	for (i = 0; i < d->n_blocks; i++) {
 		const struct tr_bsdf_block *b = &d->blocks[i];
 
-		json_array_append_new(blocks, json_pack("{s:s, s:o, s:s, s:o, "
-		    "s:I, s:I, s:I}", "wavelength", b->wavelength, "unit",
-		    tr_record_str(b->wavelength_unit), "direction",
+		json_array_append_new(blocks, json_pack("{s:s, s:o, s:o, s:s, "
+		    "s:o, s:I, s:I, s:I, s:I, s:o}", "wavelength",
+		    b->wavelength, "unit", tr_record_str(b->wavelength_unit),
+		    "type", tr_record_str(b->wavelength_type), "direction",
 		    b->direction, "basis", b->tree ? json_string(b->tree == 3 ?
 		    "TensorTree3" : "TensorTree4") :
 		    tr_record_str(b->column_basis), "rows",
 		    (json_int_t)b->n_rows, "columns", (json_int_t)b->n_cols,
-		    "values", (json_int_t)b->n));
+		    "values", (json_int_t)b->n, "layer", (json_int_t)b->layer +
+		    1, "layer_number", tr_record_str(b->layer_number)));
 	}
 	mat = json_object();
 	for (i = 0; i < d->n_fields; i++) {
@@ -173,6 +188,7 @@ tr_record_add_data(json_t *root, const struct tr_submission *s)
 	json_object_set_new(root, "sphere_curves", arr);
 	json_object_set_new(root, "raw_files", tr_record_raw_files(s));
 	json_object_set_new(root, "bsdf_xml", tr_record_bsdf(s));
+	json_object_set_new(root, "summary", tr_record_summary(s));
 }
 
 json_t *
