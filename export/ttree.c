@@ -66,7 +66,13 @@
 #include "qa/qa.h"
 
 #define TT_FTINY	1e-6		/* Radiance's, in x0 */
-#define RES		256		/* integer positions: 1 / RES */
+#define RES		1024		/* integer positions: 1 / RES, the
+					 * finest cells */
+#define TOL		0.009		/* a transmission cell is split while
+					 * the curve departs more from it */
+#define COMP_V		0.5		/* planned |g - 1| of the leaves that
+					 * carry a split cell's steps */
+#define LIM_DEG		75		/* ... for incidences up to here */
 #define REFL_N		32
 #define SCALE_STEP	0.5		/* degrees, reciprocity's table */
 #define NSCALE		181
@@ -126,12 +132,27 @@ struct model {
 	double		 rd, rs;	/* M_DECLARED */
 };
 
-/* One slice: the outgoing values of x0 cell j at n cells per unit. */
+/* One slice: the outgoing values of x0 cell j at n cells per unit.  A
+ * base slice holds all n x n cells (idx NULL, cell i1 * n + i2 at v[i]);
+ * a refined one (a half of a split slice's x0 cell, at 2n) only the
+ * children of its parent's split cells (idx[k] = i1 * n + i2, sorted).
+ * A split cell is a branch of the tree: its value is not written, its
+ * eight children are in child[0] (lower x0 half) and child[1]. */
 struct slice {
-	int	 n, j;
-	double	 theta_deg;		/* representative incidence */
-	double	 t;			/* pi / n^2 sum v, as written */
-	double	*v;			/* n x n, x1 slower */
+	int		 n, j;
+	double		 theta_deg;	/* representative incidence */
+	double		 target;	/* what T is made to be here */
+	double		 t;		/* T of an incidence in this cell, as
+					 * written (a leaf cell; else its
+					 * unsplit leaves' and ancestors') */
+	double		 g;		/* its unsplit leaves: value over the
+					 * measured shape scaled to target */
+	size_t		 nc;		/* cells held */
+	unsigned	*idx;
+	double		*v;
+	unsigned char	*split;		/* NULL: none */
+	size_t		 nsplit;
+	struct slice	*child[2];
 };
 
 struct tree {
@@ -140,6 +161,12 @@ struct tree {
 	size_t		 ns;
 	struct slice	*s;
 	struct tr_buf	 note;
+	int		 refine;	/* follow the curve between angles */
+	const double	*ang;		/* the curve's angles */
+	size_t		 n_ang;
+	size_t		 n_values, n_refined;
+	double		 worst_g;	/* max |g - 1| */
+	int		 finest;
 };
 
 /* --- numbers --------------------------------------------------------- */
@@ -473,15 +500,34 @@ fill_slice(const struct model *m, struct slice *sl)
 	}
 	s *= TR_NUM_PI / ((double)n * n);
 	if (m->kind == M_DATA && s > 0)
-		f = target_at(m, sl->theta_deg) / s;
+		f = sl->target / s;
 	for (s = 0, i1 = 0; i1 < n * n; i1++) {
 		sl->v[i1] = as_written(sl->v[i1] * f);
 		s += sl->v[i1];
 	}
 	sl->t = s * TR_NUM_PI / ((double)n * n);
+	sl->nc = (size_t)n * (size_t)n;
+	sl->g = 1;
 }
 
 /* --- the trees ------------------------------------------------------- */
+
+static void
+slice_release(struct slice *sl)
+{
+	int k;
+
+	if (sl == NULL)
+		return;
+	for (k = 0; k < 2; k++)
+		if (sl->child[k] != NULL) {
+			slice_release(sl->child[k]);
+			free(sl->child[k]);
+		}
+	free(sl->v);
+	free(sl->idx);
+	free(sl->split);
+}
 
 static void
 tree_release(struct tree *t)
@@ -489,7 +535,7 @@ tree_release(struct tree *t)
 	size_t i;
 
 	for (i = 0; i < t->ns; i++)
-		free(t->s[i].v);
+		slice_release(&t->s[i]);
 	free(t->s);
 	t->s = NULL;
 	t->ns = 0;
@@ -515,16 +561,275 @@ rep_theta(const double *ang, size_t n_ang, double a, double b)
 	return best >= 0 ? best : theta_of(c);
 }
 
+static void
+minmax(const struct model *m, double th, double *mx, double *mn)
+{
+	double v = target_at(m, th);
+
+	*mx = v > *mx ? v : *mx;
+	*mn = v < *mn ? v : *mn;
+}
+
+/* A data model's x0 cell [a, b): its rep angle and target, and the worst
+ * departure of what the slices are scaled to (target_at, linear between
+ * its angles) from the target over the cell's incidences up to LIM_DEG
+ * and the curve's last angle (0 for a cell beyond).  The rep is the
+ * curve's angle in the cell (rep_theta) when the curve departs from its
+ * value by TOL at most over the cell, so that the tree renders the curve
+ * there; else the angle where the curve is the value of least relative
+ * departure, 2 max min / (max + min). */
+static double
+cell_rep(const struct model *m, const double *ang, size_t n_ang, double a,
+    double b, double *theta, double *target)
+{
+	double lo = theta_of(b), hi = theta_of(a), lim = LIM_DEG, mx, mn, t,
+	    e, bd = 1e300, th = theta_of(b);
+	const double *kn = m->curve != NULL ? m->curve->theta_deg : m->gth;
+	size_t k, nk = m->curve != NULL ? m->curve->n : m->ng;
+	int i;
+
+	if (n_ang > 0 && ang[n_ang - 1] < lim)
+		lim = ang[n_ang - 1];
+	*theta = rep_theta(ang, n_ang, a, b);
+	*target = target_at(m, *theta);
+	if (lo > lim)
+		return 0;
+	hi = hi < lim ? hi : lim;
+	mx = -1e300;
+	mn = 1e300;
+	minmax(m, lo, &mx, &mn);
+	minmax(m, hi, &mx, &mn);
+	for (k = 0; k < nk; k++)
+		if (kn[k] > lo && kn[k] < hi)
+			minmax(m, kn[k], &mx, &mn);
+	for (k = 0; k < n_ang; k++)
+		if (ang[k] > lo && ang[k] < hi)
+			minmax(m, ang[k], &mx, &mn);
+	if (mn <= 0)
+		return 0;
+	if (fabs(*theta - theta_of((a + b) / 2)) > 1e-12 || n_ang == 0) {
+		t = *target;
+		e = mx / t - 1 > 1 - mn / t ? mx / t - 1 : 1 - mn / t;
+		if (t > 0 && e <= TOL)
+			return e;
+	}
+	t = 2 * mx * mn / (mx + mn);
+	for (i = 0; i <= 256; i++) {
+		double x = lo + (hi - lo) * i / 256, d = fabs(target_at(m, x) -
+		    t);
+
+		if (d < bd) {
+			bd = d;
+			th = x;
+		}
+	}
+	*theta = th;
+	*target = t;
+	return (mx - mn) / (mx + mn);
+}
+
+/* The share of the outgoing square (of projected solid angle) that x0
+ * cell j of n must split: the cells of its halves that carry the step
+ * between their targets and its own with |g - 1| about COMP_V, and
+ * those the halves split in turn. */
+static double
+need_area(const struct model *m, const double *ang, size_t n_ang, int j,
+    int n)
+{
+	double th, t, e, req = 0;
+	int k;
+
+	e = cell_rep(m, ang, n_ang, (double)j / n, (double)(j + 1) / n, &th,
+	    &t);
+	if (e <= TOL || 2 * n > RES || t <= 0)
+		return 0;
+	for (k = 0; k < 2; k++) {
+		double th2, t2, r;
+
+		(void)cell_rep(m, ang, n_ang, (double)(2 * j + k) / (2 * n),
+		    (double)(2 * j + k + 1) / (2 * n), &th2, &t2);
+		r = fabs(t2 / t - 1) / COMP_V + 8.0 / (4.0 * n * n) +
+		    need_area(m, ang, n_ang, 2 * j + k, 2 * n);
+		req = r > req ? r : req;
+	}
+	return req < 0.75 ? req : 0.75;
+}
+
+/* The order in which a slice's cells are split: bit-reversed Morton
+ * order, so that any first k of them are spread over the square. */
+static unsigned long
+spread_key(unsigned i1, unsigned i2, int n)
+{
+	unsigned long m = 0, r = 0;
+	int b, nb = 0;
+
+	while ((1 << nb) < n)
+		nb++;
+	for (b = 0; b < nb; b++)
+		m |= (unsigned long)((i1 >> b) & 1) << (2 * b + 1) |
+		    (unsigned long)((i2 >> b) & 1) << (2 * b);
+	for (b = 0; b < 2 * nb; b++)
+		r |= ((m >> b) & 1) << (2 * nb - 1 - b);
+	return r;
+}
+
+struct keyed {
+	unsigned long	key;
+	size_t		at;
+};
+
+static int
+cmp_keyed(const void *a, const void *b)
+{
+	unsigned long x = ((const struct keyed *)a)->key;
+	unsigned long y = ((const struct keyed *)b)->key;
+
+	return x < y ? -1 : x > y;
+}
+
+static int
+cmp_uint(const void *a, const void *b)
+{
+	unsigned x = *(const unsigned *)a, y = *(const unsigned *)b;
+
+	return x < y ? -1 : x > y;
+}
+
+static unsigned
+cell_code(const struct slice *sl, size_t i)
+{
+	return sl->idx != NULL ? sl->idx[i] : (unsigned)i;
+}
+
+/* Split slice sl where its x0 cell needs it, set its unsplit leaves so
+ * that T here is its target with the ancestors' leaves (f_above), and
+ * build the halves.  sl->v holds the measured shape at its rep, scaled
+ * to its target. */
+static int
+slice_refine(struct tree *t, const struct model *m, struct slice *sl,
+    double f_above, int depth, struct tr_err *err)
+{
+	double need, ns = 0, nu = 0, g = 1, w = TR_NUM_PI / ((double)sl->n *
+	    sl->n), uw = 0;
+	size_t i, k = 0;
+	int h;
+
+	need = t->refine && m->kind == M_DATA ? need_area(m, t->ang,
+	    t->n_ang, sl->j, sl->n) : 0;
+	if (need > 0) {
+		struct keyed *ord;
+
+		k = (size_t)ceil(need * sl->n * sl->n);
+		k = k >= sl->nc ? sl->nc - 1 : k;
+		if ((ord = malloc(sl->nc * sizeof(*ord))) == NULL ||
+		    (sl->split = calloc(sl->nc, 1)) == NULL) {
+			free(ord);
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		}
+		for (i = 0; i < sl->nc; i++) {
+			unsigned c = cell_code(sl, i);
+
+			ord[i].key = spread_key(c / (unsigned)sl->n,
+			    c % (unsigned)sl->n, sl->n);
+			ord[i].at = i;
+		}
+		qsort(ord, sl->nc, sizeof(*ord), cmp_keyed);
+		for (i = 0; i < k; i++)
+			sl->split[ord[i].at] = 1;
+		free(ord);
+		sl->nsplit = k;
+	}
+	for (i = 0; i < sl->nc; i++)
+		if (sl->split != NULL && sl->split[i])
+			ns += sl->v[i] * w;
+		else
+			nu += sl->v[i] * w;
+	if (depth > 0 || k > 0)
+		g = nu > 0 ? (sl->target - f_above - ns) / nu : 1;
+	g = g < 0 ? 0 : g;
+	for (i = 0; i < sl->nc; i++)
+		if (sl->split == NULL || !sl->split[i]) {
+			if (g != 1)
+				sl->v[i] = as_written(sl->v[i] * g);
+			uw += sl->v[i];
+			t->n_values++;
+		}
+	sl->g = g;
+	sl->t = f_above + uw * w;
+	if (depth > 0 || k > 0) {
+		t->n_refined++;
+		if (fabs(g - 1) > t->worst_g)
+			t->worst_g = fabs(g - 1);
+	}
+	if (sl->n > t->finest)
+		t->finest = sl->n;
+	if (k == 0)
+		return 0;
+	for (h = 0; h < 2; h++) {
+		struct slice *c;
+		double hs = 0, f;
+		int n2 = 2 * sl->n, a, b, q;
+		size_t at = 0;
+
+		if ((c = calloc(1, sizeof(*c))) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		sl->child[h] = c;
+		c->n = n2;
+		c->j = 2 * sl->j + h;
+		(void)cell_rep(m, t->ang, t->n_ang, (double)c->j / n2,
+		    (double)(c->j + 1) / n2, &c->theta_deg, &c->target);
+		c->nc = 4 * k;
+		if ((c->idx = malloc(c->nc * sizeof(*c->idx))) == NULL ||
+		    (c->v = malloc(c->nc * sizeof(*c->v))) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		for (i = 0; i < sl->nc; i++) {
+			unsigned cc = cell_code(sl, i);
+			unsigned i1 = cc / (unsigned)sl->n, i2 = cc %
+			    (unsigned)sl->n;
+
+			if (!sl->split[i])
+				continue;
+			for (a = 0; a < 2; a++)
+				for (b = 0; b < 2; b++)
+					c->idx[at++] = (2 * i1 + (unsigned)a) *
+					    (unsigned)n2 + 2 * i2 + (unsigned)b;
+		}
+		qsort(c->idx, c->nc, sizeof(*c->idx), cmp_uint);
+		/* the shape at the half's rep, scaled so that the split
+		 * cells' share of T goes as the targets: what the halves
+		 * must make up is then the step between the targets alone */
+		for (i = 0; i < c->nc; i++) {
+			double to, ps;
+
+			q = (int)c->idx[i];
+			cell_dir(n2, q / n2, q % n2, &to, &ps);
+			c->v[i] = shape(m, c->theta_deg, to, ps);
+			hs += c->v[i];
+		}
+		hs *= TR_NUM_PI / ((double)n2 * n2);
+		f = hs > 0 && sl->target > 0 ? ns * c->target / sl->target /
+		    hs : 0;
+		for (i = 0; i < c->nc; i++)
+			c->v[i] *= f;
+		if ((q = slice_refine(t, m, c, sl->t, depth + 1, err)) < 0)
+			return q;
+	}
+	return 0;
+}
+
 static int
 tree_build(struct tree *t, const struct region *reg, const struct model *m,
-    const double *ang, size_t n_ang, struct tr_err *err)
+    const double *ang, size_t n_ang, int refine, struct tr_err *err)
 {
 	const struct region *r;
 	size_t cap = 0;
-	int j;
+	int j, rc;
 
 	t->reg = reg;
 	t->present = 1;
+	t->refine = refine && m->kind == M_DATA;
+	t->ang = ang;
+	t->n_ang = n_ang;
 	for (r = reg; r->n > 0; r++)
 		cap += (size_t)((r->hi - r->lo) * r->n + 0.5);
 	if ((t->s = calloc(cap, sizeof(*t->s))) == NULL)
@@ -533,20 +838,36 @@ tree_build(struct tree *t, const struct region *reg, const struct model *m,
 		for (j = (int)(r->lo * r->n + 0.5); j < (int)(r->hi * r->n +
 		    0.5); j++) {
 			struct slice *sl = &t->s[t->ns++];
+			double a = (double)j / r->n, b = (double)(j + 1) / r->n;
 
 			sl->n = r->n;
 			sl->j = j;
-			sl->theta_deg = rep_theta(ang, n_ang, (double)j / r->n,
-			    (double)(j + 1) / r->n);
+			if (t->refine) {
+				(void)cell_rep(m, ang, n_ang, a, b,
+				    &sl->theta_deg, &sl->target);
+			} else {
+				sl->theta_deg = rep_theta(ang, n_ang, a, b);
+				sl->target = m->kind == M_DATA ? target_at(m,
+				    sl->theta_deg) : 0;
+			}
 			if ((sl->v = malloc(sizeof(double) * (size_t)r->n *
 			    (size_t)r->n)) == NULL)
 				return tr_err_set(err, TR_ENOMEM, "out of "
 				    "memory");
 			fill_slice(m, sl);
+			if (!t->refine) {
+				t->n_values += sl->nc;
+				if (sl->n > t->finest)
+					t->finest = sl->n;
+			} else if ((rc = slice_refine(t, m, sl, 0, 0,
+			    err)) < 0) {
+				return rc;
+			}
 		}
 	return 0;
 }
 
+/* A copy of src, which has no split cell. */
 static int
 tree_copy(struct tree *dst, const struct tree *src, struct tr_err *err)
 {
@@ -554,11 +875,16 @@ tree_copy(struct tree *dst, const struct tree *src, struct tr_err *err)
 
 	dst->reg = src->reg;
 	dst->present = 1;
+	dst->n_values = src->n_values;
+	dst->finest = src->finest;
 	if ((dst->s = calloc(src->ns, sizeof(*dst->s))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	for (i = 0; i < src->ns; i++) {
 		size_t nn = (size_t)src->s[i].n * (size_t)src->s[i].n;
 
+		if (src->s[i].nsplit > 0)
+			return tr_err_set(err, TR_EUSAGE, "tensor tree: a "
+			    "refined tree is not copied");
 		dst->s[i] = src->s[i];
 		if ((dst->s[i].v = malloc(sizeof(double) * nn)) == NULL)
 			return tr_err_set(err, TR_ENOMEM, "out of memory");
@@ -591,17 +917,132 @@ slice_at(const struct tree *t, int n, int j)
 	return NULL;
 }
 
-/* The slice holding incidence theta. */
+/* The finest slice holding incidence theta: the one it renders. */
 static const struct slice *
 slice_of(const struct tree *t, double theta_deg)
 {
 	const struct region *r;
+	const struct slice *sl = NULL;
 	double x = x0_of(theta_deg);
 
 	for (r = t->reg; r->n > 0; r++)
 		if (x >= r->lo && x < r->hi)
-			return slice_at(t, r->n, (int)(x * r->n));
-	return NULL;
+			sl = slice_at(t, r->n, (int)(x * r->n));
+	while (sl != NULL && sl->nsplit > 0)
+		sl = sl->child[(int)(x * 2 * sl->n) - 2 * sl->j > 0];
+	return sl;
+}
+
+/* The cell (i1, i2) of slice sl, or (size_t)-1. */
+static size_t
+find_cell(const struct slice *sl, unsigned i1, unsigned i2)
+{
+	unsigned c = i1 * (unsigned)sl->n + i2;
+	size_t lo = 0, hi = sl->nc;
+
+	if (sl->idx == NULL)
+		return c < sl->nc ? c : (size_t)-1;
+	while (lo < hi) {
+		size_t mid = (lo + hi) / 2;
+
+		if (sl->idx[mid] < c)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo < sl->nc && sl->idx[lo] == c ? lo : (size_t)-1;
+}
+
+/* Whether base slices of n over [x, x + sz) split a cell of the outgoing
+ * square (u, v) of side sz (units of 1 / RES). */
+static int
+any_split(const struct tree *t, int n, int x, int u, int v, int sz)
+{
+	int j, s = RES / n;
+	size_t i;
+
+	for (j = x / s; j < (x + sz) / s; j++) {
+		const struct slice *sl = slice_at(t, n, j);
+
+		if (sl == NULL || sl->nsplit == 0)
+			continue;
+		for (i = 0; i < sl->nc; i++) {
+			int i1 = (int)i / n, i2 = (int)i % n;
+
+			if (sl->split[i] && i1 >= u / s && i1 < (u + sz) / s &&
+			    i2 >= v / s && i2 < (v + sz) / s)
+				return 1;
+		}
+	}
+	return 0;
+}
+
+/* Indentation of a node: its depth, at most 4 (the deep branches of
+ * split cells are many). */
+#define IND(depth)	((depth) < 4 ? (depth) : 4)
+
+static int
+put_vals(struct tr_buf *b, const double *v, int nv, int depth,
+    struct tr_err *err)
+{
+	char num[TR_XMLW_NUM_MAX];
+	int i, rc;
+
+	if ((rc = tr_buf_printf(b, err, "%*s{", IND(depth), "")) < 0)
+		return rc;
+	for (i = 0; i < nv; i++) {
+		fmt_g5(num, v[i]);
+		if ((rc = tr_buf_printf(b, err, "%s%s", i % 16 == 0 && nv > 1 ?
+		    "\n" : " ", num)) < 0)
+			return rc;
+	}
+	return tr_buf_puts(b, " }\n", err);
+}
+
+/* Split cell (i1, i2) of slice sl: a branch of its eight children (x0
+ * fastest), or a 2 x 2 x 2 leaf grid when none of them is split. */
+static int
+put_split(const struct slice *sl, unsigned i1, unsigned i2, struct tr_buf *b,
+    int depth, struct tr_err *err)
+{
+	const struct slice *c;
+	size_t ci[8];
+	double v[8];
+	int k, any = 0, rc;
+
+	for (k = 0; k < 8; k++) {
+		c = sl->child[k & 1];
+		ci[k] = c == NULL ? (size_t)-1 : find_cell(c, 2 * i1 +
+		    (unsigned)((k >> 1) & 1), 2 * i2 + (unsigned)((k >> 2) &
+		    1));
+		if (ci[k] == (size_t)-1)
+			return tr_err_set(err, TR_EUSAGE, "tensor tree: a "
+			    "split cell without its children");
+		any |= c->split != NULL && c->split[ci[k]];
+	}
+	if (!any) {
+		/* grid order: x0 slowest, x2 fastest */
+		for (k = 0; k < 8; k++) {
+			int i0 = (k >> 2) & 1, a = (k >> 1) & 1, d = k & 1;
+
+			v[k] = sl->child[i0]->v[ci[i0 | a << 1 | d << 2]];
+		}
+		return put_vals(b, v, 8, depth, err);
+	}
+	if ((rc = tr_buf_printf(b, err, "%*s{\n", IND(depth), "")) < 0)
+		return rc;
+	for (k = 0; k < 8; k++) {
+		c = sl->child[k & 1];
+		if (c->split != NULL && c->split[ci[k]])
+			rc = put_split(c, 2 * i1 + (unsigned)((k >> 1) & 1),
+			    2 * i2 + (unsigned)((k >> 2) & 1), b, depth + 1,
+			    err);
+		else
+			rc = put_vals(b, &c->v[ci[k]], 1, depth + 1, err);
+		if (rc < 0)
+			return rc;
+	}
+	return tr_buf_printf(b, err, "%*s}\n", IND(depth), "");
 }
 
 /* The node at integer position (x, u, v) of side sz (units of 1/RES). */
@@ -612,13 +1053,17 @@ put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
 	char num[TR_XMLW_NUM_MAX];
 	int n, g, i0, i1, i2, k, rc, col = 0;
 
-	if ((rc = tr_buf_printf(b, err, "%*s{", depth, "")) < 0)
-		return rc;
-	if (2 * x >= RES)
+	if (2 * x >= RES) {
+		if ((rc = tr_buf_printf(b, err, "%*s{", depth, "")) < 0)
+			return rc;
 		return tr_buf_puts(b, " 0 }\n", err);
+	}
 	n = region_n(t->reg, (double)x / RES, (double)(x + sz) / RES);
-	if (n == 0 || sz * n < RES) {
-		if ((rc = tr_buf_puts(b, "\n", err)) < 0)
+	if (n > 0 && sz * n == RES && any_split(t, n, x, u, v, sz))
+		return put_split(slice_at(t, n, x / sz), (unsigned)(u / sz),
+		    (unsigned)(v / sz), b, depth, err);
+	if (n == 0 || sz * n < RES || any_split(t, n, x, u, v, sz)) {
+		if ((rc = tr_buf_printf(b, err, "%*s{\n", depth, "")) < 0)
 			return rc;
 		for (k = 0; k < 8; k++)
 			if ((rc = put_node(t, x + (k & 1 ? sz / 2 : 0),
@@ -627,6 +1072,8 @@ put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
 				return rc;
 		return tr_buf_printf(b, err, "%*s}\n", depth, "");
 	}
+	if ((rc = tr_buf_printf(b, err, "%*s{", depth, "")) < 0)
+		return rc;
 	g = sz * n / RES;
 	for (i0 = 0; i0 < g; i0++) {
 		const struct slice *sl = slice_at(t, n, x * n / RES + i0);
@@ -686,6 +1133,19 @@ put_tree_block(const struct tree *t, int k, struct tr_buf *b,
 	    "\t\t</WavelengthData>\n", err);
 }
 
+/* The sum over the leaf x0 cells under sl of T (sin^2 hi - sin^2 lo). */
+static double
+sky_sum(const struct slice *sl)
+{
+	double s1, s2;
+
+	if (sl->nsplit > 0)
+		return sky_sum(sl->child[0]) + sky_sum(sl->child[1]);
+	s1 = sin(theta_of((double)sl->j / sl->n) * TR_NUM_D2R);
+	s2 = sin(theta_of((double)(sl->j + 1) / sl->n) * TR_NUM_D2R);
+	return sl->t * (s1 * s1 - s2 * s2);
+}
+
 /* The fidelity table. */
 static int
 fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
@@ -719,22 +1179,10 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 		}
 	}
 	/* The sky: T_dd = sum over slices of T (sin^2 hi - sin^2 lo). */
-	for (j = 0; j < tr[TF].ns; j++) {
-		const struct slice *sl = &tr[TF].s[j];
-		double s1 = sin(theta_of((double)sl->j / sl->n) * TR_NUM_D2R);
-		double s2 = sin(theta_of((double)(sl->j + 1) / sl->n) *
-		    TR_NUM_D2R);
-
-		tdd += sl->t * (s1 * s1 - s2 * s2);
-	}
-	for (j = 0; tr[RF].present && j < tr[RF].ns; j++) {
-		const struct slice *sl = &tr[RF].s[j];
-		double s1 = sin(theta_of((double)sl->j / sl->n) * TR_NUM_D2R);
-		double s2 = sin(theta_of((double)(sl->j + 1) / sl->n) *
-		    TR_NUM_D2R);
-
-		rdd += sl->t * (s1 * s1 - s2 * s2);
-	}
+	for (j = 0; j < tr[TF].ns; j++)
+		tdd += sky_sum(&tr[TF].s[j]);
+	for (j = 0; tr[RF].present && j < tr[RF].ns; j++)
+		rdd += sky_sum(&tr[RF].s[j]);
 	if (!tr[RF].present)
 		rdd = NAN;
 	fmt_4(b, rm);
@@ -890,7 +1338,7 @@ tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 	    (rc = note_from(&tr[TF].note, TF, set, index, mt[0].curve,
 	    err)) < 0 ||
 	    (rc = tree_build(&tr[TF], trans_regions, &mt[0], cv->theta_deg,
-	    cv->n, err)) < 0)
+	    cv->n, 1, err)) < 0)
 		goto done;
 	if ((set = find_set(s, TR_KIND_BTDF, TR_SIDE_BACK, &index)) != NULL) {
 		if ((rc = model_data(&mt[1], set, prof->theta_match_deg,
@@ -911,7 +1359,7 @@ tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 		mt[1].base = &mt[0];
 	}
 	if ((rc = tree_build(&tr[TB], trans_regions, &mt[1], cv->theta_deg,
-	    cv->n, err)) < 0)
+	    cv->n, 0, err)) < 0)
 		goto done;
 
 	/* Reflection. */
@@ -926,7 +1374,7 @@ tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 		    (rc = note_from(&tr[k].note, k, set, index,
 		    mr[k - RF].curve, err)) < 0 ||
 		    (rc = tree_build(&tr[k], refl_regions, &mr[k - RF],
-		    cv->theta_deg, cv->n, err)) < 0)
+		    cv->theta_deg, cv->n, 0, err)) < 0)
 			goto done;
 	}
 	for (k = RF; k <= RB; k++) {
@@ -947,7 +1395,7 @@ tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 		    s->specular_reflectance : 0;
 		for (k = RF; k <= RB; k++)
 			if ((rc = tree_build(&tr[k], refl_regions, &mr[0],
-			    cv->theta_deg, cv->n, err)) < 0 ||
+			    cv->theta_deg, cv->n, 0, err)) < 0 ||
 			    (rc = tr_buf_printf(&tr[k].note, err, "%s: no BRDF "
 			    "set; from the declared surface reflectances "
 			    "(manifest), Rd / pi everywhere, Rs in the mirror "

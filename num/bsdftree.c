@@ -207,6 +207,46 @@ tr_tree_eval(const void *tp, double ix, double iy, double ox, double oy)
 	return lookup(t, x);
 }
 
+/* The integral over x1..x(dim-1) of node n (the cube [lo, lo + s) in
+ * x0) at x0. */
+static double
+node_integral(const struct tree *t, const struct tnode *n, double lo,
+    double s, double x0)
+{
+	double sum = 0, h;
+	size_t i, per, k;
+	int j, d;
+
+	if (!n->leaf) {
+		int up = x0 >= lo + s / 2;
+
+		for (k = 0; k < (size_t)1 << t->dim; k++)
+			if ((int)(k & 1) == up)
+				sum += node_integral(t, &t->node[n->first + k],
+				    lo + (up ? s / 2 : 0), s / 2, x0);
+		return sum;
+	}
+	j = (int)((x0 - lo) / s * n->g);
+	j = j < 0 ? 0 : j >= n->g ? n->g - 1 : j;
+	for (per = 1, d = 1; d < t->dim; d++)
+		per *= (size_t)n->g;
+	for (i = 0; i < per; i++)
+		sum += t->value[n->first + (size_t)j * per + i];
+	h = s / n->g;
+	for (d = 1; d < t->dim; d++)
+		sum *= h;
+	return sum;
+}
+
+double
+tr_tree_slice_integral(const void *tp, double x0)
+{
+	const struct tree *t = tp;
+
+	x0 = x0 < 0 ? 0 : x0 >= 1 ? 1 - 1e-12 : x0;
+	return node_integral(t, &t->node[0], 0, 1, x0);
+}
+
 void *
 tr_tree_open(const struct tr_bsdf_block *db, struct tr_err *err)
 {

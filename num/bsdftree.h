@@ -17,6 +17,11 @@ void	 tr_tree_close(void *t);
  * and outgoing (ox, oy, .), Radiance's frame (bsdf-xml.md section 7). */
 double	 tr_tree_eval(const void *t, double ix, double iy, double ox,
 	    double oy);
+/* The integral of the tree over its outgoing coordinates (x1, x2; or
+ * x1..x3) at x0, exactly, from its leaves: for TensorTree3, whose
+ * outgoing square keeps projected solid angle (area pi), pi times it is
+ * the hemispherical sum (T or R) that an incidence at x0 renders. */
+double	 tr_tree_slice_integral(const void *t, double x0);
 /* m[o * N + i] = the mean of the tree over row patch o of basis kb for
  * the incidence at the centre of column patch i (N = kb->npatches). */
 int	 tr_tree_klems(const struct tr_bsdf_block *db,

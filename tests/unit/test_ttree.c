@@ -5,8 +5,9 @@
  * (ingest/bsdfxml.c, which keeps a tree's shape and leaves) and each tree
  * evaluated with num/bsdftree.c, the lookup the reader uses, written
  * apart from the exporter: T(theta) = the integral of the tree over the
- * outgoing hemisphere, cos-weighted (hemi() below), against the
- * example's sphere curve as ingested from its CSV. */
+ * outgoing hemisphere, cos-weighted, exactly from the leaves (tri() below,
+ * x0 computed here as Radiance's bsdf_t.c does) and by lookups (hemi()),
+ * against the example's sphere curve as ingested from its CSV. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,7 +27,8 @@
 
 #define PI	3.14159265358979323846
 #define D2R	(PI / 180.0)
-#define NQ	128		/* quadrature cells per side */
+#define NQ	128		/* quadrature cells per side: reflection */
+#define NQ_FINE	1024		/* the finest cells of the writer */
 
 struct tt {
 	struct tr_submission	*sub;
@@ -112,14 +114,15 @@ tt_release(struct tt *t)
 
 /* T (or R) of tree at incidence theta, azimuth alpha of the vector
  * toward the source (a multiple of 90 degrees): the mean of f over the
- * centres of NQ x NQ equal cells of the unit square carried onto the
+ * centres of nq x nq equal cells of the unit square carried onto the
  * unit disk by the concentric (Shirley-Chiu) map, which keeps area, so
- * each point stands for pi / NQ^2 of projected solid angle.  With NQ =
- * 128, the finest cells the writer uses, every point is a leaf cell's
- * centre after the lookup's turn by a multiple of 90 degrees, and the
- * sum is the tree's exact integral. */
+ * each point stands for pi / nq^2 of projected solid angle.  When no
+ * leaf is smaller than 1 / nq (reflection: 1/32, nq = 128; transmission:
+ * 1/1024, nq = 1024), every point is a leaf cell's centre after the
+ * lookup's turn by a multiple of 90 degrees, and the sum is the tree's
+ * exact integral. */
 static double
-hemi(const void *tree, double theta_deg, double alpha_deg)
+hemi_n(const void *tree, double theta_deg, double alpha_deg, int nq)
 {
 	double ix = -sin(theta_deg * D2R) * cos(alpha_deg * D2R);
 	double iy = -sin(theta_deg * D2R) * sin(alpha_deg * D2R), s = 0;
@@ -129,10 +132,10 @@ hemi(const void *tree, double theta_deg, double alpha_deg)
 		ix = 0;
 	if (fabs(iy) < 1e-15)
 		iy = 0;
-	for (i = 0; i < NQ; i++)
-		for (j = 0; j < NQ; j++) {
-			double a = 2 * (i + 0.5) / NQ - 1;
-			double b = 2 * (j + 0.5) / NQ - 1, r, ph;
+	for (i = 0; i < nq; i++)
+		for (j = 0; j < nq; j++) {
+			double a = 2 * (i + 0.5) / nq - 1;
+			double b = 2 * (j + 0.5) / nq - 1, r, ph;
 
 			if (fabs(a) > fabs(b)) {
 				r = a;
@@ -144,7 +147,23 @@ hemi(const void *tree, double theta_deg, double alpha_deg)
 			s += tr_tree_eval(tree, ix, iy, r * cos(ph),
 			    r * sin(ph));
 		}
-	return s * PI / (NQ * NQ);
+	return s * PI / ((double)nq * nq);
+}
+
+static double
+hemi(const void *tree, double theta_deg, double alpha_deg)
+{
+	return hemi_n(tree, theta_deg, alpha_deg, NQ);
+}
+
+/* T (or R) at incidence theta from the leaves: pi times the tree's
+ * integral over the outgoing square at x0 = (0.5 - 1e-6) - 0.5 sin theta
+ * (Radiance's bsdf_t.c; the square keeps projected solid angle). */
+static double
+tri(const void *tree, double theta_deg)
+{
+	return PI * tr_tree_slice_integral(tree, (0.5 - 1e-6) - 0.5 *
+	    sin(theta_deg * D2R));
 }
 
 static const struct tr_sphere_curve *
@@ -225,35 +244,42 @@ ttree_example(void)
 	if (ttf == NULL || ttb == NULL || trf == NULL)
 		goto done;
 	/* T(theta) within 1 % of the sphere curve at every angle of it to
-	 * 75 degrees, at three azimuths (isotropic), and the comment's table
-	 * says the same number (%.4f). */
+	 * 75 degrees, and the comment's table says the same number (%.4f);
+	 * the leaves' integral is the lookups' at three azimuths
+	 * (isotropic) at 0, 42.2 and 72.3 degrees. */
 	for (i = 0; i < c->n; i++) {
-		double th = c->theta_deg[i], tab;
+		double th = c->theta_deg[i], tab, v, e;
 
 		if (th > 75)
 			continue;
-		for (a = 0; a < sizeof(alpha) / sizeof(alpha[0]); a++) {
-			double v = hemi(ttf, th, alpha[a]);
-			double e = fabs(v / c->value[i] - 1);
-
-			if (e > worst) {
-				worst = e;
-				worst_th = th;
-			}
-			CHECK(e <= 0.01);
+		v = tri(ttf, th);
+		e = fabs(v / c->value[i] - 1);
+		if (e > worst) {
+			worst = e;
+			worst_th = th;
 		}
+		CHECK(e < 0.01);
 		tab = table_t(t.text, th);
-		CHECK_NEAR(tab, hemi(ttf, th, 0), 0.00006);
+		CHECK_NEAR(tab, v, 0.00006);
+	}
+	{
+		static const double at3[] = { 0, 42.2, 72.3 };
+
+		for (i = 0; i < 3; i++)
+			for (a = 0; a < sizeof(alpha) / sizeof(alpha[0]); a++)
+				CHECK_NEAR(hemi_n(ttf, at3[i], alpha[a],
+				    NQ_FINE), tri(ttf, at3[i]), 1e-9);
 	}
 	printf("# ttree_example: T(theta) vs the sphere CSV, worst %.3f%% "
 	    "at %g deg\n", worst * 100, worst_th);
-	/* Between the angles: the comment's worst deviation (the curve
-	 * linear between its angles) is the tree's at that angle, and no
-	 * angle of a 0.5-degree scan of 0..75 exceeds it. */
+	/* Between the angles: every 0.1 degree of 0..75 within 1 % of the
+	 * curve linear between its angles, and the comment's worst
+	 * deviation is this scan's. */
 	{
 		const char *p = strstr(t.text, "the worst deviation is ");
-		double stated = NAN, at = NAN, scan = 0, th;
+		double stated = NAN, at = NAN, scan = 0, scan_at = -1;
 		char *q;
+		int k;
 
 		CHECK(p != NULL);
 		if (p != NULL) {
@@ -263,28 +289,30 @@ ttree_example(void)
 				at = strtod(p + 5, NULL);
 		}
 		CHECK(isfinite(stated) && isfinite(at));
-		if (isfinite(at))
-			CHECK_NEAR(fabs(hemi(ttf, at, 0) / tr_num_interp(
-			    c->theta_deg, c->value, c->n, at, 1) - 1), stated,
-			    0.0002);
-		for (th = 0; th <= 75; th += 0.5) {
-			double e = fabs(hemi(ttf, th, 0) / tr_num_interp(
-			    c->theta_deg, c->value, c->n, th, 1) - 1);
+		for (k = 0; k <= 750; k++) {
+			double th = k / 10.0, e = fabs(tri(ttf, th) /
+			    tr_num_interp(c->theta_deg, c->value, c->n, th,
+			    1) - 1);
 
-			scan = e > scan ? e : scan;
+			if (e > scan) {
+				scan = e;
+				scan_at = th;
+			}
 		}
-		CHECK(scan <= stated + 0.0002);
+		CHECK(scan < 0.01);
+		CHECK_NEAR(scan, stated, 0.00006);
+		CHECK_NEAR(scan_at, at, 1e-9);
 		printf("# ttree_example: between the angles, stated %.2f%% at "
-		    "%g deg, a 0.5-degree scan %.2f%%\n", stated * 100, at,
-		    scan * 100);
+		    "%g deg, a 0.1-degree scan %.3f%% at %g deg\n",
+		    stated * 100, at, scan * 100, scan_at);
 	}
 	/* Reciprocity: the back tree's hemispherical-hemispherical
 	 * transmittance is the front's (0.5-degree steps in theta). */
 	for (i = 0; i < 90; i++) {
 		double th = i + 0.5, w = sin(2 * th * D2R) * D2R;
 
-		tdd_f += w * hemi(ttf, th, 0);
-		tdd_b += w * hemi(ttb, th, 0);
+		tdd_f += w * tri(ttf, th);
+		tdd_b += w * tri(ttb, th);
 		if (i % 10 == 0) {
 			double r = hemi(trf, th, 0);
 
