@@ -77,10 +77,11 @@ TR_EXPORT_FORMAT("bsdf-xml", 2, "WINDOW BSDF XML: an imported file as it "
     "complex fenestration",
     tr_export__bsdf_xml,
     (1u << TR_QA_ROTATIONAL_INVARIANCE) | TR_QA_NEED_DERIVED)
-TR_EXPORT_FORMAT("bsdf-ttree", 1, "BSDF XML with Radiance tensor trees "
+TR_EXPORT_FORMAT("bsdf-ttree", 2, "BSDF XML with Radiance tensor trees "
     "(TensorTree3, isotropic) built from the gonio data",
     "Radiance's BSDF material where T(theta) must follow the measured "
-    "curve more finely than the Klems bands (within 1 % at its angles)",
+    "curve more finely than the Klems bands (within 1 % at every angle "
+    "of 0-75 degrees)",
     tr_export__bsdf_ttree,
     (1u << TR_QA_ROTATIONAL_INVARIANCE) | TR_QA_NEED_DERIVED)
 TR_EXPORT_FORMAT("trans-normal", 1, "Radiance trans, total "

@@ -15,14 +15,39 @@
  * (export/bsdfxml.c), which makes registry outgoing azimuth phi_out =
  * phi_in + 180 - psi.
  *
- * Cells.  Every leaf is a cube; a tree's x0 resolution is its outgoing
- * resolution.  Transmission trees use 128 cells per unit in x0 (and in
- * x1, x2) for x0 < 1/32 (theta_in above 69.6 degrees), 64 for x0 < 1/8
- * (above 48.6) and 32 elsewhere: 102400 values.  Reflection trees use 32
+ * Cells.  Every leaf is a cube; a leaf's x0 extent is its outgoing
+ * extent.  The base: transmission trees 128 cells per unit in x0 (and
+ * in x1, x2) for x0 < 1/32 (theta_in above 69.6 degrees), 64 for x0 <
+ * 1/8 (above 48.6) and 32 elsewhere (102400 values); reflection trees 32
  * throughout.  Each x0 cell is one slice of outgoing values; its
- * representative incidence is the angle of the measured curve (the QA
- * transmittance curve: sphere, else gonio) that lies in it (the one
- * nearest its centre when several do), else its centre.
+ * representative incidence (rep) and target: the angle of the measured
+ * curve (the QA transmittance curve: sphere, else gonio) that lies in it
+ * (the one nearest its centre when several do) and the curve there, when
+ * the curve (what the slices are scaled to, linear between its angles)
+ * departs from that by at most TOL (0.9 %) over the cell's incidences to
+ * 75 degrees; else the target 2 max min / (max + min) of the curve over
+ * them and the angle where the curve is nearest it; beyond 75 degrees
+ * and the curve's last angle, the angle in the cell or its centre.
+ *
+ * Refinement (Transmission Front only).  A cell whose curve departs by
+ * more than TOL is split in x0, down to 1/1024: since leaves are cubes,
+ * halving a cell in x0 halves its outgoing cells too, and splitting all
+ * of them would take some 20 million values.  So only a share of its
+ * outgoing cells is split (a branch of eight cubes: two x0 halves of
+ * four), the others stay leaves; the split cells are the first in
+ * bit-reversed Morton order, spread over the square.  In each half, the
+ * unsplit leaves of those children carry the step between the half's
+ * target and the cell's: their values are the measured shape at the
+ * half's rep times g, g chosen so that T there (the ancestors' leaves
+ * plus the half's, as written) is the half's target; the share is sized
+ * so that |g - 1| is about COMP_V (0.5), and the split children's own
+ * share as if unscaled (their halves make up what remains).  So at every
+ * incidence up to 75 degrees T is the target of the finest cell it falls
+ * in (within 0.9 % of the curve), and the leaves that carry the steps
+ * depart from the measured shape by up to |g - 1| (the header states the
+ * largest), spread like a dither: averaged over a neighbourhood of
+ * outgoing directions the tree follows the shape scaled to the curve at
+ * the incidence itself.
  *
  * Values.  The outgoing distribution at theta_in is that of the measured
  * incidences at the two bracketing measured theta_in (all incidences of
@@ -32,13 +57,13 @@
  * (bilinear on lattices, the sector, the nearest sample), a direction
  * outside the covered part by the nearest covered theta_out below it.
  * A block of a side with a sphere curve of its quantity is scaled slice
- * by slice so that the slice's hemispherical sum, pi / N^2 sum v, is the
- * curve at the slice's representative angle (tr_num_interp, the T_dd
- * model beyond the curve), else to the measured incidences' own
- * hemispherical sums (QA quadrature; linear in theta_in, beyond the last
- * the T_dd model for transmission, the last value for reflection): at
- * every angle of the curve the tree renders the curve.  A narrow through peak is interpolated between the measured
- * incidences, not moved (bsdf-xml's Klems export moves it).
+ * by slice so that the slice's hemispherical sum, pi / N^2 sum v, is its
+ * target (the curve at its rep, tr_num_interp, the T_dd model beyond the
+ * curve), else to the measured incidences' own hemispherical sums (QA
+ * quadrature; linear in theta_in, beyond the last the T_dd model for
+ * transmission, the last value for reflection).  A narrow through peak
+ * is interpolated between the measured incidences, not moved (bsdf-xml's
+ * Klems export moves it).
  *
  * Blocks.  Transmission Front from the front BTDF set (required);
  * Transmission Back from the back BTDF set, else by reciprocity of the
@@ -50,8 +75,9 @@
  * both from the declared surface reflectances (Rd / pi everywhere, Rs
  * in the mirror cell).  The opening comment says what each block came
  * from and has the fidelity table: per angle of the curve, the T and R
- * the tree renders there (its slice's sums, from the values as
- * written), the worst deviation between the angles, and the sky. */
+ * the tree renders there (the sums of the leaves at its x0, from the
+ * values as written), the worst deviation between the angles (every 0.1
+ * degree of 0-75), and the sky. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1191,13 +1217,16 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 	tr_xmlw_fixed_trim(e, last < 75 ? last : 75, 2);
 	if ((rc = tr_buf_printf(note, err, "fidelity: what Radiance renders "
 	    "from these trees (nearest leaf, no interpolation), against the "
-	    "measured %s curve. An incidence renders the slice of the x0 cell "
-	    "it falls in (incidences cell theta lo-hi, the slice computed at "
-	    "rep); T = pi / N^2 times the sum of the slice of Transmission "
-	    "Front as written, R the same of Reflection Front; deviation = T "
+	    "measured %s curve. An incidence renders the leaves at its x0: "
+	    "those of the finest x0 cell it falls in (incidences cell theta "
+	    "lo-hi, computed at rep) and of the cells it was split from; T = "
+	    "the sum of their values times their projected solid angles, of "
+	    "Transmission Front as written, R the same of Reflection Front; "
+	    "deviation = T "
 	    "/ measured - 1; R-dev = R / (Rd + Rs) - 1, Rd + Rs = %s (QA); "
 	    "sky: a uniform sky, T_dd (measured) against the integral of the "
-	    "step function T over sin^2 theta, R likewise; extrapolated: rep "
+	    "step function T over sin^2 theta (finest cells), R likewise; "
+	    "extrapolated: rep "
 	    "beyond the last angle of the curve. Between the angles of the "
 	    "curve (every 0.1 degree of 0-%s, against the curve linear "
 	    "between its angles) the worst deviation is %s, at %s degrees\n"
@@ -1415,15 +1444,27 @@ tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 	    "(isotropic; the data are rotationally invariant), Visible, "
 	    "BSDF in sr^-1 (%%.5g); Radiance reads it, WINDOW and the "
 	    "BSDF-v1.7.7 schema do not\n"
-	    "cells: x0 = (0.5 - 1e-6) - 0.5 sin theta_in; transmission 128 "
-	    "cells per unit below x0 1/32 (theta_in above 69.6), 64 below 1/8 "
-	    "(above 48.6), 32 elsewhere; reflection 32; a slice per x0 cell, "
-	    "computed at its rep angle (an angle of the curve in the cell, "
-	    "else its centre)\n"
+	    "cells: x0 = (0.5 - 1e-6) - 0.5 sin theta_in; leaves are cubes; "
+	    "base: transmission 128 cells per unit below x0 1/32 (theta_in "
+	    "above 69.6), 64 below 1/8 (above 48.6), 32 elsewhere; reflection "
+	    "32; a slice per x0 cell, computed at its rep angle and scaled to "
+	    "its target (the curve at an angle of the curve in the cell when "
+	    "the curve departs from that by 0.9 %% at most over the cell, else "
+	    "the value of least relative departure)\n"
+	    "refined: Transmission Front, where the curve departs from the "
+	    "target of a cell by more than 0.9 %% at 0-75 degrees, is split in "
+	    "x0 down to 1/%d; a split cell splits a share of its outgoing "
+	    "cells (spread over the square; splitting all would need some 20 "
+	    "million values), whose unsplit children carry the step in T "
+	    "between the halves: the measured shape times g, g making T of "
+	    "the half its target; %zu cells split, %zu values, finest 1/%d, "
+	    "|g - 1| at most %.2f (those leaves depart from the measured "
+	    "shape by that, spread like a dither)\n"
 	    "outgoing: the measured incidences of the two bracketing "
 	    "theta_in (those of one theta_in averaged, each turned to its "
 	    "phi_in), linear in theta_in; between samples the evaluator "
-	    "of num/quad.h\n")) < 0)
+	    "of num/quad.h\n", RES, tr[TF].n_refined, tr[TF].n_values,
+	    tr[TF].finest, tr[TF].worst_g)) < 0)
 		goto done;
 	for (k = 0; k < NBLK; k++)
 		if ((rc = tr_buf_add(&head, tr[k].note.data, tr[k].note.len,

@@ -219,7 +219,7 @@ ttree_example(void)
 
 	if (tt_load(&t, 0, -1) < 0)
 		goto done;
-	CHECK_CONTAINS(t.text, "export: bsdf-ttree/1");
+	CHECK_CONTAINS(t.text, "export: bsdf-ttree/2");
 	CHECK_CONTAINS(t.text, "<IncidentDataStructure>TensorTree3"
 	    "</IncidentDataStructure>");
 	CHECK_CONTAINS(t.text, "Reflection Back: no BRDF set; ASSUMED equal "
@@ -234,6 +234,15 @@ ttree_example(void)
 	if (tf == NULL || tb == NULL || rf == NULL || rb == NULL || c == NULL)
 		goto done;
 	CHECK_INT(tf->tree, 3);
+	/* The header's count of Transmission Front's values is the tree's. */
+	{
+		const char *p = strstr(t.text, " cells split, ");
+
+		CHECK(p != NULL);
+		if (p != NULL)
+			CHECK_INT((long)strtol(p + strlen(" cells split, "),
+			    NULL, 10), (long)tf->n);
+	}
 	/* Reflection Back is Reflection Front, value for value. */
 	CHECK(rf->n == rb->n && memcmp(rf->value, rb->value, rf->n *
 	    sizeof(double)) == 0);
