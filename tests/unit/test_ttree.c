@@ -234,14 +234,15 @@ ttree_example(void)
 	if (tf == NULL || tb == NULL || rf == NULL || rb == NULL || c == NULL)
 		goto done;
 	CHECK_INT(tf->tree, 3);
-	/* The header's count of Transmission Front's values is the tree's. */
+	/* The header's count of Transmission Front's values is the tree's,
+	 * but for the four { 0 } of the root's children at x0 >= 0.5. */
 	{
 		const char *p = strstr(t.text, " cells split, ");
 
 		CHECK(p != NULL);
 		if (p != NULL)
 			CHECK_INT((long)strtol(p + strlen(" cells split, "),
-			    NULL, 10), (long)tf->n);
+			    NULL, 10) + 4, (long)tf->n);
 	}
 	/* Reflection Back is Reflection Front, value for value. */
 	CHECK(rf->n == rb->n && memcmp(rf->value, rb->value, rf->n *
