@@ -984,21 +984,17 @@ find_cell(const struct slice *sl, unsigned i1, unsigned i2)
 static int
 any_split(const struct tree *t, int n, int x, int u, int v, int sz)
 {
-	int j, s = RES / n;
-	size_t i;
+	int j, s = RES / n, i1, i2;
 
 	for (j = x / s; j < (x + sz) / s; j++) {
 		const struct slice *sl = slice_at(t, n, j);
 
 		if (sl == NULL || sl->nsplit == 0)
 			continue;
-		for (i = 0; i < sl->nc; i++) {
-			int i1 = (int)i / n, i2 = (int)i % n;
-
-			if (sl->split[i] && i1 >= u / s && i1 < (u + sz) / s &&
-			    i2 >= v / s && i2 < (v + sz) / s)
-				return 1;
-		}
+		for (i1 = u / s; i1 < (u + sz) / s; i1++)
+			for (i2 = v / s; i2 < (v + sz) / s; i2++)
+				if (sl->split[i1 * n + i2])
+					return 1;
 	}
 	return 0;
 }
