@@ -47,7 +47,10 @@
  * depart from the measured shape by up to |g - 1| (the header states the
  * largest), spread like a dither: averaged over a neighbourhood of
  * outgoing directions the tree follows the shape scaled to the curve at
- * the incidence itself.
+ * the incidence itself.  A tree holds at most MAX_CELLS refined cells,
+ * spent from normal incidence toward grazing: a curve that would need
+ * more is followed to where they run out, and the fidelity table's worst
+ * deviation says how far off the tree is beyond.
  *
  * Values.  The outgoing distribution at theta_in is that of the measured
  * incidences at the two bracketing measured theta_in (all incidences of
@@ -99,6 +102,9 @@
 #define COMP_V		0.5		/* planned |g - 1| of the leaves that
 					 * carry a split cell's steps */
 #define LIM_DEG		75		/* ... for incidences up to here */
+#define MAX_CELLS	2000000		/* refined cells of a tree, at most:
+					 * a curve that would need more stops
+					 * being followed (the table says so) */
 #define REFL_N		32
 #define SCALE_STEP	0.5		/* degrees, reciprocity's table */
 #define NSCALE		181
@@ -191,6 +197,7 @@ struct tree {
 	const double	*ang;		/* the curve's angles */
 	size_t		 n_ang;
 	size_t		 n_values, n_refined;
+	size_t		 n_cells;	/* held, split or not: for MAX_CELLS */
 	double		 worst_g;	/* max |g - 1| */
 	int		 finest;
 };
@@ -743,10 +750,15 @@ slice_refine(struct tree *t, const struct model *m, struct slice *sl,
 	need = t->refine && m->kind == M_DATA ? need_area(m, t->ang,
 	    t->n_ang, sl->j, sl->n) : 0;
 	if (need > 0) {
-		struct keyed *ord;
-
 		k = (size_t)ceil(need * sl->n * sl->n);
 		k = k >= sl->nc ? sl->nc - 1 : k;
+		if (t->n_cells + 8 * k > MAX_CELLS)
+			k = 0;
+		t->n_cells += 8 * k;
+	}
+	if (k > 0) {
+		struct keyed *ord;
+
 		if ((ord = malloc(sl->nc * sizeof(*ord))) == NULL ||
 		    (sl->split = calloc(sl->nc, 1)) == NULL) {
 			free(ord);
@@ -848,7 +860,7 @@ tree_build(struct tree *t, const struct region *reg, const struct model *m,
     const double *ang, size_t n_ang, int refine, struct tr_err *err)
 {
 	const struct region *r;
-	size_t cap = 0;
+	size_t cap = 0, i;
 	int j, rc;
 
 	t->reg = reg;
@@ -885,11 +897,13 @@ tree_build(struct tree *t, const struct region *reg, const struct model *m,
 				t->n_values += sl->nc;
 				if (sl->n > t->finest)
 					t->finest = sl->n;
-			} else if ((rc = slice_refine(t, m, sl, 0, 0,
-			    err)) < 0) {
-				return rc;
 			}
 		}
+	/* from normal incidence toward grazing, so that a curve that
+	 * would take more than MAX_CELLS is followed where it matters most */
+	for (i = t->ns; t->refine && i-- > 0;)
+		if ((rc = slice_refine(t, m, &t->s[i], 0, 0, err)) < 0)
+			return rc;
 	return 0;
 }
 

@@ -2,3 +2,4 @@
 T(ttree_example)
 T(ttree_declared)
 T(ttree_anisotropic)
+T(ttree_steep)

@@ -40,10 +40,12 @@ struct tt {
 	int			 rc;
 };
 
-/* Export the example (its BRDF set dropped when no_brdf) as bsdf-ttree
- * with profile isotropic iso (-1: from QA), read it back. */
+/* Export the example (its BRDF set dropped when no_brdf; its sphere
+ * curve made 0.24 cos^3 theta, steeper than the finest cells can follow
+ * near grazing, when steep) as bsdf-ttree with profile isotropic iso
+ * (-1: from QA), read it back. */
 static int
-tt_load(struct tt *t, int no_brdf, int iso)
+tt_load_as(struct tt *t, int no_brdf, int iso, int steep)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_qa_profile prof;
@@ -68,6 +70,11 @@ tt_load(struct tt *t, int no_brdf, int iso)
 				t->sub->sets[k++] = t->sub->sets[i];
 		t->sub->n_sets = k;
 	}
+	for (i = 0; steep && i < t->sub->n_curves; i++)
+		if (t->sub->curves[i].quantity == TR_Q_TRANSMITTANCE)
+			for (k = 0; k < t->sub->curves[i].n; k++)
+				t->sub->curves[i].value[k] = 0.24 * pow(cos(
+				    t->sub->curves[i].theta_deg[k] * D2R), 3);
 	tr_qa_profile_init(&prof);
 	prof.isotropic = iso;
 	CHECK_INT(tr_qa_run_checks(t->sub, &prof, &t->run, &err), 0);
@@ -96,6 +103,12 @@ tt_load(struct tt *t, int no_brdf, int iso)
 	}
 	tr_export_out_release(&out);
 	return t->rc;
+}
+
+static int
+tt_load(struct tt *t, int no_brdf, int iso)
+{
+	return tt_load_as(t, no_brdf, iso, 0);
 }
 
 static void
@@ -375,5 +388,60 @@ ttree_anisotropic(void)
 	struct tt t;
 
 	CHECK_INT(tt_load(&t, 0, 0), TR_ENOTFOUND);
+	tt_release(&t);
+}
+
+/* A curve steeper than the finest cells (1/1024 in x0) and the cap on
+ * refined cells let the tree follow near grazing: the tree stays bounded,
+ * refined from normal incidence on (within 1 % to 50 degrees), and the
+ * comment's worst deviation between the angles is what the tree renders
+ * there, found by a 0.1-degree scan here (the tree does not claim what it
+ * cannot do). */
+void
+ttree_steep(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	const struct tr_bsdf_block *tf;
+	const struct tr_sphere_curve *c;
+	struct tt t;
+	void *ttf = NULL;
+	const char *p;
+	double stated = NAN, at = NAN, scan = 0, scan_at = -1, upto50 = 0;
+	char *q;
+	int k;
+
+	if (tt_load_as(&t, 0, -1, 1) < 0)
+		goto done;
+	tf = tr_bsdf_doc_find(&t.doc, "Visible", "Transmission Front");
+	c = sphere(t.sub);
+	CHECK(tf != NULL && c != NULL);
+	if (tf == NULL || c == NULL || (ttf = tr_tree_open(tf, &err)) == NULL)
+		goto done;
+	CHECK(tf->n < 2000000 + 102400);
+	if ((p = strstr(t.text, "the worst deviation is ")) != NULL) {
+		stated = fabs(strtod(p + strlen("the worst deviation is "),
+		    &q)) / 100;
+		if ((p = strstr(q, ", at ")) != NULL)
+			at = strtod(p + 5, NULL);
+	}
+	for (k = 0; k <= 750; k++) {
+		double th = k / 10.0, e = fabs(tri(ttf, th) / tr_num_interp(
+		    c->theta_deg, c->value, c->n, th, 1) - 1);
+
+		if (e > scan) {
+			scan = e;
+			scan_at = th;
+		}
+		if (th <= 50 && e > upto50)
+			upto50 = e;
+	}
+	printf("# ttree_steep: %zu values; stated %.2f%% at %g deg, scan "
+	    "%.3f%% at %g deg; to 50 deg %.3f%%\n", tf->n, stated * 100, at,
+	    scan * 100, scan_at, upto50 * 100);
+	CHECK_NEAR(scan, stated, 0.00006);
+	CHECK_NEAR(scan_at, at, 1e-9);
+	CHECK(upto50 < 0.01);
+done:
+	tr_tree_close(ttf);
 	tt_release(&t);
 }
