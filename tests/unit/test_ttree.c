@@ -5,8 +5,9 @@
  * (ingest/bsdfxml.c, which keeps a tree's shape and leaves) and each tree
  * evaluated with num/bsdftree.c, the lookup the reader uses, written
  * apart from the exporter: T(theta) = the integral of the tree over the
- * outgoing hemisphere, cos-weighted (hemi() below), against the
- * example's sphere curve as ingested from its CSV. */
+ * outgoing hemisphere, cos-weighted, exactly from the leaves (tri() below,
+ * x0 computed here as Radiance's bsdf_t.c does) and by lookups (hemi()),
+ * against the example's sphere curve as ingested from its CSV. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,7 +27,8 @@
 
 #define PI	3.14159265358979323846
 #define D2R	(PI / 180.0)
-#define NQ	128		/* quadrature cells per side */
+#define NQ	128		/* quadrature cells per side: reflection */
+#define NQ_FINE	1024		/* the finest cells of the writer */
 
 struct tt {
 	struct tr_submission	*sub;
@@ -38,10 +40,12 @@ struct tt {
 	int			 rc;
 };
 
-/* Export the example (its BRDF set dropped when no_brdf) as bsdf-ttree
- * with profile isotropic iso (-1: from QA), read it back. */
+/* Export the example (its BRDF set dropped when no_brdf; its sphere
+ * curve made 0.24 cos^3 theta, steeper than the finest cells can follow
+ * near grazing, when steep) as bsdf-ttree with profile isotropic iso
+ * (-1: from QA), read it back. */
 static int
-tt_load(struct tt *t, int no_brdf, int iso)
+tt_load_as(struct tt *t, int no_brdf, int iso, int steep)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_qa_profile prof;
@@ -66,6 +70,11 @@ tt_load(struct tt *t, int no_brdf, int iso)
 				t->sub->sets[k++] = t->sub->sets[i];
 		t->sub->n_sets = k;
 	}
+	for (i = 0; steep && i < t->sub->n_curves; i++)
+		if (t->sub->curves[i].quantity == TR_Q_TRANSMITTANCE)
+			for (k = 0; k < t->sub->curves[i].n; k++)
+				t->sub->curves[i].value[k] = 0.24 * pow(cos(
+				    t->sub->curves[i].theta_deg[k] * D2R), 3);
 	tr_qa_profile_init(&prof);
 	prof.isotropic = iso;
 	CHECK_INT(tr_qa_run_checks(t->sub, &prof, &t->run, &err), 0);
@@ -96,6 +105,12 @@ tt_load(struct tt *t, int no_brdf, int iso)
 	return t->rc;
 }
 
+static int
+tt_load(struct tt *t, int no_brdf, int iso)
+{
+	return tt_load_as(t, no_brdf, iso, 0);
+}
+
 static void
 tt_release(struct tt *t)
 {
@@ -112,14 +127,15 @@ tt_release(struct tt *t)
 
 /* T (or R) of tree at incidence theta, azimuth alpha of the vector
  * toward the source (a multiple of 90 degrees): the mean of f over the
- * centres of NQ x NQ equal cells of the unit square carried onto the
+ * centres of nq x nq equal cells of the unit square carried onto the
  * unit disk by the concentric (Shirley-Chiu) map, which keeps area, so
- * each point stands for pi / NQ^2 of projected solid angle.  With NQ =
- * 128, the finest cells the writer uses, every point is a leaf cell's
- * centre after the lookup's turn by a multiple of 90 degrees, and the
- * sum is the tree's exact integral. */
+ * each point stands for pi / nq^2 of projected solid angle.  When no
+ * leaf is smaller than 1 / nq (reflection: 1/32, nq = 128; transmission:
+ * 1/1024, nq = 1024), every point is a leaf cell's centre after the
+ * lookup's turn by a multiple of 90 degrees, and the sum is the tree's
+ * exact integral. */
 static double
-hemi(const void *tree, double theta_deg, double alpha_deg)
+hemi_n(const void *tree, double theta_deg, double alpha_deg, int nq)
 {
 	double ix = -sin(theta_deg * D2R) * cos(alpha_deg * D2R);
 	double iy = -sin(theta_deg * D2R) * sin(alpha_deg * D2R), s = 0;
@@ -129,10 +145,10 @@ hemi(const void *tree, double theta_deg, double alpha_deg)
 		ix = 0;
 	if (fabs(iy) < 1e-15)
 		iy = 0;
-	for (i = 0; i < NQ; i++)
-		for (j = 0; j < NQ; j++) {
-			double a = 2 * (i + 0.5) / NQ - 1;
-			double b = 2 * (j + 0.5) / NQ - 1, r, ph;
+	for (i = 0; i < nq; i++)
+		for (j = 0; j < nq; j++) {
+			double a = 2 * (i + 0.5) / nq - 1;
+			double b = 2 * (j + 0.5) / nq - 1, r, ph;
 
 			if (fabs(a) > fabs(b)) {
 				r = a;
@@ -144,7 +160,23 @@ hemi(const void *tree, double theta_deg, double alpha_deg)
 			s += tr_tree_eval(tree, ix, iy, r * cos(ph),
 			    r * sin(ph));
 		}
-	return s * PI / (NQ * NQ);
+	return s * PI / ((double)nq * nq);
+}
+
+static double
+hemi(const void *tree, double theta_deg, double alpha_deg)
+{
+	return hemi_n(tree, theta_deg, alpha_deg, NQ);
+}
+
+/* T (or R) at incidence theta from the leaves: pi times the tree's
+ * integral over the outgoing square at x0 = (0.5 - 1e-6) - 0.5 sin theta
+ * (Radiance's bsdf_t.c; the square keeps projected solid angle). */
+static double
+tri(const void *tree, double theta_deg)
+{
+	return PI * tr_tree_slice_integral(tree, (0.5 - 1e-6) - 0.5 *
+	    sin(theta_deg * D2R));
 }
 
 static const struct tr_sphere_curve *
@@ -200,7 +232,7 @@ ttree_example(void)
 
 	if (tt_load(&t, 0, -1) < 0)
 		goto done;
-	CHECK_CONTAINS(t.text, "export: bsdf-ttree/1");
+	CHECK_CONTAINS(t.text, "export: bsdf-ttree/2");
 	CHECK_CONTAINS(t.text, "<IncidentDataStructure>TensorTree3"
 	    "</IncidentDataStructure>");
 	CHECK_CONTAINS(t.text, "Reflection Back: no BRDF set; ASSUMED equal "
@@ -215,6 +247,16 @@ ttree_example(void)
 	if (tf == NULL || tb == NULL || rf == NULL || rb == NULL || c == NULL)
 		goto done;
 	CHECK_INT(tf->tree, 3);
+	/* The header's count of Transmission Front's values is the tree's,
+	 * but for the four { 0 } of the root's children at x0 >= 0.5. */
+	{
+		const char *p = strstr(t.text, " cells split, ");
+
+		CHECK(p != NULL);
+		if (p != NULL)
+			CHECK_INT((long)strtol(p + strlen(" cells split, "),
+			    NULL, 10) + 4, (long)tf->n);
+	}
 	/* Reflection Back is Reflection Front, value for value. */
 	CHECK(rf->n == rb->n && memcmp(rf->value, rb->value, rf->n *
 	    sizeof(double)) == 0);
@@ -225,35 +267,42 @@ ttree_example(void)
 	if (ttf == NULL || ttb == NULL || trf == NULL)
 		goto done;
 	/* T(theta) within 1 % of the sphere curve at every angle of it to
-	 * 75 degrees, at three azimuths (isotropic), and the comment's table
-	 * says the same number (%.4f). */
+	 * 75 degrees, and the comment's table says the same number (%.4f);
+	 * the leaves' integral is the lookups' at three azimuths
+	 * (isotropic) at 0, 42.2 and 72.3 degrees. */
 	for (i = 0; i < c->n; i++) {
-		double th = c->theta_deg[i], tab;
+		double th = c->theta_deg[i], tab, v, e;
 
 		if (th > 75)
 			continue;
-		for (a = 0; a < sizeof(alpha) / sizeof(alpha[0]); a++) {
-			double v = hemi(ttf, th, alpha[a]);
-			double e = fabs(v / c->value[i] - 1);
-
-			if (e > worst) {
-				worst = e;
-				worst_th = th;
-			}
-			CHECK(e <= 0.01);
+		v = tri(ttf, th);
+		e = fabs(v / c->value[i] - 1);
+		if (e > worst) {
+			worst = e;
+			worst_th = th;
 		}
+		CHECK(e < 0.01);
 		tab = table_t(t.text, th);
-		CHECK_NEAR(tab, hemi(ttf, th, 0), 0.00006);
+		CHECK_NEAR(tab, v, 0.00006);
+	}
+	{
+		static const double at3[] = { 0, 42.2, 72.3 };
+
+		for (i = 0; i < 3; i++)
+			for (a = 0; a < sizeof(alpha) / sizeof(alpha[0]); a++)
+				CHECK_NEAR(hemi_n(ttf, at3[i], alpha[a],
+				    NQ_FINE), tri(ttf, at3[i]), 1e-9);
 	}
 	printf("# ttree_example: T(theta) vs the sphere CSV, worst %.3f%% "
 	    "at %g deg\n", worst * 100, worst_th);
-	/* Between the angles: the comment's worst deviation (the curve
-	 * linear between its angles) is the tree's at that angle, and no
-	 * angle of a 0.5-degree scan of 0..75 exceeds it. */
+	/* Between the angles: every 0.1 degree of 0..75 within 1 % of the
+	 * curve linear between its angles, and the comment's worst
+	 * deviation is this scan's. */
 	{
 		const char *p = strstr(t.text, "the worst deviation is ");
-		double stated = NAN, at = NAN, scan = 0, th;
+		double stated = NAN, at = NAN, scan = 0, scan_at = -1;
 		char *q;
+		int k;
 
 		CHECK(p != NULL);
 		if (p != NULL) {
@@ -263,28 +312,30 @@ ttree_example(void)
 				at = strtod(p + 5, NULL);
 		}
 		CHECK(isfinite(stated) && isfinite(at));
-		if (isfinite(at))
-			CHECK_NEAR(fabs(hemi(ttf, at, 0) / tr_num_interp(
-			    c->theta_deg, c->value, c->n, at, 1) - 1), stated,
-			    0.0002);
-		for (th = 0; th <= 75; th += 0.5) {
-			double e = fabs(hemi(ttf, th, 0) / tr_num_interp(
-			    c->theta_deg, c->value, c->n, th, 1) - 1);
+		for (k = 0; k <= 750; k++) {
+			double th = k / 10.0, e = fabs(tri(ttf, th) /
+			    tr_num_interp(c->theta_deg, c->value, c->n, th,
+			    1) - 1);
 
-			scan = e > scan ? e : scan;
+			if (e > scan) {
+				scan = e;
+				scan_at = th;
+			}
 		}
-		CHECK(scan <= stated + 0.0002);
+		CHECK(scan < 0.01);
+		CHECK_NEAR(scan, stated, 0.00006);
+		CHECK_NEAR(scan_at, at, 1e-9);
 		printf("# ttree_example: between the angles, stated %.2f%% at "
-		    "%g deg, a 0.5-degree scan %.2f%%\n", stated * 100, at,
-		    scan * 100);
+		    "%g deg, a 0.1-degree scan %.3f%% at %g deg\n",
+		    stated * 100, at, scan * 100, scan_at);
 	}
 	/* Reciprocity: the back tree's hemispherical-hemispherical
 	 * transmittance is the front's (0.5-degree steps in theta). */
 	for (i = 0; i < 90; i++) {
 		double th = i + 0.5, w = sin(2 * th * D2R) * D2R;
 
-		tdd_f += w * hemi(ttf, th, 0);
-		tdd_b += w * hemi(ttb, th, 0);
+		tdd_f += w * tri(ttf, th);
+		tdd_b += w * tri(ttb, th);
 		if (i % 10 == 0) {
 			double r = hemi(trf, th, 0);
 
@@ -337,5 +388,60 @@ ttree_anisotropic(void)
 	struct tt t;
 
 	CHECK_INT(tt_load(&t, 0, 0), TR_ENOTFOUND);
+	tt_release(&t);
+}
+
+/* A curve steeper than the finest cells (1/1024 in x0) and the cap on
+ * refined cells let the tree follow near grazing: the tree stays bounded,
+ * refined from normal incidence on (within 1 % to 50 degrees), and the
+ * comment's worst deviation between the angles is what the tree renders
+ * there, found by a 0.1-degree scan here (the tree does not claim what it
+ * cannot do). */
+void
+ttree_steep(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	const struct tr_bsdf_block *tf;
+	const struct tr_sphere_curve *c;
+	struct tt t;
+	void *ttf = NULL;
+	const char *p;
+	double stated = NAN, at = NAN, scan = 0, scan_at = -1, upto50 = 0;
+	char *q;
+	int k;
+
+	if (tt_load_as(&t, 0, -1, 1) < 0)
+		goto done;
+	tf = tr_bsdf_doc_find(&t.doc, "Visible", "Transmission Front");
+	c = sphere(t.sub);
+	CHECK(tf != NULL && c != NULL);
+	if (tf == NULL || c == NULL || (ttf = tr_tree_open(tf, &err)) == NULL)
+		goto done;
+	CHECK(tf->n < 2000000 + 102400);
+	if ((p = strstr(t.text, "the worst deviation is ")) != NULL) {
+		stated = fabs(strtod(p + strlen("the worst deviation is "),
+		    &q)) / 100;
+		if ((p = strstr(q, ", at ")) != NULL)
+			at = strtod(p + 5, NULL);
+	}
+	for (k = 0; k <= 750; k++) {
+		double th = k / 10.0, e = fabs(tri(ttf, th) / tr_num_interp(
+		    c->theta_deg, c->value, c->n, th, 1) - 1);
+
+		if (e > scan) {
+			scan = e;
+			scan_at = th;
+		}
+		if (th <= 50 && e > upto50)
+			upto50 = e;
+	}
+	printf("# ttree_steep: %zu values; stated %.2f%% at %g deg, scan "
+	    "%.3f%% at %g deg; to 50 deg %.3f%%\n", tf->n, stated * 100, at,
+	    scan * 100, scan_at, upto50 * 100);
+	CHECK_NEAR(scan, stated, 0.00006);
+	CHECK_NEAR(scan_at, at, 1e-9);
+	CHECK(upto50 < 0.01);
+done:
+	tr_tree_close(ttf);
 	tt_release(&t);
 }
