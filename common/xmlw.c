@@ -133,6 +133,55 @@ tr_xmlw_fixed_trim(char out[TR_XMLW_NUM_MAX], double v, int prec)
 }
 
 void
+tr_xmlw_fixed_or_dash(char out[TR_XMLW_NUM_MAX], double v, int prec)
+{
+	if (!isfinite(v))
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+	else
+		tr_xmlw_fixed(out, v, prec);
+}
+
+void
+tr_xmlw_g(char out[TR_XMLW_NUM_MAX], double v, int digits)
+{
+	char tmp[48];
+	const char *p;
+	size_t n = 0;
+	int dot = 0;
+
+	if (v == 0)
+		v = 0;			/* -0 */
+	if (digits < 1 || digits > 17)
+		digits = 17;
+	snprintf(tmp, sizeof(tmp), "%.*g", digits, v);
+	for (p = tmp; *p != '\0' && n + 1 < TR_XMLW_NUM_MAX; p++) {
+		if ((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' ||
+		    *p == 'e') {
+			out[n++] = *p;
+			dot = 0;
+		} else if (!dot) {
+			out[n++] = '.';	/* the locale's point, any bytes */
+			dot = 1;
+		}
+	}
+	out[n] = '\0';
+}
+
+void
+tr_xmlw_pct(char out[TR_XMLW_NUM_MAX], double v)
+{
+	char num[TR_XMLW_NUM_MAX];
+
+	if (!isfinite(v)) {
+		snprintf(out, TR_XMLW_NUM_MAX, "-");
+		return;
+	}
+	tr_xmlw_fixed(num, fabs(v) * 100, 2);
+	snprintf(out, TR_XMLW_NUM_MAX, "%s%.40s%%", v < 0 && strcmp(num,
+	    "0.00") != 0 ? "-" : "+", num);
+}
+
+void
 tr_xmlw_init(struct tr_xmlw *w, struct tr_err *err)
 {
 	tr_buf_init(&w->buf, TR_XMLW_MAX_BYTES);

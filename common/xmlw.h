@@ -49,6 +49,14 @@ int	tr_xmlw_escape(struct tr_buf *b, const char *s, int flags,
 void	tr_xmlw_fixed(char out[TR_XMLW_NUM_MAX], double v, int prec);
 /* As tr_xmlw_fixed, without trailing zeros (and then '.'): "30", "12.5". */
 void	tr_xmlw_fixed_trim(char out[TR_XMLW_NUM_MAX], double v, int prec);
+/* As tr_xmlw_fixed, "-" for a non-finite v (a table's empty cell). */
+void	tr_xmlw_fixed_or_dash(char out[TR_XMLW_NUM_MAX], double v, int prec);
+/* v as printf's %.{digits}g (digits 1..17), '.' for the decimal point
+ * whatever the locale, zero without a sign. */
+void	tr_xmlw_g(char out[TR_XMLW_NUM_MAX], double v, int digits);
+/* v as a signed percentage with 2 decimals ("+2.62%", "-7.78%", a value
+ * that rounds to zero "+0.00%"), "-" for a non-finite v. */
+void	tr_xmlw_pct(char out[TR_XMLW_NUM_MAX], double v);
 
 /* Start an empty document in w; errors will be filled into err. */
 void	tr_xmlw_init(struct tr_xmlw *w, struct tr_err *err);

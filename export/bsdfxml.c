@@ -171,32 +171,6 @@ struct block_out {
 
 /* --- numbers --------------------------------------------------------- */
 
-/* v as printf's %.6g, with '.' for the decimal point whatever the
- * locale; zero without a sign. */
-static void
-fmt_g6(char out[TR_XMLW_NUM_MAX], double v)
-{
-	char tmp[48];
-	const char *p;
-	size_t n = 0;
-	int dot = 0;
-
-	if (v == 0)
-		v = 0;			/* -0 */
-	snprintf(tmp, sizeof(tmp), "%.6g", v);
-	for (p = tmp; *p != '\0' && n + 1 < TR_XMLW_NUM_MAX; p++) {
-		if ((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' ||
-		    *p == 'e') {
-			out[n++] = *p;
-			dot = 0;
-		} else if (!dot) {
-			out[n++] = '.';	/* the locale's point, any bytes */
-			dot = 1;
-		}
-	}
-	out[n] = '\0';
-}
-
 static int
 cmp_double(const void *a, const void *b)
 {
@@ -1068,7 +1042,7 @@ put_block(const struct geom *g, enum block k, const double *m,
 		return rc;
 	for (o = 0; o < NP && rc == 0; o++) {
 		for (i = 0; i < NP && rc == 0; i++) {
-			fmt_g6(num, m[o * NP + i]);
+			tr_xmlw_g(num, m[o * NP + i], 6);
 			rc = tr_buf_puts(b, num, err);
 			if (rc == 0)
 				rc = tr_buf_puts(b, i + 1 < NP ? " " : "\n", err);
@@ -1114,7 +1088,7 @@ put_document(const struct tr_export_ctx *ctx, const struct geom *g,
 	    "Manufacturer", "", s->manufacturer_name, err)) < 0))
 		goto done;
 	if (s->thickness_mm >= 0) {
-		fmt_g6(num, s->thickness_mm);
+		tr_xmlw_g(num, s->thickness_mm, 6);
 		if ((rc = put_element(b, "\t\t\t", "Thickness",
 		    " unit=\"Millimeter\"", num, err)) < 0)
 			goto done;
@@ -1369,30 +1343,6 @@ apply_variant(const struct tr_export_ctx *ctx, struct block_out *blk,
 
 /* --- fidelity: what the Klems document renders ---------------------- */
 
-/* v as a signed percentage with 2 decimals ("+2.62%"), "-" for NaN. */
-static void
-fmt_pct(char out[TR_XMLW_NUM_MAX], double v)
-{
-	char num[TR_XMLW_NUM_MAX];
-
-	if (!isfinite(v)) {
-		snprintf(out, TR_XMLW_NUM_MAX, "-");
-		return;
-	}
-	tr_xmlw_fixed(num, fabs(v) * 100, 2);
-	snprintf(out, TR_XMLW_NUM_MAX, "%s%.40s%%", v < 0 && strcmp(num,
-	    "0.00") != 0 ? "-" : "+", num);
-}
-
-static void
-fmt_4(char out[TR_XMLW_NUM_MAX], double v)
-{
-	if (!isfinite(v))
-		snprintf(out, TR_XMLW_NUM_MAX, "-");
-	else
-		tr_xmlw_fixed(out, v, 4);
-}
-
 /* The band Radiance's Klems lookup puts theta in: the last whose lower
  * bound is <= theta (fo_getndx in bsdf_m.c). */
 static int
@@ -1481,7 +1431,7 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 		(void)band_sum(g, blk[TF].m, k, &spread);
 	tr_xmlw_fixed(c, spread * 100, 2);
 	snprintf(a, sizeof(a), "%.40s%%", c);
-	fmt_4(b, rm);
+	tr_xmlw_fixed_or_dash(b, rm, 4);
 	if ((rc = tr_buf_printf(note, err, "fidelity: what Radiance renders "
 	    "from these matrices, against the measured %s curve. An incidence "
 	    "renders the column of the Klems patch it falls in, constant "
@@ -1515,8 +1465,8 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 		if (k > 0 && th == bd->lo_deg) {
 			double tb = band_sum(g, blk[TF].m, k - 1, NULL);
 
-			fmt_4(a, tb);
-			fmt_pct(b, mv > 0 ? tb / mv - 1 : NAN);
+			tr_xmlw_fixed_or_dash(a, tb, 4);
+			tr_xmlw_pct(b, mv > 0 ? tb / mv - 1 : NAN);
 			snprintf(note_txt, sizeof(note_txt), "edge (below: %s, "
 			    "%s)", a, b);
 		}
@@ -1527,15 +1477,15 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 			    note_txt[0] != '\0' ? "; " : "", a);
 		}
 		tr_xmlw_fixed_trim(a, th, 2);
-		fmt_4(b, mv);
+		tr_xmlw_fixed_or_dash(b, mv, 4);
 		tr_xmlw_fixed_trim(lo, bd->lo_deg, 1);
 		tr_xmlw_fixed_trim(hi, bd->hi_deg, 1);
 		snprintf(h, sizeof(h), "%s-%s", lo, hi);
 		tr_xmlw_fixed_trim(c, bd->theta_deg, 1);
-		fmt_4(e, t);
-		fmt_pct(f, mv > 0 ? t / mv - 1 : NAN);
-		fmt_4(lo, r);
-		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
+		tr_xmlw_fixed_or_dash(e, t, 4);
+		tr_xmlw_pct(f, mv > 0 ? t / mv - 1 : NAN);
+		tr_xmlw_fixed_or_dash(lo, r, 4);
+		tr_xmlw_pct(hi, rm > 0 ? r / rm - 1 : NAN);
 		if ((rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
 		    "%9s  %6s  %8s  %s\n", a, b, h, c, e, f, lo, hi,
 		    note_txt)) < 0)
@@ -1547,11 +1497,11 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct geom *g,
 
 		double tdd = d->tdd.value * u.ft;
 
-		fmt_4(b, tdd);
-		fmt_4(e, t);
-		fmt_pct(f, tdd > 0 ? t / tdd - 1 : NAN);
-		fmt_4(lo, r);
-		fmt_pct(hi, rm > 0 ? r / rm - 1 : NAN);
+		tr_xmlw_fixed_or_dash(b, tdd, 4);
+		tr_xmlw_fixed_or_dash(e, t, 4);
+		tr_xmlw_pct(f, tdd > 0 ? t / tdd - 1 : NAN);
+		tr_xmlw_fixed_or_dash(lo, r, 4);
+		tr_xmlw_pct(hi, rm > 0 ? r / rm - 1 : NAN);
 		rc = tr_buf_printf(note, err, "  %5s  %8s  %-8s  %6s  %8s  "
 		    "%9s  %6s  %8s\n", "sky", b, "all", "-", e, f, lo, hi);
 	}

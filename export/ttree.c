@@ -204,32 +204,7 @@ struct tree {
 
 /* --- numbers --------------------------------------------------------- */
 
-/* v as %.5g with '.' whatever the locale; zero without a sign. */
-static void
-fmt_g5(char out[TR_XMLW_NUM_MAX], double v)
-{
-	char tmp[48];
-	const char *p;
-	size_t n = 0;
-	int dot = 0;
-
-	if (v == 0)
-		v = 0;
-	snprintf(tmp, sizeof(tmp), "%.5g", v);
-	for (p = tmp; *p != '\0' && n + 1 < TR_XMLW_NUM_MAX; p++) {
-		if ((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' ||
-		    *p == 'e') {
-			out[n++] = *p;
-			dot = 0;
-		} else if (!dot) {
-			out[n++] = '.';
-			dot = 1;
-		}
-	}
-	out[n] = '\0';
-}
-
-/* The double that fmt_g5's text reads back as. */
+/* The double that tr_xmlw_g(.., 5)'s text reads back as. */
 static double
 as_written(double v)
 {
@@ -237,29 +212,6 @@ as_written(double v)
 
 	snprintf(tmp, sizeof(tmp), "%.5g", v);
 	return strtod(tmp, NULL);
-}
-
-static void
-fmt_4(char out[TR_XMLW_NUM_MAX], double v)
-{
-	if (!isfinite(v))
-		snprintf(out, TR_XMLW_NUM_MAX, "-");
-	else
-		tr_xmlw_fixed(out, v, 4);
-}
-
-static void
-fmt_pct(char out[TR_XMLW_NUM_MAX], double v)
-{
-	char num[TR_XMLW_NUM_MAX];
-
-	if (!isfinite(v)) {
-		snprintf(out, TR_XMLW_NUM_MAX, "-");
-		return;
-	}
-	tr_xmlw_fixed(num, fabs(v) * 100, 2);
-	snprintf(out, TR_XMLW_NUM_MAX, "%s%.40s%%", v < 0 && strcmp(num,
-	    "0.00") != 0 ? "-" : "+", num);
 }
 
 /* x0 of incidence theta, and back. */
@@ -1027,7 +979,7 @@ put_vals(struct tr_buf *b, const double *v, int nv, int depth,
 	if ((rc = tr_buf_printf(b, err, "%*s{", IND(depth), "")) < 0)
 		return rc;
 	for (i = 0; i < nv; i++) {
-		fmt_g5(num, v[i]);
+		tr_xmlw_g(num, v[i], 5);
 		if ((rc = tr_buf_printf(b, err, "%s%s", i % 16 == 0 && nv > 1 ?
 		    "\n" : " ", num)) < 0)
 			return rc;
@@ -1119,8 +1071,8 @@ put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
 			    "slice %d of %d", x * n / RES + i0, n);
 		for (i1 = 0; i1 < g; i1++)
 			for (i2 = 0; i2 < g; i2++) {
-				fmt_g5(num, sl->v[(u * n / RES + i1) * n +
-				    v * n / RES + i2]);
+				tr_xmlw_g(num, sl->v[(u * n / RES + i1) * n +
+				    v * n / RES + i2], 5);
 				if ((rc = tr_buf_printf(b, err, "%s%s",
 				    col == 0 ? "\n" : " ", num)) < 0)
 					return rc;
@@ -1221,8 +1173,8 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 		rdd += sky_sum(&tr[RF].s[j]);
 	if (!tr[RF].present)
 		rdd = NAN;
-	fmt_4(b, rm);
-	fmt_pct(a, worst);
+	tr_xmlw_fixed_or_dash(b, rm, 4);
+	tr_xmlw_pct(a, worst);
 	tr_xmlw_fixed_trim(c, worst_th, 1);
 	tr_xmlw_fixed_trim(e, last < 75 ? last : 75, 2);
 	if ((rc = tr_buf_printf(note, err, "fidelity: what Radiance renders "
@@ -1252,25 +1204,25 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 		if (sl == NULL)
 			continue;
 		tr_xmlw_fixed_trim(a, cv->theta_deg[j], 2);
-		fmt_4(b, cv->value[j]);
+		tr_xmlw_fixed_or_dash(b, cv->value[j], 4);
 		tr_xmlw_fixed(lo, theta_of((double)(sl->j + 1) / sl->n), 2);
 		tr_xmlw_fixed(hi, theta_of((double)sl->j / sl->n), 2);
 		snprintf(cell, sizeof(cell), "%s-%s", lo, hi);
 		tr_xmlw_fixed(c, sl->theta_deg, 2);
-		fmt_4(e, sl->t);
-		fmt_pct(f, cv->value[j] > 0 ? sl->t / cv->value[j] - 1 : NAN);
-		fmt_4(g, sr != NULL ? sr->t : NAN);
-		fmt_pct(h, sr != NULL && rm > 0 ? sr->t / rm - 1 : NAN);
+		tr_xmlw_fixed_or_dash(e, sl->t, 4);
+		tr_xmlw_pct(f, cv->value[j] > 0 ? sl->t / cv->value[j] - 1 : NAN);
+		tr_xmlw_fixed_or_dash(g, sr != NULL ? sr->t : NAN, 4);
+		tr_xmlw_pct(h, sr != NULL && rm > 0 ? sr->t / rm - 1 : NAN);
 		if ((rc = tr_buf_printf(note, err, "  %5s  %8s  %-12s  %5s  "
 		    "%8s  %9s  %6s  %8s  %s\n", a, b, cell, c, e, f, g, h,
 		    sl->theta_deg > last + 1e-9 ? "extrapolated" : "")) < 0)
 			return rc;
 	}
-	fmt_4(b, d->tdd.value);
-	fmt_4(e, tdd);
-	fmt_pct(f, d->tdd.value > 0 ? tdd / d->tdd.value - 1 : NAN);
-	fmt_4(g, rdd);
-	fmt_pct(h, rm > 0 ? rdd / rm - 1 : NAN);
+	tr_xmlw_fixed_or_dash(b, d->tdd.value, 4);
+	tr_xmlw_fixed_or_dash(e, tdd, 4);
+	tr_xmlw_pct(f, d->tdd.value > 0 ? tdd / d->tdd.value - 1 : NAN);
+	tr_xmlw_fixed_or_dash(g, rdd, 4);
+	tr_xmlw_pct(h, rm > 0 ? rdd / rm - 1 : NAN);
 	return tr_buf_printf(note, err, "  %5s  %8s  %-12s  %5s  %8s  %9s  "
 	    "%6s  %8s\n", "sky", b, "all", "-", e, f, g, h);
 }
