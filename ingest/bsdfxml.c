@@ -357,9 +357,9 @@ printable(char *buf, size_t len, const char *s, size_t n)
 }
 
 /* The text of element e (its text children, trimmed of white space) into
- * buf, control characters shown as '?'.  Longer than the buffer is an
- * error unless truncate (then cut at a UTF-8 character boundary); so is
- * an element inside. */
+ * buf, control characters but tab and newline shown as '?'.  Longer
+ * than the buffer is an error unless truncate (then cut at a UTF-8
+ * character boundary); so is an element inside. */
 static int
 text_of(struct bx *b, xmlNodePtr e, char *buf, size_t len, int truncate)
 {
@@ -393,8 +393,13 @@ text_of(struct bx *b, xmlNodePtr e, char *buf, size_t len, int truncate)
 	for (start = 0; start < n && strchr(" \t\r\n", buf[start]) != NULL;)
 		start++;
 	memmove(buf, buf + start, n - start + 1);
+	/* Tabs and newlines are the text's own (a Comments element of
+	 * several lines): kept, as every writer of a line-oriented format
+	 * passes the text through common/textw.h; other controls, which XML
+	 * 1.0 cannot hold but as references, are shown as '?'. */
 	for (i = 0; buf[i] != '\0'; i++)
-		if ((unsigned char)buf[i] < 0x20 || buf[i] == 0x7f)
+		if (((unsigned char)buf[i] < 0x20 && buf[i] != '\t' &&
+		    buf[i] != '\n') || buf[i] == 0x7f)
 			buf[i] = '?';
 	return 0;
 }

@@ -277,10 +277,12 @@ def main():
     vs = [("Visible", "Integral"), ("Solar", "Integral")]
 
     # WINDOW 6 style, Klems Half: ThetaBounds before nPhis, a comma after
-    # every value, no FileType; a WavelengthData with its Comments.
+    # every value, no FileType; a WavelengthData with its Comments (two
+    # lines, the second indented by a tab).
     bl = klems_blocks("LBNL/Klems Half", vs)
     bl[0] = bl[0].replace("<WavelengthDataBlock>", "<Comments>Measured "
-                          "2019 &amp; smoothed &lt;5%</Comments>\n"
+                          "2019 &amp; smoothed &lt;5%\n\tsecond line: "
+                          "kept as written</Comments>\n"
                           "<WavelengthDataBlock>", 1)
     put("klems-half.xml", doc([layer("Columns", [("LBNL/Klems Half", True)],
         bl,
