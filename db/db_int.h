@@ -50,6 +50,12 @@ struct tr_db_engine {
 	/* Migrations: engine-specific bookkeeping after one is applied. */
 	int	(*after_migration)(struct tr_db *db, int version,
 		    struct tr_err *err);
+	/* on != 0: the reads until the call with on == 0 copy large BLOBs
+	 * out once (a whole version's samples and files), so they are not
+	 * to be kept mapped: SQLite reads them without its memory map,
+	 * whose touched pages would count in the process's resident size
+	 * beside the copies (docs/performance.md).  A no-op elsewhere. */
+	int	(*bulk_reads)(struct tr_db *db, int on, struct tr_err *err);
 };
 
 struct tr_db {

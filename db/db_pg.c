@@ -658,13 +658,23 @@ pg_after_migration(struct tr_db *db, int version, struct tr_err *err)
 	return 0;
 }
 
+static int
+pg_bulk_reads(struct tr_db *db, int on, struct tr_err *err)
+{
+	/* The rows come over the connection, copied once by libpq. */
+	(void)db;
+	(void)on;
+	(void)err;
+	return 0;
+}
+
 const struct tr_db_engine tr_db__pg = {
 	"postgresql",
 	pg_open, pg_close, pg_exec, pg_begin, pg_commit, pg_rollback,
 	pg_prepare, pg_bind_null, pg_bind_int, pg_bind_real, pg_bind_text,
 	pg_bind_blob, pg_step, pg_reset, pg_column_type, pg_column_int,
 	pg_column_real, pg_column_text, pg_column_blob, pg_finalize,
-	pg_after_migration
+	pg_after_migration, pg_bulk_reads
 };
 
 #else

@@ -375,11 +375,18 @@ sq_after_migration(struct tr_db *db, int version, struct tr_err *err)
 	return sq_exec(db, sql, err);
 }
 
+static int
+sq_bulk_reads(struct tr_db *db, int on, struct tr_err *err)
+{
+	return sq_exec(db, on ? "PRAGMA mmap_size = 0" :
+	    "PRAGMA mmap_size = " MMAP_BYTES, err);
+}
+
 const struct tr_db_engine tr_db__sqlite = {
 	"sqlite",
 	sq_open, sq_close, sq_exec, sq_begin, sq_commit, sq_rollback,
 	sq_prepare, sq_bind_null, sq_bind_int, sq_bind_real, sq_bind_text,
 	sq_bind_blob, sq_step, sq_reset, sq_column_type, sq_column_int,
 	sq_column_real, sq_column_text, sq_column_blob, sq_finalize,
-	sq_after_migration
+	sq_after_migration, sq_bulk_reads
 };

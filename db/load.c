@@ -669,6 +669,30 @@ done:
 	return rc;
 }
 
+/* The measurements: raw files, sets, curves, documents.  Their BLOBs
+ * are copied out once, so they are read as bulk reads (SQLite: not
+ * through the memory map, whose touched pages would double the resident
+ * size of a large version: 145 x 5000 samples, a 37 MB file). */
+static int
+load_body(struct tr_db *db, struct tr_version *v, int flags,
+    struct tr_err *err)
+{
+	struct tr_err err2 = TR_ERR_INIT;
+	int rc;
+
+	if ((rc = db->eng->bulk_reads(db, 1, err)) < 0)
+		return rc;
+	if ((rc = load_raw(db, v, flags & TR_DB_LOAD_RAW, err)) < 0 ||
+	    (rc = load_sets(db, v, err)) < 0 ||
+	    (rc = load_curves(db, v, err)) < 0 ||
+	    (rc = load_docs(db, v, err)) < 0) {
+		/* The first error is the one reported. */
+		(void)db->eng->bulk_reads(db, 0, &err2);
+		return rc;
+	}
+	return db->eng->bulk_reads(db, 0, err);
+}
+
 int
 tr_db_load_version(struct tr_db *db, const char *slug, int version,
     int flags, struct tr_version **out, struct tr_err *err)
@@ -682,11 +706,8 @@ tr_db_load_version(struct tr_db *db, const char *slug, int version,
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	tr_submission_init(&v->sub);
 	if ((rc = load_head(db, slug, version, v, &product_id, err)) < 0 ||
-	    (!(flags & TR_DB_LOAD_HEAD) &&
-	    ((rc = load_raw(db, v, flags & TR_DB_LOAD_RAW, err)) < 0 ||
-	    (rc = load_sets(db, v, err)) < 0 ||
-	    (rc = load_curves(db, v, err)) < 0 ||
-	    (rc = load_docs(db, v, err)) < 0)) ||
+	    (!(flags & TR_DB_LOAD_HEAD) && (rc = load_body(db, v, flags,
+	    err)) < 0) ||
 	    (rc = load_versions(db, product_id, v, err)) < 0) {
 		tr_version_free(v);
 		return rc;
