@@ -115,7 +115,7 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	const struct tr_export_format *fmt[MAX_FORMATS];
 	char slug[128];
 	size_t i;
-	int version, rc = CLI_EXIT_OK;
+	int version, load = 0, rc = CLI_EXIT_OK;
 	size_t n_failed = 0;
 
 	if (cli_parse_ref(ref, slug, sizeof(slug), &version) < 0)
@@ -131,8 +131,12 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 		    err.msg) : cli_fail(&err);
 		goto done;
 	}
-	if (tr_db_load_version(ctx->db, slug, version, TR_DB_LOAD_RAW, &v,
-	    &err) < 0 || ensure_dir(dir, &err) < 0 ||
+	/* The raw files' bytes (a 145 x 5000 set: 19 MB) only when a
+	 * format packs them. */
+	for (i = 0; i < nfmt; i++)
+		if (tr_export_format_needs_raw(fmt[i]))
+			load = TR_DB_LOAD_RAW;
+	if (tr_db_load_version(ctx->db, slug, version, load, &v, &err) < 0 || ensure_dir(dir, &err) < 0 ||
 	    tr_app_export_ctx_stored(ctx->db, v, slug, flags, fmt, nfmt, &run,
 	    &ec, &err) < 0) {
 		rc = cli_fail(&err);

@@ -69,6 +69,12 @@ tr_export_format_has_variants(const struct tr_export_format *fmt)
 }
 
 int
+tr_export_format_needs_raw(const struct tr_export_format *fmt)
+{
+	return strcmp(fmt->name, "bundle") == 0;
+}
+
+int
 tr_export_out_add(struct tr_export_out *out, const char *name,
     const char *media_type, struct tr_buf **buf, struct tr_err *err)
 {

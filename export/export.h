@@ -96,6 +96,11 @@ int	tr_export_run(const struct tr_export_format *fmt,
  * transdata, bsdf-xml), else 0. */
 int	tr_export_format_has_variants(const struct tr_export_format *fmt);
 
+/* 1 when fmt reads the raw files' contents (bundle: it packs them), so
+ * that the version is to be loaded with TR_DB_LOAD_RAW; else 0 (the
+ * others read at most their names, sizes and hashes). */
+int	tr_export_format_needs_raw(const struct tr_export_format *fmt);
+
 /* Add a file called name to out; *buf gets its (empty) buffer, capped at
  * TR_EXPORT_MAX_BYTES.  TR_ETOOBIG past TR_EXPORT_MAX_FILES. */
 int	tr_export_out_add(struct tr_export_out *out, const char *name,

@@ -191,8 +191,8 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	int rc = -1;
 
 	memset(&run, 0, sizeof(run));
-	if (tr_srv__load_visible(r, resp, slug, version, TR_DB_LOAD_RAW,
-	    &v) < 0)
+	if (tr_srv__load_visible(r, resp, slug, version,
+	    tr_export_format_needs_raw(fmt) ? TR_DB_LOAD_RAW : 0, &v) < 0)
 		return -1;
 	if ((out = malloc(sizeof(*out))) == NULL) {
 		tr_srv__error(resp, 500, "internal", "out of memory");
