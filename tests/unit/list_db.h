@@ -1,5 +1,6 @@
 T(db_migrate_is_idempotent)
 T(db_roundtrip_exact)
+T(db_load_without_raw)
 T(db_versions_count_up)
 T(db_refuses_foreign_product)
 T(db_failed_submit_stores_nothing)

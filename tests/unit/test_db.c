@@ -237,6 +237,58 @@ done:
 	testdb_drop(db);
 }
 
+/* Without TR_DB_LOAD_RAW the raw files come with their names, sizes and
+ * hashes (what the JSON record lists) but no bytes; the samples are the
+ * same either way, and a load with the bytes after one without (the
+ * bulk reads switched off and on again) still gives them. */
+void
+db_load_without_raw(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_submission *s = make_sub("maker", "panel");
+	struct tr_version *v = NULL, *w = NULL;
+	const struct tr_incidence *a, *b;
+	int version = 0;
+	size_t i;
+
+	CHECK_INT(tr_db_submit(db, s, "test", &version, &err), 0);
+	CHECK_INT(tr_db_load_version(db, "panel", 0, 0, &v, &err), 0);
+	CHECK_INT(tr_db_load_version(db, "panel", 0, TR_DB_LOAD_RAW, &w,
+	    &err), 0);
+	if (v == NULL || w == NULL)
+		goto done;
+	CHECK_INT(v->sub.n_raw, 3);
+	for (i = 0; i < v->sub.n_raw && i < 3; i++) {
+		CHECK_STR(v->sub.raw[i].path, s->raw[i].path);
+		CHECK_INT(v->sub.raw[i].size, s->raw[i].size);
+		CHECK_STR(v->sub.raw[i].sha256, s->raw[i].sha256);
+		CHECK(v->sub.raw[i].data == NULL);
+		CHECK(w->sub.raw[i].data != NULL);
+		if (w->sub.raw[i].data != NULL)
+			CHECK(memcmp(w->sub.raw[i].data, s->raw[i].data,
+			    s->raw[i].size) == 0);
+	}
+	CHECK_INT(v->sub.n_sets, 2);
+	CHECK_INT(v->sub.sets[0].n_inc, 2);
+	for (i = 0; i < 2; i++) {
+		a = &s->sets[0].inc[i];
+		b = &v->sub.sets[0].inc[i];
+		CHECK_INT(b->n, a->n);
+		if (b->n != a->n)
+			continue;
+		CHECK(memcmp(a->theta_deg, b->theta_deg, a->n * 8) == 0);
+		CHECK(memcmp(a->phi_deg, b->phi_deg, a->n * 8) == 0);
+		CHECK(memcmp(a->value, b->value, a->n * 8) == 0);
+	}
+	CHECK_INT(v->sub.n_curves, 1);
+done:
+	tr_version_free(w);
+	tr_version_free(v);
+	tr_submission_free(s);
+	testdb_drop(db);
+}
+
 void
 db_versions_count_up(void)
 {
