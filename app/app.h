@@ -92,7 +92,8 @@ int	tr_app_export_ctx_stored(struct tr_db *db, const struct tr_version *v,
  * defaults) labelled label: its QA run (stored nowhere: a report is a
  * view) and the report itself, written into dir (tr_report_write, wrote
  * called per file) or built in memory with its plots
- * (tr_report_build_maps); per_incidence_scale as in struct
+ * (tr_report_build_maps); per_incidence_scale and, for the build,
+ * no_images (the maps named but not encoded) as in struct
  * tr_report_info.  Returns 0 or a TR_E* code. */
 int	tr_app_report_write(const char *dir, const struct tr_version *v,
 	    const char *slug, const struct tr_qa_profile *prof,
@@ -103,7 +104,7 @@ int	tr_app_report_build(struct tr_export_out *out,
 	    struct tr_report_map **maps, size_t *n_maps,
 	    const struct tr_version *v, const char *slug,
 	    const struct tr_qa_profile *prof, const char *label,
-	    int per_incidence_scale, struct tr_err *err);
+	    int per_incidence_scale, int no_images, struct tr_err *err);
 
 /* --- the catalog's search (app/search.c) ------------------------------ */
 

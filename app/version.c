@@ -144,10 +144,11 @@ tr_app_export_ctx_stored(struct tr_db *db, const struct tr_version *v,
 
 static void
 report_info(const struct tr_version *v, const char *slug, const char *label,
-    int per_incidence_scale, struct tr_report_info *info)
+    int per_incidence_scale, int no_images, struct tr_report_info *info)
 {
 	memset(info, 0, sizeof(*info));
 	info->per_incidence_scale = per_incidence_scale;
+	info->no_images = no_images;
 	info->product = slug;
 	info->version = v->version;
 	info->created_at = v->created_at;
@@ -159,7 +160,7 @@ report_info(const struct tr_version *v, const char *slug, const char *label,
 static int
 report(const struct tr_version *v, const char *slug,
     const struct tr_qa_profile *prof, const char *label, int per_inc,
-    const char *dir,
+    int no_images, const char *dir,
     void (*wrote)(const char *path, void *arg), void *arg,
     struct tr_export_out *out, struct tr_report_map **maps, size_t *n_maps,
     struct tr_err *err)
@@ -170,7 +171,7 @@ report(const struct tr_version *v, const char *slug,
 
 	memset(&run, 0, sizeof(run));
 	if ((rc = tr_qa_run_checks(&v->sub, prof, &run, err)) == 0) {
-		report_info(v, slug, label, per_inc, &info);
+		report_info(v, slug, label, per_inc, no_images, &info);
 		rc = dir != NULL ? tr_report_write(dir, &v->sub, &run, &info,
 		    wrote, arg, err) : tr_report_build_maps(out, maps, n_maps,
 		    &v->sub, &run, &info, err);
@@ -185,16 +186,16 @@ tr_app_report_write(const char *dir, const struct tr_version *v,
     int per_incidence_scale, void (*wrote)(const char *path, void *arg),
     void *arg, struct tr_err *err)
 {
-	return report(v, slug, prof, label, per_incidence_scale, dir, wrote,
-	    arg, NULL, NULL, NULL, err);
+	return report(v, slug, prof, label, per_incidence_scale, 0, dir,
+	    wrote, arg, NULL, NULL, NULL, err);
 }
 
 int
 tr_app_report_build(struct tr_export_out *out, struct tr_report_map **maps,
     size_t *n_maps, const struct tr_version *v, const char *slug,
     const struct tr_qa_profile *prof, const char *label,
-    int per_incidence_scale, struct tr_err *err)
+    int per_incidence_scale, int no_images, struct tr_err *err)
 {
-	return report(v, slug, prof, label, per_incidence_scale, NULL, NULL,
-	    NULL, out, maps, n_maps, err);
+	return report(v, slug, prof, label, per_incidence_scale, no_images,
+	    NULL, NULL, NULL, out, maps, n_maps, err);
 }

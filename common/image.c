@@ -132,6 +132,18 @@ tr_image_release(struct tr_image *im)
 }
 
 int
+tr_image_available(struct tr_err *err)
+{
+	struct plugin p;
+	int rc;
+
+	if ((rc = plugin_open(&p, err)) < 0)
+		return rc;
+	dlclose(p.dl);
+	return 0;
+}
+
+int
 tr_image_encode(const char *ext, const float *pix, size_t width,
     size_t height, int nch, unsigned char **out, size_t *len,
     struct tr_err *err)

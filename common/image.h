@@ -68,6 +68,12 @@ int	tr_image_encode(const char *ext, const float *pix, size_t width,
 	    size_t height, int nch, unsigned char **out, size_t *len,
 	    struct tr_err *err);
 
+/* Whether the plugin can be loaded, as the first call of the two above
+ * would find it: 0, or TR_ENOTFOUND "no image support: ..." as they
+ * would fail.  For a caller that names images it does not encode yet
+ * (export/report.c), so that it says what a full encode would. */
+int	tr_image_available(struct tr_err *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -179,6 +179,33 @@ put_ramp(float *rgb, int x, int y, double t)
 }
 
 int
+tr_btdfmap_scale_of(const struct tr_svg_cell *cells, size_t n,
+    const struct tr_svg_stats *shared, struct tr_btdfmap_scale *scale,
+    struct tr_err *err)
+{
+	struct tr_svg_stats st;
+	struct tr_svg_scale fit;
+	double *v;
+	size_t i;
+	int rc;
+
+	if (shared != NULL) {
+		pick_scale(scale, shared, &fit);
+		return 0;
+	}
+	if ((v = malloc((n ? n : 1) * sizeof(double))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < n; i++)
+		v[i] = cells[i].value;
+	rc = tr_svg_value_stats(v, n, &st);
+	free(v);
+	if (rc < 0)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	pick_scale(scale, &st, &fit);
+	return 0;
+}
+
+int
 tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
     double nn_radius_deg, const struct tr_svg_stats *shared,
     unsigned char **png, size_t *png_len, unsigned char **exr,

@@ -44,4 +44,10 @@ int	tr_btdfmap_render(const struct tr_svg_cell *cells, size_t n,
 	    size_t *exr_len, struct tr_btdfmap_scale *scale,
 	    struct tr_err *err);
 
+/* The colour scale tr_btdfmap_render gives the same cells and shared,
+ * without rendering or encoding anything.  Returns 0 or TR_ENOMEM. */
+int	tr_btdfmap_scale_of(const struct tr_svg_cell *cells, size_t n,
+	    const struct tr_svg_stats *shared, struct tr_btdfmap_scale *scale,
+	    struct tr_err *err);
+
 #endif

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "common/image.h"
 #include "common/xmlw.h"
 #include "export/bsdfplot.h"
 #include "export/btdfmap.h"
@@ -531,6 +532,21 @@ write_maps(struct report *r, struct plot *pl, const struct tr_svg_cell *cells,
 
 	if (r->no_maps)
 		return 0;
+	if (r->info->no_images) {
+		/* Named as a full build would: the plugin's presence decides
+		 * as tr_btdfmap_render's TR_ENOTFOUND would. */
+		if (tr_image_available(r->err) == TR_ENOTFOUND) {
+			r->no_maps = 1;
+			tr_err_clear(r->err);
+			return 0;
+		}
+		tr_err_clear(r->err);
+		rc = tr_btdfmap_scale_of(cells, n, r->shared ? &r->scale :
+		    NULL, &pl->scale, r->err);
+		if (rc == 0 && !r->shared)
+			rc = write_bar(r, pl->bar, cells, n, det);
+		return rc;
+	}
 	rc = tr_btdfmap_render(cells, n, q->method == TR_NUM_QUAD_NEAREST ?
 	    q->nn_radius_deg : 0, r->shared ? &r->scale : NULL, &png, &npng,
 	    &exr, &nexr, &pl->scale, r->err);
@@ -1170,7 +1186,7 @@ build(const char *dir, struct tr_export_out *out,
     struct tr_report_map **maps, size_t *n_maps, struct tr_err *err)
 {
 	static const struct tr_report_info no_info = { NULL, 0, NULL, NULL,
-	    0 };
+	    0, 0 };
 	struct report r;
 	size_t i;
 	int rc;

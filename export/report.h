@@ -26,6 +26,15 @@ struct tr_report_info {
 					 * every polar plot and map of the
 					 * product (fitted to all its BTDF
 					 * values); 1: each its own */
+	int		 no_images;	/* 1: the PNG and EXR maps are
+					 * named, with their scales, as a
+					 * full build would (when the image
+					 * plugin is there), but neither
+					 * encoded nor added: for a caller
+					 * that shows the report's plan and
+					 * builds the images when asked
+					 * (the catalog's page).  Every
+					 * other file is the same bytes */
 };
 
 /* Write the report of sub and its QA run into dir, creating dir and its

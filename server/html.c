@@ -1048,10 +1048,14 @@ downloads(struct tr_req *r, struct tr_xmlw *w, const char *slug,
 }
 
 /* The report of v in memory (the default profile's run, not stored),
- * borrowed from this thread's slot, which keeps the last one built. */
+ * borrowed from this thread's slot, which keeps the last one built.
+ * With full, it holds the PNG and EXR maps; without, only what the page
+ * shows and the SVG plots it links (the maps named, not encoded: most
+ * of a report's time), the same bytes as a full one's.  A full report
+ * kept serves both. */
 static const struct tr_export_out *
 report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
-    int per_inc, struct tr_err *err)
+    int per_inc, int full, struct tr_err *err)
 {
 	struct tr_slot *s = r->slot;
 	char key[sizeof(s->rep_key)];
@@ -1059,7 +1063,8 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 
 	snprintf(key, sizeof(key), "%s@%d%s", slug, v->version, per_inc ?
 	    "#incidence" : "");
-	if (s->rep != NULL && strcmp(s->rep_key, key) == 0)
+	if (s->rep != NULL && strcmp(s->rep_key, key) == 0 &&
+	    (s->rep_full || !full))
 		return s->rep;
 	if (s->rep == NULL && (s->rep = calloc(1, sizeof(*s->rep))) == NULL) {
 		tr_err_set(err, TR_ENOMEM, "out of memory");
@@ -1072,7 +1077,7 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 	s->rep_maps = NULL;
 	s->rep_n_maps = 0;
 	rc = tr_app_report_build(s->rep, &s->rep_maps, &s->rep_n_maps, v, slug,
-	    NULL, "default", per_inc, err);
+	    NULL, "default", per_inc, !full, err);
 	if (rc < 0) {
 		tr_export_out_release(s->rep);
 		s->rep->n = 0;
@@ -1082,19 +1087,22 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 		return NULL;
 	}
 	snprintf(s->rep_key, sizeof(s->rep_key), "%s", key);
+	s->rep_full = full;
 	return s->rep;
 }
 
-/* The cached report of slug@version, if it is the one in the slot. */
+/* The cached report of slug@version, if it is the one in the slot (and
+ * holds the maps, when full). */
 static const struct tr_export_out *
-cached_report(struct tr_req *r, const char *slug, int version, int per_inc)
+cached_report(struct tr_req *r, const char *slug, int version, int per_inc,
+    int full)
 {
 	char key[sizeof(r->slot->rep_key)];
 
 	snprintf(key, sizeof(key), "%s@%d%s", slug, version, per_inc ?
 	    "#incidence" : "");
-	return r->slot->rep != NULL && strcmp(r->slot->rep_key, key) == 0 ?
-	    r->slot->rep : NULL;
+	return r->slot->rep != NULL && strcmp(r->slot->rep_key, key) == 0 &&
+	    (r->slot->rep_full || !full) ? r->slot->rep : NULL;
 }
 
 /* GET /products/SLUG: the product as a whole, distinct from any one
@@ -1203,7 +1211,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	if (tr_db_qa_latest_verdicts_json(r->db, slug, v->version,
 	    &qa_text, &err) < 0 ||
 	    tr_db_version_state(r->db, slug, v->version, &st, &err) < 0 ||
-	    (rep = report_of(r, v, slug, per_inc, &err)) == NULL) {
+	    (rep = report_of(r, v, slug, per_inc, 0, &err)) == NULL) {
 		if (err.code == 0)
 			tr_err_set(&err, TR_ENOMEM, "out of memory");
 		tr_srv__from_err(resp, &err);
@@ -1303,15 +1311,18 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 	const char *ctype = report_type(name);
 	char hex[TR_SHA256_HEX];
 	size_t i;
-	int yes = 0, per_inc = per_incidence(r);
+	int yes = 0, per_inc = per_incidence(r), full;
 
 	if (ctype == NULL || per_inc < 0) {
 		tr_html_error(resp, 404, "Not found", "The report serves its "
 		    "plots and maps only.");
 		return;
 	}
+	/* A PNG or EXR map needs the full report; an SVG plot is in the
+	 * page's too. */
+	full = strcmp(ctype, "image/svg+xml") != 0;
 	/* Who may see it is asked every time; only the plots are kept. */
-	if ((rep = cached_report(r, slug, version, per_inc)) != NULL) {
+	if ((rep = cached_report(r, slug, version, per_inc, full)) != NULL) {
 		if (tr_db_may_see_version(r->db, &r->who, slug, version, &yes,
 		    &err) < 0 && err.code != TR_ENOTFOUND) {
 			tr_srv__from_err(resp, &err);
@@ -1329,7 +1340,8 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 			json_error_to_html(resp);
 			return;
 		}
-		if ((rep = report_of(r, v, slug, per_inc, &err)) == NULL) {
+		if ((rep = report_of(r, v, slug, per_inc, full, &err)) ==
+		    NULL) {
 			tr_srv__from_err(resp, &err);
 			tr_version_free(v);
 			return;

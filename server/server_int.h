@@ -37,6 +37,9 @@ struct tr_slot {
 	struct tr_export_out	*rep;
 	struct tr_report_map	*rep_maps;	/* its polar plots, malloc'ed */
 	size_t			 rep_n_maps;
+	int			 rep_full;	/* 1: with its PNG and EXR
+						 * maps; 0: the page's plan,
+						 * without them */
 	/* Export downloads, least recently used out first, keyed by what
 	 * their bytes depend on: "slug@version/format/status"; the tag is
 	 * the ETag. */
