@@ -199,8 +199,11 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		goto done;
 	}
 	out->n = 0;
-	/* The default profile's run over the same data, as the CLI does. */
-	if (tr_app_export_ctx(v, slug, 0, &run, &ec, &err) < 0) {
+	/* The default profile's run over the same data, as the CLI does:
+	 * the stored run's verdicts when the format reads nothing else and
+	 * that run is this build's, else the checks the format reads. */
+	if (tr_app_export_ctx_stored(r->db, v, slug, 0, &fmt, 1, &run, &ec,
+	    &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;
 	}
