@@ -12,6 +12,7 @@
 
 #include "common/buf.h"
 #include "common/xmlw.h"
+#include "export/export.h"
 #include "export/report.h"
 #include "export/svg.h"
 #include "qa/qa.h"
@@ -595,6 +596,90 @@ report_is_deterministic(void)
 	CHECK(a.len == b.len && memcmp(a.data, b.data, a.len) == 0);
 	tr_buf_release(&a);
 	tr_buf_release(&b);
+	fixture_release(&f);
+}
+
+static int
+is_image(const char *name)
+{
+	size_t n = strlen(name);
+
+	return n > 4 && (strcmp(name + n - 4, ".png") == 0 ||
+	    strcmp(name + n - 4, ".exr") == 0);
+}
+
+/* The catalog's plan of a report (no_images): the PNG and EXR maps are
+ * named, with the same captions and scales, but not encoded; every
+ * other file is there with the bytes of the full report's, on both
+ * colour scales. */
+void
+report_plan_without_images(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_export_out *full, *plan;
+	struct tr_report_map *fm = NULL, *pm = NULL;
+	struct fixture f;
+	size_t nf = 0, np = 0, i, j, images;
+	int per_inc;
+
+	fixture_init(&f, "Panel One");
+	CHECK((full = calloc(1, sizeof(*full))) != NULL);
+	CHECK((plan = calloc(1, sizeof(*plan))) != NULL);
+	for (per_inc = 0; full != NULL && plan != NULL && per_inc <= 1;
+	    per_inc++) {
+		f.info.per_incidence_scale = per_inc;
+		f.info.no_images = 0;
+		CHECK_INT(tr_report_build_maps(full, &fm, &nf, f.sub, &f.run,
+		    &f.info, &err), 0);
+		f.info.no_images = 1;
+		CHECK_INT(tr_report_build_maps(plan, &pm, &np, f.sub, &f.run,
+		    &f.info, &err), 0);
+		for (images = 0, i = 0; i < full->n; i++) {
+			if (is_image(full->file[i].name)) {
+				images++;
+				continue;
+			}
+			for (j = 0; j < plan->n; j++)
+				if (strcmp(plan->file[j].name,
+				    full->file[i].name) == 0)
+					break;
+			if (j == plan->n) {
+				test_fail(__FILE__, __LINE__, "%s missing",
+				    full->file[i].name);
+				continue;
+			}
+			if (plan->file[j].data.len != full->file[i].data.len ||
+			    memcmp(plan->file[j].data.data,
+			    full->file[i].data.data,
+			    full->file[i].data.len) != 0)
+				test_fail(__FILE__, __LINE__, "%s differs",
+				    full->file[i].name);
+		}
+		/* 4 BTDF incidences, a PNG and an EXR each */
+		CHECK_INT(images, 8);
+		CHECK_INT(plan->n, full->n - images);
+		for (j = 0; j < plan->n; j++)
+			CHECK(!is_image(plan->file[j].name));
+		CHECK_INT(np, nf);
+		CHECK_INT(nf, 4);
+		for (i = 0; i < nf && i < np; i++) {
+			CHECK_STR(pm[i].svg, fm[i].svg);
+			CHECK_STR(pm[i].png, fm[i].png);
+			CHECK_STR(pm[i].exr, fm[i].exr);
+			CHECK_STR(pm[i].bar, fm[i].bar);
+			CHECK_STR(pm[i].caption, fm[i].caption);
+			CHECK_STR(pm[i].scale, fm[i].scale);
+			CHECK(pm[i].png[0] != '\0' && pm[i].scale[0] != '\0');
+		}
+		tr_export_out_release(full);
+		tr_export_out_release(plan);
+		full->n = plan->n = 0;
+		free(fm);
+		free(pm);
+		fm = pm = NULL;
+	}
+	free(full);
+	free(plan);
 	fixture_release(&f);
 }
 
