@@ -1105,6 +1105,51 @@ cached_report(struct tr_req *r, const char *slug, int version, int per_inc,
 	    (r->slot->rep_full || !full) ? r->slot->rep : NULL;
 }
 
+/* The product page's numbers of v (loaded as its head only): from this
+ * worker's slot, else from a QA run under the default profile over the
+ * version loaded in full (tr_app_compare_item), then kept.  Returns 0;
+ * -1 with resp filled in. */
+static int
+overview_numbers(struct tr_req *r, struct tr_resp *resp,
+    const struct tr_version *v, const char *slug, struct tr_app_cmp_item *it)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_slot *s = r->slot;
+	struct tr_version *full = NULL;
+	char key[sizeof(s->ovw[0].key)];
+	size_t i;
+	int rc;
+
+	memset(it, 0, sizeof(*it));
+	snprintf(key, sizeof(key), "%s@%d", slug, v->version);
+	for (i = 0; i < TR_SRV_OVW_ENTRIES; i++)
+		if (strcmp(s->ovw[i].key, key) == 0) {
+			it->t0 = s->ovw[i].t0;
+			it->tdd = s->ovw[i].tdd;
+			it->rdh = s->ovw[i].rdh;
+			it->verdict = s->ovw[i].verdict;
+			return 0;
+		}
+	if (tr_srv__load_visible(r, resp, slug, v->version, 0, &full) < 0)
+		return -1;
+	rc = tr_app_compare_item(full, slug, it, &err);
+	tr_version_free(full);
+	/* Only the numbers and the (static) verdict are read: nothing
+	 * borrowed from the version freed above. */
+	it->name = it->type = it->status = it->source = NULL;
+	if (rc < 0) {
+		tr_srv__from_err(resp, &err);
+		return -1;
+	}
+	i = s->ovw_next++ % TR_SRV_OVW_ENTRIES;
+	snprintf(s->ovw[i].key, sizeof(s->ovw[i].key), "%s", key);
+	s->ovw[i].t0 = it->t0;
+	s->ovw[i].tdd = it->tdd;
+	s->ovw[i].rdh = it->rdh;
+	s->ovw[i].verdict = it->verdict;
+	return 0;
+}
+
 /* GET /products/SLUG: the product as a whole, distinct from any one
  * version's page: the latest visible version's summary (the numbers of
  * 'transreg show', from a QA run under the default profile) with a link
@@ -1121,13 +1166,13 @@ product_overview(struct tr_req *r, struct tr_resp *resp, const char *slug)
 	size_t i, shown = 0;
 
 	memset(&it, 0, sizeof(it));
-	if (tr_srv__load_visible(r, resp, slug, 0, 0, &v) < 0) {
+	/* The head only: the numbers are kept per version (above). */
+	if (tr_srv__load_visible(r, resp, slug, 0, TR_DB_LOAD_HEAD, &v) < 0) {
 		json_error_to_html(resp);
 		return;
 	}
 	s = &v->sub;
-	if (tr_app_compare_item(v, slug, &it, &err) < 0) {
-		tr_srv__from_err(resp, &err);
+	if (overview_numbers(r, resp, v, slug, &it) < 0) {
 		json_error_to_html(resp);
 		goto done;
 	}

@@ -27,6 +27,7 @@ struct tr_export_format;
  * plots are fetched one request each) and its recent export downloads:
  * a stored version never changes, so slug@version (with the status,
  * which exports state) is a valid key for as long as the server runs. */
+#define TR_SRV_OVW_ENTRIES		32
 #define TR_SRV_EXP_CACHE_ENTRIES	16
 #define TR_SRV_EXP_CACHE_BYTES		(64UL << 20)
 struct tr_slot {
@@ -40,6 +41,15 @@ struct tr_slot {
 	int			 rep_full;	/* 1: with its PNG and EXR
 						 * maps; 0: the page's plan,
 						 * without them */
+	/* The product page's numbers of a version (a QA run each under
+	 * the default profile: they never change for a version), keyed
+	 * "slug@version", the oldest replaced first; verdict is static. */
+	struct {
+		char		 key[160];
+		double		 t0, tdd, rdh;
+		const char	*verdict;
+	}			 ovw[TR_SRV_OVW_ENTRIES];
+	size_t			 ovw_next;
 	/* Export downloads, least recently used out first, keyed by what
 	 * their bytes depend on: "slug@version/format/status"; the tag is
 	 * the ETag. */
