@@ -1048,10 +1048,14 @@ downloads(struct tr_req *r, struct tr_xmlw *w, const char *slug,
 }
 
 /* The report of v in memory (the default profile's run, not stored),
- * borrowed from this thread's slot, which keeps the last one built. */
+ * borrowed from this thread's slot, which keeps the last one built.
+ * With full, it holds the PNG and EXR maps; without, only what the page
+ * shows and the SVG plots it links (the maps named, not encoded: most
+ * of a report's time), the same bytes as a full one's.  A full report
+ * kept serves both. */
 static const struct tr_export_out *
 report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
-    int per_inc, struct tr_err *err)
+    int per_inc, int full, struct tr_err *err)
 {
 	struct tr_slot *s = r->slot;
 	char key[sizeof(s->rep_key)];
@@ -1059,7 +1063,8 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 
 	snprintf(key, sizeof(key), "%s@%d%s", slug, v->version, per_inc ?
 	    "#incidence" : "");
-	if (s->rep != NULL && strcmp(s->rep_key, key) == 0)
+	if (s->rep != NULL && strcmp(s->rep_key, key) == 0 &&
+	    (s->rep_full || !full))
 		return s->rep;
 	if (s->rep == NULL && (s->rep = calloc(1, sizeof(*s->rep))) == NULL) {
 		tr_err_set(err, TR_ENOMEM, "out of memory");
@@ -1072,7 +1077,7 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 	s->rep_maps = NULL;
 	s->rep_n_maps = 0;
 	rc = tr_app_report_build(s->rep, &s->rep_maps, &s->rep_n_maps, v, slug,
-	    NULL, "default", per_inc, err);
+	    NULL, "default", per_inc, !full, err);
 	if (rc < 0) {
 		tr_export_out_release(s->rep);
 		s->rep->n = 0;
@@ -1082,19 +1087,67 @@ report_of(struct tr_req *r, const struct tr_version *v, const char *slug,
 		return NULL;
 	}
 	snprintf(s->rep_key, sizeof(s->rep_key), "%s", key);
+	s->rep_full = full;
 	return s->rep;
 }
 
-/* The cached report of slug@version, if it is the one in the slot. */
+/* The cached report of slug@version, if it is the one in the slot (and
+ * holds the maps, when full). */
 static const struct tr_export_out *
-cached_report(struct tr_req *r, const char *slug, int version, int per_inc)
+cached_report(struct tr_req *r, const char *slug, int version, int per_inc,
+    int full)
 {
 	char key[sizeof(r->slot->rep_key)];
 
 	snprintf(key, sizeof(key), "%s@%d%s", slug, version, per_inc ?
 	    "#incidence" : "");
-	return r->slot->rep != NULL && strcmp(r->slot->rep_key, key) == 0 ?
-	    r->slot->rep : NULL;
+	return r->slot->rep != NULL && strcmp(r->slot->rep_key, key) == 0 &&
+	    (r->slot->rep_full || !full) ? r->slot->rep : NULL;
+}
+
+/* The product page's numbers of v (loaded as its head only): from this
+ * worker's slot, else from a QA run under the default profile over the
+ * version loaded in full (tr_app_compare_item), then kept.  Returns 0;
+ * -1 with resp filled in. */
+static int
+overview_numbers(struct tr_req *r, struct tr_resp *resp,
+    const struct tr_version *v, const char *slug, struct tr_app_cmp_item *it)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_slot *s = r->slot;
+	struct tr_version *full = NULL;
+	char key[sizeof(s->ovw[0].key)];
+	size_t i;
+	int rc;
+
+	memset(it, 0, sizeof(*it));
+	snprintf(key, sizeof(key), "%s@%d", slug, v->version);
+	for (i = 0; i < TR_SRV_OVW_ENTRIES; i++)
+		if (strcmp(s->ovw[i].key, key) == 0) {
+			it->t0 = s->ovw[i].t0;
+			it->tdd = s->ovw[i].tdd;
+			it->rdh = s->ovw[i].rdh;
+			it->verdict = s->ovw[i].verdict;
+			return 0;
+		}
+	if (tr_srv__load_visible(r, resp, slug, v->version, 0, &full) < 0)
+		return -1;
+	rc = tr_app_compare_item(full, slug, it, &err);
+	tr_version_free(full);
+	/* Only the numbers and the (static) verdict are read: nothing
+	 * borrowed from the version freed above. */
+	it->name = it->type = it->status = it->source = NULL;
+	if (rc < 0) {
+		tr_srv__from_err(resp, &err);
+		return -1;
+	}
+	i = s->ovw_next++ % TR_SRV_OVW_ENTRIES;
+	snprintf(s->ovw[i].key, sizeof(s->ovw[i].key), "%s", key);
+	s->ovw[i].t0 = it->t0;
+	s->ovw[i].tdd = it->tdd;
+	s->ovw[i].rdh = it->rdh;
+	s->ovw[i].verdict = it->verdict;
+	return 0;
 }
 
 /* GET /products/SLUG: the product as a whole, distinct from any one
@@ -1113,13 +1166,13 @@ product_overview(struct tr_req *r, struct tr_resp *resp, const char *slug)
 	size_t i, shown = 0;
 
 	memset(&it, 0, sizeof(it));
-	if (tr_srv__load_visible(r, resp, slug, 0, 0, &v) < 0) {
+	/* The head only: the numbers are kept per version (above). */
+	if (tr_srv__load_visible(r, resp, slug, 0, TR_DB_LOAD_HEAD, &v) < 0) {
 		json_error_to_html(resp);
 		return;
 	}
 	s = &v->sub;
-	if (tr_app_compare_item(v, slug, &it, &err) < 0) {
-		tr_srv__from_err(resp, &err);
+	if (overview_numbers(r, resp, v, slug, &it) < 0) {
 		json_error_to_html(resp);
 		goto done;
 	}
@@ -1203,7 +1256,7 @@ tr_html_product(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	if (tr_db_qa_latest_verdicts_json(r->db, slug, v->version,
 	    &qa_text, &err) < 0 ||
 	    tr_db_version_state(r->db, slug, v->version, &st, &err) < 0 ||
-	    (rep = report_of(r, v, slug, per_inc, &err)) == NULL) {
+	    (rep = report_of(r, v, slug, per_inc, 0, &err)) == NULL) {
 		if (err.code == 0)
 			tr_err_set(&err, TR_ENOMEM, "out of memory");
 		tr_srv__from_err(resp, &err);
@@ -1303,15 +1356,18 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 	const char *ctype = report_type(name);
 	char hex[TR_SHA256_HEX];
 	size_t i;
-	int yes = 0, per_inc = per_incidence(r);
+	int yes = 0, per_inc = per_incidence(r), full;
 
 	if (ctype == NULL || per_inc < 0) {
 		tr_html_error(resp, 404, "Not found", "The report serves its "
 		    "plots and maps only.");
 		return;
 	}
+	/* A PNG or EXR map needs the full report; an SVG plot is in the
+	 * page's too. */
+	full = strcmp(ctype, "image/svg+xml") != 0;
 	/* Who may see it is asked every time; only the plots are kept. */
-	if ((rep = cached_report(r, slug, version, per_inc)) != NULL) {
+	if ((rep = cached_report(r, slug, version, per_inc, full)) != NULL) {
 		if (tr_db_may_see_version(r->db, &r->who, slug, version, &yes,
 		    &err) < 0 && err.code != TR_ENOTFOUND) {
 			tr_srv__from_err(resp, &err);
@@ -1329,7 +1385,8 @@ tr_html_report_file(struct tr_req *r, struct tr_resp *resp,
 			json_error_to_html(resp);
 			return;
 		}
-		if ((rep = report_of(r, v, slug, per_inc, &err)) == NULL) {
+		if ((rep = report_of(r, v, slug, per_inc, full, &err)) ==
+		    NULL) {
 			tr_srv__from_err(resp, &err);
 			tr_version_free(v);
 			return;
