@@ -198,9 +198,16 @@ check-pg: deps
 	    $(BUILD)/unit-tests $(TOOL_BIN) $(IMAGE_SO)
 	sh tests/pg/with-pg.sh sh tests/pg/check.sh $(BUILD)
 
+# Leaks are checked by valgrind in make reliability (definite and
+# indirect are errors there), not by LeakSanitizer here: its tracer
+# crashed at exit ("Tracer caught signal 11 ... LeakSanitizer has
+# encountered a fatal error") in one process in about a thousand that
+# had loaded the OpenImageIO plugin (a bundle export), failing a test
+# that had done everything right, twice in CI.  Every other
+# AddressSanitizer and UBSan check stays on.
 asan:
-	@$(MAKE) --no-print-directory BUILD=$(BUILD)/asan \
-	    SANITIZE=address,undefined CFLAGS='-O1 -g' check
+	@ASAN_OPTIONS=detect_leaks=0 $(MAKE) --no-print-directory \
+	    BUILD=$(BUILD)/asan SANITIZE=address,undefined CFLAGS='-O1 -g' check
 
 # The demo wants the image plugin too (the report's PNG and EXR maps);
 # without OpenImageIO it goes on without it, and says so.
