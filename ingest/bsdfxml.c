@@ -1301,6 +1301,9 @@ check_node(const char *shape, size_t *at, size_t len, int nk, int depth)
 	(*at)++;
 	if (nn > 0)
 		return nn == (size_t)nk ? 0 : -1;
+	if (nv == 0)
+		return -1;	/* "{}": no values, no children (and 0 % nk
+				 * is 0: the loop below would not end) */
 	while (nv % (size_t)nk == 0)
 		nv /= (size_t)nk;
 	return nv == 1 ? 0 : -1;
