@@ -23,7 +23,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		if (req.to == NULL || req.reason == NULL ||
 		    req.reason[0] == '\0' || (strcmp(req.to, "published") != 0 &&
 		    strcmp(req.to, "rejected") != 0 &&
-		    strcmp(req.to, "withdrawn") != 0))
+		    strcmp(req.to, "withdrawn") != 0 &&
+		    strcmp(req.to, "retracted") != 0))
 			abort();
 	} else if (memchr(msg, '\0', sizeof(msg)) == NULL)
 		abort();
