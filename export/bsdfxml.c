@@ -991,9 +991,10 @@ done:
 	return rc;
 }
 
-static int
-put_element(struct tr_buf *b, const char *indent, const char *name,
-    const char *attrs, const char *text, struct tr_err *err)
+int
+tr_export__put_element(struct tr_buf *b, const char *indent,
+    const char *name, const char *attrs, const char *text,
+    struct tr_err *err)
 {
 	int rc;
 
@@ -1082,20 +1083,20 @@ put_document(const struct tr_export_ctx *ctx, const struct geom *g,
 	    "\t<Optical>\n"
 	    "\t<Layer>\n"
 	    "\t\t<Material>\n", err)) < 0 ||
-	    (rc = put_element(b, "\t\t\t", "Name", "", s->product_name ?
+	    (rc = tr_export__put_element(b, "\t\t\t", "Name", "", s->product_name ?
 	    s->product_name : ctx->slug, err)) < 0 ||
-	    (s->manufacturer_name != NULL && (rc = put_element(b, "\t\t\t",
+	    (s->manufacturer_name != NULL && (rc = tr_export__put_element(b, "\t\t\t",
 	    "Manufacturer", "", s->manufacturer_name, err)) < 0))
 		goto done;
 	if (s->thickness_mm >= 0) {
 		tr_xmlw_g(num, s->thickness_mm, 6);
-		if ((rc = put_element(b, "\t\t\t", "Thickness",
+		if ((rc = tr_export__put_element(b, "\t\t\t", "Thickness",
 		    " unit=\"Millimeter\"", num, err)) < 0)
 			goto done;
 	}
-	if ((rc = put_element(b, "\t\t\t", "DeviceType", "",
+	if ((rc = tr_export__put_element(b, "\t\t\t", "DeviceType", "",
 	    tr_export__device_type(s->product_type), err)) < 0 ||
-	    (s->description != NULL && (rc = put_element(b, "\t\t\t",
+	    (s->description != NULL && (rc = tr_export__put_element(b, "\t\t\t",
 	    "Comments", "", s->description, err)) < 0) ||
 	    (rc = tr_buf_puts(b, "\t\t</Material>\n", err)) < 0 ||
 	    (rc = put_basis(g, b, err)) < 0)

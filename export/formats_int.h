@@ -29,6 +29,11 @@ int	tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
 struct tr_klems_basis;
 int	tr_export__angle_basis(const struct tr_klems_basis *kb,
 	    struct tr_buf *b, struct tr_err *err);
+/* Append indent<name attrs>text</name> and a newline to b, text escaped:
+ * on one line but for the free-text Comments (bsdfxml.c). */
+int	tr_export__put_element(struct tr_buf *b, const char *indent,
+	    const char *name, const char *attrs, const char *text,
+	    struct tr_err *err);
 /* Append text to b as an XML comment: escaped, no "--" (bsdfxml.c). */
 int	tr_export__xml_comment(struct tr_buf *b, const char *text,
 	    struct tr_err *err);

@@ -1085,19 +1085,6 @@ put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
 /* --- the document ---------------------------------------------------- */
 
 static int
-put_el(struct tr_buf *b, const char *indent, const char *name,
-    const char *attrs, const char *text, struct tr_err *err)
-{
-	int rc;
-
-	if ((rc = tr_buf_printf(b, err, "%s<%s%s>", indent, name, attrs)) < 0 ||
-	    (rc = tr_xmlw_escape(b, text, strcmp(name, "Comments") == 0 ? 0 :
-	    TR_XMLW_LINE, err)) < 0)
-		return rc;
-	return tr_buf_printf(b, err, "</%s>\n", name);
-}
-
-static int
 put_tree_block(const struct tree *t, int k, struct tr_buf *b,
     struct tr_err *err)
 {
@@ -1443,18 +1430,18 @@ tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 	    "\t<Optical>\n"
 	    "\t<Layer>\n"
 	    "\t\t<Material>\n", err)) < 0 ||
-	    (rc = put_el(&body, "\t\t\t", "Name", "", s->product_name ?
+	    (rc = tr_export__put_element(&body, "\t\t\t", "Name", "", s->product_name ?
 	    s->product_name : ctx->slug, err)) < 0 ||
-	    (s->manufacturer_name != NULL && (rc = put_el(&body, "\t\t\t",
+	    (s->manufacturer_name != NULL && (rc = tr_export__put_element(&body, "\t\t\t",
 	    "Manufacturer", "", s->manufacturer_name, err)) < 0))
 		goto done;
 	if (s->thickness_mm >= 0) {
 		tr_xmlw_fixed_trim(num, s->thickness_mm, 6);
-		if ((rc = put_el(&body, "\t\t\t", "Thickness",
+		if ((rc = tr_export__put_element(&body, "\t\t\t", "Thickness",
 		    " unit=\"Millimeter\"", num, err)) < 0)
 			goto done;
 	}
-	if ((rc = put_el(&body, "\t\t\t", "DeviceType", "",
+	if ((rc = tr_export__put_element(&body, "\t\t\t", "DeviceType", "",
 	    tr_export__device_type(s->product_type), err)) < 0 ||
 	    (rc = tr_buf_puts(&body, "\t\t</Material>\n"
 	    "\t\t<DataDefinition>\n"
