@@ -30,6 +30,22 @@ tr() {
 	return 0
 }
 
+# wait_listen FILE PID: the base URL (http://127.0.0.1:PORT) that the
+# server PID announced in FILE ("listening on URL/"), in $B; empty when
+# the server exits or says nothing within 10 s.
+wait_listen() {
+	B=
+	wl_i=0
+	while [ "$wl_i" -lt 100 ]; do
+		B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
+		    "$1" 2>/dev/null)
+		[ -n "$B" ] && break
+		kill -0 "$2" 2>/dev/null || break
+		sleep 0.1
+		wl_i=$((wl_i + 1))
+	done
+}
+
 # The engine of registry $1: true when it is a PostgreSQL URI.
 is_pg() {
 	case $1 in postgresql://* | postgres://*) return 0 ;; esac

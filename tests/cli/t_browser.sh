@@ -73,16 +73,8 @@ check "export formats to look for" [ "$(wc -l <"$T/formats")" -ge 5 ]
 "$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
     >"$T/serve.out" 2>"$T/serve.err" &
 spid=$!
-base=
-i=0
-while [ "$i" -lt 100 ]; do
-	base=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-	    "$T/serve.out")
-	[ -n "$base" ] && break
-	kill -0 "$spid" 2>/dev/null || break
-	sleep 0.1
-	i=$((i + 1))
-done
+wait_listen "$T/serve.out" "$spid"
+base=$B
 check "the server listens on a loopback port" [ -n "$base" ]
 [ -n "$base" ] || { cat "$T/serve.err"; finish; }
 

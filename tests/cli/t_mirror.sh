@@ -23,18 +23,6 @@ every() {
 		eval "$c" || return 1
 	done
 }
-# wait_listen FILE PID: the URL a server announced in FILE, in $B.
-wait_listen() {
-	B=
-	i=0
-	while [ "$i" -lt 100 ]; do
-		B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' "$1")
-		[ -n "$B" ] && break
-		kill -0 "$2" 2>/dev/null || break
-		sleep 0.1
-		i=$((i + 1))
-	done
-}
 nserve=0
 serve() {		# serve DB [ARGS]: $spid, $B
 	nserve=$((nserve + 1))

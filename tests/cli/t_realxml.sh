@@ -159,16 +159,7 @@ fi
 "$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
     >"$T/serve.out" 2>"$T/serve.err" &
 spid=$!
-B=
-i=0
-while [ "$i" -lt 100 ]; do
-	B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-	    "$T/serve.out")
-	[ -n "$B" ] && break
-	kill -0 "$spid" 2>/dev/null || break
-	sleep 0.1
-	i=$((i + 1))
-done
+wait_listen "$T/serve.out" "$spid"
 check "serve starts" [ -n "$B" ]
 [ -n "$B" ] || finish
 code=$(curl -s -o "$T/ppage" -w '%{http_code}' --max-time 120 "$B/products/sa1")

@@ -25,16 +25,8 @@ start() {
 	"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
 	    >"$T/$1.out" 2>"$T/$1.err" &
 	spid=$!
-	url=
-	i=0
-	while [ "$i" -lt 100 ]; do
-		url=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-		    "$T/$1.out" 2>/dev/null)
-		[ -n "$url" ] && break
-		kill -0 "$spid" 2>/dev/null || break
-		sleep 0.1
-		i=$((i + 1))
-	done
+	wait_listen "$T/$1.out" "$spid"
+	url=$B
 }
 # get NAME URL [CURL-ARGS...]: body in $T/NAME.body, headers in
 # $T/NAME.hdr, status in $code.

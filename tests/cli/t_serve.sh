@@ -88,16 +88,7 @@ NFMT=$(wc -l <"$T/formats")
 "$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 3 \
     --max-upload 1000000 --timeout 10 >"$T/serve.out" 2>"$T/serve.err" &
 spid=$!
-B=
-i=0
-while [ "$i" -lt 100 ]; do
-	B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-	    "$T/serve.out")
-	[ -n "$B" ] && break
-	kill -0 "$spid" 2>/dev/null || break
-	sleep 0.1
-	i=$((i + 1))
-done
+wait_listen "$T/serve.out" "$spid"
 check "serve announces its ephemeral port" [ -n "$B" ]
 if [ -z "$B" ]; then
 	sed 's/^/# /' "$T/serve.err"
@@ -656,14 +647,10 @@ check "the access log has a line per request" grep -q '"GET /api/v1/health" 200 
 "$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 1 \
     --timeout 1 >"$T/slow.out" 2>"$T/slow.err" &
 spid2=$!
-i=0
-B2=
-while [ "$i" -lt 100 ] && [ -z "$B2" ]; do
-	B2=$(sed -n 's|^listening on http://127\.0\.0\.1:\([0-9]*\)/$|\1|p' \
-	    "$T/slow.out")
-	[ -n "$B2" ] || sleep 0.1
-	i=$((i + 1))
-done
+B1=$B
+wait_listen "$T/slow.out" "$spid2"
+B2=${B##*:}
+B=$B1
 slow=$(perl -MIO::Socket::INET -e '
 	my $s = IO::Socket::INET->new(PeerAddr => "127.0.0.1",
 	    PeerPort => $ARGV[0]) or die "connect: $!";
@@ -694,13 +681,10 @@ check "the demo runs" [ $? -eq 0 ]
 line=$(grep ' serve ' "$T/rcmds" | sed 's/127\.0\.0\.1:8080/127.0.0.1:0/')
 (cd "$T/w" && exec sh -c "exec $line") >"$T/r.out" 2>"$T/r.err" &
 spid2=$!
-i=0
-B3=
-while [ "$i" -lt 100 ] && [ -z "$B3" ]; do
-	B3=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' "$T/r.out")
-	[ -n "$B3" ] || sleep 0.1
-	i=$((i + 1))
-done
+B1=$B
+wait_listen "$T/r.out" "$spid2"
+B3=$B
+B=$B1
 req "$B3/api/v1/products?q=sandwich"
 check "README's serve command serves the demo's published example" [ "$code" = 200 -a "$(jq -r '.products[0].status' "$T/body")" = published ]
 kill -TERM "$spid2"
@@ -723,13 +707,8 @@ if is_pg "$db"; then
 	"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 1 \
 	    >"$T/pg.out" 2>"$T/pg.err" &
 	spid2=$!
-	i=0
-	B4=
-	while [ "$i" -lt 100 ] && [ -z "$B4" ]; do
-		B4=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' "$T/pg.out")
-		[ -n "$B4" ] || sleep 0.1
-		i=$((i + 1))
-	done
+	wait_listen "$T/pg.out" "$spid2"
+	B4=$B
 	req "$B4/api/v1/products"
 	check "pg: the worker's connection serves" [ "$code" = 200 ]
 	dbsql "$db" "SELECT count(pg_terminate_backend(pid)) FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid()" >/dev/null

@@ -173,16 +173,7 @@ start_server() {
 	"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
 	    --timeout 10 "$@" >"$so" 2>"$T/serve$nserve.err" &
 	spid=$!
-	B=
-	i=0
-	while [ "$i" -lt 100 ]; do
-		B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-		    "$so")
-		[ -n "$B" ] && break
-		kill -0 "$spid" 2>/dev/null || break
-		sleep 0.1
-		i=$((i + 1))
-	done
+	wait_listen "$so" "$spid"
 	A=$B/api/v1
 }
 stop_server() {

@@ -34,16 +34,7 @@ start_server() {
 	    >"$T/$sname.out" 2>"$T/$sname.err" &
 	SPID=$!
 	spids="$spids $SPID"
-	B=
-	si=0
-	while [ "$si" -lt 100 ]; do
-		B=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-		    "$T/$sname.out")
-		[ -n "$B" ] && break
-		kill -0 "$SPID" 2>/dev/null || break
-		sleep 0.1
-		si=$((si + 1))
-	done
+	wait_listen "$T/$sname.out" "$SPID"
 	PORT=${B##*:}
 	if [ -z "$B" ]; then
 		sed 's/^/# /' "$T/$sname.err" | head -5
