@@ -99,7 +99,7 @@ TR_EXPORT_FORMAT("trans-diffuse", 1, "Radiance trans, total "
     "a quick Radiance model under a uniform or overcast sky: daylight "
     "factors",
     tr_export__trans_diffuse, TR_QA_NEED_ALL)
-TR_EXPORT_FORMAT("transdata", 1, "Radiance transdata with .cal and .dat: "
+TR_EXPORT_FORMAT("transdata", 2, "Radiance transdata with .cal and .dat: "
     "the sphere's T(theta) for direct light",
     "Radiance daylight simulations, annual ones (daylight autonomy) "
     "included, with transmission that follows the angle of incidence",

@@ -126,10 +126,10 @@ tr_rad_trans_reflected_sky(const double a[7])
 
 double
 tr_rad_transdata_reflected(const double r[6], const double *theta_deg,
-    const double *value, size_t n, double theta_deg_in, int shaped)
+    const double *value, size_t n, double theta_deg_in, double view_f)
 {
-	double f = shaped ? interp(theta_deg, value, n, theta_deg_in) :
-	    1 / TR_NUM_PI;
+	double f = isnan(view_f) ? interp(theta_deg, value, n, theta_deg_in) :
+	    view_f;
 
 	return r[0] * (1 - r[3]) * (1 - r[4]) + r[3] * TR_NUM_PI * f;
 }
@@ -272,6 +272,13 @@ struct mat {
 	double		 tdd;		/* T_dd: the sky's measured value */
 	/* transdata's data file */
 	double		 teff;		/* C A5 (1 - A4), written reals */
+	int		 comp;		/* transdata compensated: C' = Rd +
+					 * Rs + T_dd, f = C'/pi on the
+					 * viewer's side */
+	char		 comp_note[320];	/* why not, when not */
+	double		 c0, a50;	/* the uncompensated C and A5 */
+	double		 view_f;	/* f on the viewer's side as written
+					 * (NaN: v, --classic) */
 	size_t		 nd;
 	double		*dth, *dv;	/* axis and values as written */
 };
@@ -441,14 +448,51 @@ invert_trans(struct mat *m)
 	m->a[6] = trunc_dec(m->a7);
 }
 
+/* Whether the compensated transdata (C' = Rd + Rs + T_dd, A5' = T_dd /
+ * (C' (1 - Rs))) is a valid material: 0 < C' <= 1 and rdiff' = 1 -
+ * A5' (1 - Rs) - Rs >= 0, for the exact and for the written (truncated)
+ * reals.  Else 0 with the reason in m->comp_note. */
+static int
+compensable(struct mat *m, double c, double a5)
+{
+	double wc = trunc_dec(c), wa5 = trunc_dec(a5), wrs = trunc_dec(m->rs);
+
+	if (!(c > 0) || !(wc > 0)) {
+		snprintf(m->comp_note, sizeof(m->comp_note), "Rd + Rs + T_dd "
+		    "= %s is not positive", val(c).s);
+		return 0;
+	}
+	if (c > 1 || wc > 1) {
+		snprintf(m->comp_note, sizeof(m->comp_note), "C' = Rd + Rs + "
+		    "T_dd = %s > 1 (the data create light)", val(c).s);
+		return 0;
+	}
+	if (1 - a5 * (1 - m->rs) - m->rs < 0 ||
+	    1 - wa5 * (1 - wrs) - wrs < 0) {
+		snprintf(m->comp_note, sizeof(m->comp_note), "rdiff' = 1 - "
+		    "A5' (1 - Rs) - Rs = %s < 0 (T_dd Rs > (Rd + Rs)(1 - Rs))",
+		    val(1 - a5 * (1 - m->rs) - m->rs).s);
+		return 0;
+	}
+	return 1;
+}
+
 /* The reals and data of transdata: all transmission is shaped by f
  * (A6 = 1), f = T(theta) / (pi C A5 (1 - A4)) so that direct light gets
- * C A5 (1 - A4) pi f = T(theta) and indirect light C A5 (1 - A4) = T_dd. */
+ * C A5 (1 - A4) pi f = T(theta) and indirect light C A5 (1 - A4) = T_dd.
+ * --classic (Reinhart & Andersen 2006): C = (Rd + T_dd) / (1 - Rs), A5 =
+ * T_dd / (Rd + T_dd), f = v on both sides.  Default, compensated
+ * (radiance-materials.md 3.1-3.3): C' = Rd + Rs + T_dd, A5' = T_dd /
+ * (C' (1 - Rs)), so that C' A5' (1 - Rs) is T_dd as before, indirect
+ * light is reflected with C' (1 - trans') = Rd + Rs, and f = C'/pi on
+ * the viewer's side makes direct light's C' rdiff' + rspec C' = Rd + Rs;
+ * when that material is not valid (compensable()), the classic reals
+ * with f = 1/pi on the viewer's side. */
 static int
 invert_transdata(struct mat *m, struct tr_err *err)
 {
 	const struct tr_qa_curve *cv = m->curve;
-	double sum = m->rd + m->t;
+	double sum = m->rd + m->t, cc, ca5;
 	size_t i, k = 0;
 
 	m->k = tr_rad_fresnel_k();
@@ -456,15 +500,28 @@ invert_transdata(struct mat *m, struct tr_err *err)
 	m->rd_in = m->rd;
 	m->td_in = m->t;
 	m->ts_in = 0;
-	m->c = sum / (1 - m->rs);
-	m->a5 = sum > 0 ? m->t / sum : 0;
+	m->c0 = m->c = sum / (1 - m->rs);
+	m->a50 = m->a5 = sum > 0 ? m->t / sum : 0;
 	m->a6 = 1;
+	m->view_f = m->classic ? NAN : 1 / TR_NUM_PI;
+	if (!m->classic) {
+		cc = m->rd + m->rs + m->t;
+		ca5 = cc > 0 ? m->t / (cc * (1 - m->rs)) : 0;
+		if (compensable(m, cc, ca5)) {
+			m->comp = 1;
+			m->method = "compensated";
+			m->c = cc;
+			m->a5 = ca5;
+		}
+	}
 	m->n_reals = 6;
 	m->a[0] = m->a[1] = m->a[2] = trunc_dec(m->c);
 	m->a[3] = trunc_dec(m->rs);
 	m->a[4] = trunc_dec(m->a5);
 	m->a[5] = 1;
 	m->a[6] = 0;
+	if (m->comp)
+		m->view_f = m->a[0] / TR_NUM_PI;
 	m->teff = m->a[0] * m->a[4] * (1 - m->a[3]);
 	m->dth = malloc((cv->n + 2) * sizeof(double));
 	m->dv = malloc((cv->n + 2) * sizeof(double));
@@ -672,7 +729,7 @@ fidelity_of(const struct mat *m, struct tr_rad_fidelity *f,
 		r->vs_target = ratio_dev(r->rendered, r->target);
 		r->r_rendered = m->v == V_TRANSDATA ?
 		    tr_rad_transdata_reflected(m->a, m->dth, m->dv, m->nd,
-		    r->theta_deg, m->classic) :
+		    r->theta_deg, m->view_f) :
 		    tr_rad_trans_reflected(m->a, r->theta_deg);
 		r->r_deviation = ratio_dev(r->r_rendered, f->r_measured);
 		if (isfinite(r->r_deviation) && !(fabs(r->r_deviation) <=
@@ -1014,16 +1071,27 @@ td_rad(struct tr_textw *w, const struct tr_export_ctx *ctx,
 		tr_textw_printf(w, "#   T(theta): the sphere curve, %zu angles (the data "
 		    "file)\n", m->curve->n);
 	tr_textw_printf(w, "#\n");
-	tr_textw_para(w, "# ", "formulas (radiance-materials.md 3.1 and 3.2; "
-	    "transdata has 6 base reals, no roughness, no Fresnel term):");
-	tr_textw_printf(w, "#   A1 = A2 = A3 = C = (Rd + T_dd) / (1 - Rs)\n"
-	    "#      = (%s + %s) / (1 - %s)\n#      = %s -> %s\n", val(m->rd).s,
-	    val(m->t).s, val(m->rs).s, val(m->c).s, real(m->a[0]).s);
+	tr_textw_para(w, "# ", "formulas (radiance-materials.md 3.1 to 3.3; "
+	    "transdata has 6 base reals, no roughness, no Fresnel term)%s:",
+	    m->comp ? ", compensated so that direct and indirect light are "
+	    "both reflected with Rd + Rs" : "");
+	if (m->comp)
+		tr_textw_printf(w, "#   A1 = A2 = A3 = C = Rd + Rs + T_dd\n"
+		    "#      = %s + %s + %s\n#      = %s -> %s\n", val(m->rd).s,
+		    val(m->rs).s, val(m->t).s, val(m->c).s, real(m->a[0]).s);
+	else
+		tr_textw_printf(w, "#   A1 = A2 = A3 = C = (Rd + T_dd) / (1 - "
+		    "Rs)\n#      = (%s + %s) / (1 - %s)\n#      = %s -> %s\n",
+		    val(m->rd).s, val(m->t).s, val(m->rs).s, val(m->c).s,
+		    real(m->a[0]).s);
 	tr_textw_printf(w, "#   A4 = Rs = %s -> %s  (rspec)\n", val(m->rs).s,
 	    real(m->a[3]).s);
-	tr_textw_printf(w, "#   A5 = T_dd / (Rd + T_dd) = %s -> %s\n",
-	    val(m->a5).s,
-	    real(m->a[4]).s);
+	if (m->comp)
+		tr_textw_printf(w, "#   A5 = T_dd / (C (1 - Rs)) = %s -> %s\n",
+		    val(m->a5).s, real(m->a[4]).s);
+	else
+		tr_textw_printf(w, "#   A5 = T_dd / (Rd + T_dd) = %s -> %s\n",
+		    val(m->a5).s, real(m->a[4]).s);
 	tr_textw_printf(w, "#   A6 = 1  (tspec = trans = A5 (1 - A4): all of it "
 	    "shaped by "
 	    "f)\n");
@@ -1034,18 +1102,43 @@ td_rad(struct tr_textw *w, const struct tr_export_ctx *ctx,
 	    "A4)), with C~A5~(1~-~A4)~=~%s from the written reals\n  "
 	    "indirect light: C A5 (1 - A4) = %s = T_dd", val(m->teff).s,
 	    val(m->teff).s);
+	if (m->comp)
+		tr_textw_para(w, "# ", "  reflection, indirect light (3.3): "
+		    "C (1 - A5 (1 - A4)) = C - T_dd = Rd + Rs = %s\n  "
+		    "reflection, direct light (3.2): C rdiff + rspec pi f, "
+		    "rdiff = 1 - A5 (1 - A4) - A4, with f = C/pi = %s/PI on "
+		    "the viewer's side (the .cal): C (1 - A4)(1 - A5) + A4 C "
+		    "= C - T_dd = Rd + Rs = %s\n  (from the written reals)",
+		    val(tr_rad_transdata_reflected_sky(m->a)).s,
+		    real(m->a[0]).s,
+		    val(m->a[0] * (1 - m->a[3]) * (1 - m->a[4]) + m->a[3] *
+		    m->a[0]).s);
 	if (m->classic)
 		tr_textw_para(w, "# ", "variant: classic (--classic): f~=~v on "
 		    "both "
 		    "sides, as Reinhart & Andersen (2006).  The non-diffuse "
 		    "reflection of direct light is then A4~pi~v, up to %s "
-		    "instead of Rs.", val(m->a[3] * TR_NUM_PI * m->dv[0]).s);
+		    "instead of Rs; indirect light is reflected with Rd + C Rs "
+		    "= %s, not Rd + Rs.", val(m->a[3] * TR_NUM_PI * m->dv[0]).s,
+		    val(tr_rad_transdata_reflected_sky(m->a)).s);
+	else if (m->comp)
+		tr_textw_para(w, "# ", "variant: default, compensated: direct "
+		    "and indirect light are reflected with Rd + Rs, and every "
+		    "transmitted number (direct, indirect, the data file) is "
+		    "that of the uncompensated reals C = (Rd + T_dd) / (1 - Rs) "
+		    "= %s, A5 = T_dd / (Rd + T_dd) = %s, which would reflect "
+		    "indirect light with Rd + C Rs = %s.  --classic writes "
+		    "those, with f~=~v on both sides, as Reinhart & Andersen "
+		    "(2006).", val(m->c0).s, val(m->a50).s,
+		    val(m->c0 * (1 - m->a50 * (1 - m->rs))).s);
 	else
-		tr_textw_para(w, "# ", "variant: default.  On the reflection "
-		    "side f~=~"
-		    "1/pi, so that direct light is reflected with Rd + Rs (the "
-		    "non-diffuse part spread diffusely); --classic uses f~=~v "
-		    "on both sides, as Reinhart & Andersen (2006).");
+		tr_textw_para(w, "# ", "variant: default, not compensated: "
+		    "%s, so C = Rd + Rs + T_dd is not a valid material.  On "
+		    "the reflection side f~=~1/pi, so that direct light is "
+		    "reflected with Rd + Rs (the non-diffuse part spread "
+		    "diffusely); indirect light is reflected with Rd + C Rs "
+		    "(the fidelity table's sky row).  --classic uses f~=~v on "
+		    "both sides, as Reinhart & Andersen (2006).", m->comp_note);
 	tr_textw_para(w, "# ", "limits (radiance-materials.md 3.3): only light "
 	    "sources "
 	    "see f; shadow rays are blocked, so light reaches the room "
@@ -1085,6 +1178,14 @@ td_cal(struct tr_textw *w, const struct tr_export_ctx *ctx,
 		    "value v on "
 		    "both sides\n  (Reinhart & Andersen 2006: classic). }\n"
 		    "tshape(v, dx, dy, dz, om) = v;\n");
+	else if (m->comp)
+		tr_textw_printf(w, "{ The function value f (1/sr): the data "
+		    "value v when the light is behind\n  the surface "
+		    "(transmission), C/PI (C = A1 = %s) when it is on the\n"
+		    "  viewer's side, so that direct light is reflected with "
+		    "C rdiff + A4 C\n  = Rd + Rs, as indirect light is. }\n"
+		    "tshape(v, dx, dy, dz, om) = if(dx*NxP + dy*NyP + dz*NzP, "
+		    "%s/PI, v);\n", real(m->a[0]).s, real(m->a[0]).s);
 	else
 		tr_textw_printf(w, "{ The function value f (1/sr): the data "
 		    "value v when "

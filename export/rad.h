@@ -92,16 +92,19 @@ double	tr_rad_trans_reflected_sky(const double a[7]);
 /* The reflectance Radiance renders for a transdata material (reals
  * r[0..5], data as for tr_rad_transdata_rendered) for direct light on
  * the viewer's side at theta_deg (radiance-materials.md 3.2):
- * C (1 - A4)(1 - A5) + A4 pi f, f = the data value at theta_deg when
- * shaped (the function returns v on both sides, --classic), else 1/pi
- * (the default function's value on the viewer's side).  NaN outside the
- * axis when shaped. */
+ * C (1 - A4)(1 - A5) + A4 pi f, f the function's value on the viewer's
+ * side: view_f, or when view_f is NaN the data value at theta_deg (the
+ * function returns v on both sides, --classic).  The default export
+ * writes view_f = C/pi (compensated: R = C - T_dd = Rd + Rs), or 1/pi
+ * when it cannot compensate (R = Rd + Rs with the classic reals).  NaN
+ * outside the axis when view_f is NaN. */
 double	tr_rad_transdata_reflected(const double r[6], const double *theta_deg,
-	    const double *value, size_t n, double theta_deg_in, int shaped);
+	    const double *value, size_t n, double theta_deg_in, double view_f);
 
 /* Indirect (ambient, sky) light reflected by transdata, lumped diffuse
- * (3.3): C (1 - A5 (1 - A4)) = C rdiff + C rspec, i.e. Rd + C Rs, not
- * Rd + Rs. */
+ * (3.3): C (1 - A5 (1 - A4)) = C rdiff + C rspec = C - C A5 (1 - A4):
+ * Rd + C Rs with the classic reals (C = (Rd + T_dd) / (1 - Rs)), Rd + Rs
+ * with the default compensated ones (C = Rd + Rs + T_dd). */
 double	tr_rad_transdata_reflected_sky(const double r[6]);
 
 /* --- fidelity of an export ------------------------------------------- */
@@ -132,8 +135,11 @@ struct tr_rad_fidelity {
 					 * inversion is outside the Fresnel
 					 * branch anyway), "roughness" (A5 set
 					 * to TR_RAD_ROUGHNESS),
-					 * "compensated" (arguments divided by
-					 * K), "transdata" */
+					 * "compensated" (trans: arguments
+					 * divided by K; transdata: C = Rd + Rs
+					 * + T_dd), "transdata" (--classic, or
+					 * the default when it cannot be
+					 * compensated) */
 	int		 fresnel;	/* the written trans is in the
 					 * Fresnel branch */
 	const char	*material;	/* "trans" or "transdata" */

@@ -1188,8 +1188,37 @@ transdata_direct(const struct prim *m, const struct cal *c,
 	return sum;
 }
 
+/* The value of the parsed .cal's function m->s[0] for the data value v
+ * and light from l (unit, toward the light) seen along the normal. */
+static double
+cal_value(const struct prim *m, const struct cal *c, double v,
+    const double l[3], int *bad)
+{
+	struct ray ray;
+	double a[5];
+
+	ray.N[0] = ray.N[1] = 0;
+	ray.N[2] = 1;
+	ray.D[0] = ray.D[1] = 0;
+	ray.D[2] = -1;
+	a[0] = v;
+	a[1] = l[0];
+	a[2] = l[1];
+	a[3] = l[2];
+	a[4] = 6e-5;
+	return ev_call(c, &ray, m->s[0], a, 5, 0, bad);
+}
+
+/* transdata of a product with Rd rd, Rs rs and the curve th/tv, parsed
+ * back: T at every angle (direct, integrated through the parsed .cal and
+ * .dat) and under the sky; R for direct light at every angle (the same
+ * integral) and for indirect light (3.3).  Default: compensated when
+ * Rd + Rs + T_dd <= 1 (C = Rd + Rs + T_dd, A5 = T_dd / (C (1 - Rs)), f =
+ * C/pi on the viewer's side: R = Rd + Rs both ways), else the classic
+ * reals with f = 1/pi there; --classic: the classic reals, f = v. */
 static void
-transdata_case(const double *th, const double *tv, size_t n, int flags)
+transdata_case_r(double rd, double rs, const double *th, const double *tv,
+    size_t n, int flags)
 {
 	struct fix f;
 	struct tr_export_out out;
@@ -1201,12 +1230,13 @@ transdata_case(const double *th, const double *tv, size_t n, int flags)
 	double tdd = tr_num_tdd(th, tv, n), l[3];
 	char want[200];
 	size_t i;
-	int bad = 0;
+	int bad = 0, classic = (flags & TR_EXPORT_CLASSIC) != 0;
+	int comp = !classic && rd + rs + tdd <= 1;
 
 	CHECK(c != NULL);
 	if (c == NULL)
 		return;
-	fix_init(&f, 0.21, 0.08, tv[0], tdd, th, tv, n);
+	fix_init(&f, rd, rs, tv[0], tdd, th, tv, n);
 	CHECK_INT(run_fmt(&f, "transdata", flags, &out, &err), 0);
 	CHECK_INT(out.n, 3);
 	frad = file_named(&out, "-transdata.rad");
@@ -1229,10 +1259,13 @@ transdata_case(const double *th, const double *tv, size_t n, int flags)
 	CHECK_NEAR(d.x[0], 0, 0);
 	CHECK_NEAR(d.x[d.n - 1], 90, 0);
 	/* headers: all three name the export */
-	snprintf(want, sizeof(want), "# export: transdata/1\n");
+	snprintf(want, sizeof(want), "# export: transdata/2\n");
 	CHECK_CONTAINS(text_of(frad), want);
 	CHECK_CONTAINS(text_of(fdat), want);
-	CHECK_CONTAINS(text_of(fcal), "  export: transdata/1\n");
+	CHECK_CONTAINS(text_of(fcal), "  export: transdata/2\n");
+	CHECK_CONTAINS(text_of(frad), comp ? "# variant: default, "
+	    "compensated" : classic ? "# variant: classic" :
+	    "# variant: default, not compensated: C' = Rd + Rs + T_dd = ");
 	CHECK_CONTAINS(text_of(frad), "RAYPATH");
 
 	for (i = 0; i < n; i++) {
@@ -1250,11 +1283,19 @@ transdata_case(const double *th, const double *tv, size_t n, int flags)
 		/* reflection of direct light at the same angle */
 		l[2] = -l[2];
 		rr = transdata_direct(&m, c, &d, l, &bad);
-		if (flags & TR_EXPORT_CLASSIC)
-			CHECK_NEAR(rr, 0.21 + 0.08 * PI * tv[i] / (PI *
+		if (classic)
+			CHECK_NEAR(rr, rd + rs * PI * tv[i] / (PI *
 			    m.r[0] * m.r[4] * (1 - m.r[3])), TOL_WRITTEN);
 		else
-			CHECK_NEAR(rr, 0.21 + 0.08, TOL_WRITTEN);
+			CHECK_NEAR(rr, rd + rs, TOL_WRITTEN);
+		/* the .cal's constant on the viewer's side: C/pi, C the
+		 * written A1, when compensated; 1/pi otherwise */
+		if (!classic)
+			CHECK_NEAR(cal_value(&m, c, 0.123, l, &bad), comp ?
+			    m.r[0] / PI : 1 / PI, 1e-15);
+		/* and the data value v behind the surface */
+		l[2] = -l[2];
+		CHECK_NEAR(cal_value(&m, c, 0.123, l, &bad), 0.123, 0);
 	}
 	/* between the measured angles: the linear interpolant */
 	if (n >= 2) {
@@ -1269,13 +1310,36 @@ transdata_case(const double *th, const double *tv, size_t n, int flags)
 	CHECK_INT(bad, 0);
 	/* indirect light: C trans = C A5 (1 - A4) = T_dd (3.3) */
 	CHECK_NEAR(m.r[0] * m.r[4] * (1 - m.r[3]), tdd, TOL_WRITTEN);
-	/* the reals of 3.1: C = (Rd + T_dd)/(1 - Rs), A5 = T_dd/(Rd + T_dd) */
-	CHECK_NEAR(m.r[0], (0.21 + tdd) / 0.92, 2e-6);
-	CHECK_NEAR(m.r[4], tdd / (0.21 + tdd), 2e-6);
+	/* reflected: C (1 - trans) = C (1 - A5 (1 - A4)) (3.3) */
+	if (comp)
+		CHECK_NEAR(m.r[0] * (1 - m.r[4] * (1 - m.r[3])), rd + rs,
+		    TOL_WRITTEN);
+	else
+		CHECK_NEAR(m.r[0] * (1 - m.r[4] * (1 - m.r[3])), rd + rs *
+		    (rd + tdd) / (1 - rs), TOL_WRITTEN);
+	if (comp) {
+		/* C' = Rd + Rs + T_dd, A5' = T_dd / (C' (1 - Rs)) */
+		CHECK_NEAR(m.r[0], rd + rs + tdd, 2e-6);
+		CHECK_NEAR(m.r[4], tdd / ((rd + rs + tdd) * (1 - rs)), 2e-6);
+		/* rdiff = 1 - trans - rspec >= 0 */
+		CHECK(1 - m.r[4] * (1 - m.r[3]) - m.r[3] >= 0);
+	} else {
+		/* the reals of 3.1: C = (Rd + T_dd)/(1 - Rs), A5 = T_dd/(Rd
+		 * + T_dd) */
+		CHECK_NEAR(m.r[0], (rd + tdd) / (1 - rs), 2e-6);
+		CHECK_NEAR(m.r[4], tdd / (rd + tdd), 2e-6);
+	}
+	CHECK_NEAR(m.r[3], rs, 1e-6);
 	CHECK_NEAR(m.r[5], 1, 0);
 done:
 	tr_export_out_release(&out);
 	free(c);
+}
+
+static void
+transdata_case(const double *th, const double *tv, size_t n, int flags)
+{
+	transdata_case_r(0.21, 0.08, th, tv, n, flags);
 }
 
 void
@@ -1285,11 +1349,20 @@ rad_transdata_proof(void)
 	static const double tv2[5] = { 0.5, 0.45, 0.3, 0.15, 0.05 };
 	static const double th3[3] = { 0, 45, 90 };
 	static const double tv3[3] = { 0.3, 0.2, 0.02 };
+	static const double tv4[3] = { 0.6, 0.4, 0.05 };
 
 	transdata_case(ex_theta, ex_value, 16, 0);
 	transdata_case(ex_theta, ex_value, 16, TR_EXPORT_CLASSIC);
 	transdata_case(th2, tv2, 5, 0);		/* axis gains 0 and 90 */
+	transdata_case(th2, tv2, 5, TR_EXPORT_CLASSIC);
 	transdata_case(th3, tv3, 3, 0);		/* a measured 90 */
+	/* a synthetic product: shiny (Rs 0.3), little diffuse reflection;
+	 * compensated (0.05 + 0.3 + T_dd <= 1) */
+	transdata_case_r(0.05, 0.3, th2, tv2, 5, 0);
+	transdata_case_r(0.05, 0.3, th2, tv2, 5, TR_EXPORT_CLASSIC);
+	/* Rd + Rs + T_dd > 1 (0.5 + 0.3 + 0.39): C' > 1, not a material;
+	 * the default falls back to the classic reals, f = 1/pi */
+	transdata_case_r(0.5, 0.3, th3, tv4, 3, 0);
 }
 
 /* --- the reflectance the fidelity tables state ---------------------------- */
@@ -1418,11 +1491,13 @@ void
 rad_reflectance_stated(void)
 {
 	/* Rd 0.21 and Rs 0.08: trans outside the Fresnel branch reflects
-	 * Rd + Rs; transdata's indirect light sees Rd + C Rs with C =
-	 * (0.21 + 0.1621) / 0.92 = 0.404457: 0.21 + 0.032357 = 0.242357. */
+	 * Rd + Rs; so does the default (compensated) transdata, C = Rd + Rs
+	 * + T_dd; the classic transdata's indirect light sees Rd + C Rs
+	 * with C = (0.21 + 0.1621) / 0.92 = 0.404457: 0.21 + 0.032357 =
+	 * 0.242357. */
 	reflect_case("trans-normal", 0, 0.29);
 	reflect_case("trans-diffuse", 0, 0.29);
-	reflect_case("transdata", 0, 0.21 + 0.08 * 0.3721 / 0.92);
+	reflect_case("transdata", 0, 0.29);	/* compensated */
 	reflect_case("transdata", TR_EXPORT_CLASSIC, 0.21 + 0.08 * 0.3721 /
 	    0.92);
 	/* The textbook trans (Fresnel branch) under the sky: A4 + (1 -
