@@ -51,7 +51,10 @@ check "the .cal defines inc_deg and tshape" sh -c "grep -q '^inc_deg(dx, dy, dz,
 hdr=1
 for f in "$B"-*; do
 	grep -q 'product: lumen-sandwich-70@1 (submitted)' "$f" || hdr=0
-	grep -q 'export: trans[a-z-]*/1' "$f" || hdr=0
+	case $f in
+	*-transdata.*) grep -q 'export: transdata/2' "$f" || hdr=0 ;;
+	*) grep -q 'export: trans-[a-z]*/1' "$f" || hdr=0 ;;
+	esac
 	grep -q 'transreg: [0-9]' "$f" || hdr=0
 	grep -q "content-sha256: $(dbsql "$db" 'SELECT content_sha256 FROM product_version')" "$f" || hdr=0
 	grep -q 'version-created: ' "$f" || hdr=0
@@ -64,7 +67,7 @@ check "and the uniform sky" grep -q '^#     sky  ' "$B-trans-diffuse.rad"
 check "the default renders the target: 0% at 75 degrees" grep -q '^#      75    0.0850    0.2400    0.2400  .*+0.00%$' "$B-trans-normal.rad"
 check "transdata renders the sphere curve" grep -q '^#      45    0.1670    0.1670    0.1670     +0.00%     +0.00%  0.2902    +0.00%$' "$B-transdata.rad"
 check "and states the reflectance: Rd + Rs direct" grep -q 'against Rd + Rs = 0.2902:$' "$B-transdata.rad"
-check "and Rd + C Rs for indirect light" grep -q '^#     sky    0.1621    0.1621    0.1621     +0.00%     +0.00%  0.2434   -16.13%$' "$B-transdata.rad"
+check "and Rd + Rs for indirect light too (compensated)" grep -q '^#     sky    0.1621    0.1621    0.1621     +0.00%     +0.00%  0.2902    +0.00%$' "$B-transdata.rad"
 check "trans-diffuse reflects Rd + Rs under the sky" grep -q '^#     sky    0.1621    0.1621    0.1621     +0.00%     +0.00%  0.2902    +0.00%$' "$B-trans-diffuse.rad"
 check "transdata says where Radiance finds its files" grep -q 'RAYPATH' "$B-transdata.rad"
 
@@ -116,7 +119,7 @@ for v in low high; do
 	check "--variant $v --classic exports the three" [ "$rc" -eq 0 ]
 done
 tr --db "$db" export lumen-sandwich-70 --classic --format trans-normal \
-    --format trans-diffuse --out "$T/var-nominal"
+    --format trans-diffuse --format transdata --out "$T/var-nominal"
 VB=lumen-sandwich-70-v1
 check "variant file names end -low / -high" [ -f \
     "$T/var-low/$VB-low-trans-normal.rad" -a -f \
@@ -163,12 +166,83 @@ for v in low high; do
 	check "transdata $v: pi C A5 (1 - A4) dat = the sphere CSV x $f" \
 	    [ $? -eq 0 ]
 done
-set -- $(reals "$B-transdata.rad" 6)
+# --classic transdata is the study's: C = (Rd + T_dd) / (1 - Rs), A5 =
+# T_dd / (Rd + T_dd), f = v on both sides; its R = C (1 - A4)(1 - A5) +
+# A4 (the diffuse part and Rs at f's mean) scales with the variant.
+set -- $(reals "$T/var-nominal/$VB-transdata.rad" 6)
 rn=$(echo "$1 $4 $5" | awk '{ printf "%.7f", $1 * (1 - $2) * (1 - $3) + $2 }')
 set -- $(reals "$T/var-low/$VB-low-transdata.rad" 6)
 rl=$(echo "$1 $4 $5" | awk '{ printf "%.7f", $1 * (1 - $2) * (1 - $3) + $2 }')
-check "transdata low: R $rl = $rn x 0.90" awk -v a="$rn" -v b="$rl" \
+check "transdata --classic low: R $rl = $rn x 0.90" awk -v a="$rn" -v b="$rl" \
     'BEGIN { e = b / (a * 0.9) - 1; exit !(e < 3e-5 && e > -3e-5) }'
+check "--classic transdata: f = v on both sides" grep -q \
+    '^tshape(v, dx, dy, dz, om) = v;$' "$T/var-nominal/$VB-transdata.cal"
+check "--classic transdata: C = (Rd + T_dd) / (1 - Rs), A5 = T_dd / (Rd + T_dd)" \
+    awk -v r="$(reals "$T/var-nominal/$VB-transdata.rad" 6)" 'BEGIN {
+	split(r, a, " "); rd = 0.2114622; rs = 0.0787041; t = 0.1620608
+	e1 = a[1] - (rd + t) / (1 - rs); e2 = a[5] - t / (rd + t)
+	exit !(e1 < 2e-6 && e1 > -2e-6 && e2 < 2e-6 && e2 > -2e-6 &&
+	    a[4] == 0.078704 && a[6] == 1) }'
+
+# The default transdata, compensated (radiance-materials.md 3.1-3.3),
+# nominal, low and high, recomputed from the parsed reals and the .cal's
+# constant K on the viewer's side (f = K/PI): T(theta) = pi C A5 (1 - A4)
+# dat(theta) against the sphere CSV x fT; T_sky = C A5 (1 - A4) against
+# the curve's T_dd x fT; R direct = C (1 - A4)(1 - A5) + A4 pi f =
+# C (1 - A4)(1 - A5) + A4 K and R indirect = C (1 - A5 (1 - A4)), both
+# against (Rd + Rs) x fR, Rd and Rs the QA run's (show --json); K = C.
+tr --db "$db" export lumen-sandwich-70 --format json --out "$T/jd"
+qa=$(jq -r '.derived | "\(.r_diffuse.value) \(.r_specular.value) \(.t_dd.value)"' \
+    "$T/jd/$VB.json")
+check "the QA run's Rd, Rs and T_dd" [ "$(echo "$qa" | wc -w)" -eq 3 ]
+tr --db "$db" export lumen-sandwich-70 --variant low --format transdata \
+    --out "$T/comp-low"
+tr --db "$db" export lumen-sandwich-70 --variant high --format transdata \
+    --out "$T/comp-high"
+for v in nominal low high; do
+	case $v in
+	nominal) p=$B ft=1 fr=1 ;;
+	low) p=$T/comp-low/$VB-low ft=0.95 fr=0.90 ;;
+	high) p=$T/comp-high/$VB-high ft=1.05 fr=1.10 ;;
+	esac
+	K=$(sed -n 's|^tshape(v, dx, dy, dz, om) = if(dx\*NxP + dy\*NyP + dz\*NzP, \([0-9.]*\)/PI, v);$|\1|p' \
+	    "$p-transdata.cal")
+	check "transdata $v: the .cal returns a constant K/PI on the viewer's side" \
+	    [ -n "$K" ]
+	prim "$p-transdata.dat" | sed -n '22,$p' >"$T/cdat-$v"
+	awk -v r="$(reals "$p-transdata.rad" 6)" -v K="$K" -v qa="$qa" \
+	    -v ft="$ft" -v fr="$fr" -v csv="$EX/sphere.csv" '
+	function off(a, b) { return a / b - 1 > 2e-5 || a / b - 1 < -2e-5 }
+	BEGIN { split(r, a, " "); split(qa, q, " ")
+		rd = q[1] * fr; rs = q[2] * fr; tdd = q[3] * ft
+		c = a[1]; a4 = a[4]; a5 = a[5]
+		teff = c * a5 * (1 - a4)
+		while ((getline l < csv) > 0) {
+			if (l ~ /^#/ || l ~ /^theta/) continue
+			split(l, x, ","); want[n++] = x[2] * ft }
+		if (a[2] != c || a[3] != c || a[6] != 1) bad++
+		# the reals: C = Rd + Rs + T_dd, A5 = T_dd / (C (1 - Rs))
+		if (off(c, rd + rs + tdd) || off(a5, tdd / (c * (1 - rs))) ||
+		    off(a4, rs)) bad++
+		# the .cal constant is C (written)
+		if (K != a[1]) bad++
+		# rdiff = 1 - trans - rspec >= 0, C <= 1
+		if (1 - a5 * (1 - a4) - a4 < 0 || c > 1) bad++
+		if (off(teff, tdd)) bad++			# T sky
+		if (off(c * (1 - a5 * (1 - a4)), rd + rs)) bad++	# R sky
+		if (off(c * (1 - a4) * (1 - a5) + a4 * K, rd + rs)) bad++	# R direct
+		pi = atan2(0, -1) }
+	{ if (NR <= n && off(pi * teff * $1, want[NR - 1])) bad++ }	# T(theta)
+	END { exit !(NR == 17 && bad == 0) }' "$T/cdat-$v"
+	check "transdata $v: T(theta), T_sky = T x $ft; R direct = R indirect = (Rd + Rs) x $fr" \
+	    [ $? -eq 0 ]
+done
+check "the nominal .dat is the --classic one (the transmission is unchanged)" \
+    awk 'FNR == 1 { f++ } /^[0-9.]+\t# theta/ { v[f, FNR] = $1; n[f]++ }
+    END { if (n[1] != 17 || n[2] != 17) exit 1
+	for (k in v) { split(k, i, SUBSEP); if (i[1] == 1) {
+		d = v[1, i[2]] - v[2, i[2]]; if (d > 2e-6 || d < -2e-6) exit 1 } } }' \
+    "$B-transdata.dat" "$T/var-nominal/$VB-transdata.dat"
 
 # The Klems document's variant: every column sum of the transmission
 # blocks x 0.95, of the reflection blocks x 0.90, against the nominal.
