@@ -451,7 +451,9 @@ invert_trans(struct mat *m)
 /* Whether the compensated transdata (C' = Rd + Rs + T_dd, A5' = T_dd /
  * (C' (1 - Rs))) is a valid material: 0 < C' <= 1 and rdiff' = 1 -
  * A5' (1 - Rs) - Rs >= 0, for the exact and for the written (truncated)
- * reals.  Else 0 with the reason in m->comp_note. */
+ * reals.  Else 0 with the reason in m->comp_note.  (C' <= 1 implies
+ * rdiff' >= 0 for the exact values: (Rd + Rs)(1 - Rs) - T_dd Rs >= Rd
+ * when T_dd <= 1 - Rd - Rs; truncation can still tip it at the edge.) */
 static int
 compensable(struct mat *m, double c, double a5)
 {

@@ -258,6 +258,37 @@ for name in $(jq -r '.exports[] | select(.format == "scene") | .file' "$J"); do
 	[ "$want" = "$got" ] || ok_all=0
 done
 check "json hashes equal the scene files" [ "$ok_all" = 1 ]
+
+# The scene's transdata is the default (compensated) one: from its parsed
+# reals (the last 6 numbers of the .rad), .dat and the .cal's constant K
+# (f = K/PI on the viewer's side), radiance-materials.md 3.1-3.3:
+# T(theta) = pi C A5 (1 - A4) dat(theta) against the sphere CSV, T_sky =
+# C A5 (1 - A4) against the QA run's T_dd, R indirect C (1 - A5 (1 - A4))
+# and R direct C (1 - A4)(1 - A5) + A4 K against its Rd + Rs.
+qa=$(jq -r '.derived | "\(.r_diffuse.value) \(.r_specular.value) \(.t_dd.value)"' "$J")
+K=$(sed -n 's|^tshape(v, dx, dy, dz, om) = if(dx\*NxP + dy\*NyP + dz\*NzP, \([0-9.]*\)/PI, v);$|\1|p' \
+    "$S/$B-transdata.cal")
+check "scene transdata: the .cal's constant on the viewer's side ($K/PI)" [ -n "$K" ]
+r=$(awk '{ sub(/#.*/, ""); for (i = 1; i <= NF; i++) print $i }' \
+    "$S/$B-transdata.rad" | tail -n 6 | paste -sd ' ' -)
+awk '{ sub(/#.*/, ""); for (i = 1; i <= NF; i++) print $i }' \
+    "$S/$B-transdata.dat" | sed -n '22,$p' >"$T/sdat"
+awk -v r="$r" -v K="$K" -v qa="$qa" -v csv="$EX/sphere.csv" '
+function off(a, b) { return a / b - 1 > 2e-5 || a / b - 1 < -2e-5 }
+BEGIN { split(r, a, " "); split(qa, q, " "); rd = q[1]; rs = q[2]; tdd = q[3]
+	c = a[1]; a4 = a[4]; a5 = a[5]; teff = c * a5 * (1 - a4)
+	while ((getline l < csv) > 0) {
+		if (l ~ /^#/ || l ~ /^theta/) continue
+		split(l, x, ","); want[n++] = x[2] }
+	if (a[6] != 1 || K != c || off(c, rd + rs + tdd)) bad++
+	if (off(teff, tdd)) bad++
+	if (off(c * (1 - a5 * (1 - a4)), rd + rs)) bad++
+	if (off(c * (1 - a4) * (1 - a5) + a4 * K, rd + rs)) bad++
+	pi = atan2(0, -1) }
+{ if (NR <= n && off(pi * teff * $1, want[NR - 1])) bad++ }
+END { exit !(NR == 17 && bad == 0) }' "$T/sdat"
+check "scene transdata: T(theta), T_sky = T_dd; R direct = R indirect = Rd + Rs" \
+    [ $? -eq 0 ]
 mkdir "$T/unpack"
 tar xzf "$T/j/lumen-sandwich-70-v1.tar.gz" -C "$T/unpack"
 check "bundle holds the scene" cmp -s "$S/$B-run.sh" \
