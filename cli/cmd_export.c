@@ -420,8 +420,12 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 			formats[k++] = formats[i];
 		else if (!all)
 			return cli_usage_error("export", "'%s' has no --variant "
-			    "(trans-normal, trans-diffuse, transdata and "
-			    "bsdf-xml have)", formats[i]);
+			    "(trans-normal, trans-diffuse, transdata, "
+			    "bsdf-xml, bsdf-ttree and scene have)%s",
+			    formats[i], strcmp(formats[i], "json") == 0 ?
+			    ": the JSON record is the measured values, each "
+			    "curve with its -1/+1 sigma band (low, high); a "
+			    "scaled copy would pass for a measurement" : "");
 		if (i + 1 == nfmt)
 			nfmt = k;
 	}

@@ -46,7 +46,11 @@ tr_export_run(const struct tr_export_format *fmt,
 		if (!tr_export_format_has_variants(fmt))
 			return tr_err_set(err, TR_EUSAGE, "'%s' has no -1/+1 "
 			    "sigma variant (trans-normal, trans-diffuse, "
-			    "transdata and bsdf-xml have)", fmt->name);
+			    "transdata, bsdf-xml, bsdf-ttree and scene have)%s",
+			    fmt->name, strcmp(fmt->name, "json") == 0 ? ": the "
+			    "JSON record is the measured values, each curve "
+			    "with its -1/+1 sigma band (low, high); a scaled "
+			    "copy would pass for a measurement" : "");
 		if (strcmp(fmt->name, "bsdf-xml") == 0 && ctx->sub->n_docs > 0)
 			return tr_err_set(err, TR_EUSAGE, "bsdf-xml: a product "
 			    "that came as BSDF XML goes out as measured, with "
@@ -59,7 +63,7 @@ int
 tr_export_format_has_variants(const struct tr_export_format *fmt)
 {
 	static const char *const with[] = { "trans-normal", "trans-diffuse",
-		"transdata", "bsdf-xml", NULL };
+		"transdata", "bsdf-xml", "bsdf-ttree", "scene", NULL };
 	int i;
 
 	for (i = 0; with[i] != NULL; i++)

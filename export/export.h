@@ -93,7 +93,7 @@ int	tr_export_run(const struct tr_export_format *fmt,
 	    struct tr_err *err);
 
 /* 1 when fmt writes -1/+1 sigma variants (trans-normal, trans-diffuse,
- * transdata, bsdf-xml), else 0. */
+ * transdata, bsdf-xml, bsdf-ttree, scene), else 0. */
 int	tr_export_format_has_variants(const struct tr_export_format *fmt);
 
 /* 1 when fmt reads the raw files' contents (bundle: it packs them), so

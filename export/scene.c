@@ -547,10 +547,13 @@ write_run(struct tr_textw *w, const struct scene *sc)
 	tr_textw_printf(w, "files=\nfor m in $models; do files=\"$files "
 	    "$base-$m.lux\"; "
 	    "done\n");
-	tr_textw_printf(w, "echo \"illuminance (lux): %s@%d, %d March %s:00 "
-	    "solar time, "
-	    "Ottawa\"\n", sc->ctx->slug, sc->ctx->version, SKY_DAY,
-	    fx(SKY_SOLAR_HOUR, 0).s);
+	tr_textw_printf(w, "echo \"illuminance (lux): %s@%d%s%s%s, %d March "
+	    "%s:00 solar time, Ottawa\"\n", sc->ctx->slug, sc->ctx->version,
+	    tr_export__variant_name(sc->ctx->flags) != NULL ? " (variant " :
+	    "", tr_export__variant_name(sc->ctx->flags) != NULL ?
+	    tr_export__variant_name(sc->ctx->flags) : "",
+	    tr_export__variant_name(sc->ctx->flags) != NULL ? ": the -1/+1 "
+	    "sigma materials)" : "", SKY_DAY, fx(SKY_SOLAR_HOUR, 0).s);
 	tr_textw_printf(w, "# shellcheck disable=SC2086\npaste $files | awk -v "
 	    "models=\"$models\" '\nBEGIN {\n");
 	for (i = 0; i < NSENSOR; i++)

@@ -1121,6 +1121,57 @@ sky_sum(const struct slice *sl)
 	return sl->t * (s1 * s1 - s2 * s2);
 }
 
+/* The -1/+1 sigma variant (export/uncert.c): every value of slice sl
+ * and its children times f, as written; T (the sum of the values times
+ * their projected solid angles) times f with them (within the rounding
+ * of %.5g, 5e-6 relative). */
+static void
+slice_scale(struct slice *sl, double f)
+{
+	size_t i;
+	int k;
+
+	for (i = 0; i < sl->nc; i++)
+		sl->v[i] = as_written(sl->v[i] * f);
+	sl->t *= f;
+	sl->target *= f;
+	for (k = 0; k < 2; k++)
+		if (sl->child[k] != NULL)
+			slice_scale(sl->child[k], f);
+}
+
+/* Every transmission tree's values times u_T's factor, every reflection
+ * tree's times u_R's, each block's note saying so; nothing for the
+ * nominal export. */
+static int
+apply_variant(const struct tr_export_ctx *ctx, struct tree *tr,
+    struct tr_err *err)
+{
+	struct tr_export__unc u;
+	char num[TR_XMLW_NUM_MAX];
+	size_t j;
+	int k, rc;
+
+	tr_export__uncertainty(ctx, &u);
+	if (u.sign == 0)
+		return 0;
+	for (k = 0; k < NBLK; k++) {
+		double f = k == TF || k == TB ? u.ft : u.fr;
+
+		if (!tr[k].present)
+			continue;
+		for (j = 0; j < tr[k].ns; j++)
+			slice_scale(&tr[k].s[j], f);
+		tr_xmlw_fixed(num, f, 4);
+		if ((rc = tr_buf_printf(&tr[k].note, err, "%s: variant %s: "
+		    "every value x %s (%s1 sigma of the %s)\n", blk_name[k],
+		    u.sign < 0 ? "low" : "high", num, u.sign < 0 ? "-" : "+",
+		    k == TF || k == TB ? "transmittance" : "reflectance")) < 0)
+			return rc;
+	}
+	return 0;
+}
+
 /* The fidelity table. */
 static int
 fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
@@ -1134,19 +1185,21 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 	    e[TR_XMLW_NUM_MAX], f[TR_XMLW_NUM_MAX], g[TR_XMLW_NUM_MAX],
 	    h[TR_XMLW_NUM_MAX], lo[TR_XMLW_NUM_MAX], hi[TR_XMLW_NUM_MAX];
 	double rm = NAN, last, worst = 0, worst_th = 0, tdd = 0, rdd = 0, th;
+	struct tr_export__unc u;
 	size_t j;
 	int rc;
 
 	if (cv->n == 0)
 		return 0;
+	tr_export__uncertainty(ctx, &u);
 	last = cv->theta_deg[cv->n - 1];
 	if (isfinite(d->rd.value) && isfinite(d->rs.value))
-		rm = d->rd.value + d->rs.value;
+		rm = (d->rd.value + d->rs.value) * u.fr;
 	/* Between the angles: every 0.1 degree of 0..min(75, last). */
 	for (th = 0; th <= (last < 75 ? last : 75) + 1e-9; th += 0.1) {
 		const struct slice *sl = slice_of(&tr[TF], th);
 		double want = tr_num_interp(cv->theta_deg, cv->value, cv->n, th,
-		    1);
+		    1) * u.ft;
 
 		if (sl != NULL && want > 0 && fabs(sl->t / want - 1) > worst) {
 			worst = fabs(sl->t / want - 1);
@@ -1178,9 +1231,11 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 	    "extrapolated: rep "
 	    "beyond the last angle of the curve. Between the angles of the "
 	    "curve (every 0.1 degree of 0-%s, against the curve linear "
-	    "between its angles) the worst deviation is %s, at %s degrees\n"
+	    "between its angles) the worst deviation is %s, at %s degrees%s\n"
 	    "  theta  measured  cell          rep         T  deviation       R  "
-	    "   R-dev  note\n", src, b, e, a, c)) < 0)
+	    "   R-dev  note\n", src, b, e, a, c, u.sign != 0 ? "; variant: "
+	    "measured and Rd + Rs are those of the variant (the measured "
+	    "values times its factors, see the block lines above)" : "")) < 0)
 		return rc;
 	for (j = 0; j < cv->n; j++) {
 		const struct slice *sl = slice_of(&tr[TF], cv->theta_deg[j]);
@@ -1191,13 +1246,14 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 		if (sl == NULL)
 			continue;
 		tr_xmlw_fixed_trim(a, cv->theta_deg[j], 2);
-		tr_xmlw_fixed_or_dash(b, cv->value[j], 4);
+		tr_xmlw_fixed_or_dash(b, cv->value[j] * u.ft, 4);
 		tr_xmlw_fixed(lo, theta_of((double)(sl->j + 1) / sl->n), 2);
 		tr_xmlw_fixed(hi, theta_of((double)sl->j / sl->n), 2);
 		snprintf(cell, sizeof(cell), "%s-%s", lo, hi);
 		tr_xmlw_fixed(c, sl->theta_deg, 2);
 		tr_xmlw_fixed_or_dash(e, sl->t, 4);
-		tr_xmlw_pct(f, cv->value[j] > 0 ? sl->t / cv->value[j] - 1 : NAN);
+		tr_xmlw_pct(f, cv->value[j] > 0 ? sl->t / (cv->value[j] *
+		    u.ft) - 1 : NAN);
 		tr_xmlw_fixed_or_dash(g, sr != NULL ? sr->t : NAN, 4);
 		tr_xmlw_pct(h, sr != NULL && rm > 0 ? sr->t / rm - 1 : NAN);
 		if ((rc = tr_buf_printf(note, err, "  %5s  %8s  %-12s  %5s  "
@@ -1205,9 +1261,10 @@ fidelity_note(const struct tr_export_ctx *ctx, const struct tree *tr,
 		    sl->theta_deg > last + 1e-9 ? "extrapolated" : "")) < 0)
 			return rc;
 	}
-	tr_xmlw_fixed_or_dash(b, d->tdd.value, 4);
+	tr_xmlw_fixed_or_dash(b, d->tdd.value * u.ft, 4);
 	tr_xmlw_fixed_or_dash(e, tdd, 4);
-	tr_xmlw_pct(f, d->tdd.value > 0 ? tdd / d->tdd.value - 1 : NAN);
+	tr_xmlw_pct(f, d->tdd.value > 0 ? tdd / (d->tdd.value * u.ft) - 1 :
+	    NAN);
 	tr_xmlw_fixed_or_dash(g, rdd, 4);
 	tr_xmlw_pct(h, rm > 0 ? rdd / rm - 1 : NAN);
 	return tr_buf_printf(note, err, "  %5s  %8s  %-12s  %5s  %8s  %9s  "
@@ -1384,6 +1441,8 @@ tr_export__bsdf_ttree(const struct tr_export_ctx *ctx,
 		if (!tr[k].present && (rc = tr_buf_printf(&tr[k].note, err,
 		    "%s: not measured, not written\n", blk_name[k])) < 0)
 			goto done;
+	if ((rc = apply_variant(ctx, tr, err)) < 0)
+		goto done;
 
 	/* The document. */
 	if ((rc = tr_buf_puts(&head, "transreg BSDF XML export, tensor "

@@ -275,17 +275,82 @@ END {
 }' "$T/var-nominal/$VB.xml" "$T/var-low/$VB-low.xml"
 check "bsdf-xml low: TF, TB columns x 0.95, RF, RB x 0.90" [ $? -eq 0 ]
 
-# What has no variant.
+# The tensor trees' variant: every value of the transmission trees x
+# 1.05, of the reflection trees x 1.10, against the nominal document
+# value for value (the same trees; each value within the %.5g rounding),
+# and the fidelity table's measured column the sphere CSV x 1.05.
+tr --db "$db" export lumen-sandwich-70 --variant high --format bsdf-ttree \
+    --out "$T/var-high"
+check "bsdf-ttree --variant high" [ "$rc" -eq 0 -a -s "$T/var-high/$VB-high-ttree.xml" ]
+tr --db "$db" export lumen-sandwich-70 --format bsdf-ttree --out "$T/var-nominal"
+awk '
+FNR == 1 { file++; k = 0 }
+/<WavelengthDataDirection>/ { d = $0; gsub(/.*<WavelengthDataDirection>|<\/.*/, "", d) }
+/<ScatteringData>/ { on = 1; next }
+/<\/ScatteringData>/ { on = 0; next }
+on { gsub(/[{}]/, " "); for (i = 1; i <= NF; i++) { v[file, d, n[file, d]++] = $i } }
+END {
+	m = split("Transmission Front,Transmission Back,Reflection Front,Reflection Back", D, ",")
+	for (k = 1; k <= m; k++) {
+		f = k <= 2 ? 1.05 : 1.10
+		if (n[1, D[k]] < 1000 || n[1, D[k]] != n[2, D[k]]) bad++
+		for (i = 0; i < n[1, D[k]]; i++) {
+			a = v[1, D[k], i]; b = v[2, D[k], i]
+			if (a == 0) { if (b != 0) bad++; continue }
+			e = b / (a * f) - 1
+			if (!(e < 2e-4 && e > -2e-4)) bad++
+		}
+	}
+	exit bad > 0
+}' "$T/var-nominal/$VB-ttree.xml" "$T/var-high/$VB-high-ttree.xml"
+check "bsdf-ttree high: TF, TB values x 1.05, RF, RB x 1.10" [ $? -eq 0 ]
+awk -v csv="$EX/sphere.csv" '
+BEGIN { while ((getline l < csv) > 0) {
+	if (l ~ /^#/ || l ~ /^theta/) continue
+	split(l, c, ","); want[c[1]] = c[2] * 1.05; n++ } }
+/^  theta  measured  cell/ { on = 1; next }
+on && $1 == "sky" { on = 0; next }
+on { if (!($1 in want)) { bad++; next }
+	e = $2 - want[$1]; if (e > 5e-5 || e < -5e-5) bad++
+	e = $5 / $2 - 1; if (e > 0.01 || e < -0.01) bad++; seen++ }
+END { exit !(seen == n && bad == 0) }' "$T/var-high/$VB-high-ttree.xml"
+check "bsdf-ttree high: measured = the CSV x 1.05, T within 1 % of it" [ $? -eq 0 ]
+
+# The scene's variant: its materials are the variant's, written by their
+# own writers (the same reals and data as --variant low of each format),
+# the room and the sensors are the nominal scene's.
 tr --db "$db" export lumen-sandwich-70 --variant low --format scene \
+    --out "$T/scene-low"
+check "scene --variant low" [ "$rc" -eq 0 -a "$(ls "$T/scene-low" | wc -l)" -eq 14 ]
+tr --db "$db" export lumen-sandwich-70 --format scene --out "$T/scene-nom"
+tr --db "$db" export lumen-sandwich-70 --variant low --format trans-normal \
+    --format trans-diffuse --format transdata --out "$T/def-low"
+SL=$T/scene-low/$VB-low-scene
+check "scene low: every file says the variant" sh -c "for f in '$SL'-*.rad '$SL'-*.pts '$SL'-run.sh; do grep -q '^# variant: low (-1 sigma)' \"\$f\" || exit 1; done"
+for m in trans-normal trans-diffuse transdata; do
+	check "scene low: the $m material is --variant low's" [ \
+	    "$(reals "$SL-$m.rad" 6)" = "$(reals "$T/def-low/$VB-low-$m.rad" 6)" ]
+done
+check "scene low: the transdata data file is --variant low's" sh -c \
+    "grep -v '^#' '$SL-transdata.dat' | cmp -s - '$T/dat-low.full' || { grep -v '^#' '$T/def-low/$VB-low-transdata.dat' >'$T/dat-low.full'; grep -v '^#' '$SL-transdata.dat' | cmp -s - '$T/dat-low.full'; }"
+check "scene low: the room is the nominal scene's" sh -c \
+    "grep -v '^#' '$SL-room.rad' | cmp -s - '$T/room.nom' || { grep -v '^#' '$T/scene-nom/$VB-scene-room.rad' >'$T/room.nom'; grep -v '^#' '$SL-room.rad' | cmp -s - '$T/room.nom'; }"
+check "scene low: run.sh runs the low files" grep -q "^base=$VB-low-scene\$" "$SL-run.sh"
+check "scene low: and says the variant in its table" grep -q \
+    '^echo "illuminance (lux): lumen-sandwich-70@1 (variant low: the -1/+1 sigma materials), ' "$SL-run.sh"
+
+# What has no variant.
+tr --db "$db" export lumen-sandwich-70 --variant low --format json \
     --out "$T/var-bad"
-check "--variant with scene is a usage error" [ "$rc" -eq 2 ]
+check "--variant with json is a usage error" [ "$rc" -eq 2 ]
+check "and says why" grep -q "'json' has no --variant .*: the JSON record is the measured values, each curve with its -1/+1 sigma band" "$T/err"
 tr --db "$db" export lumen-sandwich-70 --variant medium --format json \
     --out "$T/var-bad"
 check "--variant medium is a usage error" [ "$rc" -eq 2 ]
 tr --db "$db" export lumen-sandwich-70 --variant high --format all \
     --out "$T/var-all"
-check "--variant high --format all writes the four formats' six files" \
-    [ "$rc" -eq 0 -a "$(ls "$T/var-all" | wc -l)" -eq 6 ]
+check "--variant high --format all writes the six formats' 21 files" \
+    [ "$rc" -eq 0 -a "$(ls "$T/var-all" | wc -l)" -eq 21 ]
 
 # The JSON record: T(theta) with its band, low/high = value (1 -/+ 0.05),
 # against the CSV.
