@@ -336,9 +336,26 @@ tr_api_version(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	for (f = tr_export_formats; f->name != NULL; f++) {
 		snprintf(url, sizeof(url), "/api/v1/products/%s/versions/%d/"
 		    "exports/%s", slug, v->version, f->name);
-		json_array_append_new(arr, json_pack("{s:s, s:i, s:s, s:s, "
-		    "s:s}", "format", f->name, "format_version", f->version,
-		    "summary", f->summary, "use", f->use, "url", url));
+		json_t *o = json_pack("{s:s, s:i, s:s, s:s, s:s}", "format",
+		    f->name, "format_version", f->version, "summary",
+		    f->summary, "use", f->use, "url", url);
+
+		/* the -1/+1 sigma variants' downloads */
+		if (o != NULL && tr_export_format_has_variants(f)) {
+			json_t *vo = json_object();
+			static const char *const vn[2] = { "low", "high" };
+			int k;
+
+			for (k = 0; k < 2 && vo != NULL; k++) {
+				snprintf(url, sizeof(url), "/api/v1/products/%s/"
+				    "versions/%d/exports/%s-%s", slug,
+				    v->version, f->name, vn[k]);
+				json_object_set_new(vo, vn[k], json_string(url));
+			}
+			json_object_set_new(o, "variants", vo ? vo :
+			    json_null());
+		}
+		json_array_append_new(arr, o);
 	}
 	json_object_set_new(root, "exports", arr);
 	arr = json_array();

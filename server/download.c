@@ -176,10 +176,11 @@ done:
 }
 
 /* Build the body of format fmt of slug@version into e (key set by the
- * caller), recording its files.  0, or -1 with resp filled. */
+ * caller), recording its files; flags 0 or a variant (TR_EXPORT_LOW or
+ * TR_EXPORT_HIGH).  0, or -1 with resp filled. */
 static int
 build(struct tr_req *r, struct tr_resp *resp, const char *slug,
-    int version, const struct tr_export_format *fmt,
+    int version, const struct tr_export_format *fmt, int flags,
     struct tr_bcache_entry *e)
 {
 	struct tr_err err = TR_ERR_INIT;
@@ -187,7 +188,7 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	struct tr_export_out *out = NULL;
 	struct tr_export_ctx ec;
 	struct tr_qa_run run;
-	char hex[TR_SHA256_HEX];
+	char hex[TR_SHA256_HEX], base[170];
 	int rc = -1;
 
 	memset(&run, 0, sizeof(run));
@@ -202,7 +203,7 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	/* The default profile's run over the same data, as the CLI does:
 	 * the stored run's verdicts when the format reads nothing else and
 	 * that run is this build's, else the checks the format reads. */
-	if (tr_app_export_ctx_stored(r->db, v, slug, 0, &fmt, 1, &run, &ec,
+	if (tr_app_export_ctx_stored(r->db, v, slug, flags, &fmt, 1, &run, &ec,
 	    &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;
@@ -226,8 +227,10 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 			goto done;
 		}
 		e->ctype = "application/gzip";
-		snprintf(e->name, sizeof(e->name), "%s-v%d-%s.tar.gz",
-		    slug, v->version, fmt->name);
+		/* SLUG-vN[-low|-high]-FORMAT.tar.gz */
+		tr_export_basename(&ec, base, sizeof(base));
+		snprintf(e->name, sizeof(e->name), "%s-%s.tar.gz", base,
+		    fmt->name);
 	}
 	if (record(r, fmt, out, out->n > 1 ? e : NULL, slug, v->version,
 	    &err) < 0) {
@@ -326,9 +329,9 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	const struct tr_bcache_entry *c;
 	struct tr_version_state st;
 	struct tr_bcache_entry e;
-	char name[64];
+	char name[64], vname[64];
 	size_t len = strlen(format);
-	int sig = 0;
+	int sig = 0, flags = 0;
 
 	/* FORMAT.minisig: the signature of the download FORMAT. */
 	if (len > 8 && strcmp(format + len - 8, ".minisig") == 0 &&
@@ -337,6 +340,27 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		name[len - 8] = '\0';
 		format = name;
 		sig = 1;
+	}
+	/* FORMAT-low, FORMAT-high: the -1/+1 sigma variant of FORMAT (no
+	 * format's name ends so). */
+	len = strlen(format);
+	if (tr_export_format_find(format) == NULL && len < sizeof(vname) &&
+	    ((len > 4 && strcmp(format + len - 4, "-low") == 0) ||
+	    (len > 5 && strcmp(format + len - 5, "-high") == 0))) {
+		int low = strcmp(format + len - 4, "-low") == 0;
+
+		memcpy(vname, format, len - (low ? 4 : 5));
+		vname[len - (low ? 4 : 5)] = '\0';
+		if ((fmt = tr_export_format_find(vname)) != NULL) {
+			if (!tr_export_format_has_variants(fmt)) {
+				tr_srv__error(resp, 404, "not_found", "export "
+				    "format '%s' has no -1/+1 sigma variant",
+				    fmt->name);
+				return;
+			}
+			flags = low ? TR_EXPORT_LOW : TR_EXPORT_HIGH;
+			format = vname;
+		}
 	}
 	fmt = tr_export_format_find(format);
 	if (fmt == NULL && tr_srv_mirror_export(r, resp, slug, version, format,
@@ -364,11 +388,12 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		return;
 	}
 	memset(&e, 0, sizeof(e));
-	snprintf(e.key, sizeof(e.key), "%s@%d/%s/%s", slug, version,
-	    fmt->name, st.status);
+	snprintf(e.key, sizeof(e.key), "%s@%d/%s%s/%s", slug, version,
+	    fmt->name, flags == TR_EXPORT_LOW ? "-low" : flags ==
+	    TR_EXPORT_HIGH ? "-high" : "", st.status);
 	tr_version_state_release(&st);
 	if ((c = tr_bcache_get(&r->slot->exp, e.key)) == NULL) {
-		if (build(r, resp, slug, version, fmt, &e) < 0)
+		if (build(r, resp, slug, version, fmt, flags, &e) < 0)
 			return;
 		c = tr_bcache_put(&r->slot->exp, &e);
 	}
@@ -418,7 +443,7 @@ tr_srv__export_size(struct tr_req *r, const char *slug, int version,
 		return 0;
 	}
 	memset(&scratch, 0, sizeof(scratch));
-	if (build(r, &scratch, slug, version, fmt, &e) < 0) {
+	if (build(r, &scratch, slug, version, fmt, 0, &e) < 0) {
 		free(scratch.data);
 		return -1;
 	}

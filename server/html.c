@@ -994,8 +994,10 @@ human_size(char *buf, size_t len, size_t n)
 		snprintf(buf, len, "%.1f MiB", (double)n / (1024.0 * 1024));
 }
 
-/* A link per export format with the download's size; with a signing
- * key, one per signature. */
+/* A link per export format with the download's size, and to its -1/+1
+ * sigma variants (FORMAT-low, FORMAT-high: the files named
+ * SLUG-vN-low-..., SLUG-vN-high-...) for the formats that have them;
+ * with a signing key, one per signature. */
 static void
 downloads(struct tr_req *r, struct tr_xmlw *w, const char *slug,
     int version, const char *status, int sig)
@@ -1004,8 +1006,8 @@ downloads(struct tr_req *r, struct tr_xmlw *w, const char *slug,
 
 	tr_xmlw_printf(w, "<h2 id=\"downloads\">Downloads</h2>\n<table "
 	    "class=\"downloads\">\n<thead><tr><th>Format</th><th>What</th>"
-	    "<th>Use it for</th><th>Size</th>%s</tr></thead>\n<tbody>\n",
-	    sig ? "<th>Signature</th>" : "");
+	    "<th>Use it for</th><th>Size</th><th>&#177;1 &#963; variants</th>"
+	    "%s</tr></thead>\n<tbody>\n", sig ? "<th>Signature</th>" : "");
 	for (f = tr_export_formats; f->name != NULL; f++) {
 		tr_xmlw_printf(w, "<tr><td><a href=\"/api/v1/products/");
 		tr_xmlw_text(w, slug, 0);
@@ -1031,6 +1033,24 @@ downloads(struct tr_req *r, struct tr_xmlw *w, const char *slug,
 				tr_xmlw_printf(w, "</td><td class=\"num\">"
 				    "unknown");
 		}
+		tr_xmlw_printf(w, "</td><td>");
+		if (tr_export_format_has_variants(f)) {
+			static const char *const vn[2] = { "low", "high" };
+			int k;
+
+			for (k = 0; k < 2; k++) {
+				tr_xmlw_printf(w, "%s<a href=\"/api/v1/"
+				    "products/", k ? " " : "");
+				tr_xmlw_text(w, slug, 0);
+				tr_xmlw_printf(w, "/versions/%d/exports/",
+				    version);
+				tr_xmlw_text(w, f->name, 0);
+				tr_xmlw_printf(w, "-%s\" title=\"the %s1 sigma "
+				    "materials\">%s</a>", vn[k], k ? "+" : "-",
+				    vn[k]);
+			}
+		} else
+			tr_xmlw_printf(w, "-");
 		if (sig) {
 			tr_xmlw_printf(w, "</td><td><a href=\"/api/v1/products/");
 			tr_xmlw_text(w, slug, 0);

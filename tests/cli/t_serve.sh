@@ -232,6 +232,50 @@ while read -r f; do
 	req -H "If-None-Match: \"$sum\"" "$A/products/$P/versions/1/exports/$f"
 	check "download $f: If-None-Match gives 304, no body" [ "$code" = 304 -a ! -s "$T/body" ]
 done <"$T/formats"
+# The -1/+1 sigma variants: linked from the version page, served at
+# exports/FORMAT-low|-high, the bytes of 'transreg export --variant', the
+# variant in the file names.
+req "$B/products/$P/versions/1"
+sed 's|</tr>|&\n|g' "$T/body" | sed -n 's|.*/exports/\([a-z-]*\)-low" title="the -1 sigma materials">low</a> <a href="[^"]*/exports/\([a-z-]*\)-high".*|\1 \2|p' >"$T/vlinks"
+check "version page: low and high links for the six formats with variants" \
+    [ "$(awk '$1 == $2 { print $1 }' "$T/vlinks" | paste -sd ' ' -)" = \
+    "bsdf-xml bsdf-ttree trans-normal trans-diffuse transdata scene" ]
+for f in transdata bsdf-ttree; do
+	for v in low high; do
+		tr --db "$db" export "$P@1" --variant $v --format "$f" \
+		    --out "$T/exp/$f-$v"
+		req "$A/products/$P/versions/1/exports/$f-$v"
+		check "download $f-$v: 200" [ "$code" = 200 ]
+		if [ "$f" = transdata ]; then
+			check "download $f-$v: file name" [ "$(hdr \
+			    Content-Disposition)" = "attachment; filename=\"$P-v1-$v-$f.tar.gz\"" ]
+			mkdir "$T/x-$f-$v"
+			tar xzf "$T/body" -C "$T/x-$f-$v"
+			same=1
+			for g in "$T/exp/$f-$v"/*; do
+				cmp -s "$g" "$T/x-$f-$v/${g##*/}" || same=0
+			done
+			check "download $f-$v: the files of transreg export --variant $v ($P-v1-$v-transdata.*)" \
+			    [ "$same" = 1 -a "$(ls "$T/x-$f-$v" | wc -l)" -eq 3 -a \
+			    -f "$T/x-$f-$v/$P-v1-$v-transdata.dat" ]
+		else
+			check "download $f-$v: file name" [ "$(hdr \
+			    Content-Disposition)" = "attachment; filename=\"$P-v1-$v-ttree.xml\"" ]
+			check "download $f-$v: bytes of transreg export --variant $v" \
+			    cmp -s "$T/body" "$T/exp/$f-$v/$P-v1-$v-ttree.xml"
+		fi
+	done
+done
+check "the low and high transdata differ" sh -c "! cmp -s '$T/exp/transdata-low/$P-v1-low-transdata.rad' '$T/exp/transdata-high/$P-v1-high-transdata.rad'"
+tr --db "$db" export --verify "$T/x-transdata-low/$P-v1-low-transdata.rad"
+check "a downloaded variant file is a recorded export" [ "$rc" -eq 0 ]
+req "$A/products/$P/versions/1"
+check "version JSON: each format with variants links them" [ "$(jq -r \
+    '[.exports[] | select(.variants) | .format + "=" + (.variants.low | sub(".*/"; "")) + "," + (.variants.high | sub(".*/"; ""))] | join(" ")' "$T/body")" = \
+    "bsdf-xml=bsdf-xml-low,bsdf-xml-high bsdf-ttree=bsdf-ttree-low,bsdf-ttree-high trans-normal=trans-normal-low,trans-normal-high trans-diffuse=trans-diffuse-low,trans-diffuse-high transdata=transdata-low,transdata-high scene=scene-low,scene-high" ]
+req "$A/products/$P/versions/1/exports/json-low"
+check "json-low: 404, json has no variant" [ "$code" = 404 -a "$(ecode)" = not_found ]
+
 jsum=$(sha256sum "$T/exp/json/$P-v1.json" | cut -d' ' -f1)
 req -I "$A/products/$P/versions/1/exports/json"
 check "HEAD: the download's headers (ETag, length)" [ "$code" = 200 -a "$(hdr ETag)" = "\"$jsum\"" -a "$(hdr Content-Length)" = "$(wc -c <"$T/exp/json/$P-v1.json" | command tr -d ' ')" ]
