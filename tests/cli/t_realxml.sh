@@ -76,6 +76,14 @@ check "2011-SA1: the heat maps are listed in the report" grep -q 'matrix-solar-t
 check "2011-SA1: the bundle holds the export as it came in" sh -c "tar -xzOf '$T'/b-sa1/*.tar.gz --wildcards '*sa1-v1.xml' | grep -q '<Wavelength unit=\"Integral\">Solar</Wavelength>'"
 check "2011-SA1: the export keeps the thermal data" grep -q '<ThermalConductivity>0.15</ThermalConductivity>' "$T/x-sa1/sa1-v1.xml"
 check "2011-SA1: and the device type" grep -q '<DeviceType>Other</DeviceType>' "$T/x-sa1/sa1-v1.xml"
+# The scene's variant of a measured BSDF XML product: the derived
+# materials at the variant, no BSDF model (its matrices have no variant).
+tr --db "$db" export sa1 --variant low --format scene --out "$T/sv-sa1"
+check "2011-SA1: scene --variant low writes the derived models" [ "$rc" -eq 0 -a \
+    -s "$T/sv-sa1/sa1-v1-low-scene-transdata.rad" -a ! -e "$T/sv-sa1/sa1-v1-low-scene.xml" ]
+check "2011-SA1: and its run.sh says why there is no bsdf model" grep -q \
+    "^# model 'bsdf' is not in this scene: bsdf-xml: a product that came as BSDF XML goes out as measured, with no variant" \
+    "$T/sv-sa1/sa1-v1-low-scene-run.sh"
 check "blinds30: back-side blocks only, as such" sh -c "! grep -q 'Transmission Front' '$T/x-blinds30/blinds30-v1.xml'"
 
 # QA verdicts one can defend to the lab (docs/qa.md, "The real BSDF XML
