@@ -81,9 +81,9 @@ check "2011-SA1: and the device type" grep -q '<DeviceType>Other</DeviceType>' "
 tr --db "$db" export sa1 --variant low --format scene --out "$T/sv-sa1"
 check "2011-SA1: scene --variant low writes the derived models" [ "$rc" -eq 0 -a \
     -s "$T/sv-sa1/sa1-v1-low-scene-transdata.rad" -a ! -e "$T/sv-sa1/sa1-v1-low-scene.xml" ]
-check "2011-SA1: and its run.sh says why there is no bsdf model" grep -q \
-    "^# model 'bsdf' is not in this scene: bsdf-xml: a product that came as BSDF XML goes out as measured, with no variant" \
-    "$T/sv-sa1/sa1-v1-low-scene-run.sh"
+check "2011-SA1: and its run.sh says why there is no bsdf model" sh -c \
+    "sed -n '/^# model .bsdf. is not in this scene/{N;p;}' '$T/sv-sa1/sa1-v1-low-scene-run.sh' |
+    paste -sd ' ' - | grep -q 'bsdf-xml: a product that came as BSDF XML # goes out as measured, with no variant'"
 check "blinds30: back-side blocks only, as such" sh -c "! grep -q 'Transmission Front' '$T/x-blinds30/blinds30-v1.xml'"
 
 # QA verdicts one can defend to the lab (docs/qa.md, "The real BSDF XML
