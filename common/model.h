@@ -123,7 +123,7 @@ struct tr_bsdf_block {
 };
 
 #define TR_MAX_BSDF_BLOCKS	256	/* per document */
-#define TR_MAX_BSDF_FIELDS	128
+#define TR_MAX_BSDF_FIELDS	512	/* Material and Thermal elements */
 
 struct tr_bsdf_doc {
 	char	*source;		/* raw file path (relative) */

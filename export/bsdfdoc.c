@@ -418,6 +418,132 @@ put_material_el(const struct tr_submission *s, const char *slug,
 	return tr_buf_puts(body, "\t\t</Material>\n", err);
 }
 
+/* A name the writer may put between < and >: ASCII letters, digits,
+ * '_', '-', '.', not starting with a digit, '-' or '.'. */
+static int
+xml_name_ok(const char *s, size_t n)
+{
+	size_t i;
+
+	if (n == 0 || n > 64 || !((s[0] >= 'A' && s[0] <= 'Z') ||
+	    (s[0] >= 'a' && s[0] <= 'z') || s[0] == '_'))
+		return 0;
+	for (i = 1; i < n; i++)
+		if (!((s[i] >= 'A' && s[i] <= 'Z') || (s[i] >= 'a' &&
+		    s[i] <= 'z') || (s[i] >= '0' && s[i] <= '9') ||
+		    s[i] == '_' || s[i] == '-' || s[i] == '.'))
+			return 0;
+	return 1;
+}
+
+#define THERMAL_DEPTH	8		/* as ingest/bsdfxml.c keeps */
+
+/* The root-level Thermal element as the file had it, rebuilt from the
+ * "Thermal/..." fields (ingest/bsdfxml.c, keep_thermal): each field a
+ * leaf element, its path the elements around it, "#k" the k-th sibling
+ * of a name; consecutive fields share the open elements of their common
+ * path.  A path with a name the writer will not put in a tag is not
+ * written, and said in the note. */
+static int
+put_thermal(const struct tr_bsdf_doc *d, struct tr_buf *b,
+    struct tr_buf *note, struct tr_err *err)
+{
+	const char *open[THERMAL_DEPTH];	/* segments, with their "#k" */
+	size_t olen[THERMAL_DEPTH];
+	static const char tabs[] = "\t\t\t\t\t\t\t\t\t\t";
+	size_t i, no = 0, nf = 0;
+	int rc = 0, started = 0;
+
+	for (i = 0; i < d->n_fields && rc == 0; i++) {
+		const char *seg[THERMAL_DEPTH + 1], *p, *q;
+		size_t slen[THERMAL_DEPTH + 1], ns = 0, k, j, bare;
+		char el[80];
+		int ok = 1;
+
+		if (strncmp(d->fields[i].name, "Thermal/", 8) != 0)
+			continue;
+		for (p = d->fields[i].name + 8; ok && *p != '\0'; p = q) {
+			q = strchr(p, '/');
+			q = q != NULL ? q : p + strlen(p);
+			if (ns == THERMAL_DEPTH + 1)
+				ok = 0;
+			else {
+				seg[ns] = p;
+				slen[ns++] = (size_t)(q - p);
+			}
+			if (*q == '/')
+				q++;
+		}
+		for (k = 0; ok && k < ns; k++) {
+			for (bare = 0; bare < slen[k] && seg[k][bare] != '#';
+			    bare++)
+				;
+			ok = xml_name_ok(seg[k], bare);
+		}
+		if (!ok || ns == 0) {
+			rc = tr_buf_printf(note, err, "  %s: not a name this "
+			    "writer puts in a tag, not written\n",
+			    d->fields[i].name);
+			continue;
+		}
+		if (!started) {
+			if ((rc = tr_buf_puts(b, "\t<Thermal>\n", err)) < 0)
+				break;
+			started = 1;
+		}
+		/* close what this field is not inside */
+		for (j = 0; j < no && j + 1 < ns && olen[j] == slen[j] &&
+		    memcmp(open[j], seg[j], slen[j]) == 0; j++)
+			;
+		while (rc == 0 && no > j) {
+			no--;
+			for (bare = 0; bare < olen[no] && open[no][bare] !=
+			    '#'; bare++)
+				;
+			rc = tr_buf_printf(b, err, "%.*s</%.*s>\n",
+			    (int)(no + 2), tabs, (int)bare, open[no]);
+		}
+		/* open the rest of its path */
+		for (; rc == 0 && no + 1 < ns; no++) {
+			open[no] = seg[no];
+			olen[no] = slen[no];
+			for (bare = 0; bare < olen[no] && open[no][bare] !=
+			    '#'; bare++)
+				;
+			rc = tr_buf_printf(b, err, "%.*s<%.*s>\n",
+			    (int)(no + 2), tabs, (int)bare, open[no]);
+		}
+		for (bare = 0; bare < slen[ns - 1] && seg[ns - 1][bare] != '#';
+		    bare++)
+			;
+		snprintf(el, sizeof(el), "%.*s", (int)bare, seg[ns - 1]);
+		if (rc == 0) {
+			char ind[THERMAL_DEPTH + 3];
+
+			snprintf(ind, sizeof(ind), "%.*s", (int)(ns + 1), tabs);
+			rc = put_el(b, ind, el, d->fields[i].unit,
+			    d->fields[i].value, err);
+		}
+		nf++;
+	}
+	while (rc == 0 && no > 0) {
+		size_t bare;
+
+		no--;
+		for (bare = 0; bare < olen[no] && open[no][bare] != '#'; bare++)
+			;
+		rc = tr_buf_printf(b, err, "%.*s</%.*s>\n", (int)(no + 2),
+		    tabs, (int)bare, open[no]);
+	}
+	if (rc == 0 && started)
+		rc = tr_buf_puts(b, "\t</Thermal>\n", err);
+	if (rc == 0 && nf > 0)
+		rc = tr_buf_printf(note, err, "  Thermal: the file's %zu "
+		    "elements as it had them (WINDOW's TARCOG block; Radiance "
+		    "ignores it)\n", nf);
+	return rc;
+}
+
 /* One Layer element: the Material fields of that layer (the first's
  * "Material/...", the k-th's "Layerk/Material/..."), the DataDefinition
  * with each angle basis its blocks use, the blocks. */
@@ -533,8 +659,9 @@ tr_export__bsdf_doc(const struct tr_export_ctx *ctx,
 		goto done;
 	for (layer = 0; layer < n_layers && rc == 0; layer++)
 		rc = put_layer(s, ctx->slug, d, layer, tree, &body, &note, err);
-	if (rc < 0 || (rc = tr_buf_puts(&body, "\t</Optical>\n"
-	    "</WindowElement>\n", err)) < 0)
+	if (rc < 0 || (rc = tr_buf_puts(&body, "\t</Optical>\n", err)) < 0 ||
+	    (rc = put_thermal(d, &body, &note, err)) < 0 ||
+	    (rc = tr_buf_puts(&body, "</WindowElement>\n", err)) < 0)
 		goto done;
 	if (d->comments != NULL && (rc = tr_buf_printf(&note, err, "the "
 	    "file's comments: %s\n", d->comments)) < 0)

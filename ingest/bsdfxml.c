@@ -930,6 +930,53 @@ keep_fields(struct bx *b, xmlNodePtr e, const char *path, int depth)
 	return 0;
 }
 
+/* The root-level Thermal element (WINDOW's TARCOG block, which Radiance
+ * ignores), kept element by element as fields in document order so that
+ * the export gives it back as it came in: a leaf element as field
+ * "Thermal/A/B" with its text and unit attribute, the k-th (k > 1) of
+ * siblings of one name as "A#k" (so that IGULayers#2's elements are
+ * told from the first's); an element with elements inside is a path
+ * segment (its own text, and attributes but unit, are not kept: the
+ * schema's Thermal has none).  Nesting is capped at THERMAL_MAX_DEPTH. */
+#define THERMAL_MAX_DEPTH	8
+
+static int
+keep_thermal(struct bx *b, xmlNodePtr e, const char *path, int depth)
+{
+	char sub[256];
+	xmlNodePtr c, p;
+	int rc, leaf, k;
+	size_t n;
+
+	if (depth >= THERMAL_MAX_DEPTH)
+		return fail(b, e, TR_ETOOBIG, "'%s' is nested more than %d "
+		    "elements deep in 'Thermal'", ename(e), THERMAL_MAX_DEPTH);
+	for (c = e->children; c != NULL; c = c->next) {
+		xmlNodePtr q;
+
+		if (c->type != XML_ELEMENT_NODE)
+			continue;
+		for (k = 1, p = e->children; p != c; p = p->next)
+			if (is_el(p, ename(c)))
+				k++;
+		n = (size_t)(k > 1 ? snprintf(sub, sizeof(sub), "%s/%s#%d",
+		    path, ename(c), k) : snprintf(sub, sizeof(sub), "%s/%s",
+		    path, ename(c)));
+		if (n >= sizeof(sub))
+			return fail(b, c, TR_ETOOBIG, "'Thermal' element path "
+			    "'%.60s...' is longer than %zu bytes", sub,
+			    sizeof(sub) - 1);
+		for (q = c->children, leaf = 1; q != NULL; q = q->next)
+			if (q->type == XML_ELEMENT_NODE)
+				leaf = 0;
+		rc = leaf ? keep_field(b, c, sub) : keep_thermal(b, c, sub,
+		    depth + 1);
+		if (rc < 0)
+			return rc;
+	}
+	return 0;
+}
+
 /* The document's comments (outside ScatteringData), joined by lines. */
 static int
 keep_comments(struct bx *b, xmlNodePtr first, int depth)
@@ -1054,6 +1101,9 @@ walk(struct bx *b)
 	}
 	if (b->layer == 0)
 		return fail(b, opt, TR_EPARSE, "'Optical' has no 'Layer'");
+	if ((rc = only_child(b, root, "Thermal", 0, &c)) < 0 ||
+	    (c != NULL && (rc = keep_thermal(b, c, "Thermal", 0)) < 0))
+		return rc;
 	if ((rc = keep_comments(b, b->doc_x->children, 0)) < 0 ||
 	    (rc = choose_band(b)) < 0)
 		return rc;

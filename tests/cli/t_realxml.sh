@@ -199,4 +199,49 @@ code=$(curl -s -o "$T/api" -w '%{http_code}' --max-time 120 "$B/api/v1/products?
 check "API search: an unknown sort column is a 400 ($code)" [ "$code" = 400 ]
 code=$(curl -s -o "$T/dl" -w '%{http_code}' --max-time 120 "$B/api/v1/products/sa1/versions/1/exports/bundle")
 check "catalog bundle download of 2011-SA1: 200 ($code)" [ "$code" = 200 ]
+# The root-level Thermal element (WINDOW's TARCOG block; issue 14): the
+# fabric 2011-SA1 with one added as WINDOW writes it, two layers and
+# three gaps (repeated elements, a gas inside a gap), is given back as it
+# came in: the element's text, whitespace between tags removed, equal to
+# the input's; the export still schema-valid.
+mkdir -p "$T/th"
+cat >"$T/thermal.txt" <<'THERMAL'
+<Thermal>
+	<SimulationParameters><Units>SI</Units><Tout>255.15</Tout><Tint>294.15</Tint><Trmin>294.15</Trmin><wso>5.5</wso><iwd>0</iwd><wsi>0</wsi><dir>0</dir><isky>3</isky><tsky>255.15</tsky><esky>1</esky><fclr>1</fclr><ibc1>1</ibc1><hout>26</hout><ibc2>1</ibc2><hin>7.7</hin><mgas>1</mgas><standard>1</standard><ThermalMod>0</ThermalMod><SDScalar>1</SDScalar></SimulationParameters>
+	<IGUParameters><height>1</height><width>1</width><tilt>90</tilt><totsol>0</totsol><nlayer>2</nlayer></IGUParameters>
+	<IGULayers><Number>1</Number><LayerType>0</LayerType><thick>0.003048</thick><scon>1</scon><asol>0</asol><tir>0</tir><emis1>0.84</emis1><emis2>0.84</emis2></IGULayers>
+	<IGULayers><Number>2</Number><LayerType>1</LayerType><thick>0.001</thick><scon>0.15</scon><asol>0</asol><tir>0.10916</tir><emis1>0.79626</emis1><emis2>0.79626 &amp; more</emis2></IGULayers>
+	<IGUGaps><Gap>Outdoor</Gap><pressure>101325</pressure><nmix>1</nmix><gas><Number>1</Number><Concentration>1</Concentration><gcon><A>0.002873</A><B>7.76e-05</B><C>0</C></gcon><gvis><A>3.723e-06</A><B>4.94e-08</B><C>0</C></gvis><gcp><A>1002.737</A><B>0.012324</B><C>0</C></gcp><wght>28.97</wght></gas></IGUGaps>
+	<IGUGaps><Gap>1</Gap><Width>0.0127</Width><pressure>101325</pressure><nmix>1</nmix><gas><Number>1</Number><Concentration>1</Concentration><gcon><A>0.002873</A><B>7.76e-05</B><C>0</C></gcon><gvis><A>3.723e-06</A><B>4.94e-08</B><C>0</C></gvis><gcp><A>1002.737</A><B>0.012324</B><C>0</C></gcp><wght>28.97</wght></gas></IGUGaps>
+	<IGUGaps><Gap>Indoor</Gap><pressure>101325</pressure><nmix>1</nmix><gas><Number>1</Number><Concentration>1</Concentration><gcon><A>0.002873</A><B>7.76e-05</B><C>0</C></gcon><gvis><A>3.723e-06</A><B>4.94e-08</B><C>0</C></gvis><gcp><A>1002.737</A><B>0.012324</B><C>0</C></gcp><wght>28.97</wght></gas></IGUGaps>
+</Thermal>
+THERMAL
+awk -v tf="$T/thermal.txt" '/^<\/WindowElement>/ { while ((getline l < tf) > 0) print l } { print }' \
+    "$fx/2011-SA1.XML" >"$T/sa1-thermal.xml"
+cp "$T/sa1-thermal.xml" "$T/th/sa1-thermal.xml"
+cat >"$T/th/manifest.json" <<EOF
+{ "format": "transreg-submission/1",
+  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
+  "product": {"slug": "sa1-thermal", "name": "sa1-thermal", "type": "other"},
+  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "sa1-thermal.xml",
+                     "provenance": {"lab": "LBNL"}} ] }
+EOF
+tr --db "$db" submit "$T/th/manifest.json"
+check "2011-SA1 with a Thermal block: submits" [ "$rc" -eq 0 ]
+[ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"
+tr --db "$db" export sa1-thermal --format bsdf-xml --out "$T/thx"
+thermal() { sed -n '/<Thermal>/,/<\/Thermal>/p' "$1" | command tr -d ' \t\n'; }
+check "the Thermal block is in the export" grep -q '^	<Thermal>$' "$T/thx/sa1-thermal-v1.xml"
+check "and as it came in, element for element" [ -n "$(thermal "$T/thermal.txt")" -a \
+    "$(thermal "$T/thx/sa1-thermal-v1.xml")" = "$(thermal "$T/thermal.txt")" ]
+check "after Optical" sh -c "sed -n '/<\/Optical>/,\$p' '$T/thx/sa1-thermal-v1.xml' | grep -q '<Thermal>'"
+nleaf=$(grep -o '<[A-Za-z0-9]*>[^<]*</' "$T/thermal.txt" | wc -l)
+check "the opening comment says so (its $nleaf elements)" grep -q \
+    "Thermal: the file.#39;s $nleaf elements as it had them" "$T/thx/sa1-thermal-v1.xml"
+xmllint --noout --schema "$XSD" "$T/sa1-thermal.xml" >"$T/lint" 2>&1
+check "the input with its Thermal block validates against BSDF-v1.7.7.xsd" grep -q ' validates$' "$T/lint"
+xmllint --noout --schema "$XSD" "$T/thx/sa1-thermal-v1.xml" >"$T/lint" 2>&1
+check "and so does the export" grep -q ' validates$' "$T/lint"
+check "the Material's thermal data stay too" grep -q '<ThermalConductivity>0.15</ThermalConductivity>' "$T/thx/sa1-thermal-v1.xml"
+
 finish
