@@ -1331,6 +1331,18 @@ transdata_case_r(double rd, double rs, const double *th, const double *tv,
 	}
 	CHECK_NEAR(m.r[3], rs, 1e-6);
 	CHECK_NEAR(m.r[5], 1, 0);
+	/* what the JSON record is given: the method, and the indirect R
+	 * of the parsed reals */
+	{
+		struct tr_rad_fidelity fd;
+
+		CHECK_INT(tr_rad_fidelity(&f.ctx, flags, "transdata", &fd,
+		    &err), 0);
+		CHECK_STR(fd.method, comp ? "compensated" : "transdata");
+		CHECK_NEAR(fd.sky_r_rendered, m.r[0] * (1 - m.r[4] *
+		    (1 - m.r[3])), 1e-12);
+		tr_rad_fidelity_release(&fd);
+	}
 done:
 	tr_export_out_release(&out);
 	free(c);
