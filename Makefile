@@ -156,6 +156,20 @@ $(BUILD)/gen/schema_pg_sql.c: $(SCHEMA_PG) tools/sql2c.sh
 $(BUILD)/gen/schema_pg_sql.o: $(BUILD)/gen/schema_pg_sql.c
 	$(call say,CC,$@)$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
 
+# The build's identity, part of every export cache key (app/export.c):
+# the SHA-256 of every source the library's output depends on and of the
+# compilers and flags, so that a registry never serves bytes that another
+# build made (TR_VERSION alone changes only at a release).
+BUILD_ID_SRC = $(sort $(LIB_SRC) $(LIB_CXX) common/image.cc $(wildcard \
+    common/*.h num/*.h db/*.h ingest/*.h export/*.h qa/*.h app/*.h) \
+    $(SCHEMA) $(SCHEMA_PG)) Makefile
+$(BUILD)/gen/build_id.h: $(BUILD_ID_SRC)
+	@mkdir -p $(@D)
+	$(call say,GEN,$@){ cat $(BUILD_ID_SRC); echo '$(CC) $(CXX) $(CFLAGS) $(CXXFLAGS) $(CPPFLAGS) $(SAN)'; } | \
+	    sha256sum | awk '{ printf "#define TR_BUILD_ID \"%s\"\n", $$1 }' >$@.tmp && mv $@.tmp $@
+
+$(BUILD)/app/export.o: $(BUILD)/gen/build_id.h
+
 # The man pages, compiled in for 'transreg help'.
 $(BUILD)/gen/man_pages.h: $(MAN_PAGES) tools/man2c.sh
 	@mkdir -p $(@D)

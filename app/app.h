@@ -106,6 +106,48 @@ int	tr_app_report_build(struct tr_export_out *out,
 	    const struct tr_qa_profile *prof, const char *label,
 	    int per_incidence_scale, int no_images, struct tr_err *err);
 
+/* --- exports, made once and kept (app/export.c) ---------------------- */
+
+/* An exporter makes a version's exports through the registry's export
+ * cache (schema 0013): an export made before from the same inputs is
+ * read back (checked against its SHA-256) instead of being made again,
+ * and one made is kept.  The key holds every input the bytes depend on
+ * (app/export.c says which: the version, its status, its latest QA run,
+ * the signing key, the format and variant, this build, the image
+ * plugin), so a stale entry is never served.  TR_APP_EXPORT_NOCACHE
+ * makes every export afresh and keeps nothing ('transreg export
+ * --no-cache', TRANSREG_EXPORT_CACHE=off). */
+enum tr_app_export_opts {
+	TR_APP_EXPORT_NOCACHE = 1 << 0
+};
+struct tr_app_export_stats {
+	unsigned	kept;		/* outputs read from the cache */
+	unsigned	made;		/* outputs made (nested ones too) */
+	unsigned	put_failed;	/* made but not kept (a write error) */
+};
+struct tr_app_exporter;			/* opaque */
+
+/* Begin exporting version v of product slug (borrowed: it outlives the
+ * exporter), loaded with load_flags (TR_DB_LOAD_HEAD is enough: the body
+ * is loaded here only when an export must be made), for the n formats
+ * fmt (what the QA run reads, as in tr_app_export_ctx_stored) with flags
+ * (TR_EXPORT_*) and opts.  *out is freed with tr_app_exporter_free.
+ * Returns 0 or a TR_E* code. */
+int	tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
+	    const struct tr_version *v, int load_flags, const char *slug,
+	    int flags, const struct tr_export_format *const *fmt, size_t n,
+	    int opts, struct tr_err *err);
+/* Format fmt (one of those given to open) into *out (release it with
+ * tr_export_out_release whatever the return value): kept bytes when the
+ * cache has them, else made (the context made once, on the first miss)
+ * and kept.  Returns what tr_export_run would. */
+int	tr_app_exporter_run(struct tr_app_exporter *x,
+	    const struct tr_export_format *fmt, struct tr_export_out *out,
+	    struct tr_err *err);
+const struct tr_app_export_stats *tr_app_exporter_stats(
+	    const struct tr_app_exporter *x);
+void	tr_app_exporter_free(struct tr_app_exporter *x);	/* NULL: no-op */
+
 /* --- the catalog's search (app/search.c) ------------------------------ */
 
 /* One product of a search as the API lists it (docs/server.md) and

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -102,20 +103,31 @@ write_out(struct cli_ctx *ctx, const char *dir,
 	    ctx->actor, err);
 }
 
+/* TRANSREG_EXPORT_CACHE=off (or 0, no): every export made afresh. */
+static int
+cache_opts(int no_cache)
+{
+	const char *e = getenv("TRANSREG_EXPORT_CACHE");
+
+	if (no_cache || (e != NULL && (strcmp(e, "off") == 0 ||
+	    strcmp(e, "0") == 0 || strcmp(e, "no") == 0)))
+		return TR_APP_EXPORT_NOCACHE;
+	return 0;
+}
+
 static int
 do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
     size_t nfmt, const char *dir, int flags, const char *keyfile,
-    int unsigned_ok)
+    int unsigned_ok, int no_cache)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version *v = NULL;
 	struct tr_sign_key *key = NULL;
-	struct tr_qa_run run;
-	struct tr_export_ctx ec;
+	struct tr_app_exporter *x = NULL;
 	const struct tr_export_format *fmt[MAX_FORMATS];
 	char slug[128];
 	size_t i;
-	int version, load = 0, rc = CLI_EXIT_OK;
+	int version, rc = CLI_EXIT_OK;
 	size_t n_failed = 0;
 
 	if (cli_parse_ref(ref, slug, sizeof(slug), &version) < 0)
@@ -125,20 +137,18 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 		if ((fmt[i] = tr_export_format_find(formats[i])) == NULL)
 			return cli_usage_error("export", "unknown format '%s'; "
 			    "see 'transreg export --list'", formats[i]);
-	memset(&run, 0, sizeof(run));
 	if (cli_signing_key(ctx, keyfile, unsigned_ok, &key, &err) < 0) {
 		rc = err.code == TR_EUSAGE ? cli_usage_error("export", "%s",
 		    err.msg) : cli_fail(&err);
 		goto done;
 	}
-	/* The raw files' bytes (a 145 x 5000 set: 19 MB) only when a
-	 * format packs them. */
-	for (i = 0; i < nfmt; i++)
-		if (tr_export_format_needs_raw(fmt[i]))
-			load = TR_DB_LOAD_RAW;
-	if (tr_db_load_version(ctx->db, slug, version, load, &v, &err) < 0 || ensure_dir(dir, &err) < 0 ||
-	    tr_app_export_ctx_stored(ctx->db, v, slug, flags, fmt, nfmt, &run,
-	    &ec, &err) < 0) {
+	/* The version's head: its measurements (and, for the bundle, the
+	 * raw files' bytes: a 145 x 5000 set is 19 MB) are loaded by the
+	 * exporter only when an export is not kept already. */
+	if (tr_db_load_version(ctx->db, slug, version, TR_DB_LOAD_HEAD, &v,
+	    &err) < 0 || ensure_dir(dir, &err) < 0 ||
+	    tr_app_exporter_open(&x, ctx->db, v, TR_DB_LOAD_HEAD, slug, flags,
+	    fmt, nfmt, cache_opts(no_cache), &err) < 0) {
 		rc = cli_fail(&err);
 		goto done;
 	}
@@ -147,7 +157,7 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	for (i = 0; i < nfmt; i++) {
 		struct tr_export_out out;
 
-		if (tr_export_run(fmt[i], &ec, &out, &err) < 0 ||
+		if (tr_app_exporter_run(x, fmt[i], &out, &err) < 0 ||
 		    write_out(ctx, dir, fmt[i], &out, slug, v->version,
 		    key, &err) < 0) {
 			if (nfmt > 1) {
@@ -166,9 +176,16 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	if (n_failed > 0)
 		cli_error(CLI_EXIT_FAIL, "%zu of %zu formats not written",
 		    n_failed, nfmt);
+	if (ctx->verbose) {
+		const struct tr_app_export_stats *st = tr_app_exporter_stats(x);
+
+		fprintf(stderr, "transreg: export cache%s: %u kept, %u made, "
+		    "%u not kept\n", cache_opts(no_cache) ? " (off)" : "",
+		    st->kept, st->made, st->put_failed);
+	}
 done:
+	tr_app_exporter_free(x);
 	cli_signing_key_free(key);
-	tr_qa_run_release(&run);
 	tr_version_free(v);
 	return rc;
 }
@@ -366,12 +383,13 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		{ "key", required_argument, NULL, 'k' },
 		{ "unsigned", no_argument, NULL, 'u' },
 		{ "variant", required_argument, NULL, 'V' },
+		{ "no-cache", no_argument, NULL, 'n' },
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *formats[MAX_FORMATS], *dir = NULL, *verify = NULL;
 	const char *keyfile = NULL;
 	size_t nfmt = 0, i, k;
-	int c, rc, flags = 0, unsigned_ok = 0, all = 0;
+	int c, rc, flags = 0, unsigned_ok = 0, all = 0, no_cache = 0;
 
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
@@ -397,6 +415,7 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		case 'l': list_formats(); return CLI_EXIT_OK;
 		case 'k': keyfile = optarg; break;
 		case 'u': unsigned_ok = 1; break;
+		case 'n': no_cache = 1; break;
 		case 'V':
 			if (strcmp(optarg, "low") == 0)
 				flags |= TR_EXPORT_LOW;
@@ -446,5 +465,5 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		return cli_usage_error("export", "--key and --unsigned "
 		    "contradict each other");
 	return do_export(ctx, argv[optind], formats, nfmt, dir, flags,
-	    keyfile, unsigned_ok);
+	    keyfile, unsigned_ok, no_cache);
 }

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "common/image.h"
@@ -129,6 +130,41 @@ tr_image_release(struct tr_image *im)
 	free(im->pix);
 	im->pix = NULL;
 	im->width = im->height = 0;
+}
+
+/* "PATH SIZE MTIME_NS" into buf when path is a file; else 0. */
+static int
+file_id(const char *path, char *buf, size_t len)
+{
+	struct stat st;
+
+	if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
+		return 0;
+	snprintf(buf, len, "%s %lld %lld.%09ld", path, (long long)st.st_size,
+	    (long long)st.st_mtim.tv_sec, (long)st.st_mtim.tv_nsec);
+	return 1;
+}
+
+void
+tr_image_plugin_id(char *buf, size_t len)
+{
+	char dir[PATH_LEN], path[PATH_LEN + 64];
+	int n;
+
+	if (exe_dir(dir, sizeof(dir)) == 0) {
+		n = snprintf(path, sizeof(path), "%s/%s", dir, PLUGIN);
+		if (n > 0 && (size_t)n < sizeof(path) && file_id(path, buf, len))
+			return;
+		n = snprintf(path, sizeof(path), "%s/../lib/transreg/%s", dir,
+		    PLUGIN);
+		if (n > 0 && (size_t)n < sizeof(path) && file_id(path, buf, len))
+			return;
+	}
+#ifdef TR_IMAGE_PLUGIN
+	if (file_id(TR_IMAGE_PLUGIN, buf, len))
+		return;
+#endif
+	snprintf(buf, len, "none");
 }
 
 int

@@ -74,6 +74,13 @@ int	tr_image_encode(const char *ext, const float *pix, size_t width,
  * (export/report.c), so that it says what a full encode would. */
 int	tr_image_available(struct tr_err *err);
 
+/* Which plugin the first call of those above would try first, without
+ * loading it: "PATH SIZE MTIME_NS" of the first candidate file that
+ * exists (the order plugin_open tries them), or "none", into buf.  For a
+ * key of what an output depends on (app/export.c): a plugin put in place,
+ * removed or replaced changes it. */
+void	tr_image_plugin_id(char *buf, size_t len);
+
 #ifdef __cplusplus
 }
 #endif

@@ -127,6 +127,54 @@ tr_export_memo_release(struct tr_export_memo *m)
 	memset(m, 0, sizeof(*m));
 }
 
+/* tr_export_run, or what ctx->keep holds of it; an output made here is
+ * given to ctx->keep. */
+static int
+run_keep(const struct tr_export_format *f, const struct tr_export_ctx *ctx,
+    struct tr_export_out *out, struct tr_err *why)
+{
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	if (ctx->keep != NULL && ctx->keep->get(ctx->keep->arg, f, ctx->flags,
+	    out) == 1)
+		return 0;
+	tr_export_out_release(out);
+	if ((rc = tr_export_run(f, ctx, out, why)) == 0 && ctx->keep != NULL)
+		ctx->keep->put(ctx->keep->arg, f, ctx->flags, out);
+	return rc;
+}
+
+int
+tr_export_run_kept(const struct tr_export_format *fmt,
+    const struct tr_export_ctx *ctx, struct tr_export_out *out,
+    struct tr_err *err)
+{
+	struct tr_export_out tmp;
+	const struct tr_export_out *o;
+	size_t i;
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	rc = tr_export__other(ctx, fmt, &tmp, &o, err);
+	if (o == &tmp) {		/* made here, for the caller alone */
+		*out = tmp;
+		return rc;
+	}
+	if (rc < 0)
+		return rc;
+	for (i = 0; i < o->n; i++) {	/* the memo's: a copy */
+		struct tr_buf *b;
+
+		if ((rc = tr_export_out_add(out, o->file[i].name,
+		    o->file[i].media_type, &b, err)) < 0 ||
+		    (o->file[i].data.len > 0 && (rc = tr_buf_add(b,
+		    o->file[i].data.data, o->file[i].data.len, err)) < 0))
+			return rc;
+	}
+	return 0;
+}
+
 int
 tr_export__other(const struct tr_export_ctx *ctx,
     const struct tr_export_format *f, struct tr_export_out *tmp,
@@ -138,7 +186,7 @@ tr_export__other(const struct tr_export_ctx *ctx,
 	memset(tmp, 0, sizeof(*tmp));
 	if (ctx->memo == NULL || k >= TR_EXPORT_MAX_FORMATS) {
 		*out = tmp;
-		return tr_export_run(f, ctx, tmp, why);
+		return run_keep(f, ctx, tmp, why);
 	}
 	r = &ctx->memo->row[k];
 	if (!r->done) {
@@ -147,7 +195,7 @@ tr_export__other(const struct tr_export_ctx *ctx,
 			return tr_err_set(why, TR_ENOMEM, "out of memory");
 		}
 		tr_err_clear(&r->why);
-		r->rc = tr_export_run(f, ctx, r->out, &r->why);
+		r->rc = run_keep(f, ctx, r->out, &r->why);
 		if (r->rc == TR_ENOMEM) {	/* not kept: may pass */
 			*why = r->why;
 			tr_export_out_release(r->out);

@@ -38,6 +38,25 @@ struct tr_export_ctx {
 	int		 flags;
 	struct tr_export_memo *memo;	/* NULL, or the outputs already
 					 * made from this context */
+	const struct tr_export_keep *keep;	/* NULL, or where outputs
+					 * made before are kept */
+};
+
+/* Outputs kept from earlier runs (the registry's export cache, which
+ * app/export.c provides; export/ never touches the database).  get
+ * fills *out (initialised by the caller) with format f's output from
+ * the context it was given with (flags: ctx->flags) and returns 1, or
+ * returns 0 when none is kept (*out left empty); put is told of each
+ * output made (it may keep it or not).  Both are called by every run
+ * that goes through tr_export__other or tr_export_run_kept. */
+struct tr_export_format;
+struct tr_export_out;
+struct tr_export_keep {
+	int	(*get)(void *arg, const struct tr_export_format *f, int flags,
+		    struct tr_export_out *out);
+	void	(*put)(void *arg, const struct tr_export_format *f, int flags,
+		    const struct tr_export_out *out);
+	void	*arg;
 };
 
 /* The outputs of the formats made so far from one context, so that a
@@ -89,6 +108,14 @@ const struct tr_export_format *tr_export_format_find(const char *name);
  * (TR_EXPORT_LOW or HIGH) is made only by the formats for which
  * tr_export_format_has_variants() is 1: TR_EUSAGE for the others. */
 int	tr_export_run(const struct tr_export_format *fmt,
+	    const struct tr_export_ctx *ctx, struct tr_export_out *out,
+	    struct tr_err *err);
+
+/* The same, through ctx->memo and ctx->keep when set: an output made
+ * already from this context (the memo) or kept from an earlier run (keep)
+ * is copied into *out instead of being made again, and one made here is
+ * added to both.  Returns what tr_export_run returned. */
+int	tr_export_run_kept(const struct tr_export_format *fmt,
 	    const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	    struct tr_err *err);
 

@@ -1,0 +1,362 @@
+/* export.c - a version's exports, made once and kept: the registry's
+ * export cache (schema 0013, db/cache.h) in front of the writers, for
+ * the CLI's 'transreg export' and the server's downloads alike.
+ *
+ * Every writer is deterministic (export/export.h), so an export can be
+ * kept and served again as long as nothing it depends on has changed.
+ * The key names all of it, hashed (export_key):
+ *   - this build: TR_VERSION and TR_BUILD_ID (the SHA-256 of the
+ *     library's sources, schema and compiler flags, Makefile);
+ *   - the registry's schema version (a migration may add rows to old
+ *     versions: 0011 gave them their documents);
+ *   - the version: its row id, number, status, creation time and every
+ *     field of its head that a writer reads (names, type, thickness,
+ *     description, note, reflectances, submitter, manufacturer, the
+ *     manifest) and its content hash; its measurements, files and
+ *     documents are append-only rows of that id;
+ *   - its latest QA run (the exports that read verdicts take them from
+ *     it) and the registry's current signing key;
+ *   - the image plugin the report would load (path, size, time);
+ *   - the format, its version and the variant flags.
+ * A change of any of these gives another key, so a stale entry is never
+ * found; the entry it replaces is deleted when the new one is kept.
+ * What is read back is checked against the SHA-256 kept with it. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app/app.h"
+#include "build_id.h"
+#include "common/hash.h"
+#include "common/image.h"
+#include "common/version.h"
+#include "db/cache.h"
+#include "db/keys.h"
+
+struct tr_app_exporter {
+	struct tr_db		*db;
+	const struct tr_version	*head;		/* the caller's */
+	struct tr_version	*full;		/* loaded here on a miss */
+	int			 head_flags;	/* what head was loaded with */
+	char			 slug[128];
+	int			 flags, opts;
+	const struct tr_export_format *fmt[TR_EXPORT_MAX_FORMATS];
+	size_t			 n_fmt;
+	struct tr_sha256	 base;		/* the key's inputs but the
+						 * format's */
+	int			 have_ctx;
+	struct tr_qa_run	 run;
+	struct tr_export_ctx	 ec;
+	struct tr_export_memo	 memo;
+	struct tr_export_keep	 keep;
+	char			 missed[TR_SHA256_HEX];	/* last key not
+							 * found */
+	struct tr_app_export_stats stats;
+};
+
+/* One field of the key: its name, its length and its bytes, so that no
+ * two lists of fields hash alike. */
+static void
+put_field(struct tr_sha256 *h, const char *name, const char *val)
+{
+	char len[32];
+	int n;
+
+	if (val == NULL) {
+		n = snprintf(len, sizeof(len), "%s\n-\n", name);
+		tr_sha256_update(h, len, (size_t)n);
+		return;
+	}
+	n = snprintf(len, sizeof(len), "%s\n%zu:", name, strlen(val));
+	tr_sha256_update(h, len, (size_t)n);
+	tr_sha256_update(h, val, strlen(val));
+	tr_sha256_update(h, "\n", 1);
+}
+
+static void
+put_int(struct tr_sha256 *h, const char *name, long long v)
+{
+	char buf[32];
+
+	snprintf(buf, sizeof(buf), "%lld", v);
+	put_field(h, name, buf);
+}
+
+static void
+put_real(struct tr_sha256 *h, const char *name, double v)
+{
+	char buf[64];
+
+	snprintf(buf, sizeof(buf), "%a", v);
+	put_field(h, name, buf);
+}
+
+/* Everything the key holds but the format's part, into x->base. */
+static int
+key_base(struct tr_app_exporter *x, struct tr_err *err)
+{
+	const struct tr_version *v = x->head;
+	const struct tr_submission *s = &v->sub;
+	struct tr_db_cache_inputs in;
+	struct tr_sha256 *h = &x->base;
+	char plugin[4300];
+	int rc;
+
+	if ((rc = tr_db_export_cache_inputs(x->db, v->id, &in, err)) < 0)
+		return rc;
+	tr_image_plugin_id(plugin, sizeof(plugin));
+	tr_sha256_init(h);
+	put_field(h, "key", "transreg-export-cache/1");
+	put_field(h, "transreg", TR_VERSION);
+	put_field(h, "build", TR_BUILD_ID);
+	put_int(h, "schema", in.schema_version);
+	put_int(h, "version_id", (long long)v->id);
+	put_int(h, "version", v->version);
+	put_field(h, "slug", x->slug);
+	put_field(h, "status", v->status);
+	put_field(h, "created_at", v->created_at);
+	put_field(h, "content_sha256", s->content_sha256);
+	put_field(h, "product_slug", s->product_slug);
+	put_field(h, "product_name", s->product_name);
+	put_field(h, "product_type", s->product_type);
+	put_real(h, "thickness_mm", s->thickness_mm);
+	put_field(h, "description", s->description);
+	put_field(h, "note", s->note);
+	put_real(h, "diffuse_reflectance", s->diffuse_reflectance);
+	put_real(h, "specular_reflectance", s->specular_reflectance);
+	put_field(h, "submitter", s->submitter);
+	put_field(h, "manufacturer_slug", s->manufacturer_slug);
+	put_field(h, "manufacturer_name", s->manufacturer_name);
+	put_field(h, "manufacturer_contact", s->manufacturer_contact);
+	put_field(h, "manifest", s->manifest_json);
+	put_int(h, "qa_run", (long long)in.qa_run_id);
+	put_field(h, "signing_key", in.key_id);
+	put_field(h, "image_plugin", plugin);
+	return 0;
+}
+
+static void
+export_key(const struct tr_app_exporter *x, const struct tr_export_format *f,
+    int flags, char hex[TR_SHA256_HEX])
+{
+	struct tr_sha256 h = x->base;
+
+	put_field(&h, "format", f->name);
+	put_int(&h, "format_version", f->version);
+	put_int(&h, "flags", flags);
+	tr_sha256_final_hex(&h, hex);
+}
+
+/* The media types the writers give (a static string each, as struct
+ * tr_export_file holds them); NULL for any other. */
+static const char *
+media_type(const char *s)
+{
+	static const char *const known[] = { "text/plain", "application/xml",
+	    "application/json", "application/gzip", "image/png",
+	    "image/svg+xml", "image/x-exr", "text/html", "text/markdown",
+	    "text/csv", "application/octet-stream", NULL };
+	int i;
+
+	for (i = 0; s != NULL && known[i] != NULL; i++)
+		if (strcmp(s, known[i]) == 0)
+			return known[i];
+	return NULL;
+}
+
+/* struct tr_export_keep's get: 1 with *out filled, else 0. */
+static int
+keep_get(void *arg, const struct tr_export_format *f, int flags,
+    struct tr_export_out *out)
+{
+	struct tr_app_exporter *x = arg;
+	struct tr_db_cache_file *files;
+	struct tr_err err = TR_ERR_INIT;
+	char key[TR_SHA256_HEX];
+	size_t n = 0, i;
+	int ok = 1;
+
+	if (x->opts & TR_APP_EXPORT_NOCACHE)
+		return 0;
+	export_key(x, f, flags, key);
+	if (strcmp(key, x->missed) == 0)
+		return 0;
+	if ((files = calloc(TR_DB_CACHE_MAX_FILES, sizeof(*files))) == NULL)
+		return 0;
+	if (tr_db_export_cache_get(x->db, key, files, &n, &err) < 0) {
+		free(files);
+		memcpy(x->missed, key, sizeof(key));
+		return 0;
+	}
+	memset(out, 0, sizeof(*out));
+	for (i = 0; i < n && ok; i++) {
+		struct tr_export_file *o;
+
+		if (n > TR_EXPORT_MAX_FILES || media_type(files[i].media_type)
+		    == NULL || strlen(files[i].name) >= sizeof(o->name)) {
+			ok = 0;
+			break;
+		}
+		o = &out->file[out->n++];
+		memcpy(o->name, files[i].name, strlen(files[i].name) + 1);
+		o->media_type = media_type(files[i].media_type);
+		o->data = files[i].body;		/* moved */
+		o->data.max = TR_EXPORT_MAX_BYTES;
+		tr_buf_init(&files[i].body, 0);
+	}
+	tr_db_cache_files_release(files, n);
+	free(files);
+	if (!ok) {
+		tr_export_out_release(out);
+		return 0;
+	}
+	x->stats.kept++;
+	return 1;
+}
+
+/* struct tr_export_keep's put: kept when it can be; a failure to keep
+ * it costs only a later rebuild (counted in stats.put_failed). */
+static void
+keep_put(void *arg, const struct tr_export_format *f, int flags,
+    const struct tr_export_out *out)
+{
+	struct tr_app_exporter *x = arg;
+	struct tr_db_cache_file *files;
+	struct tr_db_cache_entry e;
+	struct tr_err err = TR_ERR_INIT;
+	char key[TR_SHA256_HEX];
+	size_t i;
+
+	x->stats.made++;
+	if ((x->opts & TR_APP_EXPORT_NOCACHE) || out->n == 0 ||
+	    out->n > TR_DB_CACHE_MAX_FILES)
+		return;
+	for (i = 0; i < out->n; i++)
+		if (media_type(out->file[i].media_type) == NULL)
+			return;
+	if ((files = calloc(out->n, sizeof(*files))) == NULL) {
+		x->stats.put_failed++;
+		return;
+	}
+	for (i = 0; i < out->n; i++) {
+		snprintf(files[i].name, sizeof(files[i].name), "%s",
+		    out->file[i].name);
+		snprintf(files[i].media_type, sizeof(files[i].media_type), "%s",
+		    out->file[i].media_type);
+		files[i].body = out->file[i].data;	/* borrowed */
+	}
+	export_key(x, f, flags, key);
+	e.key = key;
+	e.version_id = x->head->id;
+	e.format = f->name;
+	e.format_version = f->version;
+	e.variant = flags;
+	e.tool_version = TR_VERSION;
+	if (tr_db_export_cache_put(x->db, &e, files, out->n, &err) < 0)
+		x->stats.put_failed++;
+	else if (strcmp(key, x->missed) == 0)
+		x->missed[0] = '\0';
+	free(files);
+}
+
+int
+tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
+    const struct tr_version *v, int load_flags, const char *slug, int flags,
+    const struct tr_export_format *const *fmt, size_t n, int opts,
+    struct tr_err *err)
+{
+	struct tr_app_exporter *x;
+	int rc;
+
+	*out = NULL;
+	if (n > TR_EXPORT_MAX_FORMATS)
+		return tr_err_set(err, TR_EUSAGE, "more than %d formats",
+		    TR_EXPORT_MAX_FORMATS);
+	if ((x = calloc(1, sizeof(*x))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	x->db = db;
+	x->head = v;
+	x->head_flags = load_flags;
+	snprintf(x->slug, sizeof(x->slug), "%s", slug);
+	x->flags = flags;
+	x->opts = opts;
+	memcpy(x->fmt, fmt, n * sizeof(*fmt));
+	x->n_fmt = n;
+	tr_export_memo_init(&x->memo);
+	memset(&x->run, 0, sizeof(x->run));
+	x->keep.get = keep_get;
+	x->keep.put = keep_put;
+	x->keep.arg = x;
+	if (!(opts & TR_APP_EXPORT_NOCACHE) && (rc = key_base(x, err)) < 0) {
+		free(x);
+		return rc;
+	}
+	*out = x;
+	return 0;
+}
+
+/* The context, once: the version's body loaded when the caller's copy
+ * lacks it, then the QA run of tr_app_export_ctx_stored. */
+static int
+make_ctx(struct tr_app_exporter *x, struct tr_err *err)
+{
+	const struct tr_version *v = x->head;
+	int rc, raw = 0;
+	size_t i;
+
+	if (x->have_ctx)
+		return 0;
+	for (i = 0; i < x->n_fmt; i++)
+		if (tr_export_format_needs_raw(x->fmt[i]))
+			raw = TR_DB_LOAD_RAW;
+	if ((x->head_flags & TR_DB_LOAD_HEAD) || (raw &&
+	    !(x->head_flags & TR_DB_LOAD_RAW))) {
+		if ((rc = tr_db_load_version(x->db, x->slug, v->version, raw,
+		    &x->full, err)) < 0)
+			return rc;
+		if (x->full->id != v->id)
+			return tr_err_set(err, TR_ERROR, "'%s@%d' changed while "
+			    "it was exported", x->slug, v->version);
+		v = x->full;
+	}
+	if ((rc = tr_app_export_ctx_stored(x->db, v, x->slug, x->flags,
+	    x->fmt, x->n_fmt, &x->run, &x->ec, err)) < 0)
+		return rc;
+	x->ec.memo = &x->memo;
+	x->ec.keep = &x->keep;
+	x->have_ctx = 1;
+	return 0;
+}
+
+int
+tr_app_exporter_run(struct tr_app_exporter *x,
+    const struct tr_export_format *fmt, struct tr_export_out *out,
+    struct tr_err *err)
+{
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	/* A kept output needs neither the body nor a QA run. */
+	if (!x->have_ctx && keep_get(x, fmt, x->flags, out) == 1)
+		return 0;
+	if ((rc = make_ctx(x, err)) < 0)
+		return rc;
+	return tr_export_run_kept(fmt, &x->ec, out, err);
+}
+
+const struct tr_app_export_stats *
+tr_app_exporter_stats(const struct tr_app_exporter *x)
+{
+	return &x->stats;
+}
+
+void
+tr_app_exporter_free(struct tr_app_exporter *x)
+{
+	if (x == NULL)
+		return;
+	tr_export_memo_release(&x->memo);
+	tr_qa_run_release(&x->run);
+	tr_version_free(x->full);
+	free(x);
+}

@@ -1,0 +1,66 @@
+/* cache.h - the exports made so far (schema 0013, table export_cache):
+ * bytes kept under a key that names everything they depend on, so that
+ * an export is made once.  The key is the caller's (app/export.c makes
+ * it); this layer only stores, finds and checks the bytes. */
+#ifndef TR_DB_CACHE_H
+#define TR_DB_CACHE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "common/buf.h"
+#include "common/err.h"
+#include "db/db.h"
+
+#define TR_DB_CACHE_MAX_FILES	256	/* per entry */
+
+/* One file of an entry.  From tr_db_export_cache_get, body is owned
+ * (tr_db_cache_files_release); to tr_db_export_cache_put, borrowed. */
+struct tr_db_cache_file {
+	char		 name[160];
+	char		 media_type[64];
+	struct tr_buf	 body;
+};
+
+/* What an entry is of, besides its files. */
+struct tr_db_cache_entry {
+	const char	*key;		/* 64 hex digits */
+	int64_t		 version_id;
+	const char	*format;
+	int		 format_version;
+	int		 variant;	/* TR_EXPORT_* flags */
+	const char	*tool_version;
+};
+
+/* The n_files files kept under key, into files[0..*n-1] (room for
+ * TR_DB_CACHE_MAX_FILES; release them with tr_db_cache_files_release
+ * whatever the return value).  TR_ENOTFOUND when nothing is kept under
+ * key, or when what is kept is incomplete or a body does not match its
+ * SHA-256 (then it is not served: the caller makes the export again);
+ * else 0 or another TR_E* code. */
+int	tr_db_export_cache_get(struct tr_db *db, const char *key,
+	    struct tr_db_cache_file *files, size_t *n, struct tr_err *err);
+void	tr_db_cache_files_release(struct tr_db_cache_file *files, size_t n);
+
+/* Keep the n files under e->key (one transaction), replacing any entry
+ * of the same version, format and variant under another key (it is
+ * stale: one of its inputs has changed) and any under the same key (an
+ * incomplete or corrupt one).  An entry kept by someone else meanwhile
+ * under the same key is left as it is.  0 or a TR_E* code. */
+int	tr_db_export_cache_put(struct tr_db *db,
+	    const struct tr_db_cache_entry *e,
+	    const struct tr_db_cache_file *files, size_t n,
+	    struct tr_err *err);
+
+/* What else an export depends on, as the registry holds it now: the
+ * schema version applied, the id of version_id's latest QA run (0 when
+ * none) and the current signing key's id ("none" when there is none). */
+struct tr_db_cache_inputs {
+	int		 schema_version;
+	int64_t		 qa_run_id;
+	char		 key_id[32];
+};
+int	tr_db_export_cache_inputs(struct tr_db *db, int64_t version_id,
+	    struct tr_db_cache_inputs *in, struct tr_err *err);
+
+#endif
