@@ -66,6 +66,7 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 		{ "body-timeout", required_argument, NULL, 'B' },
 		{ "key", required_argument, NULL, 'k' },
 		{ "unsigned", no_argument, NULL, 'u' },
+		{ "no-export-cache", no_argument, NULL, 'n' },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct tr_sign_key *key = NULL;
@@ -79,6 +80,11 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 	int c;
 
 	tr_server_opts_init(&o);
+	/* TRANSREG_EXPORT_CACHE=off: as 'transreg export' reads it. */
+	if ((why = getenv("TRANSREG_EXPORT_CACHE")) != NULL &&
+	    (strcmp(why, "off") == 0 || strcmp(why, "0") == 0 ||
+	    strcmp(why, "no") == 0))
+		o.no_export_cache = 1;
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
 		case 'l':
@@ -132,6 +138,7 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 			break;
 		case 'k': keyfile = optarg; break;
 		case 'u': unsigned_ok = 1; break;
+		case 'n': o.no_export_cache = 1; break;
 		default:
 			return cli_usage_error("serve", "bad option");
 		}

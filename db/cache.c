@@ -25,7 +25,7 @@ tr_db_export_cache_get(struct tr_db *db, const char *key,
 	char hex[TR_SHA256_HEX];
 	int64_t want = -1;
 	size_t got = 0;
-	int rc;
+	int rc, bad = 0;
 
 	*n = 0;
 	if ((rc = tr_db__prepare(db, "SELECT seq, n_files, file_name, "
@@ -49,27 +49,33 @@ tr_db_export_cache_get(struct tr_db *db, const char *key,
 		    want > TR_DB_CACHE_MAX_FILES || name == NULL ||
 		    media == NULL || sum == NULL ||
 		    strlen(name) >= sizeof(f->name) ||
-		    strlen(media) >= sizeof(f->media_type))
-			break;		/* not what put wrote: a miss */
+		    strlen(media) >= sizeof(f->media_type)) {
+			bad = 1;	/* not what put wrote: a miss */
+			break;
+		}
 		f = &files[got];
 		snprintf(f->name, sizeof(f->name), "%s", name);
 		snprintf(f->media_type, sizeof(f->media_type), "%s", media);
 		tr_buf_init(&f->body, 0);
 		got++;
 		p = db->eng->column_blob(st, 6, &len);
-		if ((int64_t)len != db->eng->column_int(st, 5))
+		if ((int64_t)len != db->eng->column_int(st, 5) ||
+		    (len > 0 && p == NULL)) {
+			bad = 1;
 			break;
-		if (len > 0 && (p == NULL || (rc = tr_buf_add(&f->body, p, len,
-		    err)) < 0))
-			goto done;
+		}
 		tr_sha256_hex(len > 0 ? p : "", len, hex);
-		if (strcmp(hex, sum) != 0)
+		if (strcmp(hex, sum) != 0) {
+			bad = 1;
 			break;
+		}
+		if (len > 0 && (rc = tr_buf_add(&f->body, p, len, err)) < 0)
+			goto done;
 	}
 	if (rc < 0)
 		goto done;
 	*n = got;
-	if (rc == 1 || want < 0 || (int64_t)got != want)
+	if (bad || want < 0 || (int64_t)got != want)
 		rc = tr_err_set(err, TR_ENOTFOUND, "no export kept under this "
 		    "key");
 	else
@@ -88,7 +94,6 @@ tr_db_export_cache_put(struct tr_db *db, const struct tr_db_cache_entry *e,
     const struct tr_db_cache_file *files, size_t n, struct tr_err *err)
 {
 	char now[32], hex[TR_SHA256_HEX];
-	int64_t have = 0;
 	size_t i;
 	int rc;
 
@@ -98,13 +103,6 @@ tr_db_export_cache_put(struct tr_db *db, const struct tr_db_cache_entry *e,
 	tr_db__now(now);
 	if ((rc = db->eng->begin(db, err)) < 0)
 		return rc;
-	/* Complete already (another process made it meanwhile)? */
-	if ((rc = tr_db__run(db, err, &have, "SELECT count(*) FROM "
-	    "export_cache WHERE cache_key = ? AND n_files = ?", "ti", e->key,
-	    (int64_t)n)) < 0)
-		goto fail;
-	if (have == (int64_t)n)
-		return db->eng->commit(db, err);
 	if ((rc = tr_db__run(db, err, NULL, "DELETE FROM export_cache WHERE "
 	    "cache_key = ? OR (version_id = ? AND format = ? AND variant = ?)",
 	    "titi", e->key, e->version_id, e->format, (int64_t)e->variant)) < 0)

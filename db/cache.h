@@ -45,8 +45,8 @@ void	tr_db_cache_files_release(struct tr_db_cache_file *files, size_t n);
 /* Keep the n files under e->key (one transaction), replacing any entry
  * of the same version, format and variant under another key (it is
  * stale: one of its inputs has changed) and any under the same key (an
- * incomplete or corrupt one).  An entry kept by someone else meanwhile
- * under the same key is left as it is.  0 or a TR_E* code. */
+ * incomplete or corrupt one, or the same bytes kept by another process
+ * meanwhile).  0 or a TR_E* code. */
 int	tr_db_export_cache_put(struct tr_db *db,
 	    const struct tr_db_cache_entry *e,
 	    const struct tr_db_cache_file *files, size_t n,

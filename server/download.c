@@ -185,29 +185,27 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version *v = NULL;
 	struct tr_export_out *out = NULL;
-	struct tr_export_ctx ec;
-	struct tr_qa_run run;
+	struct tr_app_exporter *x = NULL;
 	char hex[TR_SHA256_HEX];
 	int rc = -1;
 
-	memset(&run, 0, sizeof(run));
-	if (tr_srv__load_visible(r, resp, slug, version,
-	    tr_export_format_needs_raw(fmt) ? TR_DB_LOAD_RAW : 0, &v) < 0)
+	/* The head: the body is loaded by the exporter only when the
+	 * registry's export cache does not hold this export already. */
+	if (tr_srv__load_visible(r, resp, slug, version, TR_DB_LOAD_HEAD,
+	    &v) < 0)
 		return -1;
 	if ((out = malloc(sizeof(*out))) == NULL) {
 		tr_srv__error(resp, 500, "internal", "out of memory");
 		goto done;
 	}
 	out->n = 0;
-	/* The default profile's run over the same data, as the CLI does:
-	 * the stored run's verdicts when the format reads nothing else and
-	 * that run is this build's, else the checks the format reads. */
-	if (tr_app_export_ctx_stored(r->db, v, slug, 0, &fmt, 1, &run, &ec,
-	    &err) < 0) {
-		tr_srv__from_err(resp, &err);
-		goto done;
-	}
-	if (tr_export_run(fmt, &ec, out, &err) < 0) {
+	/* As the CLI makes it (the default profile's run over the same
+	 * data: the stored run's verdicts when the format reads nothing
+	 * else and that run is this build's, else the checks the format
+	 * reads), or as it was kept when it was made. */
+	if (tr_app_exporter_open(&x, r->db, v, TR_DB_LOAD_HEAD, slug, 0, &fmt,
+	    1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE : 0,
+	    &err) < 0 || tr_app_exporter_run(x, fmt, out, &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;
 	}
@@ -244,7 +242,7 @@ done:
 	if (out != NULL)
 		tr_export_out_release(out);
 	free(out);
-	tr_qa_run_release(&run);
+	tr_app_exporter_free(x);
 	tr_version_free(v);
 	return rc;
 }

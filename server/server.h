@@ -52,6 +52,8 @@ struct tr_server_opts {
 	const struct tr_sign_key *key;	/* signs exports (FORMAT.minisig),
 					 * the registry's current key;
 					 * NULL: none are signed */
+	int		 no_export_cache; /* make every download afresh,
+					 * keep none (TR_APP_EXPORT_NOCACHE) */
 };
 
 /* Fill o with the defaults: 127.0.0.1:8080, 4 threads, 64 MiB, 30 s
