@@ -9,6 +9,12 @@
 # registry's own clock).
 . tests/cli/lib.sh
 
+# These are the paths that make an export: with the export cache (which
+# t_export_cache.sh tests) each format alone would be read back from
+# what the bundle's pass kept, not made.
+TRANSREG_EXPORT_CACHE=off
+export TRANSREG_EXPORT_CACHE
+
 strip() {	# FILE: the document without its creation time
 	grep -v 'version-created:' "$1"
 }
