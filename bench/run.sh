@@ -9,8 +9,9 @@
 #   (manifest + data files; MB = 10^6 bytes) and the ratio to strtod.
 #   Then audit checks against reading the same BLOBs (bench-audit), the
 #   Klems document build in memory (bench-klems), luminance images,
-#   every export of the example against loading the version
-#   (bench-load, a whole process), the Klems path from PAB-Opto files
+#   every export of the example, cold (first) and warm (kept in the
+#   export cache), against loading the version (bench/exports.sh, with
+#   bench-load, a whole process), the Klems path from PAB-Opto files
 #   (bench/klems-path.sh, against Radiance's chain when it is on PATH),
 #   and a table of the core pipeline's rows (issue 17) with the
 #   reference each was measured against in this run.
@@ -191,40 +192,19 @@ done
 "$build/bench-lumimg" 2048 3 >"$tmp/lumimg.out" || fail "bench-lumimg failed"
 grep '^lumimg ' "$tmp/lumimg.out"
 
-# Every other export format of the example product, each through the
-# whole 'transreg export' command (load, QA, write, record): best of 3,
-# and as a ratio to BUILD/bench-load, a whole process that opens the
-# registry and loads the same version as the export does (raw files
-# included) and does nothing else.
-edb=$tmp/export.db
-"$tr" --db "$edb" init >/dev/null
-"$tr" --db "$edb" submit "$top/examples/lumen-sandwich-70/manifest.json" \
-    >/dev/null
-best_of3() {	# command...: print the best wall time of three runs
-	b=
-	for _ in 1 2 3; do
-		t0=$(now)
-		"$@" >/dev/null 2>&1 || fail "'$*' failed"
-		t1=$(now)
-		b=$(awk -v a="$t0" -v c="$t1" -v b="$b" 'BEGIN { t = c - a;
-		    if (b == "" || t < b + 0) printf "%.6f\n", t; else print b }')
-	done
-	echo "$b"
+# Every export of the example, cold (first) and warm (kept), against
+# loading the version (bench/exports.sh).
+sh "$top/bench/exports.sh" "$build" >"$tmp/exports.out" ||
+    fail "bench/exports.sh failed"
+grep -v '=' "$tmp/exports.out"
+ex() {	# ex KEY: a value exports.sh printed
+	sed -n "s/^$1=//p" "$tmp/exports.out"
 }
-[ -x "$build/bench-load" ] || fail "'$build/bench-load' is not built"
-base=$(best_of3 "$build/bench-load" "$edb" lumen-sandwich-70)
-printf 'load lumen-sandwich-70 (bench-load): %.3f s\n' "$base"
-for f in $("$tr" --db "$edb" export --list | awk '{ print $1 }'); do
-	t=$(best_of3 "$tr" --db "$edb" export lumen-sandwich-70 --format "$f" \
-	    --out "$tmp/exp-$f")
-	awk -v f="$f" -v t="$t" -v b="$base" 'BEGIN {
-		printf "export %-14s %.3f s (%.1fx loading the version)\n",
-		    f, t, t / b }'
-	case $f in
-	json) export_json=$t ;;
-	bundle) export_bundle=$t ;;
-	esac
-done
+base=$(ex load_s)
+export_json=$(ex export_json_s)
+export_json_warm=$(ex export_json_warm_s)
+export_bundle=$(ex export_bundle_s)
+export_bundle_warm=$(ex export_bundle_warm_s)
 
 # The Klems path: PAB-Opto files to a Klems BSDF XML document, whole
 # processes, against Radiance's pabopto2bsdf + bsdf2klems when they are
@@ -242,7 +222,8 @@ kp() {	# kp KEY: a value klems-path.sh printed, or empty
 awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
     -v a100="$lib_100" -v r100="$read_100" -v a1000="$lib_1000" \
     -v r1000="$read_1000" -v load="$base" -v json="${export_json:-}" \
-    -v bundle="${export_bundle:-}" \
+    -v bundle="${export_bundle:-}" -v jsonw="${export_json_warm:-}" \
+    -v bundlew="${export_bundle_warm:-}" \
     -v k15="$(kp klems_path_15_s)" -v k145="$(kp klems_path_145_s)" \
     -v c15="$(kp klems_path_15_cpu_s)" -v c145="$(kp klems_path_145_cpu_s)" \
     -v m145="$(kp klems_path_145_peak_rss_kib)" \
@@ -261,13 +242,21 @@ awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
 	printf "| audit checks, 1000 products | %.3f s | reading the BLOBs " \
 	    "%.3f s | %.1fx | <= 3x |\n", a1000, r1000, a1000 / r1000
 	if (json != "")
-		printf "| export json of the example | %.3f s | loading the " \
-		    "version %.3f s | %.1fx | <= 5x |\n", json, load,
-		    json / load
+		printf "| export json of the example, cold (first) | %.3f s | " \
+		    "loading the version %.3f s | %.1fx | <= 5x |\n", json,
+		    load, json / load
+	if (jsonw != "")
+		printf "| export json of the example, warm (kept) | %.3f s | " \
+		    "loading the version %.3f s | %.1fx | <= 5x |\n", jsonw,
+		    load, jsonw / load
 	if (bundle != "")
-		printf "| export bundle of the example | %.3f s | loading the " \
-		    "version %.3f s | %.1fx | <= 10x |\n", bundle, load,
-		    bundle / load
+		printf "| export bundle of the example, cold (first) | %.3f s " \
+		    "| loading the version %.3f s | %.1fx | <= 10x |\n",
+		    bundle, load, bundle / load
+	if (bundlew != "")
+		printf "| export bundle of the example, warm (kept) | %.3f s " \
+		    "| loading the version %.3f s | %.1fx | <= 10x |\n",
+		    bundlew, load, bundlew / load
 	if (rk15 != "")
 		printf "| Klems path 15 x 2000 | %.3f s (CPU %.3f s) | " \
 		    "Radiance %.1f s | %.1fx faster | >= 100x |\n", k15, c15,

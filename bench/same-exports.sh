@@ -7,6 +7,11 @@
 # output; then the two trees are compared file by file.
 # The catalog's pages, the API's JSON and an export download from
 # 'transreg serve' are compared the same way.
+# When NEW adds a schema migration, OLD cannot open NEW's registry: then
+# both programs export from copies of OLD's registry, each copy upgraded
+# by 'transreg init' of the program that exports it (a no-op for OLD),
+# and the registries themselves are not compared (their schemas differ);
+# the script says so.
 # Usage: sh bench/same-exports.sh OLD_TRANSREG NEW_TRANSREG [WORKDIR]
 # Exits 0 when every file is byte-identical, 1 (with a diff) otherwise.
 set -eu
@@ -41,6 +46,9 @@ export_all() {	# export_all BIN REGDIR OUTDIR
 	mkdir -p "$d"
 	cp "$2/reg.db" "$d/reg.db"
 	db=$d/reg.db
+	# An older registry upgraded to bin's schema (a no-op when it has it).
+	"$bin" --db "$db" init >/dev/null 2>&1 ||
+	    echo "same-exports: '$bin init' refused $2's registry" >&2
 	"$bin" --db "$db" export --list >"$d/formats.txt"
 	formats=$(awk '{ printf " --format %s", $1 }' "$d/formats.txt")
 	# shellcheck disable=SC2086
@@ -95,20 +103,42 @@ serve() {
 mkdir -p "$work"
 make_reg "$old" "$work/reg-old"
 make_reg "$new" "$work/reg-new"
-for r in old new; do
+schema() {	# schema REGDIR: the registry's schema version
+	sqlite3 "$1/reg.db" 'SELECT max(version) FROM schema_migration'
+}
+regs="old new"
+pairs="reg-old/reg.sql reg-new/reg.sql:reg-old/submit.out reg-new/submit.out"
+pairs="$pairs:old-reg/old old-reg/new:new-reg/old new-reg/new"
+if [ "$(schema "$work/reg-old")" != "$(schema "$work/reg-new")" ]; then
+	echo "same-exports: schema $(schema "$work/reg-old") (old) and" \
+	    "$(schema "$work/reg-new") (new): both export from the old" \
+	    "program's registry; the registries are not compared"
+	regs=old
+	pairs="reg-old/submit.out reg-new/submit.out:old-reg/old old-reg/new"
+fi
+for r in $regs; do
 	export_all "$old" "$work/reg-$r" "$work/$r-reg/old"
 	export_all "$new" "$work/reg-$r" "$work/$r-reg/new"
 done
 status=0
 : >"$work/diff"
-for pair in "reg-old/reg.sql reg-new/reg.sql" "reg-old/submit.out reg-new/submit.out" \
-    "old-reg/old old-reg/new" "new-reg/old new-reg/new"; do
+IFS=:
+set -f
+for pair in $pairs; do
+	IFS=' '
+
+	# shellcheck disable=SC2086
 	set -- $pair
 	diff -r "$work/$1" "$work/$2" >>"$work/diff" || status=1
+	IFS=:
 done
+IFS=' '
+set +f
 n=$(find "$work/old-reg/new" -type f | wc -l)
 if [ "$status" -eq 0 ]; then
-	echo "same-exports: the registries (dumped, timestamps masked) and $n files each of exports, report and output, all byte-identical ($work)"
+	what="the registries (dumped, timestamps masked) and"
+	[ "$regs" = old ] && what="with the old program's registry,"
+	echo "same-exports: $what $n files each of exports, report and output, all byte-identical ($work)"
 	exit 0
 fi
 echo "same-exports: the two programs differ ($work/diff):"

@@ -3,7 +3,9 @@
 #include <assert.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "common/textw.h"
@@ -141,18 +143,148 @@ tr_xmlw_fixed_or_dash(char out[TR_XMLW_NUM_MAX], double v, int prec)
 		tr_xmlw_fixed(out, v, prec);
 }
 
+/* The powers of ten a double holds exactly. */
+static const double exact10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
+    1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
+    1e20, 1e21, 1e22 };
+
+/* |v| rounded to p (1..9) significant decimal digits as printf rounds it
+ * (the exact binary value, to nearest): m (p digits, 10^(p-1) <= m <
+ * 10^p) times 10^(x - p + 1).  Worked out in long double, where
+ * |v| 10^k is exact for k >= 0 (10^k itself is, up to 10^27) and within
+ * 2^-64 relative otherwise: far below the 10^-6 of a digit within which
+ * it gives up (-1), so that a value at or next to a tie, whose rounding
+ * only the exact decimal expansion can settle, goes to printf.  0, or -1
+ * for printf to do it. */
+static int
+round_sig(double v, int p, uint64_t *m, int *x)
+{
+	long double y, f, pw, lo, hi;
+	int e, k, i, tries;
+
+	v = fabs(v);
+	if (!isfinite(v) || v < 1e-290 || v > 1e290 || p < 1 || p > 9)
+		return -1;
+	e = (int)floor(log10(v));
+	for (tries = 0; tries < 3; tries++) {
+		k = p - 1 - e;
+		if (k > 27 || k < -27)
+			return -1;
+		for (pw = 1, i = 0; i < (k < 0 ? -k : k); i++)
+			pw *= 10;
+		y = k >= 0 ? (long double)v * pw : (long double)v / pw;
+		for (lo = 1, i = 0; i < p - 1; i++)
+			lo *= 10;
+		hi = lo * 10;
+		if (y < lo)
+			e--;
+		else if (y >= hi)
+			e++;
+		else {
+			f = y - floorl(y);
+			if (fabsl(f - 0.5L) < 1e-6L)
+				return -1;
+			*m = (uint64_t)floorl(y) + (f > 0.5L);
+			*x = e;
+			if (*m >= (uint64_t)hi) {	/* 99999.7 -> 100000 */
+				*m = (uint64_t)lo;
+				(*x)++;
+			}
+			return 0;
+		}
+	}
+	return -1;
+}
+
+/* v as %.{p}g from its rounding (round_sig), '.' the point. */
+static void
+put_g(char out[TR_XMLW_NUM_MAX], int neg, uint64_t m, int x, int p)
+{
+	char d[12];
+	size_t n = 0;
+	int i, last, ax;
+
+	for (i = p - 1; i >= 0; i--, m /= 10)
+		d[i] = (char)('0' + m % 10);
+	for (last = p - 1; last > 0 && d[last] == '0'; last--)
+		;			/* the last digit kept: no trailing 0 */
+	if (neg)
+		out[n++] = '-';
+	if (x >= -4 && x < p) {
+		if (x < 0) {
+			out[n++] = '0';
+			out[n++] = '.';
+			for (i = 0; i < -x - 1; i++)
+				out[n++] = '0';
+			for (i = 0; i <= last; i++)
+				out[n++] = d[i];
+		} else {
+			for (i = 0; i <= x; i++)
+				out[n++] = d[i];
+			if (last > x) {
+				out[n++] = '.';
+				for (i = x + 1; i <= last; i++)
+					out[n++] = d[i];
+			}
+		}
+	} else {
+		out[n++] = d[0];
+		if (last > 0) {
+			out[n++] = '.';
+			for (i = 1; i <= last; i++)
+				out[n++] = d[i];
+		}
+		out[n++] = 'e';
+		out[n++] = x < 0 ? '-' : '+';
+		ax = x < 0 ? -x : x;
+		if (ax >= 100)
+			out[n++] = (char)('0' + ax / 100);
+		out[n++] = (char)('0' + ax / 10 % 10);
+		out[n++] = (char)('0' + ax % 10);
+	}
+	out[n] = '\0';
+}
+
+double
+tr_xmlw_g_value(double v, int digits)
+{
+	char tmp[48];
+	uint64_t m;
+	int x, j;
+
+	if (v == 0)
+		return v;		/* what strtod gives for printf's "0" or "-0" */
+	if (round_sig(v, digits, &m, &x) == 0) {
+		j = x - digits + 1;
+		if (j >= 0 && j <= 22)
+			return (v < 0 ? -1 : 1) * ((double)m * exact10[j]);
+		if (j < 0 && -j <= 22)
+			return (v < 0 ? -1 : 1) * ((double)m / exact10[-j]);
+	}
+	snprintf(tmp, sizeof(tmp), "%.*g", digits < 1 || digits > 17 ? 17 :
+	    digits, v);
+	return strtod(tmp, NULL);
+}
+
 void
 tr_xmlw_g(char out[TR_XMLW_NUM_MAX], double v, int digits)
 {
 	char tmp[48];
 	const char *p;
 	size_t n = 0;
-	int dot = 0;
+	uint64_t m;
+	int dot = 0, x;
 
 	if (v == 0)
 		v = 0;			/* -0 */
 	if (digits < 1 || digits > 17)
 		digits = 17;
+	/* The exports print millions of numbers: printf's exact conversion
+	 * only where the rounding needs it (the same text either way). */
+	if (v != 0 && round_sig(v, digits, &m, &x) == 0) {
+		put_g(out, v < 0, m, x, digits);
+		return;
+	}
 	snprintf(tmp, sizeof(tmp), "%.*g", digits, v);
 	for (p = tmp; *p != '\0' && n + 1 < TR_XMLW_NUM_MAX; p++) {
 		if ((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' ||

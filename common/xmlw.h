@@ -54,6 +54,9 @@ void	tr_xmlw_fixed_or_dash(char out[TR_XMLW_NUM_MAX], double v, int prec);
 /* v as printf's %.{digits}g (digits 1..17), '.' for the decimal point
  * whatever the locale, zero without a sign. */
 void	tr_xmlw_g(char out[TR_XMLW_NUM_MAX], double v, int digits);
+/* The double printf's %.{digits}g of v reads back as (strtod): what
+ * tr_xmlw_g(.., v, digits)'s text reads back as, but that -0 stays -0. */
+double	tr_xmlw_g_value(double v, int digits);
 /* v as a signed percentage with 2 decimals ("+2.62%", "-7.78%", a value
  * that rounds to zero "+0.00%"), "-" for a non-finite v. */
 void	tr_xmlw_pct(char out[TR_XMLW_NUM_MAX], double v);

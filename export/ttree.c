@@ -208,10 +208,7 @@ struct tree {
 static double
 as_written(double v)
 {
-	char tmp[48];
-
-	snprintf(tmp, sizeof(tmp), "%.5g", v);
-	return strtod(tmp, NULL);
+	return tr_xmlw_g_value(v, 5);
 }
 
 /* x0 of incidence theta, and back. */
@@ -969,6 +966,30 @@ any_split(const struct tree *t, int n, int x, int u, int v, int sz)
  * split cells are many). */
 #define IND(depth)	((depth) < 4 ? (depth) : 4)
 
+/* n spaces, then text: what "%*s" + text printed, without the formatter
+ * (the document is megabytes of these; bytes unchanged). */
+static int
+put_ind(struct tr_buf *b, int n, const char *text, struct tr_err *err)
+{
+	static const char sp[] = "                                ";
+	int rc = 0;
+
+	for (; n > 0 && rc == 0; n -= (int)sizeof(sp) - 1)
+		rc = tr_buf_add(b, sp, n < (int)sizeof(sp) - 1 ? (size_t)n :
+		    sizeof(sp) - 1, err);
+	return rc < 0 ? rc : tr_buf_puts(b, text, err);
+}
+
+/* sep then num (was "%s%s"). */
+static int
+put_num(struct tr_buf *b, const char *sep, const char *num,
+    struct tr_err *err)
+{
+	int rc = tr_buf_puts(b, sep, err);
+
+	return rc < 0 ? rc : tr_buf_puts(b, num, err);
+}
+
 static int
 put_vals(struct tr_buf *b, const double *v, int nv, int depth,
     struct tr_err *err)
@@ -976,12 +997,12 @@ put_vals(struct tr_buf *b, const double *v, int nv, int depth,
 	char num[TR_XMLW_NUM_MAX];
 	int i, rc;
 
-	if ((rc = tr_buf_printf(b, err, "%*s{", IND(depth), "")) < 0)
+	if ((rc = put_ind(b, IND(depth), "{", err)) < 0)
 		return rc;
 	for (i = 0; i < nv; i++) {
 		tr_xmlw_g(num, v[i], 5);
-		if ((rc = tr_buf_printf(b, err, "%s%s", i % 16 == 0 && nv > 1 ?
-		    "\n" : " ", num)) < 0)
+		if ((rc = put_num(b, i % 16 == 0 && nv > 1 ? "\n" : " ", num,
+		    err)) < 0)
 			return rc;
 	}
 	return tr_buf_puts(b, " }\n", err);
@@ -1017,7 +1038,7 @@ put_split(const struct slice *sl, unsigned i1, unsigned i2, struct tr_buf *b,
 		}
 		return put_vals(b, v, 8, depth, err);
 	}
-	if ((rc = tr_buf_printf(b, err, "%*s{\n", IND(depth), "")) < 0)
+	if ((rc = put_ind(b, IND(depth), "{\n", err)) < 0)
 		return rc;
 	for (k = 0; k < 8; k++) {
 		c = sl->child[k & 1];
@@ -1030,7 +1051,7 @@ put_split(const struct slice *sl, unsigned i1, unsigned i2, struct tr_buf *b,
 		if (rc < 0)
 			return rc;
 	}
-	return tr_buf_printf(b, err, "%*s}\n", IND(depth), "");
+	return put_ind(b, IND(depth), "}\n", err);
 }
 
 /* The node at integer position (x, u, v) of side sz (units of 1/RES). */
@@ -1042,7 +1063,7 @@ put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
 	int n, g, i0, i1, i2, k, rc, col = 0;
 
 	if (2 * x >= RES) {
-		if ((rc = tr_buf_printf(b, err, "%*s{", depth, "")) < 0)
+		if ((rc = put_ind(b, depth, "{", err)) < 0)
 			return rc;
 		return tr_buf_puts(b, " 0 }\n", err);
 	}
@@ -1051,16 +1072,16 @@ put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
 		return put_split(slice_at(t, n, x / sz), (unsigned)(u / sz),
 		    (unsigned)(v / sz), b, depth, err);
 	if (n == 0 || sz * n < RES || any_split(t, n, x, u, v, sz)) {
-		if ((rc = tr_buf_printf(b, err, "%*s{\n", depth, "")) < 0)
+		if ((rc = put_ind(b, depth, "{\n", err)) < 0)
 			return rc;
 		for (k = 0; k < 8; k++)
 			if ((rc = put_node(t, x + (k & 1 ? sz / 2 : 0),
 			    u + (k & 2 ? sz / 2 : 0), v + (k & 4 ? sz / 2 : 0),
 			    sz / 2, b, depth + 1, err)) < 0)
 				return rc;
-		return tr_buf_printf(b, err, "%*s}\n", depth, "");
+		return put_ind(b, depth, "}\n", err);
 	}
-	if ((rc = tr_buf_printf(b, err, "%*s{", depth, "")) < 0)
+	if ((rc = put_ind(b, depth, "{", err)) < 0)
 		return rc;
 	g = sz * n / RES;
 	for (i0 = 0; i0 < g; i0++) {
@@ -1073,8 +1094,8 @@ put_node(const struct tree *t, int x, int u, int v, int sz, struct tr_buf *b,
 			for (i2 = 0; i2 < g; i2++) {
 				tr_xmlw_g(num, sl->v[(u * n / RES + i1) * n +
 				    v * n / RES + i2], 5);
-				if ((rc = tr_buf_printf(b, err, "%s%s",
-				    col == 0 ? "\n" : " ", num)) < 0)
+				if ((rc = put_num(b, col == 0 ? "\n" : " ",
+				    num, err)) < 0)
 					return rc;
 				col = (col + 1) % 16;
 			}

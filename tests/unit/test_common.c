@@ -1,10 +1,15 @@
 /* test_common.c - strict numbers, buffers, hashes. */
+#include <float.h>
 #include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "common/buf.h"
 #include "common/hash.h"
 #include "common/num.h"
+#include "common/xmlw.h"
 #include "num/klems.h"
 #include "tests/unit/test.h"
 
@@ -135,4 +140,90 @@ klems_bases_sum_to_pi(void)
 	CHECK(tr_klems_find("lbnl/klems full") == b[0]);
 	CHECK(tr_klems_find("LBNL/Klems Half") == b[1]);
 	CHECK(tr_klems_find("nope") == NULL);
+}
+
+/* tr_xmlw_g's own rounding (round_sig/put_g) against printf's %.Ng, the
+ * independent reference, and tr_xmlw_g_value against strtod of printf's
+ * text: random doubles over the whole range of magnitudes, decimal ties
+ * and their neighbours (the values where a rounding shortcut goes
+ * wrong), powers of ten and the 9...9 carries, for 1 to 17 digits. */
+static uint64_t xs_state = 0x9e3779b97f4a7c15ULL;
+
+static uint64_t
+xs_next(void)
+{
+	xs_state ^= xs_state << 13;
+	xs_state ^= xs_state >> 7;
+	xs_state ^= xs_state << 17;
+	return xs_state;
+}
+
+static int
+g_same(double v, int digits)
+{
+	char got[TR_XMLW_NUM_MAX], want[64];
+	double w;
+
+	tr_xmlw_g(got, v, digits);
+	snprintf(want, sizeof(want), "%.*g", digits, v == 0 ? 0.0 : v);
+	if (strcmp(got, want) != 0) {
+		test_fail(__FILE__, __LINE__, "%a at %d digits: '%s', printf "
+		    "'%s'", v, digits, got, want);
+		return 0;
+	}
+	snprintf(want, sizeof(want), "%.*g", digits, v);	/* -0 too */
+	w = strtod(want, NULL);
+	if (memcmp(&w, &(double){ tr_xmlw_g_value(v, digits) },
+	    sizeof(w)) != 0) {
+		test_fail(__FILE__, __LINE__, "%a at %d digits: value %a, "
+		    "strtod %a", v, digits, tr_xmlw_g_value(v, digits), w);
+		return 0;
+	}
+	return 1;
+}
+
+void
+xmlw_g_matches_printf(void)
+{
+	char dec[64];
+	double v;
+	long i;
+	int d, k, bad = 0;
+
+	for (i = 0; i < 200000 && bad < 5; i++) {
+		uint64_t r = xs_next();
+
+		/* any finite double, and values of 1e-12..1e6 */
+		memcpy(&v, &r, sizeof(v));
+		if (!isfinite(v))
+			continue;
+		d = 1 + (int)(xs_next() % 17);
+		bad += !g_same(v, d);
+		v = pow(10, (double)(xs_next() % 18000) / 1000 - 12) *
+		    ((xs_next() & 1) ? 1 : -1);
+		bad += !g_same(v, 1 + (int)(xs_next() % 9));
+	}
+	/* Ties: an N-digit decimal with a 5 after it, and the doubles
+	 * either side of it. */
+	for (i = 0; i < 200000 && bad < 5; i++) {
+		d = 1 + (int)(xs_next() % 9);
+		k = (int)(xs_next() % 40) - 20;
+		snprintf(dec, sizeof(dec), "%llu5e%d", (unsigned long long)
+		    (xs_next() % 1000000000ULL), k);
+		v = strtod(dec, NULL);
+		bad += !g_same(v, d);
+		bad += !g_same(nextafter(v, 0), d);
+		bad += !g_same(nextafter(v, INFINITY), d);
+	}
+	for (k = -30; k <= 30 && bad < 5; k++)
+		for (d = 1; d <= 17; d++) {
+			v = pow(10, k);
+			bad += !g_same(v, d) + !g_same(nextafter(v, 0), d) +
+			    !g_same(-nextafter(v, INFINITY), d) +
+			    !g_same(9.99999999999 * v, d) +
+			    !g_same(0.5 * v, d) + !g_same(2.5 * v, d);
+		}
+	bad += !g_same(0, 5) + !g_same(-0.0, 5) + !g_same(DBL_MIN, 5) +
+	    !g_same(DBL_MAX, 5) + !g_same(5e-324, 5) + !g_same(1.0 / 3, 5);
+	CHECK_INT(bad, 0);
 }
