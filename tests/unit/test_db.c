@@ -10,8 +10,19 @@
 #include "common/hash.h"
 #include "db/db.h"
 #include "db/db_int.h"
+#include "db/migrate_int.h"
 #include "tests/unit/test.h"
 #include "tests/unit/testdb.h"
+
+static int
+n_migrations(const struct tr_db__migration *m)
+{
+	int n = 0;
+
+	while (m[n].name != NULL)
+		n++;
+	return n;
+}
 
 static struct tr_db *
 fresh_db(void)
@@ -29,7 +40,10 @@ fresh_db(void)
 	CHECK_INT(tr_db_migrate(db, &applied, &err), 0);
 	CHECK_INT(tr_db_schema_version(db, &have, &want, &err), 0);
 	CHECK(want >= 3);
-	CHECK_INT(applied, want);
+	/* Every migration compiled in, once (numbers may have gaps while
+	 * branches that each add one are apart). */
+	CHECK_INT(applied, n_migrations(testdb_pg_uri() ?
+	    tr_db__migrations_pg : tr_db__migrations));
 	CHECK_INT(have, want);
 	return db;
 }
