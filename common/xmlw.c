@@ -1,6 +1,7 @@
 /* xmlw.c - escaping for XML, HTML and Markdown output, a locale-free
  * number formatter, and the in-memory document writer (xmlw.h). */
 #include <assert.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -148,6 +149,14 @@ static const double exact10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
     1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
     1e20, 1e21, 1e22 };
 
+/* 10^0 .. 10^27, exact in a long double of 64 bits or more (5^27 <
+ * 2^63); where long double is narrower, round_sig leaves every number
+ * to printf. */
+static const long double exact10l[28] = { 1e0L, 1e1L, 1e2L, 1e3L, 1e4L,
+    1e5L, 1e6L, 1e7L, 1e8L, 1e9L, 1e10L, 1e11L, 1e12L, 1e13L, 1e14L, 1e15L,
+    1e16L, 1e17L, 1e18L, 1e19L, 1e20L, 1e21L, 1e22L, 1e23L, 1e24L, 1e25L,
+    1e26L, 1e27L };
+
 /* |v| rounded to p (1..9) significant decimal digits as printf rounds it
  * (the exact binary value, to nearest): m (p digits, 10^(p-1) <= m <
  * 10^p) times 10^(x - p + 1).  Worked out in long double, where
@@ -160,22 +169,23 @@ static int
 round_sig(double v, int p, uint64_t *m, int *x)
 {
 	long double y, f, pw, lo, hi;
-	int e, k, i, tries;
+	int e, k, tries;
 
+#if LDBL_MANT_DIG < 64
+	return -1;
+#endif
 	v = fabs(v);
 	if (!isfinite(v) || v < 1e-290 || v > 1e290 || p < 1 || p > 9)
 		return -1;
 	e = (int)floor(log10(v));
+	lo = exact10l[p - 1];
+	hi = exact10l[p];
 	for (tries = 0; tries < 3; tries++) {
 		k = p - 1 - e;
 		if (k > 27 || k < -27)
 			return -1;
-		for (pw = 1, i = 0; i < (k < 0 ? -k : k); i++)
-			pw *= 10;
+		pw = exact10l[k < 0 ? -k : k];
 		y = k >= 0 ? (long double)v * pw : (long double)v / pw;
-		for (lo = 1, i = 0; i < p - 1; i++)
-			lo *= 10;
-		hi = lo * 10;
 		if (y < lo)
 			e--;
 		else if (y >= hi)
