@@ -149,59 +149,70 @@ static const double exact10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
     1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
     1e20, 1e21, 1e22 };
 
-/* 10^0 .. 10^27, exact in a long double of 64 bits or more (5^27 <
- * 2^63); where long double is narrower, round_sig leaves every number
- * to printf. */
-static const long double exact10l[28] = { 1e0L, 1e1L, 1e2L, 1e3L, 1e4L,
-    1e5L, 1e6L, 1e7L, 1e8L, 1e9L, 1e10L, 1e11L, 1e12L, 1e13L, 1e14L, 1e15L,
-    1e16L, 1e17L, 1e18L, 1e19L, 1e20L, 1e21L, 1e22L, 1e23L, 1e24L, 1e25L,
-    1e26L, 1e27L };
-
 /* |v| rounded to p (1..9) significant decimal digits as printf rounds it
  * (the exact binary value, to nearest): m (p digits, 10^(p-1) <= m <
- * 10^p) times 10^(x - p + 1).  Worked out in long double, where
- * |v| 10^k is exact for k >= 0 (10^k itself is, up to 10^27) and within
- * 2^-64 relative otherwise: far below the 10^-6 of a digit within which
- * it gives up (-1), so that a value at or next to a tie, whose rounding
- * only the exact decimal expansion can settle, goes to printf.  0, or -1
- * for printf to do it. */
+ * 10^p) times 10^(x - p + 1).  y = |v| 10^k is carried as hi + lo, two
+ * doubles: exact for k >= 0 (10^k is exact up to 10^22 and fma gives
+ * the product's rounding error), within 2^-100 or so of y for k < 0
+ * (the quotient and its exact remainder); that is far below the 10^-6 of
+ * a digit within which this gives up (-1), so that a value at or next to
+ * a tie, whose rounding only the exact decimal expansion can settle,
+ * goes to printf.  0, or -1 for printf to do it. */
 static int
 round_sig(double v, int p, uint64_t *m, int *x)
 {
-	long double y, f, pw, lo, hi;
-	int e, k, tries;
+	double hi, lo, q, r, f, pw;
+	int e, k, b, tries;
+	int64_t n;
 
-#if LDBL_MANT_DIG < 64
-	return -1;
-#endif
 	v = fabs(v);
 	if (!isfinite(v) || v < 1e-290 || v > 1e290 || p < 1 || p > 9)
 		return -1;
-	e = (int)floor(log10(v));
-	lo = exact10l[p - 1];
-	hi = exact10l[p];
+	(void)frexp(v, &b);		/* 2^(b-1) <= v < 2^b */
+	e = (int)floor((b - 1) * 0.30102999566398120);	/* within 1 */
 	for (tries = 0; tries < 3; tries++) {
 		k = p - 1 - e;
-		if (k > 27 || k < -27)
+		if (k > 22 || k < -22)
 			return -1;
-		pw = exact10l[k < 0 ? -k : k];
-		y = k >= 0 ? (long double)v * pw : (long double)v / pw;
-		if (y < lo)
-			e--;
-		else if (y >= hi)
-			e++;
-		else {
-			f = y - floorl(y);
-			if (fabsl(f - 0.5L) < 1e-6L)
-				return -1;
-			*m = (uint64_t)floorl(y) + (f > 0.5L);
-			*x = e;
-			if (*m >= (uint64_t)hi) {	/* 99999.7 -> 100000 */
-				*m = (uint64_t)lo;
-				(*x)++;
-			}
-			return 0;
+		pw = exact10[k < 0 ? -k : k];
+		if (k >= 0) {
+			hi = v * pw;
+			lo = fma(v, pw, -hi);
+		} else {
+			q = v / pw;
+			r = fma(-q, pw, v);	/* v - q pw, exactly */
+			hi = q;
+			lo = r / pw;
 		}
+		if (hi < exact10[p - 1] && hi + lo < exact10[p - 1]) {
+			e--;
+			continue;
+		}
+		if (hi >= exact10[p] && hi + lo >= exact10[p]) {
+			e++;
+			continue;
+		}
+		n = (int64_t)hi;		/* hi < 2^31: exact, = floor */
+		f = (hi - (double)n) + lo;	/* hi - n exact */
+		if (f < 0) {
+			n--;
+			f += 1;
+		} else if (f >= 1) {
+			n++;
+			f -= 1;
+		}
+		if (fabs(f - 0.5) < 1e-6 || n < (int64_t)exact10[p - 1] - 1 ||
+		    n >= (int64_t)exact10[p])
+			return -1;
+		*m = (uint64_t)n + (f > 0.5);
+		*x = e;
+		if (*m < (uint64_t)exact10[p - 1])	/* hi rounded up */
+			return -1;
+		if (*m >= (uint64_t)exact10[p]) {	/* 99999.7 -> 100000 */
+			*m = (uint64_t)exact10[p - 1];
+			(*x)++;
+		}
+		return 0;
 	}
 	return -1;
 }
