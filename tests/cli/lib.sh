@@ -87,6 +87,17 @@ dbsum() {
 	fi
 }
 
+# The highest schema migration number, and how many migrations come
+# after number $1 (numbers may have gaps while branches are apart).
+latest_schema() {
+	ls "$TR_TOP/schema/" | sed -n 's/^0*\([0-9][0-9]*\)_.*\.sql$/\1/p' |
+	    sort -n | tail -n 1
+}
+migrations_after() {
+	ls "$TR_TOP/schema/" | sed -n 's/^0*\([0-9][0-9]*\)_.*\.sql$/\1/p' |
+	    awk -v n="$1" '$1 > n { c++ } END { print c + 0 }'
+}
+
 finish() {
 	[ "$nfail" -eq 0 ]
 	exit $?

@@ -5,8 +5,11 @@ db=$(newdb)
 
 tr --db "$db" init
 check "init creates a registry" [ "$rc" -eq 0 -a "$(dbexists "$db" && echo y)" = y ]
+# The highest migration number, and how many there are (branches that
+# each add one may leave a gap until they meet).
 nmig=$(ls "$TR_TOP"/schema/*.sql | wc -l)
-grep -q "schema $nmig ($nmig migrations applied)" "$T/out"
+latest=$(ls "$TR_TOP"/schema/ | sed -n 's/^0*\([0-9][0-9]*\)_.*\.sql$/\1/p' | sort -n | tail -n 1)
+grep -q "schema $latest ($nmig migrations applied)" "$T/out"
 check "init reports the migration" [ $? -eq 0 ]
 tr --db "$db" init
 check "init again is a no-op" grep -q 'up to date' "$T/out"
