@@ -7,8 +7,9 @@
  * The key names all of it, hashed (export_key):
  *   - this build: TR_VERSION and TR_BUILD_ID (the SHA-256 of the
  *     library's sources, schema and compiler flags, Makefile);
- *   - the registry's schema version (a migration may add rows to old
- *     versions: 0011 gave them their documents);
+ *   - the registry's engine and schema version (a migration may add
+ *     rows to old versions: 0011 gave them their documents; an entry
+ *     copied by 'transreg migrate-to' is not found on the other engine);
  *   - the version: its row id, number, status, creation time and every
  *     field of its head that a writer reads (names, type, thickness,
  *     description, note, reflectances, submitter, manufacturer, the
@@ -109,6 +110,7 @@ key_base(struct tr_app_exporter *x, struct tr_err *err)
 	put_field(h, "key", "transreg-export-cache/1");
 	put_field(h, "transreg", TR_VERSION);
 	put_field(h, "build", TR_BUILD_ID);
+	put_field(h, "engine", tr_db_engine_name(x->db));
 	put_int(h, "schema", in.schema_version);
 	put_int(h, "version_id", (long long)v->id);
 	put_int(h, "version", v->version);
