@@ -1,9 +1,12 @@
 /* xmlw.c - escaping for XML, HTML and Markdown output, a locale-free
  * number formatter, and the in-memory document writer (xmlw.h). */
 #include <assert.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "common/textw.h"
@@ -141,18 +144,168 @@ tr_xmlw_fixed_or_dash(char out[TR_XMLW_NUM_MAX], double v, int prec)
 		tr_xmlw_fixed(out, v, prec);
 }
 
+/* The powers of ten a double holds exactly. */
+static const double exact10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
+    1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
+    1e20, 1e21, 1e22 };
+
+/* |v| rounded to p (1..9) significant decimal digits as printf rounds it
+ * (the exact binary value, to nearest): m (p digits, 10^(p-1) <= m <
+ * 10^p) times 10^(x - p + 1).  y = |v| 10^k is carried as hi + lo, two
+ * doubles: exact for k >= 0 (10^k is exact up to 10^22 and fma gives
+ * the product's rounding error), within 2^-100 or so of y for k < 0
+ * (the quotient and its exact remainder); that is far below the 10^-6 of
+ * a digit within which this gives up (-1), so that a value at or next to
+ * a tie, whose rounding only the exact decimal expansion can settle,
+ * goes to printf.  0, or -1 for printf to do it. */
+static int
+round_sig(double v, int p, uint64_t *m, int *x)
+{
+	double hi, lo, q, r, f, pw;
+	int e, k, b, tries;
+	int64_t n;
+
+	v = fabs(v);
+	if (!isfinite(v) || v < 1e-290 || v > 1e290 || p < 1 || p > 9)
+		return -1;
+	(void)frexp(v, &b);		/* 2^(b-1) <= v < 2^b */
+	e = (int)floor((b - 1) * 0.30102999566398120);	/* within 1 */
+	for (tries = 0; tries < 3; tries++) {
+		k = p - 1 - e;
+		if (k > 22 || k < -22)
+			return -1;
+		pw = exact10[k < 0 ? -k : k];
+		if (k >= 0) {
+			hi = v * pw;
+			lo = fma(v, pw, -hi);
+		} else {
+			q = v / pw;
+			r = fma(-q, pw, v);	/* v - q pw, exactly */
+			hi = q;
+			lo = r / pw;
+		}
+		if (hi < exact10[p - 1] && hi + lo < exact10[p - 1]) {
+			e--;
+			continue;
+		}
+		if (hi >= exact10[p] && hi + lo >= exact10[p]) {
+			e++;
+			continue;
+		}
+		n = (int64_t)hi;		/* hi < 2^31: exact, = floor */
+		f = (hi - (double)n) + lo;	/* hi - n exact */
+		if (f < 0) {
+			n--;
+			f += 1;
+		} else if (f >= 1) {
+			n++;
+			f -= 1;
+		}
+		if (fabs(f - 0.5) < 1e-6 || n < (int64_t)exact10[p - 1] - 1 ||
+		    n >= (int64_t)exact10[p])
+			return -1;
+		*m = (uint64_t)n + (f > 0.5);
+		*x = e;
+		if (*m < (uint64_t)exact10[p - 1])	/* hi rounded up */
+			return -1;
+		if (*m >= (uint64_t)exact10[p]) {	/* 99999.7 -> 100000 */
+			*m = (uint64_t)exact10[p - 1];
+			(*x)++;
+		}
+		return 0;
+	}
+	return -1;
+}
+
+/* v as %.{p}g from its rounding (round_sig), '.' the point. */
+static void
+put_g(char out[TR_XMLW_NUM_MAX], int neg, uint64_t m, int x, int p)
+{
+	char d[12];
+	size_t n = 0;
+	int i, last, ax;
+
+	for (i = p - 1; i >= 0; i--, m /= 10)
+		d[i] = (char)('0' + m % 10);
+	for (last = p - 1; last > 0 && d[last] == '0'; last--)
+		;			/* the last digit kept: no trailing 0 */
+	if (neg)
+		out[n++] = '-';
+	if (x >= -4 && x < p) {
+		if (x < 0) {
+			out[n++] = '0';
+			out[n++] = '.';
+			for (i = 0; i < -x - 1; i++)
+				out[n++] = '0';
+			for (i = 0; i <= last; i++)
+				out[n++] = d[i];
+		} else {
+			for (i = 0; i <= x; i++)
+				out[n++] = d[i];
+			if (last > x) {
+				out[n++] = '.';
+				for (i = x + 1; i <= last; i++)
+					out[n++] = d[i];
+			}
+		}
+	} else {
+		out[n++] = d[0];
+		if (last > 0) {
+			out[n++] = '.';
+			for (i = 1; i <= last; i++)
+				out[n++] = d[i];
+		}
+		out[n++] = 'e';
+		out[n++] = x < 0 ? '-' : '+';
+		ax = x < 0 ? -x : x;
+		if (ax >= 100)
+			out[n++] = (char)('0' + ax / 100);
+		out[n++] = (char)('0' + ax / 10 % 10);
+		out[n++] = (char)('0' + ax % 10);
+	}
+	out[n] = '\0';
+}
+
+double
+tr_xmlw_g_value(double v, int digits)
+{
+	char tmp[48];
+	uint64_t m;
+	int x, j;
+
+	if (v == 0)
+		return v;		/* what strtod gives for printf's "0" or "-0" */
+	if (round_sig(v, digits, &m, &x) == 0) {
+		j = x - digits + 1;
+		if (j >= 0 && j <= 22)
+			return (v < 0 ? -1 : 1) * ((double)m * exact10[j]);
+		if (j < 0 && -j <= 22)
+			return (v < 0 ? -1 : 1) * ((double)m / exact10[-j]);
+	}
+	snprintf(tmp, sizeof(tmp), "%.*g", digits < 1 || digits > 17 ? 17 :
+	    digits, v);
+	return strtod(tmp, NULL);
+}
+
 void
 tr_xmlw_g(char out[TR_XMLW_NUM_MAX], double v, int digits)
 {
 	char tmp[48];
 	const char *p;
 	size_t n = 0;
-	int dot = 0;
+	uint64_t m;
+	int dot = 0, x;
 
 	if (v == 0)
 		v = 0;			/* -0 */
 	if (digits < 1 || digits > 17)
 		digits = 17;
+	/* The exports print millions of numbers: printf's exact conversion
+	 * only where the rounding needs it (the same text either way). */
+	if (v != 0 && round_sig(v, digits, &m, &x) == 0) {
+		put_g(out, v < 0, m, x, digits);
+		return;
+	}
 	snprintf(tmp, sizeof(tmp), "%.*g", digits, v);
 	for (p = tmp; *p != '\0' && n + 1 < TR_XMLW_NUM_MAX; p++) {
 		if ((*p >= '0' && *p <= '9') || *p == '-' || *p == '+' ||

@@ -38,6 +38,25 @@ struct tr_export_ctx {
 	int		 flags;
 	struct tr_export_memo *memo;	/* NULL, or the outputs already
 					 * made from this context */
+	const struct tr_export_keep *keep;	/* NULL, or where outputs
+					 * made before are kept */
+};
+
+/* Outputs kept from earlier runs (the registry's export cache, which
+ * app/export.c provides; export/ never touches the database).  get
+ * fills *out (initialised by the caller) with format f's output from
+ * the context it was given with (flags: ctx->flags) and returns 1, or
+ * returns 0 when none is kept (*out left empty); put is told of each
+ * output made (it may keep it or not).  Both are called by every run
+ * that goes through tr_export__other or tr_export_run_kept. */
+struct tr_export_format;
+struct tr_export_out;
+struct tr_export_keep {
+	int	(*get)(void *arg, const struct tr_export_format *f, int flags,
+		    struct tr_export_out *out);
+	void	(*put)(void *arg, const struct tr_export_format *f, int flags,
+		    const struct tr_export_out *out);
+	void	*arg;
 };
 
 /* The outputs of the formats made so far from one context, so that a
@@ -92,6 +111,14 @@ int	tr_export_run(const struct tr_export_format *fmt,
 	    const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	    struct tr_err *err);
 
+/* The same, through ctx->memo and ctx->keep when set: an output made
+ * already from this context (the memo) or kept from an earlier run (keep)
+ * is copied into *out instead of being made again, and one made here is
+ * added to both.  Returns what tr_export_run returned. */
+int	tr_export_run_kept(const struct tr_export_format *fmt,
+	    const struct tr_export_ctx *ctx, struct tr_export_out *out,
+	    struct tr_err *err);
+
 /* 1 when fmt writes -1/+1 sigma variants (trans-normal, trans-diffuse,
  * transdata, bsdf-xml, bsdf-ttree, scene), else 0. */
 int	tr_export_format_has_variants(const struct tr_export_format *fmt);
@@ -111,6 +138,10 @@ void	tr_export_out_release(struct tr_export_out *out);
  * "SLUG-vN-high" for a variant. */
 void	tr_export_basename(const struct tr_export_ctx *ctx, char *buf,
 	    size_t len);
+/* The same from its parts: flags 0 or a variant (TR_EXPORT_LOW,
+ * TR_EXPORT_HIGH). */
+void	tr_export_basename_of(const char *slug, int version, int flags,
+	    char *buf, size_t len);
 
 /* Append the identification block every export carries, one line each,
  * every line starting with prefix ("# " for Radiance files): product,
