@@ -1,7 +1,11 @@
 /* search.c - the catalog's product listing: filters, visibility and
- * pagination in SQL.  The statement is put together from fixed fragments
- * only; every value the caller gave is a bound parameter, so that no
- * search text can change the SQL. */
+ * pagination in SQL, over the search table search_entry (schema 0012:
+ * one row per product and scope, kept by the registry's triggers, so a
+ * search reads one narrow indexed table instead of finding each
+ * product's latest visible version, QA run and summary).  The statement
+ * is put together from fixed fragments only; every value the caller
+ * gave is a bound parameter, so that no search text can change the
+ * SQL. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,10 +20,10 @@
 /* The summary's stored columns, as SQL fragments (fixed text): index c
  * is summary column c. */
 static const char *const sum_sql[TR_SEARCH_SUM_COLS] = {
-	"s.t_vis_front", "s.t_vis_back", "s.r_vis_front", "s.r_vis_back",
-	"s.tdd_front", "s.tdd_back", "s.rdd_front", "s.rdd_back",
-	"s.tdir_front", "s.tdir_back", "s.t_sol_front", "s.t_sol_back",
-	"s.r_sol_front", "s.r_sol_back"
+	"e.t_vis_front", "e.t_vis_back", "e.r_vis_front", "e.r_vis_back",
+	"e.tdd_front", "e.tdd_back", "e.rdd_front", "e.rdd_back",
+	"e.tdir_front", "e.tdir_back", "e.t_sol_front", "e.t_sol_back",
+	"e.r_sol_front", "e.r_sol_back"
 };
 
 struct bindv {
@@ -164,17 +168,17 @@ static const struct {
 	const char	*key;
 	const char	*asc, *desc;
 } sorts[] = {
-	{ "slug", "p.slug", "p.slug DESC" },
-	{ "name", "lower(v.name), p.slug", "lower(v.name) DESC, p.slug" },
-	{ "manufacturer", "m.slug, p.slug", "m.slug DESC, p.slug" },
-	{ "type", "v.type, p.slug", "v.type DESC, p.slug" },
-	{ "t0", "d.t0 IS NULL, d.t0, p.slug",
-	    "d.t0 IS NULL, d.t0 DESC, p.slug" },
-	{ "tdd", "d.tdd IS NULL, d.tdd, p.slug",
-	    "d.tdd IS NULL, d.tdd DESC, p.slug" },
-	{ "qa", "q.verdict IS NULL, q.verdict, p.slug",
-	    "q.verdict IS NULL, q.verdict DESC, p.slug" },
-	{ "created", "v.created_at, p.slug", "v.created_at DESC, p.slug" },
+	{ "slug", "e.slug", "e.slug DESC" },
+	{ "name", "lower(e.name), e.slug", "lower(e.name) DESC, e.slug" },
+	{ "manufacturer", "e.mfr_slug, e.slug", "e.mfr_slug DESC, e.slug" },
+	{ "type", "e.type, e.slug", "e.type DESC, e.slug" },
+	{ "t0", "e.t0 IS NULL, e.t0, e.slug",
+	    "e.t0 IS NULL, e.t0 DESC, e.slug" },
+	{ "tdd", "e.tdd IS NULL, e.tdd, e.slug",
+	    "e.tdd IS NULL, e.tdd DESC, e.slug" },
+	{ "qa", "e.qa_verdict IS NULL, e.qa_verdict, e.slug",
+	    "e.qa_verdict IS NULL, e.qa_verdict DESC, e.slug" },
+	{ "created", "e.created_at, e.slug", "e.created_at DESC, e.slug" },
 };
 
 /* The ORDER BY fragment of sort, or NULL when it is not a key. */
@@ -261,66 +265,52 @@ like_pattern(const char *text)
 	return p;
 }
 
-/* The visibility rule of tr_access_may_see, in SQL, for the version
- * alias x: published and withdrawn versions for everyone, every version
- * for reviewers and administrators, a manufacturer's own. */
+/* The visibility rule of tr_access_may_see, as the scope of the rows:
+ * published and withdrawn versions for everyone (scope 0), every
+ * version for reviewers and administrators (scope 1), and for a
+ * manufacturer every version of its own products and the published and
+ * withdrawn ones of the others. */
 static void
-visible(struct qb *w, const char *x, const struct tr_principal *p)
+visible(struct qb *w, const struct tr_principal *p)
 {
 	int all = p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER;
 	const char *mfr = p->role == TR_ROLE_MANUFACTURER &&
 	    p->manufacturer[0] != '\0' ? p->manufacturer : NULL;
 
-	qb_add(w, " (");
-	qb_add(w, x);
-	qb_add(w, ".status IN ('published', 'withdrawn')");
-	qb_int(w, " OR 1 = ?", all);
-	qb_text(w, " OR m.slug = ?)", mfr);
+	if (all)
+		qb_add(w, " e.scope = 1");
+	else if (mfr != NULL) {
+		qb_text(w, " ((e.scope = 1 AND e.mfr_slug = ?)", mfr);
+		qb_text(w, " OR (e.scope = 0 AND e.mfr_slug <> ?))", mfr);
+	} else
+		qb_add(w, " e.scope = 0");
 }
 
-/* ", count": the versions of the product the principal may see. */
-static void
-visible_count(struct qb *w, const struct tr_principal *p)
-{
-	qb_add(w, ", (SELECT count(*) FROM product_version y WHERE "
-	    "y.product_id = p.id AND");
-	visible(w, "y", p);
-	qb_add(w, ")");
-}
-
-/* The FROM and WHERE clauses, shared by the count and the page.  The
- * visibility rule is tr_access_may_see's, in SQL. */
+/* The FROM and WHERE clauses, shared by the count and the page. */
 static void
 from_where(struct qb *w, const struct tr_search *q,
     const struct tr_principal *p, const char *pattern)
 {
-	qb_add(w, " FROM product p JOIN manufacturer m ON m.id = "
-	    "p.manufacturer_id JOIN product_version v ON v.product_id = p.id "
-	    "AND v.version = (SELECT max(x.version) FROM product_version x "
-	    "WHERE x.product_id = p.id AND");
-	visible(w, "x", p);
-	qb_add(w, ")");
-	qb_add(w, " LEFT JOIN qa_run q ON q.id = (SELECT max(r.id) FROM "
-	    "qa_run r WHERE r.version_id = v.id) LEFT JOIN qa_derived d ON "
-	    "d.run_id = q.id LEFT JOIN bsdf_summary s ON s.version_id = v.id "
-	    "WHERE 1 = 1");
+	qb_add(w, " FROM search_entry e WHERE");
+	visible(w, p);
 	if (pattern != NULL) {
-		qb_text(w, " AND (lower(p.slug) LIKE ? ESCAPE '\\'", pattern);
-		qb_text(w, " OR lower(v.name) LIKE ? ESCAPE '\\'", pattern);
-		qb_text(w, " OR lower(m.name) LIKE ? ESCAPE '\\')", pattern);
+		qb_text(w, " AND (lower(e.slug) LIKE ? ESCAPE '\\'", pattern);
+		qb_text(w, " OR lower(e.name) LIKE ? ESCAPE '\\'", pattern);
+		qb_text(w, " OR lower(e.mfr_name) LIKE ? ESCAPE '\\')",
+		    pattern);
 	}
 	if (!empty(q->manufacturer))
-		qb_text(w, " AND m.slug = ?", q->manufacturer);
+		qb_text(w, " AND e.mfr_slug = ?", q->manufacturer);
 	if (!empty(q->type))
-		qb_text(w, " AND v.type = ?", q->type);
+		qb_text(w, " AND e.type = ?", q->type);
 	if (!isnan(q->t0_min))
-		qb_real(w, " AND d.t0 >= ?", q->t0_min);
+		qb_real(w, " AND e.t0 >= ?", q->t0_min);
 	if (!isnan(q->t0_max))
-		qb_real(w, " AND d.t0 <= ?", q->t0_max);
+		qb_real(w, " AND e.t0 <= ?", q->t0_max);
 	if (!isnan(q->tdd_min))
-		qb_real(w, " AND d.tdd >= ?", q->tdd_min);
+		qb_real(w, " AND e.tdd >= ?", q->tdd_min);
 	if (!isnan(q->tdd_max))
-		qb_real(w, " AND d.tdd <= ?", q->tdd_max);
+		qb_real(w, " AND e.tdd <= ?", q->tdd_max);
 	{
 		char frag[64];
 		int c;
@@ -340,9 +330,9 @@ from_where(struct qb *w, const struct tr_search *q,
 	}
 	if (!empty(q->qa)) {
 		if (strcmp(q->qa, "none") == 0)
-			qb_add(w, " AND q.id IS NULL");
+			qb_add(w, " AND e.qa_verdict IS NULL");
 		else
-			qb_text(w, " AND q.verdict = ?", q->qa);
+			qb_text(w, " AND e.qa_verdict = ?", q->qa);
 	}
 }
 
@@ -427,13 +417,13 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	}
 	qb_add(cnt, "SELECT count(*)");
 	from_where(cnt, q, p, pattern);
-	qb_add(page, "SELECT p.slug, m.slug, m.name, v.name, v.type, "
-	    "v.version, v.status, v.created_at, q.verdict, d.t0, d.tdd");
+	qb_add(page, "SELECT e.slug, e.mfr_slug, e.mfr_name, e.name, e.type, "
+	    "e.version, e.status, e.created_at, e.qa_verdict, e.t0, e.tdd");
 	for (i = 0; i < TR_SEARCH_SUM_COLS; i++) {
 		qb_add(page, ", ");
 		qb_add(page, sum_sql[i]);
 	}
-	visible_count(page, p);
+	qb_add(page, ", e.n_versions");
 	from_where(page, q, p, pattern);
 	qb_add(page, " ORDER BY ");
 	if (order_by(q->sort) != NULL)
@@ -445,8 +435,8 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		qb_add(page, sum_sql[c]);
 		qb_add(page, " IS NULL, ");
 		qb_add(page, sum_sql[c]);
-		qb_add(page, q->sort[0] == '-' ? " DESC, p.slug" :
-		    " ASC, p.slug");
+		qb_add(page, q->sort[0] == '-' ? " DESC, e.slug" :
+		    " ASC, e.slug");
 	}
 	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);

@@ -182,7 +182,7 @@ dbsql "$db" "INSERT INTO audit_log (at, actor, action, target, detail)
     'old-co', 'Old Co'), ('2026-01-02T00:00:00Z', 'cli:old', 'token.create',
     'rev-old', NULL)"
 tr --db "$db" init
-check "transreg init upgrades a schema 8 registry" grep -q 'schema 11 (3 migrations applied)' "$T/out"
+check "transreg init upgrades a schema 8 registry" grep -q 'schema 12 (4 migrations applied)' "$T/out"
 tr --db "$db" verify --log
 check "its chain verifies" [ "$rc" -eq 0 ]
 check "saying which entries predate the chain" \

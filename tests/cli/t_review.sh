@@ -251,7 +251,7 @@ dbsql "$db" "INSERT INTO manufacturer (id, slug, name, created_at) VALUES
     (1, 1, 'Old panel', 'translucent-panel', 'cli:old', 'c', 'h', '{}')"
 rows=$(dbsql "$db" "SELECT id, product_id, version, status, name, type, submitter, content_sha256 FROM product_version")
 tr --db "$db" init
-check "transreg init upgrades a schema 9 registry to 11" grep -q 'schema 11 (2 migrations applied)' "$T/out"
+check "transreg init upgrades a schema 9 registry to 12" grep -q 'schema 12 (3 migrations applied)' "$T/out"
 check "its version rows unchanged" [ "$(dbsql "$db" "SELECT id, product_id, version, status, name, type, submitter, content_sha256 FROM product_version")" = "$rows" ]
 tr --db "$db" review retract old-panel@1 --reason "taken back after the upgrade"
 check "and its submitted version can be retracted" [ "$rc" -eq 0 -a "$(dbsql "$db" 'SELECT status FROM product_version')" = retracted ]
