@@ -1,0 +1,349 @@
+# t_search_index.sh - the search table (schema 0012, search_entry, kept by
+# the registry's triggers) answers every search exactly as the query it
+# replaced: the old statement is kept here as SQL (the count and the
+# page, each finding every product's latest visible version, its latest
+# QA run, derived values and BSDF summary with correlated subqueries,
+# as db/search.c did before 0012) and run through sqlite3 or psql; its
+# rows are compared with the API's answer for a set of searches (every
+# filter, sort key in both directions, limits and offsets) as an
+# anonymous reader, two manufacturers and a reviewer, on a registry with
+# versions in every status (submitted, published, rejected, withdrawn,
+# retracted), a version without a QA run (stored in SQL, behind
+# transreg's back, as the triggers must catch any writer), a BSDF XML
+# product (summary columns); after each change that moves what search
+# shows (reviews, a new version, an audit's new QA runs); then after an
+# upgrade from schema 11 (the 0012 objects dropped: the tables a schema
+# 11 registry has, with the same rows) by 'transreg init'.
+. tests/cli/lib.sh
+fx=$TR_TOP/../shared/fixtures/bsdf-xml
+db=$(newdb)
+spid=
+trap 'if [ -n "$spid" ]; then kill "$spid" 2>/dev/null; wait "$spid"; fi;
+    rm -rf "$T"' EXIT
+
+tr --db "$db" init
+tr --db "$db" token create --role reviewer --name rev
+REV=$(cat "$T/out")
+tr --db "$db" token create --role manufacturer --manufacturer lumen-panels \
+    --name lumen-lab
+LUM=$(cat "$T/out")
+tr --db "$db" token create --role manufacturer --manufacturer umbra \
+    --name umbra-lab
+UMB=$(cat "$T/out")
+check "tokens" [ -n "$REV" -a -n "$LUM" -a -n "$UMB" ]
+
+# The products: the example (lumen-panels) in five versions, a darker
+# copy by umbra, a fabric copy by lumen-panels, a BSDF XML product.
+cp -R "$EX" "$T/dark"
+awk -F, '/^#/ || /theta/ { print; next }
+    { printf "%s,%.5f,%.5f\n", $1, $2 / 2, $3 / 2 }' "$EX/sphere.csv" \
+    >"$T/dark/sphere.csv"
+jq '.product.slug = "dark-panel" | .product.name = "Dark Panel" |
+    .manufacturer.slug = "umbra" | .manufacturer.name = "Umbra Ltd"' \
+    "$EX/manifest.json" >"$T/dark/manifest.json"
+cp -R "$EX" "$T/fab"
+jq '.product.slug = "weave-1" | .product.name = "Weave One" |
+    .product.type = "fabric"' "$EX/manifest.json" >"$T/fab/manifest.json"
+mkdir "$T/xml"
+cp "$fx/2011-SA1.XML" "$T/xml/"
+cat >"$T/xml/manifest.json" <<EOF
+{ "format": "transreg-submission/1",
+  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
+  "product": {"slug": "sa1", "name": "SA1 Blind", "type": "other"},
+  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml",
+                     "file": "2011-SA1.XML", "provenance": {"lab": "LBNL"}} ] }
+EOF
+P=lumen-sandwich-70
+tr --db "$db" submit "$EX/manifest.json" "$T/dark/manifest.json" \
+    "$T/fab/manifest.json" "$T/xml/manifest.json"
+check "four products submitted" [ "$rc" -eq 0 ]
+
+"$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
+    >"$T/serve.out" 2>"$T/serve.err" &
+spid=$!
+A=
+i=0
+while [ "$i" -lt 100 ]; do
+	A=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
+	    "$T/serve.out")
+	[ -n "$A" ] && break
+	kill -0 "$spid" 2>/dev/null || break
+	sleep 0.1
+	i=$((i + 1))
+done
+check "serve announces its port" [ -n "$A" ]
+[ -n "$A" ] || finish
+
+# The old statement.  ALL: 1 for reviewers, else 0; MFR: the
+# manufacturer principal's slug as a SQL literal, or NULL.
+old_from() {	# old_from ALL MFR WHERE
+	vis="(x.status IN ('published', 'withdrawn') OR 1 = $1 OR m.slug = $2)"
+	echo " FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
+	    JOIN product_version v ON v.product_id = p.id AND v.version =
+	    (SELECT max(x.version) FROM product_version x
+		WHERE x.product_id = p.id AND $vis)
+	    LEFT JOIN qa_run q ON q.id = (SELECT max(r.id) FROM qa_run r
+		WHERE r.version_id = v.id)
+	    LEFT JOIN qa_derived d ON d.run_id = q.id
+	    LEFT JOIN bsdf_summary s ON s.version_id = v.id WHERE 1 = 1 $3"
+}
+# e6 X: X in millionths, as an integer (NULL stays NULL).
+e6() { echo "CAST(round($1 * 1000000) AS INTEGER)"; }
+old_page() {	# old_page ALL MFR WHERE ORDER LIMIT OFFSET
+	yvis="(y.status IN ('published', 'withdrawn') OR 1 = $1 OR m.slug = $2)"
+	echo "SELECT p.slug || '|' || m.slug || '|' || m.name || '|' ||
+	    v.name || '|' || v.type || '|' || v.version || '|' || v.status ||
+	    '|' || v.created_at || '|' || coalesce(q.verdict, '') || '|' ||
+	    coalesce(CAST($(e6 d.t0) AS TEXT), '') || '|' ||
+	    coalesce(CAST($(e6 d.tdd) AS TEXT), '') || '|' ||
+	    coalesce(CAST($(e6 s.t_vis_front) AS TEXT), '') || '|' ||
+	    coalesce(CAST($(e6 s.tdd_front) AS TEXT), '') || '|' ||
+	    coalesce(CAST($(e6 s.r_sol_back) AS TEXT), '') || '|' ||
+	    (SELECT count(*) FROM product_version y
+		WHERE y.product_id = p.id AND $yvis)
+	    $(old_from "$1" "$2" "$3") ORDER BY $4 LIMIT $5 OFFSET $6"
+}
+# The API's rows in the same shape.
+api_rows() {
+	jq -r '.products[] | def e6: if . == null then "" else
+	    (. * 1000000 | round | tostring) end;
+	    [.product, .manufacturer.slug, .manufacturer.name, .name, .type,
+	    (.version | tostring), .status, .created_at, (.qa // ""),
+	    (.t0 | e6), (.tdd | e6), (.summary.t_vis_front | e6),
+	    (.summary.tdd_front | e6), (.summary.r_sol_back | e6),
+	    (.versions | tostring)] | join("|")' "$T/body"
+}
+
+# The searches: API query | the old statement's WHERE part | ORDER BY.
+cat >"$T/searches" <<'EOF'
+|| p.slug
+limit=2|| p.slug
+limit=2&offset=1|| p.slug
+limit=1&offset=3|| p.slug
+offset=50|| p.slug
+q=sandwich|AND (lower(p.slug) LIKE '%sandwich%' ESCAPE '\' OR lower(v.name) LIKE '%sandwich%' ESCAPE '\' OR lower(m.name) LIKE '%sandwich%' ESCAPE '\')| p.slug
+q=UMBRA|AND (lower(p.slug) LIKE '%umbra%' ESCAPE '\' OR lower(v.name) LIKE '%umbra%' ESCAPE '\' OR lower(m.name) LIKE '%umbra%' ESCAPE '\')| p.slug
+q=a%25n|AND (lower(p.slug) LIKE '%a\%n%' ESCAPE '\' OR lower(v.name) LIKE '%a\%n%' ESCAPE '\' OR lower(m.name) LIKE '%a\%n%' ESCAPE '\')| p.slug
+q=e_p|AND (lower(p.slug) LIKE '%e\_p%' ESCAPE '\' OR lower(v.name) LIKE '%e\_p%' ESCAPE '\' OR lower(m.name) LIKE '%e\_p%' ESCAPE '\')| p.slug
+q=-&sort=-slug|AND (lower(p.slug) LIKE '%-%' ESCAPE '\' OR lower(v.name) LIKE '%-%' ESCAPE '\' OR lower(m.name) LIKE '%-%' ESCAPE '\')| p.slug DESC
+manufacturer=lumen-panels|AND m.slug = 'lumen-panels'| p.slug
+manufacturer=umbra|AND m.slug = 'umbra'| p.slug
+manufacturer=nobody|AND m.slug = 'nobody'| p.slug
+type=fabric|AND v.type = 'fabric'| p.slug
+type=translucent-panel&sort=-name|AND v.type = 'translucent-panel'| lower(v.name) DESC, p.slug
+t0_min=0.2|AND d.t0 >= 0.2| p.slug
+t0_max=0.2|AND d.t0 <= 0.2| p.slug
+t0_min=0.1&t0_max=0.3&sort=-t0|AND d.t0 >= 0.1 AND d.t0 <= 0.3| d.t0 IS NULL, d.t0 DESC, p.slug
+tdd_min=0.05&tdd_max=0.5|AND d.tdd >= 0.05 AND d.tdd <= 0.5| p.slug
+t_vis_front_min=0.01|AND s.t_vis_front >= 0.01| p.slug
+t_sol_back_max=0.9&r_vis_front_min=0|AND s.r_vis_front >= 0 AND s.t_sol_back <= 0.9| p.slug
+qa=pass|AND q.verdict = 'pass'| p.slug
+qa=fail|AND q.verdict = 'fail'| p.slug
+qa=warn|AND q.verdict = 'warn'| p.slug
+qa=not-applicable|AND q.verdict = 'not-applicable'| p.slug
+qa=none|AND q.id IS NULL| p.slug
+sort=slug|| p.slug
+sort=-slug&limit=3&offset=1|| p.slug DESC
+sort=name|| lower(v.name), p.slug
+sort=manufacturer|| m.slug, p.slug
+sort=-manufacturer|| m.slug DESC, p.slug
+sort=type|| v.type, p.slug
+sort=-type|| v.type DESC, p.slug
+sort=t0|| d.t0 IS NULL, d.t0, p.slug
+sort=-t0&limit=2&offset=2|| d.t0 IS NULL, d.t0 DESC, p.slug
+sort=tdd|| d.tdd IS NULL, d.tdd, p.slug
+sort=-tdd|| d.tdd IS NULL, d.tdd DESC, p.slug
+sort=qa|| q.verdict IS NULL, q.verdict, p.slug
+sort=-qa|| q.verdict IS NULL, q.verdict DESC, p.slug
+sort=created|| v.created_at, p.slug
+sort=-created|| v.created_at DESC, p.slug
+sort=t_vis_front|| s.t_vis_front IS NULL, s.t_vis_front ASC, p.slug
+sort=-tdd_back|| s.tdd_back IS NULL, s.tdd_back DESC, p.slug
+q=panel&manufacturer=lumen-panels&sort=-created&limit=1|AND (lower(p.slug) LIKE '%panel%' ESCAPE '\' OR lower(v.name) LIKE '%panel%' ESCAPE '\' OR lower(m.name) LIKE '%panel%' ESCAPE '\') AND m.slug = 'lumen-panels'| v.created_at DESC, p.slug
+EOF
+
+# The API's default page size (db/db.h), for the old statement's LIMIT.
+deflim=$(sed -n 's/^#define TR_SEARCH_LIMIT_DEFAULT[^0-9]*\([0-9]*\).*/\1/p' \
+    "$TR_TOP/db/db.h")
+cut -d'|' -f1 "$T/searches" >"$T/qs"
+
+# compare STAGE: every search as every reader, the API's answers (one
+# curl per reader) against the old statement's (one SQL script), each
+# answer a line "== READER ?QUERY", its rows, "total|N|LIMIT|OFFSET".
+compare() {
+	stage=$1
+	: >"$T/old.sql"
+	: >"$T/new"
+	for who in anon:0:NULL lumen:0:"'lumen-panels'" umbra:0:"'umbra'" \
+	    rev:1:NULL; do
+		name=${who%%:*}
+		rest=${who#*:}
+		all=${rest%%:*}
+		mfr=${rest#*:}
+		while IFS='|' read -r qs where order; do
+			lim=$(echo "$qs" | sed -n 's/.*limit=\([0-9]*\).*/\1/p')
+			off=$(echo "$qs" | sed -n 's/.*offset=\([0-9]*\).*/\1/p')
+			lim=${lim:-$deflim}
+			off=${off:-0}
+			echo "SELECT '== $name ?$qs';" >>"$T/old.sql"
+			echo "$(old_page "$all" "$mfr" "$where" "$order" \
+			    "$lim" "$off");" >>"$T/old.sql"
+			echo "SELECT 'total|' || count(*) || '|$lim|$off'
+			    $(old_from "$all" "$mfr" "$where");" >>"$T/old.sql"
+		done <"$T/searches"
+		case $name in
+		anon) set -- ;;
+		lumen) set -- -H "Authorization: Bearer $LUM" ;;
+		umbra) set -- -H "Authorization: Bearer $UMB" ;;
+		rev) set -- -H "Authorization: Bearer $REV" ;;
+		esac
+		# shellcheck disable=SC2046
+		curl -s "$@" $(sed "s|^|$A/api/v1/products?|" "$T/qs") |
+		    jq -n -r --rawfile qs "$T/qs" --arg who "$name" '
+		    def e6: if . == null then "" else
+			(. * 1000000 | round | tostring) end;
+		    ($qs | rtrimstr("\n") | split("\n")) as $q |
+		    [inputs] | to_entries[] | "== \($who) ?\($q[.key])",
+		    (.value.products[] | [.product, .manufacturer.slug,
+			.manufacturer.name, .name, .type, (.version | tostring),
+			.status, .created_at, (.qa // ""), (.t0 | e6),
+			(.tdd | e6), (.summary.t_vis_front | e6),
+			(.summary.tdd_front | e6), (.summary.r_sol_back | e6),
+			(.versions | tostring)] | join("|")),
+		    "total|\(.value.total)|\(.value.limit)|\(.value.offset)"' \
+		    >>"$T/new" || echo "# $stage: an API answer is not a product list"
+	done
+	if is_pg "$db"; then
+		psql -X -q -tA -v ON_ERROR_STOP=1 -d "$db" -f "$T/old.sql"
+	else
+		sqlite3 "$db" <"$T/old.sql"
+	fi >"$T/old" 2>"$T/old.err" || sed 's/^/# /' "$T/old.err"
+	nq=$(grep -c '^== ' "$T/new")
+	if ! cmp -s "$T/old" "$T/new"; then
+		diff "$T/old" "$T/new" | head -40 | sed 's/^/# /'
+	fi
+	same=no
+	[ -s "$T/old" ] && cmp -s "$T/old" "$T/new" &&
+	    [ "$nq" -eq $((4 * $(wc -l <"$T/searches"))) ] && same=yes
+	check "$stage: $nq searches (every filter and sort, 4 readers) as the old query" \
+	    [ "$same" = yes ]
+	cp "$T/old" "$T/all-$stage"
+}
+
+# act ARGS...: transreg ARGS, counted in $acts_bad when it fails.
+acts_bad=0
+act() {
+	tr "$@"
+	[ "$rc" -eq 0 ] && return 0
+	echo "# failed: transreg $*"
+	sed 's/^/#   /' "$T/err"
+	acts_bad=$((acts_bad + 1))
+}
+# approve SPEC: with an override only where QA failed.
+approve() {
+	tr --db "$db" review approve "$1" --reason ok
+	[ "$rc" -eq 0 ] || act --db "$db" review approve "$1" --reason ok \
+	    --override "test data"
+}
+# total WHO-TOKEN QUERY: the API's total.
+total() {
+	if [ -n "$1" ]; then
+		curl -s -H "Authorization: Bearer $1" "$A/api/v1/products?$2"
+	else
+		curl -s "$A/api/v1/products?$2"
+	fi | jq -r .total
+}
+
+# A product stored in SQL, behind transreg's back: no QA run.
+dbsql "$db" "INSERT INTO manufacturer (slug, name, created_at) VALUES
+    ('old-co', 'Old Co', '2026-01-01T00:00:00Z')"
+dbsql "$db" "INSERT INTO product (slug, manufacturer_id, created_at)
+    SELECT 'old-panel', id, '2026-01-01T00:00:00Z' FROM manufacturer
+    WHERE slug = 'old-co'"
+dbsql "$db" "INSERT INTO product_version (product_id, version, name, type,
+    submitter, created_at, content_sha256, manifest_json) SELECT id, 1,
+    'Old Panel', 'translucent-panel', 'cli:old', '2026-01-01T00:00:00Z',
+    'h', '{}' FROM product WHERE slug = 'old-panel'"
+compare submitted
+check "submitted: the reviewer sees five products, umbra one, a reader none" \
+    [ "$(total "$REV" "")" = 5 -a "$(total "$UMB" "")" = 1 -a \
+    "$(total "" "")" = 0 ]
+
+# Reviews: every status.
+approve "$P@1"
+act --db "$db" submit "$EX/manifest.json"
+approve "$P@2"
+act --db "$db" review withdraw "$P@1" --reason "old" --superseded-by 2
+act --db "$db" submit "$EX/manifest.json"
+act --db "$db" submit "$EX/manifest.json"
+act --db "$db" review reject "$P@4" --reason "no"
+act --db "$db" submit "$EX/manifest.json"
+act --db "$db" --token "$LUM" review retract "$P@5" --reason "taken back"
+approve weave-1@1
+act --db "$db" submit "$T/fab/manifest.json"
+act --db "$db" review reject weave-1@2 --reason "no"
+approve sa1@1
+check "the reviews and submissions succeed" [ "$acts_bad" -eq 0 ]
+check "every status is in the registry" [ "$(dbsql "$db" "SELECT
+    count(DISTINCT status) FROM product_version")" -eq 5 ]
+compare reviewed
+check "a reader sees version 2 of $P, the reviewer version 5 (retracted)" \
+    sh -c "grep -q '^$P|.*|2|published|' '$T/all-reviewed' &&
+    grep -q '^$P|.*|5|retracted|' '$T/all-reviewed'"
+
+# An audit stores a new QA run for every version; a version published in
+# SQL (its event first, as the registry's triggers want).
+tr --db "$db" audit
+check "audit runs (0: no failures, 1: findings)" [ "$rc" -le 1 ]
+dbsql "$db" "INSERT INTO review_event (version_id, from_status, to_status,
+    reason, actor, at) SELECT v.id, 'submitted', 'published', 'sql', 'sql',
+    '2026-01-02T00:00:00Z' FROM product_version v JOIN product p ON
+    p.id = v.product_id WHERE p.slug = 'old-panel'"
+dbsql "$db" "UPDATE product_version SET status = 'published' WHERE
+    product_id = (SELECT id FROM product WHERE slug = 'old-panel')"
+check "old-panel published in SQL" [ "$(dbsql "$db" "SELECT status FROM
+    product_version v JOIN product p ON p.id = v.product_id WHERE
+    p.slug = 'old-panel'")" = published ]
+compare audited
+
+# The upgrade: without the 0012 objects this is a schema 11 registry
+# (0012 adds them and touches no other table).
+if is_pg "$db"; then
+	dbsql "$db" "DROP VIEW search_source; DROP TABLE search_entry;
+	    DROP FUNCTION tr_search_version() CASCADE;
+	    DROP FUNCTION tr_search_of_version() CASCADE;
+	    DROP FUNCTION tr_search_of_run() CASCADE;
+	    DROP FUNCTION tr_search_refresh(BIGINT);
+	    DELETE FROM schema_migration WHERE version = 12"
+else
+	dbsql "$db" "DROP TRIGGER search_version_insert;
+	    DROP TRIGGER search_version_status; DROP TRIGGER search_qa_run;
+	    DROP TRIGGER search_qa_derived; DROP TRIGGER search_bsdf_summary;
+	    DROP VIEW search_source; DROP TABLE search_entry;
+	    DELETE FROM schema_migration WHERE version = 12"
+fi
+tr --db "$db" list
+check "a schema 11 registry is refused until upgraded" sh -c \
+    "[ $rc -ne 0 ] && grep -q 'schema 11 is older than 12' '$T/err'"
+# Something the search shows changes while at schema 11.
+dbsql "$db" "INSERT INTO review_event (version_id, from_status, to_status,
+    reason, actor, at) SELECT v.id, 'published', 'withdrawn', 'sql', 'sql',
+    '2026-01-03T00:00:00Z' FROM product_version v JOIN product p ON
+    p.id = v.product_id WHERE p.slug = 'weave-1' AND v.version = 1"
+dbsql "$db" "UPDATE product_version SET status = 'withdrawn' WHERE
+    version = 1 AND product_id = (SELECT id FROM product
+    WHERE slug = 'weave-1')"
+tr --db "$db" init
+check "transreg init upgrades a schema 11 registry" \
+    grep -q 'schema 12 (1 migration applied)' "$T/out"
+compare upgraded
+check "upgraded: weave-1@1 withdrawn at schema 11 is listed as such" \
+    grep -q '^weave-1|.*|1|withdrawn|' "$T/all-upgraded"
+# And kept up to date after the upgrade.
+approve dark-panel@1
+act --db "$db" submit "$T/dark/manifest.json"
+check "after the upgrade: the review and the submission succeed" \
+    [ "$acts_bad" -eq 0 ]
+compare after-upgrade
+
+finish
