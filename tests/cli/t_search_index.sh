@@ -65,7 +65,7 @@ A=
 i=0
 while [ "$i" -lt 100 ]; do
 	A=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-	    "$T/serve.out")
+	    "$T/serve.out" 2>/dev/null)
 	[ -n "$A" ] && break
 	kill -0 "$spid" 2>/dev/null || break
 	sleep 0.1
@@ -309,7 +309,8 @@ compare audited
 # The upgrade: without the 0012 objects this is a schema 11 registry
 # (0012 adds them and touches no other table).
 if is_pg "$db"; then
-	dbsql "$db" "DROP VIEW search_source; DROP TABLE search_entry;
+	dbsql "$db" "SET client_min_messages = warning;
+	    DROP VIEW search_source; DROP TABLE search_entry;
 	    DROP FUNCTION tr_search_version() CASCADE;
 	    DROP FUNCTION tr_search_of_version() CASCADE;
 	    DROP FUNCTION tr_search_of_run() CASCADE;
