@@ -258,6 +258,16 @@ mkreg() {
 	[ "$bad" -eq 0 ] || fail "the copies break $bad foreign keys"
 	got=$(sqlite3 "$mdb" 'SELECT count(*) FROM product')
 	[ "$got" -eq "$n" ] || fail "made $got products, not $n"
+	# The search table (schema 0012) is the registry's triggers' to
+	# keep, and they fired for every copied row: one row per product in
+	# each scope (every product has published and submitted versions).
+	got=$(sqlite3 "$mdb" 'SELECT count(*) FROM search_entry e JOIN
+	    search_source s ON s.scope = e.scope AND
+	    s.product_id = e.product_id AND s.version_id = e.version_id AND
+	    s.n_versions = e.n_versions AND s.qa_verdict IS e.qa_verdict AND
+	    s.t0 IS e.t0 AND s.tdd IS e.tdd')
+	[ "$got" -eq $((2 * n)) ] ||
+	    fail "the search table holds $got rows as the registry, not $((2 * n))"
 }
 
 t=1

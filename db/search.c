@@ -286,14 +286,28 @@ visible(struct qb *w, const struct tr_principal *p)
 		qb_add(w, " e.scope = 0");
 }
 
-/* The FROM and WHERE clauses, shared by the count and the page. */
+/* The FROM and WHERE clauses, shared by the count and the page.
+ *
+ * The text matches when the product's slug, its version's name or its
+ * manufacturer's name, in lower case, holds it (a LIKE of "%text%", the
+ * text's own % and _ escaped).  search_text is the three joined by a
+ * newline, so one LIKE over it answers the same whenever the text holds
+ * no newline (then a match cannot span two of them); with a newline,
+ * the three are matched one by one.  On SQLite lower() and LIKE both
+ * fold ASCII letters only (and LIKE folds them itself), so lower() of
+ * the column changes no answer there and is left out. */
 static void
-from_where(struct qb *w, const struct tr_search *q,
+from_where(struct tr_db *db, struct qb *w, const struct tr_search *q,
     const struct tr_principal *p, const char *pattern)
 {
+	int sqlite = strcmp(tr_db_engine_name(db), "sqlite") == 0;
+
 	qb_add(w, " FROM search_entry e WHERE");
 	visible(w, p);
-	if (pattern != NULL) {
+	if (pattern != NULL && strchr(pattern, '\n') == NULL)
+		qb_text(w, sqlite ? " AND e.search_text LIKE ? ESCAPE '\\'" :
+		    " AND lower(e.search_text) LIKE ? ESCAPE '\\'", pattern);
+	else if (pattern != NULL) {
 		qb_text(w, " AND (lower(e.slug) LIKE ? ESCAPE '\\'", pattern);
 		qb_text(w, " OR lower(e.name) LIKE ? ESCAPE '\\'", pattern);
 		qb_text(w, " OR lower(e.mfr_name) LIKE ? ESCAPE '\\')",
@@ -416,7 +430,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		goto done;
 	}
 	qb_add(cnt, "SELECT count(*)");
-	from_where(cnt, q, p, pattern);
+	from_where(db, cnt, q, p, pattern);
 	qb_add(page, "SELECT e.slug, e.mfr_slug, e.mfr_name, e.name, e.type, "
 	    "e.version, e.status, e.created_at, e.qa_verdict, e.t0, e.tdd");
 	for (i = 0; i < TR_SEARCH_SUM_COLS; i++) {
@@ -424,7 +438,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		qb_add(page, sum_sql[i]);
 	}
 	qb_add(page, ", e.n_versions");
-	from_where(page, q, p, pattern);
+	from_where(db, page, q, p, pattern);
 	qb_add(page, " ORDER BY ");
 	if (order_by(q->sort) != NULL)
 		qb_add(page, order_by(q->sort));

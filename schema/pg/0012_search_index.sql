@@ -34,11 +34,11 @@ CREATE TABLE search_entry (
 	r_sol_front	DOUBLE PRECISION,
 	r_sol_back	DOUBLE PRECISION,
 	n_versions	BIGINT NOT NULL,
-	PRIMARY KEY (scope, product_id)
+	search_text	TEXT NOT NULL,
+	PRIMARY KEY (scope, slug)
 );
 
-CREATE UNIQUE INDEX search_entry_slug ON search_entry(scope, slug);
-CREATE INDEX search_entry_product ON search_entry(product_id);
+CREATE UNIQUE INDEX search_entry_product ON search_entry(product_id, scope);
 CREATE INDEX search_entry_mfr ON search_entry(scope, mfr_slug, slug);
 CREATE INDEX search_entry_type ON search_entry(scope, type, slug);
 CREATE INDEX search_entry_t0 ON search_entry(scope, t0);
@@ -53,7 +53,8 @@ SELECT 0 AS scope, p.id AS product_id, p.slug AS slug, m.slug AS mfr_slug,
     s.tdd_front, s.tdd_back, s.rdd_front, s.rdd_back, s.tdir_front,
     s.tdir_back, s.t_sol_front, s.t_sol_back, s.r_sol_front, s.r_sol_back,
     (SELECT count(*) FROM product_version y WHERE y.product_id = p.id
-	AND y.status IN ('published', 'withdrawn')) AS n_versions
+	AND y.status IN ('published', 'withdrawn')) AS n_versions,
+    p.slug || chr(10) || v.name || chr(10) || m.name AS search_text
 FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
 JOIN product_version v ON v.product_id = p.id AND v.version =
     (SELECT max(x.version) FROM product_version x WHERE
@@ -68,7 +69,8 @@ SELECT 1, p.id, p.slug, m.slug, m.name, v.id, v.version, v.name, v.type,
     s.t_vis_back, s.r_vis_front, s.r_vis_back, s.tdd_front, s.tdd_back,
     s.rdd_front, s.rdd_back, s.tdir_front, s.tdir_back, s.t_sol_front,
     s.t_sol_back, s.r_sol_front, s.r_sol_back,
-    (SELECT count(*) FROM product_version y WHERE y.product_id = p.id)
+    (SELECT count(*) FROM product_version y WHERE y.product_id = p.id),
+    p.slug || chr(10) || v.name || chr(10) || m.name
 FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
 JOIN product_version v ON v.product_id = p.id AND v.version =
     (SELECT max(x.version) FROM product_version x WHERE

@@ -38,7 +38,7 @@ cp -R "$EX" "$T/dark"
 awk -F, '/^#/ || /theta/ { print; next }
     { printf "%s,%.5f,%.5f\n", $1, $2 / 2, $3 / 2 }' "$EX/sphere.csv" \
     >"$T/dark/sphere.csv"
-jq '.product.slug = "dark-panel" | .product.name = "Dark Panel" |
+jq '.product.slug = "dark-panel" | .product.name = "Dark Panel Éclat" |
     .manufacturer.slug = "umbra" | .manufacturer.name = "Umbra Ltd"' \
     "$EX/manifest.json" >"$T/dark/manifest.json"
 cp -R "$EX" "$T/fab"
@@ -114,58 +114,63 @@ api_rows() {
 	    (.versions | tostring)] | join("|")' "$T/body"
 }
 
-# The searches: API query | the old statement's WHERE part | ORDER BY.
+# The searches: API query # the old statement's WHERE part # ORDER BY.
 cat >"$T/searches" <<'EOF'
-|| p.slug
-limit=2|| p.slug
-limit=2&offset=1|| p.slug
-limit=1&offset=3|| p.slug
-offset=50|| p.slug
-q=sandwich|AND (lower(p.slug) LIKE '%sandwich%' ESCAPE '\' OR lower(v.name) LIKE '%sandwich%' ESCAPE '\' OR lower(m.name) LIKE '%sandwich%' ESCAPE '\')| p.slug
-q=UMBRA|AND (lower(p.slug) LIKE '%umbra%' ESCAPE '\' OR lower(v.name) LIKE '%umbra%' ESCAPE '\' OR lower(m.name) LIKE '%umbra%' ESCAPE '\')| p.slug
-q=a%25n|AND (lower(p.slug) LIKE '%a\%n%' ESCAPE '\' OR lower(v.name) LIKE '%a\%n%' ESCAPE '\' OR lower(m.name) LIKE '%a\%n%' ESCAPE '\')| p.slug
-q=e_p|AND (lower(p.slug) LIKE '%e\_p%' ESCAPE '\' OR lower(v.name) LIKE '%e\_p%' ESCAPE '\' OR lower(m.name) LIKE '%e\_p%' ESCAPE '\')| p.slug
-q=-&sort=-slug|AND (lower(p.slug) LIKE '%-%' ESCAPE '\' OR lower(v.name) LIKE '%-%' ESCAPE '\' OR lower(m.name) LIKE '%-%' ESCAPE '\')| p.slug DESC
-manufacturer=lumen-panels|AND m.slug = 'lumen-panels'| p.slug
-manufacturer=umbra|AND m.slug = 'umbra'| p.slug
-manufacturer=nobody|AND m.slug = 'nobody'| p.slug
-type=fabric|AND v.type = 'fabric'| p.slug
-type=translucent-panel&sort=-name|AND v.type = 'translucent-panel'| lower(v.name) DESC, p.slug
-t0_min=0.2|AND d.t0 >= 0.2| p.slug
-t0_max=0.2|AND d.t0 <= 0.2| p.slug
-t0_min=0.1&t0_max=0.3&sort=-t0|AND d.t0 >= 0.1 AND d.t0 <= 0.3| d.t0 IS NULL, d.t0 DESC, p.slug
-tdd_min=0.05&tdd_max=0.5|AND d.tdd >= 0.05 AND d.tdd <= 0.5| p.slug
-t_vis_front_min=0.01|AND s.t_vis_front >= 0.01| p.slug
-t_sol_back_max=0.9&r_vis_front_min=0|AND s.r_vis_front >= 0 AND s.t_sol_back <= 0.9| p.slug
-qa=pass|AND q.verdict = 'pass'| p.slug
-qa=fail|AND q.verdict = 'fail'| p.slug
-qa=warn|AND q.verdict = 'warn'| p.slug
-qa=not-applicable|AND q.verdict = 'not-applicable'| p.slug
-qa=none|AND q.id IS NULL| p.slug
-sort=slug|| p.slug
-sort=-slug&limit=3&offset=1|| p.slug DESC
-sort=name|| lower(v.name), p.slug
-sort=manufacturer|| m.slug, p.slug
-sort=-manufacturer|| m.slug DESC, p.slug
-sort=type|| v.type, p.slug
-sort=-type|| v.type DESC, p.slug
-sort=t0|| d.t0 IS NULL, d.t0, p.slug
-sort=-t0&limit=2&offset=2|| d.t0 IS NULL, d.t0 DESC, p.slug
-sort=tdd|| d.tdd IS NULL, d.tdd, p.slug
-sort=-tdd|| d.tdd IS NULL, d.tdd DESC, p.slug
-sort=qa|| q.verdict IS NULL, q.verdict, p.slug
-sort=-qa|| q.verdict IS NULL, q.verdict DESC, p.slug
-sort=created|| v.created_at, p.slug
-sort=-created|| v.created_at DESC, p.slug
-sort=t_vis_front|| s.t_vis_front IS NULL, s.t_vis_front ASC, p.slug
-sort=-tdd_back|| s.tdd_back IS NULL, s.tdd_back DESC, p.slug
-q=panel&manufacturer=lumen-panels&sort=-created&limit=1|AND (lower(p.slug) LIKE '%panel%' ESCAPE '\' OR lower(v.name) LIKE '%panel%' ESCAPE '\' OR lower(m.name) LIKE '%panel%' ESCAPE '\') AND m.slug = 'lumen-panels'| v.created_at DESC, p.slug
+## p.slug
+limit=2## p.slug
+limit=2&offset=1## p.slug
+limit=1&offset=3## p.slug
+offset=50## p.slug
+q=sandwich#AND (lower(p.slug) LIKE '%sandwich%' ESCAPE '\' OR lower(v.name) LIKE '%sandwich%' ESCAPE '\' OR lower(m.name) LIKE '%sandwich%' ESCAPE '\')# p.slug
+q=UMBRA#AND (lower(p.slug) LIKE '%umbra%' ESCAPE '\' OR lower(v.name) LIKE '%umbra%' ESCAPE '\' OR lower(m.name) LIKE '%umbra%' ESCAPE '\')# p.slug
+q=a%25n#AND (lower(p.slug) LIKE '%a\%n%' ESCAPE '\' OR lower(v.name) LIKE '%a\%n%' ESCAPE '\' OR lower(m.name) LIKE '%a\%n%' ESCAPE '\')# p.slug
+q=e_p#AND (lower(p.slug) LIKE '%e\_p%' ESCAPE '\' OR lower(v.name) LIKE '%e\_p%' ESCAPE '\' OR lower(m.name) LIKE '%e\_p%' ESCAPE '\')# p.slug
+q=%C3%89CLAT#AND (lower(p.slug) LIKE '%Éclat%' ESCAPE '\' OR lower(v.name) LIKE '%Éclat%' ESCAPE '\' OR lower(m.name) LIKE '%Éclat%' ESCAPE '\')# p.slug
+q=%C3%A9clat#AND (lower(p.slug) LIKE '%éclat%' ESCAPE '\' OR lower(v.name) LIKE '%éclat%' ESCAPE '\' OR lower(m.name) LIKE '%éclat%' ESCAPE '\')# p.slug
+q=synthetic)%0Alumen#AND (lower(p.slug) LIKE '%synthetic)' || NL || 'lumen%' ESCAPE '\' OR lower(v.name) LIKE '%synthetic)' || NL || 'lumen%' ESCAPE '\' OR lower(m.name) LIKE '%synthetic)' || NL || 'lumen%' ESCAPE '\')# p.slug
+q=70%0A#AND (lower(p.slug) LIKE '%70' || NL || '%' ESCAPE '\' OR lower(v.name) LIKE '%70' || NL || '%' ESCAPE '\' OR lower(m.name) LIKE '%70' || NL || '%' ESCAPE '\')# p.slug
+q=)#AND (lower(p.slug) LIKE '%)%' ESCAPE '\' OR lower(v.name) LIKE '%)%' ESCAPE '\' OR lower(m.name) LIKE '%)%' ESCAPE '\')# p.slug
+q=-&sort=-slug#AND (lower(p.slug) LIKE '%-%' ESCAPE '\' OR lower(v.name) LIKE '%-%' ESCAPE '\' OR lower(m.name) LIKE '%-%' ESCAPE '\')# p.slug DESC
+manufacturer=lumen-panels#AND m.slug = 'lumen-panels'# p.slug
+manufacturer=umbra#AND m.slug = 'umbra'# p.slug
+manufacturer=nobody#AND m.slug = 'nobody'# p.slug
+type=fabric#AND v.type = 'fabric'# p.slug
+type=translucent-panel&sort=-name#AND v.type = 'translucent-panel'# lower(v.name) DESC, p.slug
+t0_min=0.2#AND d.t0 >= 0.2# p.slug
+t0_max=0.2#AND d.t0 <= 0.2# p.slug
+t0_min=0.1&t0_max=0.3&sort=-t0#AND d.t0 >= 0.1 AND d.t0 <= 0.3# d.t0 IS NULL, d.t0 DESC, p.slug
+tdd_min=0.05&tdd_max=0.5#AND d.tdd >= 0.05 AND d.tdd <= 0.5# p.slug
+t_vis_front_min=0.01#AND s.t_vis_front >= 0.01# p.slug
+t_sol_back_max=0.9&r_vis_front_min=0#AND s.r_vis_front >= 0 AND s.t_sol_back <= 0.9# p.slug
+qa=pass#AND q.verdict = 'pass'# p.slug
+qa=fail#AND q.verdict = 'fail'# p.slug
+qa=warn#AND q.verdict = 'warn'# p.slug
+qa=not-applicable#AND q.verdict = 'not-applicable'# p.slug
+qa=none#AND q.id IS NULL# p.slug
+sort=slug## p.slug
+sort=-slug&limit=3&offset=1## p.slug DESC
+sort=name## lower(v.name), p.slug
+sort=manufacturer## m.slug, p.slug
+sort=-manufacturer## m.slug DESC, p.slug
+sort=type## v.type, p.slug
+sort=-type## v.type DESC, p.slug
+sort=t0## d.t0 IS NULL, d.t0, p.slug
+sort=-t0&limit=2&offset=2## d.t0 IS NULL, d.t0 DESC, p.slug
+sort=tdd## d.tdd IS NULL, d.tdd, p.slug
+sort=-tdd## d.tdd IS NULL, d.tdd DESC, p.slug
+sort=qa## q.verdict IS NULL, q.verdict, p.slug
+sort=-qa## q.verdict IS NULL, q.verdict DESC, p.slug
+sort=created## v.created_at, p.slug
+sort=-created## v.created_at DESC, p.slug
+sort=t_vis_front## s.t_vis_front IS NULL, s.t_vis_front ASC, p.slug
+sort=-tdd_back## s.tdd_back IS NULL, s.tdd_back DESC, p.slug
+q=panel&manufacturer=lumen-panels&sort=-created&limit=1#AND (lower(p.slug) LIKE '%panel%' ESCAPE '\' OR lower(v.name) LIKE '%panel%' ESCAPE '\' OR lower(m.name) LIKE '%panel%' ESCAPE '\') AND m.slug = 'lumen-panels'# v.created_at DESC, p.slug
 EOF
 
 # The API's default page size (db/db.h), for the old statement's LIMIT.
 deflim=$(sed -n 's/^#define TR_SEARCH_LIMIT_DEFAULT[^0-9]*\([0-9]*\).*/\1/p' \
     "$TR_TOP/db/db.h")
-cut -d'|' -f1 "$T/searches" >"$T/qs"
+cut -d'#' -f1 "$T/searches" >"$T/qs"
 
 # compare STAGE: every search as every reader, the API's answers (one
 # curl per reader) against the old statement's (one SQL script), each
@@ -180,7 +185,7 @@ compare() {
 		rest=${who#*:}
 		all=${rest%%:*}
 		mfr=${rest#*:}
-		while IFS='|' read -r qs where order; do
+		while IFS='#' read -r qs where order; do
 			lim=$(echo "$qs" | sed -n 's/.*limit=\([0-9]*\).*/\1/p')
 			off=$(echo "$qs" | sed -n 's/.*offset=\([0-9]*\).*/\1/p')
 			lim=${lim:-$deflim}
@@ -213,10 +218,12 @@ compare() {
 		    "total|\(.value.total)|\(.value.limit)|\(.value.offset)"' \
 		    >>"$T/new" || echo "# $stage: an API answer is not a product list"
 	done
+	# NL: a newline in the engine's SQL.
 	if is_pg "$db"; then
-		psql -X -q -tA -v ON_ERROR_STOP=1 -d "$db" -f "$T/old.sql"
+		sed 's/ NL / chr(10) /g' "$T/old.sql" |
+		    psql -X -q -tA -v ON_ERROR_STOP=1 -d "$db"
 	else
-		sqlite3 "$db" <"$T/old.sql"
+		sed 's/ NL / char(10) /g' "$T/old.sql" | sqlite3 "$db"
 	fi >"$T/old" 2>"$T/old.err" || sed 's/^/# /' "$T/old.err"
 	nq=$(grep -c '^== ' "$T/new")
 	if ! cmp -s "$T/old" "$T/new"; then
@@ -287,6 +294,15 @@ check "the reviews and submissions succeed" [ "$acts_bad" -eq 0 ]
 check "every status is in the registry" [ "$(dbsql "$db" "SELECT
     count(DISTINCT status) FROM product_version")" -eq 5 ]
 compare reviewed
+# The newline case is a real one: over the three joined, it would match.
+if is_pg "$db"; then nl="chr(10)"; else nl="char(10)"; fi
+check "a text with a newline is matched field by field (joined it would match)" \
+    [ "$(dbsql "$db" "SELECT count(*) FROM search_entry WHERE
+    lower(search_text) LIKE '%synthetic)' || $nl || 'lumen%'")" -gt 0 -a \
+    "$(total "$REV" "q=synthetic)%0Alumen")" = 0 ]
+check "the texts of the searches match something (ÉCLAT, ')', '-')" \
+    [ "$(total "$REV" "q=%C3%89CLAT")" -ge 1 -a \
+    "$(total "" "q=)")" -ge 1 -a "$(total "" "q=-")" -ge 2 ]
 check "a reader sees version 2 of $P, the reviewer version 5 (retracted)" \
     sh -c "grep -q '^$P|.*|2|published|' '$T/all-reviewed' &&
     grep -q '^$P|.*|5|retracted|' '$T/all-reviewed'"
