@@ -295,12 +295,20 @@ visible(struct qb *w, const struct tr_principal *p)
  * no newline (then a match cannot span two of them); with a newline,
  * the three are matched one by one.  On SQLite lower() and LIKE both
  * fold ASCII letters only (and LIKE folds them itself), so lower() of
- * the column changes no answer there and is left out. */
+ * the column changes no answer there and is left out.
+ *
+ * For the page (page != 0), the ranges are written "+e.col" so that
+ * SQLite does not answer them from an index: looking up every row in
+ * range and sorting them costs more than walking the rows in slug order
+ * until the page is full (the count, which needs no order, uses the
+ * indexes). */
 static void
 from_where(struct tr_db *db, struct qb *w, const struct tr_search *q,
-    const struct tr_principal *p, const char *pattern)
+    const struct tr_principal *p, const char *pattern, int page)
 {
 	int sqlite = strcmp(tr_db_engine_name(db), "sqlite") == 0;
+	const char *pl = page ? "+" : "";
+	char frag[64];
 
 	qb_add(w, " FROM search_entry e WHERE");
 	visible(w, p);
@@ -317,27 +325,34 @@ from_where(struct tr_db *db, struct qb *w, const struct tr_search *q,
 		qb_text(w, " AND e.mfr_slug = ?", q->manufacturer);
 	if (!empty(q->type))
 		qb_text(w, " AND e.type = ?", q->type);
-	if (!isnan(q->t0_min))
-		qb_real(w, " AND e.t0 >= ?", q->t0_min);
-	if (!isnan(q->t0_max))
-		qb_real(w, " AND e.t0 <= ?", q->t0_max);
-	if (!isnan(q->tdd_min))
-		qb_real(w, " AND e.tdd >= ?", q->tdd_min);
-	if (!isnan(q->tdd_max))
-		qb_real(w, " AND e.tdd <= ?", q->tdd_max);
+	if (!isnan(q->t0_min)) {
+		snprintf(frag, sizeof(frag), " AND %se.t0 >= ?", pl);
+		qb_real(w, frag, q->t0_min);
+	}
+	if (!isnan(q->t0_max)) {
+		snprintf(frag, sizeof(frag), " AND %se.t0 <= ?", pl);
+		qb_real(w, frag, q->t0_max);
+	}
+	if (!isnan(q->tdd_min)) {
+		snprintf(frag, sizeof(frag), " AND %se.tdd >= ?", pl);
+		qb_real(w, frag, q->tdd_min);
+	}
+	if (!isnan(q->tdd_max)) {
+		snprintf(frag, sizeof(frag), " AND %se.tdd <= ?", pl);
+		qb_real(w, frag, q->tdd_max);
+	}
 	{
-		char frag[64];
 		int c;
 
 		for (c = 0; c < TR_SEARCH_SUM_COLS; c++) {
 			if (!isnan(q->sum_min[c])) {
-				snprintf(frag, sizeof(frag), " AND %s >= ?",
-				    sum_sql[c]);
+				snprintf(frag, sizeof(frag), " AND %s%s >= ?",
+				    pl, sum_sql[c]);
 				qb_real(w, frag, q->sum_min[c]);
 			}
 			if (!isnan(q->sum_max[c])) {
-				snprintf(frag, sizeof(frag), " AND %s <= ?",
-				    sum_sql[c]);
+				snprintf(frag, sizeof(frag), " AND %s%s <= ?",
+				    pl, sum_sql[c]);
 				qb_real(w, frag, q->sum_max[c]);
 			}
 		}
@@ -348,6 +363,25 @@ from_where(struct tr_db *db, struct qb *w, const struct tr_search *q,
 		else
 			qb_text(w, " AND e.qa_verdict = ?", q->qa);
 	}
+}
+
+/* " ORDER BY" and the fixed fragments of sort (validated). */
+static void
+add_order(struct qb *w, const char *sort)
+{
+	int c;
+
+	qb_add(w, " ORDER BY ");
+	if (order_by(sort) != NULL) {
+		qb_add(w, order_by(sort));
+		return;
+	}
+	/* Fixed fragments only: c indexes sum_sql. */
+	c = tr_summary_find(sort + (sort[0] == '-'));
+	qb_add(w, sum_sql[c]);
+	qb_add(w, " IS NULL, ");
+	qb_add(w, sum_sql[c]);
+	qb_add(w, sort[0] == '-' ? " DESC, e.slug" : " ASC, e.slug");
 }
 
 static double
@@ -430,7 +464,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		goto done;
 	}
 	qb_add(cnt, "SELECT count(*)");
-	from_where(db, cnt, q, p, pattern);
+	from_where(db, cnt, q, p, pattern, 0);
 	qb_add(page, "SELECT e.slug, e.mfr_slug, e.mfr_name, e.name, e.type, "
 	    "e.version, e.status, e.created_at, e.qa_verdict, e.t0, e.tdd");
 	for (i = 0; i < TR_SEARCH_SUM_COLS; i++) {
@@ -438,31 +472,24 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		qb_add(page, sum_sql[i]);
 	}
 	qb_add(page, ", e.n_versions");
-	from_where(db, page, q, p, pattern);
-	qb_add(page, " ORDER BY ");
-	if (order_by(q->sort) != NULL)
-		qb_add(page, order_by(q->sort));
-	else {
-		int c = tr_summary_find(q->sort + (q->sort[0] == '-'));
-
-		/* Fixed fragments only: c indexes sum_sql. */
-		qb_add(page, sum_sql[c]);
-		qb_add(page, " IS NULL, ");
-		qb_add(page, sum_sql[c]);
-		qb_add(page, q->sort[0] == '-' ? " DESC, e.slug" :
-		    " ASC, e.slug");
-	}
+	from_where(db, page, q, p, pattern, 1);
+	add_order(page, q->sort);
 	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
 
+	if ((rc = fetch_rows(db, page, limit, out, err)) < 0)
+		goto done;
+	/* A page that is not full ends the list: its total is known. */
+	if (out->n < (size_t)limit && (out->n > 0 || q->offset == 0)) {
+		out->total = q->offset + (long)out->n;
+		goto done;
+	}
 	if ((rc = tr_db__prepare(db, cnt->sql, &st, err)) < 0 ||
 	    (rc = qb_bind(db, st, cnt, err)) < 0 ||
 	    (rc = tr_db__step(db, st, err)) < 0)
 		goto done;
 	out->total = rc == 1 ? (long)db->eng->column_int(st, 0) : 0;
-	tr_db__finalize(db, st);
-	st = NULL;
-	rc = fetch_rows(db, page, limit, out, err);
+	rc = 0;
 done:
 	tr_db__finalize(db, st);
 	free(pattern);

@@ -14,6 +14,13 @@
 -- version's name, type, status and date, its latest QA run's verdict,
 -- T(0) and T_dd, its BSDF summary and the number of versions visible
 -- in the scope; a product with no version in a scope has no row there.
+-- search_text is the product's slug, the version's name and the
+-- manufacturer's name joined by a newline, for the text search (one
+-- LIKE instead of three; db/search.c says when that answers the same).
+-- The rows are stored in (scope, slug) order (WITHOUT ROWID), the
+-- listing's default order, and a scope's rows are read in one range;
+-- search_text comes right after the key, as a scan reads a row's
+-- columns up to the one it tests.
 --
 -- The triggers below rebuild a product's rows in the same transaction
 -- whenever something they show changes: a version is stored or changes
@@ -29,6 +36,7 @@ CREATE TABLE search_entry (
 	scope		INTEGER NOT NULL CHECK (scope IN (0, 1)),
 	product_id	INTEGER NOT NULL REFERENCES product(id),
 	slug		TEXT NOT NULL,
+	search_text	TEXT NOT NULL,
 	mfr_slug	TEXT NOT NULL,
 	mfr_name	TEXT NOT NULL,
 	version_id	INTEGER NOT NULL REFERENCES product_version(id),
@@ -55,7 +63,6 @@ CREATE TABLE search_entry (
 	r_sol_front	REAL,
 	r_sol_back	REAL,
 	n_versions	INTEGER NOT NULL,
-	search_text	TEXT NOT NULL,
 	PRIMARY KEY (scope, slug)
 ) WITHOUT ROWID;
 
@@ -64,18 +71,20 @@ CREATE INDEX search_entry_mfr ON search_entry(scope, mfr_slug, slug);
 CREATE INDEX search_entry_type ON search_entry(scope, type, slug);
 CREATE INDEX search_entry_t0 ON search_entry(scope, t0);
 CREATE INDEX search_entry_tdd ON search_entry(scope, tdd);
+CREATE INDEX search_entry_text ON search_entry(scope, search_text);
 
 CREATE VIEW search_source AS
-SELECT 0 AS scope, p.id AS product_id, p.slug AS slug, m.slug AS mfr_slug,
-    m.name AS mfr_name, v.id AS version_id, v.version AS version,
+SELECT 0 AS scope, p.id AS product_id, p.slug AS slug,
+    p.slug || char(10) || v.name || char(10) || m.name AS search_text,
+    m.slug AS mfr_slug, m.name AS mfr_name, v.id AS version_id,
+    v.version AS version,
     v.name AS name, v.type AS type, v.status AS status,
     v.created_at AS created_at, q.verdict AS qa_verdict, d.t0 AS t0,
     d.tdd AS tdd, s.t_vis_front, s.t_vis_back, s.r_vis_front, s.r_vis_back,
     s.tdd_front, s.tdd_back, s.rdd_front, s.rdd_back, s.tdir_front,
     s.tdir_back, s.t_sol_front, s.t_sol_back, s.r_sol_front, s.r_sol_back,
     (SELECT count(*) FROM product_version y WHERE y.product_id = p.id
-	AND y.status IN ('published', 'withdrawn')) AS n_versions,
-    p.slug || char(10) || v.name || char(10) || m.name AS search_text
+	AND y.status IN ('published', 'withdrawn')) AS n_versions
 FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
 JOIN product_version v ON v.product_id = p.id AND v.version =
     (SELECT max(x.version) FROM product_version x WHERE
@@ -85,13 +94,13 @@ LEFT JOIN qa_run q ON q.id =
 LEFT JOIN qa_derived d ON d.run_id = q.id
 LEFT JOIN bsdf_summary s ON s.version_id = v.id
 UNION ALL
-SELECT 1, p.id, p.slug, m.slug, m.name, v.id, v.version, v.name, v.type,
+SELECT 1, p.id, p.slug, p.slug || char(10) || v.name || char(10) || m.name,
+    m.slug, m.name, v.id, v.version, v.name, v.type,
     v.status, v.created_at, q.verdict, d.t0, d.tdd, s.t_vis_front,
     s.t_vis_back, s.r_vis_front, s.r_vis_back, s.tdd_front, s.tdd_back,
     s.rdd_front, s.rdd_back, s.tdir_front, s.tdir_back, s.t_sol_front,
     s.t_sol_back, s.r_sol_front, s.r_sol_back,
-    (SELECT count(*) FROM product_version y WHERE y.product_id = p.id),
-    p.slug || char(10) || v.name || char(10) || m.name
+    (SELECT count(*) FROM product_version y WHERE y.product_id = p.id)
 FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
 JOIN product_version v ON v.product_id = p.id AND v.version =
     (SELECT max(x.version) FROM product_version x WHERE

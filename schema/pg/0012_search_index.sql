@@ -8,6 +8,7 @@ CREATE TABLE search_entry (
 	scope		INTEGER NOT NULL CHECK (scope IN (0, 1)),
 	product_id	BIGINT NOT NULL REFERENCES product(id),
 	slug		TEXT NOT NULL,
+	search_text	TEXT NOT NULL,
 	mfr_slug	TEXT NOT NULL,
 	mfr_name	TEXT NOT NULL,
 	version_id	BIGINT NOT NULL REFERENCES product_version(id),
@@ -34,7 +35,6 @@ CREATE TABLE search_entry (
 	r_sol_front	DOUBLE PRECISION,
 	r_sol_back	DOUBLE PRECISION,
 	n_versions	BIGINT NOT NULL,
-	search_text	TEXT NOT NULL,
 	PRIMARY KEY (scope, slug)
 );
 
@@ -43,18 +43,20 @@ CREATE INDEX search_entry_mfr ON search_entry(scope, mfr_slug, slug);
 CREATE INDEX search_entry_type ON search_entry(scope, type, slug);
 CREATE INDEX search_entry_t0 ON search_entry(scope, t0);
 CREATE INDEX search_entry_tdd ON search_entry(scope, tdd);
+CREATE INDEX search_entry_text ON search_entry(scope, search_text);
 
 CREATE VIEW search_source AS
-SELECT 0 AS scope, p.id AS product_id, p.slug AS slug, m.slug AS mfr_slug,
-    m.name AS mfr_name, v.id AS version_id, v.version AS version,
+SELECT 0 AS scope, p.id AS product_id, p.slug AS slug,
+    p.slug || chr(10) || v.name || chr(10) || m.name AS search_text,
+    m.slug AS mfr_slug, m.name AS mfr_name, v.id AS version_id,
+    v.version AS version,
     v.name AS name, v.type AS type, v.status AS status,
     v.created_at AS created_at, q.verdict AS qa_verdict, d.t0 AS t0,
     d.tdd AS tdd, s.t_vis_front, s.t_vis_back, s.r_vis_front, s.r_vis_back,
     s.tdd_front, s.tdd_back, s.rdd_front, s.rdd_back, s.tdir_front,
     s.tdir_back, s.t_sol_front, s.t_sol_back, s.r_sol_front, s.r_sol_back,
     (SELECT count(*) FROM product_version y WHERE y.product_id = p.id
-	AND y.status IN ('published', 'withdrawn')) AS n_versions,
-    p.slug || chr(10) || v.name || chr(10) || m.name AS search_text
+	AND y.status IN ('published', 'withdrawn')) AS n_versions
 FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
 JOIN product_version v ON v.product_id = p.id AND v.version =
     (SELECT max(x.version) FROM product_version x WHERE
@@ -64,13 +66,13 @@ LEFT JOIN qa_run q ON q.id =
 LEFT JOIN qa_derived d ON d.run_id = q.id
 LEFT JOIN bsdf_summary s ON s.version_id = v.id
 UNION ALL
-SELECT 1, p.id, p.slug, m.slug, m.name, v.id, v.version, v.name, v.type,
+SELECT 1, p.id, p.slug, p.slug || chr(10) || v.name || chr(10) || m.name,
+    m.slug, m.name, v.id, v.version, v.name, v.type,
     v.status, v.created_at, q.verdict, d.t0, d.tdd, s.t_vis_front,
     s.t_vis_back, s.r_vis_front, s.r_vis_back, s.tdd_front, s.tdd_back,
     s.rdd_front, s.rdd_back, s.tdir_front, s.tdir_back, s.t_sol_front,
     s.t_sol_back, s.r_sol_front, s.r_sol_back,
-    (SELECT count(*) FROM product_version y WHERE y.product_id = p.id),
-    p.slug || chr(10) || v.name || chr(10) || m.name
+    (SELECT count(*) FROM product_version y WHERE y.product_id = p.id)
 FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
 JOIN product_version v ON v.product_id = p.id AND v.version =
     (SELECT max(x.version) FROM product_version x WHERE
