@@ -72,6 +72,7 @@ CREATE INDEX search_entry_type ON search_entry(scope, type, slug);
 CREATE INDEX search_entry_t0 ON search_entry(scope, t0);
 CREATE INDEX search_entry_tdd ON search_entry(scope, tdd);
 CREATE INDEX search_entry_text ON search_entry(scope, search_text);
+CREATE INDEX search_entry_version ON search_entry(version_id);
 
 CREATE VIEW search_source AS
 SELECT 0 AS scope, p.id AS product_id, p.slug AS slug,
@@ -128,7 +129,11 @@ BEGIN
 	    WHERE product_id = NEW.product_id;
 END;
 
+-- A QA run or a BSDF summary changes a row only when its version is the
+-- one a row shows (which version that is depends on statuses alone):
+-- an audit's runs of older versions rebuild nothing.
 CREATE TRIGGER search_qa_run AFTER INSERT ON qa_run
+WHEN EXISTS (SELECT 1 FROM search_entry WHERE version_id = NEW.version_id)
 BEGIN
 	DELETE FROM search_entry WHERE product_id = (SELECT product_id
 	    FROM product_version WHERE id = NEW.version_id);
@@ -138,6 +143,8 @@ BEGIN
 END;
 
 CREATE TRIGGER search_qa_derived AFTER INSERT ON qa_derived
+WHEN EXISTS (SELECT 1 FROM search_entry e JOIN qa_run r
+    ON r.version_id = e.version_id WHERE r.id = NEW.run_id)
 BEGIN
 	DELETE FROM search_entry WHERE product_id = (SELECT v.product_id
 	    FROM qa_run r JOIN product_version v ON v.id = r.version_id
@@ -149,6 +156,7 @@ BEGIN
 END;
 
 CREATE TRIGGER search_bsdf_summary AFTER INSERT ON bsdf_summary
+WHEN EXISTS (SELECT 1 FROM search_entry WHERE version_id = NEW.version_id)
 BEGIN
 	DELETE FROM search_entry WHERE product_id = (SELECT product_id
 	    FROM product_version WHERE id = NEW.version_id);

@@ -44,6 +44,7 @@ CREATE INDEX search_entry_type ON search_entry(scope, type, slug);
 CREATE INDEX search_entry_t0 ON search_entry(scope, t0);
 CREATE INDEX search_entry_tdd ON search_entry(scope, tdd);
 CREATE INDEX search_entry_text ON search_entry(scope, search_text);
+CREATE INDEX search_entry_version ON search_entry(version_id);
 
 CREATE VIEW search_source AS
 SELECT 0 AS scope, p.id AS product_id, p.slug AS slug,
@@ -98,20 +99,29 @@ BEGIN
 END
 $$;
 
--- A row naming a version (qa_run, bsdf_summary): its product's rows.
+-- A row naming a version (qa_run, bsdf_summary): its product's rows,
+-- when that version is the one a row shows (which version that is
+-- depends on statuses alone: an audit's runs of older versions rebuild
+-- nothing).
 CREATE FUNCTION tr_search_of_version() RETURNS trigger LANGUAGE plpgsql AS $$
 BEGIN
-	PERFORM tr_search_refresh((SELECT product_id FROM product_version
-	    WHERE id = NEW.version_id));
+	IF EXISTS (SELECT 1 FROM search_entry
+	    WHERE version_id = NEW.version_id) THEN
+		PERFORM tr_search_refresh((SELECT product_id
+		    FROM product_version WHERE id = NEW.version_id));
+	END IF;
 	RETURN NULL;
 END
 $$;
 
 CREATE FUNCTION tr_search_of_run() RETURNS trigger LANGUAGE plpgsql AS $$
 BEGIN
-	PERFORM tr_search_refresh((SELECT v.product_id FROM qa_run r
-	    JOIN product_version v ON v.id = r.version_id
-	    WHERE r.id = NEW.run_id));
+	IF EXISTS (SELECT 1 FROM search_entry e JOIN qa_run r
+	    ON r.version_id = e.version_id WHERE r.id = NEW.run_id) THEN
+		PERFORM tr_search_refresh((SELECT v.product_id FROM qa_run r
+		    JOIN product_version v ON v.id = r.version_id
+		    WHERE r.id = NEW.run_id));
+	END IF;
 	RETURN NULL;
 END
 $$;
