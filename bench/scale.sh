@@ -29,7 +29,10 @@
 # consistent for it (ids, foreign keys, statuses, QA), but two things of
 # a copy are the template's: the SHA-256 of its rewritten manifest (and
 # its content hash), and its audit trail (the copies add no audit_log
-# rows): 'transreg verify' is not expected to pass on this registry.
+# rows): 'transreg verify' is not expected to pass on this registry.  The
+# search table (schema 0012) is filled by the registry's own triggers as
+# the rows are copied; the script checks it against the listing's
+# definition (the view search_source) after the copy.
 #
 # Needs wrk, sqlite3, jq and curl (sh tools/deps.sh bench).
 set -eu
