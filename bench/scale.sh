@@ -29,7 +29,10 @@
 # consistent for it (ids, foreign keys, statuses, QA), but two things of
 # a copy are the template's: the SHA-256 of its rewritten manifest (and
 # its content hash), and its audit trail (the copies add no audit_log
-# rows): 'transreg verify' is not expected to pass on this registry.
+# rows): 'transreg verify' is not expected to pass on this registry.  The
+# search table (schema 0012) is filled by the registry's own triggers as
+# the rows are copied; the script checks it against the listing's
+# definition (the view search_source) after the copy.
 #
 # Needs wrk, sqlite3, jq and curl (sh tools/deps.sh bench).
 set -eu
@@ -258,6 +261,16 @@ mkreg() {
 	[ "$bad" -eq 0 ] || fail "the copies break $bad foreign keys"
 	got=$(sqlite3 "$mdb" 'SELECT count(*) FROM product')
 	[ "$got" -eq "$n" ] || fail "made $got products, not $n"
+	# The search table (schema 0012) is the registry's triggers' to
+	# keep, and they fired for every copied row: one row per product in
+	# each scope (every product has published and submitted versions).
+	got=$(sqlite3 "$mdb" 'SELECT count(*) FROM search_entry e JOIN
+	    search_source s ON s.scope = e.scope AND
+	    s.product_id = e.product_id AND s.version_id = e.version_id AND
+	    s.n_versions = e.n_versions AND s.qa_verdict IS e.qa_verdict AND
+	    s.t0 IS e.t0 AND s.tdd IS e.tdd')
+	[ "$got" -eq $((2 * n)) ] ||
+	    fail "the search table holds $got rows as the registry, not $((2 * n))"
 }
 
 t=1
