@@ -2,6 +2,7 @@
  * evaluation between samples, the quadrature cells, integrals over cones
  * and annuli, and the largest hole in the covered hemisphere. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -370,61 +371,101 @@ nearest_covered(const unsigned char *cov, short *prv, short *nxt, int i)
 		}
 }
 
+/* The largest-gap search's tables and scratch (quad.h). */
+struct tr_num_gap_ws {
+	double		st[TR_NUM__NTH], ct[TR_NUM__NTH];  /* of row centres */
+	double		cp[TR_NUM__NPH];	/* cos(j degrees) */
+	unsigned char	cov[TR_NUM__NTH * TR_NUM__NPH];
+	short		prv[TR_NUM__NTH * TR_NUM__NPH];
+	short		nxt[TR_NUM__NTH * TR_NUM__NPH];
+};
+
 int
-tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
-    struct tr_err *err)
+tr_num_gap_ws_new(struct tr_num_gap_ws **out, struct tr_err *err)
 {
-	const struct tr_num_quad *q = e->q;
-	unsigned char *cov;
-	short *prv, *nxt;
-	double st[TR_NUM__NTH], ct[TR_NUM__NTH], cp[TR_NUM__NPH], worst = 1;
-	double cd[TR_NUM__NTH];		/* cos(d degrees) */
+	struct tr_num_gap_ws *w;
+	int i, j;
+
+	if ((*out = w = malloc(sizeof(*w))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		w->st[i] = sin((i + 0.5) * TR_NUM_D2R);
+		w->ct[i] = cos((i + 0.5) * TR_NUM_D2R);
+	}
+	for (j = 0; j < TR_NUM__NPH; j++)
+		w->cp[j] = cos(j * TR_NUM_D2R);
+	return 0;
+}
+
+void
+tr_num_gap_ws_free(struct tr_num_gap_ws *w)
+{
+	free(w);
+}
+
+/* Covered test directions in cov (bytes 0 or 1): their number. */
+static size_t
+count_covered(const unsigned char *cov, size_t n)
+{
+	size_t k, sum = 0;
+	uint64_t x;
+
+	for (k = 0; k + 8 <= n; k += 8) {
+		memcpy(&x, cov + k, 8);
+		sum += (size_t)((x * 0x0101010101010101u) >> 56);
+	}
+	for (; k < n; k++)
+		sum += cov[k];
+	return sum;
+}
+
+int
+tr_num_max_gap_ws(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double *gap_deg)
+{
+	unsigned char *cov = w->cov, *u;
+	short *prv = w->prv, *nxt = w->nxt;
+	const double *st = w->st, *ct = w->ct, *cp = w->cp;
+	const double *cd = w->cp;	/* cos(d degrees), d < 90 */
+	double worst = 1;
 	unsigned char row_done[TR_NUM__NTH];	/* prv, nxt filled */
-	size_t k, ncov = 0, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
+	size_t k, ncov, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
 	int i, j, d;
 
-	cov = calloc(ntest, 1);
-	prv = malloc(ntest * sizeof(short));
-	nxt = malloc(ntest * sizeof(short));
-	if (cov == NULL || prv == NULL || nxt == NULL) {
-		free(cov);
-		free(prv);
-		free(nxt);
-		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	}
+	memset(cov, 0, ntest);
 	if (q->method == TR_NUM_QUAD_NEAREST) {
-		for (k = 0; k < e->inc->n; k++) {
-			i = (int)floor(e->inc->theta_deg[k]);
-			j = (int)floor(tr_num_wrap360(e->inc->phi_deg[k]));
+		for (k = 0; k < inc->n; k++) {
+			i = (int)floor(inc->theta_deg[k]);
+			j = (int)floor(tr_num_wrap360(inc->phi_deg[k]));
 			cov[(i > TR_NUM__NTH - 1 ? TR_NUM__NTH - 1 : i) *
 			    TR_NUM__NPH + j] = 1;
 		}
 	} else {
+		struct tr_num_eval e;
 		struct tr_num_cell c;
 
+		memset(&e, 0, sizeof(e));	/* no nearest-sample grid */
+		e.q = q;
+		e.inc = inc;
 		for (k = 0; k < q->n; k++) {
-			tr_num_get_cell(e, k, &c);
+			cell_get(&e, k, &c, 1);
 			mark_cell(cov, &c);
 		}
 	}
-	for (i = 0; i < TR_NUM__NTH; i++) {
-		st[i] = sin((i + 0.5) * TR_NUM_D2R);
-		ct[i] = cos((i + 0.5) * TR_NUM_D2R);
-		cd[i] = cos(i * TR_NUM_D2R);
-	}
-	for (j = 0; j < TR_NUM__NPH; j++)
-		cp[j] = cos(j * TR_NUM_D2R);
-	for (k = 0; k < ntest; k++)
-		ncov += cov[k];
+	ncov = count_covered(cov, ntest);
 	memset(row_done, 0, sizeof(row_done));
 	if (ncov == 0)
 		worst = -1;		/* 180 degrees */
 	for (k = 0; ncov > 0 && ncov < ntest && k < ntest; k++) {
-		int iq = (int)(k / TR_NUM__NPH), jq = (int)(k % TR_NUM__NPH);
+		int iq, jq;
 		double best = -2;	/* cosine of the nearest angle */
 
-		if (cov[k])
-			continue;
+		/* the next uncovered test direction */
+		if ((u = memchr(cov + k, 0, ntest - k)) == NULL)
+			break;
+		k = (size_t)(u - cov);
+		iq = (int)(k / TR_NUM__NPH);
+		jq = (int)(k % TR_NUM__NPH);
 		for (d = 0; d < TR_NUM__NTH; d++) {
 			int side, ir;
 
@@ -465,8 +506,19 @@ tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
 	*gap_deg = 2 * acos(fmax(-1.0, fmin(1.0, worst))) / TR_NUM_D2R;
 	if (*gap_deg > 180)
 		*gap_deg = 180;
-	free(cov);
-	free(prv);
-	free(nxt);
 	return 0;
+}
+
+int
+tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
+    struct tr_err *err)
+{
+	struct tr_num_gap_ws *w;
+	int rc;
+
+	if ((rc = tr_num_gap_ws_new(&w, err)) < 0)
+		return rc;
+	rc = tr_num_max_gap_ws(w, e->q, e->inc, gap_deg);
+	tr_num_gap_ws_free(w);
+	return rc;
 }

@@ -18,19 +18,61 @@ dbl_cmp(const void *pa, const void *pb)
 	return a < b ? -1 : a > b;
 }
 
-/* Largest gap between consecutive azimuths on the circle, degrees. */
+/* Largest gap between consecutive azimuths on the circle, degrees, of
+ * ph[0..n-1] (each in [0, 360)), with 2 n doubles of scratch in lo, hi.
+ * The azimuths are put into n buckets of 360 / n degrees (a bucket's
+ * index is monotone in the azimuth, so the buckets' order is the sorted
+ * order); a gap between azimuths of one bucket is at most that bucket's
+ * spread, so when the largest gap between neighbouring non-empty buckets
+ * is at least every spread it is the largest gap of all, the very
+ * difference of the same two azimuths that sorting would find.  Else
+ * (azimuths bunched into few buckets) the azimuths are sorted. */
 static double
-max_gap(double *ph, size_t n)
+max_gap(double *ph, size_t n, double *lo, double *hi)
 {
-	double g;
-	size_t k;
+	double g, spread = 0, last;
+	size_t k, b;
 
 	if (n == 0)
 		return 360;
 	for (k = 1; k < n && ph[k - 1] <= ph[k]; k++)
 		;
-	if (k < n)		/* not in order already */
+	if (k < n) {		/* not in order already */
+		for (b = 0; b < n; b++) {
+			lo[b] = INFINITY;
+			hi[b] = -INFINITY;
+		}
+		for (k = 0; k < n; k++) {
+			b = (size_t)(ph[k] * (double)n / 360);
+			if (b > n - 1)
+				b = n - 1;
+			if (ph[k] < lo[b])
+				lo[b] = ph[k];
+			if (ph[k] > hi[b])
+				hi[b] = ph[k];
+		}
+		for (b = 0; !(lo[b] <= hi[b]); b++)
+			;
+		g = 0;
+		last = hi[b];
+		spread = hi[b] - lo[b];
+		for (b++; b < n; b++) {
+			if (!(lo[b] <= hi[b]))
+				continue;
+			if (hi[b] - lo[b] > spread)
+				spread = hi[b] - lo[b];
+			if (lo[b] - last > g)
+				g = lo[b] - last;
+			last = hi[b];
+		}
+		for (b = 0; !(lo[b] <= hi[b]); b++)
+			;
+		if (lo[b] + 360 - last > g)
+			g = lo[b] + 360 - last;
+		if (g >= spread)
+			return g;
 		qsort(ph, n, sizeof(double), dbl_cmp);
+	}
 	g = ph[0] + 360 - ph[n - 1];
 	for (k = 1; k < n; k++)
 		if (ph[k] - ph[k - 1] > g)
@@ -66,8 +108,8 @@ basis(double c1, double s1, double t, int M, int radial, double *row)
 static int
 solve(const double *th, const double *cph, const double *sph,
     const double *v, const size_t *idx, size_t n, double thc, int M,
-    int radial, size_t p, double *mat, double *rhs, double *row, double *x,
-    double *rms)
+    int radial, size_t p, double *restrict mat, double *restrict rhs,
+    double *restrict row, double *x, double *rms)
 {
 	size_t i, j, k;
 	double ss = 0, *sc = x;		/* x holds the scales until solved */
@@ -76,12 +118,24 @@ solve(const double *th, const double *cph, const double *sph,
 	memset(rhs, 0, p * sizeof(double));
 	for (k = 0; k < n; k++) {
 		size_t s = idx ? idx[k] : k;
+		double vs = v[s];
 
 		basis(cph[k], sph[k], th[s] - thc, M, radial, row);
+		/* each element's sum over the samples in their order, as
+		 * before; the rows' products no longer wait for a store
+		 * that might have changed row (restrict) */
 		for (i = 0; i < p; i++) {
-			rhs[i] += row[i] * v[s];
-			for (j = 0; j <= i; j++)
-				mat[i * p + j] += row[i] * row[j];
+			double ri = row[i], *mi = mat + i * p;
+
+			rhs[i] += ri * vs;
+			for (j = 0; j + 4 <= i + 1; j += 4) {	/* in pairs */
+				mi[j] += ri * row[j];
+				mi[j + 1] += ri * row[j + 1];
+				mi[j + 2] += ri * row[j + 2];
+				mi[j + 3] += ri * row[j + 3];
+			}
+			for (; j <= i; j++)
+				mi[j] += ri * row[j];
 		}
 	}
 	for (i = 0; i < p; i++) {
@@ -177,7 +231,8 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 	p = 2 * h;
 	/* phases (n), matrix (p p), rhs, row, x (p each), then each
 	 * sample's cos and sin of phi (n each), worked out once for every
-	 * pass of every fit */
+	 * pass of every fit (the azimuths' buckets first, in the same
+	 * space) */
 	if ((buf = malloc((n + p * p + 3 * p + 2 * n) * sizeof(double))) ==
 	    NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
@@ -186,7 +241,7 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 	sph = cph + n;
 	for (k = 0; k < n; k++)
 		ph[k] = tr_num_wrap360(phi_deg[idx ? idx[k] : k]);
-	out->max_gap_deg = max_gap(ph, n);
+	out->max_gap_deg = max_gap(ph, n, cph, sph);
 	if (out->max_gap_deg > 360.0 / (double)h + 1e-9) {
 		rc = 1;
 		goto done;

@@ -153,5 +153,14 @@ void	tr_num_get_cell(const struct tr_num_eval *e, size_t k,
  * degrees; 180 when nothing is covered. */
 int	tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
 	    struct tr_err *err);
+/* The same search with its tables and scratch made once for many
+ * incidences (tr_num_gap_ws_new; freed with tr_num_gap_ws_free, NULL a
+ * no-op; one per thread) and without an evaluator: the same answer as
+ * tr_num_max_gap on an evaluator of q and inc.  Returns 0. */
+struct tr_num_gap_ws;
+int	tr_num_gap_ws_new(struct tr_num_gap_ws **out, struct tr_err *err);
+void	tr_num_gap_ws_free(struct tr_num_gap_ws *w);
+int	tr_num_max_gap_ws(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
+	    const struct tr_incidence *inc, double *gap_deg);
 
 #endif

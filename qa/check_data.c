@@ -303,34 +303,30 @@ cov_set(struct tr_qa__ctx *c, const struct tr_qa__set *s,
 	const char *sd = tr_side_name(gs->side);
 	double *th, lo, hi, step, gap_set = 0, unc_set = 0, row[9], tm;
 	enum tr_qa_verdict vi = TR_QA_PASS, vh = TR_QA_PASS, v;
-	struct tr_num_eval e;
+	struct tr_num_gap_ws *ws;
 	size_t j;
 	int rc;
 
 	tm = p->theta_match_deg;
-	if ((th = malloc((gs->n_inc ? gs->n_inc : 1) * sizeof(double))) == NULL)
+	if ((rc = tr_num_gap_ws_new(&ws, err)) < 0)
+		return rc;
+	if ((th = malloc((gs->n_inc ? gs->n_inc : 1) * sizeof(double))) ==
+	    NULL) {
+		tr_num_gap_ws_free(ws);
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	}
 	for (j = 0; j < gs->n_inc; j++) {
 		double gap;
 
 		th[j] = gs->inc[j].theta_in_deg;
-		if ((rc = tr_num_eval_init(&e, &s->quad[j], &gs->inc[j],
-		    err)) < 0) {
-			free(th);
-			return rc;
-		}
-		rc = tr_num_max_gap(&e, &gap, err);
-		tr_num_eval_release(&e);
-		if (rc < 0) {
-			free(th);
-			return rc;
-		}
+		tr_num_max_gap_ws(ws, &s->quad[j], &gs->inc[j], &gap);
 		gap_set = fmax(gap_set, gap);
 		unc_set = fmax(unc_set, s->quad[j].uncovered_frac);
 		if (gap > p->max_hole_deg ||
 		    s->quad[j].uncovered_frac > p->uncovered_warn)
 			(*nholes)++;
 	}
+	tr_num_gap_ws_free(ws);
 	range_step(th, gs->n_inc, tm, &lo, &hi, &step);
 	free(th);
 	if (gs->n_inc >= 3 && RADIANS_LIKELY(hi)) {
