@@ -1,6 +1,7 @@
 /* field.c - one incidence's BSDF as a function of outgoing direction:
  * evaluation between samples, the quadrature cells, integrals over cones
  * and annuli, and the largest hole in the covered hemisphere. */
+#include <assert.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -234,53 +235,118 @@ sub_count(const struct tr_num_cell *c)
 	return m < 4 ? 4 : m > SUB ? SUB : m;
 }
 
-int
-tr_num_cone_integral(const struct tr_num_quad *q,
-    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
-    double r_in_deg, double r_out_deg, double *integral, double *lambda_sr,
+/* Sort the m <= SUB values of x ascending (insertion). */
+static void
+sort_small(double *x, int m)
+{
+	int i, j;
+
+	for (i = 1; i < m; i++) {
+		double t = x[i];
+
+		for (j = i; j > 0 && x[j - 1] > t; j--)
+			x[j] = x[j - 1];
+		x[j] = t;
+	}
+}
+
+/* How many b have st * cp[b] + ct >= c, cp ascending, st >= 0: the
+ * computed dot is monotone in cp[b] (a product by st >= 0 and a sum,
+ * each rounded, keep the order), so those b are a suffix of cp, found by
+ * bisection with the dot worked out exactly as a loop over every b
+ * would; hence (count at cos r_out) - (count at cos r_in) is the number
+ * of sub-cells with cos r_out <= dot < cos r_in. */
+static int
+n_at_least(const double *cp, int m, double st, double ct, double c)
+{
+	int lo = 0, hi = m;	/* the first b at or above c is in lo..hi */
+
+	while (lo < hi) {
+		int mid = lo + (hi - lo) / 2;
+
+		if (st * cp[mid] + ct >= c)
+			hi = mid;
+		else
+			lo = mid + 1;
+	}
+	return m - lo;
+}
+
+/* The integrals of nr regions around one axis, region i the directions
+ * at (r_in[i], r_out[i]] degrees from it, in one pass over the cells:
+ * each region's sum is the same, term by term and in the same order, as
+ * a pass of its own would make, and a cell crossing the boundaries of
+ * several regions is split into sub-cells once. */
+#define NR_MAX	2
+static int
+cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
+    double theta_c_deg, double phi_c_deg, const double *r_in_deg,
+    const double *r_out_deg, int nr, double *integral, double *lambda_sr,
     struct tr_err *err)
 {
 	struct tr_num_eval e;
 	struct tr_num_cell c;
-	double axis[3], v[3], rin = r_in_deg * TR_NUM_D2R, cout, cin;
-	double rout = r_out_deg * TR_NUM_D2R, sum = 0, lam = 0;
+	double axis[3], v[3], rin[NR_MAX], rout[NR_MAX], cout[NR_MAX];
+	double cin[NR_MAX], sum[NR_MAX], lam[NR_MAX];
 	size_t k, nc;
-	int rc, a, b;
+	int rc, a, b, i;
 
+	assert(nr >= 1 && nr <= NR_MAX);
 	if ((rc = tr_num_eval_init(&e, q, inc, err)) < 0)
 		return rc;
 	tr_num_dir(theta_c_deg, phi_c_deg, axis);
-	cout = cos(fmin(rout, TR_NUM_PI));
-	cin = rin < 0 ? 2.0 : cos(rin);
+	for (i = 0; i < nr; i++) {
+		rin[i] = r_in_deg[i] * TR_NUM_D2R;
+		rout[i] = r_out_deg[i] * TR_NUM_D2R;
+		cout[i] = cos(fmin(rout[i], TR_NUM_PI));
+		cin[i] = rin[i] < 0 ? 2.0 : cos(rin[i]);
+		sum[i] = lam[i] = 0;
+	}
 	nc = tr_num_n_cells(q);
 	for (k = 0; k < nc; k++) {
-		double d, rad, lcell, frac;
-		int inside = 0;
+		double d, rad, lcell, frac[NR_MAX], cp[SUB];
+		int use[NR_MAX], any = 0, split = 0, resolved = 0;
+		int inside[NR_MAX] = { 0 }, m = 0;
 
 		cell_get(&e, k, &c, 0);
 		/* Angles from the axis are at least the theta difference. */
-		if (c.th_lo - theta_c_deg > r_out_deg + 1e-6 ||
-		    theta_c_deg - c.th_hi > r_out_deg + 1e-6)
+		for (i = 0; i < nr; i++) {
+			use[i] = !(c.th_lo - theta_c_deg > r_out_deg[i] + 1e-6 ||
+			    theta_c_deg - c.th_hi > r_out_deg[i] + 1e-6);
+			any |= use[i];
+		}
+		if (!any)
 			continue;
 		cell_centre(&c, v, &rad);
 		d = tr_num_angle(axis, v);
-		if (d - rad > rout || d + rad <= rin)
-			continue;
-		if (q->method == TR_NUM_QUAD_NEAREST) {
-			cell_get(&e, k, &c, 1);
-			if (c.sample == TR_NUM_NONE)
+		for (i = 0; i < nr; i++) {
+			if (!use[i])
 				continue;
+			if (d - rad > rout[i] || d + rad <= rin[i]) {
+				use[i] = 0;
+				continue;
+			}
+			if (q->method == TR_NUM_QUAD_NEAREST && !resolved) {
+				cell_get(&e, k, &c, 1);
+				resolved = 1;
+			}
+			if (c.sample == TR_NUM_NONE) {
+				use[i] = 0;
+				continue;
+			}
+			if (d + rad <= rout[i] && d - rad > rin[i])
+				frac[i] = 1;
+			else {
+				frac[i] = -1;	/* split below */
+				split = 1;
+			}
 		}
-		lcell = tr_num_sector_lambda_sr(c.th_lo, c.th_hi,
-		    c.ph_hi - c.ph_lo);
-		if (d + rad <= rout && d - rad > rin) {
-			frac = 1;
-		} else {
+		if (split) {
 			double u0 = pow(sin(c.th_lo * TR_NUM_D2R), 2);
 			double u1 = pow(sin(c.th_hi * TR_NUM_D2R), 2);
-			double span = c.ph_hi - c.ph_lo, cp[SUB];
-			int m = sub_count(&c);
+			double span = c.ph_hi - c.ph_lo;
 
+			m = sub_count(&c);
 			/* Equal-Lambda sub-cells: uniform in sin^2 theta and
 			 * phi; inside when cos(r_out) <= dot < cos(r_in). */
 			for (b = 0; b < m; b++) {
@@ -289,25 +355,69 @@ tr_num_cone_integral(const struct tr_num_quad *q,
 
 				cp[b] = axis[0] * cos(ph) + axis[1] * sin(ph);
 			}
+			sort_small(cp, m);
 			for (a = 0; a < m; a++) {
 				double u = u0 + (a + 0.5) * (u1 - u0) / m;
 				double st = sqrt(u), ct = sqrt(1 - u) * axis[2];
 
-				for (b = 0; b < m; b++) {
-					double dot = st * cp[b] + ct;
+				for (i = 0; i < nr; i++) {
+					int in;
 
-					inside += dot >= cout && dot < cin;
+					if (!use[i] || frac[i] >= 0)
+						continue;
+					in = n_at_least(cp, m, st, ct, cout[i]) -
+					    n_at_least(cp, m, st, ct, cin[i]);
+					inside[i] += in > 0 ? in : 0;
 				}
 			}
-			frac = (double)inside / (double)(m * m);
 		}
-		sum += inc->value[c.sample] * lcell * frac;
-		lam += lcell * frac;
+		for (i = 0; i < nr; i++) {
+			if (!use[i])
+				continue;
+			lcell = tr_num_sector_lambda_sr(c.th_lo, c.th_hi,
+			    c.ph_hi - c.ph_lo);
+			if (frac[i] < 0)
+				frac[i] = (double)inside[i] / (double)(m * m);
+			sum[i] += inc->value[c.sample] * lcell * frac[i];
+			lam[i] += lcell * frac[i];
+		}
 	}
 	tr_num_eval_release(&e);
-	*integral = sum;
-	if (lambda_sr != NULL)
-		*lambda_sr = lam;
+	for (i = 0; i < nr; i++) {
+		integral[i] = sum[i];
+		if (lambda_sr != NULL)
+			lambda_sr[i] = lam[i];
+	}
+	return 0;
+}
+
+int
+tr_num_cone_integral(const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
+    double r_in_deg, double r_out_deg, double *integral, double *lambda_sr,
+    struct tr_err *err)
+{
+	return cones(q, inc, theta_c_deg, phi_c_deg, &r_in_deg, &r_out_deg,
+	    1, integral, lambda_sr, err);
+}
+
+int
+tr_num_cone_annulus(const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
+    double r_cone_deg, double r_out_deg, double *cone, double *cone_sr,
+    double *annulus, double *annulus_sr, struct tr_err *err)
+{
+	double r_in[2] = { -1, r_cone_deg }, r_out[2] = { r_cone_deg, r_out_deg };
+	double in[2], sr[2];
+	int rc;
+
+	if ((rc = cones(q, inc, theta_c_deg, phi_c_deg, r_in, r_out, 2, in,
+	    sr, err)) < 0)
+		return rc;
+	*cone = in[0];
+	*cone_sr = sr[0];
+	*annulus = in[1];
+	*annulus_sr = sr[1];
 	return 0;
 }
 

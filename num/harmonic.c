@@ -252,8 +252,13 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 		cph[k] = cos(a);
 		sph[k] = sin(a);
 	}
+	/* Samples all at theta_c (one ring) make every t term 0, so the
+	 * radial system's first t column has a zero diagonal and solve()
+	 * would refuse it after summing it: skip to the plain fit. */
+	for (k = 0; k < n && theta_deg[idx ? idx[k] : k] - thc == 0; k++)
+		;
 	rc = 1;
-	for (radial = 1; radial >= 0 && rc == 1; radial--) {
+	for (radial = k < n; radial >= 0 && rc == 1; radial--) {
 		p = radial ? 2 * h : h;
 		need = radial ? 2 * p : h;
 		if (n < need)

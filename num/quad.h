@@ -90,6 +90,14 @@ int	tr_num_cone_integral(const struct tr_num_quad *q,
 	    const struct tr_incidence *inc, double theta_c_deg,
 	    double phi_c_deg, double r_in_deg, double r_out_deg,
 	    double *integral, double *lambda_sr, struct tr_err *err);
+/* The cone (-1, r_cone] and the annulus (r_cone, r_out] around one axis
+ * in one pass over the cells: the very numbers of the two
+ * tr_num_cone_integral calls, made in about the time of one. */
+int	tr_num_cone_annulus(const struct tr_num_quad *q,
+	    const struct tr_incidence *inc, double theta_c_deg,
+	    double phi_c_deg, double r_cone_deg, double r_out_deg,
+	    double *cone, double *cone_sr, double *annulus,
+	    double *annulus_sr, struct tr_err *err);
 
 /* --- nearest neighbour on the hemisphere (num/nn.c) ------------------ */
 

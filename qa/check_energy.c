@@ -379,11 +379,9 @@ split_one(const struct tr_qa__ctx *c, const struct tr_qa__set *s, size_t j,
 	double ic, lc, ia, la, fbg, rs;
 	int rc;
 
-	if ((rc = tr_num_cone_integral(q, inc, th, ph, -1,
-	    p->cone_half_angle_deg, &ic, &lc, err)) < 0)
-		return rc;
-	if ((rc = tr_num_cone_integral(q, inc, th, ph, p->cone_half_angle_deg,
-	    p->cone_half_angle_deg + p->cone_bg_width_deg, &ia, &la, err)) < 0)
+	if ((rc = tr_num_cone_annulus(q, inc, th, ph, p->cone_half_angle_deg,
+	    p->cone_half_angle_deg + p->cone_bg_width_deg, &ic, &lc, &ia, &la,
+	    err)) < 0)
 		return rc;
 	if (la > 0)
 		fbg = ia / la;
