@@ -1,5 +1,6 @@
 T(num_accepts_plain)
 T(num_rejects_junk)
+T(num_parse_matches_strtod)
 T(buf_caps_growth)
 T(buf_f64_roundtrip)
 T(hash_known_vectors)

@@ -1,6 +1,8 @@
 /* test_common.c - strict numbers, buffers, hashes. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "common/buf.h"
 #include "common/hash.h"
@@ -50,6 +52,94 @@ num_rejects_junk(void)
 	CHECK_INT(tr_parse_long("99999999999999999999", 0, 100, &l, &why),
 	    -1);
 	CHECK_STR(why, "out of range");
+}
+
+/* tr_parse_double against libc's strtod (correctly rounded): the same
+ * bits for every plain decimal it accepts (its fast path for short
+ * mantissas and small exponents, and the tokens beyond it), the same
+ * refusal of malformed ones.  The tokens come from a fixed LCG: mantissas
+ * of 1 to 24 digits with leading zeros, a point anywhere, exponents from
+ * -40 to 40, signs; values near powers of two and halfway cases. */
+static unsigned long
+lcg(unsigned long *st)
+{
+	*st = *st * 6364136223846793005UL + 1442695040888963407UL;
+	return *st >> 33;
+}
+
+void
+num_parse_matches_strtod(void)
+{
+	static const char *const fixed[] = {
+		"0", "-0", "+0", "0.0", "-0.0", ".5", "5.", "-.5e-3", "1e22",
+		"1e23", "9007199254740992", "9007199254740993",
+		"9007199254740994e-5", "4.35", "0.1", "0.3", "2.675",
+		"1.7976931348623157e308", "2.2250738585072014e-308", "4.9e-324",
+		"0.000000000000000000000000001", "123456789012345678901",
+		"0.15915494309189535", "3.141592653589793238462643383279",
+		"1e-22", "1e-23", "00000000000000000000000000001.5",
+		"1.00000000000000000000000000000", "0e999999999", "8.5e+01",
+		"0.2e0", "6.02214076E23"
+	};
+	static const char *const bad[] = {
+		"1e", "1e+", "1e-", ".", "+", "-", "1..2", "1e5.5", "--1",
+		"1-", "+-1", "1e5e5", ".e5", "1.2.3", "e", "1E+-5"
+	};
+	char tok[64], *end;
+	const char *why = NULL;
+	unsigned long st = 12345;
+	double v, w;
+	size_t i;
+	int k, n;
+
+	for (i = 0; i < sizeof(fixed) / sizeof(fixed[0]); i++) {
+		w = strtod(fixed[i], &end);
+		CHECK_INT(tr_parse_double(fixed[i], -HUGE_VAL, HUGE_VAL, &v,
+		    &why), 0);
+		CHECK(memcmp(&v, &w, sizeof(v)) == 0);
+	}
+	for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+		CHECK_INT(tr_parse_double(bad[i], -HUGE_VAL, HUGE_VAL, &v,
+		    &why), -1);
+		CHECK_STR(why, "not a number");
+	}
+	for (i = 0; i < 200000; i++) {
+		int nd = 1 + (int)(lcg(&st) % 24), pt = (int)(lcg(&st) % 26);
+
+		n = 0;
+		if (lcg(&st) % 4 == 0)
+			tok[n++] = lcg(&st) % 2 ? '-' : '+';
+		for (k = 0; k < nd; k++) {
+			if (k == pt)
+				tok[n++] = '.';
+			tok[n++] = (char)('0' + (k == 0 && lcg(&st) % 3 == 0 ?
+			    0 : lcg(&st) % 10));
+		}
+		if (lcg(&st) % 2)
+			n += snprintf(tok + n, sizeof(tok) - (size_t)n, "%s%ld",
+			    lcg(&st) % 2 ? "e" : "E",
+			    (long)(lcg(&st) % 81) - 40);
+		tok[n] = '\0';
+		w = strtod(tok, &end);
+		CHECK_INT(tr_parse_double(tok, -HUGE_VAL, HUGE_VAL, &v, &why),
+		    0);
+		if (memcmp(&v, &w, sizeof(v)) != 0) {
+			test_fail(__FILE__, __LINE__, "'%s': %a, strtod %a",
+			    tok, v, w);
+			return;
+		}
+	}
+	/* doubles printed with 17 digits read back to themselves */
+	for (i = 0; i < 100000; i++) {
+		double x = (double)lcg(&st) / (double)(1UL << 31) *
+		    pow(10, (double)(lcg(&st) % 30) - 15);
+
+		snprintf(tok, sizeof(tok), "%.*g", 1 + (int)(i % 17), x);
+		w = strtod(tok, &end);
+		CHECK_INT(tr_parse_double(tok, -HUGE_VAL, HUGE_VAL, &v, &why),
+		    0);
+		CHECK(memcmp(&v, &w, sizeof(v)) == 0);
+	}
 }
 
 void
