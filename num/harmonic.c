@@ -104,18 +104,23 @@ basis(double c1, double s1, double t, int M, int radial, double *row)
 }
 
 /* Solve the normal equations of the samples with p unknowns into x.
- * 0, 1 when ill-conditioned. */
+ * 0, 1 when ill-conditioned.  mat's rows are ps = p rounded up to 4
+ * apart and row holds ps values, so that every row of the lower triangle
+ * is summed in whole fours (the slots past the diagonal get products
+ * nothing reads). */
 static int
 solve(const double *th, const double *cph, const double *sph,
     const double *v, const size_t *idx, size_t n, double thc, int M,
     int radial, size_t p, double *restrict mat, double *restrict rhs,
     double *restrict row, double *x, double *rms)
 {
-	size_t i, j, k;
+	size_t i, j, k, ps = (p + 3) & ~(size_t)3;
 	double ss = 0, *sc = x;		/* x holds the scales until solved */
 
-	memset(mat, 0, p * p * sizeof(double));
+	memset(mat, 0, p * ps * sizeof(double));
 	memset(rhs, 0, p * sizeof(double));
+	for (i = p; i < ps; i++)
+		row[i] = 0;
 	for (k = 0; k < n; k++) {
 		size_t s = idx ? idx[k] : k;
 		double vs = v[s];
@@ -125,45 +130,43 @@ solve(const double *th, const double *cph, const double *sph,
 		 * before; the rows' products no longer wait for a store
 		 * that might have changed row (restrict) */
 		for (i = 0; i < p; i++) {
-			double ri = row[i], *mi = mat + i * p;
+			double ri = row[i], *mi = mat + i * ps;
 
 			rhs[i] += ri * vs;
-			for (j = 0; j + 4 <= i + 1; j += 4) {	/* in pairs */
+			for (j = 0; j <= i; j += 4) {
 				mi[j] += ri * row[j];
 				mi[j + 1] += ri * row[j + 1];
 				mi[j + 2] += ri * row[j + 2];
 				mi[j + 3] += ri * row[j + 3];
 			}
-			for (; j <= i; j++)
-				mi[j] += ri * row[j];
 		}
 	}
 	for (i = 0; i < p; i++) {
-		if (!(mat[i * p + i] > 0))
+		if (!(mat[i * ps + i] > 0))
 			return 1;
-		sc[i] = 1 / sqrt(mat[i * p + i]);
+		sc[i] = 1 / sqrt(mat[i * ps + i]);
 	}
 	for (i = 0; i < p; i++) {
 		for (j = 0; j <= i; j++)
-			mat[i * p + j] *= sc[i] * sc[j];
+			mat[i * ps + j] *= sc[i] * sc[j];
 		rhs[i] *= sc[i];
 	}
 	/* Cholesky L L^T of the lower triangle, in place. */
 	for (j = 0; j < p; j++) {
-		double d = mat[j * p + j];
+		double d = mat[j * ps + j];
 
 		for (k = 0; k < j; k++)
-			d -= mat[j * p + k] * mat[j * p + k];
+			d -= mat[j * ps + k] * mat[j * ps + k];
 		if (!(d > PIVOT_MIN))
 			return 1;
 		d = sqrt(d);
-		mat[j * p + j] = d;
+		mat[j * ps + j] = d;
 		for (i = j + 1; i < p; i++) {
-			double e = mat[i * p + j];
+			double e = mat[i * ps + j];
 
 			for (k = 0; k < j; k++)
-				e -= mat[i * p + k] * mat[j * p + k];
-			mat[i * p + j] = e / d;
+				e -= mat[i * ps + k] * mat[j * ps + k];
+			mat[i * ps + j] = e / d;
 		}
 	}
 	/* L y = rhs, then L^T z = y, x = sc z. */
@@ -171,15 +174,15 @@ solve(const double *th, const double *cph, const double *sph,
 		double e = rhs[i];
 
 		for (k = 0; k < i; k++)
-			e -= mat[i * p + k] * rhs[k];
-		rhs[i] = e / mat[i * p + i];
+			e -= mat[i * ps + k] * rhs[k];
+		rhs[i] = e / mat[i * ps + i];
 	}
 	for (i = p; i-- > 0;) {
 		double e = rhs[i];
 
 		for (k = i + 1; k < p; k++)
-			e -= mat[k * p + i] * rhs[k];
-		rhs[i] = e / mat[i * p + i];
+			e -= mat[k * ps + i] * rhs[k];
+		rhs[i] = e / mat[i * ps + i];
 	}
 	for (i = 0; i < p; i++)
 		x[i] = rhs[i] * sc[i];
@@ -196,12 +199,19 @@ solve(const double *th, const double *cph, const double *sph,
 	return 0;
 }
 
+/* Doubles of solve()'s matrix for p unknowns. */
+static size_t
+buf_mat_len(size_t p)
+{
+	return p * ((p + 3) & ~(size_t)3);
+}
+
 int
 tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
     const double *value, const size_t *idx, size_t n, int m_max,
     struct tr_num_harm *out, struct tr_err *err)
 {
-	size_t k, h, p, need;
+	size_t k, h, p, ps, mat, need;
 	double *buf = NULL, *ph, *cph, *sph, thc = 0, rms = 0;
 	int rc, radial, m;
 
@@ -229,15 +239,17 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 	thc /= (double)n;
 	out->theta_c_deg = thc;
 	p = 2 * h;
-	/* phases (n), matrix (p p), rhs, row, x (p each), then each
-	 * sample's cos and sin of phi (n each), worked out once for every
-	 * pass of every fit (the azimuths' buckets first, in the same
+	ps = (p + 3) & ~(size_t)3;
+	/* phases (n), matrix (p rows of ps), rhs (p), row (ps), x (p), then
+	 * each sample's cos and sin of phi (n each), worked out once for
+	 * every pass of every fit (the azimuths' buckets first, in the same
 	 * space) */
-	if ((buf = malloc((n + p * p + 3 * p + 2 * n) * sizeof(double))) ==
+	mat = buf_mat_len(p);
+	if ((buf = malloc((n + mat + 3 * ps + 2 * n) * sizeof(double))) ==
 	    NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	ph = buf;
-	cph = buf + n + p * p + 3 * p;
+	cph = buf + n + mat + 3 * ps;
 	sph = cph + n;
 	for (k = 0; k < n; k++)
 		ph[k] = tr_num_wrap360(phi_deg[idx ? idx[k] : k]);
@@ -264,13 +276,13 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 		if (n < need)
 			continue;
 		rc = solve(theta_deg, cph, sph, value, idx, n, thc, m_max,
-		    radial, p, buf + n, buf + n + p * p, buf + n + p * p + p,
-		    buf + n + p * p + 2 * p, &rms);
+		    radial, p, buf + n, buf + n + mat, buf + n + mat + ps,
+		    buf + n + mat + 2 * ps, &rms);
 		if (rc == 0)
 			out->radial = radial;
 	}
 	if (rc == 0) {
-		const double *x = buf + n + p * p + 2 * p;
+		const double *x = buf + n + mat + 2 * ps;
 
 		out->a[0] = x[0];
 		for (m = 1; m <= m_max; m++) {
