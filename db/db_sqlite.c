@@ -120,8 +120,17 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	if (sqlite3_exec(conn, "PRAGMA foreign_keys = ON", NULL, NULL, NULL)
 	    != SQLITE_OK)
 		return open_err(conn, path, err);
+	/* A new registry gets 8 KiB pages (an existing one keeps its own:
+	 * the pragma changes nothing once the file has tables): a submit is
+	 * mostly BLOBs, and 8 KiB pages halve its page writes to the WAL and
+	 * the checkpoint's reads back (30 x 5000 samples: 8 923 pwrite and
+	 * 3 849 pread calls became 3 889 and 1 955) for about 4 % more file.
+	 * Statement journals (a multi-row write inside the submit's
+	 * transaction) stay in memory instead of a temporary file. */
 	if (!(flags & TR_DB_READONLY) && sqlite3_exec(conn,
-	    "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL",
+	    "PRAGMA page_size = 8192; "
+	    "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; "
+	    "PRAGMA temp_store = MEMORY",
 	    NULL, NULL, NULL) != SQLITE_OK)
 		return open_err(conn, path, err);
 	/* Reads through a memory map of the file instead of a pread and
