@@ -105,7 +105,7 @@ basis(double c1, double s1, double t, int M, int radial, double *row)
 
 /* Solve the normal equations of the samples with p unknowns into x.
  * 0, 1 when ill-conditioned.  mat's rows are ps = p rounded up to 4
- * apart and row holds 2 ps values (two samples' rows), so that every row of the lower triangle
+ * apart and row holds 4 ps values (four samples' rows), so that every row of the lower triangle
  * is summed in whole fours (the slots past the diagonal get products
  * nothing reads). */
 static int
@@ -115,37 +115,50 @@ solve(const double *th, const double *cph, const double *sph,
     double *restrict row, double *x, double *rms)
 {
 	size_t i, j, k, ps = (p + 3) & ~(size_t)3;
-	double *restrict row2 = row + ps;
 	double ss = 0, *sc = x;		/* x holds the scales until solved */
 
 	memset(mat, 0, p * ps * sizeof(double));
 	memset(rhs, 0, p * sizeof(double));
 	for (i = p; i < ps; i++)
-		row[i] = row2[i] = 0;
-	/* Two samples at a time: each element gets the first's product,
-	 * then the second's, the very sums of one sample at a time; the
-	 * rows' products no longer wait for a store that might have
-	 * changed row (restrict). */
-	for (k = 0; k + 1 < n; k += 2) {
-		size_t s = idx ? idx[k] : k, s2 = idx ? idx[k + 1] : k + 1;
-		double vs = v[s], vs2 = v[s2];
+		row[i] = row[ps + i] = row[2 * ps + i] = row[3 * ps + i] = 0;
+	/* Four samples at a time: each element gets the first's product,
+	 * then the second's, and so on, the very sums of one sample at a
+	 * time; the rows' products no longer wait for a store that might
+	 * have changed a row (restrict). */
+	for (k = 0; k + 3 < n; k += 4) {
+		const double *r0 = row, *r1 = row + ps, *r2 = row + 2 * ps;
+		const double *r3 = row + 3 * ps;
+		double vk[4];
+		int q;
 
-		basis(cph[k], sph[k], th[s] - thc, M, radial, row);
-		basis(cph[k + 1], sph[k + 1], th[s2] - thc, M, radial, row2);
+		for (q = 0; q < 4; q++) {
+			size_t s = idx ? idx[k + (size_t)q] : k + (size_t)q;
+
+			vk[q] = v[s];
+			basis(cph[k + (size_t)q], sph[k + (size_t)q], th[s] - thc,
+			    M, radial, row + (size_t)q * ps);
+		}
 		for (i = 0; i < p; i++) {
-			double ri = row[i], ri2 = row2[i], *mi = mat + i * ps;
+			double a0 = r0[i], a1 = r1[i], a2 = r2[i], a3 = r3[i];
+			double *mi = mat + i * ps;
 
-			rhs[i] += ri * vs;
-			rhs[i] += ri2 * vs2;
-			for (j = 0; j <= i; j += 4) {
-				mi[j] += ri * row[j];
-				mi[j] += ri2 * row2[j];
-				mi[j + 1] += ri * row[j + 1];
-				mi[j + 1] += ri2 * row2[j + 1];
-				mi[j + 2] += ri * row[j + 2];
-				mi[j + 2] += ri2 * row2[j + 2];
-				mi[j + 3] += ri * row[j + 3];
-				mi[j + 3] += ri2 * row2[j + 3];
+			rhs[i] += a0 * vk[0];
+			rhs[i] += a1 * vk[1];
+			rhs[i] += a2 * vk[2];
+			rhs[i] += a3 * vk[3];
+			for (j = 0; j <= i; j += 2) {
+				double e0 = mi[j], e1 = mi[j + 1];
+
+				e0 += a0 * r0[j];
+				e1 += a0 * r0[j + 1];
+				e0 += a1 * r1[j];
+				e1 += a1 * r1[j + 1];
+				e0 += a2 * r2[j];
+				e1 += a2 * r2[j + 1];
+				e0 += a3 * r3[j];
+				e1 += a3 * r3[j + 1];
+				mi[j] = e0;
+				mi[j + 1] = e1;
 			}
 		}
 	}
@@ -265,16 +278,16 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 	out->theta_c_deg = thc;
 	p = 2 * h;
 	ps = (p + 3) & ~(size_t)3;
-	/* phases (n), matrix (p rows of ps), rhs (p), rows (2 ps), x (p), then
+	/* phases (n), matrix (p rows of ps), rhs (p), rows (4 ps), x (p), then
 	 * each sample's cos and sin of phi (n each), worked out once for
 	 * every pass of every fit (the azimuths' buckets first, in the same
 	 * space) */
 	mat = buf_mat_len(p);
-	if ((buf = malloc((n + mat + 4 * ps + 2 * n) * sizeof(double))) ==
+	if ((buf = malloc((n + mat + 6 * ps + 2 * n) * sizeof(double))) ==
 	    NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	ph = buf;
-	cph = buf + n + mat + 4 * ps;
+	cph = buf + n + mat + 6 * ps;
 	sph = cph + n;
 	for (k = 0; k < n; k++)
 		ph[k] = tr_num_wrap360(phi_deg[idx ? idx[k] : k]);
@@ -302,12 +315,12 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 			continue;
 		rc = solve(theta_deg, cph, sph, value, idx, n, thc, m_max,
 		    radial, p, buf + n, buf + n + mat, buf + n + mat + ps,
-		    buf + n + mat + 3 * ps, &rms);
+		    buf + n + mat + 5 * ps, &rms);
 		if (rc == 0)
 			out->radial = radial;
 	}
 	if (rc == 0) {
-		const double *x = buf + n + mat + 3 * ps;
+		const double *x = buf + n + mat + 5 * ps;
 
 		out->a[0] = x[0];
 		for (m = 1; m <= m_max; m++) {
