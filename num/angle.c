@@ -1,5 +1,7 @@
 /* angle.c - azimuths and directions on the unit sphere. */
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "num/angle.h"
 
@@ -71,4 +73,86 @@ tr_num_dirkey_cmp(const void *pa, const void *pb)
 	if (a->phi_deg != b->phi_deg)
 		return a->phi_deg < b->phi_deg ? -1 : 1;
 	return a->index < b->index ? -1 : a->index > b->index;
+}
+
+/* a < b in the order of tr_num_dirkey_cmp */
+static int
+key_lt(const struct tr_num_dirkey *a, const struct tr_num_dirkey *b)
+{
+	if (a->theta_deg != b->theta_deg)
+		return a->theta_deg < b->theta_deg;
+	if (a->phi_deg != b->phi_deg)
+		return a->phi_deg < b->phi_deg;
+	return a->index < b->index;
+}
+
+int
+tr_num_dirkey_sort(struct tr_num_dirkey *keys, size_t n)
+{
+	struct tr_num_dirkey *tmp, *src, *dst, *t;
+	size_t *run, nrun = 0, i, j, r;
+
+	if (n < 2)
+		return 0;
+	tmp = malloc(n * sizeof(*tmp));
+	run = malloc((n + 1) * sizeof(*run));
+	if (tmp == NULL || run == NULL) {
+		free(tmp);
+		free(run);
+		qsort(keys, n, sizeof(*keys), tr_num_dirkey_cmp);
+		return -1;
+	}
+	/* runs: strictly rising, or strictly falling (then reversed; the
+	 * order is total, so no two keys are equal) */
+	for (i = 0; i < n; i = j) {
+		run[nrun++] = i;
+		j = i + 1;
+		if (j < n && key_lt(&keys[j], &keys[i])) {
+			while (j < n && key_lt(&keys[j], &keys[j - 1]))
+				j++;
+			for (r = 0; r < (j - i) / 2; r++) {
+				struct tr_num_dirkey x = keys[i + r];
+
+				keys[i + r] = keys[j - 1 - r];
+				keys[j - 1 - r] = x;
+			}
+		} else
+			while (j < n && key_lt(&keys[j - 1], &keys[j]))
+				j++;
+	}
+	run[nrun] = n;
+	src = keys;
+	dst = tmp;
+	while (nrun > 1) {
+		size_t m = 0;
+
+		for (r = 0; r + 1 < nrun; r += 2) {
+			size_t a = run[r], am = run[r + 1], b = am;
+			size_t bm = run[r + 2], o = a;
+
+			while (a < am && b < bm)
+				dst[o++] = key_lt(&src[b], &src[a]) ? src[b++] :
+				    src[a++];
+			while (a < am)
+				dst[o++] = src[a++];
+			while (b < bm)
+				dst[o++] = src[b++];
+			run[m++] = run[r];
+		}
+		if (r < nrun) {		/* an odd run left: copied over */
+			memcpy(dst + run[r], src + run[r],
+			    (run[r + 1] - run[r]) * sizeof(*src));
+			run[m++] = run[r];
+		}
+		run[m] = n;
+		nrun = m;
+		t = src;
+		src = dst;
+		dst = t;
+	}
+	if (src != keys)
+		memcpy(keys, src, n * sizeof(*keys));
+	free(tmp);
+	free(run);
+	return 0;
 }

@@ -24,5 +24,11 @@ struct tr_num_dirkey {
 	size_t	index;
 };
 int	tr_num_dirkey_cmp(const void *a, const void *b);
+/* Sort keys[0..n-1] by tr_num_dirkey_cmp: the one order qsort gives (the
+ * comparison is total), found faster when the keys come in runs, as the
+ * rings of a measurement file do (each run, rising or falling, found in
+ * one pass, then runs merged pairwise).  Returns 0, or -1 when out of
+ * memory (keys then sorted by qsort). */
+int	tr_num_dirkey_sort(struct tr_num_dirkey *keys, size_t n);
 
 #endif

@@ -222,7 +222,7 @@ tr_num_quad_build(struct tr_num_quad *q, const struct tr_incidence *inc,
 	    i++)
 		;
 	if (i < n)
-		qsort(keys, n, sizeof(*keys), tr_num_dirkey_cmp);
+		(void)tr_num_dirkey_sort(keys, n);	/* qsort's order */
 	nr = 0;
 	for (i = 0; i < n; i++) {
 		if (i == 0 || keys[i].theta_deg - q->ring[nr - 1].theta_deg >

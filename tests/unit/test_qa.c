@@ -8,6 +8,7 @@
 
 #include "common/model.h"
 #include "ingest/ingest.h"
+#include "num/angle.h"
 #include "num/curve.h"
 #include "num/harmonic.h"
 #include "num/quad.h"
@@ -1510,4 +1511,48 @@ qa_run_some_prefix(void)
 	tr_qa_run_release(&some);
 	tr_qa_run_release(&none);
 	tr_submission_free(s);
+}
+
+/* tr_num_dirkey_sort gives qsort's order (the comparison is total) on
+ * rings in file order, falling rings, a shuffle, ties of theta and phi
+ * broken by the index, and signed zeros. */
+void
+num_dirkey_sort_as_qsort(void)
+{
+	enum { N = 3000 };
+	static struct tr_num_dirkey a[N], b[N];
+	unsigned long st = 7;
+	size_t i, n;
+	int pass;
+
+	for (pass = 0; pass < 5; pass++) {
+		n = pass == 4 ? 1 + pass : N;
+		for (i = 0; i < n; i++) {
+			st = st * 6364136223846793005UL + 1442695040888963407UL;
+			switch (pass) {
+			case 0:		/* rings, each rising in phi */
+				a[i].theta_deg = (double)(i / 60) * 2.5;
+				a[i].phi_deg = (double)(i % 60) * 6;
+				break;
+			case 1:		/* rings falling in theta */
+				a[i].theta_deg = 90 - (double)(i / 60) * 2.5;
+				a[i].phi_deg = (double)((i + 17) % 60) * 6;
+				break;
+			case 2:		/* shuffled, with ties */
+				a[i].theta_deg = (double)((st >> 33) % 7);
+				a[i].phi_deg = (double)((st >> 40) % 5);
+				break;
+			default:	/* signed zeros, ties, any order */
+				a[i].theta_deg = (st >> 35) % 2 ? 0.0 : -0.0;
+				a[i].phi_deg = (st >> 37) % 2 ? 0.0 : -0.0;
+				break;
+			}
+			a[i].index = (pass == 2 ? n - 1 - i : i);
+		}
+		memcpy(b, a, n * sizeof(*a));
+		qsort(b, n, sizeof(*b), tr_num_dirkey_cmp);
+		CHECK_INT(tr_num_dirkey_sort(a, n), 0);
+		for (i = 0; i < n; i++)
+			CHECK_INT(a[i].index, b[i].index);
+	}
 }
