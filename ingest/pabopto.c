@@ -467,6 +467,36 @@ cell_cmp(const void *a, const void *b)
 	return (x->i > y->i) - (x->i < y->i);
 }
 
+/* Sort c by cell_cmp.  The cells' numbers (below 2^53) are exact as
+ * doubles, so the order of (kt, kp, i) is that of the direction keys
+ * (kt, kp, i), which tr_num_dirkey_sort finds in the file's runs (its
+ * rings) faster than qsort: the same order, cell_cmp being total. */
+static void
+sort_cells(struct cell *c, size_t n)
+{
+	struct tr_num_dirkey *k;
+	size_t i;
+
+	if ((k = malloc((n ? n : 1) * sizeof(*k))) == NULL) {
+		qsort(c, n, sizeof(*c), cell_cmp);
+		return;
+	}
+	for (i = 0; i < n; i++) {
+		k[i].theta_deg = (double)c[i].kt;
+		k[i].phi_deg = (double)c[i].kp;
+		k[i].index = c[i].i;
+	}
+	if (tr_num_dirkey_sort(k, n) == 0)
+		for (i = 0; i < n; i++) {
+			c[i].kt = (long long)k[i].theta_deg;
+			c[i].kp = (long long)k[i].phi_deg;
+			c[i].i = k[i].index;
+		}
+	else
+		qsort(c, n, sizeof(*c), cell_cmp);
+	free(k);
+}
+
 static struct cell
 cell_of(const struct rec *r, size_t i)
 {
@@ -567,7 +597,7 @@ check_duplicates(struct pab *p, struct tr_err *err)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	for (i = 0; i < p->n; i++)
 		c[i] = cell_of(&p->r[i], i);
-	qsort(c, p->n, sizeof(*c), cell_cmp);
+	sort_cells(c, p->n);
 	if (!may_have_twins(c, p->n)) {
 		free(c);
 		return 0;
