@@ -1,6 +1,9 @@
 #!/bin/sh
 # run.sh - throughput benchmarks, as ratios to a bare strtod loop.
-# Usage: sh bench/run.sh BUILD
+# Usage: sh bench/run.sh [--core] BUILD
+#   --core: the core pipeline's rows only (parse, submit, audit, Klems,
+#   luminance images, exports, the Klems path and their table), without
+#   the catalog and HTTP benchmarks that follow them.
 #   Writes a large synthetic BTDF set (30 PAB-Opto files of about 5000
 #   samples) with BUILD/mkexample into a temporary directory, runs
 #   BUILD/bench-parse on it (strtod vs tr_ingest_pabopto), then times
@@ -22,8 +25,13 @@
 # elsewhere).
 set -eu
 
+core_only=0
+if [ "${1:-}" = --core ]; then
+	core_only=1
+	shift
+fi
 if [ $# -ne 1 ]; then
-	echo "usage: sh bench/run.sh BUILD" >&2
+	echo "usage: sh bench/run.sh [--core] BUILD" >&2
 	exit 2
 fi
 build=$1
@@ -288,6 +296,8 @@ awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
 		    m145 / 1024, e145 * 100
 	print ""
 }'
+
+[ "$core_only" -eq 0 ] || exit 0
 
 # The catalog page of a 145-incidence product, cold and cached
 # (bench/catalog.sh).
