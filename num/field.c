@@ -1,7 +1,9 @@
 /* field.c - one incidence's BSDF as a function of outgoing direction:
  * evaluation between samples, the quadrature cells, integrals over cones
  * and annuli, and the largest hole in the covered hemisphere. */
+#include <assert.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -233,53 +235,118 @@ sub_count(const struct tr_num_cell *c)
 	return m < 4 ? 4 : m > SUB ? SUB : m;
 }
 
-int
-tr_num_cone_integral(const struct tr_num_quad *q,
-    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
-    double r_in_deg, double r_out_deg, double *integral, double *lambda_sr,
+/* Sort the m <= SUB values of x ascending (insertion). */
+static void
+sort_small(double *x, int m)
+{
+	int i, j;
+
+	for (i = 1; i < m; i++) {
+		double t = x[i];
+
+		for (j = i; j > 0 && x[j - 1] > t; j--)
+			x[j] = x[j - 1];
+		x[j] = t;
+	}
+}
+
+/* How many b have st * cp[b] + ct >= c, cp ascending, st >= 0: the
+ * computed dot is monotone in cp[b] (a product by st >= 0 and a sum,
+ * each rounded, keep the order), so those b are a suffix of cp, found by
+ * bisection with the dot worked out exactly as a loop over every b
+ * would; hence (count at cos r_out) - (count at cos r_in) is the number
+ * of sub-cells with cos r_out <= dot < cos r_in. */
+static int
+n_at_least(const double *cp, int m, double st, double ct, double c)
+{
+	int lo = 0, hi = m;	/* the first b at or above c is in lo..hi */
+
+	while (lo < hi) {
+		int mid = lo + (hi - lo) / 2;
+
+		if (st * cp[mid] + ct >= c)
+			hi = mid;
+		else
+			lo = mid + 1;
+	}
+	return m - lo;
+}
+
+/* The integrals of nr regions around one axis, region i the directions
+ * at (r_in[i], r_out[i]] degrees from it, in one pass over the cells:
+ * each region's sum is the same, term by term and in the same order, as
+ * a pass of its own would make, and a cell crossing the boundaries of
+ * several regions is split into sub-cells once. */
+#define NR_MAX	2
+static int
+cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
+    double theta_c_deg, double phi_c_deg, const double *r_in_deg,
+    const double *r_out_deg, int nr, double *integral, double *lambda_sr,
     struct tr_err *err)
 {
 	struct tr_num_eval e;
 	struct tr_num_cell c;
-	double axis[3], v[3], rin = r_in_deg * TR_NUM_D2R, cout, cin;
-	double rout = r_out_deg * TR_NUM_D2R, sum = 0, lam = 0;
+	double axis[3], v[3], rin[NR_MAX], rout[NR_MAX], cout[NR_MAX];
+	double cin[NR_MAX], sum[NR_MAX], lam[NR_MAX];
 	size_t k, nc;
-	int rc, a, b;
+	int rc, a, b, i;
 
+	assert(nr >= 1 && nr <= NR_MAX);
 	if ((rc = tr_num_eval_init(&e, q, inc, err)) < 0)
 		return rc;
 	tr_num_dir(theta_c_deg, phi_c_deg, axis);
-	cout = cos(fmin(rout, TR_NUM_PI));
-	cin = rin < 0 ? 2.0 : cos(rin);
+	for (i = 0; i < nr; i++) {
+		rin[i] = r_in_deg[i] * TR_NUM_D2R;
+		rout[i] = r_out_deg[i] * TR_NUM_D2R;
+		cout[i] = cos(fmin(rout[i], TR_NUM_PI));
+		cin[i] = rin[i] < 0 ? 2.0 : cos(rin[i]);
+		sum[i] = lam[i] = 0;
+	}
 	nc = tr_num_n_cells(q);
 	for (k = 0; k < nc; k++) {
-		double d, rad, lcell, frac;
-		int inside = 0;
+		double d, rad, lcell, frac[NR_MAX], cp[SUB];
+		int use[NR_MAX], any = 0, split = 0, resolved = 0;
+		int inside[NR_MAX] = { 0 }, m = 0;
 
 		cell_get(&e, k, &c, 0);
 		/* Angles from the axis are at least the theta difference. */
-		if (c.th_lo - theta_c_deg > r_out_deg + 1e-6 ||
-		    theta_c_deg - c.th_hi > r_out_deg + 1e-6)
+		for (i = 0; i < nr; i++) {
+			use[i] = !(c.th_lo - theta_c_deg > r_out_deg[i] + 1e-6 ||
+			    theta_c_deg - c.th_hi > r_out_deg[i] + 1e-6);
+			any |= use[i];
+		}
+		if (!any)
 			continue;
 		cell_centre(&c, v, &rad);
 		d = tr_num_angle(axis, v);
-		if (d - rad > rout || d + rad <= rin)
-			continue;
-		if (q->method == TR_NUM_QUAD_NEAREST) {
-			cell_get(&e, k, &c, 1);
-			if (c.sample == TR_NUM_NONE)
+		for (i = 0; i < nr; i++) {
+			if (!use[i])
 				continue;
+			if (d - rad > rout[i] || d + rad <= rin[i]) {
+				use[i] = 0;
+				continue;
+			}
+			if (q->method == TR_NUM_QUAD_NEAREST && !resolved) {
+				cell_get(&e, k, &c, 1);
+				resolved = 1;
+			}
+			if (c.sample == TR_NUM_NONE) {
+				use[i] = 0;
+				continue;
+			}
+			if (d + rad <= rout[i] && d - rad > rin[i])
+				frac[i] = 1;
+			else {
+				frac[i] = -1;	/* split below */
+				split = 1;
+			}
 		}
-		lcell = tr_num_sector_lambda_sr(c.th_lo, c.th_hi,
-		    c.ph_hi - c.ph_lo);
-		if (d + rad <= rout && d - rad > rin) {
-			frac = 1;
-		} else {
+		if (split) {
 			double u0 = pow(sin(c.th_lo * TR_NUM_D2R), 2);
 			double u1 = pow(sin(c.th_hi * TR_NUM_D2R), 2);
-			double span = c.ph_hi - c.ph_lo, cp[SUB];
-			int m = sub_count(&c);
+			double span = c.ph_hi - c.ph_lo;
 
+			m = sub_count(&c);
 			/* Equal-Lambda sub-cells: uniform in sin^2 theta and
 			 * phi; inside when cos(r_out) <= dot < cos(r_in). */
 			for (b = 0; b < m; b++) {
@@ -288,25 +355,69 @@ tr_num_cone_integral(const struct tr_num_quad *q,
 
 				cp[b] = axis[0] * cos(ph) + axis[1] * sin(ph);
 			}
+			sort_small(cp, m);
 			for (a = 0; a < m; a++) {
 				double u = u0 + (a + 0.5) * (u1 - u0) / m;
 				double st = sqrt(u), ct = sqrt(1 - u) * axis[2];
 
-				for (b = 0; b < m; b++) {
-					double dot = st * cp[b] + ct;
+				for (i = 0; i < nr; i++) {
+					int in;
 
-					inside += dot >= cout && dot < cin;
+					if (!use[i] || frac[i] >= 0)
+						continue;
+					in = n_at_least(cp, m, st, ct, cout[i]) -
+					    n_at_least(cp, m, st, ct, cin[i]);
+					inside[i] += in > 0 ? in : 0;
 				}
 			}
-			frac = (double)inside / (double)(m * m);
 		}
-		sum += inc->value[c.sample] * lcell * frac;
-		lam += lcell * frac;
+		for (i = 0; i < nr; i++) {
+			if (!use[i])
+				continue;
+			lcell = tr_num_sector_lambda_sr(c.th_lo, c.th_hi,
+			    c.ph_hi - c.ph_lo);
+			if (frac[i] < 0)
+				frac[i] = (double)inside[i] / (double)(m * m);
+			sum[i] += inc->value[c.sample] * lcell * frac[i];
+			lam[i] += lcell * frac[i];
+		}
 	}
 	tr_num_eval_release(&e);
-	*integral = sum;
-	if (lambda_sr != NULL)
-		*lambda_sr = lam;
+	for (i = 0; i < nr; i++) {
+		integral[i] = sum[i];
+		if (lambda_sr != NULL)
+			lambda_sr[i] = lam[i];
+	}
+	return 0;
+}
+
+int
+tr_num_cone_integral(const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
+    double r_in_deg, double r_out_deg, double *integral, double *lambda_sr,
+    struct tr_err *err)
+{
+	return cones(q, inc, theta_c_deg, phi_c_deg, &r_in_deg, &r_out_deg,
+	    1, integral, lambda_sr, err);
+}
+
+int
+tr_num_cone_annulus(const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
+    double r_cone_deg, double r_out_deg, double *cone, double *cone_sr,
+    double *annulus, double *annulus_sr, struct tr_err *err)
+{
+	double r_in[2] = { -1, r_cone_deg }, r_out[2] = { r_cone_deg, r_out_deg };
+	double in[2], sr[2];
+	int rc;
+
+	if ((rc = cones(q, inc, theta_c_deg, phi_c_deg, r_in, r_out, 2, in,
+	    sr, err)) < 0)
+		return rc;
+	*cone = in[0];
+	*cone_sr = sr[0];
+	*annulus = in[1];
+	*annulus_sr = sr[1];
 	return 0;
 }
 
@@ -370,61 +481,101 @@ nearest_covered(const unsigned char *cov, short *prv, short *nxt, int i)
 		}
 }
 
+/* The largest-gap search's tables and scratch (quad.h). */
+struct tr_num_gap_ws {
+	double		st[TR_NUM__NTH], ct[TR_NUM__NTH];  /* of row centres */
+	double		cp[TR_NUM__NPH];	/* cos(j degrees) */
+	unsigned char	cov[TR_NUM__NTH * TR_NUM__NPH];
+	short		prv[TR_NUM__NTH * TR_NUM__NPH];
+	short		nxt[TR_NUM__NTH * TR_NUM__NPH];
+};
+
 int
-tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
-    struct tr_err *err)
+tr_num_gap_ws_new(struct tr_num_gap_ws **out, struct tr_err *err)
 {
-	const struct tr_num_quad *q = e->q;
-	unsigned char *cov;
-	short *prv, *nxt;
-	double st[TR_NUM__NTH], ct[TR_NUM__NTH], cp[TR_NUM__NPH], worst = 1;
-	double cd[TR_NUM__NTH];		/* cos(d degrees) */
+	struct tr_num_gap_ws *w;
+	int i, j;
+
+	if ((*out = w = malloc(sizeof(*w))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		w->st[i] = sin((i + 0.5) * TR_NUM_D2R);
+		w->ct[i] = cos((i + 0.5) * TR_NUM_D2R);
+	}
+	for (j = 0; j < TR_NUM__NPH; j++)
+		w->cp[j] = cos(j * TR_NUM_D2R);
+	return 0;
+}
+
+void
+tr_num_gap_ws_free(struct tr_num_gap_ws *w)
+{
+	free(w);
+}
+
+/* Covered test directions in cov (bytes 0 or 1): their number. */
+static size_t
+count_covered(const unsigned char *cov, size_t n)
+{
+	size_t k, sum = 0;
+	uint64_t x;
+
+	for (k = 0; k + 8 <= n; k += 8) {
+		memcpy(&x, cov + k, 8);
+		sum += (size_t)((x * 0x0101010101010101u) >> 56);
+	}
+	for (; k < n; k++)
+		sum += cov[k];
+	return sum;
+}
+
+int
+tr_num_max_gap_ws(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double *gap_deg)
+{
+	unsigned char *cov = w->cov, *u;
+	short *prv = w->prv, *nxt = w->nxt;
+	const double *st = w->st, *ct = w->ct, *cp = w->cp;
+	const double *cd = w->cp;	/* cos(d degrees), d < 90 */
+	double worst = 1;
 	unsigned char row_done[TR_NUM__NTH];	/* prv, nxt filled */
-	size_t k, ncov = 0, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
+	size_t k, ncov, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
 	int i, j, d;
 
-	cov = calloc(ntest, 1);
-	prv = malloc(ntest * sizeof(short));
-	nxt = malloc(ntest * sizeof(short));
-	if (cov == NULL || prv == NULL || nxt == NULL) {
-		free(cov);
-		free(prv);
-		free(nxt);
-		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	}
+	memset(cov, 0, ntest);
 	if (q->method == TR_NUM_QUAD_NEAREST) {
-		for (k = 0; k < e->inc->n; k++) {
-			i = (int)floor(e->inc->theta_deg[k]);
-			j = (int)floor(tr_num_wrap360(e->inc->phi_deg[k]));
+		for (k = 0; k < inc->n; k++) {
+			i = (int)floor(inc->theta_deg[k]);
+			j = (int)floor(tr_num_wrap360(inc->phi_deg[k]));
 			cov[(i > TR_NUM__NTH - 1 ? TR_NUM__NTH - 1 : i) *
 			    TR_NUM__NPH + j] = 1;
 		}
 	} else {
+		struct tr_num_eval e;
 		struct tr_num_cell c;
 
+		memset(&e, 0, sizeof(e));	/* no nearest-sample grid */
+		e.q = q;
+		e.inc = inc;
 		for (k = 0; k < q->n; k++) {
-			tr_num_get_cell(e, k, &c);
+			cell_get(&e, k, &c, 1);
 			mark_cell(cov, &c);
 		}
 	}
-	for (i = 0; i < TR_NUM__NTH; i++) {
-		st[i] = sin((i + 0.5) * TR_NUM_D2R);
-		ct[i] = cos((i + 0.5) * TR_NUM_D2R);
-		cd[i] = cos(i * TR_NUM_D2R);
-	}
-	for (j = 0; j < TR_NUM__NPH; j++)
-		cp[j] = cos(j * TR_NUM_D2R);
-	for (k = 0; k < ntest; k++)
-		ncov += cov[k];
+	ncov = count_covered(cov, ntest);
 	memset(row_done, 0, sizeof(row_done));
 	if (ncov == 0)
 		worst = -1;		/* 180 degrees */
 	for (k = 0; ncov > 0 && ncov < ntest && k < ntest; k++) {
-		int iq = (int)(k / TR_NUM__NPH), jq = (int)(k % TR_NUM__NPH);
+		int iq, jq;
 		double best = -2;	/* cosine of the nearest angle */
 
-		if (cov[k])
-			continue;
+		/* the next uncovered test direction */
+		if ((u = memchr(cov + k, 0, ntest - k)) == NULL)
+			break;
+		k = (size_t)(u - cov);
+		iq = (int)(k / TR_NUM__NPH);
+		jq = (int)(k % TR_NUM__NPH);
 		for (d = 0; d < TR_NUM__NTH; d++) {
 			int side, ir;
 
@@ -465,8 +616,19 @@ tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
 	*gap_deg = 2 * acos(fmax(-1.0, fmin(1.0, worst))) / TR_NUM_D2R;
 	if (*gap_deg > 180)
 		*gap_deg = 180;
-	free(cov);
-	free(prv);
-	free(nxt);
 	return 0;
+}
+
+int
+tr_num_max_gap(const struct tr_num_eval *e, double *gap_deg,
+    struct tr_err *err)
+{
+	struct tr_num_gap_ws *w;
+	int rc;
+
+	if ((rc = tr_num_gap_ws_new(&w, err)) < 0)
+		return rc;
+	rc = tr_num_max_gap_ws(w, e->q, e->inc, gap_deg);
+	tr_num_gap_ws_free(w);
+	return rc;
 }

@@ -18,19 +18,61 @@ dbl_cmp(const void *pa, const void *pb)
 	return a < b ? -1 : a > b;
 }
 
-/* Largest gap between consecutive azimuths on the circle, degrees. */
+/* Largest gap between consecutive azimuths on the circle, degrees, of
+ * ph[0..n-1] (each in [0, 360)), with 2 n doubles of scratch in lo, hi.
+ * The azimuths are put into n buckets of 360 / n degrees (a bucket's
+ * index is monotone in the azimuth, so the buckets' order is the sorted
+ * order); a gap between azimuths of one bucket is at most that bucket's
+ * spread, so when the largest gap between neighbouring non-empty buckets
+ * is at least every spread it is the largest gap of all, the very
+ * difference of the same two azimuths that sorting would find.  Else
+ * (azimuths bunched into few buckets) the azimuths are sorted. */
 static double
-max_gap(double *ph, size_t n)
+max_gap(double *ph, size_t n, double *lo, double *hi)
 {
-	double g;
-	size_t k;
+	double g, spread = 0, last;
+	size_t k, b;
 
 	if (n == 0)
 		return 360;
 	for (k = 1; k < n && ph[k - 1] <= ph[k]; k++)
 		;
-	if (k < n)		/* not in order already */
+	if (k < n) {		/* not in order already */
+		for (b = 0; b < n; b++) {
+			lo[b] = INFINITY;
+			hi[b] = -INFINITY;
+		}
+		for (k = 0; k < n; k++) {
+			b = (size_t)(ph[k] * (double)n / 360);
+			if (b > n - 1)
+				b = n - 1;
+			if (ph[k] < lo[b])
+				lo[b] = ph[k];
+			if (ph[k] > hi[b])
+				hi[b] = ph[k];
+		}
+		for (b = 0; !(lo[b] <= hi[b]); b++)
+			;
+		g = 0;
+		last = hi[b];
+		spread = hi[b] - lo[b];
+		for (b++; b < n; b++) {
+			if (!(lo[b] <= hi[b]))
+				continue;
+			if (hi[b] - lo[b] > spread)
+				spread = hi[b] - lo[b];
+			if (lo[b] - last > g)
+				g = lo[b] - last;
+			last = hi[b];
+		}
+		for (b = 0; !(lo[b] <= hi[b]); b++)
+			;
+		if (lo[b] + 360 - last > g)
+			g = lo[b] + 360 - last;
+		if (g >= spread)
+			return g;
 		qsort(ph, n, sizeof(double), dbl_cmp);
+	}
 	g = ph[0] + 360 - ph[n - 1];
 	for (k = 1; k < n; k++)
 		if (ph[k] - ph[k - 1] > g)
@@ -62,54 +104,107 @@ basis(double c1, double s1, double t, int M, int radial, double *row)
 }
 
 /* Solve the normal equations of the samples with p unknowns into x.
- * 0, 1 when ill-conditioned. */
+ * 0, 1 when ill-conditioned.  mat's rows are ps = p rounded up to 4
+ * apart and row holds 4 ps values (four samples' rows), so that every row of the lower triangle
+ * is summed in whole fours (the slots past the diagonal get products
+ * nothing reads). */
 static int
 solve(const double *th, const double *cph, const double *sph,
     const double *v, const size_t *idx, size_t n, double thc, int M,
-    int radial, size_t p, double *mat, double *rhs, double *row, double *x,
-    double *rms)
+    int radial, size_t p, double *restrict mat, double *restrict rhs,
+    double *restrict row, double *x, double *rms)
 {
-	size_t i, j, k;
+	size_t i, j, k, ps = (p + 3) & ~(size_t)3;
 	double ss = 0, *sc = x;		/* x holds the scales until solved */
 
-	memset(mat, 0, p * p * sizeof(double));
+	memset(mat, 0, p * ps * sizeof(double));
 	memset(rhs, 0, p * sizeof(double));
-	for (k = 0; k < n; k++) {
+	for (i = p; i < ps; i++)
+		row[i] = row[ps + i] = row[2 * ps + i] = row[3 * ps + i] = 0;
+	/* Four samples at a time: each element gets the first's product,
+	 * then the second's, and so on, the very sums of one sample at a
+	 * time; the rows' products no longer wait for a store that might
+	 * have changed a row (restrict). */
+	for (k = 0; k + 3 < n; k += 4) {
+		const double *r0 = row, *r1 = row + ps, *r2 = row + 2 * ps;
+		const double *r3 = row + 3 * ps;
+		double vk[4];
+		int q;
+
+		for (q = 0; q < 4; q++) {
+			size_t s = idx ? idx[k + (size_t)q] : k + (size_t)q;
+
+			vk[q] = v[s];
+			basis(cph[k + (size_t)q], sph[k + (size_t)q], th[s] - thc,
+			    M, radial, row + (size_t)q * ps);
+		}
+		for (i = 0; i < p; i++) {
+			double a0 = r0[i], a1 = r1[i], a2 = r2[i], a3 = r3[i];
+			double *mi = mat + i * ps;
+
+			rhs[i] += a0 * vk[0];
+			rhs[i] += a1 * vk[1];
+			rhs[i] += a2 * vk[2];
+			rhs[i] += a3 * vk[3];
+			for (j = 0; j <= i; j += 2) {
+				double e0 = mi[j], e1 = mi[j + 1];
+
+				e0 += a0 * r0[j];
+				e1 += a0 * r0[j + 1];
+				e0 += a1 * r1[j];
+				e1 += a1 * r1[j + 1];
+				e0 += a2 * r2[j];
+				e1 += a2 * r2[j + 1];
+				e0 += a3 * r3[j];
+				e1 += a3 * r3[j + 1];
+				mi[j] = e0;
+				mi[j + 1] = e1;
+			}
+		}
+	}
+	for (; k < n; k++) {
 		size_t s = idx ? idx[k] : k;
+		double vs = v[s];
 
 		basis(cph[k], sph[k], th[s] - thc, M, radial, row);
 		for (i = 0; i < p; i++) {
-			rhs[i] += row[i] * v[s];
-			for (j = 0; j <= i; j++)
-				mat[i * p + j] += row[i] * row[j];
+			double ri = row[i], *mi = mat + i * ps;
+
+			rhs[i] += ri * vs;
+			for (j = 0; j <= i; j += 4) {
+				mi[j] += ri * row[j];
+				mi[j + 1] += ri * row[j + 1];
+				mi[j + 2] += ri * row[j + 2];
+				mi[j + 3] += ri * row[j + 3];
+			}
 		}
 	}
 	for (i = 0; i < p; i++) {
-		if (!(mat[i * p + i] > 0))
+		if (!(mat[i * ps + i] > 0))
 			return 1;
-		sc[i] = 1 / sqrt(mat[i * p + i]);
+		sc[i] = 1 / sqrt(mat[i * ps + i]);
 	}
 	for (i = 0; i < p; i++) {
 		for (j = 0; j <= i; j++)
-			mat[i * p + j] *= sc[i] * sc[j];
+			mat[i * ps + j] *= sc[i] * sc[j];
 		rhs[i] *= sc[i];
 	}
 	/* Cholesky L L^T of the lower triangle, in place. */
 	for (j = 0; j < p; j++) {
-		double d = mat[j * p + j];
+		double d = mat[j * ps + j];
 
 		for (k = 0; k < j; k++)
-			d -= mat[j * p + k] * mat[j * p + k];
+			d -= mat[j * ps + k] * mat[j * ps + k];
 		if (!(d > PIVOT_MIN))
 			return 1;
 		d = sqrt(d);
-		mat[j * p + j] = d;
+		mat[j * ps + j] = d;
 		for (i = j + 1; i < p; i++) {
-			double e = mat[i * p + j];
+			double e = mat[i * ps + j];
 
 			for (k = 0; k < j; k++)
-				e -= mat[i * p + k] * mat[j * p + k];
-			mat[i * p + j] = e / d;
+				e -= mat[i * ps + k] * mat[j * ps + k];
+			mat[i * ps + j] = e / d;
 		}
 	}
 	/* L y = rhs, then L^T z = y, x = sc z. */
@@ -117,15 +212,15 @@ solve(const double *th, const double *cph, const double *sph,
 		double e = rhs[i];
 
 		for (k = 0; k < i; k++)
-			e -= mat[i * p + k] * rhs[k];
-		rhs[i] = e / mat[i * p + i];
+			e -= mat[i * ps + k] * rhs[k];
+		rhs[i] = e / mat[i * ps + i];
 	}
 	for (i = p; i-- > 0;) {
 		double e = rhs[i];
 
 		for (k = i + 1; k < p; k++)
-			e -= mat[k * p + i] * rhs[k];
-		rhs[i] = e / mat[i * p + i];
+			e -= mat[k * ps + i] * rhs[k];
+		rhs[i] = e / mat[i * ps + i];
 	}
 	for (i = 0; i < p; i++)
 		x[i] = rhs[i] * sc[i];
@@ -142,12 +237,19 @@ solve(const double *th, const double *cph, const double *sph,
 	return 0;
 }
 
+/* Doubles of solve()'s matrix for p unknowns. */
+static size_t
+buf_mat_len(size_t p)
+{
+	return p * ((p + 3) & ~(size_t)3);
+}
+
 int
 tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
     const double *value, const size_t *idx, size_t n, int m_max,
     struct tr_num_harm *out, struct tr_err *err)
 {
-	size_t k, h, p, need;
+	size_t k, h, p, ps, mat, need;
 	double *buf = NULL, *ph, *cph, *sph, thc = 0, rms = 0;
 	int rc, radial, m;
 
@@ -175,18 +277,21 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 	thc /= (double)n;
 	out->theta_c_deg = thc;
 	p = 2 * h;
-	/* phases (n), matrix (p p), rhs, row, x (p each), then each
-	 * sample's cos and sin of phi (n each), worked out once for every
-	 * pass of every fit */
-	if ((buf = malloc((n + p * p + 3 * p + 2 * n) * sizeof(double))) ==
+	ps = (p + 3) & ~(size_t)3;
+	/* phases (n), matrix (p rows of ps), rhs (p), rows (4 ps), x (p), then
+	 * each sample's cos and sin of phi (n each), worked out once for
+	 * every pass of every fit (the azimuths' buckets first, in the same
+	 * space) */
+	mat = buf_mat_len(p);
+	if ((buf = malloc((n + mat + 6 * ps + 2 * n) * sizeof(double))) ==
 	    NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	ph = buf;
-	cph = buf + n + p * p + 3 * p;
+	cph = buf + n + mat + 6 * ps;
 	sph = cph + n;
 	for (k = 0; k < n; k++)
 		ph[k] = tr_num_wrap360(phi_deg[idx ? idx[k] : k]);
-	out->max_gap_deg = max_gap(ph, n);
+	out->max_gap_deg = max_gap(ph, n, cph, sph);
 	if (out->max_gap_deg > 360.0 / (double)h + 1e-9) {
 		rc = 1;
 		goto done;
@@ -197,20 +302,25 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 		cph[k] = cos(a);
 		sph[k] = sin(a);
 	}
+	/* Samples all at theta_c (one ring) make every t term 0, so the
+	 * radial system's first t column has a zero diagonal and solve()
+	 * would refuse it after summing it: skip to the plain fit. */
+	for (k = 0; k < n && theta_deg[idx ? idx[k] : k] - thc == 0; k++)
+		;
 	rc = 1;
-	for (radial = 1; radial >= 0 && rc == 1; radial--) {
+	for (radial = k < n; radial >= 0 && rc == 1; radial--) {
 		p = radial ? 2 * h : h;
 		need = radial ? 2 * p : h;
 		if (n < need)
 			continue;
 		rc = solve(theta_deg, cph, sph, value, idx, n, thc, m_max,
-		    radial, p, buf + n, buf + n + p * p, buf + n + p * p + p,
-		    buf + n + p * p + 2 * p, &rms);
+		    radial, p, buf + n, buf + n + mat, buf + n + mat + ps,
+		    buf + n + mat + 5 * ps, &rms);
 		if (rc == 0)
 			out->radial = radial;
 	}
 	if (rc == 0) {
-		const double *x = buf + n + p * p + 2 * p;
+		const double *x = buf + n + mat + 5 * ps;
 
 		out->a[0] = x[0];
 		for (m = 1; m <= m_max; m++) {
