@@ -61,16 +61,8 @@ check "four products submitted" [ "$rc" -eq 0 ]
 "$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \
     >"$T/serve.out" 2>"$T/serve.err" &
 spid=$!
-A=
-i=0
-while [ "$i" -lt 100 ]; do
-	A=$(sed -n 's|^listening on \(http://127\.0\.0\.1:[0-9]*\)/$|\1|p' \
-	    "$T/serve.out" 2>/dev/null)
-	[ -n "$A" ] && break
-	kill -0 "$spid" 2>/dev/null || break
-	sleep 0.1
-	i=$((i + 1))
-done
+wait_listen "$T/serve.out" "$spid"
+A=$B
 check "serve announces its port" [ -n "$A" ]
 [ -n "$A" ] || finish
 
