@@ -64,25 +64,27 @@ notmp() { [ -z "$(find "$1" -name '*.tmp' 2>/dev/null)" ]; }
     >/dev/null 2>&1 || notok "a reference export"
 ref=$(vshape "$T/ref.db" | head -n 1 | cut -d'|' -f3-)
 
-# --- Disk full: the registry on a 1 MiB tmpfs, which fills after a few
-# submissions of the 288 KiB example.
+# --- Disk full: the registry on a 4 MiB tmpfs, which fills after a few
+# submissions of the 288 KiB example (an empty registry and the
+# write-ahead log of its creation take about 1.6 MiB of it).
 full=$T/full
-how="a 1 MiB tmpfs"
-if ! tmpfs "$full" 1m; then
+how="a 4 MiB tmpfs"
+if ! tmpfs "$full" 4m; then
 	how="ulimit -f (RLIMIT_FSIZE, SIGXFSZ ignored)"
 	mkdir -p "$full"
 fi
 # submit_full ARGS: transreg under the disk-full mechanism.
 run_full() {
-	if [ "$how" = "a 1 MiB tmpfs" ]; then
+	if [ "$how" = "a 4 MiB tmpfs" ]; then
 		"$bin" "$@"
 	else
-		(trap '' XFSZ; ulimit -f 2048; exec "$bin" "$@")
+		(trap '' XFSZ; ulimit -f 8192; exec "$bin" "$@")
 	fi
 }
 db=$full/reg.db
-run_full --db "$db" init >/dev/null 2>&1
-check "disk full ($how): init" [ -f "$db" ]
+run_full --db "$db" init >/dev/null 2>"$T/err"
+check "disk full ($how): init" [ $? -eq 0 -a -f "$db" ]
+[ -s "$T/err" ] && sed 's/^/#   /' "$T/err"
 i=0
 rc=0
 while [ $i -lt 20 ]; do
@@ -114,7 +116,7 @@ check "disk full: reads still work (list)" sh -c \
     '"$0" --db "$1" list >/dev/null 2>&1' "$bin" "$db"
 # An export into the full disk: fails, and leaves no partial file (with
 # ulimit -f these small files would fit: see the 64 KiB case below).
-if [ "$how" = "a 1 MiB tmpfs" ]; then
+if [ "$how" = "a 4 MiB tmpfs" ]; then
 	"$bin" --db "$db" export lumen-sandwich-70 --format trans-normal \
 	    --format json --out "$full/x" >"$T/out" 2>"$T/err"
 	rc=$?
@@ -124,7 +126,7 @@ if [ "$how" = "a 1 MiB tmpfs" ]; then
 fi
 # Room again: the next submit succeeds.
 for m in $mounts; do
-	[ "$m" = "$full" ] && mount -o remount,size=4m "$full"
+	[ "$m" = "$full" ] && mount -o remount,size=16m "$full"
 done
 rm -rf "$full/x"
 "$bin" --db "$db" submit "$man" >/dev/null 2>"$T/err"
