@@ -181,6 +181,18 @@ int	tr_app_compare_item(const struct tr_version *v, const char *slug,
 	    struct tr_app_cmp_item *it, struct tr_err *err);
 void	tr_app_compare_item_release(struct tr_app_cmp_item *it);
 
+/* The product page's numbers of slug@version (T(0), T_dd, R_dh and the
+ * verdict; no curve) from its latest stored QA run, when that run is
+ * this build's (the default profile with today's default parameters,
+ * ruleset TR_QA_RULESET_VERSION, every rule at today's version) and
+ * each number, rounded to decimals places, is the one the unrounded
+ * value gives: what tr_app_compare_item gives them, without running the
+ * checks.  Returns 1 with it filled in (verdict static, nothing to
+ * release), or 0 when the checks must run instead (no such run, a read
+ * or parse failure of it, a number too close to a rounding boundary). */
+int	tr_app_page_numbers_stored(struct tr_db *db, const char *slug,
+	    int version, int decimals, struct tr_app_cmp_item *it);
+
 /* The union of the n items' angles, increasing, each once, into *theta
  * (malloc'ed, the caller frees) and *n_theta.  0 or TR_ENOMEM. */
 int	tr_app_compare_angles(const struct tr_app_cmp_item *it, size_t n,

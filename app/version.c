@@ -1,5 +1,6 @@
 /* version.c - what a stored version becomes: the context every export
  * is written from, and the QA report, each with the QA run behind it. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,30 +53,45 @@ tr_app_export_ctx_for(const struct tr_version *v, const char *slug,
 /* The stored run's verdicts for the rules in need into run (prepared by
  * tr_qa_run_some with need 0): 1 when every one was found and is this
  * build's, else 0. */
+/* 1 when root (a stored run, as tr_db_qa_latest_verdicts_json gives it)
+ * is of this build's rule set under the default profile with today's
+ * default parameters, else 0. */
 static int
-stored_verdicts(const char *text, unsigned need, struct tr_qa_run *run)
+default_run_of_this_build(json_t *root)
 {
 	struct tr_qa_profile def;
-	json_t *root, *results, *r, *params;
+	json_t *params;
 	char ruleset[64];
-	size_t i, k;
-	int ok = 0, rule, found;
+	int ok;
 
-	if ((root = json_loads(text, 0, NULL)) == NULL)
-		return 0;
 	snprintf(ruleset, sizeof(ruleset), "transreg-qa/%d",
 	    TR_QA_RULESET_VERSION);
 	tr_qa_profile_init(&def);
 	params = tr_qa_profile_json(&def);
-	results = json_object_get(root, "results");
-	if (json_is_array(results) && params != NULL &&
+	ok = json_is_array(json_object_get(root, "results")) &&
+	    params != NULL &&
 	    json_equal(json_object_get(root, "parameters"), params) &&
 	    json_is_string(json_object_get(root, "ruleset")) &&
 	    strcmp(json_string_value(json_object_get(root, "ruleset")),
 	    ruleset) == 0 &&
 	    json_is_string(json_object_get(root, "profile")) &&
 	    strcmp(json_string_value(json_object_get(root, "profile")),
-	    "default") == 0) {
+	    "default") == 0;
+	json_decref(params);
+	return ok;
+}
+
+static int
+stored_verdicts(const char *text, unsigned need, struct tr_qa_run *run)
+{
+	json_t *root, *results, *r;
+	size_t i, k;
+	int ok = 0, rule, found;
+
+	if ((root = json_loads(text, 0, NULL)) == NULL)
+		return 0;
+	results = json_object_get(root, "results");
+	if (default_run_of_this_build(root)) {
 		ok = 1;
 		for (rule = 0; ok && rule < TR_QA_N_RULES; rule++) {
 			if (!(need & (1u << rule)))
@@ -107,7 +123,6 @@ stored_verdicts(const char *text, unsigned need, struct tr_qa_run *run)
 			ok = found;
 		}
 	}
-	json_decref(params);
 	json_decref(root);
 	return ok;
 }
@@ -140,6 +155,95 @@ tr_app_export_ctx_stored(struct tr_db *db, const struct tr_version *v,
 	free(text);
 	tr_qa_run_release(run);
 	return export_ctx(v, slug, flags, need, run, ec, err);
+}
+
+/* The stored quantity name of derived ("t_normal", ...) into *v: NaN
+ * when it is null (not derived), as tr_app_compare_item gives it; then
+ * 1 when v rounds to decimals places as the unrounded value would (the
+ * run stores 10 significant digits: app/qa.c), else 0. */
+static int
+stored_quantity(json_t *derived, const char *name, int decimals, double *v)
+{
+	json_t *q = json_object_get(json_object_get(derived, name), "value");
+	double s, d, p10 = 1;
+	int k;
+
+	*v = NAN;
+	if (json_is_null(q))
+		return 1;
+	if (!json_is_number(q))
+		return 0;
+	s = json_number_value(q);
+	if (!isfinite(s) || fabs(s) > 1e6)
+		return 0;
+	for (k = 0; k < decimals; k++)
+		p10 *= 10;
+	/* The unrounded value is within half a unit of the 10th digit of
+	 * s; twice that, and no rounding boundary inside. */
+	d = fabs(s) * 1e-9 + 1e-300;
+	if (llround((s - d) * p10) != llround((s + d) * p10))
+		return 0;
+	*v = s;
+	return 1;
+}
+
+int
+tr_app_page_numbers_stored(struct tr_db *db, const char *slug, int version,
+    int decimals, struct tr_app_cmp_item *it)
+{
+	struct tr_err why = TR_ERR_INIT;
+	json_t *root = NULL, *results, *r, *derived;
+	const char *vd;
+	char *text = NULL;
+	size_t i, k;
+	int ok = 0, rule, found;
+
+	memset(it, 0, sizeof(*it));
+	it->t0 = it->tdd = it->rdh = NAN;
+	snprintf(it->label, sizeof(it->label), "%s@%d", slug, version);
+	if (tr_db_qa_latest_verdicts_json(db, slug, version, &text, &why) < 0 ||
+	    text == NULL || (root = json_loads(text, 0, NULL)) == NULL ||
+	    !default_run_of_this_build(root))
+		goto done;
+	/* Every rule of this build, each at today's version: the run's
+	 * verdict is then the one a run now would give. */
+	results = json_object_get(root, "results");
+	for (rule = 0; rule < TR_QA_N_RULES; rule++) {
+		found = 0;
+		json_array_foreach(results, i, r) {
+			const char *name = json_string_value(
+			    json_object_get(r, "check"));
+			json_t *rv = json_object_get(r, "rule_version");
+
+			if (name != NULL && strcmp(name, tr_qa_rule_name(
+			    (enum tr_qa_rule)rule)) == 0) {
+				found = json_is_integer(rv) &&
+				    json_integer_value(rv) ==
+				    tr_qa_rule_version((enum tr_qa_rule)rule);
+				break;
+			}
+		}
+		if (!found)
+			goto done;
+	}
+	if ((vd = json_string_value(json_object_get(root, "verdict"))) == NULL)
+		goto done;
+	for (k = 0; k <= TR_QA_NA; k++)
+		if (strcmp(vd, tr_qa_verdict_name((enum tr_qa_verdict)k)) == 0)
+			it->verdict = tr_qa_verdict_name((enum tr_qa_verdict)k);
+	derived = json_object_get(root, "derived");
+	ok = it->verdict != NULL && json_is_object(derived) &&
+	    stored_quantity(derived, "t_normal", decimals, &it->t0) &&
+	    stored_quantity(derived, "t_dd", decimals, &it->tdd) &&
+	    stored_quantity(derived, "r_dh", decimals, &it->rdh);
+done:
+	if (!ok) {
+		it->verdict = NULL;
+		it->t0 = it->tdd = it->rdh = NAN;
+	}
+	json_decref(root);
+	free(text);
+	return ok;
 }
 
 static void

@@ -85,6 +85,12 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 	    (strcmp(why, "off") == 0 || strcmp(why, "0") == 0 ||
 	    strcmp(why, "no") == 0))
 		o.no_export_cache = 1;
+	/* TRANSREG_PAGE_STORED_QA=off: the product page runs the checks
+	 * for its numbers, as before the stored run was read (tests). */
+	if ((why = getenv("TRANSREG_PAGE_STORED_QA")) != NULL &&
+	    (strcmp(why, "off") == 0 || strcmp(why, "0") == 0 ||
+	    strcmp(why, "no") == 0))
+		o.no_stored_qa = 1;
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
 		case 'l':

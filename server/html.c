@@ -1126,9 +1126,11 @@ cached_report(struct tr_req *r, const char *slug, int version, int per_inc,
 }
 
 /* The product page's numbers of v (loaded as its head only): from this
- * worker's slot, else from a QA run under the default profile over the
- * version loaded in full (tr_app_compare_item), then kept.  Returns 0;
- * -1 with resp filled in. */
+ * worker's slot, else from the version's stored QA run when it is this
+ * build's and gives the same digits (tr_app_page_numbers_stored), else
+ * from a QA run under the default profile over the version loaded in
+ * full (tr_app_compare_item); then kept.  Returns 0; -1 with resp
+ * filled in. */
 static int
 overview_numbers(struct tr_req *r, struct tr_resp *resp,
     const struct tr_version *v, const char *slug, struct tr_app_cmp_item *it)
@@ -1150,6 +1152,11 @@ overview_numbers(struct tr_req *r, struct tr_resp *resp,
 			it->verdict = s->ovw[i].verdict;
 			return 0;
 		}
+	/* The stored run's numbers when they are the ones a run now gives
+	 * (TRANSREG_PAGE_STORED_QA=off: always a run). */
+	if (!r->srv->o.no_stored_qa && tr_app_page_numbers_stored(r->db,
+	    slug, v->version, 4, it))
+		goto keep;
 	if (tr_srv__load_visible(r, resp, slug, v->version, 0, &full) < 0)
 		return -1;
 	rc = tr_app_compare_item(full, slug, it, &err);
@@ -1161,6 +1168,7 @@ overview_numbers(struct tr_req *r, struct tr_resp *resp,
 		tr_srv__from_err(resp, &err);
 		return -1;
 	}
+keep:
 	i = s->ovw_next++ % TR_SRV_OVW_ENTRIES;
 	snprintf(s->ovw[i].key, sizeof(s->ovw[i].key), "%s", key);
 	s->ovw[i].t0 = it->t0;

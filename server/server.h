@@ -54,6 +54,9 @@ struct tr_server_opts {
 					 * NULL: none are signed */
 	int		 no_export_cache; /* make every download afresh,
 					 * keep none (TR_APP_EXPORT_NOCACHE) */
+	int		 no_stored_qa;	/* the product page's numbers from
+					 * a QA run each time, never from
+					 * the stored run */
 };
 
 /* Fill o with the defaults: 127.0.0.1:8080, 4 threads, 64 MiB, 30 s
