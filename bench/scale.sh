@@ -7,8 +7,8 @@
 #   SCALE_SECONDS (default 10) each: the product search of the JSON API
 #   (a wrk Lua script cycling through text, manufacturer, type, T(0)
 #   range and sorted queries), a product's JSON (random products), and
-#   a product's catalog page (random products: the QA report of each is
-#   built, not kept); p50/p90/p99 against the goals (search p99 below
+#   a product's catalog page (random products: the numbers of each from
+#   its version's stored QA run); p50/p90/p99 against the goals (search p99 below
 #   10 ms, product page p99 below 50 ms).  Then 'transreg audit' on a
 #   registry of a tenth of the products and on the whole one (time per
 #   version: linear means the same), and the database size per product
