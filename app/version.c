@@ -50,9 +50,6 @@ tr_app_export_ctx_for(const struct tr_version *v, const char *slug,
 	return export_ctx(v, slug, flags, need, run, ec, err);
 }
 
-/* The stored run's verdicts for the rules in need into run (prepared by
- * tr_qa_run_some with need 0): 1 when every one was found and is this
- * build's, else 0. */
 /* 1 when root (a stored run, as tr_db_qa_latest_verdicts_json gives it)
  * is of this build's rule set under the default profile with today's
  * default parameters, else 0. */
@@ -81,48 +78,62 @@ default_run_of_this_build(json_t *root)
 	return ok;
 }
 
+/* The verdict called name into *out: 1, or 0 when this build has none
+ * of that name (or name is NULL). */
+static int
+verdict_of(const char *name, enum tr_qa_verdict *out)
+{
+	int k;
+
+	for (k = 0; name != NULL && k <= TR_QA_NA; k++)
+		if (strcmp(name, tr_qa_verdict_name((enum tr_qa_verdict)k)) ==
+		    0) {
+			*out = (enum tr_qa_verdict)k;
+			return 1;
+		}
+	return 0;
+}
+
+/* The verdict of rule in a stored run's results into *out: 1 when the
+ * rule's result is there at this build's rule version with a verdict
+ * this build knows, else 0. */
+static int
+stored_result(json_t *results, enum tr_qa_rule rule,
+    enum tr_qa_verdict *out)
+{
+	json_t *r, *rv;
+	const char *name;
+	size_t i;
+
+	json_array_foreach(results, i, r) {
+		name = json_string_value(json_object_get(r, "check"));
+		if (name == NULL || strcmp(name, tr_qa_rule_name(rule)) != 0)
+			continue;
+		rv = json_object_get(r, "rule_version");
+		return json_is_integer(rv) && json_integer_value(rv) ==
+		    tr_qa_rule_version(rule) && verdict_of(json_string_value(
+		    json_object_get(r, "verdict")), out);
+	}
+	return 0;
+}
+
+/* The stored run's verdicts for the rules in need into run (prepared by
+ * tr_qa_run_some with need 0): 1 when every one was found and is this
+ * build's, else 0. */
 static int
 stored_verdicts(const char *text, unsigned need, struct tr_qa_run *run)
 {
-	json_t *root, *results, *r;
-	size_t i, k;
-	int ok = 0, rule, found;
+	json_t *root, *results;
+	int ok, rule;
 
 	if ((root = json_loads(text, 0, NULL)) == NULL)
 		return 0;
 	results = json_object_get(root, "results");
-	if (default_run_of_this_build(root)) {
-		ok = 1;
-		for (rule = 0; ok && rule < TR_QA_N_RULES; rule++) {
-			if (!(need & (1u << rule)))
-				continue;
-			found = 0;
-			json_array_foreach(results, i, r) {
-				const char *name = json_string_value(
-				    json_object_get(r, "check"));
-				const char *vd = json_string_value(
-				    json_object_get(r, "verdict"));
-				json_t *rv = json_object_get(r, "rule_version");
-
-				if (name == NULL || vd == NULL || strcmp(name,
-				    tr_qa_rule_name((enum tr_qa_rule)rule)) != 0)
-					continue;
-				if (!json_is_integer(rv) ||
-				    json_integer_value(rv) != tr_qa_rule_version(
-				    (enum tr_qa_rule)rule))
-					break;
-				for (k = 0; k <= TR_QA_NA; k++)
-					if (strcmp(vd, tr_qa_verdict_name(
-					    (enum tr_qa_verdict)k)) == 0) {
-						run->results[rule].verdict =
-						    (enum tr_qa_verdict)k;
-						found = 1;
-					}
-				break;
-			}
-			ok = found;
-		}
-	}
+	ok = default_run_of_this_build(root);
+	for (rule = 0; ok && rule < TR_QA_N_RULES; rule++)
+		if (need & (1u << rule))
+			ok = stored_result(results, (enum tr_qa_rule)rule,
+			    &run->results[rule].verdict);
 	json_decref(root);
 	return ok;
 }
@@ -192,11 +203,10 @@ tr_app_page_numbers_stored(struct tr_db *db, const char *slug, int version,
     int decimals, struct tr_app_cmp_item *it)
 {
 	struct tr_err why = TR_ERR_INIT;
-	json_t *root = NULL, *results, *r, *derived;
-	const char *vd;
+	json_t *root = NULL, *results, *derived;
+	enum tr_qa_verdict vd;
 	char *text = NULL;
-	size_t i, k;
-	int ok = 0, rule, found;
+	int ok = 0, rule;
 
 	memset(it, 0, sizeof(*it));
 	it->t0 = it->tdd = it->rdh = NAN;
@@ -208,29 +218,13 @@ tr_app_page_numbers_stored(struct tr_db *db, const char *slug, int version,
 	/* Every rule of this build, each at today's version: the run's
 	 * verdict is then the one a run now would give. */
 	results = json_object_get(root, "results");
-	for (rule = 0; rule < TR_QA_N_RULES; rule++) {
-		found = 0;
-		json_array_foreach(results, i, r) {
-			const char *name = json_string_value(
-			    json_object_get(r, "check"));
-			json_t *rv = json_object_get(r, "rule_version");
-
-			if (name != NULL && strcmp(name, tr_qa_rule_name(
-			    (enum tr_qa_rule)rule)) == 0) {
-				found = json_is_integer(rv) &&
-				    json_integer_value(rv) ==
-				    tr_qa_rule_version((enum tr_qa_rule)rule);
-				break;
-			}
-		}
-		if (!found)
+	for (rule = 0; rule < TR_QA_N_RULES; rule++)
+		if (!stored_result(results, (enum tr_qa_rule)rule, &vd))
 			goto done;
-	}
-	if ((vd = json_string_value(json_object_get(root, "verdict"))) == NULL)
+	if (!verdict_of(json_string_value(json_object_get(root, "verdict")),
+	    &vd))
 		goto done;
-	for (k = 0; k <= TR_QA_NA; k++)
-		if (strcmp(vd, tr_qa_verdict_name((enum tr_qa_verdict)k)) == 0)
-			it->verdict = tr_qa_verdict_name((enum tr_qa_verdict)k);
+	it->verdict = tr_qa_verdict_name(vd);
 	derived = json_object_get(root, "derived");
 	ok = it->verdict != NULL && json_is_object(derived) &&
 	    stored_quantity(derived, "t_normal", decimals, &it->t0) &&
