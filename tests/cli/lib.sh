@@ -46,6 +46,22 @@ wait_listen() {
 	done
 }
 
+# bsdf_product DIR FILE SLUG [NAME [MSLUG MNAME]]: DIR holds a copy of
+# the BSDF XML file FILE and the least a manifest for it can say (type
+# other; the manufacturer and the lab LBNL unless MSLUG and MNAME say).
+bsdf_product() {
+	bp_f=$(basename "$2")
+	mkdir -p "$1"
+	cp "$2" "$1/"
+	cat >"$1/manifest.json" <<EOF
+{ "format": "transreg-submission/1",
+  "manufacturer": {"slug": "${5:-lbnl}", "name": "${6:-LBNL}"},
+  "product": {"slug": "$3", "name": "${4:-$3}", "type": "other"},
+  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "$bp_f",
+                     "provenance": {"lab": "${6:-LBNL}"}} ] }
+EOF
+}
+
 # The engine of registry $1: true when it is a PostgreSQL URI.
 is_pg() {
 	case $1 in postgresql://* | postgres://*) return 0 ;; esac

@@ -36,15 +36,7 @@ awk -F, '/^#/ || /theta/ { print; next }
 jq '.product.slug = "dark-panel" | .product.name = "Dark Panel" |
     .manufacturer.slug = "umbra" | .manufacturer.name = "Umbra Ltd"' \
     "$EX/manifest.json" >"$T/dark/manifest.json"
-mkdir "$T/xml"
-cp "$fx/2011-SA1.XML" "$T/xml/"
-cat >"$T/xml/manifest.json" <<EOF
-{ "format": "transreg-submission/1",
-  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
-  "product": {"slug": "sa1", "name": "SA1 Blind", "type": "other"},
-  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml",
-                     "file": "2011-SA1.XML", "provenance": {"lab": "LBNL"}} ] }
-EOF
+bsdf_product "$T/xml" "$fx/2011-SA1.XML" sa1 "SA1 Blind"
 # Products with one version each, to get runs put in by SQL.
 for s in far-panel edge-panel strict-panel param-panel; do
 	mkdir "$T/$s"

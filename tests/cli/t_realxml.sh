@@ -18,18 +18,8 @@ if [ ! -r "$fx/2011-SA1.XML" ]; then
 	finish
 fi
 
-# minimal DIR FILE SLUG: the least a manifest can say.
-minimal() {
-	mkdir -p "$1"
-	cp "$fx/$2" "$1/"
-	cat >"$1/manifest.json" <<EOF
-{ "format": "transreg-submission/1",
-  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
-  "product": {"slug": "$3", "name": "$3", "type": "other"},
-  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "$2",
-                     "provenance": {"lab": "LBNL"}} ] }
-EOF
-}
+# minimal DIR FILE SLUG: the fixture FILE with the least a manifest can say.
+minimal() { bsdf_product "$1" "$fx/$2" "$3"; }
 
 tr --db "$db" init
 for spec in 2011-SA1.XML:sa1:klems ec60.xml:ec60:klems \
@@ -209,14 +199,7 @@ cat >"$T/thermal.txt" <<'THERMAL'
 THERMAL
 awk -v tf="$T/thermal.txt" '/^<\/WindowElement>/ { while ((getline l < tf) > 0) print l } { print }' \
     "$fx/2011-SA1.XML" >"$T/sa1-thermal.xml"
-cp "$T/sa1-thermal.xml" "$T/th/sa1-thermal.xml"
-cat >"$T/th/manifest.json" <<EOF
-{ "format": "transreg-submission/1",
-  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
-  "product": {"slug": "sa1-thermal", "name": "sa1-thermal", "type": "other"},
-  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "sa1-thermal.xml",
-                     "provenance": {"lab": "LBNL"}} ] }
-EOF
+bsdf_product "$T/th" "$T/sa1-thermal.xml" sa1-thermal
 tr --db "$db" submit "$T/th/manifest.json"
 check "2011-SA1 with a Thermal block: submits" [ "$rc" -eq 0 ]
 [ "$rc" -eq 0 ] || sed 's/^/# /' "$T/err"

@@ -44,15 +44,7 @@ jq '.product.slug = "dark-panel" | .product.name = "Dark Panel Éclat" |
 cp -R "$EX" "$T/fab"
 jq '.product.slug = "weave-1" | .product.name = "Weave One" |
     .product.type = "fabric"' "$EX/manifest.json" >"$T/fab/manifest.json"
-mkdir "$T/xml"
-cp "$fx/2011-SA1.XML" "$T/xml/"
-cat >"$T/xml/manifest.json" <<EOF
-{ "format": "transreg-submission/1",
-  "manufacturer": {"slug": "lbnl", "name": "LBNL"},
-  "product": {"slug": "sa1", "name": "SA1 Blind", "type": "other"},
-  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml",
-                     "file": "2011-SA1.XML", "provenance": {"lab": "LBNL"}} ] }
-EOF
+bsdf_product "$T/xml" "$fx/2011-SA1.XML" sa1 "SA1 Blind"
 P=lumen-sandwich-70
 tr --db "$db" submit "$EX/manifest.json" "$T/dark/manifest.json" \
     "$T/fab/manifest.json" "$T/xml/manifest.json"

@@ -35,18 +35,9 @@ RD=$TR_TEST_SRCDIR/cli/realxml_read.py
 python3 "$GEN" "$T/gen"
 check "the test documents are generated" [ -s "$T/gen/cases" ]
 
-# minimal DIR FILE SLUG: the least a manifest can say.
-minimal() {
-	mkdir -p "$1"
-	cp "$T/gen/$2" "$1/"
-	cat >"$1/manifest.json" <<EOF
-{ "format": "transreg-submission/1",
-  "manufacturer": {"slug": "unseen", "name": "Unseen Labs"},
-  "product": {"slug": "$3", "name": "$3", "type": "other"},
-  "measurements": [ {"kind": "bsdf", "format": "bsdf-xml", "file": "$2",
-                     "provenance": {"lab": "Unseen Labs"}} ] }
-EOF
-}
+# minimal DIR FILE SLUG: the generated FILE with the least a manifest
+# can say.
+minimal() { bsdf_product "$1" "$T/gen/$2" "$3" "$3" unseen "Unseen Labs"; }
 
 tr --db "$db" init
 slugs=
