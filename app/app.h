@@ -27,6 +27,42 @@ int	tr_app_qa_store(struct tr_db *db, const struct tr_submission *sub,
 	    const char *slug, int version, const char *actor,
 	    struct tr_qa_run *run, struct tr_err *err);
 
+/* Store a run made by tr_qa_run_checks (under run->profile) for
+ * slug@version under the profile label, audited as actor: the second half
+ * of tr_app_qa_store.  Returns 0 or a TR_E* code. */
+int	tr_app_qa_store_run(struct tr_db *db, const struct tr_qa_run *run,
+	    const char *label, const char *slug, int version,
+	    const char *actor, struct tr_err *err);
+
+/* --- audit (app/audit.c) --------------------------------------------- */
+
+#define TR_APP_AUDIT_THREADS_MAX	64
+
+/* Called by tr_app_audit for each version in refs order, once its run
+ * is stored: i is its index in refs, run is borrowed for the call.  A
+ * negative return (a TR_E* code, err filled in) stops the audit. */
+typedef int (*tr_app_audit_row_fn)(void *arg, size_t i,
+    const struct tr_version_ref *ref, const struct tr_qa_run *run,
+    struct tr_err *err);
+
+/* The number of online processors, 1..TR_APP_AUDIT_THREADS_MAX: the
+ * default thread count of an audit. */
+int	tr_app_audit_threads_default(void);
+
+/* Re-check refs[0..n): load each version, run every QA check on its
+ * stored samples under prof (NULL: the defaults), store the run under
+ * label as actor (tr_app_qa_store), then call row (may be NULL).  With
+ * threads > 1 (capped at TR_APP_AUDIT_THREADS_MAX) that many threads run
+ * the checks while the calling thread loads and stores, at most
+ * 2 x threads versions in memory; the runs are stored and the rows
+ * called in refs order, and every number is the same as with threads
+ * == 1 (one version at a time).  Stops at the first error: the versions
+ * before it are stored, none after.  Returns 0 or a TR_E* code. */
+int	tr_app_audit(struct tr_db *db, const struct tr_version_ref *refs,
+	    size_t n, const struct tr_qa_profile *prof, const char *label,
+	    const char *actor, int threads, tr_app_audit_row_fn row,
+	    void *arg, struct tr_err *err);
+
 /* The QA run that follows every submission, whoever submits (CLI or
  * server): the default profile, labelled "default", stored for
  * sub->product_slug@version.  *run as above. */

@@ -64,6 +64,14 @@ store(struct tr_db *db, const struct tr_qa_run *run, const char *label,
 }
 
 int
+tr_app_qa_store_run(struct tr_db *db, const struct tr_qa_run *run,
+    const char *label, const char *slug, int version, const char *actor,
+    struct tr_err *err)
+{
+	return store(db, run, label, slug, version, actor, err);
+}
+
+int
 tr_app_qa_store(struct tr_db *db, const struct tr_submission *sub,
     const struct tr_qa_profile *prof, const char *label, const char *slug,
     int version, const char *actor, struct tr_qa_run *run,
