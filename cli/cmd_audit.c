@@ -139,7 +139,7 @@ thread_count(const char *opt, int *out, const char **bad, const char **why)
 	long v;
 
 	*bad = opt != NULL ? opt : env;
-	if (*bad == NULL || **bad == '\0') {
+	if (opt == NULL && (env == NULL || *env == '\0')) {
 		*out = tr_app_audit_threads_default();
 		return 0;
 	}

@@ -36,7 +36,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "or on files", "(PRODUCT[@VERSION] | --files MANIFEST.json) "
 	    "[--json] [--profile NAME|FILE]" },
 	{ "audit",  cmd_audit,  CMD_NEED_DB,   "run the QA checks over the "
-	    "whole registry", "[--json] [--profile NAME|FILE] [--stale]" },
+	    "whole registry", "[--json] [--profile NAME|FILE] [--stale] "
+	    "[--threads N]" },
 	{ "report", cmd_report, CMD_NEED_DB,   "write plots and the QA table "
 	    "of a version (the run is not stored)", "PRODUCT[@VERSION] --out "
 	    "DIR [--profile NAME|FILE] [--scale product|incidence]" },
