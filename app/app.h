@@ -27,13 +27,6 @@ int	tr_app_qa_store(struct tr_db *db, const struct tr_submission *sub,
 	    const char *slug, int version, const char *actor,
 	    struct tr_qa_run *run, struct tr_err *err);
 
-/* Store a run made by tr_qa_run_checks (under run->profile) for
- * slug@version under the profile label, audited as actor: the second half
- * of tr_app_qa_store.  Returns 0 or a TR_E* code. */
-int	tr_app_qa_store_run(struct tr_db *db, const struct tr_qa_run *run,
-	    const char *label, const char *slug, int version,
-	    const char *actor, struct tr_err *err);
-
 /* --- audit (app/audit.c) --------------------------------------------- */
 
 #define TR_APP_AUDIT_THREADS_MAX	64

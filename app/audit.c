@@ -4,9 +4,10 @@
  *
  * With threads > 1 the calling thread is the only one that touches the
  * database (it loads versions and stores runs, in order) and `threads`
- * workers run tr_qa_run_checks on the loaded submissions, which share
- * nothing: each run reads its own submission and writes its own result,
- * so its numbers are the same bits whichever thread computed it.  At
+ * workers run tr_qa_run_checks on the loaded submissions and write each
+ * run's JSON texts (tr_app__qa_rec_make, as tr_app_qa_store does); they
+ * share nothing: each run reads its own submission and writes its own
+ * result, so its numbers are the same bits whichever thread made it.  At
  * most 2 x threads versions are loaded at a time (a ring of slots), and
  * the run of version i is stored, and the caller's row called, only
  * after every version before it: the same rows, the same stored runs
@@ -18,6 +19,7 @@
 #include <unistd.h>
 
 #include "app/app.h"
+#include "app/app_int.h"
 
 enum slot_state {
 	S_FREE,		/* empty */
@@ -32,6 +34,7 @@ struct slot {
 	size_t			 index;		/* into refs */
 	struct tr_version	*v;
 	struct tr_qa_run	 run;
+	struct tr_app__qa_rec	 q;		/* its texts, made by the worker */
 	int			 rc;
 	struct tr_err		 err;
 };
@@ -45,6 +48,7 @@ struct pool {
 	size_t			 next_run;	/* the next refs index to check */
 	size_t			 loaded_to;	/* refs [0, loaded_to) are loaded */
 	const struct tr_qa_profile *prof;
+	const char		*label;
 	int			 quit;
 };
 
@@ -80,6 +84,9 @@ worker(void *arg)
 		s->state = S_RUNNING;
 		pthread_mutex_unlock(&p->mu);
 		s->rc = tr_qa_run_checks(&s->v->sub, p->prof, &s->run, &s->err);
+		if (s->rc == 0)
+			s->rc = tr_app__qa_rec_make(&s->q, &s->run, p->label,
+			    &s->err);
 		pthread_mutex_lock(&p->mu);
 		s->state = S_DONE;
 		pthread_cond_broadcast(&p->done);
@@ -91,6 +98,7 @@ worker(void *arg)
 static void
 slot_clear(struct slot *s)
 {
+	tr_app__qa_rec_release(&s->q);
 	tr_qa_run_release(&s->run);
 	memset(&s->run, 0, sizeof(s->run));
 	tr_version_free(s->v);
@@ -146,6 +154,7 @@ tr_app_audit(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 
 	memset(&p, 0, sizeof(p));
 	p.prof = prof;
+	p.label = label;
 	p.n_slots = 2 * (size_t)threads;
 	if ((p.slots = calloc(p.n_slots, sizeof(*p.slots))) == NULL ||
 	    (tid = calloc((size_t)threads, sizeof(*tid))) == NULL) {
@@ -203,9 +212,8 @@ tr_app_audit(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 			break;
 		}
 		/* The run is complete and no worker holds the slot now. */
-		if ((rc = tr_app_qa_store_run(db, &s->run, label,
-		    refs[next_store].slug, refs[next_store].version, actor,
-		    err)) < 0)
+		if ((rc = tr_db_qa_store(db, refs[next_store].slug,
+		    refs[next_store].version, &s->q.rec, actor, NULL, err)) < 0)
 			break;
 		if (row != NULL && (rc = row(arg, next_store, &refs[next_store],
 		    &s->run, err)) < 0)

@@ -9,6 +9,7 @@
 #include <jansson.h>
 
 #include "app/app.h"
+#include "app/app_int.h"
 #include "qa/json.h"
 
 /* Dump j as compact JSON and drop the reference; NULL when out of memory. */
@@ -22,53 +23,62 @@ dump_new(json_t *j)
 	return s;
 }
 
+void
+tr_app__qa_rec_release(struct tr_app__qa_rec *q)
+{
+	size_t i;
+
+	for (i = 0; i < q->nt; i++)
+		free(q->texts[i]);
+	memset(q, 0, sizeof(*q));
+}
+
+int
+tr_app__qa_rec_make(struct tr_app__qa_rec *q, const struct tr_qa_run *run,
+    const char *label, struct tr_err *err)
+{
+	size_t i;
+	int rc = 0;
+
+	memset(q, 0, sizeof(*q));
+	snprintf(q->ruleset, sizeof(q->ruleset), "%s/%d", TR_QA_RULESET_NAME,
+	    run->ruleset_version);
+	q->rec.ruleset = q->ruleset;
+	q->rec.profile = label;
+	q->rec.verdict = tr_qa_verdict_name(tr_qa_run_verdict(run));
+	q->rec.params_json = q->texts[q->nt++] = dump_new(tr_qa_profile_json(
+	    &run->profile));
+	q->rec.derived_json = q->texts[q->nt++] = dump_new(tr_qa_derived_json(
+	    &run->derived));
+	q->rec.n_results = run->n_results;
+	q->rec.results = q->res;
+	for (i = 0; i < run->n_results && i < TR_QA_N_RULES; i++) {
+		const struct tr_qa_result *r = &run->results[i];
+
+		q->res[i].check = r->name;
+		q->res[i].rule_version = r->version;
+		q->res[i].verdict = tr_qa_verdict_name(r->verdict);
+		q->res[i].reason = r->reason;
+		q->res[i].metrics_json = q->texts[q->nt++] = dump_new(
+		    tr_qa_result_metrics_json(r));
+	}
+	for (i = 0; i < q->nt; i++)
+		if (q->texts[i] == NULL)
+			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+	return rc;
+}
+
 static int
 store(struct tr_db *db, const struct tr_qa_run *run, const char *label,
     const char *slug, int version, const char *actor, struct tr_err *err)
 {
-	struct tr_db_qa_result res[TR_QA_N_RULES];
-	struct tr_db_qa_run rec;
-	char ruleset[64], *texts[TR_QA_N_RULES + 2] = { NULL };
-	size_t i, nt = 0;
-	int rc = 0;
+	struct tr_app__qa_rec q;
+	int rc;
 
-	snprintf(ruleset, sizeof(ruleset), "%s/%d", TR_QA_RULESET_NAME,
-	    run->ruleset_version);
-	rec.ruleset = ruleset;
-	rec.profile = label;
-	rec.verdict = tr_qa_verdict_name(tr_qa_run_verdict(run));
-	rec.params_json = texts[nt++] = dump_new(tr_qa_profile_json(
-	    &run->profile));
-	rec.derived_json = texts[nt++] = dump_new(tr_qa_derived_json(
-	    &run->derived));
-	rec.n_results = run->n_results;
-	rec.results = res;
-	for (i = 0; i < run->n_results && i < TR_QA_N_RULES; i++) {
-		const struct tr_qa_result *r = &run->results[i];
-
-		res[i].check = r->name;
-		res[i].rule_version = r->version;
-		res[i].verdict = tr_qa_verdict_name(r->verdict);
-		res[i].reason = r->reason;
-		res[i].metrics_json = texts[nt++] = dump_new(
-		    tr_qa_result_metrics_json(r));
-	}
-	for (i = 0; i < nt; i++)
-		if (texts[i] == NULL)
-			rc = tr_err_set(err, TR_ENOMEM, "out of memory");
-	if (rc == 0)
-		rc = tr_db_qa_store(db, slug, version, &rec, actor, NULL, err);
-	for (i = 0; i < nt; i++)
-		free(texts[i]);
+	if ((rc = tr_app__qa_rec_make(&q, run, label, err)) == 0)
+		rc = tr_db_qa_store(db, slug, version, &q.rec, actor, NULL, err);
+	tr_app__qa_rec_release(&q);
 	return rc;
-}
-
-int
-tr_app_qa_store_run(struct tr_db *db, const struct tr_qa_run *run,
-    const char *label, const char *slug, int version, const char *actor,
-    struct tr_err *err)
-{
-	return store(db, run, label, slug, version, actor, err);
 }
 
 int

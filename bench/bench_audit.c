@@ -1,16 +1,24 @@
 /* bench_audit.c - audit throughput over a registry, against reading the
  * same BLOBs without checking, in the same process.
- * Usage: bench-audit DB
+ * Usage: bench-audit DB [THREADS]
  * Phase "read": load every version (tr_db_load_version, no raw files)
- * and touch every sample.  Phase "audit": load every version and run all
- * QA checks (tr_qa_run_checks; nothing stored).  Prints products/s and
- * samples/s of each, their ratio, and the peak resident set size. */
+ * and touch every sample, on one thread.  Phase "audit": what `transreg
+ * audit` does (tr_app_audit: load every version, run all QA checks under
+ * the default profile, store each run), on THREADS threads (default:
+ * TRANSREG_THREADS, else the online processors, as `transreg audit`),
+ * then the same on one thread.  DB is written to (a run per version per
+ * audit): give it a copy.  Prints products/s and samples/s, the ratios to
+ * the read, and the peak resident set size. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
+#include "app/app.h"
+#include "common/num.h"
 #include "db/db.h"
+#include "qa/json.h"
 #include "qa/qa.h"
 
 static double
@@ -47,10 +55,10 @@ count_samples(const struct tr_submission *s, double *sum)
 	return n;
 }
 
-/* One pass over refs; with check != 0 also run the QA checks. */
+/* Read every version of refs and touch every sample. */
 static int
-pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
-    int check, size_t *samples, double *secs, double *sink)
+read_pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
+    size_t *samples, double *secs, double *sink)
 {
 	struct tr_err err = TR_ERR_INIT;
 	double t0 = now_s();
@@ -59,7 +67,6 @@ pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 	*samples = 0;
 	for (i = 0; i < n; i++) {
 		struct tr_version *v = NULL;
-		struct tr_qa_run run = { 0 };
 
 		if (tr_db_load_version(db, refs[i].slug, refs[i].version, 0, &v,
 		    &err) < 0) {
@@ -67,17 +74,40 @@ pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 			return -1;
 		}
 		*samples += count_samples(&v->sub, sink);
-		if (check) {
-			if (tr_qa_run_checks(&v->sub, NULL, &run, &err) < 0) {
-				fprintf(stderr, "bench-audit: %s\n", err.msg);
-				tr_qa_run_release(&run);
-				tr_version_free(v);
-				return -1;
-			}
-			*sink += (double)tr_qa_run_verdict(&run);
-			tr_qa_run_release(&run);
-		}
 		tr_version_free(v);
+	}
+	*secs = now_s() - t0;
+	return 0;
+}
+
+static int
+row(void *arg, size_t i, const struct tr_version_ref *ref,
+    const struct tr_qa_run *run, struct tr_err *err)
+{
+	double *sink = arg;
+
+	(void)i;
+	(void)ref;
+	(void)err;
+	*sink += (double)tr_qa_run_verdict(run);
+	return 0;
+}
+
+/* transreg audit's work: tr_app_audit on threads threads. */
+static int
+audit_pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
+    int threads, double *secs, double *sink)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_qa_profile prof;
+	char label[80];
+	double t0 = now_s();
+
+	if (tr_qa_profile_load("default", &prof, label, sizeof(label),
+	    &err) < 0 || tr_app_audit(db, refs, n, &prof, label,
+	    "bench-audit", threads, row, sink, &err) < 0) {
+		fprintf(stderr, "bench-audit: %s\n", err.msg);
+		return -1;
 	}
 	*secs = now_s() - t0;
 	return 0;
@@ -89,33 +119,49 @@ main(int argc, char **argv)
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_db *db = NULL;
 	struct tr_version_ref *refs = NULL;
-	size_t n = 0, s_read, s_audit;
-	double t_read, t_audit, sink = 0;
-	long rss_read, rss_audit;
+	const char *targ = argc > 2 ? argv[2] : getenv("TRANSREG_THREADS");
+	const char *why;
+	size_t n = 0, s_read;
+	double t_read, t_audit, t_audit1, sink = 0;
+	long rss_read, rss_audit, v;
+	int threads = tr_app_audit_threads_default();
 
-	if (argc != 2) {
-		fprintf(stderr, "usage: bench-audit DB\n");
+	if (argc < 2 || argc > 3) {
+		fprintf(stderr, "usage: bench-audit DB [THREADS]\n");
 		return 2;
 	}
-	if (tr_db_open(&db, argv[1], TR_DB_READONLY, &err) < 0 ||
+	if (targ != NULL && *targ != '\0') {
+		if (tr_parse_long(targ, 1, TR_APP_AUDIT_THREADS_MAX, &v,
+		    &why) < 0) {
+			fprintf(stderr, "bench-audit: threads '%s' is %s\n",
+			    targ, why);
+			return 2;
+		}
+		threads = (int)v;
+	}
+	if (tr_db_open(&db, argv[1], 0, &err) < 0 ||
 	    tr_db_list_versions(db, &refs, &n, &err) < 0) {
 		fprintf(stderr, "bench-audit: %s: %s\n", err.where, err.msg);
 		tr_db_close(db);
 		return 1;
 	}
-	if (pass(db, refs, n, 0, &s_read, &t_read, &sink) < 0)
+	if (read_pass(db, refs, n, &s_read, &t_read, &sink) < 0)
 		return 1;
 	rss_read = peak_rss_kib();
-	if (pass(db, refs, n, 1, &s_audit, &t_audit, &sink) < 0)
+	if (audit_pass(db, refs, n, threads, &t_audit, &sink) < 0)
 		return 1;
 	rss_audit = peak_rss_kib();
-	printf("audit %zu products: %.1f products/s, %.3g samples/s "
-	    "(%.1fx the time of reading the same BLOBs: %.1f products/s); "
-	    "peak RSS %ld KiB (read pass %ld KiB)\n", n,
-	    (double)n / t_audit, (double)s_audit / t_audit,
-	    t_audit / t_read, (double)n / t_read, rss_audit, rss_read);
-	printf("audit_n=%zu\naudit_s=%.6f\nread_s=%.6f\npeak_rss_kib=%ld\n"
-	    "sink=%g\n", n, t_audit, t_read, rss_audit, sink > 0 ? 1.0 : 0.0);
+	if (audit_pass(db, refs, n, 1, &t_audit1, &sink) < 0)
+		return 1;
+	printf("audit %zu products, %d threads: %.1f products/s, %.3g "
+	    "samples/s (%.1fx the time of reading the same BLOBs: %.1f "
+	    "products/s; 1 thread %.1fx); peak RSS %ld KiB (read pass %ld "
+	    "KiB)\n", n, threads, (double)n / t_audit,
+	    (double)s_read / t_audit, t_audit / t_read, (double)n / t_read,
+	    t_audit1 / t_read, rss_audit, rss_read);
+	printf("audit_n=%zu\naudit_threads=%d\naudit_s=%.6f\naudit_1_s=%.6f\n"
+	    "read_s=%.6f\npeak_rss_kib=%ld\nsink=%g\n", n, threads, t_audit,
+	    t_audit1, t_read, rss_audit, sink > 0 ? 1.0 : 0.0);
 	tr_version_refs_free(refs, n);
 	tr_db_close(db);
 	return 0;
