@@ -7,6 +7,7 @@
 
 #include "num/angle.h"
 #include "num/harmonic.h"
+#include "num/num_int.h"
 
 #define PIVOT_MIN	1e-9	/* of a unit-diagonal normal matrix */
 
@@ -108,8 +109,13 @@ basis(double c1, double s1, double t, int M, int radial, double *row)
  * apart and row holds 4 ps values (four samples' rows), so that every row of the lower triangle
  * is summed in whole fours (the slots past the diagonal get products
  * nothing reads). */
-static int
-solve(const double *th, const double *cph, const double *sph,
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define SOLVE_BODY	static inline __attribute__((always_inline)) int
+#else
+#define SOLVE_BODY	static inline int
+#endif
+SOLVE_BODY
+solve_body(const double *th, const double *cph, const double *sph,
     const double *v, const size_t *idx, size_t n, double thc, int M,
     int radial, size_t p, double *restrict mat, double *restrict rhs,
     double *restrict row, double *x, double *rms)
@@ -146,19 +152,30 @@ solve(const double *th, const double *cph, const double *sph,
 			rhs[i] += a1 * vk[1];
 			rhs[i] += a2 * vk[2];
 			rhs[i] += a3 * vk[3];
-			for (j = 0; j <= i; j += 2) {
+			for (j = 0; j <= i; j += 4) {
 				double e0 = mi[j], e1 = mi[j + 1];
+				double e2 = mi[j + 2], e3 = mi[j + 3];
 
 				e0 += a0 * r0[j];
 				e1 += a0 * r0[j + 1];
+				e2 += a0 * r0[j + 2];
+				e3 += a0 * r0[j + 3];
 				e0 += a1 * r1[j];
 				e1 += a1 * r1[j + 1];
+				e2 += a1 * r1[j + 2];
+				e3 += a1 * r1[j + 3];
 				e0 += a2 * r2[j];
 				e1 += a2 * r2[j + 1];
+				e2 += a2 * r2[j + 2];
+				e3 += a2 * r2[j + 3];
 				e0 += a3 * r3[j];
 				e1 += a3 * r3[j + 1];
+				e2 += a3 * r3[j + 2];
+				e3 += a3 * r3[j + 3];
 				mi[j] = e0;
 				mi[j + 1] = e1;
+				mi[j + 2] = e2;
+				mi[j + 3] = e3;
 			}
 		}
 	}
@@ -237,6 +254,43 @@ solve(const double *th, const double *cph, const double *sph,
 	return 0;
 }
 
+#define SOLVE_ARGS	const double *th, const double *cph, \
+    const double *sph, const double *v, const size_t *idx, size_t n, \
+    double thc, int M, int radial, size_t p, double *restrict mat, \
+    double *restrict rhs, double *restrict row, double *x, double *rms
+#define SOLVE_PASS	th, cph, sph, v, idx, n, thc, M, radial, p, mat, rhs, \
+    row, x, rms
+
+static int
+solve_base(SOLVE_ARGS)
+{
+	return solve_body(SOLVE_PASS);
+}
+
+/* The same code for processors with AVX: the same IEEE operations on
+ * each element in the same order (four lanes to a register instead of
+ * two; AVX has no fused multiply-add, and ISO C mode contracts nothing),
+ * so the same bits; tr_num__harm_fit_isa compares the two. */
+#if defined(__GNUC__) && defined(__x86_64__)
+#define HAVE_AVX_SOLVE	1
+__attribute__((target("avx"))) static int
+solve_avx(SOLVE_ARGS)
+{
+	return solve_body(SOLVE_PASS);
+}
+#endif
+
+static int
+solve(int isa, SOLVE_ARGS)
+{
+#ifdef HAVE_AVX_SOLVE
+	if (isa != 0 && __builtin_cpu_supports("avx"))
+		return solve_avx(SOLVE_PASS);
+#endif
+	(void)isa;
+	return solve_base(SOLVE_PASS);
+}
+
 /* Doubles of solve()'s matrix for p unknowns. */
 static size_t
 buf_mat_len(size_t p)
@@ -247,6 +301,15 @@ buf_mat_len(size_t p)
 int
 tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
     const double *value, const size_t *idx, size_t n, int m_max,
+    struct tr_num_harm *out, struct tr_err *err)
+{
+	return tr_num__harm_fit_isa(theta_deg, phi_deg, value, idx, n, m_max,
+	    1, out, err);
+}
+
+int
+tr_num__harm_fit_isa(const double *theta_deg, const double *phi_deg,
+    const double *value, const size_t *idx, size_t n, int m_max, int isa,
     struct tr_num_harm *out, struct tr_err *err)
 {
 	size_t k, h, p, ps, mat, need;
@@ -313,7 +376,7 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
 		need = radial ? 2 * p : h;
 		if (n < need)
 			continue;
-		rc = solve(theta_deg, cph, sph, value, idx, n, thc, m_max,
+		rc = solve(isa, theta_deg, cph, sph, value, idx, n, thc, m_max,
 		    radial, p, buf + n, buf + n + mat, buf + n + mat + ps,
 		    buf + n + mat + 5 * ps, &rms);
 		if (rc == 0)

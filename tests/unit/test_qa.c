@@ -11,6 +11,7 @@
 #include "num/angle.h"
 #include "num/curve.h"
 #include "num/harmonic.h"
+#include "num/num_int.h"
 #include "num/quad.h"
 #include "qa/qa.h"
 #include "tests/unit/test.h"
@@ -770,6 +771,67 @@ coverage_case(const double *thi, size_t n, double max_out, double s_max,
 }
 
 /* --- least-squares harmonics on any sampling ----------------------------- */
+
+/* The fit's two builds of its normal equations (plain, and AVX where the
+ * processor has it, which tr_num_harm_fit uses) give the same bits: 400
+ * fits of random bands (rings, scattered, noisy, subsets by idx, every
+ * order), each field compared byte for byte.  On a processor without
+ * AVX both are the plain code and this shows nothing. */
+static double
+u01(struct model *m)
+{
+	return (rnd(m) + 1) / 2;
+}
+
+void
+num_harm_fit_isa_same(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct model m = { .rng = 11 };
+	static double th[3000], ph[3000], v[3000];
+	static size_t idx[3000];
+	int t, fitted = 0, radial = 0;
+
+	for (t = 0; t < 400; t++) {
+		struct tr_num_harm h0, h1;
+		size_t n = 15 + (size_t)(u01(&m) * 2985), k, ni = 0;
+		int mm = (int)(u01(&m) * (TR_NUM_HARM_MAX + 1)), r0, r1;
+		int ring = t % 5 == 0;
+
+		if (mm > TR_NUM_HARM_MAX)
+			mm = TR_NUM_HARM_MAX;
+		for (k = 0; k < n; k++) {
+			th[k] = ring ? 30 : 10 * t % 80 + 10 * u01(&m);
+			ph[k] = t % 3 ? 360 * u01(&m) : 360.0 * (double)k /
+			    (double)n - 180;
+			v[k] = 1 + 0.5 * cos(3 * ph[k] * D2R) + 0.02 * (th[k] -
+			    40) + 0.1 * (u01(&m) - 0.5);
+			if (u01(&m) < 0.7)
+				idx[ni++] = k;
+		}
+		r0 = tr_num__harm_fit_isa(th, ph, v, t % 2 ? idx : NULL,
+		    t % 2 ? ni : n, mm, 0, &h0, &err);
+		r1 = tr_num__harm_fit_isa(th, ph, v, t % 2 ? idx : NULL,
+		    t % 2 ? ni : n, mm, 1, &h1, &err);
+		CHECK_INT(r0, r1);
+		CHECK_INT(h0.radial, h1.radial);
+		CHECK_INT(h0.n, h1.n);
+		CHECK(memcmp(&h0.theta_c_deg, &h1.theta_c_deg, sizeof(double))
+		    == 0);
+		CHECK(memcmp(&h0.max_gap_deg, &h1.max_gap_deg, sizeof(double))
+		    == 0);
+		CHECK(memcmp(&h0.rms, &h1.rms, sizeof(double)) == 0);
+		CHECK(memcmp(h0.a, h1.a, sizeof(h0.a)) == 0);
+		CHECK(memcmp(h0.b, h1.b, sizeof(h0.b)) == 0);
+		fitted += r0 == 0;
+		radial += r0 == 0 && h0.radial;
+	}
+	/* The cases did exercise both systems. */
+	CHECK(fitted > 300);
+	CHECK(radial > 200);
+	CHECK(fitted - radial > 40);
+}
+
 
 /* An analytic band function: a radial gradient and harmonics 3, 6, 7. */
 static double
