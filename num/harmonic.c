@@ -10,6 +10,7 @@
 #include "num/num_int.h"
 
 #define PIVOT_MIN	1e-9	/* of a unit-diagonal normal matrix */
+#define KEEP_MAX	((size_t)1 << 18)	/* doubles of kept basis rows */
 
 static int
 dbl_cmp(const void *pa, const void *pb)
@@ -106,9 +107,11 @@ basis(double c1, double s1, double t, int M, int radial, double *row)
 
 /* Solve the normal equations of the samples with p unknowns into x.
  * 0, 1 when ill-conditioned.  mat's rows are ps = p rounded up to 4
- * apart and row holds 4 ps values (four samples' rows), so that every row of the lower triangle
- * is summed in whole fours (the slots past the diagonal get products
- * nothing reads). */
+ * apart and row holds 4 ps values (four samples' rows), so that every
+ * row of the lower triangle is summed in whole fours (the slots past the
+ * diagonal get products nothing reads).  keep (NULL, or n rows of ps)
+ * keeps every sample's basis row for the residuals, which then read the
+ * very values the sums did instead of making them again. */
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #define SOLVE_BODY	static inline __attribute__((always_inline)) int
 #else
@@ -118,7 +121,7 @@ SOLVE_BODY
 solve_body(const double *th, const double *cph, const double *sph,
     const double *v, const size_t *idx, size_t n, double thc, int M,
     int radial, size_t p, double *restrict mat, double *restrict rhs,
-    double *restrict row, double *x, double *rms)
+    double *restrict row, double *restrict keep, double *x, double *rms)
 {
 	size_t i, j, k, ps = (p + 3) & ~(size_t)3;
 	double ss = 0, *sc = x;		/* x holds the scales until solved */
@@ -132,17 +135,21 @@ solve_body(const double *th, const double *cph, const double *sph,
 	 * time; the rows' products no longer wait for a store that might
 	 * have changed a row (restrict). */
 	for (k = 0; k + 3 < n; k += 4) {
-		const double *r0 = row, *r1 = row + ps, *r2 = row + 2 * ps;
-		const double *r3 = row + 3 * ps;
+		double *b0 = keep != NULL ? keep + k * ps : row;
+		const double *r0 = b0, *r1 = b0 + ps, *r2 = b0 + 2 * ps;
+		const double *r3 = b0 + 3 * ps;
 		double vk[4];
 		int q;
 
 		for (q = 0; q < 4; q++) {
 			size_t s = idx ? idx[k + (size_t)q] : k + (size_t)q;
+			double *bq = b0 + (size_t)q * ps;
 
 			vk[q] = v[s];
 			basis(cph[k + (size_t)q], sph[k + (size_t)q], th[s] - thc,
-			    M, radial, row + (size_t)q * ps);
+			    M, radial, bq);
+			for (i = p; keep != NULL && i < ps; i++)
+				bq[i] = 0;
 		}
 		for (i = 0; i < p; i++) {
 			double a0 = r0[i], a1 = r1[i], a2 = r2[i], a3 = r3[i];
@@ -181,18 +188,20 @@ solve_body(const double *th, const double *cph, const double *sph,
 	}
 	for (; k < n; k++) {
 		size_t s = idx ? idx[k] : k;
-		double vs = v[s];
+		double vs = v[s], *rr = keep != NULL ? keep + k * ps : row;
 
-		basis(cph[k], sph[k], th[s] - thc, M, radial, row);
+		basis(cph[k], sph[k], th[s] - thc, M, radial, rr);
+		for (i = p; keep != NULL && i < ps; i++)
+			rr[i] = 0;
 		for (i = 0; i < p; i++) {
-			double ri = row[i], *mi = mat + i * ps;
+			double ri = rr[i], *mi = mat + i * ps;
 
 			rhs[i] += ri * vs;
 			for (j = 0; j <= i; j += 4) {
-				mi[j] += ri * row[j];
-				mi[j + 1] += ri * row[j + 1];
-				mi[j + 2] += ri * row[j + 2];
-				mi[j + 3] += ri * row[j + 3];
+				mi[j] += ri * rr[j];
+				mi[j + 1] += ri * rr[j + 1];
+				mi[j + 2] += ri * rr[j + 2];
+				mi[j + 3] += ri * rr[j + 3];
 			}
 		}
 	}
@@ -243,11 +252,13 @@ solve_body(const double *th, const double *cph, const double *sph,
 		x[i] = rhs[i] * sc[i];
 	for (k = 0; k < n; k++) {
 		size_t s = idx ? idx[k] : k;
+		const double *rr = keep != NULL ? keep + k * ps : row;
 		double f = 0;
 
-		basis(cph[k], sph[k], th[s] - thc, M, radial, row);
+		if (keep == NULL)
+			basis(cph[k], sph[k], th[s] - thc, M, radial, row);
 		for (i = 0; i < p; i++)
-			f += row[i] * x[i];
+			f += rr[i] * x[i];
 		ss += (v[s] - f) * (v[s] - f);
 	}
 	*rms = n ? sqrt(ss / (double)n) : 0;
@@ -257,9 +268,10 @@ solve_body(const double *th, const double *cph, const double *sph,
 #define SOLVE_ARGS	const double *th, const double *cph, \
     const double *sph, const double *v, const size_t *idx, size_t n, \
     double thc, int M, int radial, size_t p, double *restrict mat, \
-    double *restrict rhs, double *restrict row, double *x, double *rms
+    double *restrict rhs, double *restrict row, double *restrict keep, \
+    double *x, double *rms
 #define SOLVE_PASS	th, cph, sph, v, idx, n, thc, M, radial, p, mat, rhs, \
-    row, x, rms
+    row, keep, x, rms
 
 static int
 solve_base(SOLVE_ARGS)
@@ -284,7 +296,7 @@ static int
 solve(int isa, SOLVE_ARGS)
 {
 #ifdef HAVE_AVX_SOLVE
-	if (isa != 0 && __builtin_cpu_supports("avx"))
+	if ((isa & TR_NUM__HARM_AVX) && __builtin_cpu_supports("avx"))
 		return solve_avx(SOLVE_PASS);
 #endif
 	(void)isa;
@@ -304,7 +316,7 @@ tr_num_harm_fit(const double *theta_deg, const double *phi_deg,
     struct tr_num_harm *out, struct tr_err *err)
 {
 	return tr_num__harm_fit_isa(theta_deg, phi_deg, value, idx, n, m_max,
-	    1, out, err);
+	    TR_NUM__HARM_AVX | TR_NUM__HARM_KEEP, out, err);
 }
 
 int
@@ -312,8 +324,8 @@ tr_num__harm_fit_isa(const double *theta_deg, const double *phi_deg,
     const double *value, const size_t *idx, size_t n, int m_max, int isa,
     struct tr_num_harm *out, struct tr_err *err)
 {
-	size_t k, h, p, ps, mat, need;
-	double *buf = NULL, *ph, *cph, *sph, thc = 0, rms = 0;
+	size_t k, h, p, ps, mat, need, nkeep;
+	double *buf = NULL, *ph, *cph, *sph, *keep, thc = 0, rms = 0;
 	int rc, radial, m;
 
 	memset(out, 0, sizeof(*out));
@@ -344,14 +356,17 @@ tr_num__harm_fit_isa(const double *theta_deg, const double *phi_deg,
 	/* phases (n), matrix (p rows of ps), rhs (p), rows (4 ps), x (p), then
 	 * each sample's cos and sin of phi (n each), worked out once for
 	 * every pass of every fit (the azimuths' buckets first, in the same
-	 * space) */
+	 * space), then, unless that is more than KEEP_MAX doubles, every
+	 * sample's basis row (n rows of ps) */
 	mat = buf_mat_len(p);
-	if ((buf = malloc((n + mat + 6 * ps + 2 * n) * sizeof(double))) ==
-	    NULL)
+	nkeep = (isa & TR_NUM__HARM_KEEP) && n <= KEEP_MAX / ps ? n * ps : 0;
+	if ((buf = malloc((n + mat + 6 * ps + 2 * n + nkeep) *
+	    sizeof(double))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	ph = buf;
 	cph = buf + n + mat + 6 * ps;
 	sph = cph + n;
+	keep = nkeep ? sph + n : NULL;
 	for (k = 0; k < n; k++)
 		ph[k] = tr_num_wrap360(phi_deg[idx ? idx[k] : k]);
 	out->max_gap_deg = max_gap(ph, n, cph, sph);
@@ -377,7 +392,7 @@ tr_num__harm_fit_isa(const double *theta_deg, const double *phi_deg,
 		if (n < need)
 			continue;
 		rc = solve(isa, theta_deg, cph, sph, value, idx, n, thc, m_max,
-		    radial, p, buf + n, buf + n + mat, buf + n + mat + ps,
+		    radial, p, buf + n, buf + n + mat, buf + n + mat + ps, keep,
 		    buf + n + mat + 5 * ps, &rms);
 		if (rc == 0)
 			out->radial = radial;

@@ -12,10 +12,16 @@
 struct tr_err;
 struct tr_num_harm;
 
-/* tr_num_harm_fit with its normal equations made by the plain code (isa
- * 0) or by the best the processor has (isa 1: AVX when it has it, which
- * is what tr_num_harm_fit uses): the same bits either way (test
- * num_harm_fit_isa_same). */
+/* tr_num_harm_fit made the plain way (isa 0: the normal equations in
+ * SSE2 code, each sample's basis row made again for the residuals) or
+ * with TR_NUM__HARM_AVX (the AVX build of the same code when the
+ * processor has it) and TR_NUM__HARM_KEEP (the rows kept from the sums
+ * for the residuals), which is what tr_num_harm_fit does: the same bits
+ * every way (test num_harm_fit_isa_same). */
+enum {
+	TR_NUM__HARM_AVX = 1 << 0,
+	TR_NUM__HARM_KEEP = 1 << 1
+};
 int	tr_num__harm_fit_isa(const double *theta_deg, const double *phi_deg,
 	    const double *value, const size_t *idx, size_t n, int m_max,
 	    int isa, struct tr_num_harm *out, struct tr_err *err);

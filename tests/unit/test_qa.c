@@ -772,11 +772,12 @@ coverage_case(const double *thi, size_t n, double max_out, double s_max,
 
 /* --- least-squares harmonics on any sampling ----------------------------- */
 
-/* The fit's two builds of its normal equations (plain, and AVX where the
- * processor has it, which tr_num_harm_fit uses) give the same bits: 400
- * fits of random bands (rings, scattered, noisy, subsets by idx, every
- * order), each field compared byte for byte.  On a processor without
- * AVX both are the plain code and this shows nothing. */
+/* The fit made the plain way and with the AVX build of its normal
+ * equations and/or the basis rows kept for the residuals (what
+ * tr_num_harm_fit does) gives the same bits: 400 fits of random bands
+ * (rings, scattered, noisy, subsets by idx, every order), each field
+ * compared byte for byte.  On a processor without AVX the AVX cases are
+ * the plain code again. */
 static double
 u01(struct model *m)
 {
@@ -788,13 +789,15 @@ num_harm_fit_isa_same(void)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct model m = { .rng = 11 };
-	static double th[3000], ph[3000], v[3000];
-	static size_t idx[3000];
+	static double th[10000], ph[10000], v[10000];
+	static size_t idx[10000];
 	int t, fitted = 0, radial = 0;
 
 	for (t = 0; t < 400; t++) {
 		struct tr_num_harm h0, h1;
-		size_t n = 15 + (size_t)(u01(&m) * 2985), k, ni = 0;
+		/* every 50th above the rows kept (2^18 doubles) */
+		size_t n = t % 50 ? 15 + (size_t)(u01(&m) * 2985) : 10000;
+		size_t k, ni = 0;
 		int mm = (int)(u01(&m) * (TR_NUM_HARM_MAX + 1)), r0, r1;
 		int ring = t % 5 == 0;
 
@@ -812,7 +815,7 @@ num_harm_fit_isa_same(void)
 		r0 = tr_num__harm_fit_isa(th, ph, v, t % 2 ? idx : NULL,
 		    t % 2 ? ni : n, mm, 0, &h0, &err);
 		r1 = tr_num__harm_fit_isa(th, ph, v, t % 2 ? idx : NULL,
-		    t % 2 ? ni : n, mm, 1, &h1, &err);
+		    t % 2 ? ni : n, mm, 1 + t % 3, &h1, &err);
 		CHECK_INT(r0, r1);
 		CHECK_INT(h0.radial, h1.radial);
 		CHECK_INT(h0.n, h1.n);
