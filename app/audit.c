@@ -163,6 +163,10 @@ tr_app_audit(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 	}
 	for (i = 0; i < p.n_slots; i++)
 		p.slots[i].err = (struct tr_err)TR_ERR_INIT;
+	/* jansson seeds its hash function at its first object; seed it
+	 * here, before the workers make theirs (their texts are the same
+	 * whatever the seed: keys are sorted). */
+	json_object_seed(0);
 	pthread_mutex_init(&p.mu, NULL);
 	pthread_cond_init(&p.work, NULL);
 	pthread_cond_init(&p.done, NULL);
