@@ -10,7 +10,9 @@
 #   `BUILD/transreg --db DB submit manifest.json`, best of 3, each into a
 #   freshly initialised registry, and reports MB/s over all input bytes
 #   (manifest + data files; MB = 10^6 bytes) and the ratio to strtod.
-#   Then audit checks against reading the same BLOBs (bench-audit), the
+#   Then the audit (what `transreg audit` does: checks and storing, on
+#   TRANSREG_THREADS or every online processor, and on one thread)
+#   against reading the same BLOBs (bench-audit), the
 #   Klems document build in memory (bench-klems), luminance images,
 #   every export of the example, cold (first) and warm (kept in the
 #   export cache), against loading the version (bench/exports.sh, with
@@ -125,9 +127,10 @@ awk -v bytes="$bytes" -v t="$best" -v strtod="$strtod" -v reps="$REPS" \
 }'
 
 # Audit throughput: registries of 100 and 1000 copies of the example
-# product (distinct slugs), read vs checked in one process (bench-audit),
-# then the whole 'transreg audit' command on each; the 1000/100 time
-# ratio should be about 10 (linear), and peak memory the same.
+# product (distinct slugs), read vs audited in one process (bench-audit:
+# tr_app_audit, as 'transreg audit', on the default thread count and on
+# one), then the whole 'transreg audit' command on each; the 1000/100
+# time ratio should be about 10 (linear), and peak memory the same.
 [ -x "$build/bench-audit" ] || fail "'$build/bench-audit' is not built"
 top=$(cd "$(dirname "$0")/.." && pwd)
 ex=$tmp/example
@@ -167,10 +170,13 @@ for n in 100 1000; do
 	    fail "'transreg audit' failed on $n products"
 	t1=$(now)
 	awk -v a="$t0" -v b="$t1" -v n="$n" 'BEGIN {
-		printf "transreg audit %d products (checks + storing runs): " \
-		    "%.2f s, %.1f products/s\n", n, b - a, n / (b - a) }'
+		printf "transreg audit %d products (checks + storing runs, " \
+		    "whole process): %.2f s, %.1f products/s\n", n, b - a,
+		    n / (b - a) }'
 	eval "cli_$n=\$(awk -v a=$t0 -v b=$t1 'BEGIN { print b - a }')"
 	eval "lib_$n=\$(sed -n 's/^audit_s=//p' \"\$tmp/audit-$n.out\")"
+	eval "one_$n=\$(sed -n 's/^audit_1_s=//p' \"\$tmp/audit-$n.out\")"
+	athreads=$(sed -n 's/^audit_threads=//p' "$tmp/audit-$n.out")
 	eval "rss_$n=\$(sed -n 's/^peak_rss_kib=//p' \"\$tmp/audit-$n.out\")"
 	eval "read_$n=\$(sed -n 's/^read_s=//p' \"\$tmp/audit-$n.out\")"
 done
@@ -229,7 +235,8 @@ kp() {	# kp KEY: a value klems-path.sh printed, or empty
 # shellcheck disable=SC2154
 awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
     -v a100="$lib_100" -v r100="$read_100" -v a1000="$lib_1000" \
-    -v r1000="$read_1000" -v load="$base" -v json="${export_json:-}" \
+    -v r1000="$read_1000" -v o100="$one_100" -v o1000="$one_1000" \
+    -v thr="$athreads" -v load="$base" -v json="${export_json:-}" \
     -v bundle="${export_bundle:-}" -v jsonw="${export_json_warm:-}" \
     -v bundlew="${export_bundle_warm:-}" \
     -v k15="$(kp klems_path_15_s)" -v k145="$(kp klems_path_145_s)" \
@@ -245,10 +252,14 @@ awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
 	    "%.2fx | >= 0.5x |\n", parse, strtod, parse / strtod
 	printf "| submit | %.1f MB/s | strtod loop %.1f MB/s | %.2fx | " \
 	    ">= 0.3x |\n", submit, strtod, submit / strtod
-	printf "| audit checks, 100 products | %.3f s | reading the BLOBs " \
-	    "%.3f s | %.1fx | <= 3x |\n", a100, r100, a100 / r100
-	printf "| audit checks, 1000 products | %.3f s | reading the BLOBs " \
-	    "%.3f s | %.1fx | <= 3x |\n", a1000, r1000, a1000 / r1000
+	printf "| audit (checks + storing), 100 products, %d threads " \
+	    "(1 thread) | %.3f s (%.3f s) | reading the BLOBs %.3f s | " \
+	    "%.1fx (%.1fx) | <= 3x |\n", thr, a100, o100, r100, a100 / r100,
+	    o100 / r100
+	printf "| audit (checks + storing), 1000 products, %d threads " \
+	    "(1 thread) | %.3f s (%.3f s) | reading the BLOBs %.3f s | " \
+	    "%.1fx (%.1fx) | <= 3x |\n", thr, a1000, o1000, r1000,
+	    a1000 / r1000, o1000 / r1000
 	if (json != "")
 		printf "| export json of the example, cold (first) | %.3f s | " \
 		    "loading the version %.3f s | %.1fx | <= 5x |\n", json,
