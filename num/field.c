@@ -421,6 +421,29 @@ tr_num_cone_annulus(const struct tr_num_quad *q,
 	return 0;
 }
 
+/* Set p[0..len) to 1 (len >= 1): a cell's run of columns is a few bytes,
+ * for which memset's string instruction costs more than the stores. */
+static void
+set_ones(unsigned char *p, size_t len)
+{
+	const uint64_t o8 = 0x0101010101010101u;
+	const uint32_t o4 = 0x01010101u;
+	size_t k;
+
+	if (len >= 8) {
+		for (k = 0; k + 8 <= len; k += 8)
+			memcpy(p + k, &o8, 8);
+		memcpy(p + len - 8, &o8, 8);	/* the tail, overlapping */
+	} else if (len >= 4) {
+		memcpy(p, &o4, 4);
+		memcpy(p + len - 4, &o4, 4);
+	} else {
+		p[0] = 1;
+		p[len / 2] = 1;
+		p[len - 1] = 1;
+	}
+}
+
 /* Mark the test directions (centres of 1-degree cells) inside cell c. */
 static void
 mark_cell(unsigned char *cov, const struct tr_num_cell *c)
@@ -449,10 +472,10 @@ mark_cell(unsigned char *cov, const struct tr_num_cell *c)
 		int len = j1 - j0 + 1, first = TR_NUM__NPH - j;
 
 		if (len <= first)
-			memset(row + j, 1, (size_t)len);
+			set_ones(row + j, (size_t)len);
 		else {
-			memset(row + j, 1, (size_t)first);
-			memset(row, 1, (size_t)(len - first));
+			set_ones(row + j, (size_t)first);
+			set_ones(row, (size_t)(len - first));
 		}
 	}
 }

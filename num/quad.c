@@ -251,12 +251,17 @@ tr_num_quad_build(struct tr_num_quad *q, const struct tr_incidence *inc,
 			    inc->theta_lo_deg[i], inc->theta_hi_deg[i],
 			    inc->phi_hi_deg[i] - inc->phi_lo_deg[i]);
 	} else if (q->lattice) {
+		/* Every sample of a ring has its ring's weight: worked out
+		 * once a ring (the same call, the same value). */
 		q->method = TR_NUM_QUAD_LATTICE;
-		for (i = 0; i < n; i++) {
-			const struct tr_num_ring *g = &q->ring[q->ring_of[i]];
+		for (i = 0; i < nr; i++) {
+			const struct tr_num_ring *g = &q->ring[i];
+			double w = tr_num_sector_lambda_sr(g->lo_deg, g->hi_deg,
+			    g->n == 1 ? 360.0 : g->dphi_deg);
+			size_t k;
 
-			q->weight_sr[i] = tr_num_sector_lambda_sr(g->lo_deg,
-			    g->hi_deg, g->n == 1 ? 360.0 : g->dphi_deg);
+			for (k = g->start; k < g->start + g->n; k++)
+				q->weight_sr[q->order[k]] = w;
 		}
 	} else {
 		q->method = TR_NUM_QUAD_NEAREST;
