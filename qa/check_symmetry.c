@@ -183,6 +183,8 @@ through_share(const struct tr_incidence *inc, const struct tr_num_quad *q,
 	double d2r = TR_NUM_D2R, t[3], v[3], in = 0, c0 = cos(PEAK_CONE_DEG *
 	    d2r);
 	size_t k;
+	/* t's polar angle is theta_in when 0 <= theta_in <= 180 */
+	int near_only = inc->theta_in_deg >= 0 && inc->theta_in_deg <= 180;
 
 	if (!(tau > 0))
 		return 0;
@@ -192,6 +194,14 @@ through_share(const struct tr_incidence *inc, const struct tr_num_quad *q,
 	    d2r);
 	t[2] = cos(inc->theta_in_deg * d2r);
 	for (k = 0; k < inc->n; k++) {
+		/* A direction is at least its theta difference from t (each
+		 * is its polar angle from the pole): beyond PEAK_CONE_DEG +
+		 * 0.5 degrees the exact dot is below c0 by more than 1e-3 and
+		 * the computed one differs from it by about 1e-16, so the
+		 * test below would fail: skip its sines and cosines. */
+		if (near_only && fabs(inc->theta_deg[k] -
+		    inc->theta_in_deg) > PEAK_CONE_DEG + 0.5)
+			continue;
 		v[0] = sin(inc->theta_deg[k] * d2r) * cos(inc->phi_deg[k] * d2r);
 		v[1] = sin(inc->theta_deg[k] * d2r) * sin(inc->phi_deg[k] * d2r);
 		v[2] = cos(inc->theta_deg[k] * d2r);
