@@ -222,9 +222,12 @@ tr_app_audit(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 		if (row != NULL && (rc = row(arg, next_store, &refs[next_store],
 		    &s->run, err)) < 0)
 			break;
-		pthread_mutex_lock(&p.mu);
+		/* No worker reads a slot it has finished (they take slots at
+		 * next_run, past this one), and this thread fills it again
+		 * under the lock: it is cleared without holding the lock,
+		 * which the workers would otherwise wait for while a version
+		 * is freed. */
 		slot_clear(s);
-		pthread_mutex_unlock(&p.mu);
 		next_store++;
 	}
 done:
