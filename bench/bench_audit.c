@@ -8,7 +8,10 @@
  * TRANSREG_THREADS, else the online processors, as `transreg audit`),
  * then the same on one thread.  DB is written to (a run per version per
  * audit): give it a copy.  Prints products/s and samples/s, the ratios to
- * the read, and the peak resident set size. */
+ * the read, the CPU time of each audit (every thread; over the wall time,
+ * the cores it had on average: on a machine shared with other work the
+ * threads may get less than a core each), and the peak resident set
+ * size. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,6 +31,17 @@ now_s(void)
 
 	clock_gettime(CLOCK_MONOTONIC, &ts);
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU seconds (user + system) of every thread of the process so far. */
+static double
+cpu_s(void)
+{
+	struct rusage ru;
+
+	getrusage(RUSAGE_SELF, &ru);
+	return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+	    (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
 static long
@@ -96,12 +110,12 @@ row(void *arg, size_t i, const struct tr_version_ref *ref,
 /* transreg audit's work: tr_app_audit on threads threads. */
 static int
 audit_pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
-    int threads, double *secs, double *sink)
+    int threads, double *secs, double *cpu, double *sink)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_qa_profile prof;
 	char label[80];
-	double t0 = now_s();
+	double t0 = now_s(), c0 = cpu_s();
 
 	if (tr_qa_profile_load("default", &prof, label, sizeof(label),
 	    &err) < 0 || tr_app_audit(db, refs, n, &prof, label,
@@ -110,6 +124,7 @@ audit_pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 		return -1;
 	}
 	*secs = now_s() - t0;
+	*cpu = cpu_s() - c0;
 	return 0;
 }
 
@@ -122,7 +137,7 @@ main(int argc, char **argv)
 	const char *targ = argc > 2 ? argv[2] : getenv("TRANSREG_THREADS");
 	const char *why;
 	size_t n = 0, s_read;
-	double t_read, t_audit, t_audit1, sink = 0;
+	double t_read, t_audit, t_audit1, c_audit, c_audit1, sink = 0;
 	long rss_read, rss_audit, v;
 	int threads = tr_app_audit_threads_default();
 
@@ -148,10 +163,10 @@ main(int argc, char **argv)
 	if (read_pass(db, refs, n, &s_read, &t_read, &sink) < 0)
 		return 1;
 	rss_read = peak_rss_kib();
-	if (audit_pass(db, refs, n, threads, &t_audit, &sink) < 0)
+	if (audit_pass(db, refs, n, threads, &t_audit, &c_audit, &sink) < 0)
 		return 1;
 	rss_audit = peak_rss_kib();
-	if (audit_pass(db, refs, n, 1, &t_audit1, &sink) < 0)
+	if (audit_pass(db, refs, n, 1, &t_audit1, &c_audit1, &sink) < 0)
 		return 1;
 	printf("audit %zu products, %d threads: %.1f products/s, %.3g "
 	    "samples/s (%.1fx the time of reading the same BLOBs: %.1f "
@@ -159,9 +174,13 @@ main(int argc, char **argv)
 	    "KiB)\n", n, threads, (double)n / t_audit,
 	    (double)s_read / t_audit, t_audit / t_read, (double)n / t_read,
 	    t_audit1 / t_read, rss_audit, rss_read);
+	printf("audit CPU time: %.3f s on %d threads (%.2f cores busy on "
+	    "average), %.3f s on 1\n", c_audit, threads, c_audit / t_audit,
+	    c_audit1);
 	printf("audit_n=%zu\naudit_threads=%d\naudit_s=%.6f\naudit_1_s=%.6f\n"
-	    "read_s=%.6f\npeak_rss_kib=%ld\nsink=%g\n", n, threads, t_audit,
-	    t_audit1, t_read, rss_audit, sink > 0 ? 1.0 : 0.0);
+	    "audit_cpu_s=%.6f\naudit_1_cpu_s=%.6f\nread_s=%.6f\n"
+	    "peak_rss_kib=%ld\nsink=%g\n", n, threads, t_audit, t_audit1,
+	    c_audit, c_audit1, t_read, rss_audit, sink > 0 ? 1.0 : 0.0);
 	tr_version_refs_free(refs, n);
 	tr_db_close(db);
 	return 0;
