@@ -72,10 +72,10 @@ count_samples(const struct tr_submission *s, double *sum)
 /* Read every version of refs and touch every sample. */
 static int
 read_pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
-    size_t *samples, double *secs, double *sink)
+    size_t *samples, double *secs, double *cpu, double *sink)
 {
 	struct tr_err err = TR_ERR_INIT;
-	double t0 = now_s();
+	double t0 = now_s(), c0 = cpu_s();
 	size_t i;
 
 	*samples = 0;
@@ -91,6 +91,7 @@ read_pass(struct tr_db *db, const struct tr_version_ref *refs, size_t n,
 		tr_version_free(v);
 	}
 	*secs = now_s() - t0;
+	*cpu = cpu_s() - c0;
 	return 0;
 }
 
@@ -137,7 +138,7 @@ main(int argc, char **argv)
 	const char *targ = argc > 2 ? argv[2] : getenv("TRANSREG_THREADS");
 	const char *why;
 	size_t n = 0, s_read;
-	double t_read, t_audit, t_audit1, c_audit, c_audit1, sink = 0;
+	double t_read, t_audit, t_audit1, c_read, c_audit, c_audit1, sink = 0;
 	long rss_read, rss_audit, v;
 	int threads = tr_app_audit_threads_default();
 
@@ -160,7 +161,7 @@ main(int argc, char **argv)
 		tr_db_close(db);
 		return 1;
 	}
-	if (read_pass(db, refs, n, &s_read, &t_read, &sink) < 0)
+	if (read_pass(db, refs, n, &s_read, &t_read, &c_read, &sink) < 0)
 		return 1;
 	rss_read = peak_rss_kib();
 	if (audit_pass(db, refs, n, threads, &t_audit, &c_audit, &sink) < 0)
@@ -175,12 +176,14 @@ main(int argc, char **argv)
 	    (double)s_read / t_audit, t_audit / t_read, (double)n / t_read,
 	    t_audit1 / t_read, rss_audit, rss_read);
 	printf("audit CPU time: %.3f s on %d threads (%.2f cores busy on "
-	    "average), %.3f s on 1\n", c_audit, threads, c_audit / t_audit,
-	    c_audit1);
+	    "average), %.3f s on 1; reading %.3f s (the work: %.1fx the "
+	    "read's)\n", c_audit, threads, c_audit / t_audit, c_audit1,
+	    c_read, c_audit1 / c_read);
 	printf("audit_n=%zu\naudit_threads=%d\naudit_s=%.6f\naudit_1_s=%.6f\n"
 	    "audit_cpu_s=%.6f\naudit_1_cpu_s=%.6f\nread_s=%.6f\n"
-	    "peak_rss_kib=%ld\nsink=%g\n", n, threads, t_audit, t_audit1,
-	    c_audit, c_audit1, t_read, rss_audit, sink > 0 ? 1.0 : 0.0);
+	    "read_cpu_s=%.6f\npeak_rss_kib=%ld\nsink=%g\n", n, threads,
+	    t_audit, t_audit1, c_audit, c_audit1, t_read, c_read, rss_audit,
+	    sink > 0 ? 1.0 : 0.0);
 	tr_version_refs_free(refs, n);
 	tr_db_close(db);
 	return 0;
