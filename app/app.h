@@ -10,6 +10,7 @@
 #include <jansson.h>
 
 #include "common/err.h"
+#include "common/hash.h"
 #include "common/model.h"
 #include "db/db.h"
 #include "export/export.h"
@@ -118,7 +119,9 @@ int	tr_app_report_build(struct tr_export_out *out,
  * makes every export afresh and keeps nothing ('transreg export
  * --no-cache', TRANSREG_EXPORT_CACHE=off). */
 enum tr_app_export_opts {
-	TR_APP_EXPORT_NOCACHE = 1 << 0
+	TR_APP_EXPORT_NOCACHE = 1 << 0,
+	TR_APP_EXPORT_NOKEEP = 1 << 1	/* read kept exports, keep none
+					 * (a read-only registry) */
 };
 struct tr_app_export_stats {
 	unsigned	kept;		/* outputs read from the cache */
@@ -144,9 +147,46 @@ int	tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 int	tr_app_exporter_run(struct tr_app_exporter *x,
 	    const struct tr_export_format *fmt, struct tr_export_out *out,
 	    struct tr_err *err);
+/* The key (64 hex digits) format fmt with the exporter's flags is kept
+ * under in the export cache, whether the cache is on or off: it names
+ * every input of the bytes, so the server keys its workers' downloads
+ * by it too. */
+void	tr_app_exporter_key(const struct tr_app_exporter *x,
+	    const struct tr_export_format *fmt, char hex[TR_SHA256_HEX]);
 const struct tr_app_export_stats *tr_app_exporter_stats(
 	    const struct tr_app_exporter *x);
 void	tr_app_exporter_free(struct tr_app_exporter *x);	/* NULL: no-op */
+
+/* Make every format's nominal export of slug@version (0 = latest) and
+ * keep it in the export cache, so that the first download is read back
+ * instead of made: 'transreg review approve' and the server's review
+ * route call it once the version is published, 'transreg export
+ * --warm' for a registry or product after an upgrade (a new build
+ * invalidates every key).  TR_APP_WARM_VARIANTS adds the -1/+1 sigma
+ * variants of the formats that have them.  cb (may be NULL) is told of
+ * each format and variant: TR_APP_WARM_KEPT (kept already), _MADE (made
+ * and kept), _NOT_KEPT (made, but keeping it failed), _FAILED (e says
+ * why); *st (zeroed by the caller) counts them.  A format that fails
+ * does not stop the others.  Returns 0, or a TR_E* code when the
+ * version cannot be loaded or an exporter cannot be opened. */
+enum tr_app_warm_opts {
+	TR_APP_WARM_VARIANTS = 1 << 8
+};
+enum tr_app_warm_result {
+	TR_APP_WARM_KEPT,
+	TR_APP_WARM_MADE,
+	TR_APP_WARM_NOT_KEPT,
+	TR_APP_WARM_FAILED
+};
+struct tr_app_warm_stats {
+	unsigned	kept, made, not_kept, failed;
+};
+int	tr_app_export_warm(struct tr_db *db, const char *slug, int version,
+	    int opts, void (*cb)(const char *slug, int version,
+	    const struct tr_export_format *fmt, int flags, int result,
+	    const struct tr_err *e, void *arg),
+	    void *arg,
+	    struct tr_app_warm_stats *st, struct tr_err *err);
 
 /* --- the catalog's search (app/search.c) ------------------------------ */
 

@@ -230,7 +230,8 @@ keep_put(void *arg, const struct tr_export_format *f, int flags,
 	size_t i;
 
 	x->stats.made++;
-	if ((x->opts & TR_APP_EXPORT_NOCACHE) || out->n == 0 ||
+	if ((x->opts & (TR_APP_EXPORT_NOCACHE | TR_APP_EXPORT_NOKEEP)) ||
+	    out->n == 0 ||
 	    out->n > TR_DB_CACHE_MAX_FILES)
 		return;
 	for (i = 0; i < out->n; i++)
@@ -289,7 +290,9 @@ tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 	x->keep.get = keep_get;
 	x->keep.put = keep_put;
 	x->keep.arg = x;
-	if (!(opts & TR_APP_EXPORT_NOCACHE) && (rc = key_base(x, err)) < 0) {
+	/* The key is made even with the cache off: the server keys its
+	 * workers' in-memory downloads by it too. */
+	if ((rc = key_base(x, err)) < 0) {
 		free(x);
 		return rc;
 	}
@@ -346,6 +349,13 @@ tr_app_exporter_run(struct tr_app_exporter *x,
 	return tr_export_run_kept(fmt, &x->ec, out, err);
 }
 
+void
+tr_app_exporter_key(const struct tr_app_exporter *x,
+    const struct tr_export_format *fmt, char hex[TR_SHA256_HEX])
+{
+	export_key(x, fmt, x->flags, hex);
+}
+
 const struct tr_app_export_stats *
 tr_app_exporter_stats(const struct tr_app_exporter *x)
 {
@@ -361,4 +371,93 @@ tr_app_exporter_free(struct tr_app_exporter *x)
 	tr_qa_run_release(&x->run);
 	tr_version_free(x->full);
 	free(x);
+}
+
+/* --- exports made at publication, and on an operator's demand -------- */
+
+/* The formats of the table that flags applies to: all of them for the
+ * nominal exports, those with variants for a variant. */
+static size_t
+formats_for(int flags, const struct tr_export_format **fmt)
+{
+	const struct tr_export_format *f;
+	size_t n = 0;
+
+	for (f = tr_export_formats; f->name != NULL &&
+	    n < TR_EXPORT_MAX_FORMATS; f++)
+		if (flags == 0 || tr_export_format_has_variants(f))
+			fmt[n++] = f;
+	return n;
+}
+
+/* One exporter over every format of flags: each export made and kept
+ * (or found kept already), each told to cb. */
+static int
+warm_flags(struct tr_db *db, const struct tr_version *v, const char *slug,
+    int flags, int opts, void (*cb)(const char *slug, int version,
+    const struct tr_export_format *fmt, int flags, int result,
+    const struct tr_err *e, void *arg),
+    void *arg,
+    struct tr_app_warm_stats *st, struct tr_err *err)
+{
+	const struct tr_export_format *fmt[TR_EXPORT_MAX_FORMATS] = { NULL };
+	struct tr_app_exporter *x = NULL;
+	size_t n = formats_for(flags, fmt), i;
+	int rc;
+
+	if ((rc = tr_app_exporter_open(&x, db, v, TR_DB_LOAD_HEAD, slug, flags,
+	    fmt, n, opts & TR_APP_EXPORT_NOKEEP, err)) < 0)
+		return rc;
+	for (i = 0; i < n; i++) {
+		struct tr_app_export_stats before = x->stats;
+		struct tr_export_out out;
+		struct tr_err e = TR_ERR_INIT;
+		int res;
+
+		if (tr_app_exporter_run(x, fmt[i], &out, &e) < 0)
+			res = TR_APP_WARM_FAILED;
+		else if (x->stats.kept > before.kept &&
+		    x->stats.made == before.made)
+			res = TR_APP_WARM_KEPT;
+		else if (x->stats.put_failed > before.put_failed)
+			res = TR_APP_WARM_NOT_KEPT;
+		else
+			res = TR_APP_WARM_MADE;
+		tr_export_out_release(&out);
+		switch (res) {
+		case TR_APP_WARM_KEPT: st->kept++; break;
+		case TR_APP_WARM_MADE: st->made++; break;
+		case TR_APP_WARM_NOT_KEPT: st->not_kept++; break;
+		default: st->failed++; break;
+		}
+		if (cb != NULL)
+			cb(slug, v->version, fmt[i], flags, res, &e, arg);
+	}
+	tr_app_exporter_free(x);
+	return 0;
+}
+
+int
+tr_app_export_warm(struct tr_db *db, const char *slug, int version, int opts,
+    void (*cb)(const char *slug, int version,
+    const struct tr_export_format *fmt, int flags, int result,
+    const struct tr_err *e, void *arg),
+    void *arg, struct tr_app_warm_stats *st,
+    struct tr_err *err)
+{
+	static const int variants[] = { TR_EXPORT_LOW, TR_EXPORT_HIGH };
+	struct tr_version *v = NULL;
+	size_t i;
+	int rc;
+
+	if ((rc = tr_db_load_version(db, slug, version, TR_DB_LOAD_HEAD, &v,
+	    err)) < 0)
+		return rc;
+	rc = warm_flags(db, v, slug, 0, opts, cb, arg, st, err);
+	for (i = 0; rc == 0 && (opts & TR_APP_WARM_VARIANTS) &&
+	    i < sizeof(variants) / sizeof(variants[0]); i++)
+		rc = warm_flags(db, v, slug, variants[i], opts, cb, arg, st,
+		    err);
+	tr_version_free(v);
+	return rc;
 }

@@ -56,6 +56,23 @@ int	cli_parse_ref(const char *ref, char *slug, size_t len, int *version);
 /* Open ctx->db_path for a command that opens it itself (schema must be
  * current).  Prints the error; returns CLI_EXIT_OK or CLI_EXIT_FAIL. */
 int	cli_open_db(struct cli_ctx *ctx);
+/* The same, but a registry that cannot be opened for writing (TR_EIO:
+ * a read-only file system, another user's files) is opened read-only
+ * instead, and *readonly set to 1: for a command that can do its work
+ * without writing. */
+int	cli_open_db_ro_ok(struct cli_ctx *ctx, int *readonly);
+
+/* 1 when the export cache is off: no_cache, or TRANSREG_EXPORT_CACHE
+ * is off, 0 or no (cmd_export.c). */
+int	cli_export_cache_off(int no_cache);
+/* Make and keep every export of slug@version (tr_app_export_warm, opts
+ * TR_APP_WARM_*), saying on stderr what failed, and with -v what was
+ * made and how long it took; with list, one line per format on stdout
+ * (PRODUCT@VERSION, format, made | kept | not kept | failed).  Returns
+ * the number of exports that failed or were not kept, or -1 when the
+ * version could not be exported at all (said on stderr). */
+int	cli_warm_version(struct cli_ctx *ctx, const char *slug, int version,
+	    int opts, int list);
 
 int	cmd_init(int argc, char **argv, struct cli_ctx *ctx);
 int	cmd_submit(int argc, char **argv, struct cli_ctx *ctx);

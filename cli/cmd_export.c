@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "app/app.h"
@@ -69,7 +70,7 @@ static int
 write_out(struct cli_ctx *ctx, const char *dir,
     const struct tr_export_format *fmt, const struct tr_export_out *out,
     const char *slug, int version, const struct tr_sign_key *key,
-    struct tr_err *err)
+    int readonly, struct tr_err *err)
 {
 	struct tr_db_export_rec recs[TR_EXPORT_MAX_FILES];
 	char hex[TR_EXPORT_MAX_FILES][TR_SHA256_HEX], path[4096];
@@ -99,26 +100,147 @@ write_out(struct cli_ctx *ctx, const char *dir,
 		    err)) < 0)
 			return rc;
 	}
+	if (readonly)		/* said once by do_export */
+		return 0;
 	return tr_db_export_record(ctx->db, slug, version, recs, out->n,
 	    ctx->actor, err);
+}
+
+int
+cli_export_cache_off(int no_cache)
+{
+	const char *e = getenv("TRANSREG_EXPORT_CACHE");
+
+	return no_cache || (e != NULL && (strcmp(e, "off") == 0 ||
+	    strcmp(e, "0") == 0 || strcmp(e, "no") == 0));
 }
 
 /* TRANSREG_EXPORT_CACHE=off (or 0, no): every export made afresh. */
 static int
 cache_opts(int no_cache)
 {
-	const char *e = getenv("TRANSREG_EXPORT_CACHE");
+	return cli_export_cache_off(no_cache) ? TR_APP_EXPORT_NOCACHE : 0;
+}
 
-	if (no_cache || (e != NULL && (strcmp(e, "off") == 0 ||
-	    strcmp(e, "0") == 0 || strcmp(e, "no") == 0)))
-		return TR_APP_EXPORT_NOCACHE;
-	return 0;
+static double
+now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+struct warm_arg {
+	int	list;
+};
+
+static void
+warm_one(const char *slug, int version, const struct tr_export_format *fmt,
+    int flags, int result, const struct tr_err *e, void *arg)
+{
+	const struct warm_arg *w = arg;
+	const char *var = flags & TR_EXPORT_LOW ? "-low" : flags &
+	    TR_EXPORT_HIGH ? "-high" : "";
+	static const char *const said[] = { "kept", "made", "not kept",
+	    "failed" };
+	char buf[1024];
+
+	if (w->list)
+		printf("%s@%d\t%s%s\t%s\n", slug, version, fmt->name, var,
+		    said[result]);
+	if (result == TR_APP_WARM_FAILED) {
+		tr_err_format(e, buf, sizeof(buf));
+		cli_error(CLI_EXIT_FAIL, "%s@%d: export '%s%s' not made: %s",
+		    slug, version, fmt->name, var, buf);
+	} else if (result == TR_APP_WARM_NOT_KEPT)
+		cli_error(CLI_EXIT_FAIL, "%s@%d: export '%s%s' made but not "
+		    "kept in the export cache (a write failed)", slug,
+		    version, fmt->name, var);
+}
+
+int
+cli_warm_version(struct cli_ctx *ctx, const char *slug, int version,
+    int opts, int list)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_app_warm_stats st;
+	struct warm_arg w;
+	double t0 = now_s();
+
+	memset(&st, 0, sizeof(st));
+	w.list = list;
+	if (tr_app_export_warm(ctx->db, slug, version, opts, warm_one, &w,
+	    &st, &err) < 0) {
+		char buf[1024];
+
+		tr_err_format(&err, buf, sizeof(buf));
+		cli_error(CLI_EXIT_FAIL, "%s@%d: no exports made: %s", slug,
+		    version, buf);
+		return -1;
+	}
+	if (st.failed + st.not_kept > 0 && !list)
+		cli_error(CLI_EXIT_FAIL, "%s@%d: %u of %u exports not made or "
+		    "not kept now (each is made at its first download)", slug,
+		    version, st.failed + st.not_kept, st.made + st.kept +
+		    st.failed + st.not_kept);
+	if (ctx->verbose)
+		fprintf(stderr, "transreg: %s@%d: exports: %u made and kept, "
+		    "%u kept already, %u not kept, %u failed, in %.2f s\n",
+		    slug, version, st.made, st.kept, st.not_kept, st.failed,
+		    now_s() - t0);
+	return (int)(st.failed + st.not_kept);
+}
+
+/* transreg export --warm [PRODUCT[@VERSION]]: every published version
+ * of the registry, or of one product, or the one version named. */
+static int
+do_warm(struct cli_ctx *ctx, const char *ref, int opts)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_version_ref *refs = NULL;
+	char slug[128];
+	size_t i, n = 0, done = 0;
+	int version = 0, bad = 0, r;
+
+	if (ref != NULL && cli_parse_ref(ref, slug, sizeof(slug),
+	    &version) < 0)
+		return cli_usage_error("export", "'%s' is not PRODUCT[@VERSION]",
+		    ref);
+	if (ref != NULL && version > 0)
+		return cli_warm_version(ctx, slug, version, opts, 1) == 0 ?
+		    CLI_EXIT_OK : CLI_EXIT_FAIL;
+	if (tr_db_list_versions(ctx->db, &refs, &n, &err) < 0)
+		return cli_fail(&err);
+	for (i = 0; i < n; i++) {
+		if (ref != NULL && strcmp(refs[i].slug, slug) != 0)
+			continue;
+		if (refs[i].status == NULL ||
+		    strcmp(refs[i].status, "published") != 0)
+			continue;
+		r = cli_warm_version(ctx, refs[i].slug, refs[i].version, opts,
+		    1);
+		bad += r != 0;
+		done++;
+	}
+	tr_version_refs_free(refs, n);
+	if (ref != NULL && done == 0) {
+		struct tr_version_state vs;
+
+		/* No such product, or none of its versions published. */
+		if (tr_db_version_state(ctx->db, slug, 0, &vs, &err) < 0)
+			return cli_fail(&err);
+		tr_version_state_release(&vs);
+		fprintf(stderr, "transreg: %s: no published version to "
+		    "export\n", slug);
+	}
+	return bad ? CLI_EXIT_FAIL : CLI_EXIT_OK;
 }
 
 static int
 do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
     size_t nfmt, const char *dir, int flags, const char *keyfile,
-    int unsigned_ok, int no_cache)
+    int unsigned_ok, int no_cache, int readonly)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version *v = NULL;
@@ -148,10 +270,17 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 	if (tr_db_load_version(ctx->db, slug, version, TR_DB_LOAD_HEAD, &v,
 	    &err) < 0 || ensure_dir(dir, &err) < 0 ||
 	    tr_app_exporter_open(&x, ctx->db, v, TR_DB_LOAD_HEAD, slug, flags,
-	    fmt, nfmt, cache_opts(no_cache), &err) < 0) {
+	    fmt, nfmt, cache_opts(no_cache) | (readonly ?
+	    TR_APP_EXPORT_NOKEEP : 0), &err) < 0) {
 		rc = cli_fail(&err);
 		goto done;
 	}
+	/* A read-only registry: what it keeps is read, nothing written. */
+	if (readonly)
+		fprintf(stderr, "transreg: %s: the registry is read-only: the "
+		    "exports are written but neither recorded ('export "
+		    "--verify' will not know them) nor kept\n",
+		    ctx->db_path);
 	/* Every format that can be made is written; each that cannot is
 	 * named with its reason, and the exit status is 1 at the end. */
 	for (i = 0; i < nfmt; i++) {
@@ -159,7 +288,7 @@ do_export(struct cli_ctx *ctx, const char *ref, const char **formats,
 
 		if (tr_app_exporter_run(x, fmt[i], &out, &err) < 0 ||
 		    write_out(ctx, dir, fmt[i], &out, slug, v->version,
-		    key, &err) < 0) {
+		    key, readonly, &err) < 0) {
 			if (nfmt > 1) {
 				char buf[1024];
 
@@ -384,12 +513,15 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		{ "unsigned", no_argument, NULL, 'u' },
 		{ "variant", required_argument, NULL, 'V' },
 		{ "no-cache", no_argument, NULL, 'n' },
+		{ "warm", no_argument, NULL, 'w' },
+		{ "variants", no_argument, NULL, 'a' },
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *formats[MAX_FORMATS], *dir = NULL, *verify = NULL;
 	const char *keyfile = NULL;
 	size_t nfmt = 0, i, k;
 	int c, rc, flags = 0, unsigned_ok = 0, all = 0, no_cache = 0;
+	int warm = 0, variants = 0, readonly = 0;
 
 	while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
 		switch (c) {
@@ -416,6 +548,8 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		case 'k': keyfile = optarg; break;
 		case 'u': unsigned_ok = 1; break;
 		case 'n': no_cache = 1; break;
+		case 'w': warm = 1; break;
+		case 'a': variants = 1; break;
 		case 'V':
 			if (strcmp(optarg, "low") == 0)
 				flags |= TR_EXPORT_LOW;
@@ -450,6 +584,23 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 	}
 	if ((flags & TR_EXPORT_LOW) && (flags & TR_EXPORT_HIGH))
 		return cli_usage_error("export", "give one --variant");
+	if (variants && !warm)
+		return cli_usage_error("export", "--variants goes with --warm");
+	if (warm) {
+		if (optind + 1 < argc || nfmt > 0 || dir != NULL || flags ||
+		    verify != NULL || keyfile != NULL || unsigned_ok ||
+		    no_cache)
+			return cli_usage_error("export", "--warm [PRODUCT"
+			    "[@VERSION]] takes only --variants");
+		if (cli_export_cache_off(0))
+			return cli_error(CLI_EXIT_USAGE, "--warm fills the "
+			    "export cache, which TRANSREG_EXPORT_CACHE turns "
+			    "off");
+		if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
+			return rc;
+		return do_warm(ctx, optind < argc ? argv[optind] : NULL,
+		    variants ? TR_APP_WARM_VARIANTS : 0);
+	}
 	if (verify != NULL) {
 		if (optind != argc || nfmt > 0 || dir != NULL ||
 		    keyfile != NULL || unsigned_ok)
@@ -463,11 +614,11 @@ cmd_export(int argc, char **argv, struct cli_ctx *ctx)
 		return cli_usage_error("export", "give PRODUCT[@VERSION], at "
 		    "least one --format and --out DIR");
 	/* The registry is opened here, not by main(): --list needs none. */
-	if ((rc = cli_open_db(ctx)) != CLI_EXIT_OK)
+	if ((rc = cli_open_db_ro_ok(ctx, &readonly)) != CLI_EXIT_OK)
 		return rc;
 	if (keyfile != NULL && unsigned_ok)
 		return cli_usage_error("export", "--key and --unsigned "
 		    "contradict each other");
 	return do_export(ctx, argv[optind], formats, nfmt, dir, flags,
-	    keyfile, unsigned_ok, no_cache);
+	    keyfile, unsigned_ok, no_cache, readonly);
 }

@@ -10,6 +10,7 @@
 
 #include <jansson.h>
 
+#include "app/app.h"
 #include "cli/cli.h"
 #include "db/keys.h"
 #include "qa/qa.h"
@@ -36,6 +37,7 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 		{ "override", required_argument, NULL, 'o' },
 		{ "superseded-by", required_argument, NULL, 's' },
 		{ "key", required_argument, NULL, 'k' },
+		{ "no-exports", no_argument, NULL, 'n' },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct tr_err err = TR_ERR_INIT;
@@ -44,7 +46,7 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 	struct tr_db_key cur;
 	const char *keyfile = NULL;
 	char slug[128], *end;
-	int c, version, rc, signed_it;
+	int c, version, rc, signed_it, no_exports = 0;
 	long v;
 
 	memset(&req, 0, sizeof(req));
@@ -54,6 +56,7 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 		case 'r': req.reason = optarg; break;
 		case 'o': req.override_reason = optarg; break;
 		case 'k': keyfile = optarg; break;
+		case 'n': no_exports = 1; break;
 		case 's':
 			v = strtol(optarg, &end, 10);
 			if (*optarg < '1' || *optarg > '9' || *end != '\0' ||
@@ -75,6 +78,9 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 	if (keyfile != NULL && strcmp(req.to, "published") != 0)
 		return cli_usage_error("review", "--key signs the release "
 		    "statement of a version approved");
+	if (no_exports && strcmp(req.to, "published") != 0)
+		return cli_usage_error("review", "--no-exports is for approve: "
+		    "the exports made at publication");
 	if (keyfile == NULL)
 		keyfile = getenv("TRANSREG_KEY");
 	/* Publishing with the registry's key signs a release statement
@@ -102,6 +108,12 @@ decide(int argc, char **argv, struct cli_ctx *ctx)
 	printf("%s@%d\t%s\n", slug, version, req.to);
 	if (signed_it)
 		printf("%s@%d\trelease statement signed\n", slug, version);
+	/* The approval has committed: the exports are made now, so that
+	 * the first download reads them back; a failure is reported, the
+	 * version stays published. */
+	if (strcmp(req.to, "published") == 0 && !no_exports &&
+	    !cli_export_cache_off(0))
+		cli_warm_version(ctx, slug, version, 0, 0);
 	return CLI_EXIT_OK;
 }
 

@@ -248,6 +248,27 @@ cli_open_db(struct cli_ctx *ctx)
 	return authenticate(ctx);
 }
 
+int
+cli_open_db_ro_ok(struct cli_ctx *ctx, int *readonly)
+{
+	struct tr_err err = TR_ERR_INIT, ro = TR_ERR_INIT;
+
+	*readonly = 0;
+	if (tr_db_open(&ctx->db, ctx->db_path, 0, &err) < 0) {
+		/* Not writable (a read-only mount, another user's files):
+		 * read it without writing, else say the first reason. */
+		if (err.code != TR_EIO || tr_db_open(&ctx->db, ctx->db_path,
+		    TR_DB_READONLY, &ro) < 0)
+			return cli_fail(&err);
+		*readonly = 1;
+	}
+	if (tr_db_check_schema(ctx->db, &err) < 0) {
+		snprintf(err.where, sizeof(err.where), "%s", ctx->db_path);
+		return cli_fail(&err);
+	}
+	return authenticate(ctx);
+}
+
 static int
 open_db(const struct cli_cmd *cmd, struct cli_ctx *ctx)
 {
