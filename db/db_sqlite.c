@@ -85,6 +85,46 @@ strip_scheme(const char *uri)
 	return uri;
 }
 
+/* A read-only open of a WAL registry needs its -shm file, which SQLite
+ * creates beside it; where it cannot (the directory is not writable)
+ * and neither -wal nor -shm is there (no connection has it open, no
+ * write is pending), the file is opened as immutable instead: read
+ * without locks, so it must not change meanwhile (a read-only mount,
+ * another user's registry at rest).  The URI of that, into uri; 0 when
+ * the plain open will do. */
+static int
+immutable_uri(const char *path, char *uri, size_t len)
+{
+	char side[4200], dir[4096];
+	const char *slash = strrchr(path, '/'), *p;
+	size_t n;
+	int k;
+
+	k = slash == NULL ? snprintf(dir, sizeof(dir), ".") :
+	    snprintf(dir, sizeof(dir), "%.*s", (int)(slash - path + 1), path);
+	if (k < 0 || (size_t)k >= sizeof(dir) || access(dir, W_OK) == 0)
+		return 0;
+	k = snprintf(side, sizeof(side), "%s-wal", path);
+	if (k < 0 || (size_t)k >= sizeof(side) || access(side, F_OK) == 0)
+		return 0;
+	snprintf(side, sizeof(side), "%s-shm", path);
+	if (access(side, F_OK) == 0)
+		return 0;
+	/* file:PATH?immutable=1, with %, ? and # escaped in PATH */
+	n = (size_t)snprintf(uri, len, "file:");
+	for (p = path; *p != '\0' && n + 4 < len; p++) {
+		if (*p == '%' || *p == '?' || *p == '#')
+			n += (size_t)snprintf(uri + n, len - n, "%%%02X",
+			    (unsigned char)*p);
+		else
+			uri[n++] = *p;
+	}
+	if (*p != '\0' || n + 13 > len)
+		return 0;
+	snprintf(uri + n, len - n, "?immutable=1");
+	return 1;
+}
+
 static int
 sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 {
@@ -92,6 +132,7 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	sqlite3 *conn = NULL;
 	struct sq_conn *sc;
 	struct stat st;
+	char ro_uri[8300];
 	int oflags;
 
 	if (*path == '\0')
@@ -103,9 +144,13 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	    SQLITE_OPEN_READWRITE | ((flags & TR_DB_CREATE) ?
 	    SQLITE_OPEN_CREATE : 0);
 	oflags |= SQLITE_OPEN_NOMUTEX;
+	if ((flags & TR_DB_READONLY) && immutable_uri(path, ro_uri,
+	    sizeof(ro_uri)))
+		oflags |= SQLITE_OPEN_URI;
 	if ((sc = calloc(1, sizeof(*sc))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	if (sqlite3_open_v2(path, &conn, oflags, NULL) != SQLITE_OK) {
+	if (sqlite3_open_v2((oflags & SQLITE_OPEN_URI) ? ro_uri : path, &conn,
+	    oflags, NULL) != SQLITE_OK) {
 		tr_err_set(err, TR_EDB, "cannot open registry: %s",
 		    conn ? sqlite3_errmsg(conn) : "out of memory");
 		snprintf(err->where, sizeof(err->where), "%s", path);
