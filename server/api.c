@@ -384,6 +384,45 @@ tr_api_need_token(struct tr_req *r, struct tr_resp *resp)
 	return -1;
 }
 
+static void
+warm_one(const char *slug, int version, const struct tr_export_format *fmt,
+    int flags, int result, const struct tr_err *e, void *arg)
+{
+	json_t *failed = arg;
+
+	(void)slug;
+	(void)version;
+	(void)flags;		/* nominal exports only */
+	if (result == TR_APP_WARM_FAILED)
+		json_array_append_new(failed, json_pack("{s:s, s:s}", "format",
+		    fmt->name, "error", e->msg));
+	else if (result == TR_APP_WARM_NOT_KEPT)
+		json_array_append_new(failed, json_pack("{s:s, s:s}", "format",
+		    fmt->name, "error", "made but not kept in the export cache"));
+}
+
+/* What the exports made at publication came to: {"made", "kept"
+ * (already), "failed": [{"format", "error"}]}, or {"error"} when none
+ * could be made. */
+static json_t *
+warm_exports(struct tr_req *r, const char *slug, int version)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_app_warm_stats st;
+	json_t *failed = json_array();
+
+	memset(&st, 0, sizeof(st));
+	if (failed == NULL)
+		return NULL;
+	if (tr_app_export_warm(r->db, slug, version, 0, warm_one, failed, &st,
+	    &err) < 0) {
+		json_decref(failed);
+		return json_pack("{s:s}", "error", err.msg);
+	}
+	return json_pack("{s:i, s:i, s:o}", "made", (int)st.made, "kept",
+	    (int)st.kept, "failed", failed);
+}
+
 void
 tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version)
@@ -391,7 +430,7 @@ tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_version_state st;
 	struct tr_review_req req;
-	json_t *root = NULL;
+	json_t *root = NULL, *out;
 	char msg[600];
 
 	memset(&st, 0, sizeof(st));
@@ -425,8 +464,17 @@ tr_api_review(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		tr_srv__from_err(resp, &err);
 		goto done;
 	}
-	tr_srv__json(resp, 200, json_pack("{s:s, s:i, s:s, s:s}", "product",
-	    slug, "version", version, "status", req.to, "by", r->who.label));
+	out = json_pack("{s:s, s:i, s:s, s:s}", "product", slug, "version",
+	    version, "status", req.to, "by", r->who.label);
+	/* Published (committed): every export made and kept now, so that
+	 * the first download reads it back; a failure is reported in the
+	 * answer, the approval stands. */
+	if (out != NULL && strcmp(req.to, "published") == 0 &&
+	    !r->srv->o.no_export_cache &&
+	    !json_is_false(json_object_get(root, "exports")))
+		json_object_set_new(out, "exports", warm_exports(r, slug,
+		    version));
+	tr_srv__json(resp, 200, out);
 done:
 	tr_version_state_release(&st);
 	json_decref(root);

@@ -8,9 +8,10 @@
  * that 'transreg export --verify' recognises a downloaded file.  Each
  * worker keeps its recent downloads (server_int.h, struct tr_slot: up
  * to 16, 64 MiB, least recently used out first), so that requests
- * alternating between formats do not rebuild each time: the bytes
- * depend only on the version, which never changes, the format and the
- * status, which is read on every request with the visibility. */
+ * alternating between formats do not rebuild each time.  An entry's key
+ * is the export cache's (app/export.c), made on every request from the
+ * version's head, status, latest QA run and the registry's signing key,
+ * so that a status change, a new QA run or a new key is a new entry. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -175,26 +176,66 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
-/* Build the body of format fmt of slug@version into e (key set by the
- * caller), recording its files; flags 0 or a variant (TR_EXPORT_LOW or
- * TR_EXPORT_HIGH).  0, or -1 with resp filled. */
+/* The exporter of format fmt (flags 0 or a variant) of slug@version,
+ * and the key of its download in this worker's cache: the product,
+ * version and format, then the export cache's key, which names every
+ * input of the bytes (app/export.c: the version, its status, its latest
+ * QA run, the registry's signing key, this build...), so that a new QA
+ * run or a new key is another entry even with the export cache off.
+ * *v is the version's head.  0, or -1 with resp filled. */
+static int
+open_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
+    int version, const struct tr_export_format *fmt, int flags,
+    struct tr_version **v, struct tr_app_exporter **x, char *key,
+    size_t key_len)
+{
+	struct tr_err err = TR_ERR_INIT;
+	char hex[TR_SHA256_HEX];
+	int n;
+
+	*v = NULL;
+	*x = NULL;
+	if (tr_db_load_version(r->db, slug, version, TR_DB_LOAD_HEAD, v,
+	    &err) < 0 ||
+	    tr_app_exporter_open(x, r->db, *v, TR_DB_LOAD_HEAD, slug, flags,
+	    &fmt, 1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE : 0,
+	    &err) < 0) {
+		tr_srv__from_err(resp, &err);
+		tr_version_free(*v);
+		*v = NULL;
+		return -1;
+	}
+	tr_app_exporter_key(*x, fmt, hex);
+	n = snprintf(key, key_len, "%s@%d/%s%s/%s", slug, (*v)->version,
+	    fmt->name, flags == TR_EXPORT_LOW ? "-low" : flags ==
+	    TR_EXPORT_HIGH ? "-high" : "", hex);
+	if (n < 0 || (size_t)n >= key_len) {
+		tr_srv__error(resp, 500, "internal", "cache key too long");
+		tr_app_exporter_free(*x);
+		tr_version_free(*v);
+		*x = NULL;
+		*v = NULL;
+		return -1;
+	}
+	return 0;
+}
+
+/* Build the body of format fmt of v (slug's, with exporter x of
+ * open_export) into e (key set by the caller), recording its files;
+ * flags 0 or a variant (TR_EXPORT_LOW or TR_EXPORT_HIGH).  0, or -1
+ * with resp filled.  The body is loaded by the exporter only when the
+ * registry's export cache does not hold this export already. */
 static int
 build(struct tr_req *r, struct tr_resp *resp, const char *slug,
-    int version, const struct tr_export_format *fmt, int flags,
+    const struct tr_version *v, struct tr_app_exporter *x,
+    const struct tr_export_format *fmt, int flags,
     struct tr_bcache_entry *e)
 {
 	struct tr_err err = TR_ERR_INIT;
-	struct tr_version *v = NULL;
 	struct tr_export_out *out = NULL;
-	struct tr_app_exporter *x = NULL;
 	char hex[TR_SHA256_HEX], base[170];
 	int rc = -1;
 
-	/* The head: the body is loaded by the exporter only when the
-	 * registry's export cache does not hold this export already. */
-	if (tr_srv__load_visible(r, resp, slug, version, TR_DB_LOAD_HEAD,
-	    &v) < 0)
-		return -1;
 	if ((out = malloc(sizeof(*out))) == NULL) {
 		tr_srv__error(resp, 500, "internal", "out of memory");
 		goto done;
@@ -204,9 +245,7 @@ build(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	 * data: the stored run's verdicts when the format reads nothing
 	 * else and that run is this build's, else the checks the format
 	 * reads), or as it was kept when it was made. */
-	if (tr_app_exporter_open(&x, r->db, v, TR_DB_LOAD_HEAD, slug, flags,
-	    &fmt, 1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE : 0,
-	    &err) < 0 || tr_app_exporter_run(x, fmt, out, &err) < 0) {
+	if (tr_app_exporter_run(x, fmt, out, &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		goto done;
 	}
@@ -246,8 +285,6 @@ done:
 	if (out != NULL)
 		tr_export_out_release(out);
 	free(out);
-	tr_app_exporter_free(x);
-	tr_version_free(v);
 	return rc;
 }
 
@@ -328,6 +365,8 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	const struct tr_bcache_entry *c;
 	struct tr_version_state st;
 	struct tr_bcache_entry e;
+	struct tr_version *v = NULL;
+	struct tr_app_exporter *x = NULL;
 	char name[64], vname[64];
 	size_t len = strlen(format);
 	int sig = 0, flags = 0;
@@ -386,16 +425,21 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		tr_version_state_release(&st);
 		return;
 	}
-	memset(&e, 0, sizeof(e));
-	snprintf(e.key, sizeof(e.key), "%s@%d/%s%s/%s", slug, version,
-	    fmt->name, flags == TR_EXPORT_LOW ? "-low" : flags ==
-	    TR_EXPORT_HIGH ? "-high" : "", st.status);
 	tr_version_state_release(&st);
+	memset(&e, 0, sizeof(e));
+	if (open_export(r, resp, slug, version, fmt, flags, &v, &x, e.key,
+	    sizeof(e.key)) < 0)
+		return;
 	if ((c = tr_bcache_get(&r->slot->exp, e.key)) == NULL) {
-		if (build(r, resp, slug, version, fmt, flags, &e) < 0)
+		if (build(r, resp, slug, v, x, fmt, flags, &e) < 0) {
+			tr_app_exporter_free(x);
+			tr_version_free(v);
 			return;
+		}
 		c = tr_bcache_put(&r->slot->exp, &e);
 	}
+	tr_app_exporter_free(x);
+	tr_version_free(v);
 	if (sig && (c = signature(r, resp, slug, version, fmt, c)) == NULL)
 		return;
 	snprintf(resp->etag, sizeof(resp->etag), "%s", c->tag);
@@ -424,30 +468,39 @@ tr_srv__export_size(struct tr_req *r, const char *slug, int version,
 	const struct tr_bcache_entry *c;
 	struct tr_bcache_entry e;
 	struct tr_resp scratch;
+	struct tr_version *v = NULL;
+	struct tr_app_exporter *x = NULL;
 	char tarball[200];
 	int64_t n;
+	int rc = -1;
 
+	(void)status;		/* the key names it, and all else */
 	memset(&e, 0, sizeof(e));
-	snprintf(e.key, sizeof(e.key), "%s@%d/%s/%s", slug, version,
-	    fmt->name, status);
+	memset(&scratch, 0, sizeof(scratch));
+	if (open_export(r, &scratch, slug, version, fmt, 0, &v, &x, e.key,
+	    sizeof(e.key)) < 0)
+		goto done;
 	if ((c = tr_bcache_get(&r->slot->exp, e.key)) != NULL) {
 		*size = c->body.len;
-		return 0;
+		rc = 0;
+		goto done;
 	}
 	snprintf(tarball, sizeof(tarball), "%s-v%d-%s.tar.gz", slug, version,
 	    fmt->name);
 	if (tr_db_export_download_size(r->db, slug, version, fmt->name,
 	    fmt->version, TR_VERSION, tarball, &n, &err) == 0 && n >= 0) {
 		*size = (size_t)n;
-		return 0;
+		rc = 0;
+		goto done;
 	}
-	memset(&scratch, 0, sizeof(scratch));
-	if (build(r, &scratch, slug, version, fmt, 0, &e) < 0) {
-		free(scratch.data);
-		return -1;
-	}
-	free(scratch.data);
+	if (build(r, &scratch, slug, v, x, fmt, 0, &e) < 0)
+		goto done;
 	*size = e.body.len;
 	tr_bcache_put(&r->slot->exp, &e);
-	return 0;
+	rc = 0;
+done:
+	free(scratch.data);
+	tr_app_exporter_free(x);
+	tr_version_free(v);
+	return rc;
 }

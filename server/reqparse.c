@@ -67,6 +67,11 @@ tr_srv__parse_review(const void *data, size_t n, struct tr_review_req *req,
 				    "%d bytes", key, TR_REASON_MAX);
 				return -1;
 			}
+		} else if (strcmp(key, "exports") == 0) {
+			/* approve: false makes no exports at publication */
+			if (!json_is_boolean(v))
+				return fail(msg, len, "'exports' must be true "
+				    "or false");
 		} else if (strcmp(key, "superseded_by") == 0) {
 			json_int_t k = json_integer_value(v);
 
