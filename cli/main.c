@@ -42,8 +42,9 @@ const struct cli_cmd cli_cmds[] = {
 	    "DIR [--profile NAME|FILE] [--scale product|incidence]" },
 	{ "export", cmd_export, 0,               "write a version's exports, or "
 	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
-	    "[--classic] [--variant low|high] [--key FILE | --unsigned] | "
-	    "--verify FILE | --list" },
+	    "[--classic] [--variant low|high] [--key FILE | --unsigned] "
+	    "[--no-cache] | --verify FILE | --list | --warm "
+	    "[PRODUCT[@VERSION]] [--variants]" },
 	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "
 	    "versions", "PRODUCT@A PRODUCT@B [--json]" },
 	{ "compare", cmd_compare, CMD_NEED_DB, "several products' T(theta) "
@@ -64,7 +65,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "retract a version; the review history", "(approve | reject | "
 	    "withdraw | retract) "
 	    "PRODUCT@VERSION --reason TEXT [--override TEXT] [--superseded-by "
-	    "N] [--key FILE] | log PRODUCT[@VERSION] [--json] | queue" },
+	    "N] [--key FILE] [--no-exports] | log PRODUCT[@VERSION] [--json] "
+	    "| queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
 	    "[--max-upload BYTES] [--timeout SECONDS] [--per-address N] "
