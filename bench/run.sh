@@ -12,8 +12,9 @@
 #   (manifest + data files; MB = 10^6 bytes) and the ratio to strtod.
 #   Then audit checks against reading the same BLOBs (bench-audit), the
 #   Klems document build in memory (bench-klems), luminance images,
-#   every export of the example, cold (first) and warm (kept in the
-#   export cache), against loading the version (bench/exports.sh, with
+#   every export of the example, cold (cache off), first after
+#   publication and warm (kept in the export cache), and what approving
+#   adds by making them, against loading the version (bench/exports.sh, with
 #   bench-load, a whole process), the Klems path from PAB-Opto files
 #   (bench/klems-path.sh, against Radiance's chain when it is on PATH),
 #   and a table of the core pipeline's rows (issue 17) with the
@@ -200,8 +201,9 @@ done
 "$build/bench-lumimg" 2048 3 >"$tmp/lumimg.out" || fail "bench-lumimg failed"
 grep '^lumimg ' "$tmp/lumimg.out"
 
-# Every export of the example, cold (first) and warm (kept), against
-# loading the version (bench/exports.sh).
+# Every export of the example, cold (cache off), first after
+# publication and warm (kept), against loading the version, and the
+# time approving adds (bench/exports.sh).
 sh "$top/bench/exports.sh" "$build" >"$tmp/exports.out" ||
     fail "bench/exports.sh failed"
 grep -v '=' "$tmp/exports.out"
@@ -210,9 +212,13 @@ ex() {	# ex KEY: a value exports.sh printed
 }
 base=$(ex load_s)
 export_json=$(ex export_json_s)
+export_json_pub=$(ex export_json_pub_s)
 export_json_warm=$(ex export_json_warm_s)
 export_bundle=$(ex export_bundle_s)
+export_bundle_pub=$(ex export_bundle_pub_s)
 export_bundle_warm=$(ex export_bundle_warm_s)
+approve=$(ex approve_s)
+approve_noexp=$(ex approve_noexp_s)
 
 # The Klems path: PAB-Opto files to a Klems BSDF XML document, whole
 # processes, against Radiance's pabopto2bsdf + bsdf2klems when they are
@@ -231,7 +237,9 @@ awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
     -v a100="$lib_100" -v r100="$read_100" -v a1000="$lib_1000" \
     -v r1000="$read_1000" -v load="$base" -v json="${export_json:-}" \
     -v bundle="${export_bundle:-}" -v jsonw="${export_json_warm:-}" \
-    -v bundlew="${export_bundle_warm:-}" \
+    -v bundlew="${export_bundle_warm:-}" -v jsonp="${export_json_pub:-}" \
+    -v bundlep="${export_bundle_pub:-}" -v appr="${approve:-}" \
+    -v apprn="${approve_noexp:-}" \
     -v k15="$(kp klems_path_15_s)" -v k145="$(kp klems_path_145_s)" \
     -v c15="$(kp klems_path_15_cpu_s)" -v c145="$(kp klems_path_145_cpu_s)" \
     -v m145="$(kp klems_path_145_peak_rss_kib)" \
@@ -250,21 +258,34 @@ awk -v strtod="$strtod" -v parse="$parse_mbps" -v submit="$submit_mbps" \
 	printf "| audit checks, 1000 products | %.3f s | reading the BLOBs " \
 	    "%.3f s | %.1fx | <= 3x |\n", a1000, r1000, a1000 / r1000
 	if (json != "")
-		printf "| export json of the example, cold (first) | %.3f s | " \
-		    "loading the version %.3f s | %.1fx | <= 5x |\n", json,
-		    load, json / load
+		printf "| export json of the example, cold (cache off) | " \
+		    "%.3f s | loading the version %.3f s | %.1fx | <= 5x |\n",
+		    json, load, json / load
+	if (jsonp != "")
+		printf "| export json of the example, first after " \
+		    "publication | %.3f s | loading the version %.3f s | " \
+		    "%.1fx | <= 5x |\n", jsonp, load, jsonp / load
 	if (jsonw != "")
 		printf "| export json of the example, warm (kept) | %.3f s | " \
 		    "loading the version %.3f s | %.1fx | <= 5x |\n", jsonw,
 		    load, jsonw / load
 	if (bundle != "")
-		printf "| export bundle of the example, cold (first) | %.3f s " \
-		    "| loading the version %.3f s | %.1fx | <= 10x |\n",
+		printf "| export bundle of the example, cold (cache off) | " \
+		    "%.3f s | loading the version %.3f s | %.1fx | <= 10x |\n",
 		    bundle, load, bundle / load
+	if (bundlep != "")
+		printf "| export bundle of the example, first after " \
+		    "publication | %.3f s | loading the version %.3f s | " \
+		    "%.1fx | <= 10x |\n", bundlep, load, bundlep / load
 	if (bundlew != "")
 		printf "| export bundle of the example, warm (kept) | %.3f s " \
 		    "| loading the version %.3f s | %.1fx | <= 10x |\n",
 		    bundlew, load, bundlew / load
+	if (appr != "")
+		printf "| review approve of the example: added by its exports " \
+		    "| %.3f s (%.3f s, --no-exports %.3f s) | loading the " \
+		    "version %.3f s | %.1fx | - |\n", appr - apprn, appr,
+		    apprn, load, (appr - apprn) / load
 	if (rk15 != "")
 		printf "| Klems path 15 x 2000 | %.3f s (CPU %.3f s) | " \
 		    "Radiance %.1f s | %.1fx faster | >= 100x |\n", k15, c15,

@@ -138,12 +138,15 @@ mkreg() {
 	while [ "$t" -le "$NT" ]; do
 		slug=$(printf 'scale-%05d' "$t")
 		for v in 1 2 3 4; do
-			# An override only where QA failed.
+			# An override only where QA failed.  No exports
+			# made at publication: 40 000 of them are not what
+			# this measures (search, pages, audit).
 			"$tr" --db "$mdb" review approve "$slug@$v" \
-			    --reason "bench" >/dev/null 2>"$tmp/err" ||
+			    --reason "bench" --no-exports >/dev/null \
+			    2>"$tmp/err" ||
 			"$tr" --db "$mdb" review approve "$slug@$v" \
 			    --reason "bench" --override "bench data" \
-			    >/dev/null 2>"$tmp/err" ||
+			    --no-exports >/dev/null 2>"$tmp/err" ||
 			    { cat "$tmp/err" >&2; fail "approve $slug@$v failed"; }
 		done
 		"$tr" --db "$mdb" review withdraw "$slug@1" --reason "bench" \
