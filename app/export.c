@@ -22,6 +22,7 @@
  * A change of any of these gives another key, so a stale entry is never
  * found; the entry it replaces is deleted when the new one is kept.
  * What is read back is checked against the SHA-256 kept with it. */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,6 +54,8 @@ struct tr_app_exporter {
 	char			 missed[TR_SHA256_HEX];	/* last key not
 							 * found */
 	struct tr_app_export_stats stats;
+	pthread_t		 preload;	/* the image plugin's */
+	int			 preloading;
 };
 
 /* One field of the key: its name, its length and its bytes, so that no
@@ -300,6 +303,22 @@ tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 	return 0;
 }
 
+/* The image plugin loaded (dlopen of OpenImageIO and its libraries:
+ * about 0.16 s, an eighth of a bundle made) on another thread while the
+ * first exports are made, so that the bundle's report finds it loaded
+ * (a second dlopen waits for the first, then only finds it).  Nothing
+ * changes in what is made: the report loads it as before, and says so
+ * when it cannot. */
+static void *
+preload_images(void *arg)
+{
+	struct tr_err e = TR_ERR_INIT;
+
+	(void)arg;
+	(void)tr_image_available(&e);
+	return NULL;
+}
+
 /* The context, once: the version's body loaded when the caller's copy
  * lacks it, then the QA run of tr_app_export_ctx_stored. */
 static int
@@ -324,6 +343,12 @@ make_ctx(struct tr_app_exporter *x, struct tr_err *err)
 			    "it was exported", x->slug, v->version);
 		v = x->full;
 	}
+	/* A bundle to be made holds the report, whose maps (of gonio
+	 * data) need the plugin. */
+	for (i = 0; i < x->n_fmt && !x->preloading; i++)
+		if (strcmp(x->fmt[i]->name, "bundle") == 0 && v->sub.n_sets > 0 &&
+		    pthread_create(&x->preload, NULL, preload_images, NULL) == 0)
+			x->preloading = 1;
 	if ((rc = tr_app_export_ctx_stored(x->db, v, x->slug, x->flags,
 	    x->fmt, x->n_fmt, &x->run, &x->ec, err)) < 0)
 		return rc;
@@ -367,6 +392,8 @@ tr_app_exporter_free(struct tr_app_exporter *x)
 {
 	if (x == NULL)
 		return;
+	if (x->preloading)
+		pthread_join(x->preload, NULL);
 	tr_export_memo_release(&x->memo);
 	tr_qa_run_release(&x->run);
 	tr_version_free(x->full);
