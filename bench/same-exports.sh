@@ -33,11 +33,14 @@ make_reg() {	# make_reg BIN DIR
 	"$1" --db "$2/reg.db" review approve lumen-sandwich-70@1 \
 	    --reason same >/dev/null
 	# The audit chain hashes its entries' times too: masked with them
-	# (two runs a second apart must not differ there).
+	# (two runs a second apart must not differ there).  The export
+	# cache's rows are left out: they are exports (compared below as
+	# files), kept by a program that makes them at publication and not
+	# by one that does not.
 	sqlite3 "$2/reg.db" .dump |
 	    sed -E 's/[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]{8}Z/TIME/g' |
-	    sed -E '/^INSERT INTO audit_log /s/[0-9a-f]{64}/HASH/g' \
-	    >"$2/reg.sql"
+	    sed -E '/^INSERT INTO audit_log /s/[0-9a-f]{64}/HASH/g' |
+	    sed '/^INSERT INTO export_cache /d' >"$2/reg.sql"
 }
 
 export_all() {	# export_all BIN REGDIR OUTDIR
