@@ -140,6 +140,23 @@ int	tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 	    const struct tr_version *v, int load_flags, const char *slug,
 	    int flags, const struct tr_export_format *const *fmt, size_t n,
 	    int opts, struct tr_err *err);
+/* The same, with memo (a caller's, NULL: none) of the last key's inputs:
+ * when they are byte for byte the same again, their hash is taken from
+ * it instead of made (a server worker serving one version again).
+ * memo is initialised by tr_app_key_memo_init and freed by
+ * tr_app_key_memo_release; one caller at a time. */
+struct tr_app_key_memo {
+	struct tr_buf		 fed;	/* the inputs, as hashed */
+	struct tr_sha256	 base;	/* the hash after them */
+	int			 valid;
+};
+void	tr_app_key_memo_init(struct tr_app_key_memo *m);
+void	tr_app_key_memo_release(struct tr_app_key_memo *m);
+int	tr_app_exporter_open_memo(struct tr_app_exporter **out,
+	    struct tr_db *db, const struct tr_version *v, int load_flags,
+	    const char *slug, int flags,
+	    const struct tr_export_format *const *fmt, size_t n, int opts,
+	    struct tr_app_key_memo *memo, struct tr_err *err);
 /* Format fmt (one of those given to open) into *out (release it with
  * tr_export_out_release whatever the return value): kept bytes when the
  * cache has them, else made (the context made once, on the first miss)

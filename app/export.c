@@ -58,19 +58,52 @@ struct tr_app_exporter {
 	int			 preloading;
 };
 
-/* One field of the key: its name, its length and its bytes, so that no
- * two lists of fields hash alike. */
+/* One field of the key into the stream b that is hashed: its name, its
+ * length and its bytes, so that no two lists of fields hash alike.  A
+ * failure to grow b is kept in *bad. */
 static void
-put_field(struct tr_sha256 *h, const char *name, const char *val)
+put_field(struct tr_buf *b, int *bad, const char *name, const char *val)
 {
+	struct tr_err err = TR_ERR_INIT;
 	char len[32];
 	int n;
 
 	if (val == NULL) {
 		n = snprintf(len, sizeof(len), "%s\n-\n", name);
-		tr_sha256_update(h, len, (size_t)n);
+		*bad |= tr_buf_add(b, len, (size_t)n, &err) < 0;
 		return;
 	}
+	n = snprintf(len, sizeof(len), "%s\n%zu:", name, strlen(val));
+	*bad |= tr_buf_add(b, len, (size_t)n, &err) < 0 ||
+	    tr_buf_add(b, val, strlen(val), &err) < 0 ||
+	    tr_buf_add(b, "\n", 1, &err) < 0;
+}
+
+static void
+put_int(struct tr_buf *b, int *bad, const char *name, long long v)
+{
+	char buf[32];
+
+	snprintf(buf, sizeof(buf), "%lld", v);
+	put_field(b, bad, name, buf);
+}
+
+static void
+put_real(struct tr_buf *b, int *bad, const char *name, double v)
+{
+	char buf[64];
+
+	snprintf(buf, sizeof(buf), "%a", v);
+	put_field(b, bad, name, buf);
+}
+
+/* The same for the format's part, straight into the hash. */
+static void
+hash_field(struct tr_sha256 *h, const char *name, const char *val)
+{
+	char len[32];
+	int n;
+
 	n = snprintf(len, sizeof(len), "%s\n%zu:", name, strlen(val));
 	tr_sha256_update(h, len, (size_t)n);
 	tr_sha256_update(h, val, strlen(val));
@@ -78,65 +111,92 @@ put_field(struct tr_sha256 *h, const char *name, const char *val)
 }
 
 static void
-put_int(struct tr_sha256 *h, const char *name, long long v)
+hash_int(struct tr_sha256 *h, const char *name, long long v)
 {
 	char buf[32];
 
 	snprintf(buf, sizeof(buf), "%lld", v);
-	put_field(h, name, buf);
+	hash_field(h, name, buf);
 }
 
-static void
-put_real(struct tr_sha256 *h, const char *name, double v)
+void
+tr_app_key_memo_init(struct tr_app_key_memo *m)
 {
-	char buf[64];
-
-	snprintf(buf, sizeof(buf), "%a", v);
-	put_field(h, name, buf);
+	memset(m, 0, sizeof(*m));
+	tr_buf_init(&m->fed, 0);
 }
 
-/* Everything the key holds but the format's part, into x->base. */
+void
+tr_app_key_memo_release(struct tr_app_key_memo *m)
+{
+	tr_buf_release(&m->fed);
+	m->valid = 0;
+}
+
+/* Everything the key holds but the format's part, into x->base: the
+ * fields written out, then hashed, unless memo holds the same bytes
+ * hashed already (a server worker serving one version again). */
 static int
-key_base(struct tr_app_exporter *x, struct tr_err *err)
+key_base(struct tr_app_exporter *x, struct tr_app_key_memo *memo,
+    struct tr_err *err)
 {
 	const struct tr_version *v = x->head;
 	const struct tr_submission *s = &v->sub;
 	struct tr_db_cache_inputs in;
-	struct tr_sha256 *h = &x->base;
+	struct tr_buf b;
 	char plugin[4300];
-	int rc;
+	int rc, bad = 0;
 
 	if ((rc = tr_db_export_cache_inputs(x->db, v->id, &in, err)) < 0)
 		return rc;
 	tr_image_plugin_id(plugin, sizeof(plugin));
-	tr_sha256_init(h);
-	put_field(h, "key", "transreg-export-cache/1");
-	put_field(h, "transreg", TR_VERSION);
-	put_field(h, "build", TR_BUILD_ID);
-	put_field(h, "engine", tr_db_engine_name(x->db));
-	put_int(h, "schema", in.schema_version);
-	put_int(h, "version_id", (long long)v->id);
-	put_int(h, "version", v->version);
-	put_field(h, "slug", x->slug);
-	put_field(h, "status", v->status);
-	put_field(h, "created_at", v->created_at);
-	put_field(h, "content_sha256", s->content_sha256);
-	put_field(h, "product_slug", s->product_slug);
-	put_field(h, "product_name", s->product_name);
-	put_field(h, "product_type", s->product_type);
-	put_real(h, "thickness_mm", s->thickness_mm);
-	put_field(h, "description", s->description);
-	put_field(h, "note", s->note);
-	put_real(h, "diffuse_reflectance", s->diffuse_reflectance);
-	put_real(h, "specular_reflectance", s->specular_reflectance);
-	put_field(h, "submitter", s->submitter);
-	put_field(h, "manufacturer_slug", s->manufacturer_slug);
-	put_field(h, "manufacturer_name", s->manufacturer_name);
-	put_field(h, "manufacturer_contact", s->manufacturer_contact);
-	put_field(h, "manifest", s->manifest_json);
-	put_int(h, "qa_run", (long long)in.qa_run_id);
-	put_field(h, "signing_key", in.key_id);
-	put_field(h, "image_plugin", plugin);
+	tr_buf_init(&b, 0);
+	put_field(&b, &bad, "key", "transreg-export-cache/1");
+	put_field(&b, &bad, "transreg", TR_VERSION);
+	put_field(&b, &bad, "build", TR_BUILD_ID);
+	put_field(&b, &bad, "engine", tr_db_engine_name(x->db));
+	put_int(&b, &bad, "schema", in.schema_version);
+	put_int(&b, &bad, "version_id", (long long)v->id);
+	put_int(&b, &bad, "version", v->version);
+	put_field(&b, &bad, "slug", x->slug);
+	put_field(&b, &bad, "status", v->status);
+	put_field(&b, &bad, "created_at", v->created_at);
+	put_field(&b, &bad, "content_sha256", s->content_sha256);
+	put_field(&b, &bad, "product_slug", s->product_slug);
+	put_field(&b, &bad, "product_name", s->product_name);
+	put_field(&b, &bad, "product_type", s->product_type);
+	put_real(&b, &bad, "thickness_mm", s->thickness_mm);
+	put_field(&b, &bad, "description", s->description);
+	put_field(&b, &bad, "note", s->note);
+	put_real(&b, &bad, "diffuse_reflectance", s->diffuse_reflectance);
+	put_real(&b, &bad, "specular_reflectance", s->specular_reflectance);
+	put_field(&b, &bad, "submitter", s->submitter);
+	put_field(&b, &bad, "manufacturer_slug", s->manufacturer_slug);
+	put_field(&b, &bad, "manufacturer_name", s->manufacturer_name);
+	put_field(&b, &bad, "manufacturer_contact", s->manufacturer_contact);
+	put_field(&b, &bad, "manifest", s->manifest_json);
+	put_int(&b, &bad, "qa_run", (long long)in.qa_run_id);
+	put_field(&b, &bad, "signing_key", in.key_id);
+	put_field(&b, &bad, "image_plugin", plugin);
+	if (bad) {
+		tr_buf_release(&b);
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	}
+	if (memo != NULL && memo->valid && memo->fed.len == b.len &&
+	    memcmp(memo->fed.data, b.data, b.len) == 0) {
+		x->base = memo->base;
+		tr_buf_release(&b);
+		return 0;
+	}
+	tr_sha256_init(&x->base);
+	tr_sha256_update(&x->base, b.data, b.len);
+	if (memo != NULL) {
+		tr_buf_release(&memo->fed);
+		memo->fed = b;			/* moved */
+		memo->base = x->base;
+		memo->valid = 1;
+	} else
+		tr_buf_release(&b);
 	return 0;
 }
 
@@ -146,9 +206,9 @@ export_key(const struct tr_app_exporter *x, const struct tr_export_format *f,
 {
 	struct tr_sha256 h = x->base;
 
-	put_field(&h, "format", f->name);
-	put_int(&h, "format_version", f->version);
-	put_int(&h, "flags", flags);
+	hash_field(&h, "format", f->name);
+	hash_int(&h, "format_version", f->version);
+	hash_int(&h, "flags", flags);
 	tr_sha256_final_hex(&h, hex);
 }
 
@@ -271,6 +331,16 @@ tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
     const struct tr_export_format *const *fmt, size_t n, int opts,
     struct tr_err *err)
 {
+	return tr_app_exporter_open_memo(out, db, v, load_flags, slug, flags,
+	    fmt, n, opts, NULL, err);
+}
+
+int
+tr_app_exporter_open_memo(struct tr_app_exporter **out, struct tr_db *db,
+    const struct tr_version *v, int load_flags, const char *slug, int flags,
+    const struct tr_export_format *const *fmt, size_t n, int opts,
+    struct tr_app_key_memo *memo, struct tr_err *err)
+{
 	struct tr_app_exporter *x;
 	int rc;
 
@@ -295,7 +365,7 @@ tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 	x->keep.arg = x;
 	/* The key is made even with the cache off: the server keys its
 	 * workers' in-memory downloads by it too. */
-	if ((rc = key_base(x, err)) < 0) {
+	if ((rc = key_base(x, memo, err)) < 0) {
 		free(x);
 		return rc;
 	}

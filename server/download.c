@@ -182,7 +182,8 @@ done:
  * input of the bytes (app/export.c: the version, its status, its latest
  * QA run, the registry's signing key, this build...), so that a new QA
  * run or a new key is another entry even with the export cache off.
- * *v is the version's head.  0, or -1 with resp filled. */
+ * *v is the version's head: loaded here when NULL.  0, or -1 with resp
+ * filled (and *v freed, NULL). */
 static int
 open_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version, const struct tr_export_format *fmt, int flags,
@@ -193,13 +194,12 @@ open_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	char hex[TR_SHA256_HEX];
 	int n;
 
-	*v = NULL;
 	*x = NULL;
-	if (tr_db_load_version(r->db, slug, version, TR_DB_LOAD_HEAD, v,
-	    &err) < 0 ||
-	    tr_app_exporter_open(x, r->db, *v, TR_DB_LOAD_HEAD, slug, flags,
-	    &fmt, 1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE : 0,
-	    &err) < 0) {
+	if ((*v == NULL && tr_db_load_version(r->db, slug, version,
+	    TR_DB_LOAD_HEAD, v, &err) < 0) ||
+	    tr_app_exporter_open_memo(x, r->db, *v, TR_DB_LOAD_HEAD, slug,
+	    flags, &fmt, 1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE :
+	    0, &r->slot->exp_memo, &err) < 0) {
 		tr_srv__from_err(resp, &err);
 		tr_version_free(*v);
 		*v = NULL;
@@ -363,7 +363,6 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	struct tr_err err = TR_ERR_INIT;
 	const struct tr_export_format *fmt;
 	const struct tr_bcache_entry *c;
-	struct tr_version_state st;
 	struct tr_bcache_entry e;
 	struct tr_version *v = NULL;
 	struct tr_app_exporter *x = NULL;
@@ -409,23 +408,21 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 		    "'%.40s'", format);
 		return;
 	}
-	/* Who may see it, and the status the bytes state, every time. */
-	memset(&st, 0, sizeof(st));
-	if (tr_db_version_status(r->db, slug, version, &st, &err) < 0 ||
-	    !tr_access_may_see(&r->who, st.status, st.manufacturer)) {
+	/* Who may see it, and the status the bytes state, every time: from
+	 * the version's head, which the key is made of too. */
+	if (tr_db_load_version(r->db, slug, version, TR_DB_LOAD_HEAD, &v,
+	    &err) < 0 || !tr_access_may_see(&r->who, v->status,
+	    v->sub.manufacturer_slug)) {
+		tr_version_free(v);
 		if (err.code == TR_ENOTFOUND && tr_srv_mirror_export(r, resp,
-		    slug, version, format, sig)) {
-			tr_version_state_release(&st);
+		    slug, version, format, sig))
 			return;
-		}
 		if (err.code != 0 && err.code != TR_ENOTFOUND)
 			tr_srv__from_err(resp, &err);
 		else
 			tr_srv__not_found(resp, slug, version);
-		tr_version_state_release(&st);
 		return;
 	}
-	tr_version_state_release(&st);
 	memset(&e, 0, sizeof(e));
 	if (open_export(r, resp, slug, version, fmt, flags, &v, &x, e.key,
 	    sizeof(e.key)) < 0)

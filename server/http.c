@@ -787,6 +787,7 @@ close_slots(struct tr_server *srv)
 		free(srv->slots[i].rep);
 		free(srv->slots[i].rep_maps);
 		tr_bcache_release(&srv->slots[i].exp);
+		tr_app_key_memo_release(&srv->slots[i].exp_memo);
 	}
 	free(srv->slots);
 	srv->slots = NULL;
@@ -839,9 +840,11 @@ tr_server_run(const struct tr_server_opts *o, struct tr_err *err)
 	srv.n_slots = o->threads;
 	if ((srv.slots = calloc(srv.n_slots, sizeof(*srv.slots))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	for (i = 0; i < srv.n_slots; i++)
+	for (i = 0; i < srv.n_slots; i++) {
 		tr_bcache_init(&srv.slots[i].exp, TR_SRV_EXP_CACHE_ENTRIES,
 		    TR_SRV_EXP_CACHE_BYTES);
+		tr_app_key_memo_init(&srv.slots[i].exp_memo);
+	}
 	pthread_mutex_init(&srv.lock, NULL);
 	pthread_mutex_init(&srv.conn_lock, NULL);
 

@@ -7,6 +7,7 @@
 #include <pthread.h>
 #include <stddef.h>
 
+#include "app/app.h"
 #include "common/bcache.h"
 #include "common/buf.h"
 #include "common/err.h"
@@ -51,9 +52,11 @@ struct tr_slot {
 	}			 ovw[TR_SRV_OVW_ENTRIES];
 	size_t			 ovw_next;
 	/* Export downloads, least recently used out first, keyed by what
-	 * their bytes depend on: "slug@version/format/status"; the tag is
-	 * the ETag. */
+	 * their bytes depend on: "slug@version/format[-variant]/" and the
+	 * export cache's key (server/download.c); the tag is the ETag.
+	 * exp_memo: the inputs of the last key made, and their hash. */
 	struct tr_bcache	 exp;
+	struct tr_app_key_memo	 exp_memo;
 };
 
 /* One TCP connection (libmicrohttpd's socket context), in the
