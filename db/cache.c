@@ -135,24 +135,31 @@ int
 tr_db_export_cache_inputs(struct tr_db *db, int64_t version_id,
     struct tr_db_cache_inputs *in, struct tr_err *err)
 {
-	struct tr_db_key k;
-	int have, want, rc;
+	struct tr_stmt *st = NULL;
+	const char *k;
+	int rc;
 
+	/* One statement: a server's download asks on every request. */
 	memset(in, 0, sizeof(*in));
-	if ((rc = tr_db_schema_version(db, &have, &want, err)) < 0)
+	if ((rc = tr_db__prepare(db, "SELECT (SELECT coalesce(max(version), "
+	    "0) FROM schema_migration), (SELECT coalesce(max(id), 0) FROM "
+	    "qa_run WHERE version_id = ?), coalesce((SELECT key_id FROM "
+	    "signing_key WHERE valid_until IS NULL ORDER BY key_id LIMIT 1), "
+	    "'none')", &st, err)) < 0)
 		return rc;
-	in->schema_version = have;
-	if ((rc = tr_db__run(db, err, &in->qa_run_id, "SELECT coalesce(max(id), "
-	    "0) FROM qa_run WHERE version_id = ?", "i", version_id)) < 0)
-		return rc;
-	rc = tr_db_key_current(db, &k, err);
-	if (rc == TR_ENOTFOUND) {
-		tr_err_clear(err);
-		snprintf(in->key_id, sizeof(in->key_id), "none");
-		return 0;
+	if ((rc = tr_db__bind(db, st, err, "i", version_id)) < 0 ||
+	    (rc = tr_db__step(db, st, err)) < 0)
+		goto done;
+	if (rc == 0) {
+		rc = tr_err_set(err, TR_EDB, "export cache inputs: no row");
+		goto done;
 	}
-	if (rc < 0)
-		return rc;
-	snprintf(in->key_id, sizeof(in->key_id), "%s", k.key_id);
-	return 0;
+	in->schema_version = (int)db->eng->column_int(st, 0);
+	in->qa_run_id = db->eng->column_int(st, 1);
+	k = db->eng->column_text(st, 2);
+	snprintf(in->key_id, sizeof(in->key_id), "%s", k != NULL ? k : "none");
+	rc = 0;
+done:
+	tr_db__finalize(db, st);
+	return rc;
 }

@@ -93,11 +93,14 @@ struct tr_version {
 
 enum tr_db_load_flags {
 	TR_DB_LOAD_RAW = 1 << 0,	/* also load raw file contents */
-	TR_DB_LOAD_HEAD = 1 << 1	/* the version's head (identity,
+	TR_DB_LOAD_HEAD = 1 << 1,	/* the version's head (identity,
 					 * product, manufacturer, note) and
 					 * the product's versions only: no
 					 * raw files, measurements, curves or
 					 * documents (sub has none) */
+	TR_DB_LOAD_NO_VERSIONS = 1 << 2	/* not the product's versions
+					 * (n_versions 0): a download's key
+					 * needs the head alone */
 };
 
 /* Load product slug at version (0 = latest).  TR_ENOTFOUND when either is

@@ -708,7 +708,8 @@ tr_db_load_version(struct tr_db *db, const char *slug, int version,
 	if ((rc = load_head(db, slug, version, v, &product_id, err)) < 0 ||
 	    (!(flags & TR_DB_LOAD_HEAD) && (rc = load_body(db, v, flags,
 	    err)) < 0) ||
-	    (rc = load_versions(db, product_id, v, err)) < 0) {
+	    (!(flags & TR_DB_LOAD_NO_VERSIONS) &&
+	    (rc = load_versions(db, product_id, v, err)) < 0)) {
 		tr_version_free(v);
 		return rc;
 	}

@@ -196,7 +196,7 @@ open_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 
 	*x = NULL;
 	if ((*v == NULL && tr_db_load_version(r->db, slug, version,
-	    TR_DB_LOAD_HEAD, v, &err) < 0) ||
+	    TR_DB_LOAD_HEAD | TR_DB_LOAD_NO_VERSIONS, v, &err) < 0) ||
 	    tr_app_exporter_open_memo(x, r->db, *v, TR_DB_LOAD_HEAD, slug,
 	    flags, &fmt, 1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE :
 	    0, &r->slot->exp_memo, &err) < 0) {
@@ -410,8 +410,9 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	}
 	/* Who may see it, and the status the bytes state, every time: from
 	 * the version's head, which the key is made of too. */
-	if (tr_db_load_version(r->db, slug, version, TR_DB_LOAD_HEAD, &v,
-	    &err) < 0 || !tr_access_may_see(&r->who, v->status,
+	if (tr_db_load_version(r->db, slug, version, TR_DB_LOAD_HEAD |
+	    TR_DB_LOAD_NO_VERSIONS, &v, &err) < 0 ||
+	    !tr_access_may_see(&r->who, v->status,
 	    v->sub.manufacturer_slug)) {
 		tr_version_free(v);
 		if (err.code == TR_ENOTFOUND && tr_srv_mirror_export(r, resp,
