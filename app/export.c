@@ -22,6 +22,7 @@
  * A change of any of these gives another key, so a stale entry is never
  * found; the entry it replaces is deleted when the new one is kept.
  * What is read back is checked against the SHA-256 kept with it. */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,21 +54,56 @@ struct tr_app_exporter {
 	char			 missed[TR_SHA256_HEX];	/* last key not
 							 * found */
 	struct tr_app_export_stats stats;
+	pthread_t		 preload;	/* the image plugin's */
+	int			 preloading;
 };
 
-/* One field of the key: its name, its length and its bytes, so that no
- * two lists of fields hash alike. */
+/* One field of the key into the stream b that is hashed: its name, its
+ * length and its bytes, so that no two lists of fields hash alike.  A
+ * failure to grow b is kept in *bad. */
 static void
-put_field(struct tr_sha256 *h, const char *name, const char *val)
+put_field(struct tr_buf *b, int *bad, const char *name, const char *val)
 {
+	struct tr_err err = TR_ERR_INIT;
 	char len[32];
 	int n;
 
 	if (val == NULL) {
 		n = snprintf(len, sizeof(len), "%s\n-\n", name);
-		tr_sha256_update(h, len, (size_t)n);
+		*bad |= tr_buf_add(b, len, (size_t)n, &err) < 0;
 		return;
 	}
+	n = snprintf(len, sizeof(len), "%s\n%zu:", name, strlen(val));
+	*bad |= tr_buf_add(b, len, (size_t)n, &err) < 0 ||
+	    tr_buf_add(b, val, strlen(val), &err) < 0 ||
+	    tr_buf_add(b, "\n", 1, &err) < 0;
+}
+
+static void
+put_int(struct tr_buf *b, int *bad, const char *name, long long v)
+{
+	char buf[32];
+
+	snprintf(buf, sizeof(buf), "%lld", v);
+	put_field(b, bad, name, buf);
+}
+
+static void
+put_real(struct tr_buf *b, int *bad, const char *name, double v)
+{
+	char buf[64];
+
+	snprintf(buf, sizeof(buf), "%a", v);
+	put_field(b, bad, name, buf);
+}
+
+/* The same for the format's part, straight into the hash. */
+static void
+hash_field(struct tr_sha256 *h, const char *name, const char *val)
+{
+	char len[32];
+	int n;
+
 	n = snprintf(len, sizeof(len), "%s\n%zu:", name, strlen(val));
 	tr_sha256_update(h, len, (size_t)n);
 	tr_sha256_update(h, val, strlen(val));
@@ -75,65 +111,92 @@ put_field(struct tr_sha256 *h, const char *name, const char *val)
 }
 
 static void
-put_int(struct tr_sha256 *h, const char *name, long long v)
+hash_int(struct tr_sha256 *h, const char *name, long long v)
 {
 	char buf[32];
 
 	snprintf(buf, sizeof(buf), "%lld", v);
-	put_field(h, name, buf);
+	hash_field(h, name, buf);
 }
 
-static void
-put_real(struct tr_sha256 *h, const char *name, double v)
+void
+tr_app_key_memo_init(struct tr_app_key_memo *m)
 {
-	char buf[64];
-
-	snprintf(buf, sizeof(buf), "%a", v);
-	put_field(h, name, buf);
+	memset(m, 0, sizeof(*m));
+	tr_buf_init(&m->fed, 0);
 }
 
-/* Everything the key holds but the format's part, into x->base. */
+void
+tr_app_key_memo_release(struct tr_app_key_memo *m)
+{
+	tr_buf_release(&m->fed);
+	m->valid = 0;
+}
+
+/* Everything the key holds but the format's part, into x->base: the
+ * fields written out, then hashed, unless memo holds the same bytes
+ * hashed already (a server worker serving one version again). */
 static int
-key_base(struct tr_app_exporter *x, struct tr_err *err)
+key_base(struct tr_app_exporter *x, struct tr_app_key_memo *memo,
+    struct tr_err *err)
 {
 	const struct tr_version *v = x->head;
 	const struct tr_submission *s = &v->sub;
 	struct tr_db_cache_inputs in;
-	struct tr_sha256 *h = &x->base;
+	struct tr_buf b;
 	char plugin[4300];
-	int rc;
+	int rc, bad = 0;
 
 	if ((rc = tr_db_export_cache_inputs(x->db, v->id, &in, err)) < 0)
 		return rc;
 	tr_image_plugin_id(plugin, sizeof(plugin));
-	tr_sha256_init(h);
-	put_field(h, "key", "transreg-export-cache/1");
-	put_field(h, "transreg", TR_VERSION);
-	put_field(h, "build", TR_BUILD_ID);
-	put_field(h, "engine", tr_db_engine_name(x->db));
-	put_int(h, "schema", in.schema_version);
-	put_int(h, "version_id", (long long)v->id);
-	put_int(h, "version", v->version);
-	put_field(h, "slug", x->slug);
-	put_field(h, "status", v->status);
-	put_field(h, "created_at", v->created_at);
-	put_field(h, "content_sha256", s->content_sha256);
-	put_field(h, "product_slug", s->product_slug);
-	put_field(h, "product_name", s->product_name);
-	put_field(h, "product_type", s->product_type);
-	put_real(h, "thickness_mm", s->thickness_mm);
-	put_field(h, "description", s->description);
-	put_field(h, "note", s->note);
-	put_real(h, "diffuse_reflectance", s->diffuse_reflectance);
-	put_real(h, "specular_reflectance", s->specular_reflectance);
-	put_field(h, "submitter", s->submitter);
-	put_field(h, "manufacturer_slug", s->manufacturer_slug);
-	put_field(h, "manufacturer_name", s->manufacturer_name);
-	put_field(h, "manufacturer_contact", s->manufacturer_contact);
-	put_field(h, "manifest", s->manifest_json);
-	put_int(h, "qa_run", (long long)in.qa_run_id);
-	put_field(h, "signing_key", in.key_id);
-	put_field(h, "image_plugin", plugin);
+	tr_buf_init(&b, 0);
+	put_field(&b, &bad, "key", "transreg-export-cache/1");
+	put_field(&b, &bad, "transreg", TR_VERSION);
+	put_field(&b, &bad, "build", TR_BUILD_ID);
+	put_field(&b, &bad, "engine", tr_db_engine_name(x->db));
+	put_int(&b, &bad, "schema", in.schema_version);
+	put_int(&b, &bad, "version_id", (long long)v->id);
+	put_int(&b, &bad, "version", v->version);
+	put_field(&b, &bad, "slug", x->slug);
+	put_field(&b, &bad, "status", v->status);
+	put_field(&b, &bad, "created_at", v->created_at);
+	put_field(&b, &bad, "content_sha256", s->content_sha256);
+	put_field(&b, &bad, "product_slug", s->product_slug);
+	put_field(&b, &bad, "product_name", s->product_name);
+	put_field(&b, &bad, "product_type", s->product_type);
+	put_real(&b, &bad, "thickness_mm", s->thickness_mm);
+	put_field(&b, &bad, "description", s->description);
+	put_field(&b, &bad, "note", s->note);
+	put_real(&b, &bad, "diffuse_reflectance", s->diffuse_reflectance);
+	put_real(&b, &bad, "specular_reflectance", s->specular_reflectance);
+	put_field(&b, &bad, "submitter", s->submitter);
+	put_field(&b, &bad, "manufacturer_slug", s->manufacturer_slug);
+	put_field(&b, &bad, "manufacturer_name", s->manufacturer_name);
+	put_field(&b, &bad, "manufacturer_contact", s->manufacturer_contact);
+	put_field(&b, &bad, "manifest", s->manifest_json);
+	put_int(&b, &bad, "qa_run", (long long)in.qa_run_id);
+	put_field(&b, &bad, "signing_key", in.key_id);
+	put_field(&b, &bad, "image_plugin", plugin);
+	if (bad) {
+		tr_buf_release(&b);
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	}
+	if (memo != NULL && memo->valid && memo->fed.len == b.len &&
+	    memcmp(memo->fed.data, b.data, b.len) == 0) {
+		x->base = memo->base;
+		tr_buf_release(&b);
+		return 0;
+	}
+	tr_sha256_init(&x->base);
+	tr_sha256_update(&x->base, b.data, b.len);
+	if (memo != NULL) {
+		tr_buf_release(&memo->fed);
+		memo->fed = b;			/* moved */
+		memo->base = x->base;
+		memo->valid = 1;
+	} else
+		tr_buf_release(&b);
 	return 0;
 }
 
@@ -143,9 +206,9 @@ export_key(const struct tr_app_exporter *x, const struct tr_export_format *f,
 {
 	struct tr_sha256 h = x->base;
 
-	put_field(&h, "format", f->name);
-	put_int(&h, "format_version", f->version);
-	put_int(&h, "flags", flags);
+	hash_field(&h, "format", f->name);
+	hash_int(&h, "format_version", f->version);
+	hash_int(&h, "flags", flags);
 	tr_sha256_final_hex(&h, hex);
 }
 
@@ -230,7 +293,8 @@ keep_put(void *arg, const struct tr_export_format *f, int flags,
 	size_t i;
 
 	x->stats.made++;
-	if ((x->opts & TR_APP_EXPORT_NOCACHE) || out->n == 0 ||
+	if ((x->opts & (TR_APP_EXPORT_NOCACHE | TR_APP_EXPORT_NOKEEP)) ||
+	    out->n == 0 ||
 	    out->n > TR_DB_CACHE_MAX_FILES)
 		return;
 	for (i = 0; i < out->n; i++)
@@ -267,6 +331,16 @@ tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
     const struct tr_export_format *const *fmt, size_t n, int opts,
     struct tr_err *err)
 {
+	return tr_app_exporter_open_memo(out, db, v, load_flags, slug, flags,
+	    fmt, n, opts, NULL, err);
+}
+
+int
+tr_app_exporter_open_memo(struct tr_app_exporter **out, struct tr_db *db,
+    const struct tr_version *v, int load_flags, const char *slug, int flags,
+    const struct tr_export_format *const *fmt, size_t n, int opts,
+    struct tr_app_key_memo *memo, struct tr_err *err)
+{
 	struct tr_app_exporter *x;
 	int rc;
 
@@ -289,12 +363,30 @@ tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 	x->keep.get = keep_get;
 	x->keep.put = keep_put;
 	x->keep.arg = x;
-	if (!(opts & TR_APP_EXPORT_NOCACHE) && (rc = key_base(x, err)) < 0) {
+	/* The key is made even with the cache off: the server keys its
+	 * workers' in-memory downloads by it too. */
+	if ((rc = key_base(x, memo, err)) < 0) {
 		free(x);
 		return rc;
 	}
 	*out = x;
 	return 0;
+}
+
+/* The image plugin loaded (dlopen of OpenImageIO and its libraries:
+ * about 0.16 s, an eighth of a bundle made) on another thread while the
+ * first exports are made, so that the bundle's report finds it loaded
+ * (a second dlopen waits for the first, then only finds it).  Nothing
+ * changes in what is made: the report loads it as before, and says so
+ * when it cannot. */
+static void *
+preload_images(void *arg)
+{
+	struct tr_err e = TR_ERR_INIT;
+
+	(void)arg;
+	(void)tr_image_available(&e);
+	return NULL;
 }
 
 /* The context, once: the version's body loaded when the caller's copy
@@ -321,6 +413,12 @@ make_ctx(struct tr_app_exporter *x, struct tr_err *err)
 			    "it was exported", x->slug, v->version);
 		v = x->full;
 	}
+	/* A bundle to be made holds the report, whose maps (of gonio
+	 * data) need the plugin. */
+	for (i = 0; i < x->n_fmt && !x->preloading; i++)
+		if (strcmp(x->fmt[i]->name, "bundle") == 0 && v->sub.n_sets > 0 &&
+		    pthread_create(&x->preload, NULL, preload_images, NULL) == 0)
+			x->preloading = 1;
 	if ((rc = tr_app_export_ctx_stored(x->db, v, x->slug, x->flags,
 	    x->fmt, x->n_fmt, &x->run, &x->ec, err)) < 0)
 		return rc;
@@ -346,6 +444,13 @@ tr_app_exporter_run(struct tr_app_exporter *x,
 	return tr_export_run_kept(fmt, &x->ec, out, err);
 }
 
+void
+tr_app_exporter_key(const struct tr_app_exporter *x,
+    const struct tr_export_format *fmt, char hex[TR_SHA256_HEX])
+{
+	export_key(x, fmt, x->flags, hex);
+}
+
 const struct tr_app_export_stats *
 tr_app_exporter_stats(const struct tr_app_exporter *x)
 {
@@ -357,8 +462,99 @@ tr_app_exporter_free(struct tr_app_exporter *x)
 {
 	if (x == NULL)
 		return;
+	if (x->preloading)
+		pthread_join(x->preload, NULL);
 	tr_export_memo_release(&x->memo);
 	tr_qa_run_release(&x->run);
 	tr_version_free(x->full);
 	free(x);
+}
+
+/* --- exports made at publication, and on an operator's demand -------- */
+
+/* The formats of the table that flags applies to: all of them for the
+ * nominal exports, those with variants for a variant. */
+static size_t
+formats_for(int flags, const struct tr_export_format **fmt)
+{
+	const struct tr_export_format *f;
+	size_t n = 0;
+
+	for (f = tr_export_formats; f->name != NULL &&
+	    n < TR_EXPORT_MAX_FORMATS; f++)
+		if (flags == 0 || tr_export_format_has_variants(f))
+			fmt[n++] = f;
+	return n;
+}
+
+/* One exporter over every format of flags: each export made and kept
+ * (or found kept already), each told to cb. */
+static int
+warm_flags(struct tr_db *db, const struct tr_version *v, const char *slug,
+    int flags, int opts, void (*cb)(const char *slug, int version,
+    const struct tr_export_format *fmt, int flags, int result,
+    const struct tr_err *e, void *arg),
+    void *arg,
+    struct tr_app_warm_stats *st, struct tr_err *err)
+{
+	const struct tr_export_format *fmt[TR_EXPORT_MAX_FORMATS] = { NULL };
+	struct tr_app_exporter *x = NULL;
+	size_t n = formats_for(flags, fmt), i;
+	int rc;
+
+	if ((rc = tr_app_exporter_open(&x, db, v, TR_DB_LOAD_HEAD, slug, flags,
+	    fmt, n, opts & TR_APP_EXPORT_NOKEEP, err)) < 0)
+		return rc;
+	for (i = 0; i < n; i++) {
+		struct tr_app_export_stats before = x->stats;
+		struct tr_export_out out;
+		struct tr_err e = TR_ERR_INIT;
+		int res;
+
+		if (tr_app_exporter_run(x, fmt[i], &out, &e) < 0)
+			res = TR_APP_WARM_FAILED;
+		else if (x->stats.kept > before.kept &&
+		    x->stats.made == before.made)
+			res = TR_APP_WARM_KEPT;
+		else if (x->stats.put_failed > before.put_failed)
+			res = TR_APP_WARM_NOT_KEPT;
+		else
+			res = TR_APP_WARM_MADE;
+		tr_export_out_release(&out);
+		switch (res) {
+		case TR_APP_WARM_KEPT: st->kept++; break;
+		case TR_APP_WARM_MADE: st->made++; break;
+		case TR_APP_WARM_NOT_KEPT: st->not_kept++; break;
+		default: st->failed++; break;
+		}
+		if (cb != NULL)
+			cb(slug, v->version, fmt[i], flags, res, &e, arg);
+	}
+	tr_app_exporter_free(x);
+	return 0;
+}
+
+int
+tr_app_export_warm(struct tr_db *db, const char *slug, int version, int opts,
+    void (*cb)(const char *slug, int version,
+    const struct tr_export_format *fmt, int flags, int result,
+    const struct tr_err *e, void *arg),
+    void *arg, struct tr_app_warm_stats *st,
+    struct tr_err *err)
+{
+	static const int variants[] = { TR_EXPORT_LOW, TR_EXPORT_HIGH };
+	struct tr_version *v = NULL;
+	size_t i;
+	int rc;
+
+	if ((rc = tr_db_load_version(db, slug, version, TR_DB_LOAD_HEAD, &v,
+	    err)) < 0)
+		return rc;
+	rc = warm_flags(db, v, slug, 0, opts, cb, arg, st, err);
+	for (i = 0; rc == 0 && (opts & TR_APP_WARM_VARIANTS) &&
+	    i < sizeof(variants) / sizeof(variants[0]); i++)
+		rc = warm_flags(db, v, slug, variants[i], opts, cb, arg, st,
+		    err);
+	tr_version_free(v);
+	return rc;
 }

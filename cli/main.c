@@ -43,8 +43,9 @@ const struct cli_cmd cli_cmds[] = {
 	    "DIR [--profile NAME|FILE] [--scale product|incidence]" },
 	{ "export", cmd_export, 0,               "write a version's exports, or "
 	    "recognise one", "PRODUCT[@VERSION] --format F... --out DIR "
-	    "[--classic] [--variant low|high] [--key FILE | --unsigned] | "
-	    "--verify FILE | --list" },
+	    "[--classic] [--variant low|high] [--key FILE | --unsigned] "
+	    "[--no-cache] | --verify FILE | --list | --warm "
+	    "[PRODUCT[@VERSION]] [--variants]" },
 	{ "diff",   cmd_diff,   CMD_NEED_DB,   "what changed between two "
 	    "versions", "PRODUCT@A PRODUCT@B [--json]" },
 	{ "compare", cmd_compare, CMD_NEED_DB, "several products' T(theta) "
@@ -65,7 +66,8 @@ const struct cli_cmd cli_cmds[] = {
 	    "retract a version; the review history", "(approve | reject | "
 	    "withdraw | retract) "
 	    "PRODUCT@VERSION --reason TEXT [--override TEXT] [--superseded-by "
-	    "N] [--key FILE] | log PRODUCT[@VERSION] [--json] | queue" },
+	    "N] [--key FILE] [--no-exports] | log PRODUCT[@VERSION] [--json] "
+	    "| queue" },
 	{ "serve",  cmd_serve,  0,             "run the registry server: JSON "
 	    "API and HTML catalog", "[--listen ADDR:PORT] [--threads N] "
 	    "[--max-upload BYTES] [--timeout SECONDS] [--per-address N] "
@@ -242,6 +244,27 @@ cli_open_db(struct cli_ctx *ctx)
 
 	if (tr_db_open(&ctx->db, ctx->db_path, 0, &err) < 0)
 		return cli_fail(&err);
+	if (tr_db_check_schema(ctx->db, &err) < 0) {
+		snprintf(err.where, sizeof(err.where), "%s", ctx->db_path);
+		return cli_fail(&err);
+	}
+	return authenticate(ctx);
+}
+
+int
+cli_open_db_ro_ok(struct cli_ctx *ctx, int *readonly)
+{
+	struct tr_err err = TR_ERR_INIT, ro = TR_ERR_INIT;
+
+	*readonly = 0;
+	if (tr_db_open(&ctx->db, ctx->db_path, 0, &err) < 0) {
+		/* Not writable (a read-only mount, another user's files):
+		 * read it without writing, else say the first reason. */
+		if (err.code != TR_EIO || tr_db_open(&ctx->db, ctx->db_path,
+		    TR_DB_READONLY, &ro) < 0)
+			return cli_fail(&err);
+		*readonly = 1;
+	}
 	if (tr_db_check_schema(ctx->db, &err) < 0) {
 		snprintf(err.where, sizeof(err.where), "%s", ctx->db_path);
 		return cli_fail(&err);
