@@ -162,23 +162,32 @@ check_range(const char *lo_name, double lo, const char *hi_name, double hi,
 	return 0;
 }
 
-/* The sort keys and their fixed ORDER BY fragments: unknown values (a
- * product never checked) last in either direction, then the slug. */
+/* The sort keys, their fixed ORDER BY fragments (unknown values, a
+ * product never checked, last in either direction, then the slug) and
+ * the indexes of schema 0014 in those orders (NULL: the key's order). */
 static const struct {
 	const char	*key;
 	const char	*asc, *desc;
+	const char	*idx_asc, *idx_desc;
 } sorts[] = {
-	{ "slug", "e.slug", "e.slug DESC" },
-	{ "name", "lower(e.name), e.slug", "lower(e.name) DESC, e.slug" },
-	{ "manufacturer", "e.mfr_slug, e.slug", "e.mfr_slug DESC, e.slug" },
-	{ "type", "e.type, e.slug", "e.type DESC, e.slug" },
+	{ "slug", "e.slug", "e.slug DESC", NULL, NULL },
+	{ "name", "lower(e.name), e.slug", "lower(e.name) DESC, e.slug",
+	    "search_entry_by_name", "search_entry_by_name_desc" },
+	{ "manufacturer", "e.mfr_slug, e.slug", "e.mfr_slug DESC, e.slug",
+	    "search_entry_mfr", "search_entry_by_manufacturer_desc" },
+	{ "type", "e.type, e.slug", "e.type DESC, e.slug",
+	    "search_entry_type", "search_entry_by_type_desc" },
 	{ "t0", "e.t0 IS NULL, e.t0, e.slug",
-	    "e.t0 IS NULL, e.t0 DESC, e.slug" },
+	    "e.t0 IS NULL, e.t0 DESC, e.slug",
+	    "search_entry_by_t0", "search_entry_by_t0_desc" },
 	{ "tdd", "e.tdd IS NULL, e.tdd, e.slug",
-	    "e.tdd IS NULL, e.tdd DESC, e.slug" },
+	    "e.tdd IS NULL, e.tdd DESC, e.slug",
+	    "search_entry_by_tdd", "search_entry_by_tdd_desc" },
 	{ "qa", "e.qa_verdict IS NULL, e.qa_verdict, e.slug",
-	    "e.qa_verdict IS NULL, e.qa_verdict DESC, e.slug" },
-	{ "created", "e.created_at, e.slug", "e.created_at DESC, e.slug" },
+	    "e.qa_verdict IS NULL, e.qa_verdict DESC, e.slug",
+	    "search_entry_by_qa", "search_entry_by_qa_desc" },
+	{ "created", "e.created_at, e.slug", "e.created_at DESC, e.slug",
+	    "search_entry_by_created", "search_entry_by_created_desc" },
 };
 
 /* The ORDER BY fragment of sort, or NULL when it is not a key. */
@@ -194,6 +203,34 @@ order_by(const char *sort)
 		if (strcmp(sort + desc, sorts[i].key) == 0)
 			return desc ? sorts[i].desc : sorts[i].asc;
 	return NULL;
+}
+
+/* The index of schema 0014 that holds a scope's rows in the order of
+ * sort (validated), written into name; 0 when the order is the key's
+ * (slug). */
+static int
+order_index(const char *sort, char *name, size_t n)
+{
+	int desc = sort != NULL && sort[0] == '-';
+	const char *idx = NULL;
+	size_t i;
+	int c;
+
+	if (empty(sort))
+		return 0;
+	for (i = 0; i < sizeof(sorts) / sizeof(sorts[0]); i++)
+		if (strcmp(sort + desc, sorts[i].key) == 0) {
+			idx = desc ? sorts[i].idx_desc : sorts[i].idx_asc;
+			if (idx == NULL)
+				return 0;
+			snprintf(name, n, "%s", idx);
+			return 1;
+		}
+	/* A summary column: search_entry_by_COLUMN[_desc]. */
+	c = tr_summary_find(sort + desc);
+	snprintf(name, n, "search_entry_by_%s%s", sum_sql[c] + 2,
+	    desc ? "_desc" : "");
+	return 1;
 }
 
 static int
@@ -265,6 +302,168 @@ like_pattern(const char *text)
 	return p;
 }
 
+/* ---- the trigram candidates (SQLite, schema 0014) --------------------
+ *
+ * A text of 3 characters or more is looked up in search_trgm, the FTS5
+ * trigram index of search_text, before the LIKE: up to TRGM_PROBES of
+ * its trigrams (spread over it) are counted there, each up to
+ * TRGM_RARE rows, and the rarest (up to TRGM_USE of those below
+ * TRGM_RARE) make the candidate query, "t1" AND "t2" ...  Every row
+ * whose search_text holds the text holds each of its trigrams (the
+ * tokenizer folds the case of every letter, a superset of LIKE's ASCII
+ * folding), so the candidates hold every match; the exact LIKE of
+ * before is applied to them.  A FTS5 phrase reads the whole list of
+ * each of its trigrams, so trigrams common to most rows ('sca' of
+ * 'scale') are left out of the query; when every trigram probed is
+ * common, the text matches many rows and the scan (which stops when
+ * the page is full) is kept. */
+#define TRGM_PROBES	6
+#define TRGM_RARE	128
+#define TRGM_USE	3
+#define TRGM_PHRASE	(2 * 3 * 4 + 3)		/* a quoted trigram */
+
+/* The offsets of the characters of s (n bytes) in off[0..] and the
+ * end's, when s is well-formed UTF-8 (no overlong form, surrogate or
+ * code point above U+10FFFF); returns the number of characters, or -1
+ * when s is not UTF-8. */
+static int
+utf8_chars(const char *s, size_t n, size_t *off)
+{
+	const unsigned char *u = (const unsigned char *)s;
+	size_t i = 0;
+	int k = 0;
+
+	while (i < n) {
+		unsigned c = u[i], lo = 0x80, hi = 0xbf;
+		size_t len, j;
+
+		if (c < 0x80)
+			len = 1;
+		else if (c >= 0xc2 && c <= 0xdf)
+			len = 2;
+		else if (c >= 0xe0 && c <= 0xef) {
+			len = 3;
+			if (c == 0xe0)
+				lo = 0xa0;
+			else if (c == 0xed)
+				hi = 0x9f;
+		} else if (c >= 0xf0 && c <= 0xf4) {
+			len = 4;
+			if (c == 0xf0)
+				lo = 0x90;
+			else if (c == 0xf4)
+				hi = 0x8f;
+		} else
+			return -1;
+		if (i + len > n)
+			return -1;
+		for (j = 1; j < len; j++) {
+			unsigned d = u[i + j];
+
+			if (d < (j == 1 ? lo : 0x80) || d > (j == 1 ? hi : 0xbf))
+				return -1;
+		}
+		off[k++] = i;
+		i += len;
+	}
+	off[k] = n;
+	return k;
+}
+
+/* The FTS5 phrase of bytes s[0..n): in double quotes, each '"' doubled. */
+static void
+phrase(char *out, const char *s, size_t n)
+{
+	size_t i, k = 0;
+
+	out[k++] = '"';
+	for (i = 0; i < n; i++) {
+		if (s[i] == '"')
+			out[k++] = '"';
+		out[k++] = s[i];
+	}
+	out[k++] = '"';
+	out[k] = '\0';
+}
+
+/* The candidate query for text into *out (malloc'ed), or *out = NULL
+ * when the scan is to be used (fewer than 3 characters, not UTF-8,
+ * every trigram probed common, or not SQLite). */
+static int
+trigram_query(struct tr_db *db, const char *text, char **out,
+    struct tr_err *err)
+{
+	size_t off[TR_SEARCH_TEXT_MAX + 2], n = strlen(text);
+	struct {
+		char	 q[TRGM_PHRASE + 1];
+		long	 rows;
+	} pr[TRGM_PROBES], tmp;
+	struct tr_stmt *st = NULL;
+	int nc, nt, np = 0, i, j, k, rc = 0;
+	char *q;
+
+	*out = NULL;
+	if (strcmp(tr_db_engine_name(db), "sqlite") != 0 ||
+	    n > TR_SEARCH_TEXT_MAX || (nc = utf8_chars(text, n, off)) < 3)
+		return 0;
+	nt = nc - 2;			/* trigrams: one per start */
+	for (i = 0; i < TRGM_PROBES && i < nt; i++) {
+		int at = nt <= TRGM_PROBES ? i :
+		    (int)((long)i * (nt - 1) / (TRGM_PROBES - 1));
+
+		phrase(pr[np].q, text + off[at], off[at + 3] - off[at]);
+		for (j = 0; j < np; j++)
+			if (strcmp(pr[j].q, pr[np].q) == 0)
+				break;
+		if (j == np)
+			np++;
+	}
+	if ((rc = tr_db__prepare(db, "SELECT count(*) FROM (SELECT 1 FROM "
+	    "search_trgm WHERE search_trgm MATCH ? LIMIT ?)", &st, err)) < 0)
+		return rc;
+	for (i = 0; i < np; i++) {
+		if ((rc = tr_db__bind(db, st, err, "ti", pr[i].q,
+		    (int64_t)TRGM_RARE)) < 0 ||
+		    (rc = tr_db__step(db, st, err)) < 0)
+			goto done;
+		pr[i].rows = rc == 1 ? (long)db->eng->column_int(st, 0) : 0;
+		db->eng->reset(st);
+		if (pr[i].rows == 0) {	/* no row holds it: none matches */
+			np = i + 1;
+			break;
+		}
+	}
+	/* The rarest first (insertion sort: a handful). */
+	for (i = 1; i < np; i++)
+		for (j = i; j > 0 && pr[j].rows < pr[j - 1].rows; j--) {
+			tmp = pr[j];
+			pr[j] = pr[j - 1];
+			pr[j - 1] = tmp;
+		}
+	rc = 0;
+	if (np == 0 || pr[0].rows >= TRGM_RARE)
+		goto done;
+	if ((q = malloc(TRGM_USE * (TRGM_PHRASE + 5) + 1)) == NULL) {
+		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	q[0] = '\0';
+	for (i = k = 0; i < np && i < TRGM_USE && pr[i].rows < TRGM_RARE;
+	    i++) {
+		if (i > 0) {
+			memcpy(q + k, " AND ", 5);
+			k += 5;
+		}
+		n = strlen(pr[i].q);
+		memcpy(q + k, pr[i].q, n + 1);
+		k += (int)n;
+	}
+	*out = q;
+done:
+	tr_db__finalize(db, st);
+	return rc;
+}
+
 /* The visibility rule of tr_access_may_see, as the scope of the rows:
  * published and withdrawn versions for everyone (scope 0), every
  * version for reviewers and administrators (scope 1), and for a
@@ -293,29 +492,47 @@ visible(struct qb *w, const struct tr_principal *p)
  * text's own % and _ escaped).  search_text is the three joined by a
  * newline, so one LIKE over it answers the same whenever the text holds
  * no newline (then a match cannot span two of them); with a newline,
- * the three are matched one by one.  On SQLite lower() and LIKE both
- * fold ASCII letters only (and LIKE folds them itself), so lower() of
- * the column changes no answer there and is left out.
+ * the three are matched one by one (and on PostgreSQL the LIKE over
+ * search_text as well, which every match passes, for its trigram index,
+ * 0014).  On SQLite lower() and LIKE both fold ASCII letters only (and
+ * LIKE folds them itself), so lower() of the column changes no answer
+ * there and is left out.  fts, when not NULL (SQLite), is the trigram
+ * candidate query (trigram_query): the rows are those of search_trgm's
+ * candidates, then the LIKE.
  *
  * For the page (page != 0), the ranges are written "+e.col" so that
  * SQLite does not answer them from an index: looking up every row in
  * range and sorting them costs more than walking the rows in slug order
- * until the page is full (the count, which needs no order, uses the
- * indexes). */
+ * (or in the order of the sort's index, idx, when not NULL: SQLite's
+ * INDEXED BY) until the page is full (the count, which needs no order,
+ * uses the indexes). */
 static void
 from_where(struct tr_db *db, struct qb *w, const struct tr_search *q,
-    const struct tr_principal *p, const char *pattern, int page)
+    const struct tr_principal *p, const char *pattern, const char *fts,
+    const char *idx, int page)
 {
 	int sqlite = strcmp(tr_db_engine_name(db), "sqlite") == 0;
 	const char *pl = page ? "+" : "";
-	char frag[64];
+	char frag[96];
 
-	qb_add(w, " FROM search_entry e WHERE");
+	if (fts != NULL)
+		qb_text(w, " FROM search_trgm t CROSS JOIN search_entry e"
+		    " ON e.product_id = t.rowid >> 1 AND e.scope = (t.rowid & 1)"
+		    " WHERE search_trgm MATCH ? AND", fts);
+	else if (idx != NULL) {
+		snprintf(frag, sizeof(frag), " FROM search_entry e INDEXED BY "
+		    "%s WHERE", idx);
+		qb_add(w, frag);
+	} else
+		qb_add(w, " FROM search_entry e WHERE");
 	visible(w, p);
 	if (pattern != NULL && strchr(pattern, '\n') == NULL)
 		qb_text(w, sqlite ? " AND e.search_text LIKE ? ESCAPE '\\'" :
 		    " AND lower(e.search_text) LIKE ? ESCAPE '\\'", pattern);
 	else if (pattern != NULL) {
+		if (!sqlite)
+			qb_text(w, " AND lower(e.search_text) LIKE ? "
+			    "ESCAPE '\\'", pattern);
 		qb_text(w, " AND (lower(e.slug) LIKE ? ESCAPE '\\'", pattern);
 		qb_text(w, " OR lower(e.name) LIKE ? ESCAPE '\\'", pattern);
 		qb_text(w, " OR lower(e.mfr_name) LIKE ? ESCAPE '\\')",
@@ -449,9 +666,10 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 {
 	struct qb *cnt = NULL, *page = NULL;
 	struct tr_stmt *st = NULL;
-	char *pattern = NULL;
+	char *pattern = NULL, *fts = NULL;
+	char idx[64];
+	int rc, i, use_idx;
 	long limit;
-	int rc, i;
 
 	memset(out, 0, sizeof(*out));
 	if ((rc = validate(q, &limit, err)) < 0)
@@ -463,8 +681,18 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
 	}
+	if (pattern != NULL && (rc = trigram_query(db, q->text, &fts,
+	    err)) < 0)
+		goto done;
+	/* A sorted page without a text walks the sort's index (SQLite)
+	 * when the reader's rows are one scope (not a manufacturer's: its
+	 * own products in one, the others' in the other). */
+	use_idx = fts == NULL && pattern == NULL &&
+	    strcmp(tr_db_engine_name(db), "sqlite") == 0 &&
+	    !(p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0') &&
+	    order_index(q->sort, idx, sizeof(idx));
 	qb_add(cnt, "SELECT count(*)");
-	from_where(db, cnt, q, p, pattern, 0);
+	from_where(db, cnt, q, p, pattern, fts, NULL, 0);
 	qb_add(page, "SELECT e.slug, e.mfr_slug, e.mfr_name, e.name, e.type, "
 	    "e.version, e.status, e.created_at, e.qa_verdict, e.t0, e.tdd");
 	for (i = 0; i < TR_SEARCH_SUM_COLS; i++) {
@@ -472,7 +700,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		qb_add(page, sum_sql[i]);
 	}
 	qb_add(page, ", e.n_versions");
-	from_where(db, page, q, p, pattern, 1);
+	from_where(db, page, q, p, pattern, fts, use_idx ? idx : NULL, 1);
 	add_order(page, q->sort);
 	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
@@ -492,6 +720,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	rc = 0;
 done:
 	tr_db__finalize(db, st);
+	free(fts);
 	free(pattern);
 	free(cnt);
 	free(page);

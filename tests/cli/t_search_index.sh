@@ -13,7 +13,16 @@
 # product (summary columns); after each change that moves what search
 # shows (reviews, a new version, an audit's new QA runs); then after an
 # upgrade from schema 11 (the 0012 objects dropped: the tables a schema
-# 11 registry has, with the same rows) by 'transreg init'.
+# 11 registry has, with the same rows) by 'transreg init', and after an
+# upgrade from schema 13 (0014's trigram index and sort indexes dropped,
+# a version stored at schema 13).  The text searches (texts of 3
+# characters and more, answered from the trigram index of 0014, and
+# shorter ones, by the scan; with %, _, a backslash, quotes, a newline,
+# upper and lower case ASCII and non-ASCII letters, texts spanning the
+# newline between slug, name and maker) are generated from a list below,
+# with the old statement's LIKE written for each.  Last, the index is
+# shown to matter: with its insert trigger dropped (SQLite), a new
+# product is missing from the text searches that should find it.
 . tests/cli/lib.sh
 fx=$TR_TOP/../shared/fixtures/bsdf-xml
 db=$(newdb)
@@ -62,7 +71,7 @@ check "serve announces its port" [ -n "$A" ]
 # manufacturer principal's slug as a SQL literal, or NULL.
 old_from() {	# old_from ALL MFR WHERE
 	vis="(x.status IN ('published', 'withdrawn') OR 1 = $1 OR m.slug = $2)"
-	echo " FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
+	printf '%s\n' " FROM product p JOIN manufacturer m ON m.id = p.manufacturer_id
 	    JOIN product_version v ON v.product_id = p.id AND v.version =
 	    (SELECT max(x.version) FROM product_version x
 		WHERE x.product_id = p.id AND $vis)
@@ -75,7 +84,7 @@ old_from() {	# old_from ALL MFR WHERE
 e6() { echo "CAST(round($1 * 1000000) AS INTEGER)"; }
 old_page() {	# old_page ALL MFR WHERE ORDER LIMIT OFFSET
 	yvis="(y.status IN ('published', 'withdrawn') OR 1 = $1 OR m.slug = $2)"
-	echo "SELECT p.slug || '|' || m.slug || '|' || m.name || '|' ||
+	printf '%s\n' "SELECT p.slug || '|' || m.slug || '|' || m.name || '|' ||
 	    v.name || '|' || v.type || '|' || v.version || '|' || v.status ||
 	    '|' || v.created_at || '|' || coalesce(q.verdict, '') || '|' ||
 	    coalesce(CAST($(e6 d.t0) AS TEXT), '') || '|' ||
@@ -151,6 +160,101 @@ sort=-tdd_back## s.tdd_back IS NULL, s.tdd_back DESC, p.slug
 q=panel&manufacturer=lumen-panels&sort=-created&limit=1#AND (lower(p.slug) LIKE '%panel%' ESCAPE '\' OR lower(v.name) LIKE '%panel%' ESCAPE '\' OR lower(m.name) LIKE '%panel%' ESCAPE '\') AND m.slug = 'lumen-panels'# v.created_at DESC, p.slug
 EOF
 
+# Every sort key both ways, with an offset.
+for k in "slug#p.slug" "name#lower(v.name)" "manufacturer#m.slug" \
+    "type#v.type" "t0#d.t0" "tdd#d.tdd" "qa#q.verdict" \
+    "created#v.created_at" t_vis_front t_vis_back r_vis_front r_vis_back \
+    tdd_front tdd_back rdd_front rdd_back tdir_front tdir_back t_sol_front \
+    t_sol_back r_sol_front r_sol_back; do
+	key=${k%%#*}
+	case $k in
+	*#*) col=${k#*#} ;;
+	*) col=s.$k ;;
+	esac
+	for dir in "" -; do
+		if [ -z "$dir" ]; then d=""; else d=" DESC"; fi
+		case $key in
+		slug) ord="p.slug$d" ;;
+		name|manufacturer|type|created) ord="$col$d, p.slug" ;;
+		*) ord="$col IS NULL, $col$d, p.slug" ;;
+		esac
+		if [ -z "$dir" ]; then
+			echo "sort=$key&limit=2&offset=1##$ord"
+		else
+			echo "sort=-$key&offset=3##$ord"
+		fi
+	done
+done >>"$T/searches"
+
+# The texts (JSON strings), each searched as the API's q and, in the
+# old statement, as LIKE '%text%' over slug, name and maker in lower
+# case (ASCII letters), with \, % and _ escaped by \; "TEXT|EXTRA|ORDER"
+# adds EXTRA to the query and sorts by ORDER.
+cat >"$T/texts" <<'TEXTS'
+"sandwich"
+"SANDWICH"
+"Lumen"
+"umb"
+"UMB"
+"mb"
+"a"
+"70"
+"éc"
+"Éclat"
+"ÉCLAT"
+"éclat"
+"dark panel éclat"
+"DARK PANEL ÉCLAT"
+"lumen-sandwich-70"
+"sandwich 70 (synthetic)"
+"zzz"
+"panel"
+"panel|&limit=1&offset=1|p.slug"
+"panel|&sort=-t0&limit=2&offset=1|d.t0 IS NULL, d.t0 DESC, p.slug"
+"a|&sort=name&limit=2&offset=2|lower(v.name), p.slug"
+"an%"
+"%an"
+"%%%"
+"a%n"
+"_an"
+"e_p"
+"___"
+"w_ave"
+"wea_e"
+"a\\b"
+"\\\\"
+"o\"n"
+"o'n"
+"-70\nlumen"
+"-70\nLUMEN S"
+"70\n"
+"\nlumen"
+"synthetic)\nlumen panels"
+"\nl"
+"\n"
+"ag"
+"s ag"
+"sa1"
+"SA1 bl"
+"late name"
+"weave two"
+"ave tw"
+"wo"
+"\"zq\""
+"ZQ"
+"5%_\\"
+"%_\\x"
+TEXTS
+# shellcheck disable=SC2016
+jq -r 'split("|") as $a | $a[0] as $t | "'"'"'" as $q |
+    ($t | ascii_downcase | gsub("(?<c>[\\\\%_])"; "\\\(.c)") |
+	gsub($q; $q + $q) | gsub("\n"; $q + " || NL || " + $q)) as $l |
+    "\($q)%\($l)%\($q) ESCAPE \($q)\\\($q)" as $like |
+    "q=\($t | @uri | gsub($q; "%27"))\($a[1] // "")#AND (lower(p.slug) LIKE \($like) OR lower(v.name) LIKE \($like) OR lower(m.name) LIKE \($like))# \($a[2] // "p.slug")"' \
+    "$T/texts" >>"$T/searches"
+check "the text searches are written ($(wc -l <"$T/texts") texts)" \
+    [ "$(grep -c '^q=' "$T/searches")" -ge "$(wc -l <"$T/texts")" ]
+
 # The API's default page size (db/db.h), for the old statement's LIMIT.
 deflim=$(sed -n 's/^#define TR_SEARCH_LIMIT_DEFAULT[^0-9]*\([0-9]*\).*/\1/p' \
     "$TR_TOP/db/db.h")
@@ -170,14 +274,14 @@ compare() {
 		all=${rest%%:*}
 		mfr=${rest#*:}
 		while IFS='#' read -r qs where order; do
-			lim=$(echo "$qs" | sed -n 's/.*limit=\([0-9]*\).*/\1/p')
-			off=$(echo "$qs" | sed -n 's/.*offset=\([0-9]*\).*/\1/p')
+			lim=$(printf "%s\n" "$qs" | sed -n 's/.*limit=\([0-9]*\).*/\1/p')
+			off=$(printf "%s\n" "$qs" | sed -n 's/.*offset=\([0-9]*\).*/\1/p')
 			lim=${lim:-$deflim}
 			off=${off:-0}
-			echo "SELECT '== $name ?$qs';" >>"$T/old.sql"
-			echo "$(old_page "$all" "$mfr" "$where" "$order" \
+			printf '%s\n' "SELECT '== $name ?$qs';" >>"$T/old.sql"
+			printf '%s\n' "$(old_page "$all" "$mfr" "$where" "$order" \
 			    "$lim" "$off");" >>"$T/old.sql"
-			echo "SELECT 'total|' || count(*) || '|$lim|$off'
+			printf '%s\n' "SELECT 'total|' || count(*) || '|$lim|$off'
 			    $(old_from "$all" "$mfr" "$where");" >>"$T/old.sql"
 		done <"$T/searches"
 		case $name in
@@ -210,12 +314,20 @@ compare() {
 		sed 's/ NL / char(10) /g' "$T/old.sql" | sqlite3 "$db"
 	fi >"$T/old" 2>"$T/old.err" || sed 's/^/# /' "$T/old.err"
 	nq=$(grep -c '^== ' "$T/new")
-	if ! cmp -s "$T/old" "$T/new"; then
+	if ! cmp -s "$T/old" "$T/new" && [ "${expect_differ:-0}" != 1 ]; then
 		diff "$T/old" "$T/new" | head -40 | sed 's/^/# /'
 	fi
 	same=no
 	[ -s "$T/old" ] && cmp -s "$T/old" "$T/new" &&
 	    [ "$nq" -eq $((4 * $(wc -l <"$T/searches"))) ] && same=yes
+	if [ "${expect_differ:-0}" = 1 ]; then
+		# The answers must differ, and only where the unkept index
+		# is read: in the text searches.
+		check "$stage: the answers differ from the old query's" \
+		    sh -c "[ $same = no ] && [ -s '$T/old' ] &&
+		    [ $nq -eq $((4 * $(wc -l <"$T/searches"))) ]"
+		return
+	fi
 	check "$stage: $nq searches (every filter and sort, 4 readers) as the old query" \
 	    [ "$same" = yes ]
 	cp "$T/old" "$T/all-$stage"
@@ -308,7 +420,8 @@ compare audited
 
 # The upgrade: without the objects of 0012 and later this is a schema 11
 # registry (0012 adds them and touches no other table; so does 0013, the
-# export cache).
+# export cache, and 0014, search_entry's trigram index and sort indexes,
+# which go with the table on PostgreSQL).
 if is_pg "$db"; then
 	dbsql "$db" "SET client_min_messages = warning;
 	    DROP VIEW search_source; DROP TABLE search_entry;
@@ -323,6 +436,7 @@ else
 	    DROP TRIGGER search_version_status; DROP TRIGGER search_qa_run;
 	    DROP TRIGGER search_qa_derived; DROP TRIGGER search_bsdf_summary;
 	    DROP VIEW search_source; DROP TABLE search_entry;
+	    DROP TABLE search_trgm;
 	    DROP TABLE export_cache;
 	    DELETE FROM schema_migration WHERE version >= 12"
 fi
@@ -349,5 +463,62 @@ act --db "$db" submit "$T/dark/manifest.json"
 check "after the upgrade: the review and the submission succeed" \
     [ "$acts_bad" -eq 0 ]
 compare after-upgrade
+
+# The upgrade from schema 13: without 0014's objects (the trigram index,
+# its triggers and the sort indexes), with a version stored in SQL at
+# schema 13 (a new name for the search table's triggers of 0012 to
+# show), then 'transreg init'.
+if is_pg "$db"; then
+	dbsql "$db" "DROP INDEX search_entry_trgm;
+	    $(sed -n 's/^CREATE INDEX \(search_entry_by_[a-z0-9_]*\) .*/DROP INDEX \1;/p' \
+	    "$TR_TOP/schema/pg/0014_search_trigram.sql")
+	    DELETE FROM schema_migration WHERE version >= 14"
+else
+	dbsql "$db" "DROP TRIGGER search_trgm_insert;
+	    DROP TRIGGER search_trgm_delete; DROP TRIGGER search_trgm_update;
+	    DROP TABLE search_trgm;
+	    $(sed -n 's/^CREATE INDEX \(search_entry_by_[a-z0-9_]*\) .*/DROP INDEX \1;/p' \
+	    "$TR_TOP/schema/0014_search_trigram.sql")
+	    DELETE FROM schema_migration WHERE version >= 14"
+fi
+check "schema 13: no sort index left" [ "$(dbsql "$db" "$(if is_pg "$db"; then
+    echo "SELECT count(*) FROM pg_indexes WHERE indexname LIKE 'search_entry_by%'"
+    else echo "SELECT count(*) FROM sqlite_schema WHERE name LIKE 'search_entry_by%'
+    OR name LIKE 'search_trgm%'"; fi)")" -eq 0 ]
+dbsql "$db" "INSERT INTO product_version (product_id, version, name, type,
+    submitter, created_at, content_sha256, manifest_json) SELECT id, 2,
+    'Late Name \"Zq\" 5%_\\x', 'translucent-panel', 'cli:old',
+    '2026-01-04T00:00:00Z', 'h', '{}' FROM product WHERE slug = 'old-panel'"
+tr --db "$db" init
+check "transreg init upgrades a schema 13 registry" \
+    grep -q "schema $(latest_schema) ($(migrations_after 13) migrations\\? applied)" "$T/out"
+compare upgraded-13
+check "upgraded from 13: the version stored at 13 is found by its name" \
+    [ "$(total "$REV" "q=late%20name")" = 1 -a \
+    "$(total "$REV" "q=%22zq%22%205%25_%5C")" = 1 ]
+act --db "$db" review reject old-panel@2 --reason "no"
+check "after the upgrade from 13: the review succeeds" [ "$acts_bad" -eq 0 ]
+compare after-upgrade-13
+
+# The trigram index matters: with its insert trigger dropped, a new
+# product ('Weave Two') is in search_entry but not in search_trgm, and
+# the text searches that should find it do not (on SQLite; PostgreSQL
+# keeps its GIN index itself).
+if is_pg "$db"; then
+	skip "a search_trgm not kept gives other answers" \
+	    "PostgreSQL keeps its indexes itself"
+else
+	dbsql "$db" "DROP TRIGGER search_trgm_insert"
+	jq '.product.slug = "weave-2" | .product.name = "Weave Two" |
+	    .product.type = "fabric"' "$EX/manifest.json" \
+	    >"$T/fab/manifest.json"
+	act --db "$db" submit "$T/fab/manifest.json"
+	expect_differ=1 compare unkept
+	check "unkept: the reviewer's 'weave two' finds nothing, the scan (2 characters) finds it" \
+	    [ "$(total "$REV" "q=weave%20two")" = 0 -a \
+	    "$(total "$REV" "q=wo")" -ge 1 -a \
+	    "$(dbsql "$db" "SELECT count(*) FROM search_entry WHERE
+	    search_text LIKE '%weave two%'")" -ge 1 ]
+fi
 
 finish
