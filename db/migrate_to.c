@@ -2,9 +2,11 @@
  * and compare two registries table by table by hashes ('transreg
  * migrate-to').
  *
- * The tables and their columns are the SQLite source's (sqlite_schema
- * and PRAGMA table_info, asked of the source only); schema_migration is
- * left out, as each engine keeps its own.  Tables are copied parents
+ * The tables and their columns are the SQLite source's (PRAGMA
+ * table_list and table_info, asked of the source only); schema_migration
+ * is left out, as each engine keeps its own, and so are virtual tables
+ * and their shadow tables (the trigram index of schema 0014, an index
+ * of search_entry on PostgreSQL).  Tables are copied parents
  * first (PRAGMA foreign_key_list), rows in id order, each value bound by
  * its SQLite type.  On PostgreSQL the copy runs with
  * session_replication_role = replica, so that no trigger fires: the
@@ -131,9 +133,13 @@ load_schema(struct tr_db *src, struct schema *s, struct tr_err *err)
 		return tr_err_set(err, TR_EUSAGE, "the source must be an "
 		    "SQLite registry, not %s", src->eng->name);
 	memset(&in, 0, sizeof(in));
-	if ((rc = tr_db__prepare(src, "SELECT name FROM sqlite_schema "
-	    "WHERE type = 'table' AND name NOT LIKE 'sqlite_%' "
-	    "AND name <> 'schema_migration' ORDER BY name", &st, err)) < 0)
+	/* Ordinary tables only: not the FTS5 index of schema 0014
+	 * (search_trgm, a virtual table, and its shadow tables), which
+	 * PostgreSQL has as an index of search_entry. */
+	if ((rc = tr_db__prepare(src, "SELECT name FROM pragma_table_list "
+	    "WHERE schema = 'main' AND type = 'table' AND "
+	    "name NOT LIKE 'sqlite_%' AND name <> 'schema_migration' "
+	    "ORDER BY name", &st, err)) < 0)
 		return rc;
 	while ((rc = tr_db__step(src, st, err)) == 1) {
 		name = src->eng->column_text(st, 0);
