@@ -58,7 +58,8 @@ cat >"$T/xml/manifest.json" <<EOF
 EOF
 tr --db "$S" submit "$T/xml/manifest.json"
 check "source: a BSDF XML product" [ "$rc" -eq 0 ]
-tables=$(sqlite3 "$S" "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%' AND name <> 'schema_migration' ORDER BY name")
+# The ordinary tables (not schema 0014's FTS5 table and its shadows).
+tables=$(sqlite3 "$S" "SELECT name FROM pragma_table_list WHERE schema = 'main' AND type = 'table' AND name NOT LIKE 'sqlite_%' AND name <> 'schema_migration' ORDER BY name")
 ntables=$(echo "$tables" | wc -l)
 # A signing key and mirrored exports (schema 0007, 0008) need a key file
 # and a remote registry: their tables are covered on PostgreSQL by
