@@ -30,9 +30,10 @@
 # a copy are the template's: the SHA-256 of its rewritten manifest (and
 # its content hash), and its audit trail (the copies add no audit_log
 # rows): 'transreg verify' is not expected to pass on this registry.  The
-# search table (schema 0012) is filled by the registry's own triggers as
-# the rows are copied; the script checks it against the listing's
-# definition (the view search_source) after the copy.
+# search table (schema 0012) and its trigram index (0014) are filled by
+# the registry's own triggers as the rows are copied; the script checks
+# the table against the listing's definition (the view search_source)
+# and the index against the table after the copy.
 #
 # Needs wrk, sqlite3, jq and curl (sh tools/deps.sh bench).
 set -eu
@@ -271,6 +272,18 @@ mkreg() {
 	    s.t0 IS e.t0 AND s.tdd IS e.tdd')
 	[ "$got" -eq $((2 * n)) ] ||
 	    fail "the search table holds $got rows as the registry, not $((2 * n))"
+	# Its trigram index (schema 0014) too, kept by the triggers on
+	# search_entry: one row per search_entry row with its text, and
+	# FTS5's own check of the index against that text.
+	got=$(sqlite3 "$mdb" 'SELECT count(*) FROM search_entry e JOIN
+	    search_trgm t ON t.rowid = e.product_id * 2 + e.scope AND
+	    t.search_text = e.search_text')
+	all=$(sqlite3 "$mdb" 'SELECT count(*) FROM search_trgm')
+	[ "$got" -eq $((2 * n)) ] && [ "$all" -eq $((2 * n)) ] ||
+	    fail "the trigram index holds $all rows, $got as the search table, not $((2 * n))"
+	sqlite3 "$mdb" "INSERT INTO search_trgm (search_trgm)
+	    VALUES ('integrity-check')" ||
+	    fail "the trigram index does not match its rows"
 }
 
 t=1
