@@ -116,3 +116,38 @@ CREATE INDEX search_entry_by_r_sol_back ON search_entry(scope,
     (r_sol_back IS NULL), r_sol_back, slug);
 CREATE INDEX search_entry_by_r_sol_back_desc ON search_entry(scope,
     (r_sol_back IS NULL), r_sol_back DESC, slug);
+
+-- The rebuild of a product's rows (0012's tr_search_refresh, which the
+-- triggers call): rows that are no longer there are deleted, the others
+-- written only when they differ (an upsert whose update is skipped for
+-- an identical row), instead of deleting and inserting both rows every
+-- time: an audit's new QA run of the version a row shows mostly stores
+-- the same verdict and numbers, and then nothing is written.
+CREATE OR REPLACE FUNCTION tr_search_refresh(pid BIGINT) RETURNS void
+LANGUAGE sql AS $$
+	DELETE FROM search_entry WHERE product_id = pid AND scope NOT IN
+	    (SELECT scope FROM search_source WHERE product_id = pid);
+	INSERT INTO search_entry SELECT * FROM search_source
+	    WHERE product_id = pid
+	ON CONFLICT (scope, slug) DO UPDATE SET
+	    search_text = excluded.search_text,
+	    mfr_slug = excluded.mfr_slug, mfr_name = excluded.mfr_name,
+	    version_id = excluded.version_id, version = excluded.version,
+	    name = excluded.name, type = excluded.type,
+	    status = excluded.status, created_at = excluded.created_at,
+	    qa_verdict = excluded.qa_verdict, t0 = excluded.t0,
+	    tdd = excluded.tdd, t_vis_front = excluded.t_vis_front,
+	    t_vis_back = excluded.t_vis_back,
+	    r_vis_front = excluded.r_vis_front,
+	    r_vis_back = excluded.r_vis_back,
+	    tdd_front = excluded.tdd_front, tdd_back = excluded.tdd_back,
+	    rdd_front = excluded.rdd_front, rdd_back = excluded.rdd_back,
+	    tdir_front = excluded.tdir_front,
+	    tdir_back = excluded.tdir_back,
+	    t_sol_front = excluded.t_sol_front,
+	    t_sol_back = excluded.t_sol_back,
+	    r_sol_front = excluded.r_sol_front,
+	    r_sol_back = excluded.r_sol_back,
+	    n_versions = excluded.n_versions
+	WHERE (search_entry.*) IS DISTINCT FROM (excluded.*);
+$$;
