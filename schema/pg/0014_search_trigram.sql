@@ -5,7 +5,11 @@
 -- that PostgreSQL finds the candidate rows of a text of three
 -- characters or more from the index and applies the LIKE to them
 -- (recheck): the same answers and counts as the scan.  The index is
--- PostgreSQL's to keep, in the same transaction as every row written.
+-- PostgreSQL's to keep, in the same transaction as every row written;
+-- without GIN's pending list (fastupdate = off), whose rows a search
+-- would read one by one until a vacuum merged them: the planner then
+-- prefers the scan (rows are written at the pace of submits and
+-- reviews, and 0014's refresh writes only rows that change).
 --
 -- pg_trgm is a trusted extension (PostgreSQL 13 and later: a user with
 -- CREATE on the database may create it; Debian's postgresql package
@@ -13,7 +17,7 @@
 -- applies, with a warning, and the text search scans as before; once
 -- the extension is there, the index can be made by hand:
 --   CREATE INDEX search_entry_trgm ON search_entry
---       USING gin (lower(search_text) gin_trgm_ops);
+--       USING gin (lower(search_text) gin_trgm_ops) WITH (fastupdate = off);
 
 DO $$
 BEGIN
@@ -26,7 +30,8 @@ BEGIN
 	END;
 	IF EXISTS (SELECT 1 FROM pg_extension WHERE extname = 'pg_trgm') THEN
 		EXECUTE 'CREATE INDEX search_entry_trgm ON search_entry '
-		    'USING gin (lower(search_text) gin_trgm_ops)';
+		    'USING gin (lower(search_text) gin_trgm_ops) '
+		    'WITH (fastupdate = off)';
 	END IF;
 END
 $$;
