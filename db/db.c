@@ -595,6 +595,31 @@ tr_db_check_schema(struct tr_db *db, struct tr_err *err)
 	    "run 'transreg init' to upgrade it", have, want);
 }
 
+/* After schema 0014 on SQLite: a registry whose statistics were
+ * gathered (sqlite_stat1 has rows for search_entry) gets them again for
+ * search_entry, so that the planner does not see 0014's sort indexes
+ * without statistics beside older ones that have them (it then took a
+ * sort index for a page in slug order and sorted the whole scope). */
+static int
+restat_search(struct tr_db *db, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	struct tr_err probe = TR_ERR_INIT;
+	int rc, have = 0;
+
+	if (strcmp(db->eng->name, "sqlite") != 0)
+		return 0;
+	if (tr_db__prepare(db, "SELECT count(*) FROM sqlite_stat1 "
+	    "WHERE tbl = 'search_entry'", &st, &probe) < 0)
+		return 0;		/* never analyzed */
+	if ((rc = tr_db__step(db, st, err)) == 1)
+		have = db->eng->column_int(st, 0) > 0;
+	tr_db__finalize(db, st);
+	if (rc < 0)
+		return rc;
+	return have ? tr_db__exec(db, "ANALYZE search_entry", err) : 0;
+}
+
 int
 tr_db_migrate(struct tr_db *db, int *applied, struct tr_err *err)
 {
@@ -631,6 +656,7 @@ tr_db_migrate(struct tr_db *db, int *applied, struct tr_err *err)
 		if ((rc = tr_db__exec(db, m->sql, err)) < 0 ||
 		    (m->version == 11 && (rc = tr_db__backfill_docs(db,
 		    &n_docs, err)) < 0) ||
+		    (m->version == 14 && (rc = restat_search(db, err)) < 0) ||
 		    (rc = tr_db__run(db, err, NULL, "INSERT INTO "
 		    "schema_migration (version, name, sha256, applied_at) "
 		    "VALUES (?, ?, ?, ?)", "ittt", (int64_t)m->version,

@@ -162,32 +162,26 @@ check_range(const char *lo_name, double lo, const char *hi_name, double hi,
 	return 0;
 }
 
-/* The sort keys, their fixed ORDER BY fragments (unknown values, a
- * product never checked, last in either direction, then the slug) and
- * the indexes of schema 0014 in those orders (NULL: the key's order). */
+/* The sort keys and their fixed ORDER BY fragments: unknown values (a
+ * product never checked) last in either direction, then the slug.
+ * Schema 0014 has an index per key and direction in these orders
+ * (search_entry_by_KEY[_desc]; the slug's is the key), which SQLite's
+ * planner takes for a sorted page, reading only its offset and limit. */
 static const struct {
 	const char	*key;
 	const char	*asc, *desc;
-	const char	*idx_asc, *idx_desc;
 } sorts[] = {
-	{ "slug", "e.slug", "e.slug DESC", NULL, NULL },
-	{ "name", "lower(e.name), e.slug", "lower(e.name) DESC, e.slug",
-	    "search_entry_by_name", "search_entry_by_name_desc" },
-	{ "manufacturer", "e.mfr_slug, e.slug", "e.mfr_slug DESC, e.slug",
-	    "search_entry_mfr", "search_entry_by_manufacturer_desc" },
-	{ "type", "e.type, e.slug", "e.type DESC, e.slug",
-	    "search_entry_type", "search_entry_by_type_desc" },
+	{ "slug", "e.slug", "e.slug DESC" },
+	{ "name", "lower(e.name), e.slug", "lower(e.name) DESC, e.slug" },
+	{ "manufacturer", "e.mfr_slug, e.slug", "e.mfr_slug DESC, e.slug" },
+	{ "type", "e.type, e.slug", "e.type DESC, e.slug" },
 	{ "t0", "e.t0 IS NULL, e.t0, e.slug",
-	    "e.t0 IS NULL, e.t0 DESC, e.slug",
-	    "search_entry_by_t0", "search_entry_by_t0_desc" },
+	    "e.t0 IS NULL, e.t0 DESC, e.slug" },
 	{ "tdd", "e.tdd IS NULL, e.tdd, e.slug",
-	    "e.tdd IS NULL, e.tdd DESC, e.slug",
-	    "search_entry_by_tdd", "search_entry_by_tdd_desc" },
+	    "e.tdd IS NULL, e.tdd DESC, e.slug" },
 	{ "qa", "e.qa_verdict IS NULL, e.qa_verdict, e.slug",
-	    "e.qa_verdict IS NULL, e.qa_verdict DESC, e.slug",
-	    "search_entry_by_qa", "search_entry_by_qa_desc" },
-	{ "created", "e.created_at, e.slug", "e.created_at DESC, e.slug",
-	    "search_entry_by_created", "search_entry_by_created_desc" },
+	    "e.qa_verdict IS NULL, e.qa_verdict DESC, e.slug" },
+	{ "created", "e.created_at, e.slug", "e.created_at DESC, e.slug" },
 };
 
 /* The ORDER BY fragment of sort, or NULL when it is not a key. */
@@ -203,34 +197,6 @@ order_by(const char *sort)
 		if (strcmp(sort + desc, sorts[i].key) == 0)
 			return desc ? sorts[i].desc : sorts[i].asc;
 	return NULL;
-}
-
-/* The index of schema 0014 that holds a scope's rows in the order of
- * sort (validated), written into name; 0 when the order is the key's
- * (slug). */
-static int
-order_index(const char *sort, char *name, size_t n)
-{
-	int desc = sort != NULL && sort[0] == '-';
-	const char *idx = NULL;
-	size_t i;
-	int c;
-
-	if (empty(sort))
-		return 0;
-	for (i = 0; i < sizeof(sorts) / sizeof(sorts[0]); i++)
-		if (strcmp(sort + desc, sorts[i].key) == 0) {
-			idx = desc ? sorts[i].idx_desc : sorts[i].idx_asc;
-			if (idx == NULL)
-				return 0;
-			snprintf(name, n, "%s", idx);
-			return 1;
-		}
-	/* A summary column: search_entry_by_COLUMN[_desc]. */
-	c = tr_summary_find(sort + desc);
-	snprintf(name, n, "search_entry_by_%s%s", sum_sql[c] + 2,
-	    desc ? "_desc" : "");
-	return 1;
 }
 
 static int
@@ -502,28 +468,23 @@ visible(struct qb *w, const struct tr_principal *p)
  *
  * For the page (page != 0), the ranges are written "+e.col" so that
  * SQLite does not answer them from an index: looking up every row in
- * range and sorting them costs more than walking the rows in slug order
- * (or in the order of the sort's index, idx, when not NULL: SQLite's
- * INDEXED BY) until the page is full (the count, which needs no order,
- * uses the indexes). */
+ * range and sorting them costs more than walking the rows in the page's
+ * order (the key, or the sort's index of 0014) until the page is full
+ * (the count, which needs no order, uses the indexes). */
 static void
 from_where(struct tr_db *db, struct qb *w, const struct tr_search *q,
     const struct tr_principal *p, const char *pattern, const char *fts,
-    const char *idx, int page)
+    int page)
 {
 	int sqlite = strcmp(tr_db_engine_name(db), "sqlite") == 0;
 	const char *pl = page ? "+" : "";
-	char frag[96];
+	char frag[64];
 
 	if (fts != NULL)
 		qb_text(w, " FROM search_trgm t CROSS JOIN search_entry e"
 		    " ON e.product_id = t.rowid >> 1 AND e.scope = (t.rowid & 1)"
 		    " WHERE search_trgm MATCH ? AND", fts);
-	else if (idx != NULL) {
-		snprintf(frag, sizeof(frag), " FROM search_entry e INDEXED BY "
-		    "%s WHERE", idx);
-		qb_add(w, frag);
-	} else
+	else
 		qb_add(w, " FROM search_entry e WHERE");
 	visible(w, p);
 	if (pattern != NULL && strchr(pattern, '\n') == NULL)
@@ -667,9 +628,8 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	struct qb *cnt = NULL, *page = NULL;
 	struct tr_stmt *st = NULL;
 	char *pattern = NULL, *fts = NULL;
-	char idx[64];
-	int rc, i, use_idx;
 	long limit;
+	int rc, i;
 
 	memset(out, 0, sizeof(*out));
 	if ((rc = validate(q, &limit, err)) < 0)
@@ -684,15 +644,8 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	if (pattern != NULL && (rc = trigram_query(db, q->text, &fts,
 	    err)) < 0)
 		goto done;
-	/* A sorted page without a text walks the sort's index (SQLite)
-	 * when the reader's rows are one scope (not a manufacturer's: its
-	 * own products in one, the others' in the other). */
-	use_idx = fts == NULL && pattern == NULL &&
-	    strcmp(tr_db_engine_name(db), "sqlite") == 0 &&
-	    !(p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0') &&
-	    order_index(q->sort, idx, sizeof(idx));
 	qb_add(cnt, "SELECT count(*)");
-	from_where(db, cnt, q, p, pattern, fts, NULL, 0);
+	from_where(db, cnt, q, p, pattern, fts, 0);
 	qb_add(page, "SELECT e.slug, e.mfr_slug, e.mfr_name, e.name, e.type, "
 	    "e.version, e.status, e.created_at, e.qa_verdict, e.t0, e.tdd");
 	for (i = 0; i < TR_SEARCH_SUM_COLS; i++) {
@@ -700,7 +653,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		qb_add(page, sum_sql[i]);
 	}
 	qb_add(page, ", e.n_versions");
-	from_where(db, page, q, p, pattern, fts, use_idx ? idx : NULL, 1);
+	from_where(db, page, q, p, pattern, fts, 1);
 	add_order(page, q->sort);
 	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
