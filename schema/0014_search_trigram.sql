@@ -1,16 +1,17 @@
 -- 0014_search_trigram.sql - a trigram index over the search table's text
--- (search_entry.search_text, schema 0012), for the catalog's text search
--- (db/search.c; docs/performance.md, "Scale").
+-- (search_entry.search_text, schema 0012), for the catalog's text search,
+-- an index per sort key of the listing, and a cheaper rebuild of a
+-- product's rows (db/search.c; docs/performance.md, "Scale").
 --
 -- A text search is a LIKE of '%text%' over search_text, which no B-tree
 -- index can answer: every row of the scope was read.  search_trgm is an
 -- FTS5 table with the trigram tokenizer (SQLite 3.34 and later), one row
--- per search_entry row, rowid product_id * 2 + scope.  A text of three
--- characters or more is first looked up there as a phrase (the rows that
--- hold every trigram of it, in order: each row holding the text is among
--- them, as the tokenizer folds case for every letter, a superset of
--- LIKE's ASCII folding); the exact LIKE of before is then applied to
--- those candidates, so that the answers, and the counts, stay the same.
+-- per search_entry row, rowid product_id * 2 + scope.  For a text of
+-- three characters or more, db/search.c takes the rows holding its
+-- rarest trigrams as candidates (each row holding the text holds every
+-- trigram of it, as the tokenizer folds case for every letter, a
+-- superset of LIKE's ASCII folding) and applies the exact LIKE of
+-- before to them, so that the answers, and the counts, stay the same.
 -- Shorter texts have no trigram and are matched by the scan.
 --
 -- search_entry's rows are written by the triggers of 0012 (replaced at
