@@ -43,11 +43,11 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wmissing-prototypes -Wformat=2 -Wvla -Wwrite-strings \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
-PKGS = sqlite3 jansson libsodium libarchive libxml-2.0 hidapi-hidraw \
-    libmicrohttpd libcurl
+PKGS = sqlite3 jansson libsodium nettle libarchive libxml-2.0 \
+    hidapi-hidraw libmicrohttpd libcurl
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
-    echo -lsqlite3 -ljansson -lsodium -larchive -lxml2 -lhidapi-hidraw \
+    echo -lsqlite3 -ljansson -lsodium -lnettle -larchive -lxml2 -lhidapi-hidraw \
     -lmicrohttpd -lcurl) -lpthread -lm -ldl
 
 # The PostgreSQL engine (libpq) is built in unless WITH_PG=0; such a

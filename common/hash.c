@@ -1,13 +1,24 @@
-/* hash.c - SHA-256 through libsodium. */
+/* hash.c - SHA-256 through Nettle (its x86-64 SHA extensions where the
+ * processor has them: about four times libsodium's portable code, which
+ * was 9 % of a submit's CPU hashing the raw files; docs/performance.md).
+ * libsodium stays for the signatures (common/sign.c) and hex output. */
 #include <assert.h>
 #include <string.h>
 
+#include <nettle/sha2.h>
 #include <sodium.h>
 
 #include "common/hash.h"
 
-_Static_assert(sizeof(crypto_hash_sha256_state) <=
+_Static_assert(sizeof(struct sha256_ctx) <=
     sizeof(((struct tr_sha256 *)0)->state), "sha256 state too small");
+_Static_assert(SHA256_DIGEST_SIZE == 32, "sha256 digest size");
+
+static struct sha256_ctx *
+ctx(struct tr_sha256 *h)
+{
+	return (struct sha256_ctx *)(void *)h->state;
+}
 
 int
 tr_hash_global_init(struct tr_err *err)
@@ -20,23 +31,22 @@ tr_hash_global_init(struct tr_err *err)
 void
 tr_sha256_init(struct tr_sha256 *h)
 {
-	crypto_hash_sha256_init((crypto_hash_sha256_state *)(void *)h->state);
+	sha256_init(ctx(h));
 }
 
 void
 tr_sha256_update(struct tr_sha256 *h, const void *p, size_t n)
 {
-	crypto_hash_sha256_update((crypto_hash_sha256_state *)(void *)h->state,
-	    p, n);
+	if (n > 0)
+		sha256_update(ctx(h), n, p);
 }
 
 void
 tr_sha256_final_hex(struct tr_sha256 *h, char hex[TR_SHA256_HEX])
 {
-	unsigned char md[crypto_hash_sha256_BYTES];
+	unsigned char md[SHA256_DIGEST_SIZE];
 
-	crypto_hash_sha256_final((crypto_hash_sha256_state *)(void *)h->state,
-	    md);
+	sha256_digest(ctx(h), sizeof(md), md);
 	sodium_bin2hex(hex, TR_SHA256_HEX, md, sizeof(md));
 }
 

@@ -1,4 +1,4 @@
-/* hash.h - SHA-256 (libsodium), as lowercase hex. */
+/* hash.h - SHA-256 (Nettle), as lowercase hex. */
 #ifndef TR_COMMON_HASH_H
 #define TR_COMMON_HASH_H
 
@@ -9,7 +9,7 @@
 #define TR_SHA256_HEX	65		/* 64 hex digits + NUL */
 
 struct tr_sha256 {
-	_Alignas(16) unsigned char state[128];	/* crypto_hash_sha256_state, opaque */
+	_Alignas(16) unsigned char state[128];	/* Nettle's sha256_ctx, opaque */
 };
 
 /* Initialise libsodium; safe to call many times and from many threads. */

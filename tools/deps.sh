@@ -11,7 +11,7 @@
 # from every make target.
 set -eu
 
-pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev libopenimageio-dev libmicrohttpd-dev libcurl4-openssl-dev curl man-db groff-base bsdextrautils"
+pkgs="build-essential make pkg-config libsqlite3-dev sqlite3 libjansson-dev libsodium-dev nettle-dev jq libcgal-dev libgmp-dev libmpfr-dev libarchive-dev libxml2-dev libxml2-utils libpq-dev libhidapi-dev libopenimageio-dev libmicrohttpd-dev libcurl4-openssl-dev curl man-db groff-base bsdextrautils"
 # make check runs the browser test (tests/cli/t_browser.sh): headless
 # Chromium against the server.
 pkgs="$pkgs chromium"

@@ -25,7 +25,7 @@ flags="-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I$top
 # the geometry behind it.
 src=$(ls "$top"/common/*.c "$top"/num/*.c "$top"/ingest/*.c)
 flags="$flags $(pkg-config --cflags libxml-2.0 libarchive)"
-libs="$(pkg-config --libs jansson libsodium libxml-2.0 libarchive) -lm -ldl"
+libs="$(pkg-config --libs jansson libsodium nettle libxml-2.0 libarchive) -lm -ldl"
 status=0
 for f in "$top"/tests/fuzz/fuzz_*.c; do
 	name=$(basename "$f" .c)

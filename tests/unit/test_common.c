@@ -178,8 +178,13 @@ buf_f64_roundtrip(void)
 void
 hash_known_vectors(void)
 {
+	static const char two[] =
+	    "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+	static char as[1000];
 	char hex[TR_SHA256_HEX];
 	struct tr_err err = TR_ERR_INIT;
+	struct tr_sha256 h;
+	size_t n, k;
 
 	CHECK_INT(tr_hash_global_init(&err), 0);
 	tr_sha256_hex("", 0, hex);
@@ -188,6 +193,18 @@ hash_known_vectors(void)
 	tr_sha256_hex("abc", 3, hex);
 	CHECK_STR(hex, "ba7816bf8f01cfea414140de5dae2223"
 	    "b00361a396177a9cb410ff61f20015ad");
+	/* FIPS 180-2's two-block message, and a million 'a's in uneven
+	 * pieces (the incremental path across block boundaries). */
+	tr_sha256_hex(two, strlen(two), hex);
+	CHECK_STR(hex, "248d6a61d20638b8e5c026930c3e6039"
+	    "a33ce45964ff2167f6ecedd419db06c1");
+	memset(as, 'a', sizeof(as));
+	tr_sha256_init(&h);
+	for (n = 0, k = 1; n < 1000000; n += k, k = k * 7 % 997 + 1)
+		tr_sha256_update(&h, as, n + k > 1000000 ? 1000000 - n : k);
+	tr_sha256_final_hex(&h, hex);
+	CHECK_STR(hex, "cdc76e5c9914fb9281a1c7e284d73e67"
+	    "f1809a48a497200e046d39ccc7112cd0");
 }
 
 void
