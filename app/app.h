@@ -49,7 +49,11 @@ int	tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
  * before the QA run (which reads none of them): the raw file list keeps
  * each path, size and hash, data becomes NULL.  For a caller that needs
  * no raw byte afterwards (the CLI), so that a large submission's peak
- * memory does not hold the files and the QA's arrays at once. */
+ * memory does not hold the files and the QA's arrays at once.  A
+ * submission of at most TR_APP_QA_OVERLAP_BYTES raw bytes is checked on
+ * a second thread while this one stores it (the same run, stored after
+ * the submission as before; docs/performance.md). */
+#define TR_APP_QA_OVERLAP_BYTES	(8u << 20)
 int	tr_app_submit_drop_raw(struct tr_db *db, struct tr_submission *sub,
 	    const struct tr_principal *who, const char *actor, int qa,
 	    int *version, struct tr_qa_run *run, struct tr_err *qa_err,

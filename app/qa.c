@@ -2,6 +2,7 @@
  * one path that 'submit', 'check', 'audit' and the server's uploads
  * share, so that a run stored over HTTP is the same as one stored by the
  * CLI; and submit-then-QA. */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -104,23 +105,72 @@ tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
 	return 0;
 }
 
+/* The QA checks of a submission on a thread of their own while the
+ * caller's thread stores it: the checks read the submission and write
+ * only *run and err (no global state), the store only reads the
+ * submission, so the run is the one tr_qa_run_checks makes on one
+ * thread, bit for bit. */
+struct qa_job {
+	const struct tr_submission *sub;
+	struct tr_qa_profile	 prof;
+	struct tr_qa_run	*run;
+	struct tr_err		 err;
+	int			 rc;
+};
+
+static void *
+qa_job_run(void *arg)
+{
+	struct qa_job *j = arg;
+
+	j->rc = tr_qa_run_checks(j->sub, &j->prof, j->run, &j->err);
+	return NULL;
+}
+
 int
 tr_app_submit_drop_raw(struct tr_db *db, struct tr_submission *sub,
     const struct tr_principal *who, const char *actor, int qa,
     int *version, struct tr_qa_run *run, struct tr_err *qa_err,
     struct tr_err *err)
 {
-	size_t i;
-	int rc;
+	struct qa_job job;
+	pthread_t th;
+	size_t i, raw_bytes = 0;
+	int rc, overlap = 0;
 
-	if ((rc = tr_db_submit_as(db, sub, who, version, err)) < 0)
+	/* The checks run beside the store when the raw bytes they would
+	 * keep company in memory are few; a larger submission is checked
+	 * after its raw bytes are dropped, as before, so that its peak
+	 * memory does not hold the files and the QA's arrays at once. */
+	for (i = 0; i < sub->n_raw; i++)
+		raw_bytes += sub->raw[i].size;
+	if (qa && raw_bytes <= TR_APP_QA_OVERLAP_BYTES) {
+		memset(&job, 0, sizeof(job));
+		job.sub = sub;
+		job.run = run;
+		tr_qa_profile_init(&job.prof);
+		overlap = pthread_create(&th, NULL, qa_job_run, &job) == 0;
+	}
+	rc = tr_db_submit_as(db, sub, who, version, err);
+	if (overlap)
+		pthread_join(th, NULL);
+	if (rc < 0) {
+		tr_qa_run_release(run);	/* nothing stored, no run */
 		return rc;
+	}
 	for (i = 0; i < sub->n_raw; i++) {
 		free(sub->raw[i].data);
 		sub->raw[i].data = NULL;
 	}
-	if (qa)
+	if (!qa)
+		return 0;
+	if (!overlap)
 		(void)tr_app_qa_after_submit(db, sub, *version, actor, run,
 		    qa_err);
+	else if (job.rc < 0)
+		*qa_err = job.err;
+	else
+		(void)store(db, run, "default", sub->product_slug, *version,
+		    actor, qa_err);
 	return 0;
 }

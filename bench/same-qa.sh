@@ -11,7 +11,9 @@
 #   spiral sets, nearest-sample quadrature) and `mkexample example`.
 #   Then each program submits the example product and the Klems set into
 #   a registry of its own and runs `audit --json` and `check SLUG --json`
-#   on it.  Prints one line per input and ends `same-qa: N identical, N
+#   on it; and each submits (with its QA) the example product and the
+#   30 x 5000 set, and the runs stored are compared row by row (sqlite3).
+#   Prints one line per input and ends `same-qa: N identical, N
 #   different`; exits 1 when any output differs.
 set -eu
 
@@ -124,6 +126,33 @@ compare "audit --json" sh -c '
 compare "check lumen-sandwich-70 --json (stored)" sh -c '
 	if [ "$1" = "$2" ]; then db=$3/old.db; else db=$3/new.db; fi
 	exec "$1" --db "$db" check lumen-sandwich-70 --json' sh TRANSREG "$old" "$tmp"
+
+# The run each submit stores after it (the QA may run beside the store:
+# app/qa.c): the example product and the bench's 30 x 5000 set, each
+# program into a registry of its own, then every stored run and result
+# but its dates and row ids.
+if command -v sqlite3 >/dev/null 2>&1; then
+	for side in old new; do
+		prog=$old
+		[ "$side" = new ] && prog=$new
+		db=$tmp/$side-qa.db
+		"$prog" --db "$db" init >/dev/null
+		for m in "$top/examples/lumen-sandwich-70/manifest.json" \
+		    $([ -x "$mkex" ] && echo "$tmp/large/manifest.json"); do
+			"$prog" --db "$db" submit "$m" >/dev/null 2>&1
+		done
+	done
+	compare "the QA runs stored by submit" sh -c '
+		if [ "$1" = "$2" ]; then db=$3/old-qa.db; else db=$3/new-qa.db; fi
+		exec sqlite3 "$db" "SELECT r.version_id, r.ruleset, r.profile,
+		    r.params_json, r.derived_json, r.verdict, r.actor, q.seq,
+		    q.check_name, q.rule_version, q.verdict, q.reason,
+		    q.metrics_json FROM qa_run r JOIN qa_result q
+		    ON q.run_id = r.id ORDER BY r.id, q.seq"' sh TRANSREG \
+	    "$old" "$tmp"
+else
+	echo "same-qa: no sqlite3: the runs stored by submit not compared" >&2
+fi
 
 echo "same-qa: $nsame identical, $ndiff different"
 [ "$ndiff" -eq 0 ]

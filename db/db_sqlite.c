@@ -126,11 +126,18 @@ sq_open(struct tr_db *db, const char *uri, int flags, struct tr_err *err)
 	 * the checkpoint's reads back (30 x 5000 samples: 8 923 pwrite and
 	 * 3 849 pread calls became 3 889 and 1 955) for about 4 % more file.
 	 * Statement journals (a multi-row write inside the submit's
-	 * transaction) stay in memory instead of a temporary file. */
+	 * transaction) stay in memory instead of a temporary file.  The
+	 * write-ahead log is checkpointed from 500 pages on, about 4 MB,
+	 * which is SQLite's default size (1 000 pages of 4 KiB): a large
+	 * submit is then copied into the database as its own transaction
+	 * commits, while its QA checks still run on the other thread
+	 * (app/qa.c), instead of by the last connection's close after
+	 * them.  The same pages are written and synced; only the moment
+	 * moves (docs/performance.md). */
 	if (!(flags & TR_DB_READONLY) && sqlite3_exec(conn,
 	    "PRAGMA page_size = 8192; "
 	    "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; "
-	    "PRAGMA temp_store = MEMORY",
+	    "PRAGMA temp_store = MEMORY; PRAGMA wal_autocheckpoint = 500",
 	    NULL, NULL, NULL) != SQLITE_OK)
 		return open_err(conn, path, err);
 	/* Reads through a memory map of the file instead of a pread and
