@@ -7,6 +7,8 @@
 #include <glob.h>
 #include <limits.h>
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -572,14 +574,17 @@ append_note(char **dst, const char *what)
 	return 0;
 }
 
+/* Room in set->inc for one more incidence after the n taken (those
+ * stored and those read but not yet parsed). */
 static int
-grow_incidences(struct mctx *m, struct tr_gonio_set *set, size_t *cap)
+grow_incidences(struct mctx *m, struct tr_gonio_set *set, size_t n,
+    size_t *cap)
 {
 	void *p;
 
-	if (set->n_inc < *cap)
+	if (n < *cap)
 		return 0;
-	if (set->n_inc >= TR_MAX_INCIDENCES)
+	if (n >= TR_MAX_INCIDENCES)
 		return tr_err_set(m->err, TR_ETOOBIG, "more than %d incidences "
 		    "in one measurement set", TR_MAX_INCIDENCES);
 	*cap = *cap ? 2 * *cap : 16;
@@ -588,11 +593,6 @@ grow_incidences(struct mctx *m, struct tr_gonio_set *set, size_t *cap)
 	set->inc = p;
 	return 0;
 }
-
-struct gonio_arg {
-	struct tr_gonio_set	*set;
-	size_t			 cap;
-};
 
 static int
 check_distinct_incidence(struct mctx *m, const struct tr_gonio_set *set,
@@ -619,39 +619,133 @@ check_distinct_incidence(struct mctx *m, const struct tr_gonio_set *set,
 	return 0;
 }
 
+/* PAB-Opto files are read and hashed in order, then parsed PAB_BATCH at
+ * a time on two threads (tr_ingest_pabopto reads its bytes and writes
+ * only its own incidence and error), then stored in order: the first
+ * error in the files' order is the one reported, as when each file was
+ * read, parsed and stored before the next was read; incidences parsed
+ * after it are dropped.  The same values in the same order, and the
+ * same messages. */
+#define PAB_BATCH	32
+
+struct pab_job {
+	size_t			 ix;		/* its raw file, sub->raw[ix] */
+	char			 shown[4096];	/* its name in messages */
+	struct tr_incidence	 inc;
+	struct tr_pab_info	 info;
+	struct tr_err		 err;
+	int			 rc;
+};
+
+struct gonio_arg {
+	struct tr_gonio_set	*set;
+	size_t			 cap;
+	struct pab_job		*jobs;		/* PAB-Opto: read, not parsed */
+	size_t			 n_jobs;
+};
+
+struct pab_work {
+	struct mctx		*m;
+	struct gonio_arg	*ga;
+	atomic_size_t		 next;
+};
+
+static void *
+pab_parse_some(void *arg)
+{
+	struct pab_work *w = arg;
+	struct tr_submission *s = w->m->sub;
+	size_t i;
+
+	while ((i = atomic_fetch_add(&w->next, 1)) < w->ga->n_jobs) {
+		struct pab_job *j = &w->ga->jobs[i];
+
+		memset(&j->inc, 0, sizeof(j->inc));
+		memset(&j->info, 0, sizeof(j->info));
+		j->err = (struct tr_err)TR_ERR_INIT;
+		j->rc = tr_ingest_pabopto(j->shown, s->raw[j->ix].data,
+		    s->raw[j->ix].size, w->ga->set->kind, w->ga->set->side,
+		    &j->inc, &j->info, &j->err);
+	}
+	return NULL;
+}
+
+/* Parse the files read so far and store their incidences in order.
+ * Returns 0, or the first error in the files' order (in m->err; an
+ * error already there stays when these files are all well). */
+static int
+pab_flush(struct mctx *m, struct gonio_arg *ga)
+{
+	struct tr_gonio_set *set = ga->set;
+	struct pab_work w;
+	pthread_t th;
+	char note[512];
+	size_t i;
+	int rc = 0, helper;
+
+	if (ga->n_jobs == 0)
+		return 0;
+	w.m = m;
+	w.ga = ga;
+	atomic_init(&w.next, 0);
+	helper = ga->n_jobs > 1 &&
+	    pthread_create(&th, NULL, pab_parse_some, &w) == 0;
+	pab_parse_some(&w);
+	if (helper)
+		pthread_join(th, NULL);
+	for (i = 0; i < ga->n_jobs; i++) {
+		struct pab_job *j = &ga->jobs[i];
+		struct tr_incidence *inc;
+
+		if (rc < 0 || j->rc < 0) {
+			if (rc == 0) {
+				*m->err = j->err;
+				rc = j->rc;
+			}
+			tr_incidence_release(&j->inc);
+			continue;
+		}
+		inc = &set->inc[set->n_inc];
+		*inc = j->inc;
+		set->n_inc++;
+		if ((inc->source = tr_strdup(m->sub->raw[j->ix].path)) == NULL)
+			rc = tr_err_set(m->err, TR_ENOMEM, "out of memory");
+		else if ((rc = check_distinct_incidence(m, set,
+		    set->n_inc - 1, j->shown)) < 0)
+			;
+		else {
+			snprintf(note, sizeof(note), "pab-opto files: %s "
+			    "values, #upphi %g, light on the file's %s side",
+			    j->info.is_dsf ? "DSF" : "BSDF", j->info.upphi_deg,
+			    j->info.file_theta_in_back ? "back" : "front");
+			if (append_note(&set->prov.orientation, note) < 0)
+				rc = tr_err_set(m->err, TR_ENOMEM,
+				    "out of memory");
+		}
+	}
+	ga->n_jobs = 0;
+	return rc;
+}
+
+/* Read one PAB-Opto file; it is parsed and stored by pab_flush, when
+ * PAB_BATCH files are waiting or the measurement's files are all read
+ * (the caller of each_file flushes, after an error too). */
 static int
 add_pab_file(struct mctx *m, const char *field, const char *rel, void *arg)
 {
 	struct gonio_arg *ga = arg;
-	struct tr_gonio_set *set = ga->set;
-	struct tr_pab_info info;
-	struct tr_incidence *inc;
-	char shown[4096], note[512];
+	struct pab_job *j;
 	size_t ix;
 	int rc;
 
 	if ((rc = add_raw(m, field, rel, &ix)) < 0 ||
-	    (rc = grow_incidences(m, set, &ga->cap)) < 0)
+	    (rc = grow_incidences(m, ga->set, ga->set->n_inc + ga->n_jobs,
+	    &ga->cap)) < 0)
 		return rc;
-	display(m, rel, shown, sizeof(shown));
-	inc = &set->inc[set->n_inc];
-	memset(inc, 0, sizeof(*inc));
-	memset(&info, 0, sizeof(info));
-	if ((rc = tr_ingest_pabopto(shown, m->sub->raw[ix].data,
-	    m->sub->raw[ix].size, set->kind, set->side, inc, &info,
-	    m->err)) < 0)
-		return rc;
-	set->n_inc++;
-	if ((inc->source = tr_strdup(rel)) == NULL)
-		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
-	if ((rc = check_distinct_incidence(m, set, set->n_inc - 1, shown)) < 0)
-		return rc;
-	snprintf(note, sizeof(note), "pab-opto files: %s values, #upphi %g, "
-	    "light on the file's %s side", info.is_dsf ? "DSF" : "BSDF",
-	    info.upphi_deg, info.file_theta_in_back ? "back" : "front");
-	if (append_note(&set->prov.orientation, note) < 0)
-		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
-	return 0;
+	j = &ga->jobs[ga->n_jobs++];
+	j->ix = ix;
+	display(m, rel, j->shown, sizeof(j->shown));
+	return ga->n_jobs == PAB_BATCH ? pab_flush(m, ga) : 0;
 }
 
 static int
@@ -984,7 +1078,7 @@ read_image(struct mctx *m, json_t *img, const char *parent,
 	im.name = shown;
 	im.data = m->sub->raw[ix].data;
 	im.len = m->sub->raw[ix].size;
-	if ((rc = grow_incidences(m, set, &ga->cap)) < 0)
+	if ((rc = grow_incidences(m, set, set->n_inc, &ga->cap)) < 0)
 		goto done;
 	inc = &set->inc[set->n_inc];
 	if ((rc = tr_ingest_lumimg(&im, grid, inc, NULL, m->err)) < 0)
@@ -1048,8 +1142,8 @@ read_lumimg_measurement(struct mctx *m, json_t *meas, const char *parent,
 	if (n > TR_MAX_INCIDENCES)
 		return ferr(m, TR_ETOOBIG, path, "more than %d images",
 		    TR_MAX_INCIDENCES);
+	memset(&ga, 0, sizeof(ga));
 	ga.set = set;
-	ga.cap = 0;
 	for (i = 0; i < n; i++) {
 		snprintf(path, sizeof(path), "%s.images[%zu]", parent, i);
 		if ((rc = read_image(m, json_array_get(imgs, i), path, &grid,
@@ -1191,9 +1285,22 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 			    set)) < 0)
 				goto done;
 		} else {
+			int frc;
+
+			memset(&ga, 0, sizeof(ga));
 			ga.set = set;
-			ga.cap = 0;
-			if ((rc = each_file(m, meas, parent, 1, fn, &ga)) < 0)
+			if (fn == add_pab_file && (ga.jobs = malloc(PAB_BATCH *
+			    sizeof(*ga.jobs))) == NULL) {
+				rc = tr_err_set(m->err, TR_ENOMEM,
+				    "out of memory");
+				goto done;
+			}
+			rc = each_file(m, meas, parent, 1, fn, &ga);
+			/* The files read before an error come first. */
+			if (ga.jobs != NULL && (frc = pab_flush(m, &ga)) < 0)
+				rc = frc;
+			free(ga.jobs);
+			if (rc < 0)
 				goto done;
 		}
 	}
