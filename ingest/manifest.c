@@ -8,7 +8,6 @@
 #include <limits.h>
 #include <math.h>
 #include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -408,9 +407,11 @@ pattern_inside(struct mctx *m, const char *field, const char *pat)
 }
 
 /* Read the file at rel (relative to the manifest) into a new raw entry;
- * *index gets its place in sub->raw. */
+ * *index gets its place in sub->raw.  Its hash is left to the caller
+ * unless hash is nonzero. */
 static int
-add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
+add_raw_at(struct mctx *m, const char *field, const char *rel,
+    size_t *index, int hash)
 {
 	struct tr_submission *s = m->sub;
 	struct tr_buf b = TR_BUF_INIT;
@@ -455,13 +456,20 @@ add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
 	s->raw[s->n_raw].path = tr_strdup(rel);
 	s->raw[s->n_raw].data = b.data;
 	s->raw[s->n_raw].size = b.len;
-	tr_sha256_hex(b.data, b.len, s->raw[s->n_raw].sha256);
+	if (hash)
+		tr_sha256_hex(b.data, b.len, s->raw[s->n_raw].sha256);
 	if (s->raw[s->n_raw].path == NULL) {
 		tr_buf_release(&b);
 		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
 	}
 	*index = s->n_raw++;
 	return 0;
+}
+
+static int
+add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
+{
+	return add_raw_at(m, field, rel, index, 1);
 }
 
 /* Expand the "file" or "files" member of a measurement into relative
@@ -619,18 +627,24 @@ check_distinct_incidence(struct mctx *m, const struct tr_gonio_set *set,
 	return 0;
 }
 
-/* PAB-Opto files are read and hashed in order, then parsed PAB_BATCH at
- * a time on two threads (tr_ingest_pabopto reads its bytes and writes
- * only its own incidence and error), then stored in order: the first
- * error in the files' order is the one reported, as when each file was
- * read, parsed and stored before the next was read; incidences parsed
- * after it are dropped.  The same values in the same order, and the
- * same messages. */
+/* PAB-Opto files are read in order by the manifest's thread; each file
+ * read is hashed and parsed by whichever of two threads is free (a
+ * helper started with the measurement's first file: tr_ingest_pabopto
+ * and the hash read the file's bytes and write only the job's own
+ * incidence, hash and error), and the results are stored in the files'
+ * order once PAB_BATCH files are read or the measurement's files are
+ * all read.  The first error in the files' order is the one reported,
+ * as when each file was read, parsed and stored before the next was
+ * read; incidences parsed after it are dropped.  The same values in the
+ * same order, and the same messages. */
 #define PAB_BATCH	32
 
 struct pab_job {
 	size_t			 ix;		/* its raw file, sub->raw[ix] */
+	const unsigned char	*data;		/* sub->raw[ix].data */
+	size_t			 size;
 	char			 shown[4096];	/* its name in messages */
+	char			 sha256[TR_SHA256_HEX];
 	struct tr_incidence	 inc;
 	struct tr_pab_info	 info;
 	struct tr_err		 err;
@@ -640,59 +654,71 @@ struct pab_job {
 struct gonio_arg {
 	struct tr_gonio_set	*set;
 	size_t			 cap;
-	struct pab_job		*jobs;		/* PAB-Opto: read, not parsed */
+	/* PAB-Opto: jobs[0..n_jobs) read; the helper and pab_flush take
+	 * them in turn (next) under lock once published (n_ready). */
+	struct pab_job		*jobs;
 	size_t			 n_jobs;
+	pthread_mutex_t		 lock;
+	pthread_cond_t		 more;
+	size_t			 n_ready, next;
+	int			 all_read;	/* no more jobs in this batch */
+	int			 helper;	/* started, not yet joined */
+	pthread_t		 th;
 };
 
-struct pab_work {
-	struct mctx		*m;
-	struct gonio_arg	*ga;
-	atomic_size_t		 next;
-};
-
-static void *
-pab_parse_some(void *arg)
+/* Hash and parse jobs until none is left to take (and, with wait, none
+ * is still to come). */
+static void
+pab_take(struct gonio_arg *ga, int wait)
 {
-	struct pab_work *w = arg;
-	struct tr_submission *s = w->m->sub;
-	size_t i;
+	for (;;) {
+		struct pab_job *j;
 
-	while ((i = atomic_fetch_add(&w->next, 1)) < w->ga->n_jobs) {
-		struct pab_job *j = &w->ga->jobs[i];
-
+		pthread_mutex_lock(&ga->lock);
+		while (wait && ga->next == ga->n_ready && !ga->all_read)
+			pthread_cond_wait(&ga->more, &ga->lock);
+		if (ga->next == ga->n_ready) {
+			pthread_mutex_unlock(&ga->lock);
+			return;
+		}
+		j = &ga->jobs[ga->next++];
+		pthread_mutex_unlock(&ga->lock);
+		tr_sha256_hex(j->data, j->size, j->sha256);
 		memset(&j->inc, 0, sizeof(j->inc));
 		memset(&j->info, 0, sizeof(j->info));
 		j->err = (struct tr_err)TR_ERR_INIT;
-		j->rc = tr_ingest_pabopto(j->shown, s->raw[j->ix].data,
-		    s->raw[j->ix].size, w->ga->set->kind, w->ga->set->side,
-		    &j->inc, &j->info, &j->err);
+		j->rc = tr_ingest_pabopto(j->shown, j->data, j->size,
+		    ga->set->kind, ga->set->side, &j->inc, &j->info, &j->err);
 	}
+}
+
+static void *
+pab_helper(void *arg)
+{
+	pab_take(arg, 1);
 	return NULL;
 }
 
-/* Parse the files read so far and store their incidences in order.
- * Returns 0, or the first error in the files' order (in m->err; an
- * error already there stays when these files are all well). */
+/* Hash and parse the files read so far and store their incidences in
+ * order.  Returns 0, or the first error in the files' order (in m->err;
+ * an error already there stays when these files are all well). */
 static int
 pab_flush(struct mctx *m, struct gonio_arg *ga)
 {
 	struct tr_gonio_set *set = ga->set;
-	struct pab_work w;
-	pthread_t th;
 	char note[512];
 	size_t i;
-	int rc = 0, helper;
+	int rc = 0;
 
-	if (ga->n_jobs == 0)
-		return 0;
-	w.m = m;
-	w.ga = ga;
-	atomic_init(&w.next, 0);
-	helper = ga->n_jobs > 1 &&
-	    pthread_create(&th, NULL, pab_parse_some, &w) == 0;
-	pab_parse_some(&w);
-	if (helper)
-		pthread_join(th, NULL);
+	pthread_mutex_lock(&ga->lock);
+	ga->all_read = 1;
+	pthread_cond_broadcast(&ga->more);
+	pthread_mutex_unlock(&ga->lock);
+	pab_take(ga, 0);
+	if (ga->helper) {
+		pthread_join(ga->th, NULL);
+		ga->helper = 0;
+	}
 	for (i = 0; i < ga->n_jobs; i++) {
 		struct pab_job *j = &ga->jobs[i];
 		struct tr_incidence *inc;
@@ -705,6 +731,7 @@ pab_flush(struct mctx *m, struct gonio_arg *ga)
 			tr_incidence_release(&j->inc);
 			continue;
 		}
+		memcpy(m->sub->raw[j->ix].sha256, j->sha256, TR_SHA256_HEX);
 		inc = &set->inc[set->n_inc];
 		*inc = j->inc;
 		set->n_inc++;
@@ -723,13 +750,15 @@ pab_flush(struct mctx *m, struct gonio_arg *ga)
 				    "out of memory");
 		}
 	}
-	ga->n_jobs = 0;
+	ga->n_jobs = ga->n_ready = ga->next = 0;
+	ga->all_read = 0;
 	return rc;
 }
 
-/* Read one PAB-Opto file; it is parsed and stored by pab_flush, when
- * PAB_BATCH files are waiting or the measurement's files are all read
- * (the caller of each_file flushes, after an error too). */
+/* Read one PAB-Opto file (its hash comes with its parse) and hand it to
+ * the threads; pab_flush stores it, when PAB_BATCH files are waiting or
+ * the measurement's files are all read (the caller of each_file
+ * flushes, after an error too). */
 static int
 add_pab_file(struct mctx *m, const char *field, const char *rel, void *arg)
 {
@@ -738,13 +767,21 @@ add_pab_file(struct mctx *m, const char *field, const char *rel, void *arg)
 	size_t ix;
 	int rc;
 
-	if ((rc = add_raw(m, field, rel, &ix)) < 0 ||
+	if ((rc = add_raw_at(m, field, rel, &ix, 0)) < 0 ||
 	    (rc = grow_incidences(m, ga->set, ga->set->n_inc + ga->n_jobs,
 	    &ga->cap)) < 0)
 		return rc;
 	j = &ga->jobs[ga->n_jobs++];
 	j->ix = ix;
+	j->data = m->sub->raw[ix].data;
+	j->size = m->sub->raw[ix].size;
 	display(m, rel, j->shown, sizeof(j->shown));
+	pthread_mutex_lock(&ga->lock);
+	ga->n_ready = ga->n_jobs;
+	pthread_cond_signal(&ga->more);
+	pthread_mutex_unlock(&ga->lock);
+	if (!ga->helper)
+		ga->helper = pthread_create(&ga->th, NULL, pab_helper, ga) == 0;
 	return ga->n_jobs == PAB_BATCH ? pab_flush(m, ga) : 0;
 }
 
@@ -1295,11 +1332,19 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 				    "out of memory");
 				goto done;
 			}
+			if (ga.jobs != NULL) {
+				pthread_mutex_init(&ga.lock, NULL);
+				pthread_cond_init(&ga.more, NULL);
+			}
 			rc = each_file(m, meas, parent, 1, fn, &ga);
 			/* The files read before an error come first. */
-			if (ga.jobs != NULL && (frc = pab_flush(m, &ga)) < 0)
-				rc = frc;
-			free(ga.jobs);
+			if (ga.jobs != NULL) {
+				if ((frc = pab_flush(m, &ga)) < 0)
+					rc = frc;
+				pthread_cond_destroy(&ga.more);
+				pthread_mutex_destroy(&ga.lock);
+				free(ga.jobs);
+			}
 			if (rc < 0)
 				goto done;
 		}
