@@ -20,3 +20,4 @@
 #include "tests/unit/list_textw.h"
 #include "tests/unit/list_bsdfdoc.h"
 #include "tests/unit/list_sign.h"
+#include "tests/unit/list_app.h"

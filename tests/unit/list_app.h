@@ -1,0 +1,2 @@
+T(app_pab_batches_as_one_by_one)
+T(app_qa_beside_the_store_is_the_run)
