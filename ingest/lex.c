@@ -1,6 +1,7 @@
 /* lex.c - line splitting, fields and numbers for the text readers. */
 #include <assert.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -63,6 +64,20 @@ tr_ingest__lex_init(struct tr_ingest__lex *lx, const char *name,
 	return 0;
 }
 
+#define ONES	0x0101010101010101u
+#define HIGHS	0x8080808080808080u
+
+/* buf[from..to) = p[from..to) with each control byte but tab as '?'. */
+static void
+unctrl(char *buf, const unsigned char *p, size_t from, size_t to)
+{
+	size_t i;
+
+	for (i = from; i < to; i++)
+		buf[i] = (p[i] < 0x20 && p[i] != '\t') || p[i] == 0x7f ? '?' :
+		    (char)p[i];
+}
+
 int
 tr_ingest__lex_next(struct tr_ingest__lex *lx, struct tr_err *err)
 {
@@ -82,9 +97,19 @@ tr_ingest__lex_next(struct tr_ingest__lex *lx, struct tr_err *err)
 		return tr_err_at(err, TR_ETOOBIG, lx->name, lx->line,
 		    TR_INGEST__LINE_MAX + 1, "line is longer than %d bytes",
 		    TR_INGEST__LINE_MAX);
-	for (i = 0; i < n; i++)
-		lx->buf[i] = (p[i] < 0x20 && p[i] != '\t') || p[i] == 0x7f ?
-		    '?' : (char)p[i];
+	/* Control bytes become '?'.  Eight bytes at a time: a word with
+	 * no byte below 0x20 and none equal to 0x7f is copied as it is,
+	 * the others (and the tail) byte by byte. */
+	memcpy(lx->buf, p, n);
+	for (i = 0; i + 8 <= n; i += 8) {
+		uint64_t x, d;
+
+		memcpy(&x, p + i, 8);
+		d = x ^ (ONES * 0x7f);
+		if ((((x - ONES * 0x20) & ~x) | ((d - ONES) & ~d)) & HIGHS)
+			unctrl(lx->buf, p, i, i + 8);
+	}
+	unctrl(lx->buf, p, i, n);
 	lx->buf[n] = '\0';
 	lx->n = n;
 	return 1;

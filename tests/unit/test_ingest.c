@@ -7,6 +7,7 @@
 
 #include "common/model.h"
 #include "ingest/ingest.h"
+#include "ingest/lex_int.h"
 #include "tests/unit/test.h"
 
 #define COS30	(0.86602540378443864676)	/* sqrt(3) / 2 */
@@ -1001,4 +1002,50 @@ sphere_err_syntax(void)
 	    "s.csv:1002:1", "more than 1000 rows");
 	CHECK_INT(c.n, 0);
 	free(many);
+}
+
+/* The lexer's line copy turns every control byte but tab into '?' (the
+ * rule written out here byte by byte), wherever it falls in the eight
+ * byte words the copy looks at, and keeps tab, DEL's neighbours and
+ * bytes above 0x7f; CR LF ends lose the CR. */
+void
+lex_line_controls_at_every_place(void)
+{
+	static const unsigned char bytes[] = { 0x01, 0x08, 0x09, 0x0b, 0x1b,
+	    0x1f, 0x20, 0x7e, 0x7f, 0x80, 0xc3, 0xff };
+	struct tr_ingest__lex *lx = malloc(sizeof(*lx));
+	struct tr_err err = TR_ERR_INIT;
+	unsigned char line[40];
+	char want[40];
+	size_t len, k, b;
+	int crlf;
+
+	CHECK(lx != NULL);
+	if (lx == NULL)
+		return;
+	for (len = 1; len <= 25; len++)
+	for (k = 0; k < len; k++)
+	for (b = 0; b < sizeof(bytes); b++)
+	for (crlf = 0; crlf < 2; crlf++) {
+		size_t i, n = len;
+
+		for (i = 0; i < len; i++)
+			line[i] = (unsigned char)('a' + i % 26);
+		line[k] = bytes[b];
+		if (crlf)
+			line[n++] = '\r';
+		line[n++] = '\n';
+		for (i = 0; i < len; i++)
+			want[i] = (line[i] < 0x20 && line[i] != '\t') ||
+			    line[i] == 0x7f ? '?' : (char)line[i];
+		want[len] = '\0';
+		CHECK_INT(tr_ingest__lex_init(lx, "t", line, n, &err), 0);
+		CHECK_INT(tr_ingest__lex_next(lx, &err), 1);
+		if (strcmp(lx->buf, want) != 0 || lx->n != strlen(want)) {
+			CHECK_STR(lx->buf, want);
+			goto done;
+		}
+	}
+done:
+	free(lx);
 }
