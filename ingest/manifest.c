@@ -7,6 +7,7 @@
 #include <glob.h>
 #include <limits.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -406,9 +407,11 @@ pattern_inside(struct mctx *m, const char *field, const char *pat)
 }
 
 /* Read the file at rel (relative to the manifest) into a new raw entry;
- * *index gets its place in sub->raw. */
+ * *index gets its place in sub->raw.  Its hash is left to the caller
+ * unless hash is nonzero. */
 static int
-add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
+add_raw_at(struct mctx *m, const char *field, const char *rel,
+    size_t *index, int hash)
 {
 	struct tr_submission *s = m->sub;
 	struct tr_buf b = TR_BUF_INIT;
@@ -453,13 +456,20 @@ add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
 	s->raw[s->n_raw].path = tr_strdup(rel);
 	s->raw[s->n_raw].data = b.data;
 	s->raw[s->n_raw].size = b.len;
-	tr_sha256_hex(b.data, b.len, s->raw[s->n_raw].sha256);
+	if (hash)
+		tr_sha256_hex(b.data, b.len, s->raw[s->n_raw].sha256);
 	if (s->raw[s->n_raw].path == NULL) {
 		tr_buf_release(&b);
 		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
 	}
 	*index = s->n_raw++;
 	return 0;
+}
+
+static int
+add_raw(struct mctx *m, const char *field, const char *rel, size_t *index)
+{
+	return add_raw_at(m, field, rel, index, 1);
 }
 
 /* Expand the "file" or "files" member of a measurement into relative
@@ -572,14 +582,17 @@ append_note(char **dst, const char *what)
 	return 0;
 }
 
+/* Room in set->inc for one more incidence after the n taken (those
+ * stored and those read but not yet parsed). */
 static int
-grow_incidences(struct mctx *m, struct tr_gonio_set *set, size_t *cap)
+grow_incidences(struct mctx *m, struct tr_gonio_set *set, size_t n,
+    size_t *cap)
 {
 	void *p;
 
-	if (set->n_inc < *cap)
+	if (n < *cap)
 		return 0;
-	if (set->n_inc >= TR_MAX_INCIDENCES)
+	if (n >= TR_MAX_INCIDENCES)
 		return tr_err_set(m->err, TR_ETOOBIG, "more than %d incidences "
 		    "in one measurement set", TR_MAX_INCIDENCES);
 	*cap = *cap ? 2 * *cap : 16;
@@ -588,11 +601,6 @@ grow_incidences(struct mctx *m, struct tr_gonio_set *set, size_t *cap)
 	set->inc = p;
 	return 0;
 }
-
-struct gonio_arg {
-	struct tr_gonio_set	*set;
-	size_t			 cap;
-};
 
 static int
 check_distinct_incidence(struct mctx *m, const struct tr_gonio_set *set,
@@ -619,39 +627,162 @@ check_distinct_incidence(struct mctx *m, const struct tr_gonio_set *set,
 	return 0;
 }
 
+/* PAB-Opto files are read in order by the manifest's thread; each file
+ * read is hashed and parsed by whichever of two threads is free (a
+ * helper started with the measurement's first file: tr_ingest_pabopto
+ * and the hash read the file's bytes and write only the job's own
+ * incidence, hash and error), and the results are stored in the files'
+ * order once PAB_BATCH files are read or the measurement's files are
+ * all read.  The first error in the files' order is the one reported,
+ * as when each file was read, parsed and stored before the next was
+ * read; incidences parsed after it are dropped.  The same values in the
+ * same order, and the same messages. */
+#define PAB_BATCH	32
+
+struct pab_job {
+	size_t			 ix;		/* its raw file, sub->raw[ix] */
+	const unsigned char	*data;		/* sub->raw[ix].data */
+	size_t			 size;
+	char			 shown[4096];	/* its name in messages */
+	char			 sha256[TR_SHA256_HEX];
+	struct tr_incidence	 inc;
+	struct tr_pab_info	 info;
+	struct tr_err		 err;
+	int			 rc;
+};
+
+struct gonio_arg {
+	struct tr_gonio_set	*set;
+	size_t			 cap;
+	/* PAB-Opto: jobs[0..n_jobs) read; the helper and pab_flush take
+	 * them in turn (next) under lock once published (n_ready). */
+	struct pab_job		*jobs;
+	size_t			 n_jobs;
+	pthread_mutex_t		 lock;
+	pthread_cond_t		 more;
+	size_t			 n_ready, next;
+	int			 all_read;	/* no more jobs in this batch */
+	int			 helper;	/* started, not yet joined */
+	pthread_t		 th;
+};
+
+/* Hash and parse jobs until none is left to take (and, with wait, none
+ * is still to come). */
+static void
+pab_take(struct gonio_arg *ga, int wait)
+{
+	for (;;) {
+		struct pab_job *j;
+
+		pthread_mutex_lock(&ga->lock);
+		while (wait && ga->next == ga->n_ready && !ga->all_read)
+			pthread_cond_wait(&ga->more, &ga->lock);
+		if (ga->next == ga->n_ready) {
+			pthread_mutex_unlock(&ga->lock);
+			return;
+		}
+		j = &ga->jobs[ga->next++];
+		pthread_mutex_unlock(&ga->lock);
+		tr_sha256_hex(j->data, j->size, j->sha256);
+		memset(&j->inc, 0, sizeof(j->inc));
+		memset(&j->info, 0, sizeof(j->info));
+		j->err = (struct tr_err)TR_ERR_INIT;
+		j->rc = tr_ingest_pabopto(j->shown, j->data, j->size,
+		    ga->set->kind, ga->set->side, &j->inc, &j->info, &j->err);
+	}
+}
+
+static void *
+pab_helper(void *arg)
+{
+	pab_take(arg, 1);
+	return NULL;
+}
+
+/* Hash and parse the files read so far and store their incidences in
+ * order.  Returns 0, or the first error in the files' order (in m->err;
+ * an error already there stays when these files are all well). */
+static int
+pab_flush(struct mctx *m, struct gonio_arg *ga)
+{
+	struct tr_gonio_set *set = ga->set;
+	char note[512];
+	size_t i;
+	int rc = 0;
+
+	pthread_mutex_lock(&ga->lock);
+	ga->all_read = 1;
+	pthread_cond_broadcast(&ga->more);
+	pthread_mutex_unlock(&ga->lock);
+	pab_take(ga, 0);
+	if (ga->helper) {
+		pthread_join(ga->th, NULL);
+		ga->helper = 0;
+	}
+	for (i = 0; i < ga->n_jobs; i++) {
+		struct pab_job *j = &ga->jobs[i];
+		struct tr_incidence *inc;
+
+		if (rc < 0 || j->rc < 0) {
+			if (rc == 0) {
+				*m->err = j->err;
+				rc = j->rc;
+			}
+			tr_incidence_release(&j->inc);
+			continue;
+		}
+		memcpy(m->sub->raw[j->ix].sha256, j->sha256, TR_SHA256_HEX);
+		inc = &set->inc[set->n_inc];
+		*inc = j->inc;
+		set->n_inc++;
+		if ((inc->source = tr_strdup(m->sub->raw[j->ix].path)) == NULL)
+			rc = tr_err_set(m->err, TR_ENOMEM, "out of memory");
+		else if ((rc = check_distinct_incidence(m, set,
+		    set->n_inc - 1, j->shown)) < 0)
+			;
+		else {
+			snprintf(note, sizeof(note), "pab-opto files: %s "
+			    "values, #upphi %g, light on the file's %s side",
+			    j->info.is_dsf ? "DSF" : "BSDF", j->info.upphi_deg,
+			    j->info.file_theta_in_back ? "back" : "front");
+			if (append_note(&set->prov.orientation, note) < 0)
+				rc = tr_err_set(m->err, TR_ENOMEM,
+				    "out of memory");
+		}
+	}
+	ga->n_jobs = ga->n_ready = ga->next = 0;
+	ga->all_read = 0;
+	return rc;
+}
+
+/* Read one PAB-Opto file (its hash comes with its parse) and hand it to
+ * the threads; pab_flush stores it, when PAB_BATCH files are waiting or
+ * the measurement's files are all read (the caller of each_file
+ * flushes, after an error too). */
 static int
 add_pab_file(struct mctx *m, const char *field, const char *rel, void *arg)
 {
 	struct gonio_arg *ga = arg;
-	struct tr_gonio_set *set = ga->set;
-	struct tr_pab_info info;
-	struct tr_incidence *inc;
-	char shown[4096], note[512];
+	struct pab_job *j;
 	size_t ix;
 	int rc;
 
-	if ((rc = add_raw(m, field, rel, &ix)) < 0 ||
-	    (rc = grow_incidences(m, set, &ga->cap)) < 0)
+	if ((rc = add_raw_at(m, field, rel, &ix, 0)) < 0 ||
+	    (rc = grow_incidences(m, ga->set, ga->set->n_inc + ga->n_jobs,
+	    &ga->cap)) < 0)
 		return rc;
-	display(m, rel, shown, sizeof(shown));
-	inc = &set->inc[set->n_inc];
-	memset(inc, 0, sizeof(*inc));
-	memset(&info, 0, sizeof(info));
-	if ((rc = tr_ingest_pabopto(shown, m->sub->raw[ix].data,
-	    m->sub->raw[ix].size, set->kind, set->side, inc, &info,
-	    m->err)) < 0)
-		return rc;
-	set->n_inc++;
-	if ((inc->source = tr_strdup(rel)) == NULL)
-		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
-	if ((rc = check_distinct_incidence(m, set, set->n_inc - 1, shown)) < 0)
-		return rc;
-	snprintf(note, sizeof(note), "pab-opto files: %s values, #upphi %g, "
-	    "light on the file's %s side", info.is_dsf ? "DSF" : "BSDF",
-	    info.upphi_deg, info.file_theta_in_back ? "back" : "front");
-	if (append_note(&set->prov.orientation, note) < 0)
-		return tr_err_set(m->err, TR_ENOMEM, "out of memory");
-	return 0;
+	j = &ga->jobs[ga->n_jobs++];
+	j->ix = ix;
+	j->data = m->sub->raw[ix].data;
+	j->size = m->sub->raw[ix].size;
+	display(m, rel, j->shown, sizeof(j->shown));
+	pthread_mutex_lock(&ga->lock);
+	ga->n_ready = ga->n_jobs;
+	pthread_cond_signal(&ga->more);
+	pthread_mutex_unlock(&ga->lock);
+	if (!ga->helper)
+		ga->helper = pthread_create(&ga->th, NULL, pab_helper, ga) == 0;
+	return ga->n_jobs == PAB_BATCH ? pab_flush(m, ga) : 0;
 }
 
 static int
@@ -984,7 +1115,7 @@ read_image(struct mctx *m, json_t *img, const char *parent,
 	im.name = shown;
 	im.data = m->sub->raw[ix].data;
 	im.len = m->sub->raw[ix].size;
-	if ((rc = grow_incidences(m, set, &ga->cap)) < 0)
+	if ((rc = grow_incidences(m, set, set->n_inc, &ga->cap)) < 0)
 		goto done;
 	inc = &set->inc[set->n_inc];
 	if ((rc = tr_ingest_lumimg(&im, grid, inc, NULL, m->err)) < 0)
@@ -1048,8 +1179,8 @@ read_lumimg_measurement(struct mctx *m, json_t *meas, const char *parent,
 	if (n > TR_MAX_INCIDENCES)
 		return ferr(m, TR_ETOOBIG, path, "more than %d images",
 		    TR_MAX_INCIDENCES);
+	memset(&ga, 0, sizeof(ga));
 	ga.set = set;
-	ga.cap = 0;
 	for (i = 0; i < n; i++) {
 		snprintf(path, sizeof(path), "%s.images[%zu]", parent, i);
 		if ((rc = read_image(m, json_array_get(imgs, i), path, &grid,
@@ -1191,9 +1322,30 @@ read_measurement(struct mctx *m, json_t *meas, size_t idx)
 			    set)) < 0)
 				goto done;
 		} else {
+			int frc;
+
+			memset(&ga, 0, sizeof(ga));
 			ga.set = set;
-			ga.cap = 0;
-			if ((rc = each_file(m, meas, parent, 1, fn, &ga)) < 0)
+			if (fn == add_pab_file && (ga.jobs = malloc(PAB_BATCH *
+			    sizeof(*ga.jobs))) == NULL) {
+				rc = tr_err_set(m->err, TR_ENOMEM,
+				    "out of memory");
+				goto done;
+			}
+			if (ga.jobs != NULL) {
+				pthread_mutex_init(&ga.lock, NULL);
+				pthread_cond_init(&ga.more, NULL);
+			}
+			rc = each_file(m, meas, parent, 1, fn, &ga);
+			/* The files read before an error come first. */
+			if (ga.jobs != NULL) {
+				if ((frc = pab_flush(m, &ga)) < 0)
+					rc = frc;
+				pthread_cond_destroy(&ga.more);
+				pthread_mutex_destroy(&ga.lock);
+				free(ga.jobs);
+			}
+			if (rc < 0)
 				goto done;
 		}
 	}
