@@ -12,6 +12,7 @@
 #include "common/err.h"
 #include "common/hash.h"
 #include "common/model.h"
+#include "db/cache.h"
 #include "db/db.h"
 #include "export/export.h"
 #include "export/report.h"
@@ -169,23 +170,54 @@ int	tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 	    const struct tr_version *v, int load_flags, const char *slug,
 	    int flags, const struct tr_export_format *const *fmt, size_t n,
 	    int opts, struct tr_err *err);
-/* The same, with memo (a caller's, NULL: none) of the last key's inputs:
- * when they are byte for byte the same again, their hash is taken from
- * it instead of made (a server worker serving one version again).
- * memo is initialised by tr_app_key_memo_init and freed by
- * tr_app_key_memo_release; one caller at a time. */
+/* A server worker's memo of the last version it keyed a download of:
+ * its head and the key's other inputs as the registry held them at the
+ * last call (db/cache.h, struct tr_db_key_row: one statement), the
+ * image plugin's identity generation, the hash of all of them (the
+ * key's base) and the last keys made from it per format and flags.
+ * tr_app_key_memo_get reads the row again and compares it, column by
+ * column, with the last one (and the plugin's generation with the last
+ * one): when nothing changed, nothing is allocated or hashed and the
+ * keys are the ones made before.  Initialised by tr_app_key_memo_init,
+ * freed by tr_app_key_memo_release; one caller at a time. */
+#define TR_APP_KEY_MEMO_KEYS	8
 struct tr_app_key_memo {
-	struct tr_buf		 fed;	/* the inputs, as hashed */
-	struct tr_sha256	 base;	/* the hash after them */
+	struct tr_db_key_row	 kr;
+	unsigned long		 plugin_gen;
+	struct tr_sha256	 base;
 	int			 valid;
+	struct {
+		const struct tr_export_format *fmt;
+		int		 flags;
+		char		 hex[TR_SHA256_HEX];
+	}			 key[TR_APP_KEY_MEMO_KEYS];
+	size_t			 n_key, next_key;
+	/* How often the base was made again (the inputs had changed) and
+	 * how often the memo held it (for tests and profiles). */
+	unsigned long		 n_made, n_same;
 };
 void	tr_app_key_memo_init(struct tr_app_key_memo *m);
 void	tr_app_key_memo_release(struct tr_app_key_memo *m);
+/* Read slug@version's head and the key's inputs into m (above); *head
+ * is the head (borrowed from m until the next call).  0, TR_ENOTFOUND,
+ * or a TR_E* code. */
+int	tr_app_key_memo_get(struct tr_app_key_memo *m, struct tr_db *db,
+	    const char *slug, int version, const struct tr_version **head,
+	    struct tr_err *err);
+/* The export cache's key (64 hex digits) of format fmt with flags of
+ * m's version: what tr_app_exporter_key of an exporter of that version
+ * gives. */
+void	tr_app_key_memo_key(struct tr_app_key_memo *m,
+	    const struct tr_export_format *fmt, int flags,
+	    char hex[TR_SHA256_HEX]);
+/* tr_app_exporter_open of m's version (its head, loaded with
+ * TR_DB_LOAD_HEAD, borrowed from m: m is not to be read again before
+ * the exporter is freed), with the key's base taken from m instead of
+ * read and made again. */
 int	tr_app_exporter_open_memo(struct tr_app_exporter **out,
-	    struct tr_db *db, const struct tr_version *v, int load_flags,
-	    const char *slug, int flags,
-	    const struct tr_export_format *const *fmt, size_t n, int opts,
-	    struct tr_app_key_memo *memo, struct tr_err *err);
+	    struct tr_db *db, struct tr_app_key_memo *m, const char *slug,
+	    int flags, const struct tr_export_format *const *fmt, size_t n,
+	    int opts, struct tr_err *err);
 /* Format fmt (one of those given to open) into *out (release it with
  * tr_export_out_release whatever the return value): kept bytes when the
  * cache has them, else made (the context made once, on the first miss)

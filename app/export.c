@@ -17,11 +17,14 @@
  *     documents are append-only rows of that id;
  *   - its latest QA run (the exports that read verdicts take them from
  *     it) and the registry's current signing key;
- *   - the image plugin the report would load (path, size, time);
+ *   - the image plugin this process uses for the report's maps (path,
+ *     size, time: the one it loaded, else the one it would load; found
+ *     once per process, common/image.h);
  *   - the format, its version and the variant flags.
  * A change of any of these gives another key, so a stale entry is never
  * found; the entry it replaces is deleted when the new one is kept.
  * What is read back is checked against the SHA-256 kept with it. */
+#include <assert.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,6 +49,7 @@ struct tr_app_exporter {
 	size_t			 n_fmt;
 	struct tr_sha256	 base;		/* the key's inputs but the
 						 * format's */
+	unsigned long		 plugin_gen;	/* of the plugin id in it */
 	int			 have_ctx;
 	struct tr_qa_run	 run;
 	struct tr_export_ctx	 ec;
@@ -58,52 +62,19 @@ struct tr_app_exporter {
 	int			 preloading;
 };
 
-/* One field of the key into the stream b that is hashed: its name, its
- * length and its bytes, so that no two lists of fields hash alike.  A
- * failure to grow b is kept in *bad. */
-static void
-put_field(struct tr_buf *b, int *bad, const char *name, const char *val)
-{
-	struct tr_err err = TR_ERR_INIT;
-	char len[32];
-	int n;
-
-	if (val == NULL) {
-		n = snprintf(len, sizeof(len), "%s\n-\n", name);
-		*bad |= tr_buf_add(b, len, (size_t)n, &err) < 0;
-		return;
-	}
-	n = snprintf(len, sizeof(len), "%s\n%zu:", name, strlen(val));
-	*bad |= tr_buf_add(b, len, (size_t)n, &err) < 0 ||
-	    tr_buf_add(b, val, strlen(val), &err) < 0 ||
-	    tr_buf_add(b, "\n", 1, &err) < 0;
-}
-
-static void
-put_int(struct tr_buf *b, int *bad, const char *name, long long v)
-{
-	char buf[32];
-
-	snprintf(buf, sizeof(buf), "%lld", v);
-	put_field(b, bad, name, buf);
-}
-
-static void
-put_real(struct tr_buf *b, int *bad, const char *name, double v)
-{
-	char buf[64];
-
-	snprintf(buf, sizeof(buf), "%a", v);
-	put_field(b, bad, name, buf);
-}
-
-/* The same for the format's part, straight into the hash. */
+/* One field of the key, hashed: its name, its length and its bytes,
+ * so that no two lists of fields hash alike; NULL is "-". */
 static void
 hash_field(struct tr_sha256 *h, const char *name, const char *val)
 {
 	char len[32];
 	int n;
 
+	if (val == NULL) {
+		n = snprintf(len, sizeof(len), "%s\n-\n", name);
+		tr_sha256_update(h, len, (size_t)n);
+		return;
+	}
 	n = snprintf(len, sizeof(len), "%s\n%zu:", name, strlen(val));
 	tr_sha256_update(h, len, (size_t)n);
 	tr_sha256_update(h, val, strlen(val));
@@ -119,97 +90,158 @@ hash_int(struct tr_sha256 *h, const char *name, long long v)
 	hash_field(h, name, buf);
 }
 
+static void
+hash_real(struct tr_sha256 *h, const char *name, double v)
+{
+	char buf[64];
+
+	snprintf(buf, sizeof(buf), "%a", v);
+	hash_field(h, name, buf);
+}
+
+/* Everything the key holds but the format's part, into *h: v's head
+ * (of product slug), the registry's other inputs in, the image plugin's
+ * id.  The CLI's exporter and a server worker's memo both make it
+ * here, so that they find each other's entries. */
+static void
+key_base(struct tr_sha256 *h, struct tr_db *db, const char *slug,
+    const struct tr_version *v, const struct tr_db_cache_inputs *in,
+    const char *plugin)
+{
+	const struct tr_submission *s = &v->sub;
+
+	tr_sha256_init(h);
+	hash_field(h, "key", "transreg-export-cache/2");
+	hash_field(h, "transreg", TR_VERSION);
+	hash_field(h, "build", TR_BUILD_ID);
+	hash_field(h, "engine", tr_db_engine_name(db));
+	hash_int(h, "schema", in->schema_version);
+	hash_int(h, "version_id", (long long)v->id);
+	hash_int(h, "version", v->version);
+	hash_field(h, "slug", slug);
+	hash_field(h, "status", v->status);
+	hash_field(h, "created_at", v->created_at);
+	hash_field(h, "content_sha256", s->content_sha256);
+	hash_field(h, "product_slug", s->product_slug);
+	hash_field(h, "product_name", s->product_name);
+	hash_field(h, "product_type", s->product_type);
+	hash_real(h, "thickness_mm", s->thickness_mm);
+	hash_field(h, "description", s->description);
+	hash_field(h, "note", s->note);
+	hash_real(h, "diffuse_reflectance", s->diffuse_reflectance);
+	hash_real(h, "specular_reflectance", s->specular_reflectance);
+	hash_field(h, "submitter", s->submitter);
+	hash_field(h, "manufacturer_slug", s->manufacturer_slug);
+	hash_field(h, "manufacturer_name", s->manufacturer_name);
+	hash_field(h, "manufacturer_contact", s->manufacturer_contact);
+	hash_field(h, "manifest", s->manifest_json);
+	hash_int(h, "qa_run", (long long)in->qa_run_id);
+	hash_field(h, "signing_key", in->key_id);
+	hash_field(h, "image_plugin", plugin);
+}
+
+/* The base of x's key, read from the registry now (the CLI's exports:
+ * two statements were already made by then, one more is nothing). */
+static int
+key_base_read(struct tr_app_exporter *x, struct tr_err *err)
+{
+	struct tr_db_cache_inputs in;
+	char plugin[4300];
+	int rc;
+
+	if ((rc = tr_db_export_cache_inputs(x->db, x->head->id, &in, err)) < 0)
+		return rc;
+	x->plugin_gen = tr_image_plugin_id(plugin, sizeof(plugin));
+	key_base(&x->base, x->db, x->slug, x->head, &in, plugin);
+	return 0;
+}
+
 void
 tr_app_key_memo_init(struct tr_app_key_memo *m)
 {
 	memset(m, 0, sizeof(*m));
-	tr_buf_init(&m->fed, 0);
+	tr_db_key_row_init(&m->kr);
 }
 
 void
 tr_app_key_memo_release(struct tr_app_key_memo *m)
 {
-	tr_buf_release(&m->fed);
+	tr_db_key_row_release(&m->kr);
 	m->valid = 0;
+	m->n_key = 0;
 }
 
-/* Everything the key holds but the format's part, into x->base: the
- * fields written out, then hashed, unless memo holds the same bytes
- * hashed already (a server worker serving one version again). */
-static int
-key_base(struct tr_app_exporter *x, struct tr_app_key_memo *memo,
+int
+tr_app_key_memo_get(struct tr_app_key_memo *m, struct tr_db *db,
+    const char *slug, int version, const struct tr_version **head,
     struct tr_err *err)
 {
-	const struct tr_version *v = x->head;
-	const struct tr_submission *s = &v->sub;
-	struct tr_db_cache_inputs in;
-	struct tr_buf b;
 	char plugin[4300];
-	int rc, bad = 0;
+	unsigned long gen;
+	int rc, changed;
 
-	if ((rc = tr_db_export_cache_inputs(x->db, v->id, &in, err)) < 0)
+	*head = NULL;
+	if ((rc = tr_db_export_key_row(db, slug, version, &m->kr, &changed,
+	    err)) < 0) {
+		if (rc != TR_ENOTFOUND)
+			m->valid = 0;	/* the row was emptied */
 		return rc;
-	tr_image_plugin_id(plugin, sizeof(plugin));
-	tr_buf_init(&b, 0);
-	put_field(&b, &bad, "key", "transreg-export-cache/1");
-	put_field(&b, &bad, "transreg", TR_VERSION);
-	put_field(&b, &bad, "build", TR_BUILD_ID);
-	put_field(&b, &bad, "engine", tr_db_engine_name(x->db));
-	put_int(&b, &bad, "schema", in.schema_version);
-	put_int(&b, &bad, "version_id", (long long)v->id);
-	put_int(&b, &bad, "version", v->version);
-	put_field(&b, &bad, "slug", x->slug);
-	put_field(&b, &bad, "status", v->status);
-	put_field(&b, &bad, "created_at", v->created_at);
-	put_field(&b, &bad, "content_sha256", s->content_sha256);
-	put_field(&b, &bad, "product_slug", s->product_slug);
-	put_field(&b, &bad, "product_name", s->product_name);
-	put_field(&b, &bad, "product_type", s->product_type);
-	put_real(&b, &bad, "thickness_mm", s->thickness_mm);
-	put_field(&b, &bad, "description", s->description);
-	put_field(&b, &bad, "note", s->note);
-	put_real(&b, &bad, "diffuse_reflectance", s->diffuse_reflectance);
-	put_real(&b, &bad, "specular_reflectance", s->specular_reflectance);
-	put_field(&b, &bad, "submitter", s->submitter);
-	put_field(&b, &bad, "manufacturer_slug", s->manufacturer_slug);
-	put_field(&b, &bad, "manufacturer_name", s->manufacturer_name);
-	put_field(&b, &bad, "manufacturer_contact", s->manufacturer_contact);
-	put_field(&b, &bad, "manifest", s->manifest_json);
-	put_int(&b, &bad, "qa_run", (long long)in.qa_run_id);
-	put_field(&b, &bad, "signing_key", in.key_id);
-	put_field(&b, &bad, "image_plugin", plugin);
-	if (bad) {
-		tr_buf_release(&b);
-		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	}
-	if (memo != NULL && memo->valid && memo->fed.len == b.len &&
-	    memcmp(memo->fed.data, b.data, b.len) == 0) {
-		x->base = memo->base;
-		tr_buf_release(&b);
-		return 0;
-	}
-	tr_sha256_init(&x->base);
-	tr_sha256_update(&x->base, b.data, b.len);
-	if (memo != NULL) {
-		tr_buf_release(&memo->fed);
-		memo->fed = b;			/* moved */
-		memo->base = x->base;
-		memo->valid = 1;
+	/* The plugin's identity: its generation alone, no copy, when the
+	 * row is the same (it changes only with the generation). */
+	gen = tr_image_plugin_id(NULL, 0);
+	if (changed || !m->valid || gen != m->plugin_gen) {
+		gen = tr_image_plugin_id(plugin, sizeof(plugin));
+		key_base(&m->base, db, slug, m->kr.head, &m->kr.in, plugin);
+		m->plugin_gen = gen;
+		m->valid = 1;
+		m->n_key = m->next_key = 0;
+		m->n_made++;
 	} else
-		tr_buf_release(&b);
+		m->n_same++;
+	*head = m->kr.head;
 	return 0;
+}
+
+static void
+key_of(const struct tr_sha256 *base, const struct tr_export_format *f,
+    int flags, char hex[TR_SHA256_HEX])
+{
+	struct tr_sha256 h = *base;
+
+	hash_field(&h, "format", f->name);
+	hash_int(&h, "format_version", f->version);
+	hash_int(&h, "flags", flags);
+	tr_sha256_final_hex(&h, hex);
 }
 
 static void
 export_key(const struct tr_app_exporter *x, const struct tr_export_format *f,
     int flags, char hex[TR_SHA256_HEX])
 {
-	struct tr_sha256 h = x->base;
+	key_of(&x->base, f, flags, hex);
+}
 
-	hash_field(&h, "format", f->name);
-	hash_int(&h, "format_version", f->version);
-	hash_int(&h, "flags", flags);
-	tr_sha256_final_hex(&h, hex);
+void
+tr_app_key_memo_key(struct tr_app_key_memo *m,
+    const struct tr_export_format *fmt, int flags, char hex[TR_SHA256_HEX])
+{
+	size_t i;
+
+	assert(m->valid);
+	for (i = 0; i < m->n_key; i++)
+		if (m->key[i].fmt == fmt && m->key[i].flags == flags) {
+			memcpy(hex, m->key[i].hex, TR_SHA256_HEX);
+			return;
+		}
+	key_of(&m->base, fmt, flags, hex);
+	i = m->next_key;
+	m->next_key = (m->next_key + 1) % TR_APP_KEY_MEMO_KEYS;
+	if (m->n_key < TR_APP_KEY_MEMO_KEYS)
+		m->n_key++;
+	m->key[i].fmt = fmt;
+	m->key[i].flags = flags;
+	memcpy(m->key[i].hex, hex, TR_SHA256_HEX);
 }
 
 /* The media types the writers give (a static string each, as struct
@@ -297,6 +329,13 @@ keep_put(void *arg, const struct tr_export_format *f, int flags,
 	    out->n == 0 ||
 	    out->n > TR_DB_CACHE_MAX_FILES)
 		return;
+	/* A load of the image plugin found another than the one the key
+	 * names (replaced on disk before this process loaded it): what was
+	 * made is not to be kept under that key. */
+	if (tr_image_plugin_id(NULL, 0) != x->plugin_gen) {
+		x->stats.put_failed++;
+		return;
+	}
 	for (i = 0; i < out->n; i++)
 		if (media_type(out->file[i].media_type) == NULL)
 			return;
@@ -325,24 +364,14 @@ keep_put(void *arg, const struct tr_export_format *f, int flags,
 	free(files);
 }
 
-int
-tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
+/* The exporter, but for its key's base. */
+static int
+exporter_new(struct tr_app_exporter **out, struct tr_db *db,
     const struct tr_version *v, int load_flags, const char *slug, int flags,
     const struct tr_export_format *const *fmt, size_t n, int opts,
     struct tr_err *err)
 {
-	return tr_app_exporter_open_memo(out, db, v, load_flags, slug, flags,
-	    fmt, n, opts, NULL, err);
-}
-
-int
-tr_app_exporter_open_memo(struct tr_app_exporter **out, struct tr_db *db,
-    const struct tr_version *v, int load_flags, const char *slug, int flags,
-    const struct tr_export_format *const *fmt, size_t n, int opts,
-    struct tr_app_key_memo *memo, struct tr_err *err)
-{
 	struct tr_app_exporter *x;
-	int rc;
 
 	*out = NULL;
 	if (n > TR_EXPORT_MAX_FORMATS)
@@ -363,13 +392,45 @@ tr_app_exporter_open_memo(struct tr_app_exporter **out, struct tr_db *db,
 	x->keep.get = keep_get;
 	x->keep.put = keep_put;
 	x->keep.arg = x;
+	*out = x;
+	return 0;
+}
+
+int
+tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
+    const struct tr_version *v, int load_flags, const char *slug, int flags,
+    const struct tr_export_format *const *fmt, size_t n, int opts,
+    struct tr_err *err)
+{
+	int rc;
+
+	if ((rc = exporter_new(out, db, v, load_flags, slug, flags, fmt, n,
+	    opts, err)) < 0)
+		return rc;
 	/* The key is made even with the cache off: the server keys its
 	 * workers' in-memory downloads by it too. */
-	if ((rc = key_base(x, memo, err)) < 0) {
-		free(x);
+	if ((rc = key_base_read(*out, err)) < 0) {
+		tr_app_exporter_free(*out);
+		*out = NULL;
 		return rc;
 	}
-	*out = x;
+	return 0;
+}
+
+int
+tr_app_exporter_open_memo(struct tr_app_exporter **out, struct tr_db *db,
+    struct tr_app_key_memo *m, const char *slug, int flags,
+    const struct tr_export_format *const *fmt, size_t n, int opts,
+    struct tr_err *err)
+{
+	int rc;
+
+	assert(m->valid && m->kr.head != NULL);
+	if ((rc = exporter_new(out, db, m->kr.head, TR_DB_LOAD_HEAD, slug,
+	    flags, fmt, n, opts, err)) < 0)
+		return rc;
+	(*out)->base = m->base;
+	(*out)->plugin_gen = m->plugin_gen;
 	return 0;
 }
 

@@ -12,6 +12,7 @@
  * wherever it was moved), then at the path 'make install' gives it
  * (TR_IMAGE_PLUGIN). */
 #include <dlfcn.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +24,23 @@
 
 #define PLUGIN		"transreg-image.so"
 #define PATH_LEN	4096
+#define ID_LEN		(PATH_LEN + 128)
+
+/* Which plugin this process uses (tr_image_plugin_id): identified once,
+ * on the first call or the first load, and again only when a load finds
+ * another than the one identified (gen counts the changes).  Once a
+ * plugin is loaded it stays (RTLD_NODELETE: a later dlopen of the same
+ * path finds it again, whatever is on disk now), so from then on the id
+ * is fixed.  Process-wide because the loaded plugin is. */
+static struct {
+	pthread_mutex_t	 lock;
+	int		 state;		/* 0 unknown, 1 identified, 2 loaded */
+	unsigned long	 gen;
+	char		 id[ID_LEN];
+} ident = { PTHREAD_MUTEX_INITIALIZER, 0, 0, "" };
+
+static int	file_id(const char *path, char *buf, size_t len);
+static void	identify_loaded(const char *path, int ok);
 
 struct plugin {
 	void				*dl;
@@ -56,6 +74,8 @@ try_open(const char *path, char *why, size_t len)
 
 	if (dl == NULL && (e = dlerror()) != NULL && why[0] == '\0')
 		snprintf(why, len, "%s", e);
+	if (dl != NULL)
+		identify_loaded(path, 1);
 	return dl;
 }
 
@@ -80,9 +100,11 @@ plugin_open(struct plugin *p, struct tr_err *err)
 	if (p->dl == NULL)
 		p->dl = try_open(TR_IMAGE_PLUGIN, why, sizeof(why));
 #endif
-	if (p->dl == NULL)
+	if (p->dl == NULL) {
+		identify_loaded(NULL, 0);
 		return tr_err_set(err, TR_ENOTFOUND, "no image support: cannot "
 		    "load %s (%s)", PLUGIN, why[0] ? why : "not found");
+	}
 	*(void **)&abi = dlsym(p->dl, "tr_image_plugin_abi");
 	*(void **)&p->decode = dlsym(p->dl, "tr_image_plugin_decode");
 	*(void **)&p->encode = dlsym(p->dl, "tr_image_plugin_encode");
@@ -145,8 +167,9 @@ file_id(const char *path, char *buf, size_t len)
 	return 1;
 }
 
-void
-tr_image_plugin_id(char *buf, size_t len)
+/* The plugin on disk now, as tr_image_plugin_id names it. */
+static void
+identify_on_disk(char *buf, size_t len)
 {
 	char dir[PATH_LEN], path[PATH_LEN + 64];
 	int n;
@@ -165,6 +188,59 @@ tr_image_plugin_id(char *buf, size_t len)
 		return;
 #endif
 	snprintf(buf, len, "none");
+}
+
+/* After a load of path (ok) or a failed load of every candidate: the
+ * identity becomes what was loaded ("none" when nothing could be), and
+ * gen moves on when that is not what was identified before. */
+static void
+identify_loaded(const char *path, int ok)
+{
+	char id[ID_LEN];
+
+	pthread_mutex_lock(&ident.lock);
+	if (ident.state == 2) {			/* loaded before: it stays */
+		pthread_mutex_unlock(&ident.lock);
+		return;
+	}
+	pthread_mutex_unlock(&ident.lock);
+	/* The file that was opened, stat'ed after the open: replaced
+	 * between the two, the id names the newer file, and a key made
+	 * with it is only another key (a miss), never a stale entry. */
+	if (!ok || !file_id(path, id, sizeof(id)))
+		snprintf(id, sizeof(id), "none");
+	pthread_mutex_lock(&ident.lock);
+	if (ident.state != 2) {
+		if (ident.state == 0 || strcmp(ident.id, id) != 0) {
+			snprintf(ident.id, sizeof(ident.id), "%s", id);
+			ident.gen++;
+		}
+		ident.state = ok ? 2 : 1;
+	}
+	pthread_mutex_unlock(&ident.lock);
+}
+
+unsigned long
+tr_image_plugin_id(char *buf, size_t len)
+{
+	char id[ID_LEN];
+	unsigned long gen;
+
+	pthread_mutex_lock(&ident.lock);
+	if (ident.state == 0) {
+		pthread_mutex_unlock(&ident.lock);
+		identify_on_disk(id, sizeof(id));
+		pthread_mutex_lock(&ident.lock);
+		if (ident.state == 0) {		/* no other thread was first */
+			snprintf(ident.id, sizeof(ident.id), "%s", id);
+			ident.gen++;
+			ident.state = 1;
+		}
+	}
+	snprintf(buf, len, "%s", ident.id);
+	gen = ident.gen;
+	pthread_mutex_unlock(&ident.lock);
+	return gen;
 }
 
 int

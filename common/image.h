@@ -74,12 +74,19 @@ int	tr_image_encode(const char *ext, const float *pix, size_t width,
  * (export/report.c), so that it says what a full encode would. */
 int	tr_image_available(struct tr_err *err);
 
-/* Which plugin the first call of those above would try first, without
- * loading it: "PATH SIZE MTIME_NS" of the first candidate file that
- * exists (the order plugin_open tries them), or "none", into buf.  For a
- * key of what an output depends on (app/export.c): a plugin put in place,
- * removed or replaced changes it. */
-void	tr_image_plugin_id(char *buf, size_t len);
+/* Which plugin this process uses for the calls above, as "PATH SIZE
+ * MTIME_NS" or "none", into buf: once one is loaded, the one loaded (it
+ * stays loaded for the life of the process, whatever is on disk now);
+ * before that, the first candidate file that existed (the order
+ * plugin_open tries them) when this process first asked, without loading
+ * it.  Found once per process: later calls make no system call.  Returns
+ * the identity's generation, which changes (and only then) when a load
+ * found another plugin than the one identified before (put in place,
+ * removed or replaced meanwhile): an output keyed with an older
+ * generation's id is not to be kept under that key.  For a key of what
+ * an output depends on (app/export.c).  buf NULL (len 0): the
+ * generation alone. */
+unsigned long	tr_image_plugin_id(char *buf, size_t len);
 
 #ifdef __cplusplus
 }

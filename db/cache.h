@@ -63,4 +63,26 @@ struct tr_db_cache_inputs {
 int	tr_db_export_cache_inputs(struct tr_db *db, int64_t version_id,
 	    struct tr_db_cache_inputs *in, struct tr_err *err);
 
+/* The head of slug@version (0: the latest) and the inputs above, read
+ * together in one statement (a server's download asks on every
+ * request), kept in k from one call to the next: row holds the last
+ * row's columns as they were compared (each column's type, then its
+ * bytes: integers and reals as their bits, text as its length and
+ * bytes), head is that row's version head as tr_db_load_version with
+ * TR_DB_LOAD_HEAD | TR_DB_LOAD_NO_VERSIONS gives it (owned by k), in
+ * the inputs.  When the row read is byte for byte k's, nothing is
+ * allocated or copied and *changed is 0; else k holds the new row and
+ * *changed is 1.  0, TR_ENOTFOUND (no such product or version; k keeps
+ * its last row) or a TR_E* code (k emptied).  k is initialised by
+ * tr_db_key_row_init and released by tr_db_key_row_release. */
+struct tr_db_key_row {
+	struct tr_buf		 row;
+	struct tr_version	*head;		/* NULL before the first */
+	struct tr_db_cache_inputs in;
+};
+void	tr_db_key_row_init(struct tr_db_key_row *k);
+void	tr_db_key_row_release(struct tr_db_key_row *k);
+int	tr_db_export_key_row(struct tr_db *db, const char *slug, int version,
+	    struct tr_db_key_row *k, int *changed, struct tr_err *err);
+
 #endif

@@ -87,6 +87,26 @@ int	tr_db__bind(struct tr_db *db, struct tr_stmt *st, struct tr_err *err,
 int	tr_db__run(struct tr_db *db, struct tr_err *err, int64_t *id,
 	    const char *sql, const char *fmt, ...);
 
+/* A version's head: its columns (18, from 0) and where they come from,
+ * with the product's slug and the version (0: the latest) as the three
+ * parameters "tii" (slug, version, version); tr_db__head_from_row reads
+ * them from the current row into v (slug is the product's) and
+ * *product_id (db/load.c; also db/cache.c's key row). */
+#define TR_DB__HEAD_COLS "v.id, v.version, v.status, v.created_at, " \
+    "v.name, v.type, v.thickness_mm, v.description, v.note, " \
+    "v.diffuse_reflectance, v.specular_reflectance, v.submitter, " \
+    "v.content_sha256, v.manifest_json, m.slug, m.name, m.contact, p.id"
+#define TR_DB__HEAD_NCOLS 18
+#define TR_DB__HEAD_FROM "FROM product p " \
+    "JOIN manufacturer m ON m.id = p.manufacturer_id " \
+    "JOIN product_version v ON v.product_id = p.id " \
+    "WHERE p.slug = ? AND (v.version = ? OR (? = 0 AND v.version = " \
+    "(SELECT max(version) FROM product_version x WHERE " \
+    "x.product_id = p.id)))"
+struct tr_version;
+void	tr_db__head_from_row(struct tr_db *db, struct tr_stmt *st,
+	    const char *slug, struct tr_version *v, int64_t *product_id);
+
 /* Column i as a malloc'ed string, NULL for SQL NULL (or no memory). */
 char	*tr_db__col_dup(struct tr_db *db, struct tr_stmt *st, int i);
 

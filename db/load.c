@@ -612,37 +612,12 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
-/* Read the product_version row into v (and its product's identity). */
-static int
-load_head(struct tr_db *db, const char *slug, int version,
-    struct tr_version *v, int64_t *product_id, struct tr_err *err)
+void
+tr_db__head_from_row(struct tr_db *db, struct tr_stmt *st, const char *slug,
+    struct tr_version *v, int64_t *product_id)
 {
-	struct tr_stmt *st = NULL;
 	struct tr_submission *s = &v->sub;
-	int rc;
 
-	if ((rc = tr_db__prepare(db, "SELECT v.id, v.version, v.status, "
-	    "v.created_at, v.name, v.type, v.thickness_mm, v.description, "
-	    "v.note, v.diffuse_reflectance, v.specular_reflectance, "
-	    "v.submitter, v.content_sha256, v.manifest_json, m.slug, m.name, "
-	    "m.contact, p.id FROM product p "
-	    "JOIN manufacturer m ON m.id = p.manufacturer_id "
-	    "JOIN product_version v ON v.product_id = p.id "
-	    "WHERE p.slug = ? AND (v.version = ? OR (? = 0 AND v.version = "
-	    "(SELECT max(version) FROM product_version x WHERE "
-	    "x.product_id = p.id)))", &st, err)) < 0)
-		return rc;
-	if ((rc = tr_db__bind(db, st, err, "tii", slug, (int64_t)version,
-	    (int64_t)version)) < 0)
-		goto done;
-	if ((rc = tr_db__step(db, st, err)) < 0)
-		goto done;
-	if (rc == 0) {
-		rc = version ? tr_err_set(err, TR_ENOTFOUND, "no version %d of "
-		    "product '%s'", version, slug) :
-		    tr_err_set(err, TR_ENOTFOUND, "no product '%s'", slug);
-		goto done;
-	}
 	v->id = db->eng->column_int(st, 0);
 	v->version = (int)db->eng->column_int(st, 1);
 	v->status = tr_db__col_dup(db, st, 2);
@@ -663,6 +638,31 @@ load_head(struct tr_db *db, const char *slug, int version,
 	s->manufacturer_name = tr_db__col_dup(db, st, 15);
 	s->manufacturer_contact = tr_db__col_dup(db, st, 16);
 	*product_id = db->eng->column_int(st, 17);
+}
+
+/* Read the product_version row into v (and its product's identity). */
+static int
+load_head(struct tr_db *db, const char *slug, int version,
+    struct tr_version *v, int64_t *product_id, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	int rc;
+
+	if ((rc = tr_db__prepare(db, "SELECT " TR_DB__HEAD_COLS
+	    " " TR_DB__HEAD_FROM, &st, err)) < 0)
+		return rc;
+	if ((rc = tr_db__bind(db, st, err, "tii", slug, (int64_t)version,
+	    (int64_t)version)) < 0)
+		goto done;
+	if ((rc = tr_db__step(db, st, err)) < 0)
+		goto done;
+	if (rc == 0) {
+		rc = version ? tr_err_set(err, TR_ENOTFOUND, "no version %d of "
+		    "product '%s'", version, slug) :
+		    tr_err_set(err, TR_ENOTFOUND, "no product '%s'", slug);
+		goto done;
+	}
+	tr_db__head_from_row(db, st, slug, v, product_id);
 	rc = 0;
 done:
 	tr_db__finalize(db, st);

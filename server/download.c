@@ -9,7 +9,7 @@
  * worker keeps its recent downloads (server_int.h, struct tr_slot: up
  * to 16, 64 MiB, least recently used out first), so that requests
  * alternating between formats do not rebuild each time.  An entry's key
- * is the export cache's (app/export.c), made on every request from the
+ * is the export cache's (app/export.c), checked on every request from the
  * version's head, status, latest QA run and the registry's signing key,
  * so that a status change, a new QA run or a new key is a new entry. */
 #include <stdio.h>
@@ -176,45 +176,57 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
-/* The exporter of format fmt (flags 0 or a variant) of slug@version,
- * and the key of its download in this worker's cache: the product,
- * version and format, then the export cache's key, which names every
- * input of the bytes (app/export.c: the version, its status, its latest
- * QA run, the registry's signing key, this build...), so that a new QA
- * run or a new key is another entry even with the export cache off.
- * *v is the version's head: loaded here when NULL.  0, or -1 with resp
- * filled (and *v freed, NULL). */
+/* The key of the download of format fmt (flags 0 or a variant) of
+ * slug@version in this worker's cache, into key: the product, version
+ * and format, then the export cache's key, which names every input of
+ * the bytes (app/export.c: the version, its status, its latest QA run,
+ * the registry's signing key, this build...), so that a new QA run or a
+ * new key is another entry even with the export cache off.  The head
+ * and the inputs are one statement, compared with the worker's last
+ * (r->slot->exp_memo): when they are the same, the key is the one made
+ * before.  *v is the head (borrowed from the memo until its next use).
+ * 0; 1 when there is no such version (resp not filled); or -1 with resp
+ * filled. */
 static int
-open_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
+download_key(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version, const struct tr_export_format *fmt, int flags,
-    struct tr_version **v, struct tr_app_exporter **x, char *key,
-    size_t key_len)
+    const struct tr_version **v, char *key, size_t key_len)
 {
 	struct tr_err err = TR_ERR_INIT;
 	char hex[TR_SHA256_HEX];
 	int n;
 
-	*x = NULL;
-	if ((*v == NULL && tr_db_load_version(r->db, slug, version,
-	    TR_DB_LOAD_HEAD | TR_DB_LOAD_NO_VERSIONS, v, &err) < 0) ||
-	    tr_app_exporter_open_memo(x, r->db, *v, TR_DB_LOAD_HEAD, slug,
-	    flags, &fmt, 1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE :
-	    0, &r->slot->exp_memo, &err) < 0) {
+	if (tr_app_key_memo_get(&r->slot->exp_memo, r->db, slug, version, v,
+	    &err) < 0) {
+		if (err.code == TR_ENOTFOUND)
+			return 1;
 		tr_srv__from_err(resp, &err);
-		tr_version_free(*v);
-		*v = NULL;
 		return -1;
 	}
-	tr_app_exporter_key(*x, fmt, hex);
+	tr_app_key_memo_key(&r->slot->exp_memo, fmt, flags, hex);
 	n = snprintf(key, key_len, "%s@%d/%s%s/%s", slug, (*v)->version,
 	    fmt->name, flags == TR_EXPORT_LOW ? "-low" : flags ==
 	    TR_EXPORT_HIGH ? "-high" : "", hex);
 	if (n < 0 || (size_t)n >= key_len) {
 		tr_srv__error(resp, 500, "internal", "cache key too long");
-		tr_app_exporter_free(*x);
-		tr_version_free(*v);
-		*x = NULL;
-		*v = NULL;
+		return -1;
+	}
+	return 0;
+}
+
+/* The exporter of fmt (flags) of the memo's version, for a download
+ * that is not in the worker's cache.  0, or -1 with resp filled. */
+static int
+open_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
+    const struct tr_export_format *fmt, int flags,
+    struct tr_app_exporter **x)
+{
+	struct tr_err err = TR_ERR_INIT;
+
+	if (tr_app_exporter_open_memo(x, r->db, &r->slot->exp_memo, slug,
+	    flags, &fmt, 1, r->srv->o.no_export_cache ? TR_APP_EXPORT_NOCACHE :
+	    0, &err) < 0) {
+		tr_srv__from_err(resp, &err);
 		return -1;
 	}
 	return 0;
@@ -360,15 +372,14 @@ void
 tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
     int version, const char *format)
 {
-	struct tr_err err = TR_ERR_INIT;
 	const struct tr_export_format *fmt;
 	const struct tr_bcache_entry *c;
 	struct tr_bcache_entry e;
-	struct tr_version *v = NULL;
+	const struct tr_version *v = NULL;
 	struct tr_app_exporter *x = NULL;
 	char name[64], vname[64];
 	size_t len = strlen(format);
-	int sig = 0, flags = 0;
+	int sig = 0, flags = 0, rc;
 
 	/* FORMAT.minisig: the signature of the download FORMAT. */
 	if (len > 8 && strcmp(format + len - 8, ".minisig") == 0 &&
@@ -410,34 +421,28 @@ tr_srv_export(struct tr_req *r, struct tr_resp *resp, const char *slug,
 	}
 	/* Who may see it, and the status the bytes state, every time: from
 	 * the version's head, which the key is made of too. */
-	if (tr_db_load_version(r->db, slug, version, TR_DB_LOAD_HEAD |
-	    TR_DB_LOAD_NO_VERSIONS, &v, &err) < 0 ||
-	    !tr_access_may_see(&r->who, v->status,
+	memset(&e, 0, sizeof(e));
+	if ((rc = download_key(r, resp, slug, version, fmt, flags, &v, e.key,
+	    sizeof(e.key))) < 0)
+		return;
+	if (rc == 1 && tr_srv_mirror_export(r, resp, slug, version, format,
+	    sig))
+		return;
+	if (rc == 1 || !tr_access_may_see(&r->who, v->status,
 	    v->sub.manufacturer_slug)) {
-		tr_version_free(v);
-		if (err.code == TR_ENOTFOUND && tr_srv_mirror_export(r, resp,
-		    slug, version, format, sig))
-			return;
-		if (err.code != 0 && err.code != TR_ENOTFOUND)
-			tr_srv__from_err(resp, &err);
-		else
-			tr_srv__not_found(resp, slug, version);
+		tr_srv__not_found(resp, slug, version);
 		return;
 	}
-	memset(&e, 0, sizeof(e));
-	if (open_export(r, resp, slug, version, fmt, flags, &v, &x, e.key,
-	    sizeof(e.key)) < 0)
-		return;
 	if ((c = tr_bcache_get(&r->slot->exp, e.key)) == NULL) {
+		if (open_export(r, resp, slug, fmt, flags, &x) < 0)
+			return;
 		if (build(r, resp, slug, v, x, fmt, flags, &e) < 0) {
 			tr_app_exporter_free(x);
-			tr_version_free(v);
 			return;
 		}
+		tr_app_exporter_free(x);
 		c = tr_bcache_put(&r->slot->exp, &e);
 	}
-	tr_app_exporter_free(x);
-	tr_version_free(v);
 	if (sig && (c = signature(r, resp, slug, version, fmt, c)) == NULL)
 		return;
 	snprintf(resp->etag, sizeof(resp->etag), "%s", c->tag);
@@ -466,7 +471,7 @@ tr_srv__export_size(struct tr_req *r, const char *slug, int version,
 	const struct tr_bcache_entry *c;
 	struct tr_bcache_entry e;
 	struct tr_resp scratch;
-	struct tr_version *v = NULL;
+	const struct tr_version *v = NULL;
 	struct tr_app_exporter *x = NULL;
 	char tarball[200];
 	int64_t n;
@@ -475,8 +480,8 @@ tr_srv__export_size(struct tr_req *r, const char *slug, int version,
 	(void)status;		/* the key names it, and all else */
 	memset(&e, 0, sizeof(e));
 	memset(&scratch, 0, sizeof(scratch));
-	if (open_export(r, &scratch, slug, version, fmt, 0, &v, &x, e.key,
-	    sizeof(e.key)) < 0)
+	if (download_key(r, &scratch, slug, version, fmt, 0, &v, e.key,
+	    sizeof(e.key)) != 0)
 		goto done;
 	if ((c = tr_bcache_get(&r->slot->exp, e.key)) != NULL) {
 		*size = c->body.len;
@@ -491,7 +496,8 @@ tr_srv__export_size(struct tr_req *r, const char *slug, int version,
 		rc = 0;
 		goto done;
 	}
-	if (build(r, &scratch, slug, v, x, fmt, 0, &e) < 0)
+	if (open_export(r, &scratch, slug, fmt, 0, &x) < 0 ||
+	    build(r, &scratch, slug, v, x, fmt, 0, &e) < 0)
 		goto done;
 	*size = e.body.len;
 	tr_bcache_put(&r->slot->exp, &e);
@@ -499,6 +505,5 @@ tr_srv__export_size(struct tr_req *r, const char *slug, int version,
 done:
 	free(scratch.data);
 	tr_app_exporter_free(x);
-	tr_version_free(v);
 	return rc;
 }
