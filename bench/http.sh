@@ -25,7 +25,8 @@
 #   kept only its last download would build json on every other
 #   request.  Last, bench/scaleout.sh: throughput of one and of two
 #   server processes on one registry, SQLite and (when its server is
-#   installed) PostgreSQL.
+#   installed) PostgreSQL; HTTP_BENCH_SCALEOUT=no leaves it out (to
+#   compare two builds' download rows, run alternately).
 # Needs wrk and lighttpd (sh tools/deps.sh bench), and curl.
 set -eu
 
@@ -275,6 +276,7 @@ kill -0 "$spid" 2>/dev/null || fail "the server died during the bench"
 kill "$spid" 2>/dev/null && wait "$spid" 2>/dev/null
 spid=
 
+[ "${HTTP_BENCH_SCALEOUT:-yes}" = no ] && exit 0
 # One and two server processes on one registry (bench/scaleout.sh): on
 # SQLite, then on PostgreSQL in a private cluster (tests/pg/with-pg.sh),
 # when its server programs are installed (sh tools/deps.sh bench).

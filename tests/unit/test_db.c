@@ -7,7 +7,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "app/app.h"
 #include "common/hash.h"
+#include "db/cache.h"
 #include "db/db.h"
 #include "db/db_int.h"
 #include "db/migrate_int.h"
@@ -479,5 +481,108 @@ db_audit_chain_walk(void)
 	CHECK_INT(c.ok, 0);
 	CHECK_INT(c.bad_id, 3);
 	CHECK_CONTAINS(c.reason, "does not match its hash");
+	testdb_drop(db);
+}
+
+/* The download key's row (tr_db_export_key_row): the head it gives is
+ * tr_db_load_version's, field for field; read again unchanged it says
+ * so and keeps the same head; a new QA run or a changed column of the
+ * head (the manufacturer's name) is a change; a missing version is TR_ENOTFOUND and leaves the
+ * last row.  And the server's key made from it (tr_app_key_memo) is the
+ * one the CLI's exporter makes from the loaded head. */
+void
+db_key_row_compares(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_db *db = fresh_db();
+	struct tr_submission *s = make_sub("maker", "panel");
+	struct tr_db_key_row k;
+	struct tr_app_key_memo m;
+	struct tr_app_exporter *x = NULL;
+	struct tr_version *v = NULL;
+	const struct tr_version *h = NULL, *first;
+	const struct tr_export_format *fmt = tr_export_format_find("json");
+	struct tr_db_qa_run run;
+	char a[TR_SHA256_HEX], b[TR_SHA256_HEX], c[TR_SHA256_HEX];
+	int version = 0, changed = -1;
+	int64_t qa;
+
+	tr_db_key_row_init(&k);
+	tr_app_key_memo_init(&m);
+	CHECK(fmt != NULL);
+	CHECK_INT(tr_db_submit(db, s, "test", &version, &err), 0);
+	CHECK_INT(tr_db_export_key_row(db, "panel", 1, &k, &changed, &err), 0);
+	CHECK_INT(changed, 1);
+	CHECK_INT(tr_db_load_version(db, "panel", 1, TR_DB_LOAD_HEAD |
+	    TR_DB_LOAD_NO_VERSIONS, &v, &err), 0);
+	if (v == NULL || k.head == NULL || fmt == NULL)
+		goto done;
+	CHECK_INT(k.head->id, v->id);
+	CHECK_INT(k.head->version, v->version);
+	CHECK_STR(k.head->status, v->status);
+	CHECK_STR(k.head->created_at, v->created_at);
+	CHECK_STR(k.head->sub.manifest_json, v->sub.manifest_json);
+	CHECK_STR(k.head->sub.manufacturer_slug, "maker");
+	CHECK_STR(k.head->sub.content_sha256, v->sub.content_sha256);
+	CHECK_NEAR(k.head->sub.thickness_mm, v->sub.thickness_mm, 0);
+	CHECK_INT(k.in.qa_run_id, 0);
+	CHECK_STR(k.in.key_id, "none");
+	first = k.head;
+	CHECK_INT(tr_db_export_key_row(db, "panel", 1, &k, &changed, &err), 0);
+	CHECK_INT(changed, 0);
+	CHECK(k.head == first);
+	CHECK_INT(tr_db_export_key_row(db, "panel", 2, &k, &changed, &err),
+	    TR_ENOTFOUND);
+	CHECK(k.head == first);
+	memset(&run, 0, sizeof(run));
+	run.ruleset = "transreg-qa/1";
+	run.profile = "test";
+	run.params_json = "{}";
+	run.derived_json = "{}";
+	run.verdict = "pass";
+	CHECK_INT(tr_db_qa_store(db, "panel", 1, &run, "test", &qa, &err), 0);
+	CHECK_INT(tr_db_export_key_row(db, "panel", 1, &k, &changed, &err), 0);
+	CHECK_INT(changed, 1);
+	CHECK_INT(k.in.qa_run_id, qa);
+	CHECK_INT(tr_db_export_key_row(db, "panel", 1, &k, &changed, &err), 0);
+	CHECK_INT(changed, 0);
+	CHECK_INT(tr_db__exec(db, "UPDATE manufacturer SET name = 'Maker 2'",
+	    &err), 0);
+	CHECK_INT(tr_db_export_key_row(db, "panel", 1, &k, &changed, &err), 0);
+	CHECK_INT(changed, 1);
+	CHECK_STR(k.head->sub.manufacturer_name, "Maker 2");
+	CHECK_INT(tr_db_export_key_row(db, "panel", 1, &k, &changed, &err), 0);
+	CHECK_INT(changed, 0);
+
+	/* The memo's key is the CLI exporter's, made again when an input
+	 * changed, and not otherwise. */
+	tr_version_free(v);
+	v = NULL;
+	CHECK_INT(tr_db_load_version(db, "panel", 1, TR_DB_LOAD_HEAD, &v,
+	    &err), 0);
+	CHECK_INT(tr_app_exporter_open(&x, db, v, TR_DB_LOAD_HEAD, "panel", 0,
+	    &fmt, 1, 0, &err), 0);
+	if (x == NULL)
+		goto done;
+	tr_app_exporter_key(x, fmt, a);
+	CHECK_INT(tr_app_key_memo_get(&m, db, "panel", 1, &h, &err), 0);
+	tr_app_key_memo_key(&m, fmt, 0, b);
+	CHECK_STR(b, a);
+	CHECK_INT(tr_app_key_memo_get(&m, db, "panel", 1, &h, &err), 0);
+	CHECK_INT((int)m.n_made, 1);
+	CHECK_INT((int)m.n_same, 1);
+	tr_app_key_memo_key(&m, fmt, TR_EXPORT_LOW, c);
+	CHECK(strcmp(c, a) != 0);
+	CHECK_INT(tr_db_qa_store(db, "panel", 1, &run, "test", &qa, &err), 0);
+	CHECK_INT(tr_app_key_memo_get(&m, db, "panel", 1, &h, &err), 0);
+	CHECK_INT((int)m.n_made, 2);
+	tr_app_key_memo_key(&m, fmt, 0, c);
+	CHECK(strcmp(c, a) != 0);
+done:
+	tr_app_exporter_free(x);
+	tr_app_key_memo_release(&m);
+	tr_db_key_row_release(&k);
+	tr_version_free(v);
+	tr_submission_free(s);
 	testdb_drop(db);
 }
