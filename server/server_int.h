@@ -54,7 +54,9 @@ struct tr_slot {
 	/* Export downloads, least recently used out first, keyed by what
 	 * their bytes depend on: "slug@version/format[-variant]/" and the
 	 * export cache's key (server/download.c); the tag is the ETag.
-	 * exp_memo: the inputs of the last key made, and their hash. */
+	 * exp_memo: the last version's head and key inputs (one
+	 * statement a request, compared with the last row), the key's
+	 * base and the keys made from it (app/app.h). */
 	struct tr_bcache	 exp;
 	struct tr_app_key_memo	 exp_memo;
 };
