@@ -170,30 +170,40 @@ int	tr_app_exporter_open(struct tr_app_exporter **out, struct tr_db *db,
 	    const struct tr_version *v, int load_flags, const char *slug,
 	    int flags, const struct tr_export_format *const *fmt, size_t n,
 	    int opts, struct tr_err *err);
-/* A server worker's memo of the last version it keyed a download of:
- * its head and the key's other inputs as the registry held them at the
- * last call (db/cache.h, struct tr_db_key_row: one statement), the
- * image plugin's identity generation, the hash of all of them (the
- * key's base) and the last keys made from it per format and flags.
- * tr_app_key_memo_get reads the row again and compares it, column by
- * column, with the last one (and the plugin's generation with the last
- * one): when nothing changed, nothing is allocated or hashed and the
- * keys are the ones made before.  Initialised by tr_app_key_memo_init,
- * freed by tr_app_key_memo_release; one caller at a time. */
-#define TR_APP_KEY_MEMO_KEYS	8
-struct tr_app_key_memo {
+/* A server worker's memo of the last versions it keyed downloads of
+ * (up to TR_APP_KEY_MEMO_VERSIONS, the least recently used replaced):
+ * for each, its head and the key's other inputs as the registry held
+ * them at the last call (db/cache.h, struct tr_db_key_row: one
+ * statement), the image plugin's identity generation, the hash of all
+ * of them (the key's base) and the last keys made from it per format
+ * and flags.  tr_app_key_memo_get reads the row again and compares it,
+ * column by column, with that version's last one (and the plugin's
+ * generation with the last one): when nothing changed, nothing is
+ * allocated or hashed and the keys are the ones made before.
+ * Initialised by tr_app_key_memo_init, freed by
+ * tr_app_key_memo_release; one caller at a time. */
+#define TR_APP_KEY_MEMO_KEYS		8
+#define TR_APP_KEY_MEMO_VERSIONS	4
+struct tr_app_key_ver {
 	struct tr_db_key_row	 kr;
 	unsigned long		 plugin_gen;
 	struct tr_sha256	 base;
 	int			 valid;
+	unsigned long		 used;		/* the memo's tick */
 	struct {
 		const struct tr_export_format *fmt;
 		int		 flags;
 		char		 hex[TR_SHA256_HEX];
 	}			 key[TR_APP_KEY_MEMO_KEYS];
 	size_t			 n_key, next_key;
-	/* How often the base was made again (the inputs had changed) and
-	 * how often the memo held it (for tests and profiles). */
+};
+struct tr_app_key_memo {
+	struct tr_app_key_ver	 ver[TR_APP_KEY_MEMO_VERSIONS];
+	size_t			 cur;		/* of the last get */
+	unsigned long		 tick;
+	/* How often a base was made again (the inputs had changed, or the
+	 * version was not held) and how often the memo held it (for tests
+	 * and profiles). */
 	unsigned long		 n_made, n_same;
 };
 void	tr_app_key_memo_init(struct tr_app_key_memo *m);
@@ -205,12 +215,12 @@ int	tr_app_key_memo_get(struct tr_app_key_memo *m, struct tr_db *db,
 	    const char *slug, int version, const struct tr_version **head,
 	    struct tr_err *err);
 /* The export cache's key (64 hex digits) of format fmt with flags of
- * m's version: what tr_app_exporter_key of an exporter of that version
+ * the version of m's last get: what tr_app_exporter_key of an exporter of that version
  * gives. */
 void	tr_app_key_memo_key(struct tr_app_key_memo *m,
 	    const struct tr_export_format *fmt, int flags,
 	    char hex[TR_SHA256_HEX]);
-/* tr_app_exporter_open of m's version (its head, loaded with
+/* tr_app_exporter_open of the version of m's last get (its head, loaded with
  * TR_DB_LOAD_HEAD, borrowed from m: m is not to be read again before
  * the exporter is freed), with the key's base taken from m instead of
  * read and made again. */

@@ -159,16 +159,42 @@ key_base_read(struct tr_app_exporter *x, struct tr_err *err)
 void
 tr_app_key_memo_init(struct tr_app_key_memo *m)
 {
+	size_t i;
+
 	memset(m, 0, sizeof(*m));
-	tr_db_key_row_init(&m->kr);
+	for (i = 0; i < TR_APP_KEY_MEMO_VERSIONS; i++)
+		tr_db_key_row_init(&m->ver[i].kr);
 }
 
 void
 tr_app_key_memo_release(struct tr_app_key_memo *m)
 {
-	tr_db_key_row_release(&m->kr);
-	m->valid = 0;
-	m->n_key = 0;
+	size_t i;
+
+	for (i = 0; i < TR_APP_KEY_MEMO_VERSIONS; i++) {
+		tr_db_key_row_release(&m->ver[i].kr);
+		m->ver[i].valid = 0;
+		m->ver[i].n_key = 0;
+	}
+}
+
+/* The entry of slug@version in m, else the least recently used one. */
+static size_t
+memo_slot(const struct tr_app_key_memo *m, const char *slug, int version)
+{
+	size_t i, old = 0;
+
+	for (i = 0; i < TR_APP_KEY_MEMO_VERSIONS; i++) {
+		const struct tr_app_key_ver *s = &m->ver[i];
+
+		if (s->valid && version != 0 && s->kr.head->version == version &&
+		    s->kr.head->sub.product_slug != NULL &&
+		    strcmp(s->kr.head->sub.product_slug, slug) == 0)
+			return i;
+		if (s->used < m->ver[old].used)
+			old = i;
+	}
+	return old;
 }
 
 int
@@ -176,30 +202,34 @@ tr_app_key_memo_get(struct tr_app_key_memo *m, struct tr_db *db,
     const char *slug, int version, const struct tr_version **head,
     struct tr_err *err)
 {
+	struct tr_app_key_ver *s;
 	char plugin[4300];
 	unsigned long gen;
 	int rc, changed;
 
 	*head = NULL;
-	if ((rc = tr_db_export_key_row(db, slug, version, &m->kr, &changed,
+	m->cur = memo_slot(m, slug, version);
+	s = &m->ver[m->cur];
+	s->used = ++m->tick;
+	if ((rc = tr_db_export_key_row(db, slug, version, &s->kr, &changed,
 	    err)) < 0) {
 		if (rc != TR_ENOTFOUND)
-			m->valid = 0;	/* the row was emptied */
+			s->valid = 0;	/* the row was emptied */
 		return rc;
 	}
 	/* The plugin's identity: its generation alone, no copy, when the
 	 * row is the same (it changes only with the generation). */
 	gen = tr_image_plugin_id(NULL, 0);
-	if (changed || !m->valid || gen != m->plugin_gen) {
+	if (changed || !s->valid || gen != s->plugin_gen) {
 		gen = tr_image_plugin_id(plugin, sizeof(plugin));
-		key_base(&m->base, db, slug, m->kr.head, &m->kr.in, plugin);
-		m->plugin_gen = gen;
-		m->valid = 1;
-		m->n_key = m->next_key = 0;
+		key_base(&s->base, db, slug, s->kr.head, &s->kr.in, plugin);
+		s->plugin_gen = gen;
+		s->valid = 1;
+		s->n_key = s->next_key = 0;
 		m->n_made++;
 	} else
 		m->n_same++;
-	*head = m->kr.head;
+	*head = s->kr.head;
 	return 0;
 }
 
@@ -226,22 +256,23 @@ void
 tr_app_key_memo_key(struct tr_app_key_memo *m,
     const struct tr_export_format *fmt, int flags, char hex[TR_SHA256_HEX])
 {
+	struct tr_app_key_ver *s = &m->ver[m->cur];
 	size_t i;
 
-	assert(m->valid);
-	for (i = 0; i < m->n_key; i++)
-		if (m->key[i].fmt == fmt && m->key[i].flags == flags) {
-			memcpy(hex, m->key[i].hex, TR_SHA256_HEX);
+	assert(s->valid);
+	for (i = 0; i < s->n_key; i++)
+		if (s->key[i].fmt == fmt && s->key[i].flags == flags) {
+			memcpy(hex, s->key[i].hex, TR_SHA256_HEX);
 			return;
 		}
-	key_of(&m->base, fmt, flags, hex);
-	i = m->next_key;
-	m->next_key = (m->next_key + 1) % TR_APP_KEY_MEMO_KEYS;
-	if (m->n_key < TR_APP_KEY_MEMO_KEYS)
-		m->n_key++;
-	m->key[i].fmt = fmt;
-	m->key[i].flags = flags;
-	memcpy(m->key[i].hex, hex, TR_SHA256_HEX);
+	key_of(&s->base, fmt, flags, hex);
+	i = s->next_key;
+	s->next_key = (s->next_key + 1) % TR_APP_KEY_MEMO_KEYS;
+	if (s->n_key < TR_APP_KEY_MEMO_KEYS)
+		s->n_key++;
+	s->key[i].fmt = fmt;
+	s->key[i].flags = flags;
+	memcpy(s->key[i].hex, hex, TR_SHA256_HEX);
 }
 
 /* The media types the writers give (a static string each, as struct
@@ -423,14 +454,15 @@ tr_app_exporter_open_memo(struct tr_app_exporter **out, struct tr_db *db,
     const struct tr_export_format *const *fmt, size_t n, int opts,
     struct tr_err *err)
 {
+	const struct tr_app_key_ver *s = &m->ver[m->cur];
 	int rc;
 
-	assert(m->valid && m->kr.head != NULL);
-	if ((rc = exporter_new(out, db, m->kr.head, TR_DB_LOAD_HEAD, slug,
+	assert(s->valid && s->kr.head != NULL);
+	if ((rc = exporter_new(out, db, s->kr.head, TR_DB_LOAD_HEAD, slug,
 	    flags, fmt, n, opts, err)) < 0)
 		return rc;
-	(*out)->base = m->base;
-	(*out)->plugin_gen = m->plugin_gen;
+	(*out)->base = s->base;
+	(*out)->plugin_gen = s->plugin_gen;
 	return 0;
 }
 

@@ -578,6 +578,26 @@ db_key_row_compares(void)
 	CHECK_INT((int)m.n_made, 2);
 	tr_app_key_memo_key(&m, fmt, 0, c);
 	CHECK(strcmp(c, a) != 0);
+	/* Two versions in turn: each keyed once, then held (the memo keeps
+	 * several); each its own key. */
+	CHECK_INT(tr_db_submit(db, s, "test", &version, &err), 0);
+	CHECK_INT(version, 2);
+	CHECK_INT(tr_app_key_memo_get(&m, db, "panel", 2, &h, &err), 0);
+	CHECK(h != NULL && h->version == 2);
+	tr_app_key_memo_key(&m, fmt, 0, b);
+	CHECK(strcmp(b, c) != 0);
+	CHECK_INT((int)m.n_made, 3);
+	CHECK_INT(tr_app_key_memo_get(&m, db, "panel", 1, &h, &err), 0);
+	CHECK(h != NULL && h->version == 1);
+	tr_app_key_memo_key(&m, fmt, 0, a);
+	CHECK_STR(a, c);
+	CHECK_INT(tr_app_key_memo_get(&m, db, "panel", 2, &h, &err), 0);
+	tr_app_key_memo_key(&m, fmt, 0, a);
+	CHECK_STR(a, b);
+	CHECK_INT((int)m.n_made, 3);
+	CHECK_INT((int)m.n_same, 3);
+	CHECK_INT(tr_app_key_memo_get(&m, db, "panel", 3, &h, &err),
+	    TR_ENOTFOUND);
 done:
 	tr_app_exporter_free(x);
 	tr_app_key_memo_release(&m);
