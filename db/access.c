@@ -511,9 +511,7 @@ find_version(struct tr_db *db, const char *slug, int version, int64_t *id,
 	    (int64_t)version)) < 0 || (rc = tr_db__step(db, st, err)) < 0)
 		goto done;
 	if (rc == 0) {
-		rc = version ? tr_err_set(err, TR_ENOTFOUND, "no version %d of "
-		    "product '%s'", version, slug) :
-		    tr_err_set(err, TR_ENOTFOUND, "no product '%s'", slug);
+		rc = tr_db__no_version(err, slug, version);
 		goto done;
 	}
 	*id = db->eng->column_int(st, 0);

@@ -304,9 +304,7 @@ tr_db_export_key_row(struct tr_db *db, const char *slug, int version,
 	    (rc = tr_db__step(db, st, err)) < 0)
 		goto fail;
 	if (rc == 0) {
-		rc = version ? tr_err_set(err, TR_ENOTFOUND, "no version %d of "
-		    "product '%s'", version, slug) :
-		    tr_err_set(err, TR_ENOTFOUND, "no product '%s'", slug);
+		rc = tr_db__no_version(err, slug, version);
 		tr_db__finalize(db, st);
 		return rc;
 	}

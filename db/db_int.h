@@ -106,6 +106,9 @@ int	tr_db__run(struct tr_db *db, struct tr_err *err, int64_t *id,
 struct tr_version;
 void	tr_db__head_from_row(struct tr_db *db, struct tr_stmt *st,
 	    const char *slug, struct tr_version *v, int64_t *product_id);
+/* TR_ENOTFOUND naming what a (slug, version) lookup did not find:
+ * version 0 means the product's latest. */
+int	tr_db__no_version(struct tr_err *err, const char *slug, int version);
 
 /* Column i as a malloc'ed string, NULL for SQL NULL (or no memory). */
 char	*tr_db__col_dup(struct tr_db *db, struct tr_stmt *st, int i);

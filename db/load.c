@@ -612,6 +612,15 @@ done:
 	return rc < 0 ? rc : 0;
 }
 
+int
+tr_db__no_version(struct tr_err *err, const char *slug, int version)
+{
+	if (version)
+		return tr_err_set(err, TR_ENOTFOUND, "no version %d of "
+		    "product '%s'", version, slug);
+	return tr_err_set(err, TR_ENOTFOUND, "no product '%s'", slug);
+}
+
 void
 tr_db__head_from_row(struct tr_db *db, struct tr_stmt *st, const char *slug,
     struct tr_version *v, int64_t *product_id)
@@ -657,9 +666,7 @@ load_head(struct tr_db *db, const char *slug, int version,
 	if ((rc = tr_db__step(db, st, err)) < 0)
 		goto done;
 	if (rc == 0) {
-		rc = version ? tr_err_set(err, TR_ENOTFOUND, "no version %d of "
-		    "product '%s'", version, slug) :
-		    tr_err_set(err, TR_ENOTFOUND, "no product '%s'", slug);
+		rc = tr_db__no_version(err, slug, version);
 		goto done;
 	}
 	tr_db__head_from_row(db, st, slug, v, product_id);
