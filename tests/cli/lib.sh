@@ -62,6 +62,35 @@ bsdf_product() {
 EOF
 }
 
+# dark_product DIR [NAME]: DIR is a copy of the example ($EX) with the
+# sphere curve's values halved, as product dark-panel (named NAME, else
+# "Dark Panel") of manufacturer umbra.
+dark_product() {
+	cp -R "$EX" "$1"
+	awk -F, '/^#/ || /theta/ { print; next }
+	    { printf "%s,%.5f,%.5f\n", $1, $2 / 2, $3 / 2 }' "$EX/sphere.csv" \
+	    >"$1/sphere.csv"
+	jq --arg n "${2:-Dark Panel}" '.product.slug = "dark-panel" |
+	    .product.name = $n |
+	    .manufacturer.slug = "umbra" | .manufacturer.name = "Umbra Ltd"' \
+	    "$EX/manifest.json" >"$1/manifest.json"
+}
+
+# sql_version DB: product old-panel of Old Co with a version 1 stored in
+# SQL, behind transreg's back (no QA run, no files).
+sql_version() {
+	dbsql "$1" "INSERT INTO manufacturer (slug, name, created_at) VALUES
+	    ('old-co', 'Old Co', '2026-01-01T00:00:00Z')"
+	dbsql "$1" "INSERT INTO product (slug, manufacturer_id, created_at)
+	    SELECT 'old-panel', id, '2026-01-01T00:00:00Z' FROM manufacturer
+	    WHERE slug = 'old-co'"
+	dbsql "$1" "INSERT INTO product_version (product_id, version, name,
+	    type, submitter, created_at, content_sha256, manifest_json)
+	    SELECT id, 1, 'Old Panel', 'translucent-panel', 'cli:old',
+	    '2026-01-01T00:00:00Z', 'h', '{}' FROM product
+	    WHERE slug = 'old-panel'"
+}
+
 # The engine of registry $1: true when it is a PostgreSQL URI.
 is_pg() {
 	case $1 in postgresql://* | postgres://*) return 0 ;; esac

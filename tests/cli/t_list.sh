@@ -6,13 +6,7 @@
 db=$(newdb)
 tr --db "$db" init
 tr --db "$db" submit "$EX/manifest.json"
-cp -R "$EX" "$T/dark"
-awk -F, '/^#/ || /theta/ { print; next }
-    { printf "%s,%.5f,%.5f\n", $1, $2 / 2, $3 / 2 }' "$EX/sphere.csv" \
-    >"$T/dark/sphere.csv"
-jq '.product.slug = "dark-panel" | .product.name = "Dark Panel" |
-    .manufacturer.slug = "umbra" | .manufacturer.name = "Umbra Ltd"' \
-    "$EX/manifest.json" >"$T/dark/manifest.json"
+dark_product "$T/dark"
 tr --db "$db" submit "$T/dark/manifest.json"
 jq '.product.slug = "weave-1" | .product.name = "Weave One" |
     .product.type = "fabric"' "$EX/manifest.json" >"$T/fab.json"

@@ -29,13 +29,7 @@ tr --db "$db" token create --role reviewer --name rev
 REV=$(cat "$T/out")
 check "a reviewer's token" [ -n "$REV" ]
 
-cp -R "$EX" "$T/dark"
-awk -F, '/^#/ || /theta/ { print; next }
-    { printf "%s,%.5f,%.5f\n", $1, $2 / 2, $3 / 2 }' "$EX/sphere.csv" \
-    >"$T/dark/sphere.csv"
-jq '.product.slug = "dark-panel" | .product.name = "Dark Panel" |
-    .manufacturer.slug = "umbra" | .manufacturer.name = "Umbra Ltd"' \
-    "$EX/manifest.json" >"$T/dark/manifest.json"
+dark_product "$T/dark"
 bsdf_product "$T/xml" "$fx/2011-SA1.XML" sa1 "SA1 Blind"
 # Products with one version each, to get runs put in by SQL.
 for s in far-panel edge-panel strict-panel param-panel; do
@@ -111,15 +105,7 @@ d=$(derived_of edge-panel 1 | jq -c '.t_normal.value = 0.12345')
 check "edge-panel@1: a run with T(0) 0.12345 added" \
     add_run edge-panel 1 "$ruleset" "$d"
 # A version stored in SQL, behind transreg's back: no QA run.
-dbsql "$db" "INSERT INTO manufacturer (slug, name, created_at) VALUES
-    ('old-co', 'Old Co', '2026-01-01T00:00:00Z')"
-dbsql "$db" "INSERT INTO product (slug, manufacturer_id, created_at)
-    SELECT 'old-panel', id, '2026-01-01T00:00:00Z' FROM manufacturer
-    WHERE slug = 'old-co'"
-dbsql "$db" "INSERT INTO product_version (product_id, version, name, type,
-    submitter, created_at, content_sha256, manifest_json) SELECT id, 1,
-    'Old Panel', 'translucent-panel', 'cli:old', '2026-01-01T00:00:00Z',
-    'h', '{}' FROM product WHERE slug = 'old-panel'"
+sql_version "$db"
 check "old-panel@1 has no QA run" [ -z "$(run_of old-panel 1)" ]
 
 "$TRANSREG_BIN" --db "$db" serve --listen 127.0.0.1:0 --threads 2 \

@@ -43,13 +43,7 @@ check "tokens" [ -n "$REV" -a -n "$LUM" -a -n "$UMB" ]
 
 # The products: the example (lumen-panels) in five versions, a darker
 # copy by umbra, a fabric copy by lumen-panels, a BSDF XML product.
-cp -R "$EX" "$T/dark"
-awk -F, '/^#/ || /theta/ { print; next }
-    { printf "%s,%.5f,%.5f\n", $1, $2 / 2, $3 / 2 }' "$EX/sphere.csv" \
-    >"$T/dark/sphere.csv"
-jq '.product.slug = "dark-panel" | .product.name = "Dark Panel Éclat" |
-    .manufacturer.slug = "umbra" | .manufacturer.name = "Umbra Ltd"' \
-    "$EX/manifest.json" >"$T/dark/manifest.json"
+dark_product "$T/dark" "Dark Panel Éclat"
 cp -R "$EX" "$T/fab"
 jq '.product.slug = "weave-1" | .product.name = "Weave One" |
     .product.type = "fabric"' "$EX/manifest.json" >"$T/fab/manifest.json"
@@ -358,15 +352,7 @@ total() {
 }
 
 # A product stored in SQL, behind transreg's back: no QA run.
-dbsql "$db" "INSERT INTO manufacturer (slug, name, created_at) VALUES
-    ('old-co', 'Old Co', '2026-01-01T00:00:00Z')"
-dbsql "$db" "INSERT INTO product (slug, manufacturer_id, created_at)
-    SELECT 'old-panel', id, '2026-01-01T00:00:00Z' FROM manufacturer
-    WHERE slug = 'old-co'"
-dbsql "$db" "INSERT INTO product_version (product_id, version, name, type,
-    submitter, created_at, content_sha256, manifest_json) SELECT id, 1,
-    'Old Panel', 'translucent-panel', 'cli:old', '2026-01-01T00:00:00Z',
-    'h', '{}' FROM product WHERE slug = 'old-panel'"
+sql_version "$db"
 compare submitted
 check "submitted: the reviewer sees five products, umbra one, a reader none" \
     [ "$(total "$REV" "")" = 5 -a "$(total "$UMB" "")" = 1 -a \
