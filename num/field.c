@@ -272,24 +272,152 @@ n_at_least(const double *cp, int m, double st, double ct, double c)
 	return m - lo;
 }
 
+/* The same count as n_at_least, found from a guess h (0..m) of the first
+ * b at or above c: a monotone predicate has one boundary, so a gallop
+ * from h that brackets it and the bisection of the bracket find the same
+ * b as a bisection of all of 0..m, each test the same expression.  The
+ * boundary of one sub-cell row is mostly within a step of the last
+ * row's, so this tests about 2 instead of log2(m) + 1. */
+static int
+first_at_least(const double *cp, int m, double st, double ct, double c,
+    int h)
+{
+	int lo, hi, step = 1;
+
+	if (h >= m || st * cp[h] + ct >= c) {
+		hi = h >= m ? m : h;	/* the boundary is at or below hi */
+		for (;;) {
+			lo = hi - step;
+			if (lo < 0) {
+				lo = 0;
+				break;
+			}
+			if (!(st * cp[lo] + ct >= c)) {
+				lo++;
+				break;
+			}
+			hi = lo;
+			step *= 2;
+		}
+	} else {
+		lo = h + 1;		/* the boundary is above h */
+		for (;;) {
+			hi = lo + step - 1;
+			if (hi >= m) {
+				hi = m;
+				break;
+			}
+			if (st * cp[hi] + ct >= c)
+				break;
+			lo = hi + 1;
+			step *= 2;
+		}
+	}
+	while (lo < hi) {
+		int mid = lo + (hi - lo) / 2;
+
+		if (st * cp[mid] + ct >= c)
+			hi = mid;
+		else
+			lo = mid + 1;
+	}
+	return lo;
+}
+
+/* The sorted column cosines of the split cells met so far in one pass
+ * (the same cell columns, (ph_lo, span, m) bit for bit, give the same
+ * arguments and so the same cosines), an open-addressed table. */
+#define COLS_SLOTS	256		/* a power of 2 */
+struct cols {
+	uint64_t	key_lo[COLS_SLOTS], key_span[COLS_SLOTS];
+	int		m[COLS_SLOTS];	/* 0: empty */
+	int		used;
+	double		cp[COLS_SLOTS][SUB];
+};
+
+static uint64_t
+dbits(double x)
+{
+	uint64_t u;
+
+	memcpy(&u, &x, sizeof(u));
+	return u;
+}
+
 /* The integrals of nr regions around one axis, region i the directions
  * at (r_in[i], r_out[i]] degrees from it, in one pass over the cells:
  * each region's sum is the same, term by term and in the same order, as
  * a pass of its own would make, and a cell crossing the boundaries of
  * several regions is split into sub-cells once. */
 #define NR_MAX	2
+
+/* Cell c's m sub-cell column cosines about axis, sorted ascending. */
+static void
+cols_make(const struct tr_num_cell *c, const double *axis, int m,
+    double *cp)
+{
+	double span = c->ph_hi - c->ph_lo;
+	int b;
+
+	for (b = 0; b < m; b++) {
+		double ph = (c->ph_lo + (b + 0.5) * span / m) * TR_NUM_D2R;
+
+		cp[b] = axis[0] * cos(ph) + axis[1] * sin(ph);
+	}
+	sort_small(cp, m);
+}
+
+/* cols_make's values for cell c from the table t (made once for the
+ * same ph_lo, span and m) or made now and kept while there is room. */
+static const double *
+cols_get(struct cols *t, const struct tr_num_cell *c, const double *axis,
+    int m, double *scratch)
+{
+	uint64_t klo = dbits(c->ph_lo), ksp = dbits(c->ph_hi - c->ph_lo);
+	uint64_t h = (klo * 0x9e3779b97f4a7c15u) ^ (ksp * 0xc2b2ae3d27d4eb4fu) ^
+	    (uint64_t)m;
+	size_t i = (size_t)(h >> 40) & (COLS_SLOTS - 1);
+
+	for (;; i = (i + 1) & (COLS_SLOTS - 1)) {
+		if (t->m[i] == 0)
+			break;
+		if (t->m[i] == m && t->key_lo[i] == klo && t->key_span[i] == ksp)
+			return t->cp[i];
+	}
+	if (t->used >= COLS_SLOTS / 2) {	/* full: make, do not keep */
+		cols_make(c, axis, m, scratch);
+		return scratch;
+	}
+	t->used++;
+	t->m[i] = m;
+	t->key_lo[i] = klo;
+	t->key_span[i] = ksp;
+	cols_make(c, axis, m, t->cp[i]);
+	return t->cp[i];
+}
+
+/* The integrals of nr regions around one axis, region i the directions
+ * at (r_in[i], r_out[i]] degrees from it, in one pass over the cells:
+ * each region's sum is the same, term by term and in the same order, as
+ * a pass of its own would make, and a cell crossing the boundaries of
+ * several regions is split into sub-cells once.  way 0 is the plain
+ * code (each split cell's columns made, each count a bisection of all
+ * columns); way 1 (what the library uses) keeps the columns of a pass in
+ * a table and starts each row's counts from the last row's: the same
+ * bits (test num_cones_way_same). */
 static int
 cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
     double theta_c_deg, double phi_c_deg, const double *r_in_deg,
     const double *r_out_deg, int nr, double *integral, double *lambda_sr,
-    struct tr_err *err)
+    int way, struct tr_err *err)
 {
 	struct tr_num_eval e;
 	struct tr_num_cell c;
+	struct cols *tab = NULL;
 	double axis[3], v[3], rin[NR_MAX], rout[NR_MAX], cout[NR_MAX];
 	double cin[NR_MAX], sum[NR_MAX], lam[NR_MAX];
 	size_t k, nc;
-	int rc, a, b, i;
+	int rc, a, i;
 
 	assert(nr >= 1 && nr <= NR_MAX);
 	if ((rc = tr_num_eval_init(&e, q, inc, err)) < 0)
@@ -304,7 +432,8 @@ cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
 	}
 	nc = tr_num_n_cells(q);
 	for (k = 0; k < nc; k++) {
-		double d, rad, lcell, frac[NR_MAX], cp[SUB];
+		double d, rad, lcell, frac[NR_MAX], cpb[SUB];
+		const double *cp = cpb;
 		int use[NR_MAX], any = 0, split = 0, resolved = 0;
 		int inside[NR_MAX] = { 0 }, m = 0;
 
@@ -344,18 +473,29 @@ cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
 		if (split) {
 			double u0 = pow(sin(c.th_lo * TR_NUM_D2R), 2);
 			double u1 = pow(sin(c.th_hi * TR_NUM_D2R), 2);
-			double span = c.ph_hi - c.ph_lo;
+			int hout[NR_MAX], hin[NR_MAX];
 
 			m = sub_count(&c);
 			/* Equal-Lambda sub-cells: uniform in sin^2 theta and
 			 * phi; inside when cos(r_out) <= dot < cos(r_in). */
-			for (b = 0; b < m; b++) {
-				double ph = (c.ph_lo + (b + 0.5) * span / m) *
-				    TR_NUM_D2R;
-
-				cp[b] = axis[0] * cos(ph) + axis[1] * sin(ph);
+			if (way == 0)
+				cols_make(&c, axis, m, cpb);
+			else {
+				if (tab == NULL) {
+					if ((tab = malloc(sizeof(*tab))) ==
+					    NULL) {
+						tr_num_eval_release(&e);
+						return tr_err_set(err,
+						    TR_ENOMEM,
+						    "out of memory");
+					}
+					memset(tab->m, 0, sizeof(tab->m));
+					tab->used = 0;
+				}
+				cp = cols_get(tab, &c, axis, m, cpb);
 			}
-			sort_small(cp, m);
+			for (i = 0; i < nr; i++)
+				hout[i] = hin[i] = m;
 			for (a = 0; a < m; a++) {
 				double u = u0 + (a + 0.5) * (u1 - u0) / m;
 				double st = sqrt(u), ct = sqrt(1 - u) * axis[2];
@@ -365,8 +505,17 @@ cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
 
 					if (!use[i] || frac[i] >= 0)
 						continue;
-					in = n_at_least(cp, m, st, ct, cout[i]) -
-					    n_at_least(cp, m, st, ct, cin[i]);
+					if (way == 0)
+						in = n_at_least(cp, m, st, ct,
+						    cout[i]) - n_at_least(cp, m,
+						    st, ct, cin[i]);
+					else {
+						hout[i] = first_at_least(cp, m,
+						    st, ct, cout[i], hout[i]);
+						hin[i] = first_at_least(cp, m,
+						    st, ct, cin[i], hin[i]);
+						in = hin[i] - hout[i];
+					}
 					inside[i] += in > 0 ? in : 0;
 				}
 			}
@@ -382,6 +531,7 @@ cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
 			lam[i] += lcell * frac[i];
 		}
 	}
+	free(tab);
 	tr_num_eval_release(&e);
 	for (i = 0; i < nr; i++) {
 		integral[i] = sum[i];
@@ -398,7 +548,27 @@ tr_num_cone_integral(const struct tr_num_quad *q,
     struct tr_err *err)
 {
 	return cones(q, inc, theta_c_deg, phi_c_deg, &r_in_deg, &r_out_deg,
-	    1, integral, lambda_sr, err);
+	    1, integral, lambda_sr, 1, err);
+}
+
+int
+tr_num__cone_annulus_way(const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
+    double r_cone_deg, double r_out_deg, double *cone, double *cone_sr,
+    double *annulus, double *annulus_sr, int way, struct tr_err *err)
+{
+	double r_in[2] = { -1, r_cone_deg }, r_out[2] = { r_cone_deg, r_out_deg };
+	double in[2], sr[2];
+	int rc;
+
+	if ((rc = cones(q, inc, theta_c_deg, phi_c_deg, r_in, r_out, 2, in,
+	    sr, way, err)) < 0)
+		return rc;
+	*cone = in[0];
+	*cone_sr = sr[0];
+	*annulus = in[1];
+	*annulus_sr = sr[1];
+	return 0;
 }
 
 int
@@ -407,18 +577,8 @@ tr_num_cone_annulus(const struct tr_num_quad *q,
     double r_cone_deg, double r_out_deg, double *cone, double *cone_sr,
     double *annulus, double *annulus_sr, struct tr_err *err)
 {
-	double r_in[2] = { -1, r_cone_deg }, r_out[2] = { r_cone_deg, r_out_deg };
-	double in[2], sr[2];
-	int rc;
-
-	if ((rc = cones(q, inc, theta_c_deg, phi_c_deg, r_in, r_out, 2, in,
-	    sr, err)) < 0)
-		return rc;
-	*cone = in[0];
-	*cone_sr = sr[0];
-	*annulus = in[1];
-	*annulus_sr = sr[1];
-	return 0;
+	return tr_num__cone_annulus_way(q, inc, theta_c_deg, phi_c_deg,
+	    r_cone_deg, r_out_deg, cone, cone_sr, annulus, annulus_sr, 1, err);
 }
 
 /* Set p[0..len) to 1 (len >= 1): a cell's run of columns is a few bytes,

@@ -11,6 +11,9 @@
 
 struct tr_err;
 struct tr_num_harm;
+struct tr_num_quad;
+struct tr_num_gap_ws;
+struct tr_incidence;
 
 /* tr_num_harm_fit made the plain way (isa 0: the normal equations in
  * SSE2 code, each sample's basis row made again for the residuals) or
@@ -25,5 +28,16 @@ enum {
 int	tr_num__harm_fit_isa(const double *theta_deg, const double *phi_deg,
 	    const double *value, const size_t *idx, size_t n, int m_max,
 	    int isa, struct tr_num_harm *out, struct tr_err *err);
+
+/* tr_num_cone_annulus made the plain way (way 0: each split cell's
+ * sub-cell columns made again, each count a bisection of all columns) or
+ * as tr_num_cone_annulus does (way 1: the columns of one pass kept by
+ * their cell's bounds, each count started from the last sub-cell row's):
+ * the same bits (test num_cones_way_same). */
+int	tr_num__cone_annulus_way(const struct tr_num_quad *q,
+	    const struct tr_incidence *inc, double theta_c_deg,
+	    double phi_c_deg, double r_cone_deg, double r_out_deg,
+	    double *cone, double *cone_sr, double *annulus,
+	    double *annulus_sr, int way, struct tr_err *err);
 
 #endif

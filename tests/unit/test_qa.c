@@ -836,6 +836,100 @@ num_harm_fit_isa_same(void)
 }
 
 
+/* One random incidence for the kernels' sameness tests: case t % 4 is a
+ * regular lattice (poles and rings of 1 to 10 degrees, phi steps of 2 to
+ * 30, to a random largest theta), a full sector grid, scattered points
+ * (the nearest-sample quadrature) or a lattice whose phi starts off the
+ * grid; the values random (a few zero). */
+static enum tr_layout
+random_incidence(struct tr_incidence *inc, int t, struct model *m)
+{
+	static const double dths[] = { 1, 2.5, 5, 10 };
+	static const double dphs[] = { 2, 5, 7.5, 15, 30 };
+	static const double sdths[] = { 5, 10, 15 };
+	static const double sdphs[] = { 5, 10, 15, 30 };
+	struct tr_err err = TR_ERR_INIT;
+	struct model lm = { .a = 0.3 };
+	double thi = 80 * u01(m), phi = 360 * u01(m);
+	size_t k;
+
+	switch (t % 4) {
+	case 1:
+		fill_sectors(inc, thi, phi, sdths[t / 4 % 3],
+		    sdphs[t / 12 % 4], 0, f_lambert, &lm);
+		break;
+	case 2:
+		CHECK_INT(tr_incidence_alloc(inc, 200 + (size_t)(u01(m) *
+		    800), 0, &err), 0);
+		inc->theta_in_deg = thi;
+		inc->phi_in_deg = phi;
+		for (k = 0; k < inc->n; k++) {
+			inc->theta_deg[k] = 90 * u01(m);
+			inc->phi_deg[k] = 360 * u01(m);
+		}
+		break;
+	default:
+		fill_lattice(inc, thi, phi, dths[t / 4 % 4], 20 + 70 * u01(m),
+		    dphs[t / 16 % 5], f_lambert, &lm);
+		if (t % 4 == 3)
+			for (k = 1; k < inc->n; k++)
+				inc->phi_deg[k] += 1.25;
+		break;
+	}
+	for (k = 0; k < inc->n; k++)
+		inc->value[k] = u01(m) < 0.05 ? 0 : 0.5 * u01(m);
+	return t % 4 == 1 ? TR_LAYOUT_SECTORS : TR_LAYOUT_POINTS;
+}
+
+/* The split check's cone and annulus integrals made the plain way (each
+ * split cell's columns made again, each count a bisection) and as the
+ * library makes them (columns kept per pass, counts from the last row's)
+ * give the same bits: 160 incidences of every quadrature, each about 6
+ * axes (random, on the sample grid, at the pole and the horizon) and
+ * radii (random, on ring spacings, zero, beyond the hemisphere). */
+void
+num_cones_way_same(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct model m = { .rng = 23 };
+	int t, a, nonempty = 0, calls = 0;
+
+	for (t = 0; t < 160; t++) {
+		struct tr_incidence inc;
+		struct tr_num_quad q;
+		enum tr_layout lay;
+
+		memset(&inc, 0, sizeof(inc));
+		lay = random_incidence(&inc, t, &m);
+		CHECK_INT(tr_num_quad_build(&q, &inc, lay, 10, &err), 0);
+		for (a = 0; a < (t % 4 == 2 ? 3 : 7); a++) {
+			double th, ph, rc, ro, o0[4], o1[4];
+			int r0, r1;
+
+			th = a == 0 ? 0 : a == 1 ? 90 : a == 2 ?
+			    5 * floor(18 * u01(&m)) : 89.9 * u01(&m);
+			ph = a < 4 ? 15 * floor(24 * u01(&m)) : 360 * u01(&m);
+			rc = a == 3 ? 0 : a == 4 ? 5 : a == 5 ? 2.5 :
+			    0.3 + 25 * u01(&m);
+			ro = a == 6 ? 120 : rc + (a == 2 ? 0 : 30 * u01(&m));
+			r0 = tr_num__cone_annulus_way(&q, &inc, th, ph, rc, ro,
+			    &o0[0], &o0[1], &o0[2], &o0[3], 0, &err);
+			r1 = tr_num__cone_annulus_way(&q, &inc, th, ph, rc, ro,
+			    &o1[0], &o1[1], &o1[2], &o1[3], 1, &err);
+			CHECK_INT(r0, 0);
+			CHECK_INT(r1, 0);
+			CHECK(memcmp(o0, o1, sizeof(o0)) == 0);
+			calls++;
+			/* both regions met covered cells */
+			nonempty += o0[1] > 0 && o0[3] > 0;
+		}
+		tr_num_quad_release(&q);
+		tr_incidence_release(&inc);
+	}
+	CHECK(calls > 900);
+	CHECK(nonempty > 500);
+}
+
 /* An analytic band function: a radial gradient and harmonics 3, 6, 7. */
 static double
 band_f(double th, double ph)
