@@ -604,16 +604,49 @@ set_ones(unsigned char *p, size_t len)
 	}
 }
 
-/* Mark the test directions (centres of 1-degree cells) inside cell c. */
+/* (int)ceil(x) and (int)floor(x) by truncation: the same integers for
+ * |x| < 2^30 (the truncation is exact there, and is the ceiling or the
+ * floor or one off it by the sign of x - t); beyond, the libm calls. */
+static int
+iceil(double x)
+{
+	int t;
+
+	if (!(x > -1073741824.0 && x < 1073741824.0))
+		return (int)ceil(x);
+	t = (int)x;
+	return (double)t < x ? t + 1 : t;
+}
+
+static int
+ifloor(double x)
+{
+	int t;
+
+	if (!(x > -1073741824.0 && x < 1073741824.0))
+		return (int)floor(x);
+	t = (int)x;
+	return (double)t > x ? t - 1 : t;
+}
+
+/* Mark the test directions (centres of 1-degree cells) inside cell c
+ * (fast: the bounds rounded by iceil and ifloor, the same integers). */
 static void
-mark_cell(unsigned char *cov, const struct tr_num_cell *c)
+mark_cell(unsigned char *cov, const struct tr_num_cell *c, int fast)
 {
 	int i, j, i0, i1, j0, j1;
 
-	i0 = (int)ceil(c->th_lo - 0.5 - EPS_DEG);
-	i1 = (int)floor(c->th_hi - 0.5 + EPS_DEG);
-	j0 = (int)ceil(c->ph_lo - 0.5 - EPS_DEG);
-	j1 = (int)floor(c->ph_hi - 0.5 + EPS_DEG);
+	if (fast) {
+		i0 = iceil(c->th_lo - 0.5 - EPS_DEG);
+		i1 = ifloor(c->th_hi - 0.5 + EPS_DEG);
+		j0 = iceil(c->ph_lo - 0.5 - EPS_DEG);
+		j1 = ifloor(c->ph_hi - 0.5 + EPS_DEG);
+	} else {
+		i0 = (int)ceil(c->th_lo - 0.5 - EPS_DEG);
+		i1 = (int)floor(c->th_hi - 0.5 + EPS_DEG);
+		j0 = (int)ceil(c->ph_lo - 0.5 - EPS_DEG);
+		j1 = (int)floor(c->ph_hi - 0.5 + EPS_DEG);
+	}
 	if (i0 < 0)
 		i0 = 0;
 	if (i1 > TR_NUM__NTH - 1)
@@ -712,18 +745,217 @@ count_covered(const unsigned char *cov, size_t n)
 	return sum;
 }
 
-int
-tr_num_max_gap_ws(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
-    const struct tr_incidence *inc, double *gap_deg)
+/* The cosine of the angle from uncovered test direction (iq, jq) to the
+ * nearest covered one, row by row outwards, given up once best reaches
+ * worst (then the direction cannot lower worst) or no farther row can be
+ * nearer; the rows' nearest covered columns are made on first use. */
+static double
+cell_nearest(struct tr_num_gap_ws *w, unsigned char *row_done, int iq,
+    int jq, double worst)
 {
-	unsigned char *cov = w->cov, *u;
+	const unsigned char *cov = w->cov;
 	short *prv = w->prv, *nxt = w->nxt;
 	const double *st = w->st, *ct = w->ct, *cp = w->cp;
 	const double *cd = w->cp;	/* cos(d degrees), d < 90 */
+	double best = -2;	/* cosine of the nearest angle */
+	int d;
+
+	for (d = 0; d < TR_NUM__NTH; d++) {
+		int side, ir;
+
+		if (best >= cd[d])
+			break;	/* rows this far cannot be nearer */
+		if (best >= worst)
+			break;	/* this cell cannot lower worst */
+		for (side = 0; side < (d ? 2 : 1); side++) {
+			short cand[2];
+			int c;
+
+			ir = side ? iq - d : iq + d;
+			if (ir < 0 || ir >= TR_NUM__NTH)
+				continue;
+			if (!row_done[ir]) {
+				nearest_covered(cov, prv, nxt, ir);
+				row_done[ir] = 1;
+			}
+			cand[0] = prv[ir * TR_NUM__NPH + jq];
+			cand[1] = nxt[ir * TR_NUM__NPH + jq];
+			for (c = 0; c < 2; c++) {
+				double cs;
+				int dj;
+
+				if (cand[c] < 0)
+					continue;
+				dj = abs(cand[c] - jq);
+				cs = ct[iq] * ct[ir] + st[iq] * st[ir] *
+				    cp[dj];
+				if (cs > best)
+					best = cs;
+			}
+		}
+	}
+	return best;
+}
+
+/* The cosine to the nearest covered direction of row iq itself (-2 when
+ * the row has none): the first row cell_nearest always searches, by the
+ * same expression, so a lower bound of its answer. */
+static double
+row_bound(const struct tr_num_gap_ws *w, int iq, int jq)
+{
+	const short *pr = w->prv + iq * TR_NUM__NPH;
+	const short *nx = w->nxt + iq * TR_NUM__NPH;
+	const double *st = w->st, *ct = w->ct, *cp = w->cp;
+	double best = -2, cs;
+
+	if (pr[jq] >= 0) {
+		cs = ct[iq] * ct[iq] + st[iq] * st[iq] * cp[abs(pr[jq] - jq)];
+		if (cs > best)
+			best = cs;
+	}
+	if (nx[jq] >= 0) {
+		cs = ct[iq] * ct[iq] + st[iq] * st[iq] * cp[abs(nx[jq] - jq)];
+		if (cs > best)
+			best = cs;
+	}
+	return best;
+}
+
+/* The cosine of the angle from row iq's test directions to those of row
+ * ir straight above or below them: cell_nearest's term of a column dj =
+ * 0 away, by the same expression. */
+static double
+row_cos(const struct tr_num_gap_ws *w, int iq, int ir)
+{
+	return w->ct[iq] * w->ct[ir] + w->st[iq] * w->st[ir] * w->cp[0];
+}
+
+/* The smallest cell_nearest cosine over the uncovered test directions
+ * (some covered and some not), searching only the directions that a
+ * lower bound of their cosine does not put at or above the smallest so
+ * far (the others' searches would end at or above it and leave it as it
+ * is; the minimum does not depend on the order).  The bounds are terms
+ * cell_nearest is sure to take: its own row's nearest covered columns
+ * (row d = 0 is always searched; when they are within cos(1 degree) they
+ * are the answer); when they are not, the rows next to it that are
+ * covered all along (d = 1 is then searched, and such a row's nearest
+ * covered column is the same column); for a row covered nowhere, the
+ * first rows outwards with any coverage (the nearer ones, empty, leave
+ * best at -2, so the search goes on to them), when one of them is covered
+ * all along.  The direction of the lowest bound is searched first. */
+static double
+gap_bounded(struct tr_num_gap_ws *w, unsigned char *row_done)
+{
+	const unsigned char *cov = w->cov;
+	const double cd1 = w->cp[1];	/* cos(1 degree) */
+	unsigned char full[TR_NUM__NTH], empty[TR_NUM__NTH];
+	double f1[TR_NUM__NTH], fe[TR_NUM__NTH], worst = 1, lo = 3;
+	int i, j, d, ilo = 0, jlo = 0;
+
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		const unsigned char *row = cov + i * TR_NUM__NPH;
+
+		full[i] = memchr(row, 0, TR_NUM__NPH) == NULL;
+		empty[i] = memchr(row, 1, TR_NUM__NPH) == NULL;
+	}
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		f1[i] = fe[i] = -2;
+		if (full[i])
+			continue;
+		if (i > 0 && full[i - 1])
+			f1[i] = fmax(f1[i], row_cos(w, i, i - 1));
+		if (i + 1 < TR_NUM__NTH && full[i + 1])
+			f1[i] = fmax(f1[i], row_cos(w, i, i + 1));
+		if (!empty[i])
+			continue;
+		for (d = 1; d < TR_NUM__NTH; d++) {
+			int a = i - d, b = i + d, hit = 0;
+
+			if (a < 0 && b >= TR_NUM__NTH)
+				break;
+			if (a >= 0 && !empty[a]) {
+				hit = 1;
+				if (full[a])
+					fe[i] = fmax(fe[i], row_cos(w, i, a));
+			}
+			if (b < TR_NUM__NTH && !empty[b]) {
+				hit = 1;
+				if (full[b])
+					fe[i] = fmax(fe[i], row_cos(w, i, b));
+			}
+			if (hit)
+				break;
+		}
+	}
+	/* The lowest bound first. */
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		if (full[i])
+			continue;
+		if (empty[i]) {
+			if (fe[i] < lo) {
+				lo = fe[i];
+				ilo = i;
+				jlo = 0;
+			}
+			continue;
+		}
+		nearest_covered(cov, w->prv, w->nxt, i);
+		row_done[i] = 1;
+		for (j = 0; j < TR_NUM__NPH; j++) {
+			double b;
+
+			if (cov[i * TR_NUM__NPH + j])
+				continue;
+			b = row_bound(w, i, j);
+			if (b < cd1)
+				b = fmax(b, f1[i]);
+			if (b < lo) {
+				lo = b;
+				ilo = i;
+				jlo = j;
+			}
+		}
+	}
+	worst = cell_nearest(w, row_done, ilo, jlo, worst);
+	for (i = 0; i < TR_NUM__NTH; i++) {
+		if (full[i] || (empty[i] && fe[i] >= worst))
+			continue;
+		for (j = 0; j < TR_NUM__NPH; j++) {
+			double best;
+
+			if (cov[i * TR_NUM__NPH + j])
+				continue;
+			if (!empty[i]) {
+				double b = row_bound(w, i, j);
+
+				if (b < cd1)
+					b = fmax(b, f1[i]);
+				if (b >= worst)
+					continue;
+			}
+			best = cell_nearest(w, row_done, i, j, worst);
+			if (best < worst)
+				worst = best;
+		}
+	}
+	return worst;
+}
+
+/* The largest gap: worst, the smallest over the uncovered test
+ * directions of cell_nearest's cosine.  way 0 is the plain search (the
+ * directions in order, each searched); way 1 (what the library uses)
+ * takes the same minimum in fewer steps (gap_bounded), and marks cells
+ * and finds the first covered and uncovered directions without the libm
+ * roundings and the count.  The same bits (test num_max_gap_way_same). */
+int
+tr_num__max_gap_way(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
+    const struct tr_incidence *inc, int way, double *gap_deg)
+{
+	unsigned char *cov = w->cov, *u;
 	double worst = 1;
 	unsigned char row_done[TR_NUM__NTH];	/* prv, nxt filled */
 	size_t k, ncov, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
-	int i, j, d;
+	int i, j;
 
 	memset(cov, 0, ntest);
 	if (q->method == TR_NUM_QUAD_NEAREST) {
@@ -742,64 +974,41 @@ tr_num_max_gap_ws(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
 		e.inc = inc;
 		for (k = 0; k < q->n; k++) {
 			cell_get(&e, k, &c, 1);
-			mark_cell(cov, &c);
+			mark_cell(cov, &c, way);
 		}
 	}
-	ncov = count_covered(cov, ntest);
 	memset(row_done, 0, sizeof(row_done));
-	if (ncov == 0)
-		worst = -1;		/* 180 degrees */
-	for (k = 0; ncov > 0 && ncov < ntest && k < ntest; k++) {
-		int iq, jq;
-		double best = -2;	/* cosine of the nearest angle */
+	if (way == 0) {
+		ncov = count_covered(cov, ntest);
+		if (ncov == 0)
+			worst = -1;		/* 180 degrees */
+		for (k = 0; ncov > 0 && ncov < ntest && k < ntest; k++) {
+			double best;
 
-		/* the next uncovered test direction */
-		if ((u = memchr(cov + k, 0, ntest - k)) == NULL)
-			break;
-		k = (size_t)(u - cov);
-		iq = (int)(k / TR_NUM__NPH);
-		jq = (int)(k % TR_NUM__NPH);
-		for (d = 0; d < TR_NUM__NTH; d++) {
-			int side, ir;
-
-			if (best >= cd[d])
-				break;	/* rows this far cannot be nearer */
-			if (best >= worst)
-				break;	/* this cell cannot lower worst */
-			for (side = 0; side < (d ? 2 : 1); side++) {
-				short cand[2];
-				int c;
-
-				ir = side ? iq - d : iq + d;
-				if (ir < 0 || ir >= TR_NUM__NTH)
-					continue;
-				if (!row_done[ir]) {
-					nearest_covered(cov, prv, nxt, ir);
-					row_done[ir] = 1;
-				}
-				cand[0] = prv[ir * TR_NUM__NPH + jq];
-				cand[1] = nxt[ir * TR_NUM__NPH + jq];
-				for (c = 0; c < 2; c++) {
-					double cs;
-					int dj;
-
-					if (cand[c] < 0)
-						continue;
-					dj = abs(cand[c] - jq);
-					cs = ct[iq] * ct[ir] + st[iq] * st[ir] *
-					    cp[dj];
-					if (cs > best)
-						best = cs;
-				}
-			}
+			/* the next uncovered test direction */
+			if ((u = memchr(cov + k, 0, ntest - k)) == NULL)
+				break;
+			k = (size_t)(u - cov);
+			best = cell_nearest(w, row_done, (int)(k / TR_NUM__NPH),
+			    (int)(k % TR_NUM__NPH), worst);
+			if (best < worst)
+				worst = best;
 		}
-		if (best < worst)
-			worst = best;
-	}
+	} else if (memchr(cov, 1, ntest) == NULL)
+		worst = -1;			/* 180 degrees */
+	else if (memchr(cov, 0, ntest) != NULL)
+		worst = gap_bounded(w, row_done);
 	*gap_deg = 2 * acos(fmax(-1.0, fmin(1.0, worst))) / TR_NUM_D2R;
 	if (*gap_deg > 180)
 		*gap_deg = 180;
 	return 0;
+}
+
+int
+tr_num_max_gap_ws(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
+    const struct tr_incidence *inc, double *gap_deg)
+{
+	return tr_num__max_gap_way(w, q, inc, 1, gap_deg);
 }
 
 int

@@ -39,5 +39,13 @@ int	tr_num__cone_annulus_way(const struct tr_num_quad *q,
 	    double phi_c_deg, double r_cone_deg, double r_out_deg,
 	    double *cone, double *cone_sr, double *annulus,
 	    double *annulus_sr, int way, struct tr_err *err);
+/* tr_num_max_gap_ws searched the plain way (way 0: every uncovered test
+ * direction in order) or as tr_num_max_gap_ws does (way 1: only those
+ * whose own row's nearest covered columns bound them below the largest
+ * gap so far, the lowest bound first): the same bits (test
+ * num_max_gap_way_same). */
+int	tr_num__max_gap_way(struct tr_num_gap_ws *w,
+	    const struct tr_num_quad *q, const struct tr_incidence *inc,
+	    int way, double *gap_deg);
 
 #endif

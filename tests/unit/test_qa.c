@@ -930,6 +930,81 @@ num_cones_way_same(void)
 	CHECK(nonempty > 500);
 }
 
+/* Drop about frac of inc's samples (the pole kept), keeping the rest in
+ * order: holes of every size in any quadrature. */
+static void
+drop_samples(struct tr_incidence *inc, double frac, int sectors,
+    struct model *m)
+{
+	size_t k, n = 0;
+
+	for (k = 0; k < inc->n; k++) {
+		if (k > 0 && u01(m) < frac)
+			continue;
+		inc->theta_deg[n] = inc->theta_deg[k];
+		inc->phi_deg[n] = inc->phi_deg[k];
+		inc->value[n] = inc->value[k];
+		if (sectors) {
+			inc->theta_lo_deg[n] = inc->theta_lo_deg[k];
+			inc->theta_hi_deg[n] = inc->theta_hi_deg[k];
+			inc->phi_lo_deg[n] = inc->phi_lo_deg[k];
+			inc->phi_hi_deg[n] = inc->phi_hi_deg[k];
+		}
+		n++;
+	}
+	inc->n = n;
+}
+
+/* The coverage's largest gap searched the plain way (every uncovered
+ * test direction) and as the library searches (only those its own row
+ * bounds below the gap so far) gives the same bits: 400 incidences of
+ * every quadrature, whole, cut at a random theta, with a few or many
+ * samples dropped (holes of one cell to most of the hemisphere, many
+ * directions at the same distance), a single sample, and a full sector
+ * grid (no hole). */
+void
+num_max_gap_way_same(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_num_gap_ws *w;
+	struct model m = { .rng = 41 };
+	int t, holes = 0, none = 0, big = 0;
+
+	CHECK_INT(tr_num_gap_ws_new(&w, &err), 0);
+	for (t = 0; t < 400; t++) {
+		struct tr_incidence inc;
+		struct tr_num_quad q;
+		enum tr_layout lay;
+		double g0, g1, frac;
+		int r0, r1;
+
+		memset(&inc, 0, sizeof(inc));
+		lay = random_incidence(&inc, t, &m);
+		frac = t % 5 == 0 ? 0 : t % 5 == 1 ? 0.02 : t % 5 == 2 ? 0.3 :
+		    t % 5 == 3 ? 0.9 : 1;
+		drop_samples(&inc, frac, lay == TR_LAYOUT_SECTORS, &m);
+		if (tr_num_quad_build(&q, &inc, lay, 10, &err) < 0) {
+			tr_incidence_release(&inc);
+			continue;
+		}
+		r0 = tr_num__max_gap_way(w, &q, &inc, 0, &g0);
+		r1 = tr_num__max_gap_way(w, &q, &inc, 1, &g1);
+		CHECK_INT(r0, 0);
+		CHECK_INT(r1, 0);
+		CHECK(memcmp(&g0, &g1, sizeof(g0)) == 0);
+		holes += g0 > 0 && g0 < 180;
+		none += g0 == 0;
+		big += g0 > 90;
+		tr_num_quad_release(&q);
+		tr_incidence_release(&inc);
+	}
+	tr_num_gap_ws_free(w);
+	/* The cases had holes, large ones, and no hole. */
+	CHECK(holes > 250);
+	CHECK(big > 20);
+	CHECK(none > 5);
+}
+
 /* An analytic band function: a radial gradient and harmonics 3, 6, 7. */
 static double
 band_f(double th, double ph)
