@@ -629,47 +629,141 @@ ifloor(double x)
 	return (double)t > x ? t - 1 : t;
 }
 
-/* Mark the test directions (centres of 1-degree cells) inside cell c
- * (fast: the bounds rounded by iceil and ifloor, the same integers). */
+/* Columns j0..j1 of row (tr_num_wrap360 of each, at most a circle): one
+ * run, or two when they pass 360. */
 static void
-mark_cell(unsigned char *cov, const struct tr_num_cell *c, int fast)
+mark_cols(unsigned char *row, int j0, int j1)
 {
-	int i, j, i0, i1, j0, j1;
+	int j, len, first;
 
-	if (fast) {
-		i0 = iceil(c->th_lo - 0.5 - EPS_DEG);
-		i1 = ifloor(c->th_hi - 0.5 + EPS_DEG);
-		j0 = iceil(c->ph_lo - 0.5 - EPS_DEG);
-		j1 = ifloor(c->ph_hi - 0.5 + EPS_DEG);
-	} else {
-		i0 = (int)ceil(c->th_lo - 0.5 - EPS_DEG);
-		i1 = (int)floor(c->th_hi - 0.5 + EPS_DEG);
-		j0 = (int)ceil(c->ph_lo - 0.5 - EPS_DEG);
-		j1 = (int)floor(c->ph_hi - 0.5 + EPS_DEG);
-	}
-	if (i0 < 0)
-		i0 = 0;
-	if (i1 > TR_NUM__NTH - 1)
-		i1 = TR_NUM__NTH - 1;
 	if (j1 - j0 >= TR_NUM__NPH)
 		j1 = j0 + TR_NUM__NPH - 1;
 	if (j1 < j0)
 		return;
-	/* Columns j0..j1 around the circle (tr_num_wrap360 of each): one
-	 * run, or two when they pass 360. */
 	j = j0 % TR_NUM__NPH;
 	if (j < 0)
 		j += TR_NUM__NPH;
+	len = j1 - j0 + 1;
+	first = TR_NUM__NPH - j;
+	if (len <= first)
+		set_ones(row + j, (size_t)len);
+	else {
+		set_ones(row + j, (size_t)first);
+		set_ones(row, (size_t)(len - first));
+	}
+}
+
+/* Mark the test directions (centres of 1-degree cells) inside cell c. */
+static void
+mark_cell(unsigned char *cov, const struct tr_num_cell *c)
+{
+	int i, i0, i1, j0, j1;
+
+	i0 = (int)ceil(c->th_lo - 0.5 - EPS_DEG);
+	i1 = (int)floor(c->th_hi - 0.5 + EPS_DEG);
+	j0 = (int)ceil(c->ph_lo - 0.5 - EPS_DEG);
+	j1 = (int)floor(c->ph_hi - 0.5 + EPS_DEG);
+	if (i0 < 0)
+		i0 = 0;
+	if (i1 > TR_NUM__NTH - 1)
+		i1 = TR_NUM__NTH - 1;
+	for (i = i0; i <= i1; i++)
+		mark_cols(cov + i * TR_NUM__NPH, j0, j1);
+}
+
+/* Or row one into rows i0..i1 of cov (a copy into a row still zero). */
+static void
+or_rows(unsigned char *cov, unsigned char *touched, const unsigned char *one,
+    int i0, int i1)
+{
+	int i;
+
 	for (i = i0; i <= i1; i++) {
 		unsigned char *row = cov + i * TR_NUM__NPH;
-		int len = j1 - j0 + 1, first = TR_NUM__NPH - j;
+		size_t j;
 
-		if (len <= first)
-			set_ones(row + j, (size_t)len);
-		else {
-			set_ones(row + j, (size_t)first);
-			set_ones(row, (size_t)(len - first));
+		if (!touched[i]) {
+			memcpy(row, one, TR_NUM__NPH);
+			touched[i] = 1;
+			continue;
 		}
+		for (j = 0; j < TR_NUM__NPH; j += 8) {
+			uint64_t a, b;
+
+			memcpy(&a, row + j, 8);
+			memcpy(&b, one + j, 8);
+			a |= b;
+			memcpy(row + j, &a, 8);
+		}
+	}
+}
+
+/* What mark_cell marks for every cell of q (a lattice or sectors), with
+ * the bounds rounded by iceil and ifloor (the same integers); cells one
+ * after the other with the same rows (a lattice ring's, a band of
+ * sectors) have their columns marked in one row, which is then or-ed
+ * into each of those rows: the same union. */
+static void
+mark_cells_fast(unsigned char *cov, const struct tr_num_quad *q,
+    const struct tr_incidence *inc)
+{
+	unsigned char one[TR_NUM__NPH], touched[TR_NUM__NTH];
+	struct tr_num_eval e;
+	struct tr_num_cell c;
+	size_t k, r;
+	int i0, i1, r0 = 0, r1 = -1;	/* rows of the run in one */
+
+	memset(touched, 0, sizeof(touched));
+	memset(one, 0, sizeof(one));
+	if (q->method != TR_NUM_QUAD_LATTICE) {
+		memset(&e, 0, sizeof(e));	/* no nearest-sample grid */
+		e.q = q;
+		e.inc = inc;
+		for (k = 0; k < q->n; k++) {
+			cell_get(&e, k, &c, 1);
+			i0 = iceil(c.th_lo - 0.5 - EPS_DEG);
+			i1 = ifloor(c.th_hi - 0.5 + EPS_DEG);
+			if (i0 < 0)
+				i0 = 0;
+			if (i1 > TR_NUM__NTH - 1)
+				i1 = TR_NUM__NTH - 1;
+			if (i1 < i0)
+				continue;
+			if (i0 != r0 || i1 != r1) {
+				or_rows(cov, touched, one, r0, r1);
+				memset(one, 0, sizeof(one));
+				r0 = i0;
+				r1 = i1;
+			}
+			mark_cols(one, iceil(c.ph_lo - 0.5 - EPS_DEG),
+			    ifloor(c.ph_hi - 0.5 + EPS_DEG));
+		}
+		or_rows(cov, touched, one, r0, r1);
+		return;
+	}
+	for (r = 0; r < q->n_ring; r++) {
+		const struct tr_num_ring *g = &q->ring[r];
+
+		i0 = iceil(g->lo_deg - 0.5 - EPS_DEG);
+		i1 = ifloor(g->hi_deg - 0.5 + EPS_DEG);
+		if (i0 < 0)
+			i0 = 0;
+		if (i1 > TR_NUM__NTH - 1)
+			i1 = TR_NUM__NTH - 1;
+		if (i1 < i0)
+			continue;
+		memset(one, 0, sizeof(one));
+		for (k = g->start; k < g->start + g->n; k++) {
+			double lo = 0, hi = 360;	/* cell_get's bounds */
+
+			if (g->n != 1) {
+				lo = inc->phi_deg[q->order[k]] - g->dphi_deg / 2;
+				hi = inc->phi_deg[q->order[k]] + g->dphi_deg / 2;
+			}
+			mark_cols(one, iceil(lo - 0.5 - EPS_DEG),
+			    ifloor(hi - 0.5 + EPS_DEG));
+		}
+		or_rows(cov, touched, one, i0, i1);
 	}
 }
 
@@ -969,13 +1063,16 @@ tr_num__max_gap_way(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
 		struct tr_num_eval e;
 		struct tr_num_cell c;
 
-		memset(&e, 0, sizeof(e));	/* no nearest-sample grid */
-		e.q = q;
-		e.inc = inc;
-		for (k = 0; k < q->n; k++) {
-			cell_get(&e, k, &c, 1);
-			mark_cell(cov, &c, way);
-		}
+		if (way == 0) {
+			memset(&e, 0, sizeof(e));  /* no nearest-sample grid */
+			e.q = q;
+			e.inc = inc;
+			for (k = 0; k < q->n; k++) {
+				cell_get(&e, k, &c, 1);
+				mark_cell(cov, &c);
+			}
+		} else
+			mark_cells_fast(cov, q, inc);
 	}
 	memset(row_done, 0, sizeof(row_done));
 	if (way == 0) {
