@@ -327,7 +327,8 @@ first_at_least(const double *cp, int m, double st, double ct, double c,
 /* The sorted column cosines of the split cells met so far in one pass
  * (the same cell columns, (ph_lo, span, m) bit for bit, give the same
  * arguments and so the same cosines), an open-addressed table. */
-#define COLS_SLOTS	256		/* a power of 2 */
+#define COLS_BITS	8
+#define COLS_SLOTS	(1 << COLS_BITS)
 struct cols {
 	uint64_t	key_lo[COLS_SLOTS], key_span[COLS_SLOTS];
 	int		m[COLS_SLOTS];	/* 0: empty */
@@ -344,21 +345,88 @@ dbits(double x)
 	return u;
 }
 
-/* The integrals of nr regions around one axis, region i the directions
- * at (r_in[i], r_out[i]] degrees from it, in one pass over the cells:
- * each region's sum is the same, term by term and in the same order, as
- * a pass of its own would make, and a cell crossing the boundaries of
- * several regions is split into sub-cells once. */
 #define NR_MAX	2
 
-/* Cell c's m sub-cell column cosines about axis, sorted ascending. */
+/* The cosines and sines of the sub-cell columns' azimuths of the split
+ * cells met so far (quad.h), by their cell's ph_lo, span and m bit for
+ * bit (the same arguments, so the same values), open-addressed. */
+#define WS_BITS		10
+#define WS_SLOTS	(1 << WS_BITS)
+struct tr_num_cone_ws {
+	uint64_t	key_lo[WS_SLOTS], key_span[WS_SLOTS];
+	int		m[WS_SLOTS];	/* 0: empty */
+	int		used;
+	double		cs[WS_SLOTS][2][SUB];
+};
+
+int
+tr_num_cone_ws_new(struct tr_num_cone_ws **out, struct tr_err *err)
+{
+	if ((*out = malloc(sizeof(**out))) == NULL)
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	memset((*out)->m, 0, sizeof((*out)->m));
+	(*out)->used = 0;
+	return 0;
+}
+
+void
+tr_num_cone_ws_free(struct tr_num_cone_ws *w)
+{
+	free(w);
+}
+
+/* Slot of key (klo, ksp, m) in a table of 2^bits slots, fewer than half
+ * of them used: the one holding it, else the empty one where it goes. */
+static size_t
+slot_of(const uint64_t *key_lo, const uint64_t *key_span, const int *ms,
+    unsigned bits, uint64_t klo, uint64_t ksp, int m)
+{
+	uint64_t h = (klo * 0x9e3779b97f4a7c15u) ^ (ksp * 0xc2b2ae3d27d4eb4fu) ^
+	    (uint64_t)m;
+	size_t mask = ((size_t)1 << bits) - 1, i = (size_t)(h >> 40) & mask;
+
+	for (;; i = (i + 1) & mask)
+		if (ms[i] == 0 || (ms[i] == m && key_lo[i] == klo &&
+		    key_span[i] == ksp))
+			return i;
+}
+
+/* Cell c's m sub-cell column cosines about axis, sorted ascending; the
+ * columns' cos and sin kept in w when it has them or room for them (the
+ * same calls on the same arguments, so the same values). */
 static void
 cols_make(const struct tr_num_cell *c, const double *axis, int m,
-    double *cp)
+    double *cp, struct tr_num_cone_ws *w)
 {
 	double span = c->ph_hi - c->ph_lo;
 	int b;
 
+	if (w != NULL) {
+		uint64_t klo = dbits(c->ph_lo), ksp = dbits(span);
+		size_t i = slot_of(w->key_lo, w->key_span, w->m, WS_BITS, klo,
+		    ksp, m);
+
+		if (w->m[i] == 0 && w->used < WS_SLOTS / 2) {
+			for (b = 0; b < m; b++) {
+				double ph = (c->ph_lo + (b + 0.5) * span / m) *
+				    TR_NUM_D2R;
+
+				w->cs[i][0][b] = cos(ph);
+				w->cs[i][1][b] = sin(ph);
+			}
+			w->m[i] = m;
+			w->key_lo[i] = klo;
+			w->key_span[i] = ksp;
+			w->used++;
+		}
+		if (w->m[i] != 0) {
+			for (b = 0; b < m; b++)
+				cp[b] = axis[0] * w->cs[i][0][b] + axis[1] *
+				    w->cs[i][1][b];
+			sort_small(cp, m);
+			return;
+		}
+	}
 	for (b = 0; b < m; b++) {
 		double ph = (c->ph_lo + (b + 0.5) * span / m) * TR_NUM_D2R;
 
@@ -371,28 +439,23 @@ cols_make(const struct tr_num_cell *c, const double *axis, int m,
  * same ph_lo, span and m) or made now and kept while there is room. */
 static const double *
 cols_get(struct cols *t, const struct tr_num_cell *c, const double *axis,
-    int m, double *scratch)
+    int m, double *scratch, struct tr_num_cone_ws *w)
 {
 	uint64_t klo = dbits(c->ph_lo), ksp = dbits(c->ph_hi - c->ph_lo);
-	uint64_t h = (klo * 0x9e3779b97f4a7c15u) ^ (ksp * 0xc2b2ae3d27d4eb4fu) ^
-	    (uint64_t)m;
-	size_t i = (size_t)(h >> 40) & (COLS_SLOTS - 1);
+	size_t i = slot_of(t->key_lo, t->key_span, t->m, COLS_BITS, klo, ksp,
+	    m);
 
-	for (;; i = (i + 1) & (COLS_SLOTS - 1)) {
-		if (t->m[i] == 0)
-			break;
-		if (t->m[i] == m && t->key_lo[i] == klo && t->key_span[i] == ksp)
-			return t->cp[i];
-	}
+	if (t->m[i] != 0)
+		return t->cp[i];
 	if (t->used >= COLS_SLOTS / 2) {	/* full: make, do not keep */
-		cols_make(c, axis, m, scratch);
+		cols_make(c, axis, m, scratch, w);
 		return scratch;
 	}
 	t->used++;
 	t->m[i] = m;
 	t->key_lo[i] = klo;
 	t->key_span[i] = ksp;
-	cols_make(c, axis, m, t->cp[i]);
+	cols_make(c, axis, m, t->cp[i], w);
 	return t->cp[i];
 }
 
@@ -409,7 +472,7 @@ static int
 cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
     double theta_c_deg, double phi_c_deg, const double *r_in_deg,
     const double *r_out_deg, int nr, double *integral, double *lambda_sr,
-    int way, struct tr_err *err)
+    int way, struct tr_num_cone_ws *w, struct tr_err *err)
 {
 	struct tr_num_eval e;
 	struct tr_num_cell c;
@@ -479,7 +542,7 @@ cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
 			/* Equal-Lambda sub-cells: uniform in sin^2 theta and
 			 * phi; inside when cos(r_out) <= dot < cos(r_in). */
 			if (way == 0)
-				cols_make(&c, axis, m, cpb);
+				cols_make(&c, axis, m, cpb, NULL);
 			else {
 				if (tab == NULL) {
 					if ((tab = malloc(sizeof(*tab))) ==
@@ -492,7 +555,7 @@ cones(const struct tr_num_quad *q, const struct tr_incidence *inc,
 					memset(tab->m, 0, sizeof(tab->m));
 					tab->used = 0;
 				}
-				cp = cols_get(tab, &c, axis, m, cpb);
+				cp = cols_get(tab, &c, axis, m, cpb, w);
 			}
 			for (i = 0; i < nr; i++)
 				hout[i] = hin[i] = m;
@@ -548,21 +611,22 @@ tr_num_cone_integral(const struct tr_num_quad *q,
     struct tr_err *err)
 {
 	return cones(q, inc, theta_c_deg, phi_c_deg, &r_in_deg, &r_out_deg,
-	    1, integral, lambda_sr, 1, err);
+	    1, integral, lambda_sr, 1, NULL, err);
 }
 
 int
-tr_num__cone_annulus_way(const struct tr_num_quad *q,
-    const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
-    double r_cone_deg, double r_out_deg, double *cone, double *cone_sr,
-    double *annulus, double *annulus_sr, int way, struct tr_err *err)
+tr_num__cone_annulus_way(struct tr_num_cone_ws *w,
+    const struct tr_num_quad *q, const struct tr_incidence *inc,
+    double theta_c_deg, double phi_c_deg, double r_cone_deg,
+    double r_out_deg, double *cone, double *cone_sr, double *annulus,
+    double *annulus_sr, int way, struct tr_err *err)
 {
 	double r_in[2] = { -1, r_cone_deg }, r_out[2] = { r_cone_deg, r_out_deg };
 	double in[2], sr[2];
 	int rc;
 
 	if ((rc = cones(q, inc, theta_c_deg, phi_c_deg, r_in, r_out, 2, in,
-	    sr, way, err)) < 0)
+	    sr, way, way ? w : NULL, err)) < 0)
 		return rc;
 	*cone = in[0];
 	*cone_sr = sr[0];
@@ -572,12 +636,23 @@ tr_num__cone_annulus_way(const struct tr_num_quad *q,
 }
 
 int
+tr_num_cone_annulus_ws(struct tr_num_cone_ws *w,
+    const struct tr_num_quad *q, const struct tr_incidence *inc,
+    double theta_c_deg, double phi_c_deg, double r_cone_deg,
+    double r_out_deg, double *cone, double *cone_sr, double *annulus,
+    double *annulus_sr, struct tr_err *err)
+{
+	return tr_num__cone_annulus_way(w, q, inc, theta_c_deg, phi_c_deg,
+	    r_cone_deg, r_out_deg, cone, cone_sr, annulus, annulus_sr, 1, err);
+}
+
+int
 tr_num_cone_annulus(const struct tr_num_quad *q,
     const struct tr_incidence *inc, double theta_c_deg, double phi_c_deg,
     double r_cone_deg, double r_out_deg, double *cone, double *cone_sr,
     double *annulus, double *annulus_sr, struct tr_err *err)
 {
-	return tr_num__cone_annulus_way(q, inc, theta_c_deg, phi_c_deg,
+	return tr_num__cone_annulus_way(NULL, q, inc, theta_c_deg, phi_c_deg,
 	    r_cone_deg, r_out_deg, cone, cone_sr, annulus, annulus_sr, 1, err);
 }
 

@@ -13,6 +13,7 @@ struct tr_err;
 struct tr_num_harm;
 struct tr_num_quad;
 struct tr_num_gap_ws;
+struct tr_num_cone_ws;
 struct tr_incidence;
 
 /* tr_num_harm_fit made the plain way (isa 0: the normal equations in
@@ -30,15 +31,17 @@ int	tr_num__harm_fit_isa(const double *theta_deg, const double *phi_deg,
 	    int isa, struct tr_num_harm *out, struct tr_err *err);
 
 /* tr_num_cone_annulus made the plain way (way 0: each split cell's
- * sub-cell columns made again, each count a bisection of all columns) or
- * as tr_num_cone_annulus does (way 1: the columns of one pass kept by
- * their cell's bounds, each count started from the last sub-cell row's):
- * the same bits (test num_cones_way_same). */
-int	tr_num__cone_annulus_way(const struct tr_num_quad *q,
-	    const struct tr_incidence *inc, double theta_c_deg,
-	    double phi_c_deg, double r_cone_deg, double r_out_deg,
-	    double *cone, double *cone_sr, double *annulus,
+ * sub-cell columns made again, each count a bisection of all columns; w
+ * unused) or as tr_num_cone_annulus_ws does (way 1: the columns of one
+ * pass kept by their cell's bounds, their cos and sin kept in w when it
+ * is not NULL, each count started from the last sub-cell row's): the
+ * same bits (test num_cones_way_same). */
+int	tr_num__cone_annulus_way(struct tr_num_cone_ws *w,
+	    const struct tr_num_quad *q, const struct tr_incidence *inc,
+	    double theta_c_deg, double phi_c_deg, double r_cone_deg,
+	    double r_out_deg, double *cone, double *cone_sr, double *annulus,
 	    double *annulus_sr, int way, struct tr_err *err);
+
 /* tr_num_max_gap_ws searched the plain way (way 0: every uncovered test
  * direction in order) or as tr_num_max_gap_ws does (way 1: only those
  * whose own row's nearest covered columns bound them below the largest

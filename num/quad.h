@@ -98,6 +98,19 @@ int	tr_num_cone_annulus(const struct tr_num_quad *q,
 	    double phi_c_deg, double r_cone_deg, double r_out_deg,
 	    double *cone, double *cone_sr, double *annulus,
 	    double *annulus_sr, struct tr_err *err);
+/* The same with the cosines and sines of the split cells' sub-cell
+ * columns kept in w for further calls (on incidences whose cells have
+ * the same bounds: a set's incidences on one lattice); the same numbers.
+ * w is made by tr_num_cone_ws_new and freed with tr_num_cone_ws_free
+ * (NULL a no-op), one per thread. */
+struct tr_num_cone_ws;
+int	tr_num_cone_ws_new(struct tr_num_cone_ws **out, struct tr_err *err);
+void	tr_num_cone_ws_free(struct tr_num_cone_ws *w);
+int	tr_num_cone_annulus_ws(struct tr_num_cone_ws *w,
+	    const struct tr_num_quad *q, const struct tr_incidence *inc,
+	    double theta_c_deg, double phi_c_deg, double r_cone_deg,
+	    double r_out_deg, double *cone, double *cone_sr, double *annulus,
+	    double *annulus_sr, struct tr_err *err);
 
 /* --- nearest neighbour on the hemisphere (num/nn.c) ------------------ */
 

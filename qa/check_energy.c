@@ -370,7 +370,7 @@ static const char *const sp_cols[] = {
 /* Specular and diffuse reflectance of one BRDF incidence. */
 static int
 split_one(const struct tr_qa__ctx *c, const struct tr_qa__set *s, size_t j,
-    double *row, struct tr_err *err)
+    struct tr_num_cone_ws *w, double *row, struct tr_err *err)
 {
 	const struct tr_qa_profile *p = c->p;
 	const struct tr_incidence *inc = &s->gs->inc[j];
@@ -379,7 +379,8 @@ split_one(const struct tr_qa__ctx *c, const struct tr_qa__set *s, size_t j,
 	double ic, lc, ia, la, fbg, rs;
 	int rc;
 
-	if ((rc = tr_num_cone_annulus(q, inc, th, ph, p->cone_half_angle_deg,
+	if ((rc = tr_num_cone_annulus_ws(w, q, inc, th, ph,
+	    p->cone_half_angle_deg,
 	    p->cone_half_angle_deg + p->cone_bg_width_deg, &ic, &lc, &ia, &la,
 	    err)) < 0)
 		return rc;
@@ -422,6 +423,7 @@ tr_qa__check_split(struct tr_qa__ctx *c, struct tr_qa_result *r,
 	enum tr_side side = TR_SIDE_FRONT;
 	double row[9], srd = 0, srs = 0, srho = 0, u = NAN, dd = NAN, ds = NAN;
 	enum tr_qa_verdict v = TR_QA_PASS;
+	struct tr_num_cone_ws *w = NULL;
 	size_t i, j, n = 0;
 	int rc, have_front = 0;
 
@@ -437,11 +439,14 @@ tr_qa__check_split(struct tr_qa__ctx *c, struct tr_qa_result *r,
 
 		if (s->gs->kind != TR_KIND_BRDF)
 			continue;
+		if (w == NULL && (rc = tr_num_cone_ws_new(&w, err)) < 0)
+			return rc;
 		for (j = 0; j < s->gs->n_inc; j++) {
-			if ((rc = split_one(c, s, j, row, err)) < 0)
+			if ((rc = split_one(c, s, j, w, row, err)) < 0 ||
+			    (rc = tr_qa__table_row(r, row, err)) < 0) {
+				tr_num_cone_ws_free(w);
 				return rc;
-			if ((rc = tr_qa__table_row(r, row, err)) < 0)
-				return rc;
+			}
 			if (s->gs->side != side)
 				continue;
 			if (!isfinite(u))
@@ -452,6 +457,7 @@ tr_qa__check_split(struct tr_qa__ctx *c, struct tr_qa_result *r,
 			n++;
 		}
 	}
+	tr_num_cone_ws_free(w);
 	tr_qa__metric(r, "cone_half_angle_deg", p->cone_half_angle_deg);
 	tr_qa__metric(r, "n_incidences", (double)n);
 	if (n == 0) {

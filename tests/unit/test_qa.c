@@ -883,8 +883,8 @@ random_incidence(struct tr_incidence *inc, int t, struct model *m)
 
 /* The split check's cone and annulus integrals made the plain way (each
  * split cell's columns made again, each count a bisection) and as the
- * library makes them (columns kept per pass, counts from the last row's)
- * give the same bits: 160 incidences of every quadrature, each about 6
+ * library makes them (columns kept per pass, their cos and sin kept from
+ * call to call, counts from the last row's) give the same bits: 160 incidences of every quadrature, each about 6
  * axes (random, on the sample grid, at the pole and the horizon) and
  * radii (random, on ring spacings, zero, beyond the hemisphere). */
 void
@@ -892,8 +892,12 @@ num_cones_way_same(void)
 {
 	struct tr_err err = TR_ERR_INIT;
 	struct model m = { .rng = 23 };
+	struct tr_num_cone_ws *w;
 	int t, a, nonempty = 0, calls = 0;
 
+	/* one table of columns over every case: it fills up, and keeps
+	 * columns of one incidence for the next */
+	CHECK_INT(tr_num_cone_ws_new(&w, &err), 0);
 	for (t = 0; t < 160; t++) {
 		struct tr_incidence inc;
 		struct tr_num_quad q;
@@ -903,8 +907,8 @@ num_cones_way_same(void)
 		lay = random_incidence(&inc, t, &m);
 		CHECK_INT(tr_num_quad_build(&q, &inc, lay, 10, &err), 0);
 		for (a = 0; a < (t % 4 == 2 ? 3 : 7); a++) {
-			double th, ph, rc, ro, o0[4], o1[4];
-			int r0, r1;
+			double th, ph, rc, ro, o0[4], o1[4], o2[4];
+			int r0, r1, r2;
 
 			th = a == 0 ? 0 : a == 1 ? 90 : a == 2 ?
 			    5 * floor(18 * u01(&m)) : 89.9 * u01(&m);
@@ -912,13 +916,17 @@ num_cones_way_same(void)
 			rc = a == 3 ? 0 : a == 4 ? 5 : a == 5 ? 2.5 :
 			    0.3 + 25 * u01(&m);
 			ro = a == 6 ? 120 : rc + (a == 2 ? 0 : 30 * u01(&m));
-			r0 = tr_num__cone_annulus_way(&q, &inc, th, ph, rc, ro,
-			    &o0[0], &o0[1], &o0[2], &o0[3], 0, &err);
-			r1 = tr_num__cone_annulus_way(&q, &inc, th, ph, rc, ro,
-			    &o1[0], &o1[1], &o1[2], &o1[3], 1, &err);
+			r0 = tr_num__cone_annulus_way(w, &q, &inc, th, ph, rc,
+			    ro, &o0[0], &o0[1], &o0[2], &o0[3], 0, &err);
+			r1 = tr_num__cone_annulus_way(NULL, &q, &inc, th, ph,
+			    rc, ro, &o1[0], &o1[1], &o1[2], &o1[3], 1, &err);
+			r2 = tr_num_cone_annulus_ws(w, &q, &inc, th, ph, rc,
+			    ro, &o2[0], &o2[1], &o2[2], &o2[3], &err);
 			CHECK_INT(r0, 0);
 			CHECK_INT(r1, 0);
+			CHECK_INT(r2, 0);
 			CHECK(memcmp(o0, o1, sizeof(o0)) == 0);
+			CHECK(memcmp(o0, o2, sizeof(o0)) == 0);
 			calls++;
 			/* both regions met covered cells */
 			nonempty += o0[1] > 0 && o0[3] > 0;
@@ -926,6 +934,7 @@ num_cones_way_same(void)
 		tr_num_quad_release(&q);
 		tr_incidence_release(&inc);
 	}
+	tr_num_cone_ws_free(w);
 	CHECK(calls > 900);
 	CHECK(nonempty > 500);
 }
