@@ -774,21 +774,22 @@ or_rows(unsigned char *cov, unsigned char *touched, const unsigned char *one,
 }
 
 /* What mark_cell marks for every cell of q (a lattice or sectors), with
- * the bounds rounded by iceil and ifloor (the same integers); cells one
+ * the bounds rounded by iceil and ifloor (the same integers), into the
+ * rows of cov it sets touched for (copied into a row not yet touched,
+ * or-ed into one that is); cells one
  * after the other with the same rows (a lattice ring's, a band of
  * sectors) have their columns marked in one row, which is then or-ed
  * into each of those rows: the same union. */
 static void
-mark_cells_fast(unsigned char *cov, const struct tr_num_quad *q,
-    const struct tr_incidence *inc)
+mark_runs(unsigned char *cov, unsigned char *touched,
+    const struct tr_num_quad *q, const struct tr_incidence *inc)
 {
-	unsigned char one[TR_NUM__NPH], touched[TR_NUM__NTH];
+	unsigned char one[TR_NUM__NPH];
 	struct tr_num_eval e;
 	struct tr_num_cell c;
 	size_t k, r;
 	int i0, i1, r0 = 0, r1 = -1;	/* rows of the run in one */
 
-	memset(touched, 0, sizeof(touched));
 	memset(one, 0, sizeof(one));
 	if (q->method != TR_NUM_QUAD_LATTICE) {
 		memset(&e, 0, sizeof(e));	/* no nearest-sample grid */
@@ -840,6 +841,24 @@ mark_cells_fast(unsigned char *cov, const struct tr_num_quad *q,
 		}
 		or_rows(cov, touched, one, i0, i1);
 	}
+}
+
+/* What mark_cell marks for every cell of q (a lattice or sectors) into
+ * cov, whatever cov held: the rows mark_runs copies into or ors into,
+ * the others zeroed (each byte written once or twice instead of zeroed
+ * first). */
+static void
+mark_cells_fast(unsigned char *cov, const struct tr_num_quad *q,
+    const struct tr_incidence *inc)
+{
+	unsigned char touched[TR_NUM__NTH];
+	int i;
+
+	memset(touched, 0, sizeof(touched));
+	mark_runs(cov, touched, q, inc);
+	for (i = 0; i < TR_NUM__NTH; i++)	/* the rows marked nowhere */
+		if (!touched[i])
+			memset(cov + i * TR_NUM__NPH, 0, TR_NUM__NPH);
 }
 
 /* Row i of prv and nxt: the nearest covered column on either side of
@@ -1126,7 +1145,8 @@ tr_num__max_gap_way(struct tr_num_gap_ws *w, const struct tr_num_quad *q,
 	size_t k, ncov, ntest = (size_t)TR_NUM__NTH * TR_NUM__NPH;
 	int i, j;
 
-	memset(cov, 0, ntest);
+	if (way == 0 || q->method == TR_NUM_QUAD_NEAREST)
+		memset(cov, 0, ntest);
 	if (q->method == TR_NUM_QUAD_NEAREST) {
 		for (k = 0; k < inc->n; k++) {
 			i = (int)floor(inc->theta_deg[k]);

@@ -996,8 +996,10 @@ num_max_gap_way_same(void)
 			tr_incidence_release(&inc);
 			continue;
 		}
-		r0 = tr_num__max_gap_way(w, &q, &inc, 0, &g0);
+		/* the library's way first: the table still holds the last
+		 * case's directions, which it must not keep */
 		r1 = tr_num__max_gap_way(w, &q, &inc, 1, &g1);
+		r0 = tr_num__max_gap_way(w, &q, &inc, 0, &g0);
 		CHECK_INT(r0, 0);
 		CHECK_INT(r1, 0);
 		CHECK(memcmp(&g0, &g1, sizeof(g0)) == 0);
