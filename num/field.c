@@ -831,10 +831,11 @@ mark_runs(unsigned char *cov, unsigned char *touched,
 		memset(one, 0, sizeof(one));
 		for (k = g->start; k < g->start + g->n; k++) {
 			double lo = 0, hi = 360;	/* cell_get's bounds */
+			size_t sk = q->order[k];
 
 			if (g->n != 1) {
-				lo = inc->phi_deg[q->order[k]] - g->dphi_deg / 2;
-				hi = inc->phi_deg[q->order[k]] + g->dphi_deg / 2;
+				lo = inc->phi_deg[sk] - g->dphi_deg / 2;
+				hi = inc->phi_deg[sk] + g->dphi_deg / 2;
 			}
 			mark_cols(one, iceil(lo - 0.5 - EPS_DEG),
 			    ifloor(hi - 0.5 + EPS_DEG));

@@ -884,9 +884,10 @@ random_incidence(struct tr_incidence *inc, int t, struct model *m)
 /* The split check's cone and annulus integrals made the plain way (each
  * split cell's columns made again, each count a bisection) and as the
  * library makes them (columns kept per pass, their cos and sin kept from
- * call to call, counts from the last row's) give the same bits: 160 incidences of every quadrature, each about 6
- * axes (random, on the sample grid, at the pole and the horizon) and
- * radii (random, on ring spacings, zero, beyond the hemisphere). */
+ * call to call, counts from the last row's) give the same bits: 160
+ * incidences of every quadrature, each about 6 axes (random, on the
+ * sample grid, at the pole and the horizon) and radii (random, on ring
+ * spacings, zero, beyond the hemisphere). */
 void
 num_cones_way_same(void)
 {
