@@ -82,6 +82,7 @@
  * values as written), the worst deviation between the angles (every 0.1
  * degree of 0-75), and the sky. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -149,6 +150,30 @@ struct group {
 
 enum mkind { M_DATA, M_RECIP, M_DECLARED };
 
+/* A data model's group values at the cell centres of the square grids
+ * n = MEMO_N0 << lv (32 .. RES), each computed once.  The slices of one
+ * grid, the two halves of a split slice (the same cells), and each of
+ * reciprocity's NSCALE angles (the 32-grid) ask for group_value of the
+ * same group at the same cell again and again; what it returns depends
+ * on the group and the direction only, so a kept value is the same bits.
+ * Grids up to MEMO_DENSE levels are tables of n x n (NaN: not yet made;
+ * group_value is never NaN), allocated per group on first use; the finer
+ * ones, where only split cells are asked for, one open-addressing table
+ * of at most MEMO_MAX entries (beyond: computed each time, as before). */
+#define MEMO_N0		32
+#define MEMO_LEV	6		/* 32, 64, ..., 1024 = RES */
+#define MEMO_DENSE	3		/* 32, 64, 128 */
+#define MEMO_MAX	((size_t)1 << 21)	/* sparse entries: 24 MiB */
+
+struct gmemo {
+	double		*dense[MEMO_DENSE][MAX_GROUPS];
+	uint32_t	*key;		/* 1 + (group << 23 | lv << 20 | cell),
+					 * 0: empty */
+	double		*val;
+	size_t		 cap, n;	/* cap a power of two, or 0 */
+	int		 full;		/* MEMO_MAX reached: no more kept */
+};
+
 struct model {
 	enum mkind	 kind;
 	size_t		 ng;
@@ -162,6 +187,7 @@ struct model {
 	double		 scale[NSCALE];	/* M_DATA used as a base */
 	int		 have_scale;
 	double		 rd, rs;	/* M_DECLARED */
+	struct gmemo	*memo;		/* M_DATA; NULL: none */
 };
 
 /* One slice: the outgoing values of x0 cell j at n cells per unit.  A
@@ -251,10 +277,26 @@ square2disk(double u, double v, double *x, double *y)
 /* --- the model ------------------------------------------------------- */
 
 static void
+memo_free(struct gmemo *mm)
+{
+	size_t i, k;
+
+	if (mm == NULL)
+		return;
+	for (i = 0; i < MEMO_DENSE; i++)
+		for (k = 0; k < MAX_GROUPS; k++)
+			free(mm->dense[i][k]);
+	free(mm->key);
+	free(mm->val);
+	free(mm);
+}
+
+static void
 model_release(struct model *m)
 {
 	size_t i, k;
 
+	memo_free(m->memo);
 	for (i = 0; i < m->ng; i++) {
 		for (k = 0; k < m->g[i].n; k++) {
 			if (m->g[i].m[k].ok)
@@ -289,7 +331,8 @@ model_data(struct model *m, const struct tr_gonio_set *set, double match_deg,
 	m->kind = M_DATA;
 	m->curve = curve;
 	m->shaped = set->kind == TR_KIND_BTDF;
-	if ((m->g = calloc(MAX_GROUPS, sizeof(*m->g))) == NULL)
+	if ((m->g = calloc(MAX_GROUPS, sizeof(*m->g))) == NULL ||
+	    (m->memo = calloc(1, sizeof(*m->memo))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	/* Two passes: the members' arrays must not move once an evaluator
 	 * points into them. */
@@ -357,6 +400,134 @@ group_value(const struct group *g, double theta_o_deg, double psi_deg)
 	return g->n > 0 ? s / (double)g->n : 0;
 }
 
+static void cell_dir(int n, int i1, int i2, double *theta_o_deg,
+    double *psi_deg);
+
+/* The sparse table's slot for key: where it is, or the empty one where it
+ * would go. */
+static size_t
+memo_slot(const struct gmemo *mm, uint32_t key)
+{
+	size_t i = (size_t)((key * UINT32_C(2654435761)) & (mm->cap - 1));
+
+	while (mm->key[i] != 0 && mm->key[i] != key)
+		i = (i + 1) & (mm->cap - 1);
+	return i;
+}
+
+/* Double the sparse table (from nothing: 4096 slots).  Returns 0, or -1
+ * when it may not grow or out of memory (then nothing more is kept). */
+static int
+memo_grow(struct gmemo *mm)
+{
+	size_t cap = mm->cap > 0 ? 2 * mm->cap : 4096, i;
+	struct gmemo old = *mm;
+
+	if (cap > 2 * MEMO_MAX)
+		return -1;
+	mm->key = calloc(cap, sizeof(*mm->key));
+	mm->val = malloc(cap * sizeof(*mm->val));
+	if (mm->key == NULL || mm->val == NULL) {
+		free(mm->key);
+		free(mm->val);
+		mm->key = old.key;
+		mm->val = old.val;
+		return -1;
+	}
+	mm->cap = cap;
+	for (i = 0; i < old.cap; i++)
+		if (old.key[i] != 0) {
+			size_t j = memo_slot(mm, old.key[i]);
+
+			mm->key[j] = old.key[i];
+			mm->val[j] = old.val[i];
+		}
+	free(old.key);
+	free(old.val);
+	return 0;
+}
+
+/* group_value of data model m's group k at the centre of cell (i1, i2)
+ * of n: kept, or computed and kept. */
+static double
+cell_group_value(const struct model *m, size_t k, int n, int i1, int i2)
+{
+	struct gmemo *mm = m->memo;
+	double to, ps, v, *d;
+	int lv = 0;
+	uint32_t key;
+	size_t i;
+
+	while (lv < MEMO_LEV && (MEMO_N0 << lv) != n)
+		lv++;
+	if (mm == NULL || lv == MEMO_LEV || k >= MAX_GROUPS || i1 < 0 ||
+	    i2 < 0 || i1 >= n || i2 >= n) {
+		cell_dir(n, i1, i2, &to, &ps);
+		return group_value(&m->g[k], to, ps);
+	}
+	if (lv < MEMO_DENSE) {
+		if ((d = mm->dense[lv][k]) == NULL &&
+		    (d = malloc(sizeof(double) * (size_t)n * (size_t)n)) !=
+		    NULL) {
+			for (i = 0; i < (size_t)n * (size_t)n; i++)
+				d[i] = NAN;
+			mm->dense[lv][k] = d;
+		}
+		if (d != NULL && !isnan(d[i1 * n + i2]))
+			return d[i1 * n + i2];
+		cell_dir(n, i1, i2, &to, &ps);
+		v = group_value(&m->g[k], to, ps);
+		if (d != NULL)
+			d[i1 * n + i2] = v;
+		return v;
+	}
+	key = 1 + ((uint32_t)k << 23 | (uint32_t)lv << 20 | (uint32_t)(i1 *
+	    n + i2));
+	if (mm->cap > 0) {
+		i = memo_slot(mm, key);
+		if (mm->key[i] == key)
+			return mm->val[i];
+	}
+	cell_dir(n, i1, i2, &to, &ps);
+	v = group_value(&m->g[k], to, ps);
+	if (mm->full)
+		return v;
+	if ((mm->n + 1) * 2 > mm->cap && (mm->n >= MEMO_MAX ||
+	    memo_grow(mm) < 0)) {
+		mm->full = 1;
+		return v;
+	}
+	i = memo_slot(mm, key);
+	mm->key[i] = key;
+	mm->val[i] = v;
+	mm->n++;
+	return v;
+}
+
+/* shape() at the centre of cell (i1, i2) of n: the same expression, with
+ * the group values kept per cell (cell_group_value). */
+static double
+shape_cell(const struct model *m, double theta_in_deg, int n, int i1,
+    int i2)
+{
+	size_t k;
+	double w;
+
+	if (m->ng == 0)
+		return 0;
+	if (theta_in_deg <= m->g[0].theta_deg || m->ng == 1)
+		return cell_group_value(m, 0, n, i1, i2);
+	if (theta_in_deg >= m->g[m->ng - 1].theta_deg)
+		return cell_group_value(m, m->ng - 1, n, i1, i2);
+	for (k = 0; k + 1 < m->ng && m->g[k + 1].theta_deg < theta_in_deg;
+	    k++)
+		;
+	w = (theta_in_deg - m->g[k].theta_deg) / (m->g[k + 1].theta_deg -
+	    m->g[k].theta_deg);
+	return (1 - w) * cell_group_value(m, k, n, i1, i2) +
+	    w * cell_group_value(m, k + 1, n, i1, i2);
+}
+
 /* The measured shape at theta_in: linear between the bracketing groups. */
 static double
 shape(const struct model *m, double theta_in_deg, double theta_o_deg,
@@ -422,12 +593,8 @@ model_scale(struct model *m)
 		double th = k * SCALE_STEP, s = 0;
 
 		for (i1 = 0; i1 < SCALE_N; i1++)
-			for (i2 = 0; i2 < SCALE_N; i2++) {
-				double to, ps;
-
-				cell_dir(SCALE_N, i1, i2, &to, &ps);
-				s += shape(m, th, to, ps);
-			}
+			for (i2 = 0; i2 < SCALE_N; i2++)
+				s += shape_cell(m, th, SCALE_N, i1, i2);
 		s *= TR_NUM_PI / (SCALE_N * SCALE_N);
 		m->scale[k] = s > 0 ? target_at(m, th) / s : 0;
 	}
@@ -462,12 +629,12 @@ fill_slice(const struct model *m, struct slice *sl)
 		for (i2 = 0; i2 < n; i2++) {
 			double to, ps, v = 0;
 
-			cell_dir(n, i1, i2, &to, &ps);
-			if (m->kind == M_DATA)
-				v = shape(m, sl->theta_deg, to, ps);
-			else if (m->kind == M_RECIP)
+			if (m->kind == M_DATA) {
+				v = shape_cell(m, sl->theta_deg, n, i1, i2);
+			} else if (m->kind == M_RECIP) {
+				cell_dir(n, i1, i2, &to, &ps);
 				v = scaled(m->base, to, sl->theta_deg, -ps);
-			else
+			} else
 				v = m->rd / TR_NUM_PI;
 			sl->v[i1 * n + i2] = v;
 			s += v;
@@ -786,11 +953,9 @@ slice_refine(struct tree *t, const struct model *m, struct slice *sl,
 		 * cells' share of T goes as the targets: what the halves
 		 * must make up is then the step between the targets alone */
 		for (i = 0; i < c->nc; i++) {
-			double to, ps;
-
 			q = (int)c->idx[i];
-			cell_dir(n2, q / n2, q % n2, &to, &ps);
-			c->v[i] = shape(m, c->theta_deg, to, ps);
+			c->v[i] = shape_cell(m, c->theta_deg, n2, q / n2,
+			    q % n2);
 			hs += c->v[i];
 		}
 		hs *= TR_NUM_PI / ((double)n2 * n2);
