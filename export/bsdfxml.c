@@ -88,6 +88,7 @@
  * Output: deterministic bytes; every number is printed through a
  * locale-independent formatter (%.6g for matrix values). */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -145,6 +146,7 @@ struct opts {
 	double	theta_match_deg;	/* same theta_in (QA profile) */
 	double	max_hole_deg;		/* for QA quadrature weights */
 	int	iso;			/* rotationally invariant */
+	int	serial;			/* ctx->serial: no second thread */
 };
 
 /* One measured incidence, ready for evaluation. */
@@ -736,8 +738,90 @@ cmp_jobref(const void *a, const void *b)
 	return x->k < y->k ? -1 : x->k > y->k;
 }
 
+/* One measured incidence's share of a matrix (build_matrix): its patch
+ * means at each of its distinct rotations (cols[NP * (col0 + d)], d in
+ * the order of its sorted refs) and the energy taken out of its peak. */
+struct mwork {
+	size_t		 mi;
+	size_t		 ref0, nref;	/* its refs[ref0 .. ref0 + nref) */
+	size_t		 col0;
+	double		 peak_sr;
+	int		 rc;		/* 0, or meas_prepare's error */
+	struct tr_err	 err;
+};
+
+/* The incidences of one matrix, shared by the threads that work on it:
+ * each takes the next undone one (next, under lock).  What each gives
+ * depends on its incidence alone, so the matrix summed from them in
+ * incidence order is the same bits whichever thread made which. */
+struct mshare {
+	const struct geom	*g;
+	const struct tr_gonio_set *set;
+	const struct opts	*o;
+	const struct job_ref	*refs;
+	const struct plan	*pl;
+	struct mwork		*w;
+	size_t			 nw;
+	double			*cols;
+	pthread_mutex_t		 lock;
+	size_t			 next;
+	int			 stop;		/* an incidence failed */
+};
+
+static void
+mwork_do(struct mshare *sh, struct mwork *w)
+{
+	struct meas mp;
+	size_t r, d = 0;
+
+	if ((w->rc = meas_prepare(&mp, sh->g, sh->set, w->mi, sh->o,
+	    &w->err)) < 0)
+		return;
+	w->peak_sr = mp.peak_sr;
+	for (r = w->ref0; r < w->ref0 + w->nref; r++) {
+		const struct job_ref *rf = &sh->refs[r];
+		const struct job *jb = &sh->pl[rf->col].job[rf->k];
+		double *col;
+
+		if (r > w->ref0 && rf->dphi_deg == sh->refs[r - 1].dphi_deg)
+			continue;
+		col = &sh->cols[NP * (w->col0 + d++)];
+		if (sh->set->layout == TR_LAYOUT_SECTORS)
+			eval_sectors(&mp, sh->g, jb->dphi_deg, col);
+		else
+			eval_points(&mp, sh->g, jb->dphi_deg, col);
+	}
+	meas_release(&mp);
+}
+
+static void *
+mwork_run(void *arg)
+{
+	struct mshare *sh = arg;
+
+	for (;;) {
+		size_t u;
+		int stop;
+
+		pthread_mutex_lock(&sh->lock);
+		u = sh->next < sh->nw ? sh->next++ : sh->nw;
+		stop = sh->stop;
+		pthread_mutex_unlock(&sh->lock);
+		if (u == sh->nw || stop)
+			return NULL;
+		mwork_do(sh, &sh->w[u]);
+		if (sh->w[u].rc < 0) {
+			pthread_mutex_lock(&sh->lock);
+			sh->stop = 1;
+			pthread_mutex_unlock(&sh->lock);
+		}
+	}
+}
+
 /* Fill m (NP x NP) from set: plans, patch means, peaks.  note gets a
- * line on how.  The matrix is not yet scaled. */
+ * line on how.  The matrix is not yet scaled.  The measured incidences'
+ * triangulations and patch means are made on two threads (this one and
+ * one more, unless o->serial), then summed here in incidence order. */
 static int
 build_matrix(const struct geom *g, const struct tr_gonio_set *set,
     const struct opts *o, double *m, struct tr_buf *note,
@@ -746,9 +830,12 @@ build_matrix(const struct geom *g, const struct tr_gonio_set *set,
 	struct sorted s;
 	struct plan pl[NP];
 	struct job_ref *refs = NULL;
-	double col[NP], peak[NP], ne = 0;
-	size_t mi, nref, r, npeaks = 0, nused = 0;
-	int i, k, rc;
+	struct mwork *w = NULL;
+	struct mshare sh;
+	pthread_t helper;
+	double peak[NP], ne = 0;
+	size_t mi, nref = 0, r, npeaks = 0, nw = 0, ncol = 0, u;
+	int i, k, rc, helped = 0;
 
 	if (set->n_inc == 0)
 		return tr_err_set(err, TR_ERANGE, "a measurement set without "
@@ -757,17 +844,20 @@ build_matrix(const struct geom *g, const struct tr_gonio_set *set,
 		return rc;
 	memset(m, 0, sizeof(double) * NP * NP);
 	memset(peak, 0, sizeof(peak));
+	memset(&sh, 0, sizeof(sh));
 	for (i = 0; i < NP; i++)
 		plan_column(&pl[i], &s, g->patch[i].theta_deg,
 		    tr_num_wrap360(-g->patch[i].phi_deg), o);
-	if ((refs = malloc(sizeof(*refs) * NP * MAX_JOBS)) == NULL) {
+	if ((refs = malloc(sizeof(*refs) * NP * MAX_JOBS)) == NULL ||
+	    (w = calloc(set->n_inc, sizeof(*w))) == NULL) {
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
 	}
+	/* The plan: per measured incidence used, its refs (sorted by
+	 * rotation) and a column per distinct rotation. */
 	for (mi = 0; mi < set->n_inc; mi++) {
-		struct meas mp;
+		size_t r0 = nref;
 
-		nref = 0;
 		for (i = 0; i < NP; i++)
 			for (k = 0; k < pl[i].n; k++)
 				if (pl[i].job[k].m == mi) {
@@ -777,36 +867,74 @@ build_matrix(const struct geom *g, const struct tr_gonio_set *set,
 					    pl[i].job[k].dphi_deg;
 					nref++;
 				}
-		if (nref == 0)
+		if (nref == r0)
 			continue;
-		nused++;
-		if ((rc = meas_prepare(&mp, g, set, mi, o, err)) < 0)
+		qsort(refs + r0, nref - r0, sizeof(*refs), cmp_jobref);
+		w[nw].mi = mi;
+		w[nw].ref0 = r0;
+		w[nw].nref = nref - r0;
+		w[nw].col0 = ncol;
+		w[nw].err = (struct tr_err)TR_ERR_INIT;
+		for (r = r0; r < nref; r++)
+			if (r == r0 || refs[r].dphi_deg != refs[r - 1].dphi_deg)
+				ncol++;
+		nw++;
+	}
+	if ((sh.cols = malloc(sizeof(double) * NP * (ncol > 0 ? ncol : 1))) ==
+	    NULL) {
+		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+		goto done;
+	}
+	sh.g = g;
+	sh.set = set;
+	sh.o = o;
+	sh.refs = refs;
+	sh.pl = pl;
+	sh.w = w;
+	sh.nw = nw;
+	if (pthread_mutex_init(&sh.lock, NULL) != 0) {
+		rc = tr_err_set(err, TR_ERROR, "bsdf-xml: no mutex");
+		goto done;
+	}
+	if (!o->serial && nw >= 2 && pthread_create(&helper, NULL, mwork_run,
+	    &sh) == 0)
+		helped = 1;
+	(void)mwork_run(&sh);
+	if (helped)
+		pthread_join(helper, NULL);
+	pthread_mutex_destroy(&sh.lock);
+	/* In incidence order, as one thread would: the first that failed
+	 * is the error (those after it may not have been made). */
+	for (u = 0; u < nw; u++) {
+		size_t d = 0;
+
+		if (w[u].rc < 0) {
+			*err = w[u].err;
+			rc = w[u].rc;
 			goto done;
-		if (mp.peak_sr > 0)
+		}
+		if (w[u].peak_sr > 0)
 			npeaks++;
-		qsort(refs, nref, sizeof(*refs), cmp_jobref);
-		for (r = 0; r < nref; r++) {
+		for (r = w[u].ref0; r < w[u].ref0 + w[u].nref; r++) {
 			const struct job *jb = &pl[refs[r].col].job[refs[r].k];
+			const double *col;
 			int o2;
 
-			if (r == 0 || refs[r].dphi_deg != refs[r - 1].dphi_deg) {
-				if (set->layout == TR_LAYOUT_SECTORS)
-					eval_sectors(&mp, g, jb->dphi_deg, col);
-				else
-					eval_points(&mp, g, jb->dphi_deg, col);
-			}
+			if (r > w[u].ref0 && refs[r].dphi_deg !=
+			    refs[r - 1].dphi_deg)
+				d++;
+			col = &sh.cols[NP * (w[u].col0 + d)];
 			for (o2 = 0; o2 < NP; o2++)
 				m[o2 * NP + refs[r].col] += jb->w * col[o2];
-			peak[refs[r].col] += jb->w * mp.peak_sr;
+			peak[refs[r].col] += jb->w * w[u].peak_sr;
 		}
-		meas_release(&mp);
 	}
 	for (i = 0; i < NP; i++) {
 		m[i * NP + i] += peak[i] / g->patch[i].lambda_sr;
 		ne += peak[i];
 	}
 	rc = tr_buf_printf(note, err, "  %zu of %zu incidences used, "
-	    "%zu theta_in; ", nused, set->n_inc, s.ngroup);
+	    "%zu theta_in; ", nw, set->n_inc, s.ngroup);
 	if (rc == 0 && npeaks == 0)
 		rc = tr_buf_puts(note, "no through peak\n", err);
 	else if (rc == 0) {
@@ -818,6 +946,8 @@ build_matrix(const struct geom *g, const struct tr_gonio_set *set,
 		    "column)\n", npeaks, num);
 	}
 done:
+	free(sh.cols);
+	free(w);
 	free(refs);
 	sorted_release(&s);
 	return rc;
@@ -1536,6 +1666,7 @@ tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 	prof = ctx->qa != NULL ? &ctx->qa->profile : &defprof;
 	o.theta_match_deg = prof->theta_match_deg;
 	o.max_hole_deg = prof->max_hole_deg;
+	o.serial = ctx->serial;
 	o.iso = prof->isotropic == 1 || (prof->isotropic < 0 && ctx->qa !=
 	    NULL && ctx->qa->n_results > TR_QA_ROTATIONAL_INVARIANCE &&
 	    ctx->qa->results[TR_QA_ROTATIONAL_INVARIANCE].verdict ==

@@ -40,6 +40,11 @@ struct tr_export_ctx {
 					 * made from this context */
 	const struct tr_export_keep *keep;	/* NULL, or where outputs
 					 * made before are kept */
+	int		 serial;	/* 0: a writer may make parts on a
+					 * second thread (bsdf-xml's
+					 * incidences, the bundle's gzip);
+					 * 1: all on the calling thread.  The
+					 * bytes are the same either way */
 };
 
 /* Outputs kept from earlier runs (the registry's export cache, which
