@@ -4,7 +4,14 @@
  * the report's PNG and EXR maps need the image plugin) and a SHA256SUMS
  * file over all of them.  Deterministic: entries in a fixed order, mtime
  * = the version's creation time, owner 0, no gzip timestamp.  The reader
- * of bundle.json is ingest/bundleparts.c. */
+ * of bundle.json is ingest/bundleparts.c.
+ *
+ * The archiving (tar headers, gzip, each entry's SHA-256) runs on a
+ * second thread, unless ctx->serial: the entries are handed to it in
+ * order, each as a copy, while this thread makes the next ones; the
+ * writer thread makes the same libarchive calls in the same order as one
+ * thread would, so the bytes are the same. */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,6 +68,29 @@ parse_utc(const char *s)
 	return timegm(&tm);
 }
 
+/* An entry waiting for the writer thread. */
+struct qentry {
+	struct qentry	*next;
+	char		*path;
+	void		*data;
+	size_t		 n;
+};
+
+struct bundle;
+
+/* The writer thread's queue (FIFO) and its error. */
+struct writer {
+	pthread_t	 thread;
+	pthread_mutex_t	 lock;
+	pthread_cond_t	 cond;
+	struct qentry	*head, *tail;
+	int		 done;		/* no more entries will come */
+	int		 rc;		/* its first error; later entries are
+					 * dropped */
+	struct tr_err	 err;
+	struct bundle	*bd;
+};
+
 struct bundle {
 	struct archive	*a;
 	const char	*top;		/* directory inside the archive */
@@ -70,10 +100,14 @@ struct bundle {
 	json_t		*formats;	/* the exports held, by name */
 	size_t		 n_polar, n_png, n_exr;	/* the report's */
 	size_t		 n_raw;
+	struct writer	*w;		/* NULL: archive on this thread */
 };
 
+/* Write entry path now; its SHA-256 goes into bd->sums.  Errors go to
+ * err (the writer thread's own, or bd->err). */
 static int
-add_entry(struct bundle *bd, const char *path, const void *data, size_t n)
+write_entry(struct bundle *bd, struct tr_err *err, const char *path,
+    const void *data, size_t n)
 {
 	struct archive_entry *e;
 	char full[512], hex[TR_SHA256_HEX];
@@ -81,10 +115,10 @@ add_entry(struct bundle *bd, const char *path, const void *data, size_t n)
 
 	len = snprintf(full, sizeof(full), "%s/%s", bd->top, path);
 	if (len < 0 || (size_t)len >= 256)
-		return tr_err_set(bd->err, TR_ETOOBIG, "bundle path '%s' is too "
+		return tr_err_set(err, TR_ETOOBIG, "bundle path '%s' is too "
 		    "long for a tar header", path);
 	if ((e = archive_entry_new()) == NULL)
-		return tr_err_set(bd->err, TR_ENOMEM, "out of memory");
+		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	archive_entry_set_pathname(e, full);
 	archive_entry_set_filetype(e, AE_IFREG);
 	archive_entry_set_perm(e, 0644);
@@ -94,14 +128,141 @@ add_entry(struct bundle *bd, const char *path, const void *data, size_t n)
 	archive_entry_set_gid(e, 0);
 	if (archive_write_header(bd->a, e) != ARCHIVE_OK ||
 	    (n > 0 && archive_write_data(bd->a, data, n) != (la_ssize_t)n))
-		rc = tr_err_set(bd->err, TR_EIO, "bundle: %s",
+		rc = tr_err_set(err, TR_EIO, "bundle: %s",
 		    archive_error_string(bd->a));
 	archive_entry_free(e);
 	if (rc == 0 && strcmp(path, "SHA256SUMS") != 0) {
 		tr_sha256_hex(n ? data : "", n, hex);
-		rc = tr_buf_printf(&bd->sums, bd->err, "%s  %s\n", hex, path);
+		rc = tr_buf_printf(&bd->sums, err, "%s  %s\n", hex, path);
 	}
 	return rc;
+}
+
+static void
+qentry_free(struct qentry *q)
+{
+	if (q == NULL)
+		return;
+	free(q->path);
+	free(q->data);
+	free(q);
+}
+
+static void *
+writer_run(void *arg)
+{
+	struct writer *w = arg;
+	struct bundle *bd = w->bd;
+
+	for (;;) {
+		struct qentry *q;
+
+		pthread_mutex_lock(&w->lock);
+		while (w->head == NULL && !w->done)
+			pthread_cond_wait(&w->cond, &w->lock);
+		q = w->head;
+		if (q != NULL && (w->head = q->next) == NULL)
+			w->tail = NULL;
+		pthread_mutex_unlock(&w->lock);
+		if (q == NULL)
+			return NULL;
+		if (w->rc == 0)
+			w->rc = write_entry(bd, &w->err, q->path, q->data,
+			    q->n);
+		qentry_free(q);
+	}
+}
+
+/* Stop the writer thread once it has written every entry handed to it.
+ * Returns the writer's first error (its message copied into err), or 0
+ * (err untouched). */
+static int
+writer_finish(struct bundle *bd, struct tr_err *err)
+{
+	struct writer *w = bd->w;
+	struct qentry *q;
+	int rc;
+
+	if (w == NULL)
+		return 0;
+	pthread_mutex_lock(&w->lock);
+	w->done = 1;
+	pthread_cond_signal(&w->cond);
+	pthread_mutex_unlock(&w->lock);
+	pthread_join(w->thread, NULL);
+	while ((q = w->head) != NULL) {
+		w->head = q->next;
+		qentry_free(q);
+	}
+	pthread_cond_destroy(&w->cond);
+	pthread_mutex_destroy(&w->lock);
+	if ((rc = w->rc) < 0)
+		*err = w->err;
+	free(w);
+	bd->w = NULL;
+	return rc;
+}
+
+/* Start the writer thread; without one (it could not be made) the
+ * entries are written on this thread. */
+static void
+writer_start(struct bundle *bd)
+{
+	struct writer *w;
+
+	if ((w = calloc(1, sizeof(*w))) == NULL)
+		return;
+	w->bd = bd;
+	w->err = (struct tr_err)TR_ERR_INIT;
+	if (pthread_mutex_init(&w->lock, NULL) != 0) {
+		free(w);
+		return;
+	}
+	if (pthread_cond_init(&w->cond, NULL) != 0) {
+		pthread_mutex_destroy(&w->lock);
+		free(w);
+		return;
+	}
+	if (pthread_create(&w->thread, NULL, writer_run, w) != 0) {
+		pthread_cond_destroy(&w->cond);
+		pthread_mutex_destroy(&w->lock);
+		free(w);
+		return;
+	}
+	bd->w = w;
+}
+
+/* Entry path (under the bundle's directory) with n bytes of data: written
+ * now, or handed to the writer thread as a copy.  A failure of the
+ * writer's shows at writer_finish. */
+static int
+add_entry(struct bundle *bd, const char *path, const void *data, size_t n)
+{
+	struct writer *w = bd->w;
+	struct qentry *q;
+	size_t lp = strlen(path);
+
+	if (w == NULL)
+		return write_entry(bd, bd->err, path, data, n);
+	if ((q = calloc(1, sizeof(*q))) == NULL ||
+	    (q->path = malloc(lp + 1)) == NULL ||
+	    (n > 0 && (q->data = malloc(n)) == NULL)) {
+		qentry_free(q);
+		return tr_err_set(bd->err, TR_ENOMEM, "out of memory");
+	}
+	memcpy(q->path, path, lp + 1);
+	if (n > 0)
+		memcpy(q->data, data, n);
+	q->n = n;
+	pthread_mutex_lock(&w->lock);
+	if (w->tail != NULL)
+		w->tail->next = q;
+	else
+		w->head = q;
+	w->tail = q;
+	pthread_cond_signal(&w->cond);
+	pthread_mutex_unlock(&w->lock);
+	return 0;
 }
 
 static int
@@ -262,7 +423,8 @@ bundle_write(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	struct sink sk;
 	struct tr_buf *b;
 	char top[180], name[200];
-	int rc;
+	struct tr_err sink_err = TR_ERR_INIT;
+	int rc, wrc;
 
 	tr_export_basename(ctx, top, sizeof(top));
 	snprintf(name, sizeof(name), "%s.tar.gz", top);
@@ -277,7 +439,7 @@ bundle_write(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 	if ((bd.formats = json_array()) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
 	sk.b = b;
-	sk.err = err;
+	sk.err = &sink_err;	/* written by the writer thread */
 	sk.rc = 0;
 	if ((bd.a = archive_write_new()) == NULL) {
 		json_decref(bd.formats);
@@ -293,16 +455,29 @@ bundle_write(const struct tr_export_ctx *ctx, struct tr_export_out *out,
 		    archive_error_string(bd.a));
 		goto done;
 	}
-	if ((rc = add_exports(&bd, ctx)) < 0 || (rc = add_report(&bd,
-	    ctx)) < 0 || (rc = add_raw(&bd,
-	    ctx->sub)) < 0 || (rc = add_parts(&bd, ctx)) < 0 ||
-	    (rc = add_entry(&bd, "SHA256SUMS",
-	    bd.sums.data, bd.sums.len)) < 0)
+	if (!ctx->serial)
+		writer_start(&bd);
+	rc = add_exports(&bd, ctx);
+	if (rc == 0)
+		rc = add_report(&bd, ctx);
+	if (rc == 0)
+		rc = add_raw(&bd, ctx->sub);
+	if (rc == 0)
+		rc = add_parts(&bd, ctx);
+	/* the writer's first error came before this thread's, if any */
+	if ((wrc = writer_finish(&bd, err)) < 0)
+		rc = wrc;
+	if (rc < 0 || (rc = add_entry(&bd, "SHA256SUMS", bd.sums.data,
+	    bd.sums.len)) < 0)
 		goto done;
-	if (archive_write_close(bd.a) != ARCHIVE_OK)
+	if (archive_write_close(bd.a) != ARCHIVE_OK) {
+		if (sk.rc < 0)
+			*err = sink_err;
 		rc = sk.rc < 0 ? sk.rc : tr_err_set(err, TR_EIO, "bundle: %s",
 		    archive_error_string(bd.a));
+	}
 done:
+	(void)writer_finish(&bd, err);	/* not started: a no-op */
 	archive_write_free(bd.a);
 	tr_buf_release(&bd.sums);
 	json_decref(bd.formats);
