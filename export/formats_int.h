@@ -20,6 +20,20 @@ int	tr_export__other(const struct tr_export_ctx *ctx,
 	    const struct tr_export_out **out, struct tr_err *why);
 int	tr_export__bsdf_xml(const struct tr_export_ctx *ctx,
 	    struct tr_export_out *out, struct tr_err *err);
+/* For tests: the tensor-tree writer's model of set (match_deg, max_hole_deg:
+ * the QA profile's) asked n_queries times for its measured shape at a
+ * cell of a grid, random (seed) grids (32 .. 1024, and 48, which is not
+ * kept), cells (half of them asked for again), incidences (the groups'
+ * own angles, midpoints, beyond the measured range, and any), once
+ * through the kept group values and once computed afresh; *n_diff gets
+ * how many differed in any bit, *n_kept how many values were kept.
+ * max_sparse > 0 caps the fine grids' table (0: the writer's cap).
+ * Returns 0 or a model error (ttree.c). */
+struct tr_gonio_set;
+int	tr_export__ttree_memo_check(const struct tr_gonio_set *set,
+	    double match_deg, double max_hole_deg, size_t max_sparse,
+	    unsigned long seed, size_t n_queries, size_t *n_diff,
+	    size_t *n_kept, struct tr_err *err);
 /* The bsdf-xml export of a product that came as BSDF XML: the document
  * as it came in (export/bsdfdoc.c). */
 int	tr_export__bsdf_doc(const struct tr_export_ctx *ctx,

@@ -171,7 +171,9 @@ struct gmemo {
 					 * 0: empty */
 	double		*val;
 	size_t		 cap, n;	/* cap a power of two, or 0 */
-	int		 full;		/* MEMO_MAX reached: no more kept */
+	size_t		 max;		/* entries at most: MEMO_MAX (tests:
+					 * fewer) */
+	int		 full;		/* max reached: no more kept */
 };
 
 struct model {
@@ -334,6 +336,7 @@ model_data(struct model *m, const struct tr_gonio_set *set, double match_deg,
 	if ((m->g = calloc(MAX_GROUPS, sizeof(*m->g))) == NULL ||
 	    (m->memo = calloc(1, sizeof(*m->memo))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
+	m->memo->max = MEMO_MAX;
 	/* Two passes: the members' arrays must not move once an evaluator
 	 * points into them. */
 	for (i = 0; i < set->n_inc; i++) {
@@ -423,7 +426,7 @@ memo_grow(struct gmemo *mm)
 	size_t cap = mm->cap > 0 ? 2 * mm->cap : 4096, i;
 	struct gmemo old = *mm;
 
-	if (cap > 2 * MEMO_MAX)
+	if (cap > 2 * mm->max)
 		return -1;
 	mm->key = calloc(cap, sizeof(*mm->key));
 	mm->val = malloc(cap * sizeof(*mm->val));
@@ -492,7 +495,7 @@ cell_group_value(const struct model *m, size_t k, int n, int i1, int i2)
 	v = group_value(&m->g[k], to, ps);
 	if (mm->full)
 		return v;
-	if ((mm->n + 1) * 2 > mm->cap && (mm->n >= MEMO_MAX ||
+	if ((mm->n + 1) * 2 > mm->cap && (mm->n >= mm->max ||
 	    memo_grow(mm) < 0)) {
 		mm->full = 1;
 		return v;
@@ -1721,5 +1724,87 @@ done:
 	}
 	tr_buf_release(&head);
 	tr_buf_release(&body);
+	return rc;
+}
+
+/* --- for tests ------------------------------------------------------- */
+
+static uint64_t
+xorshift(uint64_t *st)
+{
+	*st ^= *st << 13;
+	*st ^= *st >> 7;
+	*st ^= *st << 17;
+	return *st;
+}
+
+int
+tr_export__ttree_memo_check(const struct tr_gonio_set *set, double match_deg,
+    double max_hole_deg, size_t max_sparse, unsigned long seed,
+    size_t n_queries, size_t *n_diff, size_t *n_kept, struct tr_err *err)
+{
+	struct model m;
+	uint64_t st = seed * UINT64_C(0x9E3779B97F4A7C15) + 1;
+	int pi1 = 0, pi2 = 0, pn = MEMO_N0;
+	size_t q;
+	int rc;
+
+	*n_diff = *n_kept = 0;
+	if ((rc = model_data(&m, set, match_deg, max_hole_deg, NULL,
+	    err)) < 0)
+		goto done;
+	if (max_sparse > 0)
+		m.memo->max = max_sparse;
+	for (q = 0; q < n_queries; q++) {
+		uint64_t r = xorshift(&st);
+		int n, i1, i2, how = (int)(r % 8);
+		double th, to, ps, a, b;
+
+		/* the grids, and one the memo does not hold */
+		n = (r >> 3) % 7 == 6 ? 48 : MEMO_N0 << (int)((r >> 3) % 7);
+		i1 = (int)((r >> 8) % (uint64_t)n);
+		i2 = (int)((r >> 20) % (uint64_t)n);
+		if ((r >> 32) % 2 == 0) {
+			/* again a cell asked for before: kept */
+			n = pn;
+			i1 = pi1;
+			i2 = pi2;
+		}
+		r = xorshift(&st);
+		if (how == 0 && m.ng > 0)	/* a group's own angle */
+			th = m.g[r % m.ng].theta_deg;
+		else if (how == 1 && m.ng > 1) {	/* between two */
+			size_t k = r % (m.ng - 1);
+
+			th = (m.g[k].theta_deg + m.g[k + 1].theta_deg) / 2;
+		} else if (how == 2)	/* beyond the measured */
+			th = (r % 2 ? -1 : 1) * 100.0 * (double)(r % 1000) /
+			    999.0;
+		else
+			th = 90.0 * (double)(r >> 11) / 9007199254740992.0;
+		a = shape_cell(&m, th, n, i1, i2);
+		cell_dir(n, i1, i2, &to, &ps);
+		b = shape(&m, th, to, ps);
+		if (memcmp(&a, &b, sizeof(a)) != 0)
+			++*n_diff;
+		pn = n;
+		pi1 = i1;
+		pi2 = i2;
+	}
+	*n_kept = m.memo->n;
+	for (q = 0; q < MEMO_DENSE; q++) {
+		size_t k;
+
+		for (k = 0; k < MAX_GROUPS; k++)
+			if (m.memo->dense[q][k] != NULL) {
+				size_t i, nn = (size_t)(MEMO_N0 << q) *
+				    (size_t)(MEMO_N0 << q);
+
+				for (i = 0; i < nn; i++)
+					*n_kept += !isnan(m.memo->dense[q][k][i]);
+			}
+	}
+done:
+	model_release(&m);
 	return rc;
 }

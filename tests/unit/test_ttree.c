@@ -15,6 +15,7 @@
 
 #include "common/model.h"
 #include "export/export.h"
+#include "export/formats_int.h"
 #include "ingest/ingest.h"
 #include "num/bsdftree.h"
 #include "num/curve.h"
@@ -444,4 +445,59 @@ ttree_steep(void)
 done:
 	tr_tree_close(ttf);
 	tt_release(&t);
+}
+
+/* The writer's group values kept per grid cell (ttree.c's memo) are the
+ * bits computing them afresh gives: every measured set of the example,
+ * one incidence of it alone (a single group), none, and the fine grids'
+ * table capped small (full: computed again); random grids, cells (half
+ * asked for again: read back), incidences (the groups' own angles,
+ * midpoints, beyond the range). */
+void
+ttree_memo_same_bits(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_submission *sub = NULL;
+	struct tr_qa_profile prof;
+	char path[1024];
+	size_t i, diff, kept, total = 0;
+
+	snprintf(path, sizeof(path), "%s/../examples/lumen-sandwich-70/"
+	    "manifest.json", test_srcdir());
+	CHECK_INT(tr_ingest_manifest(path, &sub, &err), 0);
+	if (sub == NULL)
+		return;
+	tr_qa_profile_init(&prof);
+	CHECK(sub->n_sets >= 2);
+	for (i = 0; i < sub->n_sets; i++) {
+		struct tr_gonio_set one = sub->sets[i];
+		unsigned long seed;
+
+		for (seed = 1; seed <= 3; seed++) {
+			CHECK_INT(tr_export__ttree_memo_check(&sub->sets[i],
+			    prof.theta_match_deg, prof.max_hole_deg, 0, seed +
+			    10 * i, 100000, &diff, &kept, &err), 0);
+			CHECK_INT(diff, 0);
+			CHECK(kept > 1000);
+			total += kept;
+			CHECK_INT(tr_export__ttree_memo_check(&sub->sets[i],
+			    prof.theta_match_deg, prof.max_hole_deg, 64, seed,
+			    50000, &diff, &kept, &err), 0);
+			CHECK_INT(diff, 0);
+		}
+		one.n_inc = 1;
+		CHECK_INT(tr_export__ttree_memo_check(&one,
+		    prof.theta_match_deg, prof.max_hole_deg, 0, 7, 50000,
+		    &diff, &kept, &err), 0);
+		CHECK_INT(diff, 0);
+		CHECK(kept > 0);
+		one.n_inc = 0;
+		CHECK_INT(tr_export__ttree_memo_check(&one,
+		    prof.theta_match_deg, prof.max_hole_deg, 0, 8, 1000,
+		    &diff, &kept, &err), 0);
+		CHECK_INT(diff, 0);
+		CHECK_INT(kept, 0);
+	}
+	CHECK(total > 0);
+	tr_submission_free(sub);
 }
