@@ -1077,3 +1077,93 @@ bxe_roundtrip(void)
 	tr_submission_free(s);
 	tr_submission_free(s2);
 }
+
+/* --- one thread or two ----------------------------------------------- */
+
+/* Format fmt of s (QA default profile), all its files' bytes in order,
+ * made with ctx.serial = serial, into *text (freed by the caller). */
+static int
+export_bytes(const struct tr_submission *s, const char *fmt, int serial,
+    char **text, size_t *len)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_qa_run run;
+	struct tr_export_ctx ctx;
+	struct tr_export_out out;
+	const struct tr_export_format *f = tr_export_format_find(fmt);
+	size_t i, at = 0;
+	int rc;
+
+	*text = NULL;
+	*len = 0;
+	CHECK(f != NULL);
+	if (f == NULL)
+		return -1;
+	memset(&run, 0, sizeof(run));
+	CHECK_INT(tr_qa_run_checks(s, NULL, &run, &err), 0);
+	memset(&ctx, 0, sizeof(ctx));
+	ctx.sub = s;
+	ctx.slug = "test-panel";
+	ctx.version = 1;
+	ctx.status = "submitted";
+	ctx.created_at = "2024-01-01T00:00:00Z";
+	ctx.qa = &run;
+	ctx.serial = serial;
+	memset(&out, 0, sizeof(out));
+	rc = tr_export_run(f, &ctx, &out, &err);
+	if (rc < 0)
+		fprintf(stderr, "  export %s: %s\n", fmt, err.msg);
+	for (i = 0; rc == 0 && i < out.n; i++)
+		*len += strlen(out.file[i].name) + 1 + out.file[i].data.len;
+	if (rc == 0 && (*text = malloc(*len + 1)) != NULL)
+		for (i = 0; i < out.n; i++) {
+			size_t ln = strlen(out.file[i].name) + 1;
+
+			memcpy(*text + at, out.file[i].name, ln);
+			at += ln;
+			memcpy(*text + at, out.file[i].data.data,
+			    out.file[i].data.len);
+			at += out.file[i].data.len;
+		}
+	tr_export_out_release(&out);
+	tr_qa_run_release(&run);
+	return rc;
+}
+
+static void
+same_both_ways(const struct tr_submission *s, const char *fmt)
+{
+	char *a, *b;
+	size_t la, lb;
+
+	CHECK_INT(export_bytes(s, fmt, 1, &a, &la), 0);
+	CHECK_INT(export_bytes(s, fmt, 0, &b, &lb), 0);
+	CHECK(la > 0 && la == lb && a != NULL && b != NULL &&
+	    memcmp(a, b, la) == 0);
+	free(a);
+	free(b);
+}
+
+/* bsdf-xml's incidences made on two threads and the bundle's archive
+ * written on a second thread give the bytes of one thread: synthetic
+ * sets of one and of many incidences, and the example product (points,
+ * lattices, reflection, a bundle with every format, its report and raw
+ * files). */
+void
+bxe_threads_same_bytes(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_submission *s = lambertian("Threads", 0.2), *ex = NULL;
+	char path[1024];
+
+	same_both_ways(s, "bsdf-xml");
+	tr_submission_free(s);
+	snprintf(path, sizeof(path), "%s/../examples/lumen-sandwich-70/"
+	    "manifest.json", test_srcdir());
+	CHECK_INT(tr_ingest_manifest(path, &ex, &err), 0);
+	if (ex == NULL)
+		return;
+	same_both_ways(ex, "bsdf-xml");
+	same_both_ways(ex, "bundle");
+	tr_submission_free(ex);
+}
