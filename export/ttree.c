@@ -839,14 +839,6 @@ cmp_keyed(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
-static int
-cmp_uint(const void *a, const void *b)
-{
-	unsigned x = *(const unsigned *)a, y = *(const unsigned *)b;
-
-	return x < y ? -1 : x > y;
-}
-
 static unsigned
 cell_code(const struct slice *sl, size_t i)
 {
@@ -939,19 +931,33 @@ slice_refine(struct tree *t, const struct model *m, struct slice *sl,
 		if ((c->idx = malloc(c->nc * sizeof(*c->idx))) == NULL ||
 		    (c->v = malloc(c->nc * sizeof(*c->v))) == NULL)
 			return tr_err_set(err, TR_ENOMEM, "out of memory");
-		for (i = 0; i < sl->nc; i++) {
-			unsigned cc = cell_code(sl, i);
-			unsigned i1 = cc / (unsigned)sl->n, i2 = cc %
-			    (unsigned)sl->n;
+		/* the children in code order (the parent's cells are):
+		 * per row of the parent's, its split cells' lower row of
+		 * children, then their upper one */
+		for (i = 0; i < sl->nc;) {
+			unsigned i1 = cell_code(sl, i) / (unsigned)sl->n;
+			size_t r1 = i, r;
 
-			if (!sl->split[i])
-				continue;
+			while (r1 < sl->nc && cell_code(sl, r1) /
+			    (unsigned)sl->n == i1)
+				r1++;
 			for (a = 0; a < 2; a++)
-				for (b = 0; b < 2; b++)
-					c->idx[at++] = (2 * i1 + (unsigned)a) *
-					    (unsigned)n2 + 2 * i2 + (unsigned)b;
+				for (r = i; r < r1; r++) {
+					unsigned i2 = cell_code(sl, r) %
+					    (unsigned)sl->n;
+
+					if (!sl->split[r])
+						continue;
+					for (b = 0; b < 2; b++)
+						c->idx[at++] = (2 * i1 +
+						    (unsigned)a) * (unsigned)n2 +
+						    2 * i2 + (unsigned)b;
+				}
+			i = r1;
 		}
-		qsort(c->idx, c->nc, sizeof(*c->idx), cmp_uint);
+		if (at != c->nc)
+			return tr_err_set(err, TR_EUSAGE, "tensor tree: %zu "
+			    "children of %zu split cells", at, k);
 		/* the shape at the half's rep, scaled so that the split
 		 * cells' share of T goes as the targets: what the halves
 		 * must make up is then the step between the targets alone */
@@ -1183,15 +1189,29 @@ put_split(const struct slice *sl, unsigned i1, unsigned i2, struct tr_buf *b,
     int depth, struct tr_err *err)
 {
 	const struct slice *c;
-	size_t ci[8];
+	size_t ci[8], at0[2] = { (size_t)-1, (size_t)-1 };
 	double v[8];
 	int k, any = 0, rc;
 
 	for (k = 0; k < 8; k++) {
+		unsigned ca = (unsigned)((k >> 1) & 1), cb = (unsigned)((k >>
+		    2) & 1), code;
+		size_t at;
+
 		c = sl->child[k & 1];
-		ci[k] = c == NULL ? (size_t)-1 : find_cell(c, 2 * i1 +
-		    (unsigned)((k >> 1) & 1), 2 * i2 + (unsigned)((k >> 2) &
-		    1));
+		if (c == NULL)
+			return tr_err_set(err, TR_EUSAGE, "tensor tree: a "
+			    "split cell without its children");
+		/* Both halves hold the same cells, each split cell's four
+		 * children as two pairs: (a, b + 1) right after (a, b).  The
+		 * cell is searched for where that does not hold. */
+		code = (2 * i1 + ca) * (unsigned)c->n + 2 * i2 + cb;
+		if (k < 4 && (k & 1) == 0)
+			at0[ca] = find_cell(c, 2 * i1 + ca, 2 * i2);
+		at = at0[ca];
+		ci[k] = at != (size_t)-1 && at + cb < c->nc && c->idx != NULL &&
+		    c->idx[at + cb] == code ? at + cb : find_cell(c, 2 * i1 +
+		    ca, 2 * i2 + cb);
 		if (ci[k] == (size_t)-1)
 			return tr_err_set(err, TR_EUSAGE, "tensor tree: a "
 			    "split cell without its children");
