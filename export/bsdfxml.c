@@ -849,7 +849,8 @@ build_matrix(const struct geom *g, const struct tr_gonio_set *set,
 		plan_column(&pl[i], &s, g->patch[i].theta_deg,
 		    tr_num_wrap360(-g->patch[i].phi_deg), o);
 	if ((refs = malloc(sizeof(*refs) * NP * MAX_JOBS)) == NULL ||
-	    (w = calloc(set->n_inc, sizeof(*w))) == NULL) {
+	    (w = calloc(set->n_inc < NP * MAX_JOBS ? set->n_inc : NP *
+	    MAX_JOBS, sizeof(*w))) == NULL) {	/* each used one has a ref */
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
 	}
