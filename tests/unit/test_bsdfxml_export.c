@@ -1167,3 +1167,55 @@ bxe_threads_same_bytes(void)
 	same_both_ways(ex, "bundle");
 	tr_submission_free(ex);
 }
+
+/* A bundle entry the archive refuses (a raw file's name too long for a
+ * tar header), written by the writer thread: the same error as on one
+ * thread, and no bundle. */
+void
+bxe_threads_same_error(void)
+{
+	struct tr_err err = TR_ERR_INIT, e1 = TR_ERR_INIT, e0 = TR_ERR_INIT;
+	struct tr_submission *ex = NULL;
+	struct tr_qa_run run;
+	struct tr_export_ctx ctx;
+	struct tr_export_out o1, o0;
+	const struct tr_export_format *f = tr_export_format_find("bundle");
+	char path[1024], *longname;
+	int r1, r0;
+
+	snprintf(path, sizeof(path), "%s/../examples/lumen-sandwich-70/"
+	    "manifest.json", test_srcdir());
+	CHECK_INT(tr_ingest_manifest(path, &ex, &err), 0);
+	CHECK(f != NULL);
+	if (ex == NULL || f == NULL || ex->n_raw < 2)
+		return;
+	if ((longname = malloc(301)) == NULL)
+		return;
+	memset(longname, 'x', 300);
+	longname[300] = '\0';
+	free(ex->raw[1].path);
+	ex->raw[1].path = longname;
+	memset(&run, 0, sizeof(run));
+	CHECK_INT(tr_qa_run_checks(ex, NULL, &run, &err), 0);
+	memset(&ctx, 0, sizeof(ctx));
+	ctx.sub = ex;
+	ctx.slug = "test-panel";
+	ctx.version = 1;
+	ctx.status = "submitted";
+	ctx.created_at = "2024-01-01T00:00:00Z";
+	ctx.qa = &run;
+	memset(&o1, 0, sizeof(o1));
+	memset(&o0, 0, sizeof(o0));
+	ctx.serial = 1;
+	r1 = tr_export_run(f, &ctx, &o1, &e1);
+	ctx.serial = 0;
+	r0 = tr_export_run(f, &ctx, &o0, &e0);
+	CHECK_INT(r1, TR_ETOOBIG);
+	CHECK_INT(r0, r1);
+	CHECK_CONTAINS(e1.msg, "too long for a tar header");
+	CHECK_STR(e0.msg, e1.msg);
+	tr_export_out_release(&o1);
+	tr_export_out_release(&o0);
+	tr_qa_run_release(&run);
+	tr_submission_free(ex);
+}
