@@ -78,12 +78,17 @@ struct qentry {
 
 struct bundle;
 
-/* The writer thread's queue (FIFO) and its error. */
+#define QUEUE_MAX	((size_t)64 << 20)	/* bytes waiting, at most (one
+					 * entry larger than that waits alone) */
+
+/* The writer thread's queue (FIFO) and its error.  cond is signalled on
+ * every change of the queue, both ways. */
 struct writer {
 	pthread_t	 thread;
 	pthread_mutex_t	 lock;
 	pthread_cond_t	 cond;
 	struct qentry	*head, *tail;
+	size_t		 queued;	/* bytes of data in the queue */
 	int		 done;		/* no more entries will come */
 	int		 rc;		/* its first error; later entries are
 					 * dropped */
@@ -163,6 +168,10 @@ writer_run(void *arg)
 		q = w->head;
 		if (q != NULL && (w->head = q->next) == NULL)
 			w->tail = NULL;
+		if (q != NULL) {
+			w->queued -= q->n;
+			pthread_cond_broadcast(&w->cond);
+		}
 		pthread_mutex_unlock(&w->lock);
 		if (q == NULL)
 			return NULL;
@@ -187,7 +196,7 @@ writer_finish(struct bundle *bd, struct tr_err *err)
 		return 0;
 	pthread_mutex_lock(&w->lock);
 	w->done = 1;
-	pthread_cond_signal(&w->cond);
+	pthread_cond_broadcast(&w->cond);
 	pthread_mutex_unlock(&w->lock);
 	pthread_join(w->thread, NULL);
 	while ((q = w->head) != NULL) {
@@ -255,12 +264,15 @@ add_entry(struct bundle *bd, const char *path, const void *data, size_t n)
 		memcpy(q->data, data, n);
 	q->n = n;
 	pthread_mutex_lock(&w->lock);
+	while (w->head != NULL && w->queued + n > QUEUE_MAX)
+		pthread_cond_wait(&w->cond, &w->lock);
 	if (w->tail != NULL)
 		w->tail->next = q;
 	else
 		w->head = q;
 	w->tail = q;
-	pthread_cond_signal(&w->cond);
+	w->queued += n;
+	pthread_cond_broadcast(&w->cond);
 	pthread_mutex_unlock(&w->lock);
 	return 0;
 }
