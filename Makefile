@@ -44,19 +44,41 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
 PKGS = sqlite3 jansson libsodium nettle libarchive libxml-2.0 \
-    hidapi-hidraw libmicrohttpd libcurl
+    hidapi-hidraw libmicrohttpd
 DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
     echo -lsqlite3 -ljansson -lsodium -lnettle -larchive -lxml2 -lhidapi-hidraw \
-    -lmicrohttpd -lcurl) -lpthread -lm -ldl
+    -lmicrohttpd) -lpthread -lm -ldl
 
-# The PostgreSQL engine (libpq) is built in unless WITH_PG=0; such a
-# build refuses postgresql:// URIs.
+# Plugins: shared objects that keep a heavy library out of every command
+# that does not use it, loaded with dlopen on first use (common/plugin.h:
+# next to the program, ../lib/transreg/ beside it, or where 'make
+# install' puts them, $(LIBDIR)/transreg/).  Each exports only its
+# tr_*_plugin_* entry points (tools/plugin.map).
+#   $(IMAGE_SO)  OpenImageIO (common/image.cc), when an image is read or
+#                written
+#   $(PG_SO)     the PostgreSQL engine (db/db_pg.c, libpq), when a
+#                postgresql:// registry is opened
+#   $(CURL_SO)   libcurl (cli/curl_plugin.c), by 'mirror pull'
+# -z defs: a symbol the plugin lacks is a link error, not a failed
+# dlopen (not with a sanitizer, whose runtime only the program links).
+PLUGIN_LDFLAGS = -shared -Wl,--version-script=tools/plugin.map \
+    $(if $(SANITIZE),,-Wl,-z,defs)
+CURL_SO = $(BUILD)/transreg-curl.so
+CURL_CFLAGS := $(shell pkg-config --cflags libcurl 2>/dev/null)
+CURL_LIBS := $(shell pkg-config --libs libcurl 2>/dev/null || echo -lcurl)
+
+# The PostgreSQL engine (libpq) is built, as the plugin $(PG_SO), unless
+# WITH_PG=0; such a build refuses postgresql:// URIs.
 WITH_PG ?= 1
+PG_SO = $(BUILD)/transreg-pg.so
+PG_SRC = db/db_pg.c
 ifeq ($(WITH_PG),1)
-DEPS_CFLAGS += $(shell pkg-config --cflags libpq 2>/dev/null || \
-    echo -I/usr/include/postgresql) -DTR_WITH_PG=1
-DEPS_LIBS += $(shell pkg-config --libs libpq 2>/dev/null || echo -lpq)
+DEPS_CFLAGS += -DTR_WITH_PG=1
+PG_CFLAGS := $(shell pkg-config --cflags libpq 2>/dev/null || \
+    echo -I/usr/include/postgresql)
+PG_LIBS := $(shell pkg-config --libs libpq 2>/dev/null || echo -lpq)
+PG_PLUGIN = $(PG_SO)
 endif
 
 # SAN stays out of CFLAGS, so that `make CFLAGS=...` cannot drop it.
@@ -70,8 +92,8 @@ ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -I. \
     -I$(BUILD)/gen -include tools/banned.h $(WARN) $(DEPS_CFLAGS) $(SAN) \
     $(CPPFLAGS) $(CFLAGS) -MMD -MP
 
-LIB_SRC = $(sort $(wildcard common/*.c num/*.c db/*.c ingest/*.c export/*.c \
-    qa/*.c app/*.c))
+LIB_SRC = $(filter-out $(PG_SRC),$(sort $(wildcard common/*.c num/*.c db/*.c \
+    ingest/*.c export/*.c qa/*.c app/*.c)))
 # C++ only where a C++ library is the real component (CGAL, OpenImageIO),
 # each file behind a C interface.  OpenImageIO (common/image.cc) is not in
 # the library but in a plugin loaded on first use (common/image.c says
@@ -89,7 +111,10 @@ ALL_CXXFLAGS = -std=c++17 -I. -Wall -Wextra $(WERROR) $(SAN) $(CPPFLAGS) \
 # The program links with the C++ driver when the library holds C++.
 LINK = $(if $(LIB_CXX),$(CXX),$(CC))
 CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
-CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard cli/*.c)))
+CURL_SRC = cli/curl_plugin.c
+CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(filter-out $(CURL_SRC),\
+    $(sort $(wildcard cli/*.c))))
+PLUGINS = $(IMAGE_SO) $(CURL_SO) $(PG_PLUGIN)
 # The server (server/): in the program, above the library's layers.
 SERVER_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard server/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
@@ -100,10 +125,10 @@ SCHEMA = $(sort $(wildcard schema/*.sql))
 SCHEMA_PG = $(sort $(wildcard schema/pg/*.sql))
 MAN_PAGES = $(sort $(wildcard man/*.1))
 
-all: $(BUILD)/transreg $(IMAGE_SO)
+all: $(BUILD)/transreg $(PLUGINS)
 
 $(BUILD)/libtransreg.a: $(LIB_OBJ)
-	$(call say,AR,$@)$(AR) rcs $@ $^
+	$(call say,AR,$@)rm -f $@ && $(AR) rcs $@ $^
 
 $(BUILD)/transreg: $(CLI_OBJ) $(SERVER_OBJ) $(BUILD)/libtransreg.a
 	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
@@ -117,6 +142,27 @@ $(IMAGE_SO): common/image.cc
 
 $(BUILD)/common/image.o: ALL_CFLAGS += \
     -DTR_IMAGE_PLUGIN='"$(LIBDIR)/transreg/transreg-image.so"'
+
+# The PostgreSQL plugin: db/db_pg.c with its own copy of common/err.c,
+# compiled position-independent, and libpq.
+$(PG_SO): $(BUILD)/pic/db/db_pg.o $(BUILD)/pic/common/err.o tools/plugin.map
+	$(call say,LINK,$@)$(CC) $(SAN) $(LDFLAGS) $(PLUGIN_LDFLAGS) -o $@ \
+	    $(filter %.o,$^) $(PG_LIBS) -lm
+
+$(BUILD)/pic/db/db_pg.o: ALL_CFLAGS += $(PG_CFLAGS)
+
+$(BUILD)/db/db.o: ALL_CFLAGS += \
+    -DTR_DB_PG_PLUGIN='"$(LIBDIR)/transreg/transreg-pg.so"'
+
+# The libcurl plugin of 'mirror pull'.
+$(CURL_SO): $(BUILD)/pic/cli/curl_plugin.o tools/plugin.map
+	$(call say,LINK,$@)$(CC) $(SAN) $(LDFLAGS) $(PLUGIN_LDFLAGS) -o $@ \
+	    $(filter %.o,$^) $(CURL_LIBS)
+
+$(BUILD)/pic/cli/curl_plugin.o: ALL_CFLAGS += $(CURL_CFLAGS)
+
+$(BUILD)/cli/cmd_mirror.o: ALL_CFLAGS += \
+    -DTR_CURL_PLUGIN='"$(LIBDIR)/transreg/transreg-curl.so"'
 
 $(BUILD)/unit-tests: $(UNIT_OBJ) $(BUILD)/libtransreg.a
 	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
@@ -160,7 +206,7 @@ $(BUILD)/gen/schema_pg_sql.o: $(BUILD)/gen/schema_pg_sql.c
 # the SHA-256 of every source the library's output depends on and of the
 # compilers and flags, so that a registry never serves bytes that another
 # build made (TR_VERSION alone changes only at a release).
-BUILD_ID_SRC = $(sort $(LIB_SRC) $(LIB_CXX) common/image.cc $(wildcard \
+BUILD_ID_SRC = $(sort $(LIB_SRC) $(PG_SRC) $(LIB_CXX) common/image.cc $(wildcard \
     common/*.h num/*.h db/*.h ingest/*.h export/*.h qa/*.h app/*.h) \
     $(SCHEMA) $(SCHEMA_PG)) Makefile
 $(BUILD)/gen/build_id.h: $(BUILD_ID_SRC)
@@ -178,7 +224,7 @@ $(BUILD)/gen/man_pages.h: $(MAN_PAGES) tools/man2c.sh
 $(BUILD)/cli/cmd_help.o: $(BUILD)/gen/man_pages.h
 
 # The objects that differ with WITH_PG are rebuilt when it changes.
-$(BUILD)/db/db.o $(BUILD)/db/db_pg.o: $(BUILD)/gen/with_pg.$(WITH_PG)
+$(BUILD)/db/db.o: $(BUILD)/gen/with_pg.$(WITH_PG)
 $(BUILD)/gen/with_pg.$(WITH_PG):
 	@mkdir -p $(@D)
 	@rm -f $(BUILD)/gen/with_pg.*
@@ -187,6 +233,10 @@ $(BUILD)/gen/with_pg.$(WITH_PG):
 $(BUILD)/%.o: %.c
 	@mkdir -p $(@D)
 	$(call say,CC,$<)$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/pic/%.o: %.c
+	@mkdir -p $(@D)
+	$(call say,CC,$<)$(CC) $(ALL_CFLAGS) -fPIC -c -o $@ $<
 
 $(BUILD)/%.o: %.cc
 	@mkdir -p $(@D)
@@ -202,14 +252,14 @@ JOBS ?= $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
 T ?=
 check:
 	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BUILD)/unit-tests \
-	    $(TOOL_BIN) $(IMAGE_SO)
+	    $(TOOL_BIN) $(PLUGINS)
 	sh tests/run.sh -j $(JOBS) $(BUILD) $(T)
 
 # Unit and CLI tests, and the concurrency check, on PostgreSQL.
 check-pg: deps
 	@sh tools/deps.sh pg
 	@$(MAKE) --no-print-directory WITH_PG=1 $(BUILD)/transreg \
-	    $(BUILD)/unit-tests $(TOOL_BIN) $(IMAGE_SO)
+	    $(BUILD)/unit-tests $(TOOL_BIN) $(PLUGINS) $(PG_SO)
 	sh tests/pg/with-pg.sh sh tests/pg/check.sh $(BUILD)
 
 # Leaks are checked by valgrind in make reliability (definite and
@@ -226,7 +276,7 @@ asan:
 # The demo wants the image plugin too (the report's PNG and EXR maps);
 # without OpenImageIO it goes on without it, and says so.
 demo: deps
-	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	@$(MAKE) --no-print-directory $(BUILD)/transreg $(CURL_SO) $(PG_PLUGIN)
 	@$(MAKE) --no-print-directory $(IMAGE_SO) || echo "make demo: skipped \
 	the image plugin $(IMAGE_SO): it did not build (it needs OpenImageIO: \
 	sh tools/deps.sh); the report and the bundle will have no PNG or EXR \
@@ -236,12 +286,12 @@ demo: deps
 bench: deps
 	@sh tools/deps.sh bench
 	@$(MAKE) --no-print-directory $(BUILD)/transreg $(BENCH_BIN) $(TOOL_BIN) \
-	    $(IMAGE_SO)
+	    $(PLUGINS)
 	sh bench/run.sh $(BUILD)
 
 bench-scale: deps
 	@sh tools/deps.sh bench
-	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	@$(MAKE) --no-print-directory $(BUILD)/transreg $(PLUGINS)
 	sh bench/scale.sh $(BUILD)
 
 fuzz:
@@ -256,10 +306,11 @@ fuzz:
 RELIABILITY_FUZZ_SECONDS ?= 5
 reliability: deps
 	@sh tools/deps.sh pg fuzz reliability
-	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	@$(MAKE) --no-print-directory $(BUILD)/transreg $(PLUGINS)
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind \
 	    CPPFLAGS='$(CPPFLAGS) -DCGAL_DISABLE_ROUNDING_MATH_CHECK' \
-	    $(BUILD)/valgrind/transreg
+	    $(BUILD)/valgrind/transreg $(BUILD)/valgrind/transreg-curl.so \
+	    $(if $(PG_PLUGIN),$(BUILD)/valgrind/transreg-pg.so)
 	sh tests/reliability/run.sh $(BUILD) $(BUILD)/valgrind \
 	    $(RELIABILITY_FUZZ_SECONDS)
 
@@ -295,15 +346,16 @@ PC_LIBS = $(DEPS_LIBS) $(if $(LIB_CXX),$(CXX_LIBS) -lstdc++)
 # pkg-config paths relative to ${prefix}, so that --define-variable works.
 pcdir = $(patsubst $(PREFIX)%,$${prefix}%,$(1))
 
-install: $(BUILD)/transreg $(BUILD)/libtransreg.a $(IMAGE_SO)
+install: $(BUILD)/transreg $(BUILD)/libtransreg.a $(PLUGINS)
 	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(LIBDIR)" \
 	    "$(DESTDIR)$(LIBDIR)/transreg" \
 	    "$(DESTDIR)$(PKGCONFIGDIR)" "$(DESTDIR)$(MANDIR)/man1" \
 	    "$(DESTDIR)$(DATADIR)/transreg/schema/pg" "$(DESTDIR)$(BASHCOMPDIR)"
 	install -m 755 $(BUILD)/transreg "$(DESTDIR)$(BINDIR)/transreg"
 	install -m 644 $(BUILD)/libtransreg.a "$(DESTDIR)$(LIBDIR)/libtransreg.a"
-	install -m 755 $(IMAGE_SO) \
-	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-image.so"
+	for p in $(notdir $(PLUGINS)); do \
+	    install -m 755 $(BUILD)/$$p "$(DESTDIR)$(LIBDIR)/transreg/$$p" || \
+	    exit 1; done
 	for h in $(PUBLIC_HDR); do \
 	    install -D -m 644 $$h "$(DESTDIR)$(INCLUDEDIR)/transreg/$$h" || \
 	    exit 1; done
@@ -322,6 +374,8 @@ install: $(BUILD)/transreg $(BUILD)/libtransreg.a $(IMAGE_SO)
 uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/transreg" "$(DESTDIR)$(LIBDIR)/libtransreg.a" \
 	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-image.so" \
+	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-curl.so" \
+	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-pg.so" \
 	    "$(DESTDIR)$(PKGCONFIGDIR)/transreg.pc" \
 	    "$(DESTDIR)$(BASHCOMPDIR)/transreg"
 	for f in $(notdir $(MAN_PAGES)); do \
@@ -345,4 +399,6 @@ clean:
     install uninstall clean
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SERVER_OBJ:.o=.d) \
-    $(UNIT_OBJ:.o=.d) $(BUILD)/transreg-image.d
+    $(UNIT_OBJ:.o=.d) $(BUILD)/transreg-image.d \
+    $(BUILD)/pic/db/db_pg.d $(BUILD)/pic/common/err.d \
+    $(BUILD)/pic/cli/curl_plugin.d

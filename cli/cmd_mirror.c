@@ -8,18 +8,21 @@
  * with).  A version is stored in one transaction once all its exports
  * have passed; the first answer that fails stops the pull, so a pull
  * resumes after the versions stored, and pulling again stores nothing
- * twice.  transreg mirror list: what is mirrored. */
+ * twice.  transreg mirror list: what is mirrored.  libcurl is in the
+ * plugin transreg-curl.so (cli/curl_plugin.h), loaded by a pull only. */
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
-#include <curl/curl.h>
+#include <dlfcn.h>
 #include <jansson.h>
 
 #include "cli/cli.h"
+#include "cli/curl_plugin.h"
 #include "common/hash.h"
+#include "common/plugin.h"
 #include "common/sign.h"
 #include "db/mirror.h"
 
@@ -95,35 +98,73 @@ on_header(char *p, size_t size, size_t n, void *arg)
 	return size * n;
 }
 
+/* Where 'make install' puts the plugin (the Makefile says). */
+#ifndef TR_CURL_PLUGIN
+#define TR_CURL_PLUGIN	NULL
+#endif
+
+/* libcurl, through the plugin: its entry points (curl_plugin.h). */
+struct http {
+	void	*dl, *h;
+	void	*(*open)(void);
+	void	 (*close)(void *);
+	int	 (*get)(void *, const char *, tr_curl_plugin_cb *,
+		    tr_curl_plugin_cb *, void *, long *, char *, size_t);
+};
+
+static int
+http_open(struct http *c, struct tr_err *err)
+{
+	int rc;
+
+	memset(c, 0, sizeof(*c));
+	if ((rc = tr_plugin_open("no HTTP client", TR_CURL_PLUGIN_FILE,
+	    TR_CURL_PLUGIN, "tr_curl_plugin_abi", TR_CURL_PLUGIN_ABI, &c->dl,
+	    NULL, 0, err)) < 0)
+		return rc;
+	if (tr_plugin_sym(c->dl, "tr_curl_plugin_open", &c->open) < 0 ||
+	    tr_plugin_sym(c->dl, "tr_curl_plugin_close", &c->close) < 0 ||
+	    tr_plugin_sym(c->dl, "tr_curl_plugin_get", &c->get) < 0) {
+		dlclose(c->dl);
+		c->dl = NULL;
+		return tr_err_set(err, TR_ENOTFOUND, "no HTTP client: %s lacks "
+		    "an entry point", TR_CURL_PLUGIN_FILE);
+	}
+	if ((c->h = c->open()) == NULL) {
+		dlclose(c->dl);
+		c->dl = NULL;
+		return tr_err_set(err, TR_EIO, "cannot initialise libcurl");
+	}
+	return 0;
+}
+
+static void
+http_close(struct http *c)
+{
+	if (c->dl == NULL)
+		return;
+	c->close(c->h);
+	dlclose(c->dl);
+	memset(c, 0, sizeof(*c));
+}
+
 /* GET url into f (up to max bytes); an answer other than 200 is TR_EIO
  * naming the status. */
 static int
-get(CURL *c, const char *url, size_t max, struct fetch *f,
+get(struct http *c, const char *url, size_t max, struct fetch *f,
     struct tr_err *err)
 {
-	CURLcode cc;
+	char msg[256] = "";
+	int rc;
 
 	memset(f, 0, sizeof(*f));
 	tr_buf_init(&f->body, max);
-	curl_easy_reset(c);
-	curl_easy_setopt(c, CURLOPT_URL, url);
-	curl_easy_setopt(c, CURLOPT_PROTOCOLS_STR, "http,https");
-	curl_easy_setopt(c, CURLOPT_FOLLOWLOCATION, 0L);
-	curl_easy_setopt(c, CURLOPT_CONNECTTIMEOUT, 10L);
-	curl_easy_setopt(c, CURLOPT_TIMEOUT, 120L);
-	curl_easy_setopt(c, CURLOPT_NOSIGNAL, 1L);
-	curl_easy_setopt(c, CURLOPT_USERAGENT, "transreg-mirror");
-	curl_easy_setopt(c, CURLOPT_WRITEFUNCTION, on_body);
-	curl_easy_setopt(c, CURLOPT_WRITEDATA, f);
-	curl_easy_setopt(c, CURLOPT_HEADERFUNCTION, on_header);
-	curl_easy_setopt(c, CURLOPT_HEADERDATA, f);
-	if ((cc = curl_easy_perform(c)) != CURLE_OK) {
+	if ((rc = c->get(c->h, url, on_body, on_header, f, &f->status, msg,
+	    sizeof(msg))) < 0) {
 		fetch_release(f);
-		return tr_err_at(err, TR_EIO, url, 0, 0, "%s%s",
-		    curl_easy_strerror(cc), cc == CURLE_WRITE_ERROR ?
-		    " (the answer is over the size cap)" : "");
+		return tr_err_at(err, TR_EIO, url, 0, 0, "%s%s", msg,
+		    rc == -2 ? " (the answer is over the size cap)" : "");
 	}
-	curl_easy_getinfo(c, CURLINFO_RESPONSE_CODE, &f->status);
 	if (f->status != 200) {
 		long st = f->status;
 
@@ -135,7 +176,7 @@ get(CURL *c, const char *url, size_t max, struct fetch *f,
 }
 
 static int
-get_json(CURL *c, const char *url, json_t **out, struct tr_err *err)
+get_json(struct http *c, const char *url, json_t **out, struct tr_err *err)
 {
 	struct fetch f;
 	json_error_t je;
@@ -174,7 +215,7 @@ plain(const char *s, size_t len)
 
 struct pull {
 	struct cli_ctx		*ctx;
-	CURL			*curl;
+	struct http		 curl;
 	const char		*origin;
 	struct tr_sign_pub	 trust[MAX_TRUST];
 	size_t			 ntrust;
@@ -196,10 +237,10 @@ pull_export(struct pull *pl, const char *slug, int version,
 
 	snprintf(url, sizeof(url), "%s/api/v1/products/%s/versions/%d/"
 	    "exports/%s", pl->origin, slug, version, format);
-	if ((rc = get(pl->curl, url, TR_MIRROR_MAX_BYTES, body, err)) < 0)
+	if ((rc = get(&pl->curl, url, TR_MIRROR_MAX_BYTES, body, err)) < 0)
 		return rc;
 	strncat(url, ".minisig", sizeof(url) - strlen(url) - 1);
-	if ((rc = get(pl->curl, url, TR_SIGN_FILE_MAX, sig, err)) < 0) {
+	if ((rc = get(&pl->curl, url, TR_SIGN_FILE_MAX, sig, err)) < 0) {
 		if (rc == TR_ENOTFOUND)
 			snprintf(err->msg, sizeof(err->msg), "HTTP 404: the "
 			    "origin serves no signature, and nothing unsigned "
@@ -279,7 +320,7 @@ pull_version(struct pull *pl, const char *slug, int version,
 
 	snprintf(url, sizeof(url), "%s/api/v1/products/%s/versions/%d",
 	    pl->origin, slug, version);
-	if ((rc = get_json(pl->curl, url, &v, err)) < 0)
+	if ((rc = get_json(&pl->curl, url, &v, err)) < 0)
 		return rc;
 	arr = json_object_get(v, "exports");
 	json_array_foreach(arr, i, e) {
@@ -348,7 +389,7 @@ pull_product(struct pull *pl, const char *slug, struct tr_err *err)
 	int rc = 0;
 
 	snprintf(url, sizeof(url), "%s/api/v1/products/%s", pl->origin, slug);
-	if ((rc = get_json(pl->curl, url, &p, err)) < 0)
+	if ((rc = get_json(&pl->curl, url, &p, err)) < 0)
 		return rc;
 	arr = json_object_get(p, "versions");
 	json_array_foreach(arr, i, e) {
@@ -383,7 +424,7 @@ pull(struct pull *pl, struct tr_err *err)
 	do {
 		snprintf(url, sizeof(url), "%s/api/v1/products?limit=%d&"
 		    "offset=%lld", pl->origin, PAGE, (long long)offset);
-		if ((rc = get_json(pl->curl, url, &page, err)) < 0)
+		if ((rc = get_json(&pl->curl, url, &page, err)) < 0)
 			return rc;
 		total = json_integer_value(json_object_get(page, "total"));
 		arr = json_object_get(page, "products");
@@ -458,12 +499,10 @@ mirror_pull(int argc, char **argv, struct cli_ctx *ctx)
 		return cli_usage_error("mirror", "no key is trusted for %s yet: "
 		    "give --trust PUBKEY, the origin's public key from a source "
 		    "you trust ('transreg key show' there)", origin);
-	if (curl_global_init(CURL_GLOBAL_DEFAULT) != 0 ||
-	    (pl.curl = curl_easy_init()) == NULL)
-		return cli_error(CLI_EXIT_FAIL, "cannot initialise libcurl");
+	if (http_open(&pl.curl, &err) < 0)
+		return cli_fail(&err);
 	rc = pull(&pl, &err);
-	curl_easy_cleanup(pl.curl);
-	curl_global_cleanup();
+	http_close(&pl.curl);
 	fprintf(stderr, "transreg: mirror %s: %d version%s stored, %d already "
 	    "mirrored\n", origin, pl.stored, pl.stored == 1 ? "" : "s",
 	    pl.skipped);

@@ -1,4 +1,5 @@
 /* db.c - engine dispatch, statement helpers and migrations. */
+#include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -6,8 +7,14 @@
 #include <time.h>
 
 #include "common/hash.h"
+#include "common/plugin.h"
 #include "db/db_int.h"
 #include "db/migrate_int.h"
+
+/* Where 'make install' puts the PostgreSQL plugin (the Makefile says). */
+#ifndef TR_DB_PG_PLUGIN
+#define TR_DB_PG_PLUGIN	NULL
+#endif
 
 static int
 is_pg_uri(const char *uri)
@@ -16,31 +23,46 @@ is_pg_uri(const char *uri)
 	    strncmp(uri, "postgres://", 11) == 0;
 }
 
-/* The engine for uri: PostgreSQL for postgresql:// and postgres://,
- * SQLite for anything else (a path, or sqlite:PATH).  NULL when the
- * engine is not built in. */
-static const struct tr_db_engine *
-engine_for(const char *uri)
+/* The engine for uri into *eng: PostgreSQL for postgresql:// and
+ * postgres:// (the plugin transreg-pg.so, loaded now: db_int.h), SQLite
+ * for anything else (a path, or sqlite:PATH). */
+static int
+engine_for(const char *uri, const struct tr_db_engine **eng,
+    struct tr_err *err)
 {
-	if (is_pg_uri(uri)) {
+	*eng = &tr_db__sqlite;
+	if (!is_pg_uri(uri))
+		return 0;
 #ifdef TR_WITH_PG
-		return &tr_db__pg;
-#else
-		return NULL;
-#endif
+	{
+		const struct tr_db_engine *(*get)(void);
+		void *dl;
+		int rc;
+
+		if ((rc = tr_plugin_open("no PostgreSQL support",
+		    TR_DB_PG_PLUGIN_FILE, TR_DB_PG_PLUGIN, "tr_db_pg_plugin_abi",
+		    TR_DB_PG_PLUGIN_ABI, &dl, NULL, 0, err)) < 0)
+			return rc;
+		/* Loaded with RTLD_NODELETE: the engine stays after dlclose. */
+		rc = tr_plugin_sym(dl, "tr_db_pg_plugin_engine", &get);
+		dlclose(dl);
+		if (rc < 0 || (*eng = get()) == NULL)
+			return tr_err_set(err, TR_ENOTFOUND, "no PostgreSQL "
+			    "support: %s has no engine", TR_DB_PG_PLUGIN_FILE);
+		return 0;
 	}
-	return &tr_db__sqlite;
+#else
+	return tr_err_set(err, TR_EUSAGE, "this transreg was built without "
+	    "PostgreSQL (make WITH_PG=1)");
+#endif
 }
 
 /* The migrations in the dialect of db's engine. */
 static const struct tr_db__migration *
 migrations(const struct tr_db *db)
 {
-#ifdef TR_WITH_PG
-	if (db->eng == &tr_db__pg)
+	if (db->eng != &tr_db__sqlite)
 		return tr_db__migrations_pg;
-#endif
-	(void)db;
 	return tr_db__migrations;
 }
 
@@ -48,18 +70,18 @@ int
 tr_db_open(struct tr_db **out, const char *uri, int flags,
     struct tr_err *err)
 {
+	const struct tr_db_engine *eng;
 	struct tr_db *db;
 	int rc;
 
 	*out = NULL;
 	if ((rc = tr_hash_global_init(err)) < 0)
 		return rc;
-	if (engine_for(uri) == NULL)
-		return tr_err_set(err, TR_EUSAGE, "this transreg was built "
-		    "without PostgreSQL (make WITH_PG=1)");
+	if ((rc = engine_for(uri, &eng, err)) < 0)
+		return rc;
 	if ((db = calloc(1, sizeof(*db))) == NULL)
 		return tr_err_set(err, TR_ENOMEM, "out of memory");
-	db->eng = engine_for(uri);
+	db->eng = eng;
 	snprintf(db->uri, sizeof(db->uri), "%s", uri);
 	if ((rc = db->eng->open(db, uri, flags, err)) < 0) {
 		if (db->conn != NULL)

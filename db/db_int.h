@@ -65,9 +65,18 @@ struct tr_db {
 };
 
 extern const struct tr_db_engine tr_db__sqlite;
-#ifdef TR_WITH_PG
-extern const struct tr_db_engine tr_db__pg;	/* db_pg.c (libpq) */
-#endif
+
+/* The PostgreSQL engine (db_pg.c, libpq) is the plugin transreg-pg.so,
+ * loaded by db.c (common/plugin.h) when a PostgreSQL URI is opened; its
+ * two entry points keep these names, which dlsym looks up.  The engine
+ * table and struct tr_db are its interface: TR_DB_PG_PLUGIN_ABI changes
+ * with either (it holds their sizes, so that a changed table cannot go
+ * unnoticed). */
+#define TR_DB_PG_PLUGIN_FILE	"transreg-pg.so"
+#define TR_DB_PG_PLUGIN_ABI	((int)(1000000 + \
+    100 * sizeof(struct tr_db_engine) + sizeof(struct tr_db)))
+int	tr_db_pg_plugin_abi(void);
+const struct tr_db_engine *tr_db_pg_plugin_engine(void);
 
 /* Thin wrappers over db->eng, so callers read like SQL. */
 int	tr_db__exec(struct tr_db *db, const char *sql, struct tr_err *err);

@@ -34,8 +34,13 @@
  * read-only.
  *
  * One connection per struct tr_db and no global state: each thread
- * (server worker) opens its own. */
-#ifdef TR_WITH_PG
+ * (server worker) opens its own.
+ *
+ * Built as the plugin transreg-pg.so (with a copy of common/err.c, and
+ * libpq), not into the library: libpq and the Kerberos, LDAP and TLS
+ * libraries it brings would cost every command's start-up, PostgreSQL or
+ * not.  db.c loads it when a PostgreSQL URI is opened and takes the
+ * engine from tr_db_pg_plugin_engine (db_int.h). */
 
 #include <math.h>
 #include <stdio.h>
@@ -668,7 +673,7 @@ pg_bulk_reads(struct tr_db *db, int on, struct tr_err *err)
 	return 0;
 }
 
-const struct tr_db_engine tr_db__pg = {
+static const struct tr_db_engine pg_engine = {
 	"postgresql",
 	pg_open, pg_close, pg_exec, pg_begin, pg_commit, pg_rollback,
 	pg_prepare, pg_bind_null, pg_bind_int, pg_bind_real, pg_bind_text,
@@ -677,9 +682,14 @@ const struct tr_db_engine tr_db__pg = {
 	pg_after_migration, pg_bulk_reads
 };
 
-#else
+int
+tr_db_pg_plugin_abi(void)
+{
+	return TR_DB_PG_PLUGIN_ABI;
+}
 
-/* Built without libpq (make WITH_PG=0): db.c refuses PostgreSQL URIs. */
-extern int tr_db__pg_absent;
-
-#endif
+const struct tr_db_engine *
+tr_db_pg_plugin_engine(void)
+{
+	return &pg_engine;
+}

@@ -1,8 +1,9 @@
 #!/bin/sh
 # t_install.sh - make install into a temporary DESTDIR: the program, the
-# library, its headers and transreg.pc, the man pages, the schema and the
-# bash completion; a tiny C program builds against the installed library
-# with pkg-config and runs; the completion completes; make uninstall
+# library, its headers and transreg.pc, the plugins, the man pages, the
+# schema and the bash completion; the installed program finds its
+# plugins; a tiny C program builds against the installed library with
+# pkg-config and runs; the completion completes; make uninstall
 # leaves no file behind.
 . tests/cli/lib.sh
 
@@ -23,6 +24,22 @@ if mk install; then ok "make install"; else
 fi
 check "the program" test -x "$root/bin/transreg"
 check "the library" test -f "$root/lib/libtransreg.a"
+for p in transreg-image.so transreg-curl.so transreg-pg.so; do
+	if [ "$p" = transreg-pg.so ] && [ ! -e "$build/$p" ]; then
+		skip "the plugin $p" "built with WITH_PG=0"
+		continue
+	fi
+	check "the plugin $p" test -x "$root/lib/transreg/$p"
+done
+# The installed program finds them in ../lib/transreg/ beside its own
+# directory: it gets as far as the network (nothing listens on port 1).
+if [ -e "$build/transreg-pg.so" ]; then
+	"$root/bin/transreg" --db postgresql://nobody@127.0.0.1:1/none init \
+	    >"$T/out" 2>"$T/err"
+	check "the installed program loads the PostgreSQL plugin" \
+	    grep -q '^transreg: postgresql://nobody@127.0.0.1:1/none: cannot connect: ' \
+	    "$T/err"
+fi
 check "transreg.pc" test -f "$root/lib/pkgconfig/transreg.pc"
 check "db/db.h under include/transreg" test -f "$root/include/transreg/db/db.h"
 check "common/err.h under include/transreg" \
