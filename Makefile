@@ -44,11 +44,11 @@ WARN = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes \
        -Wpointer-arith -Wcast-qual -Wundef $(WERROR)
 
 PKGS = sqlite3 jansson libsodium nettle libarchive libxml-2.0 \
-    hidapi-hidraw libmicrohttpd
-DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+    hidapi-hidraw
+DEPS_CFLAGS := $(shell pkg-config --cflags $(PKGS) libmicrohttpd 2>/dev/null)
 DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
-    echo -lsqlite3 -ljansson -lsodium -lnettle -larchive -lxml2 -lhidapi-hidraw \
-    -lmicrohttpd) -lpthread -lm -ldl
+    echo -lsqlite3 -ljansson -lsodium -lnettle -larchive -lxml2 \
+    -lhidapi-hidraw) -lpthread -lm -ldl
 
 # Plugins: shared objects that keep a heavy library out of every command
 # that does not use it, loaded with dlopen on first use (common/plugin.h:
@@ -60,6 +60,8 @@ DEPS_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null || \
 #   $(PG_SO)     the PostgreSQL engine (db/db_pg.c, libpq), when a
 #                postgresql:// registry is opened
 #   $(CURL_SO)   libcurl (cli/curl_plugin.c), by 'mirror pull'
+#   $(SERVE_SO)  the server (server/, libmicrohttpd), by 'serve'; it calls
+#                the library in the program, which exports what it uses
 # -z defs: a symbol the plugin lacks is a link error, not a failed
 # dlopen (not with a sanitizer, whose runtime only the program links).
 PLUGIN_LDFLAGS = -shared -Wl,--version-script=tools/plugin.map \
@@ -114,9 +116,14 @@ CXX_LIBS = $(if $(LIB_CXX),-lgmp -lmpfr)
 CURL_SRC = cli/curl_plugin.c
 CLI_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(filter-out $(CURL_SRC),\
     $(sort $(wildcard cli/*.c))))
-PLUGINS = $(IMAGE_SO) $(CURL_SO) $(PG_PLUGIN)
-# The server (server/): in the program, above the library's layers.
-SERVER_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard server/*.c)))
+SERVE_SO = $(BUILD)/transreg-serve.so
+SERVE_SYMS = $(BUILD)/gen/serve-syms.ld $(BUILD)/gen/serve-syms.dyn
+MHD_LIBS := $(shell pkg-config --libs libmicrohttpd jansson 2>/dev/null || \
+    echo -lmicrohttpd -ljansson)
+PLUGINS = $(IMAGE_SO) $(CURL_SO) $(SERVE_SO) $(PG_PLUGIN)
+# The server (server/): above the library's layers, the plugin
+# $(SERVE_SO).
+SERVER_OBJ = $(patsubst %.c,$(BUILD)/pic/%.o,$(sort $(wildcard server/*.c)))
 UNIT_OBJ = $(patsubst %.c,$(BUILD)/%.o,$(sort $(wildcard tests/unit/*.c)))
 TOOL_BIN = $(BUILD)/mkexample
 BENCH_BIN = $(BUILD)/bench-parse $(BUILD)/bench-audit $(BUILD)/bench-klems \
@@ -130,8 +137,36 @@ all: $(BUILD)/transreg $(PLUGINS)
 $(BUILD)/libtransreg.a: $(LIB_OBJ)
 	$(call say,AR,$@)rm -f $@ && $(AR) rcs $@ $^
 
-$(BUILD)/transreg: $(CLI_OBJ) $(SERVER_OBJ) $(BUILD)/libtransreg.a
-	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $^ $(DEPS_LIBS) $(CXX_LIBS)
+$(BUILD)/transreg: $(CLI_OBJ) $(BUILD)/libtransreg.a $(SERVE_SYMS)
+	$(call say,LINK,$@)$(LINK) $(SAN) $(LDFLAGS) -o $@ $(CLI_OBJ) \
+	    $(BUILD)/gen/serve-syms.ld $(BUILD)/libtransreg.a \
+	    -Wl,--dynamic-list=$(BUILD)/gen/serve-syms.dyn $(DEPS_LIBS) $(CXX_LIBS)
+
+# What the server plugin calls in the library: linked into the program
+# (serve-syms.ld, EXTERN) and exported from it (serve-syms.dyn), and
+# nothing else of the program is.
+$(BUILD)/gen/serve-syms.dyn: $(SERVER_OBJ) $(BUILD)/libtransreg.a
+	@mkdir -p $(@D)
+	$(call say,GEN,$@)nm -u --format=posix $(SERVER_OBJ) | \
+	    awk '{ print $$1 }' | sort -u >$@.undef && \
+	    nm -g --defined-only --format=posix $(BUILD)/libtransreg.a | \
+	    awk 'NF >= 2 && $$2 ~ /^[TDRBV]$$/ { print $$1 }' | \
+	    sort -u >$@.lib && comm -12 $@.undef $@.lib >$@.list && \
+	    { echo '{'; sed 's/.*/	&;/' $@.list; echo '};'; } >$@.tmp && \
+	    { printf 'EXTERN('; tr '\n' ' ' <$@.list; echo ')'; } \
+	    >$(BUILD)/gen/serve-syms.ld && rm -f $@.undef $@.lib && \
+	    mv $@.tmp $@
+$(BUILD)/gen/serve-syms.ld: $(BUILD)/gen/serve-syms.dyn
+
+$(SERVE_SO): $(SERVER_OBJ) tools/serve-plugin.map
+	$(call say,LINK,$@)$(CC) $(SAN) $(LDFLAGS) -shared \
+	    -Wl,--version-script=tools/serve-plugin.map -o $@ $(SERVER_OBJ) \
+	    $(MHD_LIBS) -lpthread -ldl
+
+$(BUILD)/pic/server/plugin.o $(BUILD)/cli/cmd_serve.o: $(BUILD)/gen/build_id.h
+
+$(BUILD)/cli/cmd_serve.o: ALL_CFLAGS += \
+    -DTR_SERVER_PLUGIN='"$(LIBDIR)/transreg/transreg-serve.so"'
 
 # The image plugin: common/image.cc and OpenImageIO, nothing of the
 # library.  TR_IMAGE_PLUGIN is where 'make install' puts it.
@@ -276,7 +311,8 @@ asan:
 # The demo wants the image plugin too (the report's PNG and EXR maps);
 # without OpenImageIO it goes on without it, and says so.
 demo: deps
-	@$(MAKE) --no-print-directory $(BUILD)/transreg $(CURL_SO) $(PG_PLUGIN)
+	@$(MAKE) --no-print-directory $(BUILD)/transreg
+	@$(MAKE) --no-print-directory $(CURL_SO) $(SERVE_SO) $(PG_PLUGIN)
 	@$(MAKE) --no-print-directory $(IMAGE_SO) || echo "make demo: skipped \
 	the image plugin $(IMAGE_SO): it did not build (it needs OpenImageIO: \
 	sh tools/deps.sh); the report and the bundle will have no PNG or EXR \
@@ -310,6 +346,7 @@ reliability: deps
 	@$(MAKE) --no-print-directory BUILD=$(BUILD)/valgrind \
 	    CPPFLAGS='$(CPPFLAGS) -DCGAL_DISABLE_ROUNDING_MATH_CHECK' \
 	    $(BUILD)/valgrind/transreg $(BUILD)/valgrind/transreg-curl.so \
+	    $(BUILD)/valgrind/transreg-serve.so \
 	    $(if $(PG_PLUGIN),$(BUILD)/valgrind/transreg-pg.so)
 	sh tests/reliability/run.sh $(BUILD) $(BUILD)/valgrind \
 	    $(RELIABILITY_FUZZ_SECONDS)
@@ -376,6 +413,7 @@ uninstall:
 	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-image.so" \
 	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-curl.so" \
 	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-pg.so" \
+	    "$(DESTDIR)$(LIBDIR)/transreg/transreg-serve.so" \
 	    "$(DESTDIR)$(PKGCONFIGDIR)/transreg.pc" \
 	    "$(DESTDIR)$(BASHCOMPDIR)/transreg"
 	for f in $(notdir $(MAN_PAGES)); do \

@@ -1,16 +1,59 @@
 /* cmd_serve.c - transreg serve [--listen ADDR:PORT] [--threads N]
  * [--max-upload BYTES] [--timeout SECONDS] [--per-address N]
  * [--head-timeout SECONDS] [--body-timeout SECONDS]: run the registry server
- * (server/server.h) on the registry of --db until SIGINT or SIGTERM. */
+ * (server/server.h) on the registry of --db until SIGINT or SIGTERM.
+ * The server is the plugin transreg-serve.so (server.h), loaded here. */
 #include <arpa/inet.h>
+#include <dlfcn.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "build_id.h"
 #include "cli/cli.h"
 #include "common/num.h"
+#include "common/plugin.h"
 #include "server/server.h"
+
+/* Where 'make install' puts the plugin (the Makefile says). */
+#ifndef TR_SERVER_PLUGIN
+#define TR_SERVER_PLUGIN	NULL
+#endif
+
+struct server_fns {
+	void	(*opts_init)(struct tr_server_opts *);
+	int	(*run)(const struct tr_server_opts *, struct tr_err *);
+};
+
+/* The server's entry points from transreg-serve.so, of this very build.
+ * The plugin stays loaded (RTLD_NODELETE). */
+static int
+server_load(struct server_fns *f, struct tr_err *err)
+{
+	const char *(*build)(void);
+	void *dl;
+	int rc;
+
+	if ((rc = tr_plugin_open("no HTTP server", TR_SERVER_PLUGIN_FILE,
+	    TR_SERVER_PLUGIN, "tr_server_plugin_abi", TR_SERVER_PLUGIN_ABI, &dl,
+	    NULL, 0, err)) < 0)
+		return rc;
+	if (tr_plugin_sym(dl, "tr_server_plugin_build", &build) < 0 ||
+	    tr_plugin_sym(dl, "tr_server_opts_init", &f->opts_init) < 0 ||
+	    tr_plugin_sym(dl, "tr_server_run", &f->run) < 0)
+		rc = -2;
+	else
+		rc = strcmp(build(), TR_BUILD_ID) != 0 ? -1 : 0;
+	dlclose(dl);
+	if (rc == -1)
+		return tr_err_set(err, TR_ENOTFOUND, "no HTTP server: %s is of "
+		    "another build of transreg", TR_SERVER_PLUGIN_FILE);
+	if (rc < 0)
+		return tr_err_set(err, TR_ENOTFOUND, "no HTTP server: %s lacks "
+		    "an entry point", TR_SERVER_PLUGIN_FILE);
+	return 0;
+}
 
 /* "ADDR:PORT", "[V6]:PORT" or ":PORT" (loopback) into o. */
 static int
@@ -74,12 +117,15 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 	int unsigned_ok = 0, rc;
 	struct tr_err err = TR_ERR_INIT;
 	struct tr_server_opts o;
+	struct server_fns srv;
 	char addr[128];
 	const char *why;
 	long v;
 	int c;
 
-	tr_server_opts_init(&o);
+	if (server_load(&srv, &err) < 0)
+		return cli_fail(&err);
+	srv.opts_init(&o);
 	/* TRANSREG_EXPORT_CACHE=off: as 'transreg export' reads it. */
 	if ((why = getenv("TRANSREG_EXPORT_CACHE")) != NULL &&
 	    (strcmp(why, "off") == 0 || strcmp(why, "0") == 0 ||
@@ -171,7 +217,7 @@ cmd_serve(int argc, char **argv, struct cli_ctx *ctx)
 	ctx->db = NULL;
 	o.db_uri = ctx->db_path;
 	o.key = key;
-	rc = tr_server_run(&o, &err) < 0 ? cli_fail(&err) : CLI_EXIT_OK;
+	rc = srv.run(&o, &err) < 0 ? cli_fail(&err) : CLI_EXIT_OK;
 	cli_signing_key_free(key);
 	return rc;
 }

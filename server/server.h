@@ -73,4 +73,18 @@ void	tr_server_opts_init(struct tr_server_opts *o);
  * an address that cannot be bound TR_EIO). */
 int	tr_server_run(const struct tr_server_opts *o, struct tr_err *err);
 
+/* The server as a plugin: server/ is built as transreg-serve.so, not
+ * into the program, and linked with libmicrohttpd; 'transreg serve'
+ * loads it (common/plugin.h) and finds tr_server_opts_init and
+ * tr_server_run in it by name.  The plugin calls the library in the
+ * program, which exports the functions the plugin uses (the Makefile
+ * lists them), so the two must come from one build: the plugin's
+ * interface number holds the size of struct tr_server_opts, and its
+ * build (TR_BUILD_ID, app/export.c) must be the program's. */
+#define TR_SERVER_PLUGIN_FILE	"transreg-serve.so"
+#define TR_SERVER_PLUGIN_ABI	((int)(2000000 + \
+    sizeof(struct tr_server_opts)))
+int	tr_server_plugin_abi(void);
+const char *tr_server_plugin_build(void);
+
 #endif
