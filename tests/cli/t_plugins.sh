@@ -1,11 +1,12 @@
 #!/bin/sh
 # t_plugins.sh - the heavy libraries are plugins (common/plugin.h): the
-# program links neither libpq nor libcurl, each plugin links its own; a
-# program with no plugin beside it (and none installed where it was
-# built to look) still does everything else, and a PostgreSQL URI or a
-# 'mirror pull' then fails naming the file it could not load; a file of
-# the wrong kind under a plugin's name is refused as such; with the
-# plugins, both get as far as the network (nothing listens on port 1).
+# program links neither libpq, libcurl nor libmicrohttpd, each plugin
+# links its own; a program with no plugin beside it (and none installed
+# where it was built to look) still does everything else, and a
+# PostgreSQL URI, a 'mirror pull' or 'serve' then fails naming the file
+# it could not load; a file of the wrong kind under a plugin's name is
+# refused as such; with the plugins, the engine and the HTTP client get
+# as far as the network (nothing listens on port 1).
 . tests/cli/lib.sh
 
 build=${TRANSREG_BUILD:-$TR_TOP/build}
@@ -21,6 +22,11 @@ if command -v readelf >/dev/null 2>&1; then
 	    '! grep -q "^libpq\." "$1"' sh "$T/needed"
 	check "the program does not link libcurl" sh -c \
 	    '! grep -q "^libcurl" "$1"' sh "$T/needed"
+	check "the program does not link libmicrohttpd" sh -c \
+	    '! grep -q "^libmicrohttpd" "$1"' sh "$T/needed"
+	check "transreg-serve.so links libmicrohttpd" sh -c \
+	    'LC_ALL=C readelf -d "$1" | grep -q "NEEDED.*libmicrohttpd"' sh \
+	    "$build/transreg-serve.so"
 	check "transreg-curl.so links libcurl" sh -c \
 	    'LC_ALL=C readelf -d "$1" | grep -q "NEEDED.*libcurl"' sh \
 	    "$build/transreg-curl.so"
@@ -81,6 +87,18 @@ else
 	    "transreg: no HTTP client: cannot load transreg-curl.so ($T/bare/transreg-curl.so: cannot open shared object file: No such file or directory)" \
 	    "$T/err"
 	check "and the registry is unchanged" [ "$(dbsum "$T/r.db")" = "$sum0" ]
+fi
+inst=$(strings "$TRANSREG_BIN" | grep '/transreg-serve\.so$' | head -n 1)
+if [ -n "$inst" ] && [ -e "$inst" ]; then
+	skip "no server plugin: a clear error" "one is installed at $inst"
+else
+	"$T/bare/transreg" --db "$T/r.db" serve --listen 127.0.0.1:0 \
+	    >"$T/out" 2>"$T/err"
+	rc=$?
+	check "no server plugin: serve fails (exit 1)" [ "$rc" -eq 1 ]
+	check "naming the plugin it could not load" grep -qx \
+	    "transreg: no HTTP server: cannot load transreg-serve.so ($T/bare/transreg-serve.so: cannot open shared object file: No such file or directory)" \
+	    "$T/err"
 fi
 # Everything else works without them.
 "$T/bare/transreg" --db "$T/b.db" init >"$T/out" 2>"$T/err"
