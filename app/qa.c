@@ -95,16 +95,29 @@ tr_app_qa_store(struct tr_db *db, const struct tr_submission *sub,
 	return store(db, run, label, slug, version, actor, err);
 }
 
+/* The default profile's run of a new version, on threads
+ * (tr_qa_run_checks_threads), stored. */
+static int
+after_submit(struct tr_db *db, const struct tr_submission *sub,
+    int version, const char *actor, int threads, struct tr_qa_run *run,
+    struct tr_err *err)
+{
+	struct tr_qa_profile prof;
+	int rc;
+
+	tr_qa_profile_init(&prof);
+	if ((rc = tr_qa_run_checks_threads(sub, &prof, threads, run, err)) < 0)
+		return rc;
+	return store(db, run, "default", sub->product_slug, version, actor,
+	    err);
+}
+
 int
 tr_app_qa_after_submit(struct tr_db *db, const struct tr_submission *sub,
     int version, const char *actor, struct tr_qa_run *run,
     struct tr_err *err)
 {
-	struct tr_qa_profile prof;
-
-	tr_qa_profile_init(&prof);
-	return tr_app_qa_store(db, sub, &prof, "default", sub->product_slug,
-	    version, actor, run, err);
+	return after_submit(db, sub, version, actor, 1, run, err);
 }
 
 int
@@ -127,7 +140,13 @@ tr_app_submit(struct tr_db *db, const struct tr_submission *sub,
  * caller's thread stores it: the checks read the submission and write
  * only *run and err (no global state), the store only reads the
  * submission, so the run is the one tr_qa_run_checks makes on one
- * thread, bit for bit. */
+ * thread, bit for bit.  The checks themselves take two threads (the
+ * noise check beside the others, tr_qa_run_checks_threads): on two
+ * cores the store and the checks' two halves share them, and the
+ * longest of the three, the checks but the noise check, is shorter than
+ * the whole run was. */
+#define SUBMIT_QA_THREADS	2
+
 struct qa_job {
 	const struct tr_submission *sub;
 	struct tr_qa_profile	 prof;
@@ -141,7 +160,8 @@ qa_job_run(void *arg)
 {
 	struct qa_job *j = arg;
 
-	j->rc = tr_qa_run_checks(j->sub, &j->prof, j->run, &j->err);
+	j->rc = tr_qa_run_checks_threads(j->sub, &j->prof, SUBMIT_QA_THREADS,
+	    j->run, &j->err);
 	return NULL;
 }
 
@@ -183,8 +203,8 @@ tr_app_submit_drop_raw(struct tr_db *db, struct tr_submission *sub,
 	if (!qa)
 		return 0;
 	if (!overlap)
-		(void)tr_app_qa_after_submit(db, sub, *version, actor, run,
-		    qa_err);
+		(void)after_submit(db, sub, *version, actor,
+		    SUBMIT_QA_THREADS, run, qa_err);
 	else if (job.rc < 0)
 		*qa_err = job.err;
 	else

@@ -168,6 +168,15 @@ int	tr_qa_run_checks(const struct tr_submission *sub,
 	    const struct tr_qa_profile *prof, struct tr_qa_run *out,
 	    struct tr_err *err);
 
+/* As tr_qa_run_checks, on threads (2 at most): with 2, the noise check
+ * runs on a second thread beside the other checks (qa/run.c says why
+ * that is safe); the run is the same, bit for bit, and so is the error
+ * (the first check in rule order that failed).  For a caller with a
+ * core to spare (submit); 1 is tr_qa_run_checks. */
+int	tr_qa_run_checks_threads(const struct tr_submission *sub,
+	    const struct tr_qa_profile *prof, int threads,
+	    struct tr_qa_run *out, struct tr_err *err);
+
 /* What a caller reads of a run, for tr_qa_run_some: 1 << rule for a
  * rule's result, TR_QA_NEED_DERIVED for the derived quantities. */
 #define TR_QA_NEED_DERIVED	(1u << TR_QA_N_RULES)

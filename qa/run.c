@@ -2,6 +2,7 @@
  * integrals, resolved uncertainty and detection limit), run the rules in
  * order, then fill in the derived quantities. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -279,18 +280,62 @@ derive(struct tr_qa__ctx *c, struct tr_qa_derived *d, struct tr_err *err)
 typedef int (*check_fn)(struct tr_qa__ctx *, struct tr_qa_result *,
     struct tr_err *);
 
+static int	run(const struct tr_submission *sub,
+		    const struct tr_qa_profile *prof, unsigned need,
+		    int threads, struct tr_qa_run *out, struct tr_err *err);
+
 int
 tr_qa_run_checks(const struct tr_submission *sub,
     const struct tr_qa_profile *prof, struct tr_qa_run *out,
     struct tr_err *err)
 {
-	return tr_qa_run_some(sub, prof, TR_QA_NEED_ALL, out, err);
+	return run(sub, prof, TR_QA_NEED_ALL, 1, out, err);
+}
+
+int
+tr_qa_run_checks_threads(const struct tr_submission *sub,
+    const struct tr_qa_profile *prof, int threads, struct tr_qa_run *out,
+    struct tr_err *err)
+{
+	return run(sub, prof, TR_QA_NEED_ALL, threads, out, err);
 }
 
 int
 tr_qa_run_some(const struct tr_submission *sub,
     const struct tr_qa_profile *prof, unsigned need, struct tr_qa_run *out,
     struct tr_err *err)
+{
+	return run(sub, prof, need, 1, out, err);
+}
+
+/* The rule that runs on a thread of its own (tr_qa_run_checks_threads):
+ * the noise check, its harmonic fits about half of a run's time.  It
+ * reads the prepared sets and the profile, which nothing changes while
+ * the checks run, and writes only its own result and error; it reads
+ * nothing an earlier rule decides (isotropy) or a later one (the split's
+ * means), and no rule reads its result. */
+#define SIDE_RULE	TR_QA_NOISE_FLOOR
+
+struct side_job {
+	check_fn		 fn;
+	struct tr_qa__ctx	*c;
+	struct tr_qa_result	*r;
+	struct tr_err		 err;
+	int			 rc;
+};
+
+static void *
+side_run(void *arg)
+{
+	struct side_job *j = arg;
+
+	j->rc = j->fn(j->c, j->r, &j->err);
+	return NULL;
+}
+
+static int
+run(const struct tr_submission *sub, const struct tr_qa_profile *prof,
+    unsigned need, int threads, struct tr_qa_run *out, struct tr_err *err)
 {
 	/* In rule order; rotational invariance first: it decides isotropy. */
 	static const check_fn fns[TR_QA_N_RULES] = {
@@ -305,8 +350,10 @@ tr_qa_run_some(const struct tr_submission *sub,
 		tr_qa__check_split
 	};
 	struct tr_qa__ctx c;
-	size_t i, n_run = 0;
-	int rc = 0;
+	struct side_job side;
+	pthread_t th;
+	size_t i, n_run = 0, failed = TR_QA_N_RULES;
+	int rc = 0, beside = 0;
 
 	for (i = 0; i < TR_QA_N_RULES; i++)
 		if (need & (1u << i))
@@ -337,9 +384,36 @@ tr_qa_run_some(const struct tr_submission *sub,
 		if ((rc = set_prepare(&c, i, &c.sets[i], err)) < 0)
 			goto done;
 	}
-	for (i = 0; i < n_run; i++)
-		if ((rc = fns[i](&c, &out->results[i], err)) < 0)
-			goto done;
+	/* With a second thread, the side rule runs there while this one
+	 * runs the others in order; the error returned is that of the
+	 * first rule in rule order that failed, as on one thread (where the
+	 * rules after it are not run: the results are incomplete either
+	 * way). */
+	if (threads > 1 && n_run > SIDE_RULE && c.n_sets > 0) {
+		memset(&side, 0, sizeof(side));
+		side.fn = fns[SIDE_RULE];
+		side.c = &c;
+		side.r = &out->results[SIDE_RULE];
+		beside = pthread_create(&th, NULL, side_run, &side) == 0;
+	}
+	for (i = 0; i < n_run; i++) {
+		if (beside && i == SIDE_RULE)
+			continue;
+		if ((rc = fns[i](&c, &out->results[i], err)) < 0) {
+			failed = i;
+			break;
+		}
+	}
+	if (beside) {
+		pthread_join(th, NULL);
+		if (side.rc < 0 && failed > SIDE_RULE) {
+			rc = side.rc;
+			if (err != NULL)
+				*err = side.err;
+		}
+	}
+	if (rc < 0)
+		goto done;
 	/* The derived reflectances (Rd, Rs, R_dh) are the split check's
 	 * means (c.have_split): it runs for them when it was not asked for.
 	 * It reads the prepared sets alone. */

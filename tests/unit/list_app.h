@@ -1,2 +1,3 @@
 T(app_pab_batches_as_one_by_one)
 T(app_qa_beside_the_store_is_the_run)
+T(app_qa_on_two_threads_is_the_run)

@@ -2,6 +2,8 @@
  * parsed two at a time (ingest/manifest.c) give what one file after the
  * other gives, and the QA run made beside the store
  * (tr_app_submit_drop_raw) is the run tr_qa_run_checks makes alone. */
+#include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +14,7 @@
 #include "common/buf.h"
 #include "common/hash.h"
 #include "ingest/ingest.h"
+#include "num/harmonic.h"
 #include "tests/unit/test.h"
 #include "tests/unit/testdb.h"
 
@@ -203,4 +206,92 @@ done:
 	tr_submission_free(s);
 	tr_submission_free(alone);
 	testdb_drop(db);
+}
+
+/* The whole run of one thread and of two (the noise check beside the
+ * others) are compared result by result, bit for bit, with the derived
+ * quantities; then runs that stop with an error: the noise check's own
+ * (a ripple order above what a harmonic fit takes, so that the error
+ * comes from the second thread), and a NaN sample found before any
+ * check runs: the same return code, error message and place. */
+static void
+compare_threads(const struct tr_submission *s,
+    const struct tr_qa_profile *prof)
+{
+	struct tr_err e1 = TR_ERR_INIT, e2 = TR_ERR_INIT;
+	struct tr_qa_run one, two;
+	int rc1, rc2;
+	size_t i;
+
+	memset(&one, 0, sizeof(one));
+	memset(&two, 0, sizeof(two));
+	rc1 = tr_qa_run_checks(s, prof, &one, &e1);
+	rc2 = tr_qa_run_checks_threads(s, prof, 2, &two, &e2);
+	CHECK_INT(rc2, rc1);
+	CHECK_STR(e2.msg, e1.msg);
+	CHECK_STR(e2.where, e1.where);
+	if (rc1 == 0 && rc2 == 0) {
+		CHECK_INT(two.n_results, one.n_results);
+		CHECK(one.n_results > 0);
+		for (i = 0; i < one.n_results && i < two.n_results; i++)
+			check_same_result(&two.results[i], &one.results[i]);
+		CHECK_INT(two.derived.side, one.derived.side);
+		CHECK(memcmp(&two.derived.t0, &one.derived.t0,
+		    sizeof(struct tr_qa_derived) -
+		    offsetof(struct tr_qa_derived, t0)) == 0);
+		CHECK_INT(two.derived.tdh_sphere.n, one.derived.tdh_sphere.n);
+		CHECK(two.derived.tdh_sphere.n != one.derived.tdh_sphere.n ||
+		    same_doubles(two.derived.tdh_sphere.value,
+		    one.derived.tdh_sphere.value, one.derived.tdh_sphere.n));
+		CHECK_INT(two.derived.tdh_gonio.n, one.derived.tdh_gonio.n);
+		CHECK(two.derived.tdh_gonio.n != one.derived.tdh_gonio.n ||
+		    same_doubles(two.derived.tdh_gonio.value,
+		    one.derived.tdh_gonio.value, one.derived.tdh_gonio.n));
+	}
+	tr_qa_run_release(&one);
+	tr_qa_run_release(&two);
+}
+
+void
+app_qa_on_two_threads_is_the_run(void)
+{
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_submission *s = NULL;
+	struct tr_qa_profile prof;
+	struct tr_qa_run run;
+	char path[1024];
+	size_t i;
+
+	snprintf(path, sizeof(path), "%s/../examples/lumen-sandwich-70/"
+	    "manifest.json", test_srcdir());
+	CHECK_INT(tr_ingest_manifest(path, &s, &err), 0);
+	if (s == NULL)
+		return;
+	CHECK(s->n_sets > 0);
+	compare_threads(s, NULL);
+	/* One thread asked for: the run of tr_qa_run_checks too. */
+	memset(&run, 0, sizeof(run));
+	CHECK_INT(tr_qa_run_checks_threads(s, NULL, 1, &run, &err), 0);
+	tr_qa_run_release(&run);
+	/* The noise check fails, on the second thread. */
+	tr_qa_profile_init(&prof);
+	prof.ripple_order = TR_NUM_HARM_MAX;
+	memset(&run, 0, sizeof(run));
+	CHECK_INT(tr_qa_run_checks_threads(s, &prof, 2, &run, &err),
+	    TR_ERANGE);
+	CHECK(strstr(err.msg, "harmonic order") != NULL);
+	tr_qa_run_release(&run);
+	compare_threads(s, &prof);
+	/* A NaN in every set's first sample: a run that stops with an
+	 * error (a non-finite value) where one thread's run stops. */
+	for (i = 0; i < s->n_sets; i++)
+		if (s->sets[i].n_inc > 0 && s->sets[i].inc[0].n > 0)
+			s->sets[i].inc[0].value[0] = NAN;
+	memset(&run, 0, sizeof(run));
+	err = (struct tr_err)TR_ERR_INIT;
+	CHECK(tr_qa_run_checks(s, NULL, &run, &err) < 0);
+	CHECK(strstr(err.msg, "non-finite") != NULL);
+	tr_qa_run_release(&run);
+	compare_threads(s, NULL);
+	tr_submission_free(s);
 }
