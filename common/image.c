@@ -10,7 +10,7 @@
  * nothing is cached here.  It is looked for next to the program, then in
  * ../lib/transreg/ beside the program's directory (an installed tree,
  * wherever it was moved), then at the path 'make install' gives it
- * (TR_IMAGE_PLUGIN). */
+ * (TR_IMAGE_PLUGIN): common/plugin.h, which the other plugins share. */
 #include <dlfcn.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -21,9 +21,14 @@
 
 #include "common/image.h"
 #include "common/image_plugin_int.h"
+#include "common/plugin.h"
+
+#ifndef TR_IMAGE_PLUGIN
+#define TR_IMAGE_PLUGIN	NULL
+#endif
 
 #define PLUGIN		"transreg-image.so"
-#define PATH_LEN	4096
+#define PATH_LEN	TR_PLUGIN_PATH_MAX
 #define ID_LEN		(PATH_LEN + 128)
 
 /* Which plugin this process uses (tr_image_plugin_id): identified once,
@@ -50,66 +55,22 @@ struct plugin {
 		    unsigned char **, size_t *, char *, size_t);
 };
 
-/* The directory of the running program into dir (no trailing '/'). */
-static int
-exe_dir(char *dir, size_t len)
-{
-	ssize_t n = readlink("/proc/self/exe", dir, len - 1);
-	char *slash;
-
-	if (n <= 0)
-		return -1;
-	dir[n] = '\0';
-	if ((slash = strrchr(dir, '/')) == NULL)
-		return -1;
-	*slash = '\0';
-	return 0;
-}
-
-static void *
-try_open(const char *path, char *why, size_t len)
-{
-	void *dl = dlopen(path, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
-	const char *e;
-
-	if (dl == NULL && (e = dlerror()) != NULL && why[0] == '\0')
-		snprintf(why, len, "%s", e);
-	if (dl != NULL)
-		identify_loaded(path, 1);
-	return dl;
-}
-
 static int
 plugin_open(struct plugin *p, struct tr_err *err)
 {
-	char dir[PATH_LEN], path[PATH_LEN + 64], why[512] = "";
-	int (*abi)(void);
-	int n;
+	char path[TR_PLUGIN_PATH_MAX];
+	int rc;
 
 	memset(p, 0, sizeof(*p));
-	if (exe_dir(dir, sizeof(dir)) == 0) {
-		n = snprintf(path, sizeof(path), "%s/%s", dir, PLUGIN);
-		if (n > 0 && (size_t)n < sizeof(path))
-			p->dl = try_open(path, why, sizeof(why));
-		n = snprintf(path, sizeof(path), "%s/../lib/transreg/%s", dir,
-		    PLUGIN);
-		if (p->dl == NULL && n > 0 && (size_t)n < sizeof(path))
-			p->dl = try_open(path, why, sizeof(why));
-	}
-#ifdef TR_IMAGE_PLUGIN
-	if (p->dl == NULL)
-		p->dl = try_open(TR_IMAGE_PLUGIN, why, sizeof(why));
-#endif
-	if (p->dl == NULL) {
-		identify_loaded(NULL, 0);
-		return tr_err_set(err, TR_ENOTFOUND, "no image support: cannot "
-		    "load %s (%s)", PLUGIN, why[0] ? why : "not found");
-	}
-	*(void **)&abi = dlsym(p->dl, "tr_image_plugin_abi");
-	*(void **)&p->decode = dlsym(p->dl, "tr_image_plugin_decode");
-	*(void **)&p->encode = dlsym(p->dl, "tr_image_plugin_encode");
-	if (abi == NULL || p->decode == NULL || p->encode == NULL ||
-	    abi() != TR_IMAGE_PLUGIN_ABI) {
+	rc = tr_plugin_open("no image support", PLUGIN, TR_IMAGE_PLUGIN,
+	    "tr_image_plugin_abi", TR_IMAGE_PLUGIN_ABI, &p->dl, path,
+	    sizeof(path), err);
+	/* A file loaded is identified, even one of another interface. */
+	identify_loaded(path[0] ? path : NULL, path[0] != '\0');
+	if (rc < 0)
+		return rc;
+	if (tr_plugin_sym(p->dl, "tr_image_plugin_decode", &p->decode) < 0 ||
+	    tr_plugin_sym(p->dl, "tr_image_plugin_encode", &p->encode) < 0) {
 		dlclose(p->dl);
 		return tr_err_set(err, TR_ENOTFOUND, "no image support: %s is "
 		    "not a plugin of this transreg (interface %d expected)",
@@ -171,22 +132,13 @@ file_id(const char *path, char *buf, size_t len)
 static void
 identify_on_disk(char *buf, size_t len)
 {
-	char dir[PATH_LEN], path[PATH_LEN + 64];
-	int n;
+	char path[TR_PLUGIN_PATH_MAX];
+	int i, rc;
 
-	if (exe_dir(dir, sizeof(dir)) == 0) {
-		n = snprintf(path, sizeof(path), "%s/%s", dir, PLUGIN);
-		if (n > 0 && (size_t)n < sizeof(path) && file_id(path, buf, len))
+	for (i = 0; (rc = tr_plugin_candidate(PLUGIN, TR_IMAGE_PLUGIN, i, path,
+	    sizeof(path))) >= 0; i++)
+		if (rc == 0 && file_id(path, buf, len))
 			return;
-		n = snprintf(path, sizeof(path), "%s/../lib/transreg/%s", dir,
-		    PLUGIN);
-		if (n > 0 && (size_t)n < sizeof(path) && file_id(path, buf, len))
-			return;
-	}
-#ifdef TR_IMAGE_PLUGIN
-	if (file_id(TR_IMAGE_PLUGIN, buf, len))
-		return;
-#endif
 	snprintf(buf, len, "none");
 }
 

@@ -69,6 +69,8 @@ tr_plugin_open(const char *what, const char *file, const char *installed,
 	int i, rc;
 
 	*dl = NULL;
+	if (path != NULL && pathlen > 0)
+		path[0] = '\0';
 	for (i = 0; *dl == NULL &&
 	    (rc = tr_plugin_candidate(file, installed, i, cand,
 	    sizeof(cand))) >= 0; i++) {

@@ -26,7 +26,8 @@ int	tr_plugin_candidate(const char *file, const char *installed, int i,
 /* Load FILE from the first place it is found, check that abi_sym (a
  * function of no arguments returning int) returns abi, and give the
  * handle in *dl (dlclose it when done; the plugin stays loaded) and,
- * when path is not NULL, the path it was loaded from.  Fails with
+ * when path is not NULL, the path it was loaded from (also when its
+ * interface is not this one; "" when nothing could be loaded).  Fails with
  * TR_ENOTFOUND "WHAT: cannot load FILE (why)" when no place has a
  * loadable FILE (why: the loader's message for the first place), or
  * "WHAT: FILE is not a plugin of this transreg (interface N expected)". */
