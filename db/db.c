@@ -76,6 +76,7 @@ tr_db_close(struct tr_db *db)
 {
 	if (db == NULL)
 		return;
+	tr_db__search_copy_free(db->scopy);
 	if (db->conn != NULL)
 		db->eng->close(db);
 	free(db);

@@ -56,13 +56,26 @@ struct tr_db_engine {
 	 * whose touched pages would count in the process's resident size
 	 * beside the copies (docs/performance.md).  A no-op elsewhere. */
 	int	(*bulk_reads)(struct tr_db *db, int on, struct tr_err *err);
+	/* A stamp of what the connection would read now: out[] is the same
+	 * between two calls only if no write was committed in between, by
+	 * this connection or any other (SQLite: PRAGMA data_version and
+	 * schema_version, and the connection's own total changes).  1 with
+	 * out[] filled in, 0 when there is none (inside a transaction, or
+	 * an error); NULL for an engine without one (PostgreSQL). */
+	int	(*stamp)(struct tr_db *db, uint64_t out[3]);
 };
 
 struct tr_db {
 	const struct tr_db_engine *eng;
 	void	*conn;			/* engine connection */
 	char	 uri[1024];
+	struct tr_search_copy *scopy;	/* db/search.c: the search table's
+					 * copy for counts; NULL: none yet */
 };
+
+struct tr_search_copy;
+/* Free the connection's copy of the search table (db/search.c). */
+void	tr_db__search_copy_free(struct tr_search_copy *c);
 
 extern const struct tr_db_engine tr_db__sqlite;
 #ifdef TR_WITH_PG

@@ -674,7 +674,7 @@ const struct tr_db_engine tr_db__pg = {
 	pg_prepare, pg_bind_null, pg_bind_int, pg_bind_real, pg_bind_text,
 	pg_bind_blob, pg_step, pg_reset, pg_column_type, pg_column_int,
 	pg_column_real, pg_column_text, pg_column_blob, pg_finalize,
-	pg_after_migration, pg_bulk_reads
+	pg_after_migration, pg_bulk_reads, NULL
 };
 
 #else

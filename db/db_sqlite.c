@@ -443,11 +443,40 @@ sq_bulk_reads(struct tr_db *db, int on, struct tr_err *err)
 	    "PRAGMA mmap_size = " MMAP_BYTES, err);
 }
 
+/* What the connection would read now: PRAGMA data_version changes when
+ * another connection (or process) commits, schema_version when the
+ * schema changes, sqlite3_total_changes64 when this connection writes;
+ * none is meaningful inside a transaction (its own writes could still
+ * be rolled back), so there is no stamp there. */
+static int
+sq_stamp(struct tr_db *db, uint64_t out[3])
+{
+	static const char *const sql[2] = { "PRAGMA data_version",
+	    "PRAGMA schema_version" };
+	struct tr_err err = TR_ERR_INIT;
+	struct tr_stmt *st;
+	int i, rc;
+
+	if (!sqlite3_get_autocommit(handle(db)))
+		return 0;
+	for (i = 0; i < 2; i++) {
+		if (sq_prepare(db, sql[i], &st, &err) < 0)
+			return 0;
+		rc = sq_step(st, &err);
+		out[i] = rc == 1 ? (uint64_t)sq_column_int(st, 0) : 0;
+		sq_finalize(st);
+		if (rc != 1)
+			return 0;
+	}
+	out[2] = (uint64_t)sqlite3_total_changes64(handle(db));
+	return sqlite3_get_autocommit(handle(db));
+}
+
 const struct tr_db_engine tr_db__sqlite = {
 	"sqlite",
 	sq_open, sq_close, sq_exec, sq_begin, sq_commit, sq_rollback,
 	sq_prepare, sq_bind_null, sq_bind_int, sq_bind_real, sq_bind_text,
 	sq_bind_blob, sq_step, sq_reset, sq_column_type, sq_column_int,
 	sq_column_real, sq_column_text, sq_column_blob, sq_finalize,
-	sq_after_migration, sq_bulk_reads
+	sq_after_migration, sq_bulk_reads, sq_stamp
 };

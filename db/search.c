@@ -7,6 +7,7 @@
  * gave is a bound parameter, so that no search text can change the
  * SQL. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -430,6 +431,381 @@ done:
 	return rc;
 }
 
+/* ---- the count from a copy of the search table (SQLite) ---------------
+ *
+ * The count of a full page is exact: with a text that most rows hold it
+ * was a LIKE per row of the scope (about 70 ns each, most of it SQLite's
+ * per-row work of calling a function: docs/performance.md), and a range
+ * read its index.  Each connection keeps a copy of what the count
+ * filters on, for every row of search_entry: scope, manufacturer, type,
+ * verdict, the numbers, and search_text with its ASCII letters in lower
+ * case, the texts of a scope one after another, each ended by a NUL.
+ * The copy is taken again whenever the engine's stamp moved (any
+ * commit, by this connection or another, or a schema change), and used
+ * outside transactions only; so it holds what the count's statement
+ * would read.
+ *
+ * The same answers as the SQL, row by row:
+ * - the text: only a text of ASCII bytes without a newline is counted
+ *   here (others go to the SQL, as before).  LIKE '%text%' folds ASCII
+ *   letters only and compares character by character; an ASCII byte is
+ *   a character of its own whatever surrounds it (SQLite's UTF-8
+ *   decoder never takes one into a longer sequence), so an ASCII text
+ *   matches where its folded bytes occur in the folded bytes of the
+ *   row, which is what is searched.  LIKE reads a text up to its first
+ *   NUL, and so does the copy; the text holds no NUL, so a match never
+ *   spans two rows.
+ * - a string equality (manufacturer, type, verdict): the same bytes;
+ *   a value that is not a text, or holds a NUL, equals no bound text.
+ * - a range: SQL NULL matches none (NaN here), integers and reals as
+ *   numbers, a text or BLOB is above every number (SQLite's order),
+ *   kept as +infinity: the bounds are within 0..1.
+ * A row of another scope than 0 or 1, or a copy above COPY_MAX bytes,
+ * and the copy is not used (the SQL counts). */
+#define COPY_MAX	(64UL << 20)	/* bytes of a connection's copy */
+#define COPY_NONE	UINT32_MAX	/* SQL NULL */
+#define COPY_BAD	(UINT32_MAX - 1)	/* equals no text */
+#define COPY_NUMS	(2 + TR_SEARCH_SUM_COLS)	/* t0, tdd, sums */
+
+struct copy_row {
+	uint32_t	 mfr, type, qa;	/* in strs, or COPY_NONE, COPY_BAD */
+	double		 num[COPY_NUMS];
+};
+
+struct tr_search_copy {
+	uint64_t	 stamp[3];
+	int		 usable;	/* 0: the SQL counts (see above) */
+	size_t		 n, cap;	/* rows */
+	size_t		 start[3];	/* scope s: rows start[s]..start[s+1] */
+	struct copy_row	*rows;
+	uint32_t	*off;		/* row r's text: text + off[r] */
+	char		*text;		/* folded texts, each NUL-ended */
+	size_t		 text_len, text_cap;
+	char		*strs;		/* NUL-ended strings */
+	size_t		 strs_len, strs_cap;
+};
+
+void
+tr_db__search_copy_free(struct tr_search_copy *c)
+{
+	if (c == NULL)
+		return;
+	free(c->rows);
+	free(c->off);
+	free(c->text);
+	free(c->strs);
+	free(c);
+}
+
+static size_t
+copy_bytes(const struct tr_search_copy *c)
+{
+	return c->cap * (sizeof(*c->rows) + sizeof(*c->off)) + c->text_cap +
+	    c->strs_cap;
+}
+
+/* Room for more bytes in *buf (*cap, doubling); 0, or -1 above COPY_MAX
+ * or out of memory. */
+static int
+copy_grow(struct tr_search_copy *c, char **buf, size_t *cap, size_t need)
+{
+	size_t ncap = *cap ? *cap : 4096;
+	char *nb;
+
+	if (need <= *cap)
+		return 0;
+	while (ncap < need)
+		ncap *= 2;
+	if (copy_bytes(c) - *cap + ncap > COPY_MAX ||
+	    (nb = realloc(*buf, ncap)) == NULL)
+		return -1;
+	*buf = nb;
+	*cap = ncap;
+	return 0;
+}
+
+/* Column i, a string compared for equality, into c->strs. */
+static int
+copy_str(struct tr_db *db, struct tr_stmt *st, int i,
+    struct tr_search_copy *c, uint32_t *out)
+{
+	enum tr_coltype t = db->eng->column_type(st, i);
+	const void *p;
+	size_t n;
+
+	if (t == TR_COL_NULL) {
+		*out = COPY_NONE;
+		return 0;
+	}
+	p = db->eng->column_blob(st, i, &n);
+	if (t != TR_COL_TEXT || (n > 0 && memchr(p, '\0', n) != NULL)) {
+		*out = COPY_BAD;
+		return 0;
+	}
+	if (c->strs_len + n + 1 >= COPY_BAD ||
+	    copy_grow(c, &c->strs, &c->strs_cap, c->strs_len + n + 1) < 0)
+		return -1;
+	if (n > 0)
+		memcpy(c->strs + c->strs_len, p, n);
+	c->strs[c->strs_len + n] = '\0';
+	*out = (uint32_t)c->strs_len;
+	c->strs_len += n + 1;
+	return 0;
+}
+
+static double
+copy_num(struct tr_db *db, struct tr_stmt *st, int i)
+{
+	switch (db->eng->column_type(st, i)) {
+	case TR_COL_NULL:	return NAN;
+	case TR_COL_INT:
+	case TR_COL_REAL:	return db->eng->column_real(st, i);
+	default:		return INFINITY;
+	}
+}
+
+/* Take the copy again into c (rows, texts; c->usable set). */
+static int
+copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	char sql[1024];
+	int rc, k, scope = 0;
+	size_t len;
+
+	c->usable = 0;
+	c->n = c->text_len = c->strs_len = 0;
+	c->start[0] = c->start[1] = c->start[2] = 0;
+	len = (size_t)snprintf(sql, sizeof(sql), "SELECT e.scope, e.mfr_slug, "
+	    "e.type, e.qa_verdict, e.search_text, e.t0, e.tdd");
+	for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
+		len += (size_t)snprintf(sql + len, sizeof(sql) - len, ", %s",
+		    sum_sql[k]);
+	snprintf(sql + len, sizeof(sql) - len, " FROM search_entry e "
+	    "ORDER BY e.scope, e.slug");
+	if ((rc = tr_db__prepare(db, sql, &st, err)) < 0)
+		return rc;
+	while ((rc = tr_db__step(db, st, err)) == 1) {
+		struct copy_row *w;
+		const char *t;
+		int64_t s;
+		size_t n, j;
+
+		if (db->eng->column_type(st, 0) != TR_COL_INT ||
+		    (s = db->eng->column_int(st, 0)) < scope || s > 1)
+			goto unusable;	/* not 0 or 1, or out of order */
+		for (; scope < s; scope++)
+			c->start[scope + 1] = c->n;
+		if (c->n == c->cap) {
+			size_t ncap = c->cap ? 2 * c->cap : 1024;
+			struct copy_row *nr;
+			uint32_t *no;
+
+			if (copy_bytes(c) + (ncap - c->cap) * (sizeof(*nr) +
+			    sizeof(*no)) > COPY_MAX)
+				goto unusable;
+			if ((nr = realloc(c->rows, ncap * sizeof(*nr))) == NULL)
+				goto nomem;
+			c->rows = nr;
+			if ((no = realloc(c->off, (ncap + 1) * sizeof(*no))) ==
+			    NULL)
+				goto nomem;
+			c->off = no;
+			c->cap = ncap;
+		}
+		w = &c->rows[c->n];
+		if (copy_str(db, st, 1, c, &w->mfr) < 0 ||
+		    copy_str(db, st, 2, c, &w->type) < 0 ||
+		    copy_str(db, st, 3, c, &w->qa) < 0)
+			goto unusable;
+		for (k = 0; k < COPY_NUMS; k++)
+			w->num[k] = copy_num(db, st, 5 + k);
+		/* As LIKE reads it: the value as text, to its first NUL. */
+		t = db->eng->column_text(st, 4);
+		n = t != NULL ? strlen(t) : 0;
+		if (c->text_len + n + 1 >= UINT32_MAX ||
+		    copy_grow(c, &c->text, &c->text_cap, c->text_len + n + 1) <
+		    0)
+			goto unusable;
+		c->off[c->n] = (uint32_t)c->text_len;
+		for (j = 0; j < n; j++) {
+			char ch = t[j];
+
+			c->text[c->text_len++] = ch >= 'A' && ch <= 'Z' ?
+			    (char)(ch - 'A' + 'a') : ch;
+		}
+		c->text[c->text_len++] = '\0';
+		c->n++;
+	}
+	if (rc < 0)
+		goto done;
+	for (; scope < 2; scope++)
+		c->start[scope + 1] = c->n;
+	if (c->off != NULL)
+		c->off[c->n] = (uint32_t)c->text_len;
+	c->usable = c->off != NULL;
+	rc = 0;
+	goto done;
+nomem:
+	rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+	goto done;
+unusable:
+	rc = 0;			/* the SQL counts */
+done:
+	tr_db__finalize(db, st);
+	return rc;
+}
+
+/* A string equality: the row's value is v (the bound text's bytes). */
+static int
+copy_eq(const struct tr_search_copy *c, uint32_t s, const char *v)
+{
+	return s != COPY_NONE && s != COPY_BAD && strcmp(c->strs + s, v) == 0;
+}
+
+/* Whether row w passes q's filters other than the text and scope. */
+static int
+copy_filters(const struct tr_search_copy *c, const struct copy_row *w,
+    const struct tr_search *q)
+{
+	int k;
+
+	if (!empty(q->manufacturer) && !copy_eq(c, w->mfr, q->manufacturer))
+		return 0;
+	if (!empty(q->type) && !copy_eq(c, w->type, q->type))
+		return 0;
+	if (!empty(q->qa) && (strcmp(q->qa, "none") == 0 ? w->qa !=
+	    COPY_NONE : !copy_eq(c, w->qa, q->qa)))
+		return 0;
+	/* NaN (NULL) fails every comparison, as NULL does in SQL. */
+	if ((!isnan(q->t0_min) && !(w->num[0] >= q->t0_min)) ||
+	    (!isnan(q->t0_max) && !(w->num[0] <= q->t0_max)) ||
+	    (!isnan(q->tdd_min) && !(w->num[1] >= q->tdd_min)) ||
+	    (!isnan(q->tdd_max) && !(w->num[1] <= q->tdd_max)))
+		return 0;
+	for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
+		if ((!isnan(q->sum_min[k]) && !(w->num[2 + k] >=
+		    q->sum_min[k])) || (!isnan(q->sum_max[k]) &&
+		    !(w->num[2 + k] <= q->sum_max[k])))
+			return 0;
+	return 1;
+}
+
+/* visible()'s manufacturer rule for row w: 0 any row, 1 mfr_slug = mfr,
+ * -1 mfr_slug <> mfr (which NULL fails, as in SQL). */
+static int
+copy_mfr(const struct tr_search_copy *c, const struct copy_row *w,
+    int mfr_rule, const char *mfr)
+{
+	if (mfr_rule == 0)
+		return 1;
+	if (mfr_rule > 0)
+		return copy_eq(c, w->mfr, mfr);
+	return w->mfr != COPY_NONE && !copy_eq(c, w->mfr, mfr);
+}
+
+/* The rows of one scope that match: rows lo..hi, the folded text nd
+ * (n bytes, NULL: no text); mfr_rule 0: every row, 1: rows of mfr
+ * only, -1: rows of other makers than mfr (visible()). */
+static long
+copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
+    const struct tr_search *q, const char *nd, size_t n, int mfr_rule,
+    const char *mfr)
+{
+	const char *p, *end;
+	long total = 0;
+	size_t r;
+
+	if (nd == NULL) {
+		for (r = lo; r < hi; r++)
+			if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
+			    copy_filters(c, &c->rows[r], q))
+				total++;
+		return total;
+	}
+	if (lo >= hi)
+		return 0;
+	p = c->text + c->off[lo];
+	end = c->text + c->off[hi];
+	r = lo;
+	/* Each hit of the text's first byte, then the rest of it; after a
+	 * match, the next row. */
+	while ((size_t)(end - p) >= n && (p = memchr(p, (unsigned char)nd[0],
+	    (size_t)(end - p) - n + 1)) != NULL) {
+		if (memcmp(p + 1, nd + 1, n - 1) != 0) {
+			p++;
+			continue;
+		}
+		while (c->text + c->off[r + 1] <= p)
+			r++;
+		if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
+		    copy_filters(c, &c->rows[r], q))
+			total++;
+		p = c->text + c->off[r + 1];
+	}
+	return total;
+}
+
+/* The count of q as p from the connection's copy: 1 with *total, 0 when
+ * the SQL is to count (see above), < 0 on error. */
+static int
+copy_count(struct tr_db *db, const struct tr_search *q,
+    const struct tr_principal *p, long *total, struct tr_err *err)
+{
+	struct tr_search_copy *c = db->scopy;
+	char nd[TR_SEARCH_TEXT_MAX + 1];
+	const char *mfr;
+	uint64_t stamp[3];
+	size_t n = 0, i;
+	int rc;
+
+	if (db->eng->stamp == NULL || db->eng->stamp(db, stamp) != 1)
+		return 0;
+	if (!empty(q->text)) {
+		n = strlen(q->text);
+		if (n > TR_SEARCH_TEXT_MAX)
+			return 0;
+		for (i = 0; i < n; i++) {
+			unsigned char ch = (unsigned char)q->text[i];
+
+			if (ch >= 0x80 || ch == '\n')
+				return 0;	/* the SQL's */
+			nd[i] = ch >= 'A' && ch <= 'Z' ?
+			    (char)(ch - 'A' + 'a') : (char)ch;
+		}
+		nd[n] = '\0';
+	}
+	if (c == NULL) {
+		if ((c = calloc(1, sizeof(*c))) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		db->scopy = c;
+	} else if (memcmp(c->stamp, stamp, sizeof(stamp)) == 0)
+		goto counted;
+	/* (Read after the stamp: the copy is at least as new as it.) */
+	memcpy(c->stamp, stamp, sizeof(stamp));
+	if ((rc = copy_load(db, c, err)) < 0) {
+		memset(c->stamp, 0, sizeof(c->stamp));
+		c->usable = 0;
+		return rc;
+	}
+counted:
+	if (!c->usable)
+		return 0;
+	mfr = p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0' ?
+	    p->manufacturer : NULL;
+	if (p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER)
+		*total = copy_count_scope(c, c->start[1], c->start[2], q,
+		    n ? nd : NULL, n, 0, NULL);
+	else if (mfr != NULL)
+		*total = copy_count_scope(c, c->start[1], c->start[2], q,
+		    n ? nd : NULL, n, 1, mfr) + copy_count_scope(c,
+		    c->start[0], c->start[1], q, n ? nd : NULL, n, -1, mfr);
+	else
+		*total = copy_count_scope(c, c->start[0], c->start[1], q,
+		    n ? nd : NULL, n, 0, NULL);
+	return 1;
+}
+
 /* The visibility rule of tr_access_may_see, as the scope of the rows:
  * published and withdrawn versions for everyone (scope 0), every
  * version for reviewers and administrators (scope 1), and for a
@@ -665,6 +1041,8 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		out->total = q->offset + (long)out->n;
 		goto done;
 	}
+	if ((rc = copy_count(db, q, p, &out->total, err)) != 0)
+		goto done;	/* counted from the copy, or an error */
 	if ((rc = tr_db__prepare(db, cnt->sql, &st, err)) < 0 ||
 	    (rc = qb_bind(db, st, cnt, err)) < 0 ||
 	    (rc = tr_db__step(db, st, err)) < 0)

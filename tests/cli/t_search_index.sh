@@ -238,6 +238,20 @@ cat >"$T/texts" <<'TEXTS'
 "ZQ"
 "5%_\\"
 "%_\\x"
+"aab"
+"AAAB"
+"aaaab"
+"aaba"
+"aab-m"
+"ngstr"
+"M XAAAB"
+"aabÉ"
+"Éaab"
+"b É"
+"old co"
+"OLD CO"
+"o"
+"er\nÅng"
 TEXTS
 # shellcheck disable=SC2016
 jq -r 'split("|") as $a | $a[0] as $t | "'"'"'" as $q |
@@ -246,6 +260,12 @@ jq -r 'split("|") as $a | $a[0] as $t | "'"'"'" as $q |
     "\($q)%\($l)%\($q) ESCAPE \($q)\\\($q)" as $like |
     "q=\($t | @uri | gsub($q; "%27"))\($a[1] // "")#AND (lower(p.slug) LIKE \($like) OR lower(v.name) LIKE \($like) OR lower(m.name) LIKE \($like))# \($a[2] // "p.slug")"' \
     "$T/texts" >>"$T/searches"
+# Each search without a limit again with limit=1, so that its page is
+# full (or past the end) and its count is made.
+awk -F'#' -v OFS='#' '$1 !~ /limit=/ {
+	$1 = $1 == "" ? "limit=1" : $1 "&limit=1"; print }' "$T/searches" \
+    >"$T/searches1"
+cat "$T/searches1" >>"$T/searches"
 check "the text searches are written ($(wc -l <"$T/texts") texts)" \
     [ "$(grep -c '^q=' "$T/searches")" -ge "$(wc -l <"$T/texts")" ]
 
@@ -351,11 +371,23 @@ total() {
 	fi | jq -r .total
 }
 
-# A product stored in SQL, behind transreg's back: no QA run.
+# A product stored in SQL, behind transreg's back: no QA run.  And one
+# for the count's matcher (db/search.c: ASCII texts are counted from a
+# copy of the search table): a slug of repeated partial prefixes
+# ('aab' in 'aaab'), a name with letters beyond ASCII before and after
+# ASCII ones, upper and lower case.
 sql_version "$db"
+dbsql "$db" "INSERT INTO product (slug, manufacturer_id, created_at)
+    SELECT 'aaab-matcher', id, '2026-01-01T00:00:00Z' FROM manufacturer
+    WHERE slug = 'old-co'"
+dbsql "$db" "INSERT INTO product_version (product_id, version, name,
+    type, submitter, created_at, content_sha256, manifest_json)
+    SELECT id, 1, 'Ångström XaAAb ÉaabÉ', 'fabric', 'cli:old',
+    '2026-01-01T00:00:00Z', 'h', '{}' FROM product
+    WHERE slug = 'aaab-matcher'"
 compare submitted
-check "submitted: the reviewer sees five products, umbra one, a reader none" \
-    [ "$(total "$REV" "")" = 5 -a "$(total "$UMB" "")" = 1 -a \
+check "submitted: the reviewer sees six products, umbra one, a reader none" \
+    [ "$(total "$REV" "")" = 6 -a "$(total "$UMB" "")" = 1 -a \
     "$(total "" "")" = 0 ]
 
 # Reviews: every status.
