@@ -468,6 +468,7 @@ done:
 #define COPY_NUMS	(2 + TR_SEARCH_SUM_COLS)	/* t0, tdd, sums */
 
 struct copy_row {
+	uint32_t	 slug;		/* in strs */
 	uint32_t	 mfr, type, qa;	/* in strs, or COPY_NONE, COPY_BAD */
 	double		 num[COPY_NUMS];
 };
@@ -577,7 +578,7 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 	c->n = c->text_len = c->strs_len = 0;
 	c->start[0] = c->start[1] = c->start[2] = 0;
 	len = (size_t)snprintf(sql, sizeof(sql), "SELECT e.scope, e.mfr_slug, "
-	    "e.type, e.qa_verdict, e.search_text, e.t0, e.tdd");
+	    "e.type, e.qa_verdict, e.search_text, e.t0, e.tdd, e.slug");
 	for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
 		len += (size_t)snprintf(sql + len, sizeof(sql) - len, ", %s",
 		    sum_sql[k]);
@@ -614,12 +615,17 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 			c->cap = ncap;
 		}
 		w = &c->rows[c->n];
+		/* The slug is the page's key (below): a text without NUL. */
 		if (copy_str(db, st, 1, c, &w->mfr) < 0 ||
 		    copy_str(db, st, 2, c, &w->type) < 0 ||
-		    copy_str(db, st, 3, c, &w->qa) < 0)
+		    copy_str(db, st, 3, c, &w->qa) < 0 ||
+		    copy_str(db, st, 7, c, &w->slug) < 0 ||
+		    w->slug == COPY_NONE || w->slug == COPY_BAD)
 			goto unusable;
-		for (k = 0; k < COPY_NUMS; k++)
-			w->num[k] = copy_num(db, st, 5 + k);
+		w->num[0] = copy_num(db, st, 5);
+		w->num[1] = copy_num(db, st, 6);
+		for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
+			w->num[2 + k] = copy_num(db, st, 8 + k);
 		/* As LIKE reads it: the value as text, to its first NUL. */
 		t = db->eng->column_text(st, 4);
 		n = t != NULL ? strlen(t) : 0;
@@ -706,11 +712,13 @@ copy_mfr(const struct tr_search_copy *c, const struct copy_row *w,
 
 /* The rows of one scope that match: rows lo..hi, the folded text nd
  * (n bytes, NULL: no text); mfr_rule 0: every row, 1: rows of mfr
- * only, -1: rows of other makers than mfr (visible()). */
+ * only, -1: rows of other makers than mfr (visible()).  nth >= 0: stop
+ * at the match after nth others, its row into *at (untouched when there
+ * is none). */
 static long
 copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
     const struct tr_search *q, const char *nd, size_t n, int mfr_rule,
-    const char *mfr)
+    const char *mfr, long nth, long *at)
 {
 	const char *p, *end;
 	long total = 0;
@@ -719,8 +727,10 @@ copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
 	if (nd == NULL) {
 		for (r = lo; r < hi; r++)
 			if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
-			    copy_filters(c, &c->rows[r], q))
-				total++;
+			    copy_filters(c, &c->rows[r], q) && total++ == nth) {
+				*at = (long)r;
+				break;
+			}
 		return total;
 	}
 	if (lo >= hi)
@@ -739,11 +749,83 @@ copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
 		while (c->text + c->off[r + 1] <= p)
 			r++;
 		if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
-		    copy_filters(c, &c->rows[r], q))
-			total++;
+		    copy_filters(c, &c->rows[r], q) && total++ == nth) {
+			*at = (long)r;
+			break;
+		}
 		p = c->text + c->off[r + 1];
 	}
 	return total;
+}
+
+/* The text of q for the copy, ASCII letters in lower case, into nd
+ * (*n bytes; 0: no text); 0, or -1 when the SQL is to match it (a byte
+ * beyond ASCII or a newline). */
+static int
+copy_text(const struct tr_search *q, char nd[TR_SEARCH_TEXT_MAX + 1],
+    size_t *n)
+{
+	size_t i;
+
+	*n = 0;
+	if (empty(q->text))
+		return 0;
+	if ((*n = strlen(q->text)) > TR_SEARCH_TEXT_MAX)
+		return -1;
+	for (i = 0; i < *n; i++) {
+		unsigned char ch = (unsigned char)q->text[i];
+
+		if (ch >= 0x80 || ch == '\n')
+			return -1;
+		nd[i] = ch >= 'A' && ch <= 'Z' ? (char)(ch - 'A' + 'a') :
+		    (char)ch;
+	}
+	nd[*n] = '\0';
+	return 0;
+}
+
+/* The connection's copy, taken again if the stamp moved; *out NULL when
+ * there is none to use (another engine, inside a transaction, or not
+ * usable). */
+static int
+copy_fresh(struct tr_db *db, struct tr_search_copy **out,
+    struct tr_err *err)
+{
+	struct tr_search_copy *c = db->scopy;
+	uint64_t stamp[3];
+	int rc;
+
+	*out = NULL;
+	if (db->eng->stamp == NULL || db->eng->stamp(db, stamp) != 1)
+		return 0;
+	if (c == NULL) {
+		if ((c = calloc(1, sizeof(*c))) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		db->scopy = c;
+	} else if (memcmp(c->stamp, stamp, sizeof(stamp)) == 0)
+		goto fresh;
+	/* (Read after the stamp: the copy is at least as new as it.) */
+	memcpy(c->stamp, stamp, sizeof(stamp));
+	if ((rc = copy_load(db, c, err)) < 0) {
+		memset(c->stamp, 0, sizeof(c->stamp));
+		c->usable = 0;
+		return rc;
+	}
+fresh:
+	if (c->usable)
+		*out = c;
+	return 0;
+}
+
+/* Whether the connection has not changed since its copy was checked:
+ * no commit anywhere, no change of its own. */
+static int
+copy_still(struct tr_db *db, const struct tr_search_copy *c)
+{
+	uint64_t stamp[3];
+
+	return db->eng->stamp(db, stamp) == 1 &&
+	    memcmp(c->stamp, stamp, sizeof(stamp)) == 0;
 }
 
 /* The count of q as p from the connection's copy: 1 with *total, 0 when
@@ -752,57 +834,68 @@ static int
 copy_count(struct tr_db *db, const struct tr_search *q,
     const struct tr_principal *p, long *total, struct tr_err *err)
 {
-	struct tr_search_copy *c = db->scopy;
+	struct tr_search_copy *c;
 	char nd[TR_SEARCH_TEXT_MAX + 1];
-	const char *mfr;
-	uint64_t stamp[3];
-	size_t n = 0, i;
+	const char *mfr, *t;
+	size_t n;
 	int rc;
 
-	if (db->eng->stamp == NULL || db->eng->stamp(db, stamp) != 1)
+	if (copy_text(q, nd, &n) < 0)
 		return 0;
-	if (!empty(q->text)) {
-		n = strlen(q->text);
-		if (n > TR_SEARCH_TEXT_MAX)
-			return 0;
-		for (i = 0; i < n; i++) {
-			unsigned char ch = (unsigned char)q->text[i];
-
-			if (ch >= 0x80 || ch == '\n')
-				return 0;	/* the SQL's */
-			nd[i] = ch >= 'A' && ch <= 'Z' ?
-			    (char)(ch - 'A' + 'a') : (char)ch;
-		}
-		nd[n] = '\0';
-	}
-	if (c == NULL) {
-		if ((c = calloc(1, sizeof(*c))) == NULL)
-			return tr_err_set(err, TR_ENOMEM, "out of memory");
-		db->scopy = c;
-	} else if (memcmp(c->stamp, stamp, sizeof(stamp)) == 0)
-		goto counted;
-	/* (Read after the stamp: the copy is at least as new as it.) */
-	memcpy(c->stamp, stamp, sizeof(stamp));
-	if ((rc = copy_load(db, c, err)) < 0) {
-		memset(c->stamp, 0, sizeof(c->stamp));
-		c->usable = 0;
+	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
 		return rc;
-	}
-counted:
-	if (!c->usable)
-		return 0;
+	t = n ? nd : NULL;
 	mfr = p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0' ?
 	    p->manufacturer : NULL;
 	if (p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER)
-		*total = copy_count_scope(c, c->start[1], c->start[2], q,
-		    n ? nd : NULL, n, 0, NULL);
+		*total = copy_count_scope(c, c->start[1], c->start[2], q, t, n,
+		    0, NULL, -1, NULL);
 	else if (mfr != NULL)
-		*total = copy_count_scope(c, c->start[1], c->start[2], q,
-		    n ? nd : NULL, n, 1, mfr) + copy_count_scope(c,
-		    c->start[0], c->start[1], q, n ? nd : NULL, n, -1, mfr);
+		*total = copy_count_scope(c, c->start[1], c->start[2], q, t, n,
+		    1, mfr, -1, NULL) + copy_count_scope(c, c->start[0],
+		    c->start[1], q, t, n, -1, mfr, -1, NULL);
 	else
-		*total = copy_count_scope(c, c->start[0], c->start[1], q,
-		    n ? nd : NULL, n, 0, NULL);
+		*total = copy_count_scope(c, c->start[0], c->start[1], q, t, n,
+		    0, NULL, -1, NULL);
+	return 1;
+}
+
+/* The page's key, for a page in slug order from an offset: the slug of
+ * the first row of the page (the match after q->offset others), from
+ * the copy, so that the page's statement starts there (slug >= ?)
+ * instead of walking the rows before it.  The copy's rows of a scope
+ * are in slug order (the table's key, the same bytes compared), and it
+ * matches as the SQL does (above).  1 with *slug (borrowed from the
+ * copy) and *c; 0 when the page is to be read from its offset (another
+ * order, a manufacturer's two scopes, a text for the SQL, no copy, or
+ * the offset at or past the end). */
+static int
+copy_page_key(struct tr_db *db, const struct tr_search *q,
+    const struct tr_principal *p, const char **slug,
+    struct tr_search_copy **cp, struct tr_err *err)
+{
+	struct tr_search_copy *c;
+	char nd[TR_SEARCH_TEXT_MAX + 1];
+	size_t n, lo, hi;
+	long at = -1;
+	int rc;
+
+	*slug = NULL;
+	if (q->offset <= 0 || !(empty(q->sort) || strcmp(q->sort, "slug") ==
+	    0) || (p->role == TR_ROLE_MANUFACTURER &&
+	    p->manufacturer[0] != '\0') || copy_text(q, nd, &n) < 0)
+		return 0;
+	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
+		return rc;
+	lo = c->start[p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER];
+	hi = c->start[1 + (p->role == TR_ROLE_ADMIN ||
+	    p->role == TR_ROLE_REVIEWER)];
+	copy_count_scope(c, lo, hi, q, n ? nd : NULL, n, 0, NULL, q->offset,
+	    &at);
+	if (at < 0)
+		return 0;
+	*slug = c->strs + c->rows[at].slug;
+	*cp = c;
 	return 1;
 }
 
@@ -1001,9 +1094,11 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
     const struct tr_principal *p, struct tr_search_result *out,
     struct tr_err *err)
 {
-	struct qb *cnt = NULL, *page = NULL;
+	struct qb *cnt = NULL, *page = NULL, *kpage = NULL;
+	struct tr_search_copy *c = NULL;
 	struct tr_stmt *st = NULL;
 	char *pattern = NULL, *fts = NULL;
+	const char *key = NULL;
 	long limit;
 	int rc, i;
 
@@ -1012,7 +1107,8 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		return rc;
 	cnt = calloc(1, sizeof(*cnt));
 	page = calloc(1, sizeof(*page));
-	if (cnt == NULL || page == NULL || (!empty(q->text) &&
+	kpage = calloc(1, sizeof(*kpage));
+	if (cnt == NULL || page == NULL || kpage == NULL || (!empty(q->text) &&
 	    (pattern = like_pattern(q->text)) == NULL)) {
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
@@ -1030,11 +1126,27 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	}
 	qb_add(page, ", e.n_versions");
 	from_where(db, page, q, p, pattern, fts, 1);
+	/* The same page from its first row's key (copy_page_key). */
+	*kpage = *page;
 	add_order(page, q->sort);
 	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
 
-	if ((rc = fetch_rows(db, page, limit, out, err)) < 0)
+	if ((rc = copy_page_key(db, q, p, &key, &c, err)) < 0)
+		goto done;
+	if (key != NULL) {
+		qb_text(kpage, " AND e.slug >= ?", key);
+		add_order(kpage, q->sort);
+		qb_int(kpage, " LIMIT ?", limit);
+		if ((rc = fetch_rows(db, kpage, limit, out, err)) < 0)
+			goto done;
+		/* A commit between the key and the page: from the offset. */
+		if (!copy_still(db, c)) {
+			tr_search_result_release(out);
+			key = NULL;
+		}
+	}
+	if (key == NULL && (rc = fetch_rows(db, page, limit, out, err)) < 0)
 		goto done;
 	/* A page that is not full ends the list: its total is known. */
 	if (out->n < (size_t)limit && (out->n > 0 || q->offset == 0)) {
@@ -1055,5 +1167,6 @@ done:
 	free(pattern);
 	free(cnt);
 	free(page);
+	free(kpage);
 	return rc < 0 ? rc : 0;
 }

@@ -261,10 +261,14 @@ jq -r 'split("|") as $a | $a[0] as $t | "'"'"'" as $q |
     "q=\($t | @uri | gsub($q; "%27"))\($a[1] // "")#AND (lower(p.slug) LIKE \($like) OR lower(v.name) LIKE \($like) OR lower(m.name) LIKE \($like))# \($a[2] // "p.slug")"' \
     "$T/texts" >>"$T/searches"
 # Each search without a limit again with limit=1, so that its page is
-# full (or past the end) and its count is made.
+# full (or past the end) and its count is made; and, in slug order,
+# with offset=1 too (the page is then read from its first row's slug,
+# which the copy of the search table finds: db/search.c).
 awk -F'#' -v OFS='#' '$1 !~ /limit=/ {
-	$1 = $1 == "" ? "limit=1" : $1 "&limit=1"; print }' "$T/searches" \
-    >"$T/searches1"
+	q = $1 == "" ? "limit=1" : $1 "&limit=1"
+	$1 = q; print
+	if (q !~ /sort=|offset=/) { $1 = q "&offset=1"; print } }' \
+    "$T/searches" >"$T/searches1"
 cat "$T/searches1" >>"$T/searches"
 check "the text searches are written ($(wc -l <"$T/texts") texts)" \
     [ "$(grep -c '^q=' "$T/searches")" -ge "$(wc -l <"$T/texts")" ]
