@@ -470,7 +470,10 @@ done:
 struct copy_row {
 	uint32_t	 slug;		/* in strs */
 	uint32_t	 mfr, type, qa;	/* in strs, or COPY_NONE, COPY_BAD */
-	double		 num[COPY_NUMS];
+	uint32_t	 sums;		/* the summary's columns: in sumv, from
+					 * TR_SEARCH_SUM_COLS * sums; COPY_NONE
+					 * when every one is NULL (most rows) */
+	double		 num[2];	/* t0, tdd */
 };
 
 struct tr_search_copy {
@@ -484,6 +487,9 @@ struct tr_search_copy {
 	size_t		 text_len, text_cap;
 	char		*strs;		/* NUL-ended strings */
 	size_t		 strs_len, strs_cap;
+	size_t		 freq[256];	/* of each byte in text */
+	double		*sumv;
+	size_t		 sumv_n, sumv_cap;	/* rows' summaries */
 };
 
 void
@@ -495,6 +501,7 @@ tr_db__search_copy_free(struct tr_search_copy *c)
 	free(c->off);
 	free(c->text);
 	free(c->strs);
+	free(c->sumv);
 	free(c);
 }
 
@@ -502,7 +509,7 @@ static size_t
 copy_bytes(const struct tr_search_copy *c)
 {
 	return c->cap * (sizeof(*c->rows) + sizeof(*c->off)) + c->text_cap +
-	    c->strs_cap;
+	    c->strs_cap + c->sumv_cap * TR_SEARCH_SUM_COLS * sizeof(double);
 }
 
 /* Room for more bytes in *buf (*cap, doubling); 0, or -1 above COPY_MAX
@@ -565,6 +572,24 @@ copy_num(struct tr_db *db, struct tr_stmt *st, int i)
 	}
 }
 
+/* Room for more rows' summaries; 0, or -1 above COPY_MAX or out of
+ * memory. */
+static int
+copy_grow_sums(struct tr_search_copy *c)
+{
+	size_t ncap = c->sumv_cap ? 2 * c->sumv_cap : 64;
+	double *nv;
+
+	if (copy_bytes(c) + (ncap - c->sumv_cap) * TR_SEARCH_SUM_COLS *
+	    sizeof(double) > COPY_MAX || ncap >= COPY_BAD ||
+	    (nv = realloc(c->sumv, ncap * TR_SEARCH_SUM_COLS *
+	    sizeof(double))) == NULL)
+		return -1;
+	c->sumv = nv;
+	c->sumv_cap = ncap;
+	return 0;
+}
+
 /* Take the copy again into c (rows, texts; c->usable set). */
 static int
 copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
@@ -575,7 +600,8 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 	size_t len;
 
 	c->usable = 0;
-	c->n = c->text_len = c->strs_len = 0;
+	c->n = c->text_len = c->strs_len = c->sumv_n = 0;
+	memset(c->freq, 0, sizeof(c->freq));
 	c->start[0] = c->start[1] = c->start[2] = 0;
 	len = (size_t)snprintf(sql, sizeof(sql), "SELECT e.scope, e.mfr_slug, "
 	    "e.type, e.qa_verdict, e.search_text, e.t0, e.tdd, e.slug");
@@ -584,6 +610,30 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 		    sum_sql[k]);
 	snprintf(sql + len, sizeof(sql) - len, " FROM search_entry e "
 	    "ORDER BY e.scope, e.slug");
+	/* The rows' arrays at their size (and a few more for rows that a
+	 * commit adds meanwhile: they grow from there), not doubled. */
+	if ((rc = tr_db__prepare(db, "SELECT count(*) FROM search_entry", &st,
+	    err)) < 0 || (rc = tr_db__step(db, st, err)) < 0)
+		goto done;
+	if (rc == 1 && db->eng->column_int(st, 0) >= 0 &&
+	    db->eng->column_int(st, 0) < (int64_t)(COPY_MAX /
+	    sizeof(*c->rows))) {
+		size_t want = (size_t)db->eng->column_int(st, 0) + 16;
+		struct copy_row *nr;
+		uint32_t *no;
+
+		if (want != c->cap) {
+			if ((nr = realloc(c->rows, want * sizeof(*nr))) == NULL)
+				goto nomem;
+			c->rows = nr;
+			if ((no = realloc(c->off, (want + 1) * sizeof(*no))) ==
+			    NULL)
+				goto nomem;
+			c->off = no;
+			c->cap = want;
+		}
+	}
+	tr_db__finalize(db, st);
 	if ((rc = tr_db__prepare(db, sql, &st, err)) < 0)
 		return rc;
 	while ((rc = tr_db__step(db, st, err)) == 1) {
@@ -624,8 +674,18 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 			goto unusable;
 		w->num[0] = copy_num(db, st, 5);
 		w->num[1] = copy_num(db, st, 6);
+		w->sums = COPY_NONE;
 		for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
-			w->num[2 + k] = copy_num(db, st, 8 + k);
+			if (db->eng->column_type(st, 8 + k) != TR_COL_NULL)
+				break;
+		if (k < TR_SEARCH_SUM_COLS) {
+			if (c->sumv_n == c->sumv_cap && copy_grow_sums(c) < 0)
+				goto unusable;
+			w->sums = (uint32_t)c->sumv_n++;
+			for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
+				c->sumv[w->sums * TR_SEARCH_SUM_COLS + k] =
+				    copy_num(db, st, 8 + k);
+		}
 		/* As LIKE reads it: the value as text, to its first NUL. */
 		t = db->eng->column_text(st, 4);
 		n = t != NULL ? strlen(t) : 0;
@@ -637,8 +697,10 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 		for (j = 0; j < n; j++) {
 			char ch = t[j];
 
-			c->text[c->text_len++] = ch >= 'A' && ch <= 'Z' ?
-			    (char)(ch - 'A' + 'a') : ch;
+			ch = ch >= 'A' && ch <= 'Z' ? (char)(ch - 'A' + 'a') :
+			    ch;
+			c->freq[(unsigned char)ch]++;
+			c->text[c->text_len++] = ch;
 		}
 		c->text[c->text_len++] = '\0';
 		c->n++;
@@ -669,31 +731,69 @@ copy_eq(const struct tr_search_copy *c, uint32_t s, const char *v)
 	return s != COPY_NONE && s != COPY_BAD && strcmp(c->strs + s, v) == 0;
 }
 
-/* Whether row w passes q's filters other than the text and scope. */
+/* q's filters other than the text and scope, for the rows of the copy:
+ * the strings compared, and each column with a range, its bounds (an
+ * absent one is -/+infinity: every number and text passes it, NULL
+ * (NaN) fails every comparison, as in SQL). */
+struct copy_q {
+	const char	*mfr, *type, *qa;	/* NULL: no filter */
+	int		 qa_none;		/* qa=none: verdict IS NULL */
+	int		 n;
+	int		 col[COPY_NUMS];
+	double		 lo[COPY_NUMS], hi[COPY_NUMS];
+};
+
+static void
+copy_q_init(struct copy_q *f, const struct tr_search *q)
+{
+	const double *lo[COPY_NUMS], *hi[COPY_NUMS];
+	int k;
+
+	memset(f, 0, sizeof(*f));
+	f->mfr = empty(q->manufacturer) ? NULL : q->manufacturer;
+	f->type = empty(q->type) ? NULL : q->type;
+	if (!empty(q->qa)) {
+		f->qa_none = strcmp(q->qa, "none") == 0;
+		f->qa = f->qa_none ? NULL : q->qa;
+	}
+	lo[0] = &q->t0_min;
+	hi[0] = &q->t0_max;
+	lo[1] = &q->tdd_min;
+	hi[1] = &q->tdd_max;
+	for (k = 0; k < TR_SEARCH_SUM_COLS; k++) {
+		lo[2 + k] = &q->sum_min[k];
+		hi[2 + k] = &q->sum_max[k];
+	}
+	for (k = 0; k < COPY_NUMS; k++) {
+		if (isnan(*lo[k]) && isnan(*hi[k]))
+			continue;
+		f->col[f->n] = k;
+		f->lo[f->n] = isnan(*lo[k]) ? -INFINITY : *lo[k];
+		f->hi[f->n] = isnan(*hi[k]) ? INFINITY : *hi[k];
+		f->n++;
+	}
+}
+
+/* Whether row w passes the filters f. */
 static int
 copy_filters(const struct tr_search_copy *c, const struct copy_row *w,
-    const struct tr_search *q)
+    const struct copy_q *f)
 {
 	int k;
 
-	if (!empty(q->manufacturer) && !copy_eq(c, w->mfr, q->manufacturer))
+	if ((f->mfr != NULL && !copy_eq(c, w->mfr, f->mfr)) ||
+	    (f->type != NULL && !copy_eq(c, w->type, f->type)) ||
+	    (f->qa != NULL && !copy_eq(c, w->qa, f->qa)) ||
+	    (f->qa_none && w->qa != COPY_NONE))
 		return 0;
-	if (!empty(q->type) && !copy_eq(c, w->type, q->type))
-		return 0;
-	if (!empty(q->qa) && (strcmp(q->qa, "none") == 0 ? w->qa !=
-	    COPY_NONE : !copy_eq(c, w->qa, q->qa)))
-		return 0;
-	/* NaN (NULL) fails every comparison, as NULL does in SQL. */
-	if ((!isnan(q->t0_min) && !(w->num[0] >= q->t0_min)) ||
-	    (!isnan(q->t0_max) && !(w->num[0] <= q->t0_max)) ||
-	    (!isnan(q->tdd_min) && !(w->num[1] >= q->tdd_min)) ||
-	    (!isnan(q->tdd_max) && !(w->num[1] <= q->tdd_max)))
-		return 0;
-	for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
-		if ((!isnan(q->sum_min[k]) && !(w->num[2 + k] >=
-		    q->sum_min[k])) || (!isnan(q->sum_max[k]) &&
-		    !(w->num[2 + k] <= q->sum_max[k])))
+	for (k = 0; k < f->n; k++) {
+		int col = f->col[k];
+		double v = col < 2 ? w->num[col] : w->sums == COPY_NONE ? NAN :
+		    c->sumv[w->sums * TR_SEARCH_SUM_COLS + col - 2];
+
+		if (!(v >= f->lo[k] && v <= f->hi[k]))
 			return 0;
+	}
 	return 1;
 }
 
@@ -710,49 +810,69 @@ copy_mfr(const struct tr_search_copy *c, const struct copy_row *w,
 	return w->mfr != COPY_NONE && !copy_eq(c, w->mfr, mfr);
 }
 
+/* Match number k (from 0) is row r: note it for copy_count_scope's
+ * nth and nlast; 1 when the walk is to stop. */
+static int
+copy_at(long k, long r, long nth, long nlast, long *at, long *at_last)
+{
+	if (nth < 0)
+		return 0;
+	if (k == nth)
+		*at = r;
+	if (k >= nth)
+		*at_last = r;
+	return k >= nlast;
+}
+
 /* The rows of one scope that match: rows lo..hi, the folded text nd
  * (n bytes, NULL: no text); mfr_rule 0: every row, 1: rows of mfr
- * only, -1: rows of other makers than mfr (visible()).  nth >= 0: stop
- * at the match after nth others, its row into *at (untouched when there
- * is none). */
+ * only, -1: rows of other makers than mfr (visible()).  nth >= 0: the
+ * row of the match after nth others into *at (untouched when there is
+ * none), and of the match after nlast others, or of the last match when
+ * there are fewer, into *at_last, where the walk stops. */
 static long
 copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
-    const struct tr_search *q, const char *nd, size_t n, int mfr_rule,
-    const char *mfr, long nth, long *at)
+    const struct copy_q *q, const char *nd, size_t n, int mfr_rule,
+    const char *mfr, long nth, long nlast, long *at, long *at_last)
 {
-	const char *p, *end;
+	const char *p, *end, *h;
 	long total = 0;
-	size_t r;
+	size_t r, j, k;
 
 	if (nd == NULL) {
 		for (r = lo; r < hi; r++)
 			if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
-			    copy_filters(c, &c->rows[r], q) && total++ == nth) {
-				*at = (long)r;
+			    copy_filters(c, &c->rows[r], q) &&
+			    copy_at(total++, (long)r, nth, nlast, at, at_last))
 				break;
-			}
 		return total;
 	}
 	if (lo >= hi)
 		return 0;
+	/* Each hit of the text's rarest byte in the copy (its k-th), then
+	 * the whole text there; after a match, the next row. */
+	for (k = 0, j = 1; j < n; j++)
+		if (c->freq[(unsigned char)nd[j]] <
+		    c->freq[(unsigned char)nd[k]])
+			k = j;
 	p = c->text + c->off[lo];
 	end = c->text + c->off[hi];
 	r = lo;
-	/* Each hit of the text's first byte, then the rest of it; after a
-	 * match, the next row. */
-	while ((size_t)(end - p) >= n && (p = memchr(p, (unsigned char)nd[0],
-	    (size_t)(end - p) - n + 1)) != NULL) {
-		if (memcmp(p + 1, nd + 1, n - 1) != 0) {
+	while ((size_t)(end - p) >= n && (h = memchr(p + k,
+	    (unsigned char)nd[k], (size_t)(end - p) - n + 1)) != NULL) {
+		p = h - k;
+		for (j = 0; j < n && p[j] == nd[j]; j++)
+			;
+		if (j < n) {
 			p++;
 			continue;
 		}
 		while (c->text + c->off[r + 1] <= p)
 			r++;
 		if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
-		    copy_filters(c, &c->rows[r], q) && total++ == nth) {
-			*at = (long)r;
+		    copy_filters(c, &c->rows[r], q) &&
+		    copy_at(total++, (long)r, nth, nlast, at, at_last))
 			break;
-		}
 		p = c->text + c->off[r + 1];
 	}
 	return total;
@@ -835,6 +955,7 @@ copy_count(struct tr_db *db, const struct tr_search *q,
     const struct tr_principal *p, long *total, struct tr_err *err)
 {
 	struct tr_search_copy *c;
+	struct copy_q f;
 	char nd[TR_SEARCH_TEXT_MAX + 1];
 	const char *mfr, *t;
 	size_t n;
@@ -845,56 +966,60 @@ copy_count(struct tr_db *db, const struct tr_search *q,
 	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
 		return rc;
 	t = n ? nd : NULL;
+	copy_q_init(&f, q);
 	mfr = p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0' ?
 	    p->manufacturer : NULL;
 	if (p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER)
-		*total = copy_count_scope(c, c->start[1], c->start[2], q, t, n,
-		    0, NULL, -1, NULL);
+		*total = copy_count_scope(c, c->start[1], c->start[2], &f, t, n,
+		    0, NULL, -1, -1, NULL, NULL);
 	else if (mfr != NULL)
-		*total = copy_count_scope(c, c->start[1], c->start[2], q, t, n,
-		    1, mfr, -1, NULL) + copy_count_scope(c, c->start[0],
-		    c->start[1], q, t, n, -1, mfr, -1, NULL);
+		*total = copy_count_scope(c, c->start[1], c->start[2], &f, t, n,
+		    1, mfr, -1, -1, NULL, NULL) + copy_count_scope(c, c->start[0],
+		    c->start[1], &f, t, n, -1, mfr, -1, -1, NULL, NULL);
 	else
-		*total = copy_count_scope(c, c->start[0], c->start[1], q, t, n,
-		    0, NULL, -1, NULL);
+		*total = copy_count_scope(c, c->start[0], c->start[1], &f, t, n,
+		    0, NULL, -1, -1, NULL, NULL);
 	return 1;
 }
 
-/* The page's key, for a page in slug order from an offset: the slug of
- * the first row of the page (the match after q->offset others), from
- * the copy, so that the page's statement starts there (slug >= ?)
- * instead of walking the rows before it.  The copy's rows of a scope
- * are in slug order (the table's key, the same bytes compared), and it
- * matches as the SQL does (above).  1 with *slug (borrowed from the
- * copy) and *c; 0 when the page is to be read from its offset (another
- * order, a manufacturer's two scopes, a text for the SQL, no copy, or
- * the offset at or past the end). */
+/* The page's keys, for a page in slug order: the slugs of its first and
+ * last rows (the match after q->offset others, and the one limit - 1
+ * after it or the last), from the copy, so that the page's statement
+ * reads the rows between them (slug >= ? AND slug <= ?) instead of
+ * walking the rows before the page or between its matches.  The copy's
+ * rows of a scope are in slug order (the table's key, the same bytes
+ * compared), and it matches as the SQL does (above).  1 with *first,
+ * *last (borrowed from the copy) and *cp; 0 when the page is to be read
+ * from its offset (another order, a manufacturer's two scopes, a text
+ * for the SQL, no copy, or the offset at or past the end). */
 static int
-copy_page_key(struct tr_db *db, const struct tr_search *q,
-    const struct tr_principal *p, const char **slug,
-    struct tr_search_copy **cp, struct tr_err *err)
+copy_page_keys(struct tr_db *db, const struct tr_search *q,
+    const struct tr_principal *p, long limit, const char **first,
+    const char **last, struct tr_search_copy **cp, struct tr_err *err)
 {
+	int all = p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER;
 	struct tr_search_copy *c;
+	struct copy_q f;
 	char nd[TR_SEARCH_TEXT_MAX + 1];
-	size_t n, lo, hi;
-	long at = -1;
+	long at = -1, at_last = -1;
+	size_t n;
 	int rc;
 
-	*slug = NULL;
-	if (q->offset <= 0 || !(empty(q->sort) || strcmp(q->sort, "slug") ==
-	    0) || (p->role == TR_ROLE_MANUFACTURER &&
-	    p->manufacturer[0] != '\0') || copy_text(q, nd, &n) < 0)
+	*first = *last = NULL;
+	if (!(empty(q->sort) || strcmp(q->sort, "slug") == 0) ||
+	    (p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0') ||
+	    copy_text(q, nd, &n) < 0)
 		return 0;
 	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
 		return rc;
-	lo = c->start[p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER];
-	hi = c->start[1 + (p->role == TR_ROLE_ADMIN ||
-	    p->role == TR_ROLE_REVIEWER)];
-	copy_count_scope(c, lo, hi, q, n ? nd : NULL, n, 0, NULL, q->offset,
-	    &at);
-	if (at < 0)
+	copy_q_init(&f, q);
+	copy_count_scope(c, c->start[all], c->start[all + 1], &f, n ? nd :
+	    NULL, n, 0, NULL, q->offset, q->offset + limit - 1, &at,
+	    &at_last);
+	if (at < 0 || at_last < at)
 		return 0;
-	*slug = c->strs + c->rows[at].slug;
+	*first = c->strs + c->rows[at].slug;
+	*last = c->strs + c->rows[at_last].slug;
 	*cp = c;
 	return 1;
 }
@@ -1098,7 +1223,7 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 	struct tr_search_copy *c = NULL;
 	struct tr_stmt *st = NULL;
 	char *pattern = NULL, *fts = NULL;
-	const char *key = NULL;
+	const char *key = NULL, *key_last = NULL;
 	long limit;
 	int rc, i;
 
@@ -1113,8 +1238,12 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
 	}
-	if (pattern != NULL && (rc = trigram_query(db, q->text, &fts,
+	if ((rc = copy_page_keys(db, q, p, limit, &key, &key_last, &c,
 	    err)) < 0)
+		goto done;
+	/* (With the keys, the page reads a handful of rows: no candidates.) */
+	if (key == NULL && pattern != NULL && (rc = trigram_query(db, q->text,
+	    &fts, err)) < 0)
 		goto done;
 	qb_add(cnt, "SELECT count(*)");
 	from_where(db, cnt, q, p, pattern, fts, 0);
@@ -1125,17 +1254,17 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		qb_add(page, sum_sql[i]);
 	}
 	qb_add(page, ", e.n_versions");
-	from_where(db, page, q, p, pattern, fts, 1);
-	/* The same page from its first row's key (copy_page_key). */
+	/* The same page between its first and last rows' keys. */
 	*kpage = *page;
+	from_where(db, page, q, p, pattern, fts, 1);
 	add_order(page, q->sort);
 	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
 
-	if ((rc = copy_page_key(db, q, p, &key, &c, err)) < 0)
-		goto done;
 	if (key != NULL) {
+		from_where(db, kpage, q, p, pattern, NULL, 1);
 		qb_text(kpage, " AND e.slug >= ?", key);
+		qb_text(kpage, " AND e.slug <= ?", key_last);
 		add_order(kpage, q->sort);
 		qb_int(kpage, " LIMIT ?", limit);
 		if ((rc = fetch_rows(db, kpage, limit, out, err)) < 0)

@@ -22,7 +22,9 @@
 # newline between slug, name and maker) are generated from a list below,
 # with the old statement's LIKE written for each.  Last, the index is
 # shown to matter: with its insert trigger dropped (SQLite), a new
-# product is missing from the text searches that should find it.
+# product is missing from the text searches that should find it (those
+# not in slug order: a page in slug order is read between keys from
+# the connection's copy of the search table, db/search.c).
 . tests/cli/lib.sh
 fx=$TR_TOP/../shared/fixtures/bsdf-xml
 db=$(newdb)
@@ -536,8 +538,11 @@ else
 	    >"$T/fab/manifest.json"
 	act --db "$db" submit "$T/fab/manifest.json"
 	expect_differ=1 compare unkept
-	check "unkept: the reviewer's 'weave two' finds nothing, the scan (2 characters) finds it" \
-	    [ "$(total "$REV" "q=weave%20two")" = 0 -a \
+	# A page in slug order is read between keys that the copy of the
+	# search table finds (db/search.c), so it does not ask the index.
+	check "unkept: the reviewer's 'weave two' by name finds nothing, in slug order (the copy) and the scan (2 characters) find it" \
+	    [ "$(total "$REV" "q=weave%20two&sort=name")" = 0 -a \
+	    "$(total "$REV" "q=weave%20two")" = 1 -a \
 	    "$(total "$REV" "q=wo")" -ge 1 -a \
 	    "$(dbsql "$db" "SELECT count(*) FROM search_entry WHERE
 	    search_text LIKE '%weave two%'")" -ge 1 ]
