@@ -465,6 +465,7 @@ done:
 #define COPY_MAX	(64UL << 20)	/* bytes of a connection's copy */
 #define COPY_NONE	UINT32_MAX	/* SQL NULL */
 #define COPY_BAD	(UINT32_MAX - 1)	/* equals no text */
+#define COPY_ABSENT	(UINT32_MAX - 2)	/* a text no row holds */
 #define COPY_NUMS	(2 + TR_SEARCH_SUM_COLS)	/* t0, tdd, sums */
 
 struct copy_row {
@@ -487,6 +488,10 @@ struct tr_search_copy {
 	size_t		 text_len, text_cap;
 	char		*strs;		/* NUL-ended strings */
 	size_t		 strs_len, strs_cap;
+	uint32_t	*htab;		/* the compared strings in strs, each
+					 * once (open addressing, COPY_NONE
+					 * free), so equal is the same offset */
+	size_t		 hcap, hn;
 	size_t		 freq[256];	/* of each byte in text */
 	double		*sumv;
 	size_t		 sumv_n, sumv_cap;	/* rows' summaries */
@@ -501,6 +506,7 @@ tr_db__search_copy_free(struct tr_search_copy *c)
 	free(c->off);
 	free(c->text);
 	free(c->strs);
+	free(c->htab);
 	free(c->sumv);
 	free(c);
 }
@@ -509,7 +515,8 @@ static size_t
 copy_bytes(const struct tr_search_copy *c)
 {
 	return c->cap * (sizeof(*c->rows) + sizeof(*c->off)) + c->text_cap +
-	    c->strs_cap + c->sumv_cap * TR_SEARCH_SUM_COLS * sizeof(double);
+	    c->strs_cap + c->sumv_cap * TR_SEARCH_SUM_COLS * sizeof(double) +
+	    c->hcap * sizeof(*c->htab);
 }
 
 /* Room for more bytes in *buf (*cap, doubling); 0, or -1 above COPY_MAX
@@ -532,14 +539,50 @@ copy_grow(struct tr_search_copy *c, char **buf, size_t *cap, size_t need)
 	return 0;
 }
 
-/* Column i, a string compared for equality, into c->strs. */
+static size_t
+copy_hash(const char *p, size_t n)
+{
+	size_t h = 2166136261u, i;
+
+	for (i = 0; i < n; i++)
+		h = (h ^ (unsigned char)p[i]) * 16777619u;
+	return h;
+}
+
+/* Where the string p (n bytes) is in c->htab: its slot, holding its
+ * offset or COPY_NONE (free). */
+static size_t
+copy_slot(const struct tr_search_copy *c, const char *p, size_t n)
+{
+	size_t i = copy_hash(p, n) & (c->hcap - 1);
+
+	while (c->htab[i] != COPY_NONE && !(strlen(c->strs + c->htab[i]) ==
+	    n && memcmp(c->strs + c->htab[i], p, n) == 0))
+		i = (i + 1) & (c->hcap - 1);
+	return i;
+}
+
+/* The offset of the string v in the copy, or COPY_ABSENT. */
+static uint32_t
+copy_find(const struct tr_search_copy *c, const char *v)
+{
+	size_t i;
+
+	if (c->hcap == 0)
+		return COPY_ABSENT;
+	i = copy_slot(c, v, strlen(v));
+	return c->htab[i] == COPY_NONE ? COPY_ABSENT : c->htab[i];
+}
+
+/* Column i, a string compared for equality, into c->strs: once for each
+ * distinct one when interned (intern != 0), else as it comes. */
 static int
 copy_str(struct tr_db *db, struct tr_stmt *st, int i,
-    struct tr_search_copy *c, uint32_t *out)
+    struct tr_search_copy *c, int intern, uint32_t *out)
 {
 	enum tr_coltype t = db->eng->column_type(st, i);
 	const void *p;
-	size_t n;
+	size_t n, k = 0;
 
 	if (t == TR_COL_NULL) {
 		*out = COPY_NONE;
@@ -550,7 +593,34 @@ copy_str(struct tr_db *db, struct tr_stmt *st, int i,
 		*out = COPY_BAD;
 		return 0;
 	}
-	if (c->strs_len + n + 1 >= COPY_BAD ||
+	if (intern) {
+		if (2 * (c->hn + 1) > c->hcap) {	/* at most half full */
+			size_t ncap = c->hcap ? 2 * c->hcap : 64, j;
+			uint32_t *old = c->htab;
+			size_t ocap = c->hcap;
+
+			if (copy_bytes(c) + (ncap - ocap) * sizeof(*old) >
+			    COPY_MAX || (c->htab = malloc(ncap *
+			    sizeof(*old))) == NULL) {
+				c->htab = old;
+				return -1;
+			}
+			c->hcap = ncap;
+			for (j = 0; j < ncap; j++)
+				c->htab[j] = COPY_NONE;
+			for (j = 0; j < ocap; j++)
+				if (old[j] != COPY_NONE)
+					c->htab[copy_slot(c, c->strs + old[j],
+					    strlen(c->strs + old[j]))] = old[j];
+			free(old);
+		}
+		k = copy_slot(c, p, n);
+		if (c->htab[k] != COPY_NONE) {
+			*out = c->htab[k];
+			return 0;
+		}
+	}
+	if (c->strs_len + n + 1 >= COPY_ABSENT ||
 	    copy_grow(c, &c->strs, &c->strs_cap, c->strs_len + n + 1) < 0)
 		return -1;
 	if (n > 0)
@@ -558,6 +628,10 @@ copy_str(struct tr_db *db, struct tr_stmt *st, int i,
 	c->strs[c->strs_len + n] = '\0';
 	*out = (uint32_t)c->strs_len;
 	c->strs_len += n + 1;
+	if (intern) {
+		c->htab[k] = *out;
+		c->hn++;
+	}
 	return 0;
 }
 
@@ -600,7 +674,9 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 	size_t len;
 
 	c->usable = 0;
-	c->n = c->text_len = c->strs_len = c->sumv_n = 0;
+	c->n = c->text_len = c->strs_len = c->sumv_n = c->hn = 0;
+	if (c->htab != NULL)
+		memset(c->htab, 0xff, c->hcap * sizeof(*c->htab));
 	memset(c->freq, 0, sizeof(c->freq));
 	c->start[0] = c->start[1] = c->start[2] = 0;
 	len = (size_t)snprintf(sql, sizeof(sql), "SELECT e.scope, e.mfr_slug, "
@@ -666,10 +742,10 @@ copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
 		}
 		w = &c->rows[c->n];
 		/* The slug is the page's key (below): a text without NUL. */
-		if (copy_str(db, st, 1, c, &w->mfr) < 0 ||
-		    copy_str(db, st, 2, c, &w->type) < 0 ||
-		    copy_str(db, st, 3, c, &w->qa) < 0 ||
-		    copy_str(db, st, 7, c, &w->slug) < 0 ||
+		if (copy_str(db, st, 1, c, 1, &w->mfr) < 0 ||
+		    copy_str(db, st, 2, c, 1, &w->type) < 0 ||
+		    copy_str(db, st, 3, c, 1, &w->qa) < 0 ||
+		    copy_str(db, st, 7, c, 0, &w->slug) < 0 ||
 		    w->slug == COPY_NONE || w->slug == COPY_BAD)
 			goto unusable;
 		w->num[0] = copy_num(db, st, 5);
@@ -724,19 +800,13 @@ done:
 	return rc;
 }
 
-/* A string equality: the row's value is v (the bound text's bytes). */
-static int
-copy_eq(const struct tr_search_copy *c, uint32_t s, const char *v)
-{
-	return s != COPY_NONE && s != COPY_BAD && strcmp(c->strs + s, v) == 0;
-}
-
 /* q's filters other than the text and scope, for the rows of the copy:
  * the strings compared, and each column with a range, its bounds (an
  * absent one is -/+infinity: every number and text passes it, NULL
  * (NaN) fails every comparison, as in SQL). */
 struct copy_q {
-	const char	*mfr, *type, *qa;	/* NULL: no filter */
+	int		 mfr, type, qa;		/* a filter on each: */
+	uint32_t	 mfr_id, type_id, qa_id;	/* its text in strs */
 	int		 qa_none;		/* qa=none: verdict IS NULL */
 	int		 n;
 	int		 col[COPY_NUMS];
@@ -744,17 +814,21 @@ struct copy_q {
 };
 
 static void
-copy_q_init(struct copy_q *f, const struct tr_search *q)
+copy_q_init(struct copy_q *f, const struct tr_search_copy *c,
+    const struct tr_search *q)
 {
 	const double *lo[COPY_NUMS], *hi[COPY_NUMS];
 	int k;
 
 	memset(f, 0, sizeof(*f));
-	f->mfr = empty(q->manufacturer) ? NULL : q->manufacturer;
-	f->type = empty(q->type) ? NULL : q->type;
+	if ((f->mfr = !empty(q->manufacturer)))
+		f->mfr_id = copy_find(c, q->manufacturer);
+	if ((f->type = !empty(q->type)))
+		f->type_id = copy_find(c, q->type);
 	if (!empty(q->qa)) {
 		f->qa_none = strcmp(q->qa, "none") == 0;
-		f->qa = f->qa_none ? NULL : q->qa;
+		if ((f->qa = !f->qa_none))
+			f->qa_id = copy_find(c, q->qa);
 	}
 	lo[0] = &q->t0_min;
 	hi[0] = &q->t0_max;
@@ -781,9 +855,11 @@ copy_filters(const struct tr_search_copy *c, const struct copy_row *w,
 {
 	int k;
 
-	if ((f->mfr != NULL && !copy_eq(c, w->mfr, f->mfr)) ||
-	    (f->type != NULL && !copy_eq(c, w->type, f->type)) ||
-	    (f->qa != NULL && !copy_eq(c, w->qa, f->qa)) ||
+	/* An interned text is equal to another at the same offset only;
+	 * COPY_NONE, COPY_BAD and COPY_ABSENT equal nothing. */
+	if ((f->mfr && w->mfr != f->mfr_id) ||
+	    (f->type && w->type != f->type_id) ||
+	    (f->qa && w->qa != f->qa_id) ||
 	    (f->qa_none && w->qa != COPY_NONE))
 		return 0;
 	for (k = 0; k < f->n; k++) {
@@ -797,17 +873,17 @@ copy_filters(const struct tr_search_copy *c, const struct copy_row *w,
 	return 1;
 }
 
-/* visible()'s manufacturer rule for row w: 0 any row, 1 mfr_slug = mfr,
- * -1 mfr_slug <> mfr (which NULL fails, as in SQL). */
+/* visible()'s manufacturer rule for row w: 0 any row, 1 mfr_slug = mfr
+ * (mfr: its offset, or COPY_ABSENT), -1 mfr_slug <> mfr (which NULL
+ * fails, as in SQL). */
 static int
-copy_mfr(const struct tr_search_copy *c, const struct copy_row *w,
-    int mfr_rule, const char *mfr)
+copy_mfr(const struct copy_row *w, int mfr_rule, uint32_t mfr)
 {
 	if (mfr_rule == 0)
 		return 1;
 	if (mfr_rule > 0)
-		return copy_eq(c, w->mfr, mfr);
-	return w->mfr != COPY_NONE && !copy_eq(c, w->mfr, mfr);
+		return w->mfr == mfr;
+	return w->mfr != COPY_NONE && w->mfr != mfr;
 }
 
 /* Match number k (from 0) is row r: note it for copy_count_scope's
@@ -833,7 +909,7 @@ copy_at(long k, long r, long nth, long nlast, long *at, long *at_last)
 static long
 copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
     const struct copy_q *q, const char *nd, size_t n, int mfr_rule,
-    const char *mfr, long nth, long nlast, long *at, long *at_last)
+    uint32_t mfr, long nth, long nlast, long *at, long *at_last)
 {
 	const char *p, *end, *h;
 	long total = 0;
@@ -841,7 +917,7 @@ copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
 
 	if (nd == NULL) {
 		for (r = lo; r < hi; r++)
-			if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
+			if (copy_mfr(&c->rows[r], mfr_rule, mfr) &&
 			    copy_filters(c, &c->rows[r], q) &&
 			    copy_at(total++, (long)r, nth, nlast, at, at_last))
 				break;
@@ -869,7 +945,7 @@ copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
 		}
 		while (c->text + c->off[r + 1] <= p)
 			r++;
-		if (copy_mfr(c, &c->rows[r], mfr_rule, mfr) &&
+		if (copy_mfr(&c->rows[r], mfr_rule, mfr) &&
 		    copy_filters(c, &c->rows[r], q) &&
 		    copy_at(total++, (long)r, nth, nlast, at, at_last))
 			break;
@@ -958,6 +1034,7 @@ copy_count(struct tr_db *db, const struct tr_search *q,
 	struct copy_q f;
 	char nd[TR_SEARCH_TEXT_MAX + 1];
 	const char *mfr, *t;
+	uint32_t mid;
 	size_t n;
 	int rc;
 
@@ -966,19 +1043,21 @@ copy_count(struct tr_db *db, const struct tr_search *q,
 	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
 		return rc;
 	t = n ? nd : NULL;
-	copy_q_init(&f, q);
+	copy_q_init(&f, c, q);
 	mfr = p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0' ?
 	    p->manufacturer : NULL;
+	mid = mfr != NULL ? copy_find(c, mfr) : COPY_ABSENT;
 	if (p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER)
 		*total = copy_count_scope(c, c->start[1], c->start[2], &f, t, n,
-		    0, NULL, -1, -1, NULL, NULL);
+		    0, 0, -1, -1, NULL, NULL);
 	else if (mfr != NULL)
 		*total = copy_count_scope(c, c->start[1], c->start[2], &f, t, n,
-		    1, mfr, -1, -1, NULL, NULL) + copy_count_scope(c, c->start[0],
-		    c->start[1], &f, t, n, -1, mfr, -1, -1, NULL, NULL);
+		    1, mid, -1, -1, NULL, NULL) + copy_count_scope(c,
+		    c->start[0], c->start[1], &f, t, n, -1, mid, -1, -1, NULL,
+		    NULL);
 	else
 		*total = copy_count_scope(c, c->start[0], c->start[1], &f, t, n,
-		    0, NULL, -1, -1, NULL, NULL);
+		    0, 0, -1, -1, NULL, NULL);
 	return 1;
 }
 
@@ -1012,9 +1091,9 @@ copy_page_keys(struct tr_db *db, const struct tr_search *q,
 		return 0;
 	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
 		return rc;
-	copy_q_init(&f, q);
+	copy_q_init(&f, c, q);
 	copy_count_scope(c, c->start[all], c->start[all + 1], &f, n ? nd :
-	    NULL, n, 0, NULL, q->offset, q->offset + limit - 1, &at,
+	    NULL, n, 0, 0, q->offset, q->offset + limit - 1, &at,
 	    &at_last);
 	if (at < 0 || at_last < at)
 		return 0;
