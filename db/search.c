@@ -7,6 +7,7 @@
  * gave is a bound parameter, so that no search text can change the
  * SQL. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -430,6 +431,678 @@ done:
 	return rc;
 }
 
+/* ---- the count from a copy of the search table (SQLite) ---------------
+ *
+ * The count of a full page is exact: with a text that most rows hold it
+ * was a LIKE per row of the scope (about 70 ns each, most of it SQLite's
+ * per-row work of calling a function: docs/performance.md), and a range
+ * read its index.  Each connection keeps a copy of what the count
+ * filters on, for every row of search_entry: scope, manufacturer, type,
+ * verdict, the numbers, and search_text with its ASCII letters in lower
+ * case, the texts of a scope one after another, each ended by a NUL.
+ * The copy is taken again whenever the engine's stamp moved (any
+ * commit, by this connection or another, or a schema change), and used
+ * outside transactions only; so it holds what the count's statement
+ * would read.
+ *
+ * The same answers as the SQL, row by row:
+ * - the text: only a text of ASCII bytes without a newline is counted
+ *   here (others go to the SQL, as before).  LIKE '%text%' folds ASCII
+ *   letters only and compares character by character; an ASCII byte is
+ *   a character of its own whatever surrounds it (SQLite's UTF-8
+ *   decoder never takes one into a longer sequence), so an ASCII text
+ *   matches where its folded bytes occur in the folded bytes of the
+ *   row, which is what is searched.  LIKE reads a text up to its first
+ *   NUL, and so does the copy; the text holds no NUL, so a match never
+ *   spans two rows.
+ * - a string equality (manufacturer, type, verdict): the same bytes;
+ *   a value that is not a text, or holds a NUL, equals no bound text.
+ * - a range: SQL NULL matches none (NaN here), integers and reals as
+ *   numbers, a text or BLOB is above every number (SQLite's order),
+ *   kept as +infinity: the bounds are within 0..1.
+ * A row of another scope than 0 or 1, or a copy above COPY_MAX bytes,
+ * and the copy is not used (the SQL counts). */
+#define COPY_MAX	(64UL << 20)	/* bytes of a connection's copy */
+#define COPY_NONE	UINT32_MAX	/* SQL NULL */
+#define COPY_BAD	(UINT32_MAX - 1)	/* equals no text */
+#define COPY_ABSENT	(UINT32_MAX - 2)	/* a text no row holds */
+#define COPY_NUMS	(2 + TR_SEARCH_SUM_COLS)	/* t0, tdd, sums */
+
+struct copy_row {
+	uint32_t	 slug;		/* in strs */
+	uint32_t	 mfr, type, qa;	/* in strs, or COPY_NONE, COPY_BAD */
+	uint32_t	 sums;		/* the summary's columns: in sumv, from
+					 * TR_SEARCH_SUM_COLS * sums; COPY_NONE
+					 * when every one is NULL (most rows) */
+	double		 num[2];	/* t0, tdd */
+};
+
+struct tr_search_copy {
+	uint64_t	 stamp[3];
+	int		 usable;	/* 0: the SQL counts (see above) */
+	size_t		 n, cap;	/* rows */
+	size_t		 start[3];	/* scope s: rows start[s]..start[s+1] */
+	struct copy_row	*rows;
+	uint32_t	*off;		/* row r's text: text + off[r] */
+	char		*text;		/* folded texts, each NUL-ended */
+	size_t		 text_len, text_cap;
+	char		*strs;		/* NUL-ended strings */
+	size_t		 strs_len, strs_cap;
+	uint32_t	*htab;		/* the compared strings in strs, each
+					 * once (open addressing, COPY_NONE
+					 * free), so equal is the same offset */
+	size_t		 hcap, hn;
+	size_t		 freq[256];	/* of each byte in text */
+	double		*sumv;
+	size_t		 sumv_n, sumv_cap;	/* rows' summaries */
+};
+
+void
+tr_db__search_copy_free(struct tr_search_copy *c)
+{
+	if (c == NULL)
+		return;
+	free(c->rows);
+	free(c->off);
+	free(c->text);
+	free(c->strs);
+	free(c->htab);
+	free(c->sumv);
+	free(c);
+}
+
+static size_t
+copy_bytes(const struct tr_search_copy *c)
+{
+	return c->cap * (sizeof(*c->rows) + sizeof(*c->off)) + c->text_cap +
+	    c->strs_cap + c->sumv_cap * TR_SEARCH_SUM_COLS * sizeof(double) +
+	    c->hcap * sizeof(*c->htab);
+}
+
+/* Room for more bytes in *buf (*cap, doubling); 0, or -1 above COPY_MAX
+ * or out of memory. */
+static int
+copy_grow(struct tr_search_copy *c, char **buf, size_t *cap, size_t need)
+{
+	size_t ncap = *cap ? *cap : 4096;
+	char *nb;
+
+	if (need <= *cap)
+		return 0;
+	while (ncap < need)
+		ncap *= 2;
+	if (copy_bytes(c) - *cap + ncap > COPY_MAX ||
+	    (nb = realloc(*buf, ncap)) == NULL)
+		return -1;
+	*buf = nb;
+	*cap = ncap;
+	return 0;
+}
+
+static size_t
+copy_hash(const char *p, size_t n)
+{
+	size_t h = 2166136261u, i;
+
+	for (i = 0; i < n; i++)
+		h = (h ^ (unsigned char)p[i]) * 16777619u;
+	return h;
+}
+
+/* Where the string p (n bytes) is in c->htab: its slot, holding its
+ * offset or COPY_NONE (free). */
+static size_t
+copy_slot(const struct tr_search_copy *c, const char *p, size_t n)
+{
+	size_t i = copy_hash(p, n) & (c->hcap - 1);
+
+	while (c->htab[i] != COPY_NONE && !(strlen(c->strs + c->htab[i]) ==
+	    n && memcmp(c->strs + c->htab[i], p, n) == 0))
+		i = (i + 1) & (c->hcap - 1);
+	return i;
+}
+
+/* The offset of the string v in the copy, or COPY_ABSENT. */
+static uint32_t
+copy_find(const struct tr_search_copy *c, const char *v)
+{
+	size_t i;
+
+	if (c->hcap == 0)
+		return COPY_ABSENT;
+	i = copy_slot(c, v, strlen(v));
+	return c->htab[i] == COPY_NONE ? COPY_ABSENT : c->htab[i];
+}
+
+/* Column i, a string compared for equality, into c->strs: once for each
+ * distinct one when interned (intern != 0), else as it comes. */
+static int
+copy_str(struct tr_db *db, struct tr_stmt *st, int i,
+    struct tr_search_copy *c, int intern, uint32_t *out)
+{
+	enum tr_coltype t = db->eng->column_type(st, i);
+	const void *p;
+	size_t n, k = 0;
+
+	if (t == TR_COL_NULL) {
+		*out = COPY_NONE;
+		return 0;
+	}
+	p = db->eng->column_blob(st, i, &n);
+	if (t != TR_COL_TEXT || (n > 0 && memchr(p, '\0', n) != NULL)) {
+		*out = COPY_BAD;
+		return 0;
+	}
+	if (intern) {
+		if (2 * (c->hn + 1) > c->hcap) {	/* at most half full */
+			size_t ncap = c->hcap ? 2 * c->hcap : 64, j;
+			uint32_t *old = c->htab;
+			size_t ocap = c->hcap;
+
+			if (copy_bytes(c) + (ncap - ocap) * sizeof(*old) >
+			    COPY_MAX || (c->htab = malloc(ncap *
+			    sizeof(*old))) == NULL) {
+				c->htab = old;
+				return -1;
+			}
+			c->hcap = ncap;
+			for (j = 0; j < ncap; j++)
+				c->htab[j] = COPY_NONE;
+			for (j = 0; j < ocap; j++)
+				if (old[j] != COPY_NONE)
+					c->htab[copy_slot(c, c->strs + old[j],
+					    strlen(c->strs + old[j]))] = old[j];
+			free(old);
+		}
+		k = copy_slot(c, p, n);
+		if (c->htab[k] != COPY_NONE) {
+			*out = c->htab[k];
+			return 0;
+		}
+	}
+	if (c->strs_len + n + 1 >= COPY_ABSENT ||
+	    copy_grow(c, &c->strs, &c->strs_cap, c->strs_len + n + 1) < 0)
+		return -1;
+	if (n > 0)
+		memcpy(c->strs + c->strs_len, p, n);
+	c->strs[c->strs_len + n] = '\0';
+	*out = (uint32_t)c->strs_len;
+	c->strs_len += n + 1;
+	if (intern) {
+		c->htab[k] = *out;
+		c->hn++;
+	}
+	return 0;
+}
+
+static double
+copy_num(struct tr_db *db, struct tr_stmt *st, int i)
+{
+	switch (db->eng->column_type(st, i)) {
+	case TR_COL_NULL:	return NAN;
+	case TR_COL_INT:
+	case TR_COL_REAL:	return db->eng->column_real(st, i);
+	default:		return INFINITY;
+	}
+}
+
+/* Room for more rows' summaries; 0, or -1 above COPY_MAX or out of
+ * memory. */
+static int
+copy_grow_sums(struct tr_search_copy *c)
+{
+	size_t ncap = c->sumv_cap ? 2 * c->sumv_cap : 64;
+	double *nv;
+
+	if (copy_bytes(c) + (ncap - c->sumv_cap) * TR_SEARCH_SUM_COLS *
+	    sizeof(double) > COPY_MAX || ncap >= COPY_BAD ||
+	    (nv = realloc(c->sumv, ncap * TR_SEARCH_SUM_COLS *
+	    sizeof(double))) == NULL)
+		return -1;
+	c->sumv = nv;
+	c->sumv_cap = ncap;
+	return 0;
+}
+
+/* Take the copy again into c (rows, texts; c->usable set). */
+static int
+copy_load(struct tr_db *db, struct tr_search_copy *c, struct tr_err *err)
+{
+	struct tr_stmt *st = NULL;
+	char sql[1024];
+	int rc, k, scope = 0;
+	size_t len;
+
+	c->usable = 0;
+	c->n = c->text_len = c->strs_len = c->sumv_n = c->hn = 0;
+	if (c->htab != NULL)
+		memset(c->htab, 0xff, c->hcap * sizeof(*c->htab));
+	memset(c->freq, 0, sizeof(c->freq));
+	c->start[0] = c->start[1] = c->start[2] = 0;
+	len = (size_t)snprintf(sql, sizeof(sql), "SELECT e.scope, e.mfr_slug, "
+	    "e.type, e.qa_verdict, e.search_text, e.t0, e.tdd, e.slug");
+	for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
+		len += (size_t)snprintf(sql + len, sizeof(sql) - len, ", %s",
+		    sum_sql[k]);
+	snprintf(sql + len, sizeof(sql) - len, " FROM search_entry e "
+	    "ORDER BY e.scope, e.slug");
+	/* The rows' arrays at their size (and a few more for rows that a
+	 * commit adds meanwhile: they grow from there), not doubled. */
+	if ((rc = tr_db__prepare(db, "SELECT count(*) FROM search_entry", &st,
+	    err)) < 0 || (rc = tr_db__step(db, st, err)) < 0)
+		goto done;
+	if (rc == 1 && db->eng->column_int(st, 0) >= 0 &&
+	    db->eng->column_int(st, 0) < (int64_t)(COPY_MAX /
+	    sizeof(*c->rows))) {
+		size_t want = (size_t)db->eng->column_int(st, 0) + 16;
+		struct copy_row *nr;
+		uint32_t *no;
+
+		if (want != c->cap) {
+			if ((nr = realloc(c->rows, want * sizeof(*nr))) == NULL)
+				goto nomem;
+			c->rows = nr;
+			if ((no = realloc(c->off, (want + 1) * sizeof(*no))) ==
+			    NULL)
+				goto nomem;
+			c->off = no;
+			c->cap = want;
+		}
+	}
+	tr_db__finalize(db, st);
+	if ((rc = tr_db__prepare(db, sql, &st, err)) < 0)
+		return rc;
+	while ((rc = tr_db__step(db, st, err)) == 1) {
+		struct copy_row *w;
+		const char *t;
+		int64_t s;
+		size_t n, j;
+
+		if (db->eng->column_type(st, 0) != TR_COL_INT ||
+		    (s = db->eng->column_int(st, 0)) < scope || s > 1)
+			goto unusable;	/* not 0 or 1, or out of order */
+		for (; scope < s; scope++)
+			c->start[scope + 1] = c->n;
+		if (c->n == c->cap) {
+			size_t ncap = c->cap ? 2 * c->cap : 1024;
+			struct copy_row *nr;
+			uint32_t *no;
+
+			if (copy_bytes(c) + (ncap - c->cap) * (sizeof(*nr) +
+			    sizeof(*no)) > COPY_MAX)
+				goto unusable;
+			if ((nr = realloc(c->rows, ncap * sizeof(*nr))) == NULL)
+				goto nomem;
+			c->rows = nr;
+			if ((no = realloc(c->off, (ncap + 1) * sizeof(*no))) ==
+			    NULL)
+				goto nomem;
+			c->off = no;
+			c->cap = ncap;
+		}
+		w = &c->rows[c->n];
+		/* The slug is the page's key (below): a text without NUL. */
+		if (copy_str(db, st, 1, c, 1, &w->mfr) < 0 ||
+		    copy_str(db, st, 2, c, 1, &w->type) < 0 ||
+		    copy_str(db, st, 3, c, 1, &w->qa) < 0 ||
+		    copy_str(db, st, 7, c, 0, &w->slug) < 0 ||
+		    w->slug == COPY_NONE || w->slug == COPY_BAD)
+			goto unusable;
+		w->num[0] = copy_num(db, st, 5);
+		w->num[1] = copy_num(db, st, 6);
+		w->sums = COPY_NONE;
+		for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
+			if (db->eng->column_type(st, 8 + k) != TR_COL_NULL)
+				break;
+		if (k < TR_SEARCH_SUM_COLS) {
+			if (c->sumv_n == c->sumv_cap && copy_grow_sums(c) < 0)
+				goto unusable;
+			w->sums = (uint32_t)c->sumv_n++;
+			for (k = 0; k < TR_SEARCH_SUM_COLS; k++)
+				c->sumv[w->sums * TR_SEARCH_SUM_COLS + k] =
+				    copy_num(db, st, 8 + k);
+		}
+		/* As LIKE reads it: the value as text, to its first NUL. */
+		t = db->eng->column_text(st, 4);
+		n = t != NULL ? strlen(t) : 0;
+		if (c->text_len + n + 1 >= UINT32_MAX ||
+		    copy_grow(c, &c->text, &c->text_cap, c->text_len + n + 1) <
+		    0)
+			goto unusable;
+		c->off[c->n] = (uint32_t)c->text_len;
+		for (j = 0; j < n; j++) {
+			char ch = t[j];
+
+			ch = ch >= 'A' && ch <= 'Z' ? (char)(ch - 'A' + 'a') :
+			    ch;
+			c->freq[(unsigned char)ch]++;
+			c->text[c->text_len++] = ch;
+		}
+		c->text[c->text_len++] = '\0';
+		c->n++;
+	}
+	if (rc < 0)
+		goto done;
+	for (; scope < 2; scope++)
+		c->start[scope + 1] = c->n;
+	if (c->off != NULL)
+		c->off[c->n] = (uint32_t)c->text_len;
+	c->usable = c->off != NULL;
+	rc = 0;
+	goto done;
+nomem:
+	rc = tr_err_set(err, TR_ENOMEM, "out of memory");
+	goto done;
+unusable:
+	rc = 0;			/* the SQL counts */
+done:
+	tr_db__finalize(db, st);
+	return rc;
+}
+
+/* q's filters other than the text and scope, for the rows of the copy:
+ * the strings compared, and each column with a range, its bounds (an
+ * absent one is -/+infinity: every number and text passes it, NULL
+ * (NaN) fails every comparison, as in SQL). */
+struct copy_q {
+	int		 mfr, type, qa;		/* a filter on each: */
+	uint32_t	 mfr_id, type_id, qa_id;	/* its text in strs */
+	int		 qa_none;		/* qa=none: verdict IS NULL */
+	int		 n;
+	int		 col[COPY_NUMS];
+	double		 lo[COPY_NUMS], hi[COPY_NUMS];
+};
+
+static void
+copy_q_init(struct copy_q *f, const struct tr_search_copy *c,
+    const struct tr_search *q)
+{
+	const double *lo[COPY_NUMS], *hi[COPY_NUMS];
+	int k;
+
+	memset(f, 0, sizeof(*f));
+	if ((f->mfr = !empty(q->manufacturer)))
+		f->mfr_id = copy_find(c, q->manufacturer);
+	if ((f->type = !empty(q->type)))
+		f->type_id = copy_find(c, q->type);
+	if (!empty(q->qa)) {
+		f->qa_none = strcmp(q->qa, "none") == 0;
+		if ((f->qa = !f->qa_none))
+			f->qa_id = copy_find(c, q->qa);
+	}
+	lo[0] = &q->t0_min;
+	hi[0] = &q->t0_max;
+	lo[1] = &q->tdd_min;
+	hi[1] = &q->tdd_max;
+	for (k = 0; k < TR_SEARCH_SUM_COLS; k++) {
+		lo[2 + k] = &q->sum_min[k];
+		hi[2 + k] = &q->sum_max[k];
+	}
+	for (k = 0; k < COPY_NUMS; k++) {
+		if (isnan(*lo[k]) && isnan(*hi[k]))
+			continue;
+		f->col[f->n] = k;
+		f->lo[f->n] = isnan(*lo[k]) ? -INFINITY : *lo[k];
+		f->hi[f->n] = isnan(*hi[k]) ? INFINITY : *hi[k];
+		f->n++;
+	}
+}
+
+/* Whether row w passes the filters f. */
+static int
+copy_filters(const struct tr_search_copy *c, const struct copy_row *w,
+    const struct copy_q *f)
+{
+	int k;
+
+	/* An interned text is equal to another at the same offset only;
+	 * COPY_NONE, COPY_BAD and COPY_ABSENT equal nothing. */
+	if ((f->mfr && w->mfr != f->mfr_id) ||
+	    (f->type && w->type != f->type_id) ||
+	    (f->qa && w->qa != f->qa_id) ||
+	    (f->qa_none && w->qa != COPY_NONE))
+		return 0;
+	for (k = 0; k < f->n; k++) {
+		int col = f->col[k];
+		double v = col < 2 ? w->num[col] : w->sums == COPY_NONE ? NAN :
+		    c->sumv[w->sums * TR_SEARCH_SUM_COLS + col - 2];
+
+		if (!(v >= f->lo[k] && v <= f->hi[k]))
+			return 0;
+	}
+	return 1;
+}
+
+/* visible()'s manufacturer rule for row w: 0 any row, 1 mfr_slug = mfr
+ * (mfr: its offset, or COPY_ABSENT), -1 mfr_slug <> mfr (which NULL
+ * fails, as in SQL). */
+static int
+copy_mfr(const struct copy_row *w, int mfr_rule, uint32_t mfr)
+{
+	if (mfr_rule == 0)
+		return 1;
+	if (mfr_rule > 0)
+		return w->mfr == mfr;
+	return w->mfr != COPY_NONE && w->mfr != mfr;
+}
+
+/* Match number k (from 0) is row r: note it for copy_count_scope's
+ * nth and nlast; 1 when the walk is to stop. */
+static int
+copy_at(long k, long r, long nth, long nlast, long *at, long *at_last)
+{
+	if (nth < 0)
+		return 0;
+	if (k == nth)
+		*at = r;
+	if (k >= nth)
+		*at_last = r;
+	return k >= nlast;
+}
+
+/* The rows of one scope that match: rows lo..hi, the folded text nd
+ * (n bytes, NULL: no text); mfr_rule 0: every row, 1: rows of mfr
+ * only, -1: rows of other makers than mfr (visible()).  nth >= 0: the
+ * row of the match after nth others into *at (untouched when there is
+ * none), and of the match after nlast others, or of the last match when
+ * there are fewer, into *at_last, where the walk stops. */
+static long
+copy_count_scope(const struct tr_search_copy *c, size_t lo, size_t hi,
+    const struct copy_q *q, const char *nd, size_t n, int mfr_rule,
+    uint32_t mfr, long nth, long nlast, long *at, long *at_last)
+{
+	const char *p, *end, *h;
+	long total = 0;
+	size_t r, j, k;
+
+	if (nd == NULL) {
+		for (r = lo; r < hi; r++)
+			if (copy_mfr(&c->rows[r], mfr_rule, mfr) &&
+			    copy_filters(c, &c->rows[r], q) &&
+			    copy_at(total++, (long)r, nth, nlast, at, at_last))
+				break;
+		return total;
+	}
+	if (lo >= hi)
+		return 0;
+	/* Each hit of the text's rarest byte in the copy (its k-th), then
+	 * the whole text there; after a match, the next row. */
+	for (k = 0, j = 1; j < n; j++)
+		if (c->freq[(unsigned char)nd[j]] <
+		    c->freq[(unsigned char)nd[k]])
+			k = j;
+	p = c->text + c->off[lo];
+	end = c->text + c->off[hi];
+	r = lo;
+	while ((size_t)(end - p) >= n && (h = memchr(p + k,
+	    (unsigned char)nd[k], (size_t)(end - p) - n + 1)) != NULL) {
+		p = h - k;
+		for (j = 0; j < n && p[j] == nd[j]; j++)
+			;
+		if (j < n) {
+			p++;
+			continue;
+		}
+		while (c->text + c->off[r + 1] <= p)
+			r++;
+		if (copy_mfr(&c->rows[r], mfr_rule, mfr) &&
+		    copy_filters(c, &c->rows[r], q) &&
+		    copy_at(total++, (long)r, nth, nlast, at, at_last))
+			break;
+		p = c->text + c->off[r + 1];
+	}
+	return total;
+}
+
+/* The text of q for the copy, ASCII letters in lower case, into nd
+ * (*n bytes; 0: no text); 0, or -1 when the SQL is to match it (a byte
+ * beyond ASCII or a newline). */
+static int
+copy_text(const struct tr_search *q, char nd[TR_SEARCH_TEXT_MAX + 1],
+    size_t *n)
+{
+	size_t i;
+
+	*n = 0;
+	if (empty(q->text))
+		return 0;
+	if ((*n = strlen(q->text)) > TR_SEARCH_TEXT_MAX)
+		return -1;
+	for (i = 0; i < *n; i++) {
+		unsigned char ch = (unsigned char)q->text[i];
+
+		if (ch >= 0x80 || ch == '\n')
+			return -1;
+		nd[i] = ch >= 'A' && ch <= 'Z' ? (char)(ch - 'A' + 'a') :
+		    (char)ch;
+	}
+	nd[*n] = '\0';
+	return 0;
+}
+
+/* The connection's copy, taken again if the stamp moved; *out NULL when
+ * there is none to use (another engine, inside a transaction, or not
+ * usable). */
+static int
+copy_fresh(struct tr_db *db, struct tr_search_copy **out,
+    struct tr_err *err)
+{
+	struct tr_search_copy *c = db->scopy;
+	uint64_t stamp[3];
+	int rc;
+
+	*out = NULL;
+	if (db->eng->stamp == NULL || db->eng->stamp(db, stamp) != 1)
+		return 0;
+	if (c == NULL) {
+		if ((c = calloc(1, sizeof(*c))) == NULL)
+			return tr_err_set(err, TR_ENOMEM, "out of memory");
+		db->scopy = c;
+	} else if (memcmp(c->stamp, stamp, sizeof(stamp)) == 0)
+		goto fresh;
+	/* (Read after the stamp: the copy is at least as new as it.) */
+	memcpy(c->stamp, stamp, sizeof(stamp));
+	if ((rc = copy_load(db, c, err)) < 0) {
+		memset(c->stamp, 0, sizeof(c->stamp));
+		c->usable = 0;
+		return rc;
+	}
+fresh:
+	if (c->usable)
+		*out = c;
+	return 0;
+}
+
+/* Whether the connection has not changed since its copy was checked:
+ * no commit anywhere, no change of its own. */
+static int
+copy_still(struct tr_db *db, const struct tr_search_copy *c)
+{
+	uint64_t stamp[3];
+
+	return db->eng->stamp(db, stamp) == 1 &&
+	    memcmp(c->stamp, stamp, sizeof(stamp)) == 0;
+}
+
+/* The count of q as p from the connection's copy: 1 with *total, 0 when
+ * the SQL is to count (see above), < 0 on error. */
+static int
+copy_count(struct tr_db *db, const struct tr_search *q,
+    const struct tr_principal *p, long *total, struct tr_err *err)
+{
+	struct tr_search_copy *c;
+	struct copy_q f;
+	char nd[TR_SEARCH_TEXT_MAX + 1];
+	const char *mfr, *t;
+	uint32_t mid;
+	size_t n;
+	int rc;
+
+	if (copy_text(q, nd, &n) < 0)
+		return 0;
+	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
+		return rc;
+	t = n ? nd : NULL;
+	copy_q_init(&f, c, q);
+	mfr = p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0' ?
+	    p->manufacturer : NULL;
+	mid = mfr != NULL ? copy_find(c, mfr) : COPY_ABSENT;
+	if (p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER)
+		*total = copy_count_scope(c, c->start[1], c->start[2], &f, t, n,
+		    0, 0, -1, -1, NULL, NULL);
+	else if (mfr != NULL)
+		*total = copy_count_scope(c, c->start[1], c->start[2], &f, t, n,
+		    1, mid, -1, -1, NULL, NULL) + copy_count_scope(c,
+		    c->start[0], c->start[1], &f, t, n, -1, mid, -1, -1, NULL,
+		    NULL);
+	else
+		*total = copy_count_scope(c, c->start[0], c->start[1], &f, t, n,
+		    0, 0, -1, -1, NULL, NULL);
+	return 1;
+}
+
+/* The page's keys, for a page in slug order: the slugs of its first and
+ * last rows (the match after q->offset others, and the one limit - 1
+ * after it or the last), from the copy, so that the page's statement
+ * reads the rows between them (slug >= ? AND slug <= ?) instead of
+ * walking the rows before the page or between its matches.  The copy's
+ * rows of a scope are in slug order (the table's key, the same bytes
+ * compared), and it matches as the SQL does (above).  1 with *first,
+ * *last (borrowed from the copy) and *cp; 0 when the page is to be read
+ * from its offset (another order, a manufacturer's two scopes, a text
+ * for the SQL, no copy, or the offset at or past the end). */
+static int
+copy_page_keys(struct tr_db *db, const struct tr_search *q,
+    const struct tr_principal *p, long limit, const char **first,
+    const char **last, struct tr_search_copy **cp, struct tr_err *err)
+{
+	int all = p->role == TR_ROLE_ADMIN || p->role == TR_ROLE_REVIEWER;
+	struct tr_search_copy *c;
+	struct copy_q f;
+	char nd[TR_SEARCH_TEXT_MAX + 1];
+	long at = -1, at_last = -1;
+	size_t n;
+	int rc;
+
+	*first = *last = NULL;
+	if (!(empty(q->sort) || strcmp(q->sort, "slug") == 0) ||
+	    (p->role == TR_ROLE_MANUFACTURER && p->manufacturer[0] != '\0') ||
+	    copy_text(q, nd, &n) < 0)
+		return 0;
+	if ((rc = copy_fresh(db, &c, err)) < 0 || c == NULL)
+		return rc;
+	copy_q_init(&f, c, q);
+	copy_count_scope(c, c->start[all], c->start[all + 1], &f, n ? nd :
+	    NULL, n, 0, 0, q->offset, q->offset + limit - 1, &at,
+	    &at_last);
+	if (at < 0 || at_last < at)
+		return 0;
+	*first = c->strs + c->rows[at].slug;
+	*last = c->strs + c->rows[at_last].slug;
+	*cp = c;
+	return 1;
+}
+
 /* The visibility rule of tr_access_may_see, as the scope of the rows:
  * published and withdrawn versions for everyone (scope 0), every
  * version for reviewers and administrators (scope 1), and for a
@@ -625,9 +1298,11 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
     const struct tr_principal *p, struct tr_search_result *out,
     struct tr_err *err)
 {
-	struct qb *cnt = NULL, *page = NULL;
+	struct qb *cnt = NULL, *page = NULL, *kpage = NULL;
+	struct tr_search_copy *c = NULL;
 	struct tr_stmt *st = NULL;
 	char *pattern = NULL, *fts = NULL;
+	const char *key = NULL, *key_last = NULL;
 	long limit;
 	int rc, i;
 
@@ -636,13 +1311,18 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		return rc;
 	cnt = calloc(1, sizeof(*cnt));
 	page = calloc(1, sizeof(*page));
-	if (cnt == NULL || page == NULL || (!empty(q->text) &&
+	kpage = calloc(1, sizeof(*kpage));
+	if (cnt == NULL || page == NULL || kpage == NULL || (!empty(q->text) &&
 	    (pattern = like_pattern(q->text)) == NULL)) {
 		rc = tr_err_set(err, TR_ENOMEM, "out of memory");
 		goto done;
 	}
-	if (pattern != NULL && (rc = trigram_query(db, q->text, &fts,
+	if ((rc = copy_page_keys(db, q, p, limit, &key, &key_last, &c,
 	    err)) < 0)
+		goto done;
+	/* (With the keys, the page reads a handful of rows: no candidates.) */
+	if (key == NULL && pattern != NULL && (rc = trigram_query(db, q->text,
+	    &fts, err)) < 0)
 		goto done;
 	qb_add(cnt, "SELECT count(*)");
 	from_where(db, cnt, q, p, pattern, fts, 0);
@@ -653,18 +1333,36 @@ tr_db_search_products(struct tr_db *db, const struct tr_search *q,
 		qb_add(page, sum_sql[i]);
 	}
 	qb_add(page, ", e.n_versions");
+	/* The same page between its first and last rows' keys. */
+	*kpage = *page;
 	from_where(db, page, q, p, pattern, fts, 1);
 	add_order(page, q->sort);
 	qb_int(page, " LIMIT ?", limit);
 	qb_int(page, " OFFSET ?", q->offset);
 
-	if ((rc = fetch_rows(db, page, limit, out, err)) < 0)
+	if (key != NULL) {
+		from_where(db, kpage, q, p, pattern, NULL, 1);
+		qb_text(kpage, " AND e.slug >= ?", key);
+		qb_text(kpage, " AND e.slug <= ?", key_last);
+		add_order(kpage, q->sort);
+		qb_int(kpage, " LIMIT ?", limit);
+		if ((rc = fetch_rows(db, kpage, limit, out, err)) < 0)
+			goto done;
+		/* A commit between the key and the page: from the offset. */
+		if (!copy_still(db, c)) {
+			tr_search_result_release(out);
+			key = NULL;
+		}
+	}
+	if (key == NULL && (rc = fetch_rows(db, page, limit, out, err)) < 0)
 		goto done;
 	/* A page that is not full ends the list: its total is known. */
 	if (out->n < (size_t)limit && (out->n > 0 || q->offset == 0)) {
 		out->total = q->offset + (long)out->n;
 		goto done;
 	}
+	if ((rc = copy_count(db, q, p, &out->total, err)) != 0)
+		goto done;	/* counted from the copy, or an error */
 	if ((rc = tr_db__prepare(db, cnt->sql, &st, err)) < 0 ||
 	    (rc = qb_bind(db, st, cnt, err)) < 0 ||
 	    (rc = tr_db__step(db, st, err)) < 0)
@@ -677,5 +1375,6 @@ done:
 	free(pattern);
 	free(cnt);
 	free(page);
+	free(kpage);
 	return rc < 0 ? rc : 0;
 }

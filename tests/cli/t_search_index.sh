@@ -22,7 +22,9 @@
 # newline between slug, name and maker) are generated from a list below,
 # with the old statement's LIKE written for each.  Last, the index is
 # shown to matter: with its insert trigger dropped (SQLite), a new
-# product is missing from the text searches that should find it.
+# product is missing from the text searches that should find it (those
+# not in slug order: a page in slug order is read between keys from
+# the connection's copy of the search table, db/search.c).
 . tests/cli/lib.sh
 fx=$TR_TOP/../shared/fixtures/bsdf-xml
 db=$(newdb)
@@ -238,6 +240,20 @@ cat >"$T/texts" <<'TEXTS'
 "ZQ"
 "5%_\\"
 "%_\\x"
+"aab"
+"AAAB"
+"aaaab"
+"aaba"
+"aab-m"
+"ngstr"
+"M XAAAB"
+"aabÉ"
+"Éaab"
+"b É"
+"old co"
+"OLD CO"
+"o"
+"er\nÅng"
 TEXTS
 # shellcheck disable=SC2016
 jq -r 'split("|") as $a | $a[0] as $t | "'"'"'" as $q |
@@ -246,6 +262,16 @@ jq -r 'split("|") as $a | $a[0] as $t | "'"'"'" as $q |
     "\($q)%\($l)%\($q) ESCAPE \($q)\\\($q)" as $like |
     "q=\($t | @uri | gsub($q; "%27"))\($a[1] // "")#AND (lower(p.slug) LIKE \($like) OR lower(v.name) LIKE \($like) OR lower(m.name) LIKE \($like))# \($a[2] // "p.slug")"' \
     "$T/texts" >>"$T/searches"
+# Each search without a limit again with limit=1, so that its page is
+# full (or past the end) and its count is made; and, in slug order,
+# with offset=1 too (the page is then read from its first row's slug,
+# which the copy of the search table finds: db/search.c).
+awk -F'#' -v OFS='#' '$1 !~ /limit=/ {
+	q = $1 == "" ? "limit=1" : $1 "&limit=1"
+	$1 = q; print
+	if (q !~ /sort=|offset=/) { $1 = q "&offset=1"; print } }' \
+    "$T/searches" >"$T/searches1"
+cat "$T/searches1" >>"$T/searches"
 check "the text searches are written ($(wc -l <"$T/texts") texts)" \
     [ "$(grep -c '^q=' "$T/searches")" -ge "$(wc -l <"$T/texts")" ]
 
@@ -351,11 +377,23 @@ total() {
 	fi | jq -r .total
 }
 
-# A product stored in SQL, behind transreg's back: no QA run.
+# A product stored in SQL, behind transreg's back: no QA run.  And one
+# for the count's matcher (db/search.c: ASCII texts are counted from a
+# copy of the search table): a slug of repeated partial prefixes
+# ('aab' in 'aaab'), a name with letters beyond ASCII before and after
+# ASCII ones, upper and lower case.
 sql_version "$db"
+dbsql "$db" "INSERT INTO product (slug, manufacturer_id, created_at)
+    SELECT 'aaab-matcher', id, '2026-01-01T00:00:00Z' FROM manufacturer
+    WHERE slug = 'old-co'"
+dbsql "$db" "INSERT INTO product_version (product_id, version, name,
+    type, submitter, created_at, content_sha256, manifest_json)
+    SELECT id, 1, 'Ångström XaAAb ÉaabÉ', 'fabric', 'cli:old',
+    '2026-01-01T00:00:00Z', 'h', '{}' FROM product
+    WHERE slug = 'aaab-matcher'"
 compare submitted
-check "submitted: the reviewer sees five products, umbra one, a reader none" \
-    [ "$(total "$REV" "")" = 5 -a "$(total "$UMB" "")" = 1 -a \
+check "submitted: the reviewer sees six products, umbra one, a reader none" \
+    [ "$(total "$REV" "")" = 6 -a "$(total "$UMB" "")" = 1 -a \
     "$(total "" "")" = 0 ]
 
 # Reviews: every status.
@@ -500,8 +538,11 @@ else
 	    >"$T/fab/manifest.json"
 	act --db "$db" submit "$T/fab/manifest.json"
 	expect_differ=1 compare unkept
-	check "unkept: the reviewer's 'weave two' finds nothing, the scan (2 characters) finds it" \
-	    [ "$(total "$REV" "q=weave%20two")" = 0 -a \
+	# A page in slug order is read between keys that the copy of the
+	# search table finds (db/search.c), so it does not ask the index.
+	check "unkept: the reviewer's 'weave two' by name finds nothing, in slug order (the copy) and the scan (2 characters) find it" \
+	    [ "$(total "$REV" "q=weave%20two&sort=name")" = 0 -a \
+	    "$(total "$REV" "q=weave%20two")" = 1 -a \
 	    "$(total "$REV" "q=wo")" -ge 1 -a \
 	    "$(dbsql "$db" "SELECT count(*) FROM search_entry WHERE
 	    search_text LIKE '%weave two%'")" -ge 1 ]
