@@ -94,7 +94,7 @@ tr_xmlw_fixed(char out[TR_XMLW_NUM_MAX], double v, int prec)
 		10000000LL, 100000000LL, 1000000000LL
 	};
 	long long q;
-	int neg;
+	int neg, n;
 
 	assert(prec >= 0 && prec <= 9);
 	if (prec < 0 || prec > 9)
@@ -113,11 +113,14 @@ tr_xmlw_fixed(char out[TR_XMLW_NUM_MAX], double v, int prec)
 	neg = q < 0;
 	if (neg)
 		q = -q;
+	/* At most a sign, 19 digits, a point and 9 decimals: it fits. */
 	if (prec == 0)
-		snprintf(out, TR_XMLW_NUM_MAX, "%s%lld", neg ? "-" : "", q);
+		n = snprintf(out, TR_XMLW_NUM_MAX, "%s%lld", neg ? "-" : "", q);
 	else
-		snprintf(out, TR_XMLW_NUM_MAX, "%s%lld.%0*lld", neg ? "-" : "",
-		    q / p10[prec], prec, q % p10[prec]);
+		n = snprintf(out, TR_XMLW_NUM_MAX, "%s%lld.%0*lld",
+		    neg ? "-" : "", q / p10[prec], prec, q % p10[prec]);
+	assert(n > 0 && n < TR_XMLW_NUM_MAX);
+	(void)n;
 }
 
 void

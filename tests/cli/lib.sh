@@ -81,14 +81,20 @@ dark_product() {
 sql_version() {
 	dbsql "$1" "INSERT INTO manufacturer (slug, name, created_at) VALUES
 	    ('old-co', 'Old Co', '2026-01-01T00:00:00Z')"
+	sql_product "$1" old-panel 'Old Panel' translucent-panel
+}
+
+# sql_product DB SLUG NAME TYPE: one more such product of Old Co (made by
+# sql_version), version 1 named NAME, of type TYPE.
+sql_product() {
 	dbsql "$1" "INSERT INTO product (slug, manufacturer_id, created_at)
-	    SELECT 'old-panel', id, '2026-01-01T00:00:00Z' FROM manufacturer
+	    SELECT '$2', id, '2026-01-01T00:00:00Z' FROM manufacturer
 	    WHERE slug = 'old-co'"
 	dbsql "$1" "INSERT INTO product_version (product_id, version, name,
 	    type, submitter, created_at, content_sha256, manifest_json)
-	    SELECT id, 1, 'Old Panel', 'translucent-panel', 'cli:old',
+	    SELECT id, 1, '$3', '$4', 'cli:old',
 	    '2026-01-01T00:00:00Z', 'h', '{}' FROM product
-	    WHERE slug = 'old-panel'"
+	    WHERE slug = '$2'"
 }
 
 # The engine of registry $1: true when it is a PostgreSQL URI.

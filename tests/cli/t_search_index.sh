@@ -383,14 +383,7 @@ total() {
 # ('aab' in 'aaab'), a name with letters beyond ASCII before and after
 # ASCII ones, upper and lower case.
 sql_version "$db"
-dbsql "$db" "INSERT INTO product (slug, manufacturer_id, created_at)
-    SELECT 'aaab-matcher', id, '2026-01-01T00:00:00Z' FROM manufacturer
-    WHERE slug = 'old-co'"
-dbsql "$db" "INSERT INTO product_version (product_id, version, name,
-    type, submitter, created_at, content_sha256, manifest_json)
-    SELECT id, 1, 'Ångström XaAAb ÉaabÉ', 'fabric', 'cli:old',
-    '2026-01-01T00:00:00Z', 'h', '{}' FROM product
-    WHERE slug = 'aaab-matcher'"
+sql_product "$db" aaab-matcher 'Ångström XaAAb ÉaabÉ' fabric
 compare submitted
 check "submitted: the reviewer sees six products, umbra one, a reader none" \
     [ "$(total "$REV" "")" = 6 -a "$(total "$UMB" "")" = 1 -a \

@@ -335,6 +335,21 @@ read_doc(struct doc *d)
 	xmlFreeDoc(x);
 }
 
+/* ctx for an export of s with QA run *run: version 1 of test-panel,
+ * submitted, at a fixed time. */
+static void
+test_ctx(struct tr_export_ctx *ctx, const struct tr_submission *s,
+    const struct tr_qa_run *run)
+{
+	memset(ctx, 0, sizeof(*ctx));
+	ctx->sub = s;
+	ctx->slug = "test-panel";
+	ctx->version = 1;
+	ctx->status = "submitted";
+	ctx->created_at = "2024-01-01T00:00:00Z";
+	ctx->qa = run;
+}
+
 /* Run QA (profile isotropic = iso: -1 decided by QA), export s as
  * bsdf-xml and read the document back into d.  Returns the writer's
  * code. */
@@ -357,13 +372,7 @@ export_doc(const struct tr_submission *s, int iso, struct doc *d)
 	prof.isotropic = iso;
 	memset(&run, 0, sizeof(run));
 	CHECK_INT(tr_qa_run_checks(s, &prof, &run, &err), 0);
-	memset(&ctx, 0, sizeof(ctx));
-	ctx.sub = s;
-	ctx.slug = "test-panel";
-	ctx.version = 1;
-	ctx.status = "submitted";
-	ctx.created_at = "2024-01-01T00:00:00Z";
-	ctx.qa = &run;
+	test_ctx(&ctx, s, &run);
 	rc = tr_export_run(f, &ctx, &out, &err);
 	if (rc < 0 && rc != TR_ENOTFOUND)
 		fprintf(stderr, "  export: %s\n", err.msg);
@@ -1101,13 +1110,7 @@ export_bytes(const struct tr_submission *s, const char *fmt, int serial,
 		return -1;
 	memset(&run, 0, sizeof(run));
 	CHECK_INT(tr_qa_run_checks(s, NULL, &run, &err), 0);
-	memset(&ctx, 0, sizeof(ctx));
-	ctx.sub = s;
-	ctx.slug = "test-panel";
-	ctx.version = 1;
-	ctx.status = "submitted";
-	ctx.created_at = "2024-01-01T00:00:00Z";
-	ctx.qa = &run;
+	test_ctx(&ctx, s, &run);
 	ctx.serial = serial;
 	memset(&out, 0, sizeof(out));
 	rc = tr_export_run(f, &ctx, &out, &err);
@@ -1197,13 +1200,7 @@ bxe_threads_same_error(void)
 	ex->raw[1].path = longname;
 	memset(&run, 0, sizeof(run));
 	CHECK_INT(tr_qa_run_checks(ex, NULL, &run, &err), 0);
-	memset(&ctx, 0, sizeof(ctx));
-	ctx.sub = ex;
-	ctx.slug = "test-panel";
-	ctx.version = 1;
-	ctx.status = "submitted";
-	ctx.created_at = "2024-01-01T00:00:00Z";
-	ctx.qa = &run;
+	test_ctx(&ctx, ex, &run);
 	memset(&o1, 0, sizeof(o1));
 	memset(&o0, 0, sizeof(o0));
 	ctx.serial = 1;
