@@ -103,6 +103,17 @@ is_pg() {
 	return 1
 }
 
+# bare_program DIR DB: a copy of the program in DIR with none of its
+# plugins beside it, except the PostgreSQL engine's when DB is a
+# PostgreSQL registry (the copy opens it through that plugin).
+bare_program() {
+	mkdir -p "$1"
+	cp "$TRANSREG_BIN" "$1/transreg"
+	if is_pg "$2"; then
+		cp "$(dirname "$TRANSREG_BIN")/transreg-pg.so" "$1/"
+	fi
+}
+
 # newdb [NAME]: where a test keeps a new, empty registry: $T/NAME.db, or
 # under $TRANSREG_TEST_PG that database, emptied (one registry at a time).
 newdb() {

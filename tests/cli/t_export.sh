@@ -68,8 +68,8 @@ check "SHA256SUMS lists every file ($nsum)" [ "$nsum" = "$nfile" ]
 
 # The bundle lists its parts; the optional one is the report's maps,
 # which need the image plugin.  A program without it (a copy with no
-# plugin beside it) makes a bundle without them, and verify tells the two
-# apart.
+# image plugin beside it) makes a bundle without them, and verify tells
+# the two apart.
 P1=$T/unpack/lumen-sandwich-70-v1/bundle.json
 check "bundle.json lists the exports it holds: the JSON record and the formats of its exports" [ "$(jq -r '.exports | sort | join(" ")' "$P1")" = "$(jq -r '[.exports[].format] + ["json"] | unique | join(" ")' "$T/unpack/lumen-sandwich-70-v1/lumen-sandwich-70-v1.json")" ]
 check "bundle.json: the report's 15 maps included" [ "$(jq -r '"\(.report.maps) \(.report.png_maps) \(.report.exr_maps)"' "$P1")" = "included 15 15" ]
@@ -81,8 +81,7 @@ inst=$(strings "$TRANSREG_BIN" | grep '/transreg-image\.so$' | head -n 1)
 if [ -n "$inst" ] && [ -e "$inst" ]; then
 	skip "a bundle made without the image plugin" "one is installed at $inst"
 else
-	mkdir "$T/noplug"
-	cp "$TRANSREG_BIN" "$T/noplug/transreg"
+	bare_program "$T/noplug" "$db"
 	"$T/noplug/transreg" --db "$db" export lumen-sandwich-70 --format bundle --out "$T/np" >/dev/null 2>&1
 	check "a program without the plugin makes a bundle" [ -s "$T/np/lumen-sandwich-70-v1.tar.gz" ]
 	check "which differs" sh -c "! cmp -s '$B' '$T/np/lumen-sandwich-70-v1.tar.gz'"

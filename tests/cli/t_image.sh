@@ -67,11 +67,10 @@ check "a mask of the wrong size is refused" [ "$rc" -eq 1 ]
 check "naming the mask" grep -q 'mask.pgm: mask is 8 x 8 pixels' "$T/err"
 check "the registry is unchanged" [ "$(dbsum "$db")" = "$sum0" ]
 
-# Without the image plugin (a copy of the program alone): images cannot be
-# read, and a report is written without its maps, saying why.
+# Without the image plugin (a copy of the program without it): images
+# cannot be read, and a report is written without its maps, saying why.
 sh "$TR_TOP/examples/camera-panel/mkimages.sh" "$d"
-mkdir -p "$T/bare"
-cp "$TRANSREG_BIN" "$T/bare/transreg"
+bare_program "$T/bare" "$db"
 "$T/bare/transreg" --db "$db" submit "$d/manifest.json" >"$T/out" 2>"$T/err"
 rc=$?
 if [ "$rc" -eq 0 ]; then
